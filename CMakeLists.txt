@@ -1,0 +1,86 @@
+cmake_minimum_required(VERSION 3.22)
+project(clrvis VERSION 0.1.0 LANGUAGES C CXX)
+
+# CLRVis over DDS: reward learning from rankings of clusters of states on a t-SNE map, as a
+# distributed actor/learner system over Fast DDS. See README.md and shared/DESIGN.md.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(CLRVIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CLRVIS_BUILD_TESTS "Build the gtest suite" ON)
+option(CLRVIS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(mujoco 2.2 REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+# warnings for the project's own targets (generated IDL code is compiled without -Werror)
+set(CLRVIS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+    -Wcast-align -Woverloaded-virtual -Wnull-dereference)
+if(CLRVIS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# the project's own sources may include "core/...", "actors/...": the tree root is the include root
+set(CLRVIS_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+
+if(CLRVIS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(CLRVIS_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+# clrvis_library(NAME SOURCES... DEPS ...): one library per folder, warnings on.
+function(clrvis_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${CLRVIS_SOURCE_ROOT})
+  target_compile_options(${name} PRIVATE ${CLRVIS_WARNINGS})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+endfunction()
+
+# clrvis_test(NAME SOURCES... DEPS ... [LABELS ...]): a gtest program registered with ctest.
+function(clrvis_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT CLRVIS_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_compile_options(${name} PRIVATE ${CLRVIS_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+      CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}" CLRVIS_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  set(labels unit)
+  if(ARG_LABELS)
+    set(labels ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(idl)
+add_subdirectory(core)
+add_subdirectory(actors)
+add_subdirectory(deploy)
+if(CLRVIS_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(CLRVIS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

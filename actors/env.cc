@@ -1,0 +1,153 @@
+#include "actors/env.h"
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+
+#include "actors/mujoco_errors.h"
+
+namespace clrvis {
+namespace {
+
+// the warnings a step can raise: an unstable simulation, or a model too large for its stack
+bool AnyWarning(const mjData* d, int* counts) {
+  bool any = false;
+  for (int i = 0; i < mjNWARNING; ++i) {
+    if (d->warning[i].number != counts[i]) any = true;
+    counts[i] = d->warning[i].number;
+  }
+  return any;
+}
+
+}  // namespace
+
+StatusOr<mjModel*> LoadModel(const EnvSpec& spec, const std::string& model_file) {
+  InstallMujocoHandlers();
+  char error[1024] = {0};
+  mjModel* model = nullptr;
+  Status status = GuardMujoco("loading model", [&]() -> Status {
+    if (!model_file.empty()) {
+      if (!std::ifstream(model_file)) {
+        return NotFound("model file '" + model_file + "' cannot be opened");
+      }
+      model = mj_loadXML(model_file.c_str(), nullptr, error, sizeof(error));
+      if (model == nullptr) {
+        return InvalidArgument("model file '" + model_file + "' is not a valid MJCF model: " +
+                               error);
+      }
+      return Status::Ok();
+    }
+    const char* xml = BuiltinModelXml(spec.model_file);
+    if (xml == nullptr || *xml == '\0') {
+      return NotFound("no built-in model '" + spec.model_file + "'");
+    }
+    auto vfs = std::make_unique<mjVFS>();
+    mj_defaultVFS(vfs.get());
+    const int size = static_cast<int>(std::strlen(xml));
+    if (mj_makeEmptyFileVFS(vfs.get(), spec.model_file.c_str(), size) != 0) {
+      return Internal("cannot make a MuJoCo VFS file for '" + spec.model_file + "'");
+    }
+    const int index = mj_findFileVFS(vfs.get(), spec.model_file.c_str());
+    std::memcpy(vfs->filedata[index], xml, size);
+    model = mj_loadXML(spec.model_file.c_str(), vfs.get(), error, sizeof(error));
+    mj_deleteVFS(vfs.get());
+    if (model == nullptr) {
+      return Internal("built-in model '" + spec.model_file + "' does not load: " + error);
+    }
+    return Status::Ok();
+  });
+  if (!status.ok()) {
+    if (model != nullptr) mj_deleteModel(model);
+    return status;
+  }
+  return model;
+}
+
+StatusOr<std::unique_ptr<Env>> Env::Create(const std::string& env_name,
+                                           const std::string& model_file) {
+  CLRVIS_ASSIGN_OR_RETURN(const EnvSpec* spec, FindEnvSpec(env_name));
+  CLRVIS_ASSIGN_OR_RETURN(mjModel * model, LoadModel(*spec, model_file));
+  const std::string source = model_file.empty() ? "built-in " + spec->model_file : model_file;
+  if (model->nu != spec->act_dim) {
+    const int nu = model->nu;
+    mj_deleteModel(model);
+    return InvalidArgument("model '" + source + "' has " + std::to_string(nu) +
+                           " actuators, environment '" + env_name + "' expects " +
+                           std::to_string(spec->act_dim));
+  }
+  if (mj_name2id(model, mjOBJ_CAMERA, spec->camera.c_str()) < 0) {
+    mj_deleteModel(model);
+    return InvalidArgument("model '" + source + "' has no camera named '" + spec->camera + "'");
+  }
+  mjData* data = nullptr;
+  Status made = GuardMujoco("making data", [&]() -> Status {
+    data = mj_makeData(model);
+    return data != nullptr ? Status::Ok() : Internal("mj_makeData returned null");
+  });
+  if (!made.ok()) {
+    mj_deleteModel(model);
+    return made;
+  }
+  return std::unique_ptr<Env>(new Env(spec, model, data));
+}
+
+Env::Env(const EnvSpec* spec, mjModel* model, mjData* data)
+    : spec_(spec), model_(model), data_(data), obs_(spec->obs_dim, 0.0) {
+  for (int i = 0; i < model_->nu; ++i) {
+    const bool limited = model_->actuator_ctrllimited[i] != 0;
+    action_low_.push_back(limited ? model_->actuator_ctrlrange[2 * i] : -mjMAXVAL);
+    action_high_.push_back(limited ? model_->actuator_ctrlrange[2 * i + 1] : mjMAXVAL);
+  }
+}
+
+Env::~Env() {
+  mj_deleteData(data_);
+  mj_deleteModel(model_);
+}
+
+Status Env::Reset(std::optional<uint64_t> seed) {
+  if (seed.has_value()) rng_.seed(*seed);
+  return GuardMujoco("reset", [&]() -> Status {
+    mj_resetData(model_, data_);
+    spec_->reset_noise(model_, data_, &rng_);
+    mj_forward(model_, data_);
+    int counts[mjNWARNING];
+    AnyWarning(data_, counts);
+    spec_->observe(model_, data_, obs_.data());
+    step_ = 0;
+    needs_reset_ = false;
+    return Status::Ok();
+  });
+}
+
+Status Env::Step(const double* action, StepResult* result) {
+  if (needs_reset_) {
+    return FailedPrecondition(spec_->name + ": Step() before Reset() or after the episode ended");
+  }
+  for (int i = 0; i < model_->nu; ++i) {
+    data_->ctrl[i] = std::clamp(action[i], action_low_[i], action_high_[i]);
+  }
+  int counts[mjNWARNING];
+  AnyWarning(data_, counts);
+  Status status = GuardMujoco("step", [&]() -> Status {
+    for (int k = 0; k < spec_->frame_skip; ++k) mj_step(model_, data_);
+    return Status::Ok();
+  });
+  if (status.ok() && AnyWarning(data_, counts)) {
+    status = Internal(spec_->name + ": MuJoCo warning at step " + std::to_string(step_) +
+                      " (simulation unstable?): " + LastMujocoWarning());
+  }
+  if (!status.ok()) {
+    needs_reset_ = true;
+    return status;
+  }
+  spec_->observe(model_, data_, obs_.data());
+  ++step_;
+  result->oracle_reward = spec_->oracle_reward(obs_.data());
+  result->terminated = false;
+  result->truncated = step_ >= spec_->episode_length;
+  if (result->truncated) needs_reset_ = true;
+  return Status::Ok();
+}
+
+}  // namespace clrvis

@@ -1,0 +1,76 @@
+// Env: one MuJoCo simulation of an EnvSpec with Gym semantics: Reset(), then Step() until the
+// episode reaches its fixed length (truncated; these tasks never terminate early).
+//
+// The model is loaded once (built-in MJCF or a file) and is const afterwards; the data is the
+// env's own. Reset and step are deterministic under a seed: Reset(seed) reseeds the reset-noise
+// generator, Reset() continues its stream. Every MuJoCo error or warning becomes a Status, never
+// a process exit. One Env is used by one thread at a time.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "actors/env_spec.h"
+#include "core/status.h"
+
+namespace clrvis {
+
+struct StepResult {
+  double oracle_reward = 0;  // the paper's reward of the state reached (logging, labelers)
+  bool terminated = false;   // never set by these tasks; kept apart from truncation for PPO
+  bool truncated = false;    // the episode reached spec().episode_length
+};
+
+class Env {
+ public:
+  // `model_file` empty: the built-in model of the spec.
+  static StatusOr<std::unique_ptr<Env>> Create(const std::string& env_name,
+                                               const std::string& model_file = "");
+  ~Env();
+  Env(const Env&) = delete;
+  Env& operator=(const Env&) = delete;
+
+  // Starts a new episode. With a seed, reseeds first.
+  Status Reset(std::optional<uint64_t> seed = std::nullopt);
+
+  // Applies action[act_dim] (clipped to the actuator range) for frame_skip physics steps.
+  // A MuJoCo warning during the step (unstable simulation) is an error; Reset() before
+  // stepping again.
+  Status Step(const double* action, StepResult* result);
+
+  // The current observation, obs_dim values.
+  const double* obs() const { return obs_.data(); }
+  double OracleReward() const { return spec_->oracle_reward(obs_.data()); }
+
+  const EnvSpec& spec() const { return *spec_; }
+  int obs_dim() const { return spec_->obs_dim; }
+  int act_dim() const { return spec_->act_dim; }
+  int step_in_episode() const { return step_; }
+  const mjModel* model() const { return model_; }
+  mjData* data() { return data_; }
+  // Lower / upper actuator control limits, act_dim each.
+  const std::vector<double>& action_low() const { return action_low_; }
+  const std::vector<double>& action_high() const { return action_high_; }
+
+ private:
+  Env(const EnvSpec* spec, mjModel* model, mjData* data);
+
+  const EnvSpec* spec_;
+  mjModel* model_;
+  mjData* data_;
+  std::mt19937_64 rng_;
+  std::vector<double> obs_;
+  std::vector<double> action_low_, action_high_;
+  int step_ = 0;
+  bool needs_reset_ = true;
+};
+
+// Loads an MJCF model from a file or, with an empty path, the built-in one of `spec`.
+StatusOr<mjModel*> LoadModel(const EnvSpec& spec, const std::string& model_file);
+
+}  // namespace clrvis

@@ -1,0 +1,58 @@
+// Typed configuration of a CLRVis run, loaded from YAML (rl-baselines3-zoo style: one file
+// per environment under deploy/configs/, one mapping per component).
+//
+// Each struct holds the documented default of every field (the paper's values where it gives
+// them) and a Validate() that says what is wrong, naming the file and the dotted field.
+// Loading rejects unknown fields, so a misspelt key is an error rather than a silent default.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+
+namespace clrvis {
+
+class YamlFields;
+
+// The environments of the paper, by their config name.
+const std::vector<std::string>& KnownEnvNames();
+
+struct EnvConfig {
+  std::string name = "reacher";  // reacher | swimmer | half_cheetah
+  uint64_t seed = 0;             // seeds reset noise; every actor derives its own from it
+  std::string model_file;        // empty: the MJCF model built into the binary
+  Status Validate(const std::string& file) const;
+};
+
+struct RenderConfig {
+  int width = 100;   // the paper renders and resizes to 100x100
+  int height = 100;
+  Status Validate(const std::string& file) const;
+};
+
+struct DdsConfig {
+  int domain_id = 0;          // 0..232 (RTPS port mapping limit)
+  std::string profile_file;   // empty: deploy/profiles/clrvis.xml (or $CLRVIS_DDS_PROFILE)
+  std::string profile = "clrvis_participant";
+  Status Validate(const std::string& file) const;
+};
+
+// The whole file. Later components add their sections here.
+struct RunConfig {
+  std::string file;  // where it was loaded from, for messages
+  EnvConfig env;
+  RenderConfig render;
+  DdsConfig dds;
+  Status Validate() const;
+};
+
+void ReadFields(YamlFields* fields, EnvConfig* out);
+void ReadFields(YamlFields* fields, RenderConfig* out);
+void ReadFields(YamlFields* fields, DdsConfig* out);
+
+// Loads and validates a run config; the error names file, line and field.
+StatusOr<RunConfig> LoadRunConfig(const std::string& path);
+
+}  // namespace clrvis

@@ -1,0 +1,165 @@
+// Writer<T> and Reader<T>: typed DataWriter / DataReader of one project topic, created with
+// the QoS of that topic (core/dds/topics.h) on a Participant that outlives them.
+//
+// Write() and Take() may be called from any one thread at a time per object. Nothing runs on
+// Fast DDS listener threads: readers are drained by their owner, typically from a TakeLoop.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include "core/dds/participant.h"
+#include "core/dds/topics.h"
+#include "core/status.h"
+
+namespace clrvis::dds {
+
+namespace internal {
+inline eprosima::fastrtps::Duration_t ToDuration(std::chrono::milliseconds ms) {
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms.count() / 1000),
+                                        static_cast<uint32_t>((ms.count() % 1000) * 1000000));
+}
+}  // namespace internal
+
+template <typename T>
+class Writer {
+ public:
+  static StatusOr<std::unique_ptr<Writer>> Create(Participant* participant) {
+    using Traits = TopicTraits<T>;
+    CLRVIS_ASSIGN_OR_RETURN(auto* topic,
+                            participant->GetTopic(Traits::kName, new typename Traits::PubSubType));
+    auto* writer = participant->publisher()->create_datawriter(topic, WriterQos(Traits::kKind));
+    if (writer == nullptr) {
+      return Internal(std::string("cannot create DDS writer on topic '") + Traits::kName + "'");
+    }
+    return std::unique_ptr<Writer>(new Writer(participant, writer));
+  }
+
+  ~Writer() { participant_->publisher()->delete_datawriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  // Publishes one sample. Fails if a reliable keep-all history stayed full for the topic's
+  // blocking time (the slowest reader is that far behind).
+  Status Write(const T& sample) {
+    if (!writer_->write(const_cast<T*>(&sample))) {
+      return Unavailable(std::string("DDS write on '") + TopicTraits<T>::kName +
+                         "' failed (history full or sample not serializable)");
+    }
+    return Status::Ok();
+  }
+
+  // Number of readers currently matched.
+  int Matched() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+
+  // Waits until at least `count` readers are matched.
+  Status WaitForReaders(int count, std::chrono::milliseconds timeout) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (Matched() < count) {
+      if (std::chrono::steady_clock::now() >= deadline) {
+        return DeadlineExceeded(std::string("no ") + std::to_string(count) +
+                                " reader(s) matched on '" + TopicTraits<T>::kName + "' within " +
+                                std::to_string(timeout.count()) + " ms");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return Status::Ok();
+  }
+
+  // Waits until every matched reliable reader acknowledged every sample written so far.
+  Status WaitForAcknowledgments(std::chrono::milliseconds timeout) {
+    if (writer_->wait_for_acknowledgments(internal::ToDuration(timeout)) !=
+        ReturnCode_t::RETCODE_OK) {
+      return DeadlineExceeded(std::string("samples on '") + TopicTraits<T>::kName +
+                              "' not acknowledged within " + std::to_string(timeout.count()) +
+                              " ms");
+    }
+    return Status::Ok();
+  }
+
+  eprosima::fastdds::dds::DataWriter* raw() { return writer_; }
+
+ private:
+  Writer(Participant* participant, eprosima::fastdds::dds::DataWriter* writer)
+      : participant_(participant), writer_(writer) {}
+
+  Participant* participant_;
+  eprosima::fastdds::dds::DataWriter* writer_;
+};
+
+template <typename T>
+class Reader {
+ public:
+  static StatusOr<std::unique_ptr<Reader>> Create(Participant* participant) {
+    using Traits = TopicTraits<T>;
+    CLRVIS_ASSIGN_OR_RETURN(auto* topic,
+                            participant->GetTopic(Traits::kName, new typename Traits::PubSubType));
+    auto* reader = participant->subscriber()->create_datareader(topic, ReaderQos(Traits::kKind));
+    if (reader == nullptr) {
+      return Internal(std::string("cannot create DDS reader on topic '") + Traits::kName + "'");
+    }
+    return std::unique_ptr<Reader>(new Reader(participant, reader));
+  }
+
+  ~Reader() { participant_->subscriber()->delete_datareader(reader_); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // Takes the next valid sample into *out; false when none is waiting. Samples that carry
+  // only an instance-state change (no data) are skipped.
+  bool TakeNext(T* out, eprosima::fastdds::dds::SampleInfo* info = nullptr) {
+    eprosima::fastdds::dds::SampleInfo local;
+    eprosima::fastdds::dds::SampleInfo* i = info != nullptr ? info : &local;
+    while (reader_->take_next_sample(out, i) == ReturnCode_t::RETCODE_OK) {
+      if (i->valid_data) return true;
+    }
+    return false;
+  }
+
+  // Waits up to `timeout` for a sample and takes it.
+  Status TakeWithin(std::chrono::milliseconds timeout, T* out) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!TakeNext(out)) {
+      const auto left = deadline - std::chrono::steady_clock::now();
+      if (left <= std::chrono::steady_clock::duration::zero()) {
+        return DeadlineExceeded(std::string("no sample on '") + TopicTraits<T>::kName +
+                                "' within " + std::to_string(timeout.count()) + " ms");
+      }
+      reader_->wait_for_unread_message(internal::ToDuration(
+          std::min(std::chrono::duration_cast<std::chrono::milliseconds>(left),
+                   std::chrono::milliseconds(100))));
+    }
+    return Status::Ok();
+  }
+
+  int Matched() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.current_count;
+  }
+
+  eprosima::fastdds::dds::DataReader* raw() { return reader_; }
+
+ private:
+  Reader(Participant* participant, eprosima::fastdds::dds::DataReader* reader)
+      : participant_(participant), reader_(reader) {}
+
+  Participant* participant_;
+  eprosima::fastdds::dds::DataReader* reader_;
+};
+
+}  // namespace clrvis::dds

@@ -1,0 +1,88 @@
+#include "core/dds/participant.h"
+
+#include <cstdlib>
+#include <fstream>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+namespace clrvis::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+std::string DefaultProfileFile() {
+  if (const char* env = std::getenv("CLRVIS_DDS_PROFILE"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  return std::string(CLRVIS_SOURCE_DIR) + "/deploy/profiles/clrvis.xml";
+}
+
+StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOptions& options) {
+  ParticipantOptions resolved = options;
+  if (resolved.profile_file.empty()) resolved.profile_file = DefaultProfileFile();
+  if (!std::ifstream(resolved.profile_file)) {
+    return NotFound("DDS profile file '" + resolved.profile_file + "' cannot be opened");
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // loading the same file twice is harmless: profiles already known are kept
+  if (factory->load_XML_profiles_file(resolved.profile_file) != ReturnCode_t::RETCODE_OK) {
+    return InvalidArgument("DDS profile file '" + resolved.profile_file +
+                           "' is not a valid Fast DDS XML profile file");
+  }
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(resolved.profile_name, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    return NotFound("DDS profile file '" + resolved.profile_file + "' has no participant profile '" +
+                    resolved.profile_name + "'");
+  }
+  qos.name(resolved.name);
+
+  std::unique_ptr<Participant> self(new Participant(resolved));
+  self->participant_ = factory->create_participant(resolved.domain_id, qos);
+  if (self->participant_ == nullptr) {
+    return Internal("Fast DDS refused to create participant '" + resolved.name + "' on domain " +
+                    std::to_string(resolved.domain_id) + " with profile '" +
+                    resolved.profile_name + "'");
+  }
+  self->publisher_ = self->participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  self->subscriber_ = self->participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (self->publisher_ == nullptr || self->subscriber_ == nullptr) {
+    return Internal("Fast DDS refused to create a publisher or subscriber");
+  }
+  return self;
+}
+
+StatusOr<fdds::Topic*> Participant::GetTopic(const std::string& topic_name,
+                                             fdds::TopicDataType* type) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  fdds::TypeSupport support(type);  // owns `type` from here on
+  const std::string type_name = support.get_type_name();
+  if (participant_->find_type(type_name).empty()) {
+    if (support.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      return Internal("cannot register DDS type '" + type_name + "'");
+    }
+  }
+  if (auto* found = participant_->lookup_topicdescription(topic_name); found != nullptr) {
+    auto* topic = dynamic_cast<fdds::Topic*>(found);
+    if (topic == nullptr || topic->get_type_name() != type_name) {
+      return InvalidArgument("topic '" + topic_name + "' already exists with another type");
+    }
+    return topic;
+  }
+  fdds::Topic* topic = participant_->create_topic(topic_name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) return Internal("cannot create DDS topic '" + topic_name + "'");
+  return topic;
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  // readers and writers first, then publisher/subscriber and topics, then the participant
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+}  // namespace clrvis::dds

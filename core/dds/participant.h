@@ -1,0 +1,68 @@
+// Participant: one Fast DDS DomainParticipant with a publisher and a subscriber, created from
+// a participant profile of the project's XML file (deploy/profiles/clrvis.xml): shared memory
+// with a segment large enough for image and weight samples, UDPv4 for other hosts.
+//
+// Owns every entity made through it (topics, writers, readers) and deletes them in reverse
+// order of creation when destroyed, so a normal exit leaves nothing in /dev/shm. Creation and
+// destruction are not thread-safe; the entities themselves may be used from any thread.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "core/status.h"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class Publisher;
+class Subscriber;
+class Topic;
+class TopicDataType;
+}  // namespace eprosima::fastdds::dds
+
+namespace clrvis::dds {
+
+struct ParticipantOptions {
+  // Fast DDS XML profile file; empty means the one found by DefaultProfileFile().
+  std::string profile_file;
+  // participant profile inside that file
+  std::string profile_name = "clrvis_participant";
+  // DDS domain; runs on one machine that must not see each other use different domains
+  int domain_id = 0;
+  // shown by discovery tools ("actor-0", "learner")
+  std::string name = "clrvis";
+};
+
+// The XML profile file to use: $CLRVIS_DDS_PROFILE if set, else deploy/profiles/clrvis.xml
+// of the source tree this binary was built from.
+std::string DefaultProfileFile();
+
+class Participant {
+ public:
+  static StatusOr<std::unique_ptr<Participant>> Create(const ParticipantOptions& options);
+  ~Participant();
+
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // Registers `type` (taking ownership) if its name is new, then finds or creates the topic.
+  StatusOr<eprosima::fastdds::dds::Topic*> GetTopic(const std::string& topic_name,
+                                                    eprosima::fastdds::dds::TopicDataType* type);
+
+  eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
+  eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
+  const ParticipantOptions& options() const { return options_; }
+
+ private:
+  explicit Participant(ParticipantOptions options) : options_(std::move(options)) {}
+
+  ParticipantOptions options_;
+  std::mutex mutex_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+};
+
+}  // namespace clrvis::dds

@@ -1,0 +1,51 @@
+// The project's topics: for each message type, its topic name, its generated PubSubType and
+// the QoS it travels with (shared/DESIGN.md, "Topics and QoS"). This header is the one place
+// that says how each topic behaves; writers and readers take their QoS from here.
+#pragma once
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include "idl/clrvis.h"
+#include "idl/clrvisPubSubTypes.h"
+
+namespace clrvis::dds {
+
+enum class TopicKind {
+  kLatestState,  // reliable, transient-local, keep-last 1: the newest weights win
+  kStream,       // reliable, volatile, keep-all within resource limits: rollout data
+  kEvents,       // reliable, transient-local, keep-last 32: requests, maps, rankings
+  kFrames,       // reliable, volatile, keep-all: label frames of a round
+  kStatus,       // best-effort, volatile, keep-last 1: health and counters
+};
+
+template <typename T>
+struct TopicTraits;
+
+#define CLRVIS_TOPIC(Type, topic_name, kind)                  \
+  template <>                                                 \
+  struct TopicTraits<msg::Type> {                             \
+    using PubSubType = msg::Type##PubSubType;                 \
+    static constexpr const char* kName = topic_name;          \
+    static constexpr TopicKind kKind = TopicKind::kind;       \
+  }
+
+CLRVIS_TOPIC(PolicyWeights, "clrvis/PolicyWeights", kLatestState);
+CLRVIS_TOPIC(RewardModelWeights, "clrvis/RewardModelWeights", kLatestState);
+CLRVIS_TOPIC(RolloutChunk, "clrvis/RolloutChunk", kStream);
+CLRVIS_TOPIC(SampleRequest, "clrvis/SampleRequest", kEvents);
+CLRVIS_TOPIC(LabelFrame, "clrvis/LabelFrame", kFrames);
+CLRVIS_TOPIC(StateMap, "clrvis/StateMap", kEvents);
+CLRVIS_TOPIC(ClusterRanking, "clrvis/ClusterRanking", kEvents);
+CLRVIS_TOPIC(Comparisons, "clrvis/Comparisons", kEvents);
+CLRVIS_TOPIC(NodeStatus, "clrvis/NodeStatus", kStatus);
+
+#undef CLRVIS_TOPIC
+
+// Writer / reader QoS of a topic kind. Large samples (weights, frames, chunks) are published
+// asynchronously so Fast DDS may fragment them.
+eprosima::fastdds::dds::DataWriterQos WriterQos(TopicKind kind);
+eprosima::fastdds::dds::DataReaderQos ReaderQos(TopicKind kind);
+const char* TopicKindName(TopicKind kind);
+
+}  // namespace clrvis::dds

@@ -1,0 +1,136 @@
+#include "core/yaml_fields.h"
+
+#include <fstream>
+#include <sstream>
+
+namespace clrvis {
+namespace {
+
+std::string Join(const std::string& prefix, const char* key) {
+  return prefix.empty() ? std::string(key) : prefix + "." + key;
+}
+
+std::string Shown(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+}  // namespace
+
+YamlFields::YamlFields(const YAML::Node& node, std::string file, std::string prefix)
+    : node_(node), file_(std::move(file)), prefix_(std::move(prefix)) {
+  if (node_ && !node_.IsNull() && !node_.IsMap()) {
+    first_error_ = InvalidArgument(file_ + ":" + std::to_string(node_.Mark().line + 1) +
+                                   ": field '" + (prefix_.empty() ? "<top>" : prefix_) +
+                                   "': expected a mapping of fields, got " + Shown(node_));
+  }
+}
+
+std::string YamlFields::Where(const char* key) const {
+  std::string where = file_;
+  if (node_ && node_.IsMap() && node_[key]) {
+    where += ":" + std::to_string(node_[key].Mark().line + 1);
+  }
+  return where + ": field '" + Join(prefix_, key) + "'";
+}
+
+void YamlFields::Fail(const YAML::Node& at, const char* key, const std::string& what) {
+  if (!first_error_.ok()) return;
+  first_error_ = InvalidArgument(file_ + ":" + std::to_string(at.Mark().line + 1) +
+                                 ": field '" + Join(prefix_, key) + "': " + what);
+}
+
+template <typename T>
+void YamlFields::ReadScalar(const char* key, T* out, const char* expected) {
+  known_.insert(key);
+  if (!node_ || !node_.IsMap()) return;
+  YAML::Node value = node_[key];
+  if (!value) return;
+  if (!value.IsScalar()) {
+    Fail(value, key, std::string("expected ") + expected + ", got " + Shown(value));
+    return;
+  }
+  T parsed{};
+  if (!YAML::convert<T>::decode(value, parsed)) {
+    Fail(value, key, std::string("expected ") + expected + ", got " + Shown(value));
+    return;
+  }
+  *out = parsed;
+}
+
+void YamlFields::Read(const char* key, bool* out) { ReadScalar(key, out, "true or false"); }
+void YamlFields::Read(const char* key, int* out) { ReadScalar(key, out, "an integer"); }
+void YamlFields::Read(const char* key, int64_t* out) { ReadScalar(key, out, "an integer"); }
+void YamlFields::Read(const char* key, uint64_t* out) {
+  ReadScalar(key, out, "a non-negative integer");
+}
+void YamlFields::Read(const char* key, double* out) { ReadScalar(key, out, "a number"); }
+void YamlFields::Read(const char* key, std::string* out) { ReadScalar(key, out, "a string"); }
+
+void YamlFields::Read(const char* key, std::vector<int>* out) {
+  known_.insert(key);
+  if (!node_ || !node_.IsMap()) return;
+  YAML::Node value = node_[key];
+  if (!value) return;
+  std::vector<int> parsed;
+  bool good = value.IsSequence();
+  for (size_t i = 0; good && i < value.size(); ++i) {
+    int item = 0;
+    good = value[i].IsScalar() && YAML::convert<int>::decode(value[i], item);
+    parsed.push_back(item);
+  }
+  if (!good) {
+    Fail(value, key, "expected a list of integers, like [64, 64], got " + Shown(value));
+    return;
+  }
+  *out = std::move(parsed);
+}
+
+YamlFields YamlFields::Section(const char* key) {
+  known_.insert(key);
+  YAML::Node child;
+  if (node_ && node_.IsMap() && node_[key]) child = node_[key];
+  return YamlFields(child, file_, Join(prefix_, key));
+}
+
+void YamlFields::Merge(const Status& status) {
+  if (first_error_.ok() && !status.ok()) first_error_ = status;
+}
+
+Status YamlFields::Finish() {
+  if (!first_error_.ok()) return first_error_;
+  if (!node_ || !node_.IsMap()) return Status::Ok();
+  for (const auto& item : node_) {
+    const std::string key = item.first.as<std::string>();
+    if (known_.count(key) == 0) {
+      std::string allowed;
+      for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
+      return InvalidArgument(file_ + ":" + std::to_string(item.first.Mark().line + 1) +
+                             ": unknown field '" + Join(prefix_, key.c_str()) +
+                             "' (known fields here: " + allowed + ")");
+    }
+  }
+  return Status::Ok();
+}
+
+StatusOr<YAML::Node> LoadYamlFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return NotFound("cannot open config file '" + path + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    YAML::Node root = YAML::Load(text.str());
+    return root;
+  } catch (const YAML::Exception& e) {
+    return InvalidArgument(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
+                           e.msg);
+  }
+}
+
+Status FieldError(const std::string& file, const std::string& field, const std::string& message) {
+  return InvalidArgument(file + ": field '" + field + "': " + message);
+}
+
+}  // namespace clrvis

@@ -1,0 +1,17 @@
+// The subcommands of the `clrvis` binary. Each Add*Command registers one CLI11 subcommand
+// whose callback runs it; a subcommand's result is its exit code: 0 on success, 1 on a
+// runtime failure (message on stderr), 2 on bad usage or a bad config.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace clrvis::cli {
+
+// Set by a subcommand's callback; main() returns it.
+int& ExitCode();
+
+void AddEnvsCommand(CLI::App* app);
+void AddRenderCommand(CLI::App* app);
+void AddConfigCommand(CLI::App* app);
+
+}  // namespace clrvis::cli

@@ -1,0 +1,27 @@
+// clrvis: one binary for every role and tool of the project. `clrvis --help` lists the
+// subcommands that exist; each has its own --help.
+#include <iostream>
+
+#include "deploy/cli.h"
+
+namespace clrvis::cli {
+int& ExitCode() {
+  static int code = 0;
+  return code;
+}
+}  // namespace clrvis::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"CLRVis over DDS: reward learning from rankings of clusters of states on a t-SNE "
+               "map, as a distributed actor/learner system over Fast DDS."};
+  app.require_subcommand(1);
+  clrvis::cli::AddEnvsCommand(&app);
+  clrvis::cli::AddRenderCommand(&app);
+  clrvis::cli::AddConfigCommand(&app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return clrvis::cli::ExitCode();
+}

@@ -1,0 +1,157 @@
+// `clrvis envs`, `clrvis render` and `clrvis config check`.
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <random>
+
+#include "actors/env.h"
+#include "actors/renderer.h"
+#include "core/config.h"
+#include "deploy/cli.h"
+
+namespace clrvis::cli {
+namespace {
+
+int Fail(const Status& status, int code = 1) {
+  std::cerr << "clrvis: " << status.ToString() << "\n";
+  return code;
+}
+
+Status MakeDirectories(const std::string& path) {
+  std::string partial;
+  for (size_t i = 0; i <= path.size(); ++i) {
+    if (i == path.size() || path[i] == '/') {
+      if (!partial.empty() && mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
+        return IoError("cannot create directory '" + partial + "': " + std::strerror(errno));
+      }
+    }
+    if (i < path.size()) partial += path[i];
+  }
+  return Status::Ok();
+}
+
+struct RenderArgs {
+  std::string env = "reacher";
+  uint64_t seed = 0;
+  int steps = 50;
+  int every = 1;
+  int width = 100;
+  int height = 100;
+  std::string out;
+  std::string model_file;
+};
+
+// Random-policy episodes of `args.env`, one PNG per `every` steps plus states.csv with each
+// frame's observation and oracle reward.
+int RunRender(const RenderArgs& args) {
+  RenderConfig render{args.width, args.height};
+  if (Status s = render.Validate("--width/--height"); !s.ok()) return Fail(s, 2);
+  auto env = Env::Create(args.env, args.model_file);
+  if (!env.ok()) return Fail(env.status(), 2);
+  auto renderer = Renderer::Create((*env)->model(), args.width, args.height, (*env)->spec().camera);
+  if (!renderer.ok()) return Fail(renderer.status());
+  if (Status s = MakeDirectories(args.out); !s.ok()) return Fail(s);
+  std::ofstream csv(args.out + "/states.csv");
+  if (!csv) return Fail(IoError("cannot write '" + args.out + "/states.csv'"));
+  csv << "frame,episode,step,oracle_reward";
+  for (int i = 0; i < (*env)->obs_dim(); ++i) csv << ",obs" << i;
+  csv << "\n";
+
+  std::mt19937_64 rng(args.seed);
+  std::vector<double> action((*env)->act_dim());
+  if (Status s = (*env)->Reset(args.seed); !s.ok()) return Fail(s);
+  int episode = 0, frames = 0;
+  Image image;
+  const auto start = std::chrono::steady_clock::now();
+  for (int t = 0; t < args.steps; ++t) {
+    for (int i = 0; i < (*env)->act_dim(); ++i) {
+      std::uniform_real_distribution<double> u((*env)->action_low()[i], (*env)->action_high()[i]);
+      action[i] = u(rng);
+    }
+    StepResult result;
+    if (Status s = (*env)->Step(action.data(), &result); !s.ok()) return Fail(s);
+    if (t % args.every == 0) {
+      if (Status s = (*renderer)->Render((*env)->data(), &image); !s.ok()) return Fail(s);
+      char name[32];
+      std::snprintf(name, sizeof(name), "frame_%06d.png", frames);
+      if (Status s = WritePng(image, args.out + "/" + name); !s.ok()) return Fail(s);
+      csv << frames << "," << episode << "," << (*env)->step_in_episode() << ","
+          << result.oracle_reward;
+      for (int i = 0; i < (*env)->obs_dim(); ++i) csv << "," << (*env)->obs()[i];
+      csv << "\n";
+      ++frames;
+    }
+    if (result.truncated) {
+      ++episode;
+      if (Status s = (*env)->Reset(); !s.ok()) return Fail(s);
+    }
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << "render: " << frames << " frames of " << args.env << " (" << args.width << "x"
+            << args.height << ", " << args.steps << " steps, " << episode
+            << " episodes done) in " << seconds << " s -> " << args.out << "/\n";
+  return 0;
+}
+
+}  // namespace
+
+void AddEnvsCommand(CLI::App* app) {
+  auto* cmd = app->add_subcommand("envs", "List the environments with their dimensions");
+  cmd->callback([] {
+    std::printf("%-13s %7s %7s %10s %14s  %s\n", "env", "obs_dim", "act_dim", "frame_skip",
+                "episode_steps", "oracle reward");
+    const char* rewards[] = {"-|fingertip - fixed target| (reward_dist)",
+                             "obs[1] * obs[2] (rotor angles)", "-|obs[1] - 1.25| (body angle)"};
+    int i = 0;
+    for (const auto& spec : AllEnvSpecs()) {
+      std::printf("%-13s %7d %7d %10d %14d  %s\n", spec.name.c_str(), spec.obs_dim, spec.act_dim,
+                  spec.frame_skip, spec.episode_length, rewards[i++]);
+    }
+  });
+}
+
+void AddRenderCommand(CLI::App* app) {
+  auto args = std::make_shared<RenderArgs>();
+  auto* cmd = app->add_subcommand(
+      "render", "Run a random policy and write the rendered frames a labeler would see");
+  cmd->add_option("--env", args->env, "reacher | swimmer | half_cheetah")
+      ->check(CLI::IsMember(KnownEnvNames()))
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of resets and actions")->capture_default_str();
+  cmd->add_option("--steps", args->steps, "environment steps to run")
+      ->check(CLI::Range(1, 10000000))
+      ->capture_default_str();
+  cmd->add_option("--every", args->every, "write every k-th frame")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--width", args->width, "frame width in pixels")->capture_default_str();
+  cmd->add_option("--height", args->height, "frame height in pixels")->capture_default_str();
+  cmd->add_option("--model", args->model_file, "MJCF file instead of the built-in model");
+  cmd->add_option("--out", args->out, "output directory")->required();
+  cmd->callback([args] { ExitCode() = RunRender(*args); });
+}
+
+void AddConfigCommand(CLI::App* app) {
+  auto* cmd = app->add_subcommand("config", "Work with run configs");
+  cmd->require_subcommand(1);
+  auto file = std::make_shared<std::string>();
+  auto* check = cmd->add_subcommand("check", "Load and validate a config; print what is wrong");
+  check->add_option("FILE", *file, "YAML config")->required();
+  check->callback([file] {
+    auto config = LoadRunConfig(*file);
+    if (!config.ok()) {
+      ExitCode() = Fail(config.status(), 2);
+      return;
+    }
+    std::cout << *file << ": OK (env " << config->env.name << ", seed " << config->env.seed
+              << ")\n";
+  });
+}
+
+}  // namespace clrvis::cli

@@ -22,3 +22,5 @@ clrvis_library(clrvis_actors
     ${builtin_models}
   DEPS clrvis_core mujoco::mujoco PkgConfig::OSMESA ${OpenCV_LIBS})
 target_include_directories(clrvis_actors PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+clrvis_test(actors_test SOURCES env_test.cc renderer_test.cc DEPS clrvis_actors)

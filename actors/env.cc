@@ -120,6 +120,17 @@ Status Env::Reset(std::optional<uint64_t> seed) {
   });
 }
 
+Status Env::SetState(const double* qpos, const double* qvel) {
+  return GuardMujoco("set state", [&]() -> Status {
+    for (int i = 0; i < model_->nq; ++i) data_->qpos[i] = qpos[i];
+    for (int i = 0; i < model_->nv; ++i) data_->qvel[i] = qvel[i];
+    mj_forward(model_, data_);
+    spec_->observe(model_, data_, obs_.data());
+    needs_reset_ = step_ >= spec_->episode_length;
+    return Status::Ok();
+  });
+}
+
 Status Env::Step(const double* action, StepResult* result) {
   if (needs_reset_) {
     return FailedPrecondition(spec_->name + ": Step() before Reset() or after the episode ended");

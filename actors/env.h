@@ -43,6 +43,10 @@ class Env {
   // stepping again.
   Status Step(const double* action, StepResult* result);
 
+  // Puts the simulation in the state (qpos[nq], qvel[nv]) and recomputes the observation;
+  // the episode goes on from there. For tests and for re-rendering a recorded state.
+  Status SetState(const double* qpos, const double* qvel);
+
   // The current observation, obs_dim values.
   const double* obs() const { return obs_.data(); }
   double OracleReward() const { return spec_->oracle_reward(obs_.data()); }

@@ -14,3 +14,5 @@ clrvis_library(clrvis_dds
     dds/take_loop.cc
   DEPS clrvis_core clrvis_idl fastrtps fastcdr)
 target_compile_definitions(clrvis_dds PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
+
+clrvis_test(core_test SOURCES status_test.cc config_test.cc DEPS clrvis_core)

@@ -1,0 +1,100 @@
+#include "core/config.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+namespace clrvis {
+namespace {
+
+// writes `text` to a fresh file in the test's temp dir and returns its path
+std::string WriteFile(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(ConfigTest, DefaultsAreThePapersAndValidate) {
+  RunConfig config;
+  config.file = "defaults";
+  EXPECT_TRUE(config.Validate().ok());
+  EXPECT_EQ(config.render.width, 100);
+  EXPECT_EQ(config.render.height, 100);
+}
+
+TEST(ConfigTest, LoadsTheShippedConfigs) {
+  for (const char* env : {"reacher", "swimmer", "half_cheetah"}) {
+    const std::string path = std::string(CLRVIS_SOURCE_DIR) + "/deploy/configs/" + env + ".yaml";
+    auto config = LoadRunConfig(path);
+    ASSERT_TRUE(config.ok()) << config.status().ToString();
+    EXPECT_EQ(config->env.name, env);
+  }
+}
+
+TEST(ConfigTest, ReadsFieldsAndKeepsDefaultsForAbsentOnes) {
+  auto config = LoadRunConfig(WriteFile("ok.yaml", "env:\n  name: swimmer\n  seed: 7\n"));
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  EXPECT_EQ(config->env.name, "swimmer");
+  EXPECT_EQ(config->env.seed, 7u);
+  EXPECT_EQ(config->render.width, 100);
+}
+
+// a misspelt key must not silently fall back to the default
+TEST(ConfigTest, UnknownFieldNamesFileLineAndField) {
+  const std::string path = WriteFile("typo.yaml", "env:\n  name: reacher\n  sed: 3\n");
+  auto config = LoadRunConfig(path);
+  ASSERT_FALSE(config.ok());
+  const std::string& m = config.status().message();
+  EXPECT_NE(m.find(path + ":3"), std::string::npos) << m;
+  EXPECT_NE(m.find("unknown field 'env.sed'"), std::string::npos) << m;
+  EXPECT_NE(m.find("seed"), std::string::npos) << m;  // lists the known fields
+}
+
+TEST(ConfigTest, WrongTypeNamesFieldAndExpectation) {
+  const std::string path = WriteFile("type.yaml", "render:\n  width: wide\n");
+  auto config = LoadRunConfig(path);
+  ASSERT_FALSE(config.ok());
+  const std::string& m = config.status().message();
+  EXPECT_NE(m.find(path + ":2"), std::string::npos) << m;
+  EXPECT_NE(m.find("field 'render.width'"), std::string::npos) << m;
+  EXPECT_NE(m.find("expected an integer, got 'wide'"), std::string::npos) << m;
+}
+
+TEST(ConfigTest, NegativeSeedIsRejected) {
+  auto config = LoadRunConfig(WriteFile("neg.yaml", "env:\n  seed: -1\n"));
+  ASSERT_FALSE(config.ok());
+  EXPECT_NE(config.status().message().find("env.seed"), std::string::npos);
+}
+
+TEST(ConfigTest, OutOfRangeValueFailsValidate) {
+  auto config = LoadRunConfig(WriteFile("range.yaml", "env:\n  name: hopper\n"));
+  ASSERT_FALSE(config.ok());
+  const std::string& m = config.status().message();
+  EXPECT_NE(m.find("field 'env.name'"), std::string::npos) << m;
+  EXPECT_NE(m.find("got 'hopper'"), std::string::npos) << m;
+}
+
+TEST(ConfigTest, SectionThatIsNotAMappingIsRejected) {
+  auto config = LoadRunConfig(WriteFile("scalar.yaml", "env: reacher\n"));
+  ASSERT_FALSE(config.ok());
+  EXPECT_NE(config.status().message().find("field 'env': expected a mapping"), std::string::npos)
+      << config.status().message();
+}
+
+TEST(ConfigTest, MissingFileAndSyntaxErrorAreClear) {
+  auto missing = LoadRunConfig("/nonexistent/run.yaml");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(missing.status().message().find("/nonexistent/run.yaml"), std::string::npos);
+
+  const std::string path = WriteFile("syntax.yaml", "env:\n  name: [reacher\n");
+  auto broken = LoadRunConfig(path);
+  ASSERT_FALSE(broken.ok());
+  EXPECT_NE(broken.status().message().find(path), std::string::npos);
+  EXPECT_NE(broken.status().message().find("YAML syntax error"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace clrvis

@@ -1,1 +1,13 @@
+# Multi-process and integration tests. Unit tests live beside their sources.
+add_library(clrvis_test_support STATIC support/subprocess.cc support/samples.cc)
+target_include_directories(clrvis_test_support PUBLIC ${CLRVIS_SOURCE_ROOT})
+target_compile_definitions(clrvis_test_support PRIVATE CLRVIS_BINARY_DIR="${CMAKE_BINARY_DIR}")
+target_link_libraries(clrvis_test_support PUBLIC clrvis_idl)
 
+add_executable(dds_peer dds_peer.cc)
+target_compile_options(dds_peer PRIVATE ${CLRVIS_WARNINGS})
+target_link_libraries(dds_peer PRIVATE clrvis_dds)
+
+clrvis_test(dds_roundtrip_test SOURCES dds_roundtrip_test.cc
+  DEPS clrvis_dds clrvis_test_support LABELS integration)
+add_dependencies(dds_roundtrip_test dds_peer)

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The test suite: installs every dependency, builds, and runs all ctest tests (unit,
+# integration with real processes over real Fast DDS, and the `slow` learning tests).
+#   deploy/test.sh                 everything
+#   CLRVIS_SKIP_SLOW=1 deploy/test.sh   without the tests labelled slow
+#   CLRVIS_PRESET=asan deploy/test.sh   under AddressSanitizer + UBSan
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+preset=${CLRVIS_PRESET:-release}
+bash "$here/deploy/build.sh" "$preset"
+cd "$here"
+args=(--preset "$preset" -j "$(nproc)" --output-on-failure --timeout 900)
+if [[ "${CLRVIS_SKIP_SLOW:-0}" == 1 ]]; then args+=(--label-exclude slow); fi
+ctest "${args[@]}"

@@ -1,0 +1,129 @@
+// dds_peer: the other process of the DDS round-trip tests.
+//
+//   dds_peer echo FROM_DOMAIN TO_DOMAIN     every sample of every project topic read on
+//                                           FROM_DOMAIN is written again on TO_DOMAIN; exits 0
+//                                           once one of each type went through, 1 on timeout
+//   dds_peer latest DOMAIN                  prints the version of every PolicyWeights sample
+//                                           it gets within 3 s of matching, one per line
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <string>
+
+#include "core/dds/endpoint.h"
+#include "core/dds/take_loop.h"
+
+namespace clrvis {
+namespace {
+
+using dds::Participant;
+using dds::ParticipantOptions;
+
+std::unique_ptr<Participant> MakeParticipant(int domain, const std::string& name) {
+  ParticipantOptions options;
+  options.domain_id = domain;
+  options.name = name;
+  auto p = Participant::Create(options);
+  if (!p.ok()) {
+    std::cerr << "dds_peer: " << p.status().ToString() << "\n";
+    std::exit(1);
+  }
+  return std::move(p).value();
+}
+
+template <typename T>
+struct Relay {
+  std::unique_ptr<dds::Reader<T>> reader;
+  std::unique_ptr<dds::Writer<T>> writer;
+};
+
+template <typename T>
+Status AddRelay(Participant* from, Participant* to, dds::TakeLoop* loop, Relay<T>* relay,
+                std::set<std::string>* seen) {
+  CLRVIS_ASSIGN_OR_RETURN(relay->writer, dds::Writer<T>::Create(to));
+  CLRVIS_ASSIGN_OR_RETURN(relay->reader, dds::Reader<T>::Create(from));
+  auto* writer = relay->writer.get();
+  return loop->Add<T>(relay->reader.get(), [writer, seen](const T& sample) {
+    Status s = writer->Write(sample);
+    if (!s.ok()) std::cerr << "dds_peer: " << s.ToString() << "\n";
+    seen->insert(dds::TopicTraits<T>::kName);
+  });
+}
+
+int Echo(int from_domain, int to_domain) {
+  auto from = MakeParticipant(from_domain, "dds_peer-from");
+  auto to = MakeParticipant(to_domain, "dds_peer-to");
+  dds::TakeLoop loop;
+  std::set<std::string> seen;
+  Relay<msg::PolicyWeights> r1;
+  Relay<msg::RewardModelWeights> r2;
+  Relay<msg::RolloutChunk> r3;
+  Relay<msg::SampleRequest> r4;
+  Relay<msg::LabelFrame> r5;
+  Relay<msg::StateMap> r6;
+  Relay<msg::ClusterRanking> r7;
+  Relay<msg::Comparisons> r8;
+  Relay<msg::NodeStatus> r9;
+  for (Status s : {AddRelay(from.get(), to.get(), &loop, &r1, &seen),
+                   AddRelay(from.get(), to.get(), &loop, &r2, &seen),
+                   AddRelay(from.get(), to.get(), &loop, &r3, &seen),
+                   AddRelay(from.get(), to.get(), &loop, &r4, &seen),
+                   AddRelay(from.get(), to.get(), &loop, &r5, &seen),
+                   AddRelay(from.get(), to.get(), &loop, &r6, &seen),
+                   AddRelay(from.get(), to.get(), &loop, &r7, &seen),
+                   AddRelay(from.get(), to.get(), &loop, &r8, &seen),
+                   AddRelay(from.get(), to.get(), &loop, &r9, &seen)}) {
+    if (!s.ok()) {
+      std::cerr << "dds_peer: " << s.ToString() << "\n";
+      return 1;
+    }
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  Status run = loop.Run(std::chrono::milliseconds(20), [&] {
+    if (seen.size() == 9 || std::chrono::steady_clock::now() > deadline) loop.Stop();
+  });
+  if (!run.ok() || seen.size() != 9) {
+    std::cerr << "dds_peer: relayed " << seen.size() << " of 9 types\n";
+    return 1;
+  }
+  // reliable topics: let every echoed sample be acknowledged before tearing down
+  for (Status s : {r1.writer->WaitForAcknowledgments(std::chrono::seconds(10)),
+                   r5.writer->WaitForAcknowledgments(std::chrono::seconds(10)),
+                   r7.writer->WaitForAcknowledgments(std::chrono::seconds(10))}) {
+    if (!s.ok()) std::cerr << "dds_peer: " << s.ToString() << "\n";
+  }
+  // the best-effort NodeStatus may be needed again if the test missed it: linger briefly
+  loop.Stop();
+  return 0;
+}
+
+int Latest(int domain) {
+  auto participant = MakeParticipant(domain, "dds_peer-latest");
+  auto reader = dds::Reader<msg::PolicyWeights>::Create(participant.get());
+  if (!reader.ok()) {
+    std::cerr << "dds_peer: " << reader.status().ToString() << "\n";
+    return 1;
+  }
+  msg::PolicyWeights weights;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if ((*reader)->TakeWithin(std::chrono::milliseconds(100), &weights).ok()) {
+      std::cout << weights.version() << " " << weights.params().size() << std::endl;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace clrvis
+
+int main(int argc, char** argv) {
+  const std::string mode = argc > 1 ? argv[1] : "";
+  if (mode == "echo" && argc == 4) return clrvis::Echo(std::atoi(argv[2]), std::atoi(argv[3]));
+  if (mode == "latest" && argc == 3) return clrvis::Latest(std::atoi(argv[2]));
+  std::cerr << "usage: dds_peer echo FROM_DOMAIN TO_DOMAIN | dds_peer latest DOMAIN\n";
+  return 2;
+}

@@ -1,0 +1,175 @@
+// Every IDL type crosses two real processes over real Fast DDS and comes back intact, and a
+// late-joining reader of PolicyWeights gets the latest sample (transient-local, keep-last 1).
+#include <gtest/gtest.h>
+
+#include <dirent.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "core/dds/endpoint.h"
+#include "tests/support/samples.h"
+#include "tests/support/subprocess.h"
+
+namespace clrvis {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::Subprocess;
+
+std::unique_ptr<dds::Participant> MakeParticipant(int domain) {
+  dds::ParticipantOptions options;
+  options.domain_id = domain;
+  options.name = "roundtrip-test";
+  auto p = dds::Participant::Create(options);
+  EXPECT_TRUE(p.ok()) << p.status().ToString();
+  return p.ok() ? std::move(p).value() : nullptr;
+}
+
+template <typename T>
+struct Pair {
+  std::unique_ptr<dds::Writer<T>> writer;  // on the outbound domain
+  std::unique_ptr<dds::Reader<T>> reader;  // on the echo domain
+  T sent;
+};
+
+template <typename T>
+void Open(dds::Participant* out, dds::Participant* back, Pair<T>* pair, T sample) {
+  auto reader = dds::Reader<T>::Create(back);
+  ASSERT_TRUE(reader.ok()) << reader.status().ToString();
+  pair->reader = std::move(reader).value();
+  auto writer = dds::Writer<T>::Create(out);
+  ASSERT_TRUE(writer.ok()) << writer.status().ToString();
+  pair->writer = std::move(writer).value();
+  pair->sent = std::move(sample);
+}
+
+template <typename T>
+void SendAndExpectEcho(Pair<T>* pair, bool best_effort = false) {
+  SCOPED_TRACE(dds::TopicTraits<T>::kName);
+  ASSERT_TRUE(pair->writer->WaitForReaders(1, 20s).ok());
+  T got;
+  Status received = DeadlineExceeded("not yet");
+  // best-effort samples may be dropped before discovery settles: resend until one arrives
+  for (int attempt = 0; attempt < (best_effort ? 50 : 1) && !received.ok(); ++attempt) {
+    ASSERT_TRUE(pair->writer->Write(pair->sent).ok());
+    received = pair->reader->TakeWithin(best_effort ? 200ms : 20s, &got);
+  }
+  ASSERT_TRUE(received.ok()) << received.ToString();
+  EXPECT_TRUE(got == pair->sent);
+}
+
+TEST(DdsRoundTripTest, EveryTypeCrossesTwoProcessesAndBack) {
+  const int out_domain = testing::UniqueDomainId();
+  const int back_domain = out_domain + 1;
+  auto out = MakeParticipant(out_domain);
+  auto back = MakeParticipant(back_domain);
+  ASSERT_NE(out, nullptr);
+  ASSERT_NE(back, nullptr);
+
+  Pair<msg::PolicyWeights> p1;
+  Pair<msg::RewardModelWeights> p2;
+  Pair<msg::RolloutChunk> p3;
+  Pair<msg::SampleRequest> p4;
+  Pair<msg::LabelFrame> p5;
+  Pair<msg::StateMap> p6;
+  Pair<msg::ClusterRanking> p7;
+  Pair<msg::Comparisons> p8;
+  Pair<msg::NodeStatus> p9;
+  Open(out.get(), back.get(), &p1, testing::SamplePolicyWeights(7, 1 << 20));  // 4 MiB
+  Open(out.get(), back.get(), &p2, testing::SampleRewardModelWeights(3));
+  Open(out.get(), back.get(), &p3, testing::SampleRolloutChunk(11));
+  Open(out.get(), back.get(), &p4, testing::SampleSampleRequest(2));
+  Open(out.get(), back.get(), &p5, testing::SampleLabelFrame(123456789));
+  Open(out.get(), back.get(), &p6, testing::SampleStateMap(2));
+  Open(out.get(), back.get(), &p7, testing::SampleClusterRanking(2));
+  Open(out.get(), back.get(), &p8, testing::SampleComparisons(2));
+  Open(out.get(), back.get(), &p9, testing::SampleNodeStatus(2));
+
+  auto peer = Subprocess::Start({testing::BuiltProgram("tests/dds_peer"), "echo",
+                                 std::to_string(out_domain), std::to_string(back_domain)});
+  ASSERT_TRUE(peer.has_value());
+
+  SendAndExpectEcho(&p1);
+  SendAndExpectEcho(&p2);
+  SendAndExpectEcho(&p3);
+  SendAndExpectEcho(&p4);
+  SendAndExpectEcho(&p5);
+  SendAndExpectEcho(&p6);
+  SendAndExpectEcho(&p7);
+  SendAndExpectEcho(&p8);
+  SendAndExpectEcho(&p9, /*best_effort=*/true);
+  EXPECT_EQ(peer->Wait(30s), std::optional<int>(0));
+}
+
+// A reader that joins after three versions were published gets only the newest one.
+TEST(DdsRoundTripTest, LateJoinerGetsLatestPolicyWeights) {
+  const int domain = testing::UniqueDomainId() + 2;
+  auto participant = MakeParticipant(domain);
+  ASSERT_NE(participant, nullptr);
+  auto writer = dds::Writer<msg::PolicyWeights>::Create(participant.get());
+  ASSERT_TRUE(writer.ok());
+  for (uint64_t v = 1; v <= 3; ++v) {
+    ASSERT_TRUE((*writer)->Write(testing::SamplePolicyWeights(v, 1000 * v)).ok());
+  }
+  // the reader's process starts only now
+  const std::string out_file = ::testing::TempDir() + "/latest_" + std::to_string(getpid());
+  auto peer = Subprocess::Start({"/bin/sh", "-c",
+                                 testing::BuiltProgram("tests/dds_peer") + " latest " +
+                                     std::to_string(domain) + " > " + out_file});
+  ASSERT_TRUE(peer.has_value());
+  ASSERT_EQ(peer->Wait(30s), std::optional<int>(0));
+  FILE* f = std::fopen(out_file.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  char line[128];
+  std::vector<std::string> lines;
+  while (std::fgets(line, sizeof(line), f) != nullptr) lines.emplace_back(line);
+  std::fclose(f);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0], "3 3000\n");
+}
+
+std::set<std::string> ShmFiles() {
+  std::set<std::string> files;
+  if (DIR* dir = opendir("/dev/shm")) {
+    while (dirent* e = readdir(dir)) {
+      const std::string name = e->d_name;
+      if (name.find("fastrtps") != std::string::npos) files.insert(name);
+    }
+    closedir(dir);
+  }
+  return files;
+}
+
+// A participant that exchanged data and was destroyed normally leaves no segment behind.
+TEST(DdsRoundTripTest, NormalTeardownLeavesNoSharedMemoryFiles) {
+  const std::set<std::string> before = ShmFiles();
+  {
+    const int domain = testing::UniqueDomainId() + 3;
+    auto a = MakeParticipant(domain);
+    auto b = MakeParticipant(domain);
+    auto writer = dds::Writer<msg::LabelFrame>::Create(a.get());
+    auto reader = dds::Reader<msg::LabelFrame>::Create(b.get());
+    ASSERT_TRUE(writer.ok() && reader.ok());
+    ASSERT_TRUE((*writer)->WaitForReaders(1, 20s).ok());
+    ASSERT_TRUE((*writer)->Write(testing::SampleLabelFrame(1)).ok());
+    msg::LabelFrame got;
+    ASSERT_TRUE((*reader)->TakeWithin(20s, &got).ok());
+    // the profile's shared-memory transport is really in use while the participants live
+    EXPECT_GT(ShmFiles().size(), before.size());
+  }
+  std::set<std::string> left;
+  for (const auto& f : ShmFiles()) {
+    if (before.count(f) == 0) left.insert(f);
+  }
+  std::string names;
+  for (const auto& f : left) names += f + " ";
+  EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << names;
+}
+
+}  // namespace
+}  // namespace clrvis

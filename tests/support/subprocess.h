@@ -1,0 +1,42 @@
+// Subprocess: starts a program as a real child process (fork + exec), captures nothing, and
+// can wait for it with a timeout, signal it or kill it. The destructor kills a child that is
+// still running, so a failing test never leaves processes behind. For multi-process tests.
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace clrvis::testing {
+
+class Subprocess {
+ public:
+  // argv[0] is the program path. Extra environment entries ("K=V") are added to ours.
+  static std::optional<Subprocess> Start(const std::vector<std::string>& argv,
+                                         const std::vector<std::string>& extra_env = {});
+  Subprocess(Subprocess&& other) noexcept;
+  Subprocess& operator=(Subprocess&&) = delete;
+  Subprocess(const Subprocess&) = delete;
+  ~Subprocess();
+
+  // The exit code, or 128 + signal if it died of one; nullopt if still running at `timeout`.
+  std::optional<int> Wait(std::chrono::milliseconds timeout);
+  void Signal(int signal);
+  pid_t pid() const { return pid_; }
+
+ private:
+  explicit Subprocess(pid_t pid) : pid_(pid) {}
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+};
+
+// A DDS domain id unlikely to collide with another test running at the same time.
+int UniqueDomainId();
+
+// Path of a program built next to the tests ("tests/dds_peer").
+std::string BuiltProgram(const std::string& relative);
+
+}  // namespace clrvis::testing

@@ -1,1 +1,4 @@
-
+# Benchmarks. Results and the commands that produced them: bench/RESULTS.md.
+add_executable(env_bench env_bench.cc)
+target_compile_options(env_bench PRIVATE ${CLRVIS_WARNINGS})
+target_link_libraries(env_bench PRIVATE clrvis_actors benchmark::benchmark)

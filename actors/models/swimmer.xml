@@ -22,7 +22,8 @@
     <material name="floor" texture="grid" texrepeat="20 20"/>
   </asset>
   <worldbody>
-    <geom name="floor" type="plane" pos="0 0 -0.1" size="40 40 0.1" material="floor"/>
+    <!-- size[2] is only the render grid spacing: Gym's 0.1 draws 640k quads, 40 draws 4 -->
+    <geom name="floor" type="plane" pos="0 0 -0.1" size="40 40 40" material="floor"/>
     <body name="torso" pos="0 0 0">
       <camera name="label" mode="trackcom" pos="0 0 4.5" xyaxes="1 0 0 0 1 0"/>
       <geom type="capsule" fromto="1.5 0 0 0.5 0 0" size="0.1" density="1000" rgba="0.85 0.35 0.3 1"/>

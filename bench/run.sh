@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Runs the benchmarks of bench/ on one core (taskset -c 1), 5 repetitions each, medians only.
+# Usage: bench/run.sh [BUILD_DIR]   (default build/release; build it first with deploy/build.sh)
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${1:-$here/build/release}
+common=(--benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_min_time=1)
+echo "== env_bench (stepping vs bare mj_step, rendering, PNG encoding), one core"
+taskset -c 1 "$build/bench/env_bench" "${common[@]}" 2>&1 | grep -E "median|^Run on|^Benchmark"

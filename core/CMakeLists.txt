@@ -15,4 +15,12 @@ clrvis_library(clrvis_dds
   DEPS clrvis_core clrvis_idl fastrtps fastcdr)
 target_compile_definitions(clrvis_dds PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 
+# nn: Eigen layers, policy head, optimisers (no deep-learning framework)
+clrvis_library(clrvis_nn
+  SOURCES
+    nn/mlp.cc
+    nn/optim.cc
+  DEPS clrvis_core Eigen3::Eigen)
+
 clrvis_test(core_test SOURCES status_test.cc config_test.cc DEPS clrvis_core)
+clrvis_test(nn_test SOURCES nn/nn_test.cc DEPS clrvis_nn)

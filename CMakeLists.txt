@@ -31,7 +31,9 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 # warnings for the project's own targets (generated IDL code is compiled without -Werror)
 set(CLRVIS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-    -Wcast-align -Woverloaded-virtual -Wnull-dereference)
+    -Wcast-align -Woverloaded-virtual -Wnull-dereference
+    # gcc 12 false positives inside Eigen's AVX-512 kernels
+    -Wno-maybe-uninitialized)
 if(CLRVIS_NATIVE)
   add_compile_options(-march=native)
 endif()
@@ -82,6 +84,7 @@ endfunction()
 add_subdirectory(idl)
 add_subdirectory(core)
 add_subdirectory(actors)
+add_subdirectory(learner)
 add_subdirectory(deploy)
 if(CLRVIS_BUILD_TESTS)
   add_subdirectory(tests)

@@ -22,5 +22,5 @@ clrvis_library(clrvis_nn
     nn/optim.cc
   DEPS clrvis_core Eigen3::Eigen)
 
-clrvis_test(core_test SOURCES status_test.cc config_test.cc DEPS clrvis_core)
+clrvis_test(core_test SOURCES status_test.cc DEPS clrvis_core)
 clrvis_test(nn_test SOURCES nn/nn_test.cc DEPS clrvis_nn)

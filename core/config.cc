@@ -41,13 +41,6 @@ Status DdsConfig::Validate(const std::string& file) const {
   return Status::Ok();
 }
 
-Status RunConfig::Validate() const {
-  CLRVIS_RETURN_IF_ERROR(env.Validate(file));
-  CLRVIS_RETURN_IF_ERROR(render.Validate(file));
-  CLRVIS_RETURN_IF_ERROR(dds.Validate(file));
-  return Status::Ok();
-}
-
 void ReadFields(YamlFields* f, EnvConfig* out) {
   f->Read("name", &out->name);
   f->Read("seed", &out->seed);
@@ -63,28 +56,6 @@ void ReadFields(YamlFields* f, DdsConfig* out) {
   f->Read("domain_id", &out->domain_id);
   f->Read("profile_file", &out->profile_file);
   f->Read("profile", &out->profile);
-}
-
-namespace {
-template <typename T>
-void ReadSection(YamlFields* top, const char* key, T* out) {
-  YamlFields section = top->Section(key);
-  ReadFields(&section, out);
-  top->Merge(section.Finish());
-}
-}  // namespace
-
-StatusOr<RunConfig> LoadRunConfig(const std::string& path) {
-  CLRVIS_ASSIGN_OR_RETURN(YAML::Node root, LoadYamlFile(path));
-  RunConfig config;
-  config.file = path;
-  YamlFields top(root, path, "");
-  ReadSection(&top, "env", &config.env);
-  ReadSection(&top, "render", &config.render);
-  ReadSection(&top, "dds", &config.dds);
-  CLRVIS_RETURN_IF_ERROR(top.Finish());
-  CLRVIS_RETURN_IF_ERROR(config.Validate());
-  return config;
 }
 
 }  // namespace clrvis

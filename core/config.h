@@ -1,5 +1,6 @@
-// Typed configuration of a CLRVis run, loaded from YAML (rl-baselines3-zoo style: one file
-// per environment under deploy/configs/, one mapping per component).
+// Typed configuration of the components every node shares (environment, rendering, DDS),
+// read from YAML (rl-baselines3-zoo style: one file per environment under deploy/configs/,
+// one mapping per component; the whole file is deploy/run_config.h).
 //
 // Each struct holds the documented default of every field (the paper's values where it gives
 // them) and a Validate() that says what is wrong, naming the file and the dotted field.
@@ -39,20 +40,9 @@ struct DdsConfig {
   Status Validate(const std::string& file) const;
 };
 
-// The whole file. Later components add their sections here.
-struct RunConfig {
-  std::string file;  // where it was loaded from, for messages
-  EnvConfig env;
-  RenderConfig render;
-  DdsConfig dds;
-  Status Validate() const;
-};
-
 void ReadFields(YamlFields* fields, EnvConfig* out);
 void ReadFields(YamlFields* fields, RenderConfig* out);
 void ReadFields(YamlFields* fields, DdsConfig* out);
 
-// Loads and validates a run config; the error names file, line and field.
-StatusOr<RunConfig> LoadRunConfig(const std::string& path);
 
 }  // namespace clrvis

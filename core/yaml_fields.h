@@ -56,6 +56,14 @@ class YamlFields {
   Status first_error_;
 };
 
+// Reads mapping `key` of `top` into *out with ReadFields(YamlFields*, T*), merging its errors.
+template <typename T>
+void ReadSection(YamlFields* top, const char* key, T* out) {
+  YamlFields section = top->Section(key);
+  ReadFields(&section, out);
+  top->Merge(section.Finish());
+}
+
 // Loads a YAML file; the error names the file and the line of a syntax error.
 StatusOr<YAML::Node> LoadYamlFile(const std::string& path);
 

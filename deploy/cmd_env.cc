@@ -11,7 +11,7 @@
 
 #include "actors/env.h"
 #include "actors/renderer.h"
-#include "core/config.h"
+#include "deploy/run_config.h"
 #include "deploy/cli.h"
 
 namespace clrvis::cli {

@@ -1,4 +1,4 @@
-#include "core/config.h"
+#include "deploy/run_config.h"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,33 @@
+#include "deploy/run_config.h"
+
+#include "core/yaml_fields.h"
+
+namespace clrvis {
+
+Status RunConfig::Validate() const {
+  CLRVIS_RETURN_IF_ERROR(env.Validate(file));
+  CLRVIS_RETURN_IF_ERROR(render.Validate(file));
+  CLRVIS_RETURN_IF_ERROR(dds.Validate(file));
+  CLRVIS_RETURN_IF_ERROR(ppo.Validate(file));
+  return Status::Ok();
+}
+
+StatusOr<RunConfig> LoadRunConfig(const std::string& path) {
+  CLRVIS_ASSIGN_OR_RETURN(YAML::Node root, LoadYamlFile(path));
+  RunConfig config;
+  config.file = path;
+  YamlFields top(root, path, "");
+  ReadSection(&top, "env", &config.env);
+  ReadSection(&top, "render", &config.render);
+  ReadSection(&top, "dds", &config.dds);
+  ReadSection(&top, "ppo", &config.ppo);
+  CLRVIS_RETURN_IF_ERROR(top.Finish());
+  CLRVIS_RETURN_IF_ERROR(config.Validate());
+  return config;
+}
+
+std::string DefaultConfigPath(const std::string& env_name) {
+  return std::string(CLRVIS_SOURCE_DIR) + "/deploy/configs/" + env_name + ".yaml";
+}
+
+}  // namespace clrvis

@@ -1,0 +1,27 @@
+// RunConfig: the whole YAML file of a run (deploy/configs/ENV.yaml), one section per
+// component, each a typed struct with the documented defaults and a Validate().
+// Loading rejects unknown fields and names file, line and field in every error.
+#pragma once
+
+#include <string>
+
+#include "core/config.h"
+#include "learner/ppo_config.h"
+
+namespace clrvis {
+
+struct RunConfig {
+  std::string file;  // where it was loaded from, for messages
+  EnvConfig env;
+  RenderConfig render;
+  DdsConfig dds;
+  PpoConfig ppo;
+  Status Validate() const;
+};
+
+StatusOr<RunConfig> LoadRunConfig(const std::string& path);
+
+// The shipped config of an environment: deploy/configs/ENV.yaml of the source tree.
+std::string DefaultConfigPath(const std::string& env_name);
+
+}  // namespace clrvis

@@ -1,0 +1,11 @@
+# learner: PPO (and, later, the reward model and comparison dataset) as libraries.
+clrvis_library(clrvis_learner
+  SOURCES
+    running_stats.cc
+    ppo_config.cc
+    ppo_loss.cc
+    rollout.cc
+    ppo_update.cc
+  DEPS clrvis_core clrvis_nn clrvis_actors)
+
+clrvis_test(learner_test SOURCES ppo_test.cc DEPS clrvis_learner)

@@ -131,6 +131,61 @@ Status Env::SetState(const double* qpos, const double* qvel) {
   });
 }
 
+namespace {
+// the arrays of mjData a snapshot holds, in order
+template <typename Fn>
+void ForEachStateArray(const mjModel* m, mjData* d, Fn&& fn) {
+  fn(&d->time, 1);
+  fn(d->qpos, m->nq);
+  fn(d->qvel, m->nv);
+  fn(d->act, m->na);
+  fn(d->qacc_warmstart, m->nv);
+  fn(d->ctrl, m->nu);
+}
+}  // namespace
+
+EnvSnapshot Env::Snapshot() const {
+  EnvSnapshot s;
+  ForEachStateArray(model_, data_, [&](const mjtNum* x, int n) {
+    s.physics.insert(s.physics.end(), x, x + n);
+  });
+  s.step = step_;
+  s.needs_reset = needs_reset_;
+  std::ostringstream rng;
+  rng << rng_;
+  s.rng = rng.str();
+  return s;
+}
+
+Status Env::Restore(const EnvSnapshot& s) {
+  size_t want = 0;
+  ForEachStateArray(model_, data_, [&](const mjtNum*, int n) { want += n; });
+  if (s.physics.size() != want) {
+    return InvalidArgument(spec_->name + " snapshot holds " + std::to_string(s.physics.size()) +
+                           " physics values, expected " + std::to_string(want));
+  }
+  std::istringstream rng(s.rng);
+  std::mt19937_64 restored;
+  if (!(rng >> restored)) return InvalidArgument(spec_->name + " snapshot has a bad rng state");
+  return GuardMujoco("restore", [&]() -> Status {
+    auto copy_in = [&] {
+      size_t at = 0;
+      ForEachStateArray(model_, data_, [&](mjtNum* x, int n) {
+        std::copy(s.physics.begin() + at, s.physics.begin() + at + n, x);
+        at += n;
+      });
+    };
+    copy_in();
+    mj_forward(model_, data_);
+    copy_in();  // mj_forward overwrote the solver's warm start with this state's qacc
+    spec_->observe(model_, data_, obs_.data());
+    step_ = s.step;
+    needs_reset_ = s.needs_reset;
+    rng_ = restored;
+    return Status::Ok();
+  });
+}
+
 Status Env::Step(const double* action, StepResult* result) {
   if (needs_reset_) {
     return FailedPrecondition(spec_->name + ": Step() before Reset() or after the episode ended");
@@ -142,6 +197,10 @@ Status Env::Step(const double* action, StepResult* result) {
   AnyWarning(data_, counts);
   Status status = GuardMujoco("step", [&]() -> Status {
     for (int k = 0; k < spec_->frame_skip; ++k) mj_step(model_, data_);
+    if (spec_->needs_kinematics) {
+      mj_kinematics(model_, data_);
+      mj_comPos(model_, data_);
+    }
     return Status::Ok();
   });
   if (status.ok() && AnyWarning(data_, counts)) {

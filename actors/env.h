@@ -11,6 +11,7 @@
 
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -24,6 +25,16 @@ struct StepResult {
   double oracle_reward = 0;  // the paper's reward of the state reached (logging, labelers)
   bool terminated = false;   // never set by these tasks; kept apart from truncation for PPO
   bool truncated = false;    // the episode reached spec().episode_length
+};
+
+// Everything that decides how an Env goes on: physics (time, qpos, qvel, act, the solver's
+// warm start, ctrl), the step within the episode and the reset-noise generator. Restoring a
+// snapshot continues the env bit for bit.
+struct EnvSnapshot {
+  std::vector<double> physics;
+  int step = 0;
+  bool needs_reset = true;
+  std::string rng;  // std::mt19937_64 state as text
 };
 
 class Env {
@@ -46,6 +57,9 @@ class Env {
   // Puts the simulation in the state (qpos[nq], qvel[nv]) and recomputes the observation;
   // the episode goes on from there. For tests and for re-rendering a recorded state.
   Status SetState(const double* qpos, const double* qvel);
+
+  EnvSnapshot Snapshot() const;
+  Status Restore(const EnvSnapshot& snapshot);
 
   // The current observation, obs_dim values.
   const double* obs() const { return obs_.data(); }

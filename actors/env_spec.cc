@@ -74,11 +74,11 @@ void CheetahReset(const mjModel* m, mjData* d, std::mt19937_64* rng) {
 const std::vector<EnvSpec>& AllEnvSpecs() {
   static const std::vector<EnvSpec> specs = [] {
     std::vector<EnvSpec> s(3);
-    s[0] = {"reacher", "reacher.xml", 11, 2, 2, 50, "label",
+    s[0] = {"reacher", "reacher.xml", 11, 2, 2, 50, "label", true,
             ReacherObserve, ReacherReward, ReacherReset};
-    s[1] = {"swimmer", "swimmer.xml", 8, 2, 4, 1000, "label",
+    s[1] = {"swimmer", "swimmer.xml", 8, 2, 4, 1000, "label", false,
             SwimmerObserve, SwimmerReward, SwimmerReset};
-    s[2] = {"half_cheetah", "half_cheetah.xml", 17, 6, 5, 1000, "label",
+    s[2] = {"half_cheetah", "half_cheetah.xml", 17, 6, 5, 1000, "label", false,
             CheetahObserve, CheetahReward, CheetahReset};
     return s;
   }();

@@ -24,6 +24,9 @@ struct EnvSpec {
   int frame_skip = 1;       // mj_step calls per env step
   int episode_length = 0;   // env steps; episodes always run to this length
   std::string camera;       // the model camera label frames are rendered from
+  // the observation reads positions derived from qpos (xipos), so they are brought up to date
+  // after each step (Gym reads them one substep stale; here obs and qpos always agree)
+  bool needs_kinematics = false;
 
   // obs[obs_dim] from the simulation state
   void (*observe)(const mjModel* m, const mjData* d, double* obs) = nullptr;

@@ -184,6 +184,34 @@ TEST(EnvTest, MujocoWarningBecomesStatus) {
   EXPECT_TRUE(env->Step(zero.data(), &r).ok());
 }
 
+// a snapshot taken mid-episode continues bit for bit in another env object
+TEST(EnvTest, SnapshotRestoreContinuesBitForBit) {
+  for (const char* name : {"reacher", "swimmer", "half_cheetah"}) {
+    auto a = MakeEnv(name);
+    auto b = MakeEnv(name);
+    Rollout(a.get(), 21, 17);
+    const EnvSnapshot snap = a->Snapshot();
+    ASSERT_TRUE(b->Restore(snap).ok());
+    for (int i = 0; i < a->obs_dim(); ++i) EXPECT_EQ(a->obs()[i], b->obs()[i]) << name;
+    std::vector<double> action(a->act_dim(), 0.3);
+    StepResult ra, rb;
+    for (int t = 0; t < 25; ++t) {
+      ASSERT_TRUE(a->Step(action.data(), &ra).ok());
+      ASSERT_TRUE(b->Step(action.data(), &rb).ok());
+      if (ra.truncated) {
+        ASSERT_TRUE(a->Reset().ok());
+        ASSERT_TRUE(b->Reset().ok());
+      }
+    }
+    for (int i = 0; i < a->obs_dim(); ++i) EXPECT_EQ(a->obs()[i], b->obs()[i]) << name;
+    EXPECT_EQ(a->step_in_episode(), b->step_in_episode());
+  }
+  auto env = MakeEnv("reacher");
+  EnvSnapshot bad;
+  bad.physics.resize(3);
+  EXPECT_EQ(env->Restore(bad).code(), StatusCode::kInvalidArgument);
+}
+
 TEST(EnvTest, UnknownEnvironmentIsAClearError) {
   auto env = Env::Create("hopper");
   ASSERT_FALSE(env.ok());

@@ -98,6 +98,10 @@ Status Renderer::Render(mjData* data, Image* out) {
   Status status = GuardMujoco("rendering", [&]() -> Status {
     const mjrRect viewport = {0, 0, width_, height_};
     mjr_setBuffer(mjFB_OFFSCREEN, &r.context);
+    // mj_step leaves positions one substep behind qpos: draw the state itself
+    mj_kinematics(r.model, data);
+    mj_comPos(r.model, data);
+    mj_camlight(r.model, data);
     mjv_updateScene(r.model, data, &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
     mjr_render(viewport, &r.scene, &r.context);
     mjr_readPixels(r.flipped.data(), nullptr, viewport, &r.context);

@@ -24,7 +24,8 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Renders the state in `data` (of the model this renderer was made for) into *out.
+  // Renders the state in `data` (of the model this renderer was made for) into *out. Brings
+  // the positions derived from qpos up to date first (they change nothing else).
   Status Render(mjData* data, Image* out);
 
   int width() const { return width_; }

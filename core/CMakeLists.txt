@@ -4,6 +4,7 @@ clrvis_library(clrvis_core
     status.cc
     yaml_fields.cc
     config.cc
+    binary_io.cc
   DEPS yaml-cpp)
 
 # DDS helpers live in their own target so pure-logic code never links Fast DDS.

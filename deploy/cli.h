@@ -13,5 +13,6 @@ int& ExitCode();
 void AddEnvsCommand(CLI::App* app);
 void AddRenderCommand(CLI::App* app);
 void AddConfigCommand(CLI::App* app);
+void AddOracleCommand(CLI::App* app);
 
 }  // namespace clrvis::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   clrvis::cli::AddEnvsCommand(&app);
   clrvis::cli::AddRenderCommand(&app);
   clrvis::cli::AddConfigCommand(&app);
+  clrvis::cli::AddOracleCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,6 +6,7 @@ clrvis_library(clrvis_learner
     ppo_loss.cc
     rollout.cc
     ppo_update.cc
+    ppo_trainer.cc
   DEPS clrvis_core clrvis_nn clrvis_actors)
 
 clrvis_test(learner_test SOURCES ppo_test.cc DEPS clrvis_learner)

@@ -63,7 +63,9 @@ class RewardScaler {
   double Scale(int env, double reward, bool done);
 
   RunningMeanStd& stats() { return rms_; }
+  const RunningMeanStd& stats() const { return rms_; }
   std::vector<double>& returns() { return returns_; }
+  const std::vector<double>& returns() const { return returns_; }
 
  private:
   RunningMeanStd rms_;

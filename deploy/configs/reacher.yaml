@@ -1,5 +1,5 @@
-# CLRVis on reacher: the paper's settings. Every field and its default is documented in
-# core/config.h; later components add their sections here.
+# CLRVis on Reacher. Every field and its default is documented where its struct is declared
+# (core/config.h, learner/ppo_config.h).
 env:
   name: reacher
   seed: 0
@@ -9,3 +9,20 @@ render:
 dds:
   domain_id: 0
   profile: clrvis_participant
+# rl-baselines3-zoo hyperparams/ppo.yml, Reacher-v2 (the paper's source for Reacher)
+ppo:
+  n_envs: 1
+  n_steps: 512
+  batch_size: 32
+  n_epochs: 5
+  gamma: 0.9
+  gae_lambda: 1.0
+  learning_rate: 0.000104019
+  clip_range: 0.3
+  ent_coef: 7.52585e-08
+  vf_coef: 0.950368
+  max_grad_norm: 0.9
+  normalize_obs: true       # rl-zoo "normalize: true" (VecNormalize: observations and rewards)
+  normalize_reward: true
+  hidden: [64, 64]
+  activation: tanh

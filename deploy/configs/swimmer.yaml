@@ -1,5 +1,5 @@
-# CLRVis on swimmer: the paper's settings. Every field and its default is documented in
-# core/config.h; later components add their sections here.
+# CLRVis on swimmer. Every field and its default is documented where its struct is declared
+# (core/config.h, learner/ppo_config.h).
 env:
   name: swimmer
   seed: 0
@@ -9,3 +9,20 @@ render:
 dds:
   domain_id: 0
   profile: clrvis_participant
+# stable-baselines3 PPO defaults, as the paper used for swimmer
+ppo:
+  n_envs: 1
+  n_steps: 2048
+  batch_size: 64
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: 0.0003
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  normalize_obs: true       # not in SB3's defaults; CleanRL's wrappers (see README)
+  normalize_reward: true
+  hidden: [64, 64]
+  activation: tanh

@@ -1,0 +1,149 @@
+#include "core/binary_io.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+namespace clrvis {
+
+void BinaryWriter::Raw(const void* data, size_t n) {
+  const auto* p = static_cast<const uint8_t*>(data);
+  bytes_.insert(bytes_.end(), p, p + n);
+}
+void BinaryWriter::U64(uint64_t v) { Raw(&v, sizeof(v)); }
+void BinaryWriter::F64(double v) { Raw(&v, sizeof(v)); }
+void BinaryWriter::Str(const std::string& s) {
+  U64(s.size());
+  Raw(s.data(), s.size());
+}
+void BinaryWriter::F32s(const float* data, size_t n) {
+  U64(n);
+  Raw(data, n * sizeof(float));
+}
+void BinaryWriter::F64s(const double* data, size_t n) {
+  U64(n);
+  Raw(data, n * sizeof(double));
+}
+
+Status BinaryWriter::CommitTo(const std::string& path) const {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) return IoError("cannot create '" + tmp + "': " + std::strerror(errno));
+  size_t done = 0;
+  while (done < bytes_.size()) {
+    const ssize_t n = ::write(fd, bytes_.data() + done, bytes_.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      return IoError("cannot write '" + tmp + "': " + why);
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    return IoError("cannot flush '" + tmp + "': " + std::strerror(errno));
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    return IoError("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(errno));
+  }
+  return Status::Ok();
+}
+
+StatusOr<BinaryReader> BinaryReader::FromFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return NotFound("cannot open '" + path + "'");
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+  return BinaryReader(std::move(bytes), path);
+}
+
+void BinaryReader::Fail(const std::string& what) {
+  if (status_.ok()) {
+    status_ = InvalidArgument(name_ + ": offset " + std::to_string(pos_) + ": " + what);
+  }
+}
+
+bool BinaryReader::Raw(void* out, size_t n, const char* what) {
+  if (!status_.ok()) return false;
+  if (n > bytes_.size() - pos_) {
+    Fail(std::string("truncated while reading ") + what);
+    return false;
+  }
+  std::memcpy(out, bytes_.data() + pos_, n);
+  pos_ += n;
+  return true;
+}
+
+uint64_t BinaryReader::U64() {
+  uint64_t v = 0;
+  Raw(&v, sizeof(v), "an integer");
+  return v;
+}
+
+double BinaryReader::F64() {
+  double v = 0;
+  Raw(&v, sizeof(v), "a number");
+  return v;
+}
+
+std::string BinaryReader::Str() {
+  const uint64_t n = U64();
+  if (n > bytes_.size() - pos_) {
+    Fail("string length " + std::to_string(n) + " runs past the end");
+    return {};
+  }
+  std::string s(n, '\0');
+  Raw(s.data(), n, "a string");
+  return s;
+}
+
+std::vector<float> BinaryReader::F32s() {
+  const uint64_t n = U64();
+  if (n > (bytes_.size() - pos_) / sizeof(float)) {
+    Fail("vector length " + std::to_string(n) + " runs past the end");
+    return {};
+  }
+  std::vector<float> v(n);
+  Raw(v.data(), n * sizeof(float), "floats");
+  return v;
+}
+
+std::vector<double> BinaryReader::F64s() {
+  const uint64_t n = U64();
+  if (n > (bytes_.size() - pos_) / sizeof(double)) {
+    Fail("vector length " + std::to_string(n) + " runs past the end");
+    return {};
+  }
+  std::vector<double> v(n);
+  Raw(v.data(), n * sizeof(double), "doubles");
+  return v;
+}
+
+bool BinaryReader::F32sInto(float* out, size_t n, const char* what) {
+  const std::vector<float> v = F32s();
+  if (!status_.ok()) return false;
+  if (v.size() != n) {
+    Fail(std::string(what) + " has " + std::to_string(v.size()) + " values, expected " +
+         std::to_string(n));
+    return false;
+  }
+  std::copy(v.begin(), v.end(), out);
+  return true;
+}
+
+bool BinaryReader::F64sInto(double* out, size_t n, const char* what) {
+  const std::vector<double> v = F64s();
+  if (!status_.ok()) return false;
+  if (v.size() != n) {
+    Fail(std::string(what) + " has " + std::to_string(v.size()) + " values, expected " +
+         std::to_string(n));
+    return false;
+  }
+  std::copy(v.begin(), v.end(), out);
+  return true;
+}
+
+}  // namespace clrvis

@@ -1,0 +1,195 @@
+// `clrvis oracle`: PPO on the oracle reward in one process, the "oracle" line of the paper's
+// figures. Writes DIR/curve.csv (one row per update), DIR/episodes.csv (every training
+// episode's oracle return), DIR/eval.csv (deterministic episodes of the final policy),
+// DIR/final.ckpt and DIR/frames/ (the final policy's first evaluation episode).
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <numeric>
+
+#include "actors/renderer.h"
+#include "deploy/cli.h"
+#include "deploy/run_config.h"
+#include "learner/ppo_trainer.h"
+
+namespace clrvis::cli {
+namespace {
+
+struct OracleArgs {
+  std::string env = "reacher";
+  std::string config;  // empty: deploy/configs/ENV.yaml
+  int64_t steps = 1000000;
+  uint64_t seed = 0;
+  std::string out;
+  std::string resume;
+  int save_every = 0;  // updates; 0 = only at the end
+  int eval_episodes = 5;
+  int frames = 20;
+};
+
+int Fail(const Status& s, int code = 1) {
+  std::cerr << "clrvis oracle: " << s.ToString() << "\n";
+  return code;
+}
+
+// Runs `episodes` deterministic episodes; renders the first one's frames into frames_dir.
+Status Evaluate(PpoTrainer* trainer, int episodes, int frames, const std::string& frames_dir,
+                std::vector<double>* returns) {
+  const TrainerOptions& o = trainer->options();
+  CLRVIS_ASSIGN_OR_RETURN(auto env, Env::Create(o.env, o.model_file));
+  std::unique_ptr<Renderer> renderer;
+  if (frames > 0) {
+    CLRVIS_ASSIGN_OR_RETURN(renderer, Renderer::Create(env->model(), 100, 100, env->spec().camera));
+    mkdir(frames_dir.c_str(), 0755);
+  }
+  std::vector<double> action(env->act_dim());
+  for (int k = 0; k < episodes; ++k) {
+    CLRVIS_RETURN_IF_ERROR(env->Reset(1000003ull + o.seed * 101 + k));
+    double total = 0;
+    const int length = env->spec().episode_length;
+    const int every = std::max(1, length / std::max(1, frames));
+    StepResult r;
+    do {
+      trainer->MeanAction(env->obs(), action.data());
+      CLRVIS_RETURN_IF_ERROR(env->Step(action.data(), &r));
+      total += r.oracle_reward;
+      if (k == 0 && renderer && (env->step_in_episode() - 1) % every == 0) {
+        Image image;
+        CLRVIS_RETURN_IF_ERROR(renderer->Render(env->data(), &image));
+        char name[64];
+        std::snprintf(name, sizeof(name), "/step_%04d.png", env->step_in_episode());
+        CLRVIS_RETURN_IF_ERROR(WritePng(image, frames_dir + name));
+      }
+    } while (!r.truncated && !r.terminated);
+    returns->push_back(total);
+  }
+  return Status::Ok();
+}
+
+int RunOracle(const OracleArgs& args) {
+  const std::string config_path = args.config.empty() ? DefaultConfigPath(args.env) : args.config;
+  auto config = LoadRunConfig(config_path);
+  if (!config.ok()) return Fail(config.status(), 2);
+  if (config->env.name != args.env) {
+    return Fail(InvalidArgument(config_path + ": field 'env.name' is '" + config->env.name +
+                                "' but --env is '" + args.env + "'"),
+                2);
+  }
+  mkdir(args.out.c_str(), 0755);
+  TrainerOptions options;
+  options.env = args.env;
+  options.model_file = config->env.model_file;
+  options.seed = args.seed;
+  options.ppo = config->ppo;
+  options.total_steps = args.steps;
+  auto spec = FindEnvSpec(args.env);
+  OracleRewardSource reward(*spec);  // FindEnvSpec cannot fail: the config validated the name
+  auto trainer = PpoTrainer::Create(options, &reward);
+  if (!trainer.ok()) return Fail(trainer.status(), 2);
+  PpoTrainer& t = **trainer;
+  const bool resuming = !args.resume.empty();
+  if (resuming) {
+    if (Status s = t.Load(args.resume); !s.ok()) return Fail(s, 2);
+    std::cout << "oracle: resumed from " << args.resume << " at update " << t.update() << "\n";
+  }
+  const auto mode = resuming ? std::ios::app : std::ios::trunc;
+  std::ofstream curve(args.out + "/curve.csv", mode), episodes(args.out + "/episodes.csv", mode);
+  if (!curve || !episodes) return Fail(IoError("cannot write into '" + args.out + "'"));
+  if (!resuming) {
+    curve << "update,env_steps,episodes,mean_oracle_return,learning_rate,pg_loss,v_loss,entropy,"
+             "approx_kl,clip_fraction,explained_variance,grad_norm,collect_s,update_s\n";
+    episodes << "env_steps,oracle_return,length\n";
+  }
+  std::cout << "oracle: PPO on " << args.env << " (" << config_path << "), " << t.num_updates()
+            << " updates of " << options.ppo.batch_per_rollout() << " steps, seed " << args.seed
+            << "\n";
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<double> recent;
+  int64_t last_print = 0;
+  UpdateLog log;
+  while (!t.done()) {
+    if (Status s = t.Iterate(&log); !s.ok()) return Fail(s);
+    double sum = 0;
+    for (const auto& e : log.episodes) {
+      episodes << e.global_step << "," << e.oracle_return << "," << e.length << "\n";
+      sum += e.oracle_return;
+      recent.push_back(e.oracle_return);
+    }
+    if (recent.size() > 20) recent.erase(recent.begin(), recent.end() - 20);
+    const UpdateStats& s = log.stats;
+    curve << log.update << "," << log.global_step << "," << log.episodes.size() << ","
+          << (log.episodes.empty() ? std::nan("") : sum / log.episodes.size()) << ","
+          << s.learning_rate << "," << s.pg_loss << "," << s.v_loss << "," << s.entropy << ","
+          << s.approx_kl << "," << s.clip_fraction << "," << s.explained_variance << ","
+          << s.grad_norm << "," << log.collect_seconds << "," << log.update_seconds << "\n";
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed - last_print >= 2.0 || t.done()) {
+      last_print = static_cast<int64_t>(elapsed);
+      const double mean =
+          recent.empty() ? 0 : std::accumulate(recent.begin(), recent.end(), 0.0) / recent.size();
+      std::cout << std::fixed << std::setprecision(3) << "update " << log.update << "/"
+                << t.num_updates() << "  steps " << log.global_step << "  return(20) " << mean
+                << "  kl " << s.approx_kl << "  clip " << s.clip_fraction << "  ev "
+                << s.explained_variance << "  " << std::setprecision(0)
+                << log.global_step / std::max(elapsed, 1e-9) << " steps/s" << std::endl;
+    }
+    if (args.save_every > 0 && log.update % args.save_every == 0) {
+      curve.flush();
+      episodes.flush();
+      if (Status st = t.Save(args.out + "/checkpoint.ckpt"); !st.ok()) return Fail(st);
+    }
+  }
+  if (Status s = t.Save(args.out + "/final.ckpt"); !s.ok()) return Fail(s);
+  std::vector<double> returns;
+  if (Status s = Evaluate(&t, args.eval_episodes, args.frames, args.out + "/frames", &returns);
+      !s.ok()) {
+    return Fail(s);
+  }
+  std::ofstream eval(args.out + "/eval.csv");
+  eval << "episode,oracle_return\n";
+  double mean = 0;
+  for (size_t k = 0; k < returns.size(); ++k) {
+    eval << k << "," << returns[k] << "\n";
+    mean += returns[k] / returns.size();
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << std::setprecision(3) << "oracle: done in " << seconds << " s; final policy, "
+            << returns.size() << " deterministic episodes: mean oracle return " << mean << " -> "
+            << args.out << "/\n";
+  return 0;
+}
+
+}  // namespace
+
+void AddOracleCommand(CLI::App* app) {
+  auto args = std::make_shared<OracleArgs>();
+  auto* cmd = app->add_subcommand(
+      "oracle", "Train PPO on the oracle reward (the paper's oracle line) in one process");
+  cmd->add_option("--env", args->env, "reacher | swimmer | half_cheetah")
+      ->check(CLI::IsMember(KnownEnvNames()))
+      ->capture_default_str();
+  cmd->add_option("--config", args->config, "run config (default deploy/configs/ENV.yaml)");
+  cmd->add_option("--steps", args->steps, "total environment steps")
+      ->check(CLI::Range(int64_t{1}, int64_t{1} << 40))
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed")->capture_default_str();
+  cmd->add_option("--out", args->out, "output directory")->required();
+  cmd->add_option("--resume", args->resume, "checkpoint to continue from (same config)");
+  cmd->add_option("--save-every", args->save_every, "write OUT/checkpoint.ckpt every k updates")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--eval-episodes", args->eval_episodes, "deterministic episodes at the end")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  cmd->add_option("--frames", args->frames, "frames of the final policy to render")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  cmd->callback([args] { ExitCode() = RunOracle(*args); });
+}
+
+}  // namespace clrvis::cli

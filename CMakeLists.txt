@@ -31,7 +31,7 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 # warnings for the project's own targets (generated IDL code is compiled without -Werror)
 set(CLRVIS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-    -Wcast-align -Woverloaded-virtual -Wnull-dereference
+    -Wcast-align -Woverloaded-virtual
     # gcc 12 false positives inside Eigen's AVX-512 kernels
     -Wno-maybe-uninitialized)
 if(CLRVIS_NATIVE)

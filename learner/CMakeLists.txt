@@ -9,4 +9,4 @@ clrvis_library(clrvis_learner
     ppo_trainer.cc
   DEPS clrvis_core clrvis_nn clrvis_actors)
 
-clrvis_test(learner_test SOURCES ppo_test.cc DEPS clrvis_learner)
+clrvis_test(learner_test SOURCES ppo_test.cc ppo_trainer_test.cc DEPS clrvis_learner)

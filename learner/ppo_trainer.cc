@@ -226,7 +226,7 @@ Status PpoTrainer::Load(const std::string& path) {
   }
   // read everything into temporaries first: a bad file changes nothing
   const int64_t update = r.I64(), global_step = r.I64();
-  std::vector<float> params(params_.size());
+  std::vector<float> params(static_cast<size_t>(params_.size()));
   nn::Adam<float>& adam = updater_->adam();
   nn::VecX<float> m(adam.m().size()), v(adam.v().size());
   r.F32sInto(params.data(), params.size(), "parameters");
@@ -270,7 +270,7 @@ Status PpoTrainer::Load(const std::string& path) {
   for (uint64_t e = 0; e < n_envs; ++e) CLRVIS_RETURN_IF_ERROR(envs_[e]->Restore(snapshots[e]));
   update_ = update;
   global_step_ = global_step;
-  params_ = std::move(params);
+  params_ = Eigen::Map<const nn::VecX<float>>(params.data(), params_.size());
   adam.m() = m;
   adam.v() = v;
   adam.step() = adam_step;

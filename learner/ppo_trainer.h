@@ -64,7 +64,7 @@ class PpoTrainer {
   int64_t update() const { return update_; }
   int64_t num_updates() const { return num_updates_; }
   int64_t global_step() const { return global_step_; }
-  const std::vector<float>& params() const { return params_; }
+  const nn::VecX<float>& params() const { return params_; }
   const ActorCritic<float>& agent() const { return agent_; }
   const ObsNormalizer& obs_normalizer() const { return obs_norm_; }
   const TrainerOptions& options() const { return options_; }
@@ -82,7 +82,9 @@ class PpoTrainer {
   RewardSource* reward_;
   const EnvSpec* spec_;
   ActorCritic<float> agent_;
-  std::vector<float> params_;
+  // an Eigen vector, so its alignment, and with it Eigen's summation order, is the same in a
+  // restored trainer as in the original: bit-for-bit resumption depends on it
+  nn::VecX<float> params_;
   std::unique_ptr<PpoUpdater> updater_;
   std::vector<std::unique_ptr<Env>> envs_;
   ObsNormalizer obs_norm_;

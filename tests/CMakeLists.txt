@@ -11,3 +11,6 @@ target_link_libraries(dds_peer PRIVATE clrvis_dds)
 clrvis_test(dds_roundtrip_test SOURCES dds_roundtrip_test.cc
   DEPS clrvis_dds clrvis_test_support LABELS integration)
 add_dependencies(dds_roundtrip_test dds_peer)
+
+clrvis_test(oracle_learning_test SOURCES oracle_learning_test.cc
+  DEPS clrvis_deploy clrvis_learner LABELS slow)

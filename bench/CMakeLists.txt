@@ -2,3 +2,7 @@
 add_executable(env_bench env_bench.cc)
 target_compile_options(env_bench PRIVATE ${CLRVIS_WARNINGS})
 target_link_libraries(env_bench PRIVATE clrvis_actors benchmark::benchmark)
+
+add_executable(ppo_bench ppo_bench.cc)
+target_compile_options(ppo_bench PRIVATE ${CLRVIS_WARNINGS})
+target_link_libraries(ppo_bench PRIVATE clrvis_deploy clrvis_learner)

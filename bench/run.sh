@@ -7,3 +7,5 @@ build=${1:-$here/build/release}
 common=(--benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_min_time=1)
 echo "== env_bench (stepping vs bare mj_step, rendering, PNG encoding), one core"
 taskset -c 1 "$build/bench/env_bench" "${common[@]}" 2>&1 | grep -E "median|^Run on|^Benchmark"
+echo "== ppo_bench (1M Reacher steps including all updates, next to bare env stepping), one core"
+taskset -c 1 "$build/bench/ppo_bench" --steps 1000000 --runs 3 --curve "$build/ppo_bench_curve.csv"

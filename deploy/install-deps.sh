@@ -15,8 +15,8 @@ packages=(
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libcpp-httplib-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # reference tools used by tests, benchmarks and figures
-  python3-numpy
+  # reference tools used by tests, benchmarks and figures (plots)
+  python3-numpy gnuplot-nox
 )
 
 missing=()

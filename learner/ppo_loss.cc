@@ -11,7 +11,7 @@ LossStats PpoLoss<S>::Compute(const S* params, const Minibatch<S>& mb, const Ppo
   const ActorCritic<S>& agent = *agent_;
   const Eigen::Index batch = mb.obs.cols();
   const double inv_b = 1.0 / static_cast<double>(batch);
-  const nn::VecX<S> log_std = agent.LogStd(params);
+  const auto log_std = agent.LogStd(params);
   LossStats stats;
 
   // policy: log-probabilities of the taken actions under the current parameters
@@ -44,14 +44,14 @@ LossStats PpoLoss<S>::Compute(const S* params, const Minibatch<S>& mb, const Ppo
     const double d_loss_d_ratio = through_ratio ? -a * inv_b : 0.0;
     d_logp_(b) = static_cast<S>(d_loss_d_ratio * ratio);
   }
-  nn::VecX<S> d_log_std = nn::VecX<S>::Zero(agent.act_dim());
-  nn::GaussianLogProbBackward(mean, log_std, mb.actions, d_logp_, &d_mean_, &d_log_std);
+  d_log_std_.setZero(agent.act_dim());
+  nn::GaussianLogProbBackward(mean, log_std, mb.actions, d_logp_, &d_mean_, &d_log_std_);
   agent.actor().Backward(params, d_mean_, &actor_cache_, grad);
 
   // entropy bonus: state-independent, d_entropy_d_log_std = 1
   stats.entropy = static_cast<double>(nn::GaussianEntropy(log_std));
-  d_log_std.array() -= static_cast<S>(c.ent_coef);
-  Eigen::Map<nn::VecX<S>>(grad + agent.LogStdOffset(), agent.act_dim()) += d_log_std;
+  d_log_std_.array() -= static_cast<S>(c.ent_coef);
+  Eigen::Map<nn::VecX<S>>(grad + agent.LogStdOffset(), agent.act_dim()) += d_log_std_;
 
   // value loss, optionally clipped around the rollout's values
   const S* critic = params + agent.CriticOffset();
@@ -76,7 +76,8 @@ LossStats PpoLoss<S>::Compute(const S* params, const Minibatch<S>& mb, const Ppo
     stats.v_loss += term * inv_b;
     d_value_(b) = static_cast<S>(c.vf_coef * d * inv_b);
   }
-  agent.critic().Backward(critic, d_value_.transpose(), &critic_cache_,
+  d_value_row_ = d_value_.transpose();
+  agent.critic().Backward(critic, d_value_row_, &critic_cache_,
                           grad + agent.CriticOffset());
 
   stats.loss = stats.pg_loss - c.ent_coef * stats.entropy + c.vf_coef * stats.v_loss;

@@ -48,8 +48,8 @@ class PpoLoss {
  private:
   const ActorCritic<S>* agent_;
   nn::MlpCache<S> actor_cache_, critic_cache_;
-  nn::VecX<S> logp_, d_logp_, adv_, d_value_;
-  nn::MatX<S> d_mean_;
+  nn::VecX<S> logp_, d_logp_, adv_, d_value_, d_log_std_;
+  nn::MatX<S> d_mean_, d_value_row_;
 };
 
 }  // namespace clrvis

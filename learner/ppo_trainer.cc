@@ -117,9 +117,8 @@ Status PpoTrainer::Collect(UpdateLog* log) {
       if (buffer_.truncated[i] && !buffer_.terminated[i]) {
         // cut by the time limit: bootstrap from the value of the final observation
         Observe(next_raw_.col(e).data(), false, &final_obs_, 0);
-        nn::VecX<float> v;
-        Values(final_obs_, &v);
-        buffer_.next_values(i) = v(0);
+        Values(final_obs_, &final_value_);
+        buffer_.next_values(i) = final_value_(0);
       }
       if (done) {
         log->episodes.push_back({global_step_, episode_oracle_[e], episode_train_[e],
@@ -148,6 +147,7 @@ Status PpoTrainer::Collect(UpdateLog* log) {
 Status PpoTrainer::Iterate(UpdateLog* log) {
   if (done()) return FailedPrecondition("all " + std::to_string(num_updates_) + " updates done");
   *log = UpdateLog();
+  log->episodes.reserve(static_cast<size_t>(options_.ppo.batch_per_rollout()));
   const auto start = std::chrono::steady_clock::now();
   CLRVIS_RETURN_IF_ERROR(Collect(log));
   log->collect_seconds = SecondsSince(start);

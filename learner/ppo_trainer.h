@@ -102,7 +102,7 @@ class PpoTrainer {
   // workspaces
   nn::MlpCache<float> actor_cache_, critic_cache_;
   nn::MatX<float> actions_, final_obs_;
-  nn::VecX<float> logp_, values_;
+  nn::VecX<float> logp_, values_, final_value_;
   Eigen::MatrixXd next_raw_;
   Eigen::VectorXd rewards_;
   std::vector<double> action_;

@@ -17,9 +17,16 @@ void RunningMeanStd::UpdateFromMoments(const Eigen::VectorXd& batch_mean,
   count = total;
 }
 
+// UpdateFromMoments with a batch of one (variance 0), element by element: no allocation
 void RunningMeanStd::Update(const double* x) {
-  const Eigen::Map<const Eigen::VectorXd> v(x, mean.size());
-  UpdateFromMoments(v, Eigen::VectorXd::Zero(mean.size()), 1.0);
+  const double total = count + 1.0;
+  for (Eigen::Index i = 0; i < mean.size(); ++i) {
+    const double delta = x[i] - mean(i);
+    const double m2 = var(i) * count + delta * delta * count / total;
+    mean(i) += delta / total;
+    var(i) = m2 / total;
+  }
+  count = total;
 }
 
 double RewardScaler::Scale(int env, double reward, bool done) {

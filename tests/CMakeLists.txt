@@ -14,3 +14,5 @@ add_dependencies(dds_roundtrip_test dds_peer)
 
 clrvis_test(oracle_learning_test SOURCES oracle_learning_test.cc
   DEPS clrvis_deploy clrvis_learner LABELS slow)
+
+clrvis_test(no_alloc_test SOURCES no_alloc_test.cc DEPS clrvis_learner)

@@ -1,5 +1,6 @@
 // dds_peer: the other process of the DDS round-trip tests.
 //
+//   (every mode takes the DDS partition to use as its last argument)
 //   dds_peer echo FROM_DOMAIN TO_DOMAIN     every sample of every project topic read on
 //                                           FROM_DOMAIN is written again on TO_DOMAIN; exits 0
 //                                           once one of each type went through, 1 on timeout
@@ -22,9 +23,12 @@ namespace {
 using dds::Participant;
 using dds::ParticipantOptions;
 
+std::string partition;
+
 std::unique_ptr<Participant> MakeParticipant(int domain, const std::string& name) {
   ParticipantOptions options;
   options.domain_id = domain;
+  options.partition = partition;
   options.name = name;
   auto p = Participant::Create(options);
   if (!p.ok()) {
@@ -122,8 +126,15 @@ int Latest(int domain) {
 
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
-  if (mode == "echo" && argc == 4) return clrvis::Echo(std::atoi(argv[2]), std::atoi(argv[3]));
-  if (mode == "latest" && argc == 3) return clrvis::Latest(std::atoi(argv[2]));
-  std::cerr << "usage: dds_peer echo FROM_DOMAIN TO_DOMAIN | dds_peer latest DOMAIN\n";
+  if (mode == "echo" && argc == 5) {
+    clrvis::partition = argv[4];
+    return clrvis::Echo(std::atoi(argv[2]), std::atoi(argv[3]));
+  }
+  if (mode == "latest" && argc == 4) {
+    clrvis::partition = argv[3];
+    return clrvis::Latest(std::atoi(argv[2]));
+  }
+  std::cerr << "usage: dds_peer echo FROM_DOMAIN TO_DOMAIN PARTITION | "
+               "dds_peer latest DOMAIN PARTITION\n";
   return 2;
 }

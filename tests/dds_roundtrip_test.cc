@@ -24,6 +24,7 @@ using testing::Subprocess;
 std::unique_ptr<dds::Participant> MakeParticipant(int domain) {
   dds::ParticipantOptions options;
   options.domain_id = domain;
+  options.partition = testing::UniquePartition();
   options.name = "roundtrip-test";
   auto p = dds::Participant::Create(options);
   EXPECT_TRUE(p.ok()) << p.status().ToString();
@@ -91,7 +92,8 @@ TEST(DdsRoundTripTest, EveryTypeCrossesTwoProcessesAndBack) {
   Open(out.get(), back.get(), &p9, testing::SampleNodeStatus(2));
 
   auto peer = Subprocess::Start({testing::BuiltProgram("tests/dds_peer"), "echo",
-                                 std::to_string(out_domain), std::to_string(back_domain)});
+                                 std::to_string(out_domain), std::to_string(back_domain),
+                                 testing::UniquePartition()});
   ASSERT_TRUE(peer.has_value());
 
   SendAndExpectEcho(&p1);
@@ -120,7 +122,8 @@ TEST(DdsRoundTripTest, LateJoinerGetsLatestPolicyWeights) {
   const std::string out_file = ::testing::TempDir() + "/latest_" + std::to_string(getpid());
   auto peer = Subprocess::Start({"/bin/sh", "-c",
                                  testing::BuiltProgram("tests/dds_peer") + " latest " +
-                                     std::to_string(domain) + " > " + out_file});
+                                     std::to_string(domain) + " " +
+                                     testing::UniquePartition() + " > " + out_file});
   ASSERT_TRUE(peer.has_value());
   ASSERT_EQ(peer->Wait(30s), std::optional<int>(0));
   FILE* f = std::fopen(out_file.c_str(), "r");
@@ -131,6 +134,27 @@ TEST(DdsRoundTripTest, LateJoinerGetsLatestPolicyWeights) {
   std::fclose(f);
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_EQ(lines[0], "3 3000\n");
+}
+
+// Endpoints in different partitions of one domain never match: runs can share a domain.
+TEST(DdsRoundTripTest, PartitionsIsolateRunsOnOneDomain) {
+  const int domain = testing::UniqueDomainId() + 4;
+  dds::ParticipantOptions a_options, b_options;
+  a_options.domain_id = b_options.domain_id = domain;
+  a_options.partition = testing::UniquePartition() + "-a";
+  b_options.partition = testing::UniquePartition() + "-b";
+  auto a = std::move(dds::Participant::Create(a_options)).value();
+  auto b = std::move(dds::Participant::Create(b_options)).value();
+  auto c = std::move(dds::Participant::Create(a_options)).value();
+  auto writer = std::move(dds::Writer<msg::SampleRequest>::Create(a.get())).value();
+  auto other = std::move(dds::Reader<msg::SampleRequest>::Create(b.get())).value();
+  auto same = std::move(dds::Reader<msg::SampleRequest>::Create(c.get())).value();
+  ASSERT_TRUE(writer->WaitForReaders(1, 20s).ok());  // the same-partition reader
+  ASSERT_TRUE(writer->Write(testing::SampleSampleRequest(1)).ok());
+  msg::SampleRequest got;
+  EXPECT_TRUE(same->TakeWithin(10s, &got).ok());
+  EXPECT_FALSE(other->TakeWithin(1s, &got).ok());
+  EXPECT_EQ(writer->Matched(), 1);
 }
 
 std::set<std::string> ShmFiles() {

@@ -48,8 +48,14 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
                     std::to_string(resolved.domain_id) + " with profile '" +
                     resolved.profile_name + "'");
   }
-  self->publisher_ = self->participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  self->subscriber_ = self->participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  if (!resolved.partition.empty()) {
+    publisher_qos.partition().push_back(resolved.partition.c_str());
+    subscriber_qos.partition().push_back(resolved.partition.c_str());
+  }
+  self->publisher_ = self->participant_->create_publisher(publisher_qos);
+  self->subscriber_ = self->participant_->create_subscriber(subscriber_qos);
   if (self->publisher_ == nullptr || self->subscriber_ == nullptr) {
     return Internal("Fast DDS refused to create a publisher or subscriber");
   }

@@ -32,6 +32,9 @@ struct ParticipantOptions {
   int domain_id = 0;
   // shown by discovery tools ("actor-0", "learner")
   std::string name = "clrvis";
+  // DDS partition of every writer and reader; only endpoints of the same partition match.
+  // Empty: the default partition. Lets runs (or tests) share a domain without crosstalk.
+  std::string partition;
 };
 
 // The XML profile file to use: $CLRVIS_DDS_PROFILE if set, else deploy/profiles/clrvis.xml

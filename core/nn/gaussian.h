@@ -13,41 +13,49 @@ namespace clrvis::nn {
 
 inline constexpr double kHalfLog2Pi = 0.91893853320467274178;  // 0.5 * log(2 pi)
 
-// logp[B] of actions (act x B) under N(mean, exp(log_std)).
-template <typename S>
-void GaussianLogProb(const MatX<S>& mean, const VecX<S>& log_std, const MatX<S>& actions,
+// logp[B] of actions (act x B) under N(mean, exp(log_std)). No allocation once logp is sized.
+template <typename S, typename LogStd>
+void GaussianLogProb(const MatX<S>& mean, const LogStd& log_std, const MatX<S>& actions,
                      VecX<S>* logp) {
-  const VecX<S> inv_std = (-log_std.array()).exp();
   const S constant = -log_std.sum() - static_cast<S>(kHalfLog2Pi * log_std.size());
   logp->resize(mean.cols());
   for (Eigen::Index b = 0; b < mean.cols(); ++b) {
-    const auto z = ((actions.col(b) - mean.col(b)).array() * inv_std.array());
-    (*logp)(b) = S(-0.5) * z.square().sum() + constant;
+    S sum = 0;
+    for (Eigen::Index j = 0; j < mean.rows(); ++j) {
+      const S z = (actions(j, b) - mean(j, b)) * std::exp(-log_std(j));
+      sum += z * z;
+    }
+    (*logp)(b) = S(-0.5) * sum + constant;
   }
 }
 
 // Given dL/dlogp[B], writes dL/dmean (act x B) and adds dL/dlog_std to d_log_std[act].
 // d_logp_d_mean = (a - mu) / sigma^2, d_logp_d_log_std = ((a - mu) / sigma)^2 - 1
-template <typename S>
-void GaussianLogProbBackward(const MatX<S>& mean, const VecX<S>& log_std, const MatX<S>& actions,
+template <typename S, typename LogStd>
+void GaussianLogProbBackward(const MatX<S>& mean, const LogStd& log_std, const MatX<S>& actions,
                              const VecX<S>& d_logp, MatX<S>* d_mean, VecX<S>* d_log_std) {
-  const VecX<S> inv_var = (S(-2) * log_std.array()).exp();
   d_mean->resize(mean.rows(), mean.cols());
-  for (Eigen::Index b = 0; b < mean.cols(); ++b) {
-    const auto diff = (actions.col(b) - mean.col(b)).array();
-    d_mean->col(b) = d_logp(b) * diff * inv_var.array();
-    *d_log_std += (d_logp(b) * (diff.square() * inv_var.array() - S(1))).matrix();
+  for (Eigen::Index j = 0; j < mean.rows(); ++j) {
+    const S inv_var = std::exp(S(-2) * log_std(j));
+    S d_std = 0;
+    for (Eigen::Index b = 0; b < mean.cols(); ++b) {
+      const S diff = actions(j, b) - mean(j, b);
+      (*d_mean)(j, b) = d_logp(b) * diff * inv_var;
+      d_std += d_logp(b) * (diff * diff * inv_var - S(1));
+    }
+    (*d_log_std)(j) += d_std;
   }
 }
 
-template <typename S>
-S GaussianEntropy(const VecX<S>& log_std) {
+template <typename LogStd>
+typename LogStd::Scalar GaussianEntropy(const LogStd& log_std) {
+  using S = typename LogStd::Scalar;
   return static_cast<S>((0.5 + kHalfLog2Pi) * log_std.size()) + log_std.sum();
 }
 
 // actions = mean + exp(log_std) * N(0, 1), column by column, in a fixed order.
-template <typename S>
-void GaussianSample(const MatX<S>& mean, const VecX<S>& log_std, std::mt19937_64* rng,
+template <typename S, typename LogStd>
+void GaussianSample(const MatX<S>& mean, const LogStd& log_std, std::mt19937_64* rng,
                     MatX<S>* actions) {
   std::normal_distribution<double> normal(0.0, 1.0);
   actions->resize(mean.rows(), mean.cols());

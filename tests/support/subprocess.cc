@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <random>
 #include <thread>
 
 extern char** environ;
@@ -65,6 +66,14 @@ void Subprocess::Signal(int signal) {
 }
 
 int UniqueDomainId() { return 10 + static_cast<int>(getpid() % 200); }
+
+const std::string& UniquePartition() {
+  static const std::string partition = [] {
+    std::random_device device;
+    return "test-" + std::to_string(getpid()) + "-" + std::to_string(device());
+  }();
+  return partition;
+}
 
 std::string BuiltProgram(const std::string& relative) {
   return std::string(CLRVIS_BINARY_DIR) + "/" + relative;

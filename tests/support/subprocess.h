@@ -33,8 +33,10 @@ class Subprocess {
   bool reaped_ = false;
 };
 
-// A DDS domain id unlikely to collide with another test running at the same time.
+// A DDS domain id unlikely to collide with another test running at the same time, and a
+// partition name that cannot: tests give both to every participant they make.
 int UniqueDomainId();
+const std::string& UniquePartition();
 
 // Path of a program built next to the tests ("tests/dds_peer").
 std::string BuiltProgram(const std::string& relative);

@@ -7,6 +7,8 @@ clrvis_library(clrvis_learner
     rollout.cc
     ppo_update.cc
     ppo_trainer.cc
-  DEPS clrvis_core clrvis_nn clrvis_actors)
+    policy_snapshot.cc
+  DEPS clrvis_core clrvis_nn clrvis_actors clrvis_idl)
 
-clrvis_test(learner_test SOURCES ppo_test.cc ppo_trainer_test.cc DEPS clrvis_learner)
+clrvis_test(learner_test SOURCES ppo_test.cc ppo_trainer_test.cc policy_snapshot_test.cc
+  DEPS clrvis_learner)

@@ -169,6 +169,24 @@ void PpoTrainer::MeanAction(const double* raw_obs, double* action) {
   for (int j = 0; j < spec_->act_dim; ++j) action[j] = cache.z.back()(j, 0);
 }
 
+PolicySnapshot PpoTrainer::Policy(uint64_t version) const {
+  PolicySnapshot s;
+  s.version = version;
+  s.env = options_.env;
+  s.obs_dim = spec_->obs_dim;
+  s.act_dim = spec_->act_dim;
+  s.hidden = options_.ppo.hidden;
+  s.activation = agent_.actor().spec().activation;
+  s.normalize_obs = options_.ppo.normalize_obs;
+  const RunningMeanStd& o = obs_norm_.stats();
+  s.obs_mean.assign(o.mean.data(), o.mean.data() + o.mean.size());
+  s.obs_var.assign(o.var.data(), o.var.data() + o.var.size());
+  s.obs_count = o.count;
+  s.obs_clip = obs_norm_.clip();
+  s.params.assign(params_.data(), params_.data() + agent_.NumPolicyParams());
+  return s;
+}
+
 Status PpoTrainer::Save(const std::string& path) const {
   BinaryWriter w;
   w.U64(kCheckpointMagic);

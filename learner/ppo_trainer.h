@@ -17,6 +17,7 @@
 #include "actors/env.h"
 #include "learner/actor_critic.h"
 #include "learner/ppo_config.h"
+#include "learner/policy_snapshot.h"
 #include "learner/ppo_update.h"
 #include "learner/reward_source.h"
 #include "learner/running_stats.h"
@@ -57,6 +58,9 @@ class PpoTrainer {
 
   Status Save(const std::string& path) const;
   Status Load(const std::string& path);
+
+  // The current policy as actors receive it (PolicyWeights), tagged with `version`.
+  PolicySnapshot Policy(uint64_t version) const;
 
   // The deterministic (mean) action of the current policy for a raw observation.
   void MeanAction(const double* raw_obs, double* action);

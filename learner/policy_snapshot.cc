@@ -1,0 +1,116 @@
+#include "learner/policy_snapshot.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/nn/gaussian.h"
+
+namespace clrvis {
+
+Status PolicySnapshot::Validate() const {
+  const nn::MlpSpec spec = ActorSpec();
+  CLRVIS_RETURN_IF_ERROR(spec.Validate());
+  const size_t want = static_cast<size_t>(spec.NumParams() + act_dim);
+  if (params.size() != want) {
+    return InvalidArgument("policy v" + std::to_string(version) + " has " +
+                           std::to_string(params.size()) + " parameters, its shape needs " +
+                           std::to_string(want));
+  }
+  if (normalize_obs && (obs_mean.size() != static_cast<size_t>(obs_dim) ||
+                        obs_var.size() != static_cast<size_t>(obs_dim))) {
+    return InvalidArgument("policy v" + std::to_string(version) +
+                           " has observation statistics of the wrong size");
+  }
+  for (double v : obs_var) {
+    if (!(v >= 0) || !std::isfinite(v)) {
+      return InvalidArgument("policy v" + std::to_string(version) + " has a negative or "
+                             "non-finite observation variance");
+    }
+  }
+  for (float p : params) {
+    if (!std::isfinite(p)) {
+      return InvalidArgument("policy v" + std::to_string(version) + " has non-finite weights");
+    }
+  }
+  return Status::Ok();
+}
+
+msg::PolicyWeights ToMessage(const PolicySnapshot& s) {
+  msg::PolicyWeights m;
+  m.version(s.version);
+  m.env(s.env);
+  m.obs_dim(static_cast<uint32_t>(s.obs_dim));
+  m.act_dim(static_cast<uint32_t>(s.act_dim));
+  std::vector<uint32_t> hidden(s.hidden.begin(), s.hidden.end());
+  m.hidden(hidden);
+  m.activation(nn::ActivationName(s.activation));
+  m.obs_norm().enabled(s.normalize_obs);
+  m.obs_norm().mean(s.obs_mean);
+  m.obs_norm().var(s.obs_var);
+  m.obs_norm().count(s.obs_count);
+  m.obs_norm().clip(s.obs_clip);
+  m.params(s.params);
+  return m;
+}
+
+StatusOr<PolicySnapshot> FromMessage(const msg::PolicyWeights& m) {
+  PolicySnapshot s;
+  s.version = m.version();
+  s.env = m.env();
+  if (m.obs_dim() == 0 || m.obs_dim() > 4096 || m.act_dim() == 0 || m.act_dim() > 4096 ||
+      m.hidden().size() > 16) {
+    return InvalidArgument("PolicyWeights v" + std::to_string(s.version) +
+                           ": implausible sizes (obs_dim " + std::to_string(m.obs_dim()) +
+                           ", act_dim " + std::to_string(m.act_dim()) + ", " +
+                           std::to_string(m.hidden().size()) + " hidden layers)");
+  }
+  s.obs_dim = static_cast<int>(m.obs_dim());
+  s.act_dim = static_cast<int>(m.act_dim());
+  for (uint32_t h : m.hidden()) s.hidden.push_back(static_cast<int>(std::min<uint32_t>(h, 1u << 20)));
+  CLRVIS_ASSIGN_OR_RETURN(s.activation, nn::ParseActivation(m.activation()));
+  s.normalize_obs = m.obs_norm().enabled();
+  s.obs_mean = m.obs_norm().mean();
+  s.obs_var = m.obs_norm().var();
+  s.obs_count = m.obs_norm().count();
+  s.obs_clip = m.obs_norm().clip();
+  s.params = m.params();
+  CLRVIS_RETURN_IF_ERROR(s.Validate());
+  return s;
+}
+
+SnapshotPolicy::SnapshotPolicy(PolicySnapshot snapshot)
+    : snapshot_(std::move(snapshot)),
+      actor_(snapshot_.ActorSpec()),
+      params_(Eigen::Map<const nn::VecX<float>>(snapshot_.params.data(),
+                                                static_cast<Eigen::Index>(snapshot_.params.size()))),
+      obs_(snapshot_.obs_dim, 1) {}
+
+void SnapshotPolicy::Forward(const double* obs) {
+  const PolicySnapshot& s = snapshot_;
+  for (int i = 0; i < s.obs_dim; ++i) {
+    double z = obs[i];
+    if (s.normalize_obs) {
+      z = std::clamp((z - s.obs_mean[i]) / std::sqrt(s.obs_var[i] + 1e-8), -s.obs_clip,
+                     s.obs_clip);
+    }
+    obs_(i, 0) = static_cast<float>(z);
+  }
+  actor_.Forward(params_.data(), obs_, &cache_);
+}
+
+double SnapshotPolicy::Sample(const double* obs, std::mt19937_64* rng, double* action) {
+  Forward(obs);
+  const Eigen::Map<const nn::VecX<float>> log_std(params_.data() + actor_.spec().NumParams(),
+                                                  snapshot_.act_dim);
+  nn::GaussianSample<float>(cache_.z.back(), log_std, rng, &action_);
+  nn::GaussianLogProb<float>(cache_.z.back(), log_std, action_, &logp_);
+  for (int j = 0; j < snapshot_.act_dim; ++j) action[j] = action_(j, 0);
+  return logp_(0);
+}
+
+void SnapshotPolicy::Mean(const double* obs, double* action) {
+  Forward(obs);
+  for (int j = 0; j < snapshot_.act_dim; ++j) action[j] = cache_.z.back()(j, 0);
+}
+
+}  // namespace clrvis

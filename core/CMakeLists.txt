@@ -5,6 +5,8 @@ clrvis_library(clrvis_core
     yaml_fields.cc
     config.cc
     binary_io.cc
+    feedback.cc
+    crc32.cc
   DEPS yaml-cpp)
 
 # DDS helpers live in their own target so pure-logic code never links Fast DDS.

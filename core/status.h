@@ -24,6 +24,7 @@ enum class StatusCode {
   kUnavailable,      // a peer or resource is not there yet; retrying may help
   kDeadlineExceeded,  // a wait ran out of time
   kCancelled,        // a stop was requested
+  kAlreadyExists,    // a repeated message or record: recognised and not applied twice
 };
 
 const char* StatusCodeName(StatusCode code);
@@ -62,6 +63,9 @@ inline Status DeadlineExceeded(std::string m) {
   return {StatusCode::kDeadlineExceeded, std::move(m)};
 }
 inline Status Cancelled(std::string m) { return {StatusCode::kCancelled, std::move(m)}; }
+inline Status AlreadyExists(std::string m) {
+  return {StatusCode::kAlreadyExists, std::move(m)};
+}
 
 // A value or the Status saying why there is none.
 template <typename T>

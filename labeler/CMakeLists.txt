@@ -1,0 +1,8 @@
+# labeler: the simulated CLRVis human, the DRLHP oracle baseline and (later) the web page, as
+# libraries testable without DDS.
+clrvis_library(clrvis_labeler
+  SOURCES
+    drlhp.cc
+  DEPS clrvis_core)
+
+clrvis_test(labeler_test SOURCES drlhp_test.cc DEPS clrvis_labeler)

@@ -1,0 +1,58 @@
+// The DRLHP baseline labeler (the paper's comparison): single-state comparisons (snippet
+// length 1) between states of the round, labelled from the oracle reward, 3 s of human time
+// each (the lower bound of Christiano et al.), on a hyperbolic label schedule.
+//
+// The teacher is noise-free by default, as in the paper. B-Pref's noisy teachers are options:
+// a mistake probability (the label flips), Bradley-Terry sampling with a temperature
+// (P(a > b) = sigmoid((r_a - r_b) / beta)), and an equal-preference threshold (|r_a - r_b| below
+// it gives 0.5). Pure functions of their inputs and the RNG.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/feedback.h"
+#include "core/status.h"
+
+namespace clrvis {
+
+class YamlFields;
+
+struct TeacherConfig {
+  double mistake_probability = 0.0;  // B-Pref "mistake"; 0 in the paper
+  double beta = 0.0;                 // Bradley-Terry temperature; 0 = deterministic (paper)
+  double equal_threshold = 0.0;      // B-Pref "equal"; 0 in the paper
+  Status Validate(const std::string& file) const;
+};
+
+struct LabeledState {
+  uint64_t id = 0;
+  double oracle_reward = 0;
+};
+
+// `count` comparisons between uniformly drawn distinct states of `states`, labelled by the
+// teacher and charged `seconds_each` of human time.
+StatusOr<ComparisonSet> DrlhpLabel(const std::vector<LabeledState>& states, int64_t count,
+                                   const TeacherConfig& teacher, double seconds_each,
+                                   uint32_t iteration, const std::string& labeler_id,
+                                   std::mt19937_64* rng);
+
+// The label schedule. Round 0 (states from the initial, random policy) gets
+// round(initial_fraction * total); the rest is split over rounds k = 1..K in proportion to
+// DRLHP's hyperbolic rate
+//     w_k = 2e6 / (T_k + 2e6),   T_k = k * steps_per_round (env steps at round k),
+// by largest-remainder rounding, so the counts are integers that sum exactly to `total`.
+struct DrlhpScheduleConfig {
+  int64_t total = 1000;            // comparisons over the run
+  double initial_fraction = 0.25;  // paper: 25% for the initial reward model
+  int rounds = 8;                  // feedback rounds after the initial one (K)
+  int64_t steps_per_round = 250000;  // paper: 250k (Reacher, Swimmer), 100k (HalfCheetah)
+};
+StatusOr<std::vector<int64_t>> DrlhpSchedule(const DrlhpScheduleConfig& config);
+
+// Equal-human-time mode: as many comparisons as fit in the seconds CLRVis spends per round.
+int64_t EqualTimeComparisons(double clrvis_seconds_per_round, double seconds_each);
+
+}  // namespace clrvis

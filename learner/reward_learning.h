@@ -1,0 +1,63 @@
+// Reward learning from the comparison dataset: RewardFitter runs the paper's schedule of
+// reward-model training (initial_steps on the first feedback, steps_per_iteration after each
+// later one, minibatches drawn by PairSampler), and RewardModelSource plugs the model into PPO
+// as its RewardSource. Neither ever sees the oracle reward. Not thread-safe.
+#pragma once
+
+#include <random>
+
+#include "learner/pair_sampler.h"
+#include "learner/reward_model.h"
+#include "learner/reward_source.h"
+
+namespace clrvis {
+
+struct FitStats {
+  int steps = 0;
+  double first_loss = 0, last_loss = 0;  // minibatch losses at the first and last step
+  double implied_comparisons = 0;        // size of the (never materialised) comparison set
+};
+
+class RewardFitter {
+ public:
+  RewardFitter(RewardModel* model, const ComparisonDataset* dataset, int batch_size,
+               uint64_t seed);
+
+  // Trains `steps` minibatches on everything in the dataset now. On the first call the input
+  // standardisation is fixed from the dataset's states.
+  StatusOr<FitStats> Fit(int steps);
+  // Steps for a number of passes over the comparison set (DRLHP's "epochs").
+  int StepsForEpochs(int epochs) const;
+
+  std::mt19937_64& rng() { return rng_; }
+  bool fitted_once() const { return fitted_once_; }
+  void set_fitted_once(bool fitted) { fitted_once_ = fitted; }
+
+ private:
+  RewardModel* model_;
+  const ComparisonDataset* dataset_;
+  PairSampler sampler_;
+  int batch_size_;
+  std::mt19937_64 rng_;
+  PairBatch batch_;
+  bool fitted_once_ = false;
+};
+
+// r_hat(s') for PPO; PPO's reward scaling then normalises it as CleanRL does for rewards.
+class RewardModelSource : public RewardSource {
+ public:
+  explicit RewardModelSource(RewardModel* model) : model_(model) {}
+  void Rewards(const Eigen::MatrixXd& next_obs, Eigen::VectorXd* rewards) override {
+    states_ = next_obs.cast<float>();
+    model_->Predict(states_, &predicted_);
+    *rewards = predicted_.cast<double>();
+  }
+  const char* name() const override { return "reward_model"; }
+
+ private:
+  RewardModel* model_;
+  nn::MatX<float> states_;
+  nn::VecX<float> predicted_;
+};
+
+}  // namespace clrvis

@@ -1,0 +1,82 @@
+// RewardModel: the learned reward r(s), an MLP on the state vector (not the image), fitted
+// with the Bradley-Terry cross-entropy of the paper's equations 1-2:
+//   P(s0 > s1) = exp r(s0) / (exp r(s0) + exp r(s1)) = sigmoid(r(s0) - r(s1))
+//   loss       = -mean(y log P + (1 - y) log(1 - P))      (y = 1, 0, or 0.5 for "equal")
+// Inputs are standardised with statistics fixed when training starts from the dataset's states
+// (they travel with the weights). Exposes its penultimate-layer embedding for the embedder and
+// converts to and from RewardModelWeights. Not thread-safe; Predict/Embed use workspaces.
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include "core/nn/mlp.h"
+#include "core/nn/optim.h"
+#include "core/status.h"
+#include "idl/clrvis.h"
+
+namespace clrvis {
+
+class YamlFields;
+
+struct RewardModelConfig {
+  std::vector<int> hidden = {256, 256};  // paper silent; a common choice for state rewards
+  std::string activation = "relu";
+  double learning_rate = 3e-4;  // paper, CLRVis and DRLHP tables
+  int batch_size = 500;         // paper, CLRVis table ("reward batch size")
+  int initial_steps = 2000;     // paper, CLRVis table: steps on the first ranking
+  int steps_per_iteration = 500;  // paper, CLRVis table: steps after each later ranking
+  Status Validate(const std::string& file) const;
+};
+void ReadFields(YamlFields* fields, RewardModelConfig* out);
+
+// A batch of comparisons: columns of first and second states, and P(first > second).
+struct PairBatch {
+  nn::MatX<float> first, second;  // obs_dim x B, raw states
+  nn::VecX<float> preference;     // B
+};
+
+class RewardModel {
+ public:
+  RewardModel(int obs_dim, const RewardModelConfig& config, uint64_t seed);
+
+  // Fixes the input standardisation (std floored at 1e-3) from states (obs_dim x N).
+  void SetInputStatistics(const Eigen::MatrixXd& states);
+
+  // r(s) for each column of raw states (obs_dim x B).
+  void Predict(const nn::MatX<float>& states, nn::VecX<float>* rewards);
+  // Penultimate-layer activations (hidden.back() x B); the raw input if there is no hidden layer.
+  void Embed(const nn::MatX<float>& states, nn::MatX<float>* embedding);
+
+  // Loss and its gradient (added to grad) on a batch, without changing the parameters.
+  double LossAndGradient(const float* params, const PairBatch& batch, float* grad);
+  // One Adam step on a batch; returns the loss before the step.
+  double TrainStep(const PairBatch& batch);
+
+  msg::RewardModelWeights ToMessage(uint64_t version, uint32_t iteration) const;
+  // Replaces weights and statistics from a message of the same shape, or changes nothing.
+  Status FromMessage(const msg::RewardModelWeights& message);
+
+  int obs_dim() const { return spec_.input; }
+  int embedding_dim() const { return spec_.hidden.empty() ? spec_.input : spec_.hidden.back(); }
+  const nn::MlpSpec& spec() const { return spec_; }
+  nn::VecX<float>& params() { return params_; }
+  const nn::VecX<float>& params() const { return params_; }
+  nn::Adam<float>& adam() { return adam_; }
+  const Eigen::VectorXd& input_mean() const { return mean_; }
+  const Eigen::VectorXd& input_std() const { return std_; }
+
+ private:
+  void Standardise(const nn::MatX<float>& raw, nn::MatX<float>* out) const;
+
+  nn::MlpSpec spec_;
+  nn::Mlp<float> mlp_;
+  nn::VecX<float> params_, grad_;
+  nn::Adam<float> adam_;
+  Eigen::VectorXd mean_, std_;
+  nn::MlpCache<float> cache0_, cache1_;
+  nn::MatX<float> x0_, x1_;
+  nn::MatX<float> d0_, d1_;
+};
+
+}  // namespace clrvis

@@ -217,6 +217,22 @@ TEST_F(OrderingRecoveryTest, FromDrlhpPairs) {
   EXPECT_GE(FitAndScore(), 0.95);
 }
 
+// as PPO's reward source the model gives its own predictions for the states reached
+TEST(RewardModelTest, PlugsIntoPpoAsTheRewardSource) {
+  RewardModelConfig config;
+  config.hidden = {16};
+  RewardModel model(4, config, 1);
+  RewardModelSource source(&model);
+  const Eigen::MatrixXd next_obs = Gaussian(4, 7, 2);
+  Eigen::VectorXd rewards;
+  source.Rewards(next_obs, &rewards);
+  VecX<float> direct;
+  model.Predict(next_obs.cast<float>(), &direct);
+  ASSERT_EQ(rewards.size(), 7);
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(rewards(i), static_cast<double>(direct(i)));
+  EXPECT_STREQ(source.name(), "reward_model");
+}
+
 TEST(RewardModelTest, WeightsMessageRoundTripAndRejection) {
   RewardModelConfig config;
   config.hidden = {8};

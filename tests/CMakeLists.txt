@@ -16,3 +16,10 @@ clrvis_test(oracle_learning_test SOURCES oracle_learning_test.cc
   DEPS clrvis_deploy clrvis_learner LABELS slow)
 
 clrvis_test(no_alloc_test SOURCES no_alloc_test.cc DEPS clrvis_learner)
+
+add_executable(dataset_writer dataset_writer.cc)
+target_compile_options(dataset_writer PRIVATE ${CLRVIS_WARNINGS})
+target_link_libraries(dataset_writer PRIVATE clrvis_learner)
+clrvis_test(dataset_crash_test SOURCES dataset_crash_test.cc
+  DEPS clrvis_learner clrvis_test_support LABELS integration)
+add_dependencies(dataset_crash_test dataset_writer)

@@ -100,50 +100,38 @@ std::string BinaryReader::Str() {
   return s;
 }
 
-std::vector<float> BinaryReader::F32s() {
+template <typename T>
+std::vector<T> BinaryReader::Vector(const char* what) {
   const uint64_t n = U64();
-  if (n > (bytes_.size() - pos_) / sizeof(float)) {
+  if (n > (bytes_.size() - pos_) / sizeof(T)) {
     Fail("vector length " + std::to_string(n) + " runs past the end");
     return {};
   }
-  std::vector<float> v(n);
-  Raw(v.data(), n * sizeof(float), "floats");
+  std::vector<T> v(n);
+  Raw(v.data(), n * sizeof(T), what);
   return v;
 }
 
-std::vector<double> BinaryReader::F64s() {
-  const uint64_t n = U64();
-  if (n > (bytes_.size() - pos_) / sizeof(double)) {
-    Fail("vector length " + std::to_string(n) + " runs past the end");
-    return {};
+template <typename T>
+bool BinaryReader::VectorInto(T* out, size_t n, const char* what) {
+  const std::vector<T> v = Vector<T>(what);
+  if (!status_.ok()) return false;
+  if (v.size() != n) {
+    Fail(std::string(what) + " has " + std::to_string(v.size()) + " values, expected " +
+         std::to_string(n));
+    return false;
   }
-  std::vector<double> v(n);
-  Raw(v.data(), n * sizeof(double), "doubles");
-  return v;
+  std::copy(v.begin(), v.end(), out);
+  return true;
 }
 
+std::vector<float> BinaryReader::F32s() { return Vector<float>("floats"); }
+std::vector<double> BinaryReader::F64s() { return Vector<double>("doubles"); }
 bool BinaryReader::F32sInto(float* out, size_t n, const char* what) {
-  const std::vector<float> v = F32s();
-  if (!status_.ok()) return false;
-  if (v.size() != n) {
-    Fail(std::string(what) + " has " + std::to_string(v.size()) + " values, expected " +
-         std::to_string(n));
-    return false;
-  }
-  std::copy(v.begin(), v.end(), out);
-  return true;
+  return VectorInto(out, n, what);
 }
-
 bool BinaryReader::F64sInto(double* out, size_t n, const char* what) {
-  const std::vector<double> v = F64s();
-  if (!status_.ok()) return false;
-  if (v.size() != n) {
-    Fail(std::string(what) + " has " + std::to_string(v.size()) + " values, expected " +
-         std::to_string(n));
-    return false;
-  }
-  std::copy(v.begin(), v.end(), out);
-  return true;
+  return VectorInto(out, n, what);
 }
 
 }  // namespace clrvis

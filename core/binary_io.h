@@ -58,6 +58,11 @@ class BinaryReader {
 
  private:
   bool Raw(void* out, size_t n, const char* what);
+  template <typename T>
+  std::vector<T> Vector(const char* what);
+  template <typename T>
+  bool VectorInto(T* out, size_t n, const char* what);
+
   std::vector<uint8_t> bytes_;
   std::string name_;
   size_t pos_ = 0;

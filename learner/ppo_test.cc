@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/nn/testing.h"
 #include "learner/ppo_loss.h"
 #include "learner/rollout.h"
 #include "learner/running_stats.h"
@@ -17,12 +18,7 @@ using nn::MatX;
 using nn::VecX;
 
 MatX<double> Random(int rows, int cols, uint64_t seed, double scale = 1.0) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, scale);
-  MatX<double> m(rows, cols);
-  for (int j = 0; j < cols; ++j)
-    for (int i = 0; i < rows; ++i) m(i, j) = n(rng);
-  return m;
+  return nn::testing::Gaussian(rows, cols, seed, scale);
 }
 
 struct LossFixture {
@@ -58,21 +54,13 @@ void CheckGradient(double shift, const PpoCoefficients& coefs) {
   VecX<double> grad = VecX<double>::Zero(f.agent.NumParams());
   const LossStats stats = loss.Compute(f.params.data(), f.mb, coefs, grad.data());
   EXPECT_TRUE(std::isfinite(stats.loss));
-  const double h = 1e-6;
-  int checked = 0;
-  for (Eigen::Index i = 0; i < f.params.size(); ++i) {
-    VecX<double> plus = f.params, minus = f.params;
-    plus(i) += h;
-    minus(i) -= h;
-    VecX<double> scratch = VecX<double>::Zero(f.params.size());
-    PpoLoss<double> other(&f.agent);
-    const double lp = other.Compute(plus.data(), f.mb, coefs, scratch.data()).loss;
-    const double lm = other.Compute(minus.data(), f.mb, coefs, scratch.data()).loss;
-    const double numeric = (lp - lm) / (2 * h);
-    EXPECT_NEAR(grad(i), numeric, 1e-6 * std::max(1.0, std::abs(numeric))) << "param " << i;
-    ++checked;
-  }
-  EXPECT_EQ(checked, f.agent.NumParams());
+  PpoLoss<double> other(&f.agent);
+  nn::testing::ExpectGradientMatches(
+      [&](const VecX<double>& p) {
+        VecX<double> scratch = VecX<double>::Zero(p.size());
+        return other.Compute(p.data(), f.mb, coefs, scratch.data()).loss;
+      },
+      f.params, grad);
 }
 
 TEST(PpoLossTest, GradientMatchesCentralDifferencesUnclipped) {

@@ -11,6 +11,7 @@
 #include <numeric>
 #include <random>
 
+#include "core/nn/testing.h"
 #include "labeler/drlhp.h"
 #include "learner/reward_learning.h"
 
@@ -21,12 +22,7 @@ using nn::MatX;
 using nn::VecX;
 
 Eigen::MatrixXd Gaussian(int rows, int cols, uint64_t seed, double scale = 1.0) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, scale);
-  Eigen::MatrixXd m(rows, cols);
-  for (int j = 0; j < cols; ++j)
-    for (int i = 0; i < rows; ++i) m(i, j) = n(rng);
-  return m;
+  return nn::testing::Gaussian(rows, cols, seed, scale);
 }
 
 // BT cross-entropy computed directly, in double, from the model's parameters

@@ -21,22 +21,31 @@ void Report(double random, double trained) {
   std::printf("mean oracle return: random policy %.2f, trained policy %.2f\n", random, trained);
 }
 
-double RandomPolicyReturn(const std::string& env_name, int episodes) {
+// mean oracle return of `episodes` full episodes, actions from act(obs, action)
+template <typename Act>
+double MeanReturn(const std::string& env_name, int episodes, uint64_t seed, Act&& act) {
   auto env = std::move(Env::Create(env_name)).value();
-  std::mt19937_64 rng(123);
-  std::uniform_real_distribution<double> u(-1, 1);
   std::vector<double> action(env->act_dim());
   double total = 0;
   for (int k = 0; k < episodes; ++k) {
-    EXPECT_TRUE(env->Reset(77 + k).ok());
+    EXPECT_TRUE(env->Reset(seed + k).ok());
     StepResult r;
     do {
-      for (auto& a : action) a = u(rng);
+      act(env->obs(), action.data());
       EXPECT_TRUE(env->Step(action.data(), &r).ok());
       total += r.oracle_reward;
     } while (!r.truncated);
   }
   return total / episodes;
+}
+
+double RandomPolicyReturn(const std::string& env_name, int episodes) {
+  std::mt19937_64 rng(123);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int act_dim = (*FindEnvSpec(env_name))->act_dim;
+  return MeanReturn(env_name, episodes, 77, [&](const double*, double* action) {
+    for (int j = 0; j < act_dim; ++j) action[j] = u(rng);
+  });
 }
 
 double TrainedPolicyReturn(const std::string& env_name, int64_t steps, int episodes) {
@@ -47,24 +56,13 @@ double TrainedPolicyReturn(const std::string& env_name, int64_t steps, int episo
   options.seed = 1;
   options.ppo = config->ppo;
   options.total_steps = steps;
-  auto spec = FindEnvSpec(env_name);
-  OracleRewardSource reward(*spec);
+  OracleRewardSource reward(*FindEnvSpec(env_name));
   auto trainer = std::move(PpoTrainer::Create(options, &reward)).value();
   UpdateLog log;
   while (!trainer->done()) EXPECT_TRUE(trainer->Iterate(&log).ok());
-  auto env = std::move(Env::Create(env_name)).value();
-  std::vector<double> action(env->act_dim());
-  double total = 0;
-  for (int k = 0; k < episodes; ++k) {
-    EXPECT_TRUE(env->Reset(991 + k).ok());
-    StepResult r;
-    do {
-      trainer->MeanAction(env->obs(), action.data());
-      EXPECT_TRUE(env->Step(action.data(), &r).ok());
-      total += r.oracle_reward;
-    } while (!r.truncated);
-  }
-  return total / episodes;
+  return MeanReturn(env_name, episodes, 991, [&](const double* obs, double* action) {
+    trainer->MeanAction(obs, action);
+  });
 }
 
 TEST(OracleLearningTest, ReacherReachesTheFixedTarget) {

@@ -14,5 +14,6 @@ void AddEnvsCommand(CLI::App* app);
 void AddRenderCommand(CLI::App* app);
 void AddConfigCommand(CLI::App* app);
 void AddOracleCommand(CLI::App* app);
+void AddTsneCommand(CLI::App* app);
 
 }  // namespace clrvis::cli

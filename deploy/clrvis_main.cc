@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   clrvis::cli::AddRenderCommand(&app);
   clrvis::cli::AddConfigCommand(&app);
   clrvis::cli::AddOracleCommand(&app);
+  clrvis::cli::AddTsneCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,6 +12,7 @@
 #include "actors/env.h"
 #include "actors/renderer.h"
 #include "deploy/run_config.h"
+#include "embedder/npy.h"
 #include "deploy/cli.h"
 
 namespace clrvis::cli {
@@ -44,6 +45,7 @@ struct RenderArgs {
   int height = 100;
   std::string out;
   std::string model_file;
+  std::string pixels_npy;  // also write every frame's pixels as one N x (h*w*3) float32 array
 };
 
 // Random-policy episodes of `args.env`, one PNG per `every` steps plus states.csv with each
@@ -67,6 +69,7 @@ int RunRender(const RenderArgs& args) {
   if (Status s = (*env)->Reset(args.seed); !s.ok()) return Fail(s);
   int episode = 0, frames = 0;
   Image image;
+  std::vector<float> pixels;
   const auto start = std::chrono::steady_clock::now();
   for (int t = 0; t < args.steps; ++t) {
     for (int i = 0; i < (*env)->act_dim(); ++i) {
@@ -80,6 +83,9 @@ int RunRender(const RenderArgs& args) {
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%06d.png", frames);
       if (Status s = WritePng(image, args.out + "/" + name); !s.ok()) return Fail(s);
+      if (!args.pixels_npy.empty()) {
+        for (uint8_t v : image.rgb) pixels.push_back(v / 255.f);
+      }
       csv << frames << "," << episode << "," << (*env)->step_in_episode() << ","
           << result.oracle_reward;
       for (int i = 0; i < (*env)->obs_dim(); ++i) csv << "," << (*env)->obs()[i];
@@ -90,6 +96,14 @@ int RunRender(const RenderArgs& args) {
       ++episode;
       if (Status s = (*env)->Reset(); !s.ok()) return Fail(s);
     }
+  }
+  if (!args.pixels_npy.empty()) {
+    const Eigen::Index cols = static_cast<Eigen::Index>(args.width) * args.height * 3;
+    const Eigen::MatrixXd m = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic,
+                                                            Eigen::RowMajor>>(pixels.data(), frames,
+                                                                              cols)
+                                  .cast<double>();
+    if (Status s = WriteNpy(args.pixels_npy, m, false); !s.ok()) return Fail(s);
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -134,6 +148,8 @@ void AddRenderCommand(CLI::App* app) {
   cmd->add_option("--height", args->height, "frame height in pixels")->capture_default_str();
   cmd->add_option("--model", args->model_file, "MJCF file instead of the built-in model");
   cmd->add_option("--out", args->out, "output directory")->required();
+  cmd->add_option("--pixels-npy", args->pixels_npy,
+                  "also write all frames' pixels in [0, 1] as one N x (h*w*3) float32 .npy");
   cmd->callback([args] { ExitCode() = RunRender(*args); });
 }
 

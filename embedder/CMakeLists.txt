@@ -1,0 +1,13 @@
+# embedder: PCA, t-SNE (and the contrastive encoder) as libraries testable without DDS.
+clrvis_library(clrvis_embedder
+  SOURCES
+    pca.cc
+    tsne.cc
+    tsne_kernel.cc
+    npy.cc
+  DEPS clrvis_core Eigen3::Eigen)
+# the repulsion loop is written for the compiler's vectoriser (omp simd, no OpenMP runtime)
+set_source_files_properties(tsne_kernel.cc PROPERTIES
+  COMPILE_OPTIONS "-O3;-ffast-math;-mrecip;-fopenmp-simd")
+
+clrvis_test(embedder_test SOURCES tsne_test.cc pca_test.cc DEPS clrvis_embedder)

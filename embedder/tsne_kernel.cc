@@ -1,0 +1,49 @@
+#include "embedder/tsne_kernel.h"
+
+namespace clrvis {
+
+void TsneRepulsion(int n, const float* __restrict x, const float* __restrict y,
+                   float* __restrict sum_q, float* __restrict fx, float* __restrict fy) {
+  for (int i = 0; i < n; ++i) sum_q[i] = fx[i] = fy[i] = 0.f;
+  for (int i = 0; i < n; ++i) {
+    const float xi = x[i], yi = y[i];
+    float sq = 0.f, ax = 0.f, ay = 0.f;
+    // pairs (i, j > i): the i side is reduced, the j side updated in place, lane by lane
+#pragma omp simd reduction(+ : sq, ax, ay)
+    for (int j = i + 1; j < n; ++j) {
+      const float dx = xi - x[j], dy = yi - y[j];
+      const float q = 1.f / (1.f + dx * dx + dy * dy);
+      const float q2dx = q * q * dx, q2dy = q * q * dy;
+      sq += q;
+      ax += q2dx;
+      ay += q2dy;
+      sum_q[j] += q;
+      fx[j] -= q2dx;
+      fy[j] -= q2dy;
+    }
+    sum_q[i] += sq;
+    fx[i] += ax;
+    fy[i] += ay;
+  }
+}
+
+void TsneAttraction(int n, const int* __restrict row_start, const int* __restrict col,
+                    const float* __restrict p, const float* __restrict x,
+                    const float* __restrict y, float* __restrict ax, float* __restrict ay) {
+  for (int i = 0; i < n; ++i) {
+    const float xi = x[i], yi = y[i];
+    float sx = 0.f, sy = 0.f;
+#pragma omp simd reduction(+ : sx, sy)
+    for (int k = row_start[i]; k < row_start[i + 1]; ++k) {
+      const int j = col[k];
+      const float dx = xi - x[j], dy = yi - y[j];
+      const float pq = p[k] / (1.f + dx * dx + dy * dy);
+      sx += pq * dx;
+      sy += pq * dy;
+    }
+    ax[i] = sx;
+    ay[i] = sy;
+  }
+}
+
+}  // namespace clrvis

@@ -1,5 +1,8 @@
 #include "embedder/tsne_kernel.h"
 
+#include <cstddef>
+#include <vector>
+
 namespace clrvis {
 
 void TsneRepulsion(int n, const float* __restrict x, const float* __restrict y,
@@ -27,16 +30,36 @@ void TsneRepulsion(int n, const float* __restrict x, const float* __restrict y,
   }
 }
 
+namespace {
+// scalar on purpose (see TsneAttraction)
+__attribute__((optimize("no-tree-vectorize"))) void PackNeighbours(
+    int nnz, const int* __restrict col, const float* __restrict x, const float* __restrict y,
+    float* __restrict px, float* __restrict py) {
+  for (int k = 0; k < nnz; ++k) {
+    px[k] = x[col[k]];
+    py[k] = y[col[k]];
+  }
+}
+}  // namespace
+
 void TsneAttraction(int n, const int* __restrict row_start, const int* __restrict col,
                     const float* __restrict p, const float* __restrict x,
                     const float* __restrict y, float* __restrict ax, float* __restrict ay) {
+  // neighbour coordinates are copied with scalar loads first: on this machine that beats
+  // vector gathers, and the arithmetic then runs on contiguous arrays
+  thread_local std::vector<float> nx, ny;
+  const int nnz = row_start[n];
+  nx.resize(static_cast<size_t>(nnz));
+  ny.resize(static_cast<size_t>(nnz));
+  float* __restrict px = nx.data();
+  float* __restrict py = ny.data();
+  PackNeighbours(nnz, col, x, y, px, py);
   for (int i = 0; i < n; ++i) {
     const float xi = x[i], yi = y[i];
     float sx = 0.f, sy = 0.f;
 #pragma omp simd reduction(+ : sx, sy)
     for (int k = row_start[i]; k < row_start[i + 1]; ++k) {
-      const int j = col[k];
-      const float dx = xi - x[j], dy = yi - y[j];
+      const float dx = xi - px[k], dy = yi - py[k];
       const float pq = p[k] / (1.f + dx * dx + dy * dy);
       sx += pq * dx;
       sy += pq * dy;

@@ -5,9 +5,11 @@ clrvis_library(clrvis_embedder
     tsne.cc
     tsne_kernel.cc
     npy.cc
-  DEPS clrvis_core Eigen3::Eigen)
+    conv.cc
+    nt_xent.cc
+  DEPS clrvis_core clrvis_nn Eigen3::Eigen)
 # the repulsion loop is written for the compiler's vectoriser (omp simd, no OpenMP runtime)
 set_source_files_properties(tsne_kernel.cc PROPERTIES
   COMPILE_OPTIONS "-O3;-ffast-math;-mrecip;-fopenmp-simd")
 
-clrvis_test(embedder_test SOURCES tsne_test.cc pca_test.cc DEPS clrvis_embedder)
+clrvis_test(embedder_test SOURCES tsne_test.cc pca_test.cc conv_test.cc DEPS clrvis_embedder clrvis_nn)

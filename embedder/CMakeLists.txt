@@ -7,9 +7,11 @@ clrvis_library(clrvis_embedder
     npy.cc
     conv.cc
     nt_xent.cc
-  DEPS clrvis_core clrvis_nn Eigen3::Eigen)
+    encoder.cc
+  DEPS clrvis_core clrvis_nn clrvis_actors Eigen3::Eigen)
 # the repulsion loop is written for the compiler's vectoriser (omp simd, no OpenMP runtime)
 set_source_files_properties(tsne_kernel.cc PROPERTIES
   COMPILE_OPTIONS "-O3;-ffast-math;-mrecip;-fopenmp-simd")
 
-clrvis_test(embedder_test SOURCES tsne_test.cc pca_test.cc conv_test.cc DEPS clrvis_embedder clrvis_nn)
+clrvis_test(embedder_test SOURCES tsne_test.cc pca_test.cc conv_test.cc encoder_test.cc
+  DEPS clrvis_embedder clrvis_nn)

@@ -1,0 +1,72 @@
+// ContrastiveEncoder: the image half of the map's embedding (the paper's "CL" network). A small
+// conv net in Eigen (3x3 stride-2 convolutions with ReLU, then a linear layer to the embedding),
+// trained afresh or fine-tuned on each round's frames with SimCLR's NT-Xent loss on two random
+// crops of each frame (CURL's augmentation: random crop of the 100x100 frame for both anchor and
+// positive). Frames are RGB, HWC, scaled to [-0.5, 0.5]. Parameters are one flat vector,
+// trained by Adam. Not thread-safe; one encoder per thread.
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include "actors/image.h"
+#include "core/nn/mlp.h"
+#include "core/nn/optim.h"
+#include "embedder/conv.h"
+
+namespace clrvis {
+
+class YamlFields;
+
+struct EncoderConfig {
+  int crop = 84;                             // CURL crops 84x84 out of 100x100
+  std::vector<int> channels = {32, 32, 64};  // one 3x3 stride-2 convolution per entry
+  int embedding_dim = 512;                   // paper ("CL embedding dim")
+  int batch_size = 50;                       // paper ("CL batch size")
+  double learning_rate = 5e-5;               // paper ("CL learning rate")
+  double temperature = 0.1;                  // NT-Xent temperature (SimCLR's range 0.1-0.5)
+  int steps = 40;                            // per round; sized for the round's time budget
+  Status Validate(const std::string& file, int image_size) const;
+};
+void ReadFields(YamlFields* fields, EncoderConfig* out);
+
+struct EncoderTrainStats {
+  int steps = 0;
+  double first_loss = 0, last_loss = 0;
+  double last_top1 = 0;  // fraction of crops whose nearest other crop was their partner
+};
+
+class ContrastiveEncoder {
+ public:
+  ContrastiveEncoder(int image_size, const EncoderConfig& config, uint64_t seed);
+
+  // `steps` minibatches of batch_size frames drawn from `frames`, two random crops each.
+  StatusOr<EncoderTrainStats> Train(const std::vector<Image>& frames, int steps,
+                                    std::mt19937_64* rng);
+  // Embeddings of the centre crops, embedding_dim x N.
+  Status Embed(const std::vector<Image>& frames, nn::MatX<float>* out);
+
+  int num_params() const { return static_cast<int>(params_.size()); }
+  const EncoderConfig& config() const { return config_; }
+
+ private:
+  void CopyCrop(const Image& image, int x0, int y0, float* out) const;
+  void Forward(const nn::MatX<float>& in);
+  void Backward(const nn::MatX<float>& d_embedding);
+
+  int image_size_;
+  EncoderConfig config_;
+  std::vector<Conv2d<float>> convs_;
+  std::vector<int> conv_offsets_;
+  nn::Mlp<float> head_;
+  int head_offset_ = 0;
+  nn::VecX<float> params_, grad_;
+  nn::Adam<float> adam_;
+  // one forward pass: activations after each convolution (ReLU applied) and the embedding
+  std::vector<nn::MatX<float>> acts_;
+  std::vector<ConvCache<float>> conv_caches_;
+  nn::MlpCache<float> head_cache_;
+  nn::MatX<float> batch_, d_act_, d_prev_;
+};
+
+}  // namespace clrvis

@@ -6,3 +6,7 @@ target_link_libraries(env_bench PRIVATE clrvis_actors benchmark::benchmark)
 add_executable(ppo_bench ppo_bench.cc)
 target_compile_options(ppo_bench PRIVATE ${CLRVIS_WARNINGS})
 target_link_libraries(ppo_bench PRIVATE clrvis_deploy clrvis_learner)
+
+add_executable(embedder_bench embedder_bench.cc)
+target_compile_options(embedder_bench PRIVATE ${CLRVIS_WARNINGS})
+target_link_libraries(embedder_bench PRIVATE clrvis_embedder clrvis_learner clrvis_labeler)

@@ -8,6 +8,7 @@ clrvis_library(clrvis_embedder
     conv.cc
     nt_xent.cc
     encoder.cc
+    map_builder.cc
   DEPS clrvis_core clrvis_nn clrvis_actors Eigen3::Eigen)
 # the repulsion loop is written for the compiler's vectoriser (omp simd, no OpenMP runtime)
 set_source_files_properties(tsne_kernel.cc PROPERTIES

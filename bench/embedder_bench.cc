@@ -1,0 +1,110 @@
+// A full embedder round on 2000 Reacher frames, timed stage by stage, and how well each map
+// groups oracle reward: the mean |r_i - r_j| between a point and its 10 map neighbours (lower
+// is better), against a random map, for the four combinations of the contrastive block and the
+// reward block. The reward block is the penultimate layer of a reward model fitted on 1000
+// DRLHP comparisons of these states (oracle-labelled), the way a first round would give one.
+//   embedder_bench [--frames N] [--steps S]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+
+#include "actors/renderer.h"
+#include "embedder/map_builder.h"
+#include "labeler/drlhp.h"
+#include "learner/reward_learning.h"
+
+namespace clrvis {
+namespace {
+
+double NeighbourRewardGap(const Eigen::MatrixXd& xy, const std::vector<double>& reward, int k) {
+  const Eigen::Index n = xy.rows();
+  double total = 0;
+  std::vector<std::pair<double, int>> d(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) d[j] = {(xy.row(i) - xy.row(j)).squaredNorm(), static_cast<int>(j)};
+    std::partial_sort(d.begin(), d.begin() + k + 1, d.end());
+    for (int m = 1; m <= k; ++m) total += std::abs(reward[i] - reward[d[m].second]);
+  }
+  return total / (n * k);
+}
+
+int Main(int argc, char** argv) {
+  int n = 2000, steps = EncoderConfig{}.steps;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--frames")) n = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--steps")) steps = std::atoi(argv[i + 1]);
+  }
+  // frames and states of random-policy episodes
+  auto env = std::move(Env::Create("reacher")).value();
+  auto renderer = std::move(Renderer::Create(env->model(), 100, 100, "label")).value();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Image> frames(n);
+  std::vector<double> reward(n);
+  Eigen::MatrixXd states(env->obs_dim(), n);
+  (void)env->Reset(1);
+  for (int i = 0; i < n; ++i) {
+    double a[2] = {u(rng), u(rng)};
+    StepResult r;
+    (void)env->Step(a, &r);
+    if (r.truncated) (void)env->Reset();
+    (void)renderer->Render(env->data(), &frames[i]);
+    reward[i] = env->OracleReward();
+    states.col(i) = Eigen::Map<const Eigen::VectorXd>(env->obs(), env->obs_dim());
+  }
+  // a reward model from 1000 DRLHP comparisons of these states
+  auto dataset = std::move(ComparisonDataset::Open("", env->obs_dim())).value();
+  std::vector<uint64_t> ids(n);
+  std::vector<LabeledState> labeled;
+  for (int i = 0; i < n; ++i) {
+    ids[i] = static_cast<uint64_t>(i);
+    labeled.push_back({ids[i], reward[i]});
+  }
+  (void)dataset->AddStates(ids, states);
+  (void)dataset->AddComparisons(*DrlhpLabel(labeled, 1000, {}, 3.0, 0, "bench", &rng));
+  RewardModel model(env->obs_dim(), RewardModelConfig{}, 1);
+  RewardFitter fitter(&model, dataset.get(), 500, 2);
+  (void)fitter.Fit(500);
+  nn::MatX<float> reward_features;
+  model.Embed(states.cast<float>(), &reward_features);
+  const Eigen::MatrixXd reward_block = reward_features.cast<double>();
+
+  Eigen::MatrixXd random_xy(n, 2);
+  for (int i = 0; i < n; ++i) random_xy.row(i) << u(rng), u(rng);
+  std::printf("random map: neighbour reward gap %.4f\n", NeighbourRewardGap(random_xy, reward, 10));
+  struct Variant {
+    const char* name;
+    bool contrastive, reward;
+  };
+  for (const Variant& v : {Variant{"contrastive + reward", true, true},
+                           Variant{"contrastive only", true, false},
+                           Variant{"reward only", false, true}}) {
+    MapConfig config;
+    config.encoder.steps = steps;
+    config.use_contrastive = v.contrastive;
+    config.use_reward = v.reward;
+    MapBuilder builder(100, config, 3);
+    const auto start = std::chrono::steady_clock::now();
+    auto map = builder.Build(frames, &reward_block);
+    const double total =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!map.ok()) {
+      std::fprintf(stderr, "%s\n", map.status().ToString().c_str());
+      return 1;
+    }
+    std::printf("%-22s round %.2f s (train %.2f [%d steps, loss %.3f -> %.3f], embed %.2f, "
+                "pca %.3f, tsne %.2f); neighbour reward gap %.4f\n",
+                v.name, total, map->seconds.train, map->encoder.steps, map->encoder.first_loss,
+                map->encoder.last_loss, map->seconds.embed, map->seconds.pca, map->seconds.tsne,
+                NeighbourRewardGap(map->xy, reward, 10));
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace clrvis
+
+int main(int argc, char** argv) { return clrvis::Main(argc, argv); }

@@ -1,0 +1,73 @@
+#include "embedder/map_builder.h"
+
+#include <chrono>
+
+#include "embedder/pca.h"
+
+namespace clrvis {
+namespace {
+double Since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
+Eigen::MatrixXd StandardiseBlock(const Eigen::MatrixXd& block) {
+  const Eigen::VectorXd mean = block.rowwise().mean();
+  Eigen::MatrixXd centred = block.colwise() - mean;
+  const double total_variance = centred.squaredNorm() / std::max<Eigen::Index>(1, block.cols());
+  if (total_variance > 0) centred /= std::sqrt(total_variance);
+  return centred;
+}
+
+MapBuilder::MapBuilder(int image_size, const MapConfig& config, uint64_t seed)
+    : image_size_(image_size), config_(config), seed_(seed), rng_(seed) {}
+
+StatusOr<MapResult> MapBuilder::Build(const std::vector<Image>& frames,
+                                      const Eigen::MatrixXd* reward_embedding) {
+  const Eigen::Index n = static_cast<Eigen::Index>(frames.size());
+  if (reward_embedding != nullptr && reward_embedding->cols() != n) {
+    return InvalidArgument("reward embedding has " + std::to_string(reward_embedding->cols()) +
+                           " columns for " + std::to_string(n) + " frames");
+  }
+  const bool contrastive = config_.use_contrastive;
+  const bool reward = config_.use_reward && reward_embedding != nullptr;
+  if (!contrastive && !reward) return InvalidArgument("the map needs at least one embedding block");
+  MapResult result;
+  std::vector<Eigen::MatrixXd> blocks;
+  if (contrastive) {
+    if (!encoder_ || config_.fresh_encoder) {
+      encoder_ = std::make_unique<ContrastiveEncoder>(image_size_, config_.encoder,
+                                                      seed_ + 7919 * static_cast<uint64_t>(round_));
+    }
+    auto start = std::chrono::steady_clock::now();
+    CLRVIS_ASSIGN_OR_RETURN(result.encoder, encoder_->Train(frames, config_.encoder.steps, &rng_));
+    result.seconds.train = Since(start);
+    start = std::chrono::steady_clock::now();
+    nn::MatX<float> features;
+    CLRVIS_RETURN_IF_ERROR(encoder_->Embed(frames, &features));
+    result.seconds.embed = Since(start);
+    blocks.push_back(StandardiseBlock(features.cast<double>()));
+  }
+  if (reward) blocks.push_back(StandardiseBlock(*reward_embedding));
+  Eigen::Index rows = 0;
+  for (const auto& b : blocks) rows += b.rows();
+  result.joint.resize(n, rows);
+  Eigen::Index at = 0;
+  for (const auto& b : blocks) {
+    result.joint.middleCols(at, b.rows()) = b.transpose();
+    at += b.rows();
+  }
+  auto start = std::chrono::steady_clock::now();
+  const int dim = static_cast<int>(std::min<Eigen::Index>(config_.pca_dim, rows));
+  CLRVIS_ASSIGN_OR_RETURN(Eigen::MatrixXd reduced, PcaProject(result.joint, dim));
+  result.seconds.pca = Since(start);
+  start = std::chrono::steady_clock::now();
+  CLRVIS_ASSIGN_OR_RETURN(TsneResult map, RunTsne(reduced, config_.tsne));
+  result.seconds.tsne = Since(start);
+  result.xy = std::move(map.embedding);
+  result.kl_divergence = map.kl_divergence;
+  ++round_;
+  return result;
+}
+
+}  // namespace clrvis

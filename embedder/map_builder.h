@@ -1,0 +1,61 @@
+// MapBuilder: one round of the embedder: the round's frames and (once a reward model exists)
+// the reward model's penultimate embedding of their states -> the 2-D map a person labels on.
+//   1. train the contrastive encoder on this round's frames (continuing from the last round:
+//      fine-tuning; `fresh_encoder` restarts it), embed every frame's centre crop;
+//   2. joint embedding: each block (contrastive, reward) centred and scaled so that its total
+//      variance (sum over its dimensions) is 1, so neither drowns the other whatever its width
+//      or units, then concatenated;
+//   3. PCA to 50 dimensions (paper), t-SNE to 2-D (perplexity 30).
+// Not thread-safe.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "embedder/encoder.h"
+#include "embedder/tsne.h"
+
+namespace clrvis {
+
+struct MapConfig {
+  EncoderConfig encoder;
+  TsneConfig tsne;
+  int pca_dim = 50;             // paper
+  bool fresh_encoder = false;   // true: a new encoder every round instead of fine-tuning
+  bool use_contrastive = true;  // switches for ablations (bench/embedder_bench)
+  bool use_reward = true;
+};
+
+struct MapTimings {
+  double train = 0, embed = 0, pca = 0, tsne = 0;
+};
+
+struct MapResult {
+  Eigen::MatrixXd xy;       // N x 2
+  Eigen::MatrixXd joint;    // N x (contrastive + reward dims), before PCA
+  EncoderTrainStats encoder;
+  double kl_divergence = 0;
+  MapTimings seconds;
+};
+
+// Scales the centred rows of `block` (dims x N) to total variance 1 (no-op if it is constant).
+Eigen::MatrixXd StandardiseBlock(const Eigen::MatrixXd& block);
+
+class MapBuilder {
+ public:
+  MapBuilder(int image_size, const MapConfig& config, uint64_t seed);
+
+  // reward_embedding: dims x N, or null before the first reward model.
+  StatusOr<MapResult> Build(const std::vector<Image>& frames,
+                            const Eigen::MatrixXd* reward_embedding);
+
+ private:
+  int image_size_;
+  MapConfig config_;
+  uint64_t seed_;
+  std::unique_ptr<ContrastiveEncoder> encoder_;
+  std::mt19937_64 rng_;
+  int round_ = 0;
+};
+
+}  // namespace clrvis

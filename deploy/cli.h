@@ -15,5 +15,6 @@ void AddRenderCommand(CLI::App* app);
 void AddConfigCommand(CLI::App* app);
 void AddOracleCommand(CLI::App* app);
 void AddTsneCommand(CLI::App* app);
+void AddNodeCommands(CLI::App* app);
 
 }  // namespace clrvis::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   clrvis::cli::AddConfigCommand(&app);
   clrvis::cli::AddOracleCommand(&app);
   clrvis::cli::AddTsneCommand(&app);
+  clrvis::cli::AddNodeCommands(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,6 +9,8 @@ Status RunConfig::Validate() const {
   CLRVIS_RETURN_IF_ERROR(render.Validate(file));
   CLRVIS_RETURN_IF_ERROR(dds.Validate(file));
   CLRVIS_RETURN_IF_ERROR(ppo.Validate(file));
+  CLRVIS_RETURN_IF_ERROR(reward_model.Validate(file));
+  CLRVIS_RETURN_IF_ERROR(embedder.Validate(file));
   return Status::Ok();
 }
 
@@ -21,6 +23,8 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path) {
   ReadSection(&top, "render", &config.render);
   ReadSection(&top, "dds", &config.dds);
   ReadSection(&top, "ppo", &config.ppo);
+  ReadSection(&top, "reward_model", &config.reward_model);
+  ReadSection(&top, "embedder", &config.embedder);
   CLRVIS_RETURN_IF_ERROR(top.Finish());
   CLRVIS_RETURN_IF_ERROR(config.Validate());
   return config;

@@ -6,7 +6,9 @@
 #include <string>
 
 #include "core/config.h"
+#include "embedder/embedder_config.h"
 #include "learner/ppo_config.h"
+#include "learner/reward_model.h"
 
 namespace clrvis {
 
@@ -16,6 +18,8 @@ struct RunConfig {
   RenderConfig render;
   DdsConfig dds;
   PpoConfig ppo;
+  RewardModelConfig reward_model;
+  EmbedderConfig embedder;
   Status Validate() const;
 };
 

@@ -9,6 +9,8 @@ clrvis_library(clrvis_embedder
     nt_xent.cc
     encoder.cc
     map_builder.cc
+    round_collector.cc
+    embedder_config.cc
   DEPS clrvis_core clrvis_nn clrvis_actors Eigen3::Eigen)
 # the repulsion loop is written for the compiler's vectoriser (omp simd, no OpenMP runtime)
 set_source_files_properties(tsne_kernel.cc PROPERTIES
@@ -16,3 +18,8 @@ set_source_files_properties(tsne_kernel.cc PROPERTIES
 
 clrvis_test(embedder_test SOURCES tsne_test.cc pca_test.cc conv_test.cc encoder_test.cc
   DEPS clrvis_embedder clrvis_nn)
+
+# the node: DDS adapters around the library (LabelFrame in, StateMap out)
+clrvis_library(clrvis_embedder_node
+  SOURCES embedder_node.cc
+  DEPS clrvis_embedder clrvis_learner clrvis_dds)

@@ -25,7 +25,7 @@ struct EncoderConfig {
   int batch_size = 50;                       // paper ("CL batch size")
   double learning_rate = 5e-5;               // paper ("CL learning rate")
   double temperature = 0.1;                  // NT-Xent temperature (SimCLR's range 0.1-0.5)
-  int steps = 40;                            // per round; sized for the round's time budget
+  int steps = 100;                           // per round: ~8.5 s of ~10 s (bench/RESULTS.md)
   Status Validate(const std::string& file, int image_size) const;
 };
 void ReadFields(YamlFields* fields, EncoderConfig* out);

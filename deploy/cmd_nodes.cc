@@ -1,0 +1,69 @@
+// The node subcommands: `clrvis embedder --config FILE`. Each runs until SIGINT or SIGTERM,
+// then tears down cleanly (no processes or /dev/shm files left).
+#include <csignal>
+#include <iostream>
+
+#include "deploy/cli.h"
+#include "deploy/run_config.h"
+#include "embedder/embedder_node.h"
+
+namespace clrvis::cli {
+namespace {
+
+std::atomic<bool> stop_requested{false};
+void OnSignal(int) { stop_requested.store(true); }
+
+struct NodeArgs {
+  std::string config;
+  int domain = -1;         // overrides dds.domain_id
+  std::string partition;   // DDS partition (runs sharing a domain)
+  uint64_t seed = 0;
+};
+
+int RunEmbedder(const NodeArgs& args) {
+  auto config = LoadRunConfig(args.config);
+  if (!config.ok()) {
+    std::cerr << "clrvis embedder: " << config.status().ToString() << "\n";
+    return 2;
+  }
+  EmbedderNodeOptions options;
+  options.env = config->env.name;
+  options.config = config->embedder;
+  options.seed = args.seed;
+  options.dds.profile_file = config->dds.profile_file;
+  options.dds.profile_name = config->dds.profile;
+  options.dds.domain_id = args.domain >= 0 ? args.domain : config->dds.domain_id;
+  options.dds.partition = args.partition;
+  options.dds.name = "embedder";
+  auto node = EmbedderNode::Create(options);
+  if (!node.ok()) {
+    std::cerr << "clrvis embedder: " << node.status().ToString() << "\n";
+    return 1;
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  std::cout << "embedder: running on domain " << options.dds.domain_id << " (" << options.env
+            << ")" << std::endl;
+  const Status s = (*node)->Run(&stop_requested);
+  std::cout << "embedder: stopping after " << (*node)->maps_published() << " map(s)" << std::endl;
+  if (!s.ok()) {
+    std::cerr << "clrvis embedder: " << s.ToString() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddNodeCommands(CLI::App* app) {
+  auto args = std::make_shared<NodeArgs>();
+  auto* cmd = app->add_subcommand(
+      "embedder", "Run the embedder node: LabelFrames and RewardModelWeights in, StateMap out");
+  cmd->add_option("--config", args->config, "run config (deploy/configs/ENV.yaml)")->required();
+  cmd->add_option("--domain", args->domain, "DDS domain (overrides dds.domain_id)");
+  cmd->add_option("--partition", args->partition, "DDS partition");
+  cmd->add_option("--seed", args->seed, "seed of the encoder")->capture_default_str();
+  cmd->callback([args] { ExitCode() = RunEmbedder(*args); });
+}
+
+}  // namespace clrvis::cli

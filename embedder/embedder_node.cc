@@ -1,0 +1,145 @@
+#include "embedder/embedder_node.h"
+
+#include <cstdio>
+
+#include "actors/env_spec.h"
+
+namespace clrvis {
+
+EmbedderNode::EmbedderNode(const EmbedderNodeOptions& options) : options_(options) {}
+
+StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeOptions& o) {
+  CLRVIS_ASSIGN_OR_RETURN(const EnvSpec* spec, FindEnvSpec(o.env));
+  std::unique_ptr<EmbedderNode> node(new EmbedderNode(o));
+  node->obs_dim_ = spec->obs_dim;
+  node->collector_ = std::make_unique<RoundCollector>(
+      100, spec->obs_dim,
+      std::chrono::milliseconds(static_cast<int64_t>(o.config.round_timeout_s * 1000)),
+      static_cast<size_t>(o.config.min_frames));
+  node->builder_ = std::make_unique<MapBuilder>(100, o.config.map, o.seed);
+  CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
+  auto* p = node->participant_.get();
+  CLRVIS_ASSIGN_OR_RETURN(node->requests_, dds::Reader<msg::SampleRequest>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(node->frames_, dds::Reader<msg::LabelFrame>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(node->reward_weights_, dds::Reader<msg::RewardModelWeights>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(node->maps_, dds::Writer<msg::StateMap>::Create(p));
+  EmbedderNode* self = node.get();
+  CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::SampleRequest>(
+      node->requests_.get(), [self](const msg::SampleRequest& r) { self->OnRequest(r); }));
+  CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::LabelFrame>(
+      node->frames_.get(), [self](const msg::LabelFrame& f) { self->OnFrame(f); }));
+  CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::RewardModelWeights>(
+      node->reward_weights_.get(),
+      [self](const msg::RewardModelWeights& w) { self->OnRewardModel(w); }));
+  return node;
+}
+
+void EmbedderNode::OnRequest(const msg::SampleRequest& request) {
+  const bool newer = !collector_->open() || request.iteration() > collector_->iteration();
+  collector_->Open(request.iteration(), request.states_wanted(), RoundCollector::Clock::now());
+  if (newer) {
+    std::printf("embedder: round %u opened, %u frames wanted\n", request.iteration(),
+                request.states_wanted());
+    std::fflush(stdout);
+  }
+}
+
+void EmbedderNode::OnFrame(const msg::LabelFrame& frame) {
+  (void)collector_->Add(frame.iteration(), frame.state_id(), frame.state(), frame.image_png(),
+                        frame.oracle_reward());
+}
+
+void EmbedderNode::OnRewardModel(const msg::RewardModelWeights& w) {
+  if (reward_model_ && w.version() <= reward_version_) {
+    ++dropped_weights_;  // stale or repeated
+    return;
+  }
+  if (w.obs_dim() != static_cast<uint32_t>(obs_dim_) || w.hidden().size() > 16) {
+    ++dropped_weights_;
+    return;
+  }
+  RewardModelConfig shape;
+  shape.hidden.assign(w.hidden().begin(), w.hidden().end());
+  shape.activation = w.activation();
+  if (!shape.Validate("RewardModelWeights").ok()) {
+    ++dropped_weights_;
+    return;
+  }
+  auto model = std::make_unique<RewardModel>(obs_dim_, shape, 0);
+  if (!model->FromMessage(w).ok()) {
+    ++dropped_weights_;
+    return;
+  }
+  reward_model_ = std::move(model);
+  reward_version_ = w.version();
+}
+
+void EmbedderNode::MaybeBuild() {
+  const auto now = RoundCollector::Clock::now();
+  if (!collector_->Complete() && !collector_->TimedOut(now)) return;
+  if (Status s = BuildAndPublish(); !s.ok()) {
+    std::fprintf(stderr, "embedder: round %u: %s\n", collector_->iteration(),
+                 s.ToString().c_str());
+  }
+}
+
+Status EmbedderNode::BuildAndPublish() {
+  const uint32_t iteration = collector_->iteration();
+  const uint32_t wanted = collector_->wanted();
+  std::vector<RoundFrame> frames = collector_->Take();
+  if (frames.size() < wanted) {
+    std::printf("embedder: round %u timed out with %zu of %u frames; %zu missing\n", iteration,
+                frames.size(), wanted, wanted - frames.size());
+  }
+  std::vector<Image> images;
+  Eigen::MatrixXd states(obs_dim_, static_cast<Eigen::Index>(frames.size()));
+  for (size_t i = 0; i < frames.size(); ++i) {
+    images.push_back(std::move(frames[i].image));
+    for (int d = 0; d < obs_dim_; ++d) states(d, static_cast<Eigen::Index>(i)) = frames[i].state[d];
+  }
+  Eigen::MatrixXd reward_block;
+  if (reward_model_) {
+    nn::MatX<float> embedding;
+    reward_model_->Embed(states.cast<float>(), &embedding);
+    reward_block = embedding.cast<double>();
+  }
+  CLRVIS_ASSIGN_OR_RETURN(MapResult map,
+                          builder_->Build(images, reward_model_ ? &reward_block : nullptr));
+  msg::StateMap out;
+  out.iteration(iteration);
+  out.reward_model_version(reward_version_);
+  std::vector<uint64_t> ids;
+  std::vector<float> xy;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    ids.push_back(frames[i].state_id);
+    xy.push_back(static_cast<float>(map.xy(static_cast<Eigen::Index>(i), 0)));
+    xy.push_back(static_cast<float>(map.xy(static_cast<Eigen::Index>(i), 1)));
+  }
+  out.state_ids(ids);
+  out.xy(xy);
+  CLRVIS_RETURN_IF_ERROR(maps_->Write(out));
+  ++maps_published_;
+  const RoundCounters& c = collector_->counters();
+  std::printf("embedder: round %u map of %zu states published (train %.2f s, embed %.2f s, "
+              "t-SNE %.2f s, KL %.3f; reward model v%llu; frames dropped: %llu stale, %llu "
+              "repeated, %llu malformed)\n",
+              iteration, frames.size(), map.seconds.train, map.seconds.embed, map.seconds.tsne,
+              map.kl_divergence, static_cast<unsigned long long>(reward_version_),
+              static_cast<unsigned long long>(c.stale),
+              static_cast<unsigned long long>(c.duplicate),
+              static_cast<unsigned long long>(c.malformed));
+  std::fflush(stdout);
+  return Status::Ok();
+}
+
+Status EmbedderNode::Run(const std::atomic<bool>* stop_flag) {
+  return loop_.Run(std::chrono::milliseconds(100), [this, stop_flag] {
+    if (stop_flag != nullptr && stop_flag->load()) {
+      loop_.Stop();
+      return;
+    }
+    MaybeBuild();
+  });
+}
+
+}  // namespace clrvis

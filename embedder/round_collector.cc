@@ -1,0 +1,89 @@
+#include "embedder/round_collector.h"
+
+#include <cmath>
+
+namespace clrvis {
+namespace {
+constexpr size_t kMaxHeld = 20000;  // frames of not-yet-opened rounds kept at most
+}  // namespace
+
+void RoundCollector::Open(uint32_t iteration, uint32_t wanted, Clock::time_point now) {
+  if (any_round_ && iteration <= iteration_) return;  // a repeated or old request
+  any_round_ = true;
+  open_ = true;
+  iteration_ = iteration;
+  wanted_ = wanted;
+  opened_at_ = now;
+  frames_.clear();
+  ids_.clear();
+  // frames that arrived before the request: keep this round's, drop older ones
+  for (auto it = future_.begin(); it != future_.end();) {
+    if (it->first < iteration) {
+      counters_.stale += it->second.size();
+      future_count_ -= it->second.size();
+      it = future_.erase(it);
+    } else if (it->first == iteration) {
+      for (auto& h : it->second) (void)Accept(h.id, h.state, h.png, h.reward);
+      future_count_ -= it->second.size();
+      it = future_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+Status RoundCollector::Add(uint32_t iteration, uint64_t state_id, const std::vector<float>& state,
+                           const std::vector<uint8_t>& png, double oracle_reward) {
+  if (any_round_ && (iteration < iteration_ || (iteration == iteration_ && !open_))) {
+    ++counters_.stale;
+    return FailedPrecondition("frame " + std::to_string(state_id) + " of round " +
+                              std::to_string(iteration) + " is stale (round " +
+                              std::to_string(iteration_) + ")");
+  }
+  if (!any_round_ || iteration > iteration_) {
+    if (future_count_ >= kMaxHeld) {
+      ++counters_.overflow;
+      return Unavailable("too many frames of rounds not opened yet");
+    }
+    future_[iteration].push_back({state_id, state, png, oracle_reward});
+    ++future_count_;
+    ++counters_.held;
+    return Status::Ok();
+  }
+  return Accept(state_id, state, png, oracle_reward);
+}
+
+Status RoundCollector::Accept(uint64_t state_id, const std::vector<float>& state,
+                              const std::vector<uint8_t>& png, double oracle_reward) {
+  if (ids_.count(state_id) != 0) {
+    ++counters_.duplicate;
+    return AlreadyExists("state " + std::to_string(state_id) + " already in this round");
+  }
+  bool finite = std::isfinite(oracle_reward);
+  for (float v : state) finite = finite && std::isfinite(v);
+  if (state.size() != static_cast<size_t>(obs_dim_) || !finite) {
+    ++counters_.malformed;
+    return InvalidArgument("frame " + std::to_string(state_id) + " has a state of " +
+                           std::to_string(state.size()) + " values (expected " +
+                           std::to_string(obs_dim_) + ", finite)");
+  }
+  auto image = DecodePng(png);
+  if (!image.ok() || image->width != image_size_ || image->height != image_size_) {
+    ++counters_.malformed;
+    return InvalidArgument("frame " + std::to_string(state_id) + " has no decodable " +
+                           std::to_string(image_size_) + "x" + std::to_string(image_size_) +
+                           " PNG image");
+  }
+  ids_.insert(state_id);
+  frames_.push_back({state_id, state, std::move(image).value(), oracle_reward});
+  ++counters_.accepted;
+  return Status::Ok();
+}
+
+std::vector<RoundFrame> RoundCollector::Take() {
+  open_ = false;
+  ids_.clear();
+  return std::move(frames_);
+}
+
+}  // namespace clrvis

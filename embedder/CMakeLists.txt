@@ -17,7 +17,7 @@ set_source_files_properties(tsne_kernel.cc PROPERTIES
   COMPILE_OPTIONS "-O3;-ffast-math;-mrecip;-fopenmp-simd")
 
 clrvis_test(embedder_test SOURCES tsne_test.cc pca_test.cc conv_test.cc encoder_test.cc
-  DEPS clrvis_embedder clrvis_nn)
+  round_collector_test.cc DEPS clrvis_embedder clrvis_nn)
 
 # the node: DDS adapters around the library (LabelFrame in, StateMap out)
 clrvis_library(clrvis_embedder_node

@@ -25,5 +25,5 @@ clrvis_test(dataset_crash_test SOURCES dataset_crash_test.cc
 add_dependencies(dataset_crash_test dataset_writer)
 
 clrvis_test(embedder_node_test SOURCES embedder_node_test.cc
-  DEPS clrvis_dds clrvis_actors clrvis_test_support LABELS integration)
+  DEPS clrvis_dds clrvis_actors clrvis_learner clrvis_test_support LABELS integration)
 add_dependencies(embedder_node_test clrvis)

@@ -10,6 +10,7 @@
 
 #include "actors/renderer.h"
 #include "core/dds/endpoint.h"
+#include "learner/reward_model.h"
 #include "tests/support/subprocess.h"
 
 namespace clrvis {
@@ -97,7 +98,9 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
   for (uint64_t id = 1000; id < 1060; ++id) {
     const msg::LabelFrame f = Frame(1, id);
     ASSERT_TRUE(frames_->Write(f).ok());
-    if (id == 1000) ASSERT_TRUE(frames_->Write(f).ok());  // delivered twice
+    if (id == 1000) {
+      ASSERT_TRUE(frames_->Write(f).ok());  // delivered twice
+    }
     good.insert(id);
   }
   msg::StateMap map;
@@ -107,6 +110,17 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
   ASSERT_EQ(map.xy().size(), 120u);
   for (float v : map.xy()) EXPECT_TRUE(std::isfinite(v));
 
+  // a reward model arrives (its embedding joins the map), then an older version (dropped)
+  RewardModelConfig shape;
+  shape.hidden = {16, 8};
+  RewardModel model(11, shape, 1);
+  auto weights = std::move(dds::Writer<msg::RewardModelWeights>::Create(participant_.get())).value();
+  ASSERT_TRUE(weights->WaitForReaders(1, 30s).ok());
+  ASSERT_TRUE(weights->Write(model.ToMessage(5, 1)).ok());
+  std::this_thread::sleep_for(500ms);  // taken by the node (keep-last 1: a later write replaces)
+  ASSERT_TRUE(weights->Write(model.ToMessage(4, 1)).ok());
+  std::this_thread::sleep_for(300ms);
+
   // round 2 stays short: after its 3 s timeout the 50 frames that came are mapped
   Request(2, 80);
   std::this_thread::sleep_for(200ms);
@@ -114,6 +128,7 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
   ASSERT_TRUE(maps_->TakeWithin(60s, &map).ok());
   EXPECT_EQ(map.iteration(), 2u);
   EXPECT_EQ(map.state_ids().size(), 50u);
+  EXPECT_EQ(map.reward_model_version(), 5u);
 
   node->Signal(SIGINT);
   EXPECT_EQ(node->Wait(20s), std::optional<int>(0));

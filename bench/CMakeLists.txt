@@ -10,3 +10,7 @@ target_link_libraries(ppo_bench PRIVATE clrvis_deploy clrvis_learner)
 add_executable(embedder_bench embedder_bench.cc)
 target_compile_options(embedder_bench PRIVATE ${CLRVIS_WARNINGS})
 target_link_libraries(embedder_bench PRIVATE clrvis_embedder clrvis_learner clrvis_labeler)
+
+add_executable(ward_bench ward_bench.cc)
+target_compile_options(ward_bench PRIVATE ${CLRVIS_WARNINGS})
+target_link_libraries(ward_bench PRIVATE clrvis_labeler clrvis_embedder)

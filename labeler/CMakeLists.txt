@@ -3,6 +3,8 @@
 clrvis_library(clrvis_labeler
   SOURCES
     drlhp.cc
-  DEPS clrvis_core)
+    ward.cc
+    simulated_human.cc
+  DEPS clrvis_core Eigen3::Eigen)
 
-clrvis_test(labeler_test SOURCES drlhp_test.cc DEPS clrvis_labeler)
+clrvis_test(labeler_test SOURCES drlhp_test.cc ward_test.cc DEPS clrvis_labeler)

@@ -74,7 +74,9 @@ TEST(DrlhpTest, ScheduleSumsToTheBudget) {
       ASSERT_EQ(counts->size(), static_cast<size_t>(rounds) + 1);
       EXPECT_EQ(std::accumulate(counts->begin(), counts->end(), int64_t{0}), total)
           << total << " " << rounds;
-      if (rounds > 0) EXPECT_EQ((*counts)[0], std::llround(0.25 * total));
+      if (rounds > 0) {
+        EXPECT_EQ((*counts)[0], std::llround(0.25 * total));
+      }
     }
   }
   DrlhpScheduleConfig c;

@@ -1,0 +1,134 @@
+#include "labeler/simulated_human.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/yaml_fields.h"
+#include "labeler/ward.h"
+
+namespace clrvis {
+
+Status SimulatedHumanConfig::Validate(const std::string& file) const {
+  if (num_clusters < 2) return FieldError(file, "simulated_human.num_clusters", "at least 2");
+  if (ranked_clusters < 2 || ranked_clusters > num_clusters) {
+    return FieldError(file, "simulated_human.ranked_clusters", "2..num_clusters");
+  }
+  if (min_cluster_size < 1) {
+    return FieldError(file, "simulated_human.min_cluster_size", "a positive size");
+  }
+  if (!(max_variance_ratio > 0)) {
+    return FieldError(file, "simulated_human.max_variance_ratio", "a positive ratio");
+  }
+  if (!(seconds_per_ranking >= 0)) {
+    return FieldError(file, "simulated_human.seconds_per_ranking", "seconds >= 0");
+  }
+  return Status::Ok();
+}
+
+void ReadFields(YamlFields* f, SimulatedHumanConfig* out) {
+  f->Read("num_clusters", &out->num_clusters);
+  f->Read("ranked_clusters", &out->ranked_clusters);
+  f->Read("min_cluster_size", &out->min_cluster_size);
+  f->Read("max_variance_ratio", &out->max_variance_ratio);
+  f->Read("seconds_per_ranking", &out->seconds_per_ranking);
+}
+
+StatusOr<std::vector<ClusterSummary>> ClusterMap(const std::vector<MapPoint>& points,
+                                                 int num_clusters) {
+  const int n = static_cast<int>(points.size());
+  Eigen::MatrixXd xy(n, 2);
+  for (int i = 0; i < n; ++i) xy.row(i) << points[i].x, points[i].y;
+  CLRVIS_ASSIGN_OR_RETURN(std::vector<WardMerge> merges, WardLinkage(xy));
+  const std::vector<int> labels = CutTree(merges, n, num_clusters);
+  const int k = *std::max_element(labels.begin(), labels.end()) + 1;
+  std::vector<ClusterSummary> clusters(k);
+  for (int i = 0; i < n; ++i) clusters[labels[i]].members.push_back(i);
+  for (auto& c : clusters) {
+    double sum = 0, sum2 = 0;
+    for (int i : c.members) {
+      sum += points[i].oracle_reward;
+      sum2 += points[i].oracle_reward * points[i].oracle_reward;
+    }
+    const double m = static_cast<double>(c.members.size());
+    c.mean = sum / m;
+    c.variance = std::max(0.0, sum2 / m - c.mean * c.mean);
+  }
+  return clusters;
+}
+
+StatusOr<ClusterRanking> PickAndRank(const std::vector<MapPoint>& points,
+                                     const std::vector<ClusterSummary>& clusters,
+                                     const SimulatedHumanConfig& config, uint32_t iteration,
+                                     const std::string& labeler_id) {
+  CLRVIS_RETURN_IF_ERROR(config.Validate("simulated human config"));
+  // step 2: size filter, then variance filter relative to the median of what is left
+  std::vector<int> kept;
+  for (size_t c = 0; c < clusters.size(); ++c) {
+    if (static_cast<int>(clusters[c].members.size()) >= config.min_cluster_size) {
+      kept.push_back(static_cast<int>(c));
+    }
+  }
+  if (!kept.empty()) {
+    std::vector<double> variances;
+    for (int c : kept) variances.push_back(clusters[c].variance);
+    std::nth_element(variances.begin(), variances.begin() + variances.size() / 2, variances.end());
+    const double median = variances[variances.size() / 2];
+    std::vector<int> calm;
+    for (int c : kept) {
+      if (clusters[c].variance <= config.max_variance_ratio * median) calm.push_back(c);
+    }
+    kept = calm;
+  }
+  if (static_cast<int>(kept.size()) < 2) {
+    return FailedPrecondition("only " + std::to_string(kept.size()) +
+                              " cluster(s) pass the size and variance filters; a ranking needs 2");
+  }
+  // step 3: equally spaced targets from the lowest to the highest mean
+  double lo = clusters[kept[0]].mean, hi = lo;
+  for (int c : kept) {
+    lo = std::min(lo, clusters[c].mean);
+    hi = std::max(hi, clusters[c].mean);
+  }
+  const int m = std::min<int>(config.ranked_clusters, static_cast<int>(kept.size()));
+  std::vector<int> picked;
+  for (int t = 0; t < m; ++t) {
+    const double target = lo + (hi - lo) * t / (m - 1);
+    int best = -1;
+    double best_gap = 0;
+    for (int c : kept) {
+      if (std::find(picked.begin(), picked.end(), c) != picked.end()) continue;
+      const double gap = std::abs(clusters[c].mean - target);
+      if (best < 0 || gap < best_gap) {
+        best = c;
+        best_gap = gap;
+      }
+    }
+    picked.push_back(best);
+  }
+  // step 4: rank by mean oracle reward, lowest first
+  std::stable_sort(picked.begin(), picked.end(),
+                   [&](int a, int b) { return clusters[a].mean < clusters[b].mean; });
+  ClusterRanking ranking;
+  ranking.iteration = iteration;
+  ranking.labeler_id = labeler_id;
+  ranking.labeler_kind = "simulated";
+  ranking.human_seconds = config.seconds_per_ranking;
+  for (int c : picked) {
+    std::vector<uint64_t> ids;
+    for (int i : clusters[c].members) ids.push_back(points[i].state_id);
+    ranking.clusters.push_back(std::move(ids));
+  }
+  CLRVIS_RETURN_IF_ERROR(ranking.Validate());
+  return ranking;
+}
+
+StatusOr<ClusterRanking> SimulatedHumanRanking(const std::vector<MapPoint>& points,
+                                               const SimulatedHumanConfig& config,
+                                               uint32_t iteration, const std::string& labeler_id) {
+  CLRVIS_RETURN_IF_ERROR(config.Validate("simulated human config"));
+  CLRVIS_ASSIGN_OR_RETURN(std::vector<ClusterSummary> clusters,
+                          ClusterMap(points, config.num_clusters));
+  return PickAndRank(points, clusters, config, iteration, labeler_id);
+}
+
+}  // namespace clrvis

@@ -63,9 +63,10 @@ function(clrvis_library name)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
 endfunction()
 
-# clrvis_test(NAME SOURCES... DEPS ... [LABELS ...]): a gtest program registered with ctest.
+# clrvis_test(NAME SOURCES... DEPS ... [LABELS ...] [SERIAL]): a gtest program registered with
+# ctest; SERIAL tests never run beside another test (they watch machine-wide state).
 function(clrvis_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT CLRVIS_BUILD_TESTS)
     return()
   endif()
@@ -78,7 +79,12 @@ function(clrvis_test name)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  set(serial FALSE)
+  if(ARG_SERIAL)
+    set(serial TRUE)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" RUN_SERIAL ${serial}
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(idl)

@@ -15,6 +15,7 @@ clrvis_library(clrvis_dds
     dds/participant.cc
     dds/topics.cc
     dds/take_loop.cc
+    dds/feedback_msg.cc
   DEPS clrvis_core clrvis_idl fastrtps fastcdr)
 target_compile_definitions(clrvis_dds PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 

@@ -11,6 +11,7 @@ Status RunConfig::Validate() const {
   CLRVIS_RETURN_IF_ERROR(ppo.Validate(file));
   CLRVIS_RETURN_IF_ERROR(reward_model.Validate(file));
   CLRVIS_RETURN_IF_ERROR(embedder.Validate(file));
+  CLRVIS_RETURN_IF_ERROR(labeler.Validate(file));
   return Status::Ok();
 }
 
@@ -25,6 +26,7 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path) {
   ReadSection(&top, "ppo", &config.ppo);
   ReadSection(&top, "reward_model", &config.reward_model);
   ReadSection(&top, "embedder", &config.embedder);
+  ReadSection(&top, "labeler", &config.labeler);
   CLRVIS_RETURN_IF_ERROR(top.Finish());
   CLRVIS_RETURN_IF_ERROR(config.Validate());
   return config;

@@ -7,6 +7,7 @@
 
 #include "core/config.h"
 #include "embedder/embedder_config.h"
+#include "labeler/labeler_config.h"
 #include "learner/ppo_config.h"
 #include "learner/reward_model.h"
 
@@ -20,6 +21,7 @@ struct RunConfig {
   PpoConfig ppo;
   RewardModelConfig reward_model;
   EmbedderConfig embedder;
+  LabelerConfig labeler;
   Status Validate() const;
 };
 

@@ -5,6 +5,12 @@ clrvis_library(clrvis_labeler
     drlhp.cc
     ward.cc
     simulated_human.cc
+    labeler_config.cc
   DEPS clrvis_core Eigen3::Eigen)
 
 clrvis_test(labeler_test SOURCES drlhp_test.cc ward_test.cc DEPS clrvis_labeler)
+
+# the node: DDS adapters around the simulated labelers
+clrvis_library(clrvis_labeler_node
+  SOURCES labeler_node.cc
+  DEPS clrvis_labeler clrvis_dds)

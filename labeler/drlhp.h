@@ -27,6 +27,8 @@ struct TeacherConfig {
   Status Validate(const std::string& file) const;
 };
 
+void ReadFields(YamlFields* fields, TeacherConfig* out);
+
 struct LabeledState {
   uint64_t id = 0;
   double oracle_reward = 0;
@@ -51,6 +53,7 @@ struct DrlhpScheduleConfig {
   int64_t steps_per_round = 250000;  // paper: 250k (Reacher, Swimmer), 100k (HalfCheetah)
 };
 StatusOr<std::vector<int64_t>> DrlhpSchedule(const DrlhpScheduleConfig& config);
+void ReadFields(YamlFields* fields, DrlhpScheduleConfig* out);
 
 // Equal-human-time mode: as many comparisons as fit in the seconds CLRVis spends per round.
 int64_t EqualTimeComparisons(double clrvis_seconds_per_round, double seconds_each);

@@ -11,6 +11,8 @@ target_link_libraries(dds_peer PRIVATE clrvis_dds)
 clrvis_test(dds_roundtrip_test SOURCES dds_roundtrip_test.cc
   DEPS clrvis_dds clrvis_test_support LABELS integration)
 add_dependencies(dds_roundtrip_test dds_peer)
+clrvis_test(dds_shm_test SOURCES dds_shm_test.cc
+  DEPS clrvis_dds clrvis_test_support LABELS integration SERIAL)
 
 clrvis_test(oracle_learning_test SOURCES oracle_learning_test.cc
   DEPS clrvis_deploy clrvis_learner LABELS slow)
@@ -27,3 +29,7 @@ add_dependencies(dataset_crash_test dataset_writer)
 clrvis_test(embedder_node_test SOURCES embedder_node_test.cc
   DEPS clrvis_dds clrvis_actors clrvis_learner clrvis_test_support LABELS integration)
 add_dependencies(embedder_node_test clrvis)
+
+clrvis_test(labeler_node_test SOURCES labeler_node_test.cc
+  DEPS clrvis_dds clrvis_test_support LABELS integration)
+add_dependencies(labeler_node_test clrvis)

@@ -1,0 +1,58 @@
+#include "labeler/labeler_config.h"
+
+#include "core/yaml_fields.h"
+
+namespace clrvis {
+
+Status DrlhpLabelerConfig::Validate(const std::string& file) const {
+  if (!(seconds_per_comparison > 0)) {
+    return FieldError(file, "labeler.drlhp.seconds_per_comparison", "seconds > 0");
+  }
+  if (mode != "equal_time" && mode != "schedule") {
+    return FieldError(file, "labeler.drlhp.mode", "equal_time or schedule, got '" + mode + "'");
+  }
+  if (mode == "equal_time" && !(clrvis_seconds_per_round >= seconds_per_comparison)) {
+    return FieldError(file, "labeler.drlhp.clrvis_seconds_per_round",
+                      "at least one comparison's seconds");
+  }
+  return teacher.Validate(file);
+}
+
+Status LabelerConfig::Validate(const std::string& file) const {
+  if (kind != "simulated" && kind != "drlhp") {
+    return FieldError(file, "labeler.kind", "simulated or drlhp, got '" + kind + "'");
+  }
+  CLRVIS_RETURN_IF_ERROR(simulated_human.Validate(file));
+  CLRVIS_RETURN_IF_ERROR(drlhp.Validate(file));
+  if (!(frame_timeout_s > 0)) return FieldError(file, "labeler.frame_timeout_s", "seconds > 0");
+  return Status::Ok();
+}
+
+// (in clrvis, not an unnamed namespace: ReadSection finds them by argument-dependent lookup)
+void ReadFields(YamlFields* f, TeacherConfig* out) {
+  f->Read("mistake_probability", &out->mistake_probability);
+  f->Read("beta", &out->beta);
+  f->Read("equal_threshold", &out->equal_threshold);
+}
+void ReadFields(YamlFields* f, DrlhpScheduleConfig* out) {
+  f->Read("total", &out->total);
+  f->Read("initial_fraction", &out->initial_fraction);
+  f->Read("rounds", &out->rounds);
+  f->Read("steps_per_round", &out->steps_per_round);
+}
+void ReadFields(YamlFields* f, DrlhpLabelerConfig* out) {
+  f->Read("seconds_per_comparison", &out->seconds_per_comparison);
+  f->Read("mode", &out->mode);
+  f->Read("clrvis_seconds_per_round", &out->clrvis_seconds_per_round);
+  ReadSection(f, "schedule", &out->schedule);
+  ReadSection(f, "teacher", &out->teacher);
+}
+
+void ReadFields(YamlFields* f, LabelerConfig* out) {
+  f->Read("kind", &out->kind);
+  ReadSection(f, "simulated_human", &out->simulated_human);
+  ReadSection(f, "drlhp", &out->drlhp);
+  f->Read("frame_timeout_s", &out->frame_timeout_s);
+}
+
+}  // namespace clrvis

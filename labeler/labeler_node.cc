@@ -1,0 +1,126 @@
+#include "labeler/labeler_node.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/dds/feedback_msg.h"
+
+namespace clrvis {
+
+LabelerNode::LabelerNode(const LabelerNodeOptions& options)
+    : options_(options), rng_(options.seed) {}
+
+StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOptions& o) {
+  CLRVIS_RETURN_IF_ERROR(o.config.Validate("labeler options"));
+  std::unique_ptr<LabelerNode> node(new LabelerNode(o));
+  if (o.config.kind == "drlhp" && o.config.drlhp.mode == "schedule") {
+    CLRVIS_ASSIGN_OR_RETURN(node->schedule_, DrlhpSchedule(o.config.drlhp.schedule));
+  }
+  CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
+  auto* p = node->participant_.get();
+  CLRVIS_ASSIGN_OR_RETURN(node->frames_, dds::Reader<msg::LabelFrame>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(node->maps_, dds::Reader<msg::StateMap>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(node->rankings_, dds::Writer<msg::ClusterRanking>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(node->comparisons_, dds::Writer<msg::Comparisons>::Create(p));
+  LabelerNode* self = node.get();
+  CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::LabelFrame>(
+      node->frames_.get(), [self](const msg::LabelFrame& f) { self->OnFrame(f); }));
+  CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::StateMap>(
+      node->maps_.get(), [self](const msg::StateMap& m) { self->OnMap(m); }));
+  return node;
+}
+
+void LabelerNode::OnFrame(const msg::LabelFrame& frame) {
+  if (!std::isfinite(frame.oracle_reward())) return;  // malformed: never applied
+  rewards_[frame.state_id()] = {frame.iteration(), frame.oracle_reward()};
+}
+
+void LabelerNode::OnMap(const msg::StateMap& map) {
+  if (static_cast<int64_t>(map.iteration()) <= last_iteration_) return;  // old or repeated
+  if (map.xy().size() != 2 * map.state_ids().size() || map.state_ids().empty()) return;
+  pending_ = std::make_unique<msg::StateMap>(map);
+  pending_since_ = std::chrono::steady_clock::now();
+}
+
+void LabelerNode::MaybeAnswer() {
+  if (!pending_) return;
+  size_t known = 0;
+  for (uint64_t id : pending_->state_ids()) known += rewards_.count(id);
+  const bool all = known == pending_->state_ids().size();
+  const bool waited = std::chrono::steady_clock::now() - pending_since_ >=
+                      std::chrono::duration<double>(options_.config.frame_timeout_s);
+  if (!all && !waited) return;
+  if (!all) {
+    std::printf("labeler: round %u: frames of %zu of %zu mapped states never came; labelling "
+                "the rest\n",
+                pending_->iteration(), pending_->state_ids().size() - known,
+                pending_->state_ids().size());
+  }
+  const std::unique_ptr<msg::StateMap> map = std::move(pending_);
+  last_iteration_ = map->iteration();
+  if (Status s = Answer(*map); !s.ok()) {
+    std::fprintf(stderr, "labeler: round %u: %s\n", map->iteration(), s.ToString().c_str());
+  }
+  // forget the rewards of rounds before this one
+  for (auto it = rewards_.begin(); it != rewards_.end();) {
+    it = it->second.first < map->iteration() ? rewards_.erase(it) : std::next(it);
+  }
+}
+
+Status LabelerNode::Answer(const msg::StateMap& map) {
+  const LabelerConfig& c = options_.config;
+  std::vector<MapPoint> points;
+  for (size_t i = 0; i < map.state_ids().size(); ++i) {
+    auto it = rewards_.find(map.state_ids()[i]);
+    if (it == rewards_.end()) continue;
+    points.push_back({map.state_ids()[i], map.xy()[2 * i], map.xy()[2 * i + 1],
+                      it->second.second});
+  }
+  if (c.kind == "simulated") {
+    CLRVIS_ASSIGN_OR_RETURN(ClusterRanking ranking,
+                            SimulatedHumanRanking(points, c.simulated_human, map.iteration(),
+                                                  options_.labeler_id));
+    CLRVIS_RETURN_IF_ERROR(rankings_->Write(ToMessage(ranking)));
+    std::printf("labeler: round %u ranked %zu clusters (%lld implied comparisons), %.0f s\n",
+                map.iteration(), ranking.clusters.size(),
+                static_cast<long long>(ranking.NumImpliedComparisons()), ranking.human_seconds);
+  } else {
+    int64_t count = 0;
+    if (c.drlhp.mode == "equal_time") {
+      count = EqualTimeComparisons(c.drlhp.clrvis_seconds_per_round,
+                                   c.drlhp.seconds_per_comparison);
+    } else {
+      const size_t round = static_cast<size_t>(answered_);
+      count = round < schedule_.size() ? schedule_[round] : 0;
+    }
+    if (count < 1) {
+      std::printf("labeler: round %u: the schedule gives no comparisons\n", map.iteration());
+      ++answered_;
+      return Status::Ok();
+    }
+    std::vector<LabeledState> states;
+    for (const MapPoint& p : points) states.push_back({p.state_id, p.oracle_reward});
+    CLRVIS_ASSIGN_OR_RETURN(ComparisonSet set,
+                            DrlhpLabel(states, count, c.drlhp.teacher,
+                                       c.drlhp.seconds_per_comparison, map.iteration(),
+                                       options_.labeler_id, &rng_));
+    CLRVIS_RETURN_IF_ERROR(comparisons_->Write(ToMessage(set)));
+    std::printf("labeler: round %u: %zu DRLHP comparisons, %.0f s\n", map.iteration(),
+                set.pairs.size(), set.human_seconds);
+  }
+  std::fflush(stdout);
+  ++answered_;
+  return Status::Ok();
+}
+
+Status LabelerNode::Run(const std::atomic<bool>* stop_flag) {
+  return loop_.Run(std::chrono::milliseconds(100), [this, stop_flag] {
+    if (stop_flag != nullptr && stop_flag->load()) {
+      loop_.Stop();
+      return;
+    }
+    MaybeAnswer();
+  });
+}
+
+}  // namespace clrvis

@@ -1,0 +1,57 @@
+// LabelerNode: the labeler process for the simulated kinds. Keeps the oracle reward of every
+// LabelFrame of the current rounds (the simulated labelers may see it; nothing else does), and
+// on each round's StateMap publishes feedback: the simulated CLRVis human's ClusterRanking, or
+// DRLHP's Comparisons, with the human seconds charged. One answer per round: a repeated or
+// older map is dropped. A map naming states whose frames have not arrived waits for them up to
+// labeler.frame_timeout_s, then goes on with the states it knows (and says so). All work on the
+// thread that calls Run().
+#pragma once
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <random>
+
+#include "core/dds/endpoint.h"
+#include "core/dds/take_loop.h"
+#include "labeler/labeler_config.h"
+
+namespace clrvis {
+
+struct LabelerNodeOptions {
+  LabelerConfig config;
+  dds::ParticipantOptions dds;
+  uint64_t seed = 0;
+  std::string labeler_id = "labeler-0";
+};
+
+class LabelerNode {
+ public:
+  static StatusOr<std::unique_ptr<LabelerNode>> Create(const LabelerNodeOptions& options);
+  Status Run(const std::atomic<bool>* stop_flag);
+  int answered() const { return answered_; }
+
+ private:
+  explicit LabelerNode(const LabelerNodeOptions& options);
+  void OnFrame(const msg::LabelFrame& frame);
+  void OnMap(const msg::StateMap& map);
+  void MaybeAnswer();
+  Status Answer(const msg::StateMap& map);
+
+  LabelerNodeOptions options_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Reader<msg::LabelFrame>> frames_;
+  std::unique_ptr<dds::Reader<msg::StateMap>> maps_;
+  std::unique_ptr<dds::Writer<msg::ClusterRanking>> rankings_;
+  std::unique_ptr<dds::Writer<msg::Comparisons>> comparisons_;
+  dds::TakeLoop loop_;
+  std::map<uint64_t, std::pair<uint32_t, double>> rewards_;  // state id -> (iteration, oracle)
+  std::unique_ptr<msg::StateMap> pending_;
+  std::chrono::steady_clock::time_point pending_since_;
+  int64_t last_iteration_ = -1;
+  int answered_ = 0;
+  std::vector<int64_t> schedule_;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace clrvis

@@ -1,0 +1,140 @@
+// The labeler node as a real process over real DDS, in both simulated kinds: on a round's
+// StateMap it answers once with the simulated human's ClusterRanking (clusters ordered by the
+// oracle reward of their states) or with DRLHP's Comparisons (3 s each, labels from the oracle).
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <fstream>
+#include <map>
+#include <random>
+
+#include "core/dds/endpoint.h"
+#include "core/dds/feedback_msg.h"
+#include "tests/support/subprocess.h"
+
+namespace clrvis {
+namespace {
+
+using namespace std::chrono_literals;
+
+// a map of 8 tight groups of 25 states on a circle; group g has oracle reward g (+ noise)
+struct Round {
+  std::vector<msg::LabelFrame> frames;
+  msg::StateMap map;
+  std::map<uint64_t, double> reward;
+};
+
+Round MakeRound(uint32_t iteration) {
+  Round r;
+  std::mt19937_64 rng(iteration);
+  std::normal_distribution<double> n(0.0, 1.0);
+  r.map.iteration(iteration);
+  std::vector<uint64_t> ids;
+  std::vector<float> xy;
+  for (int g = 0; g < 8; ++g) {
+    for (int k = 0; k < 25; ++k) {
+      const uint64_t id = iteration * 100000 + g * 100 + k;
+      msg::LabelFrame f;
+      f.iteration(iteration);
+      f.state_id(id);
+      f.state(std::vector<float>(11, 0.f));
+      f.oracle_reward(g + 0.05 * n(rng));
+      r.reward[id] = f.oracle_reward();
+      r.frames.push_back(f);
+      ids.push_back(id);
+      xy.push_back(static_cast<float>(30 * std::cos(g * 0.785) + n(rng)));
+      xy.push_back(static_cast<float>(30 * std::sin(g * 0.785) + n(rng)));
+    }
+  }
+  r.map.state_ids(ids);
+  r.map.xy(xy);
+  return r;
+}
+
+class LabelerNodeTest : public ::testing::Test {
+ protected:
+  void Start(const std::string& labeler_yaml) {
+    domain_ = testing::UniqueDomainId() + 12;
+    config_ = ::testing::TempDir() + "/labeler_" + std::to_string(getpid()) + ".yaml";
+    std::ofstream(config_) << "env: {name: reacher}\nlabeler:\n" << labeler_yaml;
+    dds::ParticipantOptions o;
+    o.domain_id = domain_;
+    o.partition = testing::UniquePartition();
+    participant_ = std::move(dds::Participant::Create(o)).value();
+    frames_ = std::move(dds::Writer<msg::LabelFrame>::Create(participant_.get())).value();
+    maps_ = std::move(dds::Writer<msg::StateMap>::Create(participant_.get())).value();
+    rankings_ = std::move(dds::Reader<msg::ClusterRanking>::Create(participant_.get())).value();
+    comparisons_ = std::move(dds::Reader<msg::Comparisons>::Create(participant_.get())).value();
+    auto started = testing::Subprocess::Start(
+        {testing::BuiltProgram("deploy/clrvis"), "labeler", "--config", config_, "--domain",
+         std::to_string(domain_), "--partition", testing::UniquePartition()});
+    ASSERT_TRUE(started.has_value());
+    node_.emplace(std::move(*started));
+    ASSERT_TRUE(frames_->WaitForReaders(1, 30s).ok());
+    ASSERT_TRUE(maps_->WaitForReaders(1, 30s).ok());
+  }
+  void Publish(const Round& round) {
+    for (const auto& f : round.frames) ASSERT_TRUE(frames_->Write(f).ok());
+    ASSERT_TRUE(maps_->Write(round.map).ok());
+  }
+  void Stop() {
+    node_->Signal(SIGINT);
+    EXPECT_EQ(node_->Wait(20s), std::optional<int>(0));
+  }
+
+  int domain_ = 0;
+  std::string config_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Writer<msg::LabelFrame>> frames_;
+  std::unique_ptr<dds::Writer<msg::StateMap>> maps_;
+  std::unique_ptr<dds::Reader<msg::ClusterRanking>> rankings_;
+  std::unique_ptr<dds::Reader<msg::Comparisons>> comparisons_;
+  std::optional<testing::Subprocess> node_;
+};
+
+TEST_F(LabelerNodeTest, SimulatedHumanRanksTheClustersOfEachMap) {
+  Start("  kind: simulated\n"
+        "  simulated_human: {num_clusters: 8, ranked_clusters: 4, seconds_per_ranking: 40}\n");
+  const Round round = MakeRound(3);
+  Publish(round);
+  msg::ClusterRanking m;
+  ASSERT_TRUE(rankings_->TakeWithin(30s, &m).ok());
+  auto ranking = FromMessage(m);
+  ASSERT_TRUE(ranking.ok()) << ranking.status().ToString();
+  EXPECT_EQ(ranking->iteration, 3u);
+  EXPECT_EQ(ranking->labeler_kind, "simulated");
+  EXPECT_DOUBLE_EQ(ranking->human_seconds, 40.0);
+  ASSERT_EQ(ranking->clusters.size(), 4u);
+  double previous = -1e9;
+  for (const auto& cluster : ranking->clusters) {
+    double mean = 0;
+    for (uint64_t id : cluster) mean += round.reward.at(id) / cluster.size();
+    EXPECT_GT(mean, previous);  // lowest reward first
+    previous = mean;
+  }
+  // the same map again is not answered twice
+  ASSERT_TRUE(maps_->Write(round.map).ok());
+  EXPECT_FALSE(rankings_->TakeWithin(1500ms, &m).ok());
+  Stop();
+}
+
+TEST_F(LabelerNodeTest, DrlhpComparesSingleStatesAtEqualHumanTime) {
+  Start("  kind: drlhp\n"
+        "  drlhp: {mode: equal_time, clrvis_seconds_per_round: 45}\n");
+  const Round round = MakeRound(1);
+  Publish(round);
+  msg::Comparisons m;
+  ASSERT_TRUE(comparisons_->TakeWithin(30s, &m).ok());
+  auto set = FromMessage(m);
+  ASSERT_TRUE(set.ok()) << set.status().ToString();
+  EXPECT_EQ(set->pairs.size(), 15u);  // 45 s / 3 s
+  EXPECT_DOUBLE_EQ(set->human_seconds, 45.0);
+  for (const auto& p : set->pairs) {
+    const double diff = round.reward.at(p.first) - round.reward.at(p.second);
+    EXPECT_EQ(p.preference, diff > 0 ? 1.f : 0.f);
+  }
+  Stop();
+}
+
+}  // namespace
+}  // namespace clrvis

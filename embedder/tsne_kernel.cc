@@ -1,6 +1,9 @@
 #include "embedder/tsne_kernel.h"
 
 #include <cstddef>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 #include <vector>
 
 namespace clrvis {
@@ -11,9 +14,34 @@ void TsneRepulsion(int n, const float* __restrict x, const float* __restrict y,
   for (int i = 0; i < n; ++i) {
     const float xi = x[i], yi = y[i];
     float sq = 0.f, ax = 0.f, ay = 0.f;
+    int j = i + 1;
+#if defined(__AVX512F__)
+    // 16 pairs at a time; q by RCP14 alone (relative error < 2^-14, far below what the
+    // optimiser notices), the last partial vector masked
+    __m512 vsq = _mm512_setzero_ps(), vax = _mm512_setzero_ps(), vay = _mm512_setzero_ps();
+    const __m512 vxi = _mm512_set1_ps(xi), vyi = _mm512_set1_ps(yi), one = _mm512_set1_ps(1.f);
+    for (; j < n; j += 16) {
+      const __mmask16 m = n - j >= 16 ? __mmask16(0xffff) : __mmask16((1u << (n - j)) - 1);
+      const __m512 dx = _mm512_sub_ps(vxi, _mm512_maskz_loadu_ps(m, x + j));
+      const __m512 dy = _mm512_sub_ps(vyi, _mm512_maskz_loadu_ps(m, y + j));
+      const __m512 q = _mm512_maskz_rcp14_ps(
+          m, _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, one)));
+      const __m512 q2 = _mm512_mul_ps(q, q);
+      const __m512 q2dx = _mm512_mul_ps(q2, dx), q2dy = _mm512_mul_ps(q2, dy);
+      vsq = _mm512_add_ps(vsq, q);
+      vax = _mm512_add_ps(vax, q2dx);
+      vay = _mm512_add_ps(vay, q2dy);
+      _mm512_mask_storeu_ps(sum_q + j, m, _mm512_add_ps(_mm512_maskz_loadu_ps(m, sum_q + j), q));
+      _mm512_mask_storeu_ps(fx + j, m, _mm512_sub_ps(_mm512_maskz_loadu_ps(m, fx + j), q2dx));
+      _mm512_mask_storeu_ps(fy + j, m, _mm512_sub_ps(_mm512_maskz_loadu_ps(m, fy + j), q2dy));
+    }
+    sq = _mm512_reduce_add_ps(vsq);
+    ax = _mm512_reduce_add_ps(vax);
+    ay = _mm512_reduce_add_ps(vay);
+#else
     // pairs (i, j > i): the i side is reduced, the j side updated in place, lane by lane
 #pragma omp simd reduction(+ : sq, ax, ay)
-    for (int j = i + 1; j < n; ++j) {
+    for (j = i + 1; j < n; ++j) {
       const float dx = xi - x[j], dy = yi - y[j];
       const float q = 1.f / (1.f + dx * dx + dy * dy);
       const float q2dx = q * q * dx, q2dy = q * q * dy;
@@ -24,6 +52,7 @@ void TsneRepulsion(int n, const float* __restrict x, const float* __restrict y,
       fx[j] -= q2dx;
       fy[j] -= q2dy;
     }
+#endif
     sum_q[i] += sq;
     fx[i] += ax;
     fy[i] += ay;

@@ -12,25 +12,30 @@ StatusOr<std::vector<WardMerge>> WardLinkage(const Eigen::MatrixXd& points) {
   const int d = static_cast<int>(points.cols());
   if (n < 2) return InvalidArgument("Ward clustering needs at least 2 points");
   if (!points.allFinite()) return InvalidArgument("Ward clustering input has NaN or infinities");
-  // active clusters: centroid (row-major, contiguous per cluster), size, id in scipy numbering
-  std::vector<double> centroid(static_cast<size_t>(n) * d);
+  // active clusters: centroid (one array per coordinate), size, id in scipy numbering. A dead
+  // cluster gets an infinite centroid, so it is never anyone's nearest neighbour.
+  std::vector<std::vector<double>> centroid(d, std::vector<double>(n));
   for (int i = 0; i < n; ++i)
-    for (int k = 0; k < d; ++k) centroid[static_cast<size_t>(i) * d + k] = points(i, k);
-  std::vector<int> size(n, 1), id(n), slot_of_chain;
+    for (int k = 0; k < d; ++k) centroid[k][i] = points(i, k);
+  std::vector<double> size(n, 1.0);
+  std::vector<int> id(n);
   std::iota(id.begin(), id.end(), 0);
-  std::vector<char> alive(n, 1);
-  auto ward = [&](int a, int b) {
-    double sq = 0;
+  std::vector<double> dist(n);
+  // squared Ward distance of cluster a to every cluster, into dist (vectorisable)
+  auto distances_from = [&](int a) {
+    std::fill(dist.begin(), dist.end(), 0.0);
     for (int k = 0; k < d; ++k) {
-      const double diff = centroid[static_cast<size_t>(a) * d + k] - centroid[static_cast<size_t>(b) * d + k];
-      sq += diff * diff;
+      const double* c = centroid[k].data();
+      const double ca = c[a];
+      for (int j = 0; j < n; ++j) dist[j] += (c[j] - ca) * (c[j] - ca);
     }
-    const double na = size[a], nb = size[b];
-    return std::sqrt(2.0 * na * nb / (na + nb) * sq);
+    const double na = size[a];
+    for (int j = 0; j < n; ++j) dist[j] *= 2.0 * na * size[j] / (na + size[j]);
   };
   std::vector<WardMerge> merges;
   merges.reserve(n - 1);
   std::vector<int> chain;
+  std::vector<char> alive(n, 1);
   int next_id = n, remaining = n, first_alive = 0;
   while (remaining > 1) {
     if (chain.empty()) {
@@ -39,18 +44,14 @@ StatusOr<std::vector<WardMerge>> WardLinkage(const Eigen::MatrixXd& points) {
     }
     const int a = chain.back();
     const int prev = chain.size() >= 2 ? chain[chain.size() - 2] : -1;
-    // nearest alive cluster to a; the previous chain element wins ties (reciprocity)
-    int best = -1;
-    double best_d = std::numeric_limits<double>::infinity();
-    if (prev >= 0) {
-      best = prev;
-      best_d = ward(a, prev);
-    }
+    distances_from(a);
+    // nearest alive cluster to a; the previous chain element wins ties (reciprocity), then
+    // the lowest index
+    int best = prev;
+    double best_d = prev >= 0 ? dist[prev] : std::numeric_limits<double>::infinity();
     for (int c = first_alive; c < n; ++c) {
-      if (!alive[c] || c == a || c == prev) continue;
-      const double dist = ward(a, c);
-      if (dist < best_d) {
-        best_d = dist;
+      if (c != a && dist[c] < best_d) {
+        best_d = dist[c];
         best = c;
       }
     }
@@ -61,12 +62,14 @@ StatusOr<std::vector<WardMerge>> WardLinkage(const Eigen::MatrixXd& points) {
       const int keep = std::min(a, prev), gone = std::max(a, prev);
       const double na = size[keep], nb = size[gone];
       for (int k = 0; k < d; ++k) {
-        double& c = centroid[static_cast<size_t>(keep) * d + k];
-        c = (na * c + nb * centroid[static_cast<size_t>(gone) * d + k]) / (na + nb);
+        double* c = centroid[k].data();
+        c[keep] = (na * c[keep] + nb * c[gone]) / (na + nb);
+        c[gone] = std::numeric_limits<double>::infinity();
       }
-      merges.push_back({std::min(id[a], id[prev]), std::max(id[a], id[prev]), best_d,
-                        size[a] + size[prev]});
-      size[keep] += size[gone];
+      merges.push_back({std::min(id[a], id[prev]), std::max(id[a], id[prev]), std::sqrt(best_d),
+                        static_cast<int>(na + nb)});
+      size[keep] = na + nb;
+      size[gone] = 1.0;  // keeps inf * size finite-free: inf * positive = inf
       alive[gone] = 0;
       id[keep] = next_id++;
       --remaining;

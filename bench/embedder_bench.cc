@@ -3,7 +3,7 @@
 // is better), against a random map, for the four combinations of the contrastive block and the
 // reward block. The reward block is the penultimate layer of a reward model fitted on 1000
 // DRLHP comparisons of these states (oracle-labelled), the way a first round would give one.
-//   embedder_bench [--frames N] [--steps S]
+//   embedder_bench [--frames N] [--steps S] [--crop C]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -32,10 +32,11 @@ double NeighbourRewardGap(const Eigen::MatrixXd& xy, const std::vector<double>& 
 }
 
 int Main(int argc, char** argv) {
-  int n = 2000, steps = EncoderConfig{}.steps;
+  int n = 2000, steps = EncoderConfig{}.steps, crop = EncoderConfig{}.crop;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--frames")) n = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--steps")) steps = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--crop")) crop = std::atoi(argv[i + 1]);
   }
   // frames and states of random-policy episodes
   auto env = std::move(Env::Create("reacher")).value();
@@ -79,11 +80,13 @@ int Main(int argc, char** argv) {
     const char* name;
     bool contrastive, reward;
   };
+  std::printf("encoder: %d steps, crop %d\n", steps, crop);
   for (const Variant& v : {Variant{"contrastive + reward", true, true},
                            Variant{"contrastive only", true, false},
                            Variant{"reward only", false, true}}) {
     MapConfig config;
     config.encoder.steps = steps;
+    config.encoder.crop = crop;
     config.use_contrastive = v.contrastive;
     config.use_reward = v.reward;
     MapBuilder builder(100, config, 3);

@@ -1,0 +1,195 @@
+#include "labeler/human_server.h"
+
+#include <httplib.h>
+
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+
+namespace clrvis {
+namespace {
+
+std::string RandomToken() {
+  std::random_device device;
+  std::ostringstream out;
+  for (int i = 0; i < 4; ++i) out << std::hex << device();
+  return out.str();
+}
+
+void Reply(httplib::Response& res, int status, const std::string& reason) {
+  res.status = status;
+  res.set_content(nlohmann::json{{"error", reason}}.dump(), "application/json");
+}
+
+}  // namespace
+
+HumanLabelServer::HumanLabelServer(const HumanServerOptions& options, RankingSink sink)
+    : options_(options), sink_(std::move(sink)), server_(std::make_unique<httplib::Server>()) {}
+
+StatusOr<std::unique_ptr<HumanLabelServer>> HumanLabelServer::Start(
+    const HumanServerOptions& options, RankingSink on_ranking) {
+  std::unique_ptr<HumanLabelServer> s(new HumanLabelServer(options, std::move(on_ranking)));
+  if (s->options_.token.empty()) s->options_.token = RandomToken();
+  s->server_->set_payload_max_length(options.max_body_bytes);
+  s->Routes();
+  s->port_ = options.port == 0 ? s->server_->bind_to_any_port(options.host)
+                               : (s->server_->bind_to_port(options.host, options.port)
+                                      ? options.port
+                                      : -1);
+  if (s->port_ <= 0) {
+    return Unavailable("cannot listen on " + options.host + ":" + std::to_string(options.port));
+  }
+  HumanLabelServer* self = s.get();
+  s->thread_ = std::thread([self] { self->server_->listen_after_bind(); });
+  return s;
+}
+
+HumanLabelServer::~HumanLabelServer() {
+  server_->stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+std::string HumanLabelServer::Url() const {
+  return "http://" + options_.host + ":" + std::to_string(port_) + "/?token=" + options_.token;
+}
+
+HumanLabelServer::Counters HumanLabelServer::counters() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counters_;
+}
+
+void HumanLabelServer::SetMap(uint32_t iteration, std::vector<HumanMapState> states) {
+  nlohmann::json ids = nlohmann::json::array(), xy = nlohmann::json::array();
+  std::unordered_map<std::string, size_t> index;
+  for (size_t i = 0; i < states.size(); ++i) {
+    ids.push_back(states[i].id);
+    xy.push_back(states[i].x);
+    xy.push_back(states[i].y);
+    index[states[i].id] = i;
+  }
+  std::string json = nlohmann::json{{"iteration", iteration}, {"ids", ids}, {"xy", xy}}.dump();
+  std::lock_guard<std::mutex> lock(mutex_);
+  has_map_ = true;
+  iteration_ = iteration;
+  states_ = std::move(states);
+  index_ = std::move(index);
+  map_json_ = std::move(json);
+  map_served_ = false;
+  answered_ = false;
+}
+
+std::pair<int, std::string> HumanLabelServer::Parse(const std::string& body, ClusterRanking* out) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(body);
+  } catch (const nlohmann::json::exception&) {
+    return {400, "the body is not JSON"};
+  }
+  if (!j.is_object() || !j.contains("iteration") || !j["iteration"].is_number_unsigned() ||
+      !j.contains("clusters") || !j["clusters"].is_array() || !j.contains("seconds") ||
+      !j["seconds"].is_number()) {
+    return {400, "expected {\"iteration\": n, \"clusters\": [[id, ...], ...], \"seconds\": s}"};
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!has_map_) return {409, "there is no map to rank yet"};
+  if (j["iteration"].get<uint64_t>() != iteration_) {
+    return {409, "the ranking is for round " + j["iteration"].dump() + ", the map on display is " +
+                     std::to_string(iteration_)};
+  }
+  if (answered_) return {409, "round " + std::to_string(iteration_) + " is already ranked"};
+  out->iteration = iteration_;
+  out->labeler_id = options_.labeler_id;
+  out->labeler_kind = "human";
+  for (const auto& cluster : j["clusters"]) {
+    if (!cluster.is_array()) return {400, "each cluster must be a list of state ids"};
+    std::vector<uint64_t> ids;
+    for (const auto& id : cluster) {
+      if (!id.is_string()) return {400, "state ids must be strings"};
+      const std::string s = id.get<std::string>();
+      auto it = index_.find(s);
+      if (it == index_.end()) return {422, "state " + s + " is not on this round's map"};
+      ids.push_back(std::stoull(s));
+    }
+    out->clusters.push_back(std::move(ids));
+  }
+  const double seconds = j["seconds"].get<double>();
+  const double elapsed =
+      map_served_ ? std::chrono::duration<double>(std::chrono::steady_clock::now() - first_served_)
+                        .count()
+                  : 0.0;
+  // the page's clock starts when it shows the map, after the server sent it: it cannot be
+  // ahead of the server's by more than a moment
+  if (!map_served_ || !(seconds > 0) || seconds > elapsed + 5.0) {
+    return {422, "seconds " + std::to_string(seconds) + " do not fit the " +
+                     std::to_string(elapsed) + " s since the map was served"};
+  }
+  out->human_seconds = seconds;
+  if (Status s = out->Validate(); !s.ok()) return {422, s.message()};
+  return {0, ""};
+}
+
+void HumanLabelServer::Routes() {
+  auto authorised = [this](const httplib::Request& req, httplib::Response& res) {
+    if (req.get_param_value("token") == options_.token) return true;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++counters_.unauthorised;
+    }
+    Reply(res, 403, "a valid token is required");
+    return false;
+  };
+  server_->Get("/api/map", [this, authorised](const httplib::Request& req,
+                                              httplib::Response& res) {
+    if (!authorised(req, res)) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!has_map_) return Reply(res, 404, "there is no map yet");
+    if (!map_served_) {
+      map_served_ = true;
+      first_served_ = std::chrono::steady_clock::now();
+    }
+    res.set_content(map_json_, "application/json");
+  });
+  server_->Get(R"(/api/image/(\d+))", [this, authorised](const httplib::Request& req,
+                                                         httplib::Response& res) {
+    if (!authorised(req, res)) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = index_.find(req.matches[1].str());
+    if (it == index_.end()) return Reply(res, 404, "no such state on this round's map");
+    const auto& png = states_[it->second].png;
+    res.set_content(reinterpret_cast<const char*>(png.data()), png.size(), "image/png");
+  });
+  server_->Post("/api/ranking", [this, authorised](const httplib::Request& req,
+                                                   httplib::Response& res) {
+    if (!authorised(req, res)) return;
+    ClusterRanking ranking;
+    const auto [status, reason] = Parse(req.body, &ranking);
+    if (status != 0) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++counters_.rejected;
+      return Reply(res, status, reason);
+    }
+    std::lock_guard<std::mutex> sink_lock(sink_mutex_);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (answered_ || iteration_ != ranking.iteration) {
+        ++counters_.rejected;
+        return Reply(res, 409, "round " + std::to_string(ranking.iteration) + " is already ranked");
+      }
+    }
+    if (Status s = sink_(ranking); !s.ok()) return Reply(res, 500, s.message());
+    std::lock_guard<std::mutex> lock(mutex_);
+    answered_ = true;
+    ++counters_.accepted;
+    res.set_content(nlohmann::json{{"accepted", true},
+                                   {"clusters", ranking.clusters.size()},
+                                   {"implied_comparisons", ranking.NumImpliedComparisons()}}
+                        .dump(),
+                    "application/json");
+  });
+  if (!options_.static_dir.empty()) {
+    server_->set_mount_point("/", options_.static_dir);
+  }
+}
+
+}  // namespace clrvis

@@ -1,0 +1,93 @@
+// HumanLabelServer: the HTTP side of the human labeler. Serves the round's map (state ids and
+// 2-D points; never the oracle reward) and each state's rendered image, and takes the ranking
+// a person submits. Bound to 127.0.0.1 by default; every request must carry the run's token
+// (`?token=...`, printed with the URL); request bodies are limited in size; every field of a
+// submitted ranking is validated (known state ids of the current round, no state twice, at
+// least two non-empty clusters, plausible seconds) and a bad request gets a 4xx with the reason
+// and changes nothing.
+//
+// Threads: cpp-httplib answers on its own threads. A valid ranking is handed to `on_ranking`
+// synchronously, one at a time; the 200 is sent only after it returned OK (it persists and
+// publishes), so a person who saw "submitted" never loses the ranking. Map updates may come
+// from any thread.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include "core/feedback.h"
+#include "core/status.h"
+
+namespace httplib {
+class Server;
+}
+
+namespace clrvis {
+
+struct HumanServerOptions {
+  std::string host = "127.0.0.1";
+  int port = 0;                          // 0: any free port
+  std::string token;                     // empty: a random one per run
+  size_t max_body_bytes = 1 << 20;       // rankings of 2000 ids are ~30 KB
+  std::string static_dir;                // the built page (labeler/web/dist); empty: none
+  std::string labeler_id = "human-0";
+};
+
+struct HumanMapState {
+  std::string id;  // decimal state id as the page sees it
+  float x = 0, y = 0;
+  std::vector<uint8_t> png;
+};
+
+class HumanLabelServer {
+ public:
+  using RankingSink = std::function<Status(const ClusterRanking&)>;
+  static StatusOr<std::unique_ptr<HumanLabelServer>> Start(const HumanServerOptions& options,
+                                                           RankingSink on_ranking);
+  ~HumanLabelServer();
+
+  // Replaces the map on display (a new round). The clock of the round's human time starts
+  // when the page first fetches it.
+  void SetMap(uint32_t iteration, std::vector<HumanMapState> states);
+
+  int port() const { return port_; }
+  const std::string& token() const { return options_.token; }
+  std::string Url() const;
+
+  struct Counters {
+    uint64_t accepted = 0, rejected = 0, unauthorised = 0;
+  };
+  Counters counters() const;
+
+ private:
+  HumanLabelServer(const HumanServerOptions& options, RankingSink sink);
+  void Routes();
+  // 0 and the ranking on success; else the HTTP status and reason
+  std::pair<int, std::string> Parse(const std::string& body, ClusterRanking* out);
+
+  HumanServerOptions options_;
+  RankingSink sink_;
+  std::unique_ptr<httplib::Server> server_;
+  std::thread thread_;
+  int port_ = 0;
+
+  mutable std::mutex mutex_;  // guards everything below
+  bool has_map_ = false;
+  uint32_t iteration_ = 0;
+  std::vector<HumanMapState> states_;
+  std::unordered_map<std::string, size_t> index_;
+  std::string map_json_;
+  bool map_served_ = false;
+  std::chrono::steady_clock::time_point first_served_;
+  bool answered_ = false;
+  Counters counters_;
+  std::mutex sink_mutex_;
+};
+
+}  // namespace clrvis

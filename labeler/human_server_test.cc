@@ -1,0 +1,122 @@
+// The human labeler's HTTP server: the token, the map without the oracle reward, the images,
+// and every kind of bad ranking refused with a 4xx and a reason while nothing is published;
+// one good ranking accepted once.
+#include "labeler/human_server.h"
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <nlohmann/json.hpp>
+#include <thread>
+
+namespace clrvis {
+namespace {
+
+class HumanServerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    HumanServerOptions options;
+    options.max_body_bytes = 4096;
+    auto server = HumanLabelServer::Start(options, [this](const ClusterRanking& r) {
+      published_.push_back(r);
+      return Status::Ok();
+    });
+    ASSERT_TRUE(server.ok()) << server.status().ToString();
+    server_ = std::move(server).value();
+    std::vector<HumanMapState> states;
+    for (int i = 0; i < 50; ++i) {
+      states.push_back({std::to_string(100 + i), static_cast<float>(i), static_cast<float>(-i),
+                        std::vector<uint8_t>{0x89, 'P', 'N', 'G', static_cast<uint8_t>(i)}});
+    }
+    server_->SetMap(2, states);
+    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+  }
+  std::string Q(const std::string& path) { return path + "?token=" + server_->token(); }
+  int Post(const std::string& body, std::string* reason = nullptr) {
+    auto res = client_->Post(Q("/api/ranking").c_str(), body, "application/json");
+    if (!res) return -1;
+    if (reason != nullptr) *reason = res->body;
+    return res->status;
+  }
+
+  std::vector<ClusterRanking> published_;
+  std::unique_ptr<HumanLabelServer> server_;
+  std::unique_ptr<httplib::Client> client_;
+};
+
+TEST_F(HumanServerTest, ServesTheMapAndImagesOnlyWithTheToken) {
+  EXPECT_EQ(client_->Get("/api/map")->status, 403);
+  EXPECT_EQ(client_->Get("/api/map?token=wrong")->status, 403);
+  auto res = client_->Get(Q("/api/map").c_str());
+  ASSERT_EQ(res->status, 200);
+  const auto j = nlohmann::json::parse(res->body);
+  EXPECT_EQ(j["iteration"], 2);
+  EXPECT_EQ(j["ids"].size(), 50u);
+  EXPECT_EQ(j["xy"].size(), 100u);
+  EXPECT_EQ(res->body.find("reward"), std::string::npos);  // never the oracle
+  auto image = client_->Get(Q("/api/image/105").c_str());
+  ASSERT_EQ(image->status, 200);
+  EXPECT_EQ(image->get_header_value("Content-Type"), "image/png");
+  EXPECT_EQ(image->body.size(), 5u);
+  EXPECT_EQ(static_cast<uint8_t>(image->body[4]), 5);
+  EXPECT_EQ(client_->Get(Q("/api/image/999").c_str())->status, 404);
+  EXPECT_EQ(client_->Get("/api/image/105?token=x")->status, 403);
+}
+
+TEST_F(HumanServerTest, BadRankingsAreRefusedAndNothingIsPublished) {
+  ASSERT_EQ(client_->Get(Q("/api/map").c_str())->status, 200);  // the human clock starts
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  struct Case {
+    std::string body;
+    int status;
+    std::string reason;
+  };
+  const std::vector<Case> cases = {
+      {"not json", 400, "not JSON"},
+      {R"({"iteration": 2})", 400, "expected"},
+      {R"({"iteration": 2, "clusters": [["100"], ["999"]], "seconds": 0.2})", 422, "999"},
+      {R"({"iteration": 2, "clusters": [["100", "101"], ["101"]], "seconds": 0.2})", 422,
+       "state 101 is in cluster 1 and in cluster 2"},
+      {R"({"iteration": 2, "clusters": [["100", "101"]], "seconds": 0.2})", 422, "at least two"},
+      {R"({"iteration": 2, "clusters": [["100"], []], "seconds": 0.2})", 422, "empty"},
+      {R"({"iteration": 2, "clusters": [["100"], [101]], "seconds": 0.2})", 400, "strings"},
+      {R"({"iteration": 2, "clusters": [["100"], ["101"]], "seconds": 99999})", 422, "seconds"},
+      {R"({"iteration": 2, "clusters": [["100"], ["101"]], "seconds": -1})", 422, "seconds"},
+      {R"({"iteration": 7, "clusters": [["100"], ["101"]], "seconds": 0.2})", 409, "round 7"},
+      {std::string(5000, '['), 413, ""},
+  };
+  for (const Case& c : cases) {
+    std::string reason;
+    EXPECT_EQ(Post(c.body, &reason), c.status) << c.body.substr(0, 60);
+    EXPECT_NE(reason.find(c.reason), std::string::npos) << reason;
+  }
+  auto wrong_token = client_->Post("/api/ranking?token=nope",
+                                   R"({"iteration": 2, "clusters": [["100"], ["101"]],
+                                       "seconds": 0.2})",
+                                   "application/json");
+  EXPECT_EQ(wrong_token->status, 403);
+  EXPECT_TRUE(published_.empty());
+  EXPECT_GE(server_->counters().rejected, 10u);
+}
+
+TEST_F(HumanServerTest, AGoodRankingIsPublishedOnce) {
+  // a ranking before the map was ever shown has no human time: refused
+  EXPECT_EQ(Post(R"({"iteration": 2, "clusters": [["100"], ["101"]], "seconds": 1})"), 422);
+  ASSERT_EQ(client_->Get(Q("/api/map").c_str())->status, 200);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const std::string good =
+      R"({"iteration": 2, "clusters": [["100", "102"], ["110", "111", "112"]], "seconds": 0.2})";
+  std::string reason;
+  ASSERT_EQ(Post(good, &reason), 200) << reason;
+  ASSERT_EQ(published_.size(), 1u);
+  EXPECT_EQ(published_[0].iteration, 2u);
+  EXPECT_EQ(published_[0].labeler_kind, "human");
+  EXPECT_EQ(published_[0].clusters[1], (std::vector<uint64_t>{110, 111, 112}));
+  EXPECT_DOUBLE_EQ(published_[0].human_seconds, 0.2);
+  EXPECT_EQ(nlohmann::json::parse(reason)["implied_comparisons"], 6);
+  EXPECT_EQ(Post(good), 409);  // the round is ranked
+  EXPECT_EQ(published_.size(), 1u);
+}
+
+}  // namespace
+}  // namespace clrvis

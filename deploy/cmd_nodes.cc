@@ -81,6 +81,9 @@ int RunLabeler(const NodeArgs& args) {
   std::signal(SIGTERM, OnSignal);
   std::cout << "labeler: " << options.config.kind << " labeler running on domain "
             << options.dds.domain_id << std::endl;
+  if (!(*node)->url().empty()) {
+    std::cout << "labeler: the labeling page is at " << (*node)->url() << std::endl;
+  }
   const Status s = (*node)->Run(&stop_requested);
   std::cout << "labeler: stopping after " << (*node)->answered() << " round(s)" << std::endl;
   if (!s.ok()) {
@@ -104,7 +107,7 @@ void AddNodeCommands(CLI::App* app) {
 
   auto labeler_args = std::make_shared<NodeArgs>();
   auto* labeler = app->add_subcommand(
-      "labeler", "Run a simulated labeler node (labeler.kind: simulated | drlhp): StateMap and "
+      "labeler", "Run a labeler node (labeler.kind: simulated | drlhp | human): StateMap and "
                  "LabelFrames in, ClusterRanking or Comparisons out");
   labeler->add_option("--config", labeler_args->config, "run config")->required();
   labeler->add_option("--domain", labeler_args->domain, "DDS domain (overrides dds.domain_id)");

@@ -18,10 +18,26 @@ Status DrlhpLabelerConfig::Validate(const std::string& file) const {
   return teacher.Validate(file);
 }
 
+Status HumanLabelerConfig::Validate(const std::string& file) const {
+  if (port < 0 || port > 65535) return FieldError(file, "labeler.human.port", "0..65535");
+  if (host.empty()) return FieldError(file, "labeler.human.host", "an address to bind");
+  if (log_file.empty()) return FieldError(file, "labeler.human.log_file", "a file name");
+  return Status::Ok();
+}
+
+void ReadFields(YamlFields* f, HumanLabelerConfig* out) {
+  f->Read("host", &out->host);
+  f->Read("port", &out->port);
+  f->Read("token", &out->token);
+  f->Read("static_dir", &out->static_dir);
+  f->Read("log_file", &out->log_file);
+}
+
 Status LabelerConfig::Validate(const std::string& file) const {
-  if (kind != "simulated" && kind != "drlhp") {
-    return FieldError(file, "labeler.kind", "simulated or drlhp, got '" + kind + "'");
+  if (kind != "simulated" && kind != "drlhp" && kind != "human") {
+    return FieldError(file, "labeler.kind", "simulated, drlhp or human, got '" + kind + "'");
   }
+  CLRVIS_RETURN_IF_ERROR(human.Validate(file));
   CLRVIS_RETURN_IF_ERROR(simulated_human.Validate(file));
   CLRVIS_RETURN_IF_ERROR(drlhp.Validate(file));
   if (!(frame_timeout_s > 0)) return FieldError(file, "labeler.frame_timeout_s", "seconds > 0");
@@ -52,6 +68,7 @@ void ReadFields(YamlFields* f, LabelerConfig* out) {
   f->Read("kind", &out->kind);
   ReadSection(f, "simulated_human", &out->simulated_human);
   ReadSection(f, "drlhp", &out->drlhp);
+  ReadSection(f, "human", &out->human);
   f->Read("frame_timeout_s", &out->frame_timeout_s);
 }
 

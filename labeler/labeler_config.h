@@ -22,10 +22,22 @@ struct DrlhpLabelerConfig {
 };
 void ReadFields(YamlFields* fields, DrlhpLabelerConfig* out);
 
+// A real person through the web page (labeler/human_server.h).
+struct HumanLabelerConfig {
+  std::string host = "127.0.0.1";  // loopback only unless set otherwise
+  int port = 8765;                 // 0: any free port
+  std::string token;               // empty: a random one per run (printed with the URL)
+  std::string static_dir;          // the built page; empty: labeler/web/dist of the source tree
+  std::string log_file = "human_rankings.jsonl";  // every accepted ranking, fsync'd first
+  Status Validate(const std::string& file) const;
+};
+void ReadFields(YamlFields* fields, HumanLabelerConfig* out);
+
 struct LabelerConfig {
-  std::string kind = "simulated";  // simulated | drlhp
+  std::string kind = "simulated";  // simulated | drlhp | human
   SimulatedHumanConfig simulated_human;
   DrlhpLabelerConfig drlhp;
+  HumanLabelerConfig human;
   double frame_timeout_s = 30.0;  // wait this long for the frames a map names, then go on
   Status Validate(const std::string& file) const;
 };

@@ -1,7 +1,13 @@
 #include "labeler/labeler_node.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <nlohmann/json.hpp>
 
 #include "core/dds/feedback_msg.h"
 
@@ -10,6 +16,11 @@ namespace clrvis {
 LabelerNode::LabelerNode(const LabelerNodeOptions& options)
     : options_(options), rng_(options.seed) {}
 
+LabelerNode::~LabelerNode() {
+  server_.reset();  // stops the HTTP threads before anything they use goes
+  if (log_fd_ >= 0) ::close(log_fd_);
+}
+
 StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOptions& o) {
   CLRVIS_RETURN_IF_ERROR(o.config.Validate("labeler options"));
   std::unique_ptr<LabelerNode> node(new LabelerNode(o));
@@ -17,6 +28,24 @@ StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOpti
     CLRVIS_ASSIGN_OR_RETURN(node->schedule_, DrlhpSchedule(o.config.drlhp.schedule));
   }
   CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
+  if (o.config.kind == "human") {
+    const HumanLabelerConfig& h = o.config.human;
+    node->log_fd_ = ::open(h.log_file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (node->log_fd_ < 0) {
+      return IoError("cannot open '" + h.log_file + "': " + std::strerror(errno));
+    }
+    HumanServerOptions server;
+    server.host = h.host;
+    server.port = h.port;
+    server.token = h.token;
+    server.static_dir = h.static_dir;
+    server.labeler_id = o.labeler_id;
+    LabelerNode* self = node.get();
+    CLRVIS_ASSIGN_OR_RETURN(node->server_,
+                            HumanLabelServer::Start(server, [self](const ClusterRanking& r) {
+                              return self->PublishHumanRanking(r);
+                            }));
+  }
   auto* p = node->participant_.get();
   CLRVIS_ASSIGN_OR_RETURN(node->frames_, dds::Reader<msg::LabelFrame>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->maps_, dds::Reader<msg::StateMap>::Create(p));
@@ -32,7 +61,9 @@ StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOpti
 
 void LabelerNode::OnFrame(const msg::LabelFrame& frame) {
   if (!std::isfinite(frame.oracle_reward())) return;  // malformed: never applied
-  rewards_[frame.state_id()] = {frame.iteration(), frame.oracle_reward()};
+  Known k{frame.iteration(), frame.oracle_reward(), {}};
+  if (server_) k.png = frame.image_png();
+  known_[frame.state_id()] = std::move(k);
 }
 
 void LabelerNode::OnMap(const msg::StateMap& map) {
@@ -45,7 +76,7 @@ void LabelerNode::OnMap(const msg::StateMap& map) {
 void LabelerNode::MaybeAnswer() {
   if (!pending_) return;
   size_t known = 0;
-  for (uint64_t id : pending_->state_ids()) known += rewards_.count(id);
+  for (uint64_t id : pending_->state_ids()) known += known_.count(id);
   const bool all = known == pending_->state_ids().size();
   const bool waited = std::chrono::steady_clock::now() - pending_since_ >=
                       std::chrono::duration<double>(options_.config.frame_timeout_s);
@@ -58,12 +89,12 @@ void LabelerNode::MaybeAnswer() {
   }
   const std::unique_ptr<msg::StateMap> map = std::move(pending_);
   last_iteration_ = map->iteration();
-  if (Status s = Answer(*map); !s.ok()) {
+  if (Status s = server_ ? ShowToHuman(*map) : Answer(*map); !s.ok()) {
     std::fprintf(stderr, "labeler: round %u: %s\n", map->iteration(), s.ToString().c_str());
   }
   // forget the rewards of rounds before this one
-  for (auto it = rewards_.begin(); it != rewards_.end();) {
-    it = it->second.first < map->iteration() ? rewards_.erase(it) : std::next(it);
+  for (auto it = known_.begin(); it != known_.end();) {
+    it = it->second.iteration < map->iteration() ? known_.erase(it) : std::next(it);
   }
 }
 
@@ -71,10 +102,10 @@ Status LabelerNode::Answer(const msg::StateMap& map) {
   const LabelerConfig& c = options_.config;
   std::vector<MapPoint> points;
   for (size_t i = 0; i < map.state_ids().size(); ++i) {
-    auto it = rewards_.find(map.state_ids()[i]);
-    if (it == rewards_.end()) continue;
+    auto it = known_.find(map.state_ids()[i]);
+    if (it == known_.end()) continue;
     points.push_back({map.state_ids()[i], map.xy()[2 * i], map.xy()[2 * i + 1],
-                      it->second.second});
+                      it->second.oracle});
   }
   if (c.kind == "simulated") {
     CLRVIS_ASSIGN_OR_RETURN(ClusterRanking ranking,
@@ -110,6 +141,42 @@ Status LabelerNode::Answer(const msg::StateMap& map) {
   }
   std::fflush(stdout);
   ++answered_;
+  return Status::Ok();
+}
+
+Status LabelerNode::ShowToHuman(const msg::StateMap& map) {
+  std::vector<HumanMapState> states;
+  for (size_t i = 0; i < map.state_ids().size(); ++i) {
+    auto it = known_.find(map.state_ids()[i]);
+    if (it == known_.end()) continue;
+    states.push_back({std::to_string(map.state_ids()[i]), map.xy()[2 * i], map.xy()[2 * i + 1],
+                      it->second.png});
+  }
+  server_->SetMap(map.iteration(), std::move(states));
+  std::printf("labeler: round %u is on the page: %s\n", map.iteration(), server_->Url().c_str());
+  std::fflush(stdout);
+  ++answered_;
+  return Status::Ok();
+}
+
+// Called on an HTTP thread, one ranking at a time: first to disk (fsync), then to DDS.
+Status LabelerNode::PublishHumanRanking(const ClusterRanking& r) {
+  std::lock_guard<std::mutex> lock(log_mutex_);
+  const std::string line = nlohmann::json{{"iteration", r.iteration},
+                                          {"labeler_id", r.labeler_id},
+                                          {"human_seconds", r.human_seconds},
+                                          {"clusters", r.clusters}}
+                               .dump() +
+                           "\n";
+  if (::write(log_fd_, line.data(), line.size()) != static_cast<ssize_t>(line.size()) ||
+      ::fdatasync(log_fd_) != 0) {
+    return IoError("cannot append the ranking to '" + options_.config.human.log_file +
+                   "': " + std::strerror(errno));
+  }
+  CLRVIS_RETURN_IF_ERROR(rankings_->Write(ToMessage(r)));
+  std::printf("labeler: round %u ranked by a person: %zu clusters, %.1f s\n", r.iteration,
+              r.clusters.size(), r.human_seconds);
+  std::fflush(stdout);
   return Status::Ok();
 }
 

@@ -1,7 +1,10 @@
-// LabelerNode: the labeler process for the simulated kinds. Keeps the oracle reward of every
+// LabelerNode: the labeler process. Keeps the oracle reward of every
 // LabelFrame of the current rounds (the simulated labelers may see it; nothing else does), and
 // on each round's StateMap publishes feedback: the simulated CLRVis human's ClusterRanking, or
-// DRLHP's Comparisons, with the human seconds charged. One answer per round: a repeated or
+// DRLHP's Comparisons, with the human seconds charged; for a real person ("human") it shows
+// the map on the web page (labeler/human_server.h) and publishes the ranking submitted there,
+// after appending it to labeler.human.log_file with fsync (a ranking a person gave is never
+// lost). One answer per round: a repeated or
 // older map is dropped. A map naming states whose frames have not arrived waits for them up to
 // labeler.frame_timeout_s, then goes on with the states it knows (and says so). All work on the
 // thread that calls Run().
@@ -10,10 +13,12 @@
 #include <atomic>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <random>
 
 #include "core/dds/endpoint.h"
 #include "core/dds/take_loop.h"
+#include "labeler/human_server.h"
 #include "labeler/labeler_config.h"
 
 namespace clrvis {
@@ -28,8 +33,11 @@ struct LabelerNodeOptions {
 class LabelerNode {
  public:
   static StatusOr<std::unique_ptr<LabelerNode>> Create(const LabelerNodeOptions& options);
+  ~LabelerNode();
   Status Run(const std::atomic<bool>* stop_flag);
   int answered() const { return answered_; }
+  // the web page's address (human kind), empty otherwise
+  std::string url() const { return server_ ? server_->Url() : std::string(); }
 
  private:
   explicit LabelerNode(const LabelerNodeOptions& options);
@@ -37,6 +45,8 @@ class LabelerNode {
   void OnMap(const msg::StateMap& map);
   void MaybeAnswer();
   Status Answer(const msg::StateMap& map);
+  Status ShowToHuman(const msg::StateMap& map);
+  Status PublishHumanRanking(const ClusterRanking& ranking);
 
   LabelerNodeOptions options_;
   std::unique_ptr<dds::Participant> participant_;
@@ -45,13 +55,22 @@ class LabelerNode {
   std::unique_ptr<dds::Writer<msg::ClusterRanking>> rankings_;
   std::unique_ptr<dds::Writer<msg::Comparisons>> comparisons_;
   dds::TakeLoop loop_;
-  std::map<uint64_t, std::pair<uint32_t, double>> rewards_;  // state id -> (iteration, oracle)
+  struct Known {
+    uint32_t iteration;
+    double oracle;              // for the simulated labelers only
+    std::vector<uint8_t> png;   // for the human kind only
+  };
+  std::map<uint64_t, Known> known_;  // state id -> what the round's frame said
   std::unique_ptr<msg::StateMap> pending_;
   std::chrono::steady_clock::time_point pending_since_;
   int64_t last_iteration_ = -1;
   int answered_ = 0;
   std::vector<int64_t> schedule_;
   std::mt19937_64 rng_;
+  std::mutex log_mutex_;
+  int log_fd_ = -1;
+  // last: destroyed first, so no HTTP thread can reach the log or the writers after them
+  std::unique_ptr<HumanLabelServer> server_;
 };
 
 }  // namespace clrvis

@@ -31,5 +31,5 @@ clrvis_test(embedder_node_test SOURCES embedder_node_test.cc
 add_dependencies(embedder_node_test clrvis)
 
 clrvis_test(labeler_node_test SOURCES labeler_node_test.cc
-  DEPS clrvis_dds clrvis_test_support LABELS integration)
+  DEPS clrvis_dds clrvis_test_support PkgConfig::HTTPLIB LABELS integration)
 add_dependencies(labeler_node_test clrvis)

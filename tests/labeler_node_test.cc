@@ -2,11 +2,14 @@
 // StateMap it answers once with the simulated human's ClusterRanking (clusters ordered by the
 // oracle reward of their states) or with DRLHP's Comparisons (3 s each, labels from the oracle).
 #include <gtest/gtest.h>
+#include <httplib.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <map>
 #include <random>
+#include <thread>
 
 #include "core/dds/endpoint.h"
 #include "core/dds/feedback_msg.h"
@@ -133,6 +136,62 @@ TEST_F(LabelerNodeTest, DrlhpComparesSingleStatesAtEqualHumanTime) {
     const double diff = round.reward.at(p.first) - round.reward.at(p.second);
     EXPECT_EQ(p.preference, diff > 0 ? 1.f : 0.f);
   }
+  Stop();
+}
+
+// The human kind: the map goes to the web page's API, a ranking POSTed there is fsync'd to the
+// log and arrives over DDS as the round's ClusterRanking.
+TEST_F(LabelerNodeTest, HumanRankingFromThePageArrivesOverDds) {
+  const int port = 20000 + static_cast<int>(getpid() % 20000);
+  const std::string log = ::testing::TempDir() + "/human_" + std::to_string(getpid()) + ".jsonl";
+  unlink(log.c_str());
+  Start("  kind: human\n  human: {port: " + std::to_string(port) +
+        ", token: t0ken, log_file: " + log + "}\n");
+  Round round = MakeRound(2);
+  for (auto& f : round.frames) f.image_png({0x89, 'P', 'N', 'G'});
+  Publish(round);
+  httplib::Client page("127.0.0.1", port);
+  std::string map_body;
+  for (int k = 0; k < 100 && map_body.empty(); ++k) {
+    auto res = page.Get("/api/map?token=t0ken");
+    if (res && res->status == 200) {
+      map_body = res->body;
+    } else {
+      std::this_thread::sleep_for(100ms);
+    }
+  }
+  ASSERT_FALSE(map_body.empty());
+  EXPECT_EQ(map_body.find("reward"), std::string::npos);
+  EXPECT_EQ(page.Get("/api/map?token=wrong")->status, 403);
+  const std::string first = std::to_string(round.map.state_ids()[0]);
+  EXPECT_EQ(page.Get(("/api/image/" + first + "?token=t0ken").c_str())->body.size(), 4u);
+  std::this_thread::sleep_for(300ms);
+  const std::string a = std::to_string(round.map.state_ids()[0]);
+  const std::string b = std::to_string(round.map.state_ids()[1]);
+  const std::string c = std::to_string(round.map.state_ids()[150]);
+  auto bad = page.Post("/api/ranking?token=t0ken",
+                       R"({"iteration": 2, "clusters": [[")" + a + R"("]], "seconds": 0.2})",
+                       "application/json");
+  EXPECT_EQ(bad->status, 422);
+  msg::ClusterRanking m;
+  EXPECT_FALSE(rankings_->TakeWithin(500ms, &m).ok());  // nothing published for it
+  auto good = page.Post("/api/ranking?token=t0ken",
+                        R"({"iteration": 2, "clusters": [[")" + a + R"(", ")" + b + R"("], [")" +
+                            c + R"("]], "seconds": 0.25})",
+                        "application/json");
+  ASSERT_EQ(good->status, 200) << good->body;
+  ASSERT_TRUE(rankings_->TakeWithin(10s, &m).ok());
+  auto ranking = FromMessage(m);
+  ASSERT_TRUE(ranking.ok());
+  EXPECT_EQ(ranking->labeler_kind, "human");
+  EXPECT_EQ(ranking->iteration, 2u);
+  ASSERT_EQ(ranking->clusters.size(), 2u);
+  EXPECT_EQ(ranking->clusters[1], (std::vector<uint64_t>{round.map.state_ids()[150]}));
+  EXPECT_DOUBLE_EQ(ranking->human_seconds, 0.25);
+  std::ifstream in(log);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_NE(line.find("\"iteration\":2"), std::string::npos) << line;
   Stop();
 }
 

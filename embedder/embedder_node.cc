@@ -133,13 +133,7 @@ Status EmbedderNode::BuildAndPublish() {
 }
 
 Status EmbedderNode::Run(const std::atomic<bool>* stop_flag) {
-  return loop_.Run(std::chrono::milliseconds(100), [this, stop_flag] {
-    if (stop_flag != nullptr && stop_flag->load()) {
-      loop_.Stop();
-      return;
-    }
-    MaybeBuild();
-  });
+  return loop_.Run(std::chrono::milliseconds(100), [this] { MaybeBuild(); }, stop_flag);
 }
 
 }  // namespace clrvis

@@ -181,13 +181,7 @@ Status LabelerNode::PublishHumanRanking(const ClusterRanking& r) {
 }
 
 Status LabelerNode::Run(const std::atomic<bool>* stop_flag) {
-  return loop_.Run(std::chrono::milliseconds(100), [this, stop_flag] {
-    if (stop_flag != nullptr && stop_flag->load()) {
-      loop_.Stop();
-      return;
-    }
-    MaybeAnswer();
-  });
+  return loop_.Run(std::chrono::milliseconds(100), [this] { MaybeAnswer(); }, stop_flag);
 }
 
 }  // namespace clrvis

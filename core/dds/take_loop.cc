@@ -30,9 +30,11 @@ size_t TakeLoop::Poll() {
   }
 }
 
-Status TakeLoop::Run(std::chrono::milliseconds tick, const std::function<void()>& on_idle) {
+Status TakeLoop::Run(std::chrono::milliseconds tick, const std::function<void()>& on_idle,
+                     const std::atomic<bool>* stop_flag) {
   fdds::ConditionSeq active;
   while (!stop_.load()) {
+    if (stop_flag != nullptr && stop_flag->load()) break;
     const ReturnCode_t rc = waitset_.wait(active, internal::ToDuration(tick));
     if (rc != ReturnCode_t::RETCODE_OK && rc != ReturnCode_t::RETCODE_TIMEOUT) {
       return Internal("DDS WaitSet wait failed with code " + std::to_string(rc()));

@@ -53,10 +53,12 @@ class TakeLoop {
     return Status::Ok();
   }
 
-  // Runs until Stop(), calling `on_idle` at least every `tick` (for timers and progress).
-  // Returns OK after Stop(), or the first error the WaitSet reports.
+  // Runs until Stop() (or until *stop_flag turns true, checked every tick: a signal handler
+  // may set it), calling `on_idle` at least every `tick` (for timers and progress).
+  // Returns OK after a stop, or the first error the WaitSet reports.
   Status Run(std::chrono::milliseconds tick = std::chrono::milliseconds(100),
-             const std::function<void()>& on_idle = {});
+             const std::function<void()>& on_idle = {},
+             const std::atomic<bool>* stop_flag = nullptr);
 
   // Drains whatever is waiting now, without blocking; returns the number of samples handled.
   size_t Poll();

@@ -7,6 +7,7 @@ clrvis_library(clrvis_core
     binary_io.cc
     feedback.cc
     crc32.cc
+    files.cc
   DEPS yaml-cpp)
 
 # DDS helpers live in their own target so pure-logic code never links Fast DDS.

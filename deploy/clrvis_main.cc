@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help exits 0; any usage error exits 2, as a bad config does
+    return app.exit(e) == 0 ? 0 : 2;
   }
   return clrvis::cli::ExitCode();
 }

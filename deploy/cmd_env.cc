@@ -1,7 +1,4 @@
 // `clrvis envs`, `clrvis render` and `clrvis config check`.
-#include <sys/stat.h>
-
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -11,6 +8,7 @@
 
 #include "actors/env.h"
 #include "actors/renderer.h"
+#include "core/files.h"
 #include "deploy/run_config.h"
 #include "embedder/npy.h"
 #include "deploy/cli.h"
@@ -21,19 +19,6 @@ namespace {
 int Fail(const Status& status, int code = 1) {
   std::cerr << "clrvis: " << status.ToString() << "\n";
   return code;
-}
-
-Status MakeDirectories(const std::string& path) {
-  std::string partial;
-  for (size_t i = 0; i <= path.size(); ++i) {
-    if (i == path.size() || path[i] == '/') {
-      if (!partial.empty() && mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
-        return IoError("cannot create directory '" + partial + "': " + std::strerror(errno));
-      }
-    }
-    if (i < path.size()) partial += path[i];
-  }
-  return Status::Ok();
 }
 
 struct RenderArgs {

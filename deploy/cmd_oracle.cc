@@ -2,8 +2,6 @@
 // figures. Writes DIR/curve.csv (one row per update), DIR/episodes.csv (every training
 // episode's oracle return), DIR/eval.csv (deterministic episodes of the final policy),
 // DIR/final.ckpt and DIR/frames/ (the final policy's first evaluation episode).
-#include <sys/stat.h>
-
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -12,6 +10,7 @@
 #include <numeric>
 
 #include "actors/renderer.h"
+#include "core/files.h"
 #include "deploy/cli.h"
 #include "deploy/run_config.h"
 #include "learner/ppo_trainer.h"
@@ -44,7 +43,7 @@ Status Evaluate(PpoTrainer* trainer, int episodes, int frames, const std::string
   std::unique_ptr<Renderer> renderer;
   if (frames > 0) {
     CLRVIS_ASSIGN_OR_RETURN(renderer, Renderer::Create(env->model(), 100, 100, env->spec().camera));
-    mkdir(frames_dir.c_str(), 0755);
+    CLRVIS_RETURN_IF_ERROR(MakeDirectories(frames_dir));
   }
   std::vector<double> action(env->act_dim());
   for (int k = 0; k < episodes; ++k) {
@@ -79,7 +78,7 @@ int RunOracle(const OracleArgs& args) {
                                 "' but --env is '" + args.env + "'"),
                 2);
   }
-  mkdir(args.out.c_str(), 0755);
+  if (Status s = MakeDirectories(args.out); !s.ok()) return Fail(s);
   TrainerOptions options;
   options.env = args.env;
   options.model_file = config->env.model_file;

@@ -33,3 +33,6 @@ add_dependencies(embedder_node_test clrvis)
 clrvis_test(labeler_node_test SOURCES labeler_node_test.cc
   DEPS clrvis_dds clrvis_test_support PkgConfig::HTTPLIB LABELS integration)
 add_dependencies(labeler_node_test clrvis)
+
+clrvis_test(cli_test SOURCES cli_test.cc DEPS clrvis_test_support LABELS integration)
+add_dependencies(cli_test clrvis)

@@ -1,0 +1,97 @@
+// The clrvis binary's tool subcommands as a user runs them: outputs appear where asked (nested
+// directories included), bad input exits 2 with a message naming what is wrong.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "tests/support/subprocess.h"
+
+namespace clrvis {
+namespace {
+
+using namespace std::chrono_literals;
+
+bool Exists(const std::string& path) {
+  struct stat st;
+  return stat(path.c_str(), &st) == 0;
+}
+
+// runs `clrvis ARGS > out 2> err` and returns the exit code
+int Clrvis(const std::string& args, const std::string& out, const std::string& err) {
+  auto p = testing::Subprocess::Start(
+      {"/bin/sh", "-c",
+       testing::BuiltProgram("deploy/clrvis") + " " + args + " > " + out + " 2> " + err});
+  EXPECT_TRUE(p.has_value());
+  auto code = p->Wait(120s);
+  EXPECT_TRUE(code.has_value());
+  return code.value_or(-1);
+}
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  std::string dir_ = ::testing::TempDir() + "/cli_" + std::to_string(getpid());
+  std::string out_ = dir_ + ".out", err_ = dir_ + ".err";
+};
+
+TEST_F(CliTest, OracleWritesItsRunIntoNestedDirectories) {
+  ASSERT_EQ(Clrvis("oracle --env reacher --steps 1024 --out " + dir_ + "/runs/a --frames 3 "
+                   "--eval-episodes 1",
+                   out_, err_),
+            0)
+      << Read(err_);
+  for (const char* f : {"curve.csv", "episodes.csv", "eval.csv", "final.ckpt"}) {
+    EXPECT_TRUE(Exists(dir_ + "/runs/a/" + f)) << f;
+  }
+  EXPECT_TRUE(Exists(dir_ + "/runs/a/frames/step_0001.png"));
+  EXPECT_NE(Read(out_).find("mean oracle return"), std::string::npos);
+}
+
+TEST_F(CliTest, RenderAndTsneTools) {
+  ASSERT_EQ(Clrvis("render --env swimmer --steps 40 --every 10 --out " + dir_ + "/r/s", out_, err_),
+            0)
+      << Read(err_);
+  EXPECT_TRUE(Exists(dir_ + "/r/s/frame_000003.png"));
+  EXPECT_TRUE(Exists(dir_ + "/r/s/states.csv"));
+  // t-SNE of a CSV: 60 points in 3-D
+  const std::string csv = dir_ + "_points.csv";
+  {
+    std::ofstream p(csv);
+    p << "a,b,c\n";
+    for (int i = 0; i < 60; ++i) p << i % 3 * 10 + 0.1 * i << "," << (i % 7) << "," << -i << "\n";
+  }
+  ASSERT_EQ(Clrvis("tsne " + csv + " " + dir_ + "_map.csv --perplexity 10 --quiet", out_, err_),
+            0)
+      << Read(err_);
+  const std::string map = Read(dir_ + "_map.csv");
+  EXPECT_EQ(std::count(map.begin(), map.end(), '\n'), 60);
+  // perplexity too large for 60 points
+  EXPECT_EQ(Clrvis("tsne " + csv + " " + dir_ + "_x.csv --perplexity 80", out_, err_), 2);
+  EXPECT_NE(Read(err_).find("perplexity"), std::string::npos);
+}
+
+TEST_F(CliTest, BadConfigNamesFileFieldAndExpectation) {
+  const std::string config = dir_ + "_bad.yaml";
+  std::ofstream(config) << "env:\n  name: reacher\nppo:\n  n_steps: many\n";
+  EXPECT_EQ(Clrvis("config check " + config, out_, err_), 2);
+  const std::string err = Read(err_);
+  EXPECT_NE(err.find(config + ":4"), std::string::npos) << err;
+  EXPECT_NE(err.find("ppo.n_steps"), std::string::npos) << err;
+  EXPECT_EQ(Clrvis("config check " + std::string(CLRVIS_SOURCE_DIR) +
+                       "/deploy/configs/half_cheetah.yaml",
+                   out_, err_),
+            0);
+  EXPECT_EQ(Clrvis("oracle --env hopper --out " + dir_ + "/h", out_, err_), 2);
+  EXPECT_NE(Read(err_).find("hopper"), std::string::npos);
+  EXPECT_EQ(Clrvis("--help", out_, err_), 0);
+  EXPECT_NE(Read(out_).find("oracle"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace clrvis

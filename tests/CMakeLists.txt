@@ -17,7 +17,10 @@ clrvis_test(dds_shm_test SOURCES dds_shm_test.cc
 clrvis_test(oracle_learning_test SOURCES oracle_learning_test.cc
   DEPS clrvis_deploy clrvis_learner LABELS slow)
 
-clrvis_test(no_alloc_test SOURCES no_alloc_test.cc DEPS clrvis_learner)
+# interposes malloc, which the sanitizers own
+if(NOT CLRVIS_SANITIZE)
+  clrvis_test(no_alloc_test SOURCES no_alloc_test.cc DEPS clrvis_learner)
+endif()
 
 add_executable(dataset_writer dataset_writer.cc)
 target_compile_options(dataset_writer PRIVATE ${CLRVIS_WARNINGS})

@@ -30,7 +30,7 @@ TEST(DatasetCrashTest, KillNineNeverLosesAnAcknowledgedRanking) {
   const std::string data = dir + "/crash_" + std::to_string(getpid()) + ".log";
   unlink(data.c_str());
   std::mt19937_64 rng(42);
-  std::uniform_int_distribution<int> delay_ms(30, 400);
+  std::uniform_int_distribution<int> delay_ms(0, 150);
   int acked_total = 0;
   for (int trial = 0; trial < 6; ++trial) {
     const std::string acks = dir + "/acks_" + std::to_string(getpid()) + "_" + std::to_string(trial);
@@ -38,6 +38,13 @@ TEST(DatasetCrashTest, KillNineNeverLosesAnAcknowledgedRanking) {
         {"/bin/sh", "-c",
          "exec " + testing::BuiltProgram("tests/dataset_writer") + " " + data + " > " + acks});
     ASSERT_TRUE(writer.has_value());
+    // kill mid-stream: once this trial's writer is appending (its first ack is out), at a
+    // random moment after that
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (CountAcks(acks) < 1 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(5ms);
+    }
+    ASSERT_GE(CountAcks(acks), 1) << "the writer never got going";
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     writer->Signal(SIGKILL);
     ASSERT_EQ(writer->Wait(10s), std::optional<int>(128 + SIGKILL));

@@ -81,7 +81,9 @@ TEST(NoAllocTest, RolloutStepAllocatesNothing) {
         for (int j = 0; j < act_dim; ++j) action[j] = actions(j, e);
         StepResult r;
         ASSERT_TRUE(env->Step(action.data(), &r).ok());
-        if (r.truncated) ASSERT_TRUE(env->Reset().ok());
+        if (r.truncated) {
+          ASSERT_TRUE(env->Reset().ok());
+        }
         next_raw.col(e) = Eigen::Map<const Eigen::VectorXd>(env->obs(), obs_dim);
       }
       reward.Rewards(next_raw, &rewards);

@@ -83,17 +83,21 @@ SnapshotPolicy::SnapshotPolicy(PolicySnapshot snapshot)
       actor_(snapshot_.ActorSpec()),
       params_(Eigen::Map<const nn::VecX<float>>(snapshot_.params.data(),
                                                 static_cast<Eigen::Index>(snapshot_.params.size()))),
-      obs_(snapshot_.obs_dim, 1) {}
+      normalizer_(snapshot_.obs_dim, snapshot_.obs_clip),
+      obs_(snapshot_.obs_dim, 1) {
+  if (snapshot_.normalize_obs) {
+    RunningMeanStd& stats = normalizer_.stats();
+    stats.mean = Eigen::Map<const Eigen::VectorXd>(snapshot_.obs_mean.data(), snapshot_.obs_dim);
+    stats.var = Eigen::Map<const Eigen::VectorXd>(snapshot_.obs_var.data(), snapshot_.obs_dim);
+    stats.count = snapshot_.obs_count;
+  }
+}
 
 void SnapshotPolicy::Forward(const double* obs) {
-  const PolicySnapshot& s = snapshot_;
-  for (int i = 0; i < s.obs_dim; ++i) {
-    double z = obs[i];
-    if (s.normalize_obs) {
-      z = std::clamp((z - s.obs_mean[i]) / std::sqrt(s.obs_var[i] + 1e-8), -s.obs_clip,
-                     s.obs_clip);
-    }
-    obs_(i, 0) = static_cast<float>(z);
+  if (snapshot_.normalize_obs) {
+    normalizer_.Normalize(obs, obs_.col(0).data());
+  } else {
+    for (int i = 0; i < snapshot_.obs_dim; ++i) obs_(i, 0) = static_cast<float>(obs[i]);
   }
   actor_.Forward(params_.data(), obs_, &cache_);
 }

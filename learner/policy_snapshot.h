@@ -13,6 +13,7 @@
 #include "core/nn/mlp.h"
 #include "core/status.h"
 #include "idl/clrvis.h"
+#include "learner/running_stats.h"
 
 namespace clrvis {
 
@@ -50,6 +51,7 @@ class SnapshotPolicy {
   PolicySnapshot snapshot_;
   nn::Mlp<float> actor_;
   nn::VecX<float> params_;  // aligned copy
+  ObsNormalizer normalizer_;  // the statistics of the snapshot, as the learner normalised
   nn::MlpCache<float> cache_;
   nn::MatX<float> obs_, action_;
   nn::VecX<float> logp_;

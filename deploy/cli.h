@@ -5,10 +5,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/status.h"
+
 namespace clrvis::cli {
 
 // Set by a subcommand's callback; main() returns it.
 int& ExitCode();
+
+// Prints "clrvis COMMAND: <status>" to stderr and returns `code` (the exit code to use).
+int Fail(const char* command, const Status& status, int code = 1);
 
 void AddEnvsCommand(CLI::App* app);
 void AddRenderCommand(CLI::App* app);

@@ -9,6 +9,11 @@ int& ExitCode() {
   static int code = 0;
   return code;
 }
+
+int Fail(const char* command, const Status& status, int code) {
+  std::cerr << "clrvis " << command << ": " << status.ToString() << "\n";
+  return code;
+}
 }  // namespace clrvis::cli
 
 int main(int argc, char** argv) {

@@ -9,17 +9,12 @@
 #include "actors/env.h"
 #include "actors/renderer.h"
 #include "core/files.h"
+#include "deploy/cli.h"
 #include "deploy/run_config.h"
 #include "embedder/npy.h"
-#include "deploy/cli.h"
 
 namespace clrvis::cli {
 namespace {
-
-int Fail(const Status& status, int code = 1) {
-  std::cerr << "clrvis: " << status.ToString() << "\n";
-  return code;
-}
 
 struct RenderArgs {
   std::string env = "reacher";
@@ -37,21 +32,21 @@ struct RenderArgs {
 // frame's observation and oracle reward.
 int RunRender(const RenderArgs& args) {
   RenderConfig render{args.width, args.height};
-  if (Status s = render.Validate("--width/--height"); !s.ok()) return Fail(s, 2);
+  if (Status s = render.Validate("--width/--height"); !s.ok()) return Fail("render", s, 2);
   auto env = Env::Create(args.env, args.model_file);
-  if (!env.ok()) return Fail(env.status(), 2);
+  if (!env.ok()) return Fail("render", env.status(), 2);
   auto renderer = Renderer::Create((*env)->model(), args.width, args.height, (*env)->spec().camera);
-  if (!renderer.ok()) return Fail(renderer.status());
-  if (Status s = MakeDirectories(args.out); !s.ok()) return Fail(s);
+  if (!renderer.ok()) return Fail("render", renderer.status());
+  if (Status s = MakeDirectories(args.out); !s.ok()) return Fail("render", s);
   std::ofstream csv(args.out + "/states.csv");
-  if (!csv) return Fail(IoError("cannot write '" + args.out + "/states.csv'"));
+  if (!csv) return Fail("render", IoError("cannot write '" + args.out + "/states.csv'"));
   csv << "frame,episode,step,oracle_reward";
   for (int i = 0; i < (*env)->obs_dim(); ++i) csv << ",obs" << i;
   csv << "\n";
 
   std::mt19937_64 rng(args.seed);
   std::vector<double> action((*env)->act_dim());
-  if (Status s = (*env)->Reset(args.seed); !s.ok()) return Fail(s);
+  if (Status s = (*env)->Reset(args.seed); !s.ok()) return Fail("render", s);
   int episode = 0, frames = 0;
   Image image;
   std::vector<float> pixels;
@@ -62,12 +57,12 @@ int RunRender(const RenderArgs& args) {
       action[i] = u(rng);
     }
     StepResult result;
-    if (Status s = (*env)->Step(action.data(), &result); !s.ok()) return Fail(s);
+    if (Status s = (*env)->Step(action.data(), &result); !s.ok()) return Fail("render", s);
     if (t % args.every == 0) {
-      if (Status s = (*renderer)->Render((*env)->data(), &image); !s.ok()) return Fail(s);
+      if (Status s = (*renderer)->Render((*env)->data(), &image); !s.ok()) return Fail("render", s);
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%06d.png", frames);
-      if (Status s = WritePng(image, args.out + "/" + name); !s.ok()) return Fail(s);
+      if (Status s = WritePng(image, args.out + "/" + name); !s.ok()) return Fail("render", s);
       if (!args.pixels_npy.empty()) {
         for (uint8_t v : image.rgb) pixels.push_back(v / 255.f);
       }
@@ -79,22 +74,22 @@ int RunRender(const RenderArgs& args) {
     }
     if (result.truncated) {
       ++episode;
-      if (Status s = (*env)->Reset(); !s.ok()) return Fail(s);
+      if (Status s = (*env)->Reset(); !s.ok()) return Fail("render", s);
     }
   }
   if (!args.pixels_npy.empty()) {
     const Eigen::Index cols = static_cast<Eigen::Index>(args.width) * args.height * 3;
-    const Eigen::MatrixXd m = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic,
-                                                            Eigen::RowMajor>>(pixels.data(), frames,
-                                                                              cols)
-                                  .cast<double>();
-    if (Status s = WriteNpy(args.pixels_npy, m, false); !s.ok()) return Fail(s);
+    const Eigen::MatrixXd m =
+        Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+            pixels.data(), frames, cols)
+            .cast<double>();
+    if (Status s = WriteNpy(args.pixels_npy, m, false); !s.ok()) return Fail("render", s);
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "render: " << frames << " frames of " << args.env << " (" << args.width << "x"
-            << args.height << ", " << args.steps << " steps, " << episode
-            << " episodes done) in " << seconds << " s -> " << args.out << "/\n";
+            << args.height << ", " << args.steps << " steps, " << episode << " episodes done) in "
+            << seconds << " s -> " << args.out << "/\n";
   return 0;
 }
 
@@ -147,7 +142,7 @@ void AddConfigCommand(CLI::App* app) {
   check->callback([file] {
     auto config = LoadRunConfig(*file);
     if (!config.ok()) {
-      ExitCode() = Fail(config.status(), 2);
+      ExitCode() = Fail("config check", config.status(), 2);
       return;
     }
     std::cout << *file << ": OK (env " << config->env.name << ", seed " << config->env.seed

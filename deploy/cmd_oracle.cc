@@ -30,11 +30,6 @@ struct OracleArgs {
   int frames = 20;
 };
 
-int Fail(const Status& s, int code = 1) {
-  std::cerr << "clrvis oracle: " << s.ToString() << "\n";
-  return code;
-}
-
 // Runs `episodes` deterministic episodes; renders the first one's frames into frames_dir.
 Status Evaluate(PpoTrainer* trainer, int episodes, int frames, const std::string& frames_dir,
                 std::vector<double>* returns) {
@@ -72,13 +67,14 @@ Status Evaluate(PpoTrainer* trainer, int episodes, int frames, const std::string
 int RunOracle(const OracleArgs& args) {
   const std::string config_path = args.config.empty() ? DefaultConfigPath(args.env) : args.config;
   auto config = LoadRunConfig(config_path);
-  if (!config.ok()) return Fail(config.status(), 2);
+  if (!config.ok()) return Fail("oracle", config.status(), 2);
   if (config->env.name != args.env) {
-    return Fail(InvalidArgument(config_path + ": field 'env.name' is '" + config->env.name +
+    return Fail("oracle",
+                InvalidArgument(config_path + ": field 'env.name' is '" + config->env.name +
                                 "' but --env is '" + args.env + "'"),
                 2);
   }
-  if (Status s = MakeDirectories(args.out); !s.ok()) return Fail(s);
+  if (Status s = MakeDirectories(args.out); !s.ok()) return Fail("oracle", s);
   TrainerOptions options;
   options.env = args.env;
   options.model_file = config->env.model_file;
@@ -88,16 +84,16 @@ int RunOracle(const OracleArgs& args) {
   auto spec = FindEnvSpec(args.env);
   OracleRewardSource reward(*spec);  // FindEnvSpec cannot fail: the config validated the name
   auto trainer = PpoTrainer::Create(options, &reward);
-  if (!trainer.ok()) return Fail(trainer.status(), 2);
+  if (!trainer.ok()) return Fail("oracle", trainer.status(), 2);
   PpoTrainer& t = **trainer;
   const bool resuming = !args.resume.empty();
   if (resuming) {
-    if (Status s = t.Load(args.resume); !s.ok()) return Fail(s, 2);
+    if (Status s = t.Load(args.resume); !s.ok()) return Fail("oracle", s, 2);
     std::cout << "oracle: resumed from " << args.resume << " at update " << t.update() << "\n";
   }
   const auto mode = resuming ? std::ios::app : std::ios::trunc;
   std::ofstream curve(args.out + "/curve.csv", mode), episodes(args.out + "/episodes.csv", mode);
-  if (!curve || !episodes) return Fail(IoError("cannot write into '" + args.out + "'"));
+  if (!curve || !episodes) return Fail("oracle", IoError("cannot write into '" + args.out + "'"));
   if (!resuming) {
     curve << "update,env_steps,episodes,mean_oracle_return,learning_rate,pg_loss,v_loss,entropy,"
              "approx_kl,clip_fraction,explained_variance,grad_norm,collect_s,update_s\n";
@@ -111,7 +107,7 @@ int RunOracle(const OracleArgs& args) {
   int64_t last_print = 0;
   UpdateLog log;
   while (!t.done()) {
-    if (Status s = t.Iterate(&log); !s.ok()) return Fail(s);
+    if (Status s = t.Iterate(&log); !s.ok()) return Fail("oracle", s);
     double sum = 0;
     for (const auto& e : log.episodes) {
       episodes << e.global_step << "," << e.oracle_return << "," << e.length << "\n";
@@ -140,14 +136,14 @@ int RunOracle(const OracleArgs& args) {
     if (args.save_every > 0 && log.update % args.save_every == 0) {
       curve.flush();
       episodes.flush();
-      if (Status st = t.Save(args.out + "/checkpoint.ckpt"); !st.ok()) return Fail(st);
+      if (Status st = t.Save(args.out + "/checkpoint.ckpt"); !st.ok()) return Fail("oracle", st);
     }
   }
-  if (Status s = t.Save(args.out + "/final.ckpt"); !s.ok()) return Fail(s);
+  if (Status s = t.Save(args.out + "/final.ckpt"); !s.ok()) return Fail("oracle", s);
   std::vector<double> returns;
   if (Status s = Evaluate(&t, args.eval_episodes, args.frames, args.out + "/frames", &returns);
       !s.ok()) {
-    return Fail(s);
+    return Fail("oracle", s);
   }
   std::ofstream eval(args.out + "/eval.csv");
   eval << "episode,oracle_return\n";

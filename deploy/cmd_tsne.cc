@@ -18,43 +18,38 @@ struct TsneArgs {
   bool quiet = false;
 };
 
-int Fail(const Status& s, int code) {
-  std::cerr << "clrvis tsne: " << s.ToString() << "\n";
-  return code;
-}
-
 int RunTsneCommand(TsneArgs args) {
   auto x = ReadMatrix(args.in);
-  if (!x.ok()) return Fail(x.status(), 2);
+  if (!x.ok()) return Fail("tsne", x.status(), 2);
   if (!args.kl_of.empty()) {
     auto embedding = ReadMatrix(args.kl_of);
-    if (!embedding.ok()) return Fail(embedding.status(), 2);
+    if (!embedding.ok()) return Fail("tsne", embedding.status(), 2);
     if (embedding->rows() != x->rows() || embedding->cols() != 2) {
-      return Fail(InvalidArgument("'" + args.kl_of + "' is " +
-                                  std::to_string(embedding->rows()) + "x" +
-                                  std::to_string(embedding->cols()) + ", expected " +
+      return Fail("tsne",
+                  InvalidArgument("'" + args.kl_of + "' is " + std::to_string(embedding->rows()) +
+                                  "x" + std::to_string(embedding->cols()) + ", expected " +
                                   std::to_string(x->rows()) + "x2"),
                   2);
     }
     auto p = ComputeAffinities(*x, args.config.perplexity);
-    if (!p.ok()) return Fail(p.status(), 2);
+    if (!p.ok()) return Fail("tsne", p.status(), 2);
     std::cout.precision(6);
     std::cout << KlDivergence(*p, *embedding) << "\n";
     return 0;
   }
   args.config.pca_init = !args.random_init;
   if (Status s = args.config.Validate("command line", static_cast<int>(x->rows())); !s.ok()) {
-    return Fail(s, 2);
+    return Fail("tsne", s, 2);
   }
   auto result = RunTsne(*x, args.config, [&](int it) {
     if (!args.quiet && it % 250 == 0) std::cerr << "t-SNE: iteration " << it << "\n";
   });
-  if (!result.ok()) return Fail(result.status(), 2);
-  if (Status s = WriteMatrix(args.out, result->embedding, args.float64); !s.ok()) return Fail(s, 1);
+  if (!result.ok()) return Fail("tsne", result.status(), 2);
+  if (Status s = WriteMatrix(args.out, result->embedding, args.float64); !s.ok())
+    return Fail("tsne", s, 1);
   std::cout << "t-SNE: " << x->rows() << " points x " << x->cols() << " dims, perplexity "
-            << args.config.perplexity << ", " << args.config.iterations
-            << " iterations: KL " << result->kl_divergence << " in " << result->seconds
-            << " s -> " << args.out << "\n";
+            << args.config.perplexity << ", " << args.config.iterations << " iterations: KL "
+            << result->kl_divergence << " in " << result->seconds << " s -> " << args.out << "\n";
   return 0;
 }
 

@@ -21,5 +21,6 @@ void AddConfigCommand(CLI::App* app);
 void AddOracleCommand(CLI::App* app);
 void AddTsneCommand(CLI::App* app);
 void AddNodeCommands(CLI::App* app);
+void AddCalibrateCommand(CLI::App* app);
 
 }  // namespace clrvis::cli

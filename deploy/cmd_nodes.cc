@@ -71,6 +71,7 @@ int RunLabeler(const NodeArgs& args) {
   options.config = config->labeler;
   options.seed = args.seed;
   options.labeler_id = config->labeler.kind + "-0";
+  options.env = config->env.name;
   options.dds = DdsOptions(*config, args, "labeler");
   auto node = LabelerNode::Create(options);
   if (!node.ok()) {

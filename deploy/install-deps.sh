@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs every Debian package the project needs to build, test and run. Idempotent: a
-# second run installs nothing and exits quickly. Nothing is fetched from outside the
-# Debian and npm registries.
+# Installs every Debian package the project needs to build, test and run, and the labeling
+# page's npm packages (labeler/web, exactly as package-lock.json pins them). Idempotent: a
+# second run installs nothing and exits quickly. Nothing is fetched from outside the Debian
+# and npm registries.
 set -euo pipefail
 
 packages=(
@@ -17,6 +18,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # reference tools used by tests, benchmarks and figures (plots)
   python3-numpy gnuplot-nox
+  # the labeling page: Node.js builds it (esbuild), Chromium runs its browser test
+  nodejs chromium fonts-dejavu-core
 )
 
 missing=()
@@ -26,14 +29,35 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if ((${#missing[@]} == 0)); then
-  echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
-fi
-
-echo "install-deps: installing ${missing[*]}"
 if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
 export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+updated=0
+apt_install() {
+  if ((updated == 0)); then $SUDO apt-get update -qq; updated=1; fi
+  $SUDO apt-get install -y -qq --no-install-recommends "$@"
+}
+
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#packages[@]} Debian packages present"
+else
+  echo "install-deps: installing ${missing[*]}"
+  apt_install "${missing[@]}"
+fi
+# Debian's nodejs comes without npm (NodeSource's includes it): add Debian's npm only if needed
+if ! command -v npm > /dev/null; then
+  echo "install-deps: installing npm"
+  apt_install npm
+fi
+
+# npm packages of the labeling page, reinstalled only when package-lock.json changed
+web=$(cd "$(dirname "${BASH_SOURCE[0]}")/../labeler/web" && pwd)
+stamp="$web/node_modules/.clrvis-package-lock.sha256"
+want=$(sha256sum "$web/package-lock.json" | cut -d' ' -f1)
+if [[ -f "$stamp" && "$(cat "$stamp")" == "$want" ]]; then
+  echo "install-deps: npm packages of labeler/web present"
+else
+  echo "install-deps: npm ci in labeler/web"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
+  echo "$want" > "$stamp"
+fi
 echo "install-deps: done"

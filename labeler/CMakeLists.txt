@@ -11,11 +11,34 @@ clrvis_library(clrvis_labeler
 clrvis_test(labeler_test SOURCES drlhp_test.cc ward_test.cc DEPS clrvis_labeler)
 
 
-# the human labeler's HTTP server (cpp-httplib, nlohmann-json)
+# the labeling page (labeler/web: npm packages installed by deploy/install-deps.sh), bundled
+# with esbuild and compiled into the binary as web_assets.cc
+find_program(NODE_EXECUTABLE node)
+set(web_dir ${CMAKE_CURRENT_SOURCE_DIR}/web)
+if(NOT NODE_EXECUTABLE OR NOT EXISTS ${web_dir}/node_modules/esbuild/package.json)
+  message(FATAL_ERROR "the labeling page needs Node.js and labeler/web/node_modules: "
+                      "run deploy/install-deps.sh (it runs `npm ci` in labeler/web)")
+endif()
+file(GLOB web_sources CONFIGURE_DEPENDS ${web_dir}/src/*)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
+  COMMAND ${NODE_EXECUTABLE} ${web_dir}/build.mjs --out-dir ${CMAKE_CURRENT_BINARY_DIR}/web
+          --cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
+  DEPENDS ${web_sources} ${web_dir}/build.mjs ${web_dir}/package-lock.json
+  COMMENT "building the labeling page (esbuild)")
+add_test(NAME labeler_web_model_test COMMAND ${NODE_EXECUTABLE} --test ${web_dir}/test/clusters.test.mjs)
+
+# the human labeler's HTTP server (cpp-httplib, nlohmann-json) with the page
 clrvis_library(clrvis_labeler_web
-  SOURCES human_server.cc
+  SOURCES human_server.cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
   DEPS clrvis_core PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 clrvis_test(human_server_test SOURCES human_server_test.cc DEPS clrvis_labeler_web)
+
+# `clrvis calibrate`: seconds per ranking from the human labeler's logs
+clrvis_library(clrvis_labeler_calibration
+  SOURCES calibration.cc
+  DEPS clrvis_core nlohmann_json::nlohmann_json)
+clrvis_test(calibration_test SOURCES calibration_test.cc DEPS clrvis_labeler_calibration)
 
 # the node: DDS adapters around the labelers
 clrvis_library(clrvis_labeler_node

@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "labeler/web_assets.h"
+
 namespace clrvis {
 namespace {
 
@@ -189,7 +191,17 @@ void HumanLabelServer::Routes() {
   });
   if (!options_.static_dir.empty()) {
     server_->set_mount_point("/", options_.static_dir);
+    return;
   }
+  // the page itself carries no data: it is served without the token, its API calls carry it
+  server_->Get(R"(/|/index\.html|/app\.js|/app\.css)",
+               [](const httplib::Request& req, httplib::Response& res) {
+                 const WebAsset* asset = FindWebAsset(req.path);
+                 if (asset == nullptr) return Reply(res, 404, "no such page");
+                 res.set_header("Cache-Control", "no-cache");
+                 res.set_content(reinterpret_cast<const char*>(asset->data), asset->size,
+                                 asset->content_type);
+               });
 }
 
 }  // namespace clrvis

@@ -35,7 +35,7 @@ struct HumanServerOptions {
   int port = 0;                          // 0: any free port
   std::string token;                     // empty: a random one per run
   size_t max_body_bytes = 1 << 20;       // rankings of 2000 ids are ~30 KB
-  std::string static_dir;                // the built page (labeler/web/dist); empty: none
+  std::string static_dir;                // serve the page from here; empty: the built-in one
   std::string labeler_id = "human-0";
 };
 

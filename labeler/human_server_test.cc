@@ -118,5 +118,19 @@ TEST_F(HumanServerTest, AGoodRankingIsPublishedOnce) {
   EXPECT_EQ(published_.size(), 1u);
 }
 
+TEST_F(HumanServerTest, ServesTheBuiltInPage) {
+  auto page = client_->Get("/");
+  ASSERT_EQ(page->status, 200);
+  EXPECT_NE(page->get_header_value("Content-Type").find("text/html"), std::string::npos);
+  EXPECT_NE(page->body.find("app.js"), std::string::npos);
+  auto script = client_->Get("/app.js");
+  ASSERT_EQ(script->status, 200);
+  EXPECT_GT(script->body.size(), 10000u);  // bundled with regl-scatterplot
+  EXPECT_EQ(client_->Get("/app.css")->status, 200);
+  EXPECT_EQ(client_->Get("/index.html")->body, page->body);
+  EXPECT_EQ(client_->Get("/etc/passwd")->status, 404);
+  EXPECT_EQ(client_->Get("/../CMakeLists.txt")->status, 404);
+}
+
 }  // namespace
 }  // namespace clrvis

@@ -27,7 +27,7 @@ struct HumanLabelerConfig {
   std::string host = "127.0.0.1";  // loopback only unless set otherwise
   int port = 8765;                 // 0: any free port
   std::string token;               // empty: a random one per run (printed with the URL)
-  std::string static_dir;          // the built page; empty: labeler/web/dist of the source tree
+  std::string static_dir;          // a page to serve instead of the built-in one (development)
   std::string log_file = "human_rankings.jsonl";  // every accepted ranking, fsync'd first
   Status Validate(const std::string& file) const;
 };

@@ -163,6 +163,7 @@ Status LabelerNode::ShowToHuman(const msg::StateMap& map) {
 Status LabelerNode::PublishHumanRanking(const ClusterRanking& r) {
   std::lock_guard<std::mutex> lock(log_mutex_);
   const std::string line = nlohmann::json{{"iteration", r.iteration},
+                                          {"env", options_.env},
                                           {"labeler_id", r.labeler_id},
                                           {"human_seconds", r.human_seconds},
                                           {"clusters", r.clusters}}

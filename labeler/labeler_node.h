@@ -28,6 +28,7 @@ struct LabelerNodeOptions {
   dds::ParticipantOptions dds;
   uint64_t seed = 0;
   std::string labeler_id = "labeler-0";
+  std::string env;  // the run's environment; written with each human ranking (for calibrate)
 };
 
 class LabelerNode {

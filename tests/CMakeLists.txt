@@ -39,3 +39,9 @@ add_dependencies(labeler_node_test clrvis)
 
 clrvis_test(cli_test SOURCES cli_test.cc DEPS clrvis_test_support LABELS integration)
 add_dependencies(cli_test clrvis)
+
+# the labeling page in Debian's Chromium (playwright-core from labeler/web/node_modules)
+clrvis_test(labeler_page_test SOURCES labeler_page_test.cc
+  DEPS clrvis_dds clrvis_actors clrvis_test_support LABELS integration browser)
+target_compile_definitions(labeler_page_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")
+add_dependencies(labeler_page_test clrvis)

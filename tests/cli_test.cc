@@ -93,5 +93,16 @@ TEST_F(CliTest, BadConfigNamesFileFieldAndExpectation) {
   EXPECT_NE(Read(out_).find("oracle"), std::string::npos);
 }
 
+TEST_F(CliTest, CalibratePrintsTheAverageSecondsPerEnvironment) {
+  const std::string log = dir_ + ".jsonl";
+  std::ofstream(log) << R"({"iteration":0,"env":"reacher","human_seconds":41})" "\n"
+                     << R"({"iteration":1,"env":"reacher","human_seconds":37})" "\n";
+  ASSERT_EQ(Clrvis("calibrate " + log, out_, err_), 0) << Read(err_);
+  EXPECT_NE(Read(out_).find("seconds_per_ranking: 39.0"), std::string::npos) << Read(out_);
+  std::ofstream(log, std::ios::app) << R"({"iteration":2,"env":"reacher"})" "\n";
+  EXPECT_EQ(Clrvis("calibrate " + log, out_, err_), 2);
+  EXPECT_NE(Read(err_).find(".jsonl:3"), std::string::npos) << Read(err_);
+}
+
 }  // namespace
 }  // namespace clrvis

@@ -24,3 +24,8 @@ clrvis_library(clrvis_actors
 target_include_directories(clrvis_actors PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 clrvis_test(actors_test SOURCES env_test.cc renderer_test.cc DEPS clrvis_actors)
+
+# the actor node: environments, policy weights in, rollout chunks and label frames out
+clrvis_library(clrvis_actor_node
+  SOURCES actor_node.cc
+  DEPS clrvis_actors clrvis_learner clrvis_dds)

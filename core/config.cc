@@ -47,6 +47,26 @@ void ReadFields(YamlFields* f, EnvConfig* out) {
   f->Read("model_file", &out->model_file);
 }
 
+Status ActorsConfig::Validate(const std::string& file) const {
+  if (count < 0 || count > 64) {
+    return FieldError(file, "actors.count", "expected 0..64 actors, got " + std::to_string(count));
+  }
+  if (envs < 1 || envs > 256) {
+    return FieldError(file, "actors.envs", "expected 1..256 envs, got " + std::to_string(envs));
+  }
+  if (max_chunk_steps < 1 || max_chunk_steps > 100000) {
+    return FieldError(file, "actors.max_chunk_steps",
+                      "expected 1..100000 steps, got " + std::to_string(max_chunk_steps));
+  }
+  return Status::Ok();
+}
+
+void ReadFields(YamlFields* f, ActorsConfig* out) {
+  f->Read("count", &out->count);
+  f->Read("envs", &out->envs);
+  f->Read("max_chunk_steps", &out->max_chunk_steps);
+}
+
 void ReadFields(YamlFields* f, RenderConfig* out) {
   f->Read("width", &out->width);
   f->Read("height", &out->height);

@@ -40,7 +40,18 @@ struct DdsConfig {
   Status Validate(const std::string& file) const;
 };
 
+// The rollout actors of a run: how many processes `clrvis run` starts and how many
+// environments each steps. More actors (on more cores or hosts) add env steps per second; the
+// rollout each PPO update trains on stays ppo.n_envs * ppo.n_steps whatever their number.
+struct ActorsConfig {
+  int count = 1;                 // actor processes on this machine
+  int envs = 1;                  // environments per actor
+  int max_chunk_steps = 1024;    // rows per RolloutChunk message
+  Status Validate(const std::string& file) const;
+};
+
 void ReadFields(YamlFields* fields, EnvConfig* out);
+void ReadFields(YamlFields* fields, ActorsConfig* out);
 void ReadFields(YamlFields* fields, RenderConfig* out);
 void ReadFields(YamlFields* fields, DdsConfig* out);
 

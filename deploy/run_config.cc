@@ -8,6 +8,8 @@ Status RunConfig::Validate() const {
   CLRVIS_RETURN_IF_ERROR(env.Validate(file));
   CLRVIS_RETURN_IF_ERROR(render.Validate(file));
   CLRVIS_RETURN_IF_ERROR(dds.Validate(file));
+  CLRVIS_RETURN_IF_ERROR(actors.Validate(file));
+  CLRVIS_RETURN_IF_ERROR(learner.Validate(file));
   CLRVIS_RETURN_IF_ERROR(ppo.Validate(file));
   CLRVIS_RETURN_IF_ERROR(reward_model.Validate(file));
   CLRVIS_RETURN_IF_ERROR(embedder.Validate(file));
@@ -23,6 +25,8 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path) {
   ReadSection(&top, "env", &config.env);
   ReadSection(&top, "render", &config.render);
   ReadSection(&top, "dds", &config.dds);
+  ReadSection(&top, "actors", &config.actors);
+  ReadSection(&top, "learner", &config.learner);
   ReadSection(&top, "ppo", &config.ppo);
   ReadSection(&top, "reward_model", &config.reward_model);
   ReadSection(&top, "embedder", &config.embedder);

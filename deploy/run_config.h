@@ -8,6 +8,7 @@
 #include "core/config.h"
 #include "embedder/embedder_config.h"
 #include "labeler/labeler_config.h"
+#include "learner/learner_config.h"
 #include "learner/ppo_config.h"
 #include "learner/reward_model.h"
 
@@ -18,6 +19,8 @@ struct RunConfig {
   EnvConfig env;
   RenderConfig render;
   DdsConfig dds;
+  ActorsConfig actors;
+  LearnerConfig learner;
   PpoConfig ppo;
   RewardModelConfig reward_model;
   EmbedderConfig embedder;

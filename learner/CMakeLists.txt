@@ -7,6 +7,7 @@ clrvis_library(clrvis_learner
     rollout.cc
     ppo_update.cc
     ppo_trainer.cc
+    ppo_learner.cc
     policy_snapshot.cc
     reward_model.cc
     comparison_dataset.cc
@@ -18,3 +19,8 @@ clrvis_test(learner_test SOURCES ppo_test.cc ppo_trainer_test.cc policy_snapshot
   DEPS clrvis_learner)
 clrvis_test(reward_test SOURCES reward_model_test.cc comparison_dataset_test.cc
   DEPS clrvis_learner clrvis_labeler)
+
+# the learner node: Algorithm 1 over DDS
+clrvis_library(clrvis_learner_node
+  SOURCES learner_config.cc learner_node.cc
+  DEPS clrvis_learner clrvis_dds nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -290,6 +291,22 @@ Status ComparisonDataset::AddComparisons(const ComparisonSet& set) {
 Eigen::MatrixXd ComparisonDataset::AllStates() const {
   return Eigen::Map<const Eigen::MatrixXd>(states_.data(), obs_dim_,
                                            static_cast<Eigen::Index>(index_.size()));
+}
+
+uint64_t ComparisonDataset::MaxStateId() const {
+  uint64_t max = 0;
+  for (const auto& [id, position] : index_) max = std::max(max, id);
+  return max;
+}
+
+bool ComparisonDataset::HasFeedbackFor(uint32_t iteration) const {
+  for (const auto& r : rankings_) {
+    if (r.iteration == iteration) return true;
+  }
+  for (const auto& c : comparison_sets_) {
+    if (c.iteration == iteration) return true;
+  }
+  return false;
 }
 
 }  // namespace clrvis

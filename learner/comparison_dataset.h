@@ -43,6 +43,10 @@ class ComparisonDataset {
   // The stored vector of a known id (obs_dim values).
   const double* State(uint64_t id) const { return states_.data() + index_.at(id) * obs_dim_; }
   size_t num_states() const { return index_.size(); }
+  // The largest stored state id (0 if none): new rounds number their states above it.
+  uint64_t MaxStateId() const;
+  // Whether feedback (a ranking or a comparison set) of `iteration` is stored.
+  bool HasFeedbackFor(uint32_t iteration) const;
   const std::vector<ClusterRanking>& rankings() const { return rankings_; }
   const std::vector<ComparisonSet>& comparison_sets() const { return comparison_sets_; }
   size_t num_pairs() const { return num_pairs_; }

@@ -30,16 +30,20 @@ size_t TakeLoop::Poll() {
   }
 }
 
+StatusOr<size_t> TakeLoop::WaitAndPoll(std::chrono::milliseconds timeout) {
+  fdds::ConditionSeq active;
+  const ReturnCode_t rc = waitset_.wait(active, internal::ToDuration(timeout));
+  if (rc != ReturnCode_t::RETCODE_OK && rc != ReturnCode_t::RETCODE_TIMEOUT) {
+    return Internal("DDS WaitSet wait failed with code " + std::to_string(rc()));
+  }
+  return Poll();
+}
+
 Status TakeLoop::Run(std::chrono::milliseconds tick, const std::function<void()>& on_idle,
                      const std::atomic<bool>* stop_flag) {
-  fdds::ConditionSeq active;
   while (!stop_.load()) {
     if (stop_flag != nullptr && stop_flag->load()) break;
-    const ReturnCode_t rc = waitset_.wait(active, internal::ToDuration(tick));
-    if (rc != ReturnCode_t::RETCODE_OK && rc != ReturnCode_t::RETCODE_TIMEOUT) {
-      return Internal("DDS WaitSet wait failed with code " + std::to_string(rc()));
-    }
-    Poll();
+    CLRVIS_RETURN_IF_ERROR(WaitAndPoll(tick).status());
     if (on_idle) on_idle();
   }
   return Status::Ok();

@@ -62,6 +62,9 @@ class TakeLoop {
 
   // Drains whatever is waiting now, without blocking; returns the number of samples handled.
   size_t Poll();
+  // Waits up to `timeout` for a sample (or Stop()), then drains like Poll(). For owners that
+  // interleave their own work with the loop (the actor steps environments between polls).
+  StatusOr<size_t> WaitAndPoll(std::chrono::milliseconds timeout);
 
   void Stop();
   bool stopped() const { return stop_.load(); }

@@ -28,6 +28,7 @@ msg::PolicyWeights SamplePolicyWeights(uint64_t version, size_t params) {
   m.obs_norm().count(1234.5);
   m.obs_norm().clip(10.0);
   m.params(Floats(params, version));
+  m.rollout_steps(256);
   return m;
 }
 
@@ -46,6 +47,8 @@ msg::RolloutChunk SampleRolloutChunk(uint64_t sequence_number) {
   msg::RolloutChunk m;
   const uint32_t steps = 512, obs = 11, act = 2;
   m.actor_id("actor-3");
+  m.env_index(1);
+  m.episode_step(17);
   m.policy_version(9);
   m.sequence_number(sequence_number);
   m.obs_dim(obs);
@@ -70,6 +73,7 @@ msg::SampleRequest SampleSampleRequest(uint32_t iteration) {
   m.policy_version(12);
   m.seed(99);
   m.mixed_policy(true);
+  m.states_per_episode(10);
   m.actor_ids({"actor-0", "actor-1"});
   return m;
 }

@@ -1,0 +1,39 @@
+#include "learner/learner_config.h"
+
+#include "core/yaml_fields.h"
+
+namespace clrvis {
+
+Status LearnerConfig::Validate(const std::string& file) const {
+  if (feedback_interval < 1) {
+    return FieldError(file, "learner.feedback_interval", "env steps >= 1");
+  }
+  if (rounds < 1 || rounds > 100000) return FieldError(file, "learner.rounds", "1..100000");
+  if (states_per_round < 2 || states_per_round > 1000000) {
+    return FieldError(file, "learner.states_per_round", "2..1000000 states");
+  }
+  if (states_per_episode < 1) return FieldError(file, "learner.states_per_episode", ">= 1");
+  if (!(actor_timeout_s > 0)) return FieldError(file, "learner.actor_timeout_s", "seconds > 0");
+  if (!(rollout_timeout_s > 0)) {
+    return FieldError(file, "learner.rollout_timeout_s", "seconds > 0");
+  }
+  if (checkpoint_every_updates < 1) {
+    return FieldError(file, "learner.checkpoint_every_updates", "updates >= 1");
+  }
+  if (eval_episodes < 1) return FieldError(file, "learner.eval_episodes", "episodes >= 1");
+  return Status::Ok();
+}
+
+void ReadFields(YamlFields* f, LearnerConfig* out) {
+  f->Read("feedback_interval", &out->feedback_interval);
+  f->Read("rounds", &out->rounds);
+  f->Read("states_per_round", &out->states_per_round);
+  f->Read("states_per_episode", &out->states_per_episode);
+  f->Read("mixed_policy", &out->mixed_policy);
+  f->Read("actor_timeout_s", &out->actor_timeout_s);
+  f->Read("rollout_timeout_s", &out->rollout_timeout_s);
+  f->Read("checkpoint_every_updates", &out->checkpoint_every_updates);
+  f->Read("eval_episodes", &out->eval_episodes);
+}
+
+}  // namespace clrvis

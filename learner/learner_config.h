@@ -1,0 +1,34 @@
+// LearnerConfig: the `learner` section of a run config: the iteration loop of the paper's
+// Algorithm 1 (feedback rounds, PPO steps between them, states per round) and the learner
+// node's timeouts and checkpoints.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/status.h"
+
+namespace clrvis {
+
+class YamlFields;
+
+struct LearnerConfig {
+  // env steps of PPO after each round of feedback (paper: 250k Reacher and Swimmer, 100k
+  // HalfCheetah); the run has `rounds` rounds, so rounds * feedback_interval steps in all
+  int64_t feedback_interval = 250000;
+  int rounds = 8;  // feedback rounds: iterations 0 .. rounds-1 (the paper's figures show 8)
+  int states_per_round = 2000;   // paper: "We show 2000 states to the user each time"
+  int states_per_episode = 10;   // states picked from each mixed-policy episode (our choice)
+  bool mixed_policy = true;      // paper, section 4: current policy, then random from step T
+  // an actor whose status was not heard for this long is left out of rollouts and rounds
+  double actor_timeout_s = 3.0;
+  // a rollout that gets no chunk for this long is re-asked of the actors alive
+  double rollout_timeout_s = 5.0;
+  int checkpoint_every_updates = 50;  // and at every round
+  int eval_episodes = 20;  // the logged oracle return: mean of the last this many episodes
+  int64_t total_steps() const { return feedback_interval * rounds; }
+  Status Validate(const std::string& file) const;
+};
+void ReadFields(YamlFields* fields, LearnerConfig* out);
+
+}  // namespace clrvis

@@ -124,7 +124,7 @@ Status ActorNode::PublishChunk(int e) {
 }
 
 StatusOr<bool> ActorNode::StepRollout(int budget) {
-  if (!policy_) return false;
+  if (!policy_ || chunks_->Matched() == 0) return false;  // no learner to send to (yet)
   bool worked = false;
   for (size_t e = 0; e < streams_.size() && budget > 0; ++e) {
     Stream& s = streams_[e];
@@ -159,6 +159,8 @@ StatusOr<bool> ActorNode::StepRollout(int budget) {
 
 StatusOr<bool> ActorNode::SampleEpisode() {
   if (!request_ || !policy_ || version_ < request_->policy_version()) return false;
+  // frames are volatile: a reader matched later would miss them
+  if (frames_->Matched() < static_cast<int>(request_->frame_readers())) return false;
   Env& env = *sample_env_;
   const int length = env.spec().episode_length;
   CLRVIS_RETURN_IF_ERROR(env.Reset(sample_rng_()));

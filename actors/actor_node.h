@@ -12,7 +12,8 @@
 //   from the episode length, uniform random actions after — pick `states_per_episode` steps
 //   of each at random, render them and publish LabelFrames, until it has its share of
 //   states_wanted (the request's actors split it by their position in the list: no state is
-//   sampled twice). State ids: first_state_id + (actor position << 24) + k.
+//   sampled twice). State ids: first_state_id + (actor position << 24) + k. Frames (volatile)
+//   go out only once the request's frame_readers are matched; chunks once a learner is.
 // - Publishes NodeStatus about once a second (role "actor"; counters: envs, steps, chunks,
 //   frames, stale and malformed samples, policy version); the learner counts live actors by it.
 // All work happens on the thread that calls Run(); Stop() may come from any thread.

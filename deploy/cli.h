@@ -22,5 +22,6 @@ void AddOracleCommand(CLI::App* app);
 void AddTsneCommand(CLI::App* app);
 void AddNodeCommands(CLI::App* app);
 void AddCalibrateCommand(CLI::App* app);
+void AddRunCommand(CLI::App* app);
 
 }  // namespace clrvis::cli

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   clrvis::cli::AddOracleCommand(&app);
   clrvis::cli::AddTsneCommand(&app);
   clrvis::cli::AddNodeCommands(&app);
+  clrvis::cli::AddRunCommand(&app);
   clrvis::cli::AddCalibrateCommand(&app);
   try {
     app.parse(argc, argv);

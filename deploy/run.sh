@@ -1,18 +1,26 @@
 #!/usr/bin/env bash
-# The main job. Installs the dependencies, builds, and runs the most complete real thing the
-# project has so far. The full CLRVis run on Reacher with the simulated human is not built yet
-# (it needs the reward model, embedder, labelers and node processes of issues 4-7), so this runs
-# the paper's oracle baseline: PPO on Reacher's oracle reward for 1M steps (about 20 s), then
-# renders the trained policy and plots its learning curve.
-#   runs/oracle-reacher/curve.png     learning curve (oracle episode return vs env steps)
-#   runs/oracle-reacher/frames/       the trained policy's first evaluation episode
-#   runs/oracle-reacher/*.csv         per-update and per-episode logs; final.ckpt
+# The main job: a full CLRVis run on Reacher with the simulated human, as the paper (8 rounds of
+# 2000 states, 250k PPO steps after each), every node its own process over Fast DDS
+# (`clrvis run`), next to PPO on the oracle reward, then the figures. A few minutes on 2 cores.
+#   runs/clrvis-reacher/return_vs_human_seconds.png   oracle return after each round of feedback
+#   runs/clrvis-reacher/return_vs_env_steps.png       learning curve against the oracle baseline
+#   runs/clrvis-reacher/metrics.csv, curve.csv        the numbers; logs/ of every node
+#   runs/oracle-reacher/                              the oracle PPO baseline (1M steps)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$here/deploy/build.sh" release
 cd "$here"
-out=runs/oracle-reacher
-echo "run.sh: the full CLRVis run is not built yet; running the oracle PPO baseline on Reacher"
-build/release/deploy/clrvis oracle --env reacher --steps 1000000 --seed 0 --out "$out"
-gnuplot -e "dir='$out'; env='reacher'" deploy/plot_oracle.gp
-echo "run.sh: learning curve in $out/curve.png, frames of the trained policy in $out/frames/"
+clrvis=build/release/deploy/clrvis
+run=runs/clrvis-reacher
+oracle=runs/oracle-reacher
+if [[ -e "$run" ]]; then
+  echo "run.sh: replacing the previous $run"
+  rm -rf "$run"
+fi
+$clrvis run deploy/configs/reacher.yaml --out "$run"
+echo "run.sh: the oracle PPO baseline (1M steps)"
+$clrvis oracle --env reacher --steps 2000000 --seed 0 --out "$oracle" --frames 0
+gnuplot -e "dir='$oracle'; env='reacher'" deploy/plot_oracle.gp
+gnuplot -e "dir='$run'; oracle='$oracle'; env='reacher'" deploy/plot_run.gp
+echo "run.sh: figures in $run/return_vs_human_seconds.png and $run/return_vs_env_steps.png"
+column -s, -t < "$run/metrics.csv"

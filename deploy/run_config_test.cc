@@ -52,6 +52,20 @@ TEST(ConfigTest, UnknownFieldNamesFileLineAndField) {
   EXPECT_NE(m.find("seed"), std::string::npos) << m;  // lists the known fields
 }
 
+// a section or field given twice must not silently keep the first
+TEST(ConfigTest, RepeatedFieldNamesFileLineAndField) {
+  const std::string path = WriteFile(
+      "twice.yaml", "learner:\n  rounds: 8\nenv:\n  name: reacher\nlearner:\n  rounds: 2\n");
+  auto config = LoadRunConfig(path);
+  ASSERT_FALSE(config.ok());
+  const std::string& m = config.status().message();
+  EXPECT_NE(m.find(path + ":5"), std::string::npos) << m;
+  EXPECT_NE(m.find("'learner' is given twice"), std::string::npos) << m;
+  auto nested = LoadRunConfig(WriteFile("twice2.yaml", "env:\n  name: reacher\n  name: swimmer\n"));
+  ASSERT_FALSE(nested.ok());
+  EXPECT_NE(nested.status().message().find("'env.name' is given twice"), std::string::npos);
+}
+
 TEST(ConfigTest, WrongTypeNamesFieldAndExpectation) {
   const std::string path = WriteFile("type.yaml", "render:\n  width: wide\n");
   auto config = LoadRunConfig(path);

@@ -13,6 +13,9 @@ Status LearnerConfig::Validate(const std::string& file) const {
     return FieldError(file, "learner.states_per_round", "2..1000000 states");
   }
   if (states_per_episode < 1) return FieldError(file, "learner.states_per_episode", ">= 1");
+  if (frame_readers < 0 || frame_readers > 64) {
+    return FieldError(file, "learner.frame_readers", "0..64 readers");
+  }
   if (!(actor_timeout_s > 0)) return FieldError(file, "learner.actor_timeout_s", "seconds > 0");
   if (!(rollout_timeout_s > 0)) {
     return FieldError(file, "learner.rollout_timeout_s", "seconds > 0");
@@ -30,6 +33,7 @@ void ReadFields(YamlFields* f, LearnerConfig* out) {
   f->Read("states_per_round", &out->states_per_round);
   f->Read("states_per_episode", &out->states_per_episode);
   f->Read("mixed_policy", &out->mixed_policy);
+  f->Read("frame_readers", &out->frame_readers);
   f->Read("actor_timeout_s", &out->actor_timeout_s);
   f->Read("rollout_timeout_s", &out->rollout_timeout_s);
   f->Read("checkpoint_every_updates", &out->checkpoint_every_updates);

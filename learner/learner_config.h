@@ -20,6 +20,9 @@ struct LearnerConfig {
   int states_per_round = 2000;   // paper: "We show 2000 states to the user each time"
   int states_per_episode = 10;   // states picked from each mixed-policy episode (our choice)
   bool mixed_policy = true;      // paper, section 4: current policy, then random from step T
+  // LabelFrame readers an actor waits for before it samples (learner, embedder, labeler):
+  // frames are volatile, a reader that is not matched yet would miss them
+  int frame_readers = 3;
   // an actor whose status was not heard for this long is left out of rollouts and rounds
   double actor_timeout_s = 3.0;
   // a rollout that gets no chunk for this long is re-asked of the actors alive

@@ -251,6 +251,7 @@ Status LearnerNode::StartRound() {
   r.mixed_policy(options_.learner.mixed_policy);
   r.states_per_episode(static_cast<uint32_t>(options_.learner.states_per_episode));
   r.actor_ids(live);
+  r.frame_readers(static_cast<uint32_t>(options_.learner.frame_readers));
   // above every id the dataset holds, so a round asked again after a crash cannot reuse one
   const uint64_t block = uint64_t{1} << 32;
   r.first_state_id(std::max<uint64_t>(static_cast<uint64_t>(round_) << 40,

@@ -152,6 +152,20 @@ class Reader {
     return status.current_count;
   }
 
+  // Waits until at least `count` writers are matched.
+  Status WaitForWriters(int count, std::chrono::milliseconds timeout) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (Matched() < count) {
+      if (std::chrono::steady_clock::now() >= deadline) {
+        return DeadlineExceeded(std::string("no ") + std::to_string(count) +
+                                " writer(s) matched on '" + TopicTraits<T>::kName + "' within " +
+                                std::to_string(timeout.count()) + " ms");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return Status::Ok();
+  }
+
   eprosima::fastdds::dds::DataReader* raw() { return reader_; }
 
  private:

@@ -26,3 +26,12 @@ ppo:
   normalize_reward: true
   hidden: [64, 64]
   activation: tanh
+# the paper's Algorithm 1 (appendix: feedback every 250k steps for Reacher and Swimmer, 100k
+# for HalfCheetah; 2000 states shown each time); learner/learner_config.h documents the rest
+learner:
+  feedback_interval: 100000
+  rounds: 8
+  states_per_round: 2000
+actors:
+  count: 2
+  envs: 1

@@ -1,0 +1,306 @@
+// `clrvis run CONFIG` / `clrvis run --resume RUNDIR`: a whole CLRVis run on this machine. Starts
+// the learner, embedder, labeler and actors.count actors as separate processes that talk only
+// over DDS (one partition per launch, so runs sharing a domain never mix), supervises them, and
+// shows the learner's progress. An actor that dies is restarted (it picks up the newest weights,
+// which are transient-local); the run ends when the learner finishes; any other node dying
+// stops the run, which `--resume` continues from its last checkpoint with all acknowledged
+// feedback. Ctrl-C stops every node cleanly. The run folder holds config.yaml, launch.json,
+// logs/NODE.log, metrics.csv (per round), curve.csv (per PPO update), comparisons.log (every
+// state and ranking), learner.ckpt, and the human labeler's log.
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "core/dds/endpoint.h"
+#include "core/files.h"
+#include "deploy/cli.h"
+#include "deploy/run_config.h"
+#include "deploy/supervisor.h"
+
+namespace clrvis::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+std::atomic<bool> interrupted{false};
+void OnSignal(int) { interrupted.store(true); }
+
+struct RunArgs {
+  std::string config;
+  std::string out;
+  std::string resume;
+  int actors = -1;
+  int domain = -1;
+  double status_every_s = 5;
+};
+
+std::string SelfPath() {
+  char buffer[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  return n > 0 ? std::string(buffer, static_cast<size_t>(n)) : std::string("clrvis");
+}
+
+std::string Absolute(const std::string& path) {
+  if (!path.empty() && path[0] == '/') return path;
+  char cwd[4096];
+  return std::string(::getcwd(cwd, sizeof(cwd)) ? cwd : ".") + "/" + path;
+}
+
+std::string Timestamp() {
+  const std::time_t t = std::time(nullptr);
+  char s[32];
+  std::strftime(s, sizeof(s), "%Y%m%d-%H%M%S", std::localtime(&t));
+  return s;
+}
+
+struct Node {
+  std::string name;
+  std::vector<std::string> argv;
+  ChildProcess process;
+  int restarts = 0;
+  Clock::time_point started;
+};
+
+// What the launcher shows: the learner's NodeStatus.
+class Progress {
+ public:
+  void Update(const msg::NodeStatus& s) {
+    if (s.role() != "learner") return;
+    status_ = s;
+    have_ = true;
+  }
+  void Print(double elapsed) {
+    if (!have_) {
+      std::printf("[%6.0f s] waiting for the learner\n", elapsed);
+      std::fflush(stdout);
+      return;
+    }
+    std::map<std::string, uint64_t> c;
+    for (const auto& counter : status_.counters()) c[counter.name()] = counter.value();
+    const double steps = static_cast<double>(c["env_steps"]);
+    const double rate = elapsed > last_elapsed_ ? (steps - last_steps_) / (elapsed - last_elapsed_)
+                                                : 0.0;
+    last_steps_ = steps;
+    last_elapsed_ = elapsed;
+    std::printf("[%6.0f s] round %u · %.0f/%llu env steps (%.1fk/s) · %s · %llu actor(s)\n",
+                elapsed, status_.iteration(), steps,
+                static_cast<unsigned long long>(c["total_steps"]), rate / 1000.0,
+                status_.detail().c_str(), static_cast<unsigned long long>(c["live_actors"]));
+    std::fflush(stdout);
+  }
+
+ private:
+  msg::NodeStatus status_;
+  bool have_ = false;
+  double last_steps_ = 0, last_elapsed_ = 0;
+};
+
+void StopAll(std::vector<Node>* nodes) {
+  for (Node& n : *nodes) n.process.Signal(SIGINT);
+  for (Node& n : *nodes) {
+    if (!n.process.Wait(std::chrono::seconds(20))) {
+      std::fprintf(stderr, "run: %s did not stop in 20 s: killed\n", n.name.c_str());
+      n.process.Signal(SIGKILL);
+      n.process.Wait(std::chrono::seconds(5));
+    }
+  }
+}
+
+int Launch(const RunArgs& args) {
+  // the run folder and its config
+  std::string dir, config_path;
+  nlohmann::json launch;
+  const bool resume = !args.resume.empty();
+  if (resume) {
+    dir = Absolute(args.resume);
+    config_path = dir + "/config.yaml";
+    std::ifstream in(dir + "/launch.json");
+    launch = nlohmann::json::parse(in, nullptr, false);
+    if (launch.is_discarded() || !launch.is_object()) {
+      return Fail("run", NotFound("'" + dir + "/launch.json' is missing or not JSON: not a run "
+                                  "folder of clrvis run"), 2);
+    }
+  } else {
+    config_path = args.config;
+  }
+  auto config = LoadRunConfig(config_path);
+  if (!config.ok()) return Fail("run", config.status(), 2);
+  if (!resume) {
+    dir = Absolute(args.out.empty() ? "runs/" + config->env.name + "-" + Timestamp() : args.out);
+    if (::access((dir + "/launch.json").c_str(), F_OK) == 0) {
+      return Fail("run", AlreadyExists("'" + dir + "' already holds a run: --resume it"), 2);
+    }
+    if (Status s = MakeDirectories(dir + "/logs"); !s.ok()) return Fail("run", s);
+    std::ifstream src(config_path, std::ios::binary);
+    std::ofstream(dir + "/config.yaml", std::ios::binary) << src.rdbuf();
+    config_path = dir + "/config.yaml";
+    launch = {{"actors", args.actors >= 0 ? args.actors : config->actors.count},
+              {"domain", args.domain >= 0 ? args.domain : config->dds.domain_id},
+              {"env", config->env.name},
+              {"started", Timestamp()}};
+    std::ofstream(dir + "/launch.json") << launch.dump(1) << "\n";
+  }
+  const int actors = args.actors >= 0 ? args.actors : launch.value("actors", 1);
+  const int domain = args.domain >= 0 ? args.domain : launch.value("domain", 0);
+  std::random_device device;
+  char partition[32];
+  std::snprintf(partition, sizeof(partition), "clrvis-%08x", device());
+
+  const std::string self = SelfPath();
+  auto node_argv = [&](const std::string& role) {
+    return std::vector<std::string>{self,     role,         "--config",   config_path,
+                                    "--domain", std::to_string(domain), "--partition", partition};
+  };
+  std::vector<Node> nodes;
+  auto add = [&](const std::string& name, std::vector<std::string> argv) {
+    Node n;
+    n.name = name;
+    n.argv = std::move(argv);
+    nodes.push_back(std::move(n));
+  };
+  auto learner = node_argv("learner");
+  learner.insert(learner.end(), {"--run-dir", dir});
+  if (resume) learner.push_back("--resume");
+  add("learner", learner);
+  add("embedder", node_argv("embedder"));
+  add("labeler", node_argv("labeler"));
+  for (int k = 0; k < actors; ++k) {
+    auto a = node_argv("actor");
+    a.insert(a.end(), {"--id", "actor-" + std::to_string(k), "--index", std::to_string(k)});
+    add("actor-" + std::to_string(k), a);
+  }
+
+  // the launcher's own view: the learner's status
+  dds::ParticipantOptions po;
+  po.profile_file = config->dds.profile_file;
+  po.profile_name = config->dds.profile;
+  po.domain_id = domain;
+  po.partition = partition;
+  po.name = "launcher";
+  auto participant = dds::Participant::Create(po);
+  if (!participant.ok()) return Fail("run", participant.status());
+  auto statuses = dds::Reader<msg::NodeStatus>::Create(participant->get());
+  if (!statuses.ok()) return Fail("run", statuses.status());
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  for (Node& n : nodes) {
+    auto p = ChildProcess::Start(n.argv, dir + "/logs/" + n.name + ".log", dir);
+    if (!p.ok()) {
+      StopAll(&nodes);
+      return Fail("run", p.status());
+    }
+    n.process = std::move(*p);
+    n.started = Clock::now();
+  }
+  std::printf("run: %s %s: learner, embedder, %s labeler, %d actor(s) on DDS domain %d, "
+              "partition %s\nrun: folder %s (logs in logs/)\n",
+              resume ? "resuming" : "started", config->env.name.c_str(),
+              config->labeler.kind.c_str(), actors, domain, partition, dir.c_str());
+  std::fflush(stdout);
+
+  Progress progress;
+  const auto start = Clock::now();
+  auto last_print = start;
+  int exit_code = 0;
+  for (;;) {
+    msg::NodeStatus s;
+    while ((*statuses)->TakeNext(&s)) progress.Update(s);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    if (std::chrono::duration<double>(Clock::now() - last_print).count() >= args.status_every_s) {
+      progress.Print(elapsed);
+      last_print = Clock::now();
+    }
+    if (interrupted.load()) {
+      std::printf("run: interrupted: stopping every node (resume with clrvis run --resume %s)\n",
+                  dir.c_str());
+      std::fflush(stdout);
+      StopAll(&nodes);
+      return 130;
+    }
+    bool done = false;
+    for (Node& n : nodes) {
+      const std::optional<int> status = n.process.Poll();
+      if (!status) continue;
+      if (n.name == "learner") {
+        done = true;
+        if (*status != 0) {
+          std::fprintf(stderr,
+                       "run: the learner stopped (%s); see %s/logs/learner.log. Continue with: "
+                       "clrvis run --resume %s\n",
+                       DescribeExit(*status).c_str(), dir.c_str(), dir.c_str());
+          exit_code = 1;
+        }
+      } else if (n.name.rfind("actor-", 0) == 0) {
+        // an actor is replaceable: start it again, it takes the newest weights
+        std::printf("run: %s stopped (%s); starting it again\n", n.name.c_str(),
+                    DescribeExit(*status).c_str());
+        std::fflush(stdout);
+        if (std::chrono::duration<double>(Clock::now() - n.started).count() < 2) {
+          std::this_thread::sleep_for(std::chrono::seconds(1));  // no restart storm
+        }
+        auto p = ChildProcess::Start(n.argv, dir + "/logs/" + n.name + ".log", dir);
+        if (!p.ok()) {
+          Fail("run", p.status());
+          done = true;
+          exit_code = 1;
+          break;
+        }
+        n.process = std::move(*p);
+        n.started = Clock::now();
+        ++n.restarts;
+      } else {
+        std::fprintf(stderr,
+                     "run: the %s stopped (%s); see %s/logs/%s.log. Continue with: clrvis run "
+                     "--resume %s\n",
+                     n.name.c_str(), DescribeExit(*status).c_str(), dir.c_str(), n.name.c_str(),
+                     dir.c_str());
+        done = true;
+        exit_code = 1;
+      }
+    }
+    if (done) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  StopAll(&nodes);
+  if (exit_code == 0) {
+    std::printf("run: finished in %.0f s: %s/metrics.csv (per round), curve.csv (per update)\n",
+                std::chrono::duration<double>(Clock::now() - start).count(), dir.c_str());
+  }
+  return exit_code;
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App* app) {
+  auto args = std::make_shared<RunArgs>();
+  auto* cmd = app->add_subcommand(
+      "run", "A whole run on this machine: learner, embedder, labeler and actors as separate "
+             "processes over DDS, supervised, with progress; Ctrl-C stops it, --resume continues");
+  cmd->add_option("config", args->config, "run config (deploy/configs/ENV.yaml)");
+  cmd->add_option("--out", args->out, "run folder (default runs/ENV-TIMESTAMP)");
+  cmd->add_option("--resume", args->resume, "continue the run in this folder");
+  cmd->add_option("--actors", args->actors, "actor processes (overrides actors.count)");
+  cmd->add_option("--domain", args->domain, "DDS domain (overrides dds.domain_id)");
+  cmd->add_option("--status-every", args->status_every_s, "seconds between progress lines")
+      ->capture_default_str();
+  cmd->callback([args] {
+    if (args->config.empty() == args->resume.empty()) {
+      ExitCode() = Fail("run", InvalidArgument("give a CONFIG or --resume RUNDIR (not both)"), 2);
+      return;
+    }
+    ExitCode() = Launch(*args);
+  });
+}
+
+}  // namespace clrvis::cli

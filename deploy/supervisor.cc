@@ -1,0 +1,104 @@
+#include "deploy/supervisor.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <thread>
+
+namespace clrvis {
+
+ChildProcess::ChildProcess(ChildProcess&& other) noexcept
+    : pid_(other.pid_), status_(other.status_) {
+  other.pid_ = -1;
+}
+
+ChildProcess& ChildProcess::operator=(ChildProcess&& other) noexcept {
+  if (this != &other) {
+    if (running()) {
+      Signal(SIGKILL);
+      Wait(std::chrono::seconds(5));
+    }
+    pid_ = other.pid_;
+    status_ = other.status_;
+    other.pid_ = -1;
+  }
+  return *this;
+}
+
+ChildProcess::~ChildProcess() {
+  if (running()) {
+    Signal(SIGKILL);
+    Wait(std::chrono::seconds(5));
+  }
+}
+
+StatusOr<ChildProcess> ChildProcess::Start(const std::vector<std::string>& argv,
+                                           const std::string& log_file, const std::string& cwd) {
+  if (argv.empty()) return InvalidArgument("no program to start");
+  const int log = ::open(log_file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (log < 0) return IoError("cannot open '" + log_file + "': " + std::strerror(errno));
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(log);
+    return Internal(std::string("fork failed: ") + std::strerror(errno));
+  }
+  if (pid == 0) {
+    // the child: only async-signal-safe calls until exec
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);  // the launcher is already gone
+    ::dup2(log, STDOUT_FILENO);
+    ::dup2(log, STDERR_FILENO);
+    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  ::close(log);
+  ChildProcess child;
+  child.pid_ = pid;
+  return child;
+}
+
+std::optional<int> ChildProcess::Poll() {
+  if (status_ || pid_ <= 0) return status_;
+  int raw = 0;
+  const pid_t r = ::waitpid(pid_, &raw, WNOHANG);
+  if (r == pid_) {
+    status_ = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+  } else if (r < 0 && errno == ECHILD) {
+    status_ = 255;  // reaped elsewhere
+  }
+  return status_;
+}
+
+std::optional<int> ChildProcess::Wait(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!Poll()) {
+    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return status_;
+}
+
+void ChildProcess::Signal(int signal) {
+  if (running()) ::kill(pid_, signal);
+}
+
+std::string DescribeExit(int status) {
+  if (status > 128) {
+    return "killed by signal " + std::to_string(status - 128) + " (" +
+           ::strsignal(status - 128) + ")";
+  }
+  return "exit code " + std::to_string(status);
+}
+
+}  // namespace clrvis

@@ -53,11 +53,14 @@ StatusOr<std::unique_ptr<ActorNode>> ActorNode::Create(const ActorNodeOptions& o
   CLRVIS_ASSIGN_OR_RETURN(node->chunks_, dds::Writer<msg::RolloutChunk>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->frames_, dds::Writer<msg::LabelFrame>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->status_, dds::Writer<msg::NodeStatus>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(node->statuses_, dds::Reader<msg::NodeStatus>::Create(p));
   ActorNode* self = node.get();
   CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::PolicyWeights>(
       node->weights_.get(), [self](const msg::PolicyWeights& w) { self->OnWeights(w); }));
   CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::SampleRequest>(
       node->requests_.get(), [self](const msg::SampleRequest& r) { self->OnRequest(r); }));
+  CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::NodeStatus>(
+      node->statuses_.get(), [self](const msg::NodeStatus& s) { self->OnStatus(s); }));
   return node;
 }
 
@@ -104,6 +107,13 @@ void ActorNode::OnRequest(const msg::SampleRequest& r) {
   last_request_ = r.iteration();
   request_ = std::make_unique<msg::SampleRequest>(r);
   sample_rng_.seed(r.seed() * 7919 + static_cast<uint64_t>(position_));
+}
+
+void ActorNode::OnStatus(const msg::NodeStatus& s) {
+  if (s.role() == "learner" && s.health() == msg::Health::HEALTH_STOPPING) {
+    learner_finished_ = true;
+    loop_.Stop();
+  }
 }
 
 Status ActorNode::PublishChunk(int e) {

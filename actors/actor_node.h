@@ -16,6 +16,8 @@
 //   go out only once the request's frame_readers are matched; chunks once a learner is.
 // - Publishes NodeStatus about once a second (role "actor"; counters: envs, steps, chunks,
 //   frames, stale and malformed samples, policy version); the learner counts live actors by it.
+// - Stops by itself (Run() returns, learner_finished() true) when the learner says the run is
+//   over (its NodeStatus health STOPPING): actors on other hosts need no one to stop them.
 // All work happens on the thread that calls Run(); Stop() may come from any thread.
 #pragma once
 
@@ -59,11 +61,13 @@ class ActorNode {
   void Stop() { loop_.Stop(); }
   const ActorCounters& counters() const { return counters_; }
   uint64_t policy_version() const { return version_; }
+  bool learner_finished() const { return learner_finished_; }
 
  private:
   explicit ActorNode(const ActorNodeOptions& options);
   void OnWeights(const msg::PolicyWeights& weights);
   void OnRequest(const msg::SampleRequest& request);
+  void OnStatus(const msg::NodeStatus& status);
   // a slice of work: up to `budget` env steps of rollout; returns false if there was none
   StatusOr<bool> StepRollout(int budget);
   Status PublishChunk(int e);
@@ -78,6 +82,8 @@ class ActorNode {
   std::unique_ptr<dds::Writer<msg::RolloutChunk>> chunks_;
   std::unique_ptr<dds::Writer<msg::LabelFrame>> frames_;
   std::unique_ptr<dds::Writer<msg::NodeStatus>> status_;
+  std::unique_ptr<dds::Reader<msg::NodeStatus>> statuses_;
+  bool learner_finished_ = false;
   dds::TakeLoop loop_;
 
   std::unique_ptr<SnapshotPolicy> policy_;

@@ -1,10 +1,33 @@
 #include "core/config.h"
 
+#include <arpa/inet.h>
+
 #include <algorithm>
+#include <cstdlib>
 
 #include "core/yaml_fields.h"
 
 namespace clrvis {
+
+Status ParseHostPort(const std::string& text, std::string* address, int* port) {
+  const size_t colon = text.find(':');
+  *address = text.substr(0, colon);
+  *port = 0;
+  in_addr parsed{};
+  if (::inet_pton(AF_INET, address->c_str(), &parsed) != 1) {
+    return InvalidArgument("'" + text + "' is not an IPv4 address (a.b.c.d or a.b.c.d:port)");
+  }
+  if (colon != std::string::npos) {
+    const std::string p = text.substr(colon + 1);
+    char* end = nullptr;
+    const long value = std::strtol(p.c_str(), &end, 10);
+    if (p.empty() || *end != '\0' || value < 1 || value > 65535) {
+      return InvalidArgument("'" + text + "' has no valid port after the colon");
+    }
+    *port = static_cast<int>(value);
+  }
+  return Status::Ok();
+}
 
 const std::vector<std::string>& KnownEnvNames() {
   static const std::vector<std::string> names = {"reacher", "swimmer", "half_cheetah"};
@@ -38,6 +61,18 @@ Status DdsConfig::Validate(const std::string& file) const {
                       "expected 0..232, got " + std::to_string(domain_id));
   }
   if (profile.empty()) return FieldError(file, "dds.profile", "expected a profile name");
+  std::string address;
+  int port = 0;
+  for (const std::string& peer : peers) {
+    if (Status s = ParseHostPort(peer, &address, &port); !s.ok()) {
+      return FieldError(file, "dds.peers", s.message());
+    }
+  }
+  if (!discovery_server.empty()) {
+    if (Status s = ParseHostPort(discovery_server, &address, &port); !s.ok()) {
+      return FieldError(file, "dds.discovery_server", s.message());
+    }
+  }
   return Status::Ok();
 }
 
@@ -76,6 +111,8 @@ void ReadFields(YamlFields* f, DdsConfig* out) {
   f->Read("domain_id", &out->domain_id);
   f->Read("profile_file", &out->profile_file);
   f->Read("profile", &out->profile);
+  f->Read("peers", &out->peers);
+  f->Read("discovery_server", &out->discovery_server);
 }
 
 }  // namespace clrvis

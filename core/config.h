@@ -17,6 +17,9 @@ namespace clrvis {
 
 class YamlFields;
 
+// "a.b.c.d" or "a.b.c.d:port" -> address and port (0 if none given); an error names the text.
+Status ParseHostPort(const std::string& text, std::string* address, int* port);
+
 // The environments of the paper, by their config name.
 const std::vector<std::string>& KnownEnvNames();
 
@@ -37,6 +40,10 @@ struct DdsConfig {
   int domain_id = 0;          // 0..232 (RTPS port mapping limit)
   std::string profile_file;   // empty: deploy/profiles/clrvis.xml (or $CLRVIS_DDS_PROFILE)
   std::string profile = "clrvis_participant";
+  // actors across hosts (README, "Actors across hosts"): unicast peers ("a.b.c.d[:port]") or a
+  // discovery server ("a.b.c.d:port"); empty: multicast discovery only
+  std::vector<std::string> peers;
+  std::string discovery_server;
   Status Validate(const std::string& file) const;
 };
 

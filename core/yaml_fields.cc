@@ -89,6 +89,24 @@ void YamlFields::Read(const char* key, std::vector<int>* out) {
   *out = std::move(parsed);
 }
 
+void YamlFields::Read(const char* key, std::vector<std::string>* out) {
+  known_.insert(key);
+  if (!node_ || !node_.IsMap()) return;
+  YAML::Node value = node_[key];
+  if (!value) return;
+  std::vector<std::string> parsed;
+  bool good = value.IsSequence();
+  for (size_t i = 0; good && i < value.size(); ++i) {
+    good = value[i].IsScalar();
+    if (good) parsed.push_back(value[i].Scalar());
+  }
+  if (!good) {
+    Fail(value, key, "expected a list of strings, like [\"10.0.0.5\"], got " + Shown(value));
+    return;
+  }
+  *out = std::move(parsed);
+}
+
 YamlFields YamlFields::Section(const char* key) {
   known_.insert(key);
   YAML::Node child;

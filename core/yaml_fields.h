@@ -32,6 +32,7 @@ class YamlFields {
   void Read(const char* key, double* out);
   void Read(const char* key, std::string* out);
   void Read(const char* key, std::vector<int>* out);
+  void Read(const char* key, std::vector<std::string>* out);
 
   // A nested mapping, read by its own YamlFields. Returns a reader over an empty mapping
   // when the key is absent. The caller must call Finish() on it and pass that to Merge().

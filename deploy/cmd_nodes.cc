@@ -23,6 +23,8 @@ struct NodeArgs {
   std::string config;
   int domain = -1;         // overrides dds.domain_id
   std::string partition;   // DDS partition (runs sharing a domain)
+  std::vector<std::string> peers;  // override dds.peers
+  std::string discovery_server;    // overrides dds.discovery_server
   uint64_t seed = 0;
   // learner
   std::string run_dir;
@@ -41,6 +43,9 @@ dds::ParticipantOptions DdsOptions(const RunConfig& config, const NodeArgs& args
   o.domain_id = args.domain >= 0 ? args.domain : config.dds.domain_id;
   o.partition = args.partition;
   o.name = name;
+  o.peers = args.peers.empty() ? config.dds.peers : args.peers;
+  o.discovery_server =
+      args.discovery_server.empty() ? config.dds.discovery_server : args.discovery_server;
   return o;
 }
 
@@ -119,6 +124,7 @@ int RunActor(const NodeArgs& args) {
       [&args](ActorNode&) { std::cout << args.actor_id << ": running" << std::endl; },
       [&args](ActorNode& n) {
         const ActorCounters& c = n.counters();
+        if (n.learner_finished()) std::cout << args.actor_id << ": the learner finished the run\n";
         std::cout << args.actor_id << ": stopping after " << c.steps << " steps, " << c.chunks
                   << " chunks, " << c.frames << " frames (" << c.stale_weights << " stale, "
                   << c.malformed_weights << " malformed weights)" << std::endl;
@@ -161,6 +167,10 @@ CLI::App* AddNode(CLI::App* app, const char* name, const char* description,
   cmd->add_option("--config", args->config, "run config (deploy/configs/ENV.yaml)")->required();
   cmd->add_option("--domain", args->domain, "DDS domain (overrides dds.domain_id)");
   cmd->add_option("--partition", args->partition, "DDS partition of the run");
+  cmd->add_option("--peers", args->peers, "hosts to discover by unicast (overrides dds.peers)")
+      ->delimiter(',');
+  cmd->add_option("--discovery-server", args->discovery_server,
+                  "HOST:PORT of a Fast DDS discovery server (overrides dds.discovery_server)");
   cmd->add_option("--seed", args->seed, "added to the config's seed")->capture_default_str();
   return cmd;
 }

@@ -41,6 +41,10 @@ struct RunArgs {
   std::string resume;
   int actors = -1;
   int domain = -1;
+  std::string partition;
+  std::vector<std::string> peers;
+  std::string discovery_server;
+  bool serve_discovery = false;
   double status_every_s = 5;
 };
 
@@ -152,14 +156,27 @@ int Launch(const RunArgs& args) {
   }
   const int actors = args.actors >= 0 ? args.actors : launch.value("actors", 1);
   const int domain = args.domain >= 0 ? args.domain : launch.value("domain", 0);
-  std::random_device device;
-  char partition[32];
-  std::snprintf(partition, sizeof(partition), "clrvis-%08x", device());
+  std::string partition = args.partition;
+  if (partition.empty()) {
+    std::random_device device;
+    char name[32];
+    std::snprintf(name, sizeof(name), "clrvis-%08x", device());
+    partition = name;
+  }
 
   const std::string self = SelfPath();
+  const std::vector<std::string> peers = args.peers.empty() ? config->dds.peers : args.peers;
+  const std::string discovery_server =
+      args.discovery_server.empty() ? config->dds.discovery_server : args.discovery_server;
+  if (args.serve_discovery && discovery_server.empty()) {
+    return Fail("run", InvalidArgument("--serve-discovery needs --discovery-server HOST:PORT"), 2);
+  }
   auto node_argv = [&](const std::string& role) {
-    return std::vector<std::string>{self,     role,         "--config",   config_path,
-                                    "--domain", std::to_string(domain), "--partition", partition};
+    std::vector<std::string> argv{self,     role,         "--config",   config_path,
+                                  "--domain", std::to_string(domain), "--partition", partition};
+    if (!discovery_server.empty()) argv.insert(argv.end(), {"--discovery-server", discovery_server});
+    for (const std::string& p : peers) argv.insert(argv.end(), {"--peers", p});
+    return argv;
   };
   std::vector<Node> nodes;
   auto add = [&](const std::string& name, std::vector<std::string> argv) {
@@ -168,6 +185,14 @@ int Launch(const RunArgs& args) {
     n.argv = std::move(argv);
     nodes.push_back(std::move(n));
   };
+  if (args.serve_discovery) {
+    // Fast DDS's own discovery server (Debian fastdds-tools), as server 0 on HOST:PORT
+    std::string address;
+    int port = 0;
+    if (Status s = ParseHostPort(discovery_server, &address, &port); !s.ok()) return Fail("run", s, 2);
+    add("discovery-server", {"/usr/bin/fast-discovery-server", "-i", "0", "-l", address, "-p",
+                             std::to_string(port == 0 ? 11811 : port)});
+  }
   auto learner = node_argv("learner");
   learner.insert(learner.end(), {"--run-dir", dir});
   if (resume) learner.push_back("--resume");
@@ -187,6 +212,8 @@ int Launch(const RunArgs& args) {
   po.domain_id = domain;
   po.partition = partition;
   po.name = "launcher";
+  po.peers = peers;
+  po.discovery_server = discovery_server;
   auto participant = dds::Participant::Create(po);
   if (!participant.ok()) return Fail("run", participant.status());
   auto statuses = dds::Reader<msg::NodeStatus>::Create(participant->get());
@@ -202,11 +229,12 @@ int Launch(const RunArgs& args) {
     }
     n.process = std::move(*p);
     n.started = Clock::now();
+    if (n.name == "discovery-server") std::this_thread::sleep_for(std::chrono::milliseconds(300));
   }
   std::printf("run: %s %s: learner, embedder, %s labeler, %d actor(s) on DDS domain %d, "
               "partition %s\nrun: folder %s (logs in logs/)\n",
               resume ? "resuming" : "started", config->env.name.c_str(),
-              config->labeler.kind.c_str(), actors, domain, partition, dir.c_str());
+              config->labeler.kind.c_str(), actors, domain, partition.c_str(), dir.c_str());
   std::fflush(stdout);
 
   Progress progress;
@@ -241,6 +269,8 @@ int Launch(const RunArgs& args) {
                        DescribeExit(*status).c_str(), dir.c_str(), dir.c_str());
           exit_code = 1;
         }
+      } else if (n.name.rfind("actor-", 0) == 0 && *status == 0) {
+        continue;  // it heard that the learner finished: the learner's exit follows
       } else if (n.name.rfind("actor-", 0) == 0) {
         // an actor is replaceable: start it again, it takes the newest weights
         std::printf("run: %s stopped (%s); starting it again\n", n.name.c_str(),
@@ -292,6 +322,15 @@ void AddRunCommand(CLI::App* app) {
   cmd->add_option("--resume", args->resume, "continue the run in this folder");
   cmd->add_option("--actors", args->actors, "actor processes (overrides actors.count)");
   cmd->add_option("--domain", args->domain, "DDS domain (overrides dds.domain_id)");
+  cmd->add_option("--partition", args->partition,
+                  "DDS partition of the run (default: a random one, so runs never mix); tools "
+                  "that join the run use it");
+  cmd->add_option("--peers", args->peers, "hosts to discover by unicast (overrides dds.peers)")
+      ->delimiter(',');
+  cmd->add_option("--discovery-server", args->discovery_server,
+                  "HOST:PORT of a Fast DDS discovery server every node uses");
+  cmd->add_flag("--serve-discovery", args->serve_discovery,
+                "also start that discovery server (fast-discovery-server) as part of the run");
   cmd->add_option("--status-every", args->status_every_s, "seconds between progress lines")
       ->capture_default_str();
   cmd->callback([args] {

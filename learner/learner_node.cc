@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
+#include <thread>
 
 #include "actors/env_spec.h"
 #include "core/binary_io.h"
@@ -472,6 +473,13 @@ Status LearnerNode::Run(const std::atomic<bool>* stop_flag) {
       },
       stop_flag));
   PublishStatus();
+  if (phase_ == Phase::kDone) {
+    // best effort, so say it a few times: actors on other hosts stop when they hear it
+    for (int k = 0; k < 3; ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      PublishStatus();
+    }
+  }
   if (!error.ok()) return error;
   if (phase_ != Phase::kDone) CLRVIS_RETURN_IF_ERROR(Checkpoint());  // stopped: keep the place
   return Status::Ok();

@@ -47,10 +47,15 @@ target_compile_definitions(labeler_page_test PRIVATE CLRVIS_NODE="${NODE_EXECUTA
 add_dependencies(labeler_page_test clrvis)
 
 # whole runs through `clrvis run` (each uses both cores; one at a time)
-clrvis_test(system_test SOURCES system_test.cc DEPS clrvis_test_support
+clrvis_test(system_test SOURCES system_test.cc DEPS clrvis_dds clrvis_test_support
   LABELS integration system SERIAL)
 add_dependencies(system_test clrvis)
 
 clrvis_test(actor_node_test SOURCES actor_node_test.cc
   DEPS clrvis_dds clrvis_actors clrvis_learner clrvis_test_support LABELS integration)
 add_dependencies(actor_node_test clrvis)
+
+# actors on another "host": two network namespaces over a veth pair (root)
+clrvis_test(netns_test SOURCES netns_test.cc DEPS clrvis_test_support
+  LABELS integration system netns SERIAL)
+add_dependencies(netns_test clrvis)

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/dds/endpoint.h"
 #include "tests/support/subprocess.h"
 
 namespace clrvis {
@@ -184,6 +185,72 @@ TEST_F(SystemTest, AKilledLearnerResumesWithEveryAcknowledgedRanking) {
   EXPECT_EQ(metrics[3].rfind("2,135.000,76800,", 0), 0u) << metrics[3];
   EXPECT_NE(metrics[3].find(",3,0,"), std::string::npos) << metrics[3];  // 3 rankings
   EXPECT_EQ(log.find("round 1: asked", log.find("learner: resumed")), std::string::npos) << log;
+}
+
+// A stranger on the run's partition sends malformed and stale samples of every topic the
+// learner reads: each is counted and dropped, and the run finishes as if they never came.
+TEST_F(SystemTest, MalformedAndStaleSamplesAreCountedAndDropped) {
+  WriteConfig(/*rounds=*/2, /*interval=*/10240, /*actors=*/1);
+  const int domain = testing::UniqueDomainId() + 24;
+  const std::string partition = "stranger-" + std::to_string(getpid());
+  auto run = Launch(config_ + " --out " + run_dir_ + " --domain " + std::to_string(domain) +
+                    " --partition " + partition);
+  dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.partition = partition;
+  auto participant = std::move(dds::Participant::Create(o)).value();
+  auto chunks = std::move(dds::Writer<msg::RolloutChunk>::Create(participant.get())).value();
+  auto frames = std::move(dds::Writer<msg::LabelFrame>::Create(participant.get())).value();
+  auto rankings = std::move(dds::Writer<msg::ClusterRanking>::Create(participant.get())).value();
+  ASSERT_TRUE(WaitForLog("round 0: asked", 120s)) << launcher_log();
+  ASSERT_TRUE(chunks->WaitForReaders(1, 30s).ok());
+  msg::RolloutChunk c;
+  c.actor_id("stranger");
+  c.obs_dim(11);
+  c.act_dim(2);
+  c.steps(10);
+  c.policy_version(1);
+  ASSERT_TRUE(chunks->Write(c).ok());  // sizes do not match its steps
+  c.obs(std::vector<float>(110, NAN));
+  c.next_obs(std::vector<float>(110, 0.f));
+  c.actions(std::vector<float>(20, 0.f));
+  c.log_probs(std::vector<float>(10, 0.f));
+  c.terminated(std::vector<uint8_t>(10, 0));
+  c.truncated(std::vector<uint8_t>(10, 0));
+  c.oracle_rewards(std::vector<float>(10, 0.f));
+  ASSERT_TRUE(chunks->Write(c).ok());  // not finite
+  c.obs(std::vector<float>(110, 0.f));
+  c.policy_version(1000000);
+  ASSERT_TRUE(chunks->Write(c).ok());  // weights never published
+  c.policy_version(0);
+  ASSERT_TRUE(chunks->Write(c).ok());  // older than the current parameters
+  msg::LabelFrame f;
+  f.iteration(0);
+  f.state_id(42);
+  f.state(std::vector<float>(11, NAN));
+  ASSERT_TRUE(frames->Write(f).ok());
+  f.state(std::vector<float>(3, 0.f));
+  ASSERT_TRUE(frames->Write(f).ok());
+  msg::ClusterRanking r;
+  r.iteration(0);
+  r.labeler_id("stranger");
+  r.labeler_kind("human");
+  r.clusters({msg::RankedCluster()});  // one empty cluster
+  r.human_seconds(1);
+  ASSERT_TRUE(rankings->Write(r).ok());
+  ASSERT_TRUE(chunks->WaitForAcknowledgments(10s).ok());
+  ASSERT_TRUE(frames->WaitForAcknowledgments(10s).ok());
+  ASSERT_TRUE(rankings->WaitForAcknowledgments(10s).ok());
+
+  ASSERT_EQ(run.Wait(240s), std::optional<int>(0)) << launcher_log();
+  const std::string log = Read(run_dir_ + "/logs/learner.log");
+  EXPECT_NE(log.find("1 stale, 3 malformed), frames"), std::string::npos) << log;
+  EXPECT_NE(log.find("(0 stale, 2 malformed), feedback 0 stale, 1 malformed"), std::string::npos)
+      << log;
+  EXPECT_NE(log.find("learner: finished at round 1"), std::string::npos) << log;
+  const auto metrics = Lines(run_dir_ + "/metrics.csv");
+  ASSERT_EQ(metrics.size(), 3u);
+  EXPECT_EQ(metrics[2].rfind("1,90.000,20480,", 0), 0u) << metrics[2];
 }
 
 // SERIAL: it compares /dev/shm before and after, which parallel tests would change

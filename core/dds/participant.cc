@@ -1,5 +1,7 @@
 #include "core/dds/participant.h"
 
+#include "core/config.h"
+
 #include <cstdlib>
 #include <fstream>
 
@@ -9,6 +11,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
 
 namespace clrvis::dds {
 
@@ -20,6 +24,58 @@ std::string DefaultProfileFile() {
   }
   return std::string(CLRVIS_SOURCE_DIR) + "/deploy/profiles/clrvis.xml";
 }
+
+namespace {
+
+// RTPS well-known ports (PB 7400, DG 250, PG 2, d0 0, d1 10)
+int DiscoveryMulticastPort(int domain) { return 7400 + 250 * domain; }
+int DiscoveryUnicastPort(int domain, int participant) {
+  return 7400 + 250 * domain + 10 + 2 * participant;
+}
+
+eprosima::fastrtps::rtps::Locator_t UdpLocator(const std::string& address, int port) {
+  eprosima::fastrtps::rtps::Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address);
+  locator.port = static_cast<uint32_t>(port);
+  return locator;
+}
+
+Status ApplyDiscovery(const ParticipantOptions& o, fdds::DomainParticipantQos* qos) {
+  auto& builtin = qos->wire_protocol().builtin;
+  if (!o.peers.empty()) {
+    // unicast to the peers, and multicast still, so this host's own nodes keep finding us
+    builtin.initialPeersList.push_back(UdpLocator("239.255.0.1", DiscoveryMulticastPort(o.domain_id)));
+    for (const std::string& peer : o.peers) {
+      std::string address;
+      int port = 0;
+      CLRVIS_RETURN_IF_ERROR(ParseHostPort(peer, &address, &port));
+      if (port != 0) {
+        builtin.initialPeersList.push_back(UdpLocator(address, port));
+        continue;
+      }
+      for (int participant = 0; participant < 16; ++participant) {
+        builtin.initialPeersList.push_back(
+            UdpLocator(address, DiscoveryUnicastPort(o.domain_id, participant)));
+      }
+    }
+  }
+  if (!o.discovery_server.empty()) {
+    std::string address;
+    int port = 0;
+    CLRVIS_RETURN_IF_ERROR(ParseHostPort(o.discovery_server, &address, &port));
+    eprosima::fastdds::rtps::RemoteServerAttributes server;
+    eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
+    server.metatrafficUnicastLocatorList.push_back(
+        UdpLocator(address, port == 0 ? eprosima::fastdds::rtps::DEFAULT_ROS2_SERVER_PORT : port));
+    builtin.discovery_config.discoveryProtocol =
+        eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+    builtin.discovery_config.m_DiscoveryServers.push_back(server);
+  }
+  return Status::Ok();
+}
+
+}  // namespace
 
 StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOptions& options) {
   ParticipantOptions resolved = options;
@@ -40,6 +96,7 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
                     resolved.profile_name + "'");
   }
   qos.name(resolved.name);
+  CLRVIS_RETURN_IF_ERROR(ApplyDiscovery(resolved, &qos));
 
   std::unique_ptr<Participant> self(new Participant(resolved));
   self->participant_ = factory->create_participant(resolved.domain_id, qos);

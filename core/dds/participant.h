@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "core/status.h"
 
@@ -35,7 +36,15 @@ struct ParticipantOptions {
   // DDS partition of every writer and reader; only endpoints of the same partition match.
   // Empty: the default partition. Lets runs (or tests) share a domain without crosstalk.
   std::string partition;
+  // Hosts to announce this participant to by unicast ("10.0.0.5" or "10.0.0.5:7412"; without
+  // a port, the domain's discovery ports of participants 0..15), besides multicast: for hosts
+  // multicast does not reach.
+  std::vector<std::string> peers;
+  // "HOST:PORT" of a Fast DDS discovery server (fast-discovery-server -i 0): the participant
+  // becomes its client and finds the others through it, no multicast needed. Empty: none.
+  std::string discovery_server;
 };
+
 
 // The XML profile file to use: $CLRVIS_DDS_PROFILE if set, else deploy/profiles/clrvis.xml
 // of the source tree this binary was built from.

@@ -14,3 +14,7 @@ target_link_libraries(embedder_bench PRIVATE clrvis_embedder clrvis_learner clrv
 add_executable(ward_bench ward_bench.cc)
 target_compile_options(ward_bench PRIVATE ${CLRVIS_WARNINGS})
 target_link_libraries(ward_bench PRIVATE clrvis_labeler clrvis_embedder)
+
+add_executable(dds_bench dds_bench.cc)
+target_compile_options(dds_bench PRIVATE ${CLRVIS_WARNINGS})
+target_link_libraries(dds_bench PRIVATE clrvis_dds)

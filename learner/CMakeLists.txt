@@ -8,6 +8,7 @@ clrvis_library(clrvis_learner
     ppo_update.cc
     ppo_trainer.cc
     ppo_learner.cc
+    ppo_state.cc
     policy_snapshot.cc
     reward_model.cc
     comparison_dataset.cc
@@ -16,7 +17,7 @@ clrvis_library(clrvis_learner
   DEPS clrvis_core clrvis_nn clrvis_actors clrvis_idl)
 
 clrvis_test(learner_test SOURCES ppo_test.cc ppo_trainer_test.cc policy_snapshot_test.cc
-  DEPS clrvis_learner)
+  ppo_learner_test.cc DEPS clrvis_learner)
 clrvis_test(reward_test SOURCES reward_model_test.cc comparison_dataset_test.cc
   DEPS clrvis_learner clrvis_labeler)
 

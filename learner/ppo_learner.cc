@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/binary_io.h"
+#include "learner/ppo_state.h"
 
 namespace clrvis {
 namespace {
@@ -199,21 +200,7 @@ Status PpoLearner::Update(RewardSource* reward, UpdateLog* log) {
 }
 
 PolicySnapshot PpoLearner::Policy(uint64_t version) const {
-  PolicySnapshot s;
-  s.version = version;
-  s.env = options_.env;
-  s.obs_dim = obs_dim_;
-  s.act_dim = act_dim_;
-  s.hidden = options_.ppo.hidden;
-  s.activation = agent_.actor().spec().activation;
-  s.normalize_obs = options_.ppo.normalize_obs;
-  const RunningMeanStd& o = obs_norm_.stats();
-  s.obs_mean.assign(o.mean.data(), o.mean.data() + o.mean.size());
-  s.obs_var.assign(o.var.data(), o.var.data() + o.var.size());
-  s.obs_count = o.count;
-  s.obs_clip = obs_norm_.clip();
-  s.params.assign(params_.data(), params_.data() + agent_.NumPolicyParams());
-  return s;
+  return MakePolicySnapshot(version, options_.env, agent_, options_.ppo, obs_norm_, params_.data());
 }
 
 Status PpoLearner::Save(const std::string& path) const {
@@ -237,18 +224,7 @@ void PpoLearner::SaveTo(BinaryWriter* out) const {
   w.U64(static_cast<uint64_t>(agent_.NumParams()));
   w.I64(update_);
   w.I64(global_step_);
-  w.F32Vec(params_);
-  nn::Adam<float>& adam = updater_->adam();
-  w.F32Vec(adam.m());
-  w.F32Vec(adam.v());
-  w.I64(adam.step());
-  const RunningMeanStd& o = obs_norm_.stats();
-  w.F64Vec(o.mean);
-  w.F64Vec(o.var);
-  w.F64(o.count);
-  w.F64Vec(reward_scaler_.stats().mean);
-  w.F64Vec(reward_scaler_.stats().var);
-  w.F64(reward_scaler_.stats().count);
+  PpoState::Write(&w, params_, updater_->adam(), obs_norm_, reward_scaler_);
   std::ostringstream rng;
   rng << rng_;
   w.Str(rng.str());
@@ -273,20 +249,8 @@ Status PpoLearner::LoadFrom(BinaryReader* in, const std::string& path) {
   }
   // everything into temporaries: a bad file changes nothing
   const int64_t update = r.I64(), global_step = r.I64();
-  std::vector<float> params(static_cast<size_t>(params_.size()));
-  nn::Adam<float>& adam = updater_->adam();
-  nn::VecX<float> m(adam.m().size()), v(adam.v().size());
-  r.F32sInto(params.data(), params.size(), "parameters");
-  r.F32sInto(m.data(), m.size(), "Adam first moments");
-  r.F32sInto(v.data(), v.size(), "Adam second moments");
-  const int64_t adam_step = r.I64();
-  RunningMeanStd obs_stats(obs_dim_), reward_stats(1);
-  r.F64sInto(obs_stats.mean.data(), obs_stats.mean.size(), "observation mean");
-  r.F64sInto(obs_stats.var.data(), obs_stats.var.size(), "observation variance");
-  obs_stats.count = r.F64();
-  r.F64sInto(reward_stats.mean.data(), 1, "return mean");
-  r.F64sInto(reward_stats.var.data(), 1, "return variance");
-  reward_stats.count = r.F64();
+  PpoState state;
+  state.Read(&r, static_cast<size_t>(params_.size()), obs_dim_);
   std::istringstream rng_text(r.Str());
   std::mt19937_64 rng;
   if (!(rng_text >> rng)) r.Fail("bad RNG state");
@@ -302,12 +266,7 @@ Status PpoLearner::LoadFrom(BinaryReader* in, const std::string& path) {
   if (!r.status().ok()) return r.status();
   update_ = update;
   global_step_ = global_step;
-  params_ = Eigen::Map<const nn::VecX<float>>(params.data(), params_.size());
-  adam.m() = m;
-  adam.v() = v;
-  adam.step() = adam_step;
-  obs_norm_.stats() = obs_stats;
-  reward_scaler_.stats() = reward_stats;
+  state.Apply(&params_, &updater_->adam(), &obs_norm_, &reward_scaler_);
   reward_scaler_.returns() = returns;
   streams_ = streams;
   episodes_.assign(returns.size(), EpisodeRecord());

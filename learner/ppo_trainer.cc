@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "core/binary_io.h"
+#include "learner/ppo_state.h"
 
 namespace clrvis {
 namespace {
@@ -170,21 +171,7 @@ void PpoTrainer::MeanAction(const double* raw_obs, double* action) {
 }
 
 PolicySnapshot PpoTrainer::Policy(uint64_t version) const {
-  PolicySnapshot s;
-  s.version = version;
-  s.env = options_.env;
-  s.obs_dim = spec_->obs_dim;
-  s.act_dim = spec_->act_dim;
-  s.hidden = options_.ppo.hidden;
-  s.activation = agent_.actor().spec().activation;
-  s.normalize_obs = options_.ppo.normalize_obs;
-  const RunningMeanStd& o = obs_norm_.stats();
-  s.obs_mean.assign(o.mean.data(), o.mean.data() + o.mean.size());
-  s.obs_var.assign(o.var.data(), o.var.data() + o.var.size());
-  s.obs_count = o.count;
-  s.obs_clip = obs_norm_.clip();
-  s.params.assign(params_.data(), params_.data() + agent_.NumPolicyParams());
-  return s;
+  return MakePolicySnapshot(version, options_.env, agent_, options_.ppo, obs_norm_, params_.data());
 }
 
 Status PpoTrainer::Save(const std::string& path) const {
@@ -196,18 +183,7 @@ Status PpoTrainer::Save(const std::string& path) const {
   w.U64(static_cast<uint64_t>(options_.ppo.n_envs));
   w.I64(update_);
   w.I64(global_step_);
-  w.F32Vec(params_);
-  nn::Adam<float>& adam = updater_->adam();
-  w.F32Vec(adam.m());
-  w.F32Vec(adam.v());
-  w.I64(adam.step());
-  const RunningMeanStd& o = obs_norm_.stats();
-  w.F64Vec(o.mean);
-  w.F64Vec(o.var);
-  w.F64(o.count);
-  w.F64Vec(reward_scaler_.stats().mean);
-  w.F64Vec(reward_scaler_.stats().var);
-  w.F64(reward_scaler_.stats().count);
+  PpoState::Write(&w, params_, updater_->adam(), obs_norm_, reward_scaler_);
   w.F64Vec(reward_scaler_.returns());
   w.Str(RngText(rng_));
   for (size_t e = 0; e < envs_.size(); ++e) {
@@ -244,20 +220,8 @@ Status PpoTrainer::Load(const std::string& path) {
   }
   // read everything into temporaries first: a bad file changes nothing
   const int64_t update = r.I64(), global_step = r.I64();
-  std::vector<float> params(static_cast<size_t>(params_.size()));
-  nn::Adam<float>& adam = updater_->adam();
-  nn::VecX<float> m(adam.m().size()), v(adam.v().size());
-  r.F32sInto(params.data(), params.size(), "parameters");
-  r.F32sInto(m.data(), m.size(), "Adam first moments");
-  r.F32sInto(v.data(), v.size(), "Adam second moments");
-  const int64_t adam_step = r.I64();
-  RunningMeanStd obs_stats(spec_->obs_dim), reward_stats(1);
-  r.F64sInto(obs_stats.mean.data(), obs_stats.mean.size(), "observation mean");
-  r.F64sInto(obs_stats.var.data(), obs_stats.var.size(), "observation variance");
-  obs_stats.count = r.F64();
-  r.F64sInto(reward_stats.mean.data(), 1, "return mean");
-  r.F64sInto(reward_stats.var.data(), 1, "return variance");
-  reward_stats.count = r.F64();
+  PpoState state;
+  state.Read(&r, static_cast<size_t>(params_.size()), spec_->obs_dim);
   std::vector<double> returns(n_envs);
   r.F64sInto(returns.data(), n_envs, "running returns");
   std::istringstream rng_text(r.Str());
@@ -288,12 +252,7 @@ Status PpoTrainer::Load(const std::string& path) {
   for (uint64_t e = 0; e < n_envs; ++e) CLRVIS_RETURN_IF_ERROR(envs_[e]->Restore(snapshots[e]));
   update_ = update;
   global_step_ = global_step;
-  params_ = Eigen::Map<const nn::VecX<float>>(params.data(), params_.size());
-  adam.m() = m;
-  adam.v() = v;
-  adam.step() = adam_step;
-  obs_norm_.stats() = obs_stats;
-  reward_scaler_.stats() = reward_stats;
+  state.Apply(&params_, &updater_->adam(), &obs_norm_, &reward_scaler_);
   reward_scaler_.returns() = returns;
   rng_ = rng;
   current_obs_ = current;

@@ -93,7 +93,7 @@ class SystemTest : public ::testing::Test {
                            << "reward_model: {initial_steps: 200, steps_per_iteration: 100}\n"
                            << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
                            << "labeler: {kind: simulated}\n"
-                           << "dds: {domain_id: " << testing::UniqueDomainId() + 20 << "}\n";
+                           << "dds: {domain_id: " << domain_ << "}\n";
   }
   // `clrvis run ARGS`, its output in base_/launcher.log
   testing::Subprocess Launch(const std::string& args) {
@@ -116,6 +116,7 @@ class SystemTest : public ::testing::Test {
   std::string launcher_log() { return Read(base_ + "/launcher.log"); }
 
   std::string base_, run_dir_, config_;
+  int domain_ = testing::UniqueDomainId() + 20;
 };
 
 TEST_F(SystemTest, ARunFinishesAndWritesItsFolder) {
@@ -264,7 +265,15 @@ TEST_F(SystemTest, CtrlCStopsEveryNodeAndLeavesNothingBehind) {
   run.Signal(SIGINT);
   EXPECT_EQ(run.Wait(60s), std::optional<int>(130)) << launcher_log();
   EXPECT_TRUE(FindProcesses({run_dir_}).empty());
-  EXPECT_EQ(ShmFiles(), shm_before);
+  // no segment of this run's domain is left (Fast DDS names a port's segment after the port:
+  // 7400 + 250 * domain + offset); other names may change as Fast DDS sweeps dead processes'
+  std::vector<std::string> left;
+  for (const std::string& f : ShmFiles()) {
+    if (shm_before.count(f) != 0 || f.rfind("fastrtps_port", 0) != 0) continue;
+    const int port = std::atoi(f.c_str() + 13);
+    if (port >= 7400 + 250 * domain_ && port < 7650 + 250 * domain_) left.push_back(f);
+  }
+  EXPECT_TRUE(left.empty()) << left.size() << " segments left, the first " << left[0];
   EXPECT_NE(Read(run_dir_ + "/logs/learner.log").find("learner: stopped at round 0"),
             std::string::npos);
 }

@@ -31,9 +31,9 @@ Policies PoliciesOf(TopicKind kind) {
     case TopicKind::kEvents:
       return {fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS,
               fdds::KEEP_LAST_HISTORY_QOS, kEventsDepth, true};
-    case TopicKind::kFrames:
+    case TopicKind::kFrames:  // 30 KB frames fit one message of either transport: synchronous
       return {fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS,
-              fdds::KEEP_ALL_HISTORY_QOS, kStreamMaxSamples, true};
+              fdds::KEEP_ALL_HISTORY_QOS, kStreamMaxSamples, false};
     case TopicKind::kStatus:
       return {fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS,
               fdds::KEEP_LAST_HISTORY_QOS, 1, false};
@@ -65,6 +65,10 @@ fdds::DataWriterQos WriterQos(TopicKind kind) {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   ApplyCommon(p, &qos);
   qos.reliability().max_blocking_time = kMaxBlocking;
+  // heartbeats every 100 ms instead of Fast DDS's 3 s: a keep-all writer whose history is
+  // full waits for acknowledgements, which readers send in answer to heartbeats
+  qos.reliable_writer_qos().times.heartbeatPeriod.seconds = 0;
+  qos.reliable_writer_qos().times.heartbeatPeriod.nanosec = 100000000;
   qos.publish_mode().kind =
       p.asynchronous ? fdds::ASYNCHRONOUS_PUBLISH_MODE : fdds::SYNCHRONOUS_PUBLISH_MODE;
   // data sharing would put every sample in a per-writer /dev/shm segment; the SHM transport

@@ -1,0 +1,245 @@
+// Between real processes over the project's Fast DDS profile (shared memory on one machine):
+//   frames:  LabelFrame throughput, 30 KB frames, reliable keep-all (the actors -> embedder path);
+//            the reader process counts what arrives: every frame must (goal >= 10k frames/s).
+//   weights: PolicyWeights broadcast latency to 4 actor processes: from write() until the last
+//            of the four has taken it (the send time travels in the message; one machine, one
+//            monotonic clock), for a Reacher-sized policy (5k parameters) and a 300k one; and,
+//            apart, until all four acknowledged it (reliable protocol round trip).
+// Each is measured `--runs` times; medians are reported.
+//   dds_bench [--runs 5] [--frames 20000] [--broadcasts 200]
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/dds/endpoint.h"
+
+namespace clrvis {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string SelfPath() {
+  char buffer[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  return n > 0 ? std::string(buffer, static_cast<size_t>(n)) : "dds_bench";
+}
+
+dds::ParticipantOptions Options(int domain, const std::string& partition, const char* name) {
+  dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.partition = partition;
+  o.name = name;
+  return o;
+}
+
+pid_t Spawn(const std::vector<std::string>& argv) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int WaitChild(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// reader side of the frames benchmark: takes `count` frames, exits 0 if all arrived in order
+int FrameReader(int domain, const std::string& partition, int count) {
+  auto p = std::move(dds::Participant::Create(Options(domain, partition, "frame-reader"))).value();
+  auto reader = std::move(dds::Reader<msg::LabelFrame>::Create(p.get())).value();
+  msg::LabelFrame f;
+  for (int k = 0; k < count; ++k) {
+    if (!reader->TakeWithin(std::chrono::seconds(30), &f).ok()) {
+      std::fprintf(stderr, "frame reader: frame %d never came\n", k);
+      return 1;
+    }
+    if (f.state_id() != static_cast<uint64_t>(k)) {
+      std::fprintf(stderr, "frame reader: frame %llu where %d was due\n",
+                   static_cast<unsigned long long>(f.state_id()), k);
+      return 1;
+    }
+  }
+  return 0;
+}
+
+double NowNs() {
+  return static_cast<double>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+          .count());
+}
+
+// reader side of the weights benchmark: takes weights until version 0, writes "version
+// latency_us" lines to `out`
+int WeightsReader(int domain, const std::string& partition, const std::string& out) {
+  auto p = std::move(dds::Participant::Create(Options(domain, partition, "actor"))).value();
+  auto reader = std::move(dds::Reader<msg::PolicyWeights>::Create(p.get())).value();
+  msg::PolicyWeights w;
+  FILE* f = std::fopen(out.c_str(), "w");
+  if (f == nullptr) return 1;
+  for (;;) {
+    if (!reader->TakeWithin(std::chrono::seconds(60), &w).ok()) break;
+    if (w.version() == 0) break;  // the end
+    std::fprintf(f, "%llu %.1f\n", static_cast<unsigned long long>(w.version()),
+                 (NowNs() - w.obs_norm().count()) / 1000.0);
+  }
+  std::fclose(f);
+  return 0;
+}
+
+double FramesRun(int domain, const std::string& partition, int count) {
+  auto p = std::move(dds::Participant::Create(Options(domain, partition, "frame-writer"))).value();
+  auto writer = std::move(dds::Writer<msg::LabelFrame>::Create(p.get())).value();
+  const pid_t child = Spawn({SelfPath(), "--frame-reader", std::to_string(domain), partition,
+                             std::to_string(count)});
+  if (!writer->WaitForReaders(1, std::chrono::seconds(30)).ok()) return -1;
+  msg::LabelFrame f;
+  f.iteration(1);
+  f.actor_id("actor-0");
+  f.state(std::vector<float>(11, 0.5f));
+  f.width(100);
+  f.height(100);
+  std::mt19937 rng(1);
+  std::vector<uint8_t> png(30000);
+  for (auto& b : png) b = static_cast<uint8_t>(rng());
+  f.image_png(png);
+  const auto start = Clock::now();
+  for (int k = 0; k < count; ++k) {
+    f.state_id(static_cast<uint64_t>(k));
+    if (!writer->Write(f).ok()) {
+      std::fprintf(stderr, "frames: write %d failed\n", k);
+      return -1;
+    }
+  }
+  const int status = WaitChild(child);  // the reader has all of them (or failed)
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return status == 0 ? count / seconds : -1;
+}
+
+struct Broadcast {
+  std::vector<double> delivered_us;  // per broadcast: until the last reader took it
+  std::vector<double> acked_us;      // per broadcast: until all readers acknowledged it
+};
+
+Broadcast WeightsRun(int domain, const std::string& partition, size_t params, int broadcasts) {
+  auto p = std::move(dds::Participant::Create(Options(domain, partition, "learner"))).value();
+  auto writer = std::move(dds::Writer<msg::PolicyWeights>::Create(p.get())).value();
+  std::vector<pid_t> children;
+  std::vector<std::string> files;
+  for (int k = 0; k < 4; ++k) {
+    files.push_back("/tmp/dds_bench_" + std::to_string(getpid()) + "_" + std::to_string(k));
+    children.push_back(
+        Spawn({SelfPath(), "--weights-reader", std::to_string(domain), partition, files.back()}));
+  }
+  Broadcast b;
+  if (!writer->WaitForReaders(4, std::chrono::seconds(30)).ok()) return b;
+  msg::PolicyWeights w;
+  w.env("reacher");
+  w.params(std::vector<float>(params, 0.25f));
+  for (int k = 1; k <= broadcasts; ++k) {
+    w.version(static_cast<uint64_t>(k));
+    const auto start = Clock::now();
+    w.obs_norm().count(NowNs());
+    if (!writer->Write(w).ok() || !writer->WaitForAcknowledgments(std::chrono::seconds(10)).ok()) {
+      std::fprintf(stderr, "weights: broadcast %d not acknowledged\n", k);
+      break;
+    }
+    b.acked_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  w.version(0);
+  (void)writer->Write(w);
+  for (pid_t c : children) WaitChild(c);
+  std::vector<double> last(static_cast<size_t>(broadcasts) + 1, -1.0);
+  std::vector<int> seen(static_cast<size_t>(broadcasts) + 1, 0);
+  for (const auto& file : files) {
+    FILE* f = std::fopen(file.c_str(), "r");
+    unsigned long long version = 0;
+    double us = 0;
+    while (f != nullptr && std::fscanf(f, "%llu %lf", &version, &us) == 2) {
+      if (version >= 1 && version < last.size()) {
+        last[version] = std::max(last[version], us);
+        ++seen[version];
+      }
+    }
+    if (f != nullptr) std::fclose(f);
+    std::remove(file.c_str());
+  }
+  for (size_t v = 1; v < last.size(); ++v) {
+    if (seen[v] == 4) b.delivered_us.push_back(last[v]);  // keep-last 1: a reader may skip one
+  }
+  return b;
+}
+
+}  // namespace
+}  // namespace clrvis
+
+int main(int argc, char** argv) {
+  using namespace clrvis;
+  if (argc >= 5 && std::strcmp(argv[1], "--frame-reader") == 0) {
+    return FrameReader(std::atoi(argv[2]), argv[3], std::atoi(argv[4]));
+  }
+  if (argc >= 5 && std::strcmp(argv[1], "--weights-reader") == 0) {
+    return WeightsReader(std::atoi(argv[2]), argv[3], argv[4]);
+  }
+  int runs = 5, frames = 20000, broadcasts = 200;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--runs") runs = std::atoi(argv[i + 1]);
+    else if (flag == "--frames") frames = std::atoi(argv[i + 1]);
+    else if (flag == "--broadcasts") broadcasts = std::atoi(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "usage: dds_bench [--runs N] [--frames N] [--broadcasts N]\n");
+      return 2;
+    }
+  }
+  const int domain = 100 + static_cast<int>(getpid() % 100);
+  std::vector<double> rates;
+  for (int r = 0; r < runs; ++r) {
+    const double rate = FramesRun(domain, "bench-frames-" + std::to_string(r), frames);
+    if (rate < 0) {
+      std::fprintf(stderr, "frames run %d failed (frames lost or late)\n", r);
+      return 1;
+    }
+    rates.push_back(rate);
+    std::printf("frames run %d: %d x 30 KB frames, all received in order: %.0f frames/s (%.0f MB/s)\n",
+                r, frames, rate, rate * 30000 / 1e6);
+  }
+  std::printf("LabelFrame throughput, median of %d: %.0f frames/s\n", runs, Median(rates));
+  for (size_t params : {size_t{5000}, size_t{300000}}) {
+    std::vector<double> delivered, delivered99, acked;
+    for (int r = 0; r < runs; ++r) {
+      Broadcast b = WeightsRun(domain, "bench-weights-" + std::to_string(r), params, broadcasts);
+      if (b.acked_us.size() != static_cast<size_t>(broadcasts) || b.delivered_us.empty()) return 1;
+      std::sort(b.delivered_us.begin(), b.delivered_us.end());
+      delivered.push_back(Median(b.delivered_us));
+      delivered99.push_back(b.delivered_us[b.delivered_us.size() * 99 / 100]);
+      acked.push_back(Median(b.acked_us));
+    }
+    std::printf("PolicyWeights of %zu parameters to 4 actor processes: taken by all four after "
+                "median %.0f us (p99 %.0f us); acknowledged by all four after median %.0f us "
+                "(medians over %d runs of %d broadcasts)\n",
+                params, Median(delivered), Median(delivered99), Median(acked), runs, broadcasts);
+  }
+  return 0;
+}

@@ -1,0 +1,92 @@
+#!/usr/bin/python3
+"""Env steps per second of the whole system (`clrvis run`: learner, embedder, labeler and N actor
+processes over DDS) during PPO, with 1, 2 and 4 actors, next to single-process PPO
+(`clrvis oracle`) on the same number of steps, interleaved, medians over --runs repetitions.
+
+The system's rate is read off its curve.csv (wall time between the 20th and the last update of
+the training phase, so process start, discovery and the first feedback round are not counted);
+the single process's from its own curve.csv the same way. Both run the same PPO (Reacher,
+rl-zoo settings); the system's reward is the learned model's (a 256x256 MLP per step), the
+single process's the oracle's.
+
+    bench/system_bench.py [--build build/release] [--runs 3] [--steps 204800]
+"""
+import argparse
+import csv
+import os
+import shutil
+import statistics
+import subprocess
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def steps_per_second(curve, step_column):
+    with open(curve) as f:
+        rows = list(csv.DictReader(f))
+    first, last = rows[20], rows[-1]
+    steps = float(last[step_column]) - float(first[step_column])
+    return steps / (float(last["wall_s"]) - float(first["wall_s"]))
+
+
+def shipped_sections(names):
+    out, keep = [], False
+    with open(os.path.join(ROOT, "deploy/configs/reacher.yaml")) as f:
+        for line in f:
+            if line.strip() and not line.startswith((" ", "#")):
+                keep = line.split(":")[0] in names
+            if keep:
+                out.append(line)
+    return "".join(out)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--build", default=os.path.join(ROOT, "build/release"))
+    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--steps", type=int, default=204800)
+    args = parser.parse_args()
+    clrvis = os.path.join(args.build, "deploy/clrvis")
+    work = tempfile.mkdtemp(prefix="system_bench_")
+    config = os.path.join(work, "config.yaml")
+    with open(config, "w") as f:
+        f.write(shipped_sections({"env", "ppo"}))
+        f.write(f"learner: {{feedback_interval: {args.steps}, rounds: 1, states_per_round: 300}}\n"
+                "reward_model: {initial_steps: 200}\n"
+                "embedder: {min_frames: 100, encoder: {steps: 10}}\n")
+    rates = {"single process": []}
+    for actors in (1, 2, 4):
+        rates[f"{actors} actor(s)"] = []
+    for run in range(args.runs):
+        out = os.path.join(work, f"oracle{run}")
+        # the oracle's curve has no wall column: time it from its collect/update seconds
+        subprocess.run([clrvis, "oracle", "--env", "reacher", "--steps", str(args.steps),
+                        "--out", out, "--frames", "0", "--eval-episodes", "1"],
+                       check=True, stdout=subprocess.DEVNULL)
+        with open(os.path.join(out, "curve.csv")) as f:
+            rows = list(csv.DictReader(f))[20:]
+        seconds = sum(float(r["collect_s"]) + float(r["update_s"]) for r in rows)
+        steps = float(rows[-1]["env_steps"]) - float(rows[0]["env_steps"]) + 512
+        rates["single process"].append(steps / seconds)
+        for actors in (1, 2, 4):
+            out = os.path.join(work, f"run{run}_{actors}")
+            subprocess.run([clrvis, "run", config, "--out", out, "--actors", str(actors),
+                            "--status-every", "1000"], check=True, stdout=subprocess.DEVNULL)
+            rates[f"{actors} actor(s)"].append(steps_per_second(os.path.join(out, "curve.csv"),
+                                                                "env_steps"))
+        print(f"run {run}: " + ", ".join(f"{k} {v[-1] / 1000:.1f}k" for k, v in rates.items()),
+              flush=True)
+    base = statistics.median(rates["single process"])
+    print(f"\nenv steps/s during PPO on Reacher, medians of {args.runs} runs of {args.steps} steps")
+    print("| set-up | env steps/s | / single process |")
+    print("|---|---|---|")
+    for name, values in rates.items():
+        m = statistics.median(values)
+        print(f"| {name} | {m / 1000:.1f}k | {m / base:.2f} |")
+    shutil.rmtree(work)
+
+
+if __name__ == "__main__":
+    main()

@@ -14,3 +14,7 @@ taskset -c 1 "$build/bench/embedder_bench" --frames 2000
 echo "== t-SNE against scikit-learn (needs Debian's python3-sklearn), one core"
 dpkg -s python3-sklearn >/dev/null 2>&1 || apt-get install -y -qq --no-install-recommends python3-sklearn
 taskset -c 1 "$here/bench/tsne_vs_sklearn.py" --runs 5
+echo "== DDS between processes: LabelFrame throughput, PolicyWeights broadcast to 4 actors"
+"$build/bench/dds_bench" --runs 5
+echo "== the whole system (clrvis run, 1/2/4 actors) against single-process PPO"
+"$here/bench/system_bench.py" --build "$build" --runs 3

@@ -109,6 +109,30 @@ class Progress {
   double last_steps_ = 0, last_elapsed_ = 0;
 };
 
+// Echoes the labeling page's address from the human labeler's log as it appears there: the
+// person at this terminal needs it.
+class PageAddress {
+ public:
+  explicit PageAddress(std::string log) : log_(std::move(log)) {}
+  void Poll() {
+    std::ifstream in(log_);
+    in.seekg(static_cast<std::streamoff>(offset_));
+    std::string line;
+    while (std::getline(in, line)) {
+      if (in.eof()) break;  // a line still being written: read it whole next time
+      offset_ += line.size() + 1;
+      if (line.find("http://") != std::string::npos) {
+        std::printf("run: %s\n", line.c_str());
+        std::fflush(stdout);
+      }
+    }
+  }
+
+ private:
+  std::string log_;
+  size_t offset_ = 0;
+};
+
 void StopAll(std::vector<Node>* nodes) {
   for (Node& n : *nodes) n.process.Signal(SIGINT);
   for (Node& n : *nodes) {
@@ -238,12 +262,15 @@ int Launch(const RunArgs& args) {
   std::fflush(stdout);
 
   Progress progress;
+  PageAddress page(dir + "/logs/labeler.log");
+  const bool human = config->labeler.kind == "human";
   const auto start = Clock::now();
   auto last_print = start;
   int exit_code = 0;
   for (;;) {
     msg::NodeStatus s;
     while ((*statuses)->TakeNext(&s)) progress.Update(s);
+    if (human) page.Poll();
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     if (std::chrono::duration<double>(Clock::now() - last_print).count() >= args.status_every_s) {
       progress.Print(elapsed);

@@ -18,6 +18,6 @@ plot dir."/metrics.csv" every ::1 using 2:4 with linespoints pt 7 lw 2 lc rgb "#
 set output dir."/return_vs_env_steps.png"
 set title "CLRVis on ".env." against PPO on the oracle reward"
 set xlabel "environment steps"
-set format x "%.0s%c"
+set format x "%.1s%c"
 plot dir."/curve.csv" every ::1 using 2:5 smooth bezier lw 2 lc rgb "#c0392b" title "CLRVis (learned reward)", \
      oracle."/curve.csv" every ::1 using 2:4 smooth bezier lw 2 lc rgb "#1f4e9e" title "PPO on the oracle reward"

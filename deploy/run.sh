@@ -5,7 +5,7 @@
 #   runs/clrvis-reacher/return_vs_human_seconds.png   oracle return after each round of feedback
 #   runs/clrvis-reacher/return_vs_env_steps.png       learning curve against the oracle baseline
 #   runs/clrvis-reacher/metrics.csv, curve.csv        the numbers; logs/ of every node
-#   runs/oracle-reacher/                              the oracle PPO baseline (1M steps)
+#   runs/oracle-reacher/                              the oracle PPO baseline (2M steps)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$here/deploy/build.sh" release
@@ -18,7 +18,7 @@ if [[ -e "$run" ]]; then
   rm -rf "$run"
 fi
 $clrvis run deploy/configs/reacher.yaml --out "$run"
-echo "run.sh: the oracle PPO baseline (1M steps)"
+echo "run.sh: the oracle PPO baseline (the same 2M steps)"
 $clrvis oracle --env reacher --steps 2000000 --seed 0 --out "$oracle" --frames 0
 gnuplot -e "dir='$oracle'; env='reacher'" deploy/plot_oracle.gp
 gnuplot -e "dir='$run'; oracle='$oracle'; env='reacher'" deploy/plot_run.gp

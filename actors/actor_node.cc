@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "actors/image.h"
+#include "core/dds/node_status.h"
 
 namespace clrvis {
 namespace {
@@ -14,13 +15,6 @@ using Clock = std::chrono::steady_clock;
 // the slice of env steps between two polls of DDS: short enough that new weights, requests
 // and Stop() are seen within a few milliseconds
 constexpr int kStepSlice = 256;
-
-msg::Counter MakeCounter(const std::string& name, uint64_t value) {
-  msg::Counter c;
-  c.name(name);
-  c.value(value);
-  return c;
-}
 
 }  // namespace
 
@@ -232,11 +226,11 @@ void ActorNode::PublishStatus() {
   s.node_id(options_.actor_id);
   s.iteration(last_request_ < 0 ? 0 : static_cast<uint32_t>(last_request_));
   s.health(msg::Health::HEALTH_OK);
-  s.counters({MakeCounter("envs", streams_.size()), MakeCounter("steps", counters_.steps),
-              MakeCounter("chunks", counters_.chunks), MakeCounter("frames", counters_.frames),
-              MakeCounter("stale_weights", counters_.stale_weights),
-              MakeCounter("malformed_weights", counters_.malformed_weights),
-              MakeCounter("policy_version", version_)});
+  s.counters({dds::MakeCounter("envs", streams_.size()), dds::MakeCounter("steps", counters_.steps),
+              dds::MakeCounter("chunks", counters_.chunks), dds::MakeCounter("frames", counters_.frames),
+              dds::MakeCounter("stale_weights", counters_.stale_weights),
+              dds::MakeCounter("malformed_weights", counters_.malformed_weights),
+              dds::MakeCounter("policy_version", version_)});
   (void)status_->Write(s);  // best effort: the next one follows in a second
   last_status_ = Clock::now();
 }

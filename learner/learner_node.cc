@@ -13,6 +13,7 @@
 #include "actors/env_spec.h"
 #include "core/binary_io.h"
 #include "core/dds/feedback_msg.h"
+#include "core/dds/node_status.h"
 #include "core/files.h"
 
 namespace clrvis {
@@ -41,13 +42,6 @@ Status TruncateCsv(const std::string& path, uint64_t rows) {
   out << kept;
   if (!out) return IoError("cannot rewrite '" + path + "'");
   return Status::Ok();
-}
-
-msg::Counter MakeCounter(const std::string& name, uint64_t value) {
-  msg::Counter c;
-  c.name(name);
-  c.value(value);
-  return c;
 }
 
 }  // namespace
@@ -197,8 +191,8 @@ void LearnerNode::OnStatus(const msg::NodeStatus& s) {
   if (s.role() != "actor" || s.node_id().empty() || s.node_id().size() > 128) return;
   Actor& a = actors_[s.node_id()];
   a.last_seen = Clock::now();
-  for (const auto& c : s.counters()) {
-    if (c.name() == "envs") a.envs = static_cast<int>(std::clamp<uint64_t>(c.value(), 1, 256));
+  if (auto envs = dds::CounterValue(s, "envs")) {
+    a.envs = static_cast<int>(std::clamp<uint64_t>(*envs, 1, 256));
   }
 }
 
@@ -505,19 +499,19 @@ void LearnerNode::PublishStatus() {
   s.iteration(static_cast<uint32_t>(round_));
   s.health(phase_ == Phase::kDone ? msg::Health::HEALTH_STOPPING : msg::Health::HEALTH_OK);
   s.detail(detail);
-  s.counters({MakeCounter("env_steps", static_cast<uint64_t>(ppo_->global_step())),
-              MakeCounter("total_steps", static_cast<uint64_t>(options_.learner.total_steps())),
-              MakeCounter("updates", static_cast<uint64_t>(ppo_->update())),
-              MakeCounter("live_actors", live), MakeCounter("chunks", counters_.chunks),
-              MakeCounter("stale_chunks", counters_.stale_chunks),
-              MakeCounter("malformed_chunks", counters_.malformed_chunks),
-              MakeCounter("frames", counters_.frames),
-              MakeCounter("stale_frames", counters_.stale_frames),
-              MakeCounter("malformed_frames", counters_.malformed_frames),
-              MakeCounter("stale_feedback", counters_.stale_feedback),
-              MakeCounter("malformed_feedback", counters_.malformed_feedback),
-              MakeCounter("republished", counters_.republished),
-              MakeCounter("human_ms",
+  s.counters({dds::MakeCounter("env_steps", static_cast<uint64_t>(ppo_->global_step())),
+              dds::MakeCounter("total_steps", static_cast<uint64_t>(options_.learner.total_steps())),
+              dds::MakeCounter("updates", static_cast<uint64_t>(ppo_->update())),
+              dds::MakeCounter("live_actors", live), dds::MakeCounter("chunks", counters_.chunks),
+              dds::MakeCounter("stale_chunks", counters_.stale_chunks),
+              dds::MakeCounter("malformed_chunks", counters_.malformed_chunks),
+              dds::MakeCounter("frames", counters_.frames),
+              dds::MakeCounter("stale_frames", counters_.stale_frames),
+              dds::MakeCounter("malformed_frames", counters_.malformed_frames),
+              dds::MakeCounter("stale_feedback", counters_.stale_feedback),
+              dds::MakeCounter("malformed_feedback", counters_.malformed_feedback),
+              dds::MakeCounter("republished", counters_.republished),
+              dds::MakeCounter("human_ms",
                           static_cast<uint64_t>(std::llround(dataset_->human_seconds() * 1000)))});
   (void)status_->Write(s);  // best effort
   last_status_ = Clock::now();

@@ -13,6 +13,7 @@
 #include "actors/env_spec.h"
 #include "actors/image.h"
 #include "core/dds/endpoint.h"
+#include "core/dds/node_status.h"
 #include "learner/policy_snapshot.h"
 #include "learner/ppo_learner.h"
 #include "tests/support/subprocess.h"
@@ -69,9 +70,7 @@ class ActorNodeTest : public ::testing::Test {
     while (std::chrono::steady_clock::now() < deadline) {
       msg::NodeStatus s;
       if (!status_->TakeWithin(500ms, &s).ok()) continue;
-      for (const auto& c : s.counters()) {
-        if (c.name() == name) value = c.value();
-      }
+      value = dds::CounterValue(s, name).value_or(value);
       if (value >= want) break;
     }
     return value;

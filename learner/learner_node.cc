@@ -434,6 +434,9 @@ Status LearnerNode::Tick() {
         phase_ = Phase::kTraining;
         steps_in_phase_ = 0;
         CLRVIS_RETURN_IF_ERROR(Checkpoint());
+        // the fit took seconds: take the actors' statuses that came meanwhile before splitting
+        // the rollout among the live ones
+        loop_.Poll();
         return PublishWeights(true);
       }
       if (!round_requested_) return StartRound();

@@ -29,3 +29,10 @@ clrvis_library(clrvis_nn
 
 clrvis_test(core_test SOURCES status_test.cc DEPS clrvis_core)
 clrvis_test(nn_test SOURCES nn/nn_test.cc DEPS clrvis_nn)
+
+# MCAP files (topic captures), zstd-compressed chunks (Debian libzstd-dev)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+clrvis_library(clrvis_mcap
+  SOURCES mcap/mcap.cc
+  DEPS clrvis_core PkgConfig::ZSTD)
+clrvis_test(mcap_test SOURCES mcap/mcap_test.cc DEPS clrvis_mcap)

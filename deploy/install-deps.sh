@@ -14,6 +14,8 @@ packages=(
   libmujoco-dev libqhull-dev libosmesa6-dev libeigen3-dev libopencv-dev
   # command line, config, logging, json, http
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libcpp-httplib-dev
+  # topic captures: MCAP chunks are zstd-compressed
+  libzstd-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # reference tools used by tests, benchmarks and figures (plots)
@@ -49,15 +51,18 @@ if ! command -v npm > /dev/null; then
   apt_install npm
 fi
 
-# npm packages of the labeling page, reinstalled only when package-lock.json changed
-web=$(cd "$(dirname "${BASH_SOURCE[0]}")/../labeler/web" && pwd)
-stamp="$web/node_modules/.clrvis-package-lock.sha256"
-want=$(sha256sum "$web/package-lock.json" | cut -d' ' -f1)
-if [[ -f "$stamp" && "$(cat "$stamp")" == "$want" ]]; then
-  echo "install-deps: npm packages of labeler/web present"
-else
-  echo "install-deps: npm ci in labeler/web"
-  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
-  echo "$want" > "$stamp"
-fi
+# npm packages (the labeling page; the MCAP cross-check of the tests), each reinstalled only
+# when its package-lock.json changed
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+for dir in labeler/web tests/mcap_js; do
+  stamp="$root/$dir/node_modules/.clrvis-package-lock.sha256"
+  want=$(sha256sum "$root/$dir/package-lock.json" | cut -d' ' -f1)
+  if [[ -f "$stamp" && "$(cat "$stamp")" == "$want" ]]; then
+    echo "install-deps: npm packages of $dir present"
+  else
+    echo "install-deps: npm ci in $dir"
+    (cd "$root/$dir" && npm ci --no-audit --no-fund --loglevel=error)
+    echo "$want" > "$stamp"
+  fi
+done
 echo "install-deps: done"

@@ -59,3 +59,8 @@ add_dependencies(actor_node_test clrvis)
 clrvis_test(netns_test SOURCES netns_test.cc DEPS clrvis_test_support
   LABELS integration system netns SERIAL)
 add_dependencies(netns_test clrvis)
+
+# captures read by another MCAP implementation (npm @mcap/core, tests/mcap_js)
+clrvis_test(mcap_js_test SOURCES mcap_js_test.cc
+  DEPS clrvis_mcap clrvis_test_support nlohmann_json::nlohmann_json LABELS integration)
+target_compile_definitions(mcap_js_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")

@@ -23,5 +23,6 @@ void AddTsneCommand(CLI::App* app);
 void AddNodeCommands(CLI::App* app);
 void AddCalibrateCommand(CLI::App* app);
 void AddRunCommand(CLI::App* app);
+void AddCaptureCommand(CLI::App* app);
 
 }  // namespace clrvis::cli

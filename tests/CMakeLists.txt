@@ -37,7 +37,7 @@ clrvis_test(labeler_node_test SOURCES labeler_node_test.cc
   DEPS clrvis_dds clrvis_test_support PkgConfig::HTTPLIB LABELS integration)
 add_dependencies(labeler_node_test clrvis)
 
-clrvis_test(cli_test SOURCES cli_test.cc DEPS clrvis_test_support LABELS integration)
+clrvis_test(cli_test SOURCES cli_test.cc DEPS clrvis_mcap clrvis_test_support LABELS integration)
 add_dependencies(cli_test clrvis)
 
 # the labeling page in Debian's Chromium (playwright-core from labeler/web/node_modules)

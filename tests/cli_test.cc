@@ -6,6 +6,7 @@
 
 #include <fstream>
 
+#include "core/mcap/mcap.h"
 #include "tests/support/subprocess.h"
 
 namespace clrvis {
@@ -102,6 +103,35 @@ TEST_F(CliTest, CalibratePrintsTheAverageSecondsPerEnvironment) {
   std::ofstream(log, std::ios::app) << R"({"iteration":2,"env":"reacher"})" "\n";
   EXPECT_EQ(Clrvis("calibrate " + log, out_, err_), 2);
   EXPECT_NE(Read(err_).find(".jsonl:3"), std::string::npos) << Read(err_);
+}
+
+TEST_F(CliTest, CaptureInfoDescribesACaptureAndSaysWhenItWasCutShort) {
+  const std::string file = dir_ + ".mcap";
+  {
+    mcap::WriterOptions o;
+    o.chunk_size = 4096;
+    auto w = std::move(mcap::McapWriter::Open(file, o)).value();
+    const uint16_t s = *w->AddSchema("clrvis::msg::StateMap", "omgidl", "struct StateMap {};");
+    const uint16_t c = *w->AddChannel("clrvis/StateMap", s, "cdr", {{"qos", "events"}});
+    for (uint32_t k = 0; k < 50; ++k) {
+      ASSERT_TRUE(w->Write({c, k, k * 1000000000ull, k * 1000000000ull, std::string(500, 'x')}).ok());
+    }
+    ASSERT_TRUE(w->Close().ok());
+  }
+  ASSERT_EQ(Clrvis("capture info " + file, out_, err_), 0) << Read(err_);
+  const std::string out = Read(out_);
+  EXPECT_NE(out.find("50 messages"), std::string::npos) << out;
+  EXPECT_NE(out.find("over 49.000 s"), std::string::npos) << out;
+  EXPECT_NE(out.find("clrvis/StateMap"), std::string::npos) << out;
+  EXPECT_NE(out.find("events"), std::string::npos) << out;
+  EXPECT_EQ(out.find("cut short"), std::string::npos) << out;
+  const std::string whole = Read(file);
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << whole.substr(0, whole.size() / 2);
+  ASSERT_EQ(Clrvis("capture info " + file, out_, err_), 0) << Read(err_);
+  EXPECT_NE(Read(out_).find("cut short"), std::string::npos) << Read(out_);
+  std::ofstream(file, std::ios::trunc) << "not a capture";
+  EXPECT_EQ(Clrvis("capture info " + file, out_, err_), 2);
+  EXPECT_NE(Read(err_).find("not an MCAP file"), std::string::npos) << Read(err_);
 }
 
 }  // namespace

@@ -24,5 +24,6 @@ void AddNodeCommands(CLI::App* app);
 void AddCalibrateCommand(CLI::App* app);
 void AddRunCommand(CLI::App* app);
 void AddCaptureCommand(CLI::App* app);
+void AddRecordCommand(CLI::App* app);
 
 }  // namespace clrvis::cli

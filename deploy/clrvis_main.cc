@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   clrvis::cli::AddNodeCommands(&app);
   clrvis::cli::AddRunCommand(&app);
   clrvis::cli::AddCalibrateCommand(&app);
+  clrvis::cli::AddRecordCommand(&app);
   clrvis::cli::AddCaptureCommand(&app);
   try {
     app.parse(argc, argv);

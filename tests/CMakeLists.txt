@@ -64,3 +64,8 @@ add_dependencies(netns_test clrvis)
 clrvis_test(mcap_js_test SOURCES mcap_js_test.cc
   DEPS clrvis_mcap clrvis_test_support nlohmann_json::nlohmann_json LABELS integration)
 target_compile_definitions(mcap_js_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")
+
+clrvis_test(record_test SOURCES record_test.cc
+  DEPS clrvis_dds clrvis_mcap clrvis_test_support nlohmann_json::nlohmann_json LABELS integration)
+target_compile_definitions(record_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")
+add_dependencies(record_test clrvis)

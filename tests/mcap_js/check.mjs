@@ -2,8 +2,9 @@
 // (summary, chunk and message indexes, statistics) and streamed record by record with CRCs
 // checked, and compares both with what the capture should hold.
 //   node check.mjs FILE.mcap EXPECTED.json
-// EXPECTED.json: {"schemas": {"name": "encoding"}, "channels": {"topic": message count},
-//                 "message_encoding": "cdr"}. Exit 0 if all agree; else 1 with the reason.
+// EXPECTED.json: {"schemas": {"name": "encoding"} (at least these), "channels": {"topic":
+//                 message count} (every message is on one of these), "message_encoding":
+//                 "cdr"}. Exit 0 if all agree; else 1 with the reason.
 import { readFileSync } from 'node:fs';
 
 import { McapIndexedReader, McapStreamReader } from '@mcap/core';
@@ -36,11 +37,13 @@ for (const channel of indexed.channelsById.values()) {
   expect(channel.messageEncoding === expected.message_encoding,
     `channel ${channel.topic} is ${channel.messageEncoding}`);
   if (schema) {
-    expect(expected.schemas[schema.name] === schema.encoding,
+    expect(!(schema.name in expected.schemas) || expected.schemas[schema.name] === schema.encoding,
       `schema ${schema.name} is ${schema.encoding}`);
     expect(schema.data.length > 0, `schema ${schema.name} has its text`);
   }
 }
+const names = new Set([...indexed.schemasById.values()].map((s) => s.name));
+for (const name of Object.keys(expected.schemas)) expect(names.has(name), `a schema ${name}`);
 const counts = {};
 let last = -1n;
 for await (const message of indexed.readMessages()) {

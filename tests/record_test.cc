@@ -1,0 +1,123 @@
+// `clrvis record` as a real process over real DDS: what this test publishes on the run's
+// partition ends up in the capture, one channel per topic with the IDL as its omgidl schema,
+// each payload exactly the CDR that was sent (it decodes back to the sample); npm's
+// @mcap/core reads the capture alike; and a recorder killed with SIGKILL leaves a file that
+// is read up to its last complete chunk.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "core/dds/endpoint.h"
+#include "core/mcap/mcap.h"
+#include "tests/support/samples.h"
+#include "tests/support/subprocess.h"
+
+namespace clrvis {
+namespace {
+
+using namespace std::chrono_literals;
+
+class RecordTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    domain_ = testing::UniqueDomainId() + 26;
+    file_ = ::testing::TempDir() + "/record_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".mcap";
+    dds::ParticipantOptions o;
+    o.domain_id = domain_;
+    o.partition = testing::UniquePartition();
+    participant_ = std::move(dds::Participant::Create(o)).value();
+    frames_ = std::move(dds::Writer<msg::LabelFrame>::Create(participant_.get())).value();
+    maps_ = std::move(dds::Writer<msg::StateMap>::Create(participant_.get())).value();
+    auto p = testing::Subprocess::Start(
+        {testing::BuiltProgram("deploy/clrvis"), "record", "--out", file_, "--domain",
+         std::to_string(domain_), "--partition", testing::UniquePartition()});
+    ASSERT_TRUE(p.has_value());
+    recorder_.emplace(std::move(*p));
+    ASSERT_TRUE(frames_->WaitForReaders(1, 30s).ok());
+    ASSERT_TRUE(maps_->WaitForReaders(1, 30s).ok());
+  }
+  void Publish(int frames) {
+    for (int k = 0; k < frames; ++k) ASSERT_TRUE(frames_->Write(testing::SampleLabelFrame(k)).ok());
+    ASSERT_TRUE(maps_->Write(testing::SampleStateMap(4)).ok());
+    ASSERT_TRUE(frames_->WaitForAcknowledgments(20s).ok());
+    ASSERT_TRUE(maps_->WaitForAcknowledgments(20s).ok());
+  }
+
+  int domain_ = 0;
+  std::string file_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Writer<msg::LabelFrame>> frames_;
+  std::unique_ptr<dds::Writer<msg::StateMap>> maps_;
+  std::optional<testing::Subprocess> recorder_;
+};
+
+TEST_F(RecordTest, TheCaptureHoldsWhatWasSentAsSent) {
+  Publish(40);
+  recorder_->Signal(SIGINT);
+  ASSERT_EQ(recorder_->Wait(20s), std::optional<int>(0));
+  auto r = mcap::McapReader::Open(file_);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_TRUE((*r)->has_summary());
+  std::map<std::string, uint16_t> channel;
+  for (const auto& [id, c] : (*r)->channels()) {
+    channel[c.topic] = id;
+    EXPECT_EQ(c.message_encoding, "cdr");
+    const mcap::Schema& s = (*r)->schemas().at(c.schema_id);
+    EXPECT_EQ(s.encoding, "omgidl");
+    EXPECT_NE(s.data.find("struct LabelFrame"), std::string::npos);  // the IDL itself
+  }
+  ASSERT_EQ(channel.count("clrvis/LabelFrame"), 1u);
+  EXPECT_EQ(r->get()->channels().at(channel["clrvis/LabelFrame"]).metadata.at("qos"), "frames");
+  EXPECT_EQ((*r)->statistics().channel_message_counts.at(channel["clrvis/LabelFrame"]), 40u);
+  EXPECT_EQ((*r)->statistics().channel_message_counts.at(channel["clrvis/StateMap"]), 1u);
+  // each payload is the CDR of what was sent: it decodes back to the very sample
+  int frames = 0;
+  msg::LabelFramePubSubType type;
+  ASSERT_TRUE((*r)->ReadMessages([&](const mcap::Message& m) {
+                 if (m.channel_id != channel["clrvis/LabelFrame"]) return true;
+                 eprosima::fastrtps::rtps::SerializedPayload_t payload(
+                     static_cast<uint32_t>(m.data.size()));
+                 std::memcpy(payload.data, m.data.data(), m.data.size());
+                 payload.length = static_cast<uint32_t>(m.data.size());
+                 msg::LabelFrame f;
+                 EXPECT_TRUE(type.deserialize(&payload, &f));
+                 EXPECT_EQ(f, testing::SampleLabelFrame(frames)) << frames;
+                 EXPECT_GT(m.publish_time, 0u);
+                 ++frames;
+                 return true;
+               }).ok());
+  EXPECT_EQ(frames, 40);
+  // and another implementation reads it alike
+  const std::string expected = file_ + ".json";
+  std::ofstream(expected) << nlohmann::json{
+      {"schemas", {{"clrvis::msg::LabelFrame", "omgidl"}, {"clrvis::msg::StateMap", "omgidl"}}},
+      {"channels", {{"clrvis/LabelFrame", 40}, {"clrvis/StateMap", 1}}},
+      {"message_encoding", "cdr"}}.dump();
+  auto node = testing::Subprocess::Start(
+      {CLRVIS_NODE, std::string(CLRVIS_SOURCE_DIR) + "/tests/mcap_js/check.mjs", file_, expected});
+  ASSERT_TRUE(node.has_value());
+  EXPECT_EQ(node->Wait(60s), std::optional<int>(0));
+}
+
+TEST_F(RecordTest, ARecorderKilledOutrightLeavesAReadableCapture) {
+  Publish(30);
+  std::this_thread::sleep_for(2500ms);  // the recorder writes its chunk at least every second
+  recorder_->Signal(SIGKILL);
+  recorder_->Wait(10s);
+  auto r = mcap::McapReader::Open(file_);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_FALSE((*r)->has_summary());
+  EXPECT_FALSE((*r)->truncation().empty());
+  size_t n = 0;
+  ASSERT_TRUE((*r)->ReadMessages([&](const mcap::Message&) { return ++n, true; }).ok());
+  EXPECT_EQ(n, 31u);  // all of them were in a chunk on disk before the kill
+}
+
+}  // namespace
+}  // namespace clrvis

@@ -25,5 +25,6 @@ void AddCalibrateCommand(CLI::App* app);
 void AddRunCommand(CLI::App* app);
 void AddCaptureCommand(CLI::App* app);
 void AddRecordCommand(CLI::App* app);
+void AddReplayCommand(CLI::App* app);
 
 }  // namespace clrvis::cli

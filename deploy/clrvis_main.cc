@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   clrvis::cli::AddRunCommand(&app);
   clrvis::cli::AddCalibrateCommand(&app);
   clrvis::cli::AddRecordCommand(&app);
+  clrvis::cli::AddReplayCommand(&app);
   clrvis::cli::AddCaptureCommand(&app);
   try {
     app.parse(argc, argv);

@@ -22,6 +22,7 @@
 #include "core/dds/raw.h"
 #include "core/dds/topics.h"
 #include "core/mcap/mcap.h"
+#include "deploy/capture_topics.h"
 #include "deploy/cli.h"
 #include "deploy/run_config.h"
 
@@ -35,26 +36,6 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 std::atomic<bool> stop_recording{false};
 void OnSignal(int) { stop_recording.store(true); }
-
-struct TopicInfo {
-  std::string topic, type_name;
-  uint32_t max_size = 0;
-  dds::TopicKind kind;
-};
-
-template <typename T>
-TopicInfo Info() {
-  typename dds::TopicTraits<T>::PubSubType type;
-  return {dds::TopicTraits<T>::kName, type.getName(), type.m_typeSize, dds::TopicTraits<T>::kKind};
-}
-
-// every topic a capture can hold: the keyless ones
-std::vector<TopicInfo> CapturableTopics() {
-  return {Info<msg::PolicyWeights>(), Info<msg::RewardModelWeights>(),
-          Info<msg::RolloutChunk>(),  Info<msg::SampleRequest>(),
-          Info<msg::LabelFrame>(),    Info<msg::StateMap>(),
-          Info<msg::ClusterRanking>(), Info<msg::Comparisons>()};
-}
 
 struct RecordArgs {
   std::string out, config;
@@ -82,14 +63,14 @@ int Record(const RecordArgs& args) {
   if (!args.discovery_server.empty()) po.discovery_server = args.discovery_server;
   po.partition = args.partition;
   po.name = "recorder";
-  std::vector<TopicInfo> topics;
+  std::vector<CaptureTopic> topics;
   const std::set<std::string> wanted(args.topics.begin(), args.topics.end());
-  for (const TopicInfo& t : CapturableTopics()) {
+  for (const CaptureTopic& t : CaptureTopics()) {
     if (wanted.empty() || wanted.count(t.topic) != 0) topics.push_back(t);
   }
-  if (topics.size() != (wanted.empty() ? CapturableTopics().size() : wanted.size())) {
+  if (topics.size() != (wanted.empty() ? CaptureTopics().size() : wanted.size())) {
     std::string known;
-    for (const TopicInfo& t : CapturableTopics()) known += " " + t.topic;
+    for (const CaptureTopic& t : CaptureTopics()) known += " " + t.topic;
     return Fail("record", InvalidArgument("--topics names a topic a capture cannot hold; "
                                           "these can:" + known), 2);
   }
@@ -111,7 +92,7 @@ int Record(const RecordArgs& args) {
   std::vector<Channel> channels;
   std::map<std::string, uint16_t> schemas;
   fdds::WaitSet waitset;
-  for (const TopicInfo& t : topics) {
+  for (const CaptureTopic& t : topics) {
     auto topic = (*participant)->GetTopic(t.topic, new dds::RawPubSubType(t.type_name, t.max_size));
     if (!topic.ok()) return Fail("record", topic.status());
     Channel c;

@@ -119,5 +119,32 @@ TEST_F(RecordTest, ARecorderKilledOutrightLeavesAReadableCapture) {
   EXPECT_EQ(n, 31u);  // all of them were in a chunk on disk before the kill
 }
 
+// Replaying the capture publishes the same samples, in their order, to live readers.
+TEST_F(RecordTest, ReplayPublishesTheCaptureAsRecorded) {
+  Publish(25);
+  recorder_->Signal(SIGINT);
+  ASSERT_EQ(recorder_->Wait(20s), std::optional<int>(0));
+  dds::ParticipantOptions o;
+  o.domain_id = domain_;
+  o.partition = testing::UniquePartition() + "-replay";
+  auto p = std::move(dds::Participant::Create(o)).value();
+  auto frames = std::move(dds::Reader<msg::LabelFrame>::Create(p.get())).value();
+  auto maps = std::move(dds::Reader<msg::StateMap>::Create(p.get())).value();
+  auto replay = testing::Subprocess::Start(
+      {testing::BuiltProgram("deploy/clrvis"), "replay", file_, "--as-fast-as-possible",
+       "--topics", "clrvis/LabelFrame,clrvis/StateMap", "--domain", std::to_string(domain_),
+       "--partition", o.partition});
+  ASSERT_TRUE(replay.has_value());
+  for (int k = 0; k < 25; ++k) {
+    msg::LabelFrame f;
+    ASSERT_TRUE(frames->TakeWithin(20s, &f).ok()) << k;
+    EXPECT_EQ(f, testing::SampleLabelFrame(k));
+  }
+  msg::StateMap m;
+  ASSERT_TRUE(maps->TakeWithin(20s, &m).ok());
+  EXPECT_EQ(m, testing::SampleStateMap(4));
+  EXPECT_EQ(replay->Wait(60s), std::optional<int>(0));
+}
+
 }  // namespace
 }  // namespace clrvis

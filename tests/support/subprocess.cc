@@ -65,7 +65,8 @@ void Subprocess::Signal(int signal) {
   if (pid_ > 0 && !reaped_) kill(pid_, signal);
 }
 
-int UniqueDomainId() { return 10 + static_cast<int>(getpid() % 200); }
+// 10..189: room for the offsets tests add (at most +30) under the RTPS limit of 232
+int UniqueDomainId() { return 10 + static_cast<int>(getpid() % 180); }
 
 const std::string& UniquePartition() {
   static const std::string partition = [] {

@@ -85,6 +85,9 @@ function(clrvis_test name)
   if(ARG_SERIAL)
     set(serial TRUE)
   endif()
+  # gtest_discover_tests passes a list of labels on as separate arguments (the second would be
+  # read as a property name): join them into one label; `ctest -L browser` matches it by regex
+  string(REPLACE ";" "+" labels "${labels}")
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" RUN_SERIAL ${serial}
                        DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <fstream>
 
+#include "core/files.h"
+
 namespace clrvis {
 
 void BinaryWriter::Raw(const void* data, size_t n) {
@@ -32,16 +34,9 @@ Status BinaryWriter::CommitTo(const std::string& path) const {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) return IoError("cannot create '" + tmp + "': " + std::strerror(errno));
-  size_t done = 0;
-  while (done < bytes_.size()) {
-    const ssize_t n = ::write(fd, bytes_.data() + done, bytes_.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      return IoError("cannot write '" + tmp + "': " + why);
-    }
-    done += static_cast<size_t>(n);
+  if (Status s = WriteAll(fd, bytes_.data(), bytes_.size(), tmp); !s.ok()) {
+    ::close(fd);
+    return s;
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     return IoError("cannot flush '" + tmp + "': " + std::strerror(errno));

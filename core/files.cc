@@ -1,6 +1,7 @@
 #include "core/files.h"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -16,6 +17,18 @@ Status MakeDirectories(const std::string& path) {
       }
     }
     if (i < path.size()) partial += path[i];
+  }
+  return Status::Ok();
+}
+
+Status WriteAll(int fd, const void* data, size_t n, const std::string& path) {
+  const char* bytes = static_cast<const char*>(data);
+  size_t done = 0;
+  while (done < n) {
+    const ssize_t w = ::write(fd, bytes + done, n - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return IoError("cannot write '" + path + "': " + std::strerror(errno));
+    done += static_cast<size_t>(w);
   }
   return Status::Ok();
 }

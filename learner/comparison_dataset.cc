@@ -10,6 +10,7 @@
 
 #include "core/binary_io.h"
 #include "core/crc32.h"
+#include "core/files.h"
 
 namespace clrvis {
 namespace {
@@ -126,13 +127,7 @@ Status ComparisonDataset::Append(uint32_t type, const std::vector<uint8_t>& payl
   std::memcpy(record.data() + 12, payload.data(), payload.size());
   const uint32_t crc = Crc32(record.data() + 4, 8 + payload.size());
   std::memcpy(record.data() + 12 + payload.size(), &crc, 4);
-  size_t done = 0;
-  while (done < record.size()) {
-    const ssize_t n = ::write(fd_, record.data() + done, record.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return IoError("cannot append to '" + path_ + "': " + std::strerror(errno));
-    done += static_cast<size_t>(n);
-  }
+  CLRVIS_RETURN_IF_ERROR(WriteAll(fd_, record.data(), record.size(), path_));
   if (::fdatasync(fd_) != 0) {
     return IoError("cannot sync '" + path_ + "': " + std::strerror(errno));
   }

@@ -118,6 +118,12 @@ StatusOr<std::unique_ptr<LearnerNode>> LearnerNode::Create(const LearnerNodeOpti
   return node;
 }
 
+double LearnerNode::MeanRecentReturn() const {
+  if (recent_returns_.empty()) return NAN;
+  return std::accumulate(recent_returns_.begin(), recent_returns_.end(), 0.0) /
+         static_cast<double>(recent_returns_.size());
+}
+
 double LearnerNode::WallSeconds() const { return wall_before_ + Seconds(Clock::now() - started_); }
 
 // --- samples ----------------------------------------------------------------------------------
@@ -382,11 +388,7 @@ Status LearnerNode::Train() {
 }
 
 void LearnerNode::LogMetrics() {
-  const double mean =
-      recent_returns_.empty()
-          ? NAN
-          : std::accumulate(recent_returns_.begin(), recent_returns_.end(), 0.0) /
-                static_cast<double>(recent_returns_.size());
+  const double mean = MeanRecentReturn();
   char row[512];
   std::snprintf(row, sizeof(row), "%d,%.3f,%lld,%.6g,%zu,%.2f,%zu,%zu,%zu\n", round_,
                 dataset_->human_seconds(), static_cast<long long>(ppo_->global_step()), mean,
@@ -488,11 +490,7 @@ void LearnerNode::PublishStatus() {
   const char* phase = phase_ == Phase::kFeedback   ? "feedback"
                       : phase_ == Phase::kTraining ? "training"
                                                    : "done";
-  const double mean =
-      recent_returns_.empty()
-          ? NAN
-          : std::accumulate(recent_returns_.begin(), recent_returns_.end(), 0.0) /
-                static_cast<double>(recent_returns_.size());
+  const double mean = MeanRecentReturn();
   char detail[256];
   std::snprintf(detail, sizeof(detail), "phase=%s rounds=%d oracle_return=%.4g human_s=%.1f",
                 phase, options_.learner.rounds, mean, dataset_->human_seconds());

@@ -104,6 +104,7 @@ class LearnerNode {
   Status Restore();
   std::string Path(const std::string& name) const { return options_.run_dir + "/" + name; }
   double WallSeconds() const;
+  double MeanRecentReturn() const;  // of the last eval_episodes episodes; NaN before any
 
   LearnerNodeOptions options_;
   std::unique_ptr<dds::Participant> participant_;

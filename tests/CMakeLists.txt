@@ -1,7 +1,8 @@
 # Multi-process and integration tests. Unit tests live beside their sources.
 add_library(clrvis_test_support STATIC support/subprocess.cc support/samples.cc)
 target_include_directories(clrvis_test_support PUBLIC ${CLRVIS_SOURCE_ROOT})
-target_compile_definitions(clrvis_test_support PRIVATE CLRVIS_BINARY_DIR="${CMAKE_BINARY_DIR}")
+target_compile_definitions(clrvis_test_support PRIVATE CLRVIS_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 target_link_libraries(clrvis_test_support PUBLIC clrvis_idl)
 
 add_executable(dds_peer dds_peer.cc)

@@ -49,16 +49,7 @@ class NetnsTest : public ::testing::Test {
            ::testing::UnitTest::GetInstance()->current_test_info()->name();
     Sh("rm -rf " + dir_ + " && mkdir -p " + dir_);
     config_ = dir_ + "/config.yaml";
-    std::string shipped;
-    std::istringstream in(Read(std::string(CLRVIS_SOURCE_DIR) + "/deploy/configs/reacher.yaml"));
-    bool keep = false;
-    for (std::string line; std::getline(in, line);) {
-      if (!line.empty() && line[0] != ' ' && line[0] != '#') {
-        keep = line.rfind("env:", 0) == 0 || line.rfind("ppo:", 0) == 0;
-      }
-      if (keep) shipped += line + "\n";
-    }
-    std::ofstream(config_) << shipped
+    std::ofstream(config_) << testing::ShippedConfigSections("reacher", {"env", "ppo"})
                            << "learner: {feedback_interval: 10240, rounds: 2, states_per_round: "
                               "300}\nreward_model: {initial_steps: 200, steps_per_iteration: "
                               "100}\nembedder: {min_frames: 100, encoder: {steps: 10}}\n";

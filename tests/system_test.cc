@@ -77,16 +77,7 @@ class SystemTest : public ::testing::Test {
   // a short CLRVis run on Reacher: `rounds` rounds of `interval` PPO steps, 300 states each;
   // the shipped config's env and ppo sections
   void WriteConfig(int rounds, int interval, int actors) {
-    std::string shipped;
-    bool keep = false;
-    for (const std::string& line :
-         Lines(std::string(CLRVIS_SOURCE_DIR) + "/deploy/configs/reacher.yaml")) {
-      if (!line.empty() && line[0] != ' ' && line[0] != '#') {
-        keep = line.rfind("env:", 0) == 0 || line.rfind("ppo:", 0) == 0;
-      }
-      if (keep) shipped += line + "\n";
-    }
-    std::ofstream(config_) << shipped
+    std::ofstream(config_) << testing::ShippedConfigSections("reacher", {"env", "ppo"})
                            << "learner: {feedback_interval: " << interval << ", rounds: " << rounds
                            << ", states_per_round: 300}\n"
                            << "actors: {count: " << actors << "}\n"

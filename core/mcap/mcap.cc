@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/crc32.h"
+#include "core/files.h"
 
 namespace clrvis::mcap {
 namespace {
@@ -144,15 +145,7 @@ struct McapWriter::Impl {
   bool chunk_has_messages = false;
 
   Status Emit(const std::string& bytes) {
-    size_t done = 0;
-    while (done < bytes.size()) {
-      const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        return IoError("cannot write '" + path + "': " + std::strerror(errno));
-      }
-      done += static_cast<size_t>(n);
-    }
+    CLRVIS_RETURN_IF_ERROR(WriteAll(fd, bytes.data(), bytes.size(), path));
     data_crc = Crc32(bytes.data(), bytes.size(), data_crc);
     offset += bytes.size();
     return Status::Ok();

@@ -4,7 +4,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <fstream>
 #include <random>
 #include <thread>
 
@@ -78,6 +80,20 @@ const std::string& UniquePartition() {
 
 std::string BuiltProgram(const std::string& relative) {
   return std::string(CLRVIS_BINARY_DIR) + "/" + relative;
+}
+
+std::string ShippedConfigSections(const std::string& env, const std::vector<std::string>& sections) {
+  std::ifstream in(std::string(CLRVIS_SOURCE_DIR) + "/deploy/configs/" + env + ".yaml");
+  std::string out;
+  bool keep = false;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line[0] != ' ' && line[0] != '#') {
+      const std::string key = line.substr(0, line.find(':'));
+      keep = std::find(sections.begin(), sections.end(), key) != sections.end();
+    }
+    if (keep) out += line + "\n";
+  }
+  return out;
 }
 
 }  // namespace clrvis::testing

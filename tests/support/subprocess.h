@@ -41,4 +41,8 @@ const std::string& UniquePartition();
 // Path of a program built next to the tests ("tests/dds_peer").
 std::string BuiltProgram(const std::string& relative);
 
+// The top-level `sections` (e.g. {"env", "ppo"}) of the shipped deploy/configs/ENV.yaml, as
+// YAML text: tests write their own learner, actors, ... sections after it.
+std::string ShippedConfigSections(const std::string& env, const std::vector<std::string>& sections);
+
 }  // namespace clrvis::testing

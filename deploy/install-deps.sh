@@ -22,6 +22,8 @@ packages=(
   python3-numpy gnuplot-nox
   # the labeling page: Node.js builds it (esbuild), Chromium runs its browser test
   nodejs chromium fonts-dejavu-core
+  # the actors-across-hosts test: network namespaces (ip), a private /dev/shm (unshare, mount)
+  iproute2 util-linux mount
 )
 
 missing=()

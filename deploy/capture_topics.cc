@@ -1,12 +1,30 @@
 #include "deploy/capture_topics.h"
 
+#include <cstring>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
 namespace clrvis::cli {
 namespace {
 
 template <typename T>
 CaptureTopic Info() {
-  typename dds::TopicTraits<T>::PubSubType type;
-  return {dds::TopicTraits<T>::kName, type.getName(), type.m_typeSize, dds::TopicTraits<T>::kKind};
+  using PubSubType = typename dds::TopicTraits<T>::PubSubType;
+  PubSubType type;
+  CaptureTopic t{dds::TopicTraits<T>::kName, type.getName(), type.m_typeSize,
+                 dds::TopicTraits<T>::kKind, nullptr};
+  if (type.m_isGetKeyDefined) {
+    t.key_of = [](const std::vector<uint8_t>& bytes,
+                  eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) {
+      PubSubType real;
+      eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
+      std::memcpy(payload.data, bytes.data(), bytes.size());
+      payload.length = static_cast<uint32_t>(bytes.size());
+      T sample;
+      return real.deserialize(&payload, &sample) && real.getKey(&sample, handle, force_md5);
+    };
+  }
+  return t;
 }
 
 }  // namespace
@@ -15,7 +33,7 @@ const std::vector<CaptureTopic>& CaptureTopics() {
   static const std::vector<CaptureTopic> topics = {
       Info<msg::PolicyWeights>(), Info<msg::RewardModelWeights>(), Info<msg::RolloutChunk>(),
       Info<msg::SampleRequest>(), Info<msg::LabelFrame>(),         Info<msg::StateMap>(),
-      Info<msg::ClusterRanking>(), Info<msg::Comparisons>()};
+      Info<msg::ClusterRanking>(), Info<msg::Comparisons>(),   Info<msg::NodeStatus>()};
   return topics;
 }
 

@@ -75,7 +75,7 @@ int RunEmbedder(const NodeArgs& args) {
         EmbedderNodeOptions o;
         o.env = config.env.name;
         o.config = config.embedder;
-        o.seed = args.seed;
+        o.seed = config.env.seed + args.seed;
         o.dds = DdsOptions(config, args, "embedder");
         return EmbedderNode::Create(o);
       },
@@ -91,7 +91,7 @@ int RunLabeler(const NodeArgs& args) {
       [&args](const RunConfig& config) {
         LabelerNodeOptions o;
         o.config = config.labeler;
-        o.seed = args.seed;
+        o.seed = config.env.seed + args.seed;
         o.labeler_id = config.labeler.kind + "-0";
         o.env = config.env.name;
         o.dds = DdsOptions(config, args, "labeler");

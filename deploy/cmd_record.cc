@@ -1,5 +1,5 @@
 // `clrvis record --out FILE.mcap [--topics T,...] [--config FILE]`: subscribes to the project's
-// topics (every one but NodeStatus by default) with each topic's own QoS and writes what
+// topics (all of them by default) with each topic's own QoS and writes what
 // arrives to an MCAP file: one channel per topic (metadata: its QoS kind), the IDL text as
 // the omgidl schema of each type, the serialized payload as sent (cdr), log time = arrival
 // (system clock, ns), publish time = the writer's source timestamp. A chunk goes to disk at
@@ -93,7 +93,7 @@ int Record(const RecordArgs& args) {
   std::map<std::string, uint16_t> schemas;
   fdds::WaitSet waitset;
   for (const CaptureTopic& t : topics) {
-    auto topic = (*participant)->GetTopic(t.topic, new dds::RawPubSubType(t.type_name, t.max_size));
+    auto topic = (*participant)->GetTopic(t.topic, t.NewRawType());
     if (!topic.ok()) return Fail("record", topic.status());
     Channel c;
     c.topic = t.topic;
@@ -166,7 +166,7 @@ void AddRecordCommand(CLI::App* app) {
   auto* cmd = app->add_subcommand(
       "record", "Record the project's topics to an MCAP capture (Ctrl-C stops and closes it)");
   cmd->add_option("--out", args->out, "the capture to write (.mcap)")->required();
-  cmd->add_option("--topics", args->topics, "topics to record (default: all but NodeStatus)")
+  cmd->add_option("--topics", args->topics, "topics to record (default: all)")
       ->delimiter(',');
   cmd->add_option("--config", args->config, "take dds settings from this run config");
   cmd->add_option("--domain", args->domain, "DDS domain");

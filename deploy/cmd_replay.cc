@@ -1,12 +1,15 @@
 // `clrvis replay FILE.mcap [--rate R | --as-fast-as-possible] [--topics T,...] [--start S]
 // [--end S] [--wait-readers N]`: publishes a capture's messages in log-time order, each on
 // its topic with the topic's own QoS and its payload exactly as recorded. It first waits until
-// every replayed topic has N matched readers; at --rate R the gaps between log times are kept
+// every replayed topic has N matched readers (and --delay more, for the readers to match the
+// replay's writers back); at --rate R the gaps between log times are kept
 // (divided by R); --as-fast-as-possible sends without gaps and, at the end, waits until every
-// reliable reader acknowledged everything (for tests). --start/--end: seconds from the first
-// message.
+// reliable reader acknowledged everything (for tests). --start/--end: seconds from the
+// capture's first message (of any topic).
+#include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -40,6 +43,7 @@ struct ReplayArgs {
   int domain = 0;
   std::string partition;
   double wait_timeout_s = 60;
+  double delay_s = 0.5;
 };
 
 int Replay(const ReplayArgs& args) {
@@ -66,7 +70,7 @@ int Replay(const ReplayArgs& args) {
       return Fail("replay", InvalidArgument("channel '" + channel.topic +
                                             "' is not a topic of this project"), 2);
     }
-    auto topic = (*participant)->GetTopic(t->topic, new dds::RawPubSubType(t->type_name, t->max_size));
+    auto topic = (*participant)->GetTopic(t->topic, t->NewRawType());
     if (!topic.ok()) return Fail("replay", topic.status());
     fdds::DataWriter* w =
         (*participant)->publisher()->create_datawriter(*topic, dds::WriterQos(t->kind));
@@ -94,16 +98,21 @@ int Replay(const ReplayArgs& args) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
+  // a writer sees its readers before they see it, and a best-effort reader (NodeStatus)
+  // drops what comes from a writer it has not matched yet: give them --delay to match back
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int64_t>(args.delay_s * 1000)));
   // the messages in log-time order (a capture's chunks may overlap in time)
+  // (--start/--end count from the capture's first message, whichever topics are replayed)
   std::vector<mcap::Message> messages;
+  uint64_t first = UINT64_MAX;
   Status read = (*reader)->ReadMessages([&](const mcap::Message& m) {
+    first = std::min(first, m.log_time);
     if (writers.count(m.channel_id) != 0) messages.push_back(m);
     return true;
   });
   if (!read.ok()) return Fail("replay", read, 2);
   std::stable_sort(messages.begin(), messages.end(),
                    [](const mcap::Message& a, const mcap::Message& b) { return a.log_time < b.log_time; });
-  const uint64_t first = messages.empty() ? 0 : messages.front().log_time;
   const auto begin = std::chrono::steady_clock::now();
   uint64_t sent = 0;
   dds::RawSample sample;
@@ -144,9 +153,13 @@ void AddReplayCommand(CLI::App* app) {
                 "no gaps; wait for every acknowledgement at the end")
       ->excludes(rate);
   cmd->add_option("--topics", args->topics, "topics to replay (default: all)")->delimiter(',');
-  cmd->add_option("--start", args->start_s, "seconds after the first message to start at");
-  cmd->add_option("--end", args->end_s, "seconds after the first message to stop at");
+  cmd->add_option("--start", args->start_s, "seconds after the capture's first message to start at");
+  cmd->add_option("--end", args->end_s, "seconds after the capture's first message to stop at");
   cmd->add_option("--wait-readers", args->wait_readers, "readers each topic waits for")
+      ->capture_default_str();
+  cmd->add_option("--delay", args->delay_s,
+                  "seconds between the readers matching and the first message")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--domain", args->domain, "DDS domain")->capture_default_str();
   cmd->add_option("--partition", args->partition, "DDS partition");

@@ -1,5 +1,6 @@
 #include "embedder/round_collector.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace clrvis {
@@ -83,6 +84,9 @@ Status RoundCollector::Accept(uint64_t state_id, const std::vector<float>& state
 std::vector<RoundFrame> RoundCollector::Take() {
   open_ = false;
   ids_.clear();
+  // by state id: the map is the same whichever order the actors' frames arrived in
+  std::sort(frames_.begin(), frames_.end(),
+            [](const RoundFrame& a, const RoundFrame& b) { return a.state_id < b.state_id; });
   return std::move(frames_);
 }
 

@@ -51,7 +51,8 @@ class RoundCollector {
   bool TimedOut(Clock::time_point now) const {
     return open_ && now - opened_at_ >= timeout_ && frames_.size() >= minimum_;
   }
-  // Hands over the round's frames (in arrival order) and closes it.
+  // Hands over the round's frames (in state-id order, whatever order they arrived in) and
+  // closes it.
   std::vector<RoundFrame> Take();
   const RoundCounters& counters() const { return counters_; }
 

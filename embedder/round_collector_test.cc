@@ -65,5 +65,17 @@ TEST_F(RoundCollectorTest, CompleteOrTimedOut) {
   EXPECT_TRUE(c_.TimedOut(t0_ + std::chrono::milliseconds(1000)));
 }
 
+// the frames come out by state id whatever order the actors' frames arrived in
+TEST_F(RoundCollectorTest, HandsOverByStateId) {
+  c_.Open(1, 4, t0_);
+  for (uint64_t id : {9, 2, 7, 4}) ASSERT_TRUE(c_.Add(1, id, state_, png_, 0).ok());
+  const auto frames = c_.Take();
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_EQ(frames[0].state_id, 2u);
+  EXPECT_EQ(frames[1].state_id, 4u);
+  EXPECT_EQ(frames[2].state_id, 7u);
+  EXPECT_EQ(frames[3].state_id, 9u);
+}
+
 }  // namespace
 }  // namespace clrvis

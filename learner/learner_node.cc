@@ -259,7 +259,6 @@ Status LearnerNode::StartRound() {
                                       (dataset_->MaxStateId() / block + 1) * block));
   CLRVIS_RETURN_IF_ERROR(requests_->Write(r));
   round_requested_ = true;
-  round_states_.clear();
   std::printf("learner: round %d: asked %zu actor(s) for %d states of policy %llu\n", round_,
               live.size(), options_.learner.states_per_round,
               static_cast<unsigned long long>(weights_version_));
@@ -406,6 +405,8 @@ void LearnerNode::LogMetrics() {
 
 Status LearnerNode::EndPhase() {
   LogMetrics();
+  round_states_.clear();  // in the dataset with the feedback (frames that came before the
+                          // round's request, as in a replay, were kept)
   if (round_ + 1 < options_.learner.rounds && !ppo_->done()) {
     ++round_;
     phase_ = Phase::kFeedback;

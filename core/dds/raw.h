@@ -3,7 +3,8 @@
 // stores what was sent, the replayer sends what was stored. A raw type has the name of the
 // project's type for its topic, so it matches that type's writers and readers; a process uses
 // either the raw or the decoded type of a topic, never both (the participant keeps the first
-// type registered under a name). Keyless topics only (NodeStatus, keyed, is not captured).
+// type registered under a name). A keyed topic's raw type is given the function that finds a
+// payload's instance (KeyOf: decodes it with the real type and asks that for the key).
 #pragma once
 
 #include <cstdint>
@@ -20,12 +21,18 @@ struct RawSample {
   std::vector<uint8_t> bytes;  // the whole serialized payload
 };
 
+// false if the payload does not decode
+using KeyOf = std::function<bool(const std::vector<uint8_t>& payload,
+                                 eprosima::fastrtps::rtps::InstanceHandle_t* handle,
+                                 bool force_md5)>;
+
 class RawPubSubType : public eprosima::fastdds::dds::TopicDataType {
  public:
-  RawPubSubType(const std::string& type_name, uint32_t max_size) {
+  RawPubSubType(const std::string& type_name, uint32_t max_size, KeyOf key_of = nullptr)
+      : key_of_(std::move(key_of)) {
     setName(type_name.c_str());
     m_typeSize = max_size;
-    m_isGetKeyDefined = false;
+    m_isGetKeyDefined = static_cast<bool>(key_of_);
   }
   bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
     const auto* s = static_cast<RawSample*>(data);
@@ -45,7 +52,13 @@ class RawPubSubType : public eprosima::fastdds::dds::TopicDataType {
   }
   void* createData() override { return new RawSample(); }
   void deleteData(void* data) override { delete static_cast<RawSample*>(data); }
-  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
+              bool force_md5) override {
+    return key_of_ && key_of_(static_cast<RawSample*>(data)->bytes, handle, force_md5);
+  }
+
+ private:
+  KeyOf key_of_;
 };
 
 }  // namespace clrvis::dds

@@ -407,12 +407,18 @@ StatusOr<std::unique_ptr<McapReader>> McapReader::Open(const std::string& path,
   if (!in) return NotFound("cannot open '" + path + "'");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  return FromBytes(buffer.str(), path, limits);
+}
+
+StatusOr<std::unique_ptr<McapReader>> McapReader::FromBytes(std::string bytes,
+                                                            const std::string& name,
+                                                            const ReaderLimits& limits) {
   std::unique_ptr<McapReader> r(new McapReader());
-  r->path_ = path;
-  r->bytes_ = buffer.str();
+  r->path_ = name;
+  r->bytes_ = std::move(bytes);
   r->limits_ = limits;
   if (r->bytes_.size() < 8 || r->bytes_.compare(0, 8, std::string(kMagic, 8)) != 0) {
-    return InvalidArgument("'" + path + "' is not an MCAP file (no magic)");
+    return InvalidArgument("'" + name + "' is not an MCAP file (no magic)");
   }
   CLRVIS_RETURN_IF_ERROR(r->Scan());
   return r;

@@ -70,3 +70,8 @@ clrvis_test(record_test SOURCES record_test.cc
   DEPS clrvis_dds clrvis_mcap clrvis_test_support nlohmann_json::nlohmann_json LABELS integration)
 target_compile_definitions(record_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")
 add_dependencies(record_test clrvis)
+
+# nodes fed the committed captures (tests/data/captures) by `clrvis replay`
+clrvis_test(capture_replay_test SOURCES capture_replay_test.cc
+  DEPS clrvis_dds clrvis_mcap clrvis_test_support LABELS integration)
+add_dependencies(capture_replay_test clrvis)

@@ -16,8 +16,8 @@ packages=(
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libcpp-httplib-dev
   # topic captures: MCAP chunks are zstd-compressed
   libzstd-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks; clang + compiler-rt build the MCAP reader's libFuzzer target
+  libgtest-dev libgmock-dev libbenchmark-dev clang-14 libclang-rt-14-dev
   # reference tools used by tests, benchmarks and figures (plots)
   python3-numpy gnuplot-nox
   # the labeling page: Node.js builds it (esbuild), Chromium runs its browser test

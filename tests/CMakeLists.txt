@@ -75,3 +75,6 @@ add_dependencies(record_test clrvis)
 clrvis_test(capture_replay_test SOURCES capture_replay_test.cc
   DEPS clrvis_dds clrvis_mcap clrvis_test_support LABELS integration)
 add_dependencies(capture_replay_test clrvis)
+
+# the MCAP reader under libFuzzer (Debian clang)
+add_subdirectory(fuzz)

@@ -48,5 +48,29 @@ TEST(McapJsTest, AnotherImplementationReadsOurCaptures) {
   }
 }
 
+// ... and so are the committed captures of a real run (tests/data/captures), with what our
+// reader counts in them.
+TEST(McapJsTest, AnotherImplementationReadsTheCommittedCaptures) {
+  for (const std::string name : {"round.mcap", "rollout.mcap"}) {
+    const std::string file = std::string(CLRVIS_SOURCE_DIR) + "/tests/data/captures/" + name;
+    auto r = mcap::McapReader::Open(file);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    ASSERT_TRUE((*r)->has_summary());
+    nlohmann::json schemas = nlohmann::json::object(), channels = nlohmann::json::object();
+    for (const auto& [id, c] : (*r)->channels()) {
+      schemas[(*r)->schemas().at(c.schema_id).name] = "omgidl";
+      channels[c.topic] = (*r)->statistics().channel_message_counts.at(id);
+    }
+    ASSERT_GE(channels.size(), 3u);
+    const std::string expected = ::testing::TempDir() + "/js_" + name + ".json";
+    std::ofstream(expected) << nlohmann::json{
+        {"schemas", schemas}, {"channels", channels}, {"message_encoding", "cdr"}}.dump();
+    auto node = testing::Subprocess::Start(
+        {CLRVIS_NODE, std::string(CLRVIS_SOURCE_DIR) + "/tests/mcap_js/check.mjs", file, expected});
+    ASSERT_TRUE(node.has_value());
+    EXPECT_EQ(node->Wait(60s), std::optional<int>(0)) << name;
+  }
+}
+
 }  // namespace
 }  // namespace clrvis

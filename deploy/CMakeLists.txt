@@ -6,7 +6,7 @@ clrvis_library(clrvis_deploy
 target_compile_definitions(clrvis_deploy PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 
 add_executable(clrvis clrvis_main.cc cmd_env.cc cmd_oracle.cc cmd_tsne.cc cmd_nodes.cc
-  cmd_calibrate.cc cmd_run.cc cmd_capture.cc cmd_record.cc cmd_replay.cc capture_topics.cc
+  cmd_calibrate.cc cmd_run.cc cmd_experiment.cc cmd_capture.cc cmd_record.cc cmd_replay.cc capture_topics.cc
   supervisor.cc)
 target_compile_options(clrvis PRIVATE ${CLRVIS_WARNINGS})
 target_link_libraries(clrvis PRIVATE nlohmann_json::nlohmann_json clrvis_deploy clrvis_learner clrvis_embedder_node

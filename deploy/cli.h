@@ -23,6 +23,7 @@ void AddTsneCommand(CLI::App* app);
 void AddNodeCommands(CLI::App* app);
 void AddCalibrateCommand(CLI::App* app);
 void AddRunCommand(CLI::App* app);
+void AddExperimentCommand(CLI::App* app);
 void AddCaptureCommand(CLI::App* app);
 void AddRecordCommand(CLI::App* app);
 void AddReplayCommand(CLI::App* app);

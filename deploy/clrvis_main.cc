@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   clrvis::cli::AddTsneCommand(&app);
   clrvis::cli::AddNodeCommands(&app);
   clrvis::cli::AddRunCommand(&app);
+  clrvis::cli::AddExperimentCommand(&app);
   clrvis::cli::AddCalibrateCommand(&app);
   clrvis::cli::AddRecordCommand(&app);
   clrvis::cli::AddReplayCommand(&app);

@@ -26,8 +26,8 @@ struct NodeArgs {
   std::vector<std::string> peers;  // override dds.peers
   std::string discovery_server;    // overrides dds.discovery_server
   uint64_t seed = 0;
-  // learner
-  std::string run_dir;
+  // learner (and the embedder's --map-dir)
+  std::string run_dir, map_dir;
   bool resume = false;
   // actor
   std::string actor_id = "actor-0";
@@ -76,6 +76,7 @@ int RunEmbedder(const NodeArgs& args) {
         o.env = config.env.name;
         o.config = config.embedder;
         o.seed = config.env.seed + args.seed;
+        o.map_dir = args.map_dir;
         o.dds = DdsOptions(config, args, "embedder");
         return EmbedderNode::Create(o);
       },
@@ -203,6 +204,8 @@ void AddNodeCommands(CLI::App* app) {
   cmd = AddNode(app, "embedder",
                 "Run the embedder node: LabelFrames and RewardModelWeights in, StateMap out",
                 embedder);
+  cmd->add_option("--map-dir", embedder->map_dir,
+                  "also write each round's map (with the oracle rewards) to DIR/round_NNN.csv");
   cmd->callback([embedder] { ExitCode() = RunEmbedder(*embedder); });
 
   auto labeler = std::make_shared<NodeArgs>();

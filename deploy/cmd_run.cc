@@ -6,7 +6,8 @@
 // stops the run, which `--resume` continues from its last checkpoint with all acknowledged
 // feedback. Ctrl-C stops every node cleanly. The run folder holds config.yaml, launch.json,
 // logs/NODE.log, metrics.csv (per round), curve.csv (per PPO update), comparisons.log (every
-// state and ranking), learner.ckpt, and the human labeler's log.
+// state and ranking), learner.ckpt, maps/round_NNN.csv (each round's map with the states'
+// oracle rewards, for figures) and the human labeler's log.
 #include <signal.h>
 #include <unistd.h>
 
@@ -221,7 +222,9 @@ int Launch(const RunArgs& args) {
   learner.insert(learner.end(), {"--run-dir", dir});
   if (resume) learner.push_back("--resume");
   add("learner", learner);
-  add("embedder", node_argv("embedder"));
+  auto embedder = node_argv("embedder");
+  embedder.insert(embedder.end(), {"--map-dir", dir + "/maps"});
+  add("embedder", embedder);
   add("labeler", node_argv("labeler"));
   for (int k = 0; k < actors; ++k) {
     auto a = node_argv("actor");

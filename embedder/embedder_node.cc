@@ -1,8 +1,10 @@
 #include "embedder/embedder_node.h"
 
 #include <cstdio>
+#include <fstream>
 
 #include "actors/env_spec.h"
+#include "core/files.h"
 
 namespace clrvis {
 
@@ -10,6 +12,7 @@ EmbedderNode::EmbedderNode(const EmbedderNodeOptions& options) : options_(option
 
 StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeOptions& o) {
   CLRVIS_ASSIGN_OR_RETURN(const EnvSpec* spec, FindEnvSpec(o.env));
+  if (!o.map_dir.empty()) CLRVIS_RETURN_IF_ERROR(MakeDirectories(o.map_dir));
   std::unique_ptr<EmbedderNode> node(new EmbedderNode(o));
   node->obs_dim_ = spec->obs_dim;
   node->collector_ = std::make_unique<RoundCollector>(
@@ -119,6 +122,21 @@ Status EmbedderNode::BuildAndPublish() {
   out.xy(xy);
   CLRVIS_RETURN_IF_ERROR(maps_->Write(out));
   ++maps_published_;
+  if (!options_.map_dir.empty()) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "/round_%03u.csv", iteration);
+    const std::string path = options_.map_dir + name;
+    std::ofstream csv(path + ".tmp");
+    csv << "state_id,x,y,oracle_reward\n";
+    for (size_t i = 0; i < frames.size(); ++i) {
+      csv << frames[i].state_id << "," << xy[2 * i] << "," << xy[2 * i + 1] << ","
+          << frames[i].oracle_reward << "\n";
+    }
+    csv.close();
+    if (!csv || std::rename((path + ".tmp").c_str(), path.c_str()) != 0) {
+      std::fprintf(stderr, "embedder: round %u: cannot write %s\n", iteration, path.c_str());
+    }
+  }
   const RoundCounters& c = collector_->counters();
   std::printf("embedder: round %u map of %zu states published (train %.2f s, embed %.2f s, "
               "t-SNE %.2f s, KL %.3f; reward model v%llu; frames dropped: %llu stale, %llu "

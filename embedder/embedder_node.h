@@ -21,6 +21,9 @@ struct EmbedderNodeOptions {
   EmbedderConfig config;
   dds::ParticipantOptions dds;
   uint64_t seed = 0;
+  // if set, each round's map is also written to MAP_DIR/round_NNN.csv (state_id, x, y and the
+  // frame's oracle reward, for figures such as the t-SNE progression; never read back)
+  std::string map_dir;
 };
 
 class EmbedderNode {

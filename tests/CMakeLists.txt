@@ -78,3 +78,8 @@ add_dependencies(capture_replay_test clrvis)
 
 # the MCAP reader under libFuzzer (Debian clang)
 add_subdirectory(fuzz)
+
+# `clrvis experiment` on a tiny config: interrupted, resumed, results and figures
+clrvis_test(experiment_test SOURCES experiment_test.cc DEPS clrvis_test_support
+  LABELS integration system SERIAL)
+add_dependencies(experiment_test clrvis)

@@ -1,0 +1,116 @@
+// `clrvis experiment` as a researcher runs it, on a tiny Reacher config: two seeds of CLRVis,
+// DRLHP (equal human time) and oracle PPO, each a real `clrvis run` / `clrvis oracle`. The
+// experiment is interrupted with Ctrl-C after its first job and run again: the finished job is
+// not run again, the rest completes, and the folder holds the tidy results, the summary, the
+// report and the figures (the t-SNE progression among them).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "tests/support/subprocess.h"
+
+namespace clrvis {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+off_t Size(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 ? st.st_size : -1;
+}
+
+TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
+  const std::string base = ::testing::TempDir() + "/experiment_" + std::to_string(getpid());
+  std::system(("rm -rf " + base + " && mkdir -p " + base).c_str());
+  const std::string config = base + "/reacher.yaml", out = base + "/out";
+  std::ofstream(config) << testing::ShippedConfigSections("reacher", {"env", "ppo"})
+                        << "learner: {feedback_interval: 5120, rounds: 3, states_per_round: 300}\n"
+                        << "actors: {count: 1}\n"
+                        << "reward_model: {initial_steps: 200, steps_per_iteration: 100}\n"
+                        << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
+                        << "labeler: {kind: simulated}\n"
+                        << "dds: {domain_id: " << testing::UniqueDomainId() << "}\n";
+  auto launch = [&] {
+    auto p = testing::Subprocess::Start(
+        {"/bin/sh", "-c",
+         "exec " + testing::BuiltProgram("deploy/clrvis") + " experiment " + config +
+             " --seeds 2 --jobs 1 --status-every 2 --out " + out + " >> " + base +
+             "/experiment.log 2>&1"});
+    EXPECT_TRUE(p.has_value());
+    return std::move(*p);
+  };
+  {
+    testing::Subprocess first = launch();
+    const auto deadline = std::chrono::steady_clock::now() + 240s;
+    while (Size(out + "/jobs/clrvis-s0/DONE") < 0 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(200ms);
+    }
+    ASSERT_GE(Size(out + "/jobs/clrvis-s0/DONE"), 0) << Read(base + "/experiment.log");
+    std::this_thread::sleep_for(1500ms);  // the next job is under way
+    first.Signal(SIGINT);
+    EXPECT_EQ(first.Wait(120s), std::optional<int>(130)) << Read(base + "/experiment.log");
+  }
+  EXPECT_LT(Size(out + "/results.csv"), 0);  // not finished, no results yet
+  testing::Subprocess second = launch();
+  ASSERT_EQ(second.Wait(600s), std::optional<int>(0)) << Read(base + "/experiment.log");
+  const std::string log = Read(base + "/experiment.log");
+  EXPECT_NE(log.find("(1 done before)"), std::string::npos) << log;
+  EXPECT_EQ(log.find("clrvis-s0 done", log.find("(1 done before)")), std::string::npos)
+      << "the finished job ran again:\n" << log;
+
+  // results.csv: every method and seed, CLRVis and DRLHP with one row per round
+  std::map<std::string, std::set<std::string>> rounds;  // "method seed" -> iterations
+  std::istringstream results(Read(out + "/results.csv"));
+  std::string line;
+  std::getline(results, line);
+  EXPECT_EQ(line, "method,env,seed,iteration,human_seconds,env_steps,oracle_return");
+  std::map<std::string, double> last_human;
+  while (std::getline(results, line)) {
+    std::vector<std::string> f;
+    std::stringstream s(line);
+    for (std::string x; std::getline(s, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 7u) << line;
+    EXPECT_EQ(f[1], "reacher");
+    rounds[f[0] + " " + f[2]].insert(f[3]);
+    last_human[f[0] + " " + f[2]] = std::stod(f[4]);
+  }
+  for (const char* m : {"clrvis", "drlhp"}) {
+    for (const char* seed : {"0", "1"}) {
+      EXPECT_EQ(rounds[std::string(m) + " " + seed].size(), 3u) << m << " seed " << seed;
+    }
+  }
+  EXPECT_GT(rounds["oracle 0"].size(), 10u);
+  EXPECT_GT(rounds["oracle 1"].size(), 10u);
+  // short-term mode: DRLHP spends the human seconds CLRVis does (45 s a round, 3 s a comparison)
+  EXPECT_DOUBLE_EQ(last_human["clrvis 0"], 135.0);
+  EXPECT_DOUBLE_EQ(last_human["drlhp 0"], 135.0);
+  // the summary over seeds, the report and the figures
+  EXPECT_NE(Read(out + "/summary.csv").find("clrvis,2,135,"), std::string::npos)
+      << Read(out + "/summary.csv");
+  const std::string report = Read(out + "/report.md");
+  EXPECT_NE(report.find("| clrvis | 3 | 135 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("DRLHP's best mean return"), std::string::npos) << report;
+  for (const char* png : {"return_vs_human_seconds.png", "return_vs_env_steps.png",
+                          "tsne_progression.png"}) {
+    EXPECT_GT(Size(out + "/" + png), 10000) << png;
+  }
+  // the maps behind the progression: each state with its position and oracle reward
+  const std::string map = Read(out + "/jobs/clrvis-s0/run/maps/round_002.csv");
+  EXPECT_EQ(map.rfind("state_id,x,y,oracle_reward\n", 0), 0u);
+  EXPECT_EQ(std::count(map.begin(), map.end(), '\n'), 301);
+}
+
+}  // namespace
+}  // namespace clrvis

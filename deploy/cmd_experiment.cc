@@ -191,12 +191,14 @@ std::map<std::string, std::map<int, Point>> Summarise(const std::vector<Row>& ro
 // The Markdown report: final returns, and the human seconds each method needs to reach
 // DRLHP's best mean return.
 std::string Report(const std::string& env, const ExperimentArgs& args,
-                   const std::map<std::string, std::map<int, Point>>& summary, double wall_s) {
+                   const std::map<std::string, std::map<int, Point>>& summary, double job_s,
+                   double wall_s) {
   std::ostringstream r;
   char line[512];
   r << "# CLRVis against DRLHP on " << env << " (" << args.mode << "-term, " << args.seeds
     << " seeds)\n\n"
-    << "Made by `clrvis experiment` in " << std::lround(wall_s) << " s of wall time. "
+    << "Made by `clrvis experiment` (--jobs " << args.jobs << "): its jobs ran for "
+    << std::lround(job_s) << " s in all (this invocation: " << std::lround(wall_s) << " s of wall time). "
     << "Mean oracle episode return over seeds (± standard error) after each round.\n\n"
     << "| method | rounds | human seconds | env steps | final oracle return |\n"
     << "|---|---|---|---|---|\n";
@@ -389,23 +391,34 @@ int RunExperiment(const ExperimentArgs& args) {
   {
     std::ofstream csv(out + "/results.csv");
     csv << "method,env,seed,iteration,human_seconds,env_steps,oracle_return\n";
+    char line[256];
     for (const Row& r : rows) {
-      csv << r.method << "," << env << "," << r.seed << "," << r.iteration << ","
-          << r.human_seconds << "," << r.env_steps << "," << r.oracle_return << "\n";
+      std::snprintf(line, sizeof(line), "%s,%s,%d,%d,%.3f,%.0f,%.6g\n", r.method.c_str(),
+                    env.c_str(), r.seed, r.iteration, r.human_seconds, r.env_steps,
+                    r.oracle_return);
+      csv << line;
     }
   }
   const auto summary = Summarise(rows);
   {
     std::ofstream csv(out + "/summary.csv");
     csv << "method,iteration,human_seconds,env_steps,oracle_return_mean,oracle_return_se,seeds\n";
+    char line[256];
     for (const auto& [method, points] : summary) {
       for (const auto& [it, p] : points) {
-        csv << method << "," << it << "," << p.human_seconds << "," << p.env_steps << ","
-            << p.mean << "," << p.se << "," << p.n << "\n";
+        std::snprintf(line, sizeof(line), "%s,%d,%.3f,%.0f,%.6g,%.6g,%d\n", method.c_str(), it,
+                      p.human_seconds, p.env_steps, p.mean, p.se, p.n);
+        csv << line;
       }
     }
   }
-  std::ofstream(out + "/report.md") << Report(env, args, summary, wall);
+  double job_s = 0;  // what every job took, also in earlier invocations (DONE holds it)
+  for (const Job& j : jobs) {
+    std::ifstream done(j.dir + "/DONE");
+    double s = 0;
+    if (done >> s) job_s += s;
+  }
+  std::ofstream(out + "/report.md") << Report(env, args, summary, job_s, wall);
   {  // the oracle's final mean return as a line across the human-seconds axis
     double x = 0, y = NAN;
     std::string methods;

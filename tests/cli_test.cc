@@ -13,6 +13,7 @@ namespace clrvis {
 namespace {
 
 using namespace std::chrono_literals;
+using testing::ReadFile;
 
 bool Exists(const std::string& path) {
   struct stat st;
@@ -30,11 +31,6 @@ int Clrvis(const std::string& args, const std::string& out, const std::string& e
   return code.value_or(-1);
 }
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 class CliTest : public ::testing::Test {
  protected:
   std::string dir_ = ::testing::TempDir() + "/cli_" + std::to_string(getpid());
@@ -46,18 +42,18 @@ TEST_F(CliTest, OracleWritesItsRunIntoNestedDirectories) {
                    "--eval-episodes 1",
                    out_, err_),
             0)
-      << Read(err_);
+      << ReadFile(err_);
   for (const char* f : {"curve.csv", "episodes.csv", "eval.csv", "final.ckpt"}) {
     EXPECT_TRUE(Exists(dir_ + "/runs/a/" + f)) << f;
   }
   EXPECT_TRUE(Exists(dir_ + "/runs/a/frames/step_0001.png"));
-  EXPECT_NE(Read(out_).find("mean oracle return"), std::string::npos);
+  EXPECT_NE(ReadFile(out_).find("mean oracle return"), std::string::npos);
 }
 
 TEST_F(CliTest, RenderAndTsneTools) {
   ASSERT_EQ(Clrvis("render --env swimmer --steps 40 --every 10 --out " + dir_ + "/r/s", out_, err_),
             0)
-      << Read(err_);
+      << ReadFile(err_);
   EXPECT_TRUE(Exists(dir_ + "/r/s/frame_000003.png"));
   EXPECT_TRUE(Exists(dir_ + "/r/s/states.csv"));
   // t-SNE of a CSV: 60 points in 3-D
@@ -69,19 +65,19 @@ TEST_F(CliTest, RenderAndTsneTools) {
   }
   ASSERT_EQ(Clrvis("tsne " + csv + " " + dir_ + "_map.csv --perplexity 10 --quiet", out_, err_),
             0)
-      << Read(err_);
-  const std::string map = Read(dir_ + "_map.csv");
+      << ReadFile(err_);
+  const std::string map = ReadFile(dir_ + "_map.csv");
   EXPECT_EQ(std::count(map.begin(), map.end(), '\n'), 60);
   // perplexity too large for 60 points
   EXPECT_EQ(Clrvis("tsne " + csv + " " + dir_ + "_x.csv --perplexity 80", out_, err_), 2);
-  EXPECT_NE(Read(err_).find("perplexity"), std::string::npos);
+  EXPECT_NE(ReadFile(err_).find("perplexity"), std::string::npos);
 }
 
 TEST_F(CliTest, BadConfigNamesFileFieldAndExpectation) {
   const std::string config = dir_ + "_bad.yaml";
   std::ofstream(config) << "env:\n  name: reacher\nppo:\n  n_steps: many\n";
   EXPECT_EQ(Clrvis("config check " + config, out_, err_), 2);
-  const std::string err = Read(err_);
+  const std::string err = ReadFile(err_);
   EXPECT_NE(err.find(config + ":4"), std::string::npos) << err;
   EXPECT_NE(err.find("ppo.n_steps"), std::string::npos) << err;
   EXPECT_EQ(Clrvis("config check " + std::string(CLRVIS_SOURCE_DIR) +
@@ -89,20 +85,20 @@ TEST_F(CliTest, BadConfigNamesFileFieldAndExpectation) {
                    out_, err_),
             0);
   EXPECT_EQ(Clrvis("oracle --env hopper --out " + dir_ + "/h", out_, err_), 2);
-  EXPECT_NE(Read(err_).find("hopper"), std::string::npos);
+  EXPECT_NE(ReadFile(err_).find("hopper"), std::string::npos);
   EXPECT_EQ(Clrvis("--help", out_, err_), 0);
-  EXPECT_NE(Read(out_).find("oracle"), std::string::npos);
+  EXPECT_NE(ReadFile(out_).find("oracle"), std::string::npos);
 }
 
 TEST_F(CliTest, CalibratePrintsTheAverageSecondsPerEnvironment) {
   const std::string log = dir_ + ".jsonl";
   std::ofstream(log) << R"({"iteration":0,"env":"reacher","human_seconds":41})" "\n"
                      << R"({"iteration":1,"env":"reacher","human_seconds":37})" "\n";
-  ASSERT_EQ(Clrvis("calibrate " + log, out_, err_), 0) << Read(err_);
-  EXPECT_NE(Read(out_).find("seconds_per_ranking: 39.0"), std::string::npos) << Read(out_);
+  ASSERT_EQ(Clrvis("calibrate " + log, out_, err_), 0) << ReadFile(err_);
+  EXPECT_NE(ReadFile(out_).find("seconds_per_ranking: 39.0"), std::string::npos) << ReadFile(out_);
   std::ofstream(log, std::ios::app) << R"({"iteration":2,"env":"reacher"})" "\n";
   EXPECT_EQ(Clrvis("calibrate " + log, out_, err_), 2);
-  EXPECT_NE(Read(err_).find(".jsonl:3"), std::string::npos) << Read(err_);
+  EXPECT_NE(ReadFile(err_).find(".jsonl:3"), std::string::npos) << ReadFile(err_);
 }
 
 TEST_F(CliTest, CaptureInfoDescribesACaptureAndSaysWhenItWasCutShort) {
@@ -118,20 +114,20 @@ TEST_F(CliTest, CaptureInfoDescribesACaptureAndSaysWhenItWasCutShort) {
     }
     ASSERT_TRUE(w->Close().ok());
   }
-  ASSERT_EQ(Clrvis("capture info " + file, out_, err_), 0) << Read(err_);
-  const std::string out = Read(out_);
+  ASSERT_EQ(Clrvis("capture info " + file, out_, err_), 0) << ReadFile(err_);
+  const std::string out = ReadFile(out_);
   EXPECT_NE(out.find("50 messages"), std::string::npos) << out;
   EXPECT_NE(out.find("over 49.000 s"), std::string::npos) << out;
   EXPECT_NE(out.find("clrvis/StateMap"), std::string::npos) << out;
   EXPECT_NE(out.find("events"), std::string::npos) << out;
   EXPECT_EQ(out.find("cut short"), std::string::npos) << out;
-  const std::string whole = Read(file);
+  const std::string whole = ReadFile(file);
   std::ofstream(file, std::ios::binary | std::ios::trunc) << whole.substr(0, whole.size() / 2);
-  ASSERT_EQ(Clrvis("capture info " + file, out_, err_), 0) << Read(err_);
-  EXPECT_NE(Read(out_).find("cut short"), std::string::npos) << Read(out_);
+  ASSERT_EQ(Clrvis("capture info " + file, out_, err_), 0) << ReadFile(err_);
+  EXPECT_NE(ReadFile(out_).find("cut short"), std::string::npos) << ReadFile(out_);
   std::ofstream(file, std::ios::trunc) << "not a capture";
   EXPECT_EQ(Clrvis("capture info " + file, out_, err_), 2);
-  EXPECT_NE(Read(err_).find("not an MCAP file"), std::string::npos) << Read(err_);
+  EXPECT_NE(ReadFile(err_).find("not an MCAP file"), std::string::npos) << ReadFile(err_);
 }
 
 }  // namespace

@@ -20,11 +20,7 @@ namespace clrvis {
 namespace {
 
 using namespace std::chrono_literals;
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using testing::ReadFile;
 
 off_t Size(const std::string& path) {
   struct stat st;
@@ -57,22 +53,22 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
     while (Size(out + "/jobs/clrvis-s0/DONE") < 0 && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(200ms);
     }
-    ASSERT_GE(Size(out + "/jobs/clrvis-s0/DONE"), 0) << Read(base + "/experiment.log");
+    ASSERT_GE(Size(out + "/jobs/clrvis-s0/DONE"), 0) << ReadFile(base + "/experiment.log");
     std::this_thread::sleep_for(1500ms);  // the next job is under way
     first.Signal(SIGINT);
-    EXPECT_EQ(first.Wait(120s), std::optional<int>(130)) << Read(base + "/experiment.log");
+    EXPECT_EQ(first.Wait(120s), std::optional<int>(130)) << ReadFile(base + "/experiment.log");
   }
   EXPECT_LT(Size(out + "/results.csv"), 0);  // not finished, no results yet
   testing::Subprocess second = launch();
-  ASSERT_EQ(second.Wait(600s), std::optional<int>(0)) << Read(base + "/experiment.log");
-  const std::string log = Read(base + "/experiment.log");
+  ASSERT_EQ(second.Wait(600s), std::optional<int>(0)) << ReadFile(base + "/experiment.log");
+  const std::string log = ReadFile(base + "/experiment.log");
   EXPECT_NE(log.find("(1 done before)"), std::string::npos) << log;
   EXPECT_EQ(log.find("clrvis-s0 done", log.find("(1 done before)")), std::string::npos)
       << "the finished job ran again:\n" << log;
 
   // results.csv: every method and seed, CLRVis and DRLHP with one row per round
   std::map<std::string, std::set<std::string>> rounds;  // "method seed" -> iterations
-  std::istringstream results(Read(out + "/results.csv"));
+  std::istringstream results(ReadFile(out + "/results.csv"));
   std::string line;
   std::getline(results, line);
   EXPECT_EQ(line, "method,env,seed,iteration,human_seconds,env_steps,oracle_return");
@@ -97,9 +93,9 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
   EXPECT_DOUBLE_EQ(last_human["clrvis 0"], 135.0);
   EXPECT_DOUBLE_EQ(last_human["drlhp 0"], 135.0);
   // the summary over seeds, the report and the figures
-  EXPECT_NE(Read(out + "/summary.csv").find("clrvis,2,135,"), std::string::npos)
-      << Read(out + "/summary.csv");
-  const std::string report = Read(out + "/report.md");
+  EXPECT_NE(ReadFile(out + "/summary.csv").find("clrvis,2,135.000,15360,"), std::string::npos)
+      << ReadFile(out + "/summary.csv");
+  const std::string report = ReadFile(out + "/report.md");
   EXPECT_NE(report.find("| clrvis | 3 | 135 |"), std::string::npos) << report;
   EXPECT_NE(report.find("DRLHP's best mean return"), std::string::npos) << report;
   for (const char* png : {"return_vs_human_seconds.png", "return_vs_env_steps.png",
@@ -107,7 +103,7 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
     EXPECT_GT(Size(out + "/" + png), 10000) << png;
   }
   // the maps behind the progression: each state with its position and oracle reward
-  const std::string map = Read(out + "/jobs/clrvis-s0/run/maps/round_002.csv");
+  const std::string map = ReadFile(out + "/jobs/clrvis-s0/run/maps/round_002.csv");
   EXPECT_EQ(map.rfind("state_id,x,y,oracle_reward\n", 0), 0u);
   EXPECT_EQ(std::count(map.begin(), map.end(), '\n'), 301);
 }

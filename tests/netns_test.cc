@@ -19,11 +19,7 @@ namespace clrvis {
 namespace {
 
 using namespace std::chrono_literals;
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using testing::ReadFile;
 
 int Sh(const std::string& command) { return std::system(command.c_str()); }
 
@@ -82,16 +78,16 @@ class NetnsTest : public ::testing::Test {
     actors_.push_back(std::move(*p));
   }
   void ExpectTheRunFinishedOnRemoteActors() {
-    ASSERT_EQ(run_->Wait(180s), std::optional<int>(0)) << Read(dir_ + "/launcher.log");
-    const std::string metrics = Read(dir_ + "/run/metrics.csv");
+    ASSERT_EQ(run_->Wait(180s), std::optional<int>(0)) << ReadFile(dir_ + "/launcher.log");
+    const std::string metrics = ReadFile(dir_ + "/run/metrics.csv");
     EXPECT_NE(metrics.find("\n1,90.000,20480,"), std::string::npos) << metrics;
-    const std::string learner = Read(dir_ + "/run/logs/learner.log");
+    const std::string learner = ReadFile(dir_ + "/run/logs/learner.log");
     EXPECT_NE(learner.find("learner: finished at round 1"), std::string::npos) << learner;
     EXPECT_NE(learner.find("frames 600 (0 stale, 0 malformed)"), std::string::npos) << learner;
     uint64_t steps = 0;
     for (size_t k = 0; k < actors_.size(); ++k) {
       EXPECT_EQ(actors_[k].Wait(30s), std::optional<int>(0));  // stopped by themselves
-      const std::string log = Read(dir_ + "/remote-" + std::to_string(k) + ".log");
+      const std::string log = ReadFile(dir_ + "/remote-" + std::to_string(k) + ".log");
       EXPECT_NE(log.find("the learner finished the run"), std::string::npos) << log;
       const size_t at = log.find("stopping after ");
       ASSERT_NE(at, std::string::npos) << log;

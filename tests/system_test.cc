@@ -21,15 +21,11 @@ namespace clrvis {
 namespace {
 
 using namespace std::chrono_literals;
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using testing::ReadFile;
 
 std::vector<std::string> Lines(const std::string& path) {
   std::vector<std::string> lines;
-  std::istringstream in(Read(path));
+  std::istringstream in(ReadFile(path));
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
 }
@@ -42,7 +38,7 @@ std::vector<pid_t> FindProcesses(const std::vector<std::string>& words) {
   while (dirent* e = readdir(proc)) {
     const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
     if (pid <= 0 || pid == getpid()) continue;
-    std::string cmdline = Read("/proc/" + std::string(e->d_name) + "/cmdline");
+    std::string cmdline = ReadFile("/proc/" + std::string(e->d_name) + "/cmdline");
     for (char& c : cmdline) {
       if (c == '\0') c = ' ';
     }
@@ -99,12 +95,12 @@ class SystemTest : public ::testing::Test {
   bool WaitForLog(const std::string& text, std::chrono::seconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline) {
-      if (Read(run_dir_ + "/logs/learner.log").find(text) != std::string::npos) return true;
+      if (ReadFile(run_dir_ + "/logs/learner.log").find(text) != std::string::npos) return true;
       std::this_thread::sleep_for(100ms);
     }
     return false;
   }
-  std::string launcher_log() { return Read(base_ + "/launcher.log"); }
+  std::string launcher_log() { return ReadFile(base_ + "/launcher.log"); }
 
   std::string base_, run_dir_, config_;
   int domain_ = testing::UniqueDomainId() + 20;
@@ -115,7 +111,7 @@ TEST_F(SystemTest, ARunFinishesAndWritesItsFolder) {
   auto run = Launch(config_ + " --out " + run_dir_);
   ASSERT_EQ(run.Wait(240s), std::optional<int>(0)) << launcher_log();
   const auto metrics = Lines(run_dir_ + "/metrics.csv");
-  ASSERT_EQ(metrics.size(), 4u) << Read(run_dir_ + "/metrics.csv");
+  ASSERT_EQ(metrics.size(), 4u) << ReadFile(run_dir_ + "/metrics.csv");
   EXPECT_EQ(metrics[0].rfind("round,human_seconds,env_steps,oracle_return", 0), 0u);
   EXPECT_EQ(metrics[1].rfind("0,45.000,10240,", 0), 0u) << metrics[1];
   EXPECT_EQ(metrics[3].rfind("2,135.000,30720,", 0), 0u) << metrics[3];
@@ -126,10 +122,10 @@ TEST_F(SystemTest, ARunFinishesAndWritesItsFolder) {
     EXPECT_EQ(access((run_dir_ + "/" + f).c_str(), F_OK), 0) << f;
   }
   // both actors sampled states and stepped rollouts; nothing was dropped as malformed
-  EXPECT_NE(Read(run_dir_ + "/logs/learner.log").find("0 malformed), frames 900 (0 stale, 0 "
+  EXPECT_NE(ReadFile(run_dir_ + "/logs/learner.log").find("0 malformed), frames 900 (0 stale, 0 "
                                                       "malformed)"),
             std::string::npos)
-      << Read(run_dir_ + "/logs/learner.log");
+      << ReadFile(run_dir_ + "/logs/learner.log");
   EXPECT_TRUE(FindProcesses({run_dir_}).empty());
 }
 
@@ -145,7 +141,7 @@ TEST_F(SystemTest, AKilledActorIsRestartedAndTheRunGoesOn) {
   EXPECT_NE(launcher_log().find("actor-0 stopped (killed by signal 9"), std::string::npos)
       << launcher_log();
   // the restarted actor took the newest weights and contributed again
-  const std::string log = Read(run_dir_ + "/logs/actor-0.log");
+  const std::string log = ReadFile(run_dir_ + "/logs/actor-0.log");
   const size_t second = log.find("actor-0: running", log.find("actor-0: running") + 1);
   ASSERT_NE(second, std::string::npos) << log;
   const size_t stop = log.find("stopping after ", second);
@@ -168,12 +164,12 @@ TEST_F(SystemTest, AKilledLearnerResumesWithEveryAcknowledgedRanking) {
 
   auto resumed = Launch("--resume " + run_dir_);
   ASSERT_EQ(resumed.Wait(240s), std::optional<int>(0)) << launcher_log();
-  const std::string log = Read(run_dir_ + "/logs/learner.log");
+  const std::string log = ReadFile(run_dir_ + "/logs/learner.log");
   EXPECT_NE(log.find("learner: resumed " + run_dir_ + " at round 1"), std::string::npos) << log;
   // three rounds, each ranked exactly once: the ranking of round 1 acknowledged before the
   // kill was not asked for again
   const auto metrics = Lines(run_dir_ + "/metrics.csv");
-  ASSERT_EQ(metrics.size(), 4u) << Read(run_dir_ + "/metrics.csv");
+  ASSERT_EQ(metrics.size(), 4u) << ReadFile(run_dir_ + "/metrics.csv");
   EXPECT_EQ(metrics[3].rfind("2,135.000,76800,", 0), 0u) << metrics[3];
   EXPECT_NE(metrics[3].find(",3,0,"), std::string::npos) << metrics[3];  // 3 rankings
   EXPECT_EQ(log.find("round 1: asked", log.find("learner: resumed")), std::string::npos) << log;
@@ -235,7 +231,7 @@ TEST_F(SystemTest, MalformedAndStaleSamplesAreCountedAndDropped) {
   ASSERT_TRUE(rankings->WaitForAcknowledgments(10s).ok());
 
   ASSERT_EQ(run.Wait(240s), std::optional<int>(0)) << launcher_log();
-  const std::string log = Read(run_dir_ + "/logs/learner.log");
+  const std::string log = ReadFile(run_dir_ + "/logs/learner.log");
   EXPECT_NE(log.find("1 stale, 3 malformed), frames"), std::string::npos) << log;
   EXPECT_NE(log.find("(0 stale, 2 malformed), feedback 0 stale, 1 malformed"), std::string::npos)
       << log;
@@ -265,7 +261,7 @@ TEST_F(SystemTest, CtrlCStopsEveryNodeAndLeavesNothingBehind) {
     if (port >= 7400 + 250 * domain_ && port < 7650 + 250 * domain_) left.push_back(f);
   }
   EXPECT_TRUE(left.empty()) << left.size() << " segments left, the first " << left[0];
-  EXPECT_NE(Read(run_dir_ + "/logs/learner.log").find("learner: stopped at round 0"),
+  EXPECT_NE(ReadFile(run_dir_ + "/logs/learner.log").find("learner: stopped at round 0"),
             std::string::npos);
 }
 

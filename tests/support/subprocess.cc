@@ -82,6 +82,11 @@ std::string BuiltProgram(const std::string& relative) {
   return std::string(CLRVIS_BINARY_DIR) + "/" + relative;
 }
 
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 std::string ShippedConfigSections(const std::string& env, const std::vector<std::string>& sections) {
   std::ifstream in(std::string(CLRVIS_SOURCE_DIR) + "/deploy/configs/" + env + ".yaml");
   std::string out;

@@ -38,6 +38,9 @@ class Subprocess {
 int UniqueDomainId();
 const std::string& UniquePartition();
 
+// The whole file as text ("" if it cannot be read).
+std::string ReadFile(const std::string& path);
+
 // Path of a program built next to the tests ("tests/dds_peer").
 std::string BuiltProgram(const std::string& relative);
 

@@ -134,7 +134,7 @@ struct Row {
 
 // One job's rows: a run's metrics.csv (one per round) or the oracle's curve.csv (one per
 // update, thinned to at most 200 points).
-std::vector<Row> JobRows(const Job& job) {
+std::vector<Row> JobRowsOrThrow(const Job& job) {
   std::vector<Row> out;
   if (job.method == "oracle") {
     const auto rows = ReadCsv(job.dir + "/run/curve.csv");
@@ -158,6 +158,16 @@ std::vector<Row> JobRows(const Job& job) {
                    std::stod(rows[k][steps]), std::stod(rows[k][ret])});
   }
   return out;
+}
+
+std::vector<Row> JobRows(const Job& job) {
+  try {
+    return JobRowsOrThrow(job);
+  } catch (const std::exception& e) {  // std::stod / stoi on a row that is not a number
+    std::fprintf(stderr, "experiment: %s: a malformed CSV row (%s); its rows are left out\n",
+                 job.name.c_str(), e.what());
+    return {};
+  }
 }
 
 struct Point {

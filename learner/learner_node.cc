@@ -30,6 +30,11 @@ bool FileExists(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0;
 }
 
+bool EmptyOrMissing(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) != 0 || st.st_size == 0;
+}
+
 // Keeps the header and the first `rows` rows of a CSV (rows written after the checkpoint a
 // resumed run continues from are written again).
 Status TruncateCsv(const std::string& path, uint64_t rows) {
@@ -78,16 +83,19 @@ StatusOr<std::unique_ptr<LearnerNode>> LearnerNode::Create(const LearnerNodeOpti
   if (o.resume && has_checkpoint) CLRVIS_RETURN_IF_ERROR(node->Restore());
   CLRVIS_RETURN_IF_ERROR(TruncateCsv(node->Path("curve.csv"), node->curve_rows_));
   CLRVIS_RETURN_IF_ERROR(TruncateCsv(node->Path("metrics.csv"), node->metrics_rows_));
+  // the headers, unless the files have them (a run resumed from a checkpoint of row 0 does)
+  const bool curve_header = EmptyOrMissing(node->Path("curve.csv"));
+  const bool metrics_header = EmptyOrMissing(node->Path("metrics.csv"));
   node->curve_.open(node->Path("curve.csv"), std::ios::app);
   node->metrics_.open(node->Path("metrics.csv"), std::ios::app);
   if (!node->curve_ || !node->metrics_) {
     return IoError("cannot write the logs in '" + o.run_dir + "'");
   }
-  if (node->curve_rows_ == 0) {
+  if (curve_header) {
     node->curve_ << "update,env_steps,round,episodes,oracle_return,learned_return,pg_loss,"
                     "v_loss,entropy,approx_kl,clip_fraction,explained_variance,wall_s\n";
   }
-  if (node->metrics_rows_ == 0) {
+  if (metrics_header) {
     node->metrics_ << "round,human_seconds,env_steps,oracle_return,episodes,wall_s,rankings,"
                       "comparison_sets,states\n";
   }

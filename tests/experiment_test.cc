@@ -102,6 +102,16 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
                           "tsne_progression.png"}) {
     EXPECT_GT(Size(out + "/" + png), 10000) << png;
   }
+  // every run's metrics.csv has its header once, the interrupted and resumed one too
+  for (const char* job : {"clrvis-s0", "drlhp-s0", "clrvis-s1", "drlhp-s1"}) {
+    const std::string metrics = ReadFile(out + "/jobs/" + job + "/run/metrics.csv");
+    size_t headers = 0;
+    for (size_t at = metrics.find("round,"); at != std::string::npos;
+         at = metrics.find("round,", at + 1)) {
+      ++headers;
+    }
+    EXPECT_EQ(headers, 1u) << job << ":\n" << metrics;
+  }
   // the maps behind the progression: each state with its position and oracle reward
   const std::string map = ReadFile(out + "/jobs/clrvis-s0/run/maps/round_002.csv");
   EXPECT_EQ(map.rfind("state_id,x,y,oracle_reward\n", 0), 0u);

@@ -15,7 +15,6 @@
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -143,7 +142,11 @@ std::vector<Row> JobRowsOrThrow(const Job& job) {
     const size_t every = std::max<size_t>(1, (rows.size() - 1) / 200);
     for (size_t k = 1; k < rows.size(); ++k) {
       if (k % every != 0 && k + 1 != rows.size()) continue;
-      Row r{job.method, job.seed, static_cast<int>(k), 0, std::stod(rows[k][steps]),
+      Row r{job.method,
+            job.seed,
+            static_cast<int>(k),
+            0,
+            std::stod(rows[k][steps]),
             std::stod(rows[k][ret])};
       out.push_back(r);
     }
@@ -208,7 +211,8 @@ std::string Report(const std::string& env, const ExperimentArgs& args,
   r << "# CLRVis against DRLHP on " << env << " (" << args.mode << "-term, " << args.seeds
     << " seeds)\n\n"
     << "Made by `clrvis experiment` (--jobs " << args.jobs << "): its jobs ran for "
-    << std::lround(job_s) << " s in all (this invocation: " << std::lround(wall_s) << " s of wall time). "
+    << std::lround(job_s) << " s in all (this invocation: " << std::lround(wall_s)
+    << " s of wall time). "
     << "Mean oracle episode return over seeds (± standard error) after each round.\n\n"
     << "| method | rounds | human seconds | env steps | final oracle return |\n"
     << "|---|---|---|---|---|\n";
@@ -216,10 +220,11 @@ std::string Report(const std::string& env, const ExperimentArgs& args,
     if (points.empty()) continue;
     const Point& last = points.rbegin()->second;
     const std::string rounds = method == "oracle" ? "-" : std::to_string(points.size());
-    const std::string human = method == "oracle" ? "-" : std::to_string(std::lround(last.human_seconds));
+    const std::string human =
+        method == "oracle" ? "-" : std::to_string(std::lround(last.human_seconds));
     std::snprintf(line, sizeof(line), "| %s | %s | %s | %.0f | %.3f ± %.3f (n=%d) |\n",
-                  method.c_str(), rounds.c_str(), human.c_str(), last.env_steps, last.mean,
-                  last.se, last.n);
+                  method.c_str(), rounds.c_str(), human.c_str(), last.env_steps, last.mean, last.se,
+                  last.n);
     r << line;
   }
   // DRLHP's best mean return over its rounds (every DRLHP variant), and when each method
@@ -297,9 +302,9 @@ int RunExperiment(const ExperimentArgs& args) {
   }
   const size_t already = static_cast<size_t>(
       std::count_if(jobs.begin(), jobs.end(), [](const Job& j) { return j.state == Job::kDone; }));
-  std::printf("experiment: %s, %s-term, %d seed(s): %zu jobs (%zu done before), %d at a time -> %s\n",
-              env.c_str(), args.mode.c_str(), args.seeds, jobs.size(), already, args.jobs,
-              out.c_str());
+  std::printf(
+      "experiment: %s, %s-term, %d seed(s): %zu jobs (%zu done before), %d at a time -> %s\n",
+      env.c_str(), args.mode.c_str(), args.seeds, jobs.size(), already, args.jobs, out.c_str());
   std::fflush(stdout);
 
   std::signal(SIGINT, OnExperimentSignal);
@@ -334,9 +339,12 @@ int RunExperiment(const ExperimentArgs& args) {
       if (Status s = MakeDirectories(j.dir); !s.ok()) return Fail("experiment", s);
       if (j.method == "oracle") {
         std::system(("rm -rf '" + run + "'").c_str());  // an oracle job restarts whole
-        j.argv = {Self(), "oracle", "--env", env, "--config", args.config, "--steps",
-                  std::to_string(total_steps), "--seed",
-                  std::to_string(base->env.seed + static_cast<uint64_t>(j.seed)), "--out", run,
+        j.argv = {Self(),     "oracle",
+                  "--env",    env,
+                  "--config", args.config,
+                  "--steps",  std::to_string(total_steps),
+                  "--seed",   std::to_string(base->env.seed + static_cast<uint64_t>(j.seed)),
+                  "--out",    run,
                   "--frames", "0"};
       } else if (Exists(run + "/learner.ckpt")) {
         j.argv = {Self(), "run", "--resume", run, "--status-every", "30"};
@@ -360,12 +368,16 @@ int RunExperiment(const ExperimentArgs& args) {
       for (const Job& j : jobs) {
         done += j.state == Job::kDone;
         const auto& d = durations[j.method];
-        const double typical = d.empty() ? NAN : std::accumulate(d.begin(), d.end(), 0.0) / d.size();
+        const double typical =
+            d.empty() ? NAN : std::accumulate(d.begin(), d.end(), 0.0) / d.size();
         if (j.state == Job::kPending) ++pending, left_s += typical;
         if (j.state == Job::kRunning) {
-          const size_t rounds = j.method == "oracle" ? 0 : ReadCsv(j.dir + "/run/metrics.csv").size();
-          now += " " + j.name + (j.method == "oracle" ? "" : " (" + std::to_string(rounds ? rounds - 1 : 0) + "/" +
-                                                                std::to_string(base->learner.rounds) + " rounds)");
+          const size_t rounds =
+              j.method == "oracle" ? 0 : ReadCsv(j.dir + "/run/metrics.csv").size();
+          now += " " + j.name +
+                 (j.method == "oracle" ? ""
+                                       : " (" + std::to_string(rounds ? rounds - 1 : 0) + "/" +
+                                             std::to_string(base->learner.rounds) + " rounds)");
           const double ran = std::chrono::duration<double>(Clock::now() - j.started).count();
           left_s += std::max(0.0, typical - ran);
         }
@@ -373,8 +385,9 @@ int RunExperiment(const ExperimentArgs& args) {
       const double wall = std::chrono::duration<double>(Clock::now() - start).count();
       std::printf("[%6.0f s] %d/%zu done, %d pending, running:%s · ETA %s\n", wall, done,
                   jobs.size(), pending, now.c_str(),
-                  std::isnan(left_s) ? "after the first job of each method"
-                                     : (std::to_string(std::lround(left_s / args.jobs)) + " s").c_str());
+                  std::isnan(left_s)
+                      ? "after the first job of each method"
+                      : (std::to_string(std::lround(left_s / args.jobs)) + " s").c_str());
       std::fflush(stdout);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -458,17 +471,18 @@ int RunExperiment(const ExperimentArgs& args) {
     }
     const std::string script = SourceRoot() + "/deploy/plot_experiment.gp";
     const std::string cmd = "gnuplot -e \"dir='" + out + "'; env='" + env + "'; methods='" +
-                            methods + "'; maps='" + maps + "'; maprounds='" + map_rounds +
-                            "'\" '" + script + "'";
+                            methods + "'; maps='" + maps + "'; maprounds='" + map_rounds + "'\" '" +
+                            script + "'";
     if (std::system(cmd.c_str()) != 0) {
       std::fprintf(stderr, "experiment: the figures failed (%s)\n", cmd.c_str());
     }
   }
-  const int failed = static_cast<int>(
-      std::count_if(jobs.begin(), jobs.end(), [](const Job& j) { return j.state == Job::kFailed; }));
-  std::printf("experiment: %s/results.csv, summary.csv, report.md, return_vs_human_seconds.png, "
-              "return_vs_env_steps.png (%.0f s)%s\n",
-              out.c_str(), wall, failed ? "; some jobs failed: run again to retry them" : "");
+  const int failed = static_cast<int>(std::count_if(
+      jobs.begin(), jobs.end(), [](const Job& j) { return j.state == Job::kFailed; }));
+  std::printf(
+      "experiment: %s/results.csv, summary.csv, report.md, return_vs_human_seconds.png, "
+      "return_vs_env_steps.png (%.0f s)%s\n",
+      out.c_str(), wall, failed ? "; some jobs failed: run again to retry them" : "");
   return failed ? 1 : 0;
 }
 
@@ -484,7 +498,9 @@ void AddExperimentCommand(CLI::App* app) {
   cmd->add_option("--seeds", args->seeds, "seeds (added to env.seed)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
-  cmd->add_option("--jobs", args->jobs, "runs at a time")->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--jobs", args->jobs, "runs at a time")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "experiment folder (default runs/experiment-ENV-MODE)");
   cmd->add_option("--mode", args->mode,
                   "short: DRLHP gets CLRVis's human seconds per round; long: DRLHP sweeps "

@@ -8,10 +8,9 @@
 //    embedder built, bit for bit (round 1's joins the reward model's embedding);
 //  - no leakage: a learner fed the rollout chunks with every oracle reward scrambled (and the
 //    frames' too) trains exactly the policy it trains on the chunks as recorded.
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-
-#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <algorithm>
 #include <fstream>
@@ -81,9 +80,10 @@ Capture Load(const std::string& name) {
   c.channels = (*r)->channels();
   c.schemas = (*r)->schemas();
   EXPECT_TRUE((*r)->ReadMessages([&](const mcap::Message& m) {
-                  c.messages.push_back({c.channels.at(m.channel_id).topic, m});
-                  return true;
-                }).ok());
+                    c.messages.push_back({c.channels.at(m.channel_id).topic, m});
+                    return true;
+                  })
+                  .ok());
   std::stable_sort(c.messages.begin(), c.messages.end(), [](const Recorded& a, const Recorded& b) {
     return a.message.log_time < b.message.log_time;
   });
@@ -132,8 +132,13 @@ class CaptureReplayTest : public ::testing::Test {
   }
   // `clrvis NODE --config reacher.yaml` on this test's domain and partition
   testing::Subprocess StartNode(const std::string& node, std::vector<std::string> extra = {}) {
-    std::vector<std::string> argv = {testing::BuiltProgram("deploy/clrvis"), node, "--config",
-                                     kConfig, "--domain", std::to_string(domain_), "--partition",
+    std::vector<std::string> argv = {testing::BuiltProgram("deploy/clrvis"),
+                                     node,
+                                     "--config",
+                                     kConfig,
+                                     "--domain",
+                                     std::to_string(domain_),
+                                     "--partition",
                                      testing::UniquePartition()};
     argv.insert(argv.end(), extra.begin(), extra.end());
     auto p = testing::Subprocess::Start(argv);
@@ -142,9 +147,14 @@ class CaptureReplayTest : public ::testing::Test {
   }
   // `clrvis replay FILE --as-fast-as-possible ARGS`, to its end
   void Replay(const std::string& file, std::vector<std::string> args) {
-    std::vector<std::string> argv = {testing::BuiltProgram("deploy/clrvis"), "replay", file,
-                                     "--as-fast-as-possible", "--domain", std::to_string(domain_),
-                                     "--partition", testing::UniquePartition()};
+    std::vector<std::string> argv = {testing::BuiltProgram("deploy/clrvis"),
+                                     "replay",
+                                     file,
+                                     "--as-fast-as-possible",
+                                     "--domain",
+                                     std::to_string(domain_),
+                                     "--partition",
+                                     testing::UniquePartition()};
     argv.insert(argv.end(), args.begin(), args.end());
     auto p = testing::Subprocess::Start(argv);
     ASSERT_TRUE(p.has_value());
@@ -165,7 +175,8 @@ TEST_F(CaptureReplayTest, ALearnerFedTheRankingFitsTheLiveRewardModel) {
   ASSERT_EQ(live.front().second.iteration(), 0u);
   std::vector<msg::RewardModelWeights> fitted;
   for (int run = 0; run < 2; ++run) {
-    auto weights = std::move(dds::Reader<msg::RewardModelWeights>::Create(participant_.get())).value();
+    auto weights =
+        std::move(dds::Reader<msg::RewardModelWeights>::Create(participant_.get())).value();
     testing::Subprocess learner =
         StartNode("learner", {"--run-dir", base_ + "/run" + std::to_string(run)});
     Replay(kCaptures + "round.mcap", {"--topics", "clrvis/LabelFrame,clrvis/ClusterRanking"});
@@ -222,8 +233,9 @@ TEST_F(CaptureReplayTest, ScrambledOracleRewardsLeaveTheTrainedPolicyBitIdentica
   const Capture rollout = Load("rollout.mcap");
   const auto live_weights = rollout.Samples<msg::PolicyWeights>();
   // the first rollout's parameters: the first weights that asked for a rollout
-  const auto first_rollout = std::find_if(live_weights.begin(), live_weights.end(),
-                                          [](const auto& w) { return w.second.rollout_steps() > 0; });
+  const auto first_rollout =
+      std::find_if(live_weights.begin(), live_weights.end(),
+                   [](const auto& w) { return w.second.rollout_steps() > 0; });
   ASSERT_NE(first_rollout, live_weights.end());
   const uint64_t version = first_rollout->second.version();
   struct Trained {

@@ -39,11 +39,11 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
                         << "labeler: {kind: simulated}\n"
                         << "dds: {domain_id: " << testing::UniqueDomainId() << "}\n";
   auto launch = [&] {
-    auto p = testing::Subprocess::Start(
-        {"/bin/sh", "-c",
-         "exec " + testing::BuiltProgram("deploy/clrvis") + " experiment " + config +
-             " --seeds 2 --jobs 1 --status-every 2 --out " + out + " >> " + base +
-             "/experiment.log 2>&1"});
+    auto p = testing::Subprocess::Start({"/bin/sh", "-c",
+                                         "exec " + testing::BuiltProgram("deploy/clrvis") +
+                                             " experiment " + config +
+                                             " --seeds 2 --jobs 1 --status-every 2 --out " + out +
+                                             " >> " + base + "/experiment.log 2>&1"});
     EXPECT_TRUE(p.has_value());
     return std::move(*p);
   };
@@ -64,7 +64,8 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
   const std::string log = ReadFile(base + "/experiment.log");
   EXPECT_NE(log.find("(1 done before)"), std::string::npos) << log;
   EXPECT_EQ(log.find("clrvis-s0 done", log.find("(1 done before)")), std::string::npos)
-      << "the finished job ran again:\n" << log;
+      << "the finished job ran again:\n"
+      << log;
 
   // results.csv: every method and seed, CLRVis and DRLHP with one row per round
   std::map<std::string, std::set<std::string>> rounds;  // "method seed" -> iterations
@@ -98,8 +99,8 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
   const std::string report = ReadFile(out + "/report.md");
   EXPECT_NE(report.find("| clrvis | 3 | 135 |"), std::string::npos) << report;
   EXPECT_NE(report.find("DRLHP's best mean return"), std::string::npos) << report;
-  for (const char* png : {"return_vs_human_seconds.png", "return_vs_env_steps.png",
-                          "tsne_progression.png"}) {
+  for (const char* png :
+       {"return_vs_human_seconds.png", "return_vs_env_steps.png", "tsne_progression.png"}) {
     EXPECT_GT(Size(out + "/" + png), 10000) << png;
   }
   // every run's metrics.csv has its header once, the interrupted and resumed one too

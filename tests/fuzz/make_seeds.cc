@@ -17,7 +17,8 @@ int Write(const std::string& path, const std::string& compression, int messages)
   o.profile = "clrvis";
   auto w = clrvis::mcap::McapWriter::Open(path, o);
   if (!w.ok()) return std::fprintf(stderr, "%s\n", w.status().ToString().c_str()), 1;
-  const uint16_t schema = *(*w)->AddSchema("clrvis::msg::StateMap", "omgidl", "struct S { long x; };");
+  const uint16_t schema =
+      *(*w)->AddSchema("clrvis::msg::StateMap", "omgidl", "struct S { long x; };");
   const uint16_t a = *(*w)->AddChannel("clrvis/StateMap", schema, "cdr", {{"qos", "events"}});
   const uint16_t b = *(*w)->AddChannel("clrvis/NodeStatus", schema, "cdr", {{"qos", "status"}});
   for (int k = 0; k < messages; ++k) {

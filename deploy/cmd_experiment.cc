@@ -64,15 +64,9 @@ bool Exists(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0;
 }
 
-std::string Self() {
-  char buffer[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
-  return n > 0 ? std::string(buffer, static_cast<size_t>(n)) : std::string("clrvis");
-}
-
 std::string SourceRoot() {
   // build/PRESET/deploy/clrvis -> the source tree (the figures' gnuplot script lives there)
-  std::string self = Self();
+  std::string self = SelfExecutable();
   for (int k = 0; k < 4 && !self.empty(); ++k) self = self.substr(0, self.find_last_of('/'));
   return self;
 }
@@ -339,18 +333,19 @@ int RunExperiment(const ExperimentArgs& args) {
       if (Status s = MakeDirectories(j.dir); !s.ok()) return Fail("experiment", s);
       if (j.method == "oracle") {
         std::system(("rm -rf '" + run + "'").c_str());  // an oracle job restarts whole
-        j.argv = {Self(),     "oracle",
-                  "--env",    env,
-                  "--config", args.config,
-                  "--steps",  std::to_string(total_steps),
-                  "--seed",   std::to_string(base->env.seed + static_cast<uint64_t>(j.seed)),
-                  "--out",    run,
-                  "--frames", "0"};
+        j.argv = {SelfExecutable(), "oracle",
+                  "--env",          env,
+                  "--config",       args.config,
+                  "--steps",        std::to_string(total_steps),
+                  "--seed",         std::to_string(base->env.seed + static_cast<uint64_t>(j.seed)),
+                  "--out",          run,
+                  "--frames",       "0"};
       } else if (Exists(run + "/learner.ckpt")) {
-        j.argv = {Self(), "run", "--resume", run, "--status-every", "30"};
+        j.argv = {SelfExecutable(), "run", "--resume", run, "--status-every", "30"};
       } else {
         std::system(("rm -rf '" + run + "'").c_str());
-        j.argv = {Self(), "run", j.dir + "/config.yaml", "--out", run, "--status-every", "30"};
+        j.argv = {SelfExecutable(), "run", j.dir + "/config.yaml", "--out", run,
+                  "--status-every", "30"};
       }
       auto p = ChildProcess::Start(j.argv, j.dir + "/job.log", ".");
       if (!p.ok()) return Fail("experiment", p.status());

@@ -49,12 +49,6 @@ struct RunArgs {
   double status_every_s = 5;
 };
 
-std::string SelfPath() {
-  char buffer[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
-  return n > 0 ? std::string(buffer, static_cast<size_t>(n)) : std::string("clrvis");
-}
-
 std::string Absolute(const std::string& path) {
   if (!path.empty() && path[0] == '/') return path;
   char cwd[4096];
@@ -189,7 +183,7 @@ int Launch(const RunArgs& args) {
     partition = name;
   }
 
-  const std::string self = SelfPath();
+  const std::string self = SelfExecutable();
   const std::vector<std::string> peers = args.peers.empty() ? config->dds.peers : args.peers;
   const std::string discovery_server =
       args.discovery_server.empty() ? config->dds.discovery_server : args.discovery_server;

@@ -93,6 +93,19 @@ void ChildProcess::Signal(int signal) {
   if (running()) ::kill(pid_, signal);
 }
 
+std::string SelfExecutable() {
+  char buffer[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  if (n <= 0) return "clrvis";
+  std::string path(buffer, static_cast<size_t>(n));
+  const std::string deleted = " (deleted)";
+  if (path.size() > deleted.size() &&
+      path.compare(path.size() - deleted.size(), deleted.size(), deleted) == 0) {
+    path.resize(path.size() - deleted.size());
+  }
+  return path;
+}
+
 std::string DescribeExit(int status) {
   if (status > 128) {
     return "killed by signal " + std::to_string(status - 128) + " (" +

@@ -43,4 +43,8 @@ class ChildProcess {
 // "exit code 3", "killed by signal 9 (Killed)"
 std::string DescribeExit(int status);
 
+// This program's path, to start nodes and runs with. If the binary was rebuilt while it runs,
+// the kernel calls the old one "PATH (deleted)": the new one at PATH is started instead.
+std::string SelfExecutable();
+
 }  // namespace clrvis

@@ -97,7 +97,8 @@ StatusOr<std::unique_ptr<LearnerNode>> LearnerNode::Create(const LearnerNodeOpti
   }
   if (metrics_header) {
     node->metrics_ << "round,human_seconds,env_steps,oracle_return,episodes,wall_s,rankings,"
-                      "comparison_sets,states\n";
+                      "comparison_sets,states,agreement,agreement_top,heldout_agreement,"
+                      "heldout_agreement_top\n";
   }
 
   CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
@@ -158,7 +159,8 @@ void LearnerNode::OnChunk(const msg::RolloutChunk& c) {
 }
 
 void LearnerNode::OnFrame(const msg::LabelFrame& f) {
-  // only the state vector is read: the frame's oracle reward is for the simulated labelers
+  // the state vector is what is learnt from; the frame's oracle reward is for the simulated
+  // labelers and, here, only for the reward model's agreement in metrics.csv
   if (phase_ != Phase::kFeedback || f.iteration() != static_cast<uint32_t>(round_)) {
     ++counters_.stale_frames;
     return;
@@ -170,6 +172,7 @@ void LearnerNode::OnFrame(const msg::LabelFrame& f) {
     return;
   }
   round_states_[f.state_id()] = s;
+  round_oracle_[f.state_id()] = f.oracle_reward();
   ++counters_.frames;
 }
 
@@ -350,17 +353,45 @@ StatusOr<bool> LearnerNode::TakeFeedback() {
   return false;
 }
 
+RewardAgreement LearnerNode::MeasureRoundAgreement() {
+  std::vector<double> oracle;
+  std::vector<const std::vector<float>*> states;
+  for (const auto& [id, s] : round_states_) {
+    const auto o = round_oracle_.find(id);
+    if (o == round_oracle_.end()) continue;
+    states.push_back(&s);
+    oracle.push_back(o->second);
+  }
+  nn::MatX<float> batch(ppo_->obs_dim(), static_cast<Eigen::Index>(states.size()));
+  for (size_t k = 0; k < states.size(); ++k) {
+    for (int i = 0; i < ppo_->obs_dim(); ++i)
+      batch(i, static_cast<Eigen::Index>(k)) = (*states[k])[i];
+  }
+  nn::VecX<float> r;
+  reward_model_->Predict(batch, &r);
+  std::vector<double> predicted(states.size());
+  for (size_t k = 0; k < states.size(); ++k) predicted[k] = r(static_cast<Eigen::Index>(k));
+  return MeasureAgreement(predicted, oracle);
+}
+
 Status LearnerNode::FitAndBroadcast() {
   const auto start = Clock::now();
+  // before the fit: the last round's model on states it has not seen (after the first round)
+  heldout_agreement_ = fitter_->fitted_once() ? MeasureRoundAgreement() : RewardAgreement{};
   const int steps = fitter_->fitted_once() ? options_.reward_model.steps_per_iteration
                                            : options_.reward_model.initial_steps;
   CLRVIS_ASSIGN_OR_RETURN(FitStats fit, fitter_->Fit(steps));
   CLRVIS_RETURN_IF_ERROR(
       reward_weights_->Write(reward_model_->ToMessage(++reward_version_, round_)));
-  std::printf("learner: round %d: reward model fitted (%d steps, loss %.4f -> %.4f, %.3g implied "
-              "comparisons, %.1f s); human seconds so far %.1f\n",
-              round_, fit.steps, fit.first_loss, fit.last_loss, fit.implied_comparisons,
-              Seconds(Clock::now() - start), dataset_->human_seconds());
+  fit_agreement_ = MeasureRoundAgreement();
+  std::printf(
+      "learner: round %d: reward model fitted (%d steps, loss %.4f -> %.4f, %.3g implied "
+      "comparisons, %.1f s); orders %.3f of the round's state pairs as the oracle does "
+      "(%.3f in the top quarter; %.3f and %.3f before the fit); human seconds so far "
+      "%.1f\n",
+      round_, fit.steps, fit.first_loss, fit.last_loss, fit.implied_comparisons,
+      Seconds(Clock::now() - start), fit_agreement_.all, fit_agreement_.top_quarter,
+      heldout_agreement_.all, heldout_agreement_.top_quarter, dataset_->human_seconds());
   std::fflush(stdout);
   return Status::Ok();
 }
@@ -382,9 +413,9 @@ Status LearnerNode::Train() {
   const UpdateStats& st = log.stats;
   char row[512];
   std::snprintf(row, sizeof(row), "%lld,%lld,%d,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.2f\n",
-                static_cast<long long>(log.update), static_cast<long long>(log.global_step),
-                round_, n, n ? oracle / n : NAN, n ? learned / n : NAN, st.pg_loss, st.v_loss,
-                st.entropy, st.approx_kl, st.clip_fraction, st.explained_variance, WallSeconds());
+                static_cast<long long>(log.update), static_cast<long long>(log.global_step), round_,
+                n, n ? oracle / n : NAN, n ? learned / n : NAN, st.pg_loss, st.v_loss, st.entropy,
+                st.approx_kl, st.clip_fraction, st.explained_variance, WallSeconds());
   curve_ << row;
   ++curve_rows_;
   if (ppo_->done() || steps_in_phase_ >= options_.learner.feedback_interval) return EndPhase();
@@ -397,22 +428,25 @@ Status LearnerNode::Train() {
 void LearnerNode::LogMetrics() {
   const double mean = MeanRecentReturn();
   char row[512];
-  std::snprintf(row, sizeof(row), "%d,%.3f,%lld,%.6g,%zu,%.2f,%zu,%zu,%zu\n", round_,
-                dataset_->human_seconds(), static_cast<long long>(ppo_->global_step()), mean,
-                recent_returns_.size(), WallSeconds(), dataset_->rankings().size(),
-                dataset_->comparison_sets().size(), dataset_->num_states());
+  std::snprintf(row, sizeof(row), "%d,%.3f,%lld,%.6g,%zu,%.2f,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f\n",
+                round_, dataset_->human_seconds(), static_cast<long long>(ppo_->global_step()),
+                mean, recent_returns_.size(), WallSeconds(), dataset_->rankings().size(),
+                dataset_->comparison_sets().size(), dataset_->num_states(), fit_agreement_.all,
+                fit_agreement_.top_quarter, heldout_agreement_.all, heldout_agreement_.top_quarter);
   metrics_ << row;
   metrics_.flush();
   ++metrics_rows_;
-  std::printf("learner: round %d done: %lld env steps, %.1f human seconds, oracle return %.3f "
-              "(mean of the last %zu episodes), %.0f s\n",
-              round_, static_cast<long long>(ppo_->global_step()), dataset_->human_seconds(),
-              mean, recent_returns_.size(), WallSeconds());
+  std::printf(
+      "learner: round %d done: %lld env steps, %.1f human seconds, oracle return %.3f "
+      "(mean of the last %zu episodes), %.0f s\n",
+      round_, static_cast<long long>(ppo_->global_step()), dataset_->human_seconds(), mean,
+      recent_returns_.size(), WallSeconds());
   std::fflush(stdout);
 }
 
 Status LearnerNode::EndPhase() {
   LogMetrics();
+  round_oracle_.clear();
   round_states_.clear();  // in the dataset with the feedback (frames that came before the
                           // round's request, as in a replay, were kept)
   if (round_ + 1 < options_.learner.rounds && !ppo_->done()) {
@@ -427,8 +461,7 @@ Status LearnerNode::EndPhase() {
   if (phase_ == Phase::kDone) {
     CLRVIS_RETURN_IF_ERROR(PublishWeights(false));  // the final policy, actors hold still
     std::printf("learner: run finished after %d rounds, %lld env steps, %.1f human seconds\n",
-                round_ + 1, static_cast<long long>(ppo_->global_step()),
-                dataset_->human_seconds());
+                round_ + 1, static_cast<long long>(ppo_->global_step()), dataset_->human_seconds());
     std::fflush(stdout);
   }
   return Status::Ok();
@@ -501,28 +534,29 @@ void LearnerNode::PublishStatus() {
                                                    : "done";
   const double mean = MeanRecentReturn();
   char detail[256];
-  std::snprintf(detail, sizeof(detail), "phase=%s rounds=%d oracle_return=%.4g human_s=%.1f",
-                phase, options_.learner.rounds, mean, dataset_->human_seconds());
+  std::snprintf(detail, sizeof(detail), "phase=%s rounds=%d oracle_return=%.4g human_s=%.1f", phase,
+                options_.learner.rounds, mean, dataset_->human_seconds());
   msg::NodeStatus s;
   s.role("learner");
   s.node_id("learner");
   s.iteration(static_cast<uint32_t>(round_));
   s.health(phase_ == Phase::kDone ? msg::Health::HEALTH_STOPPING : msg::Health::HEALTH_OK);
   s.detail(detail);
-  s.counters({dds::MakeCounter("env_steps", static_cast<uint64_t>(ppo_->global_step())),
-              dds::MakeCounter("total_steps", static_cast<uint64_t>(options_.learner.total_steps())),
-              dds::MakeCounter("updates", static_cast<uint64_t>(ppo_->update())),
-              dds::MakeCounter("live_actors", live), dds::MakeCounter("chunks", counters_.chunks),
-              dds::MakeCounter("stale_chunks", counters_.stale_chunks),
-              dds::MakeCounter("malformed_chunks", counters_.malformed_chunks),
-              dds::MakeCounter("frames", counters_.frames),
-              dds::MakeCounter("stale_frames", counters_.stale_frames),
-              dds::MakeCounter("malformed_frames", counters_.malformed_frames),
-              dds::MakeCounter("stale_feedback", counters_.stale_feedback),
-              dds::MakeCounter("malformed_feedback", counters_.malformed_feedback),
-              dds::MakeCounter("republished", counters_.republished),
-              dds::MakeCounter("human_ms",
-                          static_cast<uint64_t>(std::llround(dataset_->human_seconds() * 1000)))});
+  s.counters(
+      {dds::MakeCounter("env_steps", static_cast<uint64_t>(ppo_->global_step())),
+       dds::MakeCounter("total_steps", static_cast<uint64_t>(options_.learner.total_steps())),
+       dds::MakeCounter("updates", static_cast<uint64_t>(ppo_->update())),
+       dds::MakeCounter("live_actors", live), dds::MakeCounter("chunks", counters_.chunks),
+       dds::MakeCounter("stale_chunks", counters_.stale_chunks),
+       dds::MakeCounter("malformed_chunks", counters_.malformed_chunks),
+       dds::MakeCounter("frames", counters_.frames),
+       dds::MakeCounter("stale_frames", counters_.stale_frames),
+       dds::MakeCounter("malformed_frames", counters_.malformed_frames),
+       dds::MakeCounter("stale_feedback", counters_.stale_feedback),
+       dds::MakeCounter("malformed_feedback", counters_.malformed_feedback),
+       dds::MakeCounter("republished", counters_.republished),
+       dds::MakeCounter("human_ms",
+                        static_cast<uint64_t>(std::llround(dataset_->human_seconds() * 1000)))});
   (void)status_->Write(s);  // best effort
   last_status_ = Clock::now();
 }

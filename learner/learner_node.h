@@ -96,6 +96,8 @@ class LearnerNode {
   // the round's feedback if it is in the dataset (or was just added); false while waiting
   StatusOr<bool> TakeFeedback();
   Status FitAndBroadcast();
+  // The reward model's agreement with the oracle on the round's states.
+  RewardAgreement MeasureRoundAgreement();
   Status Train();
   Status EndPhase();
   void LogMetrics();
@@ -129,9 +131,9 @@ class LearnerNode {
   Phase phase_ = Phase::kFeedback;
   int round_ = 0;
   int64_t steps_in_phase_ = 0;
-  uint64_t weights_version_ = 0;   // the last PolicyWeights version published
+  uint64_t weights_version_ = 0;  // the last PolicyWeights version published
   uint64_t reward_version_ = 0;
-  double wall_before_ = 0;         // wall seconds of earlier sessions of this run
+  double wall_before_ = 0;  // wall seconds of earlier sessions of this run
   std::deque<double> recent_returns_;
   uint64_t curve_rows_ = 0, metrics_rows_ = 0;
 
@@ -141,6 +143,8 @@ class LearnerNode {
   bool human_log_checked_ = false;
   bool round_requested_ = false;
   std::map<uint64_t, std::vector<float>> round_states_;  // the round's frames, by state id
+  std::map<uint64_t, double> round_oracle_;  // their oracle rewards: for the logs, never trained on
+  RewardAgreement heldout_agreement_, fit_agreement_;  // of the round's reward model (metrics.csv)
   bool round_states_stored_ = false;
   std::optional<ClusterRanking> pending_ranking_;
   std::optional<ComparisonSet> pending_comparisons_;

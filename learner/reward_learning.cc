@@ -1,5 +1,6 @@
 #include "learner/reward_learning.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace clrvis {
@@ -30,6 +31,38 @@ StatusOr<FitStats> RewardFitter::Fit(int steps) {
   }
   stats.steps = steps;
   return stats;
+}
+
+namespace {
+
+double PairwiseAgreement(const std::vector<double>& predicted, const std::vector<double>& oracle,
+                         const std::vector<size_t>& subset, double min_gap) {
+  double agree = 0, pairs = 0;
+  for (size_t a = 0; a < subset.size(); ++a) {
+    for (size_t b = a + 1; b < subset.size(); ++b) {
+      const size_t i = subset[a], j = subset[b];
+      const double d = oracle[i] - oracle[j];
+      if (std::abs(d) <= min_gap) continue;
+      pairs += 1;
+      if ((predicted[i] - predicted[j]) * d > 0) agree += 1;
+    }
+  }
+  return pairs > 0 ? agree / pairs : NAN;
+}
+
+}  // namespace
+
+RewardAgreement MeasureAgreement(const std::vector<double>& predicted,
+                                 const std::vector<double>& oracle, double min_gap) {
+  RewardAgreement out;
+  const size_t n = std::min(predicted.size(), oracle.size());
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = i;
+  out.all = PairwiseAgreement(predicted, oracle, order, min_gap);
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return oracle[a] > oracle[b]; });
+  order.resize(n / 4);
+  out.top_quarter = PairwiseAgreement(predicted, oracle, order, min_gap);
+  return out;
 }
 
 }  // namespace clrvis

@@ -4,7 +4,9 @@
 // as its RewardSource. Neither ever sees the oracle reward. Not thread-safe.
 #pragma once
 
+#include <cmath>
 #include <random>
+#include <vector>
 
 #include "learner/pair_sampler.h"
 #include "learner/reward_model.h"
@@ -20,8 +22,7 @@ struct FitStats {
 
 class RewardFitter {
  public:
-  RewardFitter(RewardModel* model, const ComparisonDataset* dataset, int batch_size,
-               uint64_t seed);
+  RewardFitter(RewardModel* model, const ComparisonDataset* dataset, int batch_size, uint64_t seed);
 
   // Trains `steps` minibatches on everything in the dataset now. On the first call the input
   // standardisation is fixed from the dataset's states.
@@ -42,6 +43,17 @@ class RewardFitter {
   PairBatch batch_;
   bool fitted_once_ = false;
 };
+
+// How well a reward model orders states the way the oracle does, for the run's logs only: the
+// fraction of state pairs whose oracle rewards differ by more than `min_gap` that `predicted`
+// orders the same way (0.5 is chance), over all pairs, and over the pairs within the top
+// quarter of the states by oracle reward (the precision near the goal that separates a good
+// policy from the oracle's). NaN where there is no such pair.
+struct RewardAgreement {
+  double all = NAN, top_quarter = NAN;
+};
+RewardAgreement MeasureAgreement(const std::vector<double>& predicted,
+                                 const std::vector<double>& oracle, double min_gap = 1e-6);
 
 // r_hat(s') for PPO; PPO's reward scaling then normalises it as CleanRL does for rewards.
 class RewardModelSource : public RewardSource {

@@ -17,6 +17,9 @@ Status RewardModelConfig::Validate(const std::string& file) const {
     return FieldError(file, "reward_model.learning_rate", "a value in (0, 1)");
   }
   if (batch_size < 1) return FieldError(file, "reward_model.batch_size", "a positive integer");
+  if (!(random_response >= 0 && random_response < 1)) {
+    return FieldError(file, "reward_model.random_response", "a probability in [0, 1)");
+  }
   if (initial_steps < 0 || steps_per_iteration < 0) {
     return FieldError(file, "reward_model.initial_steps", "non-negative step counts");
   }
@@ -30,6 +33,7 @@ void ReadFields(YamlFields* f, RewardModelConfig* out) {
   f->Read("batch_size", &out->batch_size);
   f->Read("initial_steps", &out->initial_steps);
   f->Read("steps_per_iteration", &out->steps_per_iteration);
+  f->Read("random_response", &out->random_response);
 }
 
 namespace {
@@ -41,6 +45,7 @@ nn::MlpSpec SpecOf(int obs_dim, const RewardModelConfig& c) {
 
 RewardModel::RewardModel(int obs_dim, const RewardModelConfig& config, uint64_t seed)
     : spec_(SpecOf(obs_dim, config)),
+      random_response_(config.random_response),
       mlp_(spec_),
       params_(spec_.NumParams()),
       grad_(spec_.NumParams()),
@@ -91,14 +96,25 @@ double RewardModel::LossAndGradient(const float* params, const PairBatch& batch,
   d1_.resize(1, n);
   double loss = 0;
   for (Eigen::Index b = 0; b < n; ++b) {
-    // logit = r(s0) - r(s1); loss = softplus(logit) - y * logit, stable for any logit
     const double logit = static_cast<double>(cache0_.z.back()(0, b)) - cache1_.z.back()(0, b);
     const double y = batch.preference(b);
-    const double softplus = logit > 0 ? logit + std::log1p(std::exp(-logit))
-                                      : std::log1p(std::exp(logit));
-    loss += (softplus - y * logit) / n;
-    // d_loss_d_logit = sigmoid(logit) - y; d_logit_d_r0 = 1, d_logit_d_r1 = -1
-    const double d_logit = (1.0 / (1.0 + std::exp(-logit)) - y) / n;
+    double d_logit = 0;
+    if (random_response_ == 0) {
+      // loss = softplus(logit) - y * logit, stable for any logit; d/d_logit = sigmoid - y
+      const double softplus =
+          logit > 0 ? logit + std::log1p(std::exp(-logit)) : std::log1p(std::exp(logit));
+      loss += (softplus - y * logit) / n;
+      d_logit = (1.0 / (1.0 + std::exp(-logit)) - y) / n;
+    } else {
+      // P = e/2 + (1 - e) sigmoid stays in [e/2, 1 - e/2], so the logs are finite;
+      // dP/d_logit = (1 - e) sigmoid (1 - sigmoid)
+      const double e = random_response_;
+      const double sig = 1.0 / (1.0 + std::exp(-logit));
+      const double p = 0.5 * e + (1 - e) * sig;
+      loss += -(y * std::log(p) + (1 - y) * std::log(1 - p)) / n;
+      d_logit = (p - y) / (p * (1 - p)) * (1 - e) * sig * (1 - sig) / n;
+    }
+    // d_logit_d_r0 = 1, d_logit_d_r1 = -1
     d0_(0, b) = static_cast<float>(d_logit);
     d1_(0, b) = static_cast<float>(-d_logit);
   }

@@ -2,6 +2,7 @@
 // with the Bradley-Terry cross-entropy of the paper's equations 1-2:
 //   P(s0 > s1) = exp r(s0) / (exp r(s0) + exp r(s1)) = sigmoid(r(s0) - r(s1))
 //   loss       = -mean(y log P + (1 - y) log(1 - P))      (y = 1, 0, or 0.5 for "equal")
+// optionally with DRLHP's assumed rate of random responses mixed into P (random_response).
 // Inputs are standardised with statistics fixed when training starts from the dataset's states
 // (they travel with the weights). Exposes its penultimate-layer embedding for the embedder and
 // converts to and from RewardModelWeights. Not thread-safe; Predict/Embed use workspaces.
@@ -22,10 +23,15 @@ class YamlFields;
 struct RewardModelConfig {
   std::vector<int> hidden = {256, 256};  // paper silent; a common choice for state rewards
   std::string activation = "relu";
-  double learning_rate = 3e-4;  // paper, CLRVis and DRLHP tables
-  int batch_size = 500;         // paper, CLRVis table ("reward batch size")
-  int initial_steps = 2000;     // paper, CLRVis table: steps on the first ranking
+  double learning_rate = 3e-4;    // paper, CLRVis and DRLHP tables
+  int batch_size = 500;           // paper, CLRVis table ("reward batch size")
+  int initial_steps = 2000;       // paper, CLRVis table: steps on the first ranking
   int steps_per_iteration = 500;  // paper, CLRVis table: steps after each later ranking
+  // Probability that a label is a coin flip, as DRLHP's model assumes (Christiano et al. 2017
+  // use 0.1): P(s0 > s1) = random_response / 2 + (1 - random_response) sigmoid(r0 - r1). 0 is the
+  // paper's plain Bradley-Terry model, which drives the many easy cluster pairs to a step
+  // function (see results/README.md).
+  double random_response = 0;
   Status Validate(const std::string& file) const;
 };
 void ReadFields(YamlFields* fields, RewardModelConfig* out);
@@ -70,6 +76,7 @@ class RewardModel {
   void Standardise(const nn::MatX<float>& raw, nn::MatX<float>* out) const;
 
   nn::MlpSpec spec_;
+  double random_response_;
   nn::Mlp<float> mlp_;
   nn::VecX<float> params_, grad_;
   nn::Adam<float> adam_;

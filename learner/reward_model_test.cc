@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <random>
 
@@ -26,7 +26,8 @@ Eigen::MatrixXd Gaussian(int rows, int cols, uint64_t seed, double scale = 1.0) 
 }
 
 // BT cross-entropy computed directly, in double, from the model's parameters
-double DirectLoss(const RewardModel& model, const VecX<double>& params, const PairBatch& batch) {
+double DirectLoss(const RewardModel& model, const VecX<double>& params, const PairBatch& batch,
+                  double random_response = 0) {
   nn::Mlp<double> mlp(model.spec());
   auto standardise = [&](const MatX<float>& raw) {
     MatX<double> x = raw.cast<double>();
@@ -40,8 +41,9 @@ double DirectLoss(const RewardModel& model, const VecX<double>& params, const Pa
   mlp.Forward(params.data(), standardise(batch.second), &c1);
   double loss = 0;
   for (Eigen::Index b = 0; b < batch.first.cols(); ++b) {
-    const double p = std::exp(c0.z.back()(0, b)) /
-                     (std::exp(c0.z.back()(0, b)) + std::exp(c1.z.back()(0, b)));
+    const double p =
+        random_response / 2 + (1 - random_response) * std::exp(c0.z.back()(0, b)) /
+                                  (std::exp(c0.z.back()(0, b)) + std::exp(c1.z.back()(0, b)));
     const double y = batch.preference(b);
     loss -= (y * std::log(p) + (1 - y) * std::log(1 - p)) / batch.first.cols();
   }
@@ -49,29 +51,35 @@ double DirectLoss(const RewardModel& model, const VecX<double>& params, const Pa
 }
 
 TEST(RewardModelTest, LossAndGradientMatchADirectComputation) {
-  RewardModelConfig config;
-  config.hidden = {5, 4};
-  RewardModel model(3, config, 1);
-  model.SetInputStatistics(Gaussian(3, 50, 2, 2.0));
-  // non-zero biases: with zero ones a sample whose first layer is all off puts the next
-  // layer exactly on the ReLU kink, where central differences are not the derivative
-  model.params() += (0.3 * Gaussian(static_cast<int>(model.params().size()), 1, 9)).cast<float>();
-  PairBatch batch;
-  batch.first = Gaussian(3, 6, 3, 2.0).cast<float>();
-  batch.second = Gaussian(3, 6, 4, 2.0).cast<float>();
-  batch.preference.resize(6);
-  batch.preference << 1, 0, 0.5, 1, 1, 0;
-  VecX<float> grad = VecX<float>::Zero(model.params().size());
-  const double loss = model.LossAndGradient(model.params().data(), batch, grad.data());
-  const VecX<double> p = model.params().cast<double>();
-  EXPECT_NEAR(loss, DirectLoss(model, p, batch), 1e-5);
-  const double h = 1e-5;
-  for (Eigen::Index i = 0; i < p.size(); ++i) {
-    VecX<double> plus = p, minus = p;
-    plus(i) += h;
-    minus(i) -= h;
-    const double numeric = (DirectLoss(model, plus, batch) - DirectLoss(model, minus, batch)) / (2 * h);
-    EXPECT_NEAR(grad(i), numeric, 1e-4 + 1e-3 * std::abs(numeric)) << "param " << i;
+  for (const double random_response : {0.0, 0.1}) {
+    SCOPED_TRACE(random_response);
+    RewardModelConfig config;
+    config.hidden = {5, 4};
+    config.random_response = random_response;
+    RewardModel model(3, config, 1);
+    model.SetInputStatistics(Gaussian(3, 50, 2, 2.0));
+    // non-zero biases: with zero ones a sample whose first layer is all off puts the next
+    // layer exactly on the ReLU kink, where central differences are not the derivative
+    model.params() += (0.3 * Gaussian(static_cast<int>(model.params().size()), 1, 9)).cast<float>();
+    PairBatch batch;
+    batch.first = Gaussian(3, 6, 3, 2.0).cast<float>();
+    batch.second = Gaussian(3, 6, 4, 2.0).cast<float>();
+    batch.preference.resize(6);
+    batch.preference << 1, 0, 0.5, 1, 1, 0;
+    VecX<float> grad = VecX<float>::Zero(model.params().size());
+    const double loss = model.LossAndGradient(model.params().data(), batch, grad.data());
+    const VecX<double> p = model.params().cast<double>();
+    EXPECT_NEAR(loss, DirectLoss(model, p, batch, random_response), 1e-5);
+    const double h = 1e-5;
+    for (Eigen::Index i = 0; i < p.size(); ++i) {
+      VecX<double> plus = p, minus = p;
+      plus(i) += h;
+      minus(i) -= h;
+      const double numeric = (DirectLoss(model, plus, batch, random_response) -
+                              DirectLoss(model, minus, batch, random_response)) /
+                             (2 * h);
+      EXPECT_NEAR(grad(i), numeric, 1e-4 + 1e-3 * std::abs(numeric)) << "param " << i;
+    }
   }
 }
 
@@ -248,6 +256,24 @@ TEST(RewardModelTest, WeightsMessageRoundTripAndRejection) {
   RewardModel other_shape(5, RewardModelConfig{}, 1);
   EXPECT_FALSE(other_shape.FromMessage(m).ok());
   EXPECT_EQ(a.embedding_dim(), 8);
+}
+
+TEST(RewardAgreementTest, CountsOrderedPairsOverallAndInTheTopQuarter) {
+  // oracle 0..7; the prediction orders the bottom six right and swaps the top two
+  const std::vector<double> oracle = {0, 1, 2, 3, 4, 5, 6, 7};
+  std::vector<double> predicted = {0, 1, 2, 3, 4, 5, 7, 6};
+  RewardAgreement a = MeasureAgreement(predicted, oracle);
+  EXPECT_DOUBLE_EQ(a.all, 27.0 / 28.0);
+  EXPECT_DOUBLE_EQ(a.top_quarter, 0.0);  // the top quarter is {7, 6}: its one pair is swapped
+  predicted = oracle;
+  a = MeasureAgreement(predicted, oracle);
+  EXPECT_DOUBLE_EQ(a.all, 1.0);
+  EXPECT_DOUBLE_EQ(a.top_quarter, 1.0);
+  // ties in the oracle are not pairs; a constant prediction agrees with none
+  a = MeasureAgreement(std::vector<double>(8, 1.0), oracle);
+  EXPECT_DOUBLE_EQ(a.all, 0.0);
+  a = MeasureAgreement({1, 2}, {3, 3});
+  EXPECT_TRUE(std::isnan(a.all));
 }
 
 }  // namespace

@@ -123,6 +123,9 @@ struct Row {
   std::string method;
   int seed = 0, iteration = 0;
   double human_seconds = 0, env_steps = 0, oracle_return = NAN;
+  // the reward model's agreement with the oracle on the round's states before it is refitted
+  // (learner metrics.csv; NaN for the oracle, round 0 and runs without the columns)
+  double heldout_agreement = NAN, heldout_agreement_top = NAN;
 };
 
 // One job's rows: a run's metrics.csv (one per round) or the oracle's curve.csv (one per
@@ -150,9 +153,21 @@ std::vector<Row> JobRowsOrThrow(const Job& job) {
   if (rows.size() < 2) return out;
   const int round = Column(rows[0], "round"), human = Column(rows[0], "human_seconds"),
             steps = Column(rows[0], "env_steps"), ret = Column(rows[0], "oracle_return");
+  const int agree = Column(rows[0], "heldout_agreement"),
+            agree_top = Column(rows[0], "heldout_agreement_top");
+  auto optional = [](const std::vector<std::string>& row, int column) {
+    return column >= 0 && column < static_cast<int>(row.size()) ? std::stod(row[column]) : NAN;
+  };
   for (size_t k = 1; k < rows.size(); ++k) {
-    out.push_back({job.method, job.seed, std::stoi(rows[k][round]), std::stod(rows[k][human]),
-                   std::stod(rows[k][steps]), std::stod(rows[k][ret])});
+    Row r{job.method,
+          job.seed,
+          std::stoi(rows[k][round]),
+          std::stod(rows[k][human]),
+          std::stod(rows[k][steps]),
+          std::stod(rows[k][ret])};
+    r.heldout_agreement = optional(rows[k], agree);
+    r.heldout_agreement_top = optional(rows[k], agree_top);
+    out.push_back(r);
   }
   return out;
 }
@@ -197,7 +212,7 @@ std::map<std::string, std::map<int, Point>> Summarise(const std::vector<Row>& ro
 
 // The Markdown report: final returns, and the human seconds each method needs to reach
 // DRLHP's best mean return.
-std::string Report(const std::string& env, const ExperimentArgs& args,
+std::string Report(const std::string& env, const ExperimentArgs& args, const std::vector<Row>& rows,
                    const std::map<std::string, std::map<int, Point>>& summary, double job_s,
                    double wall_s) {
   std::ostringstream r;
@@ -255,6 +270,27 @@ std::string Report(const std::string& env, const ExperimentArgs& args,
                     "\nSpeed-up in human time (%s / clrvis): %.2fx (the paper: 2.5x on Reacher, "
                     "7x on HalfCheetah, long-term).\n",
                     best_method.c_str(), reach[best_method] / reach["clrvis"]);
+      r << line;
+    }
+  }
+  // how well each method's reward model orders the states the next round brings
+  std::map<std::string, std::pair<double, double>> agree_sum;
+  std::map<std::string, int> agree_n;
+  for (const Row& row : rows) {
+    if (std::isnan(row.heldout_agreement) || std::isnan(row.heldout_agreement_top)) continue;
+    agree_sum[row.method].first += row.heldout_agreement;
+    agree_sum[row.method].second += row.heldout_agreement_top;
+    ++agree_n[row.method];
+  }
+  if (!agree_n.empty()) {
+    r << "\nThe reward model's agreement with the oracle: the fraction of pairs of a round's "
+         "states it orders as the oracle reward does, measured before it is refitted on the "
+         "round (states it has not been trained on), mean over rounds 1.. and seeds; 0.5 is "
+         "chance.\n\n| method | all pairs | pairs in the top quarter by oracle reward |\n"
+         "|---|---|---|\n";
+    for (const auto& [method, n] : agree_n) {
+      std::snprintf(line, sizeof(line), "| %s | %.3f | %.3f |\n", method.c_str(),
+                    agree_sum[method].first / n, agree_sum[method].second / n);
       r << line;
     }
   }
@@ -408,12 +444,13 @@ int RunExperiment(const ExperimentArgs& args) {
   }
   {
     std::ofstream csv(out + "/results.csv");
-    csv << "method,env,seed,iteration,human_seconds,env_steps,oracle_return\n";
+    csv << "method,env,seed,iteration,human_seconds,env_steps,oracle_return,heldout_agreement,"
+           "heldout_agreement_top\n";
     char line[256];
     for (const Row& r : rows) {
-      std::snprintf(line, sizeof(line), "%s,%s,%d,%d,%.3f,%.0f,%.6g\n", r.method.c_str(),
-                    env.c_str(), r.seed, r.iteration, r.human_seconds, r.env_steps,
-                    r.oracle_return);
+      std::snprintf(line, sizeof(line), "%s,%s,%d,%d,%.3f,%.0f,%.6g,%.4f,%.4f\n", r.method.c_str(),
+                    env.c_str(), r.seed, r.iteration, r.human_seconds, r.env_steps, r.oracle_return,
+                    r.heldout_agreement, r.heldout_agreement_top);
       csv << line;
     }
   }
@@ -436,7 +473,7 @@ int RunExperiment(const ExperimentArgs& args) {
     double s = 0;
     if (done >> s) job_s += s;
   }
-  std::ofstream(out + "/report.md") << Report(env, args, summary, job_s, wall);
+  std::ofstream(out + "/report.md") << Report(env, args, rows, summary, job_s, wall);
   {  // the oracle's final mean return as a line across the human-seconds axis
     double x = 0, y = NAN;
     std::string methods;

@@ -72,14 +72,24 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
   std::istringstream results(ReadFile(out + "/results.csv"));
   std::string line;
   std::getline(results, line);
-  EXPECT_EQ(line, "method,env,seed,iteration,human_seconds,env_steps,oracle_return");
+  EXPECT_EQ(line,
+            "method,env,seed,iteration,human_seconds,env_steps,oracle_return,heldout_agreement,"
+            "heldout_agreement_top");
   std::map<std::string, double> last_human;
   while (std::getline(results, line)) {
     std::vector<std::string> f;
     std::stringstream s(line);
     for (std::string x; std::getline(s, x, ',');) f.push_back(x);
-    ASSERT_EQ(f.size(), 7u) << line;
+    ASSERT_EQ(f.size(), 9u) << line;
     EXPECT_EQ(f[1], "reacher");
+    // the reward model's agreement on a round's new states: none before the first fit (and
+    // none for the oracle), a fraction of the pairs after it
+    if (f[0] == "oracle" || f[3] == "0") {
+      EXPECT_EQ(f[7], "nan") << line;
+    } else {
+      EXPECT_GT(std::stod(f[7]), 0.0) << line;
+      EXPECT_LE(std::stod(f[7]), 1.0) << line;
+    }
     rounds[f[0] + " " + f[2]].insert(f[3]);
     last_human[f[0] + " " + f[2]] = std::stod(f[4]);
   }
@@ -99,6 +109,8 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
   const std::string report = ReadFile(out + "/report.md");
   EXPECT_NE(report.find("| clrvis | 3 | 135 |"), std::string::npos) << report;
   EXPECT_NE(report.find("DRLHP's best mean return"), std::string::npos) << report;
+  EXPECT_NE(report.find("The reward model's agreement with the oracle"), std::string::npos)
+      << report;
   for (const char* png :
        {"return_vs_human_seconds.png", "return_vs_env_steps.png", "tsne_progression.png"}) {
     EXPECT_GT(Size(out + "/" + png), 10000) << png;

@@ -35,3 +35,11 @@ learner:
 actors:
   count: 2
   envs: 1
+# the simulated human ranks 12 of the map's 30 Ward clusters (the paper does not say how many;
+# with 6, equally spaced targets put a single cluster in the top quarter of the states, so the
+# reward model learns nothing about precision near the goal: results/README.md) and is charged
+# 15 s to take in the map plus 5 s per ranked cluster (45 s for 6, our earlier estimate)
+labeler:
+  simulated_human:
+    ranked_clusters: 12
+    seconds_per_ranking: 75

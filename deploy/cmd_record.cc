@@ -8,15 +8,14 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <map>
-#include <set>
-
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/ReadCondition.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <map>
+#include <set>
 
 #include "core/dds/participant.h"
 #include "core/dds/raw.h"
@@ -71,8 +70,11 @@ int Record(const RecordArgs& args) {
   if (topics.size() != (wanted.empty() ? CaptureTopics().size() : wanted.size())) {
     std::string known;
     for (const CaptureTopic& t : CaptureTopics()) known += " " + t.topic;
-    return Fail("record", InvalidArgument("--topics names a topic a capture cannot hold; "
-                                          "these can:" + known), 2);
+    return Fail("record",
+                InvalidArgument("--topics names a topic a capture cannot hold; "
+                                "these can:" +
+                                known),
+                2);
   }
   auto participant = dds::Participant::Create(po);
   if (!participant.ok()) return Fail("record", participant.status());
@@ -99,8 +101,8 @@ int Record(const RecordArgs& args) {
     c.topic = t.topic;
     c.reader = (*participant)->subscriber()->create_datareader(*topic, dds::ReaderQos(t.kind));
     if (c.reader == nullptr) return Fail("record", Internal("cannot read '" + t.topic + "'"));
-    c.condition = c.reader->create_readcondition(fdds::NOT_READ_SAMPLE_STATE,
-                                                 fdds::ANY_VIEW_STATE, fdds::ANY_INSTANCE_STATE);
+    c.condition = c.reader->create_readcondition(fdds::NOT_READ_SAMPLE_STATE, fdds::ANY_VIEW_STATE,
+                                                 fdds::ANY_INSTANCE_STATE);
     waitset.attach_condition(*c.condition);
     if (schemas.count(t.type_name) == 0) {
       schemas[t.type_name] = *(*writer)->AddSchema(t.type_name, "omgidl", IdlText());
@@ -120,33 +122,38 @@ int Record(const RecordArgs& args) {
   dds::RawSample sample;
   fdds::SampleInfo info;
   Status error;
-  while (!stop_recording.load() && error.ok()) {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (args.duration_s > 0 && elapsed >= args.duration_s) break;
-    fdds::ConditionSeq active;
-    waitset.wait(active, eprosima::fastrtps::Duration_t(0, 100000000));
+  // everything the readers hold now, to the file
+  auto drain = [&] {
     for (Channel& c : channels) {
       while (error.ok() && c.reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         mcap::Message m;
         m.channel_id = c.id;
         m.sequence = c.sequence++;
-        m.log_time = static_cast<uint64_t>(
-            std::chrono::duration_cast<std::chrono::nanoseconds>(
-                std::chrono::system_clock::now().time_since_epoch())
-                .count());
+        m.log_time = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                               std::chrono::system_clock::now().time_since_epoch())
+                                               .count());
         m.publish_time = static_cast<uint64_t>(info.source_timestamp.to_ns());
         m.data.assign(sample.bytes.begin(), sample.bytes.end());
         error = (*writer)->Write(m);
         ++total;
       }
     }
+  };
+  while (!stop_recording.load() && error.ok()) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (args.duration_s > 0 && elapsed >= args.duration_s) break;
+    fdds::ConditionSeq active;
+    waitset.wait(active, eprosima::fastrtps::Duration_t(0, 100000000));
+    drain();
     if (std::chrono::steady_clock::now() - last_flush >= std::chrono::seconds(1)) {
       if (error.ok()) error = (*writer)->Flush();
       last_flush = std::chrono::steady_clock::now();
     }
   }
+  // what arrived (and was acknowledged to its writer) before the stop is in the capture too
+  drain();
   for (Channel& c : channels) {
     waitset.detach_condition(*c.condition);
     c.reader->delete_readcondition(c.condition);
@@ -166,11 +173,11 @@ void AddRecordCommand(CLI::App* app) {
   auto* cmd = app->add_subcommand(
       "record", "Record the project's topics to an MCAP capture (Ctrl-C stops and closes it)");
   cmd->add_option("--out", args->out, "the capture to write (.mcap)")->required();
-  cmd->add_option("--topics", args->topics, "topics to record (default: all)")
-      ->delimiter(',');
+  cmd->add_option("--topics", args->topics, "topics to record (default: all)")->delimiter(',');
   cmd->add_option("--config", args->config, "take dds settings from this run config");
   cmd->add_option("--domain", args->domain, "DDS domain");
-  cmd->add_option("--partition", args->partition, "DDS partition of the run (clrvis run prints it)");
+  cmd->add_option("--partition", args->partition,
+                  "DDS partition of the run (clrvis run prints it)");
   cmd->add_option("--peers", args->peers, "hosts to discover by unicast")->delimiter(',');
   cmd->add_option("--discovery-server", args->discovery_server, "HOST:PORT of a discovery server");
   cmd->add_option("--duration", args->duration_s, "stop after this many seconds (0: on Ctrl-C)");

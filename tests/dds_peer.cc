@@ -5,7 +5,8 @@
 //                                           FROM_DOMAIN is written again on TO_DOMAIN; exits 0
 //                                           once one of each type went through, 1 on timeout
 //   dds_peer latest DOMAIN                  prints the version of every PolicyWeights sample
-//                                           it gets within 3 s of matching, one per line
+//                                           it gets until 3 s after the first (30 s at most),
+//                                           one per line
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -111,11 +112,16 @@ int Latest(int domain) {
     std::cerr << "dds_peer: " << reader.status().ToString() << "\n";
     return 1;
   }
+  // the first sample may take a while on a loaded machine (discovery, then the durable
+  // history); whatever else comes within 3 s after it is printed too
   msg::PolicyWeights weights;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  bool first = true;
   while (std::chrono::steady_clock::now() < deadline) {
     if ((*reader)->TakeWithin(std::chrono::milliseconds(100), &weights).ok()) {
       std::cout << weights.version() << " " << weights.params().size() << std::endl;
+      if (first) deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+      first = false;
     }
   }
   return 0;

@@ -1,7 +1,6 @@
 // Every IDL type crosses two real processes over real Fast DDS and comes back intact, and a
 // late-joining reader of PolicyWeights gets the latest sample (transient-local, keep-last 1).
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <chrono>
@@ -121,10 +120,10 @@ TEST(DdsRoundTripTest, LateJoinerGetsLatestPolicyWeights) {
   const std::string out_file = ::testing::TempDir() + "/latest_" + std::to_string(getpid());
   auto peer = Subprocess::Start({"/bin/sh", "-c",
                                  testing::BuiltProgram("tests/dds_peer") + " latest " +
-                                     std::to_string(domain) + " " +
-                                     testing::UniquePartition() + " > " + out_file});
+                                     std::to_string(domain) + " " + testing::UniquePartition() +
+                                     " > " + out_file});
   ASSERT_TRUE(peer.has_value());
-  ASSERT_EQ(peer->Wait(30s), std::optional<int>(0));
+  ASSERT_EQ(peer->Wait(60s), std::optional<int>(0));
   FILE* f = std::fopen(out_file.c_str(), "r");
   ASSERT_NE(f, nullptr);
   char line[128];

@@ -3,13 +3,14 @@
 # system: `clrvis experiment` — CLRVis with the simulated human, DRLHP at equal human time and
 # PPO on the oracle reward, SEEDS seeds each — on Reacher, Swimmer and HalfCheetah, then the
 # CSVs, report and figures copied to results/ENV/. Interrupted, the same command resumes.
-#   SEEDS=5 JOBS=1 ENVS="reacher swimmer half_cheetah" deploy/reproduce.sh
+#   SEEDS=5 JOBS=2 ENVS="reacher swimmer half_cheetah" deploy/reproduce.sh
+# (two runs at a time use the 2-core VM better than one: results/README.md, "Time")
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$here/deploy/build.sh" release
 cd "$here"
 seeds=${SEEDS:-5}
-jobs=${JOBS:-1}
+jobs=${JOBS:-2}
 for env in ${ENVS:-reacher swimmer half_cheetah}; do
   out=runs/experiment-$env-short
   start=$(date +%s)

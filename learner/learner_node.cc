@@ -171,8 +171,7 @@ void LearnerNode::OnFrame(const msg::LabelFrame& f) {
     ++counters_.malformed_frames;
     return;
   }
-  round_states_[f.state_id()] = s;
-  round_oracle_[f.state_id()] = f.oracle_reward();
+  round_states_[f.state_id()] = RoundFrame{s, f.oracle_reward()};
   ++counters_.frames;
 }
 
@@ -279,13 +278,13 @@ Status LearnerNode::StartRound() {
 
 Status LearnerNode::StoreRoundStates() {
   std::vector<uint64_t> ids;
-  for (const auto& [id, state] : round_states_) {
+  for (const auto& [id, frame] : round_states_) {
     if (!dataset_->HasState(id)) ids.push_back(id);
   }
   if (ids.empty()) return Status::Ok();
   Eigen::MatrixXd states(ppo_->obs_dim(), static_cast<Eigen::Index>(ids.size()));
   for (size_t k = 0; k < ids.size(); ++k) {
-    const auto& s = round_states_.at(ids[k]);
+    const auto& s = round_states_.at(ids[k]).state;
     for (int i = 0; i < ppo_->obs_dim(); ++i) states(i, static_cast<Eigen::Index>(k)) = s[i];
   }
   return dataset_->AddStates(ids, states);
@@ -356,11 +355,9 @@ StatusOr<bool> LearnerNode::TakeFeedback() {
 RewardAgreement LearnerNode::MeasureRoundAgreement() {
   std::vector<double> oracle;
   std::vector<const std::vector<float>*> states;
-  for (const auto& [id, s] : round_states_) {
-    const auto o = round_oracle_.find(id);
-    if (o == round_oracle_.end()) continue;
-    states.push_back(&s);
-    oracle.push_back(o->second);
+  for (const auto& [id, frame] : round_states_) {
+    states.push_back(&frame.state);
+    oracle.push_back(frame.oracle_reward);
   }
   nn::MatX<float> batch(ppo_->obs_dim(), static_cast<Eigen::Index>(states.size()));
   for (size_t k = 0; k < states.size(); ++k) {
@@ -446,7 +443,6 @@ void LearnerNode::LogMetrics() {
 
 Status LearnerNode::EndPhase() {
   LogMetrics();
-  round_oracle_.clear();
   round_states_.clear();  // in the dataset with the feedback (frames that came before the
                           // round's request, as in a replay, were kept)
   if (round_ + 1 < options_.learner.rounds && !ppo_->done()) {

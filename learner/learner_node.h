@@ -142,8 +142,11 @@ class LearnerNode {
   int64_t published_update_ = -1;     // the PPO update whose parameters were last published
   bool human_log_checked_ = false;
   bool round_requested_ = false;
-  std::map<uint64_t, std::vector<float>> round_states_;  // the round's frames, by state id
-  std::map<uint64_t, double> round_oracle_;  // their oracle rewards: for the logs, never trained on
+  struct RoundFrame {
+    std::vector<float> state;
+    double oracle_reward = 0;  // for the logs (metrics.csv), never trained on
+  };
+  std::map<uint64_t, RoundFrame> round_states_;        // the round's frames, by state id
   RewardAgreement heldout_agreement_, fit_agreement_;  // of the round's reward model (metrics.csv)
   bool round_states_stored_ = false;
   std::optional<ClusterRanking> pending_ranking_;

@@ -2,6 +2,7 @@
 clrvis_library(clrvis_deploy
   SOURCES
     run_config.cc
+    experiment_report.cc
   DEPS clrvis_core clrvis_learner clrvis_learner_node clrvis_embedder clrvis_labeler)
 target_compile_definitions(clrvis_deploy PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 
@@ -14,3 +15,4 @@ target_link_libraries(clrvis PRIVATE nlohmann_json::nlohmann_json clrvis_deploy 
   clrvis_embedder clrvis_actors clrvis_dds clrvis_core CLI11::CLI11)
 
 clrvis_test(run_config_test SOURCES run_config_test.cc DEPS clrvis_deploy)
+clrvis_test(experiment_report_test SOURCES experiment_report_test.cc DEPS clrvis_deploy)

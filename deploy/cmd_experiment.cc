@@ -31,6 +31,7 @@
 
 #include "core/files.h"
 #include "deploy/cli.h"
+#include "deploy/experiment_report.h"
 #include "deploy/run_config.h"
 #include "deploy/supervisor.h"
 
@@ -119,15 +120,6 @@ int Column(const std::vector<std::string>& header, const std::string& name) {
   return it == header.end() ? -1 : static_cast<int>(it - header.begin());
 }
 
-struct Row {
-  std::string method;
-  int seed = 0, iteration = 0;
-  double human_seconds = 0, env_steps = 0, oracle_return = NAN;
-  // the reward model's agreement with the oracle on the round's states before it is refitted
-  // (learner metrics.csv; NaN for the oracle, round 0 and runs without the columns)
-  double heldout_agreement = NAN, heldout_agreement_top = NAN;
-};
-
 // One job's rows: a run's metrics.csv (one per round) or the oracle's curve.csv (one per
 // update, thinned to at most 200 points).
 std::vector<Row> JobRowsOrThrow(const Job& job) {
@@ -180,121 +172,6 @@ std::vector<Row> JobRows(const Job& job) {
                  job.name.c_str(), e.what());
     return {};
   }
-}
-
-struct Point {
-  double human_seconds = 0, env_steps = 0, mean = 0, se = 0;
-  int n = 0;
-};
-
-// per method, per iteration: means over the seeds that have it
-std::map<std::string, std::map<int, Point>> Summarise(const std::vector<Row>& rows) {
-  std::map<std::string, std::map<int, std::vector<const Row*>>> by;
-  for (const Row& r : rows) by[r.method][r.iteration].push_back(&r);
-  std::map<std::string, std::map<int, Point>> out;
-  for (const auto& [method, iterations] : by) {
-    for (const auto& [it, rs] : iterations) {
-      Point p;
-      p.n = static_cast<int>(rs.size());
-      for (const Row* r : rs) {
-        p.human_seconds += r->human_seconds / p.n;
-        p.env_steps += r->env_steps / p.n;
-        p.mean += r->oracle_return / p.n;
-      }
-      double var = 0;
-      for (const Row* r : rs) var += (r->oracle_return - p.mean) * (r->oracle_return - p.mean);
-      p.se = p.n > 1 ? std::sqrt(var / (p.n - 1) / p.n) : 0;
-      out[method][it] = p;
-    }
-  }
-  return out;
-}
-
-// The Markdown report: final returns, and the human seconds each method needs to reach
-// DRLHP's best mean return.
-std::string Report(const std::string& env, const ExperimentArgs& args, const std::vector<Row>& rows,
-                   const std::map<std::string, std::map<int, Point>>& summary, double job_s,
-                   double wall_s) {
-  std::ostringstream r;
-  char line[512];
-  r << "# CLRVis against DRLHP on " << env << " (" << args.mode << "-term, " << args.seeds
-    << " seeds)\n\n"
-    << "Made by `clrvis experiment` (--jobs " << args.jobs << "): its jobs ran for "
-    << std::lround(job_s) << " s in all (this invocation: " << std::lround(wall_s)
-    << " s of wall time). "
-    << "Mean oracle episode return over seeds (± standard error) after each round.\n\n"
-    << "| method | rounds | human seconds | env steps | final oracle return |\n"
-    << "|---|---|---|---|---|\n";
-  for (const auto& [method, points] : summary) {
-    if (points.empty()) continue;
-    const Point& last = points.rbegin()->second;
-    const std::string rounds = method == "oracle" ? "-" : std::to_string(points.size());
-    const std::string human =
-        method == "oracle" ? "-" : std::to_string(std::lround(last.human_seconds));
-    std::snprintf(line, sizeof(line), "| %s | %s | %s | %.0f | %.3f ± %.3f (n=%d) |\n",
-                  method.c_str(), rounds.c_str(), human.c_str(), last.env_steps, last.mean, last.se,
-                  last.n);
-    r << line;
-  }
-  // DRLHP's best mean return over its rounds (every DRLHP variant), and when each method
-  // first reaches it
-  double best = -INFINITY;
-  std::string best_method;
-  for (const auto& [method, points] : summary) {
-    if (method.rfind("drlhp", 0) != 0) continue;
-    for (const auto& [it, p] : points) {
-      if (p.mean > best) best = p.mean, best_method = method;
-    }
-  }
-  if (std::isfinite(best)) {
-    r << "\nDRLHP's best mean return: " << best << " (" << best_method << ").\n\n"
-      << "| method | human seconds to reach it |\n|---|---|\n";
-    std::map<std::string, double> reach;
-    for (const auto& [method, points] : summary) {
-      if (method == "oracle") continue;
-      double t = NAN;
-      for (const auto& [it, p] : points) {
-        if (p.mean >= best) {
-          t = p.human_seconds;
-          break;
-        }
-      }
-      reach[method] = t;
-      std::snprintf(line, sizeof(line), "| %s | %s |\n", method.c_str(),
-                    std::isnan(t) ? "never" : std::to_string(std::lround(t)).c_str());
-      r << line;
-    }
-    if (reach.count("clrvis") && !std::isnan(reach["clrvis"]) && !std::isnan(reach[best_method]) &&
-        reach["clrvis"] > 0) {
-      std::snprintf(line, sizeof(line),
-                    "\nSpeed-up in human time (%s / clrvis): %.2fx (the paper: 2.5x on Reacher, "
-                    "7x on HalfCheetah, long-term).\n",
-                    best_method.c_str(), reach[best_method] / reach["clrvis"]);
-      r << line;
-    }
-  }
-  // how well each method's reward model orders the states the next round brings
-  std::map<std::string, std::pair<double, double>> agree_sum;
-  std::map<std::string, int> agree_n;
-  for (const Row& row : rows) {
-    if (std::isnan(row.heldout_agreement) || std::isnan(row.heldout_agreement_top)) continue;
-    agree_sum[row.method].first += row.heldout_agreement;
-    agree_sum[row.method].second += row.heldout_agreement_top;
-    ++agree_n[row.method];
-  }
-  if (!agree_n.empty()) {
-    r << "\nThe reward model's agreement with the oracle: the fraction of pairs of a round's "
-         "states it orders as the oracle reward does, measured before it is refitted on the "
-         "round (states it has not been trained on), mean over rounds 1.. and seeds; 0.5 is "
-         "chance.\n\n| method | all pairs | pairs in the top quarter by oracle reward |\n"
-         "|---|---|---|\n";
-    for (const auto& [method, n] : agree_n) {
-      std::snprintf(line, sizeof(line), "| %s | %.3f | %.3f |\n", method.c_str(),
-                    agree_sum[method].first / n, agree_sum[method].second / n);
-      r << line;
-    }
-  }
-  return r.str();
 }
 
 int RunExperiment(const ExperimentArgs& args) {
@@ -473,9 +350,10 @@ int RunExperiment(const ExperimentArgs& args) {
     double s = 0;
     if (done >> s) job_s += s;
   }
-  std::ofstream(out + "/report.md") << Report(env, args, rows, summary, job_s, wall);
+  const ReportInfo info{env, args.mode, args.seeds, args.jobs, job_s, wall};
+  std::ofstream(out + "/report.md") << Report(info, rows, summary);
   {  // the oracle's final mean return as a line across the human-seconds axis
-    double x = 0, y = NAN;
+    double x0 = INFINITY, x = 0, y = NAN;  // from the axis' first point (> 0: a log axis too)
     std::string methods;
     for (const auto& [method, points] : summary) {
       if (method == "oracle") {
@@ -483,9 +361,13 @@ int RunExperiment(const ExperimentArgs& args) {
         continue;
       }
       methods += (methods.empty() ? "" : " ") + method;
-      for (const auto& [it, p] : points) x = std::max(x, p.human_seconds);
+      for (const auto& [it, p] : points) {
+        x0 = std::min(x0, p.human_seconds);
+        x = std::max(x, p.human_seconds);
+      }
     }
-    std::ofstream(out + "/oracle_line.csv") << "0," << y << "\n" << x << "," << y << "\n";
+    if (!std::isfinite(x0)) x0 = 0;
+    std::ofstream(out + "/oracle_line.csv") << x0 << "," << y << "\n" << x << "," << y << "\n";
     std::ofstream(out + "/methods.txt") << methods << "\n";
   }
   if (!args.no_figures) {
@@ -502,9 +384,9 @@ int RunExperiment(const ExperimentArgs& args) {
       map_rounds += (map_rounds.empty() ? "" : " ") + std::to_string(round);
     }
     const std::string script = SourceRoot() + "/deploy/plot_experiment.gp";
-    const std::string cmd = "gnuplot -e \"dir='" + out + "'; env='" + env + "'; methods='" +
-                            methods + "'; maps='" + maps + "'; maprounds='" + map_rounds + "'\" '" +
-                            script + "'";
+    const std::string cmd = "gnuplot -e \"dir='" + out + "'; env='" + env + "'; mode='" +
+                            args.mode + "'; methods='" + methods + "'; maps='" + maps +
+                            "'; maprounds='" + map_rounds + "'\" '" + script + "'";
     if (std::system(cmd.c_str()) != 0) {
       std::fprintf(stderr, "experiment: the figures failed (%s)\n", cmd.c_str());
     }

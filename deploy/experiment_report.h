@@ -1,0 +1,45 @@
+// What `clrvis experiment` reads off its runs: the tidy rows (one per job and round), their
+// means over seeds, and the Markdown report with the human seconds each method needs to reach
+// DRLHP's best mean return (and, when CLRVis never gets there, CLRVis's best) and the speed-up.
+#pragma once
+
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace clrvis::cli {
+
+struct Row {
+  std::string method;
+  int seed = 0, iteration = 0;
+  double human_seconds = 0, env_steps = 0, oracle_return = NAN;
+  // the reward model's agreement with the oracle on the round's states before it is refitted
+  // (learner metrics.csv; NaN for the oracle, round 0 and runs without the columns)
+  double heldout_agreement = NAN, heldout_agreement_top = NAN;
+};
+
+struct Point {
+  double human_seconds = 0, env_steps = 0, mean = 0, se = 0;
+  int n = 0;
+};
+
+// method -> iteration -> the mean over the seeds that have it
+using Summary = std::map<std::string, std::map<int, Point>>;
+
+Summary Summarise(const std::vector<Row>& rows);
+
+// per method but the oracle: the human seconds at which its mean return first reaches `target`
+// (NaN: never)
+std::map<std::string, double> ReachSeconds(const Summary& summary, double target);
+
+struct ReportInfo {
+  std::string env, mode;  // mode: short or long
+  int seeds = 0, jobs = 0;
+  double job_s = 0, wall_s = 0;  // what the jobs took in all, and this invocation's wall time
+};
+
+// The Markdown report: final returns, the speed-up tables and the reward model's agreement.
+std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const Summary& summary);
+
+}  // namespace clrvis::cli

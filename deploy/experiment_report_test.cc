@@ -1,0 +1,90 @@
+// The numbers `clrvis experiment` reads off its runs: means and standard errors over seeds, when
+// each method first reaches a return, and the report's speed-up lines in the short-term case
+// (CLRVis reaches DRLHP's best) and the long-term one (it does not: CLRVis's best is used).
+#include "deploy/experiment_report.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace clrvis::cli {
+namespace {
+
+Row R(const std::string& method, int seed, int iteration, double human, double ret) {
+  Row r;
+  r.method = method;
+  r.seed = seed;
+  r.iteration = iteration;
+  r.human_seconds = human;
+  r.env_steps = 1000.0 * (iteration + 1);
+  r.oracle_return = ret;
+  return r;
+}
+
+TEST(ExperimentReportTest, SummarisesOverSeedsWithTheStandardError) {
+  const Summary s = Summarise({R("clrvis", 0, 0, 75, -4), R("clrvis", 1, 0, 75, -2),
+                               R("clrvis", 0, 1, 150, -1), R("drlhp", 0, 0, 75, -5)});
+  const Point& p = s.at("clrvis").at(0);
+  EXPECT_EQ(p.n, 2);
+  EXPECT_DOUBLE_EQ(p.mean, -3);
+  EXPECT_DOUBLE_EQ(p.human_seconds, 75);
+  EXPECT_DOUBLE_EQ(p.se, 1);  // s.d. sqrt(2) over sqrt(2)
+  EXPECT_EQ(s.at("clrvis").at(1).n, 1);
+  EXPECT_DOUBLE_EQ(s.at("clrvis").at(1).se, 0);
+}
+
+TEST(ExperimentReportTest, ReachIsTheFirstRoundAtOrAboveTheTarget) {
+  const Summary s =
+      Summarise({R("clrvis", 0, 0, 75, -4), R("clrvis", 0, 1, 150, -2), R("clrvis", 0, 2, 225, -1),
+                 R("drlhp", 0, 0, 75, -3), R("oracle", 0, 1, 0, 0)});
+  const auto t = ReachSeconds(s, -2);
+  EXPECT_DOUBLE_EQ(t.at("clrvis"), 150);
+  EXPECT_TRUE(std::isnan(t.at("drlhp")));
+  EXPECT_EQ(t.count("oracle"), 0u);  // not a feedback method
+}
+
+TEST(ExperimentReportTest, ShortTermSpeedUpAtDrlhpsBest) {
+  // DRLHP's best (-2) is reached by DRLHP at 300 s and by CLRVis at 150 s: 2x
+  const std::vector<Row> rows = {R("clrvis", 0, 0, 75, -4),  R("clrvis", 0, 1, 150, -2),
+                                 R("clrvis", 0, 2, 225, -1), R("clrvis", 0, 3, 300, -1),
+                                 R("drlhp", 0, 0, 75, -5),   R("drlhp", 0, 1, 150, -4),
+                                 R("drlhp", 0, 2, 225, -3),  R("drlhp", 0, 3, 300, -2)};
+  const std::string report = Report({"reacher", "short", 1, 2, 10, 10}, rows, Summarise(rows));
+  EXPECT_NE(report.find("DRLHP's best mean return (drlhp): -2."), std::string::npos) << report;
+  EXPECT_NE(report.find("| clrvis | 150 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("| drlhp | 300 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("Speed-up in human time (drlhp / clrvis): 2.00x"), std::string::npos)
+      << report;
+  EXPECT_EQ(report.find("CLRVis's best mean return"), std::string::npos) << report;
+}
+
+TEST(ExperimentReportTest, LongTermSpeedUpAtClrvissBestWhenItNeverReachesDrlhps) {
+  // CLRVis stops at -1.5 after 225 s; drlhp-3000 gets to -1 after 9000 s but passes -1.5 at
+  // 4500 s, drlhp-1000 at 3000 s: the speed-up at CLRVis's best is 3000 / 225
+  const std::vector<Row> rows = {
+      R("clrvis", 0, 0, 75, -4),          R("clrvis", 0, 1, 150, -2),
+      R("clrvis", 0, 2, 225, -1.5),       R("drlhp-1000", 0, 0, 750, -5),
+      R("drlhp-1000", 0, 1, 3000, -1.4),  R("drlhp-3000", 0, 0, 2250, -3),
+      R("drlhp-3000", 0, 1, 4500, -1.45), R("drlhp-3000", 0, 2, 9000, -1)};
+  const std::string report = Report({"reacher", "long", 1, 2, 10, 10}, rows, Summarise(rows));
+  EXPECT_NE(report.find("(long-term, 1 seeds)"), std::string::npos) << report;
+  EXPECT_NE(report.find("DRLHP's best mean return (drlhp-3000): -1."), std::string::npos) << report;
+  EXPECT_NE(report.find("| clrvis | never |"), std::string::npos) << report;
+  EXPECT_NE(report.find("CLRVis's best mean return: -1.5."), std::string::npos) << report;
+  EXPECT_NE(report.find("Speed-up in human time (drlhp-1000 / clrvis): 13.33x"), std::string::npos)
+      << report;
+}
+
+TEST(ExperimentReportTest, AgreementIsAveragedOverTheRoundsThatHaveIt) {
+  std::vector<Row> rows = {R("clrvis", 0, 0, 75, -4), R("clrvis", 0, 1, 150, -2),
+                           R("clrvis", 0, 2, 225, -1)};
+  rows[1].heldout_agreement = 0.8;
+  rows[1].heldout_agreement_top = 0.4;
+  rows[2].heldout_agreement = 0.9;
+  rows[2].heldout_agreement_top = 0.6;  // round 0 has none (NaN): left out
+  const std::string report = Report({"reacher", "short", 1, 1, 1, 1}, rows, Summarise(rows));
+  EXPECT_NE(report.find("| clrvis | 0.850 | 0.500 |"), std::string::npos) << report;
+}
+
+}  // namespace
+}  // namespace clrvis::cli

@@ -3,6 +3,8 @@
 # against environment steps.
 # gnuplot -e "dir='runs/experiment-reacher-short'; env='reacher'; methods='clrvis drlhp'" \
 #   deploy/plot_experiment.gp  ->  dir/return_vs_human_seconds.png, dir/return_vs_env_steps.png
+# mode='long' (the long-term figure, DRLHP with up to 50x CLRVis's human time) puts human
+# seconds on a log scale.
 set terminal pngcairo size 900,540 font "DejaVu Sans,11"
 set termoption noenhanced
 set datafile separator ","
@@ -16,6 +18,7 @@ set output dir."/return_vs_human_seconds.png"
 set title env.": oracle return after each round of feedback (mean ± s.e. over seeds)"
 set xlabel "human seconds"
 set ylabel "oracle episode return"
+if (exists("mode") && mode eq "long") { set logscale x; set xlabel "human seconds (log scale)" }
 plot for [k = 1:words(methods)] file every ::1 \
        using 3:(is(word(methods, k)) ? $5 - $6 : NaN):(is(word(methods, k)) ? $5 + $6 : NaN) \
        with filledcurves fs transparent solid 0.2 noborder lc k notitle, \
@@ -26,6 +29,7 @@ plot for [k = 1:words(methods)] file every ::1 \
 set output dir."/return_vs_env_steps.png"
 set title env.": oracle return against environment steps (mean ± s.e. over seeds)"
 set xlabel "environment steps"
+unset logscale x
 set format x "%.1s%c"
 all = methods." oracle"
 plot for [k = 1:words(all)] file every ::1 \

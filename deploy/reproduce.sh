@@ -4,6 +4,10 @@
 # PPO on the oracle reward, SEEDS seeds each — on Reacher, Swimmer and HalfCheetah, then the
 # CSVs, report and figures copied to results/ENV/. Interrupted, the same command resumes.
 #   SEEDS=5 JOBS=2 ENVS="reacher swimmer half_cheetah" deploy/reproduce.sh
+# MODE=long makes the paper's long-term figure instead (DRLHP with DRLHP_TOTALS comparisons
+# over the run, default "1000 3000 10000"; the paper runs it on Reacher and HalfCheetah) into
+# results/ENV-long/:
+#   MODE=long ENVS="reacher half_cheetah" deploy/reproduce.sh
 # (two runs at a time use the 2-core VM better than one: results/README.md, "Time")
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -11,14 +15,22 @@ bash "$here/deploy/build.sh" release
 cd "$here"
 seeds=${SEEDS:-5}
 jobs=${JOBS:-2}
+mode=${MODE:-short}
+case $mode in
+  short) extra=() suffix="" ;;
+  long) read -r -a totals <<<"${DRLHP_TOTALS:-1000 3000 10000}"
+        extra=(--drlhp-totals "${totals[@]}") suffix=-long ;;
+  *) echo "reproduce.sh: MODE must be short or long, not '$mode'" >&2; exit 2 ;;
+esac
 for env in ${ENVS:-reacher swimmer half_cheetah}; do
-  out=runs/experiment-$env-short
+  out=runs/experiment-$env-$mode
   start=$(date +%s)
-  build/release/deploy/clrvis experiment "deploy/configs/$env.yaml" --seeds "$seeds" \
-    --jobs "$jobs" --out "$out" --status-every 60
-  mkdir -p "results/$env"
+  build/release/deploy/clrvis experiment "deploy/configs/$env.yaml" --mode "$mode" \
+    "${extra[@]}" --seeds "$seeds" --jobs "$jobs" --out "$out" --status-every 60
+  dest=results/$env$suffix
+  mkdir -p "$dest"
   cp "$out"/{results.csv,summary.csv,report.md,return_vs_human_seconds.png,return_vs_env_steps.png} \
-    "results/$env/"
-  [[ -f "$out/tsne_progression.png" ]] && cp "$out/tsne_progression.png" "results/$env/"
-  echo "reproduce.sh: $env done in $(($(date +%s) - start)) s -> results/$env/"
+    "$dest/"
+  [[ -f "$out/tsne_progression.png" ]] && cp "$out/tsne_progression.png" "$dest/"
+  echo "reproduce.sh: $env ($mode) done in $(($(date +%s) - start)) s -> $dest/"
 done

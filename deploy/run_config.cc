@@ -14,6 +14,14 @@ Status RunConfig::Validate() const {
   CLRVIS_RETURN_IF_ERROR(reward_model.Validate(file));
   CLRVIS_RETURN_IF_ERROR(embedder.Validate(file));
   CLRVIS_RETURN_IF_ERROR(labeler.Validate(file));
+  const DrlhpScheduleConfig& schedule = labeler.drlhp.schedule;
+  if (labeler.kind == "drlhp" && labeler.drlhp.mode == "schedule" &&
+      schedule.rounds + 1 < learner.rounds) {
+    // rounds past the schedule would get no comparisons and the learner would wait for them
+    return FieldError(file, "labeler.drlhp.schedule.rounds",
+                      "at least learner.rounds - 1 = " + std::to_string(learner.rounds - 1) +
+                          ", got " + std::to_string(schedule.rounds));
+  }
   return Status::Ok();
 }
 

@@ -90,6 +90,31 @@ TEST(ConfigTest, OutOfRangeValueFailsValidate) {
   EXPECT_NE(m.find("got 'hopper'"), std::string::npos) << m;
 }
 
+TEST(ConfigTest, DrlhpScheduleWithARoundWithoutComparisonsIsRejected) {
+  // 8 rounds after the first and 3 comparisons: rounds would get none and the learner wait
+  auto few = LoadRunConfig(WriteFile(
+      "few.yaml",
+      "labeler:\n  kind: drlhp\n  drlhp:\n    mode: schedule\n    schedule: {total: 3}\n"));
+  ASSERT_FALSE(few.ok());
+  EXPECT_NE(few.status().message().find("field 'labeler.drlhp.schedule.total'"), std::string::npos)
+      << few.status().message();
+  // a schedule shorter than the learner's rounds
+  auto short_schedule = LoadRunConfig(
+      WriteFile("short.yaml",
+                "learner:\n  rounds: 8\nlabeler:\n  kind: drlhp\n  drlhp:\n    mode: schedule\n"
+                "    schedule: {total: 1000, rounds: 3}\n"));
+  ASSERT_FALSE(short_schedule.ok());
+  const std::string& m = short_schedule.status().message();
+  EXPECT_NE(m.find("field 'labeler.drlhp.schedule.rounds'"), std::string::npos) << m;
+  EXPECT_NE(m.find("learner.rounds - 1 = 7, got 3"), std::string::npos) << m;
+  // the experiment's long mode: rounds - 1 rounds after the first
+  EXPECT_TRUE(LoadRunConfig(WriteFile("long.yaml",
+                                      "learner:\n  rounds: 8\nlabeler:\n  kind: drlhp\n"
+                                      "  drlhp:\n    mode: schedule\n"
+                                      "    schedule: {total: 1000, rounds: 7}\n"))
+                  .ok());
+}
+
 TEST(ConfigTest, SectionThatIsNotAMappingIsRejected) {
   auto config = LoadRunConfig(WriteFile("scalar.yaml", "env: reacher\n"));
   ASSERT_FALSE(config.ok());

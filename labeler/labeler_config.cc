@@ -15,6 +15,19 @@ Status DrlhpLabelerConfig::Validate(const std::string& file) const {
     return FieldError(file, "labeler.drlhp.clrvis_seconds_per_round",
                       "at least one comparison's seconds");
   }
+  if (mode == "schedule") {
+    // the learner waits for feedback every round, so a round without comparisons would stall
+    // the run: refused here instead
+    auto counts = DrlhpSchedule(schedule);
+    if (!counts.ok()) return FieldError(file, "labeler.drlhp.schedule", counts.status().message());
+    for (size_t k = 0; k < counts->size(); ++k) {
+      if ((*counts)[k] < 1) {
+        return FieldError(file, "labeler.drlhp.schedule.total",
+                          "enough comparisons for every round: " + std::to_string(schedule.total) +
+                              " give round " + std::to_string(k) + " none");
+      }
+    }
+  }
   return teacher.Validate(file);
 }
 

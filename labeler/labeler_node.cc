@@ -90,7 +90,12 @@ void LabelerNode::MaybeAnswer() {
   const std::unique_ptr<msg::StateMap> map = std::move(pending_);
   last_iteration_ = map->iteration();
   if (Status s = server_ ? ShowToHuman(*map) : Answer(*map); !s.ok()) {
-    std::fprintf(stderr, "labeler: round %u: %s\n", map->iteration(), s.ToString().c_str());
+    // the learner waits for this round's feedback, so going on would stall the run: stop with
+    // the reason instead (`clrvis run` then stops the run and names this log)
+    failure_ = Status(s.code(), "round " + std::to_string(map->iteration()) +
+                                    " cannot be labelled: " + s.message());
+    loop_.Stop();
+    return;
   }
   // forget the rewards of rounds before this one
   for (auto it = known_.begin(); it != known_.end();) {
@@ -182,7 +187,9 @@ Status LabelerNode::PublishHumanRanking(const ClusterRanking& r) {
 }
 
 Status LabelerNode::Run(const std::atomic<bool>* stop_flag) {
-  return loop_.Run(std::chrono::milliseconds(100), [this] { MaybeAnswer(); }, stop_flag);
+  CLRVIS_RETURN_IF_ERROR(
+      loop_.Run(std::chrono::milliseconds(100), [this] { MaybeAnswer(); }, stop_flag));
+  return failure_;
 }
 
 }  // namespace clrvis

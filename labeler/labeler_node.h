@@ -65,6 +65,7 @@ class LabelerNode {
   std::unique_ptr<msg::StateMap> pending_;
   std::chrono::steady_clock::time_point pending_since_;
   int64_t last_iteration_ = -1;
+  Status failure_;  // a round that could not be answered: the run cannot go on without it
   int answered_ = 0;
   std::vector<int64_t> schedule_;
   std::mt19937_64 rng_;

@@ -121,6 +121,18 @@ TEST_F(LabelerNodeTest, SimulatedHumanRanksTheClustersOfEachMap) {
   Stop();
 }
 
+// A map the simulated human cannot rank (every cluster below the size filter) stops the
+// labeler with an error, so that `clrvis run` stops the run and names the log, rather than
+// leaving the learner waiting for the round's feedback for ever.
+TEST_F(LabelerNodeTest, AMapThatCannotBeRankedStopsTheLabelerWithAnError) {
+  Start("  kind: simulated\n"
+        "  simulated_human: {num_clusters: 8, min_cluster_size: 100}\n");
+  Publish(MakeRound(1));  // 8 groups of 25 states
+  EXPECT_EQ(node_->Wait(60s), std::optional<int>(1));
+  msg::ClusterRanking m;
+  EXPECT_FALSE(rankings_->TakeWithin(100ms, &m).ok());  // nothing half-made was published
+}
+
 TEST_F(LabelerNodeTest, DrlhpComparesSingleStatesAtEqualHumanTime) {
   Start("  kind: drlhp\n"
         "  drlhp: {mode: equal_time, clrvis_seconds_per_round: 45}\n");

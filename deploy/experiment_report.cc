@@ -29,14 +29,15 @@ Summary Summarise(const std::vector<Row>& rows) {
   return out;
 }
 
-std::map<std::string, double> ReachSeconds(const Summary& summary, double target) {
-  std::map<std::string, double> t;
+std::map<std::string, Reach> ReachSeconds(const Summary& summary, double target) {
+  std::map<std::string, Reach> t;
   for (const auto& [method, points] : summary) {
     if (method == "oracle") continue;
-    t[method] = NAN;
+    Reach& reach = t[method];
     for (const auto& [it, p] : points) {
       if (p.mean >= target) {
-        t[method] = p.human_seconds;
+        reach.seconds = p.human_seconds;
+        reach.first_round = it == points.begin()->first;
         break;
       }
     }
@@ -81,26 +82,35 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
   };
   // a table of when each method reaches `target`, and the speed-up of CLRVis over `slow`
   auto reach_table = [&](const std::string& title, double target, const std::string& slow) {
-    const std::map<std::string, double> t = ReachSeconds(summary, target);
+    const std::map<std::string, Reach> t = ReachSeconds(summary, target);
     std::snprintf(line, sizeof(line),
                   "\n%s: %.4g.\n\n| method | human seconds to reach it |\n|---|---|\n",
                   title.c_str(), target);
     r << line;
-    for (const auto& [method, s] : t) {
-      std::snprintf(line, sizeof(line), "| %s | %s |\n", method.c_str(),
-                    std::isnan(s) ? "never" : std::to_string(std::lround(s)).c_str());
+    for (const auto& [method, reach] : t) {
+      std::string s = "never";
+      if (!std::isnan(reach.seconds)) {
+        s = std::to_string(std::lround(reach.seconds));
+        if (reach.first_round) s = "<= " + s + " (its first round)";
+      }
+      std::snprintf(line, sizeof(line), "| %s | %s |\n", method.c_str(), s.c_str());
       r << line;
     }
-    const double fast = t.count("clrvis") ? t.at("clrvis") : NAN;
-    const double other = t.count(slow) ? t.at(slow) : NAN;
-    if (!std::isnan(fast) && !std::isnan(other) && fast > 0) {
+    const Reach fast = t.count("clrvis") ? t.at("clrvis") : Reach{};
+    const Reach other = t.count(slow) ? t.at(slow) : Reach{};
+    if (!std::isnan(fast.seconds) && !std::isnan(other.seconds) && fast.seconds > 0) {
+      // a first-round reach is an upper bound on the seconds needed
+      const char* bound = fast.first_round && other.first_round ? "~"
+                          : fast.first_round                    ? ">= "
+                          : other.first_round                   ? "<= "
+                                                                : "";
       std::snprintf(line, sizeof(line),
-                    "\nSpeed-up in human time (%s / clrvis): %.2fx (the paper: 2.5x on Reacher, "
+                    "\nSpeed-up in human time (%s / clrvis): %s%.2fx (the paper: 2.5x on Reacher, "
                     "7x on HalfCheetah, long-term).\n",
-                    slow.c_str(), other / fast);
+                    slow.c_str(), bound, other.seconds / fast.seconds);
       r << line;
     }
-    return fast;
+    return fast.seconds;
   };
   // DRLHP's best mean return over its rounds (every DRLHP variant), and when each method first
   // reaches it; if CLRVis never does (in the long-term figure its run is far shorter in human
@@ -115,9 +125,10 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
       // the DRLHP variant that gets there first
       std::string first;
       double first_t = INFINITY;
-      for (const auto& [method, s] : ReachSeconds(summary, own)) {
-        if (method.rfind("drlhp", 0) == 0 && !std::isnan(s) && s < first_t) {
-          first_t = s;
+      for (const auto& [method, reach] : ReachSeconds(summary, own)) {
+        if (method.rfind("drlhp", 0) == 0 && !std::isnan(reach.seconds) &&
+            reach.seconds < first_t) {
+          first_t = reach.seconds;
           first = method;
         }
       }

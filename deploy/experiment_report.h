@@ -29,9 +29,14 @@ using Summary = std::map<std::string, std::map<int, Point>>;
 
 Summary Summarise(const std::vector<Row>& rows);
 
-// per method but the oracle: the human seconds at which its mean return first reaches `target`
-// (NaN: never)
-std::map<std::string, double> ReachSeconds(const Summary& summary, double target);
+// When a method's mean return first reaches a target: the human seconds (NaN: never), and
+// whether that is its first round, when all that is known is that it took at most that long.
+struct Reach {
+  double seconds = NAN;
+  bool first_round = false;
+};
+// per method but the oracle
+std::map<std::string, Reach> ReachSeconds(const Summary& summary, double target);
 
 struct ReportInfo {
   std::string env, mode;  // mode: short or long

@@ -38,9 +38,12 @@ TEST(ExperimentReportTest, ReachIsTheFirstRoundAtOrAboveTheTarget) {
       Summarise({R("clrvis", 0, 0, 75, -4), R("clrvis", 0, 1, 150, -2), R("clrvis", 0, 2, 225, -1),
                  R("drlhp", 0, 0, 75, -3), R("oracle", 0, 1, 0, 0)});
   const auto t = ReachSeconds(s, -2);
-  EXPECT_DOUBLE_EQ(t.at("clrvis"), 150);
-  EXPECT_TRUE(std::isnan(t.at("drlhp")));
+  EXPECT_DOUBLE_EQ(t.at("clrvis").seconds, 150);
+  EXPECT_FALSE(t.at("clrvis").first_round);
+  EXPECT_TRUE(std::isnan(t.at("drlhp").seconds));
   EXPECT_EQ(t.count("oracle"), 0u);  // not a feedback method
+  // reached at the first round: all that is known is "at most that long"
+  EXPECT_TRUE(ReachSeconds(s, -5).at("clrvis").first_round);
 }
 
 TEST(ExperimentReportTest, ShortTermSpeedUpAtDrlhpsBest) {
@@ -72,6 +75,18 @@ TEST(ExperimentReportTest, LongTermSpeedUpAtClrvissBestWhenItNeverReachesDrlhps)
   EXPECT_NE(report.find("| clrvis | never |"), std::string::npos) << report;
   EXPECT_NE(report.find("CLRVis's best mean return: -1.5."), std::string::npos) << report;
   EXPECT_NE(report.find("Speed-up in human time (drlhp-1000 / clrvis): 13.33x"), std::string::npos)
+      << report;
+}
+
+TEST(ExperimentReportTest, AFirstRoundReachMakesTheSpeedUpABound) {
+  // DRLHP's first point (2250 s) is already above CLRVis's best: it needed at most 2250 s
+  const std::vector<Row> rows = {R("clrvis", 0, 0, 75, -4), R("clrvis", 0, 1, 150, -2),
+                                 R("drlhp-3000", 0, 0, 2250, -1.8),
+                                 R("drlhp-3000", 0, 1, 4500, -1)};
+  const std::string report = Report({"reacher", "long", 1, 2, 10, 10}, rows, Summarise(rows));
+  EXPECT_NE(report.find("| drlhp-3000 | <= 2250 (its first round) |"), std::string::npos) << report;
+  EXPECT_NE(report.find("Speed-up in human time (drlhp-3000 / clrvis): <= 15.00x"),
+            std::string::npos)
       << report;
 }
 

@@ -80,9 +80,17 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
     }
     return best;
   };
-  // a table of when each method reaches `target`, and the speed-up of CLRVis over `slow`
-  auto reach_table = [&](const std::string& title, double target, const std::string& slow) {
+  // a table of when each method reaches `target`, and the speed-up of CLRVis over the DRLHP
+  // variant that gets there first
+  auto reach_table = [&](const std::string& title, double target) {
     const std::map<std::string, Reach> t = ReachSeconds(summary, target);
+    std::string slow;
+    for (const auto& [method, reach] : t) {
+      if (method.rfind("drlhp", 0) == 0 && !std::isnan(reach.seconds) &&
+          (slow.empty() || reach.seconds < t.at(slow).seconds)) {
+        slow = method;
+      }
+    }
     std::snprintf(line, sizeof(line),
                   "\n%s: %.4g.\n\n| method | human seconds to reach it |\n|---|---|\n",
                   title.c_str(), target);
@@ -118,21 +126,10 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
   std::string drlhp_best, clrvis_best;
   const double best = best_of("drlhp", &drlhp_best);
   if (std::isfinite(best)) {
-    const double clrvis_reach =
-        reach_table("DRLHP's best mean return (" + drlhp_best + ")", best, drlhp_best);
+    const double clrvis_reach = reach_table("DRLHP's best mean return (" + drlhp_best + ")", best);
     const double own = best_of("clrvis", &clrvis_best);
     if (std::isnan(clrvis_reach) && std::isfinite(own)) {
-      // the DRLHP variant that gets there first
-      std::string first;
-      double first_t = INFINITY;
-      for (const auto& [method, reach] : ReachSeconds(summary, own)) {
-        if (method.rfind("drlhp", 0) == 0 && !std::isnan(reach.seconds) &&
-            reach.seconds < first_t) {
-          first_t = reach.seconds;
-          first = method;
-        }
-      }
-      reach_table("CLRVis's best mean return", own, first.empty() ? drlhp_best : first);
+      reach_table("CLRVis's best mean return", own);
     }
   }
   // how well each method's reward model orders the states the next round brings

@@ -126,13 +126,14 @@ Status LabelerNode::Answer(const msg::StateMap& map) {
       count = EqualTimeComparisons(c.drlhp.clrvis_seconds_per_round,
                                    c.drlhp.seconds_per_comparison);
     } else {
-      const size_t round = static_cast<size_t>(answered_);
+      // by the map's round, not by how many maps this process answered: a labeler restarted
+      // with a resumed run starts at a later round
+      const size_t round = map.iteration();
       count = round < schedule_.size() ? schedule_[round] : 0;
     }
-    if (count < 1) {
-      std::printf("labeler: round %u: the schedule gives no comparisons\n", map.iteration());
-      ++answered_;
-      return Status::Ok();
+    if (count < 1) {  // the learner would wait for them (configs with such rounds are refused)
+      return FailedPrecondition("the DRLHP schedule gives round " +
+                                std::to_string(map.iteration()) + " no comparisons");
     }
     std::vector<LabeledState> states;
     for (const MapPoint& p : points) states.push_back({p.state_id, p.oracle_reward});

@@ -151,6 +151,21 @@ TEST_F(LabelerNodeTest, DrlhpComparesSingleStatesAtEqualHumanTime) {
   Stop();
 }
 
+// On DRLHP's schedule the count is the map's round's: a labeler that first sees round 3 (started
+// again for a resumed run) gives round 3's share, not the initial reward model's.
+TEST_F(LabelerNodeTest, DrlhpScheduleCountsFollowTheMapsRound) {
+  Start("  kind: drlhp\n"
+        "  drlhp: {mode: schedule, schedule: {total: 100, rounds: 7, steps_per_round: 250000}}\n");
+  Publish(MakeRound(3));
+  msg::Comparisons m;
+  ASSERT_TRUE(comparisons_->TakeWithin(30s, &m).ok());
+  auto set = FromMessage(m);
+  ASSERT_TRUE(set.ok()) << set.status().ToString();
+  EXPECT_EQ(set->iteration, 3u);
+  EXPECT_EQ(set->pairs.size(), 11u);  // 25, 14, 13, 11, 10, 10, 9, 8 by round
+  Stop();
+}
+
 // The human kind: the map goes to the web page's API, a ranking POSTed there is fsync'd to the
 // log and arrives over DDS as the round's ClusterRanking.
 TEST_F(LabelerNodeTest, HumanRankingFromThePageArrivesOverDds) {

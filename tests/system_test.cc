@@ -130,7 +130,9 @@ TEST_F(SystemTest, ARunFinishesAndWritesItsFolder) {
 }
 
 TEST_F(SystemTest, AKilledActorIsRestartedAndTheRunGoesOn) {
-  WriteConfig(/*rounds=*/2, /*interval=*/51200, /*actors=*/2);
+  // two more rounds after the kill: time for the restarted actor to start and be discovered
+  // even on a loaded machine (with one it sometimes came back after the last update)
+  WriteConfig(/*rounds=*/3, /*interval=*/51200, /*actors=*/2);
   auto run = Launch(config_ + " --out " + run_dir_);
   ASSERT_TRUE(WaitForLog("round 0: reward model fitted", 120s)) << launcher_log();
   std::this_thread::sleep_for(500ms);  // mid-rollout
@@ -147,7 +149,7 @@ TEST_F(SystemTest, AKilledActorIsRestartedAndTheRunGoesOn) {
   const size_t stop = log.find("stopping after ", second);
   ASSERT_NE(stop, std::string::npos) << log;
   EXPECT_GT(std::atol(log.c_str() + stop + 15), 0) << log.substr(stop);
-  EXPECT_EQ(Lines(run_dir_ + "/metrics.csv").size(), 3u);
+  EXPECT_EQ(Lines(run_dir_ + "/metrics.csv").size(), 4u);
 }
 
 TEST_F(SystemTest, AKilledLearnerResumesWithEveryAcknowledgedRanking) {

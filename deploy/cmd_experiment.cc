@@ -1,14 +1,16 @@
-// `clrvis experiment CONFIG [--seeds N] [--jobs J] [--out DIR] [--mode short|long]`: the
+// `clrvis experiment CONFIG [--seeds N] [--jobs J] [--out DIR] [--mode short|long] [...]`: the
 // paper's comparison on one environment. For each seed s = 0..N-1 (added to env.seed):
 //   clrvis-sS   a full CLRVis run (`clrvis run`, the simulated human),
 //   drlhp-sS    the same run with the DRLHP labeler (oracle comparisons, 3 s each): in short
 //               mode as many per round as fit in CLRVis's seconds per round (the paper's
 //               time-limited figure); in long mode one run per --drlhp-totals entry, each
 //               with that many comparisons over the run on DRLHP's schedule,
-//   oracle-sS   PPO on the oracle reward for the same env steps (`clrvis oracle`),
-// J jobs at a time, each its own process tree with its log in DIR/jobs/NAME/. A job that
-// finished is never run again: rerunning the command after an interruption resumes (a
-// CLRVis/DRLHP run from its last checkpoint). Then DIR/results.csv (tidy: method, env, seed,
+//   oracle-sS   PPO on the oracle reward for the config's env steps (`clrvis oracle`),
+// --clrvis-rounds R runs CLRVis for R rounds instead of the config's (as the paper's long-term
+// figure). J jobs at a time, each its own process tree with its log in DIR/jobs/NAME/. A job
+// that finished is never run again: rerunning the command after an interruption resumes (a
+// CLRVis/DRLHP run from its last checkpoint); a finished job whose config differs from what
+// the command now asks for is refused. Then DIR/results.csv (tidy: method, env, seed,
 // iteration, human_seconds, env_steps, oracle_return), DIR/summary.csv (mean and standard
 // error over seeds per method and iteration), the figures (deploy/plot_experiment.gp) and
 // DIR/report.md (the numbers read off them).
@@ -46,13 +48,14 @@ struct ExperimentArgs {
   std::string config, out, mode = "short";
   int seeds = 5, jobs = 1;
   std::vector<int64_t> drlhp_totals = {1000, 3000, 10000};
+  int clrvis_rounds = 0;  // CLRVis's rounds; 0: the config's learner.rounds
   bool no_oracle = false, no_figures = false;
   double status_every_s = 10;
 };
 
 struct Job {
   std::string name, method;  // method: clrvis, drlhp (short), drlhp-N (long), oracle
-  int seed = 0;
+  int seed = 0, rounds = 0;  // rounds: of its run
   std::string dir;
   std::vector<std::string> argv;  // set when it starts
   ChildProcess process;
@@ -73,12 +76,13 @@ std::string SourceRoot() {
 }
 
 // The job's run config: CONFIG with its seed and labeler set for the method.
-Status WriteJobConfig(const std::string& config, const Job& job, const RunConfig& base,
-                      const ExperimentArgs& args) {
+YAML::Node JobConfig(const std::string& config, const Job& job, const RunConfig& base,
+                     const ExperimentArgs& args) {
   YAML::Node root = YAML::LoadFile(config);
   root["env"]["seed"] = base.env.seed + static_cast<uint64_t>(job.seed);
   if (job.method == "clrvis") {
     root["labeler"]["kind"] = "simulated";
+    if (args.clrvis_rounds > 0) root["learner"]["rounds"] = args.clrvis_rounds;
   } else {
     root["labeler"]["kind"] = "drlhp";
     YAML::Node d = root["labeler"]["drlhp"];
@@ -92,6 +96,12 @@ Status WriteJobConfig(const std::string& config, const Job& job, const RunConfig
       d["schedule"]["steps_per_round"] = base.learner.feedback_interval;
     }
   }
+  return root;
+}
+
+Status WriteJobConfig(const std::string& config, const Job& job, const RunConfig& base,
+                      const ExperimentArgs& args) {
+  const YAML::Node root = JobConfig(config, job, base, args);
   CLRVIS_RETURN_IF_ERROR(MakeDirectories(job.dir));
   std::ofstream out(job.dir + "/config.yaml");
   out << "# written by clrvis experiment from " << config << " for " << job.name << "\n"
@@ -99,6 +109,23 @@ Status WriteJobConfig(const std::string& config, const Job& job, const RunConfig
   if (!out) return IoError("cannot write '" + job.dir + "/config.yaml'");
   // and it must load as a run config
   return LoadRunConfig(job.dir + "/config.yaml").status();
+}
+
+// OK when the finished job's config.yaml is the one this invocation would write
+Status SameJobConfig(const std::string& config, const Job& job, const RunConfig& base,
+                     const ExperimentArgs& args) {
+  const std::string path = job.dir + "/config.yaml";
+  YAML::Node ran;
+  try {
+    ran = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    return InvalidArgument("'" + path + "': " + e.what());
+  }
+  if (YAML::Dump(ran) == YAML::Dump(JobConfig(config, job, base, args))) return Status::Ok();
+  return FailedPrecondition("the finished job " + job.name + " ran another config (" + path +
+                            ") than this invocation asks for (a changed " + config +
+                            " or option): give a new --out, or delete " + job.dir +
+                            " to run it again");
 }
 
 std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
@@ -195,13 +222,21 @@ int RunExperiment(const ExperimentArgs& args) {
       Job j;
       j.method = m;
       j.seed = seed;
+      j.rounds =
+          m == "clrvis" && args.clrvis_rounds > 0 ? args.clrvis_rounds : base->learner.rounds;
       j.name = m + "-s" + std::to_string(seed);
       j.dir = out + "/jobs/" + j.name;
       if (Exists(j.dir + "/DONE")) j.state = Job::kDone;
       jobs.push_back(std::move(j));
     }
   }
-  for (Job& j : jobs) {
+  for (const Job& j : jobs) {  // a finished job is reused only if it ran what is asked now
+    if (j.state != Job::kDone || j.method == "oracle") continue;
+    if (Status s = SameJobConfig(args.config, j, *base, args); !s.ok()) {
+      return Fail("experiment", s, 2);
+    }
+  }
+  for (const Job& j : jobs) {
     if (j.state == Job::kDone || j.method == "oracle") continue;
     if (Status s = WriteJobConfig(args.config, j, *base, args); !s.ok()) {
       return Fail("experiment", s, 2);
@@ -285,7 +320,7 @@ int RunExperiment(const ExperimentArgs& args) {
           now += " " + j.name +
                  (j.method == "oracle" ? ""
                                        : " (" + std::to_string(rounds ? rounds - 1 : 0) + "/" +
-                                             std::to_string(base->learner.rounds) + " rounds)");
+                                             std::to_string(j.rounds) + " rounds)");
           const double ran = std::chrono::duration<double>(Clock::now() - j.started).count();
           left_s += std::max(0.0, typical - ran);
         }
@@ -379,7 +414,8 @@ int RunExperiment(const ExperimentArgs& args) {
     std::getline(methods_file, methods);
     // the t-SNE progression of the first CLRVis seed: its first, middle and last round's map
     std::string maps, map_rounds;
-    for (int round : std::set<int>{0, base->learner.rounds / 2, base->learner.rounds - 1}) {
+    const int rounds = jobs.front().rounds;  // clrvis-s0's
+    for (int round : std::set<int>{0, rounds / 2, rounds - 1}) {
       char name[64];
       std::snprintf(name, sizeof(name), "/jobs/clrvis-s0/run/maps/round_%03d.csv", round);
       if (!Exists(out + name)) continue;
@@ -426,6 +462,10 @@ void AddExperimentCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--drlhp-totals", args->drlhp_totals, "long mode: comparisons per DRLHP run")
       ->delimiter(',');
+  cmd->add_option("--clrvis-rounds", args->clrvis_rounds,
+                  "rounds of the CLRVis runs (default: the config's learner.rounds); the paper's "
+                  "long-term figure runs CLRVis longer than DRLHP")
+      ->check(CLI::Range(1, 1000));
   cmd->add_flag("--no-oracle", args->no_oracle, "skip the oracle PPO line");
   cmd->add_flag("--no-figures", args->no_figures, "write the CSVs and report only");
   cmd->add_option("--status-every", args->status_every_s, "seconds between progress lines")

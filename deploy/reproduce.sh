@@ -8,6 +8,11 @@
 # over the run, default "1000 3000 10000"; the paper runs it on Reacher and HalfCheetah) into
 # results/ENV-long/:
 #   MODE=long ENVS="reacher half_cheetah" deploy/reproduce.sh
+# CLRVIS_ROUNDS=R runs CLRVis for R rounds there instead of the config's 8, as the paper's
+# long-term figure does (CLRVis to 1330 s on Reacher, 1800 s on HalfCheetah: 18 and 24 rounds
+# of 75 s), into results/ENV-long-clrvisR/; the DRLHP and oracle runs are the same as without
+# it, so finished ones in runs/experiment-ENV-long/ are reused (hard links), not run again:
+#   MODE=long CLRVIS_ROUNDS=18 ENVS=reacher deploy/reproduce.sh
 # (two runs at a time use the 2-core VM better than one: results/README.md, "Time")
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -19,12 +24,22 @@ mode=${MODE:-short}
 case $mode in
   short) extra=() suffix="" ;;
   long) read -r -a totals <<<"${DRLHP_TOTALS:-1000 3000 10000}"
-        extra=(--drlhp-totals "${totals[@]}") suffix=-long ;;
+        extra=(--drlhp-totals "${totals[@]}") suffix=-long
+        if [[ -n ${CLRVIS_ROUNDS:-} ]]; then
+          extra+=(--clrvis-rounds "$CLRVIS_ROUNDS") suffix=-long-clrvis$CLRVIS_ROUNDS
+        fi ;;
   *) echo "reproduce.sh: MODE must be short or long, not '$mode'" >&2; exit 2 ;;
 esac
 for env in ${ENVS:-reacher swimmer half_cheetah}; do
-  out=runs/experiment-$env-$mode
+  out=runs/experiment-$env$suffix
+  [[ $mode == short ]] && out=runs/experiment-$env-short
   start=$(date +%s)
+  if [[ $suffix == -long-clrvis* && -d runs/experiment-$env-long/jobs ]]; then
+    mkdir -p "$out/jobs"
+    for job in runs/experiment-$env-long/jobs/{drlhp,oracle}-*; do
+      [[ -f $job/DONE && ! -e $out/jobs/$(basename "$job") ]] && cp -al "$job" "$out/jobs/"
+    done
+  fi
   build/release/deploy/clrvis experiment "deploy/configs/$env.yaml" --mode "$mode" \
     "${extra[@]}" --seeds "$seeds" --jobs "$jobs" --out "$out" --status-every 60
   dest=results/$env$suffix

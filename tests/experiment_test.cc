@@ -129,6 +129,51 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
   const std::string map = ReadFile(out + "/jobs/clrvis-s0/run/maps/round_002.csv");
   EXPECT_EQ(map.rfind("state_id,x,y,oracle_reward\n", 0), 0u);
   EXPECT_EQ(std::count(map.begin(), map.end(), '\n'), 301);
+
+  // the finished folder asked for something else: refused, and nothing in it changes
+  const std::string before = ReadFile(out + "/results.csv");
+  auto changed = testing::Subprocess::Start(
+      {"/bin/sh", "-c",
+       "exec " + testing::BuiltProgram("deploy/clrvis") + " experiment " + config +
+           " --seeds 2 --clrvis-rounds 4 --out " + out + " > " + base + "/refused.log 2>&1"});
+  ASSERT_TRUE(changed.has_value());
+  EXPECT_EQ(changed->Wait(60s), std::optional<int>(2));
+  EXPECT_NE(ReadFile(base + "/refused.log").find("the finished job clrvis-s0 ran another config"),
+            std::string::npos)
+      << ReadFile(base + "/refused.log");
+  EXPECT_EQ(ReadFile(out + "/results.csv"), before);
+  EXPECT_EQ(ReadFile(out + "/jobs/clrvis-s0/config.yaml").find("rounds: 4"), std::string::npos);
+}
+
+// The paper's long-term figure runs CLRVis longer than DRLHP: --clrvis-rounds gives the CLRVis
+// runs more rounds and leaves the DRLHP runs at the config's.
+TEST(ExperimentTest, ClrvisRoundsRunsClrvisLongerThanDrlhp) {
+  const std::string base = ::testing::TempDir() + "/experiment_rounds_" + std::to_string(getpid());
+  std::system(("rm -rf " + base + " && mkdir -p " + base).c_str());
+  const std::string config = base + "/reacher.yaml", out = base + "/out";
+  std::ofstream(config) << testing::ShippedConfigSections("reacher", {"env", "ppo"})
+                        << "learner: {feedback_interval: 5120, rounds: 2, states_per_round: 300}\n"
+                        << "actors: {count: 1}\n"
+                        << "reward_model: {initial_steps: 200, steps_per_iteration: 100}\n"
+                        << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
+                        << "labeler: {kind: simulated}\n"
+                        << "dds: {domain_id: " << testing::UniqueDomainId() << "}\n";
+  auto p = testing::Subprocess::Start(
+      {"/bin/sh", "-c",
+       "exec " + testing::BuiltProgram("deploy/clrvis") + " experiment " + config +
+           " --seeds 1 --no-oracle --no-figures --clrvis-rounds 3 --out " + out + " > " + base +
+           "/experiment.log 2>&1"});
+  ASSERT_TRUE(p.has_value());
+  ASSERT_EQ(p->Wait(300s), std::optional<int>(0)) << ReadFile(base + "/experiment.log");
+  std::map<std::string, int> rows;
+  std::istringstream results(ReadFile(out + "/results.csv"));
+  std::string line;
+  std::getline(results, line);
+  while (std::getline(results, line)) ++rows[line.substr(0, line.find(','))];
+  EXPECT_EQ(rows["clrvis"], 3) << ReadFile(out + "/results.csv");
+  EXPECT_EQ(rows["drlhp"], 2) << ReadFile(out + "/results.csv");
+  EXPECT_NE(ReadFile(out + "/summary.csv").find("clrvis,2,135.000,15360,"), std::string::npos)
+      << ReadFile(out + "/summary.csv");
 }
 
 }  // namespace

@@ -3,8 +3,23 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <utility>
 
 namespace clrvis::cli {
+
+bool MethodOrder::operator()(const std::string& a, const std::string& b) const {
+  // "name-N" -> (name, N); any other name -> (name, -1)
+  auto key = [](const std::string& m) {
+    const size_t dash = m.rfind('-');
+    const bool numbered = dash != std::string::npos && dash + 1 < m.size() &&
+                          m.find_first_not_of("0123456789", dash + 1) == std::string::npos &&
+                          m.size() - dash <= 16;
+    return numbered ? std::make_pair(m.substr(0, dash), std::stoll(m.substr(dash + 1)))
+                    : std::make_pair(m, -1LL);
+  };
+  const auto ka = key(a), kb = key(b);
+  return ka != kb ? ka < kb : a < b;  // drlhp-1000 and drlhp-01000 stay two
+}
 
 // per method, per iteration: means over the seeds that have it
 Summary Summarise(const std::vector<Row>& rows) {
@@ -29,8 +44,8 @@ Summary Summarise(const std::vector<Row>& rows) {
   return out;
 }
 
-std::map<std::string, Reach> ReachSeconds(const Summary& summary, double target) {
-  std::map<std::string, Reach> t;
+ByMethod<Reach> ReachSeconds(const Summary& summary, double target) {
+  ByMethod<Reach> t;
   for (const auto& [method, points] : summary) {
     if (method == "oracle") continue;
     Reach& reach = t[method];
@@ -83,7 +98,7 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
   // a table of when each method reaches `target`, and the speed-up of CLRVis over the DRLHP
   // variant that gets there first
   auto reach_table = [&](const std::string& title, double target) {
-    const std::map<std::string, Reach> t = ReachSeconds(summary, target);
+    const ByMethod<Reach> t = ReachSeconds(summary, target);
     std::string slow;
     for (const auto& [method, reach] : t) {
       if (method.rfind("drlhp", 0) == 0 && !std::isnan(reach.seconds) &&
@@ -137,7 +152,7 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
     double all = 0, top = 0;
     int rounds = 0;
   };
-  std::map<std::string, AgreementSum> agreement;
+  ByMethod<AgreementSum> agreement;
   for (const Row& row : rows) {
     if (std::isnan(row.heldout_agreement) || std::isnan(row.heldout_agreement_top)) continue;
     AgreementSum& a = agreement[row.method];

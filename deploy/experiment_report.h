@@ -24,8 +24,16 @@ struct Point {
   int n = 0;
 };
 
+// Orders methods by name, a numbered one by its number: drlhp-1000 before drlhp-3000 and
+// drlhp-10000 (the long-term variants, in the order of their human time).
+struct MethodOrder {
+  bool operator()(const std::string& a, const std::string& b) const;
+};
+template <typename T>
+using ByMethod = std::map<std::string, T, MethodOrder>;
+
 // method -> iteration -> the mean over the seeds that have it
-using Summary = std::map<std::string, std::map<int, Point>>;
+using Summary = ByMethod<std::map<int, Point>>;
 
 Summary Summarise(const std::vector<Row>& rows);
 
@@ -36,7 +44,7 @@ struct Reach {
   bool first_round = false;
 };
 // per method but the oracle
-std::map<std::string, Reach> ReachSeconds(const Summary& summary, double target);
+ByMethod<Reach> ReachSeconds(const Summary& summary, double target);
 
 struct ReportInfo {
   std::string env, mode;  // mode: short or long

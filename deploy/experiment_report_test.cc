@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace clrvis::cli {
 namespace {
@@ -31,6 +33,20 @@ TEST(ExperimentReportTest, SummarisesOverSeedsWithTheStandardError) {
   EXPECT_DOUBLE_EQ(p.se, 1);  // s.d. sqrt(2) over sqrt(2)
   EXPECT_EQ(s.at("clrvis").at(1).n, 1);
   EXPECT_DOUBLE_EQ(s.at("clrvis").at(1).se, 0);
+}
+
+TEST(ExperimentReportTest, MethodsAreInTheOrderOfTheirNumbers) {
+  const Summary s = Summarise({R("oracle", 0, 0, 0, -1), R("drlhp-10000", 0, 0, 7500, -2),
+                               R("drlhp-3000", 0, 0, 2250, -2), R("clrvis", 0, 0, 75, -3),
+                               R("drlhp-1000", 0, 0, 750, -4), R("drlhp", 0, 0, 75, -4)});
+  std::vector<std::string> order;
+  for (const auto& [method, points] : s) order.push_back(method);
+  EXPECT_EQ(order, (std::vector<std::string>{"clrvis", "drlhp", "drlhp-1000", "drlhp-3000",
+                                             "drlhp-10000", "oracle"}));
+  const std::string report =
+      Report({"reacher", "long", 1, 1, 1, 1},
+             {R("drlhp-10000", 0, 0, 7500, -2), R("drlhp-3000", 0, 0, 2250, -2)}, s);
+  EXPECT_LT(report.find("| drlhp-3000 |"), report.find("| drlhp-10000 |")) << report;
 }
 
 TEST(ExperimentReportTest, ReachIsTheFirstRoundAtOrAboveTheTarget) {

@@ -79,27 +79,43 @@ void ActorNode::OnWeights(const msg::PolicyWeights& weights) {
 }
 
 void ActorNode::OnRequest(const msg::SampleRequest& r) {
-  if (static_cast<int64_t>(r.iteration()) <= last_request_) return;  // repeated or old
+  const int64_t round = static_cast<int64_t>(r.iteration());
+  // repeated or old; of the current round, a higher first id asks for more states
+  if (round < last_request_ || (round == last_request_ && r.first_state_id() <= last_first_id_)) {
+    return;
+  }
+  if (round > last_request_) {  // a new round: what is left of the last one is not wanted
+    request_.reset();
+    queued_.clear();
+  }
+  last_request_ = round;
+  last_first_id_ = r.first_state_id();
   const auto& ids = r.actor_ids();
-  const auto it = std::find(ids.begin(), ids.end(), options_.actor_id);
-  if (!ids.empty() && it == ids.end()) {
-    ++counters_.ignored_requests;  // another set of actors samples this round
-    last_request_ = r.iteration();
+  if (!ids.empty() && std::find(ids.begin(), ids.end(), options_.actor_id) == ids.end()) {
+    ++counters_.ignored_requests;  // another set of actors samples this
     return;
   }
   if (r.states_wanted() == 0 || r.states_wanted() > (1u << 24) || r.states_per_episode() == 0) {
     ++counters_.ignored_requests;
-    last_request_ = r.iteration();
     return;
   }
+  queued_.push_back(r);
+  if (!request_) StartRequest();
+}
+
+void ActorNode::StartRequest() {
+  if (queued_.empty()) return;
+  request_ = std::make_unique<msg::SampleRequest>(std::move(queued_.front()));
+  queued_.pop_front();
+  const msg::SampleRequest& r = *request_;
+  const auto& ids = r.actor_ids();
+  const auto it = std::find(ids.begin(), ids.end(), options_.actor_id);
   const int n = ids.empty() ? 1 : static_cast<int>(ids.size());
   position_ = ids.empty() ? 0 : static_cast<int>(it - ids.begin());
   // the first (wanted % n) actors take one more
   const int wanted = static_cast<int>(r.states_wanted());
   share_ = wanted / n + (position_ < wanted % n ? 1 : 0);
   sampled_ = 0;
-  last_request_ = r.iteration();
-  request_ = std::make_unique<msg::SampleRequest>(r);
   sample_rng_.seed(r.seed() * 7919 + static_cast<uint64_t>(position_));
 }
 
@@ -216,6 +232,7 @@ StatusOr<bool> ActorNode::SampleEpisode() {
                 request_->iteration(), sampled_, static_cast<unsigned long long>(version_));
     std::fflush(stdout);
     request_.reset();
+    StartRequest();
   }
   return true;
 }

@@ -14,6 +14,9 @@
 //   states_wanted (the request's actors split it by their position in the list: no state is
 //   sampled twice). State ids: first_state_id + (actor position << 24) + k. Frames (volatile)
 //   go out only once the request's frame_readers are matched; chunks once a learner is.
+//   A request of the same round with a higher first_state_id asks for more states (the
+//   learner lost an actor mid-round): it waits until the current one is done. A request of a
+//   newer round drops both.
 // - Publishes NodeStatus about once a second (role "actor"; counters: envs, steps, chunks,
 //   frames, stale and malformed samples, policy version); the learner counts live actors by it.
 // - Stops by itself (Run() returns, learner_finished() true) when the learner says the run is
@@ -23,6 +26,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <deque>
 #include <memory>
 #include <random>
 #include <string>
@@ -73,6 +77,8 @@ class ActorNode {
   Status PublishChunk(int e);
   // one mixed-policy episode of the pending request; returns false if there was none
   StatusOr<bool> SampleEpisode();
+  // takes the next queued request (its share of the states and its seed)
+  void StartRequest();
   void PublishStatus();
 
   ActorNodeOptions options_;
@@ -104,8 +110,10 @@ class ActorNode {
   // sampling
   std::unique_ptr<Env> sample_env_;
   std::unique_ptr<Renderer> renderer_;
-  std::unique_ptr<msg::SampleRequest> request_;
-  int64_t last_request_ = -1;
+  std::unique_ptr<msg::SampleRequest> request_;  // being sampled
+  std::deque<msg::SampleRequest> queued_;        // of the same round, after request_
+  int64_t last_request_ = -1;                    // the newest request's round and first id
+  uint64_t last_first_id_ = 0;
   int share_ = 0, sampled_ = 0, position_ = 0;
   std::mt19937_64 sample_rng_;
 

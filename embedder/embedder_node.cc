@@ -38,9 +38,13 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
 }
 
 void EmbedderNode::OnRequest(const msg::SampleRequest& request) {
-  const bool newer = !collector_->open() || request.iteration() > collector_->iteration();
+  // another request of an open round (an actor was lost: more states) keeps what it wants
+  auto is_open = [&] {
+    return collector_->open() && collector_->iteration() == request.iteration();
+  };
+  const bool was_open = is_open();
   collector_->Open(request.iteration(), request.states_wanted(), RoundCollector::Clock::now());
-  if (newer) {
+  if (!was_open && is_open()) {
     std::printf("embedder: round %u opened, %u frames wanted\n", request.iteration(),
                 request.states_wanted());
     std::fflush(stdout);

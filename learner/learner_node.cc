@@ -171,7 +171,7 @@ void LearnerNode::OnFrame(const msg::LabelFrame& f) {
     ++counters_.malformed_frames;
     return;
   }
-  round_states_[f.state_id()] = RoundFrame{s, f.oracle_reward()};
+  round_states_[f.state_id()] = RoundFrame{s, f.oracle_reward(), f.actor_id()};
   ++counters_.frames;
 }
 
@@ -254,24 +254,70 @@ Status LearnerNode::StartRound() {
   const std::vector<std::string> live = LiveActors(&envs);
   if (live.empty()) return Status::Ok();  // wait for an actor
   CLRVIS_RETURN_IF_ERROR(PublishWeights(false));
-  msg::SampleRequest r;
-  r.iteration(static_cast<uint32_t>(round_));
-  r.states_wanted(static_cast<uint32_t>(options_.learner.states_per_round));
-  r.policy_version(weights_version_);
-  r.seed(options_.seed * 1000003 + static_cast<uint64_t>(round_));
-  r.mixed_policy(options_.learner.mixed_policy);
-  r.states_per_episode(static_cast<uint32_t>(options_.learner.states_per_episode));
-  r.actor_ids(live);
-  r.frame_readers(static_cast<uint32_t>(options_.learner.frame_readers));
+  asked_.clear();
+  unasked_ = 0;
+  round_requests_ = 0;
   // above every id the dataset holds, so a round asked again after a crash cannot reuse one
   const uint64_t block = uint64_t{1} << 32;
-  r.first_state_id(std::max<uint64_t>(static_cast<uint64_t>(round_) << 40,
-                                      (dataset_->MaxStateId() / block + 1) * block));
-  CLRVIS_RETURN_IF_ERROR(requests_->Write(r));
+  const uint64_t first_id = std::max<uint64_t>(static_cast<uint64_t>(round_) << 40,
+                                               (dataset_->MaxStateId() / block + 1) * block);
+  CLRVIS_RETURN_IF_ERROR(AskForStates(live, options_.learner.states_per_round, first_id));
   round_requested_ = true;
   std::printf("learner: round %d: asked %zu actor(s) for %d states of policy %llu\n", round_,
               live.size(), options_.learner.states_per_round,
               static_cast<unsigned long long>(weights_version_));
+  std::fflush(stdout);
+  return Status::Ok();
+}
+
+Status LearnerNode::AskForStates(const std::vector<std::string>& actors, int wanted,
+                                 uint64_t first_id) {
+  msg::SampleRequest r;
+  r.iteration(static_cast<uint32_t>(round_));
+  r.states_wanted(static_cast<uint32_t>(wanted));
+  r.policy_version(weights_version_);
+  r.seed(options_.seed * 1000003 + static_cast<uint64_t>(round_) +
+         static_cast<uint64_t>(round_requests_) * 7777);
+  r.mixed_policy(options_.learner.mixed_policy);
+  r.states_per_episode(static_cast<uint32_t>(options_.learner.states_per_episode));
+  r.actor_ids(actors);
+  r.frame_readers(static_cast<uint32_t>(options_.learner.frame_readers));
+  r.first_state_id(first_id);
+  CLRVIS_RETURN_IF_ERROR(requests_->Write(r));
+  // each actor's share, as the actors split it: the first (wanted % n) take one more
+  const int n = static_cast<int>(actors.size());
+  for (int k = 0; k < n; ++k) asked_[actors[k]] += wanted / n + (k < wanted % n ? 1 : 0);
+  round_first_id_ = first_id;
+  ++round_requests_;
+  return Status::Ok();
+}
+
+Status LearnerNode::ReaskLostActors() {
+  const auto now = Clock::now();
+  if (now - last_reask_check_ < std::chrono::seconds(1)) return Status::Ok();
+  last_reask_check_ = now;
+  if (pending_ranking_ || pending_comparisons_ ||
+      round_states_.size() >= static_cast<size_t>(options_.learner.states_per_round)) {
+    return Status::Ok();  // the states came (the feedback too)
+  }
+  std::map<std::string, int> received;
+  for (const auto& [id, frame] : round_states_) ++received[frame.actor];
+  int envs = 0;
+  const std::vector<std::string> live = LiveActors(&envs);
+  for (auto& [actor, share] : asked_) {
+    const int got = received[actor];
+    if (got >= share || std::find(live.begin(), live.end(), actor) != live.end()) continue;
+    std::printf("learner: round %d: %s went quiet after %d of its %d states\n", round_,
+                actor.c_str(), got, share);
+    unasked_ += share - got;
+    share = got;
+  }
+  if (unasked_ == 0 || live.empty()) return Status::Ok();  // no one to ask yet
+  const int wanted = unasked_;
+  unasked_ = 0;
+  CLRVIS_RETURN_IF_ERROR(AskForStates(live, wanted, round_first_id_ + (uint64_t{1} << 32)));
+  std::printf("learner: round %d: asked %zu actor(s) for the %d states owed\n", round_, live.size(),
+              wanted);
   std::fflush(stdout);
   return Status::Ok();
 }
@@ -480,7 +526,7 @@ Status LearnerNode::Tick() {
         return PublishWeights(true);
       }
       if (!round_requested_) return StartRound();
-      return Status::Ok();
+      return ReaskLostActors();
     }
     case Phase::kTraining:
       if (ppo_->ready()) return Train();

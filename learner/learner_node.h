@@ -12,6 +12,11 @@
 // each how many steps per environment to send; if the rollout stalls (an actor died) the same
 // parameters go out again under a new version with a new split.
 //
+// A round's states are split the same way (SampleRequest.actor_ids). An actor that goes quiet
+// (not heard within actor_timeout_s) before sending its share is lost: the states it still
+// owed are asked of the live actors by another request of the same round with a higher
+// first_state_id, so the round's map need not wait for the embedder's round timeout.
+//
 // The oracle reward never reaches training: LabelFrame.oracle_reward is not read, and the
 // chunks' oracle rewards only feed the log (metrics.csv: per round, human seconds so far, the
 // mean oracle return of the latest episodes, env steps, wall time; curve.csv: per update).
@@ -92,6 +97,10 @@ class LearnerNode {
   std::vector<std::string> LiveActors(int* envs) const;
   Status PublishWeights(bool with_rollout);
   Status StartRound();
+  // asks `actors` for `wanted` states of the round, ids from `first_id`
+  Status AskForStates(const std::vector<std::string>& actors, int wanted, uint64_t first_id);
+  // the states lost actors still owed, asked of the live ones
+  Status ReaskLostActors();
   Status StoreRoundStates();
   // the round's feedback if it is in the dataset (or was just added); false while waiting
   StatusOr<bool> TakeFeedback();
@@ -145,10 +154,16 @@ class LearnerNode {
   struct RoundFrame {
     std::vector<float> state;
     double oracle_reward = 0;  // for the logs (metrics.csv), never trained on
+    std::string actor;         // who sent it
   };
   std::map<uint64_t, RoundFrame> round_states_;        // the round's frames, by state id
   RewardAgreement heldout_agreement_, fit_agreement_;  // of the round's reward model (metrics.csv)
   bool round_states_stored_ = false;
+  std::map<std::string, int> asked_;  // the round's actors: states asked of each
+  int unasked_ = 0;                   // states lost actors owed that no one was asked for yet
+  uint64_t round_first_id_ = 0;       // the first state id of the round's last request
+  int round_requests_ = 0;
+  std::chrono::steady_clock::time_point last_reask_check_{};
   std::optional<ClusterRanking> pending_ranking_;
   std::optional<ComparisonSet> pending_comparisons_;
   std::map<std::string, Actor> actors_;

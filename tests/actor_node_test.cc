@@ -178,5 +178,45 @@ TEST_F(ActorNodeTest, SamplesItsShareOfARoundWithTheRequestsIds) {
   EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());
 }
 
+// The learner lost an actor mid-round and asks for the states it owed with another request of
+// the round (a higher first id): this actor takes it after its own share, with its ids.
+TEST_F(ActorNodeTest, TakesAnotherRequestOfTheRoundAfterItsOwnShare) {
+  ASSERT_TRUE(frames_->WaitForWriters(1, 30s).ok());
+  SendWeights(1, 0);
+  const uint64_t first = uint64_t{1} << 33, more = first + (uint64_t{1} << 32);
+  msg::SampleRequest r;
+  r.iteration(2);
+  r.states_wanted(20);
+  r.policy_version(1);
+  r.seed(3);
+  r.mixed_policy(true);
+  r.states_per_episode(5);
+  r.actor_ids({"actor-0"});
+  r.first_state_id(first);
+  r.frame_readers(1);
+  ASSERT_TRUE(requests_->Write(r).ok());
+  msg::SampleRequest again = r;
+  again.states_wanted(7);
+  again.seed(4);
+  again.actor_ids({"actor-0", "actor-9"});  // this actor is first: 4 of the 7
+  again.first_state_id(more);
+  ASSERT_TRUE(requests_->Write(again).ok());
+  std::vector<uint64_t> ids;
+  for (int k = 0; k < 24; ++k) {
+    msg::LabelFrame f;
+    ASSERT_TRUE(frames_->TakeWithin(20s, &f).ok()) << k;
+    EXPECT_EQ(f.iteration(), 2u);
+    ids.push_back(f.state_id());
+  }
+  std::vector<uint64_t> want;
+  for (uint64_t k = 0; k < 20; ++k) want.push_back(first + k);
+  for (uint64_t k = 0; k < 4; ++k) want.push_back(more + k);
+  EXPECT_EQ(ids, want);  // the first request's share, then the second's
+  msg::LabelFrame extra;
+  EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());
+  ASSERT_TRUE(requests_->Write(r).ok());  // an older request of the round: ignored
+  EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());
+}
+
 }  // namespace
 }  // namespace clrvis

@@ -1,7 +1,8 @@
 // The whole system as a user runs it: `clrvis run` starts the learner, embedder, labeler and
 // actors as separate processes over real Fast DDS, on a short Reacher config. Tests: a run
 // finishes with its folder written; an actor killed with SIGKILL mid-run is restarted and the
-// run goes on; a learner killed with SIGKILL stops the run, and `clrvis run --resume`
+// run goes on; the states an actor on another host owed when it died are asked of the others;
+// a learner killed with SIGKILL stops the run, and `clrvis run --resume`
 // continues it with every acknowledged ranking; Ctrl-C stops every node and leaves neither
 // processes nor shared-memory files behind.
 #include <dirent.h>
@@ -9,6 +10,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -70,12 +72,12 @@ class SystemTest : public ::testing::Test {
     config_ = base_ + ".yaml";
     std::system(("rm -rf " + base_ + " && mkdir -p " + base_).c_str());
   }
-  // a short CLRVis run on Reacher: `rounds` rounds of `interval` PPO steps, 300 states each;
-  // the shipped config's env and ppo sections
-  void WriteConfig(int rounds, int interval, int actors) {
+  // a short CLRVis run on Reacher: `rounds` rounds of `interval` PPO steps, `states` states
+  // each; the shipped config's env and ppo sections
+  void WriteConfig(int rounds, int interval, int actors, int states = 300) {
     std::ofstream(config_) << testing::ShippedConfigSections("reacher", {"env", "ppo"})
                            << "learner: {feedback_interval: " << interval << ", rounds: " << rounds
-                           << ", states_per_round: 300}\n"
+                           << ", states_per_round: " << states << "}\n"
                            << "actors: {count: " << actors << "}\n"
                            << "reward_model: {initial_steps: 200, steps_per_iteration: 100}\n"
                            << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
@@ -150,6 +152,33 @@ TEST_F(SystemTest, AKilledActorIsRestartedAndTheRunGoesOn) {
   ASSERT_NE(stop, std::string::npos) << log;
   EXPECT_GT(std::atol(log.c_str() + stop + 15), 0) << log.substr(stop);
   EXPECT_EQ(Lines(run_dir_ + "/metrics.csv").size(), 4u);
+}
+
+// An actor on another host dies while sampling a round and nobody starts it again: the learner
+// asks the live actor for the states it still owed, so the round's map has all its states and
+// does not wait for the embedder's round timeout.
+TEST_F(SystemTest, AnActorLostMidRoundHasItsStatesAskedOfTheOthers) {
+  WriteConfig(/*rounds=*/3, /*interval=*/10240, /*actors=*/1, /*states=*/1000);
+  const std::string partition = "lost-" + std::to_string(getpid());
+  auto run = Launch(config_ + " --out " + run_dir_ + " --partition " + partition);
+  auto remote = testing::Subprocess::Start(
+      {"/bin/sh", "-c",
+       "exec " + testing::BuiltProgram("deploy/clrvis") + " actor --config " + config_ +
+           " --partition " + partition + " --id remote-1 --index 1 > " + base_ +
+           "/remote.log 2>&1"});
+  ASSERT_TRUE(remote.has_value());
+  ASSERT_TRUE(WaitForLog("asked 2 actor(s) for 1000 states", 180s)) << launcher_log();
+  remote->Signal(SIGKILL);  // mid-sampling: its share is 500 states
+  ASSERT_EQ(run.Wait(240s), std::optional<int>(0)) << launcher_log();
+  const std::string log = ReadFile(run_dir_ + "/logs/learner.log");
+  EXPECT_NE(log.find(": remote-1 went quiet after "), std::string::npos) << log;
+  EXPECT_NE(log.find("asked 1 actor(s) for the "), std::string::npos) << log;
+  for (const char* map : {"round_000.csv", "round_001.csv", "round_002.csv"}) {
+    const std::string csv = ReadFile(run_dir_ + "/maps/" + map);
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1001) << map;  // header + every state
+  }
+  const std::string embedder = ReadFile(run_dir_ + "/logs/embedder.log");
+  EXPECT_EQ(embedder.find("timed out"), std::string::npos) << embedder;
 }
 
 TEST_F(SystemTest, AKilledLearnerResumesWithEveryAcknowledgedRanking) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "actors/image.h"
+#include "core/sample_share.h"
 #include "core/dds/node_status.h"
 
 namespace clrvis {
@@ -112,9 +113,7 @@ void ActorNode::StartRequest() {
   const auto it = std::find(ids.begin(), ids.end(), options_.actor_id);
   const int n = ids.empty() ? 1 : static_cast<int>(ids.size());
   position_ = ids.empty() ? 0 : static_cast<int>(it - ids.begin());
-  // the first (wanted % n) actors take one more
-  const int wanted = static_cast<int>(r.states_wanted());
-  share_ = wanted / n + (position_ < wanted % n ? 1 : 0);
+  share_ = SampleShare(static_cast<int>(r.states_wanted()), n, position_);
   sampled_ = 0;
   sample_rng_.seed(r.seed() * 7919 + static_cast<uint64_t>(position_));
 }

@@ -15,6 +15,7 @@
 #include "core/dds/feedback_msg.h"
 #include "core/dds/node_status.h"
 #include "core/files.h"
+#include "core/sample_share.h"
 
 namespace clrvis {
 namespace {
@@ -284,9 +285,8 @@ Status LearnerNode::AskForStates(const std::vector<std::string>& actors, int wan
   r.frame_readers(static_cast<uint32_t>(options_.learner.frame_readers));
   r.first_state_id(first_id);
   CLRVIS_RETURN_IF_ERROR(requests_->Write(r));
-  // each actor's share, as the actors split it: the first (wanted % n) take one more
   const int n = static_cast<int>(actors.size());
-  for (int k = 0; k < n; ++k) asked_[actors[k]] += wanted / n + (k < wanted % n ? 1 : 0);
+  for (int k = 0; k < n; ++k) asked_[actors[k]] += SampleShare(wanted, n, k);
   round_first_id_ = first_id;
   ++round_requests_;
   return Status::Ok();

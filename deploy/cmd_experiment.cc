@@ -82,7 +82,7 @@ YAML::Node JobConfig(const std::string& config, const Job& job, const RunConfig&
   root["env"]["seed"] = base.env.seed + static_cast<uint64_t>(job.seed);
   if (job.method == "clrvis") {
     root["labeler"]["kind"] = "simulated";
-    if (args.clrvis_rounds > 0) root["learner"]["rounds"] = args.clrvis_rounds;
+    if (job.rounds != base.learner.rounds) root["learner"]["rounds"] = job.rounds;
   } else {
     root["labeler"]["kind"] = "drlhp";
     YAML::Node d = root["labeler"]["drlhp"];
@@ -389,16 +389,13 @@ int RunExperiment(const ExperimentArgs& args) {
   std::ofstream(out + "/report.md") << Report(info, rows, summary);
   {  // the oracle's final mean return as a line across the human-seconds axis
     double x0 = INFINITY, x = 0, y = NAN;  // from the axis' first point (> 0: a log axis too)
-    std::string methods;  // in the jobs' order (drlhp-1000 before drlhp-3000), not by name
-    for (const Job& j : jobs) {
-      const auto found = summary.find(j.method);
-      if (j.seed != 0 || found == summary.end()) continue;
-      const auto& points = found->second;
-      if (j.method == "oracle") {
+    std::string methods;  // in the summary's order: drlhp-1000 before drlhp-3000
+    for (const auto& [method, points] : summary) {
+      if (method == "oracle") {
         if (!points.empty()) y = points.rbegin()->second.mean;
         continue;
       }
-      methods += (methods.empty() ? "" : " ") + j.method;
+      methods += (methods.empty() ? "" : " ") + method;
       for (const auto& [it, p] : points) {
         x0 = std::min(x0, p.human_seconds);
         x = std::max(x, p.human_seconds);

@@ -22,17 +22,17 @@ seeds=${SEEDS:-5}
 jobs=${JOBS:-2}
 mode=${MODE:-short}
 case $mode in
-  short) extra=() suffix="" ;;
+  short) extra=() suffix="" name=-short ;;  # results/ENV/, runs/experiment-ENV-short/
   long) read -r -a totals <<<"${DRLHP_TOTALS:-1000 3000 10000}"
         extra=(--drlhp-totals "${totals[@]}") suffix=-long
         if [[ -n ${CLRVIS_ROUNDS:-} ]]; then
           extra+=(--clrvis-rounds "$CLRVIS_ROUNDS") suffix=-long-clrvis$CLRVIS_ROUNDS
-        fi ;;
+        fi
+        name=$suffix ;;
   *) echo "reproduce.sh: MODE must be short or long, not '$mode'" >&2; exit 2 ;;
 esac
 for env in ${ENVS:-reacher swimmer half_cheetah}; do
-  out=runs/experiment-$env$suffix
-  [[ $mode == short ]] && out=runs/experiment-$env-short
+  out=runs/experiment-$env$name
   start=$(date +%s)
   if [[ $suffix == -long-clrvis* && -d runs/experiment-$env-long/jobs ]]; then
     mkdir -p "$out/jobs"

@@ -27,23 +27,29 @@ off_t Size(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 ? st.st_size : -1;
 }
 
-TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
-  const std::string base = ::testing::TempDir() + "/experiment_" + std::to_string(getpid());
+// A fresh folder `name` under the test's temporary directory with a tiny Reacher config of
+// `rounds` rounds of 5120 steps and 300 states in it (NAME/reacher.yaml); returns the folder.
+std::string TinyExperiment(const std::string& name, int rounds) {
+  const std::string base = ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid());
   std::system(("rm -rf " + base + " && mkdir -p " + base).c_str());
+  std::ofstream(base + "/reacher.yaml")
+      << testing::ShippedConfigSections("reacher", {"env", "ppo"})
+      << "learner: {feedback_interval: 5120, rounds: " << rounds << ", states_per_round: 300}\n"
+      << "actors: {count: 1}\n"
+      << "reward_model: {initial_steps: 200, steps_per_iteration: 100}\n"
+      << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
+      << "labeler: {kind: simulated}\n"
+      << "dds: {domain_id: " << testing::UniqueDomainId() << "}\n";
+  return base;
+}
+
+TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
+  const std::string base = TinyExperiment("experiment", /*rounds=*/3);
   const std::string config = base + "/reacher.yaml", out = base + "/out";
-  std::ofstream(config) << testing::ShippedConfigSections("reacher", {"env", "ppo"})
-                        << "learner: {feedback_interval: 5120, rounds: 3, states_per_round: 300}\n"
-                        << "actors: {count: 1}\n"
-                        << "reward_model: {initial_steps: 200, steps_per_iteration: 100}\n"
-                        << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
-                        << "labeler: {kind: simulated}\n"
-                        << "dds: {domain_id: " << testing::UniqueDomainId() << "}\n";
   auto launch = [&] {
-    auto p = testing::Subprocess::Start({"/bin/sh", "-c",
-                                         "exec " + testing::BuiltProgram("deploy/clrvis") +
-                                             " experiment " + config +
-                                             " --seeds 2 --jobs 1 --status-every 2 --out " + out +
-                                             " >> " + base + "/experiment.log 2>&1"});
+    auto p = testing::StartClrvis(
+        "experiment " + config + " --seeds 2 --jobs 1 --status-every 2 --out " + out,
+        base + "/experiment.log");
     EXPECT_TRUE(p.has_value());
     return std::move(*p);
   };
@@ -132,10 +138,8 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
 
   // the finished folder asked for something else: refused, and nothing in it changes
   const std::string before = ReadFile(out + "/results.csv");
-  auto changed = testing::Subprocess::Start(
-      {"/bin/sh", "-c",
-       "exec " + testing::BuiltProgram("deploy/clrvis") + " experiment " + config +
-           " --seeds 2 --clrvis-rounds 4 --out " + out + " > " + base + "/refused.log 2>&1"});
+  auto changed = testing::StartClrvis(
+      "experiment " + config + " --seeds 2 --clrvis-rounds 4 --out " + out, base + "/refused.log");
   ASSERT_TRUE(changed.has_value());
   EXPECT_EQ(changed->Wait(60s), std::optional<int>(2));
   EXPECT_NE(ReadFile(base + "/refused.log").find("the finished job clrvis-s0 ran another config"),
@@ -148,21 +152,11 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
 // The paper's long-term figure runs CLRVis longer than DRLHP: --clrvis-rounds gives the CLRVis
 // runs more rounds and leaves the DRLHP runs at the config's.
 TEST(ExperimentTest, ClrvisRoundsRunsClrvisLongerThanDrlhp) {
-  const std::string base = ::testing::TempDir() + "/experiment_rounds_" + std::to_string(getpid());
-  std::system(("rm -rf " + base + " && mkdir -p " + base).c_str());
-  const std::string config = base + "/reacher.yaml", out = base + "/out";
-  std::ofstream(config) << testing::ShippedConfigSections("reacher", {"env", "ppo"})
-                        << "learner: {feedback_interval: 5120, rounds: 2, states_per_round: 300}\n"
-                        << "actors: {count: 1}\n"
-                        << "reward_model: {initial_steps: 200, steps_per_iteration: 100}\n"
-                        << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
-                        << "labeler: {kind: simulated}\n"
-                        << "dds: {domain_id: " << testing::UniqueDomainId() << "}\n";
-  auto p = testing::Subprocess::Start(
-      {"/bin/sh", "-c",
-       "exec " + testing::BuiltProgram("deploy/clrvis") + " experiment " + config +
-           " --seeds 1 --no-oracle --no-figures --clrvis-rounds 3 --out " + out + " > " + base +
-           "/experiment.log 2>&1"});
+  const std::string base = TinyExperiment("experiment_rounds", /*rounds=*/2);
+  const std::string out = base + "/out";
+  const std::string args = "experiment " + base + "/reacher.yaml --seeds 1 --no-oracle " +
+                           "--no-figures --clrvis-rounds 3 --out " + out;
+  auto p = testing::StartClrvis(args, base + "/experiment.log");
   ASSERT_TRUE(p.has_value());
   ASSERT_EQ(p->Wait(300s), std::optional<int>(0)) << ReadFile(base + "/experiment.log");
   std::map<std::string, int> rows;

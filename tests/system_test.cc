@@ -86,10 +86,7 @@ class SystemTest : public ::testing::Test {
   }
   // `clrvis run ARGS`, its output in base_/launcher.log
   testing::Subprocess Launch(const std::string& args) {
-    auto p = testing::Subprocess::Start(
-        {"/bin/sh", "-c",
-         "exec " + testing::BuiltProgram("deploy/clrvis") + " run " + args +
-             " --status-every 1 >> " + base_ + "/launcher.log 2>&1"});
+    auto p = testing::StartClrvis("run " + args + " --status-every 1", base_ + "/launcher.log");
     EXPECT_TRUE(p.has_value());
     return std::move(*p);
   }
@@ -161,11 +158,9 @@ TEST_F(SystemTest, AnActorLostMidRoundHasItsStatesAskedOfTheOthers) {
   WriteConfig(/*rounds=*/3, /*interval=*/10240, /*actors=*/1, /*states=*/1000);
   const std::string partition = "lost-" + std::to_string(getpid());
   auto run = Launch(config_ + " --out " + run_dir_ + " --partition " + partition);
-  auto remote = testing::Subprocess::Start(
-      {"/bin/sh", "-c",
-       "exec " + testing::BuiltProgram("deploy/clrvis") + " actor --config " + config_ +
-           " --partition " + partition + " --id remote-1 --index 1 > " + base_ +
-           "/remote.log 2>&1"});
+  auto remote = testing::StartClrvis(
+      "actor --config " + config_ + " --partition " + partition + " --id remote-1 --index 1",
+      base_ + "/remote.log");
   ASSERT_TRUE(remote.has_value());
   ASSERT_TRUE(WaitForLog("asked 2 actor(s) for 1000 states", 180s)) << launcher_log();
   remote->Signal(SIGKILL);  // mid-sampling: its share is 500 states

@@ -82,6 +82,12 @@ std::string BuiltProgram(const std::string& relative) {
   return std::string(CLRVIS_BINARY_DIR) + "/" + relative;
 }
 
+std::optional<Subprocess> StartClrvis(const std::string& args, const std::string& log) {
+  return Subprocess::Start(
+      {"/bin/sh", "-c",
+       "exec " + BuiltProgram("deploy/clrvis") + " " + args + " >> " + log + " 2>&1"});
+}
+
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -44,6 +44,9 @@ std::string ReadFile(const std::string& path);
 // Path of a program built next to the tests ("tests/dds_peer").
 std::string BuiltProgram(const std::string& relative);
 
+// `clrvis ARGS` (ARGS split by the shell), its stdout and stderr appended to `log`.
+std::optional<Subprocess> StartClrvis(const std::string& args, const std::string& log);
+
 // The top-level `sections` (e.g. {"env", "ppo"}) of the shipped deploy/configs/ENV.yaml, as
 // YAML text: tests write their own learner, actors, ... sections after it.
 std::string ShippedConfigSections(const std::string& env, const std::vector<std::string>& sections);

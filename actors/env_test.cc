@@ -18,7 +18,10 @@ std::unique_ptr<Env> MakeEnv(const std::string& name) {
 
 // Gym's observation sizes, action sizes and the paper's fixed episode lengths
 TEST(EnvTest, DimensionsMatchGym) {
-  struct Want { const char* name; int obs, act, length; };
+  struct Want {
+    const char* name;
+    int obs, act, length;
+  };
   for (const Want& w : {Want{"reacher", 11, 2, 50}, Want{"swimmer", 8, 2, 1000},
                         Want{"half_cheetah", 17, 6, 1000}}) {
     auto env = MakeEnv(w.name);
@@ -46,14 +49,14 @@ TEST(EnvTest, ReacherObservationOrderAndReward) {
   const double qvel[4] = {0.3, -0.2, 0, 0};
   ASSERT_TRUE(env->SetState(qpos, qvel).ok());
   const double* o = env->obs();
-  EXPECT_NEAR(o[0], 1.0, 1e-12);               // cos q0
-  EXPECT_NEAR(o[1], std::cos(0.5), 1e-12);     // cos q1
-  EXPECT_NEAR(o[2], 0.0, 1e-12);               // sin q0
-  EXPECT_NEAR(o[3], std::sin(0.5), 1e-12);     // sin q1
-  EXPECT_NEAR(o[4], kReacherGoalX, 1e-12);     // target x
-  EXPECT_NEAR(o[5], kReacherGoalY, 1e-12);     // target y
-  EXPECT_NEAR(o[6], 0.3, 1e-12);               // qvel q0
-  EXPECT_NEAR(o[7], -0.2, 1e-12);              // qvel q1
+  EXPECT_NEAR(o[0], 1.0, 1e-12);            // cos q0
+  EXPECT_NEAR(o[1], std::cos(0.5), 1e-12);  // cos q1
+  EXPECT_NEAR(o[2], 0.0, 1e-12);            // sin q0
+  EXPECT_NEAR(o[3], std::sin(0.5), 1e-12);  // sin q1
+  EXPECT_NEAR(o[4], kReacherGoalX, 1e-12);  // target x
+  EXPECT_NEAR(o[5], kReacherGoalY, 1e-12);  // target y
+  EXPECT_NEAR(o[6], 0.3, 1e-12);            // qvel q0
+  EXPECT_NEAR(o[7], -0.2, 1e-12);           // qvel q1
   // fingertip = (0.1 + 0.11 cos 0.5, 0.11 sin 0.5)
   const double fx = 0.1 + 0.11 * std::cos(0.5), fy = 0.11 * std::sin(0.5);
   EXPECT_NEAR(o[8], fx - kReacherGoalX, 1e-9);

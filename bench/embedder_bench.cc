@@ -24,7 +24,8 @@ double NeighbourRewardGap(const Eigen::MatrixXd& xy, const std::vector<double>& 
   double total = 0;
   std::vector<std::pair<double, int>> d(static_cast<size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = 0; j < n; ++j) d[j] = {(xy.row(i) - xy.row(j)).squaredNorm(), static_cast<int>(j)};
+    for (Eigen::Index j = 0; j < n; ++j)
+      d[j] = {(xy.row(i) - xy.row(j)).squaredNorm(), static_cast<int>(j)};
     std::partial_sort(d.begin(), d.begin() + k + 1, d.end());
     for (int m = 1; m <= k; ++m) total += std::abs(reward[i] - reward[d[m].second]);
   }
@@ -81,9 +82,9 @@ int Main(int argc, char** argv) {
     bool contrastive, reward;
   };
   std::printf("encoder: %d steps, crop %d\n", steps, crop);
-  for (const Variant& v : {Variant{"contrastive + reward", true, true},
-                           Variant{"contrastive only", true, false},
-                           Variant{"reward only", false, true}}) {
+  for (const Variant& v :
+       {Variant{"contrastive + reward", true, true}, Variant{"contrastive only", true, false},
+        Variant{"reward only", false, true}}) {
     MapConfig config;
     config.encoder.steps = steps;
     config.encoder.crop = crop;
@@ -98,11 +99,12 @@ int Main(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", map.status().ToString().c_str());
       return 1;
     }
-    std::printf("%-22s round %.2f s (train %.2f [%d steps, loss %.3f -> %.3f], embed %.2f, "
-                "pca %.3f, tsne %.2f); neighbour reward gap %.4f\n",
-                v.name, total, map->seconds.train, map->encoder.steps, map->encoder.first_loss,
-                map->encoder.last_loss, map->seconds.embed, map->seconds.pca, map->seconds.tsne,
-                NeighbourRewardGap(map->xy, reward, 10));
+    std::printf(
+        "%-22s round %.2f s (train %.2f [%d steps, loss %.3f -> %.3f], embed %.2f, "
+        "pca %.3f, tsne %.2f); neighbour reward gap %.4f\n",
+        v.name, total, map->seconds.train, map->encoder.steps, map->encoder.first_loss,
+        map->encoder.last_loss, map->seconds.embed, map->seconds.pca, map->seconds.tsne,
+        NeighbourRewardGap(map->xy, reward, 10));
   }
   return 0;
 }

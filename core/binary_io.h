@@ -21,9 +21,13 @@ class BinaryWriter {
   void F32s(const float* data, size_t n);
   void F64s(const double* data, size_t n);
   template <typename V>
-  void F32Vec(const V& v) { F32s(v.data(), static_cast<size_t>(v.size())); }
+  void F32Vec(const V& v) {
+    F32s(v.data(), static_cast<size_t>(v.size()));
+  }
   template <typename V>
-  void F64Vec(const V& v) { F64s(v.data(), static_cast<size_t>(v.size())); }
+  void F64Vec(const V& v) {
+    F64s(v.data(), static_cast<size_t>(v.size()));
+  }
 
   const std::vector<uint8_t>& bytes() const { return bytes_; }
   // Atomically replaces `path` with the bytes written so far.

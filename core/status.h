@@ -16,15 +16,15 @@ namespace clrvis {
 
 enum class StatusCode {
   kOk = 0,
-  kInvalidArgument,  // the input is malformed: wrong field, wrong type, out of range
-  kNotFound,         // a file, topic or id that does not exist
+  kInvalidArgument,     // the input is malformed: wrong field, wrong type, out of range
+  kNotFound,            // a file, topic or id that does not exist
   kFailedPrecondition,  // the call is valid but not in this state (e.g. not reset)
-  kIoError,          // the operating system refused a read, write or open
-  kInternal,         // a library we call reported an error (MuJoCo, OSMesa, Fast DDS)
-  kUnavailable,      // a peer or resource is not there yet; retrying may help
-  kDeadlineExceeded,  // a wait ran out of time
-  kCancelled,        // a stop was requested
-  kAlreadyExists,    // a repeated message or record: recognised and not applied twice
+  kIoError,             // the operating system refused a read, write or open
+  kInternal,            // a library we call reported an error (MuJoCo, OSMesa, Fast DDS)
+  kUnavailable,         // a peer or resource is not there yet; retrying may help
+  kDeadlineExceeded,    // a wait ran out of time
+  kCancelled,           // a stop was requested
+  kAlreadyExists,       // a repeated message or record: recognised and not applied twice
 };
 
 const char* StatusCodeName(StatusCode code);
@@ -51,7 +51,9 @@ class [[nodiscard]] Status {
   std::string message_;
 };
 
-inline Status InvalidArgument(std::string m) { return {StatusCode::kInvalidArgument, std::move(m)}; }
+inline Status InvalidArgument(std::string m) {
+  return {StatusCode::kInvalidArgument, std::move(m)};
+}
 inline Status NotFound(std::string m) { return {StatusCode::kNotFound, std::move(m)}; }
 inline Status FailedPrecondition(std::string m) {
   return {StatusCode::kFailedPrecondition, std::move(m)};
@@ -63,15 +65,13 @@ inline Status DeadlineExceeded(std::string m) {
   return {StatusCode::kDeadlineExceeded, std::move(m)};
 }
 inline Status Cancelled(std::string m) { return {StatusCode::kCancelled, std::move(m)}; }
-inline Status AlreadyExists(std::string m) {
-  return {StatusCode::kAlreadyExists, std::move(m)};
-}
+inline Status AlreadyExists(std::string m) { return {StatusCode::kAlreadyExists, std::move(m)}; }
 
 // A value or the Status saying why there is none.
 template <typename T>
 class [[nodiscard]] StatusOr {
  public:
-  StatusOr(T value) : value_(std::move(value)) {}  // NOLINT: implicit by design
+  StatusOr(T value) : value_(std::move(value)) {}         // NOLINT: implicit by design
   StatusOr(Status status) : status_(std::move(status)) {  // NOLINT: implicit by design
     assert(!status_.ok() && "StatusOr built from an OK status has no value");
     if (status_.ok()) status_ = Internal("StatusOr built from an OK status");
@@ -96,9 +96,9 @@ class [[nodiscard]] StatusOr {
 }  // namespace clrvis
 
 // Returns from the enclosing function if `expr` is not OK.
-#define CLRVIS_RETURN_IF_ERROR(expr)               \
-  do {                                             \
-    ::clrvis::Status clrvis_status_ = (expr);      \
+#define CLRVIS_RETURN_IF_ERROR(expr)                 \
+  do {                                               \
+    ::clrvis::Status clrvis_status_ = (expr);        \
     if (!clrvis_status_.ok()) return clrvis_status_; \
   } while (0)
 

@@ -17,8 +17,9 @@ int Fail(const char* command, const Status& status, int code) {
 }  // namespace clrvis::cli
 
 int main(int argc, char** argv) {
-  CLI::App app{"CLRVis over DDS: reward learning from rankings of clusters of states on a t-SNE "
-               "map, as a distributed actor/learner system over Fast DDS."};
+  CLI::App app{
+      "CLRVis over DDS: reward learning from rankings of clusters of states on a t-SNE "
+      "map, as a distributed actor/learner system over Fast DDS."};
   app.require_subcommand(1);
   clrvis::cli::AddEnvsCommand(&app);
   clrvis::cli::AddRenderCommand(&app);

@@ -18,17 +18,19 @@ struct CalibrateArgs {
 int RunCalibrate(const CalibrateArgs& args) {
   auto times = CalibrateFromLogs(args.logs, args.options);
   if (!times.ok()) return Fail("calibrate", times.status(), 2);
-  std::printf("%-14s %5s %8s %8s %8s %8s %8s\n", "env", "n", "mean_s", "median_s", "min_s",
-              "max_s", "stderr_s");
+  std::printf("%-14s %5s %8s %8s %8s %8s %8s\n", "env", "n", "mean_s", "median_s", "min_s", "max_s",
+              "stderr_s");
   for (const auto& [env, t] : *times) {
-    std::printf("%-14s %5zu %8.1f %8.1f %8.1f %8.1f %8.1f\n", env.empty() ? "(unnamed)" : env.c_str(),
-                t.seconds.size(), t.mean, t.median, t.min, t.max, t.standard_error);
+    std::printf("%-14s %5zu %8.1f %8.1f %8.1f %8.1f %8.1f\n",
+                env.empty() ? "(unnamed)" : env.c_str(), t.seconds.size(), t.mean, t.median, t.min,
+                t.max, t.standard_error);
   }
   std::printf("\nconfig (deploy/configs/ENV.yaml), the average as in the paper:\n");
   for (const auto& [env, t] : *times) {
-    std::printf("  %s: labeler: {simulated_human: {seconds_per_ranking: %.1f}, "
-                "drlhp: {clrvis_seconds_per_round: %.1f}}\n",
-                env.empty() ? "(unnamed)" : env.c_str(), t.mean, t.mean);
+    std::printf(
+        "  %s: labeler: {simulated_human: {seconds_per_ranking: %.1f}, "
+        "drlhp: {clrvis_seconds_per_round: %.1f}}\n",
+        env.empty() ? "(unnamed)" : env.c_str(), t.mean, t.mean);
   }
   return 0;
 }
@@ -38,8 +40,9 @@ int RunCalibrate(const CalibrateArgs& args) {
 void AddCalibrateCommand(CLI::App* app) {
   auto args = std::make_shared<CalibrateArgs>();
   auto* cmd = app->add_subcommand(
-      "calibrate", "Seconds per ranking of real labeling sessions (the human labeler's JSONL "
-                   "logs), per environment, as simulated-human config");
+      "calibrate",
+      "Seconds per ranking of real labeling sessions (the human labeler's JSONL "
+      "logs), per environment, as simulated-human config");
   cmd->add_option("logs", args->logs, "ranking logs (labeler.human.log_file)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -43,8 +43,8 @@ void Conv2d<S>::Forward(const S* params, const nn::MatX<S>& in, nn::MatX<S>* out
 }
 
 template <typename S>
-void Conv2d<S>::Backward(const S* params, const nn::MatX<S>& d_out, ConvCache<S>* cache,
-                         S* grad, nn::MatX<S>* d_in) const {
+void Conv2d<S>::Backward(const S* params, const nn::MatX<S>& d_out, ConvCache<S>* cache, S* grad,
+                         nn::MatX<S>* d_in) const {
   const ConvSpec& s = spec_;
   const int oh = s.out_h(), ow = s.out_w(), p = oh * ow, k = s.kernel, c = s.in_c;
   const Eigen::Index batch = d_out.cols();

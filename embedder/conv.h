@@ -38,8 +38,7 @@ class Conv2d {
   const ConvSpec& spec() const { return spec_; }
 
   // out (out_size x B) = conv(in (in_size x B)).
-  void Forward(const S* params, const nn::MatX<S>& in, nn::MatX<S>* out,
-               ConvCache<S>* cache) const;
+  void Forward(const S* params, const nn::MatX<S>& in, nn::MatX<S>* out, ConvCache<S>* cache) const;
   // Adds dL/dparams to grad; writes dL/din if d_in is not null.
   void Backward(const S* params, const nn::MatX<S>& d_out, ConvCache<S>* cache, S* grad,
                 nn::MatX<S>* d_in) const;

@@ -1,8 +1,9 @@
 // Convolution and contrastive-loss gradients by central differences, in double.
+#include "embedder/conv.h"
+
 #include <gtest/gtest.h>
 
 #include "core/nn/testing.h"
-#include "embedder/conv.h"
 #include "embedder/nt_xent.h"
 
 namespace clrvis {
@@ -39,8 +40,8 @@ TEST(ConvTest, GradientsMatchCentralDifferences) {
         [&](const VecX<double>& flat) {
           ConvCache<double> local;
           MatX<double> o;
-          conv.Forward(params.data(), Eigen::Map<const MatX<double>>(flat.data(), x.rows(), 2),
-                       &o, &local);
+          conv.Forward(params.data(), Eigen::Map<const MatX<double>>(flat.data(), x.rows(), 2), &o,
+                       &local);
           return (o.array() * c.array()).sum();
         },
         Eigen::Map<const VecX<double>>(x.data(), x.size()),

@@ -9,9 +9,9 @@ namespace clrvis {
 
 Status EncoderConfig::Validate(const std::string& file, int image_size) const {
   if (crop < 8 || crop > image_size) {
-    return FieldError(file, "encoder.crop",
-                      "8..image size (" + std::to_string(image_size) + "), got " +
-                          std::to_string(crop));
+    return FieldError(
+        file, "encoder.crop",
+        "8..image size (" + std::to_string(image_size) + "), got " + std::to_string(crop));
   }
   if (channels.empty()) return FieldError(file, "encoder.channels", "at least one layer");
   int side = crop;
@@ -48,8 +48,7 @@ nn::MlpSpec HeadSpec(const EncoderConfig& c) {
 }
 }  // namespace
 
-ContrastiveEncoder::ContrastiveEncoder(int image_size, const EncoderConfig& config,
-                                       uint64_t seed)
+ContrastiveEncoder::ContrastiveEncoder(int image_size, const EncoderConfig& config, uint64_t seed)
     : image_size_(image_size), config_(config), head_(HeadSpec(config)), adam_(1, {}) {
   int side = config.crop, in_c = 3, offset = 0;
   for (int c : config.channels) {
@@ -63,13 +62,14 @@ ContrastiveEncoder::ContrastiveEncoder(int image_size, const EncoderConfig& conf
   head_offset_ = offset;
   params_.resize(offset + head_.spec().NumParams());
   grad_.resize(params_.size());
-  adam_ = nn::Adam<float>(static_cast<int>(params_.size()), {config.learning_rate, 0.9, 0.999, 1e-8});
+  adam_ =
+      nn::Adam<float>(static_cast<int>(params_.size()), {config.learning_rate, 0.9, 0.999, 1e-8});
   // orthogonal init: sqrt(2) for the ReLU convolutions, 1 for the linear head
   std::mt19937_64 rng(seed);
   for (size_t l = 0; l < convs_.size(); ++l) {
     const ConvSpec& s = convs_[l].spec();
-    nn::OrthogonalInit(nn::MlpSpec{s.patch(), {}, s.out_c, nn::Activation::kRelu},
-                       {std::sqrt(2.0)}, &rng, params_.data() + conv_offsets_[l]);
+    nn::OrthogonalInit(nn::MlpSpec{s.patch(), {}, s.out_c, nn::Activation::kRelu}, {std::sqrt(2.0)},
+                       &rng, params_.data() + conv_offsets_[l]);
   }
   nn::OrthogonalInit(head_.spec(), {1.0}, &rng, params_.data() + head_offset_);
   acts_.resize(convs_.size());

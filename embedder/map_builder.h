@@ -31,8 +31,8 @@ struct MapTimings {
 };
 
 struct MapResult {
-  Eigen::MatrixXd xy;       // N x 2
-  Eigen::MatrixXd joint;    // N x (contrastive + reward dims), before PCA
+  Eigen::MatrixXd xy;     // N x 2
+  Eigen::MatrixXd joint;  // N x (contrastive + reward dims), before PCA
   EncoderTrainStats encoder;
   double kl_divergence = 0;
   MapTimings seconds;

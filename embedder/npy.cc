@@ -55,13 +55,16 @@ StatusOr<Eigen::MatrixXd> ReadNpy(const std::string& path) {
   }
   if (!in || header_len > (1u << 20)) return InvalidArgument("'" + path + "': bad .npy header");
   std::string header(header_len, '\0');
-  if (!in.read(header.data(), header_len)) return InvalidArgument("'" + path + "': truncated header");
+  if (!in.read(header.data(), header_len))
+    return InvalidArgument("'" + path + "': truncated header");
   const std::string descr = HeaderField(header, "descr");
   const std::string order = HeaderField(header, "fortran_order");
   const std::string shape = HeaderField(header, "shape");
   size_t item = 0;
-  if (descr == "<f4") item = 4;
-  else if (descr == "<f8") item = 8;
+  if (descr == "<f4")
+    item = 4;
+  else if (descr == "<f8")
+    item = 8;
   else {
     return InvalidArgument("'" + path + "': dtype '" + descr +
                            "' is not supported (expected float32 '<f4' or float64 '<f8')");
@@ -82,8 +85,8 @@ StatusOr<Eigen::MatrixXd> ReadNpy(const std::string& path) {
     }
   }
   if (dims.size() != 2 || dims[0] < 1 || dims[1] < 1) {
-    return InvalidArgument("'" + path + "': expected a 2-D array (points x dimensions), got shape " +
-                           shape);
+    return InvalidArgument("'" + path +
+                           "': expected a 2-D array (points x dimensions), got shape " + shape);
   }
   const long long rows = dims[0], cols = dims[1];
   if (rows > (1LL << 26) || cols > (1LL << 20) || rows * cols > (1LL << 31)) {
@@ -104,8 +107,10 @@ StatusOr<Eigen::MatrixXd> ReadNpy(const std::string& path) {
     } else {
       std::memcpy(&v, raw.data() + k * 8, 8);
     }
-    if (fortran) m(k % rows, k / rows) = v;
-    else m(k / cols, k % cols) = v;
+    if (fortran)
+      m(k % rows, k / rows) = v;
+    else
+      m(k / cols, k % cols) = v;
   }
   return m;
 }
@@ -154,7 +159,8 @@ StatusOr<Eigen::MatrixXd> ReadCsv(const std::string& path) {
     while (std::getline(ss, cell, ',')) {
       char* end = nullptr;
       const double v = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str() || cell.find_first_not_of(" \t\r", end - cell.c_str()) != std::string::npos) {
+      if (end == cell.c_str() ||
+          cell.find_first_not_of(" \t\r", end - cell.c_str()) != std::string::npos) {
         numeric = false;
         break;
       }

@@ -24,8 +24,8 @@ StatusOr<PcaResult> Pca(const Eigen::MatrixXd& x, int k) {
   const Eigen::Index n = x.rows(), d = x.cols();
   if (n < 2) return InvalidArgument("PCA needs at least 2 points, got " + std::to_string(n));
   if (k < 1 || k > d) {
-    return InvalidArgument("PCA to " + std::to_string(k) + " dimensions of " +
-                           std::to_string(d) + "-dimensional data");
+    return InvalidArgument("PCA to " + std::to_string(k) + " dimensions of " + std::to_string(d) +
+                           "-dimensional data");
   }
   if (!x.allFinite()) return InvalidArgument("PCA input has NaN or infinite values");
   const Eigen::RowVectorXd mean = x.colwise().mean();

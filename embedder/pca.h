@@ -2,8 +2,9 @@
 // Exact (eigen-decomposition of the covariance) when the dimension is small; for wide inputs
 // (D > 256 and k small against D) a randomised subspace iteration (Halko et al.: oversampling
 // 20, 6 power iterations, re-orthonormalised each time) that matches the exact components to
-// 1e-4 (alignment and variance) even on slowly decaying spectra (tested). Signs are fixed: the largest-magnitude
-// coordinate of each component is positive. Deterministic (fixed internal seed). Pure function.
+// 1e-4 (alignment and variance) even on slowly decaying spectra (tested). Signs are fixed: the
+// largest-magnitude coordinate of each component is positive. Deterministic (fixed internal seed).
+// Pure function.
 #pragma once
 
 #include <Eigen/Dense>

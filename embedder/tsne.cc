@@ -18,8 +18,8 @@ Status TsneConfig::Validate(const std::string& where, int num_points) const {
   // sklearn's rule: perplexity must be less than the number of points
   if (num_points > 0 && !(perplexity < num_points)) {
     return FieldError(where, "tsne.perplexity",
-                      "less than the number of points (" + std::to_string(num_points) +
-                          "), got " + std::to_string(perplexity));
+                      "less than the number of points (" + std::to_string(num_points) + "), got " +
+                          std::to_string(perplexity));
   }
   if (iterations < 1 || exaggeration_iterations < 0 || exaggeration_iterations > iterations) {
     return FieldError(where, "tsne.iterations",
@@ -165,12 +165,10 @@ StatusOr<SparseAffinities> ComputeAffinities(const Eigen::MatrixXd& x, double pe
   return sym;
 }
 
-namespace {
+namespace {}  // namespace
 
-}  // namespace
-
-void TsneGradient(const SparseAffinities& p, const float* pval, const float* px,
-                  const float* py, float exaggeration, TsneWorkspace* w, float* dx, float* dy) {
+void TsneGradient(const SparseAffinities& p, const float* pval, const float* px, const float* py,
+                  float exaggeration, TsneWorkspace* w, float* dx, float* dy) {
   const int n = p.n;
   w->sum_q.resize(n);
   w->fx.resize(n);
@@ -235,9 +233,8 @@ StatusOr<TsneResult> RunTsne(const Eigen::MatrixXd& x, const TsneConfig& config,
       py[i] = static_cast<float>(normal(rng));
     }
   }
-  const double lr = config.learning_rate > 0
-                        ? config.learning_rate
-                        : std::max(n / config.early_exaggeration, 50.0);
+  const double lr = config.learning_rate > 0 ? config.learning_rate
+                                             : std::max(n / config.early_exaggeration, 50.0);
   std::vector<float> ux(n, 0.f), uy(n, 0.f), gx(n, 1.f), gy(n, 1.f);  // updates and gains
   std::vector<float> dx(n), dy(n);
   std::vector<float> pval(p.val.begin(), p.val.end());
@@ -268,8 +265,7 @@ StatusOr<TsneResult> RunTsne(const Eigen::MatrixXd& x, const TsneConfig& config,
     result.embedding(i, 1) = py[i];
   }
   result.kl_divergence = KlDivergence(p, result.embedding);
-  result.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

@@ -13,7 +13,6 @@
 #pragma once
 
 #include <Eigen/Dense>
-
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -25,18 +24,18 @@ namespace clrvis {
 class YamlFields;
 
 struct TsneConfig {
-  double perplexity = 30.0;           // paper
+  double perplexity = 30.0;  // paper
   // 250 exaggerated + 500 normal iterations with a learning rate of N / 12 (Belkina et al.
   // 2019, openTSNE's defaults): at N = 2000 this ends with a lower exact KL than sklearn's
   // 1000 iterations at its "auto" rate N / 48, in three quarters of the time (bench/RESULTS.md)
-  int iterations = 750;               // total
-  int exaggeration_iterations = 250;  // sklearn, bhtsne, openTSNE
-  double early_exaggeration = 12.0;   // sklearn, bhtsne, openTSNE
-  double learning_rate = 0.0;         // 0 = "auto": max(N / early_exaggeration, 50)
+  int iterations = 750;                              // total
+  int exaggeration_iterations = 250;                 // sklearn, bhtsne, openTSNE
+  double early_exaggeration = 12.0;                  // sklearn, bhtsne, openTSNE
+  double learning_rate = 0.0;                        // 0 = "auto": max(N / early_exaggeration, 50)
   double momentum_early = 0.5, momentum_late = 0.8;  // sklearn
-  double min_gain = 0.01;             // sklearn
-  bool pca_init = true;               // PCA initialisation (sklearn >= 1.2 default)
-  uint64_t seed = 0;                  // random initialisation when pca_init is false
+  double min_gain = 0.01;                            // sklearn
+  bool pca_init = true;                              // PCA initialisation (sklearn >= 1.2 default)
+  uint64_t seed = 0;                                 // random initialisation when pca_init is false
   Status Validate(const std::string& where, int num_points) const;
 };
 void ReadFields(YamlFields* fields, TsneConfig* out);
@@ -46,7 +45,7 @@ struct SparseAffinities {
   int n = 0;
   std::vector<int> row_start;  // n + 1
   std::vector<int> col;
-  std::vector<double> val;     // sums to 1 over all entries
+  std::vector<double> val;  // sums to 1 over all entries
   // entropy of each conditional row p_.|i (natural log) after calibration, and its target
   std::vector<double> row_entropy;
   double target_entropy = 0;
@@ -70,9 +69,8 @@ StatusOr<TsneResult> RunTsne(const Eigen::MatrixXd& x, const TsneConfig& config,
 struct TsneWorkspace {
   std::vector<float> sum_q, fx, fy, ax, ay;
 };
-void TsneGradient(const SparseAffinities& p, const float* pval, const float* px,
-                  const float* py, float exaggeration, TsneWorkspace* workspace, float* dx,
-                  float* dy);
+void TsneGradient(const SparseAffinities& p, const float* pval, const float* px, const float* py,
+                  float exaggeration, TsneWorkspace* workspace, float* dx, float* dy);
 
 // Exact KL(P || Q) of `embedding` (N x 2) under affinities `p`.
 double KlDivergence(const SparseAffinities& p, const Eigen::MatrixXd& embedding);

@@ -24,8 +24,8 @@ void TsneRepulsion(int n, const float* __restrict x, const float* __restrict y,
       const __mmask16 m = n - j >= 16 ? __mmask16(0xffff) : __mmask16((1u << (n - j)) - 1);
       const __m512 dx = _mm512_sub_ps(vxi, _mm512_maskz_loadu_ps(m, x + j));
       const __m512 dy = _mm512_sub_ps(vyi, _mm512_maskz_loadu_ps(m, y + j));
-      const __m512 q = _mm512_maskz_rcp14_ps(
-          m, _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, one)));
+      const __m512 q =
+          _mm512_maskz_rcp14_ps(m, _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, one)));
       const __m512 q2 = _mm512_mul_ps(q, q);
       const __m512 q2dx = _mm512_mul_ps(q2, dx), q2dy = _mm512_mul_ps(q2, dy);
       vsq = _mm512_add_ps(vsq, q);
@@ -72,8 +72,8 @@ __attribute__((optimize("no-tree-vectorize"))) void PackNeighbours(
 }  // namespace
 
 void TsneAttraction(int n, const int* __restrict row_start, const int* __restrict col,
-                    const float* __restrict p, const float* __restrict x,
-                    const float* __restrict y, float* __restrict ax, float* __restrict ay) {
+                    const float* __restrict p, const float* __restrict x, const float* __restrict y,
+                    float* __restrict ax, float* __restrict ay) {
   // neighbour coordinates are copied with scalar loads first: on this machine that beats
   // vector gathers, and the arithmetic then runs on contiguous arrays
   thread_local std::vector<float> nx, ny;

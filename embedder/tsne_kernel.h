@@ -1,4 +1,5 @@
-// The inner loops of exact t-SNE (O(N^2) repulsion, sparse attraction), in its own file so it can be compiled for speed
+// The inner loops of exact t-SNE (O(N^2) repulsion, sparse attraction), in its own file so it can
+// be compiled for speed
 // (-O3 -ffast-math -mrecip -fopenmp-simd; with AVX-512 the repulsion is written in intrinsics,
 // reciprocal by RCP14 alone) without loosening the rest of the embedder. Deterministic for a
 // given binary.

@@ -7,7 +7,6 @@
 #pragma once
 
 #include <Eigen/Dense>
-
 #include <vector>
 
 #include "core/status.h"
@@ -15,9 +14,9 @@
 namespace clrvis {
 
 struct WardMerge {
-  int a = 0, b = 0;    // cluster ids merged (0..n-1 points, n.. earlier merges, as scipy)
-  double height = 0;   // Ward distance
-  int size = 0;        // points in the merged cluster
+  int a = 0, b = 0;   // cluster ids merged (0..n-1 points, n.. earlier merges, as scipy)
+  double height = 0;  // Ward distance
+  int size = 0;       // points in the merged cluster
 };
 
 // points: n x d. Returns the n - 1 merges.

@@ -8,7 +8,7 @@
 namespace clrvis {
 
 struct WebAsset {
-  const char* path;          // "/index.html", "/app.js", "/app.css"
+  const char* path;  // "/index.html", "/app.js", "/app.css"
   const char* content_type;
   const unsigned char* data;
   size_t size;

@@ -30,8 +30,8 @@ class PairSampler {
 
  private:
   struct Entry {
-    int kind;         // 0: cluster pair of a ranking, 1: explicit pair
-    size_t a, b, c;   // ranking, higher cluster, lower cluster | set, pair, unused
+    int kind;        // 0: cluster pair of a ranking, 1: explicit pair
+    size_t a, b, c;  // ranking, higher cluster, lower cluster | set, pair, unused
   };
   const ComparisonDataset* dataset_;
   std::vector<Entry> entries_;

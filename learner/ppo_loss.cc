@@ -77,8 +77,7 @@ LossStats PpoLoss<S>::Compute(const S* params, const Minibatch<S>& mb, const Ppo
     d_value_(b) = static_cast<S>(c.vf_coef * d * inv_b);
   }
   d_value_row_ = d_value_.transpose();
-  agent.critic().Backward(critic, d_value_row_, &critic_cache_,
-                          grad + agent.CriticOffset());
+  agent.critic().Backward(critic, d_value_row_, &critic_cache_, grad + agent.CriticOffset());
 
   stats.loss = stats.pg_loss - c.ent_coef * stats.entropy + c.vf_coef * stats.v_loss;
   return stats;

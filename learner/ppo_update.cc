@@ -50,8 +50,8 @@ UpdateStats PpoUpdater::Update(int64_t update, const RolloutBuffer& buffer, std:
       Gather(buffer, order_, start);
       grad_.setZero();
       const LossStats l = loss_.Compute(params, mb_, coefs, grad_.data());
-      stats.grad_norm += nn::ClipGradNorm(grad_.data(), static_cast<int>(grad_.size()),
-                                          config_.max_grad_norm);
+      stats.grad_norm +=
+          nn::ClipGradNorm(grad_.data(), static_cast<int>(grad_.size()), config_.max_grad_norm);
       adam_.Step(grad_.data(), params);
       stats.pg_loss += l.pg_loss;
       stats.v_loss += l.v_loss;
@@ -64,8 +64,8 @@ UpdateStats PpoUpdater::Update(int64_t update, const RolloutBuffer& buffer, std:
     if (config_.target_kl > 0 && stats.approx_kl > config_.target_kl) break;
   }
   if (minibatches > 0) {
-    for (double* v : {&stats.pg_loss, &stats.v_loss, &stats.entropy, &stats.clip_fraction,
-                      &stats.grad_norm}) {
+    for (double* v :
+         {&stats.pg_loss, &stats.v_loss, &stats.entropy, &stats.clip_fraction, &stats.grad_norm}) {
       *v /= minibatches;
     }
   }

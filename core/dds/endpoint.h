@@ -6,17 +6,16 @@
 #pragma once
 
 #include <chrono>
-#include <memory>
-#include <string>
-#include <thread>
-#include <vector>
-
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "core/dds/participant.h"
 #include "core/dds/topics.h"
@@ -139,9 +138,9 @@ class Reader {
         return DeadlineExceeded(std::string("no sample on '") + TopicTraits<T>::kName +
                                 "' within " + std::to_string(timeout.count()) + " ms");
       }
-      reader_->wait_for_unread_message(internal::ToDuration(
-          std::min(std::chrono::duration_cast<std::chrono::milliseconds>(left),
-                   std::chrono::milliseconds(100))));
+      reader_->wait_for_unread_message(
+          internal::ToDuration(std::min(std::chrono::duration_cast<std::chrono::milliseconds>(left),
+                                        std::chrono::milliseconds(100))));
     }
     return Status::Ok();
   }

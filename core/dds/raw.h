@@ -9,11 +9,10 @@
 
 #include <cstdint>
 #include <cstring>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <fastdds/dds/topic/TopicDataType.hpp>
 
 namespace clrvis::dds {
 
@@ -22,9 +21,9 @@ struct RawSample {
 };
 
 // false if the payload does not decode
-using KeyOf = std::function<bool(const std::vector<uint8_t>& payload,
-                                 eprosima::fastrtps::rtps::InstanceHandle_t* handle,
-                                 bool force_md5)>;
+using KeyOf =
+    std::function<bool(const std::vector<uint8_t>& payload,
+                       eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5)>;
 
 class RawPubSubType : public eprosima::fastdds::dds::TopicDataType {
  public:

@@ -6,13 +6,12 @@
 
 #include <atomic>
 #include <chrono>
-#include <functional>
-#include <memory>
-#include <vector>
-
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/subscriber/ReadCondition.hpp>
+#include <functional>
+#include <memory>
+#include <vector>
 
 #include "core/dds/endpoint.h"
 
@@ -33,8 +32,8 @@ class TakeLoop {
         eprosima::fastdds::dds::NOT_READ_SAMPLE_STATE, eprosima::fastdds::dds::ANY_VIEW_STATE,
         eprosima::fastdds::dds::ANY_INSTANCE_STATE);
     if (condition == nullptr) {
-      return Internal(std::string("cannot create a read condition on '") +
-                      TopicTraits<T>::kName + "'");
+      return Internal(std::string("cannot create a read condition on '") + TopicTraits<T>::kName +
+                      "'");
     }
     auto sample = std::make_shared<T>();
     Entry entry;

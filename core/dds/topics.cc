@@ -87,11 +87,16 @@ fdds::DataReaderQos ReaderQos(TopicKind kind) {
 
 const char* TopicKindName(TopicKind kind) {
   switch (kind) {
-    case TopicKind::kLatestState: return "latest-state";
-    case TopicKind::kStream: return "stream";
-    case TopicKind::kEvents: return "events";
-    case TopicKind::kFrames: return "frames";
-    case TopicKind::kStatus: return "status";
+    case TopicKind::kLatestState:
+      return "latest-state";
+    case TopicKind::kStream:
+      return "stream";
+    case TopicKind::kEvents:
+      return "events";
+    case TopicKind::kFrames:
+      return "frames";
+    case TopicKind::kStatus:
+      return "status";
   }
   return "unknown";
 }

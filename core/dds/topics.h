@@ -22,12 +22,12 @@ enum class TopicKind {
 template <typename T>
 struct TopicTraits;
 
-#define CLRVIS_TOPIC(Type, topic_name, kind)                  \
-  template <>                                                 \
-  struct TopicTraits<msg::Type> {                             \
-    using PubSubType = msg::Type##PubSubType;                 \
-    static constexpr const char* kName = topic_name;          \
-    static constexpr TopicKind kKind = TopicKind::kind;       \
+#define CLRVIS_TOPIC(Type, topic_name, kind)            \
+  template <>                                           \
+  struct TopicTraits<msg::Type> {                       \
+    using PubSubType = msg::Type##PubSubType;           \
+    static constexpr const char* kName = topic_name;    \
+    static constexpr TopicKind kKind = TopicKind::kind; \
   }
 
 CLRVIS_TOPIC(PolicyWeights, "clrvis/PolicyWeights", kLatestState);

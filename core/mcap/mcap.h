@@ -93,8 +93,7 @@ class McapReader {
   static StatusOr<std::unique_ptr<McapReader>> Open(const std::string& path,
                                                     const ReaderLimits& limits = {});
   // The same for a file's bytes already in memory; `name` is what errors call it.
-  static StatusOr<std::unique_ptr<McapReader>> FromBytes(std::string bytes,
-                                                         const std::string& name,
+  static StatusOr<std::unique_ptr<McapReader>> FromBytes(std::string bytes, const std::string& name,
                                                          const ReaderLimits& limits = {});
   // Every message in file order (chunk by chunk); stops at the first error, or when the
   // callback returns false.

@@ -62,12 +62,14 @@ TEST(McapTest, RoundTripsWithAndWithoutCompression) {
     EXPECT_EQ(s.channel_message_counts.at(1), 200u);
     uint32_t next = 0;
     ASSERT_TRUE((*r)->ReadMessages([&](const Message& m) {
-                   EXPECT_EQ(m.sequence, next);
-                   EXPECT_EQ(m.log_time, 1000u + next * 10);
-                   EXPECT_EQ(m.data, std::string(1000 + next % 7, static_cast<char>('a' + next % 26)));
-                   ++next;
-                   return true;
-                 }).ok());
+                      EXPECT_EQ(m.sequence, next);
+                      EXPECT_EQ(m.log_time, 1000u + next * 10);
+                      EXPECT_EQ(m.data,
+                                std::string(1000 + next % 7, static_cast<char>('a' + next % 26)));
+                      ++next;
+                      return true;
+                    })
+                    .ok());
     EXPECT_EQ(next, 600u);
   }
   EXPECT_LT(ReadAll(Path("round_zstd.mcap")).size(), ReadAll(Path("round_.mcap")).size() / 10);

@@ -9,7 +9,6 @@
 #pragma once
 
 #include <Eigen/Dense>
-
 #include <string>
 #include <vector>
 
@@ -44,8 +43,8 @@ struct MlpSpec {
 
 template <typename S>
 struct MlpCache {
-  std::vector<MatX<S>> z;      // z[0] input, z[l] output of layer l-1 (after activation)
-  MatX<S> delta, delta_prev;   // backward workspaces
+  std::vector<MatX<S>> z;     // z[0] input, z[l] output of layer l-1 (after activation)
+  MatX<S> delta, delta_prev;  // backward workspaces
 };
 
 template <typename S>
@@ -63,9 +62,7 @@ class Mlp {
                 S* grad, MatX<S>* d_input = nullptr) const;
 
   // Output of the last hidden layer (the "penultimate" embedding), hidden.back() x B.
-  const MatX<S>& Penultimate(const MlpCache<S>& cache) const {
-    return cache.z[cache.z.size() - 2];
-  }
+  const MatX<S>& Penultimate(const MlpCache<S>& cache) const { return cache.z[cache.z.size() - 2]; }
 
  private:
   MlpSpec spec_;

@@ -69,7 +69,7 @@ template double ClipGradNorm<float>(float*, int, double);
 template double ClipGradNorm<double>(double*, int, double);
 template void OrthogonalInit<float>(const MlpSpec&, const std::vector<double>&, std::mt19937_64*,
                                     float*);
-template void OrthogonalInit<double>(const MlpSpec&, const std::vector<double>&,
-                                     std::mt19937_64*, double*);
+template void OrthogonalInit<double>(const MlpSpec&, const std::vector<double>&, std::mt19937_64*,
+                                     double*);
 
 }  // namespace clrvis::nn

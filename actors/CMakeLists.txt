@@ -1,4 +1,5 @@
-# actors: the paper's three MuJoCo environments, their oracle rewards, and offscreen rendering.
+# actors: the paper's three MuJoCo environments, offscreen rendering, the rollout worker and the
+# state sampler (libraries), and the actor node (wiring to DDS).
 set(models
   ${CMAKE_CURRENT_SOURCE_DIR}/models/reacher.xml
   ${CMAKE_CURRENT_SOURCE_DIR}/models/swimmer.xml
@@ -17,15 +18,16 @@ clrvis_library(clrvis_actors
     mujoco_errors.cc
     env_spec.cc
     env.cc
-    image.cc
     renderer.cc
+    rollout_worker.cc
+    state_sampler.cc
     ${builtin_models}
-  DEPS clrvis_core mujoco::mujoco PkgConfig::OSMESA ${OpenCV_LIBS})
-target_include_directories(clrvis_actors PRIVATE ${OpenCV_INCLUDE_DIRS})
+  DEPS clrvis_core clrvis_nn clrvis_image mujoco::mujoco PkgConfig::OSMESA)
 
-clrvis_test(actors_test SOURCES env_test.cc renderer_test.cc DEPS clrvis_actors)
+clrvis_test(actors_test SOURCES env_test.cc renderer_test.cc rollout_worker_test.cc
+  state_sampler_test.cc DEPS clrvis_actors)
 
-# the actor node: environments, policy weights in, rollout chunks and label frames out
+# the actor node: policy weights and sample requests in, rollout chunks and label frames out
 clrvis_library(clrvis_actor_node
   SOURCES actor_node.cc
-  DEPS clrvis_actors clrvis_learner clrvis_dds)
+  DEPS clrvis_actors clrvis_dds)

@@ -32,8 +32,8 @@ StatusOr<mjModel*> LoadModel(const EnvSpec& spec, const std::string& model_file)
       }
       model = mj_loadXML(model_file.c_str(), nullptr, error, sizeof(error));
       if (model == nullptr) {
-        return InvalidArgument("model file '" + model_file + "' is not a valid MJCF model: " +
-                               error);
+        return InvalidArgument("model file '" + model_file +
+                               "' is not a valid MJCF model: " + error);
       }
       return Status::Ok();
     }
@@ -61,6 +61,13 @@ StatusOr<mjModel*> LoadModel(const EnvSpec& spec, const std::string& model_file)
     return status;
   }
   return model;
+}
+
+EnvironmentFactory EnvFactory(const std::string& env_name, const std::string& model_file) {
+  return [env_name, model_file]() -> StatusOr<std::unique_ptr<Environment>> {
+    CLRVIS_ASSIGN_OR_RETURN(std::unique_ptr<Env> env, Env::Create(env_name, model_file));
+    return std::unique_ptr<Environment>(std::move(env));
+  };
 }
 
 StatusOr<std::unique_ptr<Env>> Env::Create(const std::string& env_name,
@@ -146,15 +153,32 @@ void ForEachStateArray(const mjModel* m, mjData* d, Fn&& fn) {
 
 EnvSnapshot Env::Snapshot() const {
   EnvSnapshot s;
-  ForEachStateArray(model_, data_, [&](const mjtNum* x, int n) {
-    s.physics.insert(s.physics.end(), x, x + n);
-  });
+  ForEachStateArray(model_, data_,
+                    [&](const mjtNum* x, int n) { s.physics.insert(s.physics.end(), x, x + n); });
   s.step = step_;
   s.needs_reset = needs_reset_;
   std::ostringstream rng;
   rng << rng_;
   s.rng = rng.str();
   return s;
+}
+
+void Env::SaveTo(BinaryWriter* out) const {
+  const EnvSnapshot s = Snapshot();
+  out->F64Vec(s.physics);
+  out->I64(s.step);
+  out->U64(s.needs_reset ? 1 : 0);
+  out->Str(s.rng);
+}
+
+Status Env::LoadFrom(BinaryReader* in) {
+  EnvSnapshot s;
+  s.physics = in->F64s();
+  s.step = static_cast<int>(in->I64());
+  s.needs_reset = in->U64() != 0;
+  s.rng = in->Str();
+  if (!in->status().ok()) return in->status();
+  return Restore(s);
 }
 
 Status Env::Restore(const EnvSnapshot& s) {

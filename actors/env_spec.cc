@@ -26,11 +26,6 @@ void ReacherObserve(const mjModel* m, const mjData* d, double* obs) {
   for (int k = 0; k < 3; ++k) obs[8 + k] = d->xipos[3 * fingertip + k] - d->xipos[3 * target + k];
 }
 
-// reward_dist of Gym's Reacher: minus the fingertip-target distance (control cost dropped)
-double ReacherReward(const double* obs) {
-  return -std::sqrt(obs[8] * obs[8] + obs[9] * obs[9] + obs[10] * obs[10]);
-}
-
 void ReacherReset(const mjModel* m, mjData* d, std::mt19937_64* rng) {
   AddUniform(-0.1, 0.1, m->nq, d->qpos, rng);
   d->qpos[2] = kReacherGoalX;  // the target is fixed, not sampled
@@ -46,9 +41,6 @@ void SwimmerObserve(const mjModel* m, const mjData* d, double* obs) {
   for (int i = 0; i < m->nv; ++i) *obs++ = d->qvel[i];
 }
 
-// the two rotor angles bent the same way: a horseshoe, not a Z
-double SwimmerReward(const double* obs) { return obs[1] * obs[2]; }
-
 void SwimmerReset(const mjModel* m, mjData* d, std::mt19937_64* rng) {
   AddUniform(-0.1, 0.1, m->nq, d->qpos, rng);
   AddUniform(-0.1, 0.1, m->nv, d->qvel, rng);
@@ -60,9 +52,6 @@ void CheetahObserve(const mjModel* m, const mjData* d, double* obs) {
   for (int i = 0; i < m->nv; ++i) *obs++ = d->qvel[i];
 }
 
-// obs[1] is the body angle (rooty)
-double CheetahReward(const double* obs) { return -std::abs(obs[1] - kCheetahTargetAngle); }
-
 void CheetahReset(const mjModel* m, mjData* d, std::mt19937_64* rng) {
   AddUniform(-0.1, 0.1, m->nq, d->qpos, rng);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -73,24 +62,22 @@ void CheetahReset(const mjModel* m, mjData* d, std::mt19937_64* rng) {
 
 const std::vector<EnvSpec>& AllEnvSpecs() {
   static const std::vector<EnvSpec> specs = [] {
+    const std::vector<TaskSpec>& tasks = AllTasks();  // reacher, swimmer, half_cheetah
     std::vector<EnvSpec> s(3);
-    s[0] = {"reacher", "reacher.xml", 11, 2, 2, 50, "label", true,
-            ReacherObserve, ReacherReward, ReacherReset};
-    s[1] = {"swimmer", "swimmer.xml", 8, 2, 4, 1000, "label", false,
-            SwimmerObserve, SwimmerReward, SwimmerReset};
-    s[2] = {"half_cheetah", "half_cheetah.xml", 17, 6, 5, 1000, "label", false,
-            CheetahObserve, CheetahReward, CheetahReset};
+    s[0] = {tasks[0], "reacher.xml", 2, "label", true, ReacherObserve, ReacherReset};
+    s[1] = {tasks[1], "swimmer.xml", 4, "label", false, SwimmerObserve, SwimmerReset};
+    s[2] = {tasks[2], "half_cheetah.xml", 5, "label", false, CheetahObserve, CheetahReset};
     return s;
   }();
   return specs;
 }
 
 StatusOr<const EnvSpec*> FindEnvSpec(const std::string& name) {
+  CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* task, FindTask(name));
   for (const auto& spec : AllEnvSpecs()) {
-    if (spec.name == name) return &spec;
+    if (spec.name == task->name) return &spec;
   }
-  return InvalidArgument("unknown environment '" + name +
-                         "': expected one of reacher, swimmer, half_cheetah");
+  return Internal("no simulation of the task '" + name + "'");
 }
 
 }  // namespace clrvis

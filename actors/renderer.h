@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "actors/env.h"
-#include "actors/image.h"
+#include "core/image.h"
 #include "core/status.h"
 
 namespace clrvis {

@@ -5,11 +5,11 @@ target_link_libraries(env_bench PRIVATE clrvis_actors benchmark::benchmark)
 
 add_executable(ppo_bench ppo_bench.cc)
 target_compile_options(ppo_bench PRIVATE ${CLRVIS_WARNINGS})
-target_link_libraries(ppo_bench PRIVATE clrvis_deploy clrvis_learner)
+target_link_libraries(ppo_bench PRIVATE clrvis_deploy clrvis_learner clrvis_actors)
 
 add_executable(embedder_bench embedder_bench.cc)
 target_compile_options(embedder_bench PRIVATE ${CLRVIS_WARNINGS})
-target_link_libraries(embedder_bench PRIVATE clrvis_embedder clrvis_learner clrvis_labeler)
+target_link_libraries(embedder_bench PRIVATE clrvis_embedder clrvis_learner clrvis_labeler clrvis_actors)
 
 add_executable(ward_bench ward_bench.cc)
 target_compile_options(ward_bench PRIVATE ${CLRVIS_WARNINGS})

@@ -110,11 +110,11 @@ int WeightsReader(int domain, const std::string& partition, const std::string& o
 double FramesRun(int domain, const std::string& partition, int count) {
   auto p = std::move(dds::Participant::Create(Options(domain, partition, "frame-writer"))).value();
   auto writer = std::move(dds::Writer<msg::LabelFrame>::Create(p.get())).value();
-  const pid_t child = Spawn({SelfPath(), "--frame-reader", std::to_string(domain), partition,
-                             std::to_string(count)});
+  const pid_t child = Spawn(
+      {SelfPath(), "--frame-reader", std::to_string(domain), partition, std::to_string(count)});
   if (!writer->WaitForReaders(1, std::chrono::seconds(30)).ok()) return -1;
   msg::LabelFrame f;
-  f.iteration(1);
+  f.round(1);
   f.actor_id("actor-0");
   f.state(std::vector<float>(11, 0.5f));
   f.width(100);
@@ -205,9 +205,12 @@ int main(int argc, char** argv) {
   int runs = 5, frames = 20000, broadcasts = 200;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
-    if (flag == "--runs") runs = std::atoi(argv[i + 1]);
-    else if (flag == "--frames") frames = std::atoi(argv[i + 1]);
-    else if (flag == "--broadcasts") broadcasts = std::atoi(argv[i + 1]);
+    if (flag == "--runs")
+      runs = std::atoi(argv[i + 1]);
+    else if (flag == "--frames")
+      frames = std::atoi(argv[i + 1]);
+    else if (flag == "--broadcasts")
+      broadcasts = std::atoi(argv[i + 1]);
     else {
       std::fprintf(stderr, "usage: dds_bench [--runs N] [--frames N] [--broadcasts N]\n");
       return 2;
@@ -222,8 +225,9 @@ int main(int argc, char** argv) {
       return 1;
     }
     rates.push_back(rate);
-    std::printf("frames run %d: %d x 30 KB frames, all received in order: %.0f frames/s (%.0f MB/s)\n",
-                r, frames, rate, rate * 30000 / 1e6);
+    std::printf(
+        "frames run %d: %d x 30 KB frames, all received in order: %.0f frames/s (%.0f MB/s)\n", r,
+        frames, rate, rate * 30000 / 1e6);
   }
   std::printf("LabelFrame throughput, median of %d: %.0f frames/s\n", runs, Median(rates));
   for (size_t params : {size_t{5000}, size_t{300000}}) {
@@ -236,10 +240,11 @@ int main(int argc, char** argv) {
       delivered99.push_back(b.delivered_us[b.delivered_us.size() * 99 / 100]);
       acked.push_back(Median(b.acked_us));
     }
-    std::printf("PolicyWeights of %zu parameters to 4 actor processes: taken by all four after "
-                "median %.0f us (p99 %.0f us); acknowledged by all four after median %.0f us "
-                "(medians over %d runs of %d broadcasts)\n",
-                params, Median(delivered), Median(delivered99), Median(acked), runs, broadcasts);
+    std::printf(
+        "PolicyWeights of %zu parameters to 4 actor processes: taken by all four after "
+        "median %.0f us (p99 %.0f us); acknowledged by all four after median %.0f us "
+        "(medians over %d runs of %d broadcasts)\n",
+        params, Median(delivered), Median(delivered99), Median(acked), runs, broadcasts);
   }
   return 0;
 }

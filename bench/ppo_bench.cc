@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "actors/env.h"
 #include "deploy/run_config.h"
 #include "learner/ppo_trainer.h"
 
@@ -66,7 +67,7 @@ int Main(int argc, char** argv) {
   std::ofstream curve(curve_path);
   curve << "run,env_steps,mean_oracle_return\n";
   std::vector<double> walls, rates, bare_rates, finals;
-  OracleRewardSource reward(&AllEnvSpecs()[0]);
+  OracleRewardSource reward(*FindTask("reacher"));
   for (int run = 0; run < runs; ++run) {
     bare_rates.push_back(BareStepRate(std::min<int64_t>(steps, 300000)));
     TrainerOptions o;
@@ -74,7 +75,7 @@ int Main(int argc, char** argv) {
     o.seed = static_cast<uint64_t>(run);
     o.ppo = config->ppo;
     o.total_steps = steps;
-    auto trainer = std::move(PpoTrainer::Create(o, &reward)).value();
+    auto trainer = std::move(PpoTrainer::Create(o, EnvFactory(o.env), &reward)).value();
     UpdateLog log;
     double last = 0;
     const auto start = Clock::now();
@@ -91,15 +92,17 @@ int Main(int argc, char** argv) {
     walls.push_back(wall);
     rates.push_back(trainer->global_step() / wall);
     finals.push_back(last);
-    std::printf("run %d: %lld steps in %.2f s (%.0f steps/s), bare env %.0f steps/s, final "
-                "training-episode oracle return %.2f\n",
-                run, static_cast<long long>(trainer->global_step()), wall, rates.back(),
-                bare_rates.back(), last);
+    std::printf(
+        "run %d: %lld steps in %.2f s (%.0f steps/s), bare env %.0f steps/s, final "
+        "training-episode oracle return %.2f\n",
+        run, static_cast<long long>(trainer->global_step()), wall, rates.back(), bare_rates.back(),
+        last);
   }
-  std::printf("median over %d runs: PPO %.2f s for %lld steps = %.0f steps/s; bare env %.0f "
-              "steps/s; PPO / bare = %.2f; final return %.2f\n",
-              runs, Median(walls), static_cast<long long>(steps), Median(rates),
-              Median(bare_rates), Median(rates) / Median(bare_rates), Median(finals));
+  std::printf(
+      "median over %d runs: PPO %.2f s for %lld steps = %.0f steps/s; bare env %.0f "
+      "steps/s; PPO / bare = %.2f; final return %.2f\n",
+      runs, Median(walls), static_cast<long long>(steps), Median(rates), Median(bare_rates),
+      Median(rates) / Median(bare_rates), Median(finals));
   return 0;
 }
 

@@ -61,7 +61,7 @@ def main():
         rates[f"{actors} actor(s)"] = []
     for run in range(args.runs):
         out = os.path.join(work, f"oracle{run}")
-        # the oracle's curve has no wall column: time it from its collect/update seconds
+        # the process start-up is not PPO: time the oracle from its collect/update seconds
         subprocess.run([clrvis, "oracle", "--env", "reacher", "--steps", str(args.steps),
                         "--out", out, "--frames", "0", "--eval-episodes", "1"],
                        check=True, stdout=subprocess.DEVNULL)

@@ -1,38 +1,74 @@
-# core: what every node shares: status values, config loading, DDS helpers.
+# core: what every node shares. Pure-logic libraries never link Fast DDS, MuJoCo or OpenCV:
+#   clrvis_core   status values, config loading, files, the plain values that travel between
+#                 roles (feedback, rollout chunks, sample requests and frames, node reports),
+#                 the human ranking log, the tasks' specs
+#   clrvis_nn     Eigen layers, optimisers, running statistics, the policy and the reward net
+#                 as they travel between roles
+#   clrvis_image  RGB images and their PNG encoding (OpenCV)
+#   clrvis_mcap   MCAP files (topic captures)
+#   clrvis_dds    the only code that includes Fast DDS: participant, topics, QoS, the WaitSet
+#                 loop, conversions to and from the wire types
+#   clrvis_capture  recording the topics to MCAP and replaying them (DDS + MCAP)
 clrvis_library(clrvis_core
   SOURCES
     status.cc
+    task_spec.cc
     yaml_fields.cc
     config.cc
     binary_io.cc
     feedback.cc
+    rollout_chunk.cc
+    node_report.cc
+    ranking_log.cc
+    child_process.cc
     crc32.cc
     files.cc
-  DEPS yaml-cpp)
+  DEPS yaml-cpp nlohmann_json::nlohmann_json)
 
-# DDS helpers live in their own target so pure-logic code never links Fast DDS.
+clrvis_library(clrvis_nn
+  SOURCES
+    nn/mlp.cc
+    nn/optim.cc
+    nn/running_stats.cc
+    nn/policy_snapshot.cc
+    nn/reward_net.cc
+  DEPS clrvis_core Eigen3::Eigen)
+
+clrvis_library(clrvis_image
+  SOURCES image.cc
+  DEPS clrvis_core ${OpenCV_LIBS})
+target_include_directories(clrvis_image PRIVATE ${OpenCV_INCLUDE_DIRS})
+
 clrvis_library(clrvis_dds
   SOURCES
     dds/participant.cc
     dds/topics.cc
     dds/take_loop.cc
     dds/feedback_msg.cc
-  DEPS clrvis_core clrvis_idl fastrtps fastcdr)
+    dds/weights_msg.cc
+    dds/rollout_msg.cc
+    dds/sampling_msg.cc
+    dds/node_status_msg.cc
+  DEPS clrvis_core clrvis_nn clrvis_idl fastrtps fastcdr)
 target_compile_definitions(clrvis_dds PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 
-# nn: Eigen layers, policy head, optimisers (no deep-learning framework)
-clrvis_library(clrvis_nn
-  SOURCES
-    nn/mlp.cc
-    nn/optim.cc
-  DEPS clrvis_core Eigen3::Eigen)
-
-clrvis_test(core_test SOURCES status_test.cc DEPS clrvis_core)
-clrvis_test(nn_test SOURCES nn/nn_test.cc DEPS clrvis_nn)
+clrvis_test(core_test SOURCES status_test.cc ranking_log_test.cc node_report_test.cc
+  rollout_chunk_test.cc child_process_test.cc DEPS clrvis_core)
+clrvis_test(nn_test SOURCES nn/nn_test.cc nn/reward_net_test.cc DEPS clrvis_nn)
+# every conversion to and from a wire type round-trips (no participant needed)
+clrvis_test(dds_msg_test SOURCES dds/msg_test.cc DEPS clrvis_dds)
 
 # MCAP files (topic captures), zstd-compressed chunks (Debian libzstd-dev)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 clrvis_library(clrvis_mcap
-  SOURCES mcap/mcap.cc
+  SOURCES mcap/writer.cc mcap/reader.cc
   DEPS clrvis_core PkgConfig::ZSTD)
 clrvis_test(mcap_test SOURCES mcap/mcap_test.cc DEPS clrvis_mcap)
+
+# topic captures over DDS: recording every topic to MCAP and replaying it
+clrvis_library(clrvis_capture
+  SOURCES
+    dds/capture_topics.cc
+    dds/recorder.cc
+    dds/replayer.cc
+  DEPS clrvis_dds clrvis_mcap)

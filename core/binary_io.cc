@@ -31,20 +31,7 @@ void BinaryWriter::F64s(const double* data, size_t n) {
 }
 
 Status BinaryWriter::CommitTo(const std::string& path) const {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) return IoError("cannot create '" + tmp + "': " + std::strerror(errno));
-  if (Status s = WriteAll(fd, bytes_.data(), bytes_.size(), tmp); !s.ok()) {
-    ::close(fd);
-    return s;
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    return IoError("cannot flush '" + tmp + "': " + std::strerror(errno));
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    return IoError("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(errno));
-  }
-  return Status::Ok();
+  return ReplaceFile(path, bytes_.data(), bytes_.size());
 }
 
 StatusOr<BinaryReader> BinaryReader::FromFile(const std::string& path) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "core/task_spec.h"
 #include "core/yaml_fields.h"
 
 namespace clrvis {
@@ -29,14 +30,8 @@ Status ParseHostPort(const std::string& text, std::string* address, int* port) {
   return Status::Ok();
 }
 
-const std::vector<std::string>& KnownEnvNames() {
-  static const std::vector<std::string> names = {"reacher", "swimmer", "half_cheetah"};
-  return names;
-}
-
 Status EnvConfig::Validate(const std::string& file) const {
-  const auto& names = KnownEnvNames();
-  if (std::find(names.begin(), names.end(), name) == names.end()) {
+  if (!FindTask(name).ok()) {
     return FieldError(file, "env.name",
                       "expected one of reacher, swimmer, half_cheetah, got '" + name + "'");
   }
@@ -57,8 +52,7 @@ Status RenderConfig::Validate(const std::string& file) const {
 
 Status DdsConfig::Validate(const std::string& file) const {
   if (domain_id < 0 || domain_id > 232) {
-    return FieldError(file, "dds.domain_id",
-                      "expected 0..232, got " + std::to_string(domain_id));
+    return FieldError(file, "dds.domain_id", "expected 0..232, got " + std::to_string(domain_id));
   }
   if (profile.empty()) return FieldError(file, "dds.profile", "expected a profile name");
   std::string address;

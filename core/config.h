@@ -20,9 +20,6 @@ class YamlFields;
 // "a.b.c.d" or "a.b.c.d:port" -> address and port (0 if none given); an error names the text.
 Status ParseHostPort(const std::string& text, std::string* address, int* port);
 
-// The environments of the paper, by their config name.
-const std::vector<std::string>& KnownEnvNames();
-
 struct EnvConfig {
   std::string name = "reacher";  // reacher | swimmer | half_cheetah
   uint64_t seed = 0;             // seeds reset noise; every actor derives its own from it
@@ -31,14 +28,14 @@ struct EnvConfig {
 };
 
 struct RenderConfig {
-  int width = 100;   // the paper renders and resizes to 100x100
+  int width = 100;  // the paper renders and resizes to 100x100
   int height = 100;
   Status Validate(const std::string& file) const;
 };
 
 struct DdsConfig {
-  int domain_id = 0;          // 0..232 (RTPS port mapping limit)
-  std::string profile_file;   // empty: deploy/profiles/clrvis.xml (or $CLRVIS_DDS_PROFILE)
+  int domain_id = 0;         // 0..232 (RTPS port mapping limit)
+  std::string profile_file;  // empty: deploy/profiles/clrvis.xml (or $CLRVIS_DDS_PROFILE)
   std::string profile = "clrvis_participant";
   // actors across hosts (README, "Actors across hosts"): unicast peers ("a.b.c.d[:port]") or a
   // discovery server ("a.b.c.d:port"); empty: multicast discovery only
@@ -51,9 +48,9 @@ struct DdsConfig {
 // environments each steps. More actors (on more cores or hosts) add env steps per second; the
 // rollout each PPO update trains on stays ppo.n_envs * ppo.n_steps whatever their number.
 struct ActorsConfig {
-  int count = 1;                 // actor processes on this machine
-  int envs = 1;                  // environments per actor
-  int max_chunk_steps = 1024;    // rows per RolloutChunk message
+  int count = 1;               // actor processes on this machine
+  int envs = 1;                // environments per actor
+  int max_chunk_steps = 1024;  // rows per RolloutChunk message
   Status Validate(const std::string& file) const;
 };
 
@@ -61,6 +58,5 @@ void ReadFields(YamlFields* fields, EnvConfig* out);
 void ReadFields(YamlFields* fields, ActorsConfig* out);
 void ReadFields(YamlFields* fields, RenderConfig* out);
 void ReadFields(YamlFields* fields, DdsConfig* out);
-
 
 }  // namespace clrvis

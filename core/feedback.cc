@@ -6,7 +6,7 @@
 namespace clrvis {
 
 Status ClusterRanking::Validate() const {
-  const std::string what = "ranking of iteration " + std::to_string(iteration);
+  const std::string what = "ranking of round " + std::to_string(round);
   if (clusters.size() < 2) {
     return InvalidArgument(what + " has " + std::to_string(clusters.size()) +
                            " cluster(s); a ranking needs at least two");
@@ -19,10 +19,10 @@ Status ClusterRanking::Validate() const {
     for (uint64_t id : clusters[c]) {
       auto [it, fresh] = seen.emplace(id, c);
       if (!fresh) {
-        return InvalidArgument(what + ": state " + std::to_string(id) + " is in cluster " +
-                               std::to_string(it->second + 1) +
-                               (it->second == c ? " twice" : " and in cluster " +
-                                                                 std::to_string(c + 1)));
+        return InvalidArgument(
+            what + ": state " + std::to_string(id) + " is in cluster " +
+            std::to_string(it->second + 1) +
+            (it->second == c ? " twice" : " and in cluster " + std::to_string(c + 1)));
       }
     }
   }
@@ -42,7 +42,7 @@ int64_t ClusterRanking::NumImpliedComparisons() const {
 }
 
 Status ComparisonSet::Validate() const {
-  const std::string what = "comparisons of iteration " + std::to_string(iteration);
+  const std::string what = "comparisons of round " + std::to_string(round);
   if (pairs.empty()) return InvalidArgument(what + " hold no pair");
   for (size_t i = 0; i < pairs.size(); ++i) {
     const Comparison& p = pairs[i];

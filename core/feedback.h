@@ -16,9 +16,9 @@
 namespace clrvis {
 
 struct ClusterRanking {
-  uint32_t iteration = 0;
+  uint32_t round = 0;
   std::string labeler_id;
-  std::string labeler_kind;  // "simulated" | "human"
+  std::string labeler_kind;                     // "simulated" | "human"
   std::vector<std::vector<uint64_t>> clusters;  // lowest reward first
   double human_seconds = 0;
 
@@ -36,7 +36,7 @@ struct Comparison {
 };
 
 struct ComparisonSet {
-  uint32_t iteration = 0;
+  uint32_t round = 0;
   std::string labeler_id;
   std::vector<Comparison> pairs;
   double human_seconds = 0;

@@ -1,6 +1,7 @@
 #include "core/yaml_fields.h"
 
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -39,8 +40,8 @@ std::string YamlFields::Where(const char* key) const {
 
 void YamlFields::Fail(const YAML::Node& at, const char* key, const std::string& what) {
   if (!first_error_.ok()) return;
-  first_error_ = InvalidArgument(file_ + ":" + std::to_string(at.Mark().line + 1) +
-                                 ": field '" + Join(prefix_, key) + "': " + what);
+  first_error_ = InvalidArgument(file_ + ":" + std::to_string(at.Mark().line + 1) + ": field '" +
+                                 Join(prefix_, key) + "': " + what);
 }
 
 template <typename T>
@@ -69,6 +70,24 @@ void YamlFields::Read(const char* key, uint64_t* out) {
 }
 void YamlFields::Read(const char* key, double* out) { ReadScalar(key, out, "a number"); }
 void YamlFields::Read(const char* key, std::string* out) { ReadScalar(key, out, "a string"); }
+
+void YamlFields::ReadChoice(const char* key, const std::vector<std::string>& names, size_t* index) {
+  known_.insert(key);
+  if (!node_ || !node_.IsMap()) return;
+  YAML::Node value = node_[key];
+  if (!value) return;
+  if (value.IsScalar()) {
+    for (size_t k = 0; k < names.size(); ++k) {
+      if (names[k] == value.Scalar()) {
+        *index = k;
+        return;
+      }
+    }
+  }
+  std::string expected = "one of";
+  for (size_t k = 0; k < names.size(); ++k) expected += (k ? ", " : " ") + names[k];
+  Fail(value, key, "expected " + expected + ", got " + Shown(value));
+}
 
 void YamlFields::Read(const char* key, std::vector<int>* out) {
   known_.insert(key);
@@ -126,9 +145,16 @@ Status YamlFields::Finish() {
     if (known_.count(key) == 0) {
       std::string allowed;
       for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
+      // fields an older config may still use
+      static const std::map<std::string, std::string> kRenamed = {
+          {"steps_per_iteration", "steps_per_round"}};
+      const auto renamed = kRenamed.find(key);
+      const std::string hint = renamed != kRenamed.end() && known_.count(renamed->second) != 0
+                                   ? "; it is called '" + renamed->second + "' now"
+                                   : "";
       return InvalidArgument(file_ + ":" + std::to_string(item.first.Mark().line + 1) +
                              ": unknown field '" + Join(prefix_, key.c_str()) +
-                             "' (known fields here: " + allowed + ")");
+                             "' (known fields here: " + allowed + ")" + hint);
     }
   }
   return Status::Ok();
@@ -145,8 +171,8 @@ Status CheckDuplicateKeys(const YAML::Node& node, const std::string& path,
     for (const auto& kv : node) {
       const std::string key = kv.first.Scalar();
       if (!seen.insert(key).second) {
-        return InvalidArgument(path + ":" + std::to_string(kv.first.Mark().line + 1) +
-                               ": field '" + prefix + key + "' is given twice");
+        return InvalidArgument(path + ":" + std::to_string(kv.first.Mark().line + 1) + ": field '" +
+                               prefix + key + "' is given twice");
       }
       CLRVIS_RETURN_IF_ERROR(CheckDuplicateKeys(kv.second, path, prefix + key + "."));
     }
@@ -168,8 +194,8 @@ StatusOr<YAML::Node> LoadYamlFile(const std::string& path) {
     CLRVIS_RETURN_IF_ERROR(CheckDuplicateKeys(root, path, ""));
     return root;
   } catch (const YAML::Exception& e) {
-    return InvalidArgument(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
-                           e.msg);
+    return InvalidArgument(path + ":" + std::to_string(e.mark.line + 1) +
+                           ": YAML syntax error: " + e.msg);
   }
 }
 

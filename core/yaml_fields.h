@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/status.h"
@@ -33,6 +34,20 @@ class YamlFields {
   void Read(const char* key, std::string* out);
   void Read(const char* key, std::vector<int>* out);
   void Read(const char* key, std::vector<std::string>* out);
+  // One of `names` (a config's enum): *index becomes the position of the name given; any other
+  // value is an error that lists the names.
+  void ReadChoice(const char* key, const std::vector<std::string>& names, size_t* index);
+  template <typename E>
+  void Read(const char* key, E* out, const std::vector<std::pair<std::string, E>>& choices) {
+    std::vector<std::string> names;
+    size_t index = choices.size();
+    for (const auto& [name, value] : choices) {
+      names.push_back(name);
+      if (value == *out) index = names.size() - 1;
+    }
+    ReadChoice(key, names, &index);
+    if (index < choices.size()) *out = choices[index].second;
+  }
 
   // A nested mapping, read by its own YamlFields. Returns a reader over an empty mapping
   // when the key is absent. The caller must call Finish() on it and pass that to Merge().

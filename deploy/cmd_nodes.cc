@@ -1,7 +1,8 @@
 // The node subcommands: `clrvis actor|learner|embedder|labeler --config FILE`. Each runs one
 // node until it is done (the learner, at the end of the run) or until SIGINT/SIGTERM, then
-// tears down cleanly (no /dev/shm files left). Exit codes: 0 done or stopped, 1 runtime
-// failure, 2 bad config.
+// tears down cleanly (no /dev/shm files left) and, with --status-file, writes its last
+// NodeReport there (core/node_report.h). Exit codes: 0 done or stopped, 1 runtime failure,
+// 2 bad config.
 #include <csignal>
 #include <functional>
 #include <iostream>
@@ -21,144 +22,133 @@ void OnSignal(int) { stop_requested.store(true); }
 
 struct NodeArgs {
   std::string config;
-  int domain = -1;         // overrides dds.domain_id
-  std::string partition;   // DDS partition (runs sharing a domain)
-  std::vector<std::string> peers;  // override dds.peers
-  std::string discovery_server;    // overrides dds.discovery_server
+  dds::DdsOverrides dds;
   uint64_t seed = 0;
+  std::string status_file;  // where the node's last report goes when it stops
   // learner (and the embedder's --map-dir)
   std::string run_dir, map_dir;
   bool resume = false;
   // actor
   std::string actor_id = "actor-0";
   int actor_index = 0;
-  int envs = -1;           // overrides actors.envs
+  int envs = -1;  // overrides actors.envs
 };
 
-dds::ParticipantOptions DdsOptions(const RunConfig& config, const NodeArgs& args,
-                                   const std::string& name) {
-  dds::ParticipantOptions o;
-  o.profile_file = config.dds.profile_file;
-  o.profile_name = config.dds.profile;
-  o.domain_id = args.domain >= 0 ? args.domain : config.dds.domain_id;
-  o.partition = args.partition;
-  o.name = name;
-  o.peers = args.peers.empty() ? config.dds.peers : args.peers;
-  o.discovery_server =
-      args.discovery_server.empty() ? config.dds.discovery_server : args.discovery_server;
-  return o;
-}
-
-// Loads the config, builds the node with `make`, runs it with the signal flag, reports.
+// Loads the config, builds the node with `make`, runs it with the signal flag, writes its
+// report, says how it ended (as `name`: the role, or the actor's id).
 template <typename Node>
-int RunNode(const char* role, const NodeArgs& args,
+int RunNode(const char* role, const std::string& name, const NodeArgs& args,
             const std::function<StatusOr<std::unique_ptr<Node>>(const RunConfig&)>& make,
-            const std::function<void(Node&)>& on_start, const std::function<void(Node&)>& on_stop) {
-  const std::string command = role;
+            const std::function<std::string(const Node&)>& on_stop) {
   auto config = LoadRunConfig(args.config);
-  if (!config.ok()) return Fail(command.c_str(), config.status(), 2);
+  if (!config.ok()) return Fail(role, config.status(), 2);
   auto node = make(*config);
-  if (!node.ok()) return Fail(command.c_str(), node.status(), 1);
+  if (!node.ok()) return Fail(role, node.status(), 1);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  on_start(**node);
+  std::cout << name << ": running" << std::endl;
   const Status s = (*node)->Run(&stop_requested);
-  on_stop(**node);
-  if (!s.ok()) return Fail(command.c_str(), s, 1);
+  std::cout << name << ": " << on_stop(**node) << std::endl;
+  if (!args.status_file.empty()) {
+    if (Status w = WriteReport((*node)->Report(), args.status_file); !w.ok()) {
+      return Fail(role, w, 1);
+    }
+  }
+  if (!s.ok()) return Fail(role, s, 1);
   return 0;
 }
 
 int RunEmbedder(const NodeArgs& args) {
   return RunNode<EmbedderNode>(
-      "embedder", args,
+      "embedder", "embedder", args,
       [&args](const RunConfig& config) {
         EmbedderNodeOptions o;
         o.env = config.env.name;
         o.config = config.embedder;
         o.seed = config.env.seed + args.seed;
         o.map_dir = args.map_dir;
-        o.dds = DdsOptions(config, args, "embedder");
+        o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, "embedder");
         return EmbedderNode::Create(o);
       },
-      [](EmbedderNode&) { std::cout << "embedder: running" << std::endl; },
-      [](EmbedderNode& n) {
-        std::cout << "embedder: stopping after " << n.maps_published() << " map(s)" << std::endl;
+      [](const EmbedderNode& n) {
+        return "stopping after " + std::to_string(n.maps_published()) + " map(s)";
       });
 }
 
 int RunLabeler(const NodeArgs& args) {
   return RunNode<LabelerNode>(
-      "labeler", args,
-      [&args](const RunConfig& config) {
+      "labeler", "labeler", args,
+      [&args](const RunConfig& config) -> StatusOr<std::unique_ptr<LabelerNode>> {
         LabelerNodeOptions o;
         o.config = config.labeler;
         o.seed = config.env.seed + args.seed;
-        o.labeler_id = config.labeler.kind + "-0";
+        o.labeler_id = std::string(LabelerKindName(config.labeler.kind)) + "-0";
         o.env = config.env.name;
-        o.dds = DdsOptions(config, args, "labeler");
-        return LabelerNode::Create(o);
+        o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, "labeler");
+        CLRVIS_ASSIGN_OR_RETURN(auto node, LabelerNode::Create(o));
+        if (!node->url().empty()) {
+          std::cout << "labeler: the labeling page is at " << node->url() << std::endl;
+        }
+        return node;
       },
-      [](LabelerNode& n) {
-        std::cout << "labeler: running" << std::endl;
-        if (!n.url().empty()) std::cout << "labeler: the labeling page is at " << n.url() << std::endl;
-      },
-      [](LabelerNode& n) {
-        std::cout << "labeler: stopping after " << n.answered() << " round(s)" << std::endl;
+      [](const LabelerNode& n) {
+        return "stopping after " + std::to_string(n.answered()) + " round(s)";
       });
 }
 
 int RunActor(const NodeArgs& args) {
   return RunNode<ActorNode>(
-      "actor", args,
+      "actor", args.actor_id, args,
       [&args](const RunConfig& config) {
         ActorNodeOptions o;
-        o.env = config.env.name;
-        o.model_file = config.env.model_file;
-        o.actor_id = args.actor_id;
-        o.envs = args.envs > 0 ? args.envs : config.actors.envs;
-        o.max_chunk_steps = config.actors.max_chunk_steps;
+        RolloutWorkerOptions& r = o.rollout;
+        r.env = config.env.name;
+        r.model_file = config.env.model_file;
+        r.actor_id = args.actor_id;
+        r.envs = args.envs > 0 ? args.envs : config.actors.envs;
+        r.max_chunk_steps = config.actors.max_chunk_steps;
+        r.seed = config.env.seed * 1000 + static_cast<uint64_t>(args.actor_index) + args.seed;
         o.render = config.render;
-        o.seed = config.env.seed * 1000 + static_cast<uint64_t>(args.actor_index) + args.seed;
-        o.dds = DdsOptions(config, args, args.actor_id);
+        o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, args.actor_id);
         return ActorNode::Create(o);
       },
-      [&args](ActorNode&) { std::cout << args.actor_id << ": running" << std::endl; },
-      [&args](ActorNode& n) {
-        const ActorCounters& c = n.counters();
-        if (n.learner_finished()) std::cout << args.actor_id << ": the learner finished the run\n";
-        std::cout << args.actor_id << ": stopping after " << c.steps << " steps, " << c.chunks
-                  << " chunks, " << c.frames << " frames (" << c.stale_weights << " stale, "
-                  << c.malformed_weights << " malformed weights)" << std::endl;
+      [](const ActorNode& n) {
+        const NodeReport r = n.Report();
+        return std::string(n.learner_finished() ? "the learner finished the run; " : "") +
+               "stopping after " + std::to_string(*r.Counter("steps")) + " steps, " +
+               std::to_string(*r.Counter("chunks")) + " chunks, " +
+               std::to_string(*r.Counter("frames")) + " frames (" +
+               std::to_string(n.counters().stale_weights) + " stale, " +
+               std::to_string(n.counters().malformed_weights) + " malformed weights)";
       });
 }
 
 int RunLearner(const NodeArgs& args) {
   return RunNode<LearnerNode>(
-      "learner", args,
+      "learner", "learner", args,
       [&args](const RunConfig& config) {
         LearnerNodeOptions o;
-        o.env = config.env.name;
-        o.seed = config.env.seed + args.seed;
-        o.ppo = config.ppo;
-        o.reward_model = config.reward_model;
-        o.learner = config.learner;
-        o.run_dir = args.run_dir;
-        o.resume = args.resume;
-        o.human_log = config.labeler.human.log_file;
-        o.dds = DdsOptions(config, args, "learner");
+        LoopOptions& l = o.loop;
+        l.env = config.env.name;
+        l.seed = config.env.seed + args.seed;
+        l.ppo = config.ppo;
+        l.reward_model = config.reward_model;
+        l.learner = config.learner;
+        l.run_dir = args.run_dir;
+        l.resume = args.resume;
+        l.human_log = config.labeler.human.log_file;
+        o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, "learner");
         return LearnerNode::Create(o);
       },
-      [](LearnerNode& n) {
-        std::cout << "learner: running from round " << n.round() << std::endl;
-      },
-      [](LearnerNode& n) {
-        const LearnerCounters& c = n.counters();
-        std::cout << "learner: " << (n.finished() ? "finished" : "stopped") << " at round "
-                  << n.round() << "; chunks " << c.chunks << " (" << c.stale_chunks
-                  << " stale, " << c.malformed_chunks << " malformed), frames " << c.frames
-                  << " (" << c.stale_frames << " stale, " << c.malformed_frames
-                  << " malformed), feedback " << c.stale_feedback << " stale, "
-                  << c.malformed_feedback << " malformed" << std::endl;
+      [](const LearnerNode& n) {
+        const LearnerCounters& c = n.loop().counters();
+        return std::string(n.finished() ? "finished" : "stopped") + " at round " +
+               std::to_string(n.loop().round()) + "; chunks " + std::to_string(c.chunks) + " (" +
+               std::to_string(c.stale_chunks) + " stale, " + std::to_string(c.malformed_chunks) +
+               " malformed), frames " + std::to_string(c.frames) + " (" +
+               std::to_string(c.stale_frames) + " stale, " + std::to_string(c.malformed_frames) +
+               " malformed), feedback " + std::to_string(c.stale_feedback) + " stale, " +
+               std::to_string(c.malformed_feedback) + " malformed";
       });
 }
 
@@ -166,13 +156,16 @@ CLI::App* AddNode(CLI::App* app, const char* name, const char* description,
                   const std::shared_ptr<NodeArgs>& args) {
   auto* cmd = app->add_subcommand(name, description);
   cmd->add_option("--config", args->config, "run config (deploy/configs/ENV.yaml)")->required();
-  cmd->add_option("--domain", args->domain, "DDS domain (overrides dds.domain_id)");
-  cmd->add_option("--partition", args->partition, "DDS partition of the run");
-  cmd->add_option("--peers", args->peers, "hosts to discover by unicast (overrides dds.peers)")
+  cmd->add_option("--domain", args->dds.domain_id, "DDS domain (overrides dds.domain_id)");
+  cmd->add_option("--partition", args->dds.partition, "DDS partition of the run");
+  cmd->add_option("--peers", args->dds.peers, "hosts to discover by unicast (overrides dds.peers)")
       ->delimiter(',');
-  cmd->add_option("--discovery-server", args->discovery_server,
+  cmd->add_option("--discovery-server", args->dds.discovery_server,
                   "HOST:PORT of a Fast DDS discovery server (overrides dds.discovery_server)");
   cmd->add_option("--seed", args->seed, "added to the config's seed")->capture_default_str();
+  cmd->add_option("--status-file", args->status_file,
+                  "write the node's last status (role, round, health, counters) here as JSON "
+                  "when it stops");
   return cmd;
 }
 

@@ -1,7 +1,8 @@
 // `clrvis oracle`: PPO on the oracle reward in one process, the "oracle" line of the paper's
-// figures. Writes DIR/curve.csv (one row per update), DIR/episodes.csv (every training
-// episode's oracle return), DIR/eval.csv (deterministic episodes of the final policy),
-// DIR/final.ckpt and DIR/frames/ (the final policy's first evaluation episode).
+// figures. Writes DIR/curve.csv (one row per update, the learner's schema: learner/run_logs.h),
+// DIR/episodes.csv (every training episode's oracle return), DIR/eval.csv (deterministic
+// episodes of the final policy), DIR/final.ckpt and DIR/frames/ (the final policy's first
+// evaluation episode).
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -9,11 +10,13 @@
 #include <iostream>
 #include <numeric>
 
+#include "actors/env.h"
 #include "actors/renderer.h"
 #include "core/files.h"
 #include "deploy/cli.h"
 #include "deploy/run_config.h"
 #include "learner/ppo_trainer.h"
+#include "learner/run_logs.h"
 
 namespace clrvis::cli {
 namespace {
@@ -31,10 +34,10 @@ struct OracleArgs {
 };
 
 // Runs `episodes` deterministic episodes; renders the first one's frames into frames_dir.
-Status Evaluate(PpoTrainer* trainer, int episodes, int frames, const std::string& frames_dir,
-                std::vector<double>* returns) {
+Status Evaluate(PpoTrainer* trainer, const std::string& model_file, int episodes, int frames,
+                const std::string& frames_dir, std::vector<double>* returns) {
   const TrainerOptions& o = trainer->options();
-  CLRVIS_ASSIGN_OR_RETURN(auto env, Env::Create(o.env, o.model_file));
+  CLRVIS_ASSIGN_OR_RETURN(auto env, Env::Create(o.env, model_file));
   std::unique_ptr<Renderer> renderer;
   if (frames > 0) {
     CLRVIS_ASSIGN_OR_RETURN(renderer, Renderer::Create(env->model(), 100, 100, env->spec().camera));
@@ -77,13 +80,11 @@ int RunOracle(const OracleArgs& args) {
   if (Status s = MakeDirectories(args.out); !s.ok()) return Fail("oracle", s);
   TrainerOptions options;
   options.env = args.env;
-  options.model_file = config->env.model_file;
   options.seed = args.seed;
   options.ppo = config->ppo;
   options.total_steps = args.steps;
-  auto spec = FindEnvSpec(args.env);
-  OracleRewardSource reward(*spec);  // FindEnvSpec cannot fail: the config validated the name
-  auto trainer = PpoTrainer::Create(options, &reward);
+  OracleRewardSource reward(*FindTask(args.env));  // cannot fail: the config validated the name
+  auto trainer = PpoTrainer::Create(options, EnvFactory(args.env, config->env.model_file), &reward);
   if (!trainer.ok()) return Fail("oracle", trainer.status(), 2);
   PpoTrainer& t = **trainer;
   const bool resuming = !args.resume.empty();
@@ -91,14 +92,12 @@ int RunOracle(const OracleArgs& args) {
     if (Status s = t.Load(args.resume); !s.ok()) return Fail("oracle", s, 2);
     std::cout << "oracle: resumed from " << args.resume << " at update " << t.update() << "\n";
   }
-  const auto mode = resuming ? std::ios::app : std::ios::trunc;
-  std::ofstream curve(args.out + "/curve.csv", mode), episodes(args.out + "/episodes.csv", mode);
-  if (!curve || !episodes) return Fail("oracle", IoError("cannot write into '" + args.out + "'"));
-  if (!resuming) {
-    curve << "update,env_steps,episodes,mean_oracle_return,learning_rate,pg_loss,v_loss,entropy,"
-             "approx_kl,clip_fraction,explained_variance,grad_norm,collect_s,update_s\n";
-    episodes << "env_steps,oracle_return,length\n";
-  }
+  // resumed: the curve's rows after the checkpoint's update are written again
+  auto curve = CurveLog::Open(args.out + "/curve.csv", resuming ? t.update() : 0);
+  if (!curve.ok()) return Fail("oracle", curve.status());
+  std::ofstream episodes(args.out + "/episodes.csv", resuming ? std::ios::app : std::ios::trunc);
+  if (!episodes) return Fail("oracle", IoError("cannot write into '" + args.out + "'"));
+  if (!resuming) episodes << "env_steps,oracle_return,length\n";
   std::cout << "oracle: PPO on " << args.env << " (" << config_path << "), " << t.num_updates()
             << " updates of " << options.ppo.batch_per_rollout() << " steps, seed " << args.seed
             << "\n";
@@ -108,21 +107,17 @@ int RunOracle(const OracleArgs& args) {
   UpdateLog log;
   while (!t.done()) {
     if (Status s = t.Iterate(&log); !s.ok()) return Fail("oracle", s);
-    double sum = 0;
     for (const auto& e : log.episodes) {
       episodes << e.global_step << "," << e.oracle_return << "," << e.length << "\n";
-      sum += e.oracle_return;
       recent.push_back(e.oracle_return);
     }
     if (recent.size() > 20) recent.erase(recent.begin(), recent.end() - 20);
     const UpdateStats& s = log.stats;
-    curve << log.update << "," << log.global_step << "," << log.episodes.size() << ","
-          << (log.episodes.empty() ? std::nan("") : sum / log.episodes.size()) << ","
-          << s.learning_rate << "," << s.pg_loss << "," << s.v_loss << "," << s.entropy << ","
-          << s.approx_kl << "," << s.clip_fraction << "," << s.explained_variance << ","
-          << s.grad_norm << "," << log.collect_seconds << "," << log.update_seconds << "\n";
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (Status st = (*curve)->Append(log, /*round=*/0, elapsed); !st.ok()) {
+      return Fail("oracle", st);
+    }
     if (elapsed - last_print >= 2.0 || t.done()) {
       last_print = static_cast<int64_t>(elapsed);
       const double mean =
@@ -134,14 +129,14 @@ int RunOracle(const OracleArgs& args) {
                 << log.global_step / std::max(elapsed, 1e-9) << " steps/s" << std::endl;
     }
     if (args.save_every > 0 && log.update % args.save_every == 0) {
-      curve.flush();
       episodes.flush();
       if (Status st = t.Save(args.out + "/checkpoint.ckpt"); !st.ok()) return Fail("oracle", st);
     }
   }
   if (Status s = t.Save(args.out + "/final.ckpt"); !s.ok()) return Fail("oracle", s);
   std::vector<double> returns;
-  if (Status s = Evaluate(&t, args.eval_episodes, args.frames, args.out + "/frames", &returns);
+  if (Status s = Evaluate(&t, config->env.model_file, args.eval_episodes, args.frames,
+                          args.out + "/frames", &returns);
       !s.ok()) {
     return Fail("oracle", s);
   }

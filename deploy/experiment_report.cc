@@ -7,27 +7,13 @@
 
 namespace clrvis::cli {
 
-bool MethodOrder::operator()(const std::string& a, const std::string& b) const {
-  // "name-N" -> (name, N); any other name -> (name, -1)
-  auto key = [](const std::string& m) {
-    const size_t dash = m.rfind('-');
-    const bool numbered = dash != std::string::npos && dash + 1 < m.size() &&
-                          m.find_first_not_of("0123456789", dash + 1) == std::string::npos &&
-                          m.size() - dash <= 16;
-    return numbered ? std::make_pair(m.substr(0, dash), std::stoll(m.substr(dash + 1)))
-                    : std::make_pair(m, -1LL);
-  };
-  const auto ka = key(a), kb = key(b);
-  return ka != kb ? ka < kb : a < b;  // drlhp-1000 and drlhp-01000 stay two
-}
-
-// per method, per iteration: means over the seeds that have it
+// per method, per round: means over the seeds that have it
 Summary Summarise(const std::vector<Row>& rows) {
-  std::map<std::string, std::map<int, std::vector<const Row*>>> by;
-  for (const Row& r : rows) by[r.method][r.iteration].push_back(&r);
+  ByMethod<std::map<int, std::vector<const Row*>>> by;
+  for (const Row& r : rows) by[r.method][r.round].push_back(&r);
   Summary out;
-  for (const auto& [method, iterations] : by) {
-    for (const auto& [it, rs] : iterations) {
+  for (const auto& [method, rounds] : by) {
+    for (const auto& [round, rs] : rounds) {
       Point p;
       p.n = static_cast<int>(rs.size());
       for (const Row* r : rs) {
@@ -38,7 +24,7 @@ Summary Summarise(const std::vector<Row>& rows) {
       double var = 0;
       for (const Row* r : rs) var += (r->oracle_return - p.mean) * (r->oracle_return - p.mean);
       p.se = p.n > 1 ? std::sqrt(var / (p.n - 1) / p.n) : 0;
-      out[method][it] = p;
+      out[method][round] = p;
     }
   }
   return out;
@@ -47,12 +33,12 @@ Summary Summarise(const std::vector<Row>& rows) {
 ByMethod<Reach> ReachSeconds(const Summary& summary, double target) {
   ByMethod<Reach> t;
   for (const auto& [method, points] : summary) {
-    if (method == "oracle") continue;
+    if (!method.takes_feedback()) continue;
     Reach& reach = t[method];
-    for (const auto& [it, p] : points) {
+    for (const auto& [round, p] : points) {
       if (p.mean >= target) {
         reach.seconds = p.human_seconds;
-        reach.first_round = it == points.begin()->first;
+        reach.first_round = round == points.begin()->first;
         break;
       }
     }
@@ -74,19 +60,20 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
   for (const auto& [method, points] : summary) {
     if (points.empty()) continue;
     const Point& last = points.rbegin()->second;
-    const std::string rounds = method == "oracle" ? "-" : std::to_string(points.size());
-    const std::string human =
-        method == "oracle" ? "-" : std::to_string(std::lround(last.human_seconds));
+    const bool oracle = !method.takes_feedback();
+    const std::string rounds = oracle ? "-" : std::to_string(points.size());
+    const std::string human = oracle ? "-" : std::to_string(std::lround(last.human_seconds));
     std::snprintf(line, sizeof(line), "| %s | %s | %s | %.0f | %.3f ± %.3f (n=%d) |\n",
-                  method.c_str(), rounds.c_str(), human.c_str(), last.env_steps, last.mean, last.se,
-                  last.n);
+                  method.Name().c_str(), rounds.c_str(), human.c_str(), last.env_steps, last.mean,
+                  last.se, last.n);
     r << line;
   }
-  auto best_of = [&summary](const std::string& prefix, std::string* best_method) {
+  using Kind = ExperimentMethod::Kind;
+  auto best_of = [&summary](Kind kind, ExperimentMethod* best_method) {
     double best = -INFINITY;
     for (const auto& [method, points] : summary) {
-      if (method.rfind(prefix, 0) != 0) continue;
-      for (const auto& [it, p] : points) {
+      if (method.kind != kind) continue;
+      for (const auto& [round, p] : points) {
         if (p.mean > best) {
           best = p.mean;
           *best_method = method;
@@ -99,11 +86,13 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
   // variant that gets there first
   auto reach_table = [&](const std::string& title, double target) {
     const ByMethod<Reach> t = ReachSeconds(summary, target);
-    std::string slow;
+    bool have_slow = false;
+    ExperimentMethod slow = ExperimentMethod::Drlhp();
     for (const auto& [method, reach] : t) {
-      if (method.rfind("drlhp", 0) == 0 && !std::isnan(reach.seconds) &&
-          (slow.empty() || reach.seconds < t.at(slow).seconds)) {
+      if (method.kind == Kind::kDrlhp && !std::isnan(reach.seconds) &&
+          (!have_slow || reach.seconds < t.at(slow).seconds)) {
         slow = method;
+        have_slow = true;
       }
     }
     std::snprintf(line, sizeof(line),
@@ -116,11 +105,12 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
         s = std::to_string(std::lround(reach.seconds));
         if (reach.first_round) s = "<= " + s + " (its first round)";
       }
-      std::snprintf(line, sizeof(line), "| %s | %s |\n", method.c_str(), s.c_str());
+      std::snprintf(line, sizeof(line), "| %s | %s |\n", method.Name().c_str(), s.c_str());
       r << line;
     }
-    const Reach fast = t.count("clrvis") ? t.at("clrvis") : Reach{};
-    const Reach other = t.count(slow) ? t.at(slow) : Reach{};
+    const ExperimentMethod clrvis = ExperimentMethod::Clrvis();
+    const Reach fast = t.count(clrvis) ? t.at(clrvis) : Reach{};
+    const Reach other = have_slow ? t.at(slow) : Reach{};
     if (!std::isnan(fast.seconds) && !std::isnan(other.seconds) && fast.seconds > 0) {
       // a first-round reach is an upper bound on the seconds needed
       const char* bound = fast.first_round && other.first_round ? "~"
@@ -130,7 +120,7 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
       std::snprintf(line, sizeof(line),
                     "\nSpeed-up in human time (%s / clrvis): %s%.2fx (the paper: 2.5x on Reacher, "
                     "7x on HalfCheetah, long-term).\n",
-                    slow.c_str(), bound, other.seconds / fast.seconds);
+                    slow.Name().c_str(), bound, other.seconds / fast.seconds);
       r << line;
     }
     return fast.seconds;
@@ -138,11 +128,12 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
   // DRLHP's best mean return over its rounds (every DRLHP variant), and when each method first
   // reaches it; if CLRVis never does (in the long-term figure its run is far shorter in human
   // time than DRLHP's), also when each reaches CLRVis's best: the speed-up at that return
-  std::string drlhp_best, clrvis_best;
-  const double best = best_of("drlhp", &drlhp_best);
+  ExperimentMethod drlhp_best, clrvis_best;
+  const double best = best_of(Kind::kDrlhp, &drlhp_best);
   if (std::isfinite(best)) {
-    const double clrvis_reach = reach_table("DRLHP's best mean return (" + drlhp_best + ")", best);
-    const double own = best_of("clrvis", &clrvis_best);
+    const double clrvis_reach =
+        reach_table("DRLHP's best mean return (" + drlhp_best.Name() + ")", best);
+    const double own = best_of(Kind::kClrvis, &clrvis_best);
     if (std::isnan(clrvis_reach) && std::isfinite(own)) {
       reach_table("CLRVis's best mean return", own);
     }
@@ -167,8 +158,8 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
          "chance.\n\n| method | all pairs | pairs in the top quarter by oracle reward |\n"
          "|---|---|---|\n";
     for (const auto& [method, a] : agreement) {
-      std::snprintf(line, sizeof(line), "| %s | %.3f | %.3f |\n", method.c_str(), a.all / a.rounds,
-                    a.top / a.rounds);
+      std::snprintf(line, sizeof(line), "| %s | %.3f | %.3f |\n", method.Name().c_str(),
+                    a.all / a.rounds, a.top / a.rounds);
       r << line;
     }
   }

@@ -8,11 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "deploy/experiment_method.h"
+
 namespace clrvis::cli {
 
 struct Row {
-  std::string method;
-  int seed = 0, iteration = 0;
+  ExperimentMethod method;
+  int seed = 0, round = 0;
   double human_seconds = 0, env_steps = 0, oracle_return = NAN;
   // the reward model's agreement with the oracle on the round's states before it is refitted
   // (learner metrics.csv; NaN for the oracle, round 0 and runs without the columns)
@@ -24,15 +26,11 @@ struct Point {
   int n = 0;
 };
 
-// Orders methods by name, a numbered one by its number: drlhp-1000 before drlhp-3000 and
-// drlhp-10000 (the long-term variants, in the order of their human time).
-struct MethodOrder {
-  bool operator()(const std::string& a, const std::string& b) const;
-};
+// in the methods' order: clrvis, drlhp, drlhp-1000 before drlhp-3000, oracle
 template <typename T>
-using ByMethod = std::map<std::string, T, MethodOrder>;
+using ByMethod = std::map<ExperimentMethod, T>;
 
-// method -> iteration -> the mean over the seeds that have it
+// method -> round -> the mean over the seeds that have it
 using Summary = ByMethod<std::map<int, Point>>;
 
 Summary Summarise(const std::vector<Row>& rows);

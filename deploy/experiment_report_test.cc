@@ -12,13 +12,15 @@
 namespace clrvis::cli {
 namespace {
 
-Row R(const std::string& method, int seed, int iteration, double human, double ret) {
+ExperimentMethod M(const std::string& name) { return *ExperimentMethod::Parse(name); }
+
+Row R(const std::string& method, int seed, int round, double human, double ret) {
   Row r;
-  r.method = method;
+  r.method = M(method);
   r.seed = seed;
-  r.iteration = iteration;
+  r.round = round;
   r.human_seconds = human;
-  r.env_steps = 1000.0 * (iteration + 1);
+  r.env_steps = 1000.0 * (round + 1);
   r.oracle_return = ret;
   return r;
 }
@@ -26,13 +28,13 @@ Row R(const std::string& method, int seed, int iteration, double human, double r
 TEST(ExperimentReportTest, SummarisesOverSeedsWithTheStandardError) {
   const Summary s = Summarise({R("clrvis", 0, 0, 75, -4), R("clrvis", 1, 0, 75, -2),
                                R("clrvis", 0, 1, 150, -1), R("drlhp", 0, 0, 75, -5)});
-  const Point& p = s.at("clrvis").at(0);
+  const Point& p = s.at(M("clrvis")).at(0);
   EXPECT_EQ(p.n, 2);
   EXPECT_DOUBLE_EQ(p.mean, -3);
   EXPECT_DOUBLE_EQ(p.human_seconds, 75);
   EXPECT_DOUBLE_EQ(p.se, 1);  // s.d. sqrt(2) over sqrt(2)
-  EXPECT_EQ(s.at("clrvis").at(1).n, 1);
-  EXPECT_DOUBLE_EQ(s.at("clrvis").at(1).se, 0);
+  EXPECT_EQ(s.at(M("clrvis")).at(1).n, 1);
+  EXPECT_DOUBLE_EQ(s.at(M("clrvis")).at(1).se, 0);
 }
 
 TEST(ExperimentReportTest, MethodsAreInTheOrderOfTheirNumbers) {
@@ -40,7 +42,7 @@ TEST(ExperimentReportTest, MethodsAreInTheOrderOfTheirNumbers) {
                                R("drlhp-3000", 0, 0, 2250, -2), R("clrvis", 0, 0, 75, -3),
                                R("drlhp-1000", 0, 0, 750, -4), R("drlhp", 0, 0, 75, -4)});
   std::vector<std::string> order;
-  for (const auto& [method, points] : s) order.push_back(method);
+  for (const auto& [method, points] : s) order.push_back(method.Name());
   EXPECT_EQ(order, (std::vector<std::string>{"clrvis", "drlhp", "drlhp-1000", "drlhp-3000",
                                              "drlhp-10000", "oracle"}));
   const std::string report =
@@ -54,12 +56,12 @@ TEST(ExperimentReportTest, ReachIsTheFirstRoundAtOrAboveTheTarget) {
       Summarise({R("clrvis", 0, 0, 75, -4), R("clrvis", 0, 1, 150, -2), R("clrvis", 0, 2, 225, -1),
                  R("drlhp", 0, 0, 75, -3), R("oracle", 0, 1, 0, 0)});
   const auto t = ReachSeconds(s, -2);
-  EXPECT_DOUBLE_EQ(t.at("clrvis").seconds, 150);
-  EXPECT_FALSE(t.at("clrvis").first_round);
-  EXPECT_TRUE(std::isnan(t.at("drlhp").seconds));
-  EXPECT_EQ(t.count("oracle"), 0u);  // not a feedback method
+  EXPECT_DOUBLE_EQ(t.at(M("clrvis")).seconds, 150);
+  EXPECT_FALSE(t.at(M("clrvis")).first_round);
+  EXPECT_TRUE(std::isnan(t.at(M("drlhp")).seconds));
+  EXPECT_EQ(t.count(M("oracle")), 0u);  // not a feedback method
   // reached at the first round: all that is known is "at most that long"
-  EXPECT_TRUE(ReachSeconds(s, -5).at("clrvis").first_round);
+  EXPECT_TRUE(ReachSeconds(s, -5).at(M("clrvis")).first_round);
 }
 
 TEST(ExperimentReportTest, ShortTermSpeedUpAtDrlhpsBest) {

@@ -11,4 +11,4 @@ set ylabel "oracle episode return"
 set title "PPO on the oracle reward: ".env
 set format x "%.0s%c"
 plot dir."/episodes.csv" every ::1 using 1:2 with points pt 7 ps 0.3 lc rgb "#a0b4d8" title "training episodes", \
-     dir."/curve.csv" every ::1 using 2:4 smooth bezier lw 2 lc rgb "#1f4e9e" title "mean per update (smoothed)"
+     dir."/curve.csv" every ::1 using 2:5 smooth bezier lw 2 lc rgb "#1f4e9e" title "mean per update (smoothed)"

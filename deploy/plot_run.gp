@@ -20,4 +20,4 @@ set title "CLRVis on ".env." against PPO on the oracle reward"
 set xlabel "environment steps"
 set format x "%.1s%c"
 plot dir."/curve.csv" every ::1 using 2:5 smooth bezier lw 2 lc rgb "#c0392b" title "CLRVis (learned reward)", \
-     oracle."/curve.csv" every ::1 using 2:4 smooth bezier lw 2 lc rgb "#1f4e9e" title "PPO on the oracle reward"
+     oracle."/curve.csv" every ::1 using 2:5 smooth bezier lw 2 lc rgb "#1f4e9e" title "PPO on the oracle reward"

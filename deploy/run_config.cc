@@ -15,7 +15,7 @@ Status RunConfig::Validate() const {
   CLRVIS_RETURN_IF_ERROR(embedder.Validate(file));
   CLRVIS_RETURN_IF_ERROR(labeler.Validate(file));
   const DrlhpScheduleConfig& schedule = labeler.drlhp.schedule;
-  if (labeler.kind == "drlhp" && labeler.drlhp.mode == "schedule" &&
+  if (labeler.kind == LabelerKind::kDrlhp && labeler.drlhp.mode == DrlhpMode::kSchedule &&
       schedule.rounds + 1 < learner.rounds) {
     // rounds past the schedule would get no comparisons and the learner would wait for them
     return FieldError(file, "labeler.drlhp.schedule.rounds",

@@ -76,6 +76,35 @@ TEST(ConfigTest, WrongTypeNamesFieldAndExpectation) {
   EXPECT_NE(m.find("expected an integer, got 'wide'"), std::string::npos) << m;
 }
 
+// a choice (labeler.kind, labeler.drlhp.mode) is one of its names; the error lists them
+TEST(ConfigTest, ChoicesAreReadByNameAndOthersListTheNames) {
+  auto config = LoadRunConfig(
+      WriteFile("choice.yaml", "labeler:\n  kind: drlhp\n  drlhp: {mode: schedule}\n"));
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  EXPECT_EQ(config->labeler.kind, LabelerKind::kDrlhp);
+  EXPECT_EQ(config->labeler.drlhp.mode, DrlhpMode::kSchedule);
+  EXPECT_EQ(RunConfig().labeler.kind, LabelerKind::kSimulated);  // the default
+  const std::string path = WriteFile("badchoice.yaml", "labeler:\n  kind: robot\n");
+  const Status s = LoadRunConfig(path).status();
+  EXPECT_NE(s.message().find(path + ":2"), std::string::npos) << s.ToString();
+  EXPECT_NE(s.message().find("field 'labeler.kind': expected one of simulated, drlhp, human, "
+                             "got 'robot'"),
+            std::string::npos)
+      << s.ToString();
+  EXPECT_FALSE(LoadRunConfig(WriteFile("listchoice.yaml", "labeler:\n  kind: [a]\n")).ok());
+}
+
+// a field an older config may still use says what it is called now
+TEST(ConfigTest, ARenamedFieldSaysItsNewName) {
+  const Status s =
+      LoadRunConfig(WriteFile("renamed.yaml", "reward_model:\n  steps_per_iteration: 100\n"))
+          .status();
+  EXPECT_NE(s.message().find("unknown field 'reward_model.steps_per_iteration'"), std::string::npos)
+      << s.ToString();
+  EXPECT_NE(s.message().find("it is called 'steps_per_round' now"), std::string::npos)
+      << s.ToString();
+}
+
 TEST(ConfigTest, NegativeSeedIsRejected) {
   auto config = LoadRunConfig(WriteFile("neg.yaml", "env:\n  seed: -1\n"));
   ASSERT_FALSE(config.ok());

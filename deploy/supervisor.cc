@@ -1,117 +1,98 @@
 #include "deploy/supervisor.h"
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
+#include <cstdio>
 #include <thread>
 
-namespace clrvis {
+namespace clrvis::cli {
 
-ChildProcess::ChildProcess(ChildProcess&& other) noexcept
-    : pid_(other.pid_), status_(other.status_) {
-  other.pid_ = -1;
+ExitAction OnNodeExit(NodeRole role, int status) {
+  switch (role) {
+    case NodeRole::kLearner:
+      return status == 0 ? ExitAction::kRunFinished : ExitAction::kRunFailed;
+    case NodeRole::kActor:
+      // exit 0: it heard that the learner finished; else it is replaceable
+      return status == 0 ? ExitAction::kNothing : ExitAction::kRestart;
+    case NodeRole::kEmbedder:
+    case NodeRole::kLabeler:
+    case NodeRole::kDiscoveryServer:
+      return ExitAction::kRunFailed;
+  }
+  return ExitAction::kRunFailed;
 }
 
-ChildProcess& ChildProcess::operator=(ChildProcess&& other) noexcept {
-  if (this != &other) {
-    if (running()) {
-      Signal(SIGKILL);
-      Wait(std::chrono::seconds(5));
+Status Supervisor::StartNode(Node* node) {
+  ChildOptions o;
+  o.argv = node->spec.argv;
+  o.log_file = LogPath(run_, node->spec);
+  o.cwd = run_.dir;
+  CLRVIS_ASSIGN_OR_RETURN(node->process, ChildProcess::Start(o));
+  node->started = Clock::now();
+  return Status::Ok();
+}
+
+Status Supervisor::Start() {
+  for (const NodeSpec& spec : nodes_) {
+    running_.push_back(Node{spec, ChildProcess(), 0, Clock::now()});
+    CLRVIS_RETURN_IF_ERROR(StartNode(&running_.back()));
+    if (spec.role == NodeRole::kDiscoveryServer) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
     }
-    pid_ = other.pid_;
-    status_ = other.status_;
-    other.pid_ = -1;
   }
-  return *this;
+  return Status::Ok();
 }
 
-ChildProcess::~ChildProcess() {
-  if (running()) {
-    Signal(SIGKILL);
-    Wait(std::chrono::seconds(5));
+Supervisor::Outcome Supervisor::Poll() {
+  Outcome outcome;
+  for (Node& n : running_) {
+    const std::optional<int> status = n.process.Poll();
+    if (!status) continue;
+    switch (OnNodeExit(n.spec.role, *status)) {
+      case ExitAction::kNothing:
+        continue;
+      case ExitAction::kRestart: {
+        std::printf("run: %s stopped (%s); starting it again\n", n.spec.name.c_str(),
+                    DescribeExit(*status).c_str());
+        std::fflush(stdout);
+        if (Clock::now() - n.started < std::chrono::seconds(2)) {
+          std::this_thread::sleep_for(std::chrono::seconds(1));  // no restart storm
+        }
+        if (Status s = StartNode(&n); !s.ok()) {
+          std::fprintf(stderr, "run: %s cannot be started again: %s\n", n.spec.name.c_str(),
+                       s.ToString().c_str());
+          return {true, true, n.spec.name, *status};
+        }
+        ++n.restarts;
+        continue;
+      }
+      case ExitAction::kRunFinished:
+        if (!outcome.over) outcome = {true, false, n.spec.name, *status};
+        continue;
+      case ExitAction::kRunFailed:
+        outcome = {true, true, n.spec.name, *status};
+        continue;
+    }
+  }
+  return outcome;
+}
+
+void Supervisor::Stop() {
+  for (Node& n : running_) n.process.Signal(SIGINT);
+  for (Node& n : running_) {
+    if (!n.process.Wait(std::chrono::seconds(20))) {
+      std::fprintf(stderr, "run: %s did not stop in 20 s: killed\n", n.spec.name.c_str());
+      n.process.Signal(SIGKILL);
+      n.process.Wait(std::chrono::seconds(5));
+    }
   }
 }
 
-StatusOr<ChildProcess> ChildProcess::Start(const std::vector<std::string>& argv,
-                                           const std::string& log_file, const std::string& cwd) {
-  if (argv.empty()) return InvalidArgument("no program to start");
-  const int log = ::open(log_file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (log < 0) return IoError("cannot open '" + log_file + "': " + std::strerror(errno));
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(log);
-    return Internal(std::string("fork failed: ") + std::strerror(errno));
+int Supervisor::restarts(const std::string& node) const {
+  for (const Node& n : running_) {
+    if (n.spec.name == node) return n.restarts;
   }
-  if (pid == 0) {
-    // the child: only async-signal-safe calls until exec
-    ::setpgid(0, 0);
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (::getppid() != parent) ::_exit(127);  // the launcher is already gone
-    ::dup2(log, STDOUT_FILENO);
-    ::dup2(log, STDERR_FILENO);
-    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
-    ::execv(args[0], args.data());
-    ::_exit(127);
-  }
-  ::close(log);
-  ChildProcess child;
-  child.pid_ = pid;
-  return child;
+  return 0;
 }
 
-std::optional<int> ChildProcess::Poll() {
-  if (status_ || pid_ <= 0) return status_;
-  int raw = 0;
-  const pid_t r = ::waitpid(pid_, &raw, WNOHANG);
-  if (r == pid_) {
-    status_ = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
-  } else if (r < 0 && errno == ECHILD) {
-    status_ = 255;  // reaped elsewhere
-  }
-  return status_;
-}
-
-std::optional<int> ChildProcess::Wait(std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!Poll()) {
-    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return status_;
-}
-
-void ChildProcess::Signal(int signal) {
-  if (running()) ::kill(pid_, signal);
-}
-
-std::string SelfExecutable() {
-  char buffer[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
-  if (n <= 0) return "clrvis";
-  std::string path(buffer, static_cast<size_t>(n));
-  const std::string deleted = " (deleted)";
-  if (path.size() > deleted.size() &&
-      path.compare(path.size() - deleted.size(), deleted.size(), deleted) == 0) {
-    path.resize(path.size() - deleted.size());
-  }
-  return path;
-}
-
-std::string DescribeExit(int status) {
-  if (status > 128) {
-    return "killed by signal " + std::to_string(status - 128) + " (" +
-           ::strsignal(status - 128) + ")";
-  }
-  return "exit code " + std::to_string(status);
-}
-
-}  // namespace clrvis
+}  // namespace clrvis::cli

@@ -1,50 +1,63 @@
-// Child processes of `clrvis run`: each node runs as its own process (fork + exec of this
-// binary), in its own process group (a Ctrl-C in the terminal reaches only the launcher, which
-// forwards it), with stdout and stderr appended to its log file, and with SIGTERM as its
-// parent-death signal (a launcher killed outright does not leave nodes behind).
+// Supervisor: the nodes of a `clrvis run` as child processes (core/child_process.h), and what
+// the run does when one of them ends (OnNodeExit):
+//   the learner, exit 0         the run is finished
+//   the learner, otherwise      the run failed (`clrvis run --resume` continues it)
+//   an actor, exit 0            nothing: it heard that the learner finished; the learner's exit
+//                               follows
+//   an actor, otherwise         it is started again (it takes the newest weights, which are
+//                               transient-local), a second later if it lived under two seconds
+//   any other node              the run failed
+// Stop() sends every node SIGINT and kills one that has not stopped within 20 s. Not
+// thread-safe.
 #pragma once
-
-#include <sys/types.h>
 
 #include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "core/status.h"
+#include "core/child_process.h"
+#include "deploy/run_folder.h"
 
-namespace clrvis {
+namespace clrvis::cli {
 
-class ChildProcess {
+enum class ExitAction { kRunFinished, kRunFailed, kNothing, kRestart };
+ExitAction OnNodeExit(NodeRole role, int status);
+
+class Supervisor {
  public:
-  ChildProcess() = default;
-  ChildProcess(ChildProcess&& other) noexcept;
-  ChildProcess& operator=(ChildProcess&& other) noexcept;
-  ChildProcess(const ChildProcess&) = delete;
-  ChildProcess& operator=(const ChildProcess&) = delete;
-  ~ChildProcess();  // kills a child still running
+  Supervisor(RunFolder run, std::vector<NodeSpec> nodes)
+      : run_(std::move(run)), nodes_(std::move(nodes)) {}
+  ~Supervisor() { Stop(); }
 
-  static StatusOr<ChildProcess> Start(const std::vector<std::string>& argv,
-                                      const std::string& log_file, const std::string& cwd);
+  // Starts every node in order (the discovery server is given 300 ms to listen).
+  Status Start();
 
-  // The exit status if it has ended: the code, or 128 + signal. Never blocks.
-  std::optional<int> Poll();
-  // Waits up to `timeout` for it to end.
-  std::optional<int> Wait(std::chrono::milliseconds timeout);
-  void Signal(int signal);
-  bool running() const { return pid_ > 0 && !status_.has_value(); }
-  pid_t pid() const { return pid_; }
+  struct Outcome {
+    bool over = false;  // the run is finished or failed
+    bool failed = false;
+    std::string node;  // the node whose exit decided it
+    int exit_status = 0;
+  };
+  // Reaps the nodes that ended and acts on each; never blocks (but for a restart's second).
+  Outcome Poll();
+
+  void Stop();
+  int restarts(const std::string& node) const;
 
  private:
-  pid_t pid_ = -1;
-  std::optional<int> status_;
+  using Clock = std::chrono::steady_clock;
+  struct Node {
+    NodeSpec spec;
+    ChildProcess process;
+    int restarts = 0;
+    Clock::time_point started;
+  };
+  Status StartNode(Node* node);
+
+  RunFolder run_;
+  std::vector<NodeSpec> nodes_;
+  std::vector<Node> running_;
 };
 
-// "exit code 3", "killed by signal 9 (Killed)"
-std::string DescribeExit(int status);
-
-// This program's path, to start nodes and runs with. If the binary was rebuilt while it runs,
-// the kernel calls the old one "PATH (deleted)": the new one at PATH is started instead.
-std::string SelfExecutable();
-
-}  // namespace clrvis
+}  // namespace clrvis::cli

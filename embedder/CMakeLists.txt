@@ -1,4 +1,5 @@
-# embedder: PCA, t-SNE (and the contrastive encoder) as libraries testable without DDS.
+# embedder: the contrastive encoder, PCA and t-SNE, and the map of a round, as libraries
+# testable without DDS; the embedder node wires them to DDS.
 clrvis_library(clrvis_embedder
   SOURCES
     pca.cc
@@ -11,15 +12,15 @@ clrvis_library(clrvis_embedder
     map_builder.cc
     round_collector.cc
     embedder_config.cc
-  DEPS clrvis_core clrvis_nn clrvis_actors Eigen3::Eigen)
+  DEPS clrvis_core clrvis_nn clrvis_image Eigen3::Eigen)
 # the repulsion loop is written for the compiler's vectoriser (omp simd, no OpenMP runtime)
 set_source_files_properties(tsne_kernel.cc PROPERTIES
   COMPILE_OPTIONS "-O3;-ffast-math;-mrecip;-fopenmp-simd")
 
-clrvis_test(embedder_test SOURCES tsne_test.cc pca_test.cc conv_test.cc encoder_test.cc
-  round_collector_test.cc DEPS clrvis_embedder clrvis_nn)
+clrvis_test(embedder_test SOURCES tsne_test.cc pca_test.cc conv_test.cc round_collector_test.cc
+  DEPS clrvis_embedder clrvis_nn)
 
-# the node: DDS adapters around the library (LabelFrame in, StateMap out)
+# the node: LabelFrame, SampleRequest and RewardModelWeights in, StateMap out
 clrvis_library(clrvis_embedder_node
   SOURCES embedder_node.cc
-  DEPS clrvis_embedder clrvis_learner clrvis_dds)
+  DEPS clrvis_embedder clrvis_dds)

@@ -3,15 +3,16 @@
 #include <cstdio>
 #include <fstream>
 
-#include "actors/env_spec.h"
+#include "core/dds/weights_msg.h"
 #include "core/files.h"
+#include "core/task_spec.h"
 
 namespace clrvis {
 
 EmbedderNode::EmbedderNode(const EmbedderNodeOptions& options) : options_(options) {}
 
 StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeOptions& o) {
-  CLRVIS_ASSIGN_OR_RETURN(const EnvSpec* spec, FindEnvSpec(o.env));
+  CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* spec, FindTask(o.env));
   if (!o.map_dir.empty()) CLRVIS_RETURN_IF_ERROR(MakeDirectories(o.map_dir));
   std::unique_ptr<EmbedderNode> node(new EmbedderNode(o));
   node->obs_dim_ = spec->obs_dim;
@@ -39,63 +40,55 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
 
 void EmbedderNode::OnRequest(const msg::SampleRequest& request) {
   // another request of an open round (an actor was lost: more states) keeps what it wants
-  auto is_open = [&] {
-    return collector_->open() && collector_->iteration() == request.iteration();
-  };
+  auto is_open = [&] { return collector_->open() && collector_->round() == request.round(); };
   const bool was_open = is_open();
-  collector_->Open(request.iteration(), request.states_wanted(), RoundCollector::Clock::now());
+  collector_->Open(request.round(), request.states_wanted(), RoundCollector::Clock::now());
   if (!was_open && is_open()) {
-    std::printf("embedder: round %u opened, %u frames wanted\n", request.iteration(),
+    std::printf("embedder: round %u opened, %u frames wanted\n", request.round(),
                 request.states_wanted());
     std::fflush(stdout);
   }
 }
 
 void EmbedderNode::OnFrame(const msg::LabelFrame& frame) {
-  (void)collector_->Add(frame.iteration(), frame.state_id(), frame.state(), frame.image_png(),
+  (void)collector_->Add(frame.round(), frame.state_id(), frame.state(), frame.image_png(),
                         frame.oracle_reward());
 }
 
-void EmbedderNode::OnRewardModel(const msg::RewardModelWeights& w) {
-  if (reward_model_ && w.version() <= reward_version_) {
+void EmbedderNode::OnRewardModel(const msg::RewardModelWeights& message) {
+  if (reward_model_ && message.version() <= reward_version_) {
     ++dropped_weights_;  // stale or repeated
     return;
   }
-  if (w.obs_dim() != static_cast<uint32_t>(obs_dim_) || w.hidden().size() > 16) {
+  auto weights = FromMessage(message);
+  if (!weights.ok() || weights->spec.input != obs_dim_) {
     ++dropped_weights_;
     return;
   }
-  RewardModelConfig shape;
-  shape.hidden.assign(w.hidden().begin(), w.hidden().end());
-  shape.activation = w.activation();
-  if (!shape.Validate("RewardModelWeights").ok()) {
+  auto model = RewardNet::FromWeights(*weights);
+  if (!model.ok()) {
     ++dropped_weights_;
     return;
   }
-  auto model = std::make_unique<RewardModel>(obs_dim_, shape, 0);
-  if (!model->FromMessage(w).ok()) {
-    ++dropped_weights_;
-    return;
-  }
-  reward_model_ = std::move(model);
-  reward_version_ = w.version();
+  reward_model_ = std::move(*model);
+  reward_version_ = message.version();
 }
 
 void EmbedderNode::MaybeBuild() {
   const auto now = RoundCollector::Clock::now();
   if (!collector_->Complete() && !collector_->TimedOut(now)) return;
   if (Status s = BuildAndPublish(); !s.ok()) {
-    std::fprintf(stderr, "embedder: round %u: %s\n", collector_->iteration(),
-                 s.ToString().c_str());
+    std::fprintf(stderr, "embedder: round %u: %s\n", collector_->round(), s.ToString().c_str());
   }
 }
 
 Status EmbedderNode::BuildAndPublish() {
-  const uint32_t iteration = collector_->iteration();
+  const uint32_t round = collector_->round();
   const uint32_t wanted = collector_->wanted();
   std::vector<RoundFrame> frames = collector_->Take();
   if (frames.size() < wanted) {
-    std::printf("embedder: round %u timed out with %zu of %u frames; %zu missing\n", iteration,
+    ++timed_out_rounds_;
+    std::printf("embedder: round %u timed out with %zu of %u frames; %zu missing\n", round,
                 frames.size(), wanted, wanted - frames.size());
   }
   std::vector<Image> images;
@@ -113,7 +106,7 @@ Status EmbedderNode::BuildAndPublish() {
   CLRVIS_ASSIGN_OR_RETURN(MapResult map,
                           builder_->Build(images, reward_model_ ? &reward_block : nullptr));
   msg::StateMap out;
-  out.iteration(iteration);
+  out.round(round);
   out.reward_model_version(reward_version_);
   std::vector<uint64_t> ids;
   std::vector<float> xy;
@@ -128,7 +121,7 @@ Status EmbedderNode::BuildAndPublish() {
   ++maps_published_;
   if (!options_.map_dir.empty()) {
     char name[32];
-    std::snprintf(name, sizeof(name), "/round_%03u.csv", iteration);
+    std::snprintf(name, sizeof(name), "/round_%03u.csv", round);
     const std::string path = options_.map_dir + name;
     std::ofstream csv(path + ".tmp");
     csv << "state_id,x,y,oracle_reward\n";
@@ -138,24 +131,43 @@ Status EmbedderNode::BuildAndPublish() {
     }
     csv.close();
     if (!csv || std::rename((path + ".tmp").c_str(), path.c_str()) != 0) {
-      std::fprintf(stderr, "embedder: round %u: cannot write %s\n", iteration, path.c_str());
+      std::fprintf(stderr, "embedder: round %u: cannot write %s\n", round, path.c_str());
     }
   }
   const RoundCounters& c = collector_->counters();
-  std::printf("embedder: round %u map of %zu states published (train %.2f s, embed %.2f s, "
-              "t-SNE %.2f s, KL %.3f; reward model v%llu; frames dropped: %llu stale, %llu "
-              "repeated, %llu malformed)\n",
-              iteration, frames.size(), map.seconds.train, map.seconds.embed, map.seconds.tsne,
-              map.kl_divergence, static_cast<unsigned long long>(reward_version_),
-              static_cast<unsigned long long>(c.stale),
-              static_cast<unsigned long long>(c.duplicate),
-              static_cast<unsigned long long>(c.malformed));
+  std::printf(
+      "embedder: round %u map of %zu states published (train %.2f s, embed %.2f s, "
+      "t-SNE %.2f s, KL %.3f; reward model v%llu; frames dropped: %llu stale, %llu "
+      "repeated, %llu malformed)\n",
+      round, frames.size(), map.seconds.train, map.seconds.embed, map.seconds.tsne,
+      map.kl_divergence, static_cast<unsigned long long>(reward_version_),
+      static_cast<unsigned long long>(c.stale), static_cast<unsigned long long>(c.duplicate),
+      static_cast<unsigned long long>(c.malformed));
   std::fflush(stdout);
   return Status::Ok();
 }
 
+NodeReport EmbedderNode::Report() const {
+  NodeReport r;
+  r.role = "embedder";
+  r.node_id = "embedder";
+  r.round = collector_->round();
+  r.health = Health::kOk;
+  const RoundCounters& c = collector_->counters();
+  r.Add("maps", static_cast<uint64_t>(maps_published_));
+  r.Add("timed_out_rounds", timed_out_rounds_);
+  r.Add("frames", c.accepted);
+  r.Add("stale_frames", c.stale);
+  r.Add("repeated_frames", c.duplicate);
+  r.Add("malformed_frames", c.malformed);
+  r.Add("dropped_reward_models", dropped_weights_);
+  r.Add("reward_model_version", reward_version_);
+  return r;
+}
+
 Status EmbedderNode::Run(const std::atomic<bool>* stop_flag) {
-  return loop_.Run(std::chrono::milliseconds(100), [this] { MaybeBuild(); }, stop_flag);
+  return loop_.Run(
+      std::chrono::milliseconds(100), [this] { MaybeBuild(); }, stop_flag);
 }
 
 }  // namespace clrvis

@@ -10,9 +10,10 @@
 
 #include "core/dds/endpoint.h"
 #include "core/dds/take_loop.h"
+#include "core/nn/reward_net.h"
+#include "core/node_report.h"
 #include "embedder/embedder_config.h"
 #include "embedder/round_collector.h"
-#include "learner/reward_model.h"
 
 namespace clrvis {
 
@@ -32,6 +33,8 @@ class EmbedderNode {
   Status Run(const std::atomic<bool>* stop_flag);
   void Stop() { loop_.Stop(); }
   int maps_published() const { return maps_published_; }
+  // role embedder; counters: maps, rounds that timed out, frames taken and dropped
+  NodeReport Report() const;
 
  private:
   explicit EmbedderNode(const EmbedderNodeOptions& options);
@@ -51,10 +54,11 @@ class EmbedderNode {
   dds::TakeLoop loop_;
   std::unique_ptr<RoundCollector> collector_;
   std::unique_ptr<MapBuilder> builder_;
-  std::unique_ptr<RewardModel> reward_model_;
+  std::unique_ptr<RewardNet> reward_model_;
   uint64_t reward_version_ = 0;
   uint64_t dropped_weights_ = 0;
   int maps_published_ = 0;
+  uint64_t timed_out_rounds_ = 0;  // maps built with fewer frames than the round wanted
 };
 
 }  // namespace clrvis

@@ -9,7 +9,7 @@
 #include <random>
 #include <vector>
 
-#include "actors/image.h"
+#include "core/image.h"
 #include "core/nn/mlp.h"
 #include "core/nn/optim.h"
 #include "embedder/conv.h"

@@ -8,22 +8,22 @@ namespace {
 constexpr size_t kMaxHeld = 20000;  // frames of not-yet-opened rounds kept at most
 }  // namespace
 
-void RoundCollector::Open(uint32_t iteration, uint32_t wanted, Clock::time_point now) {
-  if (any_round_ && iteration <= iteration_) return;  // a repeated or old request
+void RoundCollector::Open(uint32_t round, uint32_t wanted, Clock::time_point now) {
+  if (any_round_ && round <= round_) return;  // a repeated or old request
   any_round_ = true;
   open_ = true;
-  iteration_ = iteration;
+  round_ = round;
   wanted_ = wanted;
   opened_at_ = now;
   frames_.clear();
   ids_.clear();
   // frames that arrived before the request: keep this round's, drop older ones
   for (auto it = future_.begin(); it != future_.end();) {
-    if (it->first < iteration) {
+    if (it->first < round) {
       counters_.stale += it->second.size();
       future_count_ -= it->second.size();
       it = future_.erase(it);
-    } else if (it->first == iteration) {
+    } else if (it->first == round) {
       for (auto& h : it->second) (void)Accept(h.id, h.state, h.png, h.reward);
       future_count_ -= it->second.size();
       it = future_.erase(it);
@@ -33,20 +33,20 @@ void RoundCollector::Open(uint32_t iteration, uint32_t wanted, Clock::time_point
   }
 }
 
-Status RoundCollector::Add(uint32_t iteration, uint64_t state_id, const std::vector<float>& state,
+Status RoundCollector::Add(uint32_t round, uint64_t state_id, const std::vector<float>& state,
                            const std::vector<uint8_t>& png, double oracle_reward) {
-  if (any_round_ && (iteration < iteration_ || (iteration == iteration_ && !open_))) {
+  if (any_round_ && (round < round_ || (round == round_ && !open_))) {
     ++counters_.stale;
     return FailedPrecondition("frame " + std::to_string(state_id) + " of round " +
-                              std::to_string(iteration) + " is stale (round " +
-                              std::to_string(iteration_) + ")");
+                              std::to_string(round) + " is stale (round " + std::to_string(round_) +
+                              ")");
   }
-  if (!any_round_ || iteration > iteration_) {
+  if (!any_round_ || round > round_) {
     if (future_count_ >= kMaxHeld) {
       ++counters_.overflow;
       return Unavailable("too many frames of rounds not opened yet");
     }
-    future_[iteration].push_back({state_id, state, png, oracle_reward});
+    future_[round].push_back({state_id, state, png, oracle_reward});
     ++future_count_;
     ++counters_.held;
     return Status::Ok();

@@ -1,6 +1,6 @@
 // RoundCollector: gathers the LabelFrames of one feedback round for the embedder.
 //
-// A round opens when the embedder learns of it (its SampleRequest: iteration, states wanted).
+// A round opens when the embedder learns of it (its SampleRequest: round, states wanted).
 // Frames of older rounds are stale and dropped; a repeated state id is dropped; a frame whose
 // image does not decode, or whose size or state is wrong, is malformed and dropped; frames of a
 // round not opened yet are held (up to a bound) until it opens. The round is ready when every
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "actors/image.h"
+#include "core/image.h"
 #include "core/status.h"
 
 namespace clrvis {
@@ -37,14 +37,14 @@ class RoundCollector {
   RoundCollector(int image_size, int obs_dim, std::chrono::milliseconds timeout, size_t minimum)
       : image_size_(image_size), obs_dim_(obs_dim), timeout_(timeout), minimum_(minimum) {}
 
-  // Opens round `iteration` (ignored unless newer than the current one).
-  void Open(uint32_t iteration, uint32_t wanted, Clock::time_point now);
+  // Opens round `round` (ignored unless newer than the current one).
+  void Open(uint32_t round, uint32_t wanted, Clock::time_point now);
   // Offers one frame; returns OK if accepted, else why not (counted).
-  Status Add(uint32_t iteration, uint64_t state_id, const std::vector<float>& state,
+  Status Add(uint32_t round, uint64_t state_id, const std::vector<float>& state,
              const std::vector<uint8_t>& png, double oracle_reward);
 
   bool open() const { return open_; }
-  uint32_t iteration() const { return iteration_; }
+  uint32_t round() const { return round_; }
   uint32_t wanted() const { return wanted_; }
   size_t have() const { return frames_.size(); }
   bool Complete() const { return open_ && frames_.size() >= wanted_; }
@@ -57,15 +57,15 @@ class RoundCollector {
   const RoundCounters& counters() const { return counters_; }
 
  private:
-  Status Accept(uint64_t state_id, const std::vector<float>& state,
-                const std::vector<uint8_t>& png, double oracle_reward);
+  Status Accept(uint64_t state_id, const std::vector<float>& state, const std::vector<uint8_t>& png,
+                double oracle_reward);
 
   int image_size_, obs_dim_;
   std::chrono::milliseconds timeout_;
   size_t minimum_;
   bool open_ = false;
   bool any_round_ = false;
-  uint32_t iteration_ = 0, wanted_ = 0;
+  uint32_t round_ = 0, wanted_ = 0;
   Clock::time_point opened_at_;
   std::vector<RoundFrame> frames_;
   std::set<uint64_t> ids_;

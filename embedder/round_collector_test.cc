@@ -34,7 +34,7 @@ TEST_F(RoundCollectorTest, HoldsEarlyFramesAndDropsStaleOnes) {
   EXPECT_TRUE(c_.Add(3, 5, state_, png_, 0.1).ok());
   EXPECT_FALSE(c_.Complete());
   c_.Open(2, 10, t0_);  // an old request changes nothing
-  EXPECT_EQ(c_.iteration(), 3u);
+  EXPECT_EQ(c_.round(), 3u);
 }
 
 TEST_F(RoundCollectorTest, RejectsMalformedFrames) {

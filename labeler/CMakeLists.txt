@@ -1,5 +1,5 @@
-# labeler: the simulated CLRVis human, the DRLHP oracle baseline and (later) the web page, as
-# libraries testable without DDS.
+# labeler: the simulated CLRVis human, the DRLHP oracle baseline and the labeling page's server,
+# as libraries testable without DDS; the labeler node wires them to DDS.
 clrvis_library(clrvis_labeler
   SOURCES
     drlhp.cc

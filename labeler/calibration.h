@@ -1,8 +1,8 @@
-// Calibration of the simulated human's time: reads the human labeler's ranking logs (JSONL,
-// one accepted ranking per line, as LabelerNode writes them) and summarises the seconds per
-// ranking per environment. The paper charges the simulated human the average of a few real
-// sessions' times (its appendix: "timed themselves for a small number of feedback iterations
-// and used the average"); `clrvis calibrate` prints that average as the config line to use.
+// Calibration of the simulated human's time: reads the human labeler's ranking logs
+// (core/ranking_log.h) and summarises the seconds per ranking per environment. The paper
+// charges the simulated human the average of a few real sessions' times (its appendix: "timed
+// themselves for a small number of feedback iterations and used the average"); `clrvis
+// calibrate` prints that average as the config line to use.
 #pragma once
 
 #include <map>

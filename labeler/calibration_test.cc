@@ -18,15 +18,19 @@ std::string WriteLog(const std::string& name, const std::string& text) {
 }
 
 TEST(CalibrationTest, SummarisesSecondsPerEnvironment) {
-  const std::string a = WriteLog(
-      "cal_a.jsonl",
-      R"({"iteration":0,"env":"reacher","human_seconds":50,"clusters":[[1],[2]]})" "\n"
-      R"({"iteration":1,"env":"reacher","human_seconds":30,"clusters":[[1],[2]]})" "\n"
-      R"({"iteration":2,"env":"reacher","human_seconds":40,"clusters":[[1],[2]]})" "\n"
-      R"({"iteration":0,"env":"swimmer","human_seconds":20,"clusters":[[1],[2]]})" "\n"
-      R"({"iteration":1,"env":"swimmer","human_secon)");  // torn by a crash
-  const std::string b = WriteLog(
-      "cal_b.jsonl", R"({"iteration":0,"env":"reacher","human_seconds":60})" "\n\n");
+  const std::string a =
+      WriteLog("cal_a.jsonl",
+               R"({"round":0,"env":"reacher","human_seconds":50,"clusters":[[1],[2]]})"
+               "\n"
+               R"({"round":1,"env":"reacher","human_seconds":30,"clusters":[[1],[2]]})"
+               "\n"
+               R"({"round":2,"env":"reacher","human_seconds":40,"clusters":[[1],[2]]})"
+               "\n"
+               R"({"round":0,"env":"swimmer","human_seconds":20,"clusters":[[1],[2]]})"
+               "\n"
+               R"({"round":1,"env":"swimmer","human_secon)");  // torn by a crash
+  const std::string b = WriteLog("cal_b.jsonl", R"({"round":0,"env":"reacher","human_seconds":60})"
+                                                "\n\n");
   auto times = CalibrateFromLogs({a, b});
   ASSERT_TRUE(times.ok()) << times.status().ToString();
   ASSERT_EQ(times->size(), 2u);
@@ -48,14 +52,18 @@ TEST(CalibrationTest, SummarisesSecondsPerEnvironment) {
 }
 
 TEST(CalibrationTest, BadLogsAreErrorsNamingTheLine) {
-  const std::string bad = WriteLog(
-      "cal_bad.jsonl", R"({"human_seconds":10})" "\n" R"({"human_seconds":"ten"})" "\n");
+  const std::string bad = WriteLog("cal_bad.jsonl", R"({"human_seconds":10})"
+                                                    "\n"
+                                                    R"({"human_seconds":"ten"})"
+                                                    "\n");
   auto times = CalibrateFromLogs({bad});
   ASSERT_FALSE(times.ok());
   EXPECT_NE(times.status().message().find("cal_bad.jsonl:2"), std::string::npos)
       << times.status().ToString();
   EXPECT_FALSE(CalibrateFromLogs({WriteLog("cal_nojson.jsonl", "not json\n")}).ok());
-  EXPECT_FALSE(CalibrateFromLogs({WriteLog("cal_zero.jsonl", R"({"human_seconds":0})" "\n")}).ok());
+  EXPECT_FALSE(CalibrateFromLogs({WriteLog("cal_zero.jsonl", R"({"human_seconds":0})"
+                                                             "\n")})
+                   .ok());
   EXPECT_FALSE(CalibrateFromLogs({WriteLog("cal_empty.jsonl", "")}).ok());
   EXPECT_FALSE(CalibrateFromLogs({"/nonexistent/log.jsonl"}).ok());
 }

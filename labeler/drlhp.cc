@@ -19,13 +19,13 @@ Status TeacherConfig::Validate(const std::string& file) const {
 
 StatusOr<ComparisonSet> DrlhpLabel(const std::vector<LabeledState>& states, int64_t count,
                                    const TeacherConfig& teacher, double seconds_each,
-                                   uint32_t iteration, const std::string& labeler_id,
+                                   uint32_t round, const std::string& labeler_id,
                                    std::mt19937_64* rng) {
   CLRVIS_RETURN_IF_ERROR(teacher.Validate("teacher"));
   if (states.size() < 2) return InvalidArgument("DRLHP needs at least two states to compare");
   if (count < 1) return InvalidArgument("DRLHP asked for " + std::to_string(count) + " pairs");
   ComparisonSet set;
-  set.iteration = iteration;
+  set.round = round;
   set.labeler_id = labeler_id;
   set.pairs.reserve(static_cast<size_t>(count));
   std::uniform_int_distribution<size_t> pick(0, states.size() - 1);
@@ -56,12 +56,13 @@ StatusOr<ComparisonSet> DrlhpLabel(const std::vector<LabeledState>& states, int6
 StatusOr<std::vector<int64_t>> DrlhpSchedule(const DrlhpScheduleConfig& c) {
   if (c.total < 1 || c.rounds < 0 || c.steps_per_round < 1 ||
       !(c.initial_fraction >= 0 && c.initial_fraction <= 1)) {
-    return InvalidArgument("DRLHP schedule needs total >= 1, rounds >= 0, steps_per_round >= 1 "
-                           "and initial_fraction in [0, 1]");
+    return InvalidArgument(
+        "DRLHP schedule needs total >= 1, rounds >= 0, steps_per_round >= 1 "
+        "and initial_fraction in [0, 1]");
   }
   std::vector<int64_t> counts(static_cast<size_t>(c.rounds) + 1, 0);
-  counts[0] = c.rounds == 0 ? c.total
-                            : static_cast<int64_t>(std::llround(c.initial_fraction * c.total));
+  counts[0] =
+      c.rounds == 0 ? c.total : static_cast<int64_t>(std::llround(c.initial_fraction * c.total));
   const int64_t rest = c.total - counts[0];
   if (c.rounds == 0 || rest == 0) return counts;
   std::vector<double> share(static_cast<size_t>(c.rounds));

@@ -38,7 +38,7 @@ struct LabeledState {
 // teacher and charged `seconds_each` of human time.
 StatusOr<ComparisonSet> DrlhpLabel(const std::vector<LabeledState>& states, int64_t count,
                                    const TeacherConfig& teacher, double seconds_each,
-                                   uint32_t iteration, const std::string& labeler_id,
+                                   uint32_t round, const std::string& labeler_id,
                                    std::mt19937_64* rng);
 
 // The label schedule. Round 0 (states from the initial, random policy) gets
@@ -47,9 +47,9 @@ StatusOr<ComparisonSet> DrlhpLabel(const std::vector<LabeledState>& states, int6
 //     w_k = 2e6 / (T_k + 2e6),   T_k = k * steps_per_round (env steps at round k),
 // by largest-remainder rounding, so the counts are integers that sum exactly to `total`.
 struct DrlhpScheduleConfig {
-  int64_t total = 1000;            // comparisons over the run
-  double initial_fraction = 0.25;  // paper: 25% for the initial reward model
-  int rounds = 8;                  // feedback rounds after the initial one (K)
+  int64_t total = 1000;              // comparisons over the run
+  double initial_fraction = 0.25;    // paper: 25% for the initial reward model
+  int rounds = 8;                    // feedback rounds after the initial one (K)
   int64_t steps_per_round = 250000;  // paper: 250k (Reacher, Swimmer), 100k (HalfCheetah)
 };
 StatusOr<std::vector<int64_t>> DrlhpSchedule(const DrlhpScheduleConfig& config);

@@ -35,10 +35,9 @@ StatusOr<std::unique_ptr<HumanLabelServer>> HumanLabelServer::Start(
   if (s->options_.token.empty()) s->options_.token = RandomToken();
   s->server_->set_payload_max_length(options.max_body_bytes);
   s->Routes();
-  s->port_ = options.port == 0 ? s->server_->bind_to_any_port(options.host)
-                               : (s->server_->bind_to_port(options.host, options.port)
-                                      ? options.port
-                                      : -1);
+  s->port_ = options.port == 0
+                 ? s->server_->bind_to_any_port(options.host)
+                 : (s->server_->bind_to_port(options.host, options.port) ? options.port : -1);
   if (s->port_ <= 0) {
     return Unavailable("cannot listen on " + options.host + ":" + std::to_string(options.port));
   }
@@ -61,7 +60,7 @@ HumanLabelServer::Counters HumanLabelServer::counters() const {
   return counters_;
 }
 
-void HumanLabelServer::SetMap(uint32_t iteration, std::vector<HumanMapState> states) {
+void HumanLabelServer::SetMap(uint32_t round, std::vector<HumanMapState> states) {
   nlohmann::json ids = nlohmann::json::array(), xy = nlohmann::json::array();
   std::unordered_map<std::string, size_t> index;
   for (size_t i = 0; i < states.size(); ++i) {
@@ -70,10 +69,10 @@ void HumanLabelServer::SetMap(uint32_t iteration, std::vector<HumanMapState> sta
     xy.push_back(states[i].y);
     index[states[i].id] = i;
   }
-  std::string json = nlohmann::json{{"iteration", iteration}, {"ids", ids}, {"xy", xy}}.dump();
+  std::string json = nlohmann::json{{"round", round}, {"ids", ids}, {"xy", xy}}.dump();
   std::lock_guard<std::mutex> lock(mutex_);
   has_map_ = true;
-  iteration_ = iteration;
+  round_ = round;
   states_ = std::move(states);
   index_ = std::move(index);
   map_json_ = std::move(json);
@@ -88,19 +87,19 @@ std::pair<int, std::string> HumanLabelServer::Parse(const std::string& body, Clu
   } catch (const nlohmann::json::exception&) {
     return {400, "the body is not JSON"};
   }
-  if (!j.is_object() || !j.contains("iteration") || !j["iteration"].is_number_unsigned() ||
+  if (!j.is_object() || !j.contains("round") || !j["round"].is_number_unsigned() ||
       !j.contains("clusters") || !j["clusters"].is_array() || !j.contains("seconds") ||
       !j["seconds"].is_number()) {
-    return {400, "expected {\"iteration\": n, \"clusters\": [[id, ...], ...], \"seconds\": s}"};
+    return {400, "expected {\"round\": n, \"clusters\": [[id, ...], ...], \"seconds\": s}"};
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (!has_map_) return {409, "there is no map to rank yet"};
-  if (j["iteration"].get<uint64_t>() != iteration_) {
-    return {409, "the ranking is for round " + j["iteration"].dump() + ", the map on display is " +
-                     std::to_string(iteration_)};
+  if (j["round"].get<uint64_t>() != round_) {
+    return {409, "the ranking is for round " + j["round"].dump() + ", the map on display is " +
+                     std::to_string(round_)};
   }
-  if (answered_) return {409, "round " + std::to_string(iteration_) + " is already ranked"};
-  out->iteration = iteration_;
+  if (answered_) return {409, "round " + std::to_string(round_) + " is already ranked"};
+  out->round = round_;
   out->labeler_id = options_.labeler_id;
   out->labeler_kind = "human";
   for (const auto& cluster : j["clusters"]) {
@@ -117,9 +116,9 @@ std::pair<int, std::string> HumanLabelServer::Parse(const std::string& body, Clu
   }
   const double seconds = j["seconds"].get<double>();
   const double elapsed =
-      map_served_ ? std::chrono::duration<double>(std::chrono::steady_clock::now() - first_served_)
-                        .count()
-                  : 0.0;
+      map_served_
+          ? std::chrono::duration<double>(std::chrono::steady_clock::now() - first_served_).count()
+          : 0.0;
   // the page's clock starts when it shows the map, after the server sent it: it cannot be
   // ahead of the server's by more than a moment
   if (!map_served_ || !(seconds > 0) || seconds > elapsed + 5.0) {
@@ -141,8 +140,7 @@ void HumanLabelServer::Routes() {
     Reply(res, 403, "a valid token is required");
     return false;
   };
-  server_->Get("/api/map", [this, authorised](const httplib::Request& req,
-                                              httplib::Response& res) {
+  server_->Get("/api/map", [this, authorised](const httplib::Request& req, httplib::Response& res) {
     if (!authorised(req, res)) return;
     std::lock_guard<std::mutex> lock(mutex_);
     if (!has_map_) return Reply(res, 404, "there is no map yet");
@@ -161,47 +159,46 @@ void HumanLabelServer::Routes() {
     const auto& png = states_[it->second].png;
     res.set_content(reinterpret_cast<const char*>(png.data()), png.size(), "image/png");
   });
-  server_->Post("/api/ranking", [this, authorised](const httplib::Request& req,
-                                                   httplib::Response& res) {
-    if (!authorised(req, res)) return;
-    ClusterRanking ranking;
-    const auto [status, reason] = Parse(req.body, &ranking);
-    if (status != 0) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      ++counters_.rejected;
-      return Reply(res, status, reason);
-    }
-    std::lock_guard<std::mutex> sink_lock(sink_mutex_);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (answered_ || iteration_ != ranking.iteration) {
-        ++counters_.rejected;
-        return Reply(res, 409, "round " + std::to_string(ranking.iteration) + " is already ranked");
-      }
-    }
-    if (Status s = sink_(ranking); !s.ok()) return Reply(res, 500, s.message());
-    std::lock_guard<std::mutex> lock(mutex_);
-    answered_ = true;
-    ++counters_.accepted;
-    res.set_content(nlohmann::json{{"accepted", true},
-                                   {"clusters", ranking.clusters.size()},
-                                   {"implied_comparisons", ranking.NumImpliedComparisons()}}
-                        .dump(),
-                    "application/json");
-  });
+  server_->Post(
+      "/api/ranking", [this, authorised](const httplib::Request& req, httplib::Response& res) {
+        if (!authorised(req, res)) return;
+        ClusterRanking ranking;
+        const auto [status, reason] = Parse(req.body, &ranking);
+        if (status != 0) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          ++counters_.rejected;
+          return Reply(res, status, reason);
+        }
+        std::lock_guard<std::mutex> sink_lock(sink_mutex_);
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (answered_ || round_ != ranking.round) {
+            ++counters_.rejected;
+            return Reply(res, 409, "round " + std::to_string(ranking.round) + " is already ranked");
+          }
+        }
+        if (Status s = sink_(ranking); !s.ok()) return Reply(res, 500, s.message());
+        std::lock_guard<std::mutex> lock(mutex_);
+        answered_ = true;
+        ++counters_.accepted;
+        res.set_content(nlohmann::json{{"accepted", true},
+                                       {"clusters", ranking.clusters.size()},
+                                       {"implied_comparisons", ranking.NumImpliedComparisons()}}
+                            .dump(),
+                        "application/json");
+      });
   if (!options_.static_dir.empty()) {
     server_->set_mount_point("/", options_.static_dir);
     return;
   }
   // the page itself carries no data: it is served without the token, its API calls carry it
-  server_->Get(R"(/|/index\.html|/app\.js|/app\.css)",
-               [](const httplib::Request& req, httplib::Response& res) {
-                 const WebAsset* asset = FindWebAsset(req.path);
-                 if (asset == nullptr) return Reply(res, 404, "no such page");
-                 res.set_header("Cache-Control", "no-cache");
-                 res.set_content(reinterpret_cast<const char*>(asset->data), asset->size,
-                                 asset->content_type);
-               });
+  server_->Get(R"(/|/index\.html|/app\.js|/app\.css)", [](const httplib::Request& req,
+                                                          httplib::Response& res) {
+    const WebAsset* asset = FindWebAsset(req.path);
+    if (asset == nullptr) return Reply(res, 404, "no such page");
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(reinterpret_cast<const char*>(asset->data), asset->size, asset->content_type);
+  });
 }
 
 }  // namespace clrvis

@@ -32,10 +32,10 @@ namespace clrvis {
 
 struct HumanServerOptions {
   std::string host = "127.0.0.1";
-  int port = 0;                          // 0: any free port
-  std::string token;                     // empty: a random one per run
-  size_t max_body_bytes = 1 << 20;       // rankings of 2000 ids are ~30 KB
-  std::string static_dir;                // serve the page from here; empty: the built-in one
+  int port = 0;                     // 0: any free port
+  std::string token;                // empty: a random one per run
+  size_t max_body_bytes = 1 << 20;  // rankings of 2000 ids are ~30 KB
+  std::string static_dir;           // serve the page from here; empty: the built-in one
   std::string labeler_id = "human-0";
 };
 
@@ -54,7 +54,7 @@ class HumanLabelServer {
 
   // Replaces the map on display (a new round). The clock of the round's human time starts
   // when the page first fetches it.
-  void SetMap(uint32_t iteration, std::vector<HumanMapState> states);
+  void SetMap(uint32_t round, std::vector<HumanMapState> states);
 
   int port() const { return port_; }
   const std::string& token() const { return options_.token; }
@@ -79,7 +79,7 @@ class HumanLabelServer {
 
   mutable std::mutex mutex_;  // guards everything below
   bool has_map_ = false;
-  uint32_t iteration_ = 0;
+  uint32_t round_ = 0;
   std::vector<HumanMapState> states_;
   std::unordered_map<std::string, size_t> index_;
   std::string map_json_;

@@ -50,7 +50,7 @@ TEST_F(HumanServerTest, ServesTheMapAndImagesOnlyWithTheToken) {
   auto res = client_->Get(Q("/api/map").c_str());
   ASSERT_EQ(res->status, 200);
   const auto j = nlohmann::json::parse(res->body);
-  EXPECT_EQ(j["iteration"], 2);
+  EXPECT_EQ(j["round"], 2);
   EXPECT_EQ(j["ids"].size(), 50u);
   EXPECT_EQ(j["xy"].size(), 100u);
   EXPECT_EQ(res->body.find("reward"), std::string::npos);  // never the oracle
@@ -73,16 +73,16 @@ TEST_F(HumanServerTest, BadRankingsAreRefusedAndNothingIsPublished) {
   };
   const std::vector<Case> cases = {
       {"not json", 400, "not JSON"},
-      {R"({"iteration": 2})", 400, "expected"},
-      {R"({"iteration": 2, "clusters": [["100"], ["999"]], "seconds": 0.2})", 422, "999"},
-      {R"({"iteration": 2, "clusters": [["100", "101"], ["101"]], "seconds": 0.2})", 422,
+      {R"({"round": 2})", 400, "expected"},
+      {R"({"round": 2, "clusters": [["100"], ["999"]], "seconds": 0.2})", 422, "999"},
+      {R"({"round": 2, "clusters": [["100", "101"], ["101"]], "seconds": 0.2})", 422,
        "state 101 is in cluster 1 and in cluster 2"},
-      {R"({"iteration": 2, "clusters": [["100", "101"]], "seconds": 0.2})", 422, "at least two"},
-      {R"({"iteration": 2, "clusters": [["100"], []], "seconds": 0.2})", 422, "empty"},
-      {R"({"iteration": 2, "clusters": [["100"], [101]], "seconds": 0.2})", 400, "strings"},
-      {R"({"iteration": 2, "clusters": [["100"], ["101"]], "seconds": 99999})", 422, "seconds"},
-      {R"({"iteration": 2, "clusters": [["100"], ["101"]], "seconds": -1})", 422, "seconds"},
-      {R"({"iteration": 7, "clusters": [["100"], ["101"]], "seconds": 0.2})", 409, "round 7"},
+      {R"({"round": 2, "clusters": [["100", "101"]], "seconds": 0.2})", 422, "at least two"},
+      {R"({"round": 2, "clusters": [["100"], []], "seconds": 0.2})", 422, "empty"},
+      {R"({"round": 2, "clusters": [["100"], [101]], "seconds": 0.2})", 400, "strings"},
+      {R"({"round": 2, "clusters": [["100"], ["101"]], "seconds": 99999})", 422, "seconds"},
+      {R"({"round": 2, "clusters": [["100"], ["101"]], "seconds": -1})", 422, "seconds"},
+      {R"({"round": 7, "clusters": [["100"], ["101"]], "seconds": 0.2})", 409, "round 7"},
       {std::string(5000, '['), 413, ""},
   };
   for (const Case& c : cases) {
@@ -91,7 +91,7 @@ TEST_F(HumanServerTest, BadRankingsAreRefusedAndNothingIsPublished) {
     EXPECT_NE(reason.find(c.reason), std::string::npos) << reason;
   }
   auto wrong_token = client_->Post("/api/ranking?token=nope",
-                                   R"({"iteration": 2, "clusters": [["100"], ["101"]],
+                                   R"({"round": 2, "clusters": [["100"], ["101"]],
                                        "seconds": 0.2})",
                                    "application/json");
   EXPECT_EQ(wrong_token->status, 403);
@@ -101,15 +101,15 @@ TEST_F(HumanServerTest, BadRankingsAreRefusedAndNothingIsPublished) {
 
 TEST_F(HumanServerTest, AGoodRankingIsPublishedOnce) {
   // a ranking before the map was ever shown has no human time: refused
-  EXPECT_EQ(Post(R"({"iteration": 2, "clusters": [["100"], ["101"]], "seconds": 1})"), 422);
+  EXPECT_EQ(Post(R"({"round": 2, "clusters": [["100"], ["101"]], "seconds": 1})"), 422);
   ASSERT_EQ(client_->Get(Q("/api/map").c_str())->status, 200);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const std::string good =
-      R"({"iteration": 2, "clusters": [["100", "102"], ["110", "111", "112"]], "seconds": 0.2})";
+      R"({"round": 2, "clusters": [["100", "102"], ["110", "111", "112"]], "seconds": 0.2})";
   std::string reason;
   ASSERT_EQ(Post(good, &reason), 200) << reason;
   ASSERT_EQ(published_.size(), 1u);
-  EXPECT_EQ(published_[0].iteration, 2u);
+  EXPECT_EQ(published_[0].round, 2u);
   EXPECT_EQ(published_[0].labeler_kind, "human");
   EXPECT_EQ(published_[0].clusters[1], (std::vector<uint64_t>{110, 111, 112}));
   EXPECT_DOUBLE_EQ(published_[0].human_seconds, 0.2);

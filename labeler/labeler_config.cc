@@ -4,18 +4,27 @@
 
 namespace clrvis {
 
+const char* LabelerKindName(LabelerKind kind) {
+  switch (kind) {
+    case LabelerKind::kSimulated:
+      return "simulated";
+    case LabelerKind::kDrlhp:
+      return "drlhp";
+    case LabelerKind::kHuman:
+      return "human";
+  }
+  return "?";
+}
+
 Status DrlhpLabelerConfig::Validate(const std::string& file) const {
   if (!(seconds_per_comparison > 0)) {
     return FieldError(file, "labeler.drlhp.seconds_per_comparison", "seconds > 0");
   }
-  if (mode != "equal_time" && mode != "schedule") {
-    return FieldError(file, "labeler.drlhp.mode", "equal_time or schedule, got '" + mode + "'");
-  }
-  if (mode == "equal_time" && !(clrvis_seconds_per_round >= seconds_per_comparison)) {
+  if (mode == DrlhpMode::kEqualTime && !(clrvis_seconds_per_round >= seconds_per_comparison)) {
     return FieldError(file, "labeler.drlhp.clrvis_seconds_per_round",
                       "at least one comparison's seconds");
   }
-  if (mode == "schedule") {
+  if (mode == DrlhpMode::kSchedule) {
     // the learner waits for feedback every round, so a round without comparisons would stall
     // the run: refused here instead
     auto counts = DrlhpSchedule(schedule);
@@ -47,9 +56,6 @@ void ReadFields(YamlFields* f, HumanLabelerConfig* out) {
 }
 
 Status LabelerConfig::Validate(const std::string& file) const {
-  if (kind != "simulated" && kind != "drlhp" && kind != "human") {
-    return FieldError(file, "labeler.kind", "simulated, drlhp or human, got '" + kind + "'");
-  }
   CLRVIS_RETURN_IF_ERROR(human.Validate(file));
   CLRVIS_RETURN_IF_ERROR(simulated_human.Validate(file));
   CLRVIS_RETURN_IF_ERROR(drlhp.Validate(file));
@@ -71,14 +77,18 @@ void ReadFields(YamlFields* f, DrlhpScheduleConfig* out) {
 }
 void ReadFields(YamlFields* f, DrlhpLabelerConfig* out) {
   f->Read("seconds_per_comparison", &out->seconds_per_comparison);
-  f->Read("mode", &out->mode);
+  f->Read("mode", &out->mode,
+          {{"equal_time", DrlhpMode::kEqualTime}, {"schedule", DrlhpMode::kSchedule}});
   f->Read("clrvis_seconds_per_round", &out->clrvis_seconds_per_round);
   ReadSection(f, "schedule", &out->schedule);
   ReadSection(f, "teacher", &out->teacher);
 }
 
 void ReadFields(YamlFields* f, LabelerConfig* out) {
-  f->Read("kind", &out->kind);
+  f->Read("kind", &out->kind,
+          {{"simulated", LabelerKind::kSimulated},
+           {"drlhp", LabelerKind::kDrlhp},
+           {"human", LabelerKind::kHuman}});
   ReadSection(f, "simulated_human", &out->simulated_human);
   ReadSection(f, "drlhp", &out->drlhp);
   ReadSection(f, "human", &out->human);

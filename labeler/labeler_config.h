@@ -1,5 +1,5 @@
 // LabelerConfig: the `labeler` section of a run config: which labeler (the paper's simulated
-// CLRVis human, the DRLHP oracle baseline; the human web page comes later) and its settings.
+// CLRVis human, the DRLHP oracle baseline, or a person on the labeling page) and its settings.
 #pragma once
 
 #include <string>
@@ -9,12 +9,18 @@
 
 namespace clrvis {
 
+// How DRLHP's comparisons are spread over the rounds.
+enum class DrlhpMode { kEqualTime, kSchedule };
+// Who labels: the paper's simulated CLRVis human, the DRLHP oracle baseline, or a real person.
+enum class LabelerKind { kSimulated, kDrlhp, kHuman };
+const char* LabelerKindName(LabelerKind kind);  // "simulated", "drlhp", "human"
+
 struct DrlhpLabelerConfig {
   double seconds_per_comparison = 3.0;  // paper: the lower bound of Christiano et al.
   // "equal_time": each round gets floor(clrvis_seconds_per_round / 3) comparisons (the
   // paper's short-term figure); "schedule": `total` over `rounds` rounds, 25% first, then
   // hyperbolic (labeler/drlhp.h)
-  std::string mode = "equal_time";
+  DrlhpMode mode = DrlhpMode::kEqualTime;
   double clrvis_seconds_per_round = 45.0;  // = simulated_human.seconds_per_ranking
   DrlhpScheduleConfig schedule;
   TeacherConfig teacher;
@@ -34,7 +40,7 @@ struct HumanLabelerConfig {
 void ReadFields(YamlFields* fields, HumanLabelerConfig* out);
 
 struct LabelerConfig {
-  std::string kind = "simulated";  // simulated | drlhp | human
+  LabelerKind kind = LabelerKind::kSimulated;  // simulated | drlhp | human
   SimulatedHumanConfig simulated_human;
   DrlhpLabelerConfig drlhp;
   HumanLabelerConfig human;

@@ -3,21 +3,22 @@
 // on each round's StateMap publishes feedback: the simulated CLRVis human's ClusterRanking, or
 // DRLHP's Comparisons, with the human seconds charged; for a real person ("human") it shows
 // the map on the web page (labeler/human_server.h) and publishes the ranking submitted there,
-// after appending it to labeler.human.log_file with fsync (a ranking a person gave is never
-// lost). One answer per round: a repeated or
-// older map is dropped. A map naming states whose frames have not arrived waits for them up to
-// labeler.frame_timeout_s, then goes on with the states it knows (and says so). All work on the
-// thread that calls Run().
+// after appending it to labeler.human.log_file (core/ranking_log.h: on disk before the person
+// is told it was received, so a ranking a person gave is never lost). One answer per round: a
+// repeated or older map is dropped. A map naming states whose frames have not arrived waits for
+// them up to labeler.frame_timeout_s, then goes on with the states it knows (and says so). All work
+// on the thread that calls Run().
 #pragma once
 
 #include <atomic>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <random>
 
 #include "core/dds/endpoint.h"
 #include "core/dds/take_loop.h"
+#include "core/node_report.h"
+#include "core/ranking_log.h"
 #include "labeler/human_server.h"
 #include "labeler/labeler_config.h"
 
@@ -37,6 +38,8 @@ class LabelerNode {
   ~LabelerNode();
   Status Run(const std::atomic<bool>* stop_flag);
   int answered() const { return answered_; }
+  // role labeler; counters: maps answered, rankings and comparison sets published
+  NodeReport Report() const;
   // the web page's address (human kind), empty otherwise
   std::string url() const { return server_ ? server_->Url() : std::string(); }
 
@@ -57,9 +60,9 @@ class LabelerNode {
   std::unique_ptr<dds::Writer<msg::Comparisons>> comparisons_;
   dds::TakeLoop loop_;
   struct Known {
-    uint32_t iteration;
-    double oracle;              // for the simulated labelers only
-    std::vector<uint8_t> png;   // for the human kind only
+    uint32_t round;
+    double oracle;             // for the simulated labelers only
+    std::vector<uint8_t> png;  // for the human kind only
   };
   std::map<uint64_t, Known> known_;  // state id -> what the round's frame said
   std::unique_ptr<msg::StateMap> pending_;
@@ -69,8 +72,7 @@ class LabelerNode {
   int answered_ = 0;
   std::vector<int64_t> schedule_;
   std::mt19937_64 rng_;
-  std::mutex log_mutex_;
-  int log_fd_ = -1;
+  std::unique_ptr<RankingLogWriter> ranking_log_;  // the human kind only
   // last: destroyed first, so no HTTP thread can reach the log or the writers after them
   std::unique_ptr<HumanLabelServer> server_;
 };

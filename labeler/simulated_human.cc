@@ -58,7 +58,7 @@ StatusOr<std::vector<ClusterSummary>> ClusterMap(const std::vector<MapPoint>& po
 
 StatusOr<ClusterRanking> PickAndRank(const std::vector<MapPoint>& points,
                                      const std::vector<ClusterSummary>& clusters,
-                                     const SimulatedHumanConfig& config, uint32_t iteration,
+                                     const SimulatedHumanConfig& config, uint32_t round,
                                      const std::string& labeler_id) {
   CLRVIS_RETURN_IF_ERROR(config.Validate("simulated human config"));
   // step 2: size filter, then variance filter relative to the median of what is left
@@ -109,7 +109,7 @@ StatusOr<ClusterRanking> PickAndRank(const std::vector<MapPoint>& points,
   std::stable_sort(picked.begin(), picked.end(),
                    [&](int a, int b) { return clusters[a].mean < clusters[b].mean; });
   ClusterRanking ranking;
-  ranking.iteration = iteration;
+  ranking.round = round;
   ranking.labeler_id = labeler_id;
   ranking.labeler_kind = "simulated";
   ranking.human_seconds = config.seconds_per_ranking;
@@ -123,12 +123,12 @@ StatusOr<ClusterRanking> PickAndRank(const std::vector<MapPoint>& points,
 }
 
 StatusOr<ClusterRanking> SimulatedHumanRanking(const std::vector<MapPoint>& points,
-                                               const SimulatedHumanConfig& config,
-                                               uint32_t iteration, const std::string& labeler_id) {
+                                               const SimulatedHumanConfig& config, uint32_t round,
+                                               const std::string& labeler_id) {
   CLRVIS_RETURN_IF_ERROR(config.Validate("simulated human config"));
   CLRVIS_ASSIGN_OR_RETURN(std::vector<ClusterSummary> clusters,
                           ClusterMap(points, config.num_clusters));
-  return PickAndRank(points, clusters, config, iteration, labeler_id);
+  return PickAndRank(points, clusters, config, round, labeler_id);
 }
 
 }  // namespace clrvis

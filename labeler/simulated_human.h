@@ -11,7 +11,6 @@
 #pragma once
 
 #include <Eigen/Dense>
-
 #include <string>
 #include <vector>
 
@@ -53,12 +52,12 @@ StatusOr<std::vector<ClusterSummary>> ClusterMap(const std::vector<MapPoint>& po
 // Steps 2-4 on given clusters: the ranking (state ids lowest-reward cluster first).
 StatusOr<ClusterRanking> PickAndRank(const std::vector<MapPoint>& points,
                                      const std::vector<ClusterSummary>& clusters,
-                                     const SimulatedHumanConfig& config, uint32_t iteration,
+                                     const SimulatedHumanConfig& config, uint32_t round,
                                      const std::string& labeler_id);
 
 // All four steps.
 StatusOr<ClusterRanking> SimulatedHumanRanking(const std::vector<MapPoint>& points,
-                                               const SimulatedHumanConfig& config,
-                                               uint32_t iteration, const std::string& labeler_id);
+                                               const SimulatedHumanConfig& config, uint32_t round,
+                                               const std::string& labeler_id);
 
 }  // namespace clrvis

@@ -1,5 +1,7 @@
 // Ward clustering against scipy / scikit-learn on committed fixed data
 // (tests/data/make_ward_fixture.py), and the simulated human's cluster picker on hand-made maps.
+#include "labeler/ward.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -8,7 +10,6 @@
 #include <set>
 
 #include "labeler/simulated_human.h"
-#include "labeler/ward.h"
 
 namespace clrvis {
 namespace {
@@ -95,7 +96,7 @@ TEST(SimulatedHumanTest, PicksEquallySpacedClustersAndRanksThem) {
   auto r = PickAndRank(points, clusters, config, 4, "sim");
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   ASSERT_EQ(r->clusters.size(), 3u);
-  EXPECT_EQ(r->iteration, 4u);
+  EXPECT_EQ(r->round, 4u);
   EXPECT_EQ(r->labeler_kind, "simulated");
   EXPECT_DOUBLE_EQ(r->human_seconds, 45.0);
   auto group_of = [&](const std::vector<uint64_t>& ids) {

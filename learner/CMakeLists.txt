@@ -1,7 +1,7 @@
-# learner: PPO (and, later, the reward model and comparison dataset) as libraries.
+# learner: PPO, the reward model and its dataset, and the CLRVis loop (Algorithm 1) as
+# libraries that need neither DDS nor a simulator; the learner node wires the loop to DDS.
 clrvis_library(clrvis_learner
   SOURCES
-    running_stats.cc
     ppo_config.cc
     ppo_loss.cc
     rollout.cc
@@ -9,19 +9,25 @@ clrvis_library(clrvis_learner
     ppo_trainer.cc
     ppo_learner.cc
     ppo_state.cc
-    policy_snapshot.cc
     reward_model.cc
     comparison_dataset.cc
     pair_sampler.cc
     reward_learning.cc
-  DEPS clrvis_core clrvis_nn clrvis_actors clrvis_idl)
+    learner_config.cc
+    run_logs.cc
+    actor_roster.cc
+    round_states.cc
+    feedback_round.cc
+    learner_checkpoint.cc
+    clrvis_loop.cc
+  DEPS clrvis_core clrvis_nn)
 
-clrvis_test(learner_test SOURCES ppo_test.cc ppo_trainer_test.cc policy_snapshot_test.cc
-  ppo_learner_test.cc DEPS clrvis_learner)
+clrvis_test(learner_test SOURCES ppo_test.cc run_logs_test.cc actor_roster_test.cc
+  round_states_test.cc clrvis_loop_test.cc DEPS clrvis_learner)
 clrvis_test(reward_test SOURCES reward_model_test.cc comparison_dataset_test.cc
-  DEPS clrvis_learner clrvis_labeler)
+  DEPS clrvis_learner)
 
-# the learner node: Algorithm 1 over DDS
+# the learner node: the loop over DDS
 clrvis_library(clrvis_learner_node
-  SOURCES learner_config.cc learner_node.cc
-  DEPS clrvis_learner clrvis_dds nlohmann_json::nlohmann_json)
+  SOURCES learner_node.cc
+  DEPS clrvis_learner clrvis_dds)

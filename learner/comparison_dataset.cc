@@ -29,7 +29,7 @@ std::vector<uint8_t> EncodeStates(const std::vector<uint64_t>& ids, const Eigen:
 
 std::vector<uint8_t> EncodeRanking(const ClusterRanking& r) {
   BinaryWriter w;
-  w.U64(r.iteration);
+  w.U64(r.round);
   w.Str(r.labeler_id);
   w.Str(r.labeler_kind);
   w.F64(r.human_seconds);
@@ -43,7 +43,7 @@ std::vector<uint8_t> EncodeRanking(const ClusterRanking& r) {
 
 std::vector<uint8_t> EncodeComparisons(const ComparisonSet& c) {
   BinaryWriter w;
-  w.U64(c.iteration);
+  w.U64(c.round);
   w.Str(c.labeler_id);
   w.F64(c.human_seconds);
   w.U64(c.pairs.size());
@@ -87,8 +87,8 @@ Status ComparisonDataset::Load() {
     bytes.resize(static_cast<size_t>(st.st_size));
     size_t done = 0;
     while (done < bytes.size()) {
-      const ssize_t n = ::pread(fd_, bytes.data() + done, bytes.size() - done,
-                                static_cast<off_t>(done));
+      const ssize_t n =
+          ::pread(fd_, bytes.data() + done, bytes.size() - done, static_cast<off_t>(done));
       if (n <= 0) return IoError("cannot read '" + path_ + "': " + std::strerror(errno));
       done += static_cast<size_t>(n);
     }
@@ -138,8 +138,8 @@ Status ComparisonDataset::CheckRankingIds(const ClusterRanking& r) const {
   for (size_t c = 0; c < r.clusters.size(); ++c) {
     for (uint64_t id : r.clusters[c]) {
       if (!HasState(id)) {
-        return InvalidArgument("ranking of iteration " + std::to_string(r.iteration) +
-                               ": cluster " + std::to_string(c + 1) + " names unknown state " +
+        return InvalidArgument("ranking of round " + std::to_string(r.round) + ": cluster " +
+                               std::to_string(c + 1) + " names unknown state " +
                                std::to_string(id));
       }
     }
@@ -168,7 +168,7 @@ Status ComparisonDataset::Apply(uint32_t type, const std::vector<uint8_t>& paylo
   }
   if (type == kRanking) {
     ClusterRanking k;
-    k.iteration = static_cast<uint32_t>(r.U64());
+    k.round = static_cast<uint32_t>(r.U64());
     k.labeler_id = r.Str();
     k.labeler_kind = r.Str();
     k.human_seconds = r.F64();
@@ -186,13 +186,13 @@ Status ComparisonDataset::Apply(uint32_t type, const std::vector<uint8_t>& paylo
     if (!r.status().ok()) return r.status();
     rankings_.push_back(std::move(k));
     const ClusterRanking& added = rankings_.back();
-    seen_feedback_.emplace(added.iteration, KindKey(kRanking, added.labeler_id));
+    seen_feedback_.emplace(added.round, KindKey(kRanking, added.labeler_id));
     human_seconds_ += rankings_.back().human_seconds;
     return Status::Ok();
   }
   if (type == kComparisons) {
     ComparisonSet c;
-    c.iteration = static_cast<uint32_t>(r.U64());
+    c.round = static_cast<uint32_t>(r.U64());
     c.labeler_id = r.Str();
     c.human_seconds = r.F64();
     const uint64_t n = r.U64();
@@ -206,7 +206,7 @@ Status ComparisonDataset::Apply(uint32_t type, const std::vector<uint8_t>& paylo
     if (!r.status().ok()) return r.status();
     num_pairs_ += c.pairs.size();
     human_seconds_ += c.human_seconds;
-    seen_feedback_.emplace(c.iteration, KindKey(kComparisons, c.labeler_id));
+    seen_feedback_.emplace(c.round, KindKey(kComparisons, c.labeler_id));
     comparison_sets_.push_back(std::move(c));
     return Status::Ok();
   }
@@ -254,9 +254,9 @@ Status ComparisonDataset::AddStates(const std::vector<uint64_t>& ids,
 Status ComparisonDataset::AddRanking(const ClusterRanking& ranking) {
   CLRVIS_RETURN_IF_ERROR(ranking.Validate());
   CLRVIS_RETURN_IF_ERROR(CheckRankingIds(ranking));
-  if (seen_feedback_.count({ranking.iteration, KindKey(kRanking, ranking.labeler_id)}) != 0) {
-    return AlreadyExists("a ranking of iteration " + std::to_string(ranking.iteration) +
-                         " from '" + ranking.labeler_id + "' is already stored");
+  if (seen_feedback_.count({ranking.round, KindKey(kRanking, ranking.labeler_id)}) != 0) {
+    return AlreadyExists("a ranking of round " + std::to_string(ranking.round) + " from '" +
+                         ranking.labeler_id + "' is already stored");
   }
   const std::vector<uint8_t> payload = EncodeRanking(ranking);
   CLRVIS_RETURN_IF_ERROR(Append(kRanking, payload));
@@ -268,14 +268,13 @@ Status ComparisonDataset::AddComparisons(const ComparisonSet& set) {
   for (size_t i = 0; i < set.pairs.size(); ++i) {
     for (uint64_t id : {set.pairs[i].first, set.pairs[i].second}) {
       if (!HasState(id)) {
-        return InvalidArgument("comparisons of iteration " + std::to_string(set.iteration) +
-                               ": pair " + std::to_string(i) + " names unknown state " +
-                               std::to_string(id));
+        return InvalidArgument("comparisons of round " + std::to_string(set.round) + ": pair " +
+                               std::to_string(i) + " names unknown state " + std::to_string(id));
       }
     }
   }
-  if (seen_feedback_.count({set.iteration, KindKey(kComparisons, set.labeler_id)}) != 0) {
-    return AlreadyExists("comparisons of iteration " + std::to_string(set.iteration) + " from '" +
+  if (seen_feedback_.count({set.round, KindKey(kComparisons, set.labeler_id)}) != 0) {
+    return AlreadyExists("comparisons of round " + std::to_string(set.round) + " from '" +
                          set.labeler_id + "' are already stored");
   }
   const std::vector<uint8_t> payload = EncodeComparisons(set);
@@ -294,12 +293,12 @@ uint64_t ComparisonDataset::MaxStateId() const {
   return max;
 }
 
-bool ComparisonDataset::HasFeedbackFor(uint32_t iteration) const {
+bool ComparisonDataset::HasFeedbackFor(uint32_t round) const {
   for (const auto& r : rankings_) {
-    if (r.iteration == iteration) return true;
+    if (r.round == round) return true;
   }
   for (const auto& c : comparison_sets_) {
-    if (c.iteration == iteration) return true;
+    if (c.round == round) return true;
   }
   return false;
 }

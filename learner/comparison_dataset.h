@@ -6,13 +6,12 @@
 // and cuts off a torn last record (length or CRC mismatch), so later appends start clean.
 // Validation: a ranking that names an unknown state id, puts an id in two clusters, or has
 // fewer than two clusters is rejected with the reason and nothing is written; a ranking or
-// comparison set repeated for the same iteration and labeler is refused as AlreadyExists.
+// comparison set repeated for the same round and labeler is refused as AlreadyExists.
 // Record: magic "CRD1" | type u32 | length u32 | payload | crc32(type, length, payload).
 // Not thread-safe: one owner (the learner).
 #pragma once
 
 #include <Eigen/Dense>
-
 #include <memory>
 #include <set>
 #include <string>
@@ -45,8 +44,8 @@ class ComparisonDataset {
   size_t num_states() const { return index_.size(); }
   // The largest stored state id (0 if none): new rounds number their states above it.
   uint64_t MaxStateId() const;
-  // Whether feedback (a ranking or a comparison set) of `iteration` is stored.
-  bool HasFeedbackFor(uint32_t iteration) const;
+  // Whether feedback (a ranking or a comparison set) of `round` is stored.
+  bool HasFeedbackFor(uint32_t round) const;
   const std::vector<ClusterRanking>& rankings() const { return rankings_; }
   const std::vector<ComparisonSet>& comparison_sets() const { return comparison_sets_; }
   size_t num_pairs() const { return num_pairs_; }
@@ -68,11 +67,11 @@ class ComparisonDataset {
   int obs_dim_;
   std::string path_;
   int fd_ = -1;
-  std::vector<double> states_;                   // obs_dim per state, in arrival order
-  std::unordered_map<uint64_t, size_t> index_;   // id -> position
+  std::vector<double> states_;                  // obs_dim per state, in arrival order
+  std::unordered_map<uint64_t, size_t> index_;  // id -> position
   std::vector<ClusterRanking> rankings_;
   std::vector<ComparisonSet> comparison_sets_;
-  std::set<std::pair<uint32_t, std::string>> seen_feedback_;  // (iteration, labeler) per kind
+  std::set<std::pair<uint32_t, std::string>> seen_feedback_;  // (round, labeler) per kind
   size_t num_pairs_ = 0;
   double human_seconds_ = 0;
   size_t tail_bytes_ = 0;

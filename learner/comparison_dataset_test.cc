@@ -37,9 +37,9 @@ void AddTenStates(ComparisonDataset* d) {
   ASSERT_TRUE(d->AddStates(ids, s).ok());
 }
 
-ClusterRanking Ranking(uint32_t iteration, std::vector<std::vector<uint64_t>> clusters) {
+ClusterRanking Ranking(uint32_t round, std::vector<std::vector<uint64_t>> clusters) {
   ClusterRanking r;
-  r.iteration = iteration;
+  r.round = round;
   r.labeler_id = "sim-0";
   r.labeler_kind = "simulated";
   r.clusters = std::move(clusters);
@@ -54,7 +54,7 @@ TEST(ComparisonDatasetTest, PersistsAndReloads) {
     AddTenStates(d.get());
     ASSERT_TRUE(d->AddRanking(Ranking(0, {{0, 1}, {2, 3, 4}, {5}})).ok());
     ComparisonSet c;
-    c.iteration = 0;
+    c.round = 0;
     c.labeler_id = "drlhp-0";
     c.pairs = {{7, 8, 0.f}, {9, 6, 1.f}};
     c.human_seconds = 6;
@@ -143,7 +143,7 @@ TEST(ComparisonDatasetTest, TornOrCorruptTailIsCutOff) {
   }
   auto d = std::move(ComparisonDataset::Open(path, 2)).value();
   ASSERT_EQ(d->rankings().size(), 1u);
-  EXPECT_EQ(d->rankings()[0].iteration, 0u);
+  EXPECT_EQ(d->rankings()[0].round, 0u);
   EXPECT_EQ(d->num_states(), 10u);
 }
 

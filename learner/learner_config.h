@@ -1,4 +1,4 @@
-// LearnerConfig: the `learner` section of a run config: the iteration loop of the paper's
+// LearnerConfig: the `learner` section of a run config: the round loop of the paper's
 // Algorithm 1 (feedback rounds, PPO steps between them, states per round) and the learner
 // node's timeouts and checkpoints.
 #pragma once
@@ -16,10 +16,10 @@ struct LearnerConfig {
   // env steps of PPO after each round of feedback (paper: 250k Reacher and Swimmer, 100k
   // HalfCheetah); the run has `rounds` rounds, so rounds * feedback_interval steps in all
   int64_t feedback_interval = 250000;
-  int rounds = 8;  // feedback rounds: iterations 0 .. rounds-1 (the paper's figures show 8)
-  int states_per_round = 2000;   // paper: "We show 2000 states to the user each time"
-  int states_per_episode = 10;   // states picked from each mixed-policy episode (our choice)
-  bool mixed_policy = true;      // paper, section 4: current policy, then random from step T
+  int rounds = 8;               // feedback rounds 0 .. rounds-1 (the paper's figures show 8)
+  int states_per_round = 2000;  // paper: "We show 2000 states to the user each time"
+  int states_per_episode = 10;  // states picked from each mixed-policy episode (our choice)
+  bool mixed_policy = true;     // paper, section 4: current policy, then random from step T
   // LabelFrame readers an actor waits for before it samples (learner, embedder, labeler):
   // frames are volatile, a reader that is not matched yet would miss them
   int frame_readers = 3;

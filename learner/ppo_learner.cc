@@ -11,16 +11,9 @@ namespace {
 constexpr uint64_t kMagic = 0x4e524c4f50505643ull;  // "CVPPOLRN"
 constexpr uint64_t kFormat = 1;
 
-bool AllFinite(const std::vector<float>& v) {
-  for (float x : v) {
-    if (!std::isfinite(x)) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
-PpoLearner::PpoLearner(const PpoLearnerOptions& options, const EnvSpec* spec,
+PpoLearner::PpoLearner(const PpoLearnerOptions& options, const TaskSpec* spec,
                        nn::Activation activation)
     : options_(options),
       obs_dim_(spec->obs_dim),
@@ -32,7 +25,7 @@ PpoLearner::PpoLearner(const PpoLearnerOptions& options, const EnvSpec* spec,
 
 StatusOr<std::unique_ptr<PpoLearner>> PpoLearner::Create(const PpoLearnerOptions& options) {
   CLRVIS_RETURN_IF_ERROR(options.ppo.Validate("learner options"));
-  CLRVIS_ASSIGN_OR_RETURN(const EnvSpec* spec, FindEnvSpec(options.env));
+  CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* spec, FindTask(options.env));
   CLRVIS_ASSIGN_OR_RETURN(nn::Activation activation, nn::ParseActivation(options.ppo.activation));
   const int batch = options.ppo.batch_per_rollout();
   if (options.total_steps < batch) {
@@ -53,7 +46,7 @@ StatusOr<std::unique_ptr<PpoLearner>> PpoLearner::Create(const PpoLearnerOptions
   l->raw_next_obs_.resize(spec->obs_dim, batch);
   l->stream_of_.assign(batch, 0);
   l->cut_.assign(batch, 0);
-  l->restart_.assign(batch, 0);
+  l->restart_.assign(batch, LogRestart::kNone);
   l->oracle_.assign(batch, 0.f);
   l->next_norm_.resize(spec->obs_dim, batch);
   return l;
@@ -72,59 +65,38 @@ int PpoLearner::Stream(const std::string& actor_id, uint32_t env_index) {
   return slot;
 }
 
-StatusOr<int> PpoLearner::AddChunk(const msg::RolloutChunk& c) {
-  const size_t steps = c.steps();
-  if (c.obs_dim() != static_cast<uint32_t>(obs_dim_) ||
-      c.act_dim() != static_cast<uint32_t>(act_dim_)) {
-    return InvalidArgument("chunk of " + c.actor_id() + " is for obs/act " +
-                           std::to_string(c.obs_dim()) + "/" + std::to_string(c.act_dim()) +
-                           ", the policy has " + std::to_string(obs_dim_) + "/" +
-                           std::to_string(act_dim_));
-  }
-  if (steps == 0 || c.obs().size() != steps * obs_dim_ ||
-      c.next_obs().size() != steps * obs_dim_ || c.actions().size() != steps * act_dim_ ||
-      c.log_probs().size() != steps || c.terminated().size() != steps ||
-      c.truncated().size() != steps || c.oracle_rewards().size() != steps) {
-    return InvalidArgument("chunk " + std::to_string(c.sequence_number()) + " of " +
-                           c.actor_id() + ": sequence sizes do not match its " +
-                           std::to_string(steps) + " steps");
-  }
-  if (!AllFinite(c.obs()) || !AllFinite(c.next_obs()) || !AllFinite(c.actions()) ||
-      !AllFinite(c.log_probs())) {
-    return InvalidArgument("chunk " + std::to_string(c.sequence_number()) + " of " +
-                           c.actor_id() + " has non-finite values");
-  }
-  if (c.actor_id().empty() || c.actor_id().size() > 128) {
-    return InvalidArgument("chunk with an actor id of " + std::to_string(c.actor_id().size()) +
-                           " characters");
-  }
-  const int take = std::min<int>(static_cast<int>(steps), needed());
+StatusOr<int> PpoLearner::AddChunk(const RolloutChunk& c) {
+  CLRVIS_RETURN_IF_ERROR(c.Validate(obs_dim_, act_dim_));
+  const int steps = c.steps;
+  const int take = std::min<int>(steps, needed());
   if (take == 0) return 0;
-  const int stream = Stream(c.actor_id(), c.env_index());
+  const int stream = Stream(c.actor_id, c.env_index);
   // an episode is logged only if the learner saw every step of it: a chunk that does not
   // continue where the stream's last one ended restarts the count
-  const int64_t first_step = c.episode_step();
-  uint8_t restart = 0;
-  if (first_step != expected_step_[stream]) restart = first_step == 0 ? 1 : 2;
+  const int64_t first_step = c.episode_step;
+  LogRestart restart = LogRestart::kNone;
+  if (first_step != expected_step_[stream]) {
+    restart = first_step == 0 ? LogRestart::kEpisodeStart : LogRestart::kMidEpisode;
+  }
   int64_t step = first_step;
   for (int t = 0; t < take; ++t) {
-    step = (c.terminated()[t] || c.truncated()[t]) ? 0 : step + 1;
+    step = (c.terminated[t] || c.truncated[t]) ? 0 : step + 1;
   }
-  expected_step_[stream] = take == static_cast<int>(steps) ? step : -1;
+  expected_step_[stream] = take == steps ? step : -1;
   for (int t = 0; t < take; ++t) {
     const int i = filled_ + t;
     for (int k = 0; k < obs_dim_; ++k) {
-      raw_obs_(k, i) = c.obs()[t * obs_dim_ + k];
-      raw_next_obs_(k, i) = c.next_obs()[t * obs_dim_ + k];
+      raw_obs_(k, i) = c.obs[t * obs_dim_ + k];
+      raw_next_obs_(k, i) = c.next_obs[t * obs_dim_ + k];
     }
-    for (int k = 0; k < act_dim_; ++k) buffer_.actions(k, i) = c.actions()[t * act_dim_ + k];
-    buffer_.log_probs(i) = c.log_probs()[t];
-    buffer_.terminated[i] = c.terminated()[t] != 0;
-    buffer_.truncated[i] = c.truncated()[t] != 0;
+    for (int k = 0; k < act_dim_; ++k) buffer_.actions(k, i) = c.actions[t * act_dim_ + k];
+    buffer_.log_probs(i) = c.log_probs[t];
+    buffer_.terminated[i] = c.terminated[t] != 0;
+    buffer_.truncated[i] = c.truncated[t] != 0;
     stream_of_[i] = stream;
-    restart_[i] = t == 0 ? restart : 0;
+    restart_[i] = t == 0 ? restart : LogRestart::kNone;
     cut_[i] = t + 1 == take;
-    oracle_[i] = c.oracle_rewards()[t];
+    oracle_[i] = c.oracle_rewards[t];
   }
   filled_ += take;
   return take;
@@ -166,9 +138,9 @@ Status PpoLearner::Update(RewardSource* reward, UpdateLog* log) {
     buffer_.rewards(i) = static_cast<float>(
         c.normalize_reward ? reward_scaler_.Scale(s, rewards_(i), done) : rewards_(i));
     EpisodeRecord& ep = episodes_[s];
-    if (restart_[i] != 0) {
+    if (restart_[i] != LogRestart::kNone) {
       ep = EpisodeRecord();
-      ep.length = restart_[i] == 1 ? 0 : -1;
+      ep.length = restart_[i] == LogRestart::kEpisodeStart ? 0 : -1;
     }
     if (ep.length >= 0) {
       ep.oracle_return += oracle_[i];

@@ -26,14 +26,14 @@
 #include <vector>
 
 #include "core/binary_io.h"
-#include "idl/clrvis.h"
+#include "core/nn/policy_snapshot.h"
+#include "core/nn/running_stats.h"
+#include "core/rollout_chunk.h"
 #include "learner/actor_critic.h"
-#include "learner/policy_snapshot.h"
 #include "learner/ppo_config.h"
-#include "learner/ppo_trainer.h"
 #include "learner/ppo_update.h"
 #include "learner/reward_source.h"
-#include "learner/running_stats.h"
+#include "learner/update_log.h"
 
 namespace clrvis {
 
@@ -51,7 +51,7 @@ class PpoLearner {
   // Validates a chunk (shapes, sizes, finite values) and takes as many of its steps as the
   // rollout still needs. Returns the steps taken; a malformed chunk is an error and changes
   // nothing. The caller has checked that the chunk is of the current policy.
-  StatusOr<int> AddChunk(const msg::RolloutChunk& chunk);
+  StatusOr<int> AddChunk(const RolloutChunk& chunk);
   int needed() const { return batch_ - filled_; }
   bool ready() const { return filled_ == batch_; }
 
@@ -81,7 +81,7 @@ class PpoLearner {
   int act_dim() const { return act_dim_; }
 
  private:
-  PpoLearner(const PpoLearnerOptions& options, const EnvSpec* spec, nn::Activation activation);
+  PpoLearner(const PpoLearnerOptions& options, const TaskSpec* spec, nn::Activation activation);
   int Stream(const std::string& actor_id, uint32_t env_index);
 
   PpoLearnerOptions options_;
@@ -89,7 +89,7 @@ class PpoLearner {
   ActorCritic<float> agent_;
   nn::VecX<float> params_;
   std::unique_ptr<PpoUpdater> updater_;
-  ObsNormalizer obs_norm_;   // running; frozen between updates (actors use it as published)
+  ObsNormalizer obs_norm_;  // running; frozen between updates (actors use it as published)
   RewardScaler reward_scaler_;
   std::map<std::string, int> streams_;  // "actor/env" -> reward-scaler return slot
   std::mt19937_64 rng_;
@@ -101,8 +101,11 @@ class PpoLearner {
   Eigen::MatrixXd raw_obs_, raw_next_obs_;  // obs_dim x batch
   std::vector<int> stream_of_;              // batch
   std::vector<uint8_t> cut_;                // 1 at the last step taken from a chunk
-  std::vector<uint8_t> restart_;            // episode count restarts here: 1 whole, 2 partial
-  std::vector<float> oracle_;               // batch, for the episode log only
+  // at a chunk's first step that does not continue its stream's last chunk, the stream's
+  // episode log restarts: from the episode's start (it is logged when it ends) or midway (not)
+  enum class LogRestart : uint8_t { kNone, kEpisodeStart, kMidEpisode };
+  std::vector<LogRestart> restart_;
+  std::vector<float> oracle_;  // batch, for the episode log only
   RolloutBuffer buffer_;
   // per stream: the episode in progress (oracle return, learned return, length)
   std::vector<EpisodeRecord> episodes_;

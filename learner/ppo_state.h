@@ -9,10 +9,10 @@
 #include "core/binary_io.h"
 #include "core/nn/mlp.h"
 #include "core/nn/optim.h"
+#include "core/nn/policy_snapshot.h"
+#include "core/nn/running_stats.h"
 #include "learner/actor_critic.h"
-#include "learner/policy_snapshot.h"
 #include "learner/ppo_config.h"
-#include "learner/running_stats.h"
 
 namespace clrvis {
 

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <random>
 
+#include "core/nn/running_stats.h"
 #include "core/nn/testing.h"
 #include "learner/ppo_loss.h"
 #include "learner/rollout.h"
-#include "learner/running_stats.h"
 
 namespace clrvis {
 namespace {
@@ -77,7 +77,8 @@ TEST(PpoLossTest, DiagnosticsAtTheBehaviourPolicy) {
   LossFixture f(0.0);
   PpoLoss<double> loss(&f.agent);
   VecX<double> grad = VecX<double>::Zero(f.agent.NumParams());
-  const LossStats s = loss.Compute(f.params.data(), f.mb, {0.2, false, true, 0.0, 0.5}, grad.data());
+  const LossStats s =
+      loss.Compute(f.params.data(), f.mb, {0.2, false, true, 0.0, 0.5}, grad.data());
   EXPECT_NEAR(s.approx_kl, 0.0, 1e-12);  // ratio == 1 everywhere
   EXPECT_EQ(s.clip_fraction, 0.0);
   EXPECT_NEAR(s.pg_loss, 0.0, 1e-9);  // normalised advantages have mean 0

@@ -23,9 +23,10 @@ std::string RngText(const std::mt19937_64& rng) {
 
 }  // namespace
 
-PpoTrainer::PpoTrainer(const TrainerOptions& options, RewardSource* reward, const EnvSpec* spec,
-                       nn::Activation activation)
+PpoTrainer::PpoTrainer(const TrainerOptions& options, const EnvironmentFactory& make_env,
+                       RewardSource* reward, const TaskSpec* spec, nn::Activation activation)
     : options_(options),
+      make_env_(make_env),
       reward_(reward),
       spec_(spec),
       agent_(spec->obs_dim, spec->act_dim, options.ppo.hidden, activation),
@@ -34,16 +35,17 @@ PpoTrainer::PpoTrainer(const TrainerOptions& options, RewardSource* reward, cons
       rng_(options.seed) {}
 
 StatusOr<std::unique_ptr<PpoTrainer>> PpoTrainer::Create(const TrainerOptions& options,
+                                                         const EnvironmentFactory& make_env,
                                                          RewardSource* reward) {
   CLRVIS_RETURN_IF_ERROR(options.ppo.Validate("trainer options"));
-  CLRVIS_ASSIGN_OR_RETURN(const EnvSpec* spec, FindEnvSpec(options.env));
+  CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* spec, FindTask(options.env));
   CLRVIS_ASSIGN_OR_RETURN(nn::Activation activation, nn::ParseActivation(options.ppo.activation));
   if (options.total_steps < options.ppo.batch_per_rollout()) {
     return InvalidArgument("total steps " + std::to_string(options.total_steps) +
                            " is less than one rollout (" +
                            std::to_string(options.ppo.batch_per_rollout()) + ")");
   }
-  std::unique_ptr<PpoTrainer> t(new PpoTrainer(options, reward, spec, activation));
+  std::unique_ptr<PpoTrainer> t(new PpoTrainer(options, make_env, reward, spec, activation));
   const PpoConfig& c = options.ppo;
   t->num_updates_ = options.total_steps / c.batch_per_rollout();
   t->params_.resize(t->agent_.NumParams());
@@ -59,7 +61,11 @@ StatusOr<std::unique_ptr<PpoTrainer>> PpoTrainer::Create(const TrainerOptions& o
   t->episode_train_.assign(c.n_envs, 0.0);
   t->episode_length_.assign(c.n_envs, 0);
   for (int e = 0; e < c.n_envs; ++e) {
-    CLRVIS_ASSIGN_OR_RETURN(auto env, Env::Create(options.env, options.model_file));
+    CLRVIS_ASSIGN_OR_RETURN(std::unique_ptr<Environment> env, make_env());
+    if (env->task().name != spec->name) {
+      return InvalidArgument("the environment factory makes " + env->task().name + ", not " +
+                             spec->name);
+    }
     CLRVIS_RETURN_IF_ERROR(env->Reset(options.seed + static_cast<uint64_t>(e)));
     t->Observe(env->obs(), true, &t->current_obs_, e);
     t->envs_.push_back(std::move(env));
@@ -122,8 +128,8 @@ Status PpoTrainer::Collect(UpdateLog* log) {
         buffer_.next_values(i) = final_value_(0);
       }
       if (done) {
-        log->episodes.push_back({global_step_, episode_oracle_[e], episode_train_[e],
-                                 episode_length_[e]});
+        log->episodes.push_back(
+            {global_step_, episode_oracle_[e], episode_train_[e], episode_length_[e]});
         episode_oracle_[e] = episode_train_[e] = 0.0;
         episode_length_[e] = 0;
         CLRVIS_RETURN_IF_ERROR(envs_[e]->Reset());
@@ -187,11 +193,7 @@ Status PpoTrainer::Save(const std::string& path) const {
   w.F64Vec(reward_scaler_.returns());
   w.Str(RngText(rng_));
   for (size_t e = 0; e < envs_.size(); ++e) {
-    const EnvSnapshot s = envs_[e]->Snapshot();
-    w.F64Vec(s.physics);
-    w.I64(s.step);
-    w.U64(s.needs_reset ? 1 : 0);
-    w.Str(s.rng);
+    envs_[e]->SaveTo(&w);
     w.F32s(current_obs_.col(static_cast<Eigen::Index>(e)).data(),
            static_cast<size_t>(spec_->obs_dim));
     w.F64(episode_oracle_[e]);
@@ -212,11 +214,10 @@ Status PpoTrainer::Load(const std::string& path) {
   if (!r.status().ok()) return r.status();
   if (env != options_.env || num_params != static_cast<uint64_t>(agent_.NumParams()) ||
       n_envs != static_cast<uint64_t>(options_.ppo.n_envs)) {
-    return InvalidArgument("'" + path + "' was written for env " + env + " with " +
-                           std::to_string(num_params) + " parameters and " +
-                           std::to_string(n_envs) + " envs; this run has " + options_.env +
-                           ", " + std::to_string(agent_.NumParams()) + " and " +
-                           std::to_string(options_.ppo.n_envs));
+    return InvalidArgument(
+        "'" + path + "' was written for env " + env + " with " + std::to_string(num_params) +
+        " parameters and " + std::to_string(n_envs) + " envs; this run has " + options_.env + ", " +
+        std::to_string(agent_.NumParams()) + " and " + std::to_string(options_.ppo.n_envs));
   }
   // read everything into temporaries first: a bad file changes nothing
   const int64_t update = r.I64(), global_step = r.I64();
@@ -227,15 +228,14 @@ Status PpoTrainer::Load(const std::string& path) {
   std::istringstream rng_text(r.Str());
   std::mt19937_64 rng;
   if (!(rng_text >> rng)) r.Fail("bad RNG state");
-  std::vector<EnvSnapshot> snapshots(n_envs);
+  // the environments' states go into new environments: the live ones change only if all is well
+  std::vector<std::unique_ptr<Environment>> envs(n_envs);
   nn::MatX<float> current(spec_->obs_dim, static_cast<Eigen::Index>(n_envs));
   std::vector<double> oracle(n_envs), train(n_envs);
   std::vector<int> length(n_envs);
   for (uint64_t e = 0; e < n_envs; ++e) {
-    snapshots[e].physics = r.F64s();
-    snapshots[e].step = static_cast<int>(r.I64());
-    snapshots[e].needs_reset = r.U64() != 0;
-    snapshots[e].rng = r.Str();
+    CLRVIS_ASSIGN_OR_RETURN(envs[e], make_env_());
+    CLRVIS_RETURN_IF_ERROR(envs[e]->LoadFrom(&r));
     r.F32sInto(current.col(static_cast<Eigen::Index>(e)).data(),
                static_cast<size_t>(spec_->obs_dim), "current observation");
     oracle[e] = r.F64();
@@ -244,12 +244,7 @@ Status PpoTrainer::Load(const std::string& path) {
   }
   if (!r.status().ok()) return r.status();
   if (!r.at_end()) return InvalidArgument("'" + path + "' has trailing bytes");
-  // validate the env states on scratch envs before touching the real ones
-  for (uint64_t e = 0; e < n_envs; ++e) {
-    CLRVIS_ASSIGN_OR_RETURN(auto scratch, Env::Create(options_.env, options_.model_file));
-    CLRVIS_RETURN_IF_ERROR(scratch->Restore(snapshots[e]));
-  }
-  for (uint64_t e = 0; e < n_envs; ++e) CLRVIS_RETURN_IF_ERROR(envs_[e]->Restore(snapshots[e]));
+  envs_ = std::move(envs);
   update_ = update;
   global_step_ = global_step;
   state.Apply(&params_, &updater_->adam(), &obs_norm_, &reward_scaler_);

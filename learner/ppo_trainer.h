@@ -1,7 +1,8 @@
 // PpoTrainer: PPO in one process on n_envs environments, CleanRL's loop: collect n_steps per
 // env with the current policy (observations normalised, rewards from a RewardSource scaled),
 // GAE, then the PPO update. The oracle baseline and the tests run it directly; the learner node
-// runs the same update on rollouts that arrive over DDS.
+// runs the same update on rollouts that arrive over DDS. The environments come from a factory
+// (core/environment.h; `clrvis oracle` gives it MuJoCo's, actors/env.h).
 //
 // Logs every finished episode's oracle return (the paper's measure; evaluation only: the
 // training reward comes from the RewardSource alone). Save()/Load() checkpoint everything that
@@ -14,42 +15,28 @@
 #include <string>
 #include <vector>
 
-#include "actors/env.h"
+#include "core/environment.h"
+#include "core/nn/policy_snapshot.h"
+#include "core/nn/running_stats.h"
 #include "learner/actor_critic.h"
 #include "learner/ppo_config.h"
-#include "learner/policy_snapshot.h"
 #include "learner/ppo_update.h"
 #include "learner/reward_source.h"
-#include "learner/running_stats.h"
+#include "learner/update_log.h"
 
 namespace clrvis {
 
 struct TrainerOptions {
-  std::string env;
-  std::string model_file;     // empty: built-in model
+  std::string env;  // the task (core/task_spec.h) the factory's environments are of
   uint64_t seed = 0;
   PpoConfig ppo;
   int64_t total_steps = 1000000;  // sets the number of updates (and the LR schedule)
 };
 
-struct EpisodeRecord {
-  int64_t global_step = 0;      // env steps (all envs) when the episode ended
-  double oracle_return = 0;     // sum of the paper's reward over the episode
-  double train_return = 0;      // sum of the RewardSource's reward (equal for the oracle)
-  int length = 0;
-};
-
-struct UpdateLog {
-  int64_t update = 0;
-  int64_t global_step = 0;
-  double collect_seconds = 0, update_seconds = 0;
-  UpdateStats stats;
-  std::vector<EpisodeRecord> episodes;  // finished during this update's rollout
-};
-
 class PpoTrainer {
  public:
   static StatusOr<std::unique_ptr<PpoTrainer>> Create(const TrainerOptions& options,
+                                                      const EnvironmentFactory& make_env,
                                                       RewardSource* reward);
 
   // One rollout and one update.
@@ -72,25 +59,26 @@ class PpoTrainer {
   const ActorCritic<float>& agent() const { return agent_; }
   const ObsNormalizer& obs_normalizer() const { return obs_norm_; }
   const TrainerOptions& options() const { return options_; }
-  Env* env(int i) { return envs_[i].get(); }
+  Environment* env(int i) { return envs_[i].get(); }
 
  private:
-  PpoTrainer(const TrainerOptions& options, RewardSource* reward, const EnvSpec* spec,
-             nn::Activation activation);
+  PpoTrainer(const TrainerOptions& options, const EnvironmentFactory& make_env,
+             RewardSource* reward, const TaskSpec* spec, nn::Activation activation);
   Status Collect(UpdateLog* log);
   // normalises a raw observation (updating the statistics when `learn`) into column `col`
   void Observe(const double* raw, bool learn, nn::MatX<float>* out, int col);
   void Values(const nn::MatX<float>& obs, nn::VecX<float>* values);
 
   TrainerOptions options_;
+  EnvironmentFactory make_env_;
   RewardSource* reward_;
-  const EnvSpec* spec_;
+  const TaskSpec* spec_;
   ActorCritic<float> agent_;
   // an Eigen vector, so its alignment, and with it Eigen's summation order, is the same in a
   // restored trainer as in the original: bit-for-bit resumption depends on it
   nn::VecX<float> params_;
   std::unique_ptr<PpoUpdater> updater_;
-  std::vector<std::unique_ptr<Env>> envs_;
+  std::vector<std::unique_ptr<Environment>> envs_;
   ObsNormalizer obs_norm_;
   RewardScaler reward_scaler_;
   std::mt19937_64 rng_;

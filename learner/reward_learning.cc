@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace clrvis {
 
@@ -31,6 +32,24 @@ StatusOr<FitStats> RewardFitter::Fit(int steps) {
   }
   stats.steps = steps;
   return stats;
+}
+
+void RewardFitter::SaveTo(BinaryWriter* out) const {
+  out->U64(fitted_once_ ? 1 : 0);
+  std::ostringstream rng;
+  rng << rng_;
+  out->Str(rng.str());
+}
+
+Status RewardFitter::LoadFrom(BinaryReader* in) {
+  const bool fitted = in->U64() != 0;
+  std::istringstream rng_text(in->Str());
+  std::mt19937_64 rng;
+  if (in->status().ok() && !(rng_text >> rng)) in->Fail("bad reward fitter RNG state");
+  if (!in->status().ok()) return in->status();
+  fitted_once_ = fitted;
+  rng_ = rng;
+  return Status::Ok();
 }
 
 namespace {

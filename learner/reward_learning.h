@@ -1,5 +1,5 @@
 // Reward learning from the comparison dataset: RewardFitter runs the paper's schedule of
-// reward-model training (initial_steps on the first feedback, steps_per_iteration after each
+// reward-model training (initial_steps on the first feedback, steps_per_round after each
 // later one, minibatches drawn by PairSampler), and RewardModelSource plugs the model into PPO
 // as its RewardSource. Neither ever sees the oracle reward. Not thread-safe.
 #pragma once
@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "core/binary_io.h"
 #include "learner/pair_sampler.h"
 #include "learner/reward_model.h"
 #include "learner/reward_source.h"
@@ -30,9 +31,12 @@ class RewardFitter {
   // Steps for a number of passes over the comparison set (DRLHP's "epochs").
   int StepsForEpochs(int epochs) const;
 
-  std::mt19937_64& rng() { return rng_; }
   bool fitted_once() const { return fitted_once_; }
-  void set_fitted_once(bool fitted) { fitted_once_ = fitted; }
+
+  // Whether it has fitted and its minibatch stream, as one part of a larger checkpoint; a bad
+  // part changes nothing.
+  void SaveTo(BinaryWriter* out) const;
+  Status LoadFrom(BinaryReader* in);
 
  private:
   RewardModel* model_;

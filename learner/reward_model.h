@@ -4,17 +4,19 @@
 //   loss       = -mean(y log P + (1 - y) log(1 - P))      (y = 1, 0, or 0.5 for "equal")
 // optionally with DRLHP's assumed rate of random responses mixed into P (random_response).
 // Inputs are standardised with statistics fixed when training starts from the dataset's states
-// (they travel with the weights). Exposes its penultimate-layer embedding for the embedder and
-// converts to and from RewardModelWeights. Not thread-safe; Predict/Embed use workspaces.
+// (they travel with the weights). The network and its inference are a RewardNet
+// (core/nn/reward_net.h), what the embedder receives; this class adds the loss, its gradient
+// and Adam, and saves all of it into checkpoints. Not thread-safe; Predict/Embed use workspaces.
 #pragma once
 
 #include <random>
 #include <vector>
 
+#include "core/binary_io.h"
 #include "core/nn/mlp.h"
 #include "core/nn/optim.h"
+#include "core/nn/reward_net.h"
 #include "core/status.h"
-#include "idl/clrvis.h"
 
 namespace clrvis {
 
@@ -23,10 +25,10 @@ class YamlFields;
 struct RewardModelConfig {
   std::vector<int> hidden = {256, 256};  // paper silent; a common choice for state rewards
   std::string activation = "relu";
-  double learning_rate = 3e-4;    // paper, CLRVis and DRLHP tables
-  int batch_size = 500;           // paper, CLRVis table ("reward batch size")
-  int initial_steps = 2000;       // paper, CLRVis table: steps on the first ranking
-  int steps_per_iteration = 500;  // paper, CLRVis table: steps after each later ranking
+  double learning_rate = 3e-4;  // paper, CLRVis and DRLHP tables
+  int batch_size = 500;         // paper, CLRVis table ("reward batch size")
+  int initial_steps = 2000;     // paper, CLRVis table: steps on the first ranking
+  int steps_per_round = 500;    // paper, CLRVis table: steps after each later ranking
   // Probability that a label is a coin flip, as DRLHP's model assumes (Christiano et al. 2017
   // use 0.1): P(s0 > s1) = random_response / 2 + (1 - random_response) sigmoid(r0 - r1). 0 is the
   // paper's plain Bradley-Terry model, which drives the many easy cluster pairs to a step
@@ -47,40 +49,48 @@ class RewardModel {
   RewardModel(int obs_dim, const RewardModelConfig& config, uint64_t seed);
 
   // Fixes the input standardisation (std floored at 1e-3) from states (obs_dim x N).
-  void SetInputStatistics(const Eigen::MatrixXd& states);
+  void SetInputStatistics(const Eigen::MatrixXd& states) { net_.SetInputStatistics(states); }
 
   // r(s) for each column of raw states (obs_dim x B).
-  void Predict(const nn::MatX<float>& states, nn::VecX<float>* rewards);
-  // Penultimate-layer activations (hidden.back() x B); the raw input if there is no hidden layer.
-  void Embed(const nn::MatX<float>& states, nn::MatX<float>* embedding);
+  void Predict(const nn::MatX<float>& states, nn::VecX<float>* rewards) {
+    net_.Predict(states, rewards);
+  }
+  // Penultimate-layer activations (hidden.back() x B).
+  void Embed(const nn::MatX<float>& states, nn::MatX<float>* embedding) {
+    net_.Embed(states, embedding);
+  }
 
   // Loss and its gradient (added to grad) on a batch, without changing the parameters.
   double LossAndGradient(const float* params, const PairBatch& batch, float* grad);
   // One Adam step on a batch; returns the loss before the step.
   double TrainStep(const PairBatch& batch);
 
-  msg::RewardModelWeights ToMessage(uint64_t version, uint32_t iteration) const;
-  // Replaces weights and statistics from a message of the same shape, or changes nothing.
-  Status FromMessage(const msg::RewardModelWeights& message);
+  // What the embedder receives: the network, its parameters and input statistics.
+  RewardNetWeights Weights(uint64_t version, uint32_t round) const {
+    return net_.Weights(version, round);
+  }
+  // Replaces weights and statistics from weights of the same shape, or changes nothing.
+  Status Load(const RewardNetWeights& weights) { return net_.Load(weights); }
 
-  int obs_dim() const { return spec_.input; }
-  int embedding_dim() const { return spec_.hidden.empty() ? spec_.input : spec_.hidden.back(); }
-  const nn::MlpSpec& spec() const { return spec_; }
-  nn::VecX<float>& params() { return params_; }
-  const nn::VecX<float>& params() const { return params_; }
+  // Everything a resumed fit needs (parameters, Adam, input statistics), as one part of a
+  // larger checkpoint; a bad part changes nothing.
+  void SaveTo(BinaryWriter* out) const;
+  Status LoadFrom(BinaryReader* in);
+
+  int obs_dim() const { return net_.obs_dim(); }
+  int embedding_dim() const { return net_.embedding_dim(); }
+  const nn::MlpSpec& spec() const { return net_.spec(); }
+  nn::VecX<float>& params() { return net_.params(); }
+  const nn::VecX<float>& params() const { return net_.params(); }
   nn::Adam<float>& adam() { return adam_; }
-  const Eigen::VectorXd& input_mean() const { return mean_; }
-  const Eigen::VectorXd& input_std() const { return std_; }
+  const Eigen::VectorXd& input_mean() const { return net_.input_mean(); }
+  const Eigen::VectorXd& input_std() const { return net_.input_std(); }
 
  private:
-  void Standardise(const nn::MatX<float>& raw, nn::MatX<float>* out) const;
-
-  nn::MlpSpec spec_;
+  RewardNet net_;
   double random_response_;
-  nn::Mlp<float> mlp_;
-  nn::VecX<float> params_, grad_;
+  nn::VecX<float> grad_;
   nn::Adam<float> adam_;
-  Eigen::VectorXd mean_, std_;
   nn::MlpCache<float> cache0_, cache1_;
   nn::MatX<float> x0_, x1_;
   nn::MatX<float> d0_, d1_;

@@ -1,6 +1,7 @@
 // The Bradley-Terry reward model: loss and gradient against an independent double-precision
-// computation; a linear model agrees with logistic regression on state differences; the
-// ordering of a known reward is recovered from cluster rankings and from DRLHP pairs.
+// computation; a linear model agrees with logistic regression on state differences; its
+// weights and checkpoint part round-trip. (Recovering a known reward's ordering from rankings
+// and DRLHP pairs: tests/reward_recovery_test.cc.)
 #include "learner/reward_model.h"
 
 #include <gtest/gtest.h>
@@ -12,7 +13,6 @@
 #include <random>
 
 #include "core/nn/testing.h"
-#include "labeler/drlhp.h"
 #include "learner/reward_learning.h"
 
 namespace clrvis {
@@ -128,99 +128,6 @@ TEST(RewardModelTest, LinearModelAgreesWithLogisticRegression) {
   EXPECT_LT((fitted - w).norm(), 0.01 * w.norm()) << fitted.transpose() << " vs " << w.transpose();
 }
 
-double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
-  auto ranks = [](const std::vector<double>& v) {
-    std::vector<size_t> order(v.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return v[i] < v[j]; });
-    std::vector<double> r(v.size());
-    for (size_t k = 0; k < order.size(); ++k) r[order[k]] = static_cast<double>(k);
-    return r;
-  };
-  const std::vector<double> ra = ranks(a), rb = ranks(b);
-  const double mean = (a.size() - 1) / 2.0;
-  double num = 0, den = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    num += (ra[i] - mean) * (rb[i] - mean);
-    den += (ra[i] - mean) * (ra[i] - mean);
-  }
-  return num / den;
-}
-
-class OrderingRecoveryTest : public ::testing::Test {
- protected:
-  static constexpr int kDim = 6, kStates = 3000, kHeldOut = 500;
-  void SetUp() override {
-    states_ = Gaussian(kDim, kStates + kHeldOut, 11);
-    w_ = Eigen::VectorXd::LinSpaced(kDim, -1.0, 1.5);
-    std::vector<uint64_t> ids;
-    for (int i = 0; i < kStates; ++i) ids.push_back(static_cast<uint64_t>(i));
-    dataset_ = std::move(ComparisonDataset::Open("", kDim)).value();
-    ASSERT_TRUE(dataset_->AddStates(ids, states_.leftCols(kStates)).ok());
-  }
-  double Reward(int i) const { return w_.dot(states_.col(i)); }
-
-  // trains a reward model on the dataset and returns Spearman on the held-out states
-  double FitAndScore() {
-    RewardModelConfig config;
-    config.hidden = {64, 64};
-    RewardModel model(kDim, config, 3);
-    RewardFitter fitter(&model, dataset_.get(), 256, 4);
-    auto stats = fitter.Fit(1500);
-    EXPECT_TRUE(stats.ok()) << stats.status().ToString();
-    EXPECT_LT(stats->last_loss, stats->first_loss);
-    const MatX<float> held = states_.rightCols(kHeldOut).cast<float>();
-    VecX<float> predicted;
-    model.Predict(held, &predicted);
-    std::vector<double> truth, guess;
-    for (int i = 0; i < kHeldOut; ++i) {
-      truth.push_back(Reward(kStates + i));
-      guess.push_back(predicted(i));
-    }
-    const double rho = Spearman(truth, guess);
-    std::printf("held-out Spearman %.4f (%.0f implied comparisons)\n", rho,
-                stats->implied_comparisons);
-    return rho;
-  }
-
-  Eigen::MatrixXd states_;
-  Eigen::VectorXd w_;
-  std::unique_ptr<ComparisonDataset> dataset_;
-};
-
-// four rankings of five clusters of 30 states around equally spaced reward targets
-TEST_F(OrderingRecoveryTest, FromClusterRankings) {
-  std::mt19937_64 rng(12);
-  for (uint32_t round = 0; round < 4; ++round) {
-    std::vector<int> subset(kStates);
-    std::iota(subset.begin(), subset.end(), 0);
-    std::shuffle(subset.begin(), subset.end(), rng);
-    subset.resize(600);
-    std::sort(subset.begin(), subset.end(), [&](int a, int b) { return Reward(a) < Reward(b); });
-    ClusterRanking ranking;
-    ranking.iteration = round;
-    ranking.labeler_id = "test";
-    for (int m = 0; m < 5; ++m) {
-      const size_t center = 30 + m * (600 - 60) / 4;  // equally spaced in rank
-      std::vector<uint64_t> cluster;
-      for (size_t k = center - 15; k < center + 15; ++k) cluster.push_back(subset[k]);
-      ranking.clusters.push_back(cluster);
-    }
-    ASSERT_TRUE(dataset_->AddRanking(ranking).ok());
-  }
-  EXPECT_GE(FitAndScore(), 0.95);
-}
-
-TEST_F(OrderingRecoveryTest, FromDrlhpPairs) {
-  std::vector<LabeledState> labeled;
-  for (int i = 0; i < kStates; ++i) labeled.push_back({static_cast<uint64_t>(i), Reward(i)});
-  std::mt19937_64 rng(13);
-  auto pairs = DrlhpLabel(labeled, 4000, {}, 3.0, 0, "drlhp", &rng);
-  ASSERT_TRUE(pairs.ok());
-  ASSERT_TRUE(dataset_->AddComparisons(*pairs).ok());
-  EXPECT_GE(FitAndScore(), 0.95);
-}
-
 // as PPO's reward source the model gives its own predictions for the states reached
 TEST(RewardModelTest, PlugsIntoPpoAsTheRewardSource) {
   RewardModelConfig config;
@@ -237,25 +144,60 @@ TEST(RewardModelTest, PlugsIntoPpoAsTheRewardSource) {
   EXPECT_STREQ(source.name(), "reward_model");
 }
 
-TEST(RewardModelTest, WeightsMessageRoundTripAndRejection) {
+TEST(RewardModelTest, WeightsRoundTripAndRejection) {
   RewardModelConfig config;
   config.hidden = {8};
   RewardModel a(5, config, 1), b(5, config, 2);
   a.SetInputStatistics(Gaussian(5, 20, 3, 3.0));
-  const msg::RewardModelWeights m = a.ToMessage(4, 2);
-  EXPECT_EQ(m.version(), 4u);
-  ASSERT_TRUE(b.FromMessage(m).ok());
+  const RewardNetWeights w = a.Weights(4, 2);
+  EXPECT_EQ(w.version, 4u);
+  EXPECT_EQ(w.round, 2u);
+  ASSERT_TRUE(b.Load(w).ok());
   EXPECT_TRUE(b.params() == a.params());
   EXPECT_TRUE(b.input_std() == a.input_std());
-  msg::RewardModelWeights bad = m;
-  bad.params().pop_back();
-  EXPECT_FALSE(b.FromMessage(bad).ok());
-  bad = m;
-  bad.input_std()[0] = 0;
-  EXPECT_FALSE(b.FromMessage(bad).ok());
+  RewardNetWeights bad = w;
+  bad.params.pop_back();
+  EXPECT_FALSE(b.Load(bad).ok());
+  bad = w;
+  bad.input_std[0] = 0;
+  EXPECT_FALSE(b.Load(bad).ok());
   RewardModel other_shape(5, RewardModelConfig{}, 1);
-  EXPECT_FALSE(other_shape.FromMessage(m).ok());
+  EXPECT_FALSE(other_shape.Load(w).ok());
   EXPECT_EQ(a.embedding_dim(), 8);
+}
+
+// the checkpoint part holds everything a resumed fit needs; a cut one changes nothing
+TEST(RewardModelTest, CheckpointPartRoundTrips) {
+  RewardModelConfig config;
+  config.hidden = {8};
+  RewardModel a(5, config, 1), b(5, config, 2);
+  a.SetInputStatistics(Gaussian(5, 20, 3, 3.0));
+  PairBatch batch;
+  batch.first = Gaussian(5, 16, 4).cast<float>();
+  batch.second = Gaussian(5, 16, 5).cast<float>();
+  batch.preference = VecX<float>::Ones(16);
+  a.TrainStep(batch);
+  BinaryWriter w;
+  a.SaveTo(&w);
+  BinaryReader r(w.bytes(), "part");
+  ASSERT_TRUE(b.LoadFrom(&r).ok());
+  EXPECT_TRUE(r.at_end());
+  EXPECT_TRUE(b.params() == a.params());
+  EXPECT_TRUE(b.input_mean() == a.input_mean());
+  EXPECT_EQ(b.adam().step(), a.adam().step());
+  EXPECT_TRUE(b.adam().m() == a.adam().m());
+  // the same step on both gives the same parameters
+  a.TrainStep(batch);
+  b.TrainStep(batch);
+  EXPECT_TRUE(b.params() == a.params());
+
+  RewardModel c(5, config, 3);
+  const VecX<float> before = c.params();
+  std::vector<uint8_t> cut = w.bytes();
+  cut.resize(cut.size() / 2);
+  BinaryReader short_reader(cut, "cut");
+  EXPECT_FALSE(c.LoadFrom(&short_reader).ok());
+  EXPECT_TRUE(c.params() == before);
 }
 
 TEST(RewardAgreementTest, CountsOrderedPairsOverallAndInTheTopQuarter) {

@@ -5,7 +5,7 @@
 
 #include <Eigen/Dense>
 
-#include "actors/env_spec.h"
+#include "core/task_spec.h"
 
 namespace clrvis {
 
@@ -17,10 +17,10 @@ class RewardSource {
   virtual const char* name() const = 0;
 };
 
-// The paper's ground-truth reward of the environment (actors/env_spec.h).
+// The paper's ground-truth reward of the environment (core/task_spec.h).
 class OracleRewardSource : public RewardSource {
  public:
-  explicit OracleRewardSource(const EnvSpec* spec) : spec_(spec) {}
+  explicit OracleRewardSource(const TaskSpec* spec) : spec_(spec) {}
   void Rewards(const Eigen::MatrixXd& next_obs, Eigen::VectorXd* rewards) override {
     rewards->resize(next_obs.cols());
     for (Eigen::Index i = 0; i < next_obs.cols(); ++i) {
@@ -30,7 +30,7 @@ class OracleRewardSource : public RewardSource {
   const char* name() const override { return "oracle"; }
 
  private:
-  const EnvSpec* spec_;
+  const TaskSpec* spec_;
 };
 
 }  // namespace clrvis

@@ -1,9 +1,10 @@
 # Multi-process and integration tests. Unit tests live beside their sources.
-add_library(clrvis_test_support STATIC support/subprocess.cc support/samples.cc)
+add_library(clrvis_test_support STATIC support/processes.cc support/samples.cc
+  support/status_watch.cc)
 target_include_directories(clrvis_test_support PUBLIC ${CLRVIS_SOURCE_ROOT})
 target_compile_definitions(clrvis_test_support PRIVATE CLRVIS_BINARY_DIR="${CMAKE_BINARY_DIR}"
   CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
-target_link_libraries(clrvis_test_support PUBLIC clrvis_idl)
+target_link_libraries(clrvis_test_support PUBLIC clrvis_core clrvis_dds clrvis_idl)
 
 add_executable(dds_peer dds_peer.cc)
 target_compile_options(dds_peer PRIVATE ${CLRVIS_WARNINGS})
@@ -16,12 +17,21 @@ clrvis_test(dds_shm_test SOURCES dds_shm_test.cc
   DEPS clrvis_dds clrvis_test_support LABELS integration SERIAL)
 
 clrvis_test(oracle_learning_test SOURCES oracle_learning_test.cc
-  DEPS clrvis_deploy clrvis_learner LABELS slow)
+  DEPS clrvis_deploy clrvis_learner clrvis_actors LABELS slow)
 
 # interposes malloc, which the sanitizers own
 if(NOT CLRVIS_SANITIZE)
-  clrvis_test(no_alloc_test SOURCES no_alloc_test.cc DEPS clrvis_learner)
+  clrvis_test(no_alloc_test SOURCES no_alloc_test.cc DEPS clrvis_actors clrvis_learner)
 endif()
+
+# the libraries of two roles together, without DDS: PPO on MuJoCo's environments and on the
+# actors' rollout chunks, the policy as actors receive it, the contrastive encoder on rendered
+# frames, reward learning from the labelers' feedback
+clrvis_test(ppo_env_test SOURCES ppo_trainer_test.cc ppo_learner_test.cc policy_snapshot_test.cc
+  DEPS clrvis_actors clrvis_learner clrvis_dds)
+clrvis_test(encoder_test SOURCES encoder_test.cc DEPS clrvis_actors clrvis_embedder)
+clrvis_test(reward_recovery_test SOURCES reward_recovery_test.cc
+  DEPS clrvis_learner clrvis_labeler)
 
 add_executable(dataset_writer dataset_writer.cc)
 target_compile_options(dataset_writer PRIVATE ${CLRVIS_WARNINGS})

@@ -11,12 +11,13 @@
 #include <set>
 
 #include "actors/env_spec.h"
-#include "actors/image.h"
 #include "core/dds/endpoint.h"
-#include "core/dds/node_status.h"
-#include "learner/policy_snapshot.h"
+#include "core/dds/node_status_msg.h"
+#include "core/dds/weights_msg.h"
+#include "core/image.h"
+#include "core/nn/policy_snapshot.h"
 #include "learner/ppo_learner.h"
-#include "tests/support/subprocess.h"
+#include "tests/support/processes.h"
 
 namespace clrvis {
 namespace {
@@ -38,10 +39,10 @@ class ActorNodeTest : public ::testing::Test {
     chunks_ = std::move(dds::Reader<msg::RolloutChunk>::Create(participant_.get())).value();
     frames_ = std::move(dds::Reader<msg::LabelFrame>::Create(participant_.get())).value();
     status_ = std::move(dds::Reader<msg::NodeStatus>::Create(participant_.get())).value();
-    auto started = testing::Subprocess::Start(
-        {testing::BuiltProgram("deploy/clrvis"), "actor", "--config", config_, "--domain",
-         std::to_string(domain), "--partition", testing::UniquePartition(), "--id", "actor-0",
-         "--envs", "2"});
+    auto started =
+        testing::StartProcess({testing::BuiltProgram("deploy/clrvis"), "actor", "--config", config_,
+                               "--domain", std::to_string(domain), "--partition",
+                               testing::UniquePartition(), "--id", "actor-0", "--envs", "2"});
     ASSERT_TRUE(started.has_value());
     node_.emplace(std::move(*started));
     ASSERT_TRUE(weights_->WaitForReaders(1, 30s).ok());
@@ -59,9 +60,7 @@ class ActorNodeTest : public ::testing::Test {
   }
   void SendWeights(uint64_t version, uint32_t rollout_steps) {
     policy_.version = version;
-    msg::PolicyWeights m = ToMessage(policy_);
-    m.rollout_steps(rollout_steps);
-    ASSERT_TRUE(weights_->Write(m).ok());
+    ASSERT_TRUE(weights_->Write(ToMessage(policy_, rollout_steps)).ok());
   }
   // the newest value of an actor status counter, waiting for a status with it at >= want
   uint64_t WaitForCounter(const std::string& name, uint64_t want) {
@@ -70,7 +69,7 @@ class ActorNodeTest : public ::testing::Test {
     while (std::chrono::steady_clock::now() < deadline) {
       msg::NodeStatus s;
       if (!status_->TakeWithin(500ms, &s).ok()) continue;
-      value = dds::CounterValue(s, name).value_or(value);
+      value = FromMessage(s).Counter(name).value_or(value);
       if (value >= want) break;
     }
     return value;
@@ -84,7 +83,7 @@ class ActorNodeTest : public ::testing::Test {
   std::unique_ptr<dds::Reader<msg::RolloutChunk>> chunks_;
   std::unique_ptr<dds::Reader<msg::LabelFrame>> frames_;
   std::unique_ptr<dds::Reader<msg::NodeStatus>> status_;
-  std::optional<testing::Subprocess> node_;
+  std::optional<ChildProcess> node_;
 };
 
 TEST_F(ActorNodeTest, StepsTheRolloutItsWeightsAskForAndRefusesOlderOrMalformedOnes) {
@@ -143,7 +142,7 @@ TEST_F(ActorNodeTest, SamplesItsShareOfARoundWithTheRequestsIds) {
   ASSERT_TRUE(frames_->WaitForWriters(1, 30s).ok());
   SendWeights(1, 0);
   msg::SampleRequest r;
-  r.iteration(2);
+  r.round(2);
   r.states_wanted(25);
   r.policy_version(1);
   r.seed(3);
@@ -158,7 +157,7 @@ TEST_F(ActorNodeTest, SamplesItsShareOfARoundWithTheRequestsIds) {
   for (int k = 0; k < 12; ++k) {
     msg::LabelFrame f;
     ASSERT_TRUE(frames_->TakeWithin(20s, &f).ok()) << k;
-    EXPECT_EQ(f.iteration(), 2u);
+    EXPECT_EQ(f.round(), 2u);
     EXPECT_EQ(f.actor_id(), "actor-0");
     ids.insert(f.state_id());
     ASSERT_EQ(f.state().size(), 11u);
@@ -185,7 +184,7 @@ TEST_F(ActorNodeTest, TakesAnotherRequestOfTheRoundAfterItsOwnShare) {
   SendWeights(1, 0);
   const uint64_t first = uint64_t{1} << 33, more = first + (uint64_t{1} << 32);
   msg::SampleRequest r;
-  r.iteration(2);
+  r.round(2);
   r.states_wanted(20);
   r.policy_version(1);
   r.seed(3);
@@ -205,7 +204,7 @@ TEST_F(ActorNodeTest, TakesAnotherRequestOfTheRoundAfterItsOwnShare) {
   for (int k = 0; k < 24; ++k) {
     msg::LabelFrame f;
     ASSERT_TRUE(frames_->TakeWithin(20s, &f).ok()) << k;
-    EXPECT_EQ(f.iteration(), 2u);
+    EXPECT_EQ(f.round(), 2u);
     ids.push_back(f.state_id());
   }
   std::vector<uint64_t> want;

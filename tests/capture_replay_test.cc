@@ -20,7 +20,8 @@
 
 #include "core/dds/endpoint.h"
 #include "core/mcap/mcap.h"
-#include "tests/support/subprocess.h"
+#include "tests/support/processes.h"
+#include "tests/support/status_watch.h"
 
 namespace clrvis {
 namespace {
@@ -131,7 +132,7 @@ class CaptureReplayTest : public ::testing::Test {
     participant_ = std::move(dds::Participant::Create(o)).value();
   }
   // `clrvis NODE --config reacher.yaml` on this test's domain and partition
-  testing::Subprocess StartNode(const std::string& node, std::vector<std::string> extra = {}) {
+  ChildProcess StartNode(const std::string& node, std::vector<std::string> extra = {}) {
     std::vector<std::string> argv = {testing::BuiltProgram("deploy/clrvis"),
                                      node,
                                      "--config",
@@ -141,7 +142,7 @@ class CaptureReplayTest : public ::testing::Test {
                                      "--partition",
                                      testing::UniquePartition()};
     argv.insert(argv.end(), extra.begin(), extra.end());
-    auto p = testing::Subprocess::Start(argv);
+    auto p = testing::StartProcess(argv);
     EXPECT_TRUE(p.has_value());
     return std::move(*p);
   }
@@ -156,7 +157,7 @@ class CaptureReplayTest : public ::testing::Test {
                                      "--partition",
                                      testing::UniquePartition()};
     argv.insert(argv.end(), args.begin(), args.end());
-    auto p = testing::Subprocess::Start(argv);
+    auto p = testing::StartProcess(argv);
     ASSERT_TRUE(p.has_value());
     ASSERT_EQ(p->Wait(120s), std::optional<int>(0)) << "replay of " << file;
   }
@@ -172,12 +173,12 @@ TEST_F(CaptureReplayTest, ALearnerFedTheRankingFitsTheLiveRewardModel) {
   const Capture round = Load("round.mcap");
   const auto live = round.Samples<msg::RewardModelWeights>();
   ASSERT_FALSE(live.empty());
-  ASSERT_EQ(live.front().second.iteration(), 0u);
+  ASSERT_EQ(live.front().second.round(), 0u);
   std::vector<msg::RewardModelWeights> fitted;
   for (int run = 0; run < 2; ++run) {
     auto weights =
         std::move(dds::Reader<msg::RewardModelWeights>::Create(participant_.get())).value();
-    testing::Subprocess learner =
+    ChildProcess learner =
         StartNode("learner", {"--run-dir", base_ + "/run" + std::to_string(run)});
     Replay(kCaptures + "round.mcap", {"--topics", "clrvis/LabelFrame,clrvis/ClusterRanking"});
     msg::RewardModelWeights w;
@@ -203,7 +204,7 @@ TEST_F(CaptureReplayTest, AnEmbedderFedTheFramesBuildsTheLiveMaps) {
   ASSERT_EQ(live.size(), 2u);
   ASSERT_EQ(live[1].second.reward_model_version(), 1u);  // round 1 joined the reward model
   auto maps = std::move(dds::Reader<msg::StateMap>::Create(participant_.get())).value();
-  testing::Subprocess embedder = StartNode("embedder");
+  ChildProcess embedder = StartNode("embedder");
   const std::string topics = "clrvis/SampleRequest,clrvis/LabelFrame,clrvis/RewardModelWeights";
   // each round up to the moment its live map came out (the reward model fitted on a round's
   // ranking came after its map)
@@ -213,7 +214,7 @@ TEST_F(CaptureReplayTest, AnEmbedderFedTheFramesBuildsTheLiveMaps) {
            {"--topics", topics, "--start", Seconds(from), "--end", Seconds(live[k].first)});
     msg::StateMap m;
     ASSERT_TRUE(maps->TakeWithin(120s, &m).ok()) << "round " << k;
-    EXPECT_EQ(m.iteration(), live[k].second.iteration());
+    EXPECT_EQ(m.round(), live[k].second.round());
     EXPECT_EQ(m.reward_model_version(), live[k].second.reward_model_version());
     EXPECT_EQ(m.state_ids(), live[k].second.state_ids());
     EXPECT_EQ(m.xy(), live[k].second.xy()) << "round " << k;  // float for float
@@ -279,17 +280,29 @@ TEST_F(CaptureReplayTest, ScrambledOracleRewardsLeaveTheTrainedPolicyBitIdentica
     auto weights = std::move(dds::Reader<msg::PolicyWeights>::Create(participant_.get())).value();
     auto requests = std::move(dds::Reader<msg::SampleRequest>::Create(participant_.get())).value();
     const std::string run_dir = base_ + "/run-" + tag;
-    testing::Subprocess learner = StartNode("learner", {"--run-dir", run_dir});
-    // the actors' statuses on their own (best effort: in a burst of frames they could be
-    // dropped), until the learner asked them for round 0
-    msg::SampleRequest request;
-    bool asked = false;
-    for (int k = 0; k < 5 && !asked; ++k) {
-      Replay(kCaptures + "rollout.mcap", {"--topics", "clrvis/NodeStatus"});
-      asked = requests->TakeWithin(3s, &request).ok();
+    ChildProcess learner = StartNode("learner", {"--run-dir", run_dir});
+    // the actors' statuses on their own (best effort: in a burst some can be dropped), until
+    // the learner's own status says it heard both (the live learner split the rollout between
+    // two actors)
+    // (the actors' only: the live learner's statuses are in the capture too)
+    std::vector<Recorded> actor_statuses;
+    for (const Recorded& r : rollout.messages) {
+      if (r.topic == "clrvis/NodeStatus" &&
+          Decode<msg::NodeStatus>(r.message.data).role() == "actor") {
+        actor_statuses.push_back(r);
+      }
     }
-    ASSERT_TRUE(asked) << tag << ": the learner heard no actor";
-    EXPECT_EQ(request.iteration(), 0u);
+    Write(base_ + "/statuses-" + tag + ".mcap", rollout, actor_statuses);
+    testing::StatusWatch watch(domain_, testing::UniquePartition());
+    bool heard = false;
+    for (int k = 0; k < 10 && !heard; ++k) {
+      Replay(base_ + "/statuses-" + tag + ".mcap", {"--topics", "clrvis/NodeStatus"});
+      heard = watch.WaitForCounter("learner", "live_actors", 2, 3s);
+    }
+    ASSERT_TRUE(heard) << tag << ": the learner did not hear both actors";
+    msg::SampleRequest request;
+    ASSERT_TRUE(requests->TakeWithin(30s, &request).ok()) << tag << ": no request of round 0";
+    EXPECT_EQ(request.round(), 0u);
     Replay(base_ + "/feedback-" + tag + ".mcap",
            {"--topics", "clrvis/LabelFrame,clrvis/ClusterRanking"});
     auto take_version = [&](uint64_t v, msg::PolicyWeights* out) {

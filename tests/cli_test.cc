@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "core/mcap/mcap.h"
-#include "tests/support/subprocess.h"
+#include "tests/support/processes.h"
 
 namespace clrvis {
 namespace {
@@ -22,7 +22,7 @@ bool Exists(const std::string& path) {
 
 // runs `clrvis ARGS > out 2> err` and returns the exit code
 int Clrvis(const std::string& args, const std::string& out, const std::string& err) {
-  auto p = testing::Subprocess::Start(
+  auto p = testing::StartProcess(
       {"/bin/sh", "-c",
        testing::BuiltProgram("deploy/clrvis") + " " + args + " > " + out + " 2> " + err});
   EXPECT_TRUE(p.has_value());
@@ -38,8 +38,9 @@ class CliTest : public ::testing::Test {
 };
 
 TEST_F(CliTest, OracleWritesItsRunIntoNestedDirectories) {
-  ASSERT_EQ(Clrvis("oracle --env reacher --steps 1024 --out " + dir_ + "/runs/a --frames 3 "
-                   "--eval-episodes 1",
+  ASSERT_EQ(Clrvis("oracle --env reacher --steps 1024 --out " + dir_ +
+                       "/runs/a --frames 3 "
+                       "--eval-episodes 1",
                    out_, err_),
             0)
       << ReadFile(err_);
@@ -63,8 +64,7 @@ TEST_F(CliTest, RenderAndTsneTools) {
     p << "a,b,c\n";
     for (int i = 0; i < 60; ++i) p << i % 3 * 10 + 0.1 * i << "," << (i % 7) << "," << -i << "\n";
   }
-  ASSERT_EQ(Clrvis("tsne " + csv + " " + dir_ + "_map.csv --perplexity 10 --quiet", out_, err_),
-            0)
+  ASSERT_EQ(Clrvis("tsne " + csv + " " + dir_ + "_map.csv --perplexity 10 --quiet", out_, err_), 0)
       << ReadFile(err_);
   const std::string map = ReadFile(dir_ + "_map.csv");
   EXPECT_EQ(std::count(map.begin(), map.end(), '\n'), 60);
@@ -80,10 +80,10 @@ TEST_F(CliTest, BadConfigNamesFileFieldAndExpectation) {
   const std::string err = ReadFile(err_);
   EXPECT_NE(err.find(config + ":4"), std::string::npos) << err;
   EXPECT_NE(err.find("ppo.n_steps"), std::string::npos) << err;
-  EXPECT_EQ(Clrvis("config check " + std::string(CLRVIS_SOURCE_DIR) +
-                       "/deploy/configs/half_cheetah.yaml",
-                   out_, err_),
-            0);
+  EXPECT_EQ(
+      Clrvis("config check " + std::string(CLRVIS_SOURCE_DIR) + "/deploy/configs/half_cheetah.yaml",
+             out_, err_),
+      0);
   EXPECT_EQ(Clrvis("oracle --env hopper --out " + dir_ + "/h", out_, err_), 2);
   EXPECT_NE(ReadFile(err_).find("hopper"), std::string::npos);
   EXPECT_EQ(Clrvis("--help", out_, err_), 0);
@@ -92,11 +92,14 @@ TEST_F(CliTest, BadConfigNamesFileFieldAndExpectation) {
 
 TEST_F(CliTest, CalibratePrintsTheAverageSecondsPerEnvironment) {
   const std::string log = dir_ + ".jsonl";
-  std::ofstream(log) << R"({"iteration":0,"env":"reacher","human_seconds":41})" "\n"
-                     << R"({"iteration":1,"env":"reacher","human_seconds":37})" "\n";
+  std::ofstream(log) << R"({"round":0,"env":"reacher","human_seconds":41})"
+                        "\n"
+                     << R"({"round":1,"env":"reacher","human_seconds":37})"
+                        "\n";
   ASSERT_EQ(Clrvis("calibrate " + log, out_, err_), 0) << ReadFile(err_);
   EXPECT_NE(ReadFile(out_).find("seconds_per_ranking: 39.0"), std::string::npos) << ReadFile(out_);
-  std::ofstream(log, std::ios::app) << R"({"iteration":2,"env":"reacher"})" "\n";
+  std::ofstream(log, std::ios::app) << R"({"round":2,"env":"reacher"})"
+                                       "\n";
   EXPECT_EQ(Clrvis("calibrate " + log, out_, err_), 2);
   EXPECT_NE(ReadFile(err_).find(".jsonl:3"), std::string::npos) << ReadFile(err_);
 }
@@ -110,7 +113,8 @@ TEST_F(CliTest, CaptureInfoDescribesACaptureAndSaysWhenItWasCutShort) {
     const uint16_t s = *w->AddSchema("clrvis::msg::StateMap", "omgidl", "struct StateMap {};");
     const uint16_t c = *w->AddChannel("clrvis/StateMap", s, "cdr", {{"qos", "events"}});
     for (uint32_t k = 0; k < 50; ++k) {
-      ASSERT_TRUE(w->Write({c, k, k * 1000000000ull, k * 1000000000ull, std::string(500, 'x')}).ok());
+      ASSERT_TRUE(
+          w->Write({c, k, k * 1000000000ull, k * 1000000000ull, std::string(500, 'x')}).ok());
     }
     ASSERT_TRUE(w->Close().ok());
   }

@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "learner/comparison_dataset.h"
-#include "tests/support/subprocess.h"
+#include "tests/support/processes.h"
 
 namespace clrvis {
 namespace {
@@ -33,8 +33,9 @@ TEST(DatasetCrashTest, KillNineNeverLosesAnAcknowledgedRanking) {
   std::uniform_int_distribution<int> delay_ms(0, 150);
   int acked_total = 0;
   for (int trial = 0; trial < 6; ++trial) {
-    const std::string acks = dir + "/acks_" + std::to_string(getpid()) + "_" + std::to_string(trial);
-    auto writer = testing::Subprocess::Start(
+    const std::string acks =
+        dir + "/acks_" + std::to_string(getpid()) + "_" + std::to_string(trial);
+    auto writer = testing::StartProcess(
         {"/bin/sh", "-c",
          "exec " + testing::BuiltProgram("tests/dataset_writer") + " " + data + " > " + acks});
     ASSERT_TRUE(writer.has_value());
@@ -59,7 +60,7 @@ TEST(DatasetCrashTest, KillNineNeverLosesAnAcknowledgedRanking) {
     acked_total = static_cast<int>(rankings.size());
     for (size_t n = 0; n < rankings.size(); ++n) {
       const ClusterRanking& r = rankings[n];
-      ASSERT_EQ(r.iteration, n);
+      ASSERT_EQ(r.round, n);
       ASSERT_TRUE(r.Validate().ok());
       ASSERT_EQ(r.clusters.size(), 4u);
       for (uint64_t c = 0; c < 4; ++c) {

@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   if (!d->AddStates(ids, states).ok()) return 1;
   for (uint32_t n = static_cast<uint32_t>(d->rankings().size());; ++n) {
     clrvis::ClusterRanking r;
-    r.iteration = n;
+    r.round = n;
     r.labeler_id = "writer";
     r.human_seconds = n;
     for (uint64_t c = 0; c < 4; ++c) {

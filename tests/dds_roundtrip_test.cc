@@ -10,14 +10,14 @@
 #include <thread>
 
 #include "core/dds/endpoint.h"
+#include "tests/support/processes.h"
 #include "tests/support/samples.h"
-#include "tests/support/subprocess.h"
 
 namespace clrvis {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::Subprocess;
+using testing::StartProcess;
 
 std::unique_ptr<dds::Participant> MakeParticipant(int domain) {
   dds::ParticipantOptions options;
@@ -89,9 +89,9 @@ TEST(DdsRoundTripTest, EveryTypeCrossesTwoProcessesAndBack) {
   Open(out.get(), back.get(), &p8, testing::SampleComparisons(2));
   Open(out.get(), back.get(), &p9, testing::SampleNodeStatus(2));
 
-  auto peer = Subprocess::Start({testing::BuiltProgram("tests/dds_peer"), "echo",
-                                 std::to_string(out_domain), std::to_string(back_domain),
-                                 testing::UniquePartition()});
+  auto peer =
+      StartProcess({testing::BuiltProgram("tests/dds_peer"), "echo", std::to_string(out_domain),
+                    std::to_string(back_domain), testing::UniquePartition()});
   ASSERT_TRUE(peer.has_value());
 
   SendAndExpectEcho(&p1);
@@ -118,10 +118,10 @@ TEST(DdsRoundTripTest, LateJoinerGetsLatestPolicyWeights) {
   }
   // the reader's process starts only now
   const std::string out_file = ::testing::TempDir() + "/latest_" + std::to_string(getpid());
-  auto peer = Subprocess::Start({"/bin/sh", "-c",
-                                 testing::BuiltProgram("tests/dds_peer") + " latest " +
-                                     std::to_string(domain) + " " + testing::UniquePartition() +
-                                     " > " + out_file});
+  auto peer =
+      StartProcess({"/bin/sh", "-c",
+                    testing::BuiltProgram("tests/dds_peer") + " latest " + std::to_string(domain) +
+                        " " + testing::UniquePartition() + " > " + out_file});
   ASSERT_TRUE(peer.has_value());
   ASSERT_EQ(peer->Wait(60s), std::optional<int>(0));
   FILE* f = std::fopen(out_file.c_str(), "r");

@@ -1,15 +1,14 @@
 // A participant that exchanged data over shared memory and was destroyed normally leaves
 // nothing in /dev/shm. Runs alone (SERIAL): it watches a machine-wide directory.
-#include <gtest/gtest.h>
-
 #include <dirent.h>
+#include <gtest/gtest.h>
 
 #include <set>
 #include <string>
 
 #include "core/dds/endpoint.h"
+#include "tests/support/processes.h"
 #include "tests/support/samples.h"
-#include "tests/support/subprocess.h"
 
 namespace clrvis {
 namespace {

@@ -10,8 +10,9 @@
 
 #include "actors/renderer.h"
 #include "core/dds/endpoint.h"
+#include "core/dds/weights_msg.h"
 #include "learner/reward_model.h"
-#include "tests/support/subprocess.h"
+#include "tests/support/processes.h"
 
 namespace clrvis {
 namespace {
@@ -41,7 +42,7 @@ class EmbedderNodeTest : public ::testing::Test {
     ASSERT_TRUE(env_->Reset(0).ok());
   }
 
-  msg::LabelFrame Frame(uint32_t iteration, uint64_t id) {
+  msg::LabelFrame Frame(uint32_t round, uint64_t id) {
     double action[2] = {std::sin(0.1 * id), std::cos(0.07 * id)};
     StepResult r;
     EXPECT_TRUE(env_->Step(action, &r).ok());
@@ -51,7 +52,7 @@ class EmbedderNodeTest : public ::testing::Test {
     Image image;
     EXPECT_TRUE(renderer_->Render(env_->data(), &image).ok());
     msg::LabelFrame f;
-    f.iteration(iteration);
+    f.round(round);
     f.state_id(id);
     f.actor_id("test");
     f.state(std::vector<float>(env_->obs(), env_->obs() + env_->obs_dim()));
@@ -62,9 +63,9 @@ class EmbedderNodeTest : public ::testing::Test {
     return f;
   }
 
-  void Request(uint32_t iteration, uint32_t wanted) {
+  void Request(uint32_t round, uint32_t wanted) {
     msg::SampleRequest r;
-    r.iteration(iteration);
+    r.round(round);
     r.states_wanted(wanted);
     ASSERT_TRUE(requests_->Write(r).ok());
   }
@@ -80,9 +81,9 @@ class EmbedderNodeTest : public ::testing::Test {
 };
 
 TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
-  auto node = testing::Subprocess::Start(
-      {testing::BuiltProgram("deploy/clrvis"), "embedder", "--config", config_, "--domain",
-       std::to_string(domain_), "--partition", testing::UniquePartition()});
+  auto node = testing::StartProcess({testing::BuiltProgram("deploy/clrvis"), "embedder", "--config",
+                                     config_, "--domain", std::to_string(domain_), "--partition",
+                                     testing::UniquePartition()});
   ASSERT_TRUE(node.has_value());
   ASSERT_TRUE(frames_->WaitForReaders(1, 30s).ok());
   ASSERT_TRUE(requests_->WaitForReaders(1, 30s).ok());
@@ -105,7 +106,7 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
   }
   msg::StateMap map;
   ASSERT_TRUE(maps_->TakeWithin(60s, &map).ok());
-  EXPECT_EQ(map.iteration(), 1u);
+  EXPECT_EQ(map.round(), 1u);
   EXPECT_EQ(std::set<uint64_t>(map.state_ids().begin(), map.state_ids().end()), good);
   ASSERT_EQ(map.xy().size(), 120u);
   for (float v : map.xy()) EXPECT_TRUE(std::isfinite(v));
@@ -114,11 +115,12 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
   RewardModelConfig shape;
   shape.hidden = {16, 8};
   RewardModel model(11, shape, 1);
-  auto weights = std::move(dds::Writer<msg::RewardModelWeights>::Create(participant_.get())).value();
+  auto weights =
+      std::move(dds::Writer<msg::RewardModelWeights>::Create(participant_.get())).value();
   ASSERT_TRUE(weights->WaitForReaders(1, 30s).ok());
-  ASSERT_TRUE(weights->Write(model.ToMessage(5, 1)).ok());
+  ASSERT_TRUE(weights->Write(ToMessage(model.Weights(5, 1))).ok());
   std::this_thread::sleep_for(500ms);  // taken by the node (keep-last 1: a later write replaces)
-  ASSERT_TRUE(weights->Write(model.ToMessage(4, 1)).ok());
+  ASSERT_TRUE(weights->Write(ToMessage(model.Weights(4, 1))).ok());
   std::this_thread::sleep_for(300ms);
 
   // round 2 stays short: after its 3 s timeout the 50 frames that came are mapped
@@ -126,7 +128,7 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
   std::this_thread::sleep_for(200ms);
   for (uint64_t id = 2000; id < 2050; ++id) ASSERT_TRUE(frames_->Write(Frame(2, id)).ok());
   ASSERT_TRUE(maps_->TakeWithin(60s, &map).ok());
-  EXPECT_EQ(map.iteration(), 2u);
+  EXPECT_EQ(map.round(), 2u);
   EXPECT_EQ(map.state_ids().size(), 50u);
   EXPECT_EQ(map.reward_model_version(), 5u);
 

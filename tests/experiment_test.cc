@@ -14,7 +14,7 @@
 #include <sstream>
 #include <thread>
 
-#include "tests/support/subprocess.h"
+#include "tests/support/processes.h"
 
 namespace clrvis {
 namespace {
@@ -36,7 +36,7 @@ std::string TinyExperiment(const std::string& name, int rounds) {
       << testing::ShippedConfigSections("reacher", {"env", "ppo"})
       << "learner: {feedback_interval: 5120, rounds: " << rounds << ", states_per_round: 300}\n"
       << "actors: {count: 1}\n"
-      << "reward_model: {initial_steps: 200, steps_per_iteration: 100}\n"
+      << "reward_model: {initial_steps: 200, steps_per_round: 100}\n"
       << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
       << "labeler: {kind: simulated}\n"
       << "dds: {domain_id: " << testing::UniqueDomainId() << "}\n";
@@ -53,25 +53,29 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
     EXPECT_TRUE(p.has_value());
     return std::move(*p);
   };
+  std::string first_done;  // clrvis-s0's DONE: the seconds it took
   {
-    testing::Subprocess first = launch();
+    ChildProcess first = launch();
     const auto deadline = std::chrono::steady_clock::now() + 240s;
     while (Size(out + "/jobs/clrvis-s0/DONE") < 0 && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(200ms);
     }
     ASSERT_GE(Size(out + "/jobs/clrvis-s0/DONE"), 0) << ReadFile(base + "/experiment.log");
+    first_done = ReadFile(out + "/jobs/clrvis-s0/DONE");
     std::this_thread::sleep_for(1500ms);  // the next job is under way
     first.Signal(SIGINT);
     EXPECT_EQ(first.Wait(120s), std::optional<int>(130)) << ReadFile(base + "/experiment.log");
   }
   EXPECT_LT(Size(out + "/results.csv"), 0);  // not finished, no results yet
-  testing::Subprocess second = launch();
+  const off_t first_job_log = Size(out + "/jobs/clrvis-s0/job.log");
+  ChildProcess second = launch();
   ASSERT_EQ(second.Wait(600s), std::optional<int>(0)) << ReadFile(base + "/experiment.log");
-  const std::string log = ReadFile(base + "/experiment.log");
-  EXPECT_NE(log.find("(1 done before)"), std::string::npos) << log;
-  EXPECT_EQ(log.find("clrvis-s0 done", log.find("(1 done before)")), std::string::npos)
-      << "the finished job ran again:\n"
-      << log;
+  // the finished job did not run again: its log and its DONE are as they were
+  EXPECT_EQ(Size(out + "/jobs/clrvis-s0/job.log"), first_job_log);
+  EXPECT_EQ(ReadFile(out + "/jobs/clrvis-s0/DONE"), first_done);
+  for (const char* job : {"drlhp-s0", "oracle-s0", "clrvis-s1", "drlhp-s1", "oracle-s1"}) {
+    EXPECT_GE(Size(out + "/jobs/" + job + "/DONE"), 0) << job;
+  }
 
   // results.csv: every method and seed, CLRVis and DRLHP with one row per round
   std::map<std::string, std::set<std::string>> rounds;  // "method seed" -> iterations
@@ -79,7 +83,7 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
   std::string line;
   std::getline(results, line);
   EXPECT_EQ(line,
-            "method,env,seed,iteration,human_seconds,env_steps,oracle_return,heldout_agreement,"
+            "method,env,seed,round,human_seconds,env_steps,oracle_return,heldout_agreement,"
             "heldout_agreement_top");
   std::map<std::string, double> last_human;
   while (std::getline(results, line)) {

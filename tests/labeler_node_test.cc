@@ -13,7 +13,7 @@
 
 #include "core/dds/endpoint.h"
 #include "core/dds/feedback_msg.h"
-#include "tests/support/subprocess.h"
+#include "tests/support/processes.h"
 
 namespace clrvis {
 namespace {
@@ -27,18 +27,18 @@ struct Round {
   std::map<uint64_t, double> reward;
 };
 
-Round MakeRound(uint32_t iteration) {
+Round MakeRound(uint32_t round) {
   Round r;
-  std::mt19937_64 rng(iteration);
+  std::mt19937_64 rng(round);
   std::normal_distribution<double> n(0.0, 1.0);
-  r.map.iteration(iteration);
+  r.map.round(round);
   std::vector<uint64_t> ids;
   std::vector<float> xy;
   for (int g = 0; g < 8; ++g) {
     for (int k = 0; k < 25; ++k) {
-      const uint64_t id = iteration * 100000 + g * 100 + k;
+      const uint64_t id = round * 100000 + g * 100 + k;
       msg::LabelFrame f;
-      f.iteration(iteration);
+      f.round(round);
       f.state_id(id);
       f.state(std::vector<float>(11, 0.f));
       f.oracle_reward(g + 0.05 * n(rng));
@@ -68,9 +68,9 @@ class LabelerNodeTest : public ::testing::Test {
     maps_ = std::move(dds::Writer<msg::StateMap>::Create(participant_.get())).value();
     rankings_ = std::move(dds::Reader<msg::ClusterRanking>::Create(participant_.get())).value();
     comparisons_ = std::move(dds::Reader<msg::Comparisons>::Create(participant_.get())).value();
-    auto started = testing::Subprocess::Start(
-        {testing::BuiltProgram("deploy/clrvis"), "labeler", "--config", config_, "--domain",
-         std::to_string(domain_), "--partition", testing::UniquePartition()});
+    auto started = testing::StartProcess({testing::BuiltProgram("deploy/clrvis"), "labeler",
+                                          "--config", config_, "--domain", std::to_string(domain_),
+                                          "--partition", testing::UniquePartition()});
     ASSERT_TRUE(started.has_value());
     node_.emplace(std::move(*started));
     ASSERT_TRUE(frames_->WaitForReaders(1, 30s).ok());
@@ -92,24 +92,25 @@ class LabelerNodeTest : public ::testing::Test {
   std::unique_ptr<dds::Writer<msg::StateMap>> maps_;
   std::unique_ptr<dds::Reader<msg::ClusterRanking>> rankings_;
   std::unique_ptr<dds::Reader<msg::Comparisons>> comparisons_;
-  std::optional<testing::Subprocess> node_;
+  std::optional<ChildProcess> node_;
 };
 
 TEST_F(LabelerNodeTest, SimulatedHumanRanksTheClustersOfEachMap) {
-  Start("  kind: simulated\n"
-        "  simulated_human: {num_clusters: 8, ranked_clusters: 4, seconds_per_ranking: 40}\n");
+  Start(
+      "  kind: simulated\n"
+      "  simulated_human: {num_clusters: 8, ranked_clusters: 4, seconds_per_ranking: 40}\n");
   const Round round = MakeRound(3);
   Publish(round);
   msg::ClusterRanking m;
   ASSERT_TRUE(rankings_->TakeWithin(30s, &m).ok());
-  auto ranking = FromMessage(m);
-  ASSERT_TRUE(ranking.ok()) << ranking.status().ToString();
-  EXPECT_EQ(ranking->iteration, 3u);
-  EXPECT_EQ(ranking->labeler_kind, "simulated");
-  EXPECT_DOUBLE_EQ(ranking->human_seconds, 40.0);
-  ASSERT_EQ(ranking->clusters.size(), 4u);
+  const auto ranking = FromMessage(m);
+  ASSERT_TRUE(ranking.Validate().ok()) << ranking.Validate().ToString();
+  EXPECT_EQ(ranking.round, 3u);
+  EXPECT_EQ(ranking.labeler_kind, "simulated");
+  EXPECT_DOUBLE_EQ(ranking.human_seconds, 40.0);
+  ASSERT_EQ(ranking.clusters.size(), 4u);
   double previous = -1e9;
-  for (const auto& cluster : ranking->clusters) {
+  for (const auto& cluster : ranking.clusters) {
     double mean = 0;
     for (uint64_t id : cluster) mean += round.reward.at(id) / cluster.size();
     EXPECT_GT(mean, previous);  // lowest reward first
@@ -125,8 +126,9 @@ TEST_F(LabelerNodeTest, SimulatedHumanRanksTheClustersOfEachMap) {
 // labeler with an error, so that `clrvis run` stops the run and names the log, rather than
 // leaving the learner waiting for the round's feedback for ever.
 TEST_F(LabelerNodeTest, AMapThatCannotBeRankedStopsTheLabelerWithAnError) {
-  Start("  kind: simulated\n"
-        "  simulated_human: {num_clusters: 8, min_cluster_size: 100}\n");
+  Start(
+      "  kind: simulated\n"
+      "  simulated_human: {num_clusters: 8, min_cluster_size: 100}\n");
   Publish(MakeRound(1));  // 8 groups of 25 states
   EXPECT_EQ(node_->Wait(60s), std::optional<int>(1));
   msg::ClusterRanking m;
@@ -134,17 +136,18 @@ TEST_F(LabelerNodeTest, AMapThatCannotBeRankedStopsTheLabelerWithAnError) {
 }
 
 TEST_F(LabelerNodeTest, DrlhpComparesSingleStatesAtEqualHumanTime) {
-  Start("  kind: drlhp\n"
-        "  drlhp: {mode: equal_time, clrvis_seconds_per_round: 45}\n");
+  Start(
+      "  kind: drlhp\n"
+      "  drlhp: {mode: equal_time, clrvis_seconds_per_round: 45}\n");
   const Round round = MakeRound(1);
   Publish(round);
   msg::Comparisons m;
   ASSERT_TRUE(comparisons_->TakeWithin(30s, &m).ok());
-  auto set = FromMessage(m);
-  ASSERT_TRUE(set.ok()) << set.status().ToString();
-  EXPECT_EQ(set->pairs.size(), 15u);  // 45 s / 3 s
-  EXPECT_DOUBLE_EQ(set->human_seconds, 45.0);
-  for (const auto& p : set->pairs) {
+  const auto set = FromMessage(m);
+  ASSERT_TRUE(set.Validate().ok()) << set.Validate().ToString();
+  EXPECT_EQ(set.pairs.size(), 15u);  // 45 s / 3 s
+  EXPECT_DOUBLE_EQ(set.human_seconds, 45.0);
+  for (const auto& p : set.pairs) {
     const double diff = round.reward.at(p.first) - round.reward.at(p.second);
     EXPECT_EQ(p.preference, diff > 0 ? 1.f : 0.f);
   }
@@ -154,15 +157,16 @@ TEST_F(LabelerNodeTest, DrlhpComparesSingleStatesAtEqualHumanTime) {
 // On DRLHP's schedule the count is the map's round's: a labeler that first sees round 3 (started
 // again for a resumed run) gives round 3's share, not the initial reward model's.
 TEST_F(LabelerNodeTest, DrlhpScheduleCountsFollowTheMapsRound) {
-  Start("  kind: drlhp\n"
-        "  drlhp: {mode: schedule, schedule: {total: 100, rounds: 7, steps_per_round: 250000}}\n");
+  Start(
+      "  kind: drlhp\n"
+      "  drlhp: {mode: schedule, schedule: {total: 100, rounds: 7, steps_per_round: 250000}}\n");
   Publish(MakeRound(3));
   msg::Comparisons m;
   ASSERT_TRUE(comparisons_->TakeWithin(30s, &m).ok());
-  auto set = FromMessage(m);
-  ASSERT_TRUE(set.ok()) << set.status().ToString();
-  EXPECT_EQ(set->iteration, 3u);
-  EXPECT_EQ(set->pairs.size(), 11u);  // 25, 14, 13, 11, 10, 10, 9, 8 by round
+  const auto set = FromMessage(m);
+  ASSERT_TRUE(set.Validate().ok()) << set.Validate().ToString();
+  EXPECT_EQ(set.round, 3u);
+  EXPECT_EQ(set.pairs.size(), 11u);  // 25, 14, 13, 11, 10, 10, 9, 8 by round
   Stop();
 }
 
@@ -197,28 +201,28 @@ TEST_F(LabelerNodeTest, HumanRankingFromThePageArrivesOverDds) {
   const std::string b = std::to_string(round.map.state_ids()[1]);
   const std::string c = std::to_string(round.map.state_ids()[150]);
   auto bad = page.Post("/api/ranking?token=t0ken",
-                       R"({"iteration": 2, "clusters": [[")" + a + R"("]], "seconds": 0.2})",
+                       R"({"round": 2, "clusters": [[")" + a + R"("]], "seconds": 0.2})",
                        "application/json");
   EXPECT_EQ(bad->status, 422);
   msg::ClusterRanking m;
   EXPECT_FALSE(rankings_->TakeWithin(500ms, &m).ok());  // nothing published for it
   auto good = page.Post("/api/ranking?token=t0ken",
-                        R"({"iteration": 2, "clusters": [[")" + a + R"(", ")" + b + R"("], [")" +
-                            c + R"("]], "seconds": 0.25})",
+                        R"({"round": 2, "clusters": [[")" + a + R"(", ")" + b + R"("], [")" + c +
+                            R"("]], "seconds": 0.25})",
                         "application/json");
   ASSERT_EQ(good->status, 200) << good->body;
   ASSERT_TRUE(rankings_->TakeWithin(10s, &m).ok());
-  auto ranking = FromMessage(m);
-  ASSERT_TRUE(ranking.ok());
-  EXPECT_EQ(ranking->labeler_kind, "human");
-  EXPECT_EQ(ranking->iteration, 2u);
-  ASSERT_EQ(ranking->clusters.size(), 2u);
-  EXPECT_EQ(ranking->clusters[1], (std::vector<uint64_t>{round.map.state_ids()[150]}));
-  EXPECT_DOUBLE_EQ(ranking->human_seconds, 0.25);
+  const auto ranking = FromMessage(m);
+  ASSERT_TRUE(ranking.Validate().ok());
+  EXPECT_EQ(ranking.labeler_kind, "human");
+  EXPECT_EQ(ranking.round, 2u);
+  ASSERT_EQ(ranking.clusters.size(), 2u);
+  EXPECT_EQ(ranking.clusters[1], (std::vector<uint64_t>{round.map.state_ids()[150]}));
+  EXPECT_DOUBLE_EQ(ranking.human_seconds, 0.25);
   std::ifstream in(log);
   std::string line;
   ASSERT_TRUE(std::getline(in, line));
-  EXPECT_NE(line.find("\"iteration\":2"), std::string::npos) << line;
+  EXPECT_NE(line.find("\"round\":2"), std::string::npos) << line;
   Stop();
 }
 

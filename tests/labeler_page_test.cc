@@ -16,12 +16,12 @@
 #include <thread>
 
 #include "actors/env.h"
-#include "actors/image.h"
 #include "actors/renderer.h"
 #include "core/dds/endpoint.h"
 #include "core/dds/feedback_msg.h"
 #include "core/files.h"
-#include "tests/support/subprocess.h"
+#include "core/image.h"
+#include "tests/support/processes.h"
 
 namespace clrvis {
 namespace {
@@ -30,7 +30,7 @@ using namespace std::chrono_literals;
 
 constexpr int kGroups = 6;
 constexpr int kPerGroup = 20;
-constexpr uint32_t kIteration = 5;
+constexpr uint32_t kRound = 5;
 
 struct Round {
   std::vector<msg::LabelFrame> frames;
@@ -59,7 +59,7 @@ Round MakeRound() {
       Image image;
       EXPECT_TRUE(renderer->Render(env->data(), &image).ok());
       msg::LabelFrame f;
-      f.iteration(kIteration);
+      f.round(kRound);
       f.state_id(id);
       f.state(std::vector<float>(11, 0.f));
       f.oracle_reward(static_cast<float>(g));
@@ -71,7 +71,7 @@ Round MakeRound() {
       r.groups.back().push_back(std::to_string(id));
     }
   }
-  r.map.iteration(kIteration);
+  r.map.round(kRound);
   r.map.state_ids(ids);
   r.map.xy(xy);
   return r;
@@ -90,8 +90,8 @@ TEST(LabelerPageTest, APersonRanksClustersInARealBrowser) {
   unlink(log.c_str());
   unlink(result_file.c_str());
   const int port = 20000 + static_cast<int>((getpid() + 7919) % 20000);
-  std::ofstream(config) << "env: {name: reacher}\nlabeler:\n  kind: human\n  human: {port: "
-                        << port << ", token: s3cret, log_file: " << log << "}\n";
+  std::ofstream(config) << "env: {name: reacher}\nlabeler:\n  kind: human\n  human: {port: " << port
+                        << ", token: s3cret, log_file: " << log << "}\n";
 
   const int domain = testing::UniqueDomainId() + 14;
   dds::ParticipantOptions o;
@@ -101,9 +101,9 @@ TEST(LabelerPageTest, APersonRanksClustersInARealBrowser) {
   auto frames = std::move(dds::Writer<msg::LabelFrame>::Create(participant.get())).value();
   auto maps = std::move(dds::Writer<msg::StateMap>::Create(participant.get())).value();
   auto rankings = std::move(dds::Reader<msg::ClusterRanking>::Create(participant.get())).value();
-  auto node = testing::Subprocess::Start(
-      {testing::BuiltProgram("deploy/clrvis"), "labeler", "--config", config, "--domain",
-       std::to_string(domain), "--partition", testing::UniquePartition()});
+  auto node = testing::StartProcess({testing::BuiltProgram("deploy/clrvis"), "labeler", "--config",
+                                     config, "--domain", std::to_string(domain), "--partition",
+                                     testing::UniquePartition()});
   ASSERT_TRUE(node.has_value());
   ASSERT_TRUE(frames->WaitForReaders(1, 30s).ok());
   ASSERT_TRUE(maps->WaitForReaders(1, 30s).ok());
@@ -119,34 +119,34 @@ TEST(LabelerPageTest, APersonRanksClustersInARealBrowser) {
   std::ofstream(groups_file) << nlohmann::json{{"groups", groups}}.dump();
 
   const auto started = std::chrono::steady_clock::now();
-  auto driver = testing::Subprocess::Start(
-      {CLRVIS_NODE, std::string(CLRVIS_SOURCE_DIR) + "/labeler/web/test/page_driver.mjs",
-       "--url", "http://127.0.0.1:" + std::to_string(port) + "/?token=s3cret", "--groups",
-       groups_file, "--screenshot", dir + "/labeler_page.png", "--out", result_file});
+  auto driver = testing::StartProcess(
+      {CLRVIS_NODE, std::string(CLRVIS_SOURCE_DIR) + "/labeler/web/test/page_driver.mjs", "--url",
+       "http://127.0.0.1:" + std::to_string(port) + "/?token=s3cret", "--groups", groups_file,
+       "--screenshot", dir + "/labeler_page.png", "--out", result_file});
   ASSERT_TRUE(driver.has_value());
   ASSERT_EQ(driver->Wait(120s), std::optional<int>(0)) << "the page driver failed (its stderr)";
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
-                          .count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
   msg::ClusterRanking m;
   ASSERT_TRUE(rankings->TakeWithin(10s, &m).ok());
-  auto ranking = FromMessage(m);
-  ASSERT_TRUE(ranking.ok()) << ranking.status().ToString();
-  EXPECT_EQ(ranking->iteration, kIteration);
-  EXPECT_EQ(ranking->labeler_kind, "human");
-  EXPECT_GT(ranking->human_seconds, 0.0);
-  EXPECT_LT(ranking->human_seconds, wall);
+  const auto ranking = FromMessage(m);
+  ASSERT_TRUE(ranking.Validate().ok()) << ranking.Validate().ToString();
+  EXPECT_EQ(ranking.round, kRound);
+  EXPECT_EQ(ranking.labeler_kind, "human");
+  EXPECT_GT(ranking.human_seconds, 0.0);
+  EXPECT_LT(ranking.human_seconds, wall);
 
   // the page's final order, highest reward first, is clusters 2 3 1 = groups 3, 4, 1: the
   // ranking stores lowest first
   const nlohmann::json result = nlohmann::json::parse(std::ifstream(result_file));
-  ASSERT_EQ(ranking->clusters.size(), 3u);
+  ASSERT_EQ(ranking.clusters.size(), 3u);
   ASSERT_EQ(result["clusters"].size(), 3u);
   const std::vector<int> lowest_first = {1, 4, 3};
   for (size_t c = 0; c < 3; ++c) {
-    std::set<std::string> got, want(round.groups[lowest_first[c]].begin(),
-                                     round.groups[lowest_first[c]].end());
-    for (uint64_t id : ranking->clusters[c]) got.insert(std::to_string(id));
+    std::set<std::string> got,
+        want(round.groups[lowest_first[c]].begin(), round.groups[lowest_first[c]].end());
+    for (uint64_t id : ranking.clusters[c]) got.insert(std::to_string(id));
     EXPECT_EQ(got, want) << "cluster " << c << " (lowest reward first)";
     std::set<std::string> shown(result["clusters"][c].begin(), result["clusters"][c].end());
     EXPECT_EQ(shown, want) << "what the page showed as cluster " << c;
@@ -154,7 +154,7 @@ TEST(LabelerPageTest, APersonRanksClustersInARealBrowser) {
   std::ifstream in(log);
   std::string line;
   ASSERT_TRUE(std::getline(in, line)) << "the ranking was not logged before publishing";
-  EXPECT_NE(line.find("\"iteration\":5"), std::string::npos);
+  EXPECT_NE(line.find("\"round\":5"), std::string::npos);
 
   node->Signal(SIGINT);
   EXPECT_EQ(node->Wait(20s), std::optional<int>(0));

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/mcap/mcap.h"
-#include "tests/support/subprocess.h"
+#include "tests/support/processes.h"
 
 namespace clrvis {
 namespace {
@@ -21,8 +21,9 @@ TEST(McapJsTest, AnotherImplementationReadsOurCaptures) {
     o.compression = compression;
     o.chunk_size = 32 << 10;
     auto w = std::move(mcap::McapWriter::Open(file, o)).value();
-    const uint16_t frame = *w->AddSchema("clrvis::msg::LabelFrame", "omgidl",
-                                         "module clrvis { module msg { struct LabelFrame {}; }; };");
+    const uint16_t frame =
+        *w->AddSchema("clrvis::msg::LabelFrame", "omgidl",
+                      "module clrvis { module msg { struct LabelFrame {}; }; };");
     const uint16_t map = *w->AddSchema("clrvis::msg::StateMap", "omgidl",
                                        "module clrvis { module msg { struct StateMap {}; }; };");
     const uint16_t frames = *w->AddChannel("clrvis/LabelFrame", frame, "cdr", {{"qos", "frames"}});
@@ -40,8 +41,9 @@ TEST(McapJsTest, AnotherImplementationReadsOurCaptures) {
     std::ofstream(expected) << nlohmann::json{
         {"schemas", {{"clrvis::msg::LabelFrame", "omgidl"}, {"clrvis::msg::StateMap", "omgidl"}}},
         {"channels", {{"clrvis/LabelFrame", 297}, {"clrvis/StateMap", 3}}},
-        {"message_encoding", "cdr"}}.dump();
-    auto node = testing::Subprocess::Start(
+        {"message_encoding",
+         "cdr"}}.dump();
+    auto node = testing::StartProcess(
         {CLRVIS_NODE, std::string(CLRVIS_SOURCE_DIR) + "/tests/mcap_js/check.mjs", file, expected});
     ASSERT_TRUE(node.has_value());
     EXPECT_EQ(node->Wait(60s), std::optional<int>(0)) << "compression '" << compression << "'";
@@ -64,8 +66,11 @@ TEST(McapJsTest, AnotherImplementationReadsTheCommittedCaptures) {
     ASSERT_GE(channels.size(), 3u);
     const std::string expected = ::testing::TempDir() + "/js_" + name + ".json";
     std::ofstream(expected) << nlohmann::json{
-        {"schemas", schemas}, {"channels", channels}, {"message_encoding", "cdr"}}.dump();
-    auto node = testing::Subprocess::Start(
+        {"schemas", schemas},
+        {"channels", channels},
+        {"message_encoding",
+         "cdr"}}.dump();
+    auto node = testing::StartProcess(
         {CLRVIS_NODE, std::string(CLRVIS_SOURCE_DIR) + "/tests/mcap_js/check.mjs", file, expected});
     ASSERT_TRUE(node.has_value());
     EXPECT_EQ(node->Wait(60s), std::optional<int>(0)) << name;

@@ -13,7 +13,8 @@
 #include <sstream>
 #include <thread>
 
-#include "tests/support/subprocess.h"
+#include "tests/support/processes.h"
+#include "tests/support/status_watch.h"
 
 namespace clrvis {
 namespace {
@@ -32,14 +33,14 @@ class NetnsTest : public ::testing::Test {
     b_ = "clrvis-b" + tag_;
     subnet_ = "10.23" + std::to_string(getpid() % 10) + "." + std::to_string(getpid() % 250);
     const std::string va = "cva" + tag_, vb = "cvb" + tag_;
-    ASSERT_EQ(Sh("ip netns add " + a_ + " && ip netns add " + b_ + " && ip link add " + va +
-                 " type veth peer name " + vb + " && ip link set " + va + " netns " + a_ +
-                 " && ip link set " + vb + " netns " + b_ + " && ip -n " + a_ + " addr add " +
-                 subnet_ + ".1/24 dev " + va + " && ip -n " + b_ + " addr add " + subnet_ +
-                 ".2/24 dev " + vb + " && ip -n " + a_ + " link set " + va + " up && ip -n " +
-                 b_ + " link set " + vb + " up && ip -n " + a_ + " link set lo up && ip -n " +
-                 b_ + " link set lo up"),
-              0);
+    ASSERT_EQ(
+        Sh("ip netns add " + a_ + " && ip netns add " + b_ + " && ip link add " + va +
+           " type veth peer name " + vb + " && ip link set " + va + " netns " + a_ +
+           " && ip link set " + vb + " netns " + b_ + " && ip -n " + a_ + " addr add " + subnet_ +
+           ".1/24 dev " + va + " && ip -n " + b_ + " addr add " + subnet_ + ".2/24 dev " + vb +
+           " && ip -n " + a_ + " link set " + va + " up && ip -n " + b_ + " link set " + vb +
+           " up && ip -n " + a_ + " link set lo up && ip -n " + b_ + " link set lo up"),
+        0);
     created_ = true;
     dir_ = ::testing::TempDir() + "/netns_" + tag_ + "_" +
            ::testing::UnitTest::GetInstance()->current_test_info()->name();
@@ -47,7 +48,7 @@ class NetnsTest : public ::testing::Test {
     config_ = dir_ + "/config.yaml";
     std::ofstream(config_) << testing::ShippedConfigSections("reacher", {"env", "ppo"})
                            << "learner: {feedback_interval: 10240, rounds: 2, states_per_round: "
-                              "300}\nreward_model: {initial_steps: 200, steps_per_iteration: "
+                              "300}\nreward_model: {initial_steps: 200, steps_per_round: "
                               "100}\nembedder: {min_frames: 100, encoder: {steps: 10}}\n";
   }
   void TearDown() override {
@@ -57,7 +58,7 @@ class NetnsTest : public ::testing::Test {
   }
   // `clrvis run` in namespace A with `discovery` options for its nodes
   void StartRun(const std::string& discovery) {
-    auto p = testing::Subprocess::Start(
+    auto p = testing::StartProcess(
         {"/bin/sh", "-c",
          "exec ip netns exec " + a_ + " " + testing::BuiltProgram("deploy/clrvis") + " run " +
              config_ + " --out " + dir_ + "/run --actors 0 --domain 7 --partition p" + tag_ +
@@ -67,13 +68,14 @@ class NetnsTest : public ::testing::Test {
   }
   // a `clrvis actor` in namespace B with its own /dev/shm
   void StartActor(int k, const std::string& discovery) {
-    auto p = testing::Subprocess::Start(
-        {"/usr/bin/unshare", "-m", "/bin/sh", "-c",
-         "mount -t tmpfs tmpfs /dev/shm && exec ip netns exec " + b_ + " " +
-             testing::BuiltProgram("deploy/clrvis") + " actor --config " + config_ +
-             " --domain 7 --partition p" + tag_ + " --id remote-" + std::to_string(k) +
-             " --index " + std::to_string(k) + " " + discovery + " > " + dir_ + "/remote-" +
-             std::to_string(k) + ".log 2>&1"});
+    auto p = testing::StartProcess({"/usr/bin/unshare", "-m", "/bin/sh", "-c",
+                                    "mount -t tmpfs tmpfs /dev/shm && exec ip netns exec " + b_ +
+                                        " " + testing::BuiltProgram("deploy/clrvis") +
+                                        " actor --config " + config_ + " --domain 7 --partition p" +
+                                        tag_ + " --id remote-" + std::to_string(k) + " --index " +
+                                        std::to_string(k) + " --status-file " + dir_ + "/remote-" +
+                                        std::to_string(k) + ".status.json " + discovery + " > " +
+                                        dir_ + "/remote-" + std::to_string(k) + ".log 2>&1"});
     ASSERT_TRUE(p.has_value());
     actors_.push_back(std::move(*p));
   }
@@ -81,25 +83,28 @@ class NetnsTest : public ::testing::Test {
     ASSERT_EQ(run_->Wait(180s), std::optional<int>(0)) << ReadFile(dir_ + "/launcher.log");
     const std::string metrics = ReadFile(dir_ + "/run/metrics.csv");
     EXPECT_NE(metrics.find("\n1,90.000,20480,"), std::string::npos) << metrics;
-    const std::string learner = ReadFile(dir_ + "/run/logs/learner.log");
-    EXPECT_NE(learner.find("learner: finished at round 1"), std::string::npos) << learner;
-    EXPECT_NE(learner.find("frames 600 (0 stale, 0 malformed)"), std::string::npos) << learner;
-    uint64_t steps = 0;
+    const NodeReport learner = testing::StatusFile(dir_ + "/run/logs/learner.status.json");
+    EXPECT_EQ(testing::CounterOf(learner, "finished"), 1);
+    EXPECT_EQ(learner.round, 1u);
+    EXPECT_EQ(testing::CounterOf(learner, "frames"), 600);
+    EXPECT_EQ(testing::CounterOf(learner, "stale_frames"), 0);
+    EXPECT_EQ(testing::CounterOf(learner, "malformed_frames"), 0);
+    int64_t steps = 0;
     for (size_t k = 0; k < actors_.size(); ++k) {
       EXPECT_EQ(actors_[k].Wait(30s), std::optional<int>(0));  // stopped by themselves
-      const std::string log = ReadFile(dir_ + "/remote-" + std::to_string(k) + ".log");
-      EXPECT_NE(log.find("the learner finished the run"), std::string::npos) << log;
-      const size_t at = log.find("stopping after ");
-      ASSERT_NE(at, std::string::npos) << log;
-      steps += std::strtoull(log.c_str() + at + 15, nullptr, 10);
+      const NodeReport actor =
+          testing::StatusFile(dir_ + "/remote-" + std::to_string(k) + ".status.json");
+      EXPECT_EQ(testing::CounterOf(actor, "learner_finished"), 1)
+          << ReadFile(dir_ + "/remote-" + std::to_string(k) + ".log");
+      steps += testing::CounterOf(actor, "steps");
     }
-    EXPECT_GE(steps, 20480u);  // every rollout came from the other host
+    EXPECT_GE(steps, 20480);  // every rollout came from the other host
   }
 
   std::string tag_, a_, b_, subnet_, dir_, config_;
   bool created_ = false;
-  std::optional<testing::Subprocess> run_;
-  std::vector<testing::Subprocess> actors_;
+  std::optional<ChildProcess> run_;
+  std::vector<ChildProcess> actors_;
 };
 
 TEST_F(NetnsTest, RemoteActorsJoinThroughADiscoveryServer) {

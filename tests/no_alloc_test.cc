@@ -1,15 +1,15 @@
-// The per-step path of a rollout (policy and value forward passes, sampling, log-probability,
-// env step, observation normalisation, reward and its scaling) allocates nothing once set up.
+// The per-step path of a rollout, as the actors run it, allocates nothing once set up.
 // malloc is interposed in this test binary to count every allocation of the process.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
 
-#include "actors/env.h"
+#include "actors/rollout_worker.h"
+#include "core/nn/policy_snapshot.h"
+#include "core/nn/running_stats.h"
 #include "learner/actor_critic.h"
-#include "learner/reward_source.h"
-#include "learner/running_stats.h"
+#include "learner/ppo_state.h"
 
 extern "C" void* __libc_malloc(size_t size);
 extern "C" void* __libc_calloc(size_t n, size_t size);
@@ -51,54 +51,40 @@ int posix_memalign(void** out, size_t alignment, size_t size) {
 namespace clrvis {
 namespace {
 
-TEST(NoAllocTest, RolloutStepAllocatesNothing) {
+// the actors' rollout step (actors/rollout_worker.h) as a run runs it: policy forward pass,
+// sampling and log-probability, env step, episode resets, chunks filled and handed out
+TEST(NoAllocTest, RolloutWorkerStepAllocatesNothing) {
   for (const char* name : {"reacher", "half_cheetah"}) {
     SCOPED_TRACE(name);
-    auto env = std::move(Env::Create(name)).value();
-    const int n = 4, obs_dim = env->obs_dim(), act_dim = env->act_dim();
-    ActorCritic<float> agent(obs_dim, act_dim, {64, 64}, nn::Activation::kTanh);
+    RolloutWorkerOptions o;
+    o.env = name;
+    o.envs = 2;
+    o.max_chunk_steps = 64;  // chunks are handed out inside the measured steps
+    auto worker = std::move(RolloutWorker::Create(o)).value();
+    const TaskSpec& task = **FindTask(name);
+    ActorCritic<float> agent(task.obs_dim, task.act_dim, {64, 64}, nn::Activation::kTanh);
     nn::VecX<float> params(agent.NumParams());
     std::mt19937_64 rng(1);
     agent.Init(0.0, &rng, params.data());
-    ObsNormalizer norm(obs_dim);
-    RewardScaler scaler(n, 0.99);
-    OracleRewardSource reward(&env->spec());
-    nn::MlpCache<float> actor_cache, critic_cache;
-    nn::MatX<float> obs = nn::MatX<float>::Zero(obs_dim, n), actions;
-    nn::VecX<float> logp;
-    Eigen::MatrixXd next_raw(obs_dim, n);
-    Eigen::VectorXd rewards(n);
-    std::vector<double> action(act_dim);
-    ASSERT_TRUE(env->Reset(0).ok());
-    const auto log_std = agent.LogStd(params.data());
-
-    auto step = [&] {
-      agent.actor().Forward(params.data(), obs, &actor_cache);
-      nn::GaussianSample<float>(actor_cache.z.back(), log_std, &rng, &actions);
-      nn::GaussianLogProb<float>(actor_cache.z.back(), log_std, actions, &logp);
-      agent.critic().Forward(params.data() + agent.CriticOffset(), obs, &critic_cache);
-      for (int e = 0; e < n; ++e) {
-        for (int j = 0; j < act_dim; ++j) action[j] = actions(j, e);
-        StepResult r;
-        ASSERT_TRUE(env->Step(action.data(), &r).ok());
-        if (r.truncated) {
-          ASSERT_TRUE(env->Reset().ok());
-        }
-        next_raw.col(e) = Eigen::Map<const Eigen::VectorXd>(env->obs(), obs_dim);
-      }
-      reward.Rewards(next_raw, &rewards);
-      for (int e = 0; e < n; ++e) {
-        scaler.Scale(e, rewards(e), false);
-        norm.Update(next_raw.col(e).data());
-        norm.Normalize(next_raw.col(e).data(), obs.col(e).data());
-      }
+    PpoConfig ppo;
+    ObsNormalizer norm(task.obs_dim);
+    SnapshotPolicy policy(MakePolicySnapshot(1, name, agent, ppo, norm, params.data()));
+    uint64_t sent = 0;
+    const RolloutWorker::ChunkSink sink = [&sent](const RolloutChunk& c) {
+      sent += static_cast<uint64_t>(c.steps);
+      return Status::Ok();
     };
-    step();  // set-up: workspaces take their sizes
+    worker->SetRollout(1, 100000);
+    ASSERT_TRUE(worker->Step(&policy, 64, sink).ok());  // set-up: workspaces take their sizes
     allocations = 0;
     counting = true;
-    for (int t = 0; t < 200; ++t) step();
+    for (int t = 0; t < 20; ++t) {
+      if (!worker->Step(&policy, 50, sink).ok()) break;
+    }
     counting = false;
     EXPECT_EQ(allocations.load(), 0);
+    EXPECT_EQ(worker->steps(), 64u + 20 * 50);
+    EXPECT_GT(sent, 64u);  // chunks went out while counting
   }
 }
 

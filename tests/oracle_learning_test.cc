@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <random>
 
+#include "actors/env.h"
 #include "deploy/run_config.h"
 #include "learner/ppo_trainer.h"
 
@@ -42,7 +43,7 @@ double MeanReturn(const std::string& env_name, int episodes, uint64_t seed, Act&
 double RandomPolicyReturn(const std::string& env_name, int episodes) {
   std::mt19937_64 rng(123);
   std::uniform_real_distribution<double> u(-1, 1);
-  const int act_dim = (*FindEnvSpec(env_name))->act_dim;
+  const int act_dim = (*FindTask(env_name))->act_dim;
   return MeanReturn(env_name, episodes, 77, [&](const double*, double* action) {
     for (int j = 0; j < act_dim; ++j) action[j] = u(rng);
   });
@@ -56,13 +57,12 @@ double TrainedPolicyReturn(const std::string& env_name, int64_t steps, int episo
   options.seed = 1;
   options.ppo = config->ppo;
   options.total_steps = steps;
-  OracleRewardSource reward(*FindEnvSpec(env_name));
-  auto trainer = std::move(PpoTrainer::Create(options, &reward)).value();
+  OracleRewardSource reward(*FindTask(env_name));
+  auto trainer = std::move(PpoTrainer::Create(options, EnvFactory(options.env), &reward)).value();
   UpdateLog log;
   while (!trainer->done()) EXPECT_TRUE(trainer->Iterate(&log).ok());
-  return MeanReturn(env_name, episodes, 991, [&](const double* obs, double* action) {
-    trainer->MeanAction(obs, action);
-  });
+  return MeanReturn(env_name, episodes, 991,
+                    [&](const double* obs, double* action) { trainer->MeanAction(obs, action); });
 }
 
 TEST(OracleLearningTest, ReacherReachesTheFixedTarget) {

@@ -3,10 +3,9 @@
 // each payload exactly the CDR that was sent (it decodes back to the sample); npm's
 // @mcap/core reads the capture alike; and a recorder killed with SIGKILL leaves a file that
 // is read up to its last complete chunk.
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-
-#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,8 +13,8 @@
 
 #include "core/dds/endpoint.h"
 #include "core/mcap/mcap.h"
+#include "tests/support/processes.h"
 #include "tests/support/samples.h"
-#include "tests/support/subprocess.h"
 
 namespace clrvis {
 namespace {
@@ -34,9 +33,9 @@ class RecordTest : public ::testing::Test {
     participant_ = std::move(dds::Participant::Create(o)).value();
     frames_ = std::move(dds::Writer<msg::LabelFrame>::Create(participant_.get())).value();
     maps_ = std::move(dds::Writer<msg::StateMap>::Create(participant_.get())).value();
-    auto p = testing::Subprocess::Start(
-        {testing::BuiltProgram("deploy/clrvis"), "record", "--out", file_, "--domain",
-         std::to_string(domain_), "--partition", testing::UniquePartition()});
+    auto p = testing::StartProcess({testing::BuiltProgram("deploy/clrvis"), "record", "--out",
+                                    file_, "--domain", std::to_string(domain_), "--partition",
+                                    testing::UniquePartition()});
     ASSERT_TRUE(p.has_value());
     recorder_.emplace(std::move(*p));
     ASSERT_TRUE(frames_->WaitForReaders(1, 30s).ok());
@@ -54,7 +53,7 @@ class RecordTest : public ::testing::Test {
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Writer<msg::LabelFrame>> frames_;
   std::unique_ptr<dds::Writer<msg::StateMap>> maps_;
-  std::optional<testing::Subprocess> recorder_;
+  std::optional<ChildProcess> recorder_;
 };
 
 TEST_F(RecordTest, TheCaptureHoldsWhatWasSentAsSent) {
@@ -80,26 +79,28 @@ TEST_F(RecordTest, TheCaptureHoldsWhatWasSentAsSent) {
   int frames = 0;
   msg::LabelFramePubSubType type;
   ASSERT_TRUE((*r)->ReadMessages([&](const mcap::Message& m) {
-                 if (m.channel_id != channel["clrvis/LabelFrame"]) return true;
-                 eprosima::fastrtps::rtps::SerializedPayload_t payload(
-                     static_cast<uint32_t>(m.data.size()));
-                 std::memcpy(payload.data, m.data.data(), m.data.size());
-                 payload.length = static_cast<uint32_t>(m.data.size());
-                 msg::LabelFrame f;
-                 EXPECT_TRUE(type.deserialize(&payload, &f));
-                 EXPECT_EQ(f, testing::SampleLabelFrame(frames)) << frames;
-                 EXPECT_GT(m.publish_time, 0u);
-                 ++frames;
-                 return true;
-               }).ok());
+                    if (m.channel_id != channel["clrvis/LabelFrame"]) return true;
+                    eprosima::fastrtps::rtps::SerializedPayload_t payload(
+                        static_cast<uint32_t>(m.data.size()));
+                    std::memcpy(payload.data, m.data.data(), m.data.size());
+                    payload.length = static_cast<uint32_t>(m.data.size());
+                    msg::LabelFrame f;
+                    EXPECT_TRUE(type.deserialize(&payload, &f));
+                    EXPECT_EQ(f, testing::SampleLabelFrame(frames)) << frames;
+                    EXPECT_GT(m.publish_time, 0u);
+                    ++frames;
+                    return true;
+                  })
+                  .ok());
   EXPECT_EQ(frames, 40);
   // and another implementation reads it alike
   const std::string expected = file_ + ".json";
   std::ofstream(expected) << nlohmann::json{
       {"schemas", {{"clrvis::msg::LabelFrame", "omgidl"}, {"clrvis::msg::StateMap", "omgidl"}}},
       {"channels", {{"clrvis/LabelFrame", 40}, {"clrvis/StateMap", 1}}},
-      {"message_encoding", "cdr"}}.dump();
-  auto node = testing::Subprocess::Start(
+      {"message_encoding",
+       "cdr"}}.dump();
+  auto node = testing::StartProcess(
       {CLRVIS_NODE, std::string(CLRVIS_SOURCE_DIR) + "/tests/mcap_js/check.mjs", file_, expected});
   ASSERT_TRUE(node.has_value());
   EXPECT_EQ(node->Wait(60s), std::optional<int>(0));
@@ -130,10 +131,10 @@ TEST_F(RecordTest, ReplayPublishesTheCaptureAsRecorded) {
   auto p = std::move(dds::Participant::Create(o)).value();
   auto frames = std::move(dds::Reader<msg::LabelFrame>::Create(p.get())).value();
   auto maps = std::move(dds::Reader<msg::StateMap>::Create(p.get())).value();
-  auto replay = testing::Subprocess::Start(
-      {testing::BuiltProgram("deploy/clrvis"), "replay", file_, "--as-fast-as-possible",
-       "--topics", "clrvis/LabelFrame,clrvis/StateMap", "--domain", std::to_string(domain_),
-       "--partition", o.partition});
+  auto replay = testing::StartProcess({testing::BuiltProgram("deploy/clrvis"), "replay", file_,
+                                       "--as-fast-as-possible", "--topics",
+                                       "clrvis/LabelFrame,clrvis/StateMap", "--domain",
+                                       std::to_string(domain_), "--partition", o.partition});
   ASSERT_TRUE(replay.has_value());
   for (int k = 0; k < 25; ++k) {
     msg::LabelFrame f;

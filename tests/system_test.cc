@@ -4,7 +4,9 @@
 // run goes on; the states an actor on another host owed when it died are asked of the others;
 // a learner killed with SIGKILL stops the run, and `clrvis run --resume`
 // continues it with every acknowledged ranking; Ctrl-C stops every node and leaves neither
-// processes nor shared-memory files behind.
+// processes nor shared-memory files behind. The tests follow the run by the nodes' NodeStatus
+// and check what they did by the status files they leave (RUN/logs/NODE.status.json) and the
+// run's CSVs, never by their logs' wording.
 #include <dirent.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -17,13 +19,16 @@
 #include <thread>
 
 #include "core/dds/endpoint.h"
-#include "tests/support/subprocess.h"
+#include "tests/support/processes.h"
+#include "tests/support/status_watch.h"
 
 namespace clrvis {
 namespace {
 
 using namespace std::chrono_literals;
+using testing::CounterOf;
 using testing::ReadFile;
+using testing::StatusFile;
 
 std::vector<std::string> Lines(const std::string& path) {
   std::vector<std::string> lines;
@@ -79,30 +84,35 @@ class SystemTest : public ::testing::Test {
                            << "learner: {feedback_interval: " << interval << ", rounds: " << rounds
                            << ", states_per_round: " << states << "}\n"
                            << "actors: {count: " << actors << "}\n"
-                           << "reward_model: {initial_steps: 200, steps_per_iteration: 100}\n"
+                           << "reward_model: {initial_steps: 200, steps_per_round: 100}\n"
                            << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
                            << "labeler: {kind: simulated}\n"
                            << "dds: {domain_id: " << domain_ << "}\n";
   }
-  // `clrvis run ARGS`, its output in base_/launcher.log
-  testing::Subprocess Launch(const std::string& args) {
-    auto p = testing::StartClrvis("run " + args + " --status-every 1", base_ + "/launcher.log");
+  // `clrvis run ARGS` on the test's partition, its output in base_/launcher.log
+  ChildProcess Launch(const std::string& args) {
+    auto p =
+        testing::StartClrvis("run " + args + " --partition " + partition_ + " --status-every 1",
+                             base_ + "/launcher.log");
     EXPECT_TRUE(p.has_value());
     return std::move(*p);
   }
-  // waits until the learner's log has `text`
-  bool WaitForLog(const std::string& text, std::chrono::seconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (ReadFile(run_dir_ + "/logs/learner.log").find(text) != std::string::npos) return true;
-      std::this_thread::sleep_for(100ms);
-    }
-    return false;
+  // waits until the learner's counter `name` reaches `value`
+  bool WaitForLearner(const std::string& name, uint64_t value, std::chrono::seconds timeout) {
+    return watch_->WaitForCounter("learner", name, value, timeout);
+  }
+  // the status file a node of the run left
+  NodeReport Status(const std::string& node) {
+    return StatusFile(run_dir_ + "/logs/" + node + ".status.json");
   }
   std::string launcher_log() { return ReadFile(base_ + "/launcher.log"); }
 
   std::string base_, run_dir_, config_;
   int domain_ = testing::UniqueDomainId() + 20;
+  std::string partition_ = testing::UniquePartition();
+  // the test's own participant: gone before a test counts shared-memory segments
+  std::unique_ptr<testing::StatusWatch> watch_ =
+      std::make_unique<testing::StatusWatch>(domain_, partition_);
 };
 
 TEST_F(SystemTest, ARunFinishesAndWritesItsFolder) {
@@ -115,16 +125,22 @@ TEST_F(SystemTest, ARunFinishesAndWritesItsFolder) {
   EXPECT_EQ(metrics[1].rfind("0,45.000,10240,", 0), 0u) << metrics[1];
   EXPECT_EQ(metrics[3].rfind("2,135.000,30720,", 0), 0u) << metrics[3];
   EXPECT_EQ(Lines(run_dir_ + "/curve.csv").size(), 61u);  // header + 30720 / 512 updates
-  for (const char* f : {"config.yaml", "launch.json", "comparisons.log", "learner.ckpt",
-                        "logs/learner.log", "logs/embedder.log", "logs/labeler.log",
-                        "logs/actor-0.log", "logs/actor-1.log"}) {
+  for (const char* f :
+       {"config.yaml", "launch.json", "comparisons.log", "learner.ckpt", "logs/learner.log",
+        "logs/embedder.log", "logs/labeler.log", "logs/actor-0.log", "logs/actor-1.log"}) {
     EXPECT_EQ(access((run_dir_ + "/" + f).c_str(), F_OK), 0) << f;
   }
-  // both actors sampled states and stepped rollouts; nothing was dropped as malformed
-  EXPECT_NE(ReadFile(run_dir_ + "/logs/learner.log").find("0 malformed), frames 900 (0 stale, 0 "
-                                                      "malformed)"),
-            std::string::npos)
-      << ReadFile(run_dir_ + "/logs/learner.log");
+  // the actors' frames of three rounds reached the learner; nothing was dropped as malformed
+  const NodeReport learner = Status("learner");
+  EXPECT_EQ(CounterOf(learner, "finished"), 1);
+  EXPECT_EQ(CounterOf(learner, "frames"), 900);
+  EXPECT_EQ(CounterOf(learner, "stale_frames"), 0);
+  EXPECT_EQ(CounterOf(learner, "malformed_frames"), 0);
+  EXPECT_EQ(CounterOf(learner, "malformed_chunks"), 0);
+  for (const char* actor : {"actor-0", "actor-1"}) {
+    EXPECT_GT(CounterOf(Status(actor), "steps"), 0) << actor;
+    EXPECT_EQ(CounterOf(Status(actor), "learner_finished"), 1) << actor;
+  }
   EXPECT_TRUE(FindProcesses({run_dir_}).empty());
 }
 
@@ -133,21 +149,17 @@ TEST_F(SystemTest, AKilledActorIsRestartedAndTheRunGoesOn) {
   // even on a loaded machine (with one it sometimes came back after the last update)
   WriteConfig(/*rounds=*/3, /*interval=*/51200, /*actors=*/2);
   auto run = Launch(config_ + " --out " + run_dir_);
-  ASSERT_TRUE(WaitForLog("round 0: reward model fitted", 120s)) << launcher_log();
+  ASSERT_TRUE(WaitForLearner("reward_fits", 1, 120s)) << launcher_log();
   std::this_thread::sleep_for(500ms);  // mid-rollout
   const auto actor = FindProcesses({run_dir_, "--id actor-0"});
   ASSERT_EQ(actor.size(), 1u);
   kill(actor[0], SIGKILL);
   ASSERT_EQ(run.Wait(240s), std::optional<int>(0)) << launcher_log();
-  EXPECT_NE(launcher_log().find("actor-0 stopped (killed by signal 9"), std::string::npos)
-      << launcher_log();
-  // the restarted actor took the newest weights and contributed again
-  const std::string log = ReadFile(run_dir_ + "/logs/actor-0.log");
-  const size_t second = log.find("actor-0: running", log.find("actor-0: running") + 1);
-  ASSERT_NE(second, std::string::npos) << log;
-  const size_t stop = log.find("stopping after ", second);
-  ASSERT_NE(stop, std::string::npos) << log;
-  EXPECT_GT(std::atol(log.c_str() + stop + 15), 0) << log.substr(stop);
+  EXPECT_EQ(CounterOf(Status("launcher"), "restarts.actor-0"), 1) << launcher_log();
+  EXPECT_EQ(CounterOf(Status("launcher"), "restarts.actor-1"), 0);
+  // the restarted actor (whose status file this is) took the newest weights and contributed
+  EXPECT_GT(CounterOf(Status("actor-0"), "steps"), 0) << ReadFile(run_dir_ + "/logs/actor-0.log");
+  EXPECT_GT(CounterOf(Status("actor-0"), "policy_version"), 1);
   EXPECT_EQ(Lines(run_dir_ + "/metrics.csv").size(), 4u);
 }
 
@@ -156,67 +168,74 @@ TEST_F(SystemTest, AKilledActorIsRestartedAndTheRunGoesOn) {
 // does not wait for the embedder's round timeout.
 TEST_F(SystemTest, AnActorLostMidRoundHasItsStatesAskedOfTheOthers) {
   WriteConfig(/*rounds=*/3, /*interval=*/10240, /*actors=*/1, /*states=*/1000);
-  const std::string partition = "lost-" + std::to_string(getpid());
-  auto run = Launch(config_ + " --out " + run_dir_ + " --partition " + partition);
+  auto run = Launch(config_ + " --out " + run_dir_);
   auto remote = testing::StartClrvis(
-      "actor --config " + config_ + " --partition " + partition + " --id remote-1 --index 1",
+      "actor --config " + config_ + " --partition " + partition_ + " --id remote-1 --index 1",
       base_ + "/remote.log");
   ASSERT_TRUE(remote.has_value());
-  ASSERT_TRUE(WaitForLog("asked 2 actor(s) for 1000 states", 180s)) << launcher_log();
+  // round 0's request went to both actors
+  ASSERT_TRUE(watch_->WaitFor(
+      "learner",
+      [](const NodeReport& r) {
+        return r.Counter("sample_requests").value_or(0) >= 1 && r.Counter("asked_actors") == 2u;
+      },
+      180s))
+      << launcher_log();
   remote->Signal(SIGKILL);  // mid-sampling: its share is 500 states
   ASSERT_EQ(run.Wait(240s), std::optional<int>(0)) << launcher_log();
-  const std::string log = ReadFile(run_dir_ + "/logs/learner.log");
-  EXPECT_NE(log.find(": remote-1 went quiet after "), std::string::npos) << log;
-  EXPECT_NE(log.find("asked 1 actor(s) for the "), std::string::npos) << log;
+  const NodeReport learner = Status("learner");
+  EXPECT_EQ(CounterOf(learner, "lost_actors"), 1) << ReadFile(run_dir_ + "/logs/learner.log");
+  EXPECT_GT(CounterOf(learner, "reasked_states"), 0);
+  EXPECT_LE(CounterOf(learner, "reasked_states"), 500);
   for (const char* map : {"round_000.csv", "round_001.csv", "round_002.csv"}) {
     const std::string csv = ReadFile(run_dir_ + "/maps/" + map);
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1001) << map;  // header + every state
   }
-  const std::string embedder = ReadFile(run_dir_ + "/logs/embedder.log");
-  EXPECT_EQ(embedder.find("timed out"), std::string::npos) << embedder;
+  EXPECT_EQ(CounterOf(Status("embedder"), "timed_out_rounds"), 0);
+  EXPECT_EQ(CounterOf(Status("embedder"), "maps"), 3);
 }
 
 TEST_F(SystemTest, AKilledLearnerResumesWithEveryAcknowledgedRanking) {
   WriteConfig(/*rounds=*/3, /*interval=*/25600, /*actors=*/1);
   auto run = Launch(config_ + " --out " + run_dir_);
-  ASSERT_TRUE(WaitForLog("round 1: reward model fitted", 180s)) << launcher_log();
+  ASSERT_TRUE(WaitForLearner("reward_fits", 2, 180s)) << launcher_log();  // round 1's fit
   const auto learner = FindProcesses({run_dir_, " learner "});
   ASSERT_EQ(learner.size(), 1u);
   kill(learner[0], SIGKILL);
   EXPECT_EQ(run.Wait(60s), std::optional<int>(1));
-  EXPECT_NE(launcher_log().find("clrvis run --resume " + run_dir_), std::string::npos)
-      << launcher_log();
+  const NodeReport launcher = Status("launcher");
+  EXPECT_EQ(launcher.health, Health::kDegraded);
+  EXPECT_EQ(launcher.detail.rfind("the learner stopped", 0), 0u) << launcher.detail;
   EXPECT_TRUE(FindProcesses({run_dir_}).empty());
 
   auto resumed = Launch("--resume " + run_dir_);
   ASSERT_EQ(resumed.Wait(240s), std::optional<int>(0)) << launcher_log();
-  const std::string log = ReadFile(run_dir_ + "/logs/learner.log");
-  EXPECT_NE(log.find("learner: resumed " + run_dir_ + " at round 1"), std::string::npos) << log;
+  const NodeReport status = Status("learner");
+  EXPECT_EQ(CounterOf(status, "resumed"), 1);
+  EXPECT_EQ(CounterOf(status, "resumed_round"), 1);
   // three rounds, each ranked exactly once: the ranking of round 1 acknowledged before the
-  // kill was not asked for again
+  // kill was not asked for again (the resumed learner asked for round 2's states only)
+  EXPECT_EQ(CounterOf(status, "sample_requests"), 1);
+  EXPECT_EQ(CounterOf(status, "rankings"), 3);
   const auto metrics = Lines(run_dir_ + "/metrics.csv");
   ASSERT_EQ(metrics.size(), 4u) << ReadFile(run_dir_ + "/metrics.csv");
   EXPECT_EQ(metrics[3].rfind("2,135.000,76800,", 0), 0u) << metrics[3];
   EXPECT_NE(metrics[3].find(",3,0,"), std::string::npos) << metrics[3];  // 3 rankings
-  EXPECT_EQ(log.find("round 1: asked", log.find("learner: resumed")), std::string::npos) << log;
 }
 
 // A stranger on the run's partition sends malformed and stale samples of every topic the
 // learner reads: each is counted and dropped, and the run finishes as if they never came.
 TEST_F(SystemTest, MalformedAndStaleSamplesAreCountedAndDropped) {
   WriteConfig(/*rounds=*/2, /*interval=*/10240, /*actors=*/1);
-  const int domain = testing::UniqueDomainId() + 24;
-  const std::string partition = "stranger-" + std::to_string(getpid());
-  auto run = Launch(config_ + " --out " + run_dir_ + " --domain " + std::to_string(domain) +
-                    " --partition " + partition);
+  auto run = Launch(config_ + " --out " + run_dir_);
   dds::ParticipantOptions o;
-  o.domain_id = domain;
-  o.partition = partition;
+  o.domain_id = domain_;
+  o.partition = partition_;
   auto participant = std::move(dds::Participant::Create(o)).value();
   auto chunks = std::move(dds::Writer<msg::RolloutChunk>::Create(participant.get())).value();
   auto frames = std::move(dds::Writer<msg::LabelFrame>::Create(participant.get())).value();
   auto rankings = std::move(dds::Writer<msg::ClusterRanking>::Create(participant.get())).value();
-  ASSERT_TRUE(WaitForLog("round 0: asked", 120s)) << launcher_log();
+  ASSERT_TRUE(WaitForLearner("sample_requests", 1, 120s)) << launcher_log();
   ASSERT_TRUE(chunks->WaitForReaders(1, 30s).ok());
   msg::RolloutChunk c;
   c.actor_id("stranger");
@@ -239,14 +258,14 @@ TEST_F(SystemTest, MalformedAndStaleSamplesAreCountedAndDropped) {
   c.policy_version(0);
   ASSERT_TRUE(chunks->Write(c).ok());  // older than the current parameters
   msg::LabelFrame f;
-  f.iteration(0);
+  f.round(0);
   f.state_id(42);
   f.state(std::vector<float>(11, NAN));
   ASSERT_TRUE(frames->Write(f).ok());
   f.state(std::vector<float>(3, 0.f));
   ASSERT_TRUE(frames->Write(f).ok());
   msg::ClusterRanking r;
-  r.iteration(0);
+  r.round(0);
   r.labeler_id("stranger");
   r.labeler_kind("human");
   r.clusters({msg::RankedCluster()});  // one empty cluster
@@ -257,11 +276,15 @@ TEST_F(SystemTest, MalformedAndStaleSamplesAreCountedAndDropped) {
   ASSERT_TRUE(rankings->WaitForAcknowledgments(10s).ok());
 
   ASSERT_EQ(run.Wait(240s), std::optional<int>(0)) << launcher_log();
-  const std::string log = ReadFile(run_dir_ + "/logs/learner.log");
-  EXPECT_NE(log.find("1 stale, 3 malformed), frames"), std::string::npos) << log;
-  EXPECT_NE(log.find("(0 stale, 2 malformed), feedback 0 stale, 1 malformed"), std::string::npos)
-      << log;
-  EXPECT_NE(log.find("learner: finished at round 1"), std::string::npos) << log;
+  const NodeReport learner = Status("learner");
+  EXPECT_EQ(CounterOf(learner, "stale_chunks"), 1);
+  EXPECT_EQ(CounterOf(learner, "malformed_chunks"), 3);
+  EXPECT_EQ(CounterOf(learner, "stale_frames"), 0);
+  EXPECT_EQ(CounterOf(learner, "malformed_frames"), 2);
+  EXPECT_EQ(CounterOf(learner, "stale_feedback"), 0);
+  EXPECT_EQ(CounterOf(learner, "malformed_feedback"), 1);
+  EXPECT_EQ(CounterOf(learner, "finished"), 1);
+  EXPECT_EQ(learner.round, 1u);
   const auto metrics = Lines(run_dir_ + "/metrics.csv");
   ASSERT_EQ(metrics.size(), 3u);
   EXPECT_EQ(metrics[2].rfind("1,90.000,20480,", 0), 0u) << metrics[2];
@@ -272,12 +295,13 @@ TEST_F(SystemTest, CtrlCStopsEveryNodeAndLeavesNothingBehind) {
   const std::set<std::string> shm_before = ShmFiles();
   WriteConfig(/*rounds=*/4, /*interval=*/512000, /*actors=*/2);
   auto run = Launch(config_ + " --out " + run_dir_);
-  ASSERT_TRUE(WaitForLog("round 0: reward model fitted", 120s)) << launcher_log();
+  ASSERT_TRUE(WaitForLearner("reward_fits", 1, 120s)) << launcher_log();
   // the launcher, the learner, embedder, labeler and 2 actors
   EXPECT_EQ(FindProcesses({run_dir_}).size(), 6u);
   run.Signal(SIGINT);
   EXPECT_EQ(run.Wait(60s), std::optional<int>(130)) << launcher_log();
   EXPECT_TRUE(FindProcesses({run_dir_}).empty());
+  watch_.reset();
   // no segment of this run's domain is left (Fast DDS names a port's segment after the port:
   // 7400 + 250 * domain + offset); other names may change as Fast DDS sweeps dead processes'
   std::vector<std::string> left;
@@ -287,8 +311,10 @@ TEST_F(SystemTest, CtrlCStopsEveryNodeAndLeavesNothingBehind) {
     if (port >= 7400 + 250 * domain_ && port < 7650 + 250 * domain_) left.push_back(f);
   }
   EXPECT_TRUE(left.empty()) << left.size() << " segments left, the first " << left[0];
-  EXPECT_NE(ReadFile(run_dir_ + "/logs/learner.log").find("learner: stopped at round 0"),
-            std::string::npos);
+  const NodeReport learner = Status("learner");
+  EXPECT_EQ(CounterOf(learner, "finished"), 0);
+  EXPECT_EQ(learner.round, 0u);
+  EXPECT_EQ(Status("launcher").detail, "interrupted");
 }
 
 }  // namespace

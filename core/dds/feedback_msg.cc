@@ -4,7 +4,7 @@ namespace clrvis {
 
 msg::ClusterRanking ToMessage(const ClusterRanking& r) {
   msg::ClusterRanking m;
-  m.iteration(r.iteration);
+  m.round(r.round);
   m.labeler_id(r.labeler_id);
   m.labeler_kind(r.labeler_kind);
   m.human_seconds(r.human_seconds);
@@ -16,20 +16,19 @@ msg::ClusterRanking ToMessage(const ClusterRanking& r) {
   return m;
 }
 
-StatusOr<ClusterRanking> FromMessage(const msg::ClusterRanking& m) {
+ClusterRanking FromMessage(const msg::ClusterRanking& m) {
   ClusterRanking r;
-  r.iteration = m.iteration();
+  r.round = m.round();
   r.labeler_id = m.labeler_id();
   r.labeler_kind = m.labeler_kind();
   r.human_seconds = m.human_seconds();
   for (const auto& c : m.clusters()) r.clusters.push_back(c.state_ids());
-  CLRVIS_RETURN_IF_ERROR(r.Validate());
   return r;
 }
 
 msg::Comparisons ToMessage(const ComparisonSet& s) {
   msg::Comparisons m;
-  m.iteration(s.iteration);
+  m.round(s.round);
   m.labeler_id(s.labeler_id);
   m.human_seconds(s.human_seconds);
   for (const auto& p : s.pairs) {
@@ -42,13 +41,12 @@ msg::Comparisons ToMessage(const ComparisonSet& s) {
   return m;
 }
 
-StatusOr<ComparisonSet> FromMessage(const msg::Comparisons& m) {
+ComparisonSet FromMessage(const msg::Comparisons& m) {
   ComparisonSet s;
-  s.iteration = m.iteration();
+  s.round = m.round();
   s.labeler_id = m.labeler_id();
   s.human_seconds = m.human_seconds();
   for (const auto& p : m.pairs()) s.pairs.push_back({p.first(), p.second(), p.preference()});
-  CLRVIS_RETURN_IF_ERROR(s.Validate());
   return s;
 }
 

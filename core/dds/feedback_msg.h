@@ -1,5 +1,6 @@
-// Conversions between the feedback values of core/feedback.h and their DDS messages. FromMessage
-// validates (core/feedback.h's rules) and rejects what does not pass.
+// Conversions between the feedback values of core/feedback.h and their DDS messages. Total in
+// both directions: the learner validates what it takes (ClusterRanking::Validate,
+// ComparisonSet::Validate).
 #pragma once
 
 #include "core/feedback.h"
@@ -8,8 +9,8 @@
 namespace clrvis {
 
 msg::ClusterRanking ToMessage(const ClusterRanking& ranking);
-StatusOr<ClusterRanking> FromMessage(const msg::ClusterRanking& message);
+ClusterRanking FromMessage(const msg::ClusterRanking& message);
 msg::Comparisons ToMessage(const ComparisonSet& set);
-StatusOr<ComparisonSet> FromMessage(const msg::Comparisons& message);
+ComparisonSet FromMessage(const msg::Comparisons& message);
 
 }  // namespace clrvis

@@ -1,22 +1,36 @@
 #include "core/dds/participant.h"
 
-#include "core/config.h"
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <cstdlib>
-#include <fstream>
-
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/attributes/ServerAttributes.h>
-#include <fastrtps/utils/IPLocator.h>
+#include <fstream>
+
+#include "core/config.h"
 
 namespace clrvis::dds {
 
 namespace fdds = eprosima::fastdds::dds;
+
+ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const DdsOverrides& overrides,
+                                         const std::string& name) {
+  ParticipantOptions o;
+  o.profile_file = config.profile_file;
+  o.profile_name = config.profile;
+  o.domain_id = overrides.domain_id >= 0 ? overrides.domain_id : config.domain_id;
+  o.partition = overrides.partition;
+  o.name = name;
+  o.peers = overrides.peers.empty() ? config.peers : overrides.peers;
+  o.discovery_server =
+      overrides.discovery_server.empty() ? config.discovery_server : overrides.discovery_server;
+  return o;
+}
 
 std::string DefaultProfileFile() {
   if (const char* env = std::getenv("CLRVIS_DDS_PROFILE"); env != nullptr && *env != '\0') {
@@ -45,7 +59,8 @@ Status ApplyDiscovery(const ParticipantOptions& o, fdds::DomainParticipantQos* q
   auto& builtin = qos->wire_protocol().builtin;
   if (!o.peers.empty()) {
     // unicast to the peers, and multicast still, so this host's own nodes keep finding us
-    builtin.initialPeersList.push_back(UdpLocator("239.255.0.1", DiscoveryMulticastPort(o.domain_id)));
+    builtin.initialPeersList.push_back(
+        UdpLocator("239.255.0.1", DiscoveryMulticastPort(o.domain_id)));
     for (const std::string& peer : o.peers) {
       std::string address;
       int port = 0;
@@ -92,8 +107,8 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(resolved.profile_name, qos) !=
       ReturnCode_t::RETCODE_OK) {
-    return NotFound("DDS profile file '" + resolved.profile_file + "' has no participant profile '" +
-                    resolved.profile_name + "'");
+    return NotFound("DDS profile file '" + resolved.profile_file +
+                    "' has no participant profile '" + resolved.profile_name + "'");
   }
   qos.name(resolved.name);
   CLRVIS_RETURN_IF_ERROR(ApplyDiscovery(resolved, &qos));
@@ -102,8 +117,8 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   self->participant_ = factory->create_participant(resolved.domain_id, qos);
   if (self->participant_ == nullptr) {
     return Internal("Fast DDS refused to create participant '" + resolved.name + "' on domain " +
-                    std::to_string(resolved.domain_id) + " with profile '" +
-                    resolved.profile_name + "'");
+                    std::to_string(resolved.domain_id) + " with profile '" + resolved.profile_name +
+                    "'");
   }
   fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
   fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;

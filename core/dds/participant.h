@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config.h"
 #include "core/status.h"
 
 namespace eprosima::fastdds::dds {
@@ -45,6 +46,18 @@ struct ParticipantOptions {
   std::string discovery_server;
 };
 
+// What a command line may change of a run config's dds section (empty or negative: keep).
+struct DdsOverrides {
+  int domain_id = -1;
+  std::string partition;
+  std::vector<std::string> peers;
+  std::string discovery_server;
+};
+
+// The options of a participant named `name` of a run with this dds section and overrides: the
+// one place a run config becomes participant options.
+ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const DdsOverrides& overrides,
+                                         const std::string& name);
 
 // The XML profile file to use: $CLRVIS_DDS_PROFILE if set, else deploy/profiles/clrvis.xml
 // of the source tree this binary was built from.

@@ -31,6 +31,9 @@ class Adam {
   VecX<S>& m() { return m_; }
   VecX<S>& v() { return v_; }
   int64_t& step() { return step_; }
+  const VecX<S>& m() const { return m_; }
+  const VecX<S>& v() const { return v_; }
+  int64_t step() const { return step_; }
   const Options& options() const { return options_; }
 
  private:

@@ -8,12 +8,14 @@ if(NOT CLRVIS_FUZZ_CXX)
 endif()
 set(fuzz_sources
   ${CLRVIS_SOURCE_ROOT}/tests/fuzz/mcap_reader_fuzz.cc
-  ${CLRVIS_SOURCE_ROOT}/core/mcap/mcap.cc
+  ${CLRVIS_SOURCE_ROOT}/core/mcap/reader.cc
+  ${CLRVIS_SOURCE_ROOT}/core/mcap/writer.cc
   ${CLRVIS_SOURCE_ROOT}/core/crc32.cc
   ${CLRVIS_SOURCE_ROOT}/core/files.cc
   ${CLRVIS_SOURCE_ROOT}/core/status.cc)
 set(fuzz_headers
   ${CLRVIS_SOURCE_ROOT}/core/mcap/mcap.h
+  ${CLRVIS_SOURCE_ROOT}/core/mcap/records.h
   ${CLRVIS_SOURCE_ROOT}/core/crc32.h
   ${CLRVIS_SOURCE_ROOT}/core/files.h
   ${CLRVIS_SOURCE_ROOT}/core/status.h)

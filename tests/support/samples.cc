@@ -35,7 +35,7 @@ msg::PolicyWeights SamplePolicyWeights(uint64_t version, size_t params) {
 msg::RewardModelWeights SampleRewardModelWeights(uint64_t version) {
   msg::RewardModelWeights m;
   m.version(version);
-  m.iteration(3);
+  m.round(3);
   m.obs_dim(17);
   m.hidden({256, 256});
   m.activation("relu");
@@ -66,9 +66,9 @@ msg::RolloutChunk SampleRolloutChunk(uint64_t sequence_number) {
   return m;
 }
 
-msg::SampleRequest SampleSampleRequest(uint32_t iteration) {
+msg::SampleRequest SampleSampleRequest(uint32_t round) {
   msg::SampleRequest m;
-  m.iteration(iteration);
+  m.round(round);
   m.states_wanted(2000);
   m.policy_version(12);
   m.seed(99);
@@ -80,33 +80,34 @@ msg::SampleRequest SampleSampleRequest(uint32_t iteration) {
 
 msg::LabelFrame SampleLabelFrame(uint64_t state_id) {
   msg::LabelFrame m;
-  m.iteration(2);
+  m.round(2);
   m.state_id(state_id);
   m.actor_id("actor-1");
   m.state(Floats(17, state_id));
   m.width(100);
   m.height(100);
   std::vector<uint8_t> image(30000);
-  for (size_t i = 0; i < image.size(); ++i) image[i] = static_cast<uint8_t>((i * 31 + state_id) & 0xff);
+  for (size_t i = 0; i < image.size(); ++i)
+    image[i] = static_cast<uint8_t>((i * 31 + state_id) & 0xff);
   m.image_png(image);
   m.oracle_reward(-0.125);
   return m;
 }
 
-msg::StateMap SampleStateMap(uint32_t iteration) {
+msg::StateMap SampleStateMap(uint32_t round) {
   msg::StateMap m;
-  m.iteration(iteration);
+  m.round(round);
   m.reward_model_version(4);
   std::vector<uint64_t> ids(2000);
   for (size_t i = 0; i < ids.size(); ++i) ids[i] = 1000000 + i;
   m.state_ids(ids);
-  m.xy(Floats(4000, iteration));
+  m.xy(Floats(4000, round));
   return m;
 }
 
-msg::ClusterRanking SampleClusterRanking(uint32_t iteration) {
+msg::ClusterRanking SampleClusterRanking(uint32_t round) {
   msg::ClusterRanking m;
-  m.iteration(iteration);
+  m.round(round);
   m.labeler_id("labeler-0");
   m.labeler_kind("simulated");
   for (uint64_t c = 0; c < 5; ++c) {
@@ -120,9 +121,9 @@ msg::ClusterRanking SampleClusterRanking(uint32_t iteration) {
   return m;
 }
 
-msg::Comparisons SampleComparisons(uint32_t iteration) {
+msg::Comparisons SampleComparisons(uint32_t round) {
   msg::Comparisons m;
-  m.iteration(iteration);
+  m.round(round);
   m.labeler_id("drlhp-0");
   for (uint64_t i = 0; i < 50; ++i) {
     msg::Comparison c;
@@ -135,11 +136,11 @@ msg::Comparisons SampleComparisons(uint32_t iteration) {
   return m;
 }
 
-msg::NodeStatus SampleNodeStatus(uint32_t iteration) {
+msg::NodeStatus SampleNodeStatus(uint32_t round) {
   msg::NodeStatus m;
   m.role("actor");
   m.node_id("actor-0");
-  m.iteration(iteration);
+  m.round(round);
   m.health(msg::HEALTH_OK);
   m.detail("stepping");
   for (uint64_t i = 0; i < 3; ++i) {

@@ -164,12 +164,12 @@ export class ClusterBoard {
   }
 
   // The POST /api/ranking body: clusters lowest reward first, state ids as strings.
-  payload(ids, iteration, seconds) {
+  payload(ids, round, seconds) {
     const clusters = this.ranked()
       .slice()
       .reverse()
       .map((c) => [...c.members].sort((a, b) => a - b).map((i) => ids[i]));
-    return { iteration, clusters, seconds };
+    return { round, clusters, seconds };
   }
 
   #valid(i) {

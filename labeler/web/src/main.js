@@ -13,12 +13,12 @@ const $ = (id) => document.getElementById(id);
 const THUMBNAILS = 5;
 
 const page = {
-  map: null,            // {iteration, ids, x, y}
+  map: null,            // {round, ids, x, y}
   board: null,
   scatterplot: null,
   shownAt: 0,           // performance.now() when the map was first drawn
   mode: 'add',
-  submitted: -1,        // the iteration last submitted
+  submitted: -1,        // the round last submitted
   hovered: -1,
   busy: false,
 };
@@ -239,7 +239,7 @@ function showTimer() {
 async function submit() {
   const { board, map } = page;
   if (board.ranked().length < 2 || page.busy) return;
-  const body = board.payload(map.ids, map.iteration, elapsedSeconds());
+  const body = board.payload(map.ids, map.round, elapsedSeconds());
   page.busy = true;
   $('submit').disabled = true;
   setMessage('Submitting…');
@@ -261,13 +261,13 @@ async function submit() {
     refresh();
     return setMessage(`Not accepted: ${reply.error ?? res.status}`, true);
   }
-  page.submitted = map.iteration;
+  page.submitted = map.round;
   setMessage(
-    `Round ${map.iteration} submitted in ${body.seconds.toFixed(1)} s: ${reply.clusters} clusters, ` +
+    `Round ${map.round} submitted in ${body.seconds.toFixed(1)} s: ${reply.clusters} clusters, ` +
       `${Number(reply.implied_comparisons).toLocaleString('en')} comparisons. ` +
       'The next map appears here when it is ready.',
   );
-  $('round').textContent = `round ${map.iteration} submitted`;
+  $('round').textContent = `round ${map.round} submitted`;
   waitForMap();
 }
 
@@ -285,7 +285,7 @@ async function waitForMap() {
   for (;;) {
     try {
       const m = await fetchMap();
-      if (m && m.iteration !== page.submitted) return show(m);
+      if (m && m.round !== page.submitted) return show(m);
       if (!m && page.submitted < 0) $('round').textContent = 'waiting for the first map…';
     } catch (e) {
       setMessage(e.message, true);
@@ -299,11 +299,11 @@ async function show(m) {
   if (!Array.isArray(m.ids) || !Array.isArray(m.xy) || m.xy.length !== 2 * m.ids.length) {
     return setMessage('the labeler sent a malformed map', true);
   }
-  page.map = { iteration: m.iteration, ids: m.ids, ...normalise(m.xy) };
+  page.map = { round: m.round, ids: m.ids, ...normalise(m.xy) };
   page.board = new ClusterBoard(m.ids.length);
   page.busy = false;
   if (!page.scatterplot) page.scatterplot = createPlot();
-  $('round').textContent = `round ${m.iteration} · ${m.ids.length} states`;
+  $('round').textContent = `round ${m.round} · ${m.ids.length} states`;
   setMessage('');
   refresh();
   await redrawPoints();

@@ -89,7 +89,7 @@ test('the payload is lowest reward first, ids as strings, empty clusters left ou
   b.applyTypedOrder('2 1 3');
   assert.equal(b.impliedComparisons(), 4);
   assert.deepEqual(b.payload(ids, 4, 12.5), {
-    iteration: 4,
+    round: 4,
     clusters: [['1000', '1003'], ['1007', '1008']],
     seconds: 12.5,
   });

@@ -176,7 +176,7 @@ try {
 
   const expected = await page.evaluate(() => {
     const { board, map } = window.clrvis;
-    return board.payload(map.ids, map.iteration, 0).clusters;
+    return board.payload(map.ids, map.round, 0).clusters;
   });
   await page.click('#submit');
   await page.waitForFunction(() => /submitted/.test(document.getElementById('message').textContent),

@@ -33,7 +33,7 @@ actors:
   envs: 1
 reward_model:
   initial_steps: 200
-  steps_per_iteration: 100
+  steps_per_round: 100
 embedder:
   min_frames: 100
   encoder: {steps: 10}

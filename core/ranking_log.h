@@ -1,0 +1,61 @@
+// The human labeler's ranking log: every ranking a person submitted on the labeling page, one
+// JSON object per line, appended and fdatasync'd before the person is told it was received:
+//   {"round":R,"env":"reacher","labeler_id":"human-0","human_seconds":S,"clusters":[[id,...],...]}
+// Written by the labeler (RankingLogWriter), read by the learner on resume (a ranking the
+// labeler logged but the learner never acknowledged) and by `clrvis calibrate` (the seconds
+// real people took). Lines of older logs say "iteration" for "round"; both are read.
+//
+// Reading: an unterminated last line (a crash while it was written: never acknowledged) is
+// left out; blank lines are skipped; any other line that is not such a record is an error
+// naming the file and the line. The writer is thread-safe (the page's HTTP threads).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/feedback.h"
+#include "core/status.h"
+
+namespace clrvis {
+
+struct LoggedRanking {
+  std::optional<uint32_t> round;  // absent in hand-written logs (calibration only)
+  std::string env;                // "" if absent
+  std::string labeler_id;
+  double human_seconds = 0;                     // > 0
+  std::vector<std::vector<uint64_t>> clusters;  // lowest reward first; may be absent (empty)
+  int line = 0;                                 // 1-based, in its file
+};
+
+// Every record of the log at `path`, in file order. A missing file is NotFound.
+StatusOr<std::vector<LoggedRanking>> ReadRankingLog(const std::string& path);
+
+// The rankings of `round` in the log (the records with clusters), in file order.
+StatusOr<std::vector<ClusterRanking>> LoggedRankingsOf(const std::string& path, uint32_t round);
+
+class RankingLogWriter {
+ public:
+  // Opens (creates) the log for appending; `env` goes into every record.
+  static StatusOr<std::unique_ptr<RankingLogWriter>> Open(const std::string& path,
+                                                          const std::string& env);
+  ~RankingLogWriter();
+  RankingLogWriter(const RankingLogWriter&) = delete;
+  RankingLogWriter& operator=(const RankingLogWriter&) = delete;
+
+  // Appends the ranking and returns once it is on disk (fdatasync); an error means it is not.
+  Status Append(const ClusterRanking& ranking);
+  const std::string& path() const { return path_; }
+
+ private:
+  RankingLogWriter(std::string path, std::string env, int fd)
+      : path_(std::move(path)), env_(std::move(env)), fd_(fd) {}
+  std::string path_, env_;
+  int fd_;
+  std::mutex mutex_;
+};
+
+}  // namespace clrvis

@@ -1,0 +1,116 @@
+#include "deploy/experiment_plan.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+
+#include "core/files.h"
+
+namespace clrvis::cli {
+namespace {
+
+using Kind = ExperimentMethod::Kind;
+
+// The job's run config: the experiment's with its seed and labeler set for the method.
+YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base,
+                     const JobSpec& job) {
+  YAML::Node root = YAML::LoadFile(options.config);
+  root["env"]["seed"] = base.env.seed + static_cast<uint64_t>(job.seed);
+  if (job.method.kind == Kind::kClrvis) {
+    root["labeler"]["kind"] = "simulated";
+    if (job.rounds != base.learner.rounds) root["learner"]["rounds"] = job.rounds;
+    return root;
+  }
+  root["labeler"]["kind"] = "drlhp";
+  YAML::Node drlhp = root["labeler"]["drlhp"];
+  if (options.mode == ExperimentMode::kShort) {
+    drlhp["mode"] = "equal_time";
+    drlhp["clrvis_seconds_per_round"] = base.labeler.simulated_human.seconds_per_ranking;
+  } else {
+    drlhp["mode"] = "schedule";
+    drlhp["schedule"]["total"] = job.method.drlhp_total;
+    drlhp["schedule"]["rounds"] = base.learner.rounds - 1;
+    drlhp["schedule"]["steps_per_round"] = base.learner.feedback_interval;
+  }
+  return root;
+}
+
+}  // namespace
+
+const char* ExperimentModeName(ExperimentMode mode) {
+  return mode == ExperimentMode::kShort ? "short" : "long";
+}
+
+bool JobSpec::finished() const { return PathExists(dir + "/DONE"); }
+
+std::vector<JobSpec> PlanJobs(const ExperimentPlanOptions& options, const RunConfig& base) {
+  std::vector<ExperimentMethod> methods = {ExperimentMethod::Clrvis()};
+  if (options.mode == ExperimentMode::kShort) {
+    methods.push_back(ExperimentMethod::Drlhp());
+  } else {
+    for (int64_t total : options.drlhp_totals) methods.push_back(ExperimentMethod::Drlhp(total));
+  }
+  if (options.oracle) methods.push_back(ExperimentMethod::Oracle());
+  std::vector<JobSpec> jobs;
+  for (int seed = 0; seed < options.seeds; ++seed) {
+    for (const ExperimentMethod& m : methods) {
+      JobSpec j;
+      j.method = m;
+      j.seed = seed;
+      j.rounds = m.kind == Kind::kClrvis && options.clrvis_rounds > 0 ? options.clrvis_rounds
+                                                                      : base.learner.rounds;
+      j.name = m.Name() + "-s" + std::to_string(seed);
+      j.dir = options.out + "/jobs/" + j.name;
+      jobs.push_back(j);
+    }
+  }
+  return jobs;
+}
+
+Status WriteJobConfig(const ExperimentPlanOptions& options, const RunConfig& base,
+                      const JobSpec& job) {
+  const YAML::Node root = JobConfig(options, base, job);
+  CLRVIS_RETURN_IF_ERROR(MakeDirectories(job.dir));
+  const std::string path = job.dir + "/config.yaml";
+  std::ofstream out(path);
+  out << "# written by clrvis experiment from " << options.config << " for " << job.name << "\n"
+      << YAML::Dump(root) << "\n";
+  if (!out) return IoError("cannot write '" + path + "'");
+  out.close();
+  return LoadRunConfig(path).status();  // and it must load as a run config
+}
+
+Status CheckFinishedJob(const ExperimentPlanOptions& options, const RunConfig& base,
+                        const JobSpec& job) {
+  if (!job.method.takes_feedback()) return Status::Ok();  // runs the experiment's config
+  const std::string path = job.dir + "/config.yaml";
+  YAML::Node ran;
+  try {
+    ran = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    return InvalidArgument("'" + path + "': " + e.what());
+  }
+  if (YAML::Dump(ran) == YAML::Dump(JobConfig(options, base, job))) return Status::Ok();
+  return FailedPrecondition("the finished job " + job.name + " ran another config (" + path +
+                            ") than this invocation asks for (a changed " + options.config +
+                            " or option): give a new --out, or delete " + job.dir +
+                            " to run it again");
+}
+
+JobCommand CommandOf(const ExperimentPlanOptions& options, const RunConfig& base,
+                     const JobSpec& job, const std::string& clrvis) {
+  const std::string run = job.run_dir();
+  if (!job.method.takes_feedback()) {  // an oracle job starts over
+    return {{clrvis, "oracle", "--env", base.env.name, "--config", options.config, "--steps",
+             std::to_string(base.learner.total_steps()), "--seed",
+             std::to_string(base.env.seed + static_cast<uint64_t>(job.seed)), "--out", run,
+             "--frames", "0"},
+            true};
+  }
+  if (PathExists(run + "/learner.ckpt")) {
+    return {{clrvis, "run", "--resume", run, "--status-every", "30"}, false};
+  }
+  return {{clrvis, "run", job.dir + "/config.yaml", "--out", run, "--status-every", "30"}, true};
+}
+
+}  // namespace clrvis::cli

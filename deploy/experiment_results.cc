@@ -1,0 +1,149 @@
+#include "deploy/experiment_results.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace clrvis::cli {
+namespace {
+
+using Table = std::vector<std::vector<std::string>>;
+
+Table ReadCsv(const std::string& path) {
+  Table rows;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> row;
+    std::stringstream s(line);
+    for (std::string field; std::getline(s, field, ',');) row.push_back(field);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+int Column(const std::vector<std::string>& header, const std::string& name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+}
+
+// The oracle's rows: one per update of its curve.csv, thinned to at most 200 points.
+std::vector<Row> OracleRows(const JobSpec& job, const Table& rows) {
+  std::vector<Row> out;
+  if (rows.size() < 2) return out;
+  const int steps = Column(rows[0], "env_steps"), ret = Column(rows[0], "oracle_return");
+  const size_t every = std::max<size_t>(1, (rows.size() - 1) / 200);
+  for (size_t k = 1; k < rows.size(); ++k) {
+    if (k % every != 0 && k + 1 != rows.size()) continue;
+    Row r;
+    r.method = job.method;
+    r.seed = job.seed;
+    r.round = static_cast<int>(k);
+    r.env_steps = std::stod(rows[k].at(steps));
+    r.oracle_return = std::stod(rows[k].at(ret));
+    out.push_back(r);
+  }
+  return out;
+}
+
+// A feedback method's rows: one per round of its metrics.csv.
+std::vector<Row> RunRows(const JobSpec& job, const Table& rows) {
+  std::vector<Row> out;
+  if (rows.size() < 2) return out;
+  const std::vector<std::string>& h = rows[0];
+  const int round = Column(h, "round"), human = Column(h, "human_seconds"),
+            steps = Column(h, "env_steps"), ret = Column(h, "oracle_return");
+  const int agree = Column(h, "heldout_agreement"), agree_top = Column(h, "heldout_agreement_top");
+  auto optional = [](const std::vector<std::string>& row, int column) {
+    return column >= 0 && column < static_cast<int>(row.size()) ? std::stod(row[column]) : NAN;
+  };
+  for (size_t k = 1; k < rows.size(); ++k) {
+    Row r;
+    r.method = job.method;
+    r.seed = job.seed;
+    r.round = std::stoi(rows[k].at(round));
+    r.human_seconds = std::stod(rows[k].at(human));
+    r.env_steps = std::stod(rows[k].at(steps));
+    r.oracle_return = std::stod(rows[k].at(ret));
+    r.heldout_agreement = optional(rows[k], agree);
+    r.heldout_agreement_top = optional(rows[k], agree_top);
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Row> ReadJobRows(const JobSpec& job) {
+  try {
+    if (!job.method.takes_feedback()) return OracleRows(job, ReadCsv(job.run_dir() + "/curve.csv"));
+    return RunRows(job, ReadCsv(job.run_dir() + "/metrics.csv"));
+  } catch (const std::exception& e) {  // a field that is not a number, or a missing column
+    std::fprintf(stderr, "experiment: %s: a malformed CSV row (%s); its rows are left out\n",
+                 job.name.c_str(), e.what());
+    return {};
+  }
+}
+
+size_t CsvRows(const std::string& path) {
+  const size_t lines = ReadCsv(path).size();
+  return lines > 0 ? lines - 1 : 0;
+}
+
+Status WriteResults(const std::string& dir, const std::string& env, const std::vector<Row>& rows) {
+  std::ofstream csv(dir + "/results.csv");
+  csv << "method,env,seed,round,human_seconds,env_steps,oracle_return,heldout_agreement,"
+         "heldout_agreement_top\n";
+  char line[256];
+  for (const Row& r : rows) {
+    std::snprintf(line, sizeof(line), "%s,%s,%d,%d,%.3f,%.0f,%.6g,%.4f,%.4f\n",
+                  r.method.Name().c_str(), env.c_str(), r.seed, r.round, r.human_seconds,
+                  r.env_steps, r.oracle_return, r.heldout_agreement, r.heldout_agreement_top);
+    csv << line;
+  }
+  if (!csv) return IoError("cannot write '" + dir + "/results.csv'");
+  return Status::Ok();
+}
+
+Status WriteSummary(const std::string& dir, const Summary& summary) {
+  std::ofstream csv(dir + "/summary.csv");
+  csv << "method,round,human_seconds,env_steps,oracle_return_mean,oracle_return_se,seeds\n";
+  char line[256];
+  for (const auto& [method, points] : summary) {
+    for (const auto& [round, p] : points) {
+      std::snprintf(line, sizeof(line), "%s,%d,%.3f,%.0f,%.6g,%.6g,%d\n", method.Name().c_str(),
+                    round, p.human_seconds, p.env_steps, p.mean, p.se, p.n);
+      csv << line;
+    }
+  }
+  if (!csv) return IoError("cannot write '" + dir + "/summary.csv'");
+  return Status::Ok();
+}
+
+Status WriteFigureInputs(const std::string& dir, const Summary& summary) {
+  // the oracle's final mean return across the human-seconds axis, from its first point (> 0:
+  // a log axis too) to its last
+  double x0 = INFINITY, x1 = 0, y = NAN;
+  std::string methods;
+  for (const auto& [method, points] : summary) {
+    if (!method.takes_feedback()) {
+      if (!points.empty()) y = points.rbegin()->second.mean;
+      continue;
+    }
+    methods += (methods.empty() ? "" : " ") + method.Name();
+    for (const auto& [round, p] : points) {
+      x0 = std::min(x0, p.human_seconds);
+      x1 = std::max(x1, p.human_seconds);
+    }
+  }
+  if (!std::isfinite(x0)) x0 = 0;
+  std::ofstream line(dir + "/oracle_line.csv");
+  line << x0 << "," << y << "\n" << x1 << "," << y << "\n";
+  std::ofstream names(dir + "/methods.txt");
+  names << methods << "\n";
+  if (!line || !names) return IoError("cannot write the figures' inputs in '" + dir + "'");
+  return Status::Ok();
+}
+
+}  // namespace clrvis::cli

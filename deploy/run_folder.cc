@@ -1,0 +1,142 @@
+#include "deploy/run_folder.h"
+
+#include <unistd.h>
+
+#include <ctime>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "core/files.h"
+
+namespace clrvis::cli {
+namespace {
+
+std::string Absolute(const std::string& path) {
+  if (!path.empty() && path[0] == '/') return path;
+  char cwd[4096];
+  return std::string(::getcwd(cwd, sizeof(cwd)) ? cwd : ".") + "/" + path;
+}
+
+std::string Timestamp() {
+  const std::time_t t = std::time(nullptr);
+  char s[32];
+  std::strftime(s, sizeof(s), "%Y%m%d-%H%M%S", std::localtime(&t));
+  return s;
+}
+
+// A partition no other run picks: runs sharing a domain never mix.
+std::string RandomPartition() {
+  std::random_device device;
+  char name[32];
+  std::snprintf(name, sizeof(name), "clrvis-%08x", device());
+  return name;
+}
+
+}  // namespace
+
+StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
+  if (request.config.empty() == request.resume.empty()) {
+    return InvalidArgument("give a CONFIG or --resume RUNDIR (not both)");
+  }
+  RunFolder run;
+  nlohmann::json launch;
+  run.resumed = !request.resume.empty();
+  if (run.resumed) {
+    run.dir = Absolute(request.resume);
+    run.config_path = run.dir + "/config.yaml";
+    std::ifstream in(run.dir + "/launch.json");
+    launch = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (launch.is_discarded() || !launch.is_object()) {
+      return NotFound("'" + run.dir +
+                      "/launch.json' is missing or not JSON: not a run folder of "
+                      "clrvis run");
+    }
+  }
+  CLRVIS_ASSIGN_OR_RETURN(run.config,
+                          LoadRunConfig(run.resumed ? run.config_path : request.config));
+  if (!run.resumed) {
+    run.dir = Absolute(request.out.empty() ? "runs/" + run.config.env.name + "-" + Timestamp()
+                                           : request.out);
+    if (PathExists(run.dir + "/launch.json")) {
+      return AlreadyExists("'" + run.dir + "' already holds a run: --resume it");
+    }
+    CLRVIS_RETURN_IF_ERROR(MakeDirectories(run.dir + "/logs"));
+    std::ifstream source(request.config, std::ios::binary);
+    std::ofstream(run.dir + "/config.yaml", std::ios::binary) << source.rdbuf();
+    run.config_path = run.dir + "/config.yaml";
+    launch = {
+        {"actors", request.actors >= 0 ? request.actors : run.config.actors.count},
+        {"domain", request.dds.domain_id >= 0 ? request.dds.domain_id : run.config.dds.domain_id},
+        {"env", run.config.env.name},
+        {"started", Timestamp()}};
+    std::ofstream(run.dir + "/launch.json") << launch.dump(1) << "\n";
+  }
+  run.actors = request.actors >= 0 ? request.actors : launch.value("actors", 1);
+  run.dds = request.dds;
+  run.dds.domain_id =
+      request.dds.domain_id >= 0 ? request.dds.domain_id : launch.value("domain", 0);
+  if (run.dds.partition.empty()) run.dds.partition = RandomPartition();
+  if (run.dds.peers.empty()) run.dds.peers = run.config.dds.peers;
+  if (run.dds.discovery_server.empty()) run.dds.discovery_server = run.config.dds.discovery_server;
+  if (request.serve_discovery && run.dds.discovery_server.empty()) {
+    return InvalidArgument("--serve-discovery needs --discovery-server HOST:PORT");
+  }
+  return run;
+}
+
+std::string LogPath(const RunFolder& run, const NodeSpec& node) {
+  return run.dir + "/logs/" + node.name + ".log";
+}
+
+std::string StatusPath(const RunFolder& run, const NodeSpec& node) {
+  return run.dir + "/logs/" + node.name + ".status.json";
+}
+
+StatusOr<std::vector<NodeSpec>> PlanNodes(const RunFolder& run, const std::string& clrvis,
+                                          bool serve_discovery) {
+  std::vector<NodeSpec> nodes;
+  auto add = [&](const std::string& name, NodeRole role, std::vector<std::string> extra) {
+    NodeSpec n{name, role, {}};
+    if (role == NodeRole::kDiscoveryServer) {
+      n.argv = std::move(extra);
+    } else {
+      const char* command = role == NodeRole::kLearner    ? "learner"
+                            : role == NodeRole::kEmbedder ? "embedder"
+                            : role == NodeRole::kLabeler  ? "labeler"
+                                                          : "actor";
+      n.argv = {clrvis,          command,
+                "--config",      run.config_path,
+                "--domain",      std::to_string(run.dds.domain_id),
+                "--partition",   run.dds.partition,
+                "--status-file", StatusPath(run, n)};
+      if (!run.dds.discovery_server.empty()) {
+        n.argv.insert(n.argv.end(), {"--discovery-server", run.dds.discovery_server});
+      }
+      for (const std::string& p : run.dds.peers) n.argv.insert(n.argv.end(), {"--peers", p});
+      n.argv.insert(n.argv.end(), extra.begin(), extra.end());
+    }
+    nodes.push_back(std::move(n));
+  };
+  if (serve_discovery) {
+    // Fast DDS's own discovery server (Debian fastdds-tools), as server 0 on HOST:PORT
+    std::string address;
+    int port = 0;
+    CLRVIS_RETURN_IF_ERROR(ParseHostPort(run.dds.discovery_server, &address, &port));
+    add("discovery-server", NodeRole::kDiscoveryServer,
+        {"/usr/bin/fast-discovery-server", "-i", "0", "-l", address, "-p",
+         std::to_string(port == 0 ? 11811 : port)});
+  }
+  std::vector<std::string> learner = {"--run-dir", run.dir};
+  if (run.resumed) learner.push_back("--resume");
+  add("learner", NodeRole::kLearner, learner);
+  add("embedder", NodeRole::kEmbedder, {"--map-dir", run.dir + "/maps"});
+  add("labeler", NodeRole::kLabeler, {});
+  for (int k = 0; k < run.actors; ++k) {
+    const std::string id = "actor-" + std::to_string(k);
+    add(id, NodeRole::kActor, {"--id", id, "--index", std::to_string(k)});
+  }
+  return nodes;
+}
+
+}  // namespace clrvis::cli

@@ -1,0 +1,113 @@
+// The folder of a run and its nodes: a new run copies its config and writes launch.json, a
+// resumed one reads them back (overrides winning), a folder that holds a run is not reused,
+// and every node gets the run's domain, partition, discovery settings and status file.
+#include "deploy/run_folder.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+
+namespace clrvis::cli {
+namespace {
+
+class RunFolderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    base_ = ::testing::TempDir() + "/run_folder_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::system(("rm -rf " + base_ + " && mkdir -p " + base_).c_str());
+    config_ = base_ + "/config.yaml";
+    std::ofstream(config_) << "env: {name: swimmer}\nactors: {count: 3}\ndds: {domain_id: 7}\n";
+  }
+  bool Has(const std::vector<std::string>& argv, const std::string& flag,
+           const std::string& value) {
+    const auto it = std::find(argv.begin(), argv.end(), flag);
+    return it != argv.end() && it + 1 != argv.end() && *(it + 1) == value;
+  }
+  std::string base_, config_;
+};
+
+TEST_F(RunFolderTest, ANewRunAndItsNodes) {
+  RunRequest r;
+  r.config = config_;
+  r.out = base_ + "/run";
+  r.dds.partition = "p-1";
+  auto run = OpenRunFolder(r);
+  ASSERT_TRUE(run.ok()) << run.status().ToString();
+  EXPECT_FALSE(run->resumed);
+  EXPECT_EQ(run->actors, 3);
+  EXPECT_EQ(run->dds.domain_id, 7);
+  EXPECT_EQ(run->config.env.name, "swimmer");
+  EXPECT_EQ(access((run->dir + "/launch.json").c_str(), F_OK), 0);
+  EXPECT_EQ(run->config_path, run->dir + "/config.yaml");
+  auto nodes = PlanNodes(*run, "/bin/clrvis", false);
+  ASSERT_TRUE(nodes.ok());
+  ASSERT_EQ(nodes->size(), 6u);  // learner, embedder, labeler, 3 actors
+  EXPECT_EQ((*nodes)[0].role, NodeRole::kLearner);
+  EXPECT_EQ((*nodes)[5].name, "actor-2");
+  for (const NodeSpec& n : *nodes) {
+    SCOPED_TRACE(n.name);
+    EXPECT_EQ(n.argv[0], "/bin/clrvis");
+    EXPECT_TRUE(Has(n.argv, "--domain", "7"));
+    EXPECT_TRUE(Has(n.argv, "--partition", "p-1"));
+    EXPECT_TRUE(Has(n.argv, "--config", run->config_path));
+    EXPECT_TRUE(Has(n.argv, "--status-file", run->dir + "/logs/" + n.name + ".status.json"));
+  }
+  EXPECT_TRUE(Has((*nodes)[0].argv, "--run-dir", run->dir));
+  EXPECT_TRUE(Has((*nodes)[1].argv, "--map-dir", run->dir + "/maps"));
+  EXPECT_TRUE(Has((*nodes)[5].argv, "--index", "2"));
+  EXPECT_EQ(LogPath(*run, (*nodes)[2]), run->dir + "/logs/labeler.log");
+  // the folder holds a run now
+  EXPECT_EQ(OpenRunFolder(r).status().code(), StatusCode::kAlreadyExists);
+}
+
+TEST_F(RunFolderTest, AResumedRunReadsItsLaunchBack) {
+  RunRequest r;
+  r.config = config_;
+  r.out = base_ + "/run";
+  r.actors = 2;
+  r.dds.domain_id = 9;
+  ASSERT_TRUE(OpenRunFolder(r).ok());
+  RunRequest again;
+  again.resume = base_ + "/run";
+  auto run = OpenRunFolder(again);
+  ASSERT_TRUE(run.ok()) << run.status().ToString();
+  EXPECT_TRUE(run->resumed);
+  EXPECT_EQ(run->actors, 2);
+  EXPECT_EQ(run->dds.domain_id, 9);
+  EXPECT_FALSE(run->dds.partition.empty());  // a new random one
+  auto nodes = PlanNodes(*run, "/bin/clrvis", false);
+  ASSERT_TRUE(nodes.ok());
+  EXPECT_NE(std::find((*nodes)[0].argv.begin(), (*nodes)[0].argv.end(), "--resume"),
+            (*nodes)[0].argv.end());
+  again.actors = 1;  // an override wins
+  EXPECT_EQ(OpenRunFolder(again)->actors, 1);
+}
+
+TEST_F(RunFolderTest, MistakesAreClearErrors) {
+  RunRequest none;
+  EXPECT_EQ(OpenRunFolder(none).status().code(), StatusCode::kInvalidArgument);
+  RunRequest missing;
+  missing.resume = base_ + "/nothing";
+  EXPECT_NE(OpenRunFolder(missing).status().message().find("launch.json"), std::string::npos);
+  RunRequest serve;
+  serve.config = config_;
+  serve.out = base_ + "/serve";
+  serve.serve_discovery = true;
+  EXPECT_NE(OpenRunFolder(serve).status().message().find("--discovery-server"), std::string::npos);
+  RunRequest with_server = serve;
+  with_server.out = base_ + "/served";
+  with_server.dds.discovery_server = "127.0.0.1:11900";
+  auto run = OpenRunFolder(with_server);
+  ASSERT_TRUE(run.ok());
+  auto nodes = PlanNodes(*run, "/bin/clrvis", true);
+  ASSERT_TRUE(nodes.ok());
+  EXPECT_EQ((*nodes)[0].role, NodeRole::kDiscoveryServer);
+  EXPECT_TRUE(Has((*nodes)[0].argv, "-p", "11900"));
+  EXPECT_TRUE(Has((*nodes)[1].argv, "--discovery-server", "127.0.0.1:11900"));
+}
+
+}  // namespace
+}  // namespace clrvis::cli

@@ -1,0 +1,376 @@
+#include "learner/clrvis_loop.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "core/files.h"
+#include "core/task_spec.h"
+
+namespace clrvis {
+ClrvisLoop::ClrvisLoop(const LoopOptions& options, const Clock* clock, LoopOutputs* outputs)
+    : options_(options),
+      clock_(clock),
+      outputs_(outputs),
+      roster_(options.learner.actor_timeout_s) {}
+
+StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, const Clock* clock,
+                                                         LoopOutputs* outputs) {
+  CLRVIS_RETURN_IF_ERROR(o.ppo.Validate("learner options"));
+  CLRVIS_RETURN_IF_ERROR(o.reward_model.Validate("learner options"));
+  CLRVIS_RETURN_IF_ERROR(o.learner.Validate("learner options"));
+  if (o.run_dir.empty()) return InvalidArgument("the learner needs a run directory");
+  CLRVIS_RETURN_IF_ERROR(MakeDirectories(o.run_dir));
+  CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* task, FindTask(o.env));
+  std::unique_ptr<ClrvisLoop> loop(new ClrvisLoop(o, clock, outputs));
+  PpoLearnerOptions po;
+  po.env = o.env;
+  po.seed = o.seed;
+  po.ppo = o.ppo;
+  po.total_steps = o.learner.total_steps();
+  CLRVIS_ASSIGN_OR_RETURN(loop->ppo_, PpoLearner::Create(po));
+  loop->reward_model_ =
+      std::make_unique<RewardModel>(task->obs_dim, o.reward_model, o.seed ^ 0x7265776172640000ull);
+  const std::string dir = o.run_dir + "/";
+  CLRVIS_ASSIGN_OR_RETURN(loop->dataset_,
+                          ComparisonDataset::Open(dir + "comparisons.log", task->obs_dim));
+  const bool has_checkpoint = PathExists(dir + "learner.ckpt");
+  if (!o.resume && (has_checkpoint || loop->dataset_->num_states() > 0)) {
+    return AlreadyExists("'" + o.run_dir + "' already holds a run: resume it or use a new one");
+  }
+  loop->fitter_ = std::make_unique<RewardFitter>(loop->reward_model_.get(), loop->dataset_.get(),
+                                                 o.reward_model.batch_size, o.seed ^ 0xf17ull);
+  loop->reward_source_ = std::make_unique<RewardModelSource>(loop->reward_model_.get());
+  loop->feedback_ =
+      std::make_unique<FeedbackRound>(o.learner, o.seed, loop->dataset_.get(), &loop->roster_,
+                                      outputs, &loop->counters_, o.resume, o.human_log);
+  LoopPosition& p = loop->position_;
+  if (o.resume && has_checkpoint) {
+    CLRVIS_RETURN_IF_ERROR(LoadLearnerCheckpoint(
+        dir + "learner.ckpt", o.learner.rounds,
+        {loop->ppo_.get(), loop->reward_model_.get(), loop->fitter_.get(), &p}));
+    loop->resumed_round_ = p.round;
+    std::printf("learner: resumed %s at round %d (%s), %lld env steps, %.1f human seconds\n",
+                o.run_dir.c_str(), p.round, LoopPhaseName(p.phase),
+                static_cast<long long>(loop->ppo_->global_step()), loop->dataset_->human_seconds());
+    std::fflush(stdout);
+  }
+  loop->feedback_->Begin(static_cast<uint32_t>(p.round));
+  // rows written after the checkpoint are written again
+  CLRVIS_ASSIGN_OR_RETURN(loop->curve_,
+                          CurveLog::Open(dir + "curve.csv", static_cast<int64_t>(p.curve_rows)));
+  CLRVIS_ASSIGN_OR_RETURN(
+      loop->metrics_, MetricsLog::Open(dir + "metrics.csv", static_cast<int64_t>(p.metrics_rows)));
+  loop->started_s_ = loop->last_progress_s_ = loop->Now();
+  return loop;
+}
+
+double ClrvisLoop::MeanRecentReturn() const {
+  const std::vector<double>& r = position_.recent_returns;
+  if (r.empty()) return NAN;
+  return std::accumulate(r.begin(), r.end(), 0.0) / static_cast<double>(r.size());
+}
+
+// --- inputs -------------------------------------------------------------------------------------
+
+void ClrvisLoop::OnChunk(const RolloutChunk& c) {
+  if (done()) return;
+  if (c.policy_version < accept_from_version_) {
+    ++counters_.stale_chunks;  // made by parameters PPO has moved on from
+    return;
+  }
+  if (c.policy_version > position_.weights_version) {
+    ++counters_.malformed_chunks;  // weights this learner never published
+    return;
+  }
+  auto took = ppo_->AddChunk(c);
+  if (!took.ok()) {
+    if (++counters_.malformed_chunks <= 5) {
+      std::fprintf(stderr, "learner: dropped a chunk: %s\n", took.status().ToString().c_str());
+    }
+    return;
+  }
+  ++counters_.chunks;
+  if (*took > 0) last_progress_s_ = Now();
+}
+
+void ClrvisLoop::OnFrame(const LabelFrame& f) {
+  // the state vector is what is learnt from; the frame's oracle reward is for the simulated
+  // labelers and, here, only for the reward model's agreement in metrics.csv
+  if (position_.phase != LoopPhase::kFeedback || f.round != static_cast<uint32_t>(round())) {
+    ++counters_.stale_frames;
+    return;
+  }
+  if (f.state.size() != static_cast<size_t>(ppo_->obs_dim()) ||
+      !std::all_of(f.state.begin(), f.state.end(), [](float x) { return std::isfinite(x); })) {
+    ++counters_.malformed_frames;
+    return;
+  }
+  feedback_->AddFrame(f);
+  ++counters_.frames;
+}
+
+void ClrvisLoop::OnRanking(const ClusterRanking& r) {
+  if (Status s = r.Validate(); !s.ok()) {
+    ++counters_.malformed_feedback;
+    std::fprintf(stderr, "learner: dropped a ranking: %s\n", s.ToString().c_str());
+    return;
+  }
+  if (position_.phase != LoopPhase::kFeedback || r.round != static_cast<uint32_t>(round())) {
+    ++counters_.stale_feedback;
+    return;
+  }
+  feedback_->SetRanking(r);
+}
+
+void ClrvisLoop::OnComparisons(const ComparisonSet& c) {
+  if (Status s = c.Validate(); !s.ok()) {
+    ++counters_.malformed_feedback;
+    std::fprintf(stderr, "learner: dropped comparisons: %s\n", s.ToString().c_str());
+    return;
+  }
+  if (position_.phase != LoopPhase::kFeedback || c.round != static_cast<uint32_t>(round())) {
+    ++counters_.stale_feedback;
+    return;
+  }
+  feedback_->SetComparisons(c);
+}
+
+void ClrvisLoop::OnActorStatus(const std::string& actor_id, uint64_t envs) {
+  roster_.Heard(actor_id, envs, Now());
+}
+
+// --- the loop -----------------------------------------------------------------------------------
+
+Status ClrvisLoop::Start() {
+  if (position_.reward_version > 0) {  // resumed: the embedder needs the reward model it had
+    CLRVIS_RETURN_IF_ERROR(outputs_->PublishRewardModel(
+        reward_model_->Weights(position_.reward_version, static_cast<uint32_t>(round()))));
+  }
+  if (position_.phase == LoopPhase::kTraining) CLRVIS_RETURN_IF_ERROR(PublishWeights(true));
+  return Status::Ok();
+}
+
+Status ClrvisLoop::Tick() {
+  switch (position_.phase) {
+    case LoopPhase::kFeedback: {
+      CLRVIS_ASSIGN_OR_RETURN(bool have_feedback, feedback_->TakeFeedback());
+      if (have_feedback) {
+        CLRVIS_RETURN_IF_ERROR(FitAndPublish());
+        position_.phase = LoopPhase::kTraining;
+        position_.steps_in_phase = 0;
+        CLRVIS_RETURN_IF_ERROR(Checkpoint());
+        // the fit took seconds: the statuses of the actors that came meanwhile are taken before
+        // the next tick splits the rollout among the live ones
+        publish_pending_ = true;
+        return Status::Ok();
+      }
+      if (!feedback_->asked()) return StartRound();
+      return feedback_->ReaskLostActors(Now());
+    }
+    case LoopPhase::kTraining:
+      if (publish_pending_) {
+        publish_pending_ = false;
+        return PublishWeights(true);
+      }
+      if (ppo_->ready()) return Train();
+      if (Now() - last_progress_s_ > options_.learner.rollout_timeout_s) {
+        ++counters_.republished;  // an actor went quiet: split what is missing anew
+        return PublishWeights(true);
+      }
+      return Status::Ok();
+    case LoopPhase::kDone:
+      return Status::Ok();
+  }
+  return Status::Ok();
+}
+
+Status ClrvisLoop::Stop() { return done() ? Status::Ok() : Checkpoint(); }
+
+Status ClrvisLoop::StartRound() {
+  const std::vector<std::string> live = roster_.Live(Now());
+  if (live.empty()) return Status::Ok();          // wait for an actor
+  CLRVIS_RETURN_IF_ERROR(PublishWeights(false));  // the policy the states are sampled with
+  return feedback_->Ask(live, position_.weights_version);
+}
+
+Status ClrvisLoop::PublishWeights(bool with_rollout) {
+  int envs = 0;
+  roster_.Live(Now(), &envs);
+  uint32_t steps = 0;
+  if (with_rollout) {
+    if (envs == 0) {
+      last_progress_s_ = Now();  // no actor yet: ask again after the rollout timeout
+      return Status::Ok();
+    }
+    steps = static_cast<uint32_t>((ppo_->needed() + envs - 1) / envs);
+  }
+  const PolicySnapshot policy = ppo_->Policy(++position_.weights_version);
+  if (ppo_->update() != published_update_) {
+    accept_from_version_ = position_.weights_version;  // new parameters: older chunks are stale
+    published_update_ = ppo_->update();
+    rollout_started_s_ = Now();
+  }
+  CLRVIS_RETURN_IF_ERROR(outputs_->PublishPolicy(policy, steps));
+  last_progress_s_ = Now();
+  return Status::Ok();
+}
+
+RewardAgreement ClrvisLoop::MeasureRoundAgreement() {
+  const auto& frames = feedback_->states().frames();
+  const int obs_dim = ppo_->obs_dim();
+  nn::MatX<float> batch(obs_dim, static_cast<Eigen::Index>(frames.size()));
+  std::vector<double> oracle;
+  for (const auto& [id, frame] : frames) {
+    const Eigen::Index k = static_cast<Eigen::Index>(oracle.size());
+    for (int i = 0; i < obs_dim; ++i) batch(i, k) = frame.state[i];
+    oracle.push_back(frame.oracle_reward);
+  }
+  nn::VecX<float> r;
+  reward_model_->Predict(batch, &r);
+  std::vector<double> predicted(oracle.size());
+  for (size_t k = 0; k < predicted.size(); ++k) predicted[k] = r(static_cast<Eigen::Index>(k));
+  return MeasureAgreement(predicted, oracle);
+}
+
+Status ClrvisLoop::FitAndPublish() {
+  const double start = Now();
+  // before the fit: the last round's model on states it has not seen (after the first round)
+  heldout_agreement_ = fitter_->fitted_once() ? MeasureRoundAgreement() : RewardAgreement{};
+  const int steps = fitter_->fitted_once() ? options_.reward_model.steps_per_round
+                                           : options_.reward_model.initial_steps;
+  CLRVIS_ASSIGN_OR_RETURN(FitStats fit, fitter_->Fit(steps));
+  CLRVIS_RETURN_IF_ERROR(outputs_->PublishRewardModel(
+      reward_model_->Weights(++position_.reward_version, static_cast<uint32_t>(round()))));
+  ++counters_.reward_fits;
+  fit_agreement_ = MeasureRoundAgreement();
+  std::printf(
+      "learner: round %d: reward model fitted (%d steps, loss %.4f -> %.4f, %.3g implied "
+      "comparisons, %.1f s); orders %.3f of the round's state pairs as the oracle does "
+      "(%.3f in the top quarter; %.3f and %.3f before the fit); human seconds so far %.1f\n",
+      round(), fit.steps, fit.first_loss, fit.last_loss, fit.implied_comparisons, Now() - start,
+      fit_agreement_.all, fit_agreement_.top_quarter, heldout_agreement_.all,
+      heldout_agreement_.top_quarter, dataset_->human_seconds());
+  std::fflush(stdout);
+  return Status::Ok();
+}
+
+Status ClrvisLoop::Train() {
+  UpdateLog log;
+  const double start = Now();
+  CLRVIS_RETURN_IF_ERROR(ppo_->Update(reward_source_.get(), &log));
+  log.collect_seconds = start - rollout_started_s_;
+  log.update_seconds = Now() - start;
+  position_.steps_in_phase += ppo_->batch();
+  std::vector<double>& recent = position_.recent_returns;
+  for (const EpisodeRecord& e : log.episodes) {
+    recent.push_back(e.oracle_return);
+    if (recent.size() > static_cast<size_t>(options_.learner.eval_episodes)) {
+      recent.erase(recent.begin());
+    }
+  }
+  CLRVIS_RETURN_IF_ERROR(curve_->Append(log, round(), WallSeconds()));
+  if (ppo_->done() || position_.steps_in_phase >= options_.learner.feedback_interval) {
+    return EndRound();
+  }
+  if (ppo_->update() % options_.learner.checkpoint_every_updates == 0) {
+    CLRVIS_RETURN_IF_ERROR(Checkpoint());
+  }
+  return PublishWeights(true);
+}
+
+Status ClrvisLoop::EndRound() {
+  const double mean = MeanRecentReturn();
+  MetricsRow row;
+  row.round = round();
+  row.human_seconds = dataset_->human_seconds();
+  row.env_steps = ppo_->global_step();
+  row.oracle_return = mean;
+  row.episodes = position_.recent_returns.size();
+  row.wall_s = WallSeconds();
+  row.rankings = dataset_->rankings().size();
+  row.comparison_sets = dataset_->comparison_sets().size();
+  row.states = dataset_->num_states();
+  row.agreement = fit_agreement_.all;
+  row.agreement_top = fit_agreement_.top_quarter;
+  row.heldout_agreement = heldout_agreement_.all;
+  row.heldout_agreement_top = heldout_agreement_.top_quarter;
+  CLRVIS_RETURN_IF_ERROR(metrics_->Append(row));
+  std::printf(
+      "learner: round %d done: %lld env steps, %.1f human seconds, oracle return %.3f (mean of "
+      "the last %zu episodes), %.0f s\n",
+      round(), static_cast<long long>(row.env_steps), row.human_seconds, mean, row.episodes,
+      row.wall_s);
+  std::fflush(stdout);
+  feedback_->End();
+  if (round() + 1 < options_.learner.rounds && !ppo_->done()) {
+    ++position_.round;
+    position_.phase = LoopPhase::kFeedback;
+    position_.steps_in_phase = 0;
+    feedback_->Begin(static_cast<uint32_t>(round()));
+  } else {
+    position_.phase = LoopPhase::kDone;
+  }
+  CLRVIS_RETURN_IF_ERROR(Checkpoint());
+  if (done()) {
+    CLRVIS_RETURN_IF_ERROR(PublishWeights(false));  // the final policy, actors hold still
+    std::printf("learner: run finished after %d rounds, %lld env steps, %.1f human seconds\n",
+                round() + 1, static_cast<long long>(ppo_->global_step()),
+                dataset_->human_seconds());
+    std::fflush(stdout);
+  }
+  return Status::Ok();
+}
+
+Status ClrvisLoop::Checkpoint() {
+  LoopPosition at = position_;
+  at.wall_s = WallSeconds();
+  at.curve_rows = static_cast<uint64_t>(curve_->rows());
+  at.metrics_rows = static_cast<uint64_t>(metrics_->rows());
+  return SaveLearnerCheckpoint(options_.run_dir + "/learner.ckpt",
+                               {ppo_.get(), reward_model_.get(), fitter_.get(), &at});
+}
+
+NodeReport ClrvisLoop::Report() const {
+  int envs = 0;
+  const size_t live = roster_.Live(Now(), &envs).size();
+  char detail[256];
+  std::snprintf(detail, sizeof(detail), "phase=%s rounds=%d oracle_return=%.4g human_s=%.1f",
+                LoopPhaseName(position_.phase), options_.learner.rounds, MeanRecentReturn(),
+                dataset_->human_seconds());
+  NodeReport r;
+  r.role = "learner";
+  r.node_id = "learner";
+  r.round = static_cast<uint32_t>(round());
+  r.health = done() ? Health::kStopping : Health::kOk;
+  r.detail = detail;
+  const LearnerCounters& c = counters_;
+  r.Add("env_steps", static_cast<uint64_t>(ppo_->global_step()));
+  r.Add("total_steps", static_cast<uint64_t>(options_.learner.total_steps()));
+  r.Add("updates", static_cast<uint64_t>(ppo_->update()));
+  r.Add("live_actors", live);
+  r.Add("chunks", c.chunks);
+  r.Add("stale_chunks", c.stale_chunks);
+  r.Add("malformed_chunks", c.malformed_chunks);
+  r.Add("frames", c.frames);
+  r.Add("stale_frames", c.stale_frames);
+  r.Add("malformed_frames", c.malformed_frames);
+  r.Add("stale_feedback", c.stale_feedback);
+  r.Add("malformed_feedback", c.malformed_feedback);
+  r.Add("republished", c.republished);
+  r.Add("human_ms", static_cast<uint64_t>(std::llround(dataset_->human_seconds() * 1000)));
+  r.Add("rankings", dataset_->rankings().size());
+  r.Add("comparison_sets", dataset_->comparison_sets().size());
+  r.Add("sample_requests", c.sample_requests);
+  r.Add("asked_actors", c.asked_actors);
+  r.Add("lost_actors", c.lost_actors);
+  r.Add("reasked_states", c.reasked_states);
+  r.Add("reward_fits", c.reward_fits);
+  r.Add("resumed", resumed() ? 1 : 0);
+  r.Add("resumed_round", resumed() ? static_cast<uint64_t>(resumed_round_) : 0);
+  r.Add("finished", done() ? 1 : 0);
+  return r;
+}
+
+}  // namespace clrvis

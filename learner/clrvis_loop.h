@@ -1,0 +1,163 @@
+// ClrvisLoop: the paper's Algorithm 1 as the learner runs it, without DDS. For each round
+// i = 0 .. rounds-1:
+//
+//   feedback  ask the live actors for states_per_round states of the current policy (one
+//             SampleRequest, split between them; an actor that goes quiet before sending its
+//             share has what it owed asked of the live ones by another request of the round),
+//             keep the round's frames, wait for the round's feedback (a ClusterRanking, or DRLHP
+//             Comparisons) and the frames it names, store both in the comparison dataset (its
+//             fsync is the acknowledgement), fit the reward model (initial_steps the first time,
+//             steps_per_round after) and publish it;
+//   training  PPO on the learned reward for feedback_interval env steps: publish the policy
+//             with the steps each live actor is to send (PolicySnapshot + rollout_steps), take
+//             the chunks of exactly those parameters, update, publish again; a rollout that
+//             stalls (an actor died) goes out again under a new version with a new split.
+//
+// The oracle reward never reaches training: the frames' and chunks' oracle rewards feed only
+// the logs (metrics.csv, curve.csv: learner/run_logs.h). Inputs are plain values that the node
+// converts from DDS; a malformed, stale or repeated input is counted and dropped, never
+// applied. Time comes from the injected Clock, outputs go through LoopOutputs, and everything
+// happens on the thread that calls the loop.
+//
+// Durability: every round's states and feedback are in RUN/comparisons.log before they are
+// used; RUN/learner.ckpt (learner/learner_checkpoint.h, at every round and every
+// checkpoint_every_updates) holds the rest. Resumed, the loop continues from the checkpoint with
+// all acknowledged feedback; a ranking a person gave that the learner had not acknowledged is
+// taken from the human labeler's log (core/ranking_log.h).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "core/clock.h"
+#include "core/feedback.h"
+#include "core/nn/policy_snapshot.h"
+#include "core/nn/reward_net.h"
+#include "core/node_report.h"
+#include "core/rollout_chunk.h"
+#include "core/sampling.h"
+#include "learner/actor_roster.h"
+#include "learner/comparison_dataset.h"
+#include "learner/feedback_round.h"
+#include "learner/learner_checkpoint.h"
+#include "learner/learner_config.h"
+#include "learner/ppo_learner.h"
+#include "learner/reward_learning.h"
+#include "learner/reward_model.h"
+#include "learner/run_logs.h"
+
+namespace clrvis {
+
+struct LoopOptions {
+  std::string env = "reacher";
+  uint64_t seed = 0;
+  PpoConfig ppo;
+  RewardModelConfig reward_model;
+  LearnerConfig learner;
+  std::string run_dir;    // comparisons.log, learner.ckpt, metrics.csv, curve.csv
+  bool resume = false;    // continue from run_dir's checkpoint
+  std::string human_log;  // the human labeler's ranking log, read on resume (may not exist)
+};
+
+// What the loop tells the rest of the run. The node sends it over DDS; tests record it.
+class LoopOutputs {
+ public:
+  virtual ~LoopOutputs() = default;
+  virtual Status PublishPolicy(const PolicySnapshot& policy, uint32_t rollout_steps) = 0;
+  virtual Status PublishRewardModel(const RewardNetWeights& weights) = 0;
+  virtual Status RequestStates(const SampleRequest& request) = 0;
+};
+
+struct LearnerCounters {
+  uint64_t chunks = 0, stale_chunks = 0, malformed_chunks = 0;
+  uint64_t frames = 0, stale_frames = 0, malformed_frames = 0;
+  uint64_t stale_feedback = 0, malformed_feedback = 0;
+  uint64_t republished = 0;      // rollouts asked again after a stall
+  uint64_t sample_requests = 0;  // in this session, re-asks included
+  uint64_t asked_actors = 0;     // the actors the round's last request asked
+  uint64_t lost_actors = 0;      // asked actors that went quiet before sending their share
+  uint64_t reasked_states = 0;   // the states they owed, asked of the others
+  uint64_t reward_fits = 0;      // in this session
+};
+
+class ClrvisLoop {
+ public:
+  // Opens (or, resuming, restores) the run in options.run_dir. `clock` and `outputs` outlive it.
+  static StatusOr<std::unique_ptr<ClrvisLoop>> Create(const LoopOptions& options,
+                                                      const Clock* clock, LoopOutputs* outputs);
+
+  // Once, before the first Tick: a resumed loop publishes again what the others need (the
+  // reward model; in training, the policy and its rollout).
+  Status Start();
+  // Advances the loop as far as its inputs allow: may start a round, fit, train, publish and
+  // checkpoint. Call it often (every few tens of milliseconds) and after taking new inputs.
+  Status Tick();
+  // Stopped before the end: keeps the place (checkpoint).
+  Status Stop();
+
+  void OnChunk(const RolloutChunk& chunk);
+  void OnFrame(const LabelFrame& frame);
+  void OnRanking(const ClusterRanking& ranking);
+  void OnComparisons(const ComparisonSet& comparisons);
+  // An actor's status: it is live, with `envs` environments.
+  void OnActorStatus(const std::string& actor_id, uint64_t envs);
+
+  bool done() const { return position_.phase == LoopPhase::kDone; }
+  int round() const { return position_.round; }
+  LoopPhase phase() const { return position_.phase; }
+  // whether this session continued a run from its checkpoint, and at which round
+  bool resumed() const { return resumed_round_ >= 0; }
+  int resumed_round() const { return resumed_round_; }
+  const LearnerCounters& counters() const { return counters_; }
+  // What NodeStatus says of the learner: round, phase, health (stopping when done), counters.
+  NodeReport Report() const;
+  const PpoLearner& ppo() const { return *ppo_; }
+  const RewardModel& reward_model() const { return *reward_model_; }
+  const ComparisonDataset& dataset() const { return *dataset_; }
+
+ private:
+  ClrvisLoop(const LoopOptions& options, const Clock* clock, LoopOutputs* outputs);
+  double Now() const { return clock_->Seconds(); }
+  double WallSeconds() const { return position_.wall_s + (Now() - started_s_); }
+  double MeanRecentReturn() const;  // of the last eval_episodes episodes; NaN before any
+
+  // feedback phase (the rest is FeedbackRound's)
+  Status StartRound();
+  Status FitAndPublish();
+  // the reward model's agreement with the oracle on the round's states
+  RewardAgreement MeasureRoundAgreement();
+  // training phase
+  Status PublishWeights(bool with_rollout);
+  Status Train();
+  Status EndRound();
+  Status Checkpoint();
+
+  LoopOptions options_;
+  const Clock* clock_;
+  LoopOutputs* outputs_;
+  std::unique_ptr<PpoLearner> ppo_;
+  std::unique_ptr<RewardModel> reward_model_;
+  std::unique_ptr<ComparisonDataset> dataset_;
+  std::unique_ptr<RewardFitter> fitter_;
+  std::unique_ptr<RewardModelSource> reward_source_;
+  std::unique_ptr<CurveLog> curve_;
+  std::unique_ptr<MetricsLog> metrics_;
+
+  LoopPosition position_;  // checkpointed
+
+  // this session's
+  int resumed_round_ = -1;
+  double started_s_ = 0;
+  uint64_t accept_from_version_ = 0;  // chunks of versions >= this are of the current params
+  int64_t published_update_ = -1;     // the PPO update whose parameters were last published
+  double rollout_started_s_ = 0;      // when those parameters were first published
+  double last_progress_s_ = 0;        // the last publication or chunk that moved the rollout
+  bool publish_pending_ = false;      // the fit is done: publish the policy on the next tick
+  RewardAgreement heldout_agreement_, fit_agreement_;  // of the round's reward model
+  ActorRoster roster_;
+  LearnerCounters counters_;
+  std::unique_ptr<FeedbackRound> feedback_;
+};
+
+}  // namespace clrvis

@@ -1,0 +1,93 @@
+#include "learner/run_logs.h"
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+namespace clrvis {
+
+StatusOr<std::unique_ptr<CsvLog>> CsvLog::Open(const std::string& path, const char* header,
+                                               int64_t keep_rows) {
+  // what is there: the header, then the rows to keep
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  const bool has_header = !lines.empty();
+  const int64_t rows_there = has_header ? static_cast<int64_t>(lines.size()) - 1 : 0;
+  const int64_t rows = keep_rows < 0 ? rows_there : std::min(keep_rows, rows_there);
+  if (has_header && rows < rows_there) {
+    std::string kept;
+    for (int64_t k = 0; k <= rows; ++k) kept += lines[static_cast<size_t>(k)] + "\n";
+    std::ofstream rewrite(path, std::ios::trunc);
+    rewrite << kept;
+    if (!rewrite) return IoError("cannot rewrite '" + path + "'");
+  }
+  std::unique_ptr<CsvLog> log(new CsvLog(path, rows));
+  log->out_.open(path, std::ios::app);
+  if (!log->out_) return IoError("cannot write '" + path + "'");
+  if (!has_header) {
+    log->out_ << header << "\n";
+    log->out_.flush();
+    if (!log->out_) return IoError("cannot write '" + path + "'");
+  }
+  return log;
+}
+
+Status CsvLog::Append(const std::string& row) {
+  out_ << row << "\n";
+  out_.flush();
+  if (!out_) return IoError("cannot write '" + path_ + "'");
+  ++rows_;
+  return Status::Ok();
+}
+
+StatusOr<std::unique_ptr<CurveLog>> CurveLog::Open(const std::string& path, int64_t keep_rows) {
+  CLRVIS_ASSIGN_OR_RETURN(
+      auto csv, CsvLog::Open(path,
+                             "update,env_steps,round,episodes,oracle_return,learned_return,"
+                             "learning_rate,pg_loss,v_loss,entropy,approx_kl,clip_fraction,"
+                             "explained_variance,grad_norm,collect_s,update_s,wall_s",
+                             keep_rows));
+  return std::unique_ptr<CurveLog>(new CurveLog(std::move(csv)));
+}
+
+Status CurveLog::Append(const UpdateLog& log, int round, double wall_s) {
+  double oracle = 0, learned = 0;
+  for (const EpisodeRecord& e : log.episodes) {
+    oracle += e.oracle_return;
+    learned += e.train_return;
+  }
+  const size_t n = log.episodes.size();
+  const UpdateStats& st = log.stats;
+  char row[512];
+  std::snprintf(row, sizeof(row),
+                "%lld,%lld,%d,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.4f,%.4f,%.2f",
+                static_cast<long long>(log.update), static_cast<long long>(log.global_step), round,
+                n, n ? oracle / n : NAN, n ? learned / n : NAN, st.learning_rate, st.pg_loss,
+                st.v_loss, st.entropy, st.approx_kl, st.clip_fraction, st.explained_variance,
+                st.grad_norm, log.collect_seconds, log.update_seconds, wall_s);
+  return csv_->Append(row);
+}
+
+StatusOr<std::unique_ptr<MetricsLog>> MetricsLog::Open(const std::string& path, int64_t keep_rows) {
+  CLRVIS_ASSIGN_OR_RETURN(
+      auto csv, CsvLog::Open(path,
+                             "round,human_seconds,env_steps,oracle_return,episodes,wall_s,"
+                             "rankings,comparison_sets,states,agreement,agreement_top,"
+                             "heldout_agreement,heldout_agreement_top",
+                             keep_rows));
+  return std::unique_ptr<MetricsLog>(new MetricsLog(std::move(csv)));
+}
+
+Status MetricsLog::Append(const MetricsRow& r) {
+  char row[512];
+  std::snprintf(row, sizeof(row), "%d,%.3f,%lld,%.6g,%zu,%.2f,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f",
+                r.round, r.human_seconds, static_cast<long long>(r.env_steps), r.oracle_return,
+                r.episodes, r.wall_s, r.rankings, r.comparison_sets, r.states, r.agreement,
+                r.agreement_top, r.heldout_agreement, r.heldout_agreement_top);
+  return csv_->Append(row);
+}
+
+}  // namespace clrvis

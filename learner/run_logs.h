@@ -1,0 +1,83 @@
+// The CSV logs of a training run, one row at a time, flushed after each row:
+//
+//   curve.csv    one row per PPO update (the learner node's and `clrvis oracle`'s alike):
+//                update, env_steps, round, episodes, oracle_return, learned_return,
+//                learning_rate, pg_loss, v_loss, entropy, approx_kl, clip_fraction,
+//                explained_variance, grad_norm, collect_s, update_s, wall_s
+//   metrics.csv  one row per feedback round (the learner node): round, human_seconds,
+//                env_steps, oracle_return, episodes, wall_s, rankings, comparison_sets, states,
+//                agreement, agreement_top, heldout_agreement, heldout_agreement_top
+//
+// oracle_return is the mean oracle return of the episodes the row covers (the update's; the
+// round's: the last eval_episodes episodes), NaN before any; `round` is 0 in `clrvis oracle`
+// (no feedback). A resumed run opens a log at the row count its checkpoint recorded: rows
+// written after that checkpoint are dropped and written again, a header is written only to an
+// empty file. Not thread-safe.
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "core/status.h"
+#include "learner/update_log.h"
+
+namespace clrvis {
+
+// One CSV file with a fixed header.
+class CsvLog {
+ public:
+  // Keeps the header and the first `keep_rows` rows of an existing file (all of them if
+  // negative) and appends after them.
+  static StatusOr<std::unique_ptr<CsvLog>> Open(const std::string& path, const char* header,
+                                                int64_t keep_rows = -1);
+  Status Append(const std::string& row);  // a line without its newline
+  int64_t rows() const { return rows_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  CsvLog(std::string path, int64_t rows) : path_(std::move(path)), rows_(rows) {}
+  std::string path_;
+  std::ofstream out_;
+  int64_t rows_;
+};
+
+class CurveLog {
+ public:
+  static StatusOr<std::unique_ptr<CurveLog>> Open(const std::string& path, int64_t keep_rows = -1);
+  // One update: its statistics and episodes (from the log), the round and wall seconds.
+  Status Append(const UpdateLog& log, int round, double wall_s);
+  int64_t rows() const { return csv_->rows(); }
+
+ private:
+  explicit CurveLog(std::unique_ptr<CsvLog> csv) : csv_(std::move(csv)) {}
+  std::unique_ptr<CsvLog> csv_;
+};
+
+struct MetricsRow {
+  int round = 0;
+  double human_seconds = 0;
+  int64_t env_steps = 0;
+  double oracle_return = 0;  // mean of the last `episodes` episodes
+  size_t episodes = 0;
+  double wall_s = 0;
+  size_t rankings = 0, comparison_sets = 0, states = 0;
+  // the reward model's agreement with the oracle on the round's states after its fit, and
+  // before it (the last round's model on states it has not seen)
+  double agreement = 0, agreement_top = 0, heldout_agreement = 0, heldout_agreement_top = 0;
+};
+
+class MetricsLog {
+ public:
+  static StatusOr<std::unique_ptr<MetricsLog>> Open(const std::string& path,
+                                                    int64_t keep_rows = -1);
+  Status Append(const MetricsRow& row);
+  int64_t rows() const { return csv_->rows(); }
+
+ private:
+  explicit MetricsLog(std::unique_ptr<CsvLog> csv) : csv_(std::move(csv)) {}
+  std::unique_ptr<CsvLog> csv_;
+};
+
+}  // namespace clrvis

@@ -1,0 +1,64 @@
+#include "tests/support/processes.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <thread>
+
+namespace clrvis::testing {
+
+std::optional<ChildProcess> StartProcess(const std::vector<std::string>& argv,
+                                         const std::vector<std::string>& extra_env) {
+  ChildOptions o;
+  o.argv = argv;
+  o.extra_env = extra_env;
+  auto child = ChildProcess::Start(o);
+  if (!child.ok()) return std::nullopt;
+  return std::move(*child);
+}
+
+// 10..189: room for the offsets tests add (at most +30) under the RTPS limit of 232
+int UniqueDomainId() { return 10 + static_cast<int>(getpid() % 180); }
+
+const std::string& UniquePartition() {
+  static const std::string partition = [] {
+    std::random_device device;
+    return "test-" + std::to_string(getpid()) + "-" + std::to_string(device());
+  }();
+  return partition;
+}
+
+std::string BuiltProgram(const std::string& relative) {
+  return std::string(CLRVIS_BINARY_DIR) + "/" + relative;
+}
+
+std::optional<ChildProcess> StartClrvis(const std::string& args, const std::string& log) {
+  return StartProcess(
+      {"/bin/sh", "-c",
+       "exec " + BuiltProgram("deploy/clrvis") + " " + args + " >> " + log + " 2>&1"});
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string ShippedConfigSections(const std::string& env,
+                                  const std::vector<std::string>& sections) {
+  std::ifstream in(std::string(CLRVIS_SOURCE_DIR) + "/deploy/configs/" + env + ".yaml");
+  std::string out;
+  bool keep = false;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line[0] != ' ' && line[0] != '#') {
+      const std::string key = line.substr(0, line.find(':'));
+      keep = std::find(sections.begin(), sections.end(), key) != sections.end();
+    }
+    if (keep) out += line + "\n";
+  }
+  return out;
+}
+
+}  // namespace clrvis::testing

@@ -1,0 +1,37 @@
+// What the multi-process tests share: starting programs as real child processes (the
+// project's ChildProcess, core/child_process.h), DDS domains and partitions no other test uses,
+// the paths of built programs and shipped configs, reading files whole.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/child_process.h"
+
+namespace clrvis::testing {
+
+// `argv` as a child process with its output inherited (nullopt if it cannot be started).
+// Extra environment entries ("K=V") are added to ours.
+std::optional<ChildProcess> StartProcess(const std::vector<std::string>& argv,
+                                         const std::vector<std::string>& extra_env = {});
+
+// A DDS domain id unlikely to collide with another test running at the same time, and a
+// partition name that cannot: tests give both to every participant they make.
+int UniqueDomainId();
+const std::string& UniquePartition();
+
+// The whole file as text ("" if it cannot be read).
+std::string ReadFile(const std::string& path);
+
+// Path of a program built next to the tests ("tests/dds_peer").
+std::string BuiltProgram(const std::string& relative);
+
+// `clrvis ARGS` (ARGS split by the shell), its stdout and stderr appended to `log`.
+std::optional<ChildProcess> StartClrvis(const std::string& args, const std::string& log);
+
+// The top-level `sections` (e.g. {"env", "ppo"}) of the shipped deploy/configs/ENV.yaml, as
+// YAML text: tests write their own learner, actors, ... sections after it.
+std::string ShippedConfigSections(const std::string& env, const std::vector<std::string>& sections);
+
+}  // namespace clrvis::testing

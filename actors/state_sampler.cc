@@ -35,7 +35,7 @@ StateSampler::Offered StateSampler::Offer(const SampleRequest& r) {
   if (!ids.empty() && std::find(ids.begin(), ids.end(), actor_id_) == ids.end()) {
     return Offered::kNotOurs;  // another set of actors samples this
   }
-  if (r.states_wanted == 0 || r.states_wanted > (1u << 24) || r.states_per_episode == 0) {
+  if (r.states_wanted == 0 || r.states_wanted > kMaxStatesPerActor || r.states_per_episode == 0) {
     return Offered::kInvalid;
   }
   queued_.push_back(r);

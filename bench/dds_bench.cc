@@ -7,7 +7,6 @@
 //            apart, until all four acknowledged it (reliable protocol round trip).
 // Each is measured `--runs` times; medians are reported.
 //   dds_bench [--runs 5] [--frames 20000] [--broadcasts 200]
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,18 +19,13 @@
 #include <thread>
 #include <vector>
 
+#include "core/child_process.h"
 #include "core/dds/endpoint.h"
 
 namespace clrvis {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string SelfPath() {
-  char buffer[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
-  return n > 0 ? std::string(buffer, static_cast<size_t>(n)) : "dds_bench";
-}
 
 dds::ParticipantOptions Options(int domain, const std::string& partition, const char* name) {
   dds::ParticipantOptions o;
@@ -41,23 +35,14 @@ dds::ParticipantOptions Options(int domain, const std::string& partition, const 
   return o;
 }
 
-pid_t Spawn(const std::vector<std::string>& argv) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execv(args[0], args.data());
-    ::_exit(127);
-  }
-  return pid;
+// a reader process of this program (core/child_process.h)
+ChildProcess Spawn(const std::vector<std::string>& argv) {
+  ChildOptions o;
+  o.argv = argv;
+  return std::move(ChildProcess::Start(o)).value();
 }
 
-int WaitChild(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+int WaitChild(ChildProcess* child) { return child->Wait(std::chrono::hours(1)).value_or(-1); }
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -110,8 +95,8 @@ int WeightsReader(int domain, const std::string& partition, const std::string& o
 double FramesRun(int domain, const std::string& partition, int count) {
   auto p = std::move(dds::Participant::Create(Options(domain, partition, "frame-writer"))).value();
   auto writer = std::move(dds::Writer<msg::LabelFrame>::Create(p.get())).value();
-  const pid_t child = Spawn(
-      {SelfPath(), "--frame-reader", std::to_string(domain), partition, std::to_string(count)});
+  ChildProcess child = Spawn({SelfExecutable(), "--frame-reader", std::to_string(domain), partition,
+                              std::to_string(count)});
   if (!writer->WaitForReaders(1, std::chrono::seconds(30)).ok()) return -1;
   msg::LabelFrame f;
   f.round(1);
@@ -131,7 +116,7 @@ double FramesRun(int domain, const std::string& partition, int count) {
       return -1;
     }
   }
-  const int status = WaitChild(child);  // the reader has all of them (or failed)
+  const int status = WaitChild(&child);  // the reader has all of them (or failed)
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return status == 0 ? count / seconds : -1;
 }
@@ -144,12 +129,12 @@ struct Broadcast {
 Broadcast WeightsRun(int domain, const std::string& partition, size_t params, int broadcasts) {
   auto p = std::move(dds::Participant::Create(Options(domain, partition, "learner"))).value();
   auto writer = std::move(dds::Writer<msg::PolicyWeights>::Create(p.get())).value();
-  std::vector<pid_t> children;
+  std::vector<ChildProcess> children;
   std::vector<std::string> files;
   for (int k = 0; k < 4; ++k) {
     files.push_back("/tmp/dds_bench_" + std::to_string(getpid()) + "_" + std::to_string(k));
-    children.push_back(
-        Spawn({SelfPath(), "--weights-reader", std::to_string(domain), partition, files.back()}));
+    children.push_back(Spawn(
+        {SelfExecutable(), "--weights-reader", std::to_string(domain), partition, files.back()}));
   }
   Broadcast b;
   if (!writer->WaitForReaders(4, std::chrono::seconds(30)).ok()) return b;
@@ -169,7 +154,7 @@ Broadcast WeightsRun(int domain, const std::string& partition, size_t params, in
   }
   w.version(0);
   (void)writer->Write(w);
-  for (pid_t c : children) WaitChild(c);
+  for (ChildProcess& c : children) WaitChild(&c);
   std::vector<double> last(static_cast<size_t>(broadcasts) + 1, -1.0);
   std::vector<int> seen(static_cast<size_t>(broadcasts) + 1, 0);
   for (const auto& file : files) {

@@ -48,9 +48,12 @@ inline int SampleShare(int wanted, int actors, int position) {
   return wanted / actors + (position < wanted % actors ? 1 : 0);
 }
 
+// The most states one actor samples of one request: its ids must stay below the next position's.
+inline constexpr uint32_t kMaxStatesPerActor = uint32_t{1} << 24;
+
 // The id of the k-th state of the actor at `position` of a request starting at `first_id`.
 inline uint64_t StateId(uint64_t first_id, int position, int k) {
-  return first_id + (static_cast<uint64_t>(position) << 24) + static_cast<uint64_t>(k);
+  return first_id + static_cast<uint64_t>(position) * kMaxStatesPerActor + static_cast<uint64_t>(k);
 }
 
 // The first state id of a round's first request, given the largest id stored so far.

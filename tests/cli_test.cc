@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "core/mcap/mcap.h"
@@ -48,7 +49,13 @@ TEST_F(CliTest, OracleWritesItsRunIntoNestedDirectories) {
     EXPECT_TRUE(Exists(dir_ + "/runs/a/" + f)) << f;
   }
   EXPECT_TRUE(Exists(dir_ + "/runs/a/frames/step_0001.png"));
-  EXPECT_NE(ReadFile(out_).find("mean oracle return"), std::string::npos);
+  // the learner's curve schema, one row per update (1024 steps of 512); one evaluation episode
+  const std::string curve = ReadFile(dir_ + "/runs/a/curve.csv");
+  EXPECT_EQ(curve.rfind("update,env_steps,round,episodes,oracle_return,learned_return,", 0), 0u)
+      << curve;
+  EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 3) << curve;
+  const std::string eval = ReadFile(dir_ + "/runs/a/eval.csv");
+  EXPECT_EQ(eval.rfind("episode,oracle_return\n0,-", 0), 0u) << eval;  // a Reacher return < 0
 }
 
 TEST_F(CliTest, RenderAndTsneTools) {

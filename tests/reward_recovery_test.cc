@@ -19,10 +19,7 @@ namespace {
 
 using nn::MatX;
 using nn::VecX;
-
-Eigen::MatrixXd Gaussian(int rows, int cols, uint64_t seed, double scale = 1.0) {
-  return nn::testing::Gaussian(rows, cols, seed, scale);
-}
+using nn::testing::Gaussian;
 
 double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
   auto ranks = [](const std::vector<double>& v) {

@@ -51,7 +51,7 @@ class StateSampler {
   const Env& env() const { return *env_; }
 
  private:
-  StateSampler(std::string actor_id) : actor_id_(std::move(actor_id)) {}
+  explicit StateSampler(std::string actor_id) : actor_id_(std::move(actor_id)) {}
   void StartNext();  // takes the next queued request: its share of the states and its seed
 
   std::string actor_id_;

@@ -9,6 +9,7 @@
 #include "core/task_spec.h"
 
 namespace clrvis {
+
 ClrvisLoop::ClrvisLoop(const LoopOptions& options, const Clock* clock, LoopOutputs* outputs)
     : options_(options),
       clock_(clock),

@@ -3,8 +3,8 @@
 // gathers exactly one rollout's worth of transitions (ppo.n_envs * ppo.n_steps, as the
 // single-process PpoTrainer) from chunks of that policy, then runs the same PpoUpdater on it.
 //
-// On-policy by construction: every accepted chunk was produced by the current parameters
-// (the node checks the version), the observations are normalised with the very statistics
+// On-policy by construction: every accepted chunk was produced by the current parameters (the
+// CLRVis loop checks the version), the observations are normalised with the very statistics
 // the actors used (frozen for the rollout; the running statistics absorb the rollout's
 // observations after the update and travel with the next weights), and the actors' own
 // log-probabilities are the behaviour probabilities of the ratio.

@@ -1,10 +1,10 @@
 // The CSV logs of a training run, one row at a time, flushed after each row:
 //
-//   curve.csv    one row per PPO update (the learner node's and `clrvis oracle`'s alike):
+//   curve.csv    one row per PPO update (the CLRVis loop's and `clrvis oracle`'s alike):
 //                update, env_steps, round, episodes, oracle_return, learned_return,
 //                learning_rate, pg_loss, v_loss, entropy, approx_kl, clip_fraction,
 //                explained_variance, grad_norm, collect_s, update_s, wall_s
-//   metrics.csv  one row per feedback round (the learner node): round, human_seconds,
+//   metrics.csv  one row per feedback round (the CLRVis loop): round, human_seconds,
 //                env_steps, oracle_return, episodes, wall_s, rankings, comparison_sets, states,
 //                agreement, agreement_top, heldout_agreement, heldout_agreement_top
 //

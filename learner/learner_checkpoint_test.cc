@@ -1,0 +1,93 @@
+// The learner's checkpoint: what is saved comes back (PPO, the reward model, the fitter, the
+// loop's position), and a file that is not a checkpoint, is cut short, or is at a round the
+// run does not have is refused with the file's name.
+#include "learner/learner_checkpoint.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+
+namespace clrvis {
+namespace {
+
+class LearnerCheckpointTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = ::testing::TempDir() + "/learner_" + std::to_string(getpid()) + ".ckpt";
+    PpoLearnerOptions po;
+    po.env = "reacher";
+    po.ppo.n_steps = 64;
+    po.ppo.batch_size = 32;
+    po.ppo.hidden = {8};
+    po.total_steps = 640;
+    ppo_ = std::move(PpoLearner::Create(po)).value();
+    RewardModelConfig rc;
+    rc.hidden = {8};
+    model_ = std::make_unique<RewardModel>(11, rc, 1);
+    dataset_ = std::move(ComparisonDataset::Open("", 11)).value();
+    fitter_ = std::make_unique<RewardFitter>(model_.get(), dataset_.get(), 16, 2);
+  }
+  LearnerState State(LoopPosition* p) { return {ppo_.get(), model_.get(), fitter_.get(), p}; }
+
+  std::string path_;
+  std::unique_ptr<PpoLearner> ppo_;
+  std::unique_ptr<RewardModel> model_;
+  std::unique_ptr<ComparisonDataset> dataset_;
+  std::unique_ptr<RewardFitter> fitter_;
+};
+
+TEST_F(LearnerCheckpointTest, WhatIsSavedComesBack) {
+  LoopPosition p;
+  p.phase = LoopPhase::kTraining;
+  p.round = 2;
+  p.steps_in_phase = 128;
+  p.weights_version = 17;
+  p.reward_version = 3;
+  p.wall_s = 12.5;
+  p.recent_returns = {-3, -2.5};
+  p.curve_rows = 9;
+  p.metrics_rows = 2;
+  model_->params()(0) = 0.5f;
+  ASSERT_TRUE(SaveLearnerCheckpoint(path_, State(&p)).ok());
+  model_->params()(0) = -1.f;
+  LoopPosition back;
+  ASSERT_TRUE(LoadLearnerCheckpoint(path_, 4, State(&back)).ok());
+  EXPECT_EQ(back.phase, LoopPhase::kTraining);
+  EXPECT_EQ(back.round, 2);
+  EXPECT_EQ(back.steps_in_phase, 128);
+  EXPECT_EQ(back.weights_version, 17u);
+  EXPECT_EQ(back.reward_version, 3u);
+  EXPECT_EQ(back.wall_s, 12.5);
+  EXPECT_EQ(back.recent_returns, p.recent_returns);
+  EXPECT_EQ(back.curve_rows, 9u);
+  EXPECT_EQ(back.metrics_rows, 2u);
+  EXPECT_EQ(model_->params()(0), 0.5f);
+}
+
+TEST_F(LearnerCheckpointTest, BadFilesAreRefused) {
+  LoopPosition p;
+  p.round = 3;
+  ASSERT_TRUE(SaveLearnerCheckpoint(path_, State(&p)).ok());
+  LoopPosition back;
+  // a run with fewer rounds than the checkpoint's round
+  EXPECT_NE(LoadLearnerCheckpoint(path_, 3, State(&back)).message().find("round 3"),
+            std::string::npos);
+  std::ifstream in(path_, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string cut = path_ + ".cut";
+  for (size_t keep : {size_t{0}, size_t{12}, bytes.size() / 2, bytes.size() - 1}) {
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, keep);
+    const Status s = LoadLearnerCheckpoint(cut, 8, State(&back));
+    EXPECT_FALSE(s.ok()) << keep;
+    EXPECT_NE(s.message().find(cut), std::string::npos) << s.ToString();
+  }
+  std::ofstream(cut, std::ios::binary) << bytes << "x";
+  EXPECT_NE(LoadLearnerCheckpoint(cut, 8, State(&back)).message().find("trailing"),
+            std::string::npos);
+  EXPECT_EQ(LoadLearnerCheckpoint(path_ + ".none", 8, State(&back)).code(),
+            StatusCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace clrvis

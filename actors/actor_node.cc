@@ -1,5 +1,7 @@
 #include "actors/actor_node.h"
 
+#include <cstdio>
+
 #include "core/dds/node_status_msg.h"
 #include "core/dds/rollout_msg.h"
 #include "core/dds/sampling_msg.h"
@@ -19,6 +21,9 @@ constexpr int kStepSlice = 256;
 ActorNode::~ActorNode() = default;
 
 StatusOr<std::unique_ptr<ActorNode>> ActorNode::Create(const ActorNodeOptions& o) {
+  if (o.envs < 1 || o.envs > 256) {
+    return InvalidArgument("actor envs must be 1..256, not " + std::to_string(o.envs));
+  }
   std::unique_ptr<ActorNode> node(new ActorNode(o));
   CLRVIS_ASSIGN_OR_RETURN(node->worker_, RolloutWorker::Create(o.rollout));
   CLRVIS_ASSIGN_OR_RETURN(node->sampler_, StateSampler::Create(o.rollout.env, o.rollout.model_file,
@@ -48,15 +53,22 @@ void ActorNode::OnWeights(const msg::PolicyWeights& weights) {
   }
   auto snapshot = FromMessage(weights);
   const Env& env = sampler_->env();
+  const RolloutOrder rollout = RolloutOf(weights);
+  bool plausible = rollout.work.size() <= 65536;
+  for (const SlotWork& w : rollout.work) plausible = plausible && w.steps <= (1u << 24);
   if (!snapshot.ok() || snapshot->env != options_.rollout.env ||
-      snapshot->obs_dim != env.obs_dim() || snapshot->act_dim != env.act_dim() ||
-      weights.rollout_steps() > (1u << 24)) {
+      snapshot->obs_dim != env.obs_dim() || snapshot->act_dim != env.act_dim() || !plausible) {
     ++counters_.malformed_weights;
+    return;
+  }
+  if (Status s = worker_->SetWork(weights.version(), rollout.seed, rollout.work); !s.ok()) {
+    ++counters_.malformed_weights;  // a slot state that does not fit the environment
+    std::fprintf(stderr, "%s: refused the weights' rollout: %s\n",
+                 options_.rollout.actor_id.c_str(), s.ToString().c_str());
     return;
   }
   policy_ = std::make_unique<SnapshotPolicy>(std::move(*snapshot));
   version_ = weights.version();
-  worker_->SetRollout(version_, static_cast<int>(weights.rollout_steps()));
 }
 
 void ActorNode::OnRequest(const msg::SampleRequest& request) {
@@ -97,7 +109,7 @@ NodeReport ActorNode::Report() const {
   r.node_id = options_.rollout.actor_id;
   r.round = sampler_->last_round() < 0 ? 0 : static_cast<uint32_t>(sampler_->last_round());
   r.health = Health::kOk;
-  r.Add("envs", static_cast<uint64_t>(worker_->envs()));
+  r.Add("envs", static_cast<uint64_t>(options_.envs));
   r.Add("steps", worker_->steps());
   r.Add("chunks", worker_->chunks());
   r.Add("frames", sampler_->frames());

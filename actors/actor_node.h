@@ -2,14 +2,15 @@
 // DDS. All work happens on the thread that calls Run(); Stop() may come from any thread.
 //
 // - Weights: a version not newer than the one it runs is refused and counted (stale), as is a
-//   message that does not fit the environment (malformed). The weights' rollout_steps go to
-//   the worker, whose chunks go out once a learner is matched.
+//   message that does not fit the environment (malformed). The weights' rollout order (which
+//   slots this actor steps from which state) goes to the worker, whose chunks go out once a
+//   learner is matched.
 // - Sampling: a SampleRequest goes to the sampler, which samples once the actor has the
 //   request's policy version and the request's frame_readers are matched (frames are
 //   volatile: a reader that is not matched yet would miss them).
-// - Publishes NodeStatus about once a second (role "actor"; counters: envs, steps, chunks,
-//   frames, stale and malformed weights, ignored requests, policy version); the learner counts
-//   live actors by it.
+// - Publishes NodeStatus about once a second (role "actor"; counters: envs (how many slots it
+//   would step at once), steps, chunks, frames, stale and malformed weights, ignored requests,
+//   policy version); the learner counts live actors by it.
 // - Stops by itself (Run() returns, learner_finished() true) when the learner says the run is
 //   over (its NodeStatus health STOPPING): actors on other hosts need no one to stop them.
 #pragma once
@@ -28,7 +29,8 @@
 namespace clrvis {
 
 struct ActorNodeOptions {
-  RolloutWorkerOptions rollout;  // env, model file, actor id, envs, seed, chunk size
+  RolloutWorkerOptions rollout;  // env, model file, actor id, chunk size
+  int envs = 1;                  // slots it steps at once (told to the learner)
   RenderConfig render;
   dds::ParticipantOptions dds;
 };

@@ -151,10 +151,21 @@ void ForEachStateArray(const mjModel* m, mjData* d, Fn&& fn) {
 }
 }  // namespace
 
+void Env::PhysicsInto(std::vector<double>* out) const {
+  out->clear();
+  ForEachStateArray(model_, data_,
+                    [&](const mjtNum* x, int n) { out->insert(out->end(), x, x + n); });
+}
+
+std::vector<double> Env::Physics() const {
+  std::vector<double> physics;
+  PhysicsInto(&physics);
+  return physics;
+}
+
 EnvSnapshot Env::Snapshot() const {
   EnvSnapshot s;
-  ForEachStateArray(model_, data_,
-                    [&](const mjtNum* x, int n) { s.physics.insert(s.physics.end(), x, x + n); });
+  s.physics = Physics();
   s.step = step_;
   s.needs_reset = needs_reset_;
   std::ostringstream rng;
@@ -182,20 +193,32 @@ Status Env::LoadFrom(BinaryReader* in) {
 }
 
 Status Env::Restore(const EnvSnapshot& s) {
-  size_t want = 0;
-  ForEachStateArray(model_, data_, [&](const mjtNum*, int n) { want += n; });
-  if (s.physics.size() != want) {
-    return InvalidArgument(spec_->name + " snapshot holds " + std::to_string(s.physics.size()) +
-                           " physics values, expected " + std::to_string(want));
-  }
   std::istringstream rng(s.rng);
   std::mt19937_64 restored;
   if (!(rng >> restored)) return InvalidArgument(spec_->name + " snapshot has a bad rng state");
+  CLRVIS_RETURN_IF_ERROR(SetPhysics(s.physics, s.step));
+  needs_reset_ = s.needs_reset;
+  rng_ = restored;
+  return Status::Ok();
+}
+
+Status Env::SetPhysics(const std::vector<double>& physics, int step_in_episode) {
+  size_t want = 0;
+  ForEachStateArray(model_, data_, [&](const mjtNum*, int n) { want += n; });
+  if (physics.size() != want) {
+    return InvalidArgument(spec_->name + " state holds " + std::to_string(physics.size()) +
+                           " physics values, expected " + std::to_string(want));
+  }
+  if (step_in_episode < 0 || step_in_episode > spec_->episode_length) {
+    return InvalidArgument(spec_->name + " state at episode step " +
+                           std::to_string(step_in_episode) + " of " +
+                           std::to_string(spec_->episode_length));
+  }
   return GuardMujoco("restore", [&]() -> Status {
     auto copy_in = [&] {
       size_t at = 0;
       ForEachStateArray(model_, data_, [&](mjtNum* x, int n) {
-        std::copy(s.physics.begin() + at, s.physics.begin() + at + n, x);
+        std::copy(physics.begin() + at, physics.begin() + at + n, x);
         at += n;
       });
     };
@@ -203,9 +226,8 @@ Status Env::Restore(const EnvSnapshot& s) {
     mj_forward(model_, data_);
     copy_in();  // mj_forward overwrote the solver's warm start with this state's qacc
     spec_->observe(model_, data_, obs_.data());
-    step_ = s.step;
-    needs_reset_ = s.needs_reset;
-    rng_ = restored;
+    step_ = step_in_episode;
+    needs_reset_ = false;
     return Status::Ok();
   });
 }

@@ -56,6 +56,13 @@ class Env : public Environment {
 
   EnvSnapshot Snapshot() const;
   Status Restore(const EnvSnapshot& snapshot);
+  // The physics alone (a snapshot's `physics`), and putting it back mid-episode, at
+  // `step_in_episode`: a rollout slot's state (core/rollout_slot.h). The reset-noise generator
+  // is left as it is (a slot reseeds it for every episode).
+  std::vector<double> Physics() const;
+  // The same into *out, reusing its memory (no allocation once it has the size).
+  void PhysicsInto(std::vector<double>* out) const;
+  Status SetPhysics(const std::vector<double>& physics, int step_in_episode);
   // The snapshot's fields, in a checkpoint.
   void SaveTo(BinaryWriter* out) const override;
   Status LoadFrom(BinaryReader* in) override;

@@ -3,71 +3,116 @@
 namespace clrvis {
 
 StatusOr<std::unique_ptr<RolloutWorker>> RolloutWorker::Create(const RolloutWorkerOptions& o) {
-  if (o.envs < 1 || o.envs > 256) {
-    return InvalidArgument("actor envs must be 1..256, not " + std::to_string(o.envs));
-  }
   if (o.max_chunk_steps < 1) return InvalidArgument("max_chunk_steps must be >= 1");
+  CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* task, FindTask(o.env));
   std::unique_ptr<RolloutWorker> w(new RolloutWorker(o));
-  for (int e = 0; e < o.envs; ++e) {
-    Stream s;
-    CLRVIS_ASSIGN_OR_RETURN(s.env, Env::Create(o.env, o.model_file));
-    CLRVIS_RETURN_IF_ERROR(s.env->Reset(o.seed * 1000 + static_cast<uint64_t>(e)));
-    s.chunk.Reserve(o.max_chunk_steps, s.env->obs_dim(), s.env->act_dim());
-    s.chunk.actor_id = o.actor_id;
-    s.chunk.env_index = static_cast<uint32_t>(e);
-    w->streams_.push_back(std::move(s));
-  }
-  w->action_.resize(w->streams_[0].env->act_dim());
-  w->obs_.resize(w->streams_[0].env->obs_dim());
+  w->chunk_.Reserve(o.max_chunk_steps, task->obs_dim, task->act_dim);
+  w->chunk_.actor_id = o.actor_id;
+  w->action_.resize(static_cast<size_t>(task->act_dim));
+  w->obs_.resize(static_cast<size_t>(task->obs_dim));
   return w;
 }
 
-void RolloutWorker::SetRollout(uint64_t version, int steps) {
-  version_ = version;
-  for (Stream& s : streams_) {
-    s.remaining = steps;
-    s.chunk.Clear();  // rows of older weights are never sent with newer ones
+StatusOr<Env*> RolloutWorker::EnvOf(uint32_t slot) {
+  auto it = envs_.find(slot);
+  if (it == envs_.end()) {
+    CLRVIS_ASSIGN_OR_RETURN(std::unique_ptr<Env> env,
+                            Env::Create(options_.env, options_.model_file));
+    it = envs_.emplace(slot, std::move(env)).first;
   }
+  return it->second.get();
+}
+
+Status RolloutWorker::SetWork(uint64_t version, uint64_t seed, const std::vector<SlotWork>& work) {
+  // the older work is not wanted whatever comes of the newer (and its environments may be
+  // restored to other states below)
+  work_.clear();
+  current_ = 0;
+  chunk_.Clear();
+  std::vector<Job> jobs;
+  for (const SlotWork& w : work) {
+    if (w.actor_id != options_.actor_id || w.steps == 0) continue;
+    CLRVIS_ASSIGN_OR_RETURN(Env * env, EnvOf(w.slot));
+    Job job;
+    job.slot = w.slot;
+    job.remaining = static_cast<int>(w.steps);
+    job.state = w.start;
+    job.state.slot = w.slot;
+    job.rng = StreamRng(SeedOf(seed, "actions", {w.slot}), w.start.rng_position);
+    // the slot's state, from the learner: what this actor did before does not count
+    if (!w.start.started) {
+      CLRVIS_RETURN_IF_ERROR(env->Reset(SeedOf(seed, "reset", {w.slot, 0})));
+      job.state.started = true;
+      job.state.episode = 0;
+      job.state.episode_step = 0;
+    } else {
+      CLRVIS_RETURN_IF_ERROR(
+          env->SetPhysics(w.start.physics, static_cast<int>(w.start.episode_step)));
+    }
+    jobs.push_back(std::move(job));
+  }
+  version_ = version;
+  seed_ = seed;
+  work_ = std::move(jobs);
+  return Status::Ok();
 }
 
 bool RolloutWorker::has_work() const {
-  for (const Stream& s : streams_) {
-    if (s.remaining > 0) return true;
+  for (size_t k = current_; k < work_.size(); ++k) {
+    if (work_[k].remaining > 0) return true;
   }
   return false;
 }
 
-Status RolloutWorker::Send(int env_index, const ChunkSink& sink) {
-  RolloutChunk& c = streams_[env_index].chunk;
-  if (c.steps == 0) return Status::Ok();
-  c.policy_version = version_;
-  c.sequence_number = sequence_++;
-  CLRVIS_RETURN_IF_ERROR(sink(c));
-  c.Clear();
+Status RolloutWorker::Send(const ChunkSink& sink) {
+  if (chunk_.steps == 0) return Status::Ok();
+  Job& job = work_[current_];
+  chunk_.policy_version = version_;
+  chunk_.sequence_number = sequence_++;
+  chunk_.end.slot = job.slot;
+  chunk_.end.steps = job.state.steps;
+  chunk_.end.episode = job.state.episode;
+  chunk_.end.episode_step = job.state.episode_step;
+  chunk_.end.started = true;
+  chunk_.end.rng_position = job.rng.position();
+  envs_.at(job.slot)->PhysicsInto(&chunk_.end.physics);
+  CLRVIS_RETURN_IF_ERROR(sink(chunk_));
+  chunk_.Clear();
   return Status::Ok();
 }
 
 StatusOr<int> RolloutWorker::Step(SnapshotPolicy* policy, int budget, const ChunkSink& sink) {
   int taken = 0;
-  for (size_t e = 0; e < streams_.size() && taken < budget; ++e) {
-    Stream& s = streams_[e];
-    Env& env = *s.env;
-    while (s.remaining > 0 && taken < budget) {
-      RolloutChunk& c = s.chunk;
-      if (c.steps == 0) c.episode_step = static_cast<uint32_t>(env.step_in_episode());
-      std::copy(env.obs(), env.obs() + env.obs_dim(), obs_.begin());
-      const double logp = policy->Sample(obs_.data(), &rng_, action_.data());
-      StepResult r;
-      CLRVIS_RETURN_IF_ERROR(env.Step(action_.data(), &r));
-      c.Append(obs_.data(), env.obs(), action_.data(), logp, r.terminated, r.truncated,
-               r.oracle_reward);
-      if (r.terminated || r.truncated) CLRVIS_RETURN_IF_ERROR(env.Reset());
-      --s.remaining;
-      ++taken;
-      ++steps_;
-      if (s.remaining == 0 || c.steps >= options_.max_chunk_steps) {
-        CLRVIS_RETURN_IF_ERROR(Send(static_cast<int>(e), sink));
-      }
+  while (current_ < work_.size() && taken < budget) {
+    Job& job = work_[current_];
+    if (job.remaining == 0) {
+      ++current_;
+      continue;
+    }
+    Env& env = *envs_.at(job.slot);
+    if (chunk_.steps == 0) {
+      chunk_.slot = job.slot;
+      chunk_.first_step = job.state.steps;
+      chunk_.episode_step = job.state.episode_step;
+    }
+    std::copy(env.obs(), env.obs() + env.obs_dim(), obs_.begin());
+    const double logp = policy->Sample(obs_.data(), &job.rng, action_.data());
+    StepResult r;
+    CLRVIS_RETURN_IF_ERROR(env.Step(action_.data(), &r));
+    chunk_.Append(obs_.data(), env.obs(), action_.data(), logp, r.terminated, r.truncated,
+                  r.oracle_reward);
+    ++job.state.steps;
+    ++job.state.episode_step;
+    if (r.terminated || r.truncated) {  // the slot's next episode, with its own seed
+      ++job.state.episode;
+      job.state.episode_step = 0;
+      CLRVIS_RETURN_IF_ERROR(env.Reset(SeedOf(seed_, "reset", {job.slot, job.state.episode})));
+    }
+    --job.remaining;
+    ++taken;
+    ++steps_;
+    if (job.remaining == 0 || chunk_.steps >= options_.max_chunk_steps) {
+      CLRVIS_RETURN_IF_ERROR(Send(sink));
     }
   }
   return taken;

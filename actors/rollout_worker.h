@@ -1,25 +1,28 @@
-// RolloutWorker: the rollout half of an actor. Steps the actor's environments with the policy
-// it was last given and cuts what they do into RolloutChunks for the learner: one
-// environment's consecutive steps each, at most max_chunk_steps rows, all of one policy
-// version. The learner's PolicyWeights say how many steps per environment to send with them
-// (SetRollout); the worker steps that many and then holds still until it is given more.
-// Episodes go on across chunks and versions; each chunk says where in its episode it starts.
+// RolloutWorker: the rollout half of an actor. The learner's PolicyWeights say which rollout
+// slots (core/rollout_slot.h) this actor steps, how far, and from which state; the worker
+// restores each slot's environment from that state, steps it with the policy (the slot's own
+// action stream, resets with the slot's episode seeds) and cuts what it does into RolloutChunks
+// of at most max_chunk_steps rows, each ending with the state the slot reached. It holds still
+// when its work is done, until newer weights give it more.
 //
-// Deterministic under its seed (environment e reset with seed * 1000 + e, actions from one
-// stream). The per-step path allocates nothing: chunks are filled in place (reserved once)
-// and handed to the sink by reference. One thread at a time.
+// A slot's rows are a function of its start state, the policy and the run seed alone, so the
+// same slot stepped by any actor, after any restart, gives the same bytes. The per-step path
+// allocates nothing: chunks are filled in place (reserved once) and handed to the sink by
+// reference. One thread at a time.
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "actors/env.h"
 #include "core/nn/policy_snapshot.h"
+#include "core/random.h"
 #include "core/rollout_chunk.h"
+#include "core/rollout_slot.h"
 #include "core/status.h"
 
 namespace clrvis {
@@ -28,8 +31,6 @@ struct RolloutWorkerOptions {
   std::string env = "reacher";
   std::string model_file;  // empty: built-in
   std::string actor_id = "actor-0";
-  int envs = 1;  // 1..256
-  uint64_t seed = 0;
   int max_chunk_steps = 1024;
 };
 
@@ -40,33 +41,38 @@ class RolloutWorker {
 
   static StatusOr<std::unique_ptr<RolloutWorker>> Create(const RolloutWorkerOptions& options);
 
-  // Every environment is to send `steps` steps of policy `version`; rows of an older version
-  // not yet sent are dropped (never sent with newer weights).
-  void SetRollout(uint64_t version, int steps);
+  // The work of policy `version` for the run with seed `seed`: this actor's entries of `work`
+  // (others' are ignored). Work of an older version not yet sent is dropped. A start state
+  // that does not fit the environment is an error, and then there is no work.
+  Status SetWork(uint64_t version, uint64_t seed, const std::vector<SlotWork>& work);
   // Up to `budget` env steps with `policy` (of the version last set), chunks to `sink`.
   // Returns the steps taken: 0 when there is nothing to do.
   StatusOr<int> Step(SnapshotPolicy* policy, int budget, const ChunkSink& sink);
 
   bool has_work() const;
-  int envs() const { return static_cast<int>(streams_.size()); }
+  int slots() const { return static_cast<int>(work_.size()); }
   uint64_t steps() const { return steps_; }
   uint64_t chunks() const { return sequence_; }
 
  private:
-  explicit RolloutWorker(const RolloutWorkerOptions& options)
-      : options_(options), rng_(options.seed) {}
-  Status Send(int env_index, const ChunkSink& sink);
+  explicit RolloutWorker(const RolloutWorkerOptions& options) : options_(options) {}
+  StatusOr<Env*> EnvOf(uint32_t slot);
+  Status Send(const ChunkSink& sink);
 
-  struct Stream {
-    std::unique_ptr<Env> env;
-    int remaining = 0;  // steps still to send with the current weights
-    RolloutChunk chunk;
+  // one slot being stepped
+  struct Job {
+    uint32_t slot = 0;
+    int remaining = 0;
+    SlotState state;  // kept up to date as it steps (physics read when a chunk ends)
+    StreamRng rng;
   };
   RolloutWorkerOptions options_;
-  std::vector<Stream> streams_;
-  std::mt19937_64 rng_;
+  std::map<uint32_t, std::unique_ptr<Env>> envs_;  // by slot, made when first given
+  std::vector<Job> work_;
+  size_t current_ = 0;  // the job being stepped
+  RolloutChunk chunk_;
+  uint64_t version_ = 0, seed_ = 0, sequence_ = 0, steps_ = 0;
   std::vector<double> action_, obs_;
-  uint64_t version_ = 0, sequence_ = 0, steps_ = 0;
 };
 
 }  // namespace clrvis

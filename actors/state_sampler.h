@@ -1,15 +1,17 @@
-// StateSampler: the sampling half of an actor. On a round's SampleRequest it runs
-// mixed-policy episodes on an environment of its own (the paper, section 4: the current
-// policy until a step T drawn uniformly from the episode length, uniform random actions
-// after), picks states_per_episode steps of each at random, renders them offscreen and hands
-// them out as LabelFrames, until it has its share of the request's states (the request's
-// actors split them by their position in its list: core/sampling.h SampleShare). State ids
-// follow core/sampling.h's layout, so no state is sampled twice.
+// StateSampler: the sampling half of an actor. A round's SampleRequest names the sample slots
+// this actor samples (core/sampling.h); for each, it runs mixed-policy episodes on an
+// environment of its own (the paper, section 4: the current policy until a step T drawn
+// uniformly from the episode length, uniform random actions after), picks states_per_episode
+// steps of each at random, renders them offscreen and hands them out as LabelFrames, until the
+// slot has its share of the round's states. Everything a slot does comes from its own random
+// stream (SeedOf(request seed, "sample", {slot})), so the same slot gives the same states with
+// the same ids whichever actor samples it.
 //
-// Requests (Offer): a repeated or older one is dropped; a request of the current round with a
-// higher first_state_id asks for more states (the learner lost an actor) and waits until the
-// current one is done; a request of a newer round drops both. Each request's episodes come from
-// a random stream of its seed and this actor's position in it. One thread at a time.
+// Requests (Offer): a repeated or older one is dropped; a later request of the current round
+// (a lost actor's slots handed on, or the round asked again by a resumed learner) adds its
+// slots that are not queued already after the current ones (a slot sampled before is sampled
+// again: its frames are the same, and receivers keep one of each); a request of a newer round
+// drops what is left of the last one. One thread at a time.
 #pragma once
 
 #include <cstdint>
@@ -17,13 +19,13 @@
 #include <functional>
 #include <memory>
 #include <optional>
-#include <random>
 #include <string>
 
 #include "actors/env.h"
 #include "actors/renderer.h"
 #include "core/config.h"
 #include "core/nn/policy_snapshot.h"
+#include "core/random.h"
 #include "core/sampling.h"
 #include "core/status.h"
 
@@ -40,10 +42,10 @@ class StateSampler {
                                                         std::string actor_id);
 
   Offered Offer(const SampleRequest& request);
-  // The request being sampled, if any.
-  const SampleRequest* current() const { return request_ ? &*request_ : nullptr; }
-  // One mixed-policy episode of the current request with `policy`, its frames to `sink`.
-  // Returns false if there is no request.
+  // The request whose slot is being sampled, if any.
+  const SampleRequest* current() const { return jobs_.empty() ? nullptr : &jobs_.front().request; }
+  // One mixed-policy episode of the current slot with `policy`, its frames to `sink`.
+  // Returns false if there is nothing to sample.
   StatusOr<bool> SampleEpisode(SnapshotPolicy* policy, const FrameSink& sink);
 
   int64_t last_round() const { return last_round_; }  // -1 before any request
@@ -52,17 +54,21 @@ class StateSampler {
 
  private:
   explicit StateSampler(std::string actor_id) : actor_id_(std::move(actor_id)) {}
-  void StartNext();  // takes the next queued request: its share of the states and its seed
+  bool Queued(uint32_t slot) const;
 
+  // one sample slot of a request
+  struct Job {
+    SampleRequest request;
+    uint32_t slot = 0;
+    uint32_t share = 0, sampled = 0;
+    StreamRng rng;
+  };
   std::string actor_id_;
   std::unique_ptr<Env> env_;
   std::unique_ptr<Renderer> renderer_;
-  std::optional<SampleRequest> request_;  // being sampled
-  std::deque<SampleRequest> queued_;      // of the same round, after request_
-  int64_t last_round_ = -1;               // the newest request's round and first id
-  uint64_t last_first_id_ = 0;
-  int share_ = 0, sampled_ = 0, position_ = 0;
-  std::mt19937_64 rng_;
+  std::deque<Job> jobs_;     // the current round's slots, the one being sampled first
+  int64_t last_round_ = -1;  // the newest request's round and number
+  uint64_t last_request_ = 0;
   std::vector<double> action_;
   uint64_t frames_ = 0;
 };

@@ -28,62 +28,69 @@ std::unique_ptr<StateSampler> Sampler(const std::string& id) {
   return std::move(StateSampler::Create("reacher", "", RenderConfig{}, id)).value();
 }
 
-SampleRequest Request(uint32_t round, uint64_t first_id, uint32_t wanted) {
+// request `number` of round `round`: `wanted` states from `slots` slots dealt to actor-0 and
+// actor-1 in turn (slot k to actor-(k % 2)) unless `work` says otherwise
+SampleRequest Request(uint32_t round, uint64_t number, uint32_t wanted, uint32_t slots = 2,
+                      std::vector<SampleWork> work = {}) {
   SampleRequest r;
   r.round = round;
+  r.request = number;
   r.states_wanted = wanted;
+  r.slots = slots;
   r.policy_version = 4;
   r.seed = 21;
   r.states_per_episode = 10;
-  r.actor_ids = {"actor-0", "actor-1"};
-  r.first_state_id = first_id;
+  if (work.empty()) {
+    for (uint32_t k = 0; k < slots; ++k) work.push_back({k, "actor-" + std::to_string(k % 2)});
+  }
+  r.work = work;
   return r;
+}
+
+// Samples everything queued; the frames.
+std::vector<LabelFrame> SampleAll(StateSampler* s) {
+  SnapshotPolicy policy(SmallPolicy());
+  std::vector<LabelFrame> frames;
+  while (s->current() != nullptr) {
+    EXPECT_TRUE(*s->SampleEpisode(&policy, [&](const LabelFrame& f) {
+      frames.push_back(f);
+      return Status::Ok();
+    }));
+  }
+  return frames;
 }
 
 TEST(StateSamplerTest, TakesItsOwnNewerRequests) {
   auto s = Sampler("actor-1");
   using O = StateSampler::Offered;
-  EXPECT_EQ(s->Offer(Request(0, 100, 20)), O::kQueued);
-  EXPECT_EQ(s->Offer(Request(0, 100, 20)), O::kOld);  // repeated
-  SampleRequest other = Request(0, 200, 20);
-  other.actor_ids = {"actor-0"};
-  EXPECT_EQ(s->Offer(other), O::kNotOurs);
-  SampleRequest empty = Request(0, 300, 0);
-  EXPECT_EQ(s->Offer(empty), O::kInvalid);
-  // more states of the same round wait for the current request
-  EXPECT_EQ(s->Offer(Request(0, 400, 6)), O::kQueued);
-  EXPECT_EQ(s->current()->first_state_id, 100u);
-  // a newer round drops both
-  EXPECT_EQ(s->Offer(Request(1, 500, 20)), O::kQueued);
-  EXPECT_EQ(s->current()->first_state_id, 500u);
-  EXPECT_EQ(s->Offer(Request(0, 600, 20)), O::kOld);
+  EXPECT_EQ(s->Offer(Request(0, 10, 20, 4)), O::kQueued);  // slots 1 and 3
+  EXPECT_EQ(s->Offer(Request(0, 10, 20, 4)), O::kOld);     // repeated
+  EXPECT_EQ(s->Offer(Request(0, 11, 20, 4, {{0, "actor-0"}})), O::kNotOurs);
+  EXPECT_EQ(s->Offer(Request(0, 12, 0, 4)), O::kInvalid);                     // no states
+  EXPECT_EQ(s->Offer(Request(0, 13, 20, 0, {{0, "actor-1"}})), O::kInvalid);  // no slots
+  // a later request of the round gives it a lost actor's slot: after its own
+  EXPECT_EQ(s->Offer(Request(0, 14, 20, 4, {{2, "actor-1"}, {3, "actor-1"}})), O::kQueued);
+  EXPECT_EQ(s->current()->request, 10u);
+  // a newer round drops the rest
+  EXPECT_EQ(s->Offer(Request(1, 15, 20, 4)), O::kQueued);
+  EXPECT_EQ(s->current()->round, 1u);
+  EXPECT_EQ(s->Offer(Request(0, 16, 20, 4)), O::kOld);
   EXPECT_EQ(s->last_round(), 1);
 }
 
-TEST(StateSamplerTest, SamplesItsShareWithLayoutIds) {
+TEST(StateSamplerTest, SamplesItsSlotsWithLayoutIds) {
   auto s = Sampler("actor-1");
+  ASSERT_EQ(s->Offer(Request(2, 1, 25)), StateSampler::Offered::kQueued);
+  const std::vector<LabelFrame> frames = SampleAll(s.get());
   SnapshotPolicy policy(SmallPolicy());
-  const uint64_t first = uint64_t{2} << 40;
-  ASSERT_EQ(s->Offer(Request(2, first, 25)), StateSampler::Offered::kQueued);
-  std::vector<LabelFrame> frames;
-  const auto sink = [&](const LabelFrame& f) {
-    frames.push_back(f);
-    return Status::Ok();
-  };
-  int episodes = 0;
-  while (s->current() != nullptr) {
-    ASSERT_TRUE(*s->SampleEpisode(&policy, sink));
-    ++episodes;
-  }
-  EXPECT_FALSE(*s->SampleEpisode(&policy, sink));  // done
-  ASSERT_EQ(frames.size(), 12u);                   // position 1 of 2 actors: 25 / 2
-  EXPECT_EQ(episodes, 2);                          // 10 states an episode
+  EXPECT_FALSE(*s->SampleEpisode(&policy, [](const LabelFrame&) { return Status::Ok(); }));
+  ASSERT_EQ(frames.size(), 12u);  // slot 1 of 2: 25 / 2 (slot 0 has the odd one)
   const TaskSpec& task = **FindTask("reacher");
   std::set<uint64_t> ids;
   for (size_t k = 0; k < frames.size(); ++k) {
     const LabelFrame& f = frames[k];
     EXPECT_EQ(f.round, 2u);
-    EXPECT_EQ(f.state_id, StateId(first, 1, static_cast<int>(k)));
+    EXPECT_EQ(f.state_id, StateId(2, 1, static_cast<uint32_t>(k)));
     EXPECT_EQ(f.actor_id, "actor-1");
     ASSERT_EQ(f.state.size(), 11u);
     std::vector<double> obs(f.state.begin(), f.state.end());
@@ -97,22 +104,31 @@ TEST(StateSamplerTest, SamplesItsShareWithLayoutIds) {
   EXPECT_EQ(s->frames(), 12u);
 }
 
-TEST(StateSamplerTest, TheSameRequestGivesTheSameFrames) {
-  std::vector<LabelFrame> a, b;
-  for (auto* out : {&a, &b}) {
-    auto s = Sampler("actor-0");
-    SnapshotPolicy policy(SmallPolicy());
-    s->Offer(Request(0, 0, 10));
-    ASSERT_TRUE(*s->SampleEpisode(&policy, [out](const LabelFrame& f) {
-      out->push_back(f);
-      return Status::Ok();
-    }));
-  }
-  ASSERT_EQ(a.size(), 5u);
+// A slot's states are the slot's, not the sampler's: the same slot sampled by another actor,
+// in another request, gives the same frames with the same ids; another slot gives others.
+TEST(StateSamplerTest, ASlotGivesTheSameFramesWhoeverSamplesIt) {
+  auto first = Sampler("actor-0");
+  first->Offer(Request(0, 1, 40, 4, {{2, "actor-0"}}));
+  const std::vector<LabelFrame> a = SampleAll(first.get());
+  auto second = Sampler("actor-1");
+  second->Offer(Request(0, 7, 40, 4, {{1, "actor-1"}, {2, "actor-1"}}));
+  std::vector<LabelFrame> b = SampleAll(second.get());
+  ASSERT_EQ(a.size(), 10u);
+  ASSERT_EQ(b.size(), 20u);
+  const std::vector<LabelFrame> other(b.begin(), b.begin() + 10);  // slot 1's
+  b.erase(b.begin(), b.begin() + 10);
   for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].state_id, b[k].state_id);
     EXPECT_EQ(a[k].state, b[k].state);
     EXPECT_EQ(a[k].image_png, b[k].image_png);
+    EXPECT_EQ(a[k].oracle_reward, b[k].oracle_reward);
   }
+  EXPECT_NE(a[0].state, other[0].state);
+  // given again (a resumed learner asking the round again), a slot is sampled again, the same
+  second->Offer(Request(0, 8, 40, 4, {{2, "actor-1"}}));
+  const std::vector<LabelFrame> again = SampleAll(second.get());
+  ASSERT_EQ(again.size(), 10u);
+  EXPECT_EQ(again[3].state, a[3].state);
 }
 
 }  // namespace

@@ -92,7 +92,7 @@ int Main(int argc, char** argv) {
     config.use_reward = v.reward;
     MapBuilder builder(100, config, 3);
     const auto start = std::chrono::steady_clock::now();
-    auto map = builder.Build(frames, &reward_block);
+    auto map = builder.Build(0, frames, &reward_block);
     const double total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!map.ok()) {

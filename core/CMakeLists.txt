@@ -23,7 +23,32 @@ clrvis_library(clrvis_core
     child_process.cc
     crc32.cc
     files.cc
+    build_info.cc
   DEPS yaml-cpp nlohmann_json::nlohmann_json)
+# what a run's bytes depend on (core/build_info.h): the commit and flags of this configuration
+execute_process(COMMAND git -C ${CLRVIS_SOURCE_ROOT} rev-parse --short=12 HEAD
+                OUTPUT_VARIABLE CLRVIS_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                RESULT_VARIABLE git_failed ERROR_QUIET)
+if(git_failed)
+  set(CLRVIS_COMMIT "unknown")
+else()
+  execute_process(COMMAND git -C ${CLRVIS_SOURCE_ROOT} diff --quiet HEAD
+                  RESULT_VARIABLE git_dirty ERROR_QUIET)
+  if(git_dirty)
+    string(APPEND CLRVIS_COMMIT "-dirty")
+  endif()
+endif()
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+set(CLRVIS_FLAGS "${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}}")
+if(CLRVIS_NATIVE)
+  string(APPEND CLRVIS_FLAGS " -march=native")
+endif()
+if(CLRVIS_SANITIZE)
+  string(APPEND CLRVIS_FLAGS " -fsanitize=address,undefined")
+endif()
+string(REGEX REPLACE "  +" " " CLRVIS_FLAGS "${CLRVIS_FLAGS}")
+set_source_files_properties(build_info.cc PROPERTIES COMPILE_DEFINITIONS
+  "CLRVIS_BUILD_COMMIT=\"${CLRVIS_COMMIT}\";CLRVIS_BUILD_FLAGS=\"${CLRVIS_FLAGS}\";CLRVIS_VERSION=\"${PROJECT_VERSION}\"")
 
 clrvis_library(clrvis_nn
   SOURCES

@@ -77,8 +77,8 @@ void ReadFields(YamlFields* f, EnvConfig* out) {
 }
 
 Status ActorsConfig::Validate(const std::string& file) const {
-  if (count < 0 || count > 64) {
-    return FieldError(file, "actors.count", "expected 0..64 actors, got " + std::to_string(count));
+  if (count < 1 || count > 64) {
+    return FieldError(file, "actors.count", "expected 1..64 actors, got " + std::to_string(count));
   }
   if (envs < 1 || envs > 256) {
     return FieldError(file, "actors.envs", "expected 1..256 envs, got " + std::to_string(envs));

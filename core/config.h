@@ -44,11 +44,13 @@ struct DdsConfig {
   Status Validate(const std::string& file) const;
 };
 
-// The rollout actors of a run: how many processes `clrvis run` starts and how many
-// environments each steps. More actors (on more cores or hosts) add env steps per second; the
-// rollout each PPO update trains on stays ppo.n_envs * ppo.n_steps whatever their number.
+// The rollout actors of a run: how many there are and how many environments each steps. They
+// set the run's layout: count * envs rollout slots and as many sample slots per round
+// (core/rollout_slot.h, core/sampling.h), which the results depend on; which actor process
+// takes which slot, or where it runs, they do not. The rollout each PPO update trains on stays
+// ppo.n_envs * ppo.n_steps whatever the layout.
 struct ActorsConfig {
-  int count = 1;               // actor processes on this machine
+  int count = 1;               // actors of the run (`clrvis run` starts them on this machine)
   int envs = 1;                // environments per actor
   int max_chunk_steps = 1024;  // rows per RolloutChunk message
   Status Validate(const std::string& file) const;

@@ -72,6 +72,18 @@ Status RolloutChunk::Validate(int want_obs_dim, int want_act_dim) const {
     return InvalidArgument("chunk with an actor id of " + std::to_string(actor_id.size()) +
                            " characters");
   }
+  if (end.slot != slot || end.steps != first_step + n || !end.started ||
+      end.physics.size() > 4096) {
+    return InvalidArgument("chunk " + std::to_string(sequence_number) + " of " + actor_id +
+                           ": its end state is not slot " + std::to_string(slot) + " " +
+                           std::to_string(n) + " steps on");
+  }
+  for (double x : end.physics) {
+    if (!std::isfinite(x)) {
+      return InvalidArgument("chunk " + std::to_string(sequence_number) + " of " + actor_id +
+                             " ends in a non-finite state");
+    }
+  }
   return Status::Ok();
 }
 

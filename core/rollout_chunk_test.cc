@@ -1,5 +1,5 @@
 // RolloutChunk: filled in place without reallocating, and validated the way the learner takes
-// chunks (shape, sizes, finite values, actor id).
+// chunks (shape, sizes, finite values, actor id, the slot state it ends in).
 #include "core/rollout_chunk.h"
 
 #include <gtest/gtest.h>
@@ -15,6 +15,12 @@ RolloutChunk Filled(int steps) {
   c.Reserve(8, 3, 2);
   const double obs[3] = {1, 2, 3}, next[3] = {4, 5, 6}, action[2] = {0.5, -0.5};
   for (int t = 0; t < steps; ++t) c.Append(obs, next, action, -1.25, false, t == steps - 1, 0.75);
+  c.slot = 2;
+  c.first_step = 100;
+  c.end = FreshSlot(2);
+  c.end.steps = 100 + static_cast<uint64_t>(steps);
+  c.end.started = true;
+  c.end.physics = {0.5, 1.5};
   return c;
 }
 
@@ -55,6 +61,15 @@ TEST(RolloutChunkTest, ValidateRefusesWhatTheLearnerMustNotTake) {
   EXPECT_FALSE(c.Validate(3, 2).ok());
   c.actor_id = std::string(129, 'a');
   EXPECT_FALSE(c.Validate(3, 2).ok());
+  // the end state: of its slot, its steps on, started, finite
+  for (int k = 0; k < 4; ++k) {
+    c = good;
+    if (k == 0) c.end.slot = 3;
+    if (k == 1) c.end.steps += 1;
+    if (k == 2) c.end.started = false;
+    if (k == 3) c.end.physics[1] = INFINITY;
+    EXPECT_FALSE(c.Validate(3, 2).ok()) << k;
+  }
 }
 
 }  // namespace

@@ -2,15 +2,18 @@
 // the learner (which asks), the actors (which sample and render) and the embedder and labeler
 // (which read the frames); core/dds/sampling_msg.h converts to and from the DDS messages.
 //
-//   SampleRequest  states wanted of a round, split between the named actors (SampleShare)
+//   SampleRequest  a round's states: `slots` sample slots, slot k sampling
+//                  SampleShare(states_wanted, slots, k) states from mixed-policy episodes of its
+//                  own random stream (SeedOf(seed, "sample", {k})), which actor samples which
+//                  slot (work); a later request of the round (a higher `request`: the learner
+//                  numbers them over its sessions) hands a lost actor's slots on
 //   LabelFrame     one sampled state: its id, the state vector, the rendered image (PNG) and
 //                  its oracle reward (for the simulated labelers and the logs only)
 //
-// State ids are unique in a run. The k-th state of the actor at position p of a request's
-// actor list is first_state_id + (p << 24) + k. A round's first request starts at round << 40,
-// or above every id already stored if that is higher (a round asked again after a crash cannot
-// reuse one); another request of the same round (the states a lost actor owed) starts 2^32
-// above the round's last one. Plain values; thread-compatible.
+// State ids are unique in a run and say where the state comes from, not who sampled it: the
+// j-th state of sample slot k of round r is (r << 40) + (k << 24) + j. A round asked again
+// (after a crash, or a slot handed on) gives the same states the same ids. Plain values;
+// thread-compatible.
 #pragma once
 
 #include <cstdint>
@@ -19,16 +22,25 @@
 
 namespace clrvis {
 
+struct SampleWork {
+  uint32_t slot = 0;
+  std::string actor_id;
+
+  bool operator==(const SampleWork& o) const { return slot == o.slot && actor_id == o.actor_id; }
+};
+
 struct SampleRequest {
-  uint32_t round = 0;           // the feedback round this request opens (or adds to)
-  uint32_t states_wanted = 0;   // over all its actors (2000 in the paper)
-  uint64_t policy_version = 0;  // the policy to sample with
-  uint64_t seed = 0;
-  bool mixed_policy = true;            // switch to uniform random actions at a uniform step T
-  uint32_t states_per_episode = 0;     // states picked (uniformly) from each sampled episode
-  std::vector<std::string> actor_ids;  // actors taking part (empty: every actor)
-  uint64_t first_state_id = 0;
-  uint32_t frame_readers = 0;  // frames go out once this many readers are matched
+  uint32_t round = 0;                 // the feedback round this request opens (or adds to)
+  uint64_t request = 0;               // increasing in the run: a later request of the round wins
+  uint32_t states_wanted = 0;         // over all slots (2000 in the paper)
+  uint32_t slots = 0;                 // the round's sample slots
+  uint64_t policy_version = 0;        // the policy to sample with
+  uint64_t seed = 0;                  // the round's
+  bool mixed_policy = true;           // switch to uniform random actions at a uniform step T
+  uint32_t states_per_episode = 0;    // states picked (uniformly) from each sampled episode
+  std::vector<SampleWork> work;       // which actor samples which slot
+  uint32_t frame_readers = 0;         // frames go out once this many readers are matched
+  uint64_t reward_model_version = 0;  // the reward model the round's map joins (0: none yet)
 };
 
 struct LabelFrame {
@@ -41,32 +53,36 @@ struct LabelFrame {
   double oracle_reward = 0;  // for simulated labelers and evaluation only
 };
 
-// The states the actor at `position` of a list of `actors` samples of `wanted`: the first
-// wanted % actors take one more, so no state is sampled twice. The actors and the learner
-// (which asks the live actors for what a lost one owed) must agree on it.
-inline int SampleShare(int wanted, int actors, int position) {
-  return wanted / actors + (position < wanted % actors ? 1 : 0);
+// The states sample slot `slot` of `slots` samples of `wanted`: the first wanted % slots take
+// one more. (The same split serves a rollout's steps among its rollout slots.)
+inline int SampleShare(int wanted, int slots, int slot) {
+  return wanted / slots + (slot < wanted % slots ? 1 : 0);
 }
 
-// The most states one actor samples of one request: its ids must stay below the next position's.
-inline constexpr uint32_t kMaxStatesPerActor = uint32_t{1} << 24;
+// The most states one sample slot gives: its ids stay below the next slot's.
+inline constexpr uint32_t kMaxStatesPerSlot = uint32_t{1} << 24;
 
-// The id of the k-th state of the actor at `position` of a request starting at `first_id`.
-inline uint64_t StateId(uint64_t first_id, int position, int k) {
-  return first_id + static_cast<uint64_t>(position) * kMaxStatesPerActor + static_cast<uint64_t>(k);
+// The id of the j-th state of sample slot `slot` of round `round`.
+inline uint64_t StateId(uint32_t round, uint32_t slot, uint32_t j) {
+  return (static_cast<uint64_t>(round) << 40) + static_cast<uint64_t>(slot) * kMaxStatesPerSlot + j;
 }
 
-// The first state id of a round's first request, given the largest id stored so far.
-inline uint64_t RoundFirstStateId(uint32_t round, uint64_t max_stored_id) {
-  constexpr uint64_t kRequestBlock = uint64_t{1} << 32;
-  const uint64_t above_stored = (max_stored_id / kRequestBlock + 1) * kRequestBlock;
-  const uint64_t round_base = static_cast<uint64_t>(round) << 40;
-  return round_base > above_stored ? round_base : above_stored;
+// Where a state id says its state comes from.
+struct StatePlace {
+  uint64_t round = 0;
+  uint32_t slot = 0, j = 0;
+};
+inline StatePlace PlaceOf(uint64_t state_id) {
+  return {state_id >> 40, static_cast<uint32_t>((state_id >> 24) & 0xffff),
+          static_cast<uint32_t>(state_id & (kMaxStatesPerSlot - 1))};
 }
 
-// The first state id of another request of the round whose last request started at `first_id`.
-inline uint64_t NextRequestFirstStateId(uint64_t first_id) {
-  return first_id + (uint64_t{1} << 32);
+// Whether `state_id` is one of the states of round `round` of `wanted` states from `slots`
+// sample slots.
+inline bool IsStateOfRound(uint64_t state_id, uint32_t round, int wanted, int slots) {
+  const StatePlace p = PlaceOf(state_id);
+  return p.round == round && p.slot < static_cast<uint32_t>(slots) &&
+         p.j < static_cast<uint32_t>(SampleShare(wanted, slots, static_cast<int>(p.slot)));
 }
 
 }  // namespace clrvis

@@ -5,6 +5,8 @@ clrvis_library(clrvis_deploy
   SOURCES
     run_config.cc
     run_folder.cc
+    run_record.cc
+    run_compare.cc
     supervisor.cc
     experiment_method.cc
     experiment_plan.cc
@@ -24,6 +26,7 @@ target_link_libraries(clrvis PRIVATE clrvis_deploy clrvis_learner clrvis_learner
 
 clrvis_test(run_config_test SOURCES run_config_test.cc DEPS clrvis_deploy)
 clrvis_test(experiment_report_test SOURCES experiment_report_test.cc DEPS clrvis_deploy)
-clrvis_test(launch_test SOURCES run_folder_test.cc supervisor_test.cc DEPS clrvis_deploy)
+clrvis_test(launch_test SOURCES run_folder_test.cc supervisor_test.cc run_compare_test.cc
+  DEPS clrvis_deploy)
 clrvis_test(experiment_plan_test SOURCES experiment_plan_test.cc job_scheduler_test.cc
   experiment_results_test.cc DEPS clrvis_deploy)

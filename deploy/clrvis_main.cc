@@ -2,6 +2,7 @@
 // subcommands that exist; each has its own --help.
 #include <iostream>
 
+#include "core/build_info.h"
 #include "deploy/cli.h"
 
 namespace clrvis::cli {
@@ -20,7 +21,12 @@ int main(int argc, char** argv) {
   CLI::App app{
       "CLRVis over DDS: reward learning from rankings of clusters of states on a t-SNE "
       "map, as a distributed actor/learner system over Fast DDS."};
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
+  app.set_version_flag("--version", [] {
+    const clrvis::BuildInfo b = clrvis::ThisBuild();
+    return "clrvis " + b.version + " (commit " + b.commit + ", binary " + b.binary + ")\n" +
+           b.Flavour();
+  });
   clrvis::cli::AddEnvsCommand(&app);
   clrvis::cli::AddRenderCommand(&app);
   clrvis::cli::AddConfigCommand(&app);
@@ -38,6 +44,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help exits 0; any usage error exits 2, as a bad config does
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (app.get_subcommands().empty()) {  // neither a subcommand nor --version
+    std::cerr << app.help() << "clrvis: give a subcommand (clrvis --help)\n";
+    return 2;
   }
   return clrvis::cli::ExitCode();
 }

@@ -26,12 +26,10 @@ struct NodeArgs {
   uint64_t seed = 0;
   std::string status_file;  // where the node's last report goes when it stops
   // learner (and the embedder's --map-dir)
-  std::string run_dir, map_dir;
+  std::string run_dir, map_dir, checkpoint;
   bool resume = false;
   // actor
   std::string actor_id = "actor-0";
-  int actor_index = 0;
-  int envs = -1;  // overrides actors.envs
 };
 
 // Loads the config, builds the node with `make`, runs it with the signal flag, writes its
@@ -67,6 +65,7 @@ int RunEmbedder(const NodeArgs& args) {
         o.config = config.embedder;
         o.seed = config.env.seed + args.seed;
         o.map_dir = args.map_dir;
+        o.checkpoint = args.checkpoint;
         o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, "embedder");
         return EmbedderNode::Create(o);
       },
@@ -105,9 +104,8 @@ int RunActor(const NodeArgs& args) {
         r.env = config.env.name;
         r.model_file = config.env.model_file;
         r.actor_id = args.actor_id;
-        r.envs = args.envs > 0 ? args.envs : config.actors.envs;
         r.max_chunk_steps = config.actors.max_chunk_steps;
-        r.seed = config.env.seed * 1000 + static_cast<uint64_t>(args.actor_index) + args.seed;
+        o.envs = config.actors.envs;
         o.render = config.render;
         o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, args.actor_id);
         return ActorNode::Create(o);
@@ -137,6 +135,8 @@ int RunLearner(const NodeArgs& args) {
         l.run_dir = args.run_dir;
         l.resume = args.resume;
         l.human_log = config.labeler.human.log_file;
+        l.actors = config.actors.count;
+        l.envs = config.actors.envs;
         o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, "learner");
         return LearnerNode::Create(o);
       },
@@ -162,11 +162,17 @@ CLI::App* AddNode(CLI::App* app, const char* name, const char* description,
       ->delimiter(',');
   cmd->add_option("--discovery-server", args->dds.discovery_server,
                   "HOST:PORT of a Fast DDS discovery server (overrides dds.discovery_server)");
-  cmd->add_option("--seed", args->seed, "added to the config's seed")->capture_default_str();
   cmd->add_option("--status-file", args->status_file,
                   "write the node's last status (role, round, health, counters) here as JSON "
                   "when it stops");
   return cmd;
+}
+
+// The learner, embedder and labeler draw from the run's seed; an actor draws only from the
+// seeds the learner sends it (its slots' streams), so it has no --seed
+void AddSeed(CLI::App* cmd, NodeArgs* args) {
+  cmd->add_option("--seed", args->seed, "added to the config's seed (env.seed)")
+      ->capture_default_str();
 }
 
 }  // namespace
@@ -177,10 +183,10 @@ void AddNodeCommands(CLI::App* app) {
                       "Run an actor node: PolicyWeights and SampleRequest in, RolloutChunk and "
                       "LabelFrame out",
                       actor);
-  cmd->add_option("--id", actor->actor_id, "actor id, unique in the run")->capture_default_str();
-  cmd->add_option("--index", actor->actor_index, "actor number (seeds its environments)")
+  cmd->add_option("--id", actor->actor_id,
+                  "actor id, unique in the run (what it computes does not depend on it: the "
+                  "learner says which rollout and sample slots it takes)")
       ->capture_default_str();
-  cmd->add_option("--envs", actor->envs, "environments (overrides actors.envs)");
   cmd->callback([actor] { ExitCode() = RunActor(*actor); });
 
   auto learner = std::make_shared<NodeArgs>();
@@ -191,6 +197,7 @@ void AddNodeCommands(CLI::App* app) {
   cmd->add_option("--run-dir", learner->run_dir, "where the dataset, checkpoint and logs go")
       ->required();
   cmd->add_flag("--resume", learner->resume, "continue the run in --run-dir from its checkpoint");
+  AddSeed(cmd, learner.get());
   cmd->callback([learner] { ExitCode() = RunLearner(*learner); });
 
   auto embedder = std::make_shared<NodeArgs>();
@@ -199,6 +206,10 @@ void AddNodeCommands(CLI::App* app) {
                 embedder);
   cmd->add_option("--map-dir", embedder->map_dir,
                   "also write each round's map (with the oracle rewards) to DIR/round_NNN.csv");
+  cmd->add_option("--checkpoint", embedder->checkpoint,
+                  "save the encoder and the last map here after every map, and go on from it "
+                  "when started again (a resumed run's embedder)");
+  AddSeed(cmd, embedder.get());
   cmd->callback([embedder] { ExitCode() = RunEmbedder(*embedder); });
 
   auto labeler = std::make_shared<NodeArgs>();
@@ -206,6 +217,7 @@ void AddNodeCommands(CLI::App* app) {
                 "Run a labeler node (labeler.kind: simulated | drlhp | human): StateMap and "
                 "LabelFrames in, ClusterRanking or Comparisons out",
                 labeler);
+  AddSeed(cmd, labeler.get());
   cmd->callback([labeler] { ExitCode() = RunLabeler(*labeler); });
 }
 

@@ -1,5 +1,6 @@
 // `clrvis oracle`: PPO on the oracle reward in one process, the "oracle" line of the paper's
-// figures. Writes DIR/curve.csv (one row per update, the learner's schema: learner/run_logs.h),
+// figures. Writes DIR/curve.csv (one row per update, the learner's schema: learner/run_logs.h;
+// its clock in DIR/curve_wall.csv),
 // DIR/episodes.csv (every training episode's oracle return), DIR/eval.csv (deterministic
 // episodes of the final policy), DIR/final.ckpt and DIR/frames/ (the final policy's first
 // evaluation episode).
@@ -93,7 +94,7 @@ int RunOracle(const OracleArgs& args) {
     std::cout << "oracle: resumed from " << args.resume << " at update " << t.update() << "\n";
   }
   // resumed: the curve's rows after the checkpoint's update are written again
-  auto curve = CurveLog::Open(args.out + "/curve.csv", resuming ? t.update() : 0);
+  auto curve = CurveLog::Open(args.out, resuming ? t.update() : 0);
   if (!curve.ok()) return Fail("oracle", curve.status());
   std::ofstream episodes(args.out + "/episodes.csv", resuming ? std::ios::app : std::ios::trunc);
   if (!episodes) return Fail("oracle", IoError("cannot write into '" + args.out + "'"));

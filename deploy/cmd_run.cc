@@ -5,6 +5,10 @@
 // feedback), one DDS partition per launch (runs sharing a domain never mix), the learner's
 // progress shown from its NodeStatus. Ctrl-C stops every node cleanly. At the end the launcher
 // writes RUN/logs/launcher.status.json: how the run ended and every node's restarts.
+//
+// `clrvis run --check-repeat RUN [--out DIR]` runs RUN's config again (all its actors on this
+// machine: where they ran does not change the bytes) and reports whether what it computed is
+// the same, byte for byte (deploy/run_compare.h), or the first file and line that differ.
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -16,6 +20,8 @@
 #include "core/files.h"
 #include "core/node_report.h"
 #include "deploy/cli.h"
+#include "deploy/run_compare.h"
+#include "deploy/run_record.h"
 #include "deploy/supervisor.h"
 
 namespace clrvis::cli {
@@ -28,6 +34,7 @@ void OnSignal(int) { interrupted.store(true); }
 struct RunArgs {
   RunRequest request;
   double status_every_s = 5;
+  std::string check_repeat;  // a run folder to repeat and compare with
 };
 
 // What the launcher shows: the learner's NodeStatus.
@@ -106,6 +113,12 @@ int Launch(const RunArgs& args) {
   if (!run.ok()) return Fail("run", run.status(), 2);
   auto nodes = PlanNodes(*run, SelfExecutable(), args.request.serve_discovery);
   if (!nodes.ok()) return Fail("run", nodes.status(), 2);
+  if (run->other_build) {
+    std::printf(
+        "run: resumed by another binary (%s, commit %s) than the one that started it: "
+        "its results may differ from an uninterrupted run's (noted in repeat.json)\n",
+        run->other_build->binary.c_str(), run->other_build->commit.c_str());
+  }
 
   // the launcher's own view: the learner's status
   auto participant =
@@ -168,6 +181,66 @@ int Launch(const RunArgs& args) {
   return 0;
 }
 
+// Repeats the run in args.check_repeat and compares: 0 the same bytes, 1 a difference (or the
+// repeat failed), 2 not a run folder.
+int CheckRepeat(const RunArgs& args) {
+  std::string dir = args.check_repeat;
+  while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+  auto record = ReadRunRecord(dir);
+  if (!record.ok()) return Fail("run --check-repeat", record.status(), 2);
+  auto config = LoadRunConfig(dir + "/" + record->config);
+  if (!config.ok()) return Fail("run --check-repeat", config.status(), 2);
+  if (config->labeler.kind == LabelerKind::kHuman) {
+    return Fail("run --check-repeat",
+                InvalidArgument(dir + " was labelled by a person (labeler.kind: human): a "
+                                      "person's rankings cannot be repeated"),
+                2);
+  }
+  const BuildInfo build = ThisBuild();
+  std::printf("check-repeat: %s was run by clrvis %s (binary %s): %s\n", dir.c_str(),
+              record->build.commit.c_str(), record->build.binary.c_str(),
+              record->build.Flavour().c_str());
+  if (build.Flavour() != record->build.Flavour()) {
+    std::printf(
+        "check-repeat: this build is another flavour (%s): its bytes can differ for "
+        "that reason alone (README, Repeatability)\n",
+        build.Flavour().c_str());
+  } else if (build.binary != record->build.binary) {
+    std::printf(
+        "check-repeat: this is another binary (%s, commit %s) of the same flavour: the "
+        "bytes differ only where the code computes differently\n",
+        build.binary.c_str(), build.commit.c_str());
+  }
+  if (!record->resumed_with.empty()) {
+    std::printf("check-repeat: the run was resumed by %zu other binary(ies)\n",
+                record->resumed_with.size());
+  }
+  RunArgs repeat;
+  repeat.status_every_s = args.status_every_s;
+  repeat.request = args.request;
+  repeat.request.config = dir + "/" + record->config;
+  repeat.request.resume.clear();
+  if (repeat.request.out.empty()) repeat.request.out = dir + "-repeat";
+  repeat.request.actors = record->actors;  // all of them here
+  std::fflush(stdout);
+  if (const int rc = Launch(repeat); rc != 0) {
+    std::fprintf(stderr, "check-repeat: the repeated run did not finish (exit %d)\n", rc);
+    return 1;
+  }
+  const std::string out = repeat.request.out;
+  std::vector<std::string> compared;
+  if (auto d = FirstDifference(dir, out, &compared)) {
+    std::printf("check-repeat: DIFFERENT: A = %s, B = %s\n%s\n", dir.c_str(), out.c_str(),
+                d->Describe().c_str());
+    return 1;
+  }
+  std::printf(
+      "check-repeat: the same bytes in all %zu files that hold what the run computed "
+      "(%s and %s)\n",
+      compared.size(), dir.c_str(), out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 void AddRunCommand(CLI::App* app) {
@@ -178,9 +251,14 @@ void AddRunCommand(CLI::App* app) {
       "A whole run on this machine: learner, embedder, labeler and actors as separate "
       "processes over DDS, supervised, with progress; Ctrl-C stops it, --resume continues");
   cmd->add_option("config", r.config, "run config (deploy/configs/ENV.yaml)");
+  cmd->add_option("--check-repeat", args->check_repeat,
+                  "run the config of this run folder again (into --out, default RUN-repeat) "
+                  "and report whether it computed the same bytes, or where it first differs");
   cmd->add_option("--out", r.out, "run folder (default runs/ENV-TIMESTAMP)");
   cmd->add_option("--resume", r.resume, "continue the run in this folder");
-  cmd->add_option("--actors", r.actors, "actor processes (overrides actors.count)");
+  cmd->add_option("--actors", r.actors,
+                  "actor processes to start on this machine (default actors.count: the run "
+                  "has actors.count actors in all, the others join from other hosts)");
   cmd->add_option("--domain", r.dds.domain_id, "DDS domain (overrides dds.domain_id)");
   cmd->add_option("--partition", r.dds.partition,
                   "DDS partition of the run (default: a random one, so runs never mix); tools "
@@ -193,7 +271,8 @@ void AddRunCommand(CLI::App* app) {
                 "also start that discovery server (fast-discovery-server) as part of the run");
   cmd->add_option("--status-every", args->status_every_s, "seconds between progress lines")
       ->capture_default_str();
-  cmd->callback([args] { ExitCode() = Launch(*args); });
+  cmd->callback(
+      [args] { ExitCode() = args->check_repeat.empty() ? Launch(*args) : CheckRepeat(*args); });
 }
 
 }  // namespace clrvis::cli

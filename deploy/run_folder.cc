@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/files.h"
+#include "deploy/run_record.h"
 
 namespace clrvis::cli {
 namespace {
@@ -31,6 +32,30 @@ std::string RandomPartition() {
   char name[32];
   std::snprintf(name, sizeof(name), "clrvis-%08x", device());
   return name;
+}
+
+// A new run's repeat.json; a resumed one's notes a binary other than those before.
+Status RecordBuild(RunFolder* run) {
+  const BuildInfo build = ThisBuild();
+  auto record = ReadRunRecord(run->dir);
+  if (!run->resumed || record.status().code() == StatusCode::kNotFound) {
+    RunRecord r;
+    r.build = build;
+    r.seed = run->config.env.seed;
+    r.actors = run->config.actors.count;
+    r.envs = run->config.actors.envs;
+    r.local_actors = run->actors;
+    return WriteRunRecord(run->dir, r);
+  }
+  if (!record.ok()) return record.status();
+  bool known = record->build.binary == build.binary;
+  for (const BuildInfo& b : record->resumed_with) known = known || b.binary == build.binary;
+  if (!known) {
+    record->resumed_with.push_back(build);
+    run->other_build = build;
+    return WriteRunRecord(run->dir, *record);
+  }
+  return Status::Ok();
 }
 
 }  // namespace
@@ -73,6 +98,7 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
     std::ofstream(run.dir + "/launch.json") << launch.dump(1) << "\n";
   }
   run.actors = request.actors >= 0 ? request.actors : launch.value("actors", 1);
+  CLRVIS_RETURN_IF_ERROR(RecordBuild(&run));
   run.dds = request.dds;
   run.dds.domain_id =
       request.dds.domain_id >= 0 ? request.dds.domain_id : launch.value("domain", 0);
@@ -130,11 +156,12 @@ StatusOr<std::vector<NodeSpec>> PlanNodes(const RunFolder& run, const std::strin
   std::vector<std::string> learner = {"--run-dir", run.dir};
   if (run.resumed) learner.push_back("--resume");
   add("learner", NodeRole::kLearner, learner);
-  add("embedder", NodeRole::kEmbedder, {"--map-dir", run.dir + "/maps"});
+  add("embedder", NodeRole::kEmbedder,
+      {"--map-dir", run.dir + "/maps", "--checkpoint", run.dir + "/embedder.ckpt"});
   add("labeler", NodeRole::kLabeler, {});
   for (int k = 0; k < run.actors; ++k) {
     const std::string id = "actor-" + std::to_string(k);
-    add(id, NodeRole::kActor, {"--id", id, "--index", std::to_string(k)});
+    add(id, NodeRole::kActor, {"--id", id});
   }
   return nodes;
 }

@@ -1,15 +1,21 @@
 // The folder of a `clrvis run` and the nodes it starts. A new run copies its config into
-// RUN/config.yaml and writes RUN/launch.json (actors, domain, env, start time); `--resume RUN`
-// reopens them, command-line overrides winning. The node plan: the learner (--run-dir RUN,
-// --resume), the embedder (--map-dir RUN/maps), the labeler, actors.count actors
-// ("actor-K", --index K), and with --serve-discovery Fast DDS's discovery server first; every
+// RUN/config.yaml and writes RUN/launch.json (actors, domain, env, start time) and
+// RUN/repeat.json (deploy/run_record.h); `--resume RUN` reopens them, command-line overrides
+// winning, and notes in repeat.json a binary other than the one that started the run. The node
+// plan: the learner (--run-dir RUN,
+// --resume), the embedder (--map-dir RUN/maps,
+// --checkpoint RUN/embedder.ckpt), the labeler, actors.count actors
+// ("actor-K"; --actors N starts N here instead, the rest of the run's joining from other
+// hosts), and with --serve-discovery Fast DDS's discovery server first; every
 // node with the config, the run's domain and partition, the discovery settings, and its
 // status file RUN/logs/NAME.status.json (core/node_report.h). Logs go to RUN/logs/NAME.log.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/build_info.h"
 #include "core/dds/participant.h"
 #include "core/status.h"
 #include "deploy/run_config.h"
@@ -20,7 +26,7 @@ struct RunRequest {
   std::string config;  // a new run's config; empty with `resume`
   std::string out;     // a new run's folder (default runs/ENV-TIMESTAMP)
   std::string resume;  // the folder of a run to continue
-  int actors = -1;     // overrides actors.count (and launch.json's)
+  int actors = -1;     // actor processes to start here (default actors.count; launch.json's)
   dds::DdsOverrides dds;
   bool serve_discovery = false;
 };
@@ -32,6 +38,9 @@ struct RunFolder {
   bool resumed = false;
   int actors = 1;
   dds::DdsOverrides dds;  // the run's: domain and partition decided, discovery resolved
+  // resumed by a binary other than the one that started it (its bytes may differ from an
+  // uninterrupted run's): that binary's build
+  std::optional<BuildInfo> other_build;
 };
 
 // Creates the folder of a new run, or reopens one to resume; an error names what is wrong (a

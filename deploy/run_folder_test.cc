@@ -57,7 +57,8 @@ TEST_F(RunFolderTest, ANewRunAndItsNodes) {
   }
   EXPECT_TRUE(Has((*nodes)[0].argv, "--run-dir", run->dir));
   EXPECT_TRUE(Has((*nodes)[1].argv, "--map-dir", run->dir + "/maps"));
-  EXPECT_TRUE(Has((*nodes)[5].argv, "--index", "2"));
+  EXPECT_TRUE(Has((*nodes)[1].argv, "--checkpoint", run->dir + "/embedder.ckpt"));
+  EXPECT_TRUE(Has((*nodes)[5].argv, "--id", "actor-2"));
   EXPECT_EQ(LogPath(*run, (*nodes)[2]), run->dir + "/logs/labeler.log");
   // the folder holds a run now
   EXPECT_EQ(OpenRunFolder(r).status().code(), StatusCode::kAlreadyExists);

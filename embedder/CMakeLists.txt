@@ -10,6 +10,7 @@ clrvis_library(clrvis_embedder
     nt_xent.cc
     encoder.cc
     map_builder.cc
+    embedder_checkpoint.cc
     round_collector.cc
     embedder_config.cc
   DEPS clrvis_core clrvis_nn clrvis_image Eigen3::Eigen)

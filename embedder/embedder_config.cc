@@ -8,7 +8,9 @@ Status EmbedderConfig::Validate(const std::string& file) const {
   CLRVIS_RETURN_IF_ERROR(map.encoder.Validate(file, 100));
   CLRVIS_RETURN_IF_ERROR(map.tsne.Validate(file, 0));
   if (map.pca_dim < 2) return FieldError(file, "embedder.pca_dim", "at least 2");
-  if (!(round_timeout_s > 0)) return FieldError(file, "embedder.round_timeout_s", "seconds > 0");
+  if (!(round_timeout_s >= 0)) {
+    return FieldError(file, "embedder.round_timeout_s", "seconds >= 0 (0: none)");
+  }
   if (min_frames <= 3 * map.tsne.perplexity) {
     return FieldError(file, "embedder.min_frames",
                       "more than 3 x tsne.perplexity frames, got " + std::to_string(min_frames));

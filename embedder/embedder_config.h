@@ -8,8 +8,11 @@ namespace clrvis {
 
 struct EmbedderConfig {
   MapConfig map;
-  double round_timeout_s = 120.0;  // after the round opens, build with what arrived
-  int min_frames = 100;            // ... if at least this many frames did
+  // 0: a round's map waits for every one of its frames (the learner sees that they come). More:
+  // after this long, build with what arrived, if at least min_frames did (the run is then not
+  // repeatable: which frames made it depends on timing)
+  double round_timeout_s = 0;
+  int min_frames = 100;
   Status Validate(const std::string& file) const;
 };
 void ReadFields(YamlFields* fields, EmbedderConfig* out);

@@ -1,7 +1,7 @@
 #include "embedder/embedder_node.h"
 
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 
 #include "core/dds/weights_msg.h"
 #include "core/files.h"
@@ -21,6 +21,18 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
       std::chrono::milliseconds(static_cast<int64_t>(o.config.round_timeout_s * 1000)),
       static_cast<size_t>(o.config.min_frames));
   node->builder_ = std::make_unique<MapBuilder>(100, o.config.map, o.seed);
+  if (!o.checkpoint.empty()) {
+    CLRVIS_ASSIGN_OR_RETURN(node->last_map_,
+                            LoadEmbedderCheckpoint(o.checkpoint, node->builder_.get()));
+    if (node->last_map_) {
+      // that round is done: its frames are stale from now on
+      node->collector_->Open(node->last_map_->round, 0, 1, RoundCollector::Clock::now());
+      (void)node->collector_->Take();
+      std::printf("embedder: going on from %s after round %u's map\n", o.checkpoint.c_str(),
+                  node->last_map_->round);
+      std::fflush(stdout);
+    }
+  }
   CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
   auto* p = node->participant_.get();
   CLRVIS_ASSIGN_OR_RETURN(node->requests_, dds::Reader<msg::SampleRequest>::Create(p));
@@ -39,13 +51,24 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
 }
 
 void EmbedderNode::OnRequest(const msg::SampleRequest& request) {
-  // another request of an open round (an actor was lost: more states) keeps what it wants
+  if (last_map_ && request.round() == last_map_->round) {
+    // a round this embedder (or the one before it, by the checkpoint) has mapped, asked again
+    // (a resumed learner): the same map again, once per request
+    if (Status s = Publish(*last_map_); !s.ok()) {
+      std::fprintf(stderr, "embedder: round %u: %s\n", request.round(), s.ToString().c_str());
+    }
+    return;
+  }
+  // another request of an open round (an actor was lost: its slots to others) changes nothing
   auto is_open = [&] { return collector_->open() && collector_->round() == request.round(); };
   const bool was_open = is_open();
-  collector_->Open(request.round(), request.states_wanted(), RoundCollector::Clock::now());
+  collector_->Open(request.round(), request.states_wanted(), request.slots(),
+                   RoundCollector::Clock::now());
   if (!was_open && is_open()) {
-    std::printf("embedder: round %u opened, %u frames wanted\n", request.round(),
-                request.states_wanted());
+    wanted_reward_version_ = request.reward_model_version();
+    std::printf("embedder: round %u opened, %u frames wanted, reward model v%llu\n",
+                request.round(), request.states_wanted(),
+                static_cast<unsigned long long>(wanted_reward_version_));
     std::fflush(stdout);
   }
 }
@@ -76,7 +99,8 @@ void EmbedderNode::OnRewardModel(const msg::RewardModelWeights& message) {
 
 void EmbedderNode::MaybeBuild() {
   const auto now = RoundCollector::Clock::now();
-  if (!collector_->Complete() && !collector_->TimedOut(now)) return;
+  const bool complete = collector_->Complete() && reward_version_ >= wanted_reward_version_;
+  if (!complete && !collector_->TimedOut(now)) return;
   if (Status s = BuildAndPublish(); !s.ok()) {
     std::fprintf(stderr, "embedder: round %u: %s\n", collector_->round(), s.ToString().c_str());
   }
@@ -86,10 +110,24 @@ Status EmbedderNode::BuildAndPublish() {
   const uint32_t round = collector_->round();
   const uint32_t wanted = collector_->wanted();
   std::vector<RoundFrame> frames = collector_->Take();
+  bool repeatable = true;
   if (frames.size() < wanted) {
     ++timed_out_rounds_;
+    repeatable = false;
     std::printf("embedder: round %u timed out with %zu of %u frames; %zu missing\n", round,
                 frames.size(), wanted, wanted - frames.size());
+  }
+  // the reward model the round's request names (none before the first)
+  const bool join_reward = reward_model_ && wanted_reward_version_ > 0;
+  if (reward_version_ != wanted_reward_version_) {
+    repeatable = false;
+    std::printf("embedder: round %u joins reward model v%llu, not v%llu as asked\n", round,
+                static_cast<unsigned long long>(reward_version_),
+                static_cast<unsigned long long>(wanted_reward_version_));
+  }
+  if (!repeatable) {
+    ++unrepeatable_maps_;
+    std::printf("embedder: round %u's map is not what a repeated run would build\n", round);
   }
   std::vector<Image> images;
   Eigen::MatrixXd states(obs_dim_, static_cast<Eigen::Index>(frames.size()));
@@ -98,53 +136,67 @@ Status EmbedderNode::BuildAndPublish() {
     for (int d = 0; d < obs_dim_; ++d) states(d, static_cast<Eigen::Index>(i)) = frames[i].state[d];
   }
   Eigen::MatrixXd reward_block;
-  if (reward_model_) {
+  if (join_reward) {
     nn::MatX<float> embedding;
     reward_model_->Embed(states.cast<float>(), &embedding);
     reward_block = embedding.cast<double>();
   }
   CLRVIS_ASSIGN_OR_RETURN(MapResult map,
-                          builder_->Build(images, reward_model_ ? &reward_block : nullptr));
-  msg::StateMap out;
-  out.round(round);
-  out.reward_model_version(reward_version_);
-  std::vector<uint64_t> ids;
-  std::vector<float> xy;
+                          builder_->Build(round, images, join_reward ? &reward_block : nullptr));
+  PublishedMap out;
+  out.round = round;
+  out.reward_model_version = join_reward ? reward_version_ : 0;
   for (size_t i = 0; i < frames.size(); ++i) {
-    ids.push_back(frames[i].state_id);
-    xy.push_back(static_cast<float>(map.xy(static_cast<Eigen::Index>(i), 0)));
-    xy.push_back(static_cast<float>(map.xy(static_cast<Eigen::Index>(i), 1)));
+    out.state_ids.push_back(frames[i].state_id);
+    out.xy.push_back(static_cast<float>(map.xy(static_cast<Eigen::Index>(i), 0)));
+    out.xy.push_back(static_cast<float>(map.xy(static_cast<Eigen::Index>(i), 1)));
   }
-  out.state_ids(ids);
-  out.xy(xy);
-  CLRVIS_RETURN_IF_ERROR(maps_->Write(out));
-  ++maps_published_;
-  if (!options_.map_dir.empty()) {
-    char name[32];
-    std::snprintf(name, sizeof(name), "/round_%03u.csv", round);
-    const std::string path = options_.map_dir + name;
-    std::ofstream csv(path + ".tmp");
-    csv << "state_id,x,y,oracle_reward\n";
-    for (size_t i = 0; i < frames.size(); ++i) {
-      csv << frames[i].state_id << "," << xy[2 * i] << "," << xy[2 * i + 1] << ","
-          << frames[i].oracle_reward << "\n";
-    }
-    csv.close();
-    if (!csv || std::rename((path + ".tmp").c_str(), path.c_str()) != 0) {
-      std::fprintf(stderr, "embedder: round %u: cannot write %s\n", round, path.c_str());
-    }
+  // the figures' copy, then the checkpoint, then the map: a map that went out is in the
+  // checkpoint
+  if (Status s = WriteMapCsv(frames, out); !s.ok()) {
+    std::fprintf(stderr, "embedder: round %u: %s\n", round, s.ToString().c_str());
   }
+  if (!options_.checkpoint.empty()) {
+    CLRVIS_RETURN_IF_ERROR(SaveEmbedderCheckpoint(options_.checkpoint, *builder_, out));
+  }
+  last_map_ = out;
+  CLRVIS_RETURN_IF_ERROR(Publish(out));
   const RoundCounters& c = collector_->counters();
   std::printf(
       "embedder: round %u map of %zu states published (train %.2f s, embed %.2f s, "
       "t-SNE %.2f s, KL %.3f; reward model v%llu; frames dropped: %llu stale, %llu "
       "repeated, %llu malformed)\n",
       round, frames.size(), map.seconds.train, map.seconds.embed, map.seconds.tsne,
-      map.kl_divergence, static_cast<unsigned long long>(reward_version_),
+      map.kl_divergence, static_cast<unsigned long long>(out.reward_model_version),
       static_cast<unsigned long long>(c.stale), static_cast<unsigned long long>(c.duplicate),
       static_cast<unsigned long long>(c.malformed));
   std::fflush(stdout);
   return Status::Ok();
+}
+
+Status EmbedderNode::Publish(const PublishedMap& map) {
+  msg::StateMap out;
+  out.round(map.round);
+  out.reward_model_version(map.reward_model_version);
+  out.state_ids(map.state_ids);
+  out.xy(map.xy);
+  CLRVIS_RETURN_IF_ERROR(maps_->Write(out));
+  ++maps_published_;
+  return Status::Ok();
+}
+
+Status EmbedderNode::WriteMapCsv(const std::vector<RoundFrame>& frames,
+                                 const PublishedMap& map) const {
+  if (options_.map_dir.empty()) return Status::Ok();
+  char name[32];
+  std::snprintf(name, sizeof(name), "/round_%03u.csv", map.round);
+  std::ostringstream csv;
+  csv << "state_id,x,y,oracle_reward\n";
+  for (size_t i = 0; i < frames.size(); ++i) {
+    csv << frames[i].state_id << "," << map.xy[2 * i] << "," << map.xy[2 * i + 1] << ","
+        << frames[i].oracle_reward << "\n";
+  }
+  return ReplaceFile(options_.map_dir + name, csv.str());
 }
 
 NodeReport EmbedderNode::Report() const {
@@ -156,6 +208,7 @@ NodeReport EmbedderNode::Report() const {
   const RoundCounters& c = collector_->counters();
   r.Add("maps", static_cast<uint64_t>(maps_published_));
   r.Add("timed_out_rounds", timed_out_rounds_);
+  r.Add("unrepeatable_maps", unrepeatable_maps_);
   r.Add("frames", c.accepted);
   r.Add("stale_frames", c.stale);
   r.Add("repeated_frames", c.duplicate);

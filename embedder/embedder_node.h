@@ -1,8 +1,12 @@
 // EmbedderNode: the embedder process. Takes SampleRequest (a round opens), LabelFrame (the
 // round's frames) and RewardModelWeights (the newest reward model) from DDS, builds the map
-// with MapBuilder when the round is complete or timed out, and publishes the StateMap. All work
-// happens on the thread that calls Run(), in a WaitSet loop; Stop() may be called from any
-// thread. Malformed, stale and repeated samples are counted and dropped.
+// with MapBuilder once the round has all its frames (in state-id order) and the reward model
+// its request names, and publishes the StateMap. With a checkpoint file
+// (embedder/embedder_checkpoint.h) it saves the encoder and the map before publishing, and a
+// restarted embedder goes on from there. All work happens on the thread that calls Run(), in a
+// WaitSet loop; Stop() may be called from any thread. Malformed, stale and repeated samples are
+// counted and dropped; a map that cannot be what a repeated run would build (a round that
+// timed out, another reward model than the one asked for) is counted as unrepeatable.
 #pragma once
 
 #include <atomic>
@@ -12,6 +16,7 @@
 #include "core/dds/take_loop.h"
 #include "core/nn/reward_net.h"
 #include "core/node_report.h"
+#include "embedder/embedder_checkpoint.h"
 #include "embedder/embedder_config.h"
 #include "embedder/round_collector.h"
 
@@ -25,6 +30,7 @@ struct EmbedderNodeOptions {
   // if set, each round's map is also written to MAP_DIR/round_NNN.csv (state_id, x, y and the
   // frame's oracle reward, for figures such as the t-SNE progression; never read back)
   std::string map_dir;
+  std::string checkpoint;  // if set: saved after every map, and gone on from at the start
 };
 
 class EmbedderNode {
@@ -33,7 +39,8 @@ class EmbedderNode {
   Status Run(const std::atomic<bool>* stop_flag);
   void Stop() { loop_.Stop(); }
   int maps_published() const { return maps_published_; }
-  // role embedder; counters: maps, rounds that timed out, frames taken and dropped
+  // role embedder; counters: maps, rounds that timed out, unrepeatable maps, frames taken and
+  // dropped
   NodeReport Report() const;
 
  private:
@@ -43,6 +50,8 @@ class EmbedderNode {
   void OnRewardModel(const msg::RewardModelWeights& weights);
   void MaybeBuild();
   Status BuildAndPublish();
+  Status Publish(const PublishedMap& map);
+  Status WriteMapCsv(const std::vector<RoundFrame>& frames, const PublishedMap& map) const;
 
   EmbedderNodeOptions options_;
   int obs_dim_ = 0;
@@ -56,9 +65,12 @@ class EmbedderNode {
   std::unique_ptr<MapBuilder> builder_;
   std::unique_ptr<RewardNet> reward_model_;
   uint64_t reward_version_ = 0;
+  uint64_t wanted_reward_version_ = 0;    // the open round's request names it
+  std::optional<PublishedMap> last_map_;  // the last one built (or restored)
   uint64_t dropped_weights_ = 0;
   int maps_published_ = 0;
   uint64_t timed_out_rounds_ = 0;  // maps built with fewer frames than the round wanted
+  uint64_t unrepeatable_maps_ = 0;
 };
 
 }  // namespace clrvis

@@ -76,6 +76,35 @@ ContrastiveEncoder::ContrastiveEncoder(int image_size, const EncoderConfig& conf
   conv_caches_.resize(convs_.size());
 }
 
+void ContrastiveEncoder::SaveTo(BinaryWriter* out) const {
+  out->U64(params_.size());
+  out->F32Vec(params_);
+  out->F32Vec(adam_.m());
+  out->F32Vec(adam_.v());
+  out->I64(adam_.step());
+}
+
+Status ContrastiveEncoder::LoadFrom(BinaryReader* in) {
+  const uint64_t n = in->U64();
+  if (in->status().ok() && n != params_.size()) {
+    return InvalidArgument("the checkpoint's encoder has " + std::to_string(n) +
+                           " parameters; this config's has " + std::to_string(params_.size()));
+  }
+  nn::VecX<float> params(params_.size()), m(params_.size()), v(params_.size());
+  in->F32sInto(params.data(), params_.size(), "encoder parameters");
+  in->F32sInto(m.data(), params_.size(), "encoder Adam first moments");
+  in->F32sInto(v.data(), params_.size(), "encoder Adam second moments");
+  const int64_t step = in->I64();
+  if (!in->status().ok()) return in->status();
+  if (step < 0)
+    return InvalidArgument("the checkpoint's encoder is at Adam step " + std::to_string(step));
+  params_ = params;
+  adam_.m() = m;
+  adam_.v() = v;
+  adam_.step() = step;
+  return Status::Ok();
+}
+
 void ContrastiveEncoder::CopyCrop(const Image& image, int x0, int y0, float* out) const {
   const int c = config_.crop;
   for (int y = 0; y < c; ++y) {

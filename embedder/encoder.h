@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "core/binary_io.h"
 #include "core/image.h"
 #include "core/nn/mlp.h"
 #include "core/nn/optim.h"
@@ -45,6 +46,11 @@ class ContrastiveEncoder {
                                     std::mt19937_64* rng);
   // Embeddings of the centre crops, embedding_dim x N.
   Status Embed(const std::vector<Image>& frames, nn::MatX<float>* out);
+
+  // The parameters and Adam's state, as one part of a checkpoint; a part of another shape is
+  // refused and changes nothing.
+  void SaveTo(BinaryWriter* out) const;
+  Status LoadFrom(BinaryReader* in);
 
   int num_params() const { return static_cast<int>(params_.size()); }
   const EncoderConfig& config() const { return config_; }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "core/random.h"
 #include "embedder/pca.h"
 
 namespace clrvis {
@@ -20,9 +21,27 @@ Eigen::MatrixXd StandardiseBlock(const Eigen::MatrixXd& block) {
 }
 
 MapBuilder::MapBuilder(int image_size, const MapConfig& config, uint64_t seed)
-    : image_size_(image_size), config_(config), seed_(seed), rng_(seed) {}
+    : image_size_(image_size), config_(config), seed_(seed) {}
 
-StatusOr<MapResult> MapBuilder::Build(const std::vector<Image>& frames,
+void MapBuilder::SaveTo(BinaryWriter* out) const {
+  out->U64(encoder_ ? 1 : 0);
+  if (encoder_) encoder_->SaveTo(out);
+}
+
+Status MapBuilder::LoadFrom(BinaryReader* in) {
+  const uint64_t has = in->U64();
+  if (!in->status().ok()) return in->status();
+  if (has == 0) {
+    encoder_.reset();
+    return Status::Ok();
+  }
+  auto encoder = std::make_unique<ContrastiveEncoder>(image_size_, config_.encoder, seed_);
+  CLRVIS_RETURN_IF_ERROR(encoder->LoadFrom(in));
+  encoder_ = std::move(encoder);
+  return Status::Ok();
+}
+
+StatusOr<MapResult> MapBuilder::Build(uint32_t round, const std::vector<Image>& frames,
                                       const Eigen::MatrixXd* reward_embedding) {
   const Eigen::Index n = static_cast<Eigen::Index>(frames.size());
   if (reward_embedding != nullptr && reward_embedding->cols() != n) {
@@ -37,10 +56,11 @@ StatusOr<MapResult> MapBuilder::Build(const std::vector<Image>& frames,
   if (contrastive) {
     if (!encoder_ || config_.fresh_encoder) {
       encoder_ = std::make_unique<ContrastiveEncoder>(image_size_, config_.encoder,
-                                                      seed_ + 7919 * static_cast<uint64_t>(round_));
+                                                      SeedOf(seed_, "encoder", {round}));
     }
+    std::mt19937_64 rng(SeedOf(seed_, "map", {round}));
     auto start = std::chrono::steady_clock::now();
-    CLRVIS_ASSIGN_OR_RETURN(result.encoder, encoder_->Train(frames, config_.encoder.steps, &rng_));
+    CLRVIS_ASSIGN_OR_RETURN(result.encoder, encoder_->Train(frames, config_.encoder.steps, &rng));
     result.seconds.train = Since(start);
     start = std::chrono::steady_clock::now();
     nn::MatX<float> features;
@@ -66,7 +86,6 @@ StatusOr<MapResult> MapBuilder::Build(const std::vector<Image>& frames,
   result.seconds.tsne = Since(start);
   result.xy = std::move(map.embedding);
   result.kl_divergence = map.kl_divergence;
-  ++round_;
   return result;
 }
 

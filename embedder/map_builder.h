@@ -6,12 +6,17 @@
 //      variance (sum over its dimensions) is 1, so neither drowns the other whatever its width
 //      or units, then concatenated;
 //   3. PCA to 50 dimensions (paper), t-SNE to 2-D (perplexity 30).
-// Not thread-safe.
+// A round's map is a function of the encoder as the last round left it, the round's frames (in
+// the order given: the embedder gives them by state id), the reward embedding and the round's
+// own random stream (SeedOf(seed, "map", {round})); SaveTo/LoadFrom keep the encoder between
+// processes, so a restarted embedder builds the maps one that never stopped would. Not
+// thread-safe.
 #pragma once
 
 #include <memory>
 #include <vector>
 
+#include "core/binary_io.h"
 #include "embedder/encoder.h"
 #include "embedder/tsne.h"
 
@@ -45,17 +50,20 @@ class MapBuilder {
  public:
   MapBuilder(int image_size, const MapConfig& config, uint64_t seed);
 
-  // reward_embedding: dims x N, or null before the first reward model.
-  StatusOr<MapResult> Build(const std::vector<Image>& frames,
+  // The map of round `round`; reward_embedding: dims x N, or null before the first reward
+  // model.
+  StatusOr<MapResult> Build(uint32_t round, const std::vector<Image>& frames,
                             const Eigen::MatrixXd* reward_embedding);
+
+  // The encoder (if there is one yet), as one part of a checkpoint; a bad part changes nothing.
+  void SaveTo(BinaryWriter* out) const;
+  Status LoadFrom(BinaryReader* in);
 
  private:
   int image_size_;
   MapConfig config_;
   uint64_t seed_;
   std::unique_ptr<ContrastiveEncoder> encoder_;
-  std::mt19937_64 rng_;
-  int round_ = 0;
 };
 
 }  // namespace clrvis

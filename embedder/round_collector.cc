@@ -3,17 +3,20 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/sampling.h"
+
 namespace clrvis {
 namespace {
 constexpr size_t kMaxHeld = 20000;  // frames of not-yet-opened rounds kept at most
 }  // namespace
 
-void RoundCollector::Open(uint32_t round, uint32_t wanted, Clock::time_point now) {
+void RoundCollector::Open(uint32_t round, uint32_t wanted, uint32_t slots, Clock::time_point now) {
   if (any_round_ && round <= round_) return;  // a repeated or old request
   any_round_ = true;
   open_ = true;
   round_ = round;
   wanted_ = wanted;
+  slots_ = std::max<uint32_t>(slots, 1);
   opened_at_ = now;
   frames_.clear();
   ids_.clear();
@@ -56,6 +59,11 @@ Status RoundCollector::Add(uint32_t round, uint64_t state_id, const std::vector<
 
 Status RoundCollector::Accept(uint64_t state_id, const std::vector<float>& state,
                               const std::vector<uint8_t>& png, double oracle_reward) {
+  if (!IsStateOfRound(state_id, round_, static_cast<int>(wanted_), static_cast<int>(slots_))) {
+    ++counters_.malformed;
+    return InvalidArgument("state " + std::to_string(state_id) + " is not one of the " +
+                           std::to_string(wanted_) + " states of round " + std::to_string(round_));
+  }
   if (ids_.count(state_id) != 0) {
     ++counters_.duplicate;
     return AlreadyExists("state " + std::to_string(state_id) + " already in this round");

@@ -4,11 +4,11 @@
 #include <cstdio>
 
 #include "core/dds/feedback_msg.h"
+#include "core/random.h"
 
 namespace clrvis {
 
-LabelerNode::LabelerNode(const LabelerNodeOptions& options)
-    : options_(options), rng_(options.seed) {}
+LabelerNode::LabelerNode(const LabelerNodeOptions& options) : options_(options) {}
 
 LabelerNode::~LabelerNode() {
   server_.reset();  // stops the HTTP threads before anything they use goes
@@ -126,9 +126,11 @@ Status LabelerNode::Answer(const msg::StateMap& map) {
     }
     std::vector<LabeledState> states;
     for (const MapPoint& p : points) states.push_back({p.state_id, p.oracle_reward});
+    // the round's own stream: a restarted labeler draws the pairs one that never stopped would
+    std::mt19937_64 rng(SeedOf(options_.seed, "drlhp", {map.round()}));
     CLRVIS_ASSIGN_OR_RETURN(ComparisonSet set, DrlhpLabel(states, count, c.drlhp.teacher,
                                                           c.drlhp.seconds_per_comparison,
-                                                          map.round(), options_.labeler_id, &rng_));
+                                                          map.round(), options_.labeler_id, &rng));
     CLRVIS_RETURN_IF_ERROR(comparisons_->Write(ToMessage(set)));
     std::printf("labeler: round %u: %zu DRLHP comparisons, %.0f s\n", map.round(), set.pairs.size(),
                 set.human_seconds);

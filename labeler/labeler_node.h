@@ -71,7 +71,6 @@ class LabelerNode {
   Status failure_;  // a round that could not be answered: the run cannot go on without it
   int answered_ = 0;
   std::vector<int64_t> schedule_;
-  std::mt19937_64 rng_;
   std::unique_ptr<RankingLogWriter> ranking_log_;  // the human kind only
   // last: destroyed first, so no HTTP thread can reach the log or the writers after them
   std::unique_ptr<HumanLabelServer> server_;

@@ -19,11 +19,13 @@ clrvis_library(clrvis_learner
     round_states.cc
     feedback_round.cc
     learner_checkpoint.cc
+    learner_session.cc
     clrvis_loop.cc
   DEPS clrvis_core clrvis_nn)
 
 clrvis_test(learner_test SOURCES ppo_test.cc run_logs_test.cc actor_roster_test.cc
-  round_states_test.cc learner_checkpoint_test.cc clrvis_loop_test.cc DEPS clrvis_learner)
+  round_states_test.cc learner_checkpoint_test.cc learner_session_test.cc clrvis_loop_test.cc
+  DEPS clrvis_learner)
 clrvis_test(reward_test SOURCES reward_model_test.cc comparison_dataset_test.cc
   DEPS clrvis_learner)
 

@@ -1,32 +1,38 @@
 #include "learner/actor_roster.h"
 
-#include <algorithm>
-
 namespace clrvis {
 
-void ActorRoster::Heard(const std::string& actor_id, uint64_t envs, double now_s) {
+void ActorRoster::Heard(const std::string& actor_id, double now_s) {
   if (actor_id.empty() || actor_id.size() > 128) return;
-  Actor& a = actors_[actor_id];
-  a.last_seen_s = now_s;
-  a.envs = static_cast<int>(std::clamp<uint64_t>(envs, 1, 256));
+  last_seen_s_[actor_id] = now_s;
 }
 
-std::vector<std::string> ActorRoster::Live(double now_s, int* envs) const {
+std::vector<std::string> ActorRoster::Live(double now_s) const {
   std::vector<std::string> live;
-  int total = 0;
-  for (const auto& [id, a] : actors_) {
-    if (now_s - a.last_seen_s <= timeout_s_) {
-      live.push_back(id);
-      total += a.envs;
-    }
+  for (const auto& [id, seen] : last_seen_s_) {
+    if (now_s - seen <= timeout_s_) live.push_back(id);
   }
-  if (envs != nullptr) *envs = total;
   return live;
 }
 
 bool ActorRoster::IsLive(const std::string& actor_id, double now_s) const {
-  const auto it = actors_.find(actor_id);
-  return it != actors_.end() && now_s - it->second.last_seen_s <= timeout_s_;
+  const auto it = last_seen_s_.find(actor_id);
+  return it != last_seen_s_.end() && now_s - it->second <= timeout_s_;
+}
+
+StatusOr<bool> ActorRoster::AllHere(int expected, double now_s, double waited_s,
+                                    double wait_s) const {
+  const std::vector<std::string> live = Live(now_s);
+  if (live.size() >= static_cast<size_t>(expected)) return true;
+  if (waited_s <= wait_s) return false;
+  std::string heard;
+  for (const std::string& a : live) heard += (heard.empty() ? "" : ", ") + a;
+  return DeadlineExceeded(
+      "the run has " + std::to_string(expected) + " actors (actors.count) but after " +
+      std::to_string(static_cast<int>(waited_s)) + " s (learner.actors_wait_s) " +
+      std::to_string(expected - static_cast<int>(live.size())) +
+      " are missing; live: " + (heard.empty() ? "none" : heard) +
+      ". Start them (clrvis actor --config ... --id ID) on the run's partition");
 }
 
 }  // namespace clrvis

@@ -1,5 +1,5 @@
 // ActorRoster: who is live by the time they were last heard, in id order whatever order they
-// were heard in, with their environments.
+// were heard in; a wait for the run's actors that ends in an error saying who is missing.
 #include "learner/actor_roster.h"
 
 #include <gtest/gtest.h>
@@ -7,25 +7,35 @@
 namespace clrvis {
 namespace {
 
-TEST(ActorRosterTest, LiveActorsInIdOrderWithTheirEnvs) {
+TEST(ActorRosterTest, LiveActorsInIdOrder) {
   ActorRoster roster(3.0);
-  roster.Heard("actor-2", 4, 10.0);
-  roster.Heard("actor-0", 1, 11.0);
-  roster.Heard("actor-1", 0, 12.0);  // at least one env
-  roster.Heard("", 5, 12.0);         // no id: ignored
-  roster.Heard(std::string(129, 'x'), 5, 12.0);
-  int envs = 0;
-  EXPECT_EQ(roster.Live(12.0, &envs), (std::vector<std::string>{"actor-0", "actor-1", "actor-2"}));
-  EXPECT_EQ(envs, 6);
-  EXPECT_EQ(roster.Live(13.5, &envs), (std::vector<std::string>{"actor-0", "actor-1"}));
-  EXPECT_EQ(envs, 2);
+  roster.Heard("actor-2", 10.0);
+  roster.Heard("actor-0", 11.0);
+  roster.Heard("actor-1", 12.0);
+  roster.Heard("", 12.0);  // no id: ignored
+  roster.Heard(std::string(129, 'x'), 12.0);
+  EXPECT_EQ(roster.Live(12.0), (std::vector<std::string>{"actor-0", "actor-1", "actor-2"}));
+  EXPECT_EQ(roster.Live(13.5), (std::vector<std::string>{"actor-0", "actor-1"}));
   EXPECT_FALSE(roster.IsLive("actor-2", 13.5));
   EXPECT_TRUE(roster.IsLive("actor-2", 13.0));  // exactly the timeout: still live
-  roster.Heard("actor-2", 1000, 14.0);          // heard again; envs clamped to 256
+  roster.Heard("actor-2", 14.0);                // heard again
   EXPECT_TRUE(roster.IsLive("actor-2", 14.0));
-  roster.Live(14.0, &envs);
-  EXPECT_EQ(envs, 1 + 1 + 256);
   EXPECT_FALSE(roster.IsLive("nobody", 14.0));
+}
+
+TEST(ActorRosterTest, WaitingForTheRunsActorsEndsInAnErrorNamingTheLiveOnes) {
+  ActorRoster roster(3.0);
+  roster.Heard("actor-1", 1.0);
+  EXPECT_FALSE(*roster.AllHere(3, 1.0, 1.0, 60.0));  // still waiting
+  const auto late = roster.AllHere(3, 2.0, 61.0, 60.0);
+  ASSERT_FALSE(late.ok());
+  EXPECT_EQ(late.status().code(), StatusCode::kDeadlineExceeded);
+  EXPECT_NE(late.status().message().find("has 3 actors"), std::string::npos);
+  EXPECT_NE(late.status().message().find("2 are missing; live: actor-1"), std::string::npos)
+      << late.status().message();
+  roster.Heard("actor-0", 2.0);
+  roster.Heard("actor-2", 2.0);
+  EXPECT_TRUE(*roster.AllHere(3, 2.0, 61.0, 60.0));
 }
 
 }  // namespace

@@ -22,6 +22,10 @@ StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, c
   CLRVIS_RETURN_IF_ERROR(o.reward_model.Validate("learner options"));
   CLRVIS_RETURN_IF_ERROR(o.learner.Validate("learner options"));
   if (o.run_dir.empty()) return InvalidArgument("the learner needs a run directory");
+  if (o.actors < 1 || o.actors > 64 || o.envs < 1 || o.envs > 256) {
+    return InvalidArgument("the run's layout must be 1..64 actors of 1..256 envs, not " +
+                           std::to_string(o.actors) + " x " + std::to_string(o.envs));
+  }
   CLRVIS_RETURN_IF_ERROR(MakeDirectories(o.run_dir));
   CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* task, FindTask(o.env));
   std::unique_ptr<ClrvisLoop> loop(new ClrvisLoop(o, clock, outputs));
@@ -30,6 +34,7 @@ StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, c
   po.seed = o.seed;
   po.ppo = o.ppo;
   po.total_steps = o.learner.total_steps();
+  po.slots = o.actors * o.envs;
   CLRVIS_ASSIGN_OR_RETURN(loop->ppo_, PpoLearner::Create(po));
   loop->reward_model_ =
       std::make_unique<RewardModel>(task->obs_dim, o.reward_model, o.seed ^ 0x7265776172640000ull);
@@ -43,9 +48,16 @@ StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, c
   loop->fitter_ = std::make_unique<RewardFitter>(loop->reward_model_.get(), loop->dataset_.get(),
                                                  o.reward_model.batch_size, o.seed ^ 0xf17ull);
   loop->reward_source_ = std::make_unique<RewardModelSource>(loop->reward_model_.get());
-  loop->feedback_ =
-      std::make_unique<FeedbackRound>(o.learner, o.seed, loop->dataset_.get(), &loop->roster_,
-                                      outputs, &loop->counters_, o.resume, o.human_log);
+  CLRVIS_ASSIGN_OR_RETURN(loop->session_, BeginLearnerSession(dir + "learner.session"));
+  FeedbackRoundOptions fo;
+  fo.config = o.learner;
+  fo.seed = o.seed;
+  fo.slots = o.actors * o.envs;
+  fo.first_request = loop->session_.Tag(0);
+  fo.resume = o.resume;
+  fo.human_log = o.human_log;
+  loop->feedback_ = std::make_unique<FeedbackRound>(fo, loop->dataset_.get(), &loop->roster_,
+                                                    outputs, &loop->counters_);
   LoopPosition& p = loop->position_;
   if (o.resume && has_checkpoint) {
     CLRVIS_RETURN_IF_ERROR(LoadLearnerCheckpoint(
@@ -60,9 +72,9 @@ StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, c
   loop->feedback_->Begin(static_cast<uint32_t>(p.round));
   // rows written after the checkpoint are written again
   CLRVIS_ASSIGN_OR_RETURN(loop->curve_,
-                          CurveLog::Open(dir + "curve.csv", static_cast<int64_t>(p.curve_rows)));
-  CLRVIS_ASSIGN_OR_RETURN(
-      loop->metrics_, MetricsLog::Open(dir + "metrics.csv", static_cast<int64_t>(p.metrics_rows)));
+                          CurveLog::Open(o.run_dir, static_cast<int64_t>(p.curve_rows)));
+  CLRVIS_ASSIGN_OR_RETURN(loop->metrics_,
+                          MetricsLog::Open(o.run_dir, static_cast<int64_t>(p.metrics_rows)));
   loop->started_s_ = loop->last_progress_s_ = loop->Now();
   return loop;
 }
@@ -81,7 +93,7 @@ void ClrvisLoop::OnChunk(const RolloutChunk& c) {
     ++counters_.stale_chunks;  // made by parameters PPO has moved on from
     return;
   }
-  if (c.policy_version > position_.weights_version) {
+  if (c.policy_version > last_version_) {
     ++counters_.malformed_chunks;  // weights this learner never published
     return;
   }
@@ -108,7 +120,10 @@ void ClrvisLoop::OnFrame(const LabelFrame& f) {
     ++counters_.malformed_frames;
     return;
   }
-  feedback_->AddFrame(f);
+  if (!feedback_->AddFrame(f)) {
+    ++counters_.malformed_frames;  // not a state of the round
+    return;
+  }
   ++counters_.frames;
 }
 
@@ -138,9 +153,7 @@ void ClrvisLoop::OnComparisons(const ComparisonSet& c) {
   feedback_->SetComparisons(c);
 }
 
-void ClrvisLoop::OnActorStatus(const std::string& actor_id, uint64_t envs) {
-  roster_.Heard(actor_id, envs, Now());
-}
+void ClrvisLoop::OnActorStatus(const std::string& actor_id) { roster_.Heard(actor_id, Now()); }
 
 // --- the loop -----------------------------------------------------------------------------------
 
@@ -189,70 +202,72 @@ Status ClrvisLoop::Tick() {
 
 Status ClrvisLoop::Stop() { return done() ? Status::Ok() : Checkpoint(); }
 
+StatusOr<bool> ClrvisLoop::ActorsArrived() {
+  if (!actors_arrived_) {
+    CLRVIS_ASSIGN_OR_RETURN(actors_arrived_,
+                            roster_.AllHere(options_.actors, Now(), Now() - started_s_,
+                                            options_.learner.actors_wait_s));
+  }
+  return actors_arrived_;
+}
+
 Status ClrvisLoop::StartRound() {
+  CLRVIS_ASSIGN_OR_RETURN(bool arrived, ActorsArrived());
+  if (!arrived) return Status::Ok();
   const std::vector<std::string> live = roster_.Live(Now());
   if (live.empty()) return Status::Ok();          // wait for an actor
   CLRVIS_RETURN_IF_ERROR(PublishWeights(false));  // the policy the states are sampled with
-  return feedback_->Ask(live, position_.weights_version);
+  return feedback_->Ask(live, last_version_, position_.reward_version);
 }
 
 Status ClrvisLoop::PublishWeights(bool with_rollout) {
-  int envs = 0;
-  roster_.Live(Now(), &envs);
-  uint32_t steps = 0;
+  RolloutOrder order;
+  order.seed = options_.seed;
   if (with_rollout) {
-    if (envs == 0) {
+    // what is missing of the rollout, slot by slot, dealt to the live actors in id order
+    const std::vector<std::string> live = roster_.Live(Now());
+    if (live.empty()) {
       last_progress_s_ = Now();  // no actor yet: ask again after the rollout timeout
       return Status::Ok();
     }
-    steps = static_cast<uint32_t>((ppo_->needed() + envs - 1) / envs);
+    size_t k = 0;
+    for (const PpoLearner::Missing& m : ppo_->MissingSteps()) {
+      order.work.push_back(
+          {m.slot, live[k++ % live.size()], static_cast<uint32_t>(m.steps), m.from});
+    }
   }
-  const PolicySnapshot policy = ppo_->Policy(++position_.weights_version);
+  last_version_ = session_.Tag(++publications_);
+  const PolicySnapshot policy = ppo_->Policy(last_version_);
   if (ppo_->update() != published_update_) {
-    accept_from_version_ = position_.weights_version;  // new parameters: older chunks are stale
+    accept_from_version_ = last_version_;  // new parameters: older chunks are stale
     published_update_ = ppo_->update();
     rollout_started_s_ = Now();
   }
-  CLRVIS_RETURN_IF_ERROR(outputs_->PublishPolicy(policy, steps));
+  CLRVIS_RETURN_IF_ERROR(outputs_->PublishPolicy(policy, order));
   last_progress_s_ = Now();
   return Status::Ok();
-}
-
-RewardAgreement ClrvisLoop::MeasureRoundAgreement() {
-  const auto& frames = feedback_->states().frames();
-  const int obs_dim = ppo_->obs_dim();
-  nn::MatX<float> batch(obs_dim, static_cast<Eigen::Index>(frames.size()));
-  std::vector<double> oracle;
-  for (const auto& [id, frame] : frames) {
-    const Eigen::Index k = static_cast<Eigen::Index>(oracle.size());
-    for (int i = 0; i < obs_dim; ++i) batch(i, k) = frame.state[i];
-    oracle.push_back(frame.oracle_reward);
-  }
-  nn::VecX<float> r;
-  reward_model_->Predict(batch, &r);
-  std::vector<double> predicted(oracle.size());
-  for (size_t k = 0; k < predicted.size(); ++k) predicted[k] = r(static_cast<Eigen::Index>(k));
-  return MeasureAgreement(predicted, oracle);
 }
 
 Status ClrvisLoop::FitAndPublish() {
   const double start = Now();
   // before the fit: the last round's model on states it has not seen (after the first round)
-  heldout_agreement_ = fitter_->fitted_once() ? MeasureRoundAgreement() : RewardAgreement{};
+  position_.heldout_agreement =
+      fitter_->fitted_once() ? feedback_->Agreement(reward_model_.get()) : RewardAgreement{};
   const int steps = fitter_->fitted_once() ? options_.reward_model.steps_per_round
                                            : options_.reward_model.initial_steps;
   CLRVIS_ASSIGN_OR_RETURN(FitStats fit, fitter_->Fit(steps));
   CLRVIS_RETURN_IF_ERROR(outputs_->PublishRewardModel(
       reward_model_->Weights(++position_.reward_version, static_cast<uint32_t>(round()))));
   ++counters_.reward_fits;
-  fit_agreement_ = MeasureRoundAgreement();
+  position_.fit_agreement = feedback_->Agreement(reward_model_.get());
   std::printf(
       "learner: round %d: reward model fitted (%d steps, loss %.4f -> %.4f, %.3g implied "
       "comparisons, %.1f s); orders %.3f of the round's state pairs as the oracle does "
       "(%.3f in the top quarter; %.3f and %.3f before the fit); human seconds so far %.1f\n",
       round(), fit.steps, fit.first_loss, fit.last_loss, fit.implied_comparisons, Now() - start,
-      fit_agreement_.all, fit_agreement_.top_quarter, heldout_agreement_.all,
-      heldout_agreement_.top_quarter, dataset_->human_seconds());
+      position_.fit_agreement.all, position_.fit_agreement.top_quarter,
+      position_.heldout_agreement.all, position_.heldout_agreement.top_quarter,
+      dataset_->human_seconds());
   std::fflush(stdout);
   return Status::Ok();
 }
@@ -293,10 +308,10 @@ Status ClrvisLoop::EndRound() {
   row.rankings = dataset_->rankings().size();
   row.comparison_sets = dataset_->comparison_sets().size();
   row.states = dataset_->num_states();
-  row.agreement = fit_agreement_.all;
-  row.agreement_top = fit_agreement_.top_quarter;
-  row.heldout_agreement = heldout_agreement_.all;
-  row.heldout_agreement_top = heldout_agreement_.top_quarter;
+  row.agreement = position_.fit_agreement.all;
+  row.agreement_top = position_.fit_agreement.top_quarter;
+  row.heldout_agreement = position_.heldout_agreement.all;
+  row.heldout_agreement_top = position_.heldout_agreement.top_quarter;
   CLRVIS_RETURN_IF_ERROR(metrics_->Append(row));
   std::printf(
       "learner: round %d done: %lld env steps, %.1f human seconds, oracle return %.3f (mean of "
@@ -326,16 +341,15 @@ Status ClrvisLoop::EndRound() {
 
 Status ClrvisLoop::Checkpoint() {
   LoopPosition at = position_;
-  at.wall_s = WallSeconds();
   at.curve_rows = static_cast<uint64_t>(curve_->rows());
   at.metrics_rows = static_cast<uint64_t>(metrics_->rows());
-  return SaveLearnerCheckpoint(options_.run_dir + "/learner.ckpt",
-                               {ppo_.get(), reward_model_.get(), fitter_.get(), &at});
+  CLRVIS_RETURN_IF_ERROR(SaveLearnerCheckpoint(
+      options_.run_dir + "/learner.ckpt", {ppo_.get(), reward_model_.get(), fitter_.get(), &at}));
+  return RecordLearnerWall(options_.run_dir + "/learner.session", session_, WallSeconds());
 }
 
 NodeReport ClrvisLoop::Report() const {
-  int envs = 0;
-  const size_t live = roster_.Live(Now(), &envs).size();
+  const size_t live = roster_.Live(Now()).size();
   char detail[256];
   std::snprintf(detail, sizeof(detail), "phase=%s rounds=%d oracle_return=%.4g human_s=%.1f",
                 LoopPhaseName(position_.phase), options_.learner.rounds, MeanRecentReturn(),
@@ -368,6 +382,7 @@ NodeReport ClrvisLoop::Report() const {
   r.Add("lost_actors", c.lost_actors);
   r.Add("reasked_states", c.reasked_states);
   r.Add("reward_fits", c.reward_fits);
+  r.Add("session", session_.number);
   r.Add("resumed", resumed() ? 1 : 0);
   r.Add("resumed_round", resumed() ? static_cast<uint64_t>(resumed_round_) : 0);
   r.Add("finished", done() ? 1 : 0);

@@ -2,16 +2,23 @@
 // i = 0 .. rounds-1:
 //
 //   feedback  ask the live actors for states_per_round states of the current policy (one
-//             SampleRequest, split between them; an actor that goes quiet before sending its
-//             share has what it owed asked of the live ones by another request of the round),
-//             keep the round's frames, wait for the round's feedback (a ClusterRanking, or DRLHP
-//             Comparisons) and the frames it names, store both in the comparison dataset (its
+//             SampleRequest: the round's sample slots dealt to the actors; the slots of an
+//             actor that goes quiet are handed to the live ones by another request of the
+//             round), keep the round's frames, wait for all of them and the round's feedback (a
+//             ClusterRanking, or DRLHP Comparisons), store both in the comparison dataset (its
 //             fsync is the acknowledgement), fit the reward model (initial_steps the first time,
 //             steps_per_round after) and publish it;
 //   training  PPO on the learned reward for feedback_interval env steps: publish the policy
-//             with the steps each live actor is to send (PolicySnapshot + rollout_steps), take
-//             the chunks of exactly those parameters, update, publish again; a rollout that
-//             stalls (an actor died) goes out again under a new version with a new split.
+//             with the rollout order (which actor steps which rollout slot how far, from which
+//             state: core/rollout_slot.h), take the chunks of exactly those parameters, update,
+//             publish again; a rollout that stalls (an actor died) goes out again under a new
+//             version, what is missing of it dealt to the live actors.
+//
+// Repeatable: what the loop computes depends on the run's config and seed alone, never on
+// which actor took which slot, how many there were, or the order inputs came in (slots and
+// state ids fix every row's place; learner/ppo_learner.h, learner/round_states.h). A
+// session's first round waits for the run's `actors` actors (an error names how many are
+// missing after learner.actors_wait_s).
 //
 // The oracle reward never reaches training: the frames' and chunks' oracle rewards feed only
 // the logs (metrics.csv, curve.csv: learner/run_logs.h). Inputs are plain values that the node
@@ -22,8 +29,9 @@
 // Durability: every round's states and feedback are in RUN/comparisons.log before they are
 // used; RUN/learner.ckpt (learner/learner_checkpoint.h, at every round and every
 // checkpoint_every_updates) holds the rest. Resumed, the loop continues from the checkpoint with
-// all acknowledged feedback; a ranking a person gave that the learner had not acknowledged is
-// taken from the human labeler's log (core/ranking_log.h).
+// all acknowledged feedback, and ends as a run that never stopped would; a ranking a person
+// gave that the learner had not acknowledged is taken from the human labeler's log
+// (core/ranking_log.h). RUN/learner.session numbers the sessions (learner/learner_session.h).
 #pragma once
 
 #include <cstdint>
@@ -42,6 +50,7 @@
 #include "learner/feedback_round.h"
 #include "learner/learner_checkpoint.h"
 #include "learner/learner_config.h"
+#include "learner/learner_session.h"
 #include "learner/ppo_learner.h"
 #include "learner/reward_learning.h"
 #include "learner/reward_model.h"
@@ -58,13 +67,17 @@ struct LoopOptions {
   std::string run_dir;    // comparisons.log, learner.ckpt, metrics.csv, curve.csv
   bool resume = false;    // continue from run_dir's checkpoint
   std::string human_log;  // the human labeler's ranking log, read on resume (may not exist)
+  // the run's layout (actors.count, actors.envs): actors * envs rollout slots, as many sample
+  // slots per round; a session's first round waits for `actors` live actors
+  int actors = 1;
+  int envs = 1;
 };
 
 // What the loop tells the rest of the run. The node sends it over DDS; tests record it.
 class LoopOutputs {
  public:
   virtual ~LoopOutputs() = default;
-  virtual Status PublishPolicy(const PolicySnapshot& policy, uint32_t rollout_steps) = 0;
+  virtual Status PublishPolicy(const PolicySnapshot& policy, const RolloutOrder& rollout) = 0;
   virtual Status PublishRewardModel(const RewardNetWeights& weights) = 0;
   virtual Status RequestStates(const SampleRequest& request) = 0;
 };
@@ -100,8 +113,8 @@ class ClrvisLoop {
   void OnFrame(const LabelFrame& frame);
   void OnRanking(const ClusterRanking& ranking);
   void OnComparisons(const ComparisonSet& comparisons);
-  // An actor's status: it is live, with `envs` environments.
-  void OnActorStatus(const std::string& actor_id, uint64_t envs);
+  // An actor's status: it is live.
+  void OnActorStatus(const std::string& actor_id);
 
   bool done() const { return position_.phase == LoopPhase::kDone; }
   int round() const { return position_.round; }
@@ -119,14 +132,14 @@ class ClrvisLoop {
  private:
   ClrvisLoop(const LoopOptions& options, const Clock* clock, LoopOutputs* outputs);
   double Now() const { return clock_->Seconds(); }
-  double WallSeconds() const { return position_.wall_s + (Now() - started_s_); }
+  double WallSeconds() const { return session_.wall_before_s + (Now() - started_s_); }
   double MeanRecentReturn() const;  // of the last eval_episodes episodes; NaN before any
 
   // feedback phase (the rest is FeedbackRound's)
   Status StartRound();
+  // whether the run's actors are all here (once per session); an error after actors_wait_s
+  StatusOr<bool> ActorsArrived();
   Status FitAndPublish();
-  // the reward model's agreement with the oracle on the round's states
-  RewardAgreement MeasureRoundAgreement();
   // training phase
   Status PublishWeights(bool with_rollout);
   Status Train();
@@ -147,14 +160,17 @@ class ClrvisLoop {
   LoopPosition position_;  // checkpointed
 
   // this session's
+  LearnerSession session_;
   int resumed_round_ = -1;
   double started_s_ = 0;
+  bool actors_arrived_ = false;
+  uint64_t publications_ = 0;  // policies published; the last one's version:
+  uint64_t last_version_ = 0;
   uint64_t accept_from_version_ = 0;  // chunks of versions >= this are of the current params
   int64_t published_update_ = -1;     // the PPO update whose parameters were last published
   double rollout_started_s_ = 0;      // when those parameters were first published
   double last_progress_s_ = 0;        // the last publication or chunk that moved the rollout
   bool publish_pending_ = false;      // the fit is done: publish the policy on the next tick
-  RewardAgreement heldout_agreement_, fit_agreement_;  // of the round's reward model
   ActorRoster roster_;
   LearnerCounters counters_;
   std::unique_ptr<FeedbackRound> feedback_;

@@ -1,10 +1,11 @@
 #include "learner/feedback_round.h"
 
 #include <Eigen/Dense>
-#include <algorithm>
 #include <cstdio>
+#include <set>
 
 #include "core/files.h"
+#include "core/random.h"
 #include "core/ranking_log.h"
 #include "learner/clrvis_loop.h"
 
@@ -16,89 +17,97 @@ constexpr double kReaskCheckSeconds = 1.0;
 
 }  // namespace
 
-FeedbackRound::FeedbackRound(const LearnerConfig& config, uint64_t seed, ComparisonDataset* dataset,
+FeedbackRound::FeedbackRound(FeedbackRoundOptions options, ComparisonDataset* dataset,
                              const ActorRoster* roster, LoopOutputs* outputs,
-                             LearnerCounters* counters, bool resume, std::string human_log)
-    : config_(config),
-      seed_(seed),
+                             LearnerCounters* counters)
+    : options_(std::move(options)),
       dataset_(dataset),
       roster_(roster),
       outputs_(outputs),
       counters_(counters),
-      resume_(resume),
-      human_log_(std::move(human_log)) {}
+      next_request_(options_.first_request) {}
 
 void FeedbackRound::Begin(uint32_t round) {
   round_ = round;
   asked_ = false;
+  states_.Begin(round, options_.slots, options_.config.states_per_round);
   pending_ranking_.reset();
   pending_comparisons_.reset();
 }
 
-Status FeedbackRound::Ask(const std::vector<std::string>& actors, uint64_t policy_version) {
-  policy_version_ = policy_version;
-  states_.ClearRequests();
-  // above every id the dataset holds, so a round asked again after a crash cannot reuse one
-  const uint64_t first_id = RoundFirstStateId(round_, dataset_->MaxStateId());
-  CLRVIS_RETURN_IF_ERROR(Request(actors, config_.states_per_round, first_id));
+Status FeedbackRound::Ask(const std::vector<std::string>& actors, uint64_t policy_version,
+                          uint64_t reward_model_version) {
+  const LearnerConfig& c = options_.config;
+  request_ = SampleRequest();
+  request_.round = round_;
+  request_.states_wanted = static_cast<uint32_t>(c.states_per_round);
+  request_.slots = static_cast<uint32_t>(options_.slots);
+  request_.policy_version = policy_version;
+  request_.seed = SeedOf(options_.seed, "round", {round_});
+  request_.mixed_policy = c.mixed_policy;
+  request_.states_per_episode = static_cast<uint32_t>(c.states_per_episode);
+  request_.frame_readers = static_cast<uint32_t>(c.frame_readers);
+  request_.reward_model_version = reward_model_version;
+  std::vector<uint32_t> all;
+  for (int k = 0; k < options_.slots; ++k) {
+    if (!states_.complete(static_cast<uint32_t>(k))) all.push_back(static_cast<uint32_t>(k));
+  }
+  CLRVIS_RETURN_IF_ERROR(Request(all, actors));
   asked_ = true;
-  std::printf("learner: round %u: asked %zu actor(s) for %d states of policy %llu\n", round_,
-              actors.size(), config_.states_per_round,
-              static_cast<unsigned long long>(policy_version));
+  std::printf(
+      "learner: round %u: asked %zu actor(s) for %d states (%d sample slots) of policy "
+      "%llu\n",
+      round_, actors.size(), c.states_per_round, options_.slots,
+      static_cast<unsigned long long>(policy_version));
   std::fflush(stdout);
   return Status::Ok();
 }
 
-Status FeedbackRound::Request(const std::vector<std::string>& actors, int wanted,
-                              uint64_t first_id) {
-  SampleRequest r;
-  r.round = round_;
-  r.states_wanted = static_cast<uint32_t>(wanted);
-  r.policy_version = policy_version_;
-  r.seed = seed_ * 1000003 + round_ + static_cast<uint64_t>(states_.requests()) * 7777;
-  r.mixed_policy = config_.mixed_policy;
-  r.states_per_episode = static_cast<uint32_t>(config_.states_per_episode);
-  r.actor_ids = actors;
-  r.frame_readers = static_cast<uint32_t>(config_.frame_readers);
-  r.first_state_id = first_id;
+Status FeedbackRound::Request(const std::vector<uint32_t>& slots,
+                              const std::vector<std::string>& actors) {
+  SampleRequest r = request_;
+  r.request = next_request_++;
+  for (size_t k = 0; k < slots.size(); ++k) {
+    const std::string& actor = actors[k % actors.size()];
+    r.work.push_back({slots[k], actor});
+    states_.Assign(slots[k], actor);
+  }
   CLRVIS_RETURN_IF_ERROR(outputs_->RequestStates(r));
-  states_.Asked(actors, wanted, first_id);
+  states_.CountRequest();
   ++counters_->sample_requests;
-  counters_->asked_actors = actors.size();
+  counters_->asked_actors = std::min(actors.size(), slots.size());
   return Status::Ok();
 }
 
 Status FeedbackRound::ReaskLostActors(double now_s) {
-  if (now_s - last_reask_check_s_ < kReaskCheckSeconds) return Status::Ok();
+  if (!asked_ || now_s - last_reask_check_s_ < kReaskCheckSeconds) return Status::Ok();
   last_reask_check_s_ = now_s;
-  if (pending_ranking_ || pending_comparisons_ ||
-      states_.size() >= static_cast<size_t>(config_.states_per_round)) {
-    return Status::Ok();  // the states came (the feedback too)
-  }
   const auto is_live = [&](const std::string& actor) { return roster_->IsLive(actor, now_s); };
-  for (const RoundStates::Quiet& q : states_.MarkQuiet(is_live)) {
-    std::printf("learner: round %u: %s went quiet after %d of its %d states\n", round_,
-                q.actor.c_str(), q.sent, q.share);
-    ++counters_->lost_actors;
-  }
+  const std::vector<uint32_t> abandoned = states_.Abandoned(is_live);
+  if (abandoned.empty()) return Status::Ok();
   const std::vector<std::string> live = roster_->Live(now_s);
-  if (states_.owed() == 0 || live.empty()) return Status::Ok();  // no one to ask yet
-  const int owed = states_.TakeOwed();
-  CLRVIS_RETURN_IF_ERROR(Request(live, owed, NextRequestFirstStateId(states_.last_first_id())));
+  if (live.empty()) return Status::Ok();  // no one to ask yet
+  std::set<std::string> lost;
+  int owed = 0;
+  for (uint32_t slot : abandoned) {
+    lost.insert(states_.actor_of(slot));
+    owed += states_.share(slot) - states_.received(slot);
+  }
+  for (const std::string& actor : lost) {
+    std::printf("learner: round %u: %s went quiet before its sample slots were complete\n", round_,
+                actor.c_str());
+  }
+  counters_->lost_actors += lost.size();
+  CLRVIS_RETURN_IF_ERROR(Request(abandoned, live));
   counters_->reasked_states += static_cast<uint64_t>(owed);
-  std::printf("learner: round %u: asked %zu actor(s) for the %d states owed\n", round_, live.size(),
-              owed);
+  std::printf("learner: round %u: gave %zu sample slot(s) (%d states owed) to %zu live actor(s)\n",
+              round_, abandoned.size(), owed, live.size());
   std::fflush(stdout);
   return Status::Ok();
 }
 
-void FeedbackRound::AddFrame(const LabelFrame& f) {
-  states_.Add(f.state_id, {f.state, f.oracle_reward, f.actor_id});
-}
-
-bool FeedbackRound::AllKnown(const std::vector<uint64_t>& ids) const {
-  return std::all_of(ids.begin(), ids.end(),
-                     [this](uint64_t id) { return dataset_->HasState(id) || states_.Has(id); });
+bool FeedbackRound::AddFrame(const LabelFrame& f) {
+  return states_.Add(f.state_id, {f.state, f.oracle_reward, f.actor_id});
 }
 
 Status FeedbackRound::StoreStates() {
@@ -116,14 +125,31 @@ Status FeedbackRound::StoreStates() {
   return dataset_->AddStates(ids, states);
 }
 
+RewardAgreement FeedbackRound::Agreement(RewardModel* model) const {
+  const auto& frames = states_.frames();
+  const int obs_dim = dataset_->obs_dim();
+  nn::MatX<float> batch(obs_dim, static_cast<Eigen::Index>(frames.size()));
+  std::vector<double> oracle;
+  for (const auto& [id, frame] : frames) {
+    const Eigen::Index k = static_cast<Eigen::Index>(oracle.size());
+    for (int i = 0; i < obs_dim; ++i) batch(i, k) = frame.state[i];
+    oracle.push_back(frame.oracle_reward);
+  }
+  nn::VecX<float> r;
+  model->Predict(batch, &r);
+  std::vector<double> predicted(oracle.size());
+  for (size_t k = 0; k < predicted.size(); ++k) predicted[k] = r(static_cast<Eigen::Index>(k));
+  return MeasureAgreement(predicted, oracle);
+}
+
 StatusOr<bool> FeedbackRound::TakeLoggedHumanRanking() {
   human_log_checked_ = true;
-  if (human_log_.empty() || !PathExists(human_log_)) return false;
-  CLRVIS_ASSIGN_OR_RETURN(std::vector<ClusterRanking> logged, LoggedRankingsOf(human_log_, round_));
+  const std::string& log = options_.human_log;
+  if (log.empty() || !PathExists(log)) return false;
+  CLRVIS_ASSIGN_OR_RETURN(std::vector<ClusterRanking> logged, LoggedRankingsOf(log, round_));
   for (const ClusterRanking& r : logged) {
     if (dataset_->AddRanking(r).ok()) {
-      std::printf("learner: round %u: took the person's ranking from %s\n", round_,
-                  human_log_.c_str());
+      std::printf("learner: round %u: took the person's ranking from %s\n", round_, log.c_str());
       return true;
     }
   }
@@ -131,31 +157,23 @@ StatusOr<bool> FeedbackRound::TakeLoggedHumanRanking() {
 }
 
 StatusOr<bool> FeedbackRound::TakeFeedback() {
+  // the round's states first: the logs read all of them, and the dataset stores all of them
+  if (!states_.AllComplete()) return false;
+  CLRVIS_RETURN_IF_ERROR(StoreStates());
   if (dataset_->HasFeedbackFor(round_)) return true;  // acknowledged before a restart
-  if (resume_ && !human_log_checked_) {
+  if (options_.resume && !human_log_checked_) {
     // a person's ranking the labeler logged but this learner never acknowledged
     CLRVIS_ASSIGN_OR_RETURN(bool took, TakeLoggedHumanRanking());
     if (took) return true;
   }
   if (pending_ranking_) {
-    for (const auto& cluster : pending_ranking_->clusters) {
-      if (!AllKnown(cluster)) return false;  // its frames are still on the way
-    }
-    CLRVIS_RETURN_IF_ERROR(StoreStates());
     const Status s = dataset_->AddRanking(*pending_ranking_);
     pending_ranking_.reset();
     if (s.ok() || s.code() == StatusCode::kAlreadyExists) return true;
-    ++counters_->malformed_feedback;
+    ++counters_->malformed_feedback;  // e.g. it names states that are not the round's
     std::fprintf(stderr, "learner: round %u: ranking refused: %s\n", round_, s.ToString().c_str());
   }
   if (pending_comparisons_) {
-    std::vector<uint64_t> ids;
-    for (const Comparison& p : pending_comparisons_->pairs) {
-      ids.push_back(p.first);
-      ids.push_back(p.second);
-    }
-    if (!AllKnown(ids)) return false;
-    CLRVIS_RETURN_IF_ERROR(StoreStates());
     const Status s = dataset_->AddComparisons(*pending_comparisons_);
     pending_comparisons_.reset();
     if (s.ok() || s.code() == StatusCode::kAlreadyExists) return true;

@@ -1,11 +1,14 @@
 // FeedbackRound: the feedback phase of one round of the CLRVis loop (learner/clrvis_loop.h):
-// asks the live actors for the round's states (one SampleRequest split between them), asks the
-// live ones again for what an actor that went quiet still owed (another request of the round,
-// at most once a second), keeps the frames that come (learner/round_states.h), and takes the
-// round's feedback once every state it names is there: the states and the feedback go into the
-// comparison dataset, whose fsync is the acknowledgement. A resumed run first looks in the
-// human labeler's log for a ranking of the round it resumed at that it never acknowledged.
-// Not thread-safe.
+// asks the actors for the round's states (one SampleRequest: the round's sample slots,
+// core/sampling.h, dealt to the live actors in id order), hands the slots of an actor that went
+// quiet to the live ones (another request of the round, at most once a second), keeps the
+// frames that come (learner/round_states.h), and takes the round's feedback once all of the
+// round's states are there: the states and the feedback go into the comparison dataset, whose
+// fsync is the acknowledgement. The round's states are the same whoever sampled them, so what
+// the dataset stores of a round does not depend on which actors took part. A resumed run asks
+// for the round's states again even if its feedback was acknowledged (the round's logs read
+// them), and first looks in the human labeler's log for a ranking of the round it resumed at
+// that it never acknowledged. Not thread-safe.
 #pragma once
 
 #include <cstdint>
@@ -19,6 +22,8 @@
 #include "learner/actor_roster.h"
 #include "learner/comparison_dataset.h"
 #include "learner/learner_config.h"
+#include "learner/reward_learning.h"
+#include "learner/reward_model.h"
 #include "learner/round_states.h"
 
 namespace clrvis {
@@ -26,12 +31,20 @@ namespace clrvis {
 class LoopOutputs;
 struct LearnerCounters;
 
+struct FeedbackRoundOptions {
+  LearnerConfig config;
+  uint64_t seed = 0;           // the run's: round r samples with SeedOf(seed, "round", {r})
+  int slots = 1;               // sample slots per round
+  uint64_t first_request = 0;  // the session's requests are numbered from here (above older ones)
+  bool resume = false;
+  std::string human_log;  // read once, at a resumed run's first round
+};
+
 class FeedbackRound {
  public:
-  // All pointers outlive it. If `resume`, `human_log` is read once, at the first round.
-  FeedbackRound(const LearnerConfig& config, uint64_t seed, ComparisonDataset* dataset,
-                const ActorRoster* roster, LoopOutputs* outputs, LearnerCounters* counters,
-                bool resume, std::string human_log);
+  // All pointers outlive it.
+  FeedbackRound(FeedbackRoundOptions options, ComparisonDataset* dataset, const ActorRoster* roster,
+                LoopOutputs* outputs, LearnerCounters* counters);
 
   // A new round: nothing asked yet. Frames of the round that came before are kept.
   void Begin(uint32_t round);
@@ -39,41 +52,42 @@ class FeedbackRound {
   void End() { states_.Clear(); }
 
   bool asked() const { return asked_; }
-  // Asks `actors` for the round's states, to be sampled with policy `policy_version`.
-  Status Ask(const std::vector<std::string>& actors, uint64_t policy_version);
-  // Asks the live actors for the states quiet ones still owed (at most once a second).
+  // Asks `actors` (live, in id order) for the round's states, sampled with the policy
+  // `policy_version`; the round's map joins the reward model `reward_model_version`.
+  Status Ask(const std::vector<std::string>& actors, uint64_t policy_version,
+             uint64_t reward_model_version);
+  // Gives the slots of asked actors that went quiet to the live ones (at most once a second).
   Status ReaskLostActors(double now_s);
 
-  // Inputs of this round (the loop has checked the round).
-  void AddFrame(const LabelFrame& frame);
+  // Inputs of this round (the loop has checked the round). False: not one of its states.
+  bool AddFrame(const LabelFrame& frame);
   void SetRanking(const ClusterRanking& ranking) { pending_ranking_ = ranking; }
   void SetComparisons(const ComparisonSet& set) { pending_comparisons_ = set; }
 
   // Whether the round's feedback is in the dataset (acknowledged before a restart, or just
-  // added); false while it or the frames it names are on the way.
+  // added) and all of its states are here; false while any of them is on the way.
   StatusOr<bool> TakeFeedback();
 
   const RoundStates& states() const { return states_; }
+  // How well `model` orders the round's states as their oracle rewards do (for metrics.csv).
+  RewardAgreement Agreement(RewardModel* model) const;
 
  private:
-  Status Request(const std::vector<std::string>& actors, int wanted, uint64_t first_id);
+  Status Request(const std::vector<uint32_t>& slots, const std::vector<std::string>& actors);
   StatusOr<bool> TakeLoggedHumanRanking();
   Status StoreStates();
-  bool AllKnown(const std::vector<uint64_t>& ids) const;
 
-  LearnerConfig config_;
-  uint64_t seed_;
+  FeedbackRoundOptions options_;
   ComparisonDataset* dataset_;
   const ActorRoster* roster_;
   LoopOutputs* outputs_;
   LearnerCounters* counters_;
-  bool resume_;
-  std::string human_log_;
 
   uint32_t round_ = 0;
   bool asked_ = false;
   bool human_log_checked_ = false;
-  uint64_t policy_version_ = 0;  // of the round's requests
+  uint64_t next_request_;
+  SampleRequest request_;  // the round's first request (the others differ in number and work)
   double last_reask_check_s_ = -1e300;
   RoundStates states_;
   std::optional<ClusterRanking> pending_ranking_;

@@ -6,7 +6,7 @@ namespace clrvis {
 namespace {
 
 constexpr uint64_t kMagic = 0x5450434b4e524c43ull;  // "CLRNKCPT"
-constexpr uint64_t kFormat = 1;
+constexpr uint64_t kFormat = 2;                     // 2: no clock, no policy version
 
 }  // namespace
 
@@ -33,10 +33,12 @@ Status SaveLearnerCheckpoint(const std::string& path, const LearnerState& state)
   w.U64(static_cast<uint64_t>(p.phase));
   w.I64(p.round);
   w.I64(p.steps_in_phase);
-  w.U64(p.weights_version);
   w.U64(p.reward_version);
-  w.F64(p.wall_s);
   w.F64s(p.recent_returns.data(), p.recent_returns.size());
+  for (const RewardAgreement* a : {&p.fit_agreement, &p.heldout_agreement}) {
+    w.F64(a->all);
+    w.F64(a->top_quarter);
+  }
   w.U64(p.curve_rows);
   w.U64(p.metrics_rows);
   return w.CommitTo(path);
@@ -54,10 +56,12 @@ Status LoadLearnerCheckpoint(const std::string& path, int rounds, const LearnerS
   const uint64_t phase = r.U64();
   const int64_t round = r.I64();
   p.steps_in_phase = r.I64();
-  p.weights_version = r.U64();
   p.reward_version = r.U64();
-  p.wall_s = r.F64();
   p.recent_returns = r.F64s();
+  for (RewardAgreement* a : {&p.fit_agreement, &p.heldout_agreement}) {
+    a->all = r.F64();
+    a->top_quarter = r.F64();
+  }
   p.curve_rows = r.U64();
   p.metrics_rows = r.U64();
   if (!r.status().ok()) return r.status();

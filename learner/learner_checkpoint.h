@@ -4,6 +4,10 @@
 // the loop's position (LoopPosition). Written atomically (a crash leaves the last one whole);
 // the comparison dataset is its own durable log beside it. A file that is not a checkpoint of
 // this format, or of another run's shape, is refused with the reason.
+//
+// It holds what the run computed and nothing of how its sessions went (no clock, no count of
+// publications): a run resumed from it ends with the same checkpoint, byte for byte, as one
+// that never stopped.
 #pragma once
 
 #include <cstdint>
@@ -25,10 +29,10 @@ struct LoopPosition {
   LoopPhase phase = LoopPhase::kFeedback;
   int round = 0;
   int64_t steps_in_phase = 0;          // PPO env steps since the round's feedback
-  uint64_t weights_version = 0;        // the last PolicyWeights version published
   uint64_t reward_version = 0;         // the last RewardModelWeights version published
-  double wall_s = 0;                   // wall seconds of the run's sessions up to the checkpoint
   std::vector<double> recent_returns;  // the oracle returns metrics.csv averages
+  // the round's reward model against the oracle, after its fit and before (metrics.csv)
+  RewardAgreement fit_agreement, heldout_agreement;
   uint64_t curve_rows = 0, metrics_rows = 0;  // rows of the logs at the checkpoint
 };
 

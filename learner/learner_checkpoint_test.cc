@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <fstream>
 
 namespace clrvis {
@@ -42,10 +43,10 @@ TEST_F(LearnerCheckpointTest, WhatIsSavedComesBack) {
   p.phase = LoopPhase::kTraining;
   p.round = 2;
   p.steps_in_phase = 128;
-  p.weights_version = 17;
   p.reward_version = 3;
-  p.wall_s = 12.5;
   p.recent_returns = {-3, -2.5};
+  p.fit_agreement = {0.75, 0.5};
+  p.heldout_agreement = {0.625, NAN};
   p.curve_rows = 9;
   p.metrics_rows = 2;
   model_->params()(0) = 0.5f;
@@ -56,10 +57,12 @@ TEST_F(LearnerCheckpointTest, WhatIsSavedComesBack) {
   EXPECT_EQ(back.phase, LoopPhase::kTraining);
   EXPECT_EQ(back.round, 2);
   EXPECT_EQ(back.steps_in_phase, 128);
-  EXPECT_EQ(back.weights_version, 17u);
   EXPECT_EQ(back.reward_version, 3u);
-  EXPECT_EQ(back.wall_s, 12.5);
   EXPECT_EQ(back.recent_returns, p.recent_returns);
+  EXPECT_EQ(back.fit_agreement.all, 0.75);
+  EXPECT_EQ(back.fit_agreement.top_quarter, 0.5);
+  EXPECT_EQ(back.heldout_agreement.all, 0.625);
+  EXPECT_TRUE(std::isnan(back.heldout_agreement.top_quarter));
   EXPECT_EQ(back.curve_rows, 9u);
   EXPECT_EQ(back.metrics_rows, 2u);
   EXPECT_EQ(model_->params()(0), 0.5f);
@@ -85,8 +88,7 @@ TEST_F(LearnerCheckpointTest, BadFilesAreRefused) {
   std::ofstream(cut, std::ios::binary) << bytes << "x";
   EXPECT_NE(LoadLearnerCheckpoint(cut, 8, State(&back)).message().find("trailing"),
             std::string::npos);
-  EXPECT_EQ(LoadLearnerCheckpoint(path_ + ".none", 8, State(&back)).code(),
-            StatusCode::kNotFound);
+  EXPECT_EQ(LoadLearnerCheckpoint(path_ + ".none", 8, State(&back)).code(), StatusCode::kNotFound);
 }
 
 }  // namespace

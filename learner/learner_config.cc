@@ -17,6 +17,7 @@ Status LearnerConfig::Validate(const std::string& file) const {
     return FieldError(file, "learner.frame_readers", "0..64 readers");
   }
   if (!(actor_timeout_s > 0)) return FieldError(file, "learner.actor_timeout_s", "seconds > 0");
+  if (!(actors_wait_s > 0)) return FieldError(file, "learner.actors_wait_s", "seconds > 0");
   if (!(rollout_timeout_s > 0)) {
     return FieldError(file, "learner.rollout_timeout_s", "seconds > 0");
   }
@@ -35,6 +36,7 @@ void ReadFields(YamlFields* f, LearnerConfig* out) {
   f->Read("mixed_policy", &out->mixed_policy);
   f->Read("frame_readers", &out->frame_readers);
   f->Read("actor_timeout_s", &out->actor_timeout_s);
+  f->Read("actors_wait_s", &out->actors_wait_s);
   f->Read("rollout_timeout_s", &out->rollout_timeout_s);
   f->Read("checkpoint_every_updates", &out->checkpoint_every_updates);
   f->Read("eval_episodes", &out->eval_episodes);

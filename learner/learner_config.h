@@ -25,6 +25,9 @@ struct LearnerConfig {
   int frame_readers = 3;
   // an actor whose status was not heard for this long is left out of rollouts and rounds
   double actor_timeout_s = 3.0;
+  // a session's first round waits this long for all the run's actors (actors.count), then
+  // stops the learner with an error naming how many are missing
+  double actors_wait_s = 120.0;
   // a rollout that gets no chunk for this long is re-asked of the actors alive
   double rollout_timeout_s = 5.0;
   int checkpoint_every_updates = 50;  // and at every round

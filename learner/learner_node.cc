@@ -41,15 +41,13 @@ StatusOr<std::unique_ptr<LearnerNode>> LearnerNode::Create(const LearnerNodeOpti
   CLRVIS_RETURN_IF_ERROR(
       take.Add<msg::NodeStatus>(node->statuses_.get(), [loop](const msg::NodeStatus& s) {
         const NodeReport report = FromMessage(s);
-        if (report.role == "actor") {
-          loop->OnActorStatus(report.node_id, report.Counter("envs").value_or(1));
-        }
+        if (report.role == "actor") loop->OnActorStatus(report.node_id);
       }));
   return node;
 }
 
-Status LearnerNode::PublishPolicy(const PolicySnapshot& policy, uint32_t rollout_steps) {
-  return weights_->Write(ToMessage(policy, rollout_steps));
+Status LearnerNode::PublishPolicy(const PolicySnapshot& policy, const RolloutOrder& rollout) {
+  return weights_->Write(ToMessage(policy, rollout));
 }
 
 Status LearnerNode::PublishRewardModel(const RewardNetWeights& weights) {

@@ -35,7 +35,7 @@ class LearnerNode : private LoopOutputs {
 
  private:
   LearnerNode() = default;
-  Status PublishPolicy(const PolicySnapshot& policy, uint32_t rollout_steps) override;
+  Status PublishPolicy(const PolicySnapshot& policy, const RolloutOrder& rollout) override;
   Status PublishRewardModel(const RewardNetWeights& weights) override;
   Status RequestStates(const SampleRequest& request) override;
   void PublishStatus();

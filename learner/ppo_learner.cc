@@ -1,15 +1,17 @@
 #include "learner/ppo_learner.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "core/binary_io.h"
+#include "core/sampling.h"
 #include "learner/ppo_state.h"
 
 namespace clrvis {
 namespace {
 
 constexpr uint64_t kMagic = 0x4e524c4f50505643ull;  // "CVPPOLRN"
-constexpr uint64_t kFormat = 1;
+constexpr uint64_t kFormat = 2;                     // 2: rollout slots
 
 }  // namespace
 
@@ -32,6 +34,9 @@ StatusOr<std::unique_ptr<PpoLearner>> PpoLearner::Create(const PpoLearnerOptions
     return InvalidArgument("total steps " + std::to_string(options.total_steps) +
                            " is less than one rollout (" + std::to_string(batch) + ")");
   }
+  if (options.slots < 1 || options.slots > 65536) {
+    return InvalidArgument("rollout slots must be 1..65536, not " + std::to_string(options.slots));
+  }
   std::unique_ptr<PpoLearner> l(new PpoLearner(options, spec, activation));
   l->batch_ = batch;
   l->num_updates_ = options.total_steps / batch;
@@ -40,73 +45,94 @@ StatusOr<std::unique_ptr<PpoLearner>> PpoLearner::Create(const PpoLearnerOptions
   std::mt19937_64 init_rng(options.seed ^ 0x9e3779b97f4a7c15ull);
   l->agent_.Init(options.ppo.log_std_init, &init_rng, l->params_.data());
   l->updater_ = std::make_unique<PpoUpdater>(&l->agent_, options.ppo, l->num_updates_);
-  // one "env" of n_steps = batch: chunk ends are marked as cuts for GAE
+  // the rollout as one "env" of n_steps = batch, the slots' parts one after another; GAE is cut
+  // at the end of each part
   l->buffer_.Resize(batch, 1, spec->obs_dim, spec->act_dim);
   l->raw_obs_.resize(spec->obs_dim, batch);
   l->raw_next_obs_.resize(spec->obs_dim, batch);
-  l->stream_of_.assign(batch, 0);
-  l->cut_.assign(batch, 0);
-  l->restart_.assign(batch, LogRestart::kNone);
   l->oracle_.assign(batch, 0.f);
   l->next_norm_.resize(spec->obs_dim, batch);
+  const int slots = options.slots;
+  l->reward_scaler_.returns().assign(static_cast<size_t>(slots), 0.0);
+  for (int k = 0; k < slots; ++k) l->slots_.push_back(FreshSlot(static_cast<uint32_t>(k)));
+  l->start_ = l->slots_;
+  l->episodes_.assign(static_cast<size_t>(slots), EpisodeRecord());
+  int offset = 0;
+  for (int k = 0; k < slots; ++k) {
+    l->share_.push_back(SampleShare(batch, slots, k));
+    l->offset_.push_back(offset);
+    offset += l->share_.back();
+  }
+  l->filled_.assign(static_cast<size_t>(slots), 0);
   return l;
 }
 
-int PpoLearner::Stream(const std::string& actor_id, uint32_t env_index) {
-  const std::string key = actor_id + "/" + std::to_string(env_index);
-  auto it = streams_.find(key);
-  if (it != streams_.end()) return it->second;
-  const int slot = static_cast<int>(reward_scaler_.returns().size());
-  reward_scaler_.returns().push_back(0.0);
-  episodes_.push_back(EpisodeRecord());
-  episodes_.back().length = -1;  // not seen from its start yet
-  expected_step_.push_back(-1);
-  streams_[key] = slot;
-  return slot;
+int PpoLearner::needed() const {
+  int missing = 0;
+  for (size_t k = 0; k < share_.size(); ++k) missing += share_[k] - filled_[k];
+  return missing;
+}
+
+std::vector<PpoLearner::Missing> PpoLearner::MissingSteps() const {
+  std::vector<Missing> out;
+  for (size_t k = 0; k < share_.size(); ++k) {
+    const int steps = share_[k] - filled_[k];
+    if (steps > 0) out.push_back({static_cast<uint32_t>(k), steps, slots_[k]});
+  }
+  return out;
 }
 
 StatusOr<int> PpoLearner::AddChunk(const RolloutChunk& c) {
   CLRVIS_RETURN_IF_ERROR(c.Validate(obs_dim_, act_dim_));
-  const int steps = c.steps;
-  const int take = std::min<int>(steps, needed());
-  if (take == 0) return 0;
-  const int stream = Stream(c.actor_id, c.env_index);
-  // an episode is logged only if the learner saw every step of it: a chunk that does not
-  // continue where the stream's last one ended restarts the count
-  const int64_t first_step = c.episode_step;
-  LogRestart restart = LogRestart::kNone;
-  if (first_step != expected_step_[stream]) {
-    restart = first_step == 0 ? LogRestart::kEpisodeStart : LogRestart::kMidEpisode;
+  if (c.slot >= slots_.size()) {
+    return InvalidArgument("chunk " + std::to_string(c.sequence_number) + " of " + c.actor_id +
+                           " is of slot " + std::to_string(c.slot) + "; the run has " +
+                           std::to_string(slots_.size()));
   }
-  int64_t step = first_step;
-  for (int t = 0; t < take; ++t) {
-    step = (c.terminated[t] || c.truncated[t]) ? 0 : step + 1;
+  const size_t k = c.slot;
+  const SlotState& at = slots_[k];
+  // every slot's physics has the size of the first the actors sent (the environment's state)
+  if (physics_size_ != 0 && c.end.physics.size() != physics_size_) {
+    return InvalidArgument("chunk " + std::to_string(c.sequence_number) + " of " + c.actor_id +
+                           " ends in a state of " + std::to_string(c.end.physics.size()) +
+                           " values; the environment's has " + std::to_string(physics_size_));
   }
-  expected_step_[stream] = take == steps ? step : -1;
+  if (c.first_step > at.steps) {
+    return InvalidArgument("chunk " + std::to_string(c.sequence_number) + " of " + c.actor_id +
+                           " starts slot " + std::to_string(k) + " at step " +
+                           std::to_string(c.first_step) + ", which is at " +
+                           std::to_string(at.steps) + ": steps between are missing");
+  }
+  // rows this rollout has already (the chunk, or one of the same steps, came before)
+  const int skip = static_cast<int>(at.steps - c.first_step);
+  if (skip >= c.steps) return 0;
+  const int take = c.steps - skip;
+  if (take > share_[k] - filled_[k]) {
+    return InvalidArgument("chunk " + std::to_string(c.sequence_number) + " of " + c.actor_id +
+                           " steps slot " + std::to_string(k) + " past its part of the rollout");
+  }
   for (int t = 0; t < take; ++t) {
-    const int i = filled_ + t;
-    for (int k = 0; k < obs_dim_; ++k) {
-      raw_obs_(k, i) = c.obs[t * obs_dim_ + k];
-      raw_next_obs_(k, i) = c.next_obs[t * obs_dim_ + k];
+    const int row = skip + t;
+    const int i = offset_[k] + filled_[k] + t;
+    for (int d = 0; d < obs_dim_; ++d) {
+      raw_obs_(d, i) = c.obs[row * obs_dim_ + d];
+      raw_next_obs_(d, i) = c.next_obs[row * obs_dim_ + d];
     }
-    for (int k = 0; k < act_dim_; ++k) buffer_.actions(k, i) = c.actions[t * act_dim_ + k];
-    buffer_.log_probs(i) = c.log_probs[t];
-    buffer_.terminated[i] = c.terminated[t] != 0;
-    buffer_.truncated[i] = c.truncated[t] != 0;
-    stream_of_[i] = stream;
-    restart_[i] = t == 0 ? restart : LogRestart::kNone;
-    cut_[i] = t + 1 == take;
-    oracle_[i] = c.oracle_rewards[t];
+    for (int d = 0; d < act_dim_; ++d) buffer_.actions(d, i) = c.actions[row * act_dim_ + d];
+    buffer_.log_probs(i) = c.log_probs[row];
+    buffer_.terminated[i] = c.terminated[row] != 0;
+    buffer_.truncated[i] = c.truncated[row] != 0;
+    oracle_[i] = c.oracle_rewards[row];
   }
-  filled_ += take;
+  filled_[k] += take;
+  slots_[k] = c.end;
+  physics_size_ = c.end.physics.size();
   return take;
 }
 
-void PpoLearner::DiscardPartial() { filled_ = 0; }
-
 Status PpoLearner::Update(RewardSource* reward, UpdateLog* log) {
   if (!ready()) {
-    return FailedPrecondition("the rollout has " + std::to_string(filled_) + " of " +
+    return FailedPrecondition("the rollout has " + std::to_string(batch_ - needed()) + " of " +
                               std::to_string(batch_) + " steps");
   }
   if (done()) return FailedPrecondition("all " + std::to_string(num_updates_) + " updates done");
@@ -129,33 +155,32 @@ Status PpoLearner::Update(RewardSource* reward, UpdateLog* log) {
   buffer_.next_values = critic_cache_.z.back().row(0).transpose();
   reward->Rewards(raw_next_obs_, &rewards_);
 
-  // per transition in arrival order (each stream's steps are in order): scale rewards, log
-  // episodes, and cut GAE at chunk ends without touching the episode flags it bootstraps by
+  // transition by transition, slot by slot: scale rewards, log episodes, and cut GAE at the end
+  // of each slot's part without touching the episode flags it bootstraps by
   std::vector<uint8_t> episode_truncated = buffer_.truncated;
-  for (int i = 0; i < batch_; ++i) {
-    const int s = stream_of_[i];
-    const bool done = buffer_.terminated[i] || buffer_.truncated[i];
-    buffer_.rewards(i) = static_cast<float>(
-        c.normalize_reward ? reward_scaler_.Scale(s, rewards_(i), done) : rewards_(i));
-    EpisodeRecord& ep = episodes_[s];
-    if (restart_[i] != LogRestart::kNone) {
-      ep = EpisodeRecord();
-      ep.length = restart_[i] == LogRestart::kEpisodeStart ? 0 : -1;
-    }
-    if (ep.length >= 0) {
-      ep.oracle_return += oracle_[i];
-      ep.train_return += rewards_(i);
-      ++ep.length;
-    }
-    ++global_step_;
-    if (done) {
-      if (ep.length > 0) {
-        ep.global_step = global_step_;
-        log->episodes.push_back(ep);
+  for (size_t k = 0; k < share_.size(); ++k) {
+    EpisodeRecord& ep = episodes_[k];
+    for (int i = offset_[k]; i < offset_[k] + share_[k]; ++i) {
+      const bool done = buffer_.terminated[i] || buffer_.truncated[i];
+      buffer_.rewards(i) = static_cast<float>(
+          c.normalize_reward ? reward_scaler_.Scale(static_cast<int>(k), rewards_(i), done)
+                             : rewards_(i));
+      if (ep.length >= 0) {
+        ep.oracle_return += oracle_[i];
+        ep.train_return += rewards_(i);
+        ++ep.length;
       }
-      ep = EpisodeRecord();  // the next step starts an episode, seen from its start
+      ++global_step_;
+      if (done) {
+        if (ep.length > 0) {
+          ep.global_step = global_step_;
+          log->episodes.push_back(ep);
+        }
+        ep = EpisodeRecord();  // the next step starts an episode, seen from its start
+      }
     }
-    if (cut_[i] && !buffer_.terminated[i]) buffer_.truncated[i] = 1;
+    const int last = offset_[k] + share_[k] - 1;
+    if (share_[k] > 0 && !buffer_.terminated[last]) buffer_.truncated[last] = 1;
   }
   ComputeGae(c.gamma, c.gae_lambda, &buffer_);
   buffer_.truncated = episode_truncated;
@@ -167,7 +192,8 @@ Status PpoLearner::Update(RewardSource* reward, UpdateLog* log) {
   if (c.normalize_obs) {
     for (int i = 0; i < batch_; ++i) obs_norm_.Update(raw_obs_.col(i).data());
   }
-  filled_ = 0;
+  std::fill(filled_.begin(), filled_.end(), 0);
+  start_ = slots_;
   return Status::Ok();
 }
 
@@ -200,10 +226,16 @@ void PpoLearner::SaveTo(BinaryWriter* out) const {
   std::ostringstream rng;
   rng << rng_;
   w.Str(rng.str());
-  w.U64(streams_.size());
-  for (const auto& [key, slot] : streams_) {
-    w.Str(key);
-    w.F64(reward_scaler_.returns()[slot]);
+  // where the rollout being gathered started: a resumed learner gathers it again
+  w.U64(start_.size());
+  for (size_t k = 0; k < start_.size(); ++k) {
+    WriteSlotState(&w, start_[k]);
+    w.F64(reward_scaler_.returns()[k]);
+    const EpisodeRecord& ep = episodes_[k];
+    w.I64(ep.global_step);
+    w.F64(ep.oracle_return);
+    w.F64(ep.train_return);
+    w.I64(ep.length);
   }
 }
 
@@ -226,26 +258,33 @@ Status PpoLearner::LoadFrom(BinaryReader* in, const std::string& path) {
   std::istringstream rng_text(r.Str());
   std::mt19937_64 rng;
   if (!(rng_text >> rng)) r.Fail("bad RNG state");
-  const uint64_t num_streams = r.U64();
-  if (num_streams > 100000) r.Fail("implausible stream count");
-  std::map<std::string, int> streams;
-  std::vector<double> returns;
-  for (uint64_t k = 0; r.status().ok() && k < num_streams; ++k) {
-    const std::string key = r.Str();
-    streams[key] = static_cast<int>(returns.size());
-    returns.push_back(r.F64());
+  const uint64_t num_slots = r.U64();
+  if (r.status().ok() && num_slots != slots_.size()) {
+    return InvalidArgument("'" + path + "' was written for " + std::to_string(num_slots) +
+                           " rollout slots; this run has " + std::to_string(slots_.size()));
+  }
+  std::vector<SlotState> slots(slots_.size());
+  std::vector<double> returns(slots_.size());
+  std::vector<EpisodeRecord> episodes(slots_.size());
+  for (size_t k = 0; r.status().ok() && k < slots.size(); ++k) {
+    slots[k] = ReadSlotState(&r);
+    returns[k] = r.F64();
+    episodes[k].global_step = r.I64();
+    episodes[k].oracle_return = r.F64();
+    episodes[k].train_return = r.F64();
+    episodes[k].length = static_cast<int>(r.I64());
+    if (r.status().ok() && slots[k].slot != k)
+      r.Fail("slot " + std::to_string(k) + " out of order");
   }
   if (!r.status().ok()) return r.status();
   update_ = update;
   global_step_ = global_step;
   state.Apply(&params_, &updater_->adam(), &obs_norm_, &reward_scaler_);
   reward_scaler_.returns() = returns;
-  streams_ = streams;
-  episodes_.assign(returns.size(), EpisodeRecord());
-  for (auto& ep : episodes_) ep.length = -1;
-  expected_step_.assign(returns.size(), -1);
+  slots_ = start_ = slots;
+  episodes_ = episodes;
   rng_ = rng;
-  filled_ = 0;
+  std::fill(filled_.begin(), filled_.end(), 0);
   return Status::Ok();
 }
 

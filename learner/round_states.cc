@@ -4,46 +4,59 @@
 
 namespace clrvis {
 
-void RoundStates::ClearRequests() {
-  asked_.clear();
-  owed_ = 0;
+void RoundStates::Begin(uint32_t round, int slots, int wanted) {
+  if (round != round_) frames_.clear();
+  round_ = round;
+  wanted_ = wanted;
+  share_.assign(static_cast<size_t>(slots), 0);
+  for (int k = 0; k < slots; ++k) share_[k] = SampleShare(wanted, slots, k);
+  actor_.assign(static_cast<size_t>(slots), std::string());
+  received_.assign(static_cast<size_t>(slots), 0);
+  for (auto it = frames_.begin(); it != frames_.end();) {
+    if (IsStateOfRound(it->first, round, wanted, slots)) {
+      ++received_[PlaceOf(it->first).slot];
+      ++it;
+    } else {
+      it = frames_.erase(it);
+    }
+  }
   requests_ = 0;
 }
 
 void RoundStates::Clear() {
-  ClearRequests();
   frames_.clear();
-  last_first_id_ = 0;
+  share_.clear();
+  received_.clear();
+  actor_.clear();
+  requests_ = 0;
 }
 
-void RoundStates::Asked(const std::vector<std::string>& actors, int wanted, uint64_t first_id) {
-  const int n = static_cast<int>(actors.size());
-  for (int k = 0; k < n; ++k) asked_[actors[k]] += SampleShare(wanted, n, k);
-  last_first_id_ = first_id;
-  ++requests_;
-}
-
-void RoundStates::Add(uint64_t state_id, Frame frame) { frames_[state_id] = std::move(frame); }
-
-std::vector<RoundStates::Quiet> RoundStates::MarkQuiet(
-    const std::function<bool(const std::string&)>& is_live) {
-  std::map<std::string, int> received;
-  for (const auto& [id, frame] : frames_) ++received[frame.actor];
-  std::vector<Quiet> quiet;
-  for (auto& [actor, share] : asked_) {
-    const int got = received[actor];
-    if (got >= share || is_live(actor)) continue;
-    quiet.push_back({actor, got, share});
-    owed_ += share - got;
-    share = got;
+bool RoundStates::AllComplete() const {
+  for (size_t k = 0; k < share_.size(); ++k) {
+    if (received_[k] < share_[k]) return false;
   }
-  return quiet;
+  return !share_.empty();
 }
 
-int RoundStates::TakeOwed() {
-  const int owed = owed_;
-  owed_ = 0;
-  return owed;
+bool RoundStates::Add(uint64_t state_id, Frame frame) {
+  if (share_.empty() || !IsStateOfRound(state_id, round_, wanted_, slots())) {
+    return false;  // not a state this round asks for
+  }
+  const uint32_t slot = PlaceOf(state_id).slot;
+  // a state's frame is the same whoever sends it: the first one counts
+  if (frames_.try_emplace(state_id, std::move(frame)).second) ++received_[slot];
+  return true;
+}
+
+std::vector<uint32_t> RoundStates::Abandoned(
+    const std::function<bool(const std::string&)>& is_live) const {
+  std::vector<uint32_t> out;
+  for (size_t k = 0; k < share_.size(); ++k) {
+    if (received_[k] < share_[k] && !actor_[k].empty() && !is_live(actor_[k])) {
+      out.push_back(static_cast<uint32_t>(k));
+    }
+  }
+  return out;
 }
 
 }  // namespace clrvis

@@ -1,10 +1,10 @@
-// RoundStates: one feedback round's states as the learner asks for them and receives them:
-// the requests of the round (their number and the last one's first state id), the share of
-// the states asked of each actor, and the frames received (state vector, oracle reward and
-// sender, by state id). An asked actor that goes quiet before sending its share owes the rest:
-// MarkQuiet counts it once, and the loop asks the live actors for what is owed by another
-// request of the round. Frames are kept by state id, so their arrival order does not matter.
-// Not thread-safe.
+// RoundStates: one feedback round's states as the learner asks for them and receives them. The
+// round's states come from its sample slots (core/sampling.h): slot k gives SampleShare(wanted,
+// slots, k) states with the ids StateId(round, k, j). It knows which actor each slot was last
+// given to, and keeps the frames received (state vector, oracle reward, sender) by state id, so
+// their arrival order does not matter and a state sent twice counts once. A slot whose actor
+// went quiet before the slot was complete is handed on: the loop gives it to a live actor by
+// another request of the round. Not thread-safe.
 #pragma once
 
 #include <cstdint>
@@ -23,40 +23,41 @@ class RoundStates {
     std::string actor;         // who sent it
   };
 
-  // Forgets the round's requests (a new round is asked for); frames that came before its
-  // first request (as in a replay) are kept.
-  void ClearRequests();
+  // A new round of `wanted` states from `slots` sample slots: nothing asked yet. Frames of the
+  // same round that came before (as in a replay) are kept.
+  void Begin(uint32_t round, int slots, int wanted);
   // Forgets everything (the round is over: its states are in the dataset with the feedback).
   void Clear();
 
-  // A request of `wanted` states split between `actors` (core/sampling.h SampleShare), its
-  // ids from `first_id`.
-  void Asked(const std::vector<std::string>& actors, int wanted, uint64_t first_id);
-  void Add(uint64_t state_id, Frame frame);
+  int slots() const { return static_cast<int>(share_.size()); }
+  int share(uint32_t slot) const { return share_[slot]; }
+  // Slot `slot` is given to `actor`.
+  void Assign(uint32_t slot, const std::string& actor) { actor_[slot] = actor; }
+  const std::string& actor_of(uint32_t slot) const { return actor_[slot]; }
+  int received(uint32_t slot) const { return received_[slot]; }
+  bool complete(uint32_t slot) const { return received_[slot] >= share_[slot]; }
+  // every slot has all of its states
+  bool AllComplete() const;
 
-  // Asked actors that are not live (by `is_live`) and sent less than their share: what they
-  // still owe is added to owed() and their share becomes what they sent. Returns them.
-  struct Quiet {
-    std::string actor;
-    int sent = 0, share = 0;
-  };
-  std::vector<Quiet> MarkQuiet(const std::function<bool(const std::string&)>& is_live);
-  int owed() const { return owed_; }
-  // Returns what is owed and counts it as asked for.
-  int TakeOwed();
+  // Takes a frame if its id is one of the round's states; false (and nothing kept) if not.
+  bool Add(uint64_t state_id, Frame frame);
+  // The incomplete slots whose actor is not live (by `is_live`), in slot order.
+  std::vector<uint32_t> Abandoned(const std::function<bool(const std::string&)>& is_live) const;
 
   bool Has(uint64_t state_id) const { return frames_.count(state_id) != 0; }
   size_t size() const { return frames_.size(); }
   const std::map<uint64_t, Frame>& frames() const { return frames_; }
+  // the requests made of the round so far
   int requests() const { return requests_; }
-  uint64_t last_first_id() const { return last_first_id_; }
+  void CountRequest() { ++requests_; }
 
  private:
+  uint32_t round_ = 0;
+  int wanted_ = 0;
   std::map<uint64_t, Frame> frames_;
-  std::map<std::string, int> asked_;  // states asked of each actor in the round
-  int owed_ = 0;                      // states lost actors owed that no one was asked for yet
+  std::vector<int> share_, received_;
+  std::vector<std::string> actor_;
   int requests_ = 0;
-  uint64_t last_first_id_ = 0;
 };
 
 }  // namespace clrvis

@@ -1,48 +1,66 @@
-// RoundStates: the shares asked of each actor, what a quiet actor still owes (counted once),
-// and frames kept by state id.
+// RoundStates: a round's states by sample slot (shares, who was given which slot, which are
+// complete), frames kept by state id whatever order they came in, ids that are not the round's
+// refused, and the incomplete slots of actors that are not live.
 #include "learner/round_states.h"
 
 #include <gtest/gtest.h>
 
+#include "core/sampling.h"
+
 namespace clrvis {
 namespace {
 
-TEST(RoundStatesTest, AQuietActorOwesTheRestOfItsShareOnce) {
+RoundStates::Frame FrameBy(const std::string& actor, float x = 0.f) { return {{x}, 0.0, actor}; }
+
+TEST(RoundStatesTest, SlotsTheirSharesAndWhoHasThem) {
   RoundStates round;
-  round.Asked({"a", "b", "c"}, 10, 100);  // shares 4, 3, 3
-  EXPECT_EQ(round.requests(), 1);
-  EXPECT_EQ(round.last_first_id(), 100u);
-  for (uint64_t k = 0; k < 2; ++k) round.Add(200 + k, {{0.f}, 0.0, "b"});
-  round.Add(300, {{0.f}, 0.0, "c"});
+  round.Begin(2, 3, 10);  // shares 4, 3, 3
+  EXPECT_EQ(round.slots(), 3);
+  EXPECT_EQ(round.share(0), 4);
+  EXPECT_EQ(round.share(2), 3);
+  round.Assign(0, "a");
+  round.Assign(1, "b");
+  round.Assign(2, "c");
+  for (uint32_t j = 0; j < 4; ++j) EXPECT_TRUE(round.Add(StateId(2, 0, j), FrameBy("a")));
+  for (uint32_t j = 0; j < 2; ++j) EXPECT_TRUE(round.Add(StateId(2, 1, j), FrameBy("b")));
+  EXPECT_TRUE(round.complete(0));
+  EXPECT_FALSE(round.complete(1));
+  EXPECT_EQ(round.received(1), 2);
+  EXPECT_FALSE(round.AllComplete());
+  // only "a" is live: the slots of "b" and "c" are abandoned, not "a"'s (complete)
   const auto live = [](const std::string& actor) { return actor == "a"; };
-  const auto quiet = round.MarkQuiet(live);
-  ASSERT_EQ(quiet.size(), 2u);
-  EXPECT_EQ(quiet[0].actor, "b");
-  EXPECT_EQ(quiet[0].sent, 2);
-  EXPECT_EQ(quiet[0].share, 3);
-  EXPECT_EQ(quiet[1].actor, "c");
-  EXPECT_EQ(round.owed(), 1 + 2);
-  EXPECT_TRUE(round.MarkQuiet(live).empty());  // counted once
-  EXPECT_EQ(round.TakeOwed(), 3);
-  EXPECT_EQ(round.owed(), 0);
-  // "a" itself sent nothing yet but is live: it owes nothing
-  round.Asked({"a"}, 3, 200);
-  EXPECT_EQ(round.requests(), 2);
-  EXPECT_TRUE(round.MarkQuiet(live).empty());
+  EXPECT_EQ(round.Abandoned(live), (std::vector<uint32_t>{1, 2}));
+  round.Assign(1, "a");
+  round.Assign(2, "a");
+  EXPECT_TRUE(round.Abandoned(live).empty());
+  EXPECT_EQ(round.actor_of(1), "a");
+  for (uint32_t j = 0; j < 3; ++j) round.Add(StateId(2, 1, j), FrameBy("a"));
+  for (uint32_t j = 0; j < 3; ++j) round.Add(StateId(2, 2, j), FrameBy("a"));
+  EXPECT_TRUE(round.AllComplete());
+  EXPECT_EQ(round.size(), 10u);
 }
 
-TEST(RoundStatesTest, FramesAreKeptByIdAndSurviveANewRequest) {
+TEST(RoundStatesTest, FramesAreKeptByIdAndOnlyTheRoundsAreTaken) {
   RoundStates round;
-  round.Add(9, {{1.f}, 0.5, "a"});
-  round.Add(3, {{2.f}, 0.25, "a"});
-  round.Add(9, {{3.f}, 0.75, "a"});  // repeated: the last one counts
-  round.ClearRequests();             // the round's first request after its frames (a replay)
+  round.Begin(1, 2, 4);  // slots of 2 states
+  EXPECT_TRUE(round.Add(StateId(1, 1, 0), FrameBy("a", 1.f)));
+  EXPECT_TRUE(round.Add(StateId(1, 0, 1), FrameBy("a", 2.f)));
+  EXPECT_TRUE(round.Add(StateId(1, 1, 0), FrameBy("b", 3.f)));  // repeated: the first counts
+  EXPECT_EQ(round.received(1), 1);
+  EXPECT_EQ(round.frames().at(StateId(1, 1, 0)).state[0], 1.f);
+  EXPECT_FALSE(round.Add(StateId(1, 1, 2), FrameBy("a")));  // past the slot's share
+  EXPECT_FALSE(round.Add(StateId(1, 2, 0), FrameBy("a")));  // a slot the round does not have
+  EXPECT_FALSE(round.Add(StateId(0, 0, 0), FrameBy("a")));  // another round's
   EXPECT_EQ(round.size(), 2u);
-  EXPECT_TRUE(round.Has(3));
-  EXPECT_EQ(round.frames().begin()->first, 3u);  // in id order
-  EXPECT_EQ(round.frames().at(9).state[0], 3.f);
-  round.Clear();
+  EXPECT_EQ(round.frames().begin()->first, StateId(1, 0, 1));  // in id order
+  // asked again (a replay's frames came first), the round keeps its frames
+  round.Begin(1, 2, 4);
+  EXPECT_EQ(round.size(), 2u);
+  EXPECT_EQ(round.received(0), 1);
+  // a new round forgets the last one's
+  round.Begin(2, 2, 4);
   EXPECT_EQ(round.size(), 0u);
+  round.Clear();
   EXPECT_EQ(round.requests(), 0);
 }
 

@@ -43,14 +43,16 @@ Status CsvLog::Append(const std::string& row) {
   return Status::Ok();
 }
 
-StatusOr<std::unique_ptr<CurveLog>> CurveLog::Open(const std::string& path, int64_t keep_rows) {
+StatusOr<std::unique_ptr<CurveLog>> CurveLog::Open(const std::string& dir, int64_t keep_rows) {
   CLRVIS_ASSIGN_OR_RETURN(
-      auto csv, CsvLog::Open(path,
+      auto csv, CsvLog::Open(dir + "/curve.csv",
                              "update,env_steps,round,episodes,oracle_return,learned_return,"
                              "learning_rate,pg_loss,v_loss,entropy,approx_kl,clip_fraction,"
-                             "explained_variance,grad_norm,collect_s,update_s,wall_s",
+                             "explained_variance,grad_norm",
                              keep_rows));
-  return std::unique_ptr<CurveLog>(new CurveLog(std::move(csv)));
+  CLRVIS_ASSIGN_OR_RETURN(auto wall, CsvLog::Open(dir + "/curve_wall.csv",
+                                                  "update,collect_s,update_s,wall_s", keep_rows));
+  return std::unique_ptr<CurveLog>(new CurveLog(std::move(csv), std::move(wall)));
 }
 
 Status CurveLog::Append(const UpdateLog& log, int round, double wall_s) {
@@ -62,32 +64,38 @@ Status CurveLog::Append(const UpdateLog& log, int round, double wall_s) {
   const size_t n = log.episodes.size();
   const UpdateStats& st = log.stats;
   char row[512];
-  std::snprintf(row, sizeof(row),
-                "%lld,%lld,%d,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.4f,%.4f,%.2f",
-                static_cast<long long>(log.update), static_cast<long long>(log.global_step), round,
-                n, n ? oracle / n : NAN, n ? learned / n : NAN, st.learning_rate, st.pg_loss,
-                st.v_loss, st.entropy, st.approx_kl, st.clip_fraction, st.explained_variance,
-                st.grad_norm, log.collect_seconds, log.update_seconds, wall_s);
-  return csv_->Append(row);
+  std::snprintf(
+      row, sizeof(row), "%lld,%lld,%d,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g",
+      static_cast<long long>(log.update), static_cast<long long>(log.global_step), round, n,
+      n ? oracle / n : NAN, n ? learned / n : NAN, st.learning_rate, st.pg_loss, st.v_loss,
+      st.entropy, st.approx_kl, st.clip_fraction, st.explained_variance, st.grad_norm);
+  CLRVIS_RETURN_IF_ERROR(csv_->Append(row));
+  std::snprintf(row, sizeof(row), "%lld,%.4f,%.4f,%.2f", static_cast<long long>(log.update),
+                log.collect_seconds, log.update_seconds, wall_s);
+  return wall_->Append(row);
 }
 
-StatusOr<std::unique_ptr<MetricsLog>> MetricsLog::Open(const std::string& path, int64_t keep_rows) {
-  CLRVIS_ASSIGN_OR_RETURN(
-      auto csv, CsvLog::Open(path,
-                             "round,human_seconds,env_steps,oracle_return,episodes,wall_s,"
-                             "rankings,comparison_sets,states,agreement,agreement_top,"
-                             "heldout_agreement,heldout_agreement_top",
-                             keep_rows));
-  return std::unique_ptr<MetricsLog>(new MetricsLog(std::move(csv)));
+StatusOr<std::unique_ptr<MetricsLog>> MetricsLog::Open(const std::string& dir, int64_t keep_rows) {
+  CLRVIS_ASSIGN_OR_RETURN(auto csv,
+                          CsvLog::Open(dir + "/metrics.csv",
+                                       "round,human_seconds,env_steps,oracle_return,episodes,"
+                                       "rankings,comparison_sets,states,agreement,agreement_top,"
+                                       "heldout_agreement,heldout_agreement_top",
+                                       keep_rows));
+  CLRVIS_ASSIGN_OR_RETURN(auto wall,
+                          CsvLog::Open(dir + "/metrics_wall.csv", "round,wall_s", keep_rows));
+  return std::unique_ptr<MetricsLog>(new MetricsLog(std::move(csv), std::move(wall)));
 }
 
 Status MetricsLog::Append(const MetricsRow& r) {
   char row[512];
-  std::snprintf(row, sizeof(row), "%d,%.3f,%lld,%.6g,%zu,%.2f,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f",
-                r.round, r.human_seconds, static_cast<long long>(r.env_steps), r.oracle_return,
-                r.episodes, r.wall_s, r.rankings, r.comparison_sets, r.states, r.agreement,
-                r.agreement_top, r.heldout_agreement, r.heldout_agreement_top);
-  return csv_->Append(row);
+  std::snprintf(row, sizeof(row), "%d,%.3f,%lld,%.6g,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f", r.round,
+                r.human_seconds, static_cast<long long>(r.env_steps), r.oracle_return, r.episodes,
+                r.rankings, r.comparison_sets, r.states, r.agreement, r.agreement_top,
+                r.heldout_agreement, r.heldout_agreement_top);
+  CLRVIS_RETURN_IF_ERROR(csv_->Append(row));
+  std::snprintf(row, sizeof(row), "%d,%.2f", r.round, r.wall_s);
+  return wall_->Append(row);
 }
 
 }  // namespace clrvis

@@ -61,13 +61,17 @@ add_dependencies(labeler_page_test clrvis)
 clrvis_test(system_test SOURCES system_test.cc DEPS clrvis_dds clrvis_test_support
   LABELS integration system SERIAL)
 add_dependencies(system_test clrvis)
+# runs that repeat bit for bit: beside other tests (not SERIAL), where timing differs most
+clrvis_test(repeat_test SOURCES repeat_test.cc DEPS clrvis_test_support clrvis_deploy
+  LABELS integration system)
+add_dependencies(repeat_test clrvis)
 
 clrvis_test(actor_node_test SOURCES actor_node_test.cc
   DEPS clrvis_dds clrvis_actors clrvis_learner clrvis_test_support LABELS integration)
 add_dependencies(actor_node_test clrvis)
 
 # actors on another "host": two network namespaces over a veth pair (root)
-clrvis_test(netns_test SOURCES netns_test.cc DEPS clrvis_test_support
+clrvis_test(netns_test SOURCES netns_test.cc DEPS clrvis_test_support clrvis_deploy
   LABELS integration system netns SERIAL)
 add_dependencies(netns_test clrvis)
 

@@ -1,7 +1,8 @@
 // The actor node as a real process over real DDS, driven by this test as its learner: it steps
-// exactly the rollout its weights ask for, as chunks of one environment's consecutive steps; it
-// refuses older and malformed weights (and counts them in its NodeStatus); on a SampleRequest
-// it renders and publishes its share of the round's states with ids from the request.
+// exactly the rollout slots its weights give it, from the states they give, as chunks of one
+// slot's consecutive steps; it refuses older and malformed weights (and counts them in its
+// NodeStatus); on a SampleRequest it renders and publishes the states of the sample slots the
+// request gives it, with the ids of their places in the round.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -13,6 +14,8 @@
 #include "actors/env_spec.h"
 #include "core/dds/endpoint.h"
 #include "core/dds/node_status_msg.h"
+#include "core/dds/rollout_msg.h"
+#include "core/dds/sampling_msg.h"
 #include "core/dds/weights_msg.h"
 #include "core/image.h"
 #include "core/nn/policy_snapshot.h"
@@ -39,10 +42,9 @@ class ActorNodeTest : public ::testing::Test {
     chunks_ = std::move(dds::Reader<msg::RolloutChunk>::Create(participant_.get())).value();
     frames_ = std::move(dds::Reader<msg::LabelFrame>::Create(participant_.get())).value();
     status_ = std::move(dds::Reader<msg::NodeStatus>::Create(participant_.get())).value();
-    auto started =
-        testing::StartProcess({testing::BuiltProgram("deploy/clrvis"), "actor", "--config", config_,
-                               "--domain", std::to_string(domain), "--partition",
-                               testing::UniquePartition(), "--id", "actor-0", "--envs", "2"});
+    auto started = testing::StartProcess(
+        {testing::BuiltProgram("deploy/clrvis"), "actor", "--config", config_, "--domain",
+         std::to_string(domain), "--partition", testing::UniquePartition(), "--id", "actor-0"});
     ASSERT_TRUE(started.has_value());
     node_.emplace(std::move(*started));
     ASSERT_TRUE(weights_->WaitForReaders(1, 30s).ok());
@@ -58,9 +60,9 @@ class ActorNodeTest : public ::testing::Test {
       EXPECT_EQ(node_->Wait(20s), std::optional<int>(0));
     }
   }
-  void SendWeights(uint64_t version, uint32_t rollout_steps) {
+  void SendWeights(uint64_t version, std::vector<SlotWork> work = {}) {
     policy_.version = version;
-    ASSERT_TRUE(weights_->Write(ToMessage(policy_, rollout_steps)).ok());
+    ASSERT_TRUE(weights_->Write(ToMessage(policy_, RolloutOrder{5, std::move(work)})).ok());
   }
   // the newest value of an actor status counter, waiting for a status with it at >= want
   uint64_t WaitForCounter(const std::string& name, uint64_t want) {
@@ -86,71 +88,85 @@ class ActorNodeTest : public ::testing::Test {
   std::optional<ChildProcess> node_;
 };
 
-TEST_F(ActorNodeTest, StepsTheRolloutItsWeightsAskForAndRefusesOlderOrMalformedOnes) {
+TEST_F(ActorNodeTest, StepsTheSlotsItsWeightsGiveItAndRefusesOlderOrMalformedOnes) {
   ASSERT_TRUE(chunks_->WaitForWriters(1, 30s).ok());
-  SendWeights(5, 120);
-  std::map<uint32_t, msg::RolloutChunk> by_env;
+  SendWeights(5, {{0, "actor-0", 120, FreshSlot(0)},
+                  {1, "actor-9", 120, FreshSlot(1)},  // another actor's
+                  {2, "actor-0", 120, FreshSlot(2)}});
+  std::map<uint32_t, RolloutChunk> by_slot;
   for (int k = 0; k < 2; ++k) {
-    msg::RolloutChunk c;
-    ASSERT_TRUE(chunks_->TakeWithin(20s, &c).ok());
-    by_env[c.env_index()] = c;
+    msg::RolloutChunk m;
+    ASSERT_TRUE(chunks_->TakeWithin(20s, &m).ok());
+    by_slot[m.slot()] = FromMessage(m);
   }
-  ASSERT_EQ(by_env.size(), 2u);
-  for (const auto& [e, c] : by_env) {
-    EXPECT_EQ(c.actor_id(), "actor-0");
-    EXPECT_EQ(c.policy_version(), 5u);
-    EXPECT_EQ(c.steps(), 120u);
-    EXPECT_EQ(c.episode_step(), 0u);
-    ASSERT_EQ(c.obs().size(), 120u * 11);
-    ASSERT_EQ(c.next_obs().size(), 120u * 11);
-    ASSERT_EQ(c.actions().size(), 120u * 2);
-    ASSERT_EQ(c.log_probs().size(), 120u);
-    for (uint32_t t = 0; t < 120; ++t) {
-      EXPECT_EQ(c.truncated()[t], (t + 1) % 50 == 0 ? 1 : 0) << t;  // 50-step episodes
-      EXPECT_EQ(c.terminated()[t], 0);
-      EXPECT_TRUE(std::isfinite(c.log_probs()[t]));
-      if (t + 1 < 120 && !c.truncated()[t]) {  // consecutive steps of one environment
-        for (int i = 0; i < 11; ++i) EXPECT_EQ(c.next_obs()[t * 11 + i], c.obs()[(t + 1) * 11 + i]);
+  ASSERT_EQ(by_slot.size(), 2u);
+  ASSERT_EQ(by_slot.count(1), 0u);
+  for (const auto& [slot, c] : by_slot) {
+    EXPECT_EQ(c.actor_id, "actor-0");
+    EXPECT_EQ(c.policy_version, 5u);
+    EXPECT_EQ(c.steps, 120);
+    EXPECT_EQ(c.first_step, 0u);
+    EXPECT_EQ(c.episode_step, 0u);
+    EXPECT_EQ(c.end.steps, 120u);
+    EXPECT_TRUE(c.Validate(11, 2).ok());
+    for (int t = 0; t < 120; ++t) {
+      EXPECT_EQ(c.truncated[t], (t + 1) % 50 == 0 ? 1 : 0) << t;  // 50-step episodes
+      EXPECT_EQ(c.terminated[t], 0);
+      if (t + 1 < 120 && !c.truncated[t]) {  // consecutive steps of one environment
+        for (int i = 0; i < 11; ++i) EXPECT_EQ(c.next_obs[t * 11 + i], c.obs[(t + 1) * 11 + i]);
       }
     }
   }
-  EXPECT_NE(by_env[0].obs(), by_env[1].obs());  // two environments, two seeds
+  EXPECT_NE(by_slot[0].obs, by_slot[2].obs);  // two slots, two streams
 
   msg::RolloutChunk c;
-  SendWeights(3, 120);  // older than 5: refused
+  SendWeights(3, {{0, "actor-0", 120, FreshSlot(0)}});  // older than 5: refused
   EXPECT_EQ(WaitForCounter("stale_weights", 1), 1u);
-  policy_.params.resize(10);  // does not fit the network: refused
-  SendWeights(7, 120);
+  SlotState bad = by_slot[0].end;
+  bad.physics.pop_back();  // not Reacher's state
+  SendWeights(6, {{0, "actor-0", 30, bad}});
   EXPECT_EQ(WaitForCounter("malformed_weights", 1), 1u);
-  EXPECT_FALSE(chunks_->TakeWithin(500ms, &c).ok());  // neither stepped anything
+  policy_.params.resize(10);  // does not fit the network: refused
+  SendWeights(7, {{0, "actor-0", 30, FreshSlot(0)}});
+  EXPECT_EQ(WaitForCounter("malformed_weights", 2), 2u);
+  EXPECT_FALSE(chunks_->TakeWithin(500ms, &c).ok());  // none stepped anything
 
   PpoLearnerOptions lo;
   lo.env = "reacher";
   lo.ppo.hidden = {16, 16};
   policy_ = std::move(PpoLearner::Create(lo)).value()->Policy(0);
-  SendWeights(8, 30);  // episodes go on where the last chunk ended: step 120 % 50 = 20
-  for (int k = 0; k < 2; ++k) {
-    ASSERT_TRUE(chunks_->TakeWithin(20s, &c).ok());
-    EXPECT_EQ(c.policy_version(), 8u);
-    EXPECT_EQ(c.steps(), 30u);
-    EXPECT_EQ(c.episode_step(), 20u);
-  }
+  // slot 0 goes on from where its chunk ended: its episode at step 120 % 50 = 20
+  SendWeights(8, {{0, "actor-0", 30, by_slot[0].end}});
+  ASSERT_TRUE(chunks_->TakeWithin(20s, &c).ok());
+  EXPECT_EQ(c.policy_version(), 8u);
+  EXPECT_EQ(c.slot(), 0u);
+  EXPECT_EQ(c.steps(), 30u);
+  EXPECT_EQ(c.first_step(), 120u);
+  EXPECT_EQ(c.episode_step(), 20u);
   EXPECT_EQ(WaitForCounter("policy_version", 8), 8u);
 }
 
-TEST_F(ActorNodeTest, SamplesItsShareOfARoundWithTheRequestsIds) {
+// request `number` of round 2: `wanted` states from two sample slots given as `work` says
+msg::SampleRequest Request(uint64_t number, uint32_t wanted, std::vector<SampleWork> work) {
+  SampleRequest r;
+  r.round = 2;
+  r.request = number;
+  r.states_wanted = wanted;
+  r.slots = 2;
+  r.policy_version = 1;
+  r.seed = 3;
+  r.mixed_policy = true;
+  r.states_per_episode = 5;
+  r.work = std::move(work);
+  r.frame_readers = 1;
+  return ToMessage(r);
+}
+
+TEST_F(ActorNodeTest, SamplesItsSampleSlotsWithTheirIds) {
   ASSERT_TRUE(frames_->WaitForWriters(1, 30s).ok());
-  SendWeights(1, 0);
-  msg::SampleRequest r;
-  r.round(2);
-  r.states_wanted(25);
-  r.policy_version(1);
-  r.seed(3);
-  r.mixed_policy(true);
-  r.states_per_episode(5);
-  r.actor_ids({"actor-9", "actor-0"});  // this actor is second: 12 of the 25
-  r.first_state_id(uint64_t{1} << 33);
-  r.frame_readers(1);
+  SendWeights(1);
+  // slot 1 is this actor's: 12 of the 25
+  const msg::SampleRequest r = Request(1, 25, {{0, "actor-9"}, {1, "actor-0"}});
   ASSERT_TRUE(requests_->Write(r).ok());
   const EnvSpec* spec = *FindEnvSpec("reacher");
   std::set<uint64_t> ids;
@@ -169,48 +185,33 @@ TEST_F(ActorNodeTest, SamplesItsShareOfARoundWithTheRequestsIds) {
     EXPECT_EQ(f.width(), 64);
   }
   std::set<uint64_t> want;
-  for (uint64_t k = 0; k < 12; ++k) want.insert((uint64_t{1} << 33) + (uint64_t{1} << 24) + k);
+  for (uint32_t k = 0; k < 12; ++k) want.insert(StateId(2, 1, k));
   EXPECT_EQ(ids, want);
   msg::LabelFrame extra;
-  EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());  // its share, no more
-  ASSERT_TRUE(requests_->Write(r).ok());               // the same round again: ignored
+  EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());  // its slot, no more
+  ASSERT_TRUE(requests_->Write(r).ok());               // the same request again: ignored
   EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());
 }
 
-// The learner lost an actor mid-round and asks for the states it owed with another request of
-// the round (a higher first id): this actor takes it after its own share, with its ids.
-TEST_F(ActorNodeTest, TakesAnotherRequestOfTheRoundAfterItsOwnShare) {
+// The learner lost an actor mid-round and gives its sample slot to this one with another
+// request of the round: this actor samples it after its own, with the slot's ids.
+TEST_F(ActorNodeTest, TakesALostActorsSlotAfterItsOwn) {
   ASSERT_TRUE(frames_->WaitForWriters(1, 30s).ok());
-  SendWeights(1, 0);
-  const uint64_t first = uint64_t{1} << 33, more = first + (uint64_t{1} << 32);
-  msg::SampleRequest r;
-  r.round(2);
-  r.states_wanted(20);
-  r.policy_version(1);
-  r.seed(3);
-  r.mixed_policy(true);
-  r.states_per_episode(5);
-  r.actor_ids({"actor-0"});
-  r.first_state_id(first);
-  r.frame_readers(1);
+  SendWeights(1);
+  const msg::SampleRequest r = Request(1, 20, {{0, "actor-0"}, {1, "actor-9"}});
   ASSERT_TRUE(requests_->Write(r).ok());
-  msg::SampleRequest again = r;
-  again.states_wanted(7);
-  again.seed(4);
-  again.actor_ids({"actor-0", "actor-9"});  // this actor is first: 4 of the 7
-  again.first_state_id(more);
-  ASSERT_TRUE(requests_->Write(again).ok());
+  ASSERT_TRUE(requests_->Write(Request(2, 20, {{1, "actor-0"}})).ok());
   std::vector<uint64_t> ids;
-  for (int k = 0; k < 24; ++k) {
+  for (int k = 0; k < 20; ++k) {
     msg::LabelFrame f;
     ASSERT_TRUE(frames_->TakeWithin(20s, &f).ok()) << k;
     EXPECT_EQ(f.round(), 2u);
     ids.push_back(f.state_id());
   }
   std::vector<uint64_t> want;
-  for (uint64_t k = 0; k < 20; ++k) want.push_back(first + k);
-  for (uint64_t k = 0; k < 4; ++k) want.push_back(more + k);
-  EXPECT_EQ(ids, want);  // the first request's share, then the second's
+  for (uint32_t k = 0; k < 10; ++k) want.push_back(StateId(2, 0, k));
+  for (uint32_t k = 0; k < 10; ++k) want.push_back(StateId(2, 1, k));
+  EXPECT_EQ(ids, want);  // its own slot's, then the one handed on
   msg::LabelFrame extra;
   EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());
   ASSERT_TRUE(requests_->Write(r).ok());  // an older request of the round: ignored

@@ -14,10 +14,12 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <sstream>
 #include <thread>
 
+#include "core/build_info.h"
 #include "core/dds/endpoint.h"
 #include "core/mcap/mcap.h"
 #include "tests/support/processes.h"
@@ -130,6 +132,9 @@ class CaptureReplayTest : public ::testing::Test {
     o.domain_id = domain_;
     o.partition = testing::UniquePartition();
     participant_ = std::move(dds::Participant::Create(o)).value();
+    std::ifstream in(kCaptures + "build.txt");
+    std::getline(in, recorded_flavour_);
+    recording_build_ = recorded_flavour_ == ThisBuild().Flavour();
   }
   // `clrvis NODE --config reacher.yaml` on this test's domain and partition
   ChildProcess StartNode(const std::string& node, std::vector<std::string> extra = {}) {
@@ -162,43 +167,178 @@ class CaptureReplayTest : public ::testing::Test {
     ASSERT_EQ(p->Wait(120s), std::optional<int>(0)) << "replay of " << file;
   }
 
+  // `messages` (of `from`'s channels) written as base_/NAME.mcap and replayed
+  void ReplayMessages(const std::string& name, const Capture& from,
+                      const std::vector<Recorded>& messages) {
+    ASSERT_FALSE(messages.empty()) << name;
+    std::string topics;
+    for (const Recorded& r : messages) {
+      if (topics.find(r.topic) == std::string::npos)
+        topics += (topics.empty() ? "" : ",") + r.topic;
+    }
+    Write(base_ + "/" + name + ".mcap", from, messages);
+    Replay(base_ + "/" + name + ".mcap", {"--topics", topics});
+  }
+  // Replays the live actors' statuses (best effort: in a burst some can be dropped) until the
+  // learner's own status says it heard both (the live run's two actors; the live learner's
+  // statuses are in the capture too, and are left out)
+  bool HearTheActors(const Capture& rollout, const std::string& tag) {
+    std::vector<Recorded> statuses;
+    for (const Recorded& r : rollout.messages) {
+      if (r.topic == "clrvis/NodeStatus" &&
+          Decode<msg::NodeStatus>(r.message.data).role() == "actor") {
+        statuses.push_back(r);
+      }
+    }
+    testing::StatusWatch watch(domain_, testing::UniquePartition());
+    for (int k = 0; k < 10; ++k) {
+      ReplayMessages("statuses-" + tag, rollout, statuses);
+      if (watch.WaitForCounter("learner", "live_actors", 2, 3s)) return true;
+    }
+    return false;
+  }
+  // The first sample of `reader` within a minute that `ok` says is the one
+  template <typename T>
+  bool TakeThe(dds::Reader<T>* reader, const std::function<bool(const T&)>& ok, T* out) {
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (reader->TakeWithin(1s, out).ok() && ok(*out)) return true;
+    }
+    return false;
+  }
+
   int domain_ = 0;
   std::string base_;
   std::unique_ptr<dds::Participant> participant_;
+  // whether this build is of the flavour that recorded the captures (tests/data/captures/
+  // build.txt): only such a build computes the recorded bytes (core/build_info.h)
+  bool recording_build_ = false;
+  std::string recorded_flavour_;
 };
 
-// The reward model a learner fits from the replayed frames and ranking of round 0 is the one
-// the live learner fitted and broadcast, and the same on every replay.
-TEST_F(CaptureReplayTest, ALearnerFedTheRankingFitsTheLiveRewardModel) {
+// The reason a comparison with the recorded run does not hold for this build
+#define SKIP_UNLESS_THE_RECORDING_BUILD()                                          \
+  if (!recording_build_)                                                           \
+  GTEST_SKIP() << "the captures were recorded by a build of another flavour (\""   \
+               << recorded_flavour_ << "\"; this one: \"" << ThisBuild().Flavour() \
+               << "\"): their bytes are that build's (README, Repeatability); "    \
+                  "tests/data/make_captures.sh records them with this one"
+
+// A learner fed the whole recorded run (the actors' statuses; each round's frames and ranking
+// once it asks for the round's states; each rollout's chunks once it publishes the policy that
+// asks for them) fits the live learner's reward models and trains its policies, bit for bit,
+// and the same on every replay.
+TEST_F(CaptureReplayTest, ALearnerFedTheRunFitsTheLiveRewardModelsAndPolicies) {
+  SKIP_UNLESS_THE_RECORDING_BUILD();
   const Capture round = Load("round.mcap");
-  const auto live = round.Samples<msg::RewardModelWeights>();
-  ASSERT_FALSE(live.empty());
-  ASSERT_EQ(live.front().second.round(), 0u);
-  std::vector<msg::RewardModelWeights> fitted;
+  const Capture rollout = Load("rollout.mcap");
+  const auto live_models = round.Samples<msg::RewardModelWeights>();
+  const auto live_requests = round.Samples<msg::SampleRequest>();
+  const auto live_weights = rollout.Samples<msg::PolicyWeights>();
+  ASSERT_EQ(live_models.size(), 2u);
+  ASSERT_EQ(live_requests.size(), 2u);
+  // the learner's steps in the live order: a round's request (the round's number), or a policy
+  // that asked for a rollout (its index in live_weights)
+  struct Step {
+    double at;
+    int round = -1;
+    size_t weights = 0;
+  };
+  std::vector<Step> steps;
+  for (const auto& [at, r] : live_requests) steps.push_back({at, static_cast<int>(r.round())});
+  const double offset =
+      (static_cast<double>(rollout.first_log_time) - static_cast<double>(round.first_log_time)) /
+      1e9;
+  for (size_t k = 0; k < live_weights.size(); ++k) {
+    if (!live_weights[k].second.rollout().empty()) {
+      steps.push_back({live_weights[k].first + offset, -1, k});
+    }
+  }
+  std::stable_sort(steps.begin(), steps.end(),
+                   [](const Step& a, const Step& b) { return a.at < b.at; });
+  struct Replayed {
+    std::vector<msg::RewardModelWeights> models;
+    std::vector<msg::PolicyWeights> policies;
+  };
+  std::vector<Replayed> runs;
   for (int run = 0; run < 2; ++run) {
-    auto weights =
+    const std::string tag = "run" + std::to_string(run);
+    auto models =
         std::move(dds::Reader<msg::RewardModelWeights>::Create(participant_.get())).value();
-    ChildProcess learner =
-        StartNode("learner", {"--run-dir", base_ + "/run" + std::to_string(run)});
-    Replay(kCaptures + "round.mcap", {"--topics", "clrvis/LabelFrame,clrvis/ClusterRanking"});
-    msg::RewardModelWeights w;
-    ASSERT_TRUE(weights->TakeWithin(60s, &w).ok()) << "run " << run;
-    fitted.push_back(w);
+    auto weights = std::move(dds::Reader<msg::PolicyWeights>::Create(participant_.get())).value();
+    auto requests = std::move(dds::Reader<msg::SampleRequest>::Create(participant_.get())).value();
+    ChildProcess learner = StartNode("learner", {"--run-dir", base_ + "/" + tag});
+    ASSERT_TRUE(HearTheActors(rollout, tag)) << tag << ": the learner did not hear both actors";
+    Replayed out;
+    for (const Step& step : steps) {
+      if (step.round >= 0) {
+        const uint32_t k = static_cast<uint32_t>(step.round);
+        msg::SampleRequest request;
+        ASSERT_TRUE(TakeThe<msg::SampleRequest>(
+            requests.get(), [&](const auto& r) { return r.round() == k; }, &request))
+            << tag << ": no request of round " << k;
+        EXPECT_EQ(request, live_requests[k].second) << tag << ": round " << k;
+        std::vector<Recorded> feedback;
+        for (const Recorded& r : round.messages) {
+          const bool of_k = (r.topic == "clrvis/LabelFrame" &&
+                             Decode<msg::LabelFrame>(r.message.data).round() == k) ||
+                            (r.topic == "clrvis/ClusterRanking" &&
+                             Decode<msg::ClusterRanking>(r.message.data).round() == k);
+          if (of_k) feedback.push_back(r);
+        }
+        ReplayMessages(tag + "-feedback" + std::to_string(k), round, feedback);
+        msg::RewardModelWeights m;
+        ASSERT_TRUE(TakeThe<msg::RewardModelWeights>(
+            models.get(), [&](const auto& w) { return w.round() == k; }, &m))
+            << tag << ": no reward model of round " << k;
+        out.models.push_back(m);
+      } else {
+        const msg::PolicyWeights& live = live_weights[step.weights].second;
+        msg::PolicyWeights w;
+        ASSERT_TRUE(TakeThe<msg::PolicyWeights>(
+            weights.get(), [&](const auto& p) { return p.version() == live.version(); }, &w))
+            << tag << ": no policy " << live.version();
+        out.policies.push_back(w);
+        std::vector<Recorded> chunks;
+        for (const Recorded& r : rollout.messages) {
+          if (r.topic == "clrvis/RolloutChunk" &&
+              Decode<msg::RolloutChunk>(r.message.data).policy_version() == live.version()) {
+            chunks.push_back(r);
+          }
+        }
+        ReplayMessages(tag + "-chunks" + std::to_string(live.version()), rollout, chunks);
+      }
+    }
+    // the policy trained on the last rollout
+    msg::PolicyWeights last;
+    ASSERT_TRUE(TakeThe<msg::PolicyWeights>(
+        weights.get(), [&](const auto& p) { return p.rollout().empty(); }, &last))
+        << tag << ": no policy after the last rollout";
+    out.policies.push_back(last);
     learner.Signal(SIGINT);
     EXPECT_EQ(learner.Wait(30s), std::optional<int>(0));
+    runs.push_back(out);
   }
-  for (const msg::RewardModelWeights& w : fitted) {
-    EXPECT_EQ(w.version(), live.front().second.version());
-    EXPECT_EQ(w.params(), live.front().second.params());  // float for float
-    EXPECT_EQ(w.input_mean(), live.front().second.input_mean());
-    EXPECT_EQ(w.input_std(), live.front().second.input_std());
+  ASSERT_EQ(runs[0].models.size(), live_models.size());
+  for (size_t k = 0; k < live_models.size(); ++k) {
+    EXPECT_EQ(runs[0].models[k], live_models[k].second) << "reward model " << k;  // float for float
   }
-  EXPECT_EQ(fitted[0], fitted[1]);
+  for (const msg::PolicyWeights& p : runs[0].policies) {
+    const auto live = std::find_if(live_weights.begin(), live_weights.end(), [&](const auto& w) {
+      return w.second.version() == p.version();
+    });
+    ASSERT_NE(live, live_weights.end()) << "policy " << p.version();
+    EXPECT_EQ(p.params(), live->second.params()) << "policy " << p.version();
+    EXPECT_EQ(p.obs_norm(), live->second.obs_norm()) << "policy " << p.version();
+  }
+  EXPECT_EQ(runs[0].models, runs[1].models);
+  EXPECT_EQ(runs[0].policies, runs[1].policies);
 }
 
 // An embedder fed round 0's request and frames, then round 1's request, frames and the reward
 // model fitted after round 0, publishes exactly the two maps the live embedder published.
 TEST_F(CaptureReplayTest, AnEmbedderFedTheFramesBuildsTheLiveMaps) {
+  SKIP_UNLESS_THE_RECORDING_BUILD();
   const Capture round = Load("round.mcap");
   const auto live = round.Samples<msg::StateMap>();
   ASSERT_EQ(live.size(), 2u);
@@ -236,7 +376,7 @@ TEST_F(CaptureReplayTest, ScrambledOracleRewardsLeaveTheTrainedPolicyBitIdentica
   // the first rollout's parameters: the first weights that asked for a rollout
   const auto first_rollout =
       std::find_if(live_weights.begin(), live_weights.end(),
-                   [](const auto& w) { return w.second.rollout_steps() > 0; });
+                   [](const auto& w) { return !w.second.rollout().empty(); });
   ASSERT_NE(first_rollout, live_weights.end());
   const uint64_t version = first_rollout->second.version();
   struct Trained {
@@ -281,41 +421,21 @@ TEST_F(CaptureReplayTest, ScrambledOracleRewardsLeaveTheTrainedPolicyBitIdentica
     auto requests = std::move(dds::Reader<msg::SampleRequest>::Create(participant_.get())).value();
     const std::string run_dir = base_ + "/run-" + tag;
     ChildProcess learner = StartNode("learner", {"--run-dir", run_dir});
-    // the actors' statuses on their own (best effort: in a burst some can be dropped), until
-    // the learner's own status says it heard both (the live learner split the rollout between
-    // two actors)
-    // (the actors' only: the live learner's statuses are in the capture too)
-    std::vector<Recorded> actor_statuses;
-    for (const Recorded& r : rollout.messages) {
-      if (r.topic == "clrvis/NodeStatus" &&
-          Decode<msg::NodeStatus>(r.message.data).role() == "actor") {
-        actor_statuses.push_back(r);
-      }
-    }
-    Write(base_ + "/statuses-" + tag + ".mcap", rollout, actor_statuses);
-    testing::StatusWatch watch(domain_, testing::UniquePartition());
-    bool heard = false;
-    for (int k = 0; k < 10 && !heard; ++k) {
-      Replay(base_ + "/statuses-" + tag + ".mcap", {"--topics", "clrvis/NodeStatus"});
-      heard = watch.WaitForCounter("learner", "live_actors", 2, 3s);
-    }
-    ASSERT_TRUE(heard) << tag << ": the learner did not hear both actors";
+    ASSERT_TRUE(HearTheActors(rollout, tag)) << tag << ": the learner did not hear both actors";
     msg::SampleRequest request;
     ASSERT_TRUE(requests->TakeWithin(30s, &request).ok()) << tag << ": no request of round 0";
     EXPECT_EQ(request.round(), 0u);
     Replay(base_ + "/feedback-" + tag + ".mcap",
            {"--topics", "clrvis/LabelFrame,clrvis/ClusterRanking"});
     auto take_version = [&](uint64_t v, msg::PolicyWeights* out) {
-      const auto deadline = std::chrono::steady_clock::now() + 60s;
-      while (std::chrono::steady_clock::now() < deadline) {
-        if (weights->TakeWithin(1s, out).ok() && out->version() == v) return true;
-      }
-      return false;
+      return TakeThe<msg::PolicyWeights>(
+          weights.get(), [&](const auto& p) { return p.version() == v; }, out);
     };
     msg::PolicyWeights w;
     ASSERT_TRUE(take_version(version, &w)) << tag;
-    // the same parameters and split the live learner published for that rollout
-    EXPECT_EQ(w, first_rollout->second) << tag;
+    // the same parameters and split the live learner published for that rollout (a build of
+    // the recording's flavour computes them)
+    if (recording_build_) EXPECT_EQ(w, first_rollout->second) << tag;
     Replay(base_ + "/chunks-" + tag + ".mcap", {"--topics", "clrvis/RolloutChunk"});
     ASSERT_TRUE(take_version(version + 1, &w)) << tag << ": no update on the replayed chunks";
     learner.Signal(SIGINT);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "core/build_info.h"
 #include "core/mcap/mcap.h"
 #include "tests/support/processes.h"
 
@@ -56,6 +57,21 @@ TEST_F(CliTest, OracleWritesItsRunIntoNestedDirectories) {
   EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 3) << curve;
   const std::string eval = ReadFile(dir_ + "/runs/a/eval.csv");
   EXPECT_EQ(eval.rfind("episode,oracle_return\n0,-", 0), 0u) << eval;  // a Reacher return < 0
+}
+
+// `clrvis --version` says what a run's bytes depend on besides its config (the flavour of the
+// build: the one core/build_info.h reports to this test, built with the same flags); `clrvis`
+// alone is a usage error that shows the subcommands; a node's refused option exits 2.
+TEST_F(CliTest, VersionSaysTheBuildAndAMissingSubcommandIsAUsageError) {
+  ASSERT_EQ(Clrvis("--version", out_, err_), 0) << ReadFile(err_);
+  const std::string version = ReadFile(out_);
+  EXPECT_EQ(version.rfind("clrvis ", 0), 0u) << version;
+  EXPECT_NE(version.find("(commit "), std::string::npos) << version;
+  EXPECT_NE(version.find("\n" + ThisBuild().Flavour() + "\n"), std::string::npos) << version;
+  EXPECT_EQ(Clrvis("", out_, err_), 2);
+  EXPECT_NE((ReadFile(out_) + ReadFile(err_)).find("run"), std::string::npos);
+  // an actor computes nothing of its own seed: it has none to take
+  EXPECT_EQ(Clrvis("actor --config x.yaml --seed 3", out_, err_), 2);
 }
 
 TEST_F(CliTest, RenderAndTsneTools) {

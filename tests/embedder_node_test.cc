@@ -1,16 +1,20 @@
 // The embedder node as a real process over real DDS: a complete round gives a StateMap of
-// exactly the round's valid frames (stale and malformed ones dropped); a round that stays
-// short is built after its timeout from what arrived; SIGINT stops it cleanly.
+// exactly the round's valid frames (stale, malformed and foreign ones dropped); a round that
+// stays short is built after its timeout from what arrived; a round's map waits for the reward
+// model its request names; an embedder restarted on its checkpoint publishes the last map
+// again and builds the next as one that never stopped; SIGINT stops it cleanly.
 #include <gtest/gtest.h>
 #include <signal.h>
 
 #include <fstream>
+#include <map>
 #include <random>
 #include <set>
 
 #include "actors/renderer.h"
 #include "core/dds/endpoint.h"
 #include "core/dds/weights_msg.h"
+#include "core/sampling.h"
 #include "learner/reward_model.h"
 #include "tests/support/processes.h"
 
@@ -42,7 +46,14 @@ class EmbedderNodeTest : public ::testing::Test {
     ASSERT_TRUE(env_->Reset(0).ok());
   }
 
-  msg::LabelFrame Frame(uint32_t round, uint64_t id) {
+  // the j-th state of round `round` (one sample slot); the same frame every time it is asked for
+  msg::LabelFrame Frame(uint32_t round, uint32_t j) {
+    const uint64_t id = StateId(round, 0, j);
+    auto it = made_.find(id);
+    if (it == made_.end()) it = made_.emplace(id, Make(round, id)).first;
+    return it->second;
+  }
+  msg::LabelFrame Make(uint32_t round, uint64_t id) {
     double action[2] = {std::sin(0.1 * id), std::cos(0.07 * id)};
     StepResult r;
     EXPECT_TRUE(env_->Step(action, &r).ok());
@@ -63,11 +74,43 @@ class EmbedderNodeTest : public ::testing::Test {
     return f;
   }
 
-  void Request(uint32_t round, uint32_t wanted) {
+  void Request(uint32_t round, uint32_t wanted, uint64_t reward_model_version = 0) {
     msg::SampleRequest r;
     r.round(round);
+    r.request(++requests_sent_);
     r.states_wanted(wanted);
+    r.slots(1);
+    r.reward_model_version(reward_model_version);
     ASSERT_TRUE(requests_->Write(r).ok());
+  }
+  // An embedder process; the requests before it are not in the history it gets (a new writer,
+  // as a resumed run's learner is a new process).
+  ChildProcess Start(std::vector<std::string> extra = {}) {
+    requests_.reset();
+    requests_ = std::move(dds::Writer<msg::SampleRequest>::Create(participant_.get())).value();
+    std::vector<std::string> argv = {testing::BuiltProgram("deploy/clrvis"),
+                                     "embedder",
+                                     "--config",
+                                     config_,
+                                     "--domain",
+                                     std::to_string(domain_),
+                                     "--partition",
+                                     testing::UniquePartition()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    auto node = testing::StartProcess(argv);
+    EXPECT_TRUE(node.has_value());
+    EXPECT_TRUE(frames_->WaitForReaders(1, 30s).ok());
+    EXPECT_TRUE(requests_->WaitForReaders(1, 30s).ok());
+    return std::move(*node);
+  }
+  // one round: its request, its `wanted` frames, its map
+  msg::StateMap Round(uint32_t round, uint32_t wanted) {
+    Request(round, wanted);
+    std::this_thread::sleep_for(200ms);
+    for (uint32_t j = 0; j < wanted; ++j) EXPECT_TRUE(frames_->Write(Frame(round, j)).ok());
+    msg::StateMap map;
+    EXPECT_TRUE(maps_->TakeWithin(60s, &map).ok()) << "round " << round;
+    return map;
   }
 
   int domain_ = 0;
@@ -78,31 +121,29 @@ class EmbedderNodeTest : public ::testing::Test {
   std::unique_ptr<dds::Reader<msg::StateMap>> maps_;
   std::unique_ptr<Env> env_;
   std::unique_ptr<Renderer> renderer_;
+  std::map<uint64_t, msg::LabelFrame> made_;
+  uint64_t requests_sent_ = 0;
 };
 
 TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
-  auto node = testing::StartProcess({testing::BuiltProgram("deploy/clrvis"), "embedder", "--config",
-                                     config_, "--domain", std::to_string(domain_), "--partition",
-                                     testing::UniquePartition()});
-  ASSERT_TRUE(node.has_value());
-  ASSERT_TRUE(frames_->WaitForReaders(1, 30s).ok());
-  ASSERT_TRUE(requests_->WaitForReaders(1, 30s).ok());
-
-  // round 1: late frames of round 0, one frame with a broken image, a repeat, 60 good frames
+  ChildProcess node = Start();
+  // round 1: late frames of round 0, a frame with a broken image, one that is not the round's,
+  // a repeat, 60 good frames
   Request(1, 60);
   std::this_thread::sleep_for(200ms);
-  for (uint64_t id = 9000; id < 9005; ++id) ASSERT_TRUE(frames_->Write(Frame(0, id)).ok());
-  msg::LabelFrame broken = Frame(1, 5000);
+  for (uint32_t j = 0; j < 5; ++j) ASSERT_TRUE(frames_->Write(Frame(0, j)).ok());
+  msg::LabelFrame broken = Frame(1, 0);
   broken.image_png(std::vector<uint8_t>(100, 7));
   ASSERT_TRUE(frames_->Write(broken).ok());
+  ASSERT_TRUE(frames_->Write(Frame(1, 60)).ok());  // past the round's 60
   std::set<uint64_t> good;
-  for (uint64_t id = 1000; id < 1060; ++id) {
-    const msg::LabelFrame f = Frame(1, id);
+  for (uint32_t j = 0; j < 60; ++j) {
+    const msg::LabelFrame f = Frame(1, j);
     ASSERT_TRUE(frames_->Write(f).ok());
-    if (id == 1000) {
+    if (j == 0) {
       ASSERT_TRUE(frames_->Write(f).ok());  // delivered twice
     }
-    good.insert(id);
+    good.insert(f.state_id());
   }
   msg::StateMap map;
   ASSERT_TRUE(maps_->TakeWithin(60s, &map).ok());
@@ -110,8 +151,9 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
   EXPECT_EQ(std::set<uint64_t>(map.state_ids().begin(), map.state_ids().end()), good);
   ASSERT_EQ(map.xy().size(), 120u);
   for (float v : map.xy()) EXPECT_TRUE(std::isfinite(v));
+  EXPECT_EQ(map.reward_model_version(), 0u);
 
-  // a reward model arrives (its embedding joins the map), then an older version (dropped)
+  // a reward model arrives, then an older version (dropped)
   RewardModelConfig shape;
   shape.hidden = {16, 8};
   RewardModel model(11, shape, 1);
@@ -123,17 +165,60 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
   ASSERT_TRUE(weights->Write(ToMessage(model.Weights(4, 1))).ok());
   std::this_thread::sleep_for(300ms);
 
-  // round 2 stays short: after its 3 s timeout the 50 frames that came are mapped
-  Request(2, 80);
+  // round 2 names that model and stays short: after its 3 s timeout the 50 frames that came
+  // are mapped, the model's embedding joined
+  Request(2, 80, 5);
   std::this_thread::sleep_for(200ms);
-  for (uint64_t id = 2000; id < 2050; ++id) ASSERT_TRUE(frames_->Write(Frame(2, id)).ok());
+  for (uint32_t j = 0; j < 50; ++j) ASSERT_TRUE(frames_->Write(Frame(2, j)).ok());
   ASSERT_TRUE(maps_->TakeWithin(60s, &map).ok());
   EXPECT_EQ(map.round(), 2u);
   EXPECT_EQ(map.state_ids().size(), 50u);
   EXPECT_EQ(map.reward_model_version(), 5u);
 
-  node->Signal(SIGINT);
-  EXPECT_EQ(node->Wait(20s), std::optional<int>(0));
+  // round 3 names a model that has not come: its complete round waits for it
+  Request(3, 45, 6);
+  std::this_thread::sleep_for(200ms);
+  for (uint32_t j = 0; j < 45; ++j) ASSERT_TRUE(frames_->Write(Frame(3, j)).ok());
+  EXPECT_FALSE(maps_->TakeWithin(2s, &map).ok());
+  ASSERT_TRUE(weights->Write(ToMessage(model.Weights(6, 2))).ok());
+  ASSERT_TRUE(maps_->TakeWithin(60s, &map).ok());
+  EXPECT_EQ(map.round(), 3u);
+  EXPECT_EQ(map.reward_model_version(), 6u);
+
+  node.Signal(SIGINT);
+  EXPECT_EQ(node.Wait(20s), std::optional<int>(0));
+}
+
+// An embedder that maps rounds 1 and 2, and one stopped after round 1 and started again on its
+// checkpoint (as a resumed run's): asked for round 1 again the second publishes the same map
+// without building it, and its map of round 2 is the first one's, float for float.
+TEST_F(EmbedderNodeTest, ARestartedEmbedderGoesOnFromItsCheckpoint) {
+  std::vector<msg::StateMap> straight;
+  {
+    ChildProcess node = Start();
+    straight.push_back(Round(1, 45));
+    straight.push_back(Round(2, 45));
+    node.Signal(SIGINT);
+    EXPECT_EQ(node.Wait(20s), std::optional<int>(0));
+  }
+  const std::string checkpoint =
+      ::testing::TempDir() + "/embedder_" + std::to_string(getpid()) + ".ckpt";
+  std::remove(checkpoint.c_str());
+  {
+    ChildProcess node = Start({"--checkpoint", checkpoint});
+    EXPECT_EQ(Round(1, 45), straight[0]);
+    node.Signal(SIGINT);
+    EXPECT_EQ(node.Wait(20s), std::optional<int>(0));
+  }
+  ChildProcess node = Start({"--checkpoint", checkpoint});
+  Request(1, 45);  // round 1 asked again: the same map, at once
+  msg::StateMap again;
+  ASSERT_TRUE(maps_->TakeWithin(20s, &again).ok());
+  EXPECT_EQ(again, straight[0]);
+  for (uint32_t j = 0; j < 45; ++j) ASSERT_TRUE(frames_->Write(Frame(1, j)).ok());  // stale now
+  EXPECT_EQ(Round(2, 45), straight[1]);
+  node.Signal(SIGINT);
+  EXPECT_EQ(node.Wait(20s), std::optional<int>(0));
 }
 
 }  // namespace

@@ -154,15 +154,19 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
 }
 
 // The paper's long-term figure runs CLRVis longer than DRLHP: --clrvis-rounds gives the CLRVis
-// runs more rounds and leaves the DRLHP runs at the config's.
-TEST(ExperimentTest, ClrvisRoundsRunsClrvisLongerThanDrlhp) {
+// runs more rounds and leaves the DRLHP runs at the config's. Run again with the same arguments
+// into a fresh folder, the experiment gives the same results.csv and summary.csv, byte for byte.
+TEST(ExperimentTest, ClrvisRoundsRunsClrvisLongerThanDrlhpAndARerunGivesTheSameResults) {
   const std::string base = TinyExperiment("experiment_rounds", /*rounds=*/2);
-  const std::string out = base + "/out";
-  const std::string args = "experiment " + base + "/reacher.yaml --seeds 1 --no-oracle " +
-                           "--no-figures --clrvis-rounds 3 --out " + out;
-  auto p = testing::StartClrvis(args, base + "/experiment.log");
-  ASSERT_TRUE(p.has_value());
-  ASSERT_EQ(p->Wait(300s), std::optional<int>(0)) << ReadFile(base + "/experiment.log");
+  auto run = [&](const std::string& out) {
+    const std::string args = "experiment " + base + "/reacher.yaml --seeds 1 --no-oracle " +
+                             "--no-figures --clrvis-rounds 3 --out " + out;
+    auto p = testing::StartClrvis(args, out + ".log");
+    ASSERT_TRUE(p.has_value());
+    ASSERT_EQ(p->Wait(300s), std::optional<int>(0)) << ReadFile(out + ".log");
+  };
+  const std::string out = base + "/out", again = base + "/again";
+  run(out);
   std::map<std::string, int> rows;
   std::istringstream results(ReadFile(out + "/results.csv"));
   std::string line;
@@ -172,6 +176,9 @@ TEST(ExperimentTest, ClrvisRoundsRunsClrvisLongerThanDrlhp) {
   EXPECT_EQ(rows["drlhp"], 2) << ReadFile(out + "/results.csv");
   EXPECT_NE(ReadFile(out + "/summary.csv").find("clrvis,2,135.000,15360,"), std::string::npos)
       << ReadFile(out + "/summary.csv");
+  run(again);
+  EXPECT_EQ(ReadFile(again + "/results.csv"), ReadFile(out + "/results.csv"));
+  EXPECT_EQ(ReadFile(again + "/summary.csv"), ReadFile(out + "/summary.csv"));
 }
 
 }  // namespace

@@ -3,8 +3,10 @@
 // two `clrvis actor`s run in the second, each with a private /dev/shm, so shared memory cannot
 // carry anything between the "hosts" and every byte goes over UDP. They find the learner
 // through a Fast DDS discovery server (started by `clrvis run --serve-discovery`) or through
-// unicast peers; the run finishes with the remote actors' rollouts and frames, and the remote
-// actors stop by themselves when the learner is done. Needs root (CI runs as root).
+// unicast peers; the run finishes with the remote actors' rollouts and frames, the remote
+// actors stop by themselves when the learner is done, and what the run computed is, byte for
+// byte, what the same config computes with both actors on one host. Needs root (CI runs as
+// root).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -13,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "deploy/run_compare.h"
 #include "tests/support/processes.h"
 #include "tests/support/status_watch.h"
 
@@ -49,7 +52,8 @@ class NetnsTest : public ::testing::Test {
     std::ofstream(config_) << testing::ShippedConfigSections("reacher", {"env", "ppo"})
                            << "learner: {feedback_interval: 10240, rounds: 2, states_per_round: "
                               "300}\nreward_model: {initial_steps: 200, steps_per_round: "
-                              "100}\nembedder: {min_frames: 100, encoder: {steps: 10}}\n";
+                              "100}\nembedder: {min_frames: 100, encoder: {steps: 10}}\n"
+                              "actors: {count: 2}\n";
   }
   void TearDown() override {
     actors_.clear();  // kills any still running
@@ -68,14 +72,13 @@ class NetnsTest : public ::testing::Test {
   }
   // a `clrvis actor` in namespace B with its own /dev/shm
   void StartActor(int k, const std::string& discovery) {
-    auto p = testing::StartProcess({"/usr/bin/unshare", "-m", "/bin/sh", "-c",
-                                    "mount -t tmpfs tmpfs /dev/shm && exec ip netns exec " + b_ +
-                                        " " + testing::BuiltProgram("deploy/clrvis") +
-                                        " actor --config " + config_ + " --domain 7 --partition p" +
-                                        tag_ + " --id remote-" + std::to_string(k) + " --index " +
-                                        std::to_string(k) + " --status-file " + dir_ + "/remote-" +
-                                        std::to_string(k) + ".status.json " + discovery + " > " +
-                                        dir_ + "/remote-" + std::to_string(k) + ".log 2>&1"});
+    auto p = testing::StartProcess(
+        {"/usr/bin/unshare", "-m", "/bin/sh", "-c",
+         "mount -t tmpfs tmpfs /dev/shm && exec ip netns exec " + b_ + " " +
+             testing::BuiltProgram("deploy/clrvis") + " actor --config " + config_ +
+             " --domain 7 --partition p" + tag_ + " --id remote-" + std::to_string(k) +
+             " --status-file " + dir_ + "/remote-" + std::to_string(k) + ".status.json " +
+             discovery + " > " + dir_ + "/remote-" + std::to_string(k) + ".log 2>&1"});
     ASSERT_TRUE(p.has_value());
     actors_.push_back(std::move(*p));
   }
@@ -99,6 +102,16 @@ class NetnsTest : public ::testing::Test {
       steps += testing::CounterOf(actor, "steps");
     }
     EXPECT_GE(steps, 20480);  // every rollout came from the other host
+    // the same config with both actors on this host (no namespaces) computes the same bytes
+    auto local =
+        testing::StartProcess({"/bin/sh", "-c",
+                               testing::BuiltProgram("deploy/clrvis") + " run " + config_ +
+                                   " --out " + dir_ + "/local --actors 2 --domain 8 --partition q" +
+                                   tag_ + " > " + dir_ + "/local.log 2>&1"});
+    ASSERT_TRUE(local.has_value());
+    ASSERT_EQ(local->Wait(180s), std::optional<int>(0)) << ReadFile(dir_ + "/local.log");
+    const auto difference = cli::FirstDifference(dir_ + "/run", dir_ + "/local");
+    EXPECT_FALSE(difference.has_value()) << difference->Describe();
   }
 
   std::string tag_, a_, b_, subnet_, dir_, config_;

@@ -58,7 +58,6 @@ TEST(NoAllocTest, RolloutWorkerStepAllocatesNothing) {
     SCOPED_TRACE(name);
     RolloutWorkerOptions o;
     o.env = name;
-    o.envs = 2;
     o.max_chunk_steps = 64;  // chunks are handed out inside the measured steps
     auto worker = std::move(RolloutWorker::Create(o)).value();
     const TaskSpec& task = **FindTask(name);
@@ -74,7 +73,11 @@ TEST(NoAllocTest, RolloutWorkerStepAllocatesNothing) {
       sent += static_cast<uint64_t>(c.steps);
       return Status::Ok();
     };
-    worker->SetRollout(1, 100000);
+    ASSERT_TRUE(worker
+                    ->SetWork(1, 5,
+                              {{0, o.actor_id, 100000, FreshSlot(0)},
+                               {1, o.actor_id, 100000, FreshSlot(1)}})
+                    .ok());
     ASSERT_TRUE(worker->Step(&policy, 64, sink).ok());  // set-up: workspaces take their sizes
     allocations = 0;
     counting = true;

@@ -58,7 +58,7 @@ TEST_F(PolicySnapshotTest, SnapshotPolicyActsAsTheTrainer) {
   trainer->MeanAction(env->obs(), b);
   EXPECT_EQ(a[0], b[0]);
   EXPECT_EQ(a[1], b[1]);
-  std::mt19937_64 rng(1);
+  StreamRng rng(1);
   const double logp = policy.Sample(env->obs(), &rng, a);
   EXPECT_TRUE(std::isfinite(logp));
 }

@@ -1,10 +1,11 @@
 // The whole system as a user runs it: `clrvis run` starts the learner, embedder, labeler and
 // actors as separate processes over real Fast DDS, on a short Reacher config. Tests: a run
 // finishes with its folder written; an actor killed with SIGKILL mid-run is restarted and the
-// run goes on; the states an actor on another host owed when it died are asked of the others;
-// a learner killed with SIGKILL stops the run, and `clrvis run --resume`
-// continues it with every acknowledged ranking; Ctrl-C stops every node and leaves neither
-// processes nor shared-memory files behind. The tests follow the run by the nodes' NodeStatus
+// run goes on; a learner killed with SIGKILL stops the run, and `clrvis run --resume`
+// continues it with every acknowledged ranking; a stranger's malformed and stale samples are
+// counted and dropped; Ctrl-C stops every node and leaves neither
+// processes nor shared-memory files behind (that the runs' bytes are the same through all of
+// this is tests/repeat_test.cc's). The tests follow the run by the nodes' NodeStatus
 // and check what they did by the status files they leave (RUN/logs/NODE.status.json) and the
 // run's CSVs, never by their logs' wording.
 #include <dirent.h>
@@ -27,6 +28,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using testing::CounterOf;
+using testing::FindProcesses;
 using testing::ReadFile;
 using testing::StatusFile;
 
@@ -35,26 +37,6 @@ std::vector<std::string> Lines(const std::string& path) {
   std::istringstream in(ReadFile(path));
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
-}
-
-// pids of processes whose command line contains every one of `words`
-std::vector<pid_t> FindProcesses(const std::vector<std::string>& words) {
-  std::vector<pid_t> pids;
-  DIR* proc = opendir("/proc");
-  if (proc == nullptr) return pids;
-  while (dirent* e = readdir(proc)) {
-    const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
-    if (pid <= 0 || pid == getpid()) continue;
-    std::string cmdline = ReadFile("/proc/" + std::string(e->d_name) + "/cmdline");
-    for (char& c : cmdline) {
-      if (c == '\0') c = ' ';
-    }
-    bool all = !cmdline.empty();
-    for (const auto& w : words) all = all && cmdline.find(w) != std::string::npos;
-    if (all) pids.push_back(pid);
-  }
-  closedir(proc);
-  return pids;
 }
 
 std::set<std::string> ShmFiles() {
@@ -125,9 +107,10 @@ TEST_F(SystemTest, ARunFinishesAndWritesItsFolder) {
   EXPECT_EQ(metrics[1].rfind("0,45.000,10240,", 0), 0u) << metrics[1];
   EXPECT_EQ(metrics[3].rfind("2,135.000,30720,", 0), 0u) << metrics[3];
   EXPECT_EQ(Lines(run_dir_ + "/curve.csv").size(), 61u);  // header + 30720 / 512 updates
-  for (const char* f :
-       {"config.yaml", "launch.json", "comparisons.log", "learner.ckpt", "logs/learner.log",
-        "logs/embedder.log", "logs/labeler.log", "logs/actor-0.log", "logs/actor-1.log"}) {
+  for (const char* f : {"config.yaml", "launch.json", "repeat.json", "comparisons.log",
+                        "learner.ckpt", "learner.session", "embedder.ckpt", "curve_wall.csv",
+                        "metrics_wall.csv", "logs/learner.log", "logs/embedder.log",
+                        "logs/labeler.log", "logs/actor-0.log", "logs/actor-1.log"}) {
     EXPECT_EQ(access((run_dir_ + "/" + f).c_str(), F_OK), 0) << f;
   }
   // the actors' frames of three rounds reached the learner; nothing was dropped as malformed
@@ -161,38 +144,6 @@ TEST_F(SystemTest, AKilledActorIsRestartedAndTheRunGoesOn) {
   EXPECT_GT(CounterOf(Status("actor-0"), "steps"), 0) << ReadFile(run_dir_ + "/logs/actor-0.log");
   EXPECT_GT(CounterOf(Status("actor-0"), "policy_version"), 1);
   EXPECT_EQ(Lines(run_dir_ + "/metrics.csv").size(), 4u);
-}
-
-// An actor on another host dies while sampling a round and nobody starts it again: the learner
-// asks the live actor for the states it still owed, so the round's map has all its states and
-// does not wait for the embedder's round timeout.
-TEST_F(SystemTest, AnActorLostMidRoundHasItsStatesAskedOfTheOthers) {
-  WriteConfig(/*rounds=*/3, /*interval=*/10240, /*actors=*/1, /*states=*/1000);
-  auto run = Launch(config_ + " --out " + run_dir_);
-  auto remote = testing::StartClrvis(
-      "actor --config " + config_ + " --partition " + partition_ + " --id remote-1 --index 1",
-      base_ + "/remote.log");
-  ASSERT_TRUE(remote.has_value());
-  // round 0's request went to both actors
-  ASSERT_TRUE(watch_->WaitFor(
-      "learner",
-      [](const NodeReport& r) {
-        return r.Counter("sample_requests").value_or(0) >= 1 && r.Counter("asked_actors") == 2u;
-      },
-      180s))
-      << launcher_log();
-  remote->Signal(SIGKILL);  // mid-sampling: its share is 500 states
-  ASSERT_EQ(run.Wait(240s), std::optional<int>(0)) << launcher_log();
-  const NodeReport learner = Status("learner");
-  EXPECT_EQ(CounterOf(learner, "lost_actors"), 1) << ReadFile(run_dir_ + "/logs/learner.log");
-  EXPECT_GT(CounterOf(learner, "reasked_states"), 0);
-  EXPECT_LE(CounterOf(learner, "reasked_states"), 500);
-  for (const char* map : {"round_000.csv", "round_001.csv", "round_002.csv"}) {
-    const std::string csv = ReadFile(run_dir_ + "/maps/" + map);
-    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1001) << map;  // header + every state
-  }
-  EXPECT_EQ(CounterOf(Status("embedder"), "timed_out_rounds"), 0);
-  EXPECT_EQ(CounterOf(Status("embedder"), "maps"), 3);
 }
 
 TEST_F(SystemTest, AKilledLearnerResumesWithEveryAcknowledgedRanking) {
@@ -242,7 +193,9 @@ TEST_F(SystemTest, MalformedAndStaleSamplesAreCountedAndDropped) {
   c.obs_dim(11);
   c.act_dim(2);
   c.steps(10);
-  c.policy_version(1);
+  // the first version the learner publishes (of its first session): its current parameters
+  const uint64_t current = (uint64_t{1} << 32) + 1;
+  c.policy_version(current);
   ASSERT_TRUE(chunks->Write(c).ok());  // sizes do not match its steps
   c.obs(std::vector<float>(110, NAN));
   c.next_obs(std::vector<float>(110, 0.f));
@@ -253,9 +206,9 @@ TEST_F(SystemTest, MalformedAndStaleSamplesAreCountedAndDropped) {
   c.oracle_rewards(std::vector<float>(10, 0.f));
   ASSERT_TRUE(chunks->Write(c).ok());  // not finite
   c.obs(std::vector<float>(110, 0.f));
-  c.policy_version(1000000);
+  c.policy_version(current + 1000000);
   ASSERT_TRUE(chunks->Write(c).ok());  // weights never published
-  c.policy_version(0);
+  c.policy_version(7);
   ASSERT_TRUE(chunks->Write(c).ok());  // older than the current parameters
   msg::LabelFrame f;
   f.round(0);

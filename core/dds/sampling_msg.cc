@@ -5,28 +5,37 @@ namespace clrvis {
 msg::SampleRequest ToMessage(const SampleRequest& r) {
   msg::SampleRequest m;
   m.round(r.round);
+  m.request(r.request);
   m.states_wanted(r.states_wanted);
+  m.slots(r.slots);
   m.policy_version(r.policy_version);
   m.seed(r.seed);
   m.mixed_policy(r.mixed_policy);
   m.states_per_episode(r.states_per_episode);
-  m.actor_ids(r.actor_ids);
-  m.first_state_id(r.first_state_id);
+  for (const SampleWork& w : r.work) {
+    msg::SampleWork mw;
+    mw.slot(w.slot);
+    mw.actor_id(w.actor_id);
+    m.work().push_back(std::move(mw));
+  }
   m.frame_readers(r.frame_readers);
+  m.reward_model_version(r.reward_model_version);
   return m;
 }
 
 SampleRequest FromMessage(const msg::SampleRequest& m) {
   SampleRequest r;
   r.round = m.round();
+  r.request = m.request();
   r.states_wanted = m.states_wanted();
+  r.slots = m.slots();
   r.policy_version = m.policy_version();
   r.seed = m.seed();
   r.mixed_policy = m.mixed_policy();
   r.states_per_episode = m.states_per_episode();
-  r.actor_ids = m.actor_ids();
-  r.first_state_id = m.first_state_id();
+  for (const msg::SampleWork& mw : m.work()) r.work.push_back({mw.slot(), mw.actor_id()});
   r.frame_readers = m.frame_readers();
+  r.reward_model_version = m.reward_model_version();
   return r;
 }
 

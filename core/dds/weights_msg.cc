@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/dds/rollout_msg.h"
+
 namespace clrvis {
 namespace {
 
@@ -10,7 +12,7 @@ int Width(uint32_t w) { return static_cast<int>(std::min<uint32_t>(w, 1u << 20))
 
 }  // namespace
 
-msg::PolicyWeights ToMessage(const PolicySnapshot& s, uint32_t rollout_steps) {
+msg::PolicyWeights ToMessage(const PolicySnapshot& s, const RolloutOrder& rollout) {
   msg::PolicyWeights m;
   m.version(s.version);
   m.env(s.env);
@@ -24,8 +26,25 @@ msg::PolicyWeights ToMessage(const PolicySnapshot& s, uint32_t rollout_steps) {
   m.obs_norm().count(s.obs_count);
   m.obs_norm().clip(s.obs_clip);
   m.params(s.params);
-  m.rollout_steps(rollout_steps);
+  m.seed(rollout.seed);
+  for (const SlotWork& w : rollout.work) {
+    msg::SlotWork mw;
+    mw.slot(w.slot);
+    mw.actor_id(w.actor_id);
+    mw.steps(w.steps);
+    mw.start(ToMessage(w.start));
+    m.rollout().push_back(std::move(mw));
+  }
   return m;
+}
+
+RolloutOrder RolloutOf(const msg::PolicyWeights& m) {
+  RolloutOrder r;
+  r.seed = m.seed();
+  for (const msg::SlotWork& mw : m.rollout()) {
+    r.work.push_back({mw.slot(), mw.actor_id(), mw.steps(), FromMessage(mw.start())});
+  }
+  return r;
 }
 
 StatusOr<PolicySnapshot> FromMessage(const msg::PolicyWeights& m) {

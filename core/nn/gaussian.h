@@ -53,10 +53,10 @@ typename LogStd::Scalar GaussianEntropy(const LogStd& log_std) {
   return static_cast<S>((0.5 + kHalfLog2Pi) * log_std.size()) + log_std.sum();
 }
 
-// actions = mean + exp(log_std) * N(0, 1), column by column, in a fixed order.
-template <typename S, typename LogStd>
-void GaussianSample(const MatX<S>& mean, const LogStd& log_std, std::mt19937_64* rng,
-                    MatX<S>* actions) {
+// actions = mean + exp(log_std) * N(0, 1), column by column, in a fixed order, from `rng` (any
+// uniform random bit generator; the normals of one call are drawn by one distribution).
+template <typename S, typename LogStd, typename Rng>
+void GaussianSample(const MatX<S>& mean, const LogStd& log_std, Rng* rng, MatX<S>* actions) {
   std::normal_distribution<double> normal(0.0, 1.0);
   actions->resize(mean.rows(), mean.cols());
   for (Eigen::Index b = 0; b < mean.cols(); ++b) {

@@ -66,7 +66,7 @@ void SnapshotPolicy::Forward(const double* obs) {
   actor_.Forward(params_.data(), obs_, &cache_);
 }
 
-double SnapshotPolicy::Sample(const double* obs, std::mt19937_64* rng, double* action) {
+double SnapshotPolicy::Sample(const double* obs, StreamRng* rng, double* action) {
   Forward(obs);
   const Eigen::Map<const nn::VecX<float>> log_std(params_.data() + actor_.spec().NumParams(),
                                                   snapshot_.act_dim);

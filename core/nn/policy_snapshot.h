@@ -12,6 +12,7 @@
 
 #include "core/nn/mlp.h"
 #include "core/nn/running_stats.h"
+#include "core/random.h"
 #include "core/status.h"
 
 namespace clrvis {
@@ -37,7 +38,7 @@ class SnapshotPolicy {
  public:
   explicit SnapshotPolicy(PolicySnapshot snapshot);
   // action[act_dim] from raw obs[obs_dim]; returns the log-probability of the sampled action
-  double Sample(const double* obs, std::mt19937_64* rng, double* action);
+  double Sample(const double* obs, StreamRng* rng, double* action);
   void Mean(const double* obs, double* action);
   const PolicySnapshot& snapshot() const { return snapshot_; }
 

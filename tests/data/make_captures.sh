@@ -6,6 +6,9 @@
 #                 (the rounds' frames with their maps and rankings, and the reward models)
 #   rollout.mcap  NodeStatus, PolicyWeights, RolloutChunk (the actors, the policies published
 #                 and the rollouts they made)
+#   build.txt     the recording build's flavour (`clrvis --version`'s second line: compiler,
+#                 flags, instruction sets): the replay tests expect the recorded bytes only of
+#                 a build of the same flavour, and skip, saying why, on any other
 # Usage: tests/data/make_captures.sh [CLRVIS_BINARY]   (default build/release/deploy/clrvis)
 # The tests that replay them (tests/capture_replay_test.cc) run the nodes with the same config.
 set -eu
@@ -34,6 +37,7 @@ kill -INT $round_pid $rollout_pid
 wait $round_pid $rollout_pid
 trap - EXIT
 cp "$work/round.mcap" "$work/rollout.mcap" "$here/captures/"
+"$clrvis" --version | sed -n 2p > "$here/captures/build.txt"
 "$clrvis" capture info "$here/captures/round.mcap"
 "$clrvis" capture info "$here/captures/rollout.mcap"
 echo "make_captures: written to $here/captures/ (the run: $work/run)"

@@ -1,5 +1,6 @@
 #include "tests/support/processes.h"
 
+#include <dirent.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -59,6 +60,25 @@ std::string ShippedConfigSections(const std::string& env,
     if (keep) out += line + "\n";
   }
   return out;
+}
+
+std::vector<pid_t> FindProcesses(const std::vector<std::string>& words) {
+  std::vector<pid_t> pids;
+  DIR* proc = opendir("/proc");
+  if (proc == nullptr) return pids;
+  while (dirent* e = readdir(proc)) {
+    const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
+    if (pid <= 0 || pid == getpid()) continue;
+    std::string cmdline = ReadFile("/proc/" + std::string(e->d_name) + "/cmdline");
+    for (char& c : cmdline) {
+      if (c == '\0') c = ' ';
+    }
+    bool all = !cmdline.empty();
+    for (const auto& w : words) all = all && cmdline.find(w) != std::string::npos;
+    if (all) pids.push_back(pid);
+  }
+  closedir(proc);
+  return pids;
 }
 
 }  // namespace clrvis::testing

@@ -3,6 +3,8 @@
 // the paths of built programs and shipped configs, reading files whole.
 #pragma once
 
+#include <sys/types.h>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +31,9 @@ std::string BuiltProgram(const std::string& relative);
 
 // `clrvis ARGS` (ARGS split by the shell), its stdout and stderr appended to `log`.
 std::optional<ChildProcess> StartClrvis(const std::string& args, const std::string& log);
+
+// pids of this machine's processes (not this one) whose command line holds every one of `words`
+std::vector<pid_t> FindProcesses(const std::vector<std::string>& words);
 
 // The top-level `sections` (e.g. {"env", "ppo"}) of the shipped deploy/configs/ENV.yaml, as
 // YAML text: tests write their own learner, actors, ... sections after it.

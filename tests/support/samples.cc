@@ -28,7 +28,21 @@ msg::PolicyWeights SamplePolicyWeights(uint64_t version, size_t params) {
   m.obs_norm().count(1234.5);
   m.obs_norm().clip(10.0);
   m.params(Floats(params, version));
-  m.rollout_steps(256);
+  m.seed(5);
+  for (uint32_t k = 0; k < 4; ++k) {
+    msg::SlotWork w;
+    w.slot(k);
+    w.actor_id("actor-" + std::to_string(k % 2));
+    w.steps(512);
+    w.start().slot(k);
+    w.start().steps(4096);
+    w.start().episode(81);
+    w.start().episode_step(46);
+    w.start().started(true);
+    w.start().physics(std::vector<double>(17, 0.5));
+    w.start().rng_position(8192);
+    m.rollout().push_back(w);
+  }
   return m;
 }
 
@@ -47,8 +61,9 @@ msg::RolloutChunk SampleRolloutChunk(uint64_t sequence_number) {
   msg::RolloutChunk m;
   const uint32_t steps = 512, obs = 11, act = 2;
   m.actor_id("actor-3");
-  m.env_index(1);
-  m.episode_step(17);
+  m.slot(1);
+  m.first_step(1024);
+  m.episode_step(24);
   m.policy_version(9);
   m.sequence_number(sequence_number);
   m.obs_dim(obs);
@@ -63,18 +78,33 @@ msg::RolloutChunk SampleRolloutChunk(uint64_t sequence_number) {
   for (uint32_t i = 49; i < steps; i += 50) truncated[i] = 1;
   m.truncated(truncated);
   m.oracle_rewards(Floats(steps, 5));
+  m.end().slot(1);
+  m.end().steps(1024 + steps);
+  m.end().episode(30);
+  m.end().episode_step(36);
+  m.end().started(true);
+  m.end().physics(std::vector<double>(17, 0.25));
+  m.end().rng_position(3072);
   return m;
 }
 
 msg::SampleRequest SampleSampleRequest(uint32_t round) {
   msg::SampleRequest m;
   m.round(round);
+  m.request((uint64_t{1} << 32) + round);
   m.states_wanted(2000);
+  m.slots(4);
   m.policy_version(12);
   m.seed(99);
   m.mixed_policy(true);
   m.states_per_episode(10);
-  m.actor_ids({"actor-0", "actor-1"});
+  for (uint32_t k = 0; k < 4; ++k) {
+    msg::SampleWork w;
+    w.slot(k);
+    w.actor_id("actor-" + std::to_string(k % 2));
+    m.work().push_back(w);
+  }
+  m.reward_model_version(round);
   return m;
 }
 

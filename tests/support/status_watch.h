@@ -25,6 +25,8 @@ class StatusWatch {
                       std::chrono::seconds timeout);
   // The last status seen of `node_id` (empty role if none).
   const NodeReport& last(const std::string& node_id);
+  // Its participant in the run's domain and partition, for a test's other readers.
+  dds::Participant* participant() { return participant_.get(); }
 
  private:
   std::unique_ptr<dds::Participant> participant_;

@@ -1,7 +1,8 @@
 # The run the committed captures (round.mcap, rollout.mcap) were recorded from: two short
-# CLRVis rounds on Reacher (120 states each, two PPO updates after each). Regenerate them with
-# tests/data/make_captures.sh; the capture tests (tests/capture_replay_test.cc) run the nodes
-# with this same config, so the two must change together.
+# CLRVis rounds on Reacher (120 states each, two PPO updates of 512 steps after each).
+# Regenerate them with tests/data/make_captures.sh; the capture tests
+# (tests/capture_replay_test.cc) run the nodes with this same config, so the two must change
+# together.
 env:
   name: reacher
   seed: 0

@@ -3,9 +3,12 @@
 processes over DDS) during PPO, with 1, 2 and 4 actors, next to single-process PPO
 (`clrvis oracle`) on the same number of steps, interleaved, medians over --runs repetitions.
 
-The system's rate is read off its curve.csv (wall time between the 20th and the last update of
-the training phase, so process start, discovery and the first feedback round are not counted);
-the single process's from its own curve.csv the same way. Both run the same PPO (Reacher,
+The system's rate is read off its curve (env steps in curve.csv, wall seconds in curve_wall.csv,
+or in curve.csv for a build from before the two were split), between the 20th and the last
+update of the training phase, so process start, discovery and the first feedback round are not
+counted; the single process's from its own collect and update seconds. Each set-up's layout is
+the config's (`actors: {count: N, envs: 1}`), all N actors local; `--build` may name a build of
+an older commit (before the layout was the config's it came from `--actors`, passed as well). Both run the same PPO (Reacher,
 rl-zoo settings); the system's reward is the learned model's (a 256x256 MLP per step), the
 single process's the oracle's.
 
@@ -23,11 +26,26 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 
-def steps_per_second(curve, step_column):
-    with open(curve) as f:
-        rows = list(csv.DictReader(f))
+def read_rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def curve_rows(run):
+    """The run's curve rows, each with its wall seconds (curve_wall.csv joined by update)."""
+    rows = read_rows(os.path.join(run, "curve.csv"))
+    wall = os.path.join(run, "curve_wall.csv")
+    if os.path.exists(wall):
+        by_update = {r["update"]: r for r in read_rows(wall)}
+        for r in rows:
+            r.update(by_update[r["update"]])
+    return rows
+
+
+def steps_per_second(run):
+    rows = curve_rows(run)
     first, last = rows[20], rows[-1]
-    steps = float(last[step_column]) - float(first[step_column])
+    steps = float(last["env_steps"]) - float(first["env_steps"])
     return steps / (float(last["wall_s"]) - float(first["wall_s"]))
 
 
@@ -50,12 +68,16 @@ def main():
     args = parser.parse_args()
     clrvis = os.path.join(args.build, "deploy/clrvis")
     work = tempfile.mkdtemp(prefix="system_bench_")
-    config = os.path.join(work, "config.yaml")
-    with open(config, "w") as f:
-        f.write(shipped_sections({"env", "ppo"}))
-        f.write(f"learner: {{feedback_interval: {args.steps}, rounds: 1, states_per_round: 300}}\n"
-                "reward_model: {initial_steps: 200}\n"
-                "embedder: {min_frames: 100, encoder: {steps: 10}}\n")
+    configs = {}
+    for actors in (1, 2, 4):
+        configs[actors] = os.path.join(work, f"config{actors}.yaml")
+        with open(configs[actors], "w") as f:
+            f.write(shipped_sections({"env", "ppo"}))
+            f.write(f"learner: {{feedback_interval: {args.steps}, rounds: 1, "
+                    "states_per_round: 300}\n"
+                    f"actors: {{count: {actors}, envs: 1}}\n"
+                    "reward_model: {initial_steps: 200}\n"
+                    "embedder: {min_frames: 100, encoder: {steps: 10}}\n")
     rates = {"single process": []}
     for actors in (1, 2, 4):
         rates[f"{actors} actor(s)"] = []
@@ -65,17 +87,16 @@ def main():
         subprocess.run([clrvis, "oracle", "--env", "reacher", "--steps", str(args.steps),
                         "--out", out, "--frames", "0", "--eval-episodes", "1"],
                        check=True, stdout=subprocess.DEVNULL)
-        with open(os.path.join(out, "curve.csv")) as f:
-            rows = list(csv.DictReader(f))[20:]
+        rows = curve_rows(out)[20:]
         seconds = sum(float(r["collect_s"]) + float(r["update_s"]) for r in rows)
         steps = float(rows[-1]["env_steps"]) - float(rows[0]["env_steps"]) + 512
         rates["single process"].append(steps / seconds)
         for actors in (1, 2, 4):
             out = os.path.join(work, f"run{run}_{actors}")
-            subprocess.run([clrvis, "run", config, "--out", out, "--actors", str(actors),
-                            "--status-every", "1000"], check=True, stdout=subprocess.DEVNULL)
-            rates[f"{actors} actor(s)"].append(steps_per_second(os.path.join(out, "curve.csv"),
-                                                                "env_steps"))
+            subprocess.run([clrvis, "run", configs[actors], "--out", out, "--actors",
+                            str(actors), "--status-every", "1000"],
+                           check=True, stdout=subprocess.DEVNULL)
+            rates[f"{actors} actor(s)"].append(steps_per_second(out))
         print(f"run {run}: " + ", ".join(f"{k} {v[-1] / 1000:.1f}k" for k, v in rates.items()),
               flush=True)
     base = statistics.median(rates["single process"])

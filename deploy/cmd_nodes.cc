@@ -66,6 +66,7 @@ int RunEmbedder(const NodeArgs& args) {
         o.seed = config.env.seed + args.seed;
         o.map_dir = args.map_dir;
         o.checkpoint = args.checkpoint;
+        o.positions = config.labeler.kind != LabelerKind::kDrlhp;  // DRLHP needs the states only
         o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, "embedder");
         return EmbedderNode::Create(o);
       },

@@ -129,6 +129,7 @@ Status EmbedderNode::BuildAndPublish() {
     ++unrepeatable_maps_;
     std::printf("embedder: round %u's map is not what a repeated run would build\n", round);
   }
+  if (!options_.positions) return PublishStates(round, frames);
   std::vector<Image> images;
   Eigen::MatrixXd states(obs_dim_, static_cast<Eigen::Index>(frames.size()));
   for (size_t i = 0; i < frames.size(); ++i) {
@@ -170,6 +171,23 @@ Status EmbedderNode::BuildAndPublish() {
       map.kl_divergence, static_cast<unsigned long long>(out.reward_model_version),
       static_cast<unsigned long long>(c.stale), static_cast<unsigned long long>(c.duplicate),
       static_cast<unsigned long long>(c.malformed));
+  std::fflush(stdout);
+  return Status::Ok();
+}
+
+Status EmbedderNode::PublishStates(uint32_t round, const std::vector<RoundFrame>& frames) {
+  PublishedMap out;
+  out.round = round;
+  for (const RoundFrame& f : frames) out.state_ids.push_back(f.state_id);
+  if (!options_.checkpoint.empty()) {
+    CLRVIS_RETURN_IF_ERROR(SaveEmbedderCheckpoint(options_.checkpoint, *builder_, out));
+  }
+  last_map_ = out;
+  CLRVIS_RETURN_IF_ERROR(Publish(out));
+  std::printf(
+      "embedder: round %u: its %zu states published (no positions: the labeler needs "
+      "none)\n",
+      round, frames.size());
   std::fflush(stdout);
   return Status::Ok();
 }

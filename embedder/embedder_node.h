@@ -31,6 +31,9 @@ struct EmbedderNodeOptions {
   // frame's oracle reward, for figures such as the t-SNE progression; never read back)
   std::string map_dir;
   std::string checkpoint;  // if set: saved after every map, and gone on from at the start
+  // false: each round's "map" is its states alone, in state-id order, without positions (no
+  // encoder, no t-SNE): what a labeler that places nothing on a map (DRLHP) needs
+  bool positions = true;
 };
 
 class EmbedderNode {
@@ -50,6 +53,7 @@ class EmbedderNode {
   void OnRewardModel(const msg::RewardModelWeights& weights);
   void MaybeBuild();
   Status BuildAndPublish();
+  Status PublishStates(uint32_t round, const std::vector<RoundFrame>& frames);
   Status Publish(const PublishedMap& map);
   Status WriteMapCsv(const std::vector<RoundFrame>& frames, const PublishedMap& map) const;
 

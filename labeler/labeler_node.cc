@@ -57,8 +57,14 @@ void LabelerNode::OnFrame(const msg::LabelFrame& frame) {
 }
 
 void LabelerNode::OnMap(const msg::StateMap& map) {
-  if (static_cast<int64_t>(map.round()) <= last_iteration_) return;  // old or repeated
-  if (map.xy().size() != 2 * map.state_ids().size() || map.state_ids().empty()) return;
+  if (static_cast<int64_t>(map.round()) <= last_round_) return;  // old or repeated
+  // a DRLHP labeler compares states and needs no positions: the embedder sends it none
+  const bool positions = map.xy().size() == 2 * map.state_ids().size();
+  const bool states_only = map.xy().empty() && options_.config.kind == LabelerKind::kDrlhp;
+  if (map.state_ids().empty() || !(positions || states_only)) {
+    ++malformed_maps_;
+    return;
+  }
   pending_ = std::make_unique<msg::StateMap>(map);
   pending_since_ = std::chrono::steady_clock::now();
 }
@@ -78,7 +84,7 @@ void LabelerNode::MaybeAnswer() {
         pending_->round(), pending_->state_ids().size() - known, pending_->state_ids().size());
   }
   const std::unique_ptr<msg::StateMap> map = std::move(pending_);
-  last_iteration_ = map->round();
+  last_round_ = map->round();
   if (Status s = server_ ? ShowToHuman(*map) : Answer(*map); !s.ok()) {
     // the learner waits for this round's feedback, so going on would stall the run: stop with
     // the reason instead (`clrvis run` then stops the run and names this log)
@@ -99,7 +105,9 @@ Status LabelerNode::Answer(const msg::StateMap& map) {
   for (size_t i = 0; i < map.state_ids().size(); ++i) {
     auto it = known_.find(map.state_ids()[i]);
     if (it == known_.end()) continue;
-    points.push_back({map.state_ids()[i], map.xy()[2 * i], map.xy()[2 * i + 1], it->second.oracle});
+    const bool placed = !map.xy().empty();
+    points.push_back({map.state_ids()[i], placed ? map.xy()[2 * i] : 0.f,
+                      placed ? map.xy()[2 * i + 1] : 0.f, it->second.oracle});
   }
   if (c.kind == LabelerKind::kSimulated) {
     CLRVIS_ASSIGN_OR_RETURN(
@@ -169,10 +177,11 @@ NodeReport LabelerNode::Report() const {
   NodeReport r;
   r.role = "labeler";
   r.node_id = options_.labeler_id;
-  r.round = last_iteration_ < 0 ? 0 : static_cast<uint32_t>(last_iteration_);
+  r.round = last_round_ < 0 ? 0 : static_cast<uint32_t>(last_round_);
   r.health = failure_.ok() ? Health::kOk : Health::kDegraded;
   r.detail = failure_.ok() ? "" : failure_.message();
   r.Add("maps_answered", static_cast<uint64_t>(answered_));
+  r.Add("malformed_maps", malformed_maps_);
   r.Add("known_frames", known_.size());
   return r;
 }

@@ -67,9 +67,10 @@ class LabelerNode {
   std::map<uint64_t, Known> known_;  // state id -> what the round's frame said
   std::unique_ptr<msg::StateMap> pending_;
   std::chrono::steady_clock::time_point pending_since_;
-  int64_t last_iteration_ = -1;
+  int64_t last_round_ = -1;
   Status failure_;  // a round that could not be answered: the run cannot go on without it
   int answered_ = 0;
+  uint64_t malformed_maps_ = 0;  // no states, or positions that do not match them
   std::vector<int64_t> schedule_;
   std::unique_ptr<RankingLogWriter> ranking_log_;  // the human kind only
   // last: destroyed first, so no HTTP thread can reach the log or the writers after them

@@ -192,6 +192,25 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
 // An embedder that maps rounds 1 and 2, and one stopped after round 1 and started again on its
 // checkpoint (as a resumed run's): asked for round 1 again the second publishes the same map
 // without building it, and its map of round 2 is the first one's, float for float.
+// For a DRLHP labeler (it compares single states) the round's "map" is its states alone, in
+// state-id order whatever order they came in: no encoder is trained and no t-SNE computed.
+TEST_F(EmbedderNodeTest, ForADrlhpLabelerARoundIsItsStatesWithoutPositions) {
+  std::ofstream(config_, std::ios::app)
+      << "labeler: {kind: drlhp, drlhp: {mode: equal_time, clrvis_seconds_per_round: 45}}\n";
+  ChildProcess node = Start();
+  Request(0, 50);
+  std::this_thread::sleep_for(200ms);
+  for (uint32_t j = 50; j-- > 0;) ASSERT_TRUE(frames_->Write(Frame(0, j)).ok());
+  msg::StateMap map;
+  ASSERT_TRUE(maps_->TakeWithin(60s, &map).ok());
+  EXPECT_EQ(map.round(), 0u);
+  ASSERT_EQ(map.state_ids().size(), 50u);
+  for (uint32_t j = 0; j < 50; ++j) EXPECT_EQ(map.state_ids()[j], StateId(0, 0, j));
+  EXPECT_TRUE(map.xy().empty());
+  node.Signal(SIGINT);
+  EXPECT_EQ(node.Wait(30s), std::optional<int>(0));
+}
+
 TEST_F(EmbedderNodeTest, ARestartedEmbedderGoesOnFromItsCheckpoint) {
   std::vector<msg::StateMap> straight;
   {

@@ -99,9 +99,14 @@ TEST_F(LabelerNodeTest, SimulatedHumanRanksTheClustersOfEachMap) {
   Start(
       "  kind: simulated\n"
       "  simulated_human: {num_clusters: 8, ranked_clusters: 4, seconds_per_ranking: 40}\n");
+  // a map without positions (what the embedder sends a DRLHP labeler) is not a map to rank
+  Round unplaced = MakeRound(2);
+  unplaced.map.xy({});
+  Publish(unplaced);
+  msg::ClusterRanking m;
+  EXPECT_FALSE(rankings_->TakeWithin(1500ms, &m).ok());
   const Round round = MakeRound(3);
   Publish(round);
-  msg::ClusterRanking m;
   ASSERT_TRUE(rankings_->TakeWithin(30s, &m).ok());
   const auto ranking = FromMessage(m);
   ASSERT_TRUE(ranking.Validate().ok()) << ranking.Validate().ToString();
@@ -135,11 +140,13 @@ TEST_F(LabelerNodeTest, AMapThatCannotBeRankedStopsTheLabelerWithAnError) {
   EXPECT_FALSE(rankings_->TakeWithin(100ms, &m).ok());  // nothing half-made was published
 }
 
+// DRLHP compares single states: the round's states without positions are all it is given.
 TEST_F(LabelerNodeTest, DrlhpComparesSingleStatesAtEqualHumanTime) {
   Start(
       "  kind: drlhp\n"
       "  drlhp: {mode: equal_time, clrvis_seconds_per_round: 45}\n");
-  const Round round = MakeRound(1);
+  Round round = MakeRound(1);
+  round.map.xy({});  // the embedder sends a DRLHP labeler the round's states alone
   Publish(round);
   msg::Comparisons m;
   ASSERT_TRUE(comparisons_->TakeWithin(30s, &m).ok());

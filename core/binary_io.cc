@@ -54,7 +54,7 @@ bool BinaryReader::Raw(void* out, size_t n, const char* what) {
     Fail(std::string("truncated while reading ") + what);
     return false;
   }
-  std::memcpy(out, bytes_.data() + pos_, n);
+  if (n > 0) std::memcpy(out, bytes_.data() + pos_, n);  // an empty vector's data() may be null
   pos_ += n;
   return true;
 }

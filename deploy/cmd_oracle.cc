@@ -6,6 +6,7 @@
 // evaluation episode).
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -33,6 +34,23 @@ struct OracleArgs {
   int eval_episodes = 5;
   int frames = 20;
 };
+
+// A resumed run's episodes.csv keeps its header and the episodes that ended by `global_step`
+// (the checkpoint's): the ones after it are run again, and written again.
+Status CutEpisodes(const std::string& path, int64_t global_step) {
+  std::ifstream in(path);
+  if (!in) return IoError("cannot read '" + path + "' to resume");
+  std::string kept, line;
+  std::getline(in, line);
+  kept = line + "\n";
+  while (std::getline(in, line)) {
+    char* end = nullptr;
+    const long long step = std::strtoll(line.c_str(), &end, 10);
+    if (end == line.c_str() || *end != ',' || step > global_step) break;  // past it, or torn
+    kept += line + "\n";
+  }
+  return ReplaceFile(path, kept);
+}
 
 // Runs `episodes` deterministic episodes; renders the first one's frames into frames_dir.
 Status Evaluate(PpoTrainer* trainer, const std::string& model_file, int episodes, int frames,
@@ -96,6 +114,11 @@ int RunOracle(const OracleArgs& args) {
   // resumed: the curve's rows after the checkpoint's update are written again
   auto curve = CurveLog::Open(args.out, resuming ? t.update() : 0);
   if (!curve.ok()) return Fail("oracle", curve.status());
+  if (resuming) {
+    if (Status s = CutEpisodes(args.out + "/episodes.csv", t.global_step()); !s.ok()) {
+      return Fail("oracle", s);
+    }
+  }
   std::ofstream episodes(args.out + "/episodes.csv", resuming ? std::ios::app : std::ios::trunc);
   if (!episodes) return Fail("oracle", IoError("cannot write into '" + args.out + "'"));
   if (!resuming) episodes << "env_steps,oracle_return,length\n";

@@ -100,12 +100,17 @@ Status CheckFinishedJob(const ExperimentPlanOptions& options, const RunConfig& b
 JobCommand CommandOf(const ExperimentPlanOptions& options, const RunConfig& base,
                      const JobSpec& job, const std::string& clrvis) {
   const std::string run = job.run_dir();
-  if (!job.method.takes_feedback()) {  // an oracle job starts over
-    return {{clrvis, "oracle", "--env", base.env.name, "--config", options.config, "--steps",
-             std::to_string(base.learner.total_steps()), "--seed",
-             std::to_string(base.env.seed + static_cast<uint64_t>(job.seed)), "--out", run,
-             "--frames", "0"},
-            true};
+  if (!job.method.takes_feedback()) {  // an oracle job goes on from its last checkpoint
+    JobCommand c{{clrvis, "oracle", "--env", base.env.name, "--config", options.config, "--steps",
+                  std::to_string(base.learner.total_steps()), "--seed",
+                  std::to_string(base.env.seed + static_cast<uint64_t>(job.seed)), "--out", run,
+                  "--frames", "0", "--save-every", std::to_string(kOracleSaveEvery)},
+                 true};
+    if (PathExists(run + "/checkpoint.ckpt")) {
+      c.argv.insert(c.argv.end(), {"--resume", run + "/checkpoint.ckpt"});
+      c.fresh = false;
+    }
+    return c;
   }
   if (PathExists(run + "/learner.ckpt")) {
     return {{clrvis, "run", "--resume", run, "--status-every", "30"}, false};

@@ -57,7 +57,9 @@ Status CheckFinishedJob(const ExperimentPlanOptions& options, const RunConfig& b
                         const JobSpec& job);
 
 // The command that runs (or, from its checkpoint, resumes) the job, and whether its run folder
-// must be emptied first (a run that never checkpointed, or an oracle job: they start over).
+// must be emptied first (a job that never checkpointed starts over). An oracle job checkpoints
+// every kOracleSaveEvery updates.
+constexpr int kOracleSaveEvery = 100;
 struct JobCommand {
   std::vector<std::string> argv;
   bool fresh = true;

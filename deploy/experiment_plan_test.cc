@@ -100,11 +100,22 @@ TEST_F(ExperimentPlanTest, TheCommandRunsOrResumesTheJob) {
   c = CommandOf(options_, base_, jobs[0], "/bin/clrvis");
   EXPECT_FALSE(c.fresh);
   EXPECT_EQ(c.argv[2], "--resume");
-  c = CommandOf(options_, base_, jobs[2], "/bin/clrvis");  // the oracle starts over
+  c = CommandOf(options_, base_, jobs[2], "/bin/clrvis");  // the oracle, from the start
   EXPECT_TRUE(c.fresh);
   EXPECT_EQ(c.argv[1], "oracle");
   EXPECT_NE(std::find(c.argv.begin(), c.argv.end(), "4096"), c.argv.end());  // 4 x 1024 steps
   EXPECT_NE(std::find(c.argv.begin(), c.argv.end(), "10"), c.argv.end());    // its seed
+  EXPECT_NE(std::find(c.argv.begin(), c.argv.end(), "--save-every"), c.argv.end());
+  EXPECT_EQ(std::find(c.argv.begin(), c.argv.end(), "--resume"), c.argv.end());
+  // ... and from its last checkpoint once it has one
+  std::system(
+      ("mkdir -p " + jobs[2].run_dir() + " && touch " + jobs[2].run_dir() + "/checkpoint.ckpt")
+          .c_str());
+  c = CommandOf(options_, base_, jobs[2], "/bin/clrvis");
+  EXPECT_FALSE(c.fresh);
+  ASSERT_GE(c.argv.size(), 2u);
+  EXPECT_EQ(c.argv[c.argv.size() - 2], "--resume");
+  EXPECT_EQ(c.argv.back(), jobs[2].run_dir() + "/checkpoint.ckpt");
 }
 
 TEST(ExperimentMethodTest, NamesParseBackAndOrderAsTheFigures) {

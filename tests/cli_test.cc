@@ -74,6 +74,25 @@ TEST_F(CliTest, VersionSaysTheBuildAndAMissingSubcommandIsAUsageError) {
   EXPECT_EQ(Clrvis("actor --config x.yaml --seed 3", out_, err_), 2);
 }
 
+// Resumed from a checkpoint into its own folder (whose files went on past it, as a killed run's
+// do), `clrvis oracle` writes the same bytes as the run that never stopped.
+TEST_F(CliTest, OracleResumedFromItsCheckpointWritesTheSameBytes) {
+  // 20 updates of 512 steps; the last checkpoint after update 14
+  const std::string args =
+      "oracle --env reacher --steps 10240 --frames 0 --eval-episodes 2 --save-every 7 --out ";
+  ASSERT_EQ(Clrvis(args + dir_ + "/straight", out_, err_), 0) << ReadFile(err_);
+  ASSERT_EQ(Clrvis(args + dir_ + "/resumed", out_, err_), 0) << ReadFile(err_);
+  ASSERT_EQ(
+      Clrvis(args + dir_ + "/resumed --resume " + dir_ + "/resumed/checkpoint.ckpt", out_, err_), 0)
+      << ReadFile(err_);
+  EXPECT_NE(ReadFile(out_).find("resumed from"), std::string::npos) << ReadFile(out_);
+  for (const char* f : {"curve.csv", "episodes.csv", "eval.csv", "final.ckpt"}) {
+    const std::string straight = ReadFile(dir_ + "/straight/" + f);
+    EXPECT_FALSE(straight.empty()) << f;
+    EXPECT_EQ(ReadFile(dir_ + "/resumed/" + f), straight) << f;
+  }
+}
+
 TEST_F(CliTest, RenderAndTsneTools) {
   ASSERT_EQ(Clrvis("render --env swimmer --steps 40 --every 10 --out " + dir_ + "/r/s", out_, err_),
             0)

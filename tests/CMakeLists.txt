@@ -86,7 +86,7 @@ target_compile_definitions(record_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")
 add_dependencies(record_test clrvis)
 
 # nodes fed the committed captures (tests/data/captures) by `clrvis replay`
-clrvis_test(capture_replay_test SOURCES capture_replay_test.cc
+clrvis_test(capture_replay_test SOURCES capture_replay_test.cc capture_run_replay_test.cc
   DEPS clrvis_dds clrvis_mcap clrvis_test_support LABELS integration)
 add_dependencies(capture_replay_test clrvis)
 

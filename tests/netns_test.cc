@@ -83,7 +83,8 @@ class NetnsTest : public ::testing::Test {
     actors_.push_back(std::move(*p));
   }
   void ExpectTheRunFinishedOnRemoteActors() {
-    ASSERT_EQ(run_->Wait(180s), std::optional<int>(0)) << ReadFile(dir_ + "/launcher.log");
+    // (minutes under the asan preset on a loaded machine: a slow run is not a failure)
+    ASSERT_EQ(run_->Wait(600s), std::optional<int>(0)) << ReadFile(dir_ + "/launcher.log");
     const std::string metrics = ReadFile(dir_ + "/run/metrics.csv");
     EXPECT_NE(metrics.find("\n1,90.000,20480,"), std::string::npos) << metrics;
     const NodeReport learner = testing::StatusFile(dir_ + "/run/logs/learner.status.json");
@@ -109,7 +110,7 @@ class NetnsTest : public ::testing::Test {
                                    " --out " + dir_ + "/local --actors 2 --domain 8 --partition q" +
                                    tag_ + " > " + dir_ + "/local.log 2>&1"});
     ASSERT_TRUE(local.has_value());
-    ASSERT_EQ(local->Wait(180s), std::optional<int>(0)) << ReadFile(dir_ + "/local.log");
+    ASSERT_EQ(local->Wait(600s), std::optional<int>(0)) << ReadFile(dir_ + "/local.log");
     const auto difference = cli::FirstDifference(dir_ + "/run", dir_ + "/local");
     EXPECT_FALSE(difference.has_value()) << difference->Describe();
   }

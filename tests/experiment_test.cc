@@ -56,7 +56,8 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
   std::string first_done;  // clrvis-s0's DONE: the seconds it took
   {
     ChildProcess first = launch();
-    const auto deadline = std::chrono::steady_clock::now() + 240s;
+    // (minutes under the asan preset on a loaded machine)
+    const auto deadline = std::chrono::steady_clock::now() + 600s;
     while (Size(out + "/jobs/clrvis-s0/DONE") < 0 && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(200ms);
     }
@@ -163,7 +164,7 @@ TEST(ExperimentTest, ClrvisRoundsRunsClrvisLongerThanDrlhpAndARerunGivesTheSameR
                              "--no-figures --clrvis-rounds 3 --out " + out;
     auto p = testing::StartClrvis(args, out + ".log");
     ASSERT_TRUE(p.has_value());
-    ASSERT_EQ(p->Wait(300s), std::optional<int>(0)) << ReadFile(out + ".log");
+    ASSERT_EQ(p->Wait(600s), std::optional<int>(0)) << ReadFile(out + ".log");
   };
   const std::string out = base + "/out", again = base + "/again";
   run(out);

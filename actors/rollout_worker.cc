@@ -32,6 +32,10 @@ Status RolloutWorker::SetWork(uint64_t version, uint64_t seed, const std::vector
   std::vector<Job> jobs;
   for (const SlotWork& w : work) {
     if (w.actor_id != options_.actor_id || w.steps == 0) continue;
+    if (w.slot >= kMaxSlots || w.steps > kMaxSlotSteps) {
+      return InvalidArgument("work of slot " + std::to_string(w.slot) + " for " +
+                             std::to_string(w.steps) + " steps is past a run's bounds");
+    }
     CLRVIS_ASSIGN_OR_RETURN(Env * env, EnvOf(w.slot));
     Job job;
     job.slot = w.slot;

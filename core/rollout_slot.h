@@ -51,6 +51,11 @@ struct RolloutOrder {
   std::vector<SlotWork> work;  // none: hold still
 };
 
+// A run has at most 64 actors x 256 envs slots (core/config.cc's bounds); work naming another
+// slot, or more steps than an int holds, comes from no learner of a valid run.
+inline constexpr uint32_t kMaxSlots = 64 * 256;
+inline constexpr uint32_t kMaxSlotSteps = uint32_t{1} << 30;
+
 // The state a fresh slot starts in.
 inline SlotState FreshSlot(uint32_t slot) {
   SlotState s;

@@ -1,7 +1,7 @@
 # core: what every node shares. Pure-logic libraries never link Fast DDS, MuJoCo or OpenCV:
-#   clrvis_core   status values, config loading, files, the plain values that travel between
-#                 roles (feedback, rollout chunks, sample requests and frames, node reports),
-#                 the human ranking log, the tasks' specs
+#   clrvis_core   status values, config loading, files, the thread pool, the plain values that
+#                 travel between roles (feedback, rollout chunks, sample requests and frames,
+#                 node reports), the human ranking log, the tasks' specs
 #   clrvis_nn     Eigen layers, optimisers, running statistics, the policy and the reward net
 #                 as they travel between roles
 #   clrvis_image  RGB images and their PNG encoding (OpenCV)
@@ -24,7 +24,8 @@ clrvis_library(clrvis_core
     crc32.cc
     files.cc
     build_info.cc
-  DEPS yaml-cpp nlohmann_json::nlohmann_json)
+    thread_pool.cc
+  DEPS yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 # what a run's bytes depend on (core/build_info.h): the commit and flags of this configuration
 execute_process(COMMAND git -C ${CLRVIS_SOURCE_ROOT} rev-parse --short=12 HEAD
                 OUTPUT_VARIABLE CLRVIS_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
@@ -78,7 +79,7 @@ clrvis_library(clrvis_dds
 target_compile_definitions(clrvis_dds PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 
 clrvis_test(core_test SOURCES status_test.cc ranking_log_test.cc node_report_test.cc
-  rollout_chunk_test.cc child_process_test.cc DEPS clrvis_core)
+  rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc DEPS clrvis_core)
 clrvis_test(nn_test SOURCES nn/nn_test.cc nn/reward_net_test.cc DEPS clrvis_nn)
 # every conversion to and from a wire type round-trips (no participant needed)
 clrvis_test(dds_msg_test SOURCES dds/msg_test.cc DEPS clrvis_dds)

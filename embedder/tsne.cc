@@ -165,8 +165,6 @@ StatusOr<SparseAffinities> ComputeAffinities(const Eigen::MatrixXd& x, double pe
   return sym;
 }
 
-namespace {}  // namespace
-
 void TsneGradient(const SparseAffinities& p, const float* pval, const float* px, const float* py,
                   float exaggeration, TsneWorkspace* w, float* dx, float* dy) {
   const int n = p.n;
@@ -188,11 +186,20 @@ void TsneGradient(const SparseAffinities& p, const float* pval, const float* px,
 
 double KlDivergence(const SparseAffinities& p, const Eigen::MatrixXd& e) {
   const int n = p.n;
+  // Z over all pairs in double, each pair once (the rows of 2 coordinate arrays vectorise)
+  std::vector<double> ex(n), ey(n);
+  for (int i = 0; i < n; ++i) {
+    ex[i] = e(i, 0);
+    ey[i] = e(i, 1);
+  }
   double z = 0;
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      if (i != j) z += 1.0 / (1.0 + (e.row(i) - e.row(j)).squaredNorm());
+    double row = 0;
+    for (int j = i + 1; j < n; ++j) {
+      const double dx = ex[i] - ex[j], dy = ey[i] - ey[j];
+      row += 1.0 / (1.0 + dx * dx + dy * dy);
     }
+    z += 2.0 * row;
   }
   double kl = 0;
   for (int i = 0; i < n; ++i) {
@@ -200,7 +207,8 @@ double KlDivergence(const SparseAffinities& p, const Eigen::MatrixXd& e) {
       const int j = p.col[k];
       const double pij = p.val[k];
       if (pij <= 0) continue;
-      const double qij = 1.0 / (1.0 + (e.row(i) - e.row(j)).squaredNorm()) / z;
+      const double dx = ex[i] - ex[j], dy = ey[i] - ey[j];
+      const double qij = 1.0 / (1.0 + dx * dx + dy * dy) / z;
       kl += pij * std::log(pij / std::max(qij, 1e-300));
     }
   }

@@ -3,7 +3,9 @@
 // is better), against a random map, for the four combinations of the contrastive block and the
 // reward block. The reward block is the penultimate layer of a reward model fitted on 1000
 // DRLHP comparisons of these states (oracle-labelled), the way a first round would give one.
-//   embedder_bench [--frames N] [--steps S] [--crop C]
+// With --threads T the encoder and the reward fit run on a pool of T threads (the same maps and
+// model, bit for bit, as on one: the printed gaps and losses say so).
+//   embedder_bench [--frames N] [--steps S] [--crop C] [--threads T] [--only-first]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include <random>
 
 #include "actors/renderer.h"
+#include "core/thread_pool.h"
 #include "embedder/map_builder.h"
 #include "labeler/drlhp.h"
 #include "learner/reward_learning.h"
@@ -33,8 +36,13 @@ double NeighbourRewardGap(const Eigen::MatrixXd& xy, const std::vector<double>& 
 }
 
 int Main(int argc, char** argv) {
-  int n = 2000, steps = EncoderConfig{}.steps, crop = EncoderConfig{}.crop;
+  int n = 2000, steps = EncoderConfig{}.steps, crop = EncoderConfig{}.crop, threads = 1;
+  bool only_first = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--only-first")) only_first = true;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--frames")) n = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--steps")) steps = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--crop")) crop = std::atoi(argv[i + 1]);
@@ -67,9 +75,16 @@ int Main(int argc, char** argv) {
   }
   (void)dataset->AddStates(ids, states);
   (void)dataset->AddComparisons(*DrlhpLabel(labeled, 1000, {}, 3.0, 0, "bench", &rng));
+  ThreadPool pool(threads);
   RewardModel model(env->obs_dim(), RewardModelConfig{}, 1);
+  model.set_pool(&pool);
   RewardFitter fitter(&model, dataset.get(), 500, 2);
-  (void)fitter.Fit(500);
+  const auto fit_start = std::chrono::steady_clock::now();
+  auto fit = fitter.Fit(500);
+  std::printf("threads %d: reward fit of 500 steps (batch 500) %.2f s, loss %.6f -> %.6f\n",
+              pool.threads(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count(),
+              fit.ok() ? fit->first_loss : 0.0, fit.ok() ? fit->last_loss : 0.0);
   nn::MatX<float> reward_features;
   model.Embed(states.cast<float>(), &reward_features);
   const Eigen::MatrixXd reward_block = reward_features.cast<double>();
@@ -90,7 +105,7 @@ int Main(int argc, char** argv) {
     config.encoder.crop = crop;
     config.use_contrastive = v.contrastive;
     config.use_reward = v.reward;
-    MapBuilder builder(100, config, 3);
+    MapBuilder builder(100, config, 3, &pool);
     const auto start = std::chrono::steady_clock::now();
     auto map = builder.Build(0, frames, &reward_block);
     const double total =
@@ -105,6 +120,7 @@ int Main(int argc, char** argv) {
         v.name, total, map->seconds.train, map->encoder.steps, map->encoder.first_loss,
         map->encoder.last_loss, map->seconds.embed, map->seconds.pca, map->seconds.tsne,
         NeighbourRewardGap(map->xy, reward, 10));
+    if (only_first) break;
   }
   return 0;
 }

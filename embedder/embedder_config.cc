@@ -15,6 +15,9 @@ Status EmbedderConfig::Validate(const std::string& file) const {
     return FieldError(file, "embedder.min_frames",
                       "more than 3 x tsne.perplexity frames, got " + std::to_string(min_frames));
   }
+  if (threads < 0 || threads > 1024) {
+    return FieldError(file, "embedder.threads", "0 (one per core) or a count up to 1024");
+  }
   return Status::Ok();
 }
 
@@ -25,6 +28,7 @@ void ReadFields(YamlFields* f, EmbedderConfig* out) {
   f->Read("fresh_encoder", &out->map.fresh_encoder);
   f->Read("round_timeout_s", &out->round_timeout_s);
   f->Read("min_frames", &out->min_frames);
+  f->Read("threads", &out->threads);
 }
 
 }  // namespace clrvis

@@ -13,6 +13,9 @@ struct EmbedderConfig {
   // repeatable: which frames made it depends on timing)
   double round_timeout_s = 0;
   int min_frames = 100;
+  // threads of the encoder's training and embedding (0: one per core, 1: the calling thread
+  // alone); the maps are the same bits with any number (embedder/encoder.h)
+  int threads = 0;
   Status Validate(const std::string& file) const;
 };
 void ReadFields(YamlFields* fields, EmbedderConfig* out);

@@ -20,7 +20,8 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
       100, spec->obs_dim,
       std::chrono::milliseconds(static_cast<int64_t>(o.config.round_timeout_s * 1000)),
       static_cast<size_t>(o.config.min_frames));
-  node->builder_ = std::make_unique<MapBuilder>(100, o.config.map, o.seed);
+  node->pool_ = std::make_unique<ThreadPool>(o.config.threads);
+  node->builder_ = std::make_unique<MapBuilder>(100, o.config.map, o.seed, node->pool_.get());
   if (!o.checkpoint.empty()) {
     CLRVIS_ASSIGN_OR_RETURN(node->last_map_,
                             LoadEmbedderCheckpoint(o.checkpoint, node->builder_.get()));

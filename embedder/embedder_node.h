@@ -16,6 +16,7 @@
 #include "core/dds/take_loop.h"
 #include "core/nn/reward_net.h"
 #include "core/node_report.h"
+#include "core/thread_pool.h"
 #include "embedder/embedder_checkpoint.h"
 #include "embedder/embedder_config.h"
 #include "embedder/round_collector.h"
@@ -66,6 +67,7 @@ class EmbedderNode {
   std::unique_ptr<dds::Writer<msg::StateMap>> maps_;
   dds::TakeLoop loop_;
   std::unique_ptr<RoundCollector> collector_;
+  std::unique_ptr<ThreadPool> pool_;  // the encoder's; asleep outside a map's training
   std::unique_ptr<MapBuilder> builder_;
   std::unique_ptr<RewardNet> reward_model_;
   uint64_t reward_version_ = 0;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/thread_pool.h"
 #include "core/yaml_fields.h"
 #include "embedder/nt_xent.h"
 
@@ -72,8 +73,6 @@ ContrastiveEncoder::ContrastiveEncoder(int image_size, const EncoderConfig& conf
                        &rng, params_.data() + conv_offsets_[l]);
   }
   nn::OrthogonalInit(head_.spec(), {1.0}, &rng, params_.data() + head_offset_);
-  acts_.resize(convs_.size());
-  conv_caches_.resize(convs_.size());
 }
 
 void ContrastiveEncoder::SaveTo(BinaryWriter* out) const {
@@ -86,7 +85,7 @@ void ContrastiveEncoder::SaveTo(BinaryWriter* out) const {
 
 Status ContrastiveEncoder::LoadFrom(BinaryReader* in) {
   const uint64_t n = in->U64();
-  if (in->status().ok() && n != params_.size()) {
+  if (in->status().ok() && n != static_cast<uint64_t>(params_.size())) {
     return InvalidArgument("the checkpoint's encoder has " + std::to_string(n) +
                            " parameters; this config's has " + std::to_string(params_.size()));
   }
@@ -113,25 +112,46 @@ void ContrastiveEncoder::CopyCrop(const Image& image, int x0, int y0, float* out
   }
 }
 
-void ContrastiveEncoder::Forward(const nn::MatX<float>& in) {
-  const nn::MatX<float>* x = &in;
-  for (size_t l = 0; l < convs_.size(); ++l) {
-    convs_[l].Forward(params_.data() + conv_offsets_[l], *x, &acts_[l], &conv_caches_[l]);
-    acts_[l] = acts_[l].cwiseMax(0.f);
-    x = &acts_[l];
+void ContrastiveEncoder::Run(int tasks, const std::function<void(int, int)>& task) {
+  if (pool_ != nullptr) {
+    pool_->ParallelFor(tasks, task);
+  } else {
+    for (int i = 0; i < tasks; ++i) task(i, 0);
   }
-  head_.Forward(params_.data() + head_offset_, *x, &head_cache_);
 }
 
-void ContrastiveEncoder::Backward(const nn::MatX<float>& d_embedding) {
-  head_.Backward(params_.data() + head_offset_, d_embedding, &head_cache_,
-                 grad_.data() + head_offset_, &d_act_);
+void ContrastiveEncoder::ForwardConvs(Shard* shard) const {
+  shard->acts.resize(convs_.size());
+  shard->caches.resize(convs_.size());
+  const nn::MatX<float>* x = &shard->input;
+  for (size_t l = 0; l < convs_.size(); ++l) {
+    convs_[l].Forward(params_.data() + conv_offsets_[l], *x, &shard->acts[l], &shard->caches[l]);
+    shard->acts[l] = shard->acts[l].cwiseMax(0.f);
+    x = &shard->acts[l];
+  }
+}
+
+void ContrastiveEncoder::HeadRows(int64_t r0, int64_t r1, const nn::MatX<float>& in,
+                                  Eigen::Ref<nn::MatX<float>> z) const {
+  const nn::MlpSpec& head = head_.spec();
+  Eigen::Map<const nn::MatX<float>> w(params_.data() + head_offset_, head.output, head.input);
+  Eigen::Map<const nn::VecX<float>> b(params_.data() + head_offset_ + head.output * head.input,
+                                      head.output);
+  z.middleRows(r0, r1 - r0).noalias() = w.middleRows(r0, r1 - r0) * in;
+  z.middleRows(r0, r1 - r0).colwise() += b.segment(r0, r1 - r0);
+}
+
+void ContrastiveEncoder::BackwardConvs(Shard* shard,
+                                       const Eigen::Ref<const nn::MatX<float>>& d_in) const {
+  shard->d_act = d_in;
+  shard->conv_grad.setZero(head_offset_);
   for (size_t l = convs_.size(); l-- > 0;) {
     // through the ReLU: zero where the activation was off
-    d_act_.array() *= (acts_[l].array() > 0.f).cast<float>();
-    convs_[l].Backward(params_.data() + conv_offsets_[l], d_act_, &conv_caches_[l],
-                       grad_.data() + conv_offsets_[l], l > 0 ? &d_prev_ : nullptr);
-    if (l > 0) d_act_.swap(d_prev_);
+    shard->d_act.array() *= (shard->acts[l].array() > 0.f).cast<float>();
+    convs_[l].Backward(params_.data() + conv_offsets_[l], shard->d_act, &shard->caches[l],
+                       shard->conv_grad.data() + conv_offsets_[l],
+                       l > 0 ? &shard->d_prev : nullptr);
+    if (l > 0) shard->d_act.swap(shard->d_prev);
   }
 }
 
@@ -147,15 +167,28 @@ StatusOr<EncoderTrainStats> ContrastiveEncoder::Train(const std::vector<Image>& 
     }
   }
   const int b = std::min<int>(config_.batch_size, static_cast<int>(frames.size()));
+  const int columns = 2 * b;
   const int size = config_.crop * config_.crop * 3;
+  const nn::MlpSpec& head = head_.spec();
+  const int num_shards = NumPieces(columns, kShardColumns);
+  // the head (a matrix product over the whole batch) goes by fixed blocks of rows: of its
+  // output forward, of its weight gradient and of its input gradient backward
+  const int out_blocks = NumPieces(head.output, kHeadRows);
+  const int in_blocks = NumPieces(head.input, kHeadRows * 8);
+  shards_.resize(num_shards);
+  z_.resize(head.output, columns);
+  head_input_.resize(head.input, columns);
+  d_head_input_.resize(head.input, columns);
   std::uniform_int_distribution<int> pick(0, static_cast<int>(frames.size()) - 1);
   std::uniform_int_distribution<int> offset(0, image_size_ - config_.crop);
   EncoderTrainStats stats;
-  nn::MatX<float> d_z;
+  std::vector<int> chosen;
+  std::vector<std::pair<int, int>> corner(columns);
+  Eigen::Map<const nn::MatX<float>> w(params_.data() + head_offset_, head.output, head.input);
+  Eigen::Map<nn::MatX<float>> dw(grad_.data() + head_offset_, head.output, head.input);
   for (int step = 0; step < steps; ++step) {
     // B distinct frames; columns 0..B-1 one crop of each, B..2B-1 another crop of the same
-    batch_.resize(size, 2 * b);
-    std::vector<int> chosen;
+    chosen.clear();
     while (static_cast<int>(chosen.size()) < b) {
       const int f = pick(*rng);
       if (std::find(chosen.begin(), chosen.end(), f) == chosen.end()) chosen.push_back(f);
@@ -163,15 +196,50 @@ StatusOr<EncoderTrainStats> ContrastiveEncoder::Train(const std::vector<Image>& 
     for (int k = 0; k < b; ++k) {
       for (int view = 0; view < 2; ++view) {
         const int x0 = offset(*rng), y0 = offset(*rng);
-        CopyCrop(frames[chosen[k]], x0, y0, batch_.col(view * b + k).data());
+        corner[view * b + k] = {x0, y0};
       }
     }
-    Forward(batch_);
+    Run(num_shards, [&](int s, int) {
+      int64_t begin, end;
+      PieceRange(columns, kShardColumns, s, &begin, &end);
+      Shard& shard = shards_[s];
+      shard.input.resize(size, end - begin);
+      for (int64_t c = begin; c < end; ++c) {
+        CopyCrop(frames[chosen[c % b]], corner[c].first, corner[c].second,
+                 shard.input.col(c - begin).data());
+      }
+      ForwardConvs(&shard);
+      head_input_.middleCols(begin, end - begin) = shard.acts.back();
+    });
+    Run(out_blocks, [&](int block, int) {
+      int64_t r0, r1;
+      PieceRange(head.output, kHeadRows, block, &r0, &r1);
+      HeadRows(r0, r1, head_input_, z_);
+    });
     double top1 = 0;
-    const double loss = NtXentLoss(head_cache_.z.back(), config_.temperature, &d_z, &top1);
-    grad_.setZero();
-    Backward(d_z);
-    adam_.Step(grad_.data(), params_.data());
+    const double loss = NtXentLoss(z_, config_.temperature, &d_z_, &top1);
+    Run(out_blocks + in_blocks, [&](int task, int) {
+      int64_t r0, r1;
+      if (task < out_blocks) {  // dW = dz input^T
+        PieceRange(head.output, kHeadRows, task, &r0, &r1);
+        dw.middleRows(r0, r1 - r0).noalias() =
+            d_z_.middleRows(r0, r1 - r0) * head_input_.transpose();
+      } else {  // d input = W^T dz
+        PieceRange(head.input, kHeadRows * 8, task - out_blocks, &r0, &r1);
+        d_head_input_.middleRows(r0, r1 - r0).noalias() =
+            w.middleCols(r0, r1 - r0).transpose() * d_z_;
+      }
+    });
+    Run(num_shards, [&](int s, int) {
+      int64_t begin, end;
+      PieceRange(columns, kShardColumns, s, &begin, &end);
+      BackwardConvs(&shards_[s], d_head_input_.middleCols(begin, end - begin));
+    });
+    grad_.segment(head_offset_ + head.output * head.input, head.output) = d_z_.rowwise().sum();
+    // the convolutions' gradient: the shards' in shard order
+    grad_.head(head_offset_) = shards_[0].conv_grad;
+    for (int s = 1; s < num_shards; ++s) grad_.head(head_offset_) += shards_[s].conv_grad;
+    adam_.Step(grad_.data(), params_.data(), pool_);
     if (step == 0) stats.first_loss = loss;
     stats.last_loss = loss;
     stats.last_top1 = top1;
@@ -183,22 +251,27 @@ StatusOr<EncoderTrainStats> ContrastiveEncoder::Train(const std::vector<Image>& 
 Status ContrastiveEncoder::Embed(const std::vector<Image>& frames, nn::MatX<float>* out) {
   const int size = config_.crop * config_.crop * 3;
   const int centre = (image_size_ - config_.crop) / 2;
-  out->resize(config_.embedding_dim, static_cast<Eigen::Index>(frames.size()));
-  constexpr int kChunk = 100;
-  for (size_t start = 0; start < frames.size(); start += kChunk) {
-    const int n = static_cast<int>(std::min<size_t>(kChunk, frames.size() - start));
-    batch_.resize(size, n);
-    for (int k = 0; k < n; ++k) {
-      const Image& f = frames[start + k];
-      if (f.width != image_size_ || f.height != image_size_) {
-        return InvalidArgument("frame " + std::to_string(start + k) + " is " +
-                               std::to_string(f.width) + "x" + std::to_string(f.height));
-      }
-      CopyCrop(f, centre, centre, batch_.col(k).data());
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const Image& f = frames[k];
+    if (f.width != image_size_ || f.height != image_size_) {
+      return InvalidArgument("frame " + std::to_string(k) + " is " + std::to_string(f.width) + "x" +
+                             std::to_string(f.height));
     }
-    Forward(batch_);
-    out->middleCols(static_cast<Eigen::Index>(start), n) = head_cache_.z.back();
   }
+  const int64_t n = static_cast<int64_t>(frames.size());
+  out->resize(config_.embedding_dim, n);
+  workers_.resize(pool_ != nullptr ? pool_->threads() : 1);
+  Run(NumPieces(n, kShardColumns), [&](int piece, int worker) {
+    int64_t begin, end;
+    PieceRange(n, kShardColumns, piece, &begin, &end);
+    Shard& shard = workers_[worker];
+    shard.input.resize(size, end - begin);
+    for (int64_t k = begin; k < end; ++k) {
+      CopyCrop(frames[k], centre, centre, shard.input.col(k - begin).data());
+    }
+    ForwardConvs(&shard);
+    HeadRows(0, config_.embedding_dim, shard.acts.back(), out->middleCols(begin, end - begin));
+  });
   return Status::Ok();
 }
 

@@ -3,9 +3,17 @@
 // trained afresh or fine-tuned on each round's frames with SimCLR's NT-Xent loss on two random
 // crops of each frame (CURL's augmentation: random crop of the 100x100 frame for both anchor and
 // positive). Frames are RGB, HWC, scaled to [-0.5, 0.5]. Parameters are one flat vector,
-// trained by Adam. Not thread-safe; one encoder per thread.
+// trained by Adam.
+//
+// On every core, the same bits on any number: a batch is cut into fixed shards of
+// kShardColumns crops, each shard's convolutions forward and backward are tasks of a
+// ThreadPool (core/thread_pool.h), their gradients summed in shard order; the linear head, one
+// matrix product over the whole batch, is cut into fixed blocks of rows, Adam into fixed pieces.
+// The loss (NT-Xent over the whole batch) and the random draws stay on the calling thread. Not
+// thread-safe itself: one caller at a time.
 #pragma once
 
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -17,6 +25,7 @@
 
 namespace clrvis {
 
+class ThreadPool;
 class YamlFields;
 
 struct EncoderConfig {
@@ -41,6 +50,11 @@ class ContrastiveEncoder {
  public:
   ContrastiveEncoder(int image_size, const EncoderConfig& config, uint64_t seed);
 
+  // Runs the batch's shards on `pool` (null: on the calling thread); the results are the same.
+  void set_pool(ThreadPool* pool) { pool_ = pool; }
+  static constexpr int kShardColumns = 10;
+  static constexpr int kHeadRows = 64;
+
   // `steps` minibatches of batch_size frames drawn from `frames`, two random crops each.
   StatusOr<EncoderTrainStats> Train(const std::vector<Image>& frames, int steps,
                                     std::mt19937_64* rng);
@@ -56,9 +70,23 @@ class ContrastiveEncoder {
   const EncoderConfig& config() const { return config_; }
 
  private:
+  // One shard of a batch: its crops and what its forward pass leaves for the backward one.
+  struct Shard {
+    nn::MatX<float> input;              // crop pixels x columns
+    std::vector<nn::MatX<float>> acts;  // after each convolution (ReLU applied)
+    std::vector<ConvCache<float>> caches;
+    nn::MatX<float> d_act, d_prev;
+    nn::VecX<float> conv_grad;  // the convolutions' gradient (head_offset_ floats)
+  };
   void CopyCrop(const Image& image, int x0, int y0, float* out) const;
-  void Forward(const nn::MatX<float>& in);
-  void Backward(const nn::MatX<float>& d_embedding);
+  // shard->input -> the activations of its convolutions
+  void ForwardConvs(Shard* shard) const;
+  // rows [r0, r1) of the embeddings z = W in + b of the head's inputs `in`
+  void HeadRows(int64_t r0, int64_t r1, const nn::MatX<float>& in,
+                Eigen::Ref<nn::MatX<float>> z) const;
+  // dL/d(the head's input) of the shard's columns -> shard->conv_grad
+  void BackwardConvs(Shard* shard, const Eigen::Ref<const nn::MatX<float>>& d_in) const;
+  void Run(int tasks, const std::function<void(int, int)>& task);
 
   int image_size_;
   EncoderConfig config_;
@@ -68,11 +96,11 @@ class ContrastiveEncoder {
   int head_offset_ = 0;
   nn::VecX<float> params_, grad_;
   nn::Adam<float> adam_;
-  // one forward pass: activations after each convolution (ReLU applied) and the embedding
-  std::vector<nn::MatX<float>> acts_;
-  std::vector<ConvCache<float>> conv_caches_;
-  nn::MlpCache<float> head_cache_;
-  nn::MatX<float> batch_, d_act_, d_prev_;
+  ThreadPool* pool_ = nullptr;
+  std::vector<Shard> shards_;   // a training batch's, by shard number
+  std::vector<Shard> workers_;  // Embed's, by worker (scratch only)
+  // the batch's embeddings, dL/dz, the head's inputs and their gradient
+  nn::MatX<float> z_, d_z_, head_input_, d_head_input_;
 };
 
 }  // namespace clrvis

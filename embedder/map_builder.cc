@@ -20,8 +20,8 @@ Eigen::MatrixXd StandardiseBlock(const Eigen::MatrixXd& block) {
   return centred;
 }
 
-MapBuilder::MapBuilder(int image_size, const MapConfig& config, uint64_t seed)
-    : image_size_(image_size), config_(config), seed_(seed) {}
+MapBuilder::MapBuilder(int image_size, const MapConfig& config, uint64_t seed, ThreadPool* pool)
+    : image_size_(image_size), config_(config), seed_(seed), pool_(pool) {}
 
 void MapBuilder::SaveTo(BinaryWriter* out) const {
   out->U64(encoder_ ? 1 : 0);
@@ -37,6 +37,7 @@ Status MapBuilder::LoadFrom(BinaryReader* in) {
   }
   auto encoder = std::make_unique<ContrastiveEncoder>(image_size_, config_.encoder, seed_);
   CLRVIS_RETURN_IF_ERROR(encoder->LoadFrom(in));
+  encoder->set_pool(pool_);
   encoder_ = std::move(encoder);
   return Status::Ok();
 }
@@ -57,6 +58,7 @@ StatusOr<MapResult> MapBuilder::Build(uint32_t round, const std::vector<Image>& 
     if (!encoder_ || config_.fresh_encoder) {
       encoder_ = std::make_unique<ContrastiveEncoder>(image_size_, config_.encoder,
                                                       SeedOf(seed_, "encoder", {round}));
+      encoder_->set_pool(pool_);
     }
     std::mt19937_64 rng(SeedOf(seed_, "map", {round}));
     auto start = std::chrono::steady_clock::now();

@@ -9,8 +9,8 @@
 // A round's map is a function of the encoder as the last round left it, the round's frames (in
 // the order given: the embedder gives them by state id), the reward embedding and the round's
 // own random stream (SeedOf(seed, "map", {round})); SaveTo/LoadFrom keep the encoder between
-// processes, so a restarted embedder builds the maps one that never stopped would. Not
-// thread-safe.
+// processes, so a restarted embedder builds the maps one that never stopped would. The
+// encoder runs on `pool` if given, with the same results (embedder/encoder.h). Not thread-safe.
 #pragma once
 
 #include <memory>
@@ -21,6 +21,8 @@
 #include "embedder/tsne.h"
 
 namespace clrvis {
+
+class ThreadPool;
 
 struct MapConfig {
   EncoderConfig encoder;
@@ -48,7 +50,7 @@ Eigen::MatrixXd StandardiseBlock(const Eigen::MatrixXd& block);
 
 class MapBuilder {
  public:
-  MapBuilder(int image_size, const MapConfig& config, uint64_t seed);
+  MapBuilder(int image_size, const MapConfig& config, uint64_t seed, ThreadPool* pool = nullptr);
 
   // The map of round `round`; reward_embedding: dims x N, or null before the first reward
   // model.
@@ -63,6 +65,7 @@ class MapBuilder {
   int image_size_;
   MapConfig config_;
   uint64_t seed_;
+  ThreadPool* pool_;
   std::unique_ptr<ContrastiveEncoder> encoder_;
 };
 

@@ -38,6 +38,8 @@ StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, c
   CLRVIS_ASSIGN_OR_RETURN(loop->ppo_, PpoLearner::Create(po));
   loop->reward_model_ =
       std::make_unique<RewardModel>(task->obs_dim, o.reward_model, o.seed ^ 0x7265776172640000ull);
+  loop->pool_ = std::make_unique<ThreadPool>(o.learner.threads);
+  loop->reward_model_->set_pool(loop->pool_.get());
   const std::string dir = o.run_dir + "/";
   CLRVIS_ASSIGN_OR_RETURN(loop->dataset_,
                           ComparisonDataset::Open(dir + "comparisons.log", task->obs_dim));

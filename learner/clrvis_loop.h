@@ -45,6 +45,7 @@
 #include "core/node_report.h"
 #include "core/rollout_chunk.h"
 #include "core/sampling.h"
+#include "core/thread_pool.h"
 #include "learner/actor_roster.h"
 #include "learner/comparison_dataset.h"
 #include "learner/feedback_round.h"
@@ -150,6 +151,7 @@ class ClrvisLoop {
   const Clock* clock_;
   LoopOutputs* outputs_;
   std::unique_ptr<PpoLearner> ppo_;
+  std::unique_ptr<ThreadPool> pool_;  // the reward fit's; asleep during PPO
   std::unique_ptr<RewardModel> reward_model_;
   std::unique_ptr<ComparisonDataset> dataset_;
   std::unique_ptr<RewardFitter> fitter_;

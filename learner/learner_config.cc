@@ -21,6 +21,9 @@ Status LearnerConfig::Validate(const std::string& file) const {
   if (!(rollout_timeout_s > 0)) {
     return FieldError(file, "learner.rollout_timeout_s", "seconds > 0");
   }
+  if (threads < 0 || threads > 1024) {
+    return FieldError(file, "learner.threads", "0 (one per core) or a count up to 1024");
+  }
   if (checkpoint_every_updates < 1) {
     return FieldError(file, "learner.checkpoint_every_updates", "updates >= 1");
   }
@@ -39,6 +42,7 @@ void ReadFields(YamlFields* f, LearnerConfig* out) {
   f->Read("actors_wait_s", &out->actors_wait_s);
   f->Read("rollout_timeout_s", &out->rollout_timeout_s);
   f->Read("checkpoint_every_updates", &out->checkpoint_every_updates);
+  f->Read("threads", &out->threads);
   f->Read("eval_episodes", &out->eval_episodes);
 }
 

@@ -32,6 +32,9 @@ struct LearnerConfig {
   double rollout_timeout_s = 5.0;
   int checkpoint_every_updates = 50;  // and at every round
   int eval_episodes = 20;  // the logged oracle return: mean of the last this many episodes
+  // threads of the reward model's fit (0: one per core, 1: the learner's thread alone); the
+  // fitted model is the same bits with any number (learner/reward_model.h)
+  int threads = 0;
   int64_t total_steps() const { return feedback_interval * rounds; }
   Status Validate(const std::string& file) const;
 };

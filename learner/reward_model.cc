@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/thread_pool.h"
 #include "core/yaml_fields.h"
 
 namespace clrvis {
@@ -55,19 +56,21 @@ RewardModel::RewardModel(int obs_dim, const RewardModelConfig& config, uint64_t 
   nn::OrthogonalInit(net_.spec(), gains, &rng, net_.params().data());
 }
 
-double RewardModel::LossAndGradient(const float* params, const PairBatch& batch, float* grad) {
-  const Eigen::Index n = batch.first.cols();
+void RewardModel::ShardLossAndGradient(const float* params, const PairBatch& batch,
+                                       Eigen::Index begin, Eigen::Index end, Shard* sh) const {
+  const Eigen::Index n = batch.first.cols();  // the loss is the mean over the whole batch
+  const Eigen::Index m = end - begin;
   const nn::Mlp<float>& mlp = net_.mlp();
-  net_.Standardise(batch.first, &x0_);
-  net_.Standardise(batch.second, &x1_);
-  mlp.Forward(params, x0_, &cache0_);
-  mlp.Forward(params, x1_, &cache1_);
-  d0_.resize(1, n);
-  d1_.resize(1, n);
+  net_.Standardise(batch.first.middleCols(begin, m), &sh->x0);
+  net_.Standardise(batch.second.middleCols(begin, m), &sh->x1);
+  mlp.Forward(params, sh->x0, &sh->cache0);
+  mlp.Forward(params, sh->x1, &sh->cache1);
+  sh->d0.resize(1, m);
+  sh->d1.resize(1, m);
   double loss = 0;
-  for (Eigen::Index b = 0; b < n; ++b) {
-    const double logit = static_cast<double>(cache0_.z.back()(0, b)) - cache1_.z.back()(0, b);
-    const double y = batch.preference(b);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const double logit = static_cast<double>(sh->cache0.z.back()(0, k)) - sh->cache1.z.back()(0, k);
+    const double y = batch.preference(begin + k);
     double d_logit = 0;
     if (random_response_ == 0) {
       // loss = softplus(logit) - y * logit, stable for any logit; d/d_logit = sigmoid - y
@@ -85,18 +88,43 @@ double RewardModel::LossAndGradient(const float* params, const PairBatch& batch,
       d_logit = (p - y) / (p * (1 - p)) * (1 - e) * sig * (1 - sig) / n;
     }
     // d_logit_d_r0 = 1, d_logit_d_r1 = -1
-    d0_(0, b) = static_cast<float>(d_logit);
-    d1_(0, b) = static_cast<float>(-d_logit);
+    sh->d0(0, k) = static_cast<float>(d_logit);
+    sh->d1(0, k) = static_cast<float>(-d_logit);
   }
-  mlp.Backward(params, d0_, &cache0_, grad);
-  mlp.Backward(params, d1_, &cache1_, grad);
+  sh->loss = loss;
+  sh->grad.setZero(net_.spec().NumParams());
+  mlp.Backward(params, sh->d0, &sh->cache0, sh->grad.data());
+  mlp.Backward(params, sh->d1, &sh->cache1, sh->grad.data());
+}
+
+double RewardModel::LossAndGradient(const float* params, const PairBatch& batch, float* grad) {
+  const Eigen::Index n = batch.first.cols();
+  const int shards = NumPieces(n, kShardPairs);
+  if (static_cast<int>(shards_.size()) < shards) shards_.resize(shards);
+  auto task = [&](int s, int) {
+    int64_t begin, end;
+    PieceRange(n, kShardPairs, s, &begin, &end);
+    ShardLossAndGradient(params, batch, begin, end, &shards_[s]);
+  };
+  if (pool_ != nullptr) {
+    pool_->ParallelFor(shards, task);
+  } else {
+    for (int s = 0; s < shards; ++s) task(s, 0);
+  }
+  // the shards' sums in shard order
+  double loss = 0;
+  Eigen::Map<nn::VecX<float>> g(grad, net_.spec().NumParams());
+  for (int s = 0; s < shards; ++s) {
+    loss += shards_[s].loss;
+    g += shards_[s].grad;
+  }
   return loss;
 }
 
 double RewardModel::TrainStep(const PairBatch& batch) {
   grad_.setZero();
   const double loss = LossAndGradient(net_.params().data(), batch, grad_.data());
-  adam_.Step(grad_.data(), net_.params().data());
+  adam_.Step(grad_.data(), net_.params().data(), pool_);
   return loss;
 }
 

@@ -6,7 +6,9 @@
 // Inputs are standardised with statistics fixed when training starts from the dataset's states
 // (they travel with the weights). The network and its inference are a RewardNet
 // (core/nn/reward_net.h), what the embedder receives; this class adds the loss, its gradient
-// and Adam, and saves all of it into checkpoints. Not thread-safe; Predict/Embed use workspaces.
+// and Adam, and saves all of it into checkpoints. A batch's loss and gradient are computed in
+// fixed shards of kShardPairs comparisons, on a ThreadPool if one is set, summed in shard order:
+// the same bits with any number of threads. Not thread-safe; Predict/Embed use workspaces.
 #pragma once
 
 #include <random>
@@ -20,6 +22,7 @@
 
 namespace clrvis {
 
+class ThreadPool;
 class YamlFields;
 
 struct RewardModelConfig {
@@ -47,6 +50,10 @@ struct PairBatch {
 class RewardModel {
  public:
   RewardModel(int obs_dim, const RewardModelConfig& config, uint64_t seed);
+
+  // Computes a batch's shards on `pool` (null: on the calling thread); the results are the same.
+  void set_pool(ThreadPool* pool) { pool_ = pool; }
+  static constexpr int kShardPairs = 50;
 
   // Fixes the input standardisation (std floored at 1e-3) from states (obs_dim x N).
   void SetInputStatistics(const Eigen::MatrixXd& states) { net_.SetInputStatistics(states); }
@@ -89,11 +96,20 @@ class RewardModel {
  private:
   RewardNet net_;
   double random_response_;
+  // one shard of a batch: its loss and gradient, and the workspaces that give them
+  struct Shard {
+    double loss = 0;
+    nn::VecX<float> grad;
+    nn::MlpCache<float> cache0, cache1;
+    nn::MatX<float> x0, x1, d0, d1;
+  };
+  void ShardLossAndGradient(const float* params, const PairBatch& batch, Eigen::Index begin,
+                            Eigen::Index end, Shard* shard) const;
+
   nn::VecX<float> grad_;
   nn::Adam<float> adam_;
-  nn::MlpCache<float> cache0_, cache1_;
-  nn::MatX<float> x0_, x1_;
-  nn::MatX<float> d0_, d1_;
+  ThreadPool* pool_ = nullptr;
+  std::vector<Shard> shards_;
 };
 
 }  // namespace clrvis

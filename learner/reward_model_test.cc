@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numeric>
 #include <random>
 
 #include "core/nn/testing.h"
+#include "core/thread_pool.h"
 #include "learner/reward_learning.h"
 
 namespace clrvis {
@@ -80,6 +82,36 @@ TEST(RewardModelTest, LossAndGradientMatchADirectComputation) {
                              (2 * h);
       EXPECT_NEAR(grad(i), numeric, 1e-4 + 1e-3 * std::abs(numeric)) << "param " << i;
     }
+  }
+}
+
+// A batch of several shards (kShardPairs each, the last shorter) is the same mean loss and
+// gradient, and a fit is the same bits whether its shards run on 1, 2 or 3 threads.
+TEST(RewardModelTest, ShardedFitIsTheSameBitsOnAnyNumberOfThreads) {
+  RewardModelConfig config;
+  config.hidden = {16, 16};
+  const int n = 2 * RewardModel::kShardPairs + 17;
+  PairBatch batch;
+  batch.first = Gaussian(4, n, 3).cast<float>();
+  batch.second = Gaussian(4, n, 4).cast<float>();
+  batch.preference = (Gaussian(n, 1, 5).array() > 0).cast<float>();
+  RewardModel reference(4, config, 1);
+  reference.SetInputStatistics(Gaussian(4, 50, 2));
+  VecX<float> grad = VecX<float>::Zero(reference.params().size());
+  const double loss = reference.LossAndGradient(reference.params().data(), batch, grad.data());
+  EXPECT_NEAR(loss, DirectLoss(reference, reference.params().cast<double>(), batch), 1e-5);
+  std::vector<VecX<float>> fitted;
+  for (int threads : {0, 1, 2, 3}) {  // 0: no pool at all
+    ThreadPool pool(std::max(threads, 1));
+    RewardModel model(4, config, 1);
+    model.SetInputStatistics(Gaussian(4, 50, 2));
+    if (threads > 0) model.set_pool(&pool);
+    for (int step = 0; step < 5; ++step) model.TrainStep(batch);
+    fitted.push_back(model.params());
+  }
+  for (size_t k = 1; k < fitted.size(); ++k) {
+    EXPECT_EQ(std::memcmp(fitted[0].data(), fitted[k].data(), sizeof(float) * fitted[0].size()), 0)
+        << "fit " << k;
   }
 }
 

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -132,12 +133,13 @@ class CaptureReplayTest : public ::testing::Test {
     std::getline(in, recorded_flavour_);
     recording_build_ = recorded_flavour_ == ThisBuild().Flavour();
   }
-  // `clrvis NODE --config reacher.yaml` on this test's domain and partition
-  ChildProcess StartNode(const std::string& node, std::vector<std::string> extra = {}) {
+  // `clrvis NODE --config reacher.yaml` (or `config`) on this test's domain and partition
+  ChildProcess StartNode(const std::string& node, std::vector<std::string> extra = {},
+                         const std::string& config = kConfig) {
     std::vector<std::string> argv = {testing::BuiltProgram("deploy/clrvis"),
                                      node,
                                      "--config",
-                                     kConfig,
+                                     config,
                                      "--domain",
                                      std::to_string(domain_),
                                      "--partition",
@@ -146,6 +148,17 @@ class CaptureReplayTest : public ::testing::Test {
     auto p = testing::StartProcess(argv);
     EXPECT_TRUE(p.has_value());
     return std::move(*p);
+  }
+  // the recorded run's config with `line` added at the top of its `section:`, in this test's folder
+  std::string ConfigWith(const std::string& section, const std::string& line) const {
+    std::ifstream in(kConfig);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t at = text.find("\n" + section + ":\n");
+    EXPECT_NE(at, std::string::npos) << section;
+    text.insert(at + section.size() + 3, "  " + line + "\n");
+    const std::string path = base_ + "/config.yaml";
+    std::ofstream(path) << text;
+    return path;
   }
   // `clrvis replay FILE --as-fast-as-possible ARGS`, to its end
   void Replay(const std::string& file, std::vector<std::string> args) {

@@ -3,7 +3,8 @@
 // starts one real node process with that run's config and feeds it the recorded traffic with
 // `clrvis replay`, nothing else of the system running.
 //  - an embedder fed the rounds' requests, frames and reward models builds the maps the live
-//    embedder built, bit for bit (round 1's joins the reward model's embedding);
+//    embedder built, bit for bit (round 1's joins the reward model's embedding), on the
+//    recording's threads (one per core) or on 1 or 3;
 //  - no leakage: a learner fed the rollout chunks with every oracle reward scrambled (and the
 //    frames' too) trains exactly the policy it trains on the chunks as recorded.
 // (A learner fed the whole recorded run: capture_run_replay_test.cc.)
@@ -13,7 +14,8 @@ namespace clrvis {
 namespace {
 
 // An embedder fed round 0's request and frames, then round 1's request, frames and the reward
-// model fitted after round 0, publishes exactly the two maps the live embedder published.
+// model fitted after round 0, publishes exactly the two maps the live embedder published, with
+// any number of threads.
 TEST_F(CaptureReplayTest, AnEmbedderFedTheFramesBuildsTheLiveMaps) {
   SKIP_UNLESS_THE_RECORDING_BUILD();
   const Capture round = Load("round.mcap");
@@ -21,24 +23,29 @@ TEST_F(CaptureReplayTest, AnEmbedderFedTheFramesBuildsTheLiveMaps) {
   ASSERT_EQ(live.size(), 2u);
   ASSERT_EQ(live[1].second.reward_model_version(), 1u);  // round 1 joined the reward model
   auto maps = std::move(dds::Reader<msg::StateMap>::Create(participant_.get())).value();
-  ChildProcess embedder = StartNode("embedder");
   const std::string topics = "clrvis/SampleRequest,clrvis/LabelFrame,clrvis/RewardModelWeights";
-  // each round up to the moment its live map came out (the reward model fitted on a round's
-  // ranking came after its map)
-  double from = 0;
-  for (size_t k = 0; k < live.size(); ++k) {
-    Replay(kCaptures + "round.mcap",
-           {"--topics", topics, "--start", Seconds(from), "--end", Seconds(live[k].first)});
-    msg::StateMap m;
-    ASSERT_TRUE(maps->TakeWithin(120s, &m).ok()) << "round " << k;
-    EXPECT_EQ(m.round(), live[k].second.round());
-    EXPECT_EQ(m.reward_model_version(), live[k].second.reward_model_version());
-    EXPECT_EQ(m.state_ids(), live[k].second.state_ids());
-    EXPECT_EQ(m.xy(), live[k].second.xy()) << "round " << k;  // float for float
-    from = live[k].first + 1e-9;
+  for (const int threads : {0, 1, 3}) {
+    SCOPED_TRACE("embedder.threads " + std::to_string(threads));
+    ChildProcess embedder = StartNode(
+        "embedder", {},
+        threads == 0 ? kConfig : ConfigWith("embedder", "threads: " + std::to_string(threads)));
+    // each round up to the moment its live map came out (the reward model fitted on a round's
+    // ranking came after its map)
+    double from = 0;
+    for (size_t k = 0; k < live.size(); ++k) {
+      Replay(kCaptures + "round.mcap",
+             {"--topics", topics, "--start", Seconds(from), "--end", Seconds(live[k].first)});
+      msg::StateMap m;
+      ASSERT_TRUE(maps->TakeWithin(120s, &m).ok()) << "round " << k;
+      EXPECT_EQ(m.round(), live[k].second.round());
+      EXPECT_EQ(m.reward_model_version(), live[k].second.reward_model_version());
+      EXPECT_EQ(m.state_ids(), live[k].second.state_ids());
+      EXPECT_EQ(m.xy(), live[k].second.xy()) << "round " << k;  // float for float
+      from = live[k].first + 1e-9;
+    }
+    embedder.Signal(SIGINT);
+    EXPECT_EQ(embedder.Wait(30s), std::optional<int>(0));
   }
-  embedder.Signal(SIGINT);
-  EXPECT_EQ(embedder.Wait(30s), std::optional<int>(0));
 }
 
 // Replaying round 0's actor statuses, frames and ranking, then the chunks of round 0's first

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 
 #include "actors/renderer.h"
+#include "core/thread_pool.h"
 
 namespace clrvis {
 namespace {
@@ -93,6 +95,37 @@ TEST(EncoderTest, SameStateCropsEmbedCloserAfterTraining) {
       }
     }
     EXPECT_EQ(labels[best], labels[i]) << "frame " << i;
+  }
+}
+
+// The batch's shards, the head's row blocks and Adam's pieces on 1, 2 or 3 threads train the
+// same parameters and embed the same features, bit for bit (repeatable runs on any machine).
+TEST(EncoderTest, TrainingIsTheSameBitsOnAnyNumberOfThreads) {
+  std::vector<int> labels;
+  const std::vector<Image> frames = TwoStates(14, &labels);
+  EncoderConfig config;
+  config.channels = {8, 8, 16};
+  config.embedding_dim = 96;  // two of the head's 64-row blocks, the second short
+  config.batch_size = 13;     // 26 crops: shards of 10, 10 and 6
+  std::vector<std::vector<uint8_t>> saved;
+  std::vector<nn::MatX<float>> embedded;
+  for (int threads : {0, 1, 2, 3}) {  // 0: no pool at all
+    ThreadPool pool(std::max(threads, 1));
+    ContrastiveEncoder encoder(100, config, 3);
+    if (threads > 0) encoder.set_pool(&pool);
+    std::mt19937_64 rng(4);
+    ASSERT_TRUE(encoder.Train(frames, 3, &rng).ok());
+    BinaryWriter out;
+    encoder.SaveTo(&out);
+    saved.push_back(out.bytes());
+    embedded.emplace_back();
+    ASSERT_TRUE(encoder.Embed(frames, &embedded.back()).ok());
+  }
+  for (size_t k = 1; k < saved.size(); ++k) {
+    EXPECT_TRUE(saved[k] == saved[0]) << "training " << k;
+    EXPECT_EQ(
+        std::memcmp(embedded[k].data(), embedded[0].data(), sizeof(float) * embedded[0].size()), 0)
+        << "embedding " << k;
   }
 }
 

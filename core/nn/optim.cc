@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/thread_pool.h"
+
 namespace clrvis::nn {
 
 template <typename S>
@@ -9,7 +11,7 @@ Adam<S>::Adam(int num_params, Options options)
     : options_(options), m_(VecX<S>::Zero(num_params)), v_(VecX<S>::Zero(num_params)) {}
 
 template <typename S>
-void Adam<S>::Step(const S* grad, S* params) {
+void Adam<S>::Step(const S* grad, S* params, ThreadPool* pool) {
   ++step_;
   const double bc1 = 1.0 - std::pow(options_.beta1, static_cast<double>(step_));
   const double bc2 = 1.0 - std::pow(options_.beta2, static_cast<double>(step_));
@@ -17,12 +19,29 @@ void Adam<S>::Step(const S* grad, S* params) {
   const S step_size = static_cast<S>(options_.lr / bc1);
   const S sqrt_bc2 = static_cast<S>(std::sqrt(bc2));
   const S eps = static_cast<S>(options_.eps);
-  Eigen::Map<const VecX<S>> g(grad, m_.size());
-  Eigen::Map<VecX<S>> p(params, m_.size());
   // torch: m = b1 m + (1-b1) g; v = b2 v + (1-b2) g^2; p -= lr/bc1 * m / (sqrt(v)/sqrt(bc2) + eps)
-  m_ = b1 * m_ + (S(1) - b1) * g;
-  v_ = b2 * v_ + (S(1) - b2) * g.cwiseProduct(g);
-  p.array() -= step_size * m_.array() / (v_.array().sqrt() / sqrt_bc2 + eps);
+  auto update = [&](Eigen::Index begin, Eigen::Index size) {
+    Eigen::Map<const VecX<S>> g(grad + begin, size);
+    Eigen::Map<VecX<S>> p(params + begin, size);
+    auto m = m_.segment(begin, size);
+    auto v = v_.segment(begin, size);
+    m = b1 * m + (S(1) - b1) * g;
+    v = b2 * v + (S(1) - b2) * g.cwiseProduct(g);
+    p.array() -= step_size * m.array() / (v.array().sqrt() / sqrt_bc2 + eps);
+  };
+  // the same pieces with or without a pool (a multiple of every SIMD width: each starts aligned)
+  constexpr int64_t kPiece = 1 << 16;
+  const int pieces = NumPieces(m_.size(), kPiece);
+  auto run = [&](int piece, int) {
+    int64_t begin, end;
+    PieceRange(m_.size(), kPiece, piece, &begin, &end);
+    update(begin, end - begin);
+  };
+  if (pool == nullptr || pieces == 1) {
+    for (int piece = 0; piece < pieces; ++piece) run(piece, 0);
+  } else {
+    pool->ParallelFor(pieces, run);
+  }
 }
 
 template <typename S>

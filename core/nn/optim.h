@@ -9,6 +9,10 @@
 
 #include "core/nn/mlp.h"
 
+namespace clrvis {
+class ThreadPool;
+}
+
 namespace clrvis::nn {
 
 template <typename S>
@@ -22,8 +26,9 @@ class Adam {
   };
   Adam(int num_params, Options options);
 
-  // params -= Adam(grad); advances the step counter once.
-  void Step(const S* grad, S* params);
+  // params -= Adam(grad); advances the step counter once. With a pool, fixed pieces of the
+  // vector are updated in parallel (each element's arithmetic is the same: the same bits).
+  void Step(const S* grad, S* params, ThreadPool* pool = nullptr);
   void set_lr(double lr) { options_.lr = lr; }
   double lr() const { return options_.lr; }
 

@@ -81,7 +81,8 @@ void RewardNet::SetInputStatistics(const Eigen::MatrixXd& states) {
   std_ = ((states.colwise() - mean_).array().square().rowwise().mean()).sqrt().max(1e-3);
 }
 
-void RewardNet::Standardise(const nn::MatX<float>& raw, nn::MatX<float>* out) const {
+void RewardNet::Standardise(const Eigen::Ref<const nn::MatX<float>>& raw,
+                            nn::MatX<float>* out) const {
   out->resize(raw.rows(), raw.cols());
   for (Eigen::Index j = 0; j < raw.cols(); ++j) {
     for (Eigen::Index i = 0; i < raw.rows(); ++i) {

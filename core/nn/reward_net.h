@@ -41,7 +41,7 @@ class RewardNet {
   // Fixes the input standardisation (std floored at 1e-3) from states (obs_dim x N).
   void SetInputStatistics(const Eigen::MatrixXd& states);
   // (raw - mean) / std, column by column.
-  void Standardise(const nn::MatX<float>& raw, nn::MatX<float>* out) const;
+  void Standardise(const Eigen::Ref<const nn::MatX<float>>& raw, nn::MatX<float>* out) const;
 
   // r(s) for each column of raw states (obs_dim x B).
   void Predict(const nn::MatX<float>& states, nn::VecX<float>* rewards);

@@ -12,51 +12,52 @@ StatusOr<std::vector<WardMerge>> WardLinkage(const Eigen::MatrixXd& points) {
   const int d = static_cast<int>(points.cols());
   if (n < 2) return InvalidArgument("Ward clustering needs at least 2 points");
   if (!points.allFinite()) return InvalidArgument("Ward clustering input has NaN or infinities");
-  // active clusters: centroid (one array per coordinate), size, id in scipy numbering. A dead
-  // cluster gets an infinite centroid, so it is never anyone's nearest neighbour.
+  // the clusters alive, packed in order of their slot (the lowest point index they hold, so
+  // "lowest slot" breaks ties as before): centroid (one array per coordinate), size, scipy id.
+  // A merge removes the higher slot by shifting the rest down, so every scan reads only
+  // clusters that are alive.
   std::vector<std::vector<double>> centroid(d, std::vector<double>(n));
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < d; ++k) centroid[k][i] = points(i, k);
   std::vector<double> size(n, 1.0);
-  std::vector<int> id(n);
+  std::vector<int> id(n), slot(n), pos(n);  // pos: a slot's place in the packed arrays
   std::iota(id.begin(), id.end(), 0);
+  std::iota(slot.begin(), slot.end(), 0);
+  std::iota(pos.begin(), pos.end(), 0);
   std::vector<double> dist(n);
-  // squared Ward distance of cluster a to every cluster, into dist (vectorisable)
+  int alive = n;
+  // squared Ward distance of the cluster at place a to every place, into dist (vectorisable)
   auto distances_from = [&](int a) {
-    std::fill(dist.begin(), dist.end(), 0.0);
+    std::fill(dist.begin(), dist.begin() + alive, 0.0);
     for (int k = 0; k < d; ++k) {
       const double* c = centroid[k].data();
       const double ca = c[a];
-      for (int j = 0; j < n; ++j) dist[j] += (c[j] - ca) * (c[j] - ca);
+      for (int j = 0; j < alive; ++j) dist[j] += (c[j] - ca) * (c[j] - ca);
     }
     const double na = size[a];
-    for (int j = 0; j < n; ++j) dist[j] *= 2.0 * na * size[j] / (na + size[j]);
+    for (int j = 0; j < alive; ++j) dist[j] *= 2.0 * na * size[j] / (na + size[j]);
   };
   std::vector<WardMerge> merges;
   merges.reserve(n - 1);
-  std::vector<int> chain;
-  std::vector<char> alive(n, 1);
-  int next_id = n, remaining = n, first_alive = 0;
-  while (remaining > 1) {
-    if (chain.empty()) {
-      while (!alive[first_alive]) ++first_alive;
-      chain.push_back(first_alive);
-    }
-    const int a = chain.back();
-    const int prev = chain.size() >= 2 ? chain[chain.size() - 2] : -1;
+  std::vector<int> chain;  // slots
+  int next_id = n;
+  while (alive > 1) {
+    if (chain.empty()) chain.push_back(slot[0]);
+    const int a = pos[chain.back()];
+    const int prev = chain.size() >= 2 ? pos[chain[chain.size() - 2]] : -1;
     distances_from(a);
     // nearest alive cluster to a; the previous chain element wins ties (reciprocity), then
-    // the lowest index
+    // the lowest slot
     int best = prev;
     double best_d = prev >= 0 ? dist[prev] : std::numeric_limits<double>::infinity();
-    for (int c = first_alive; c < n; ++c) {
+    for (int c = 0; c < alive; ++c) {
       if (c != a && dist[c] < best_d) {
         best_d = dist[c];
         best = c;
       }
     }
     if (best == prev) {
-      // reciprocal nearest neighbours: merge into slot min(a, prev)
+      // reciprocal nearest neighbours: merge into the lower slot's place, remove the other
       chain.pop_back();
       chain.pop_back();
       const int keep = std::min(a, prev), gone = std::max(a, prev);
@@ -64,17 +65,22 @@ StatusOr<std::vector<WardMerge>> WardLinkage(const Eigen::MatrixXd& points) {
       for (int k = 0; k < d; ++k) {
         double* c = centroid[k].data();
         c[keep] = (na * c[keep] + nb * c[gone]) / (na + nb);
-        c[gone] = std::numeric_limits<double>::infinity();
       }
       merges.push_back({std::min(id[a], id[prev]), std::max(id[a], id[prev]), std::sqrt(best_d),
                         static_cast<int>(na + nb)});
       size[keep] = na + nb;
-      size[gone] = 1.0;  // keeps inf * size finite-free: inf * positive = inf
-      alive[gone] = 0;
       id[keep] = next_id++;
-      --remaining;
+      auto remove = [&](auto* v) {
+        std::copy(v->begin() + gone + 1, v->begin() + alive, v->begin() + gone);
+      };
+      for (int k = 0; k < d; ++k) remove(&centroid[k]);
+      remove(&size);
+      remove(&id);
+      remove(&slot);
+      --alive;
+      for (int q = gone; q < alive; ++q) pos[slot[q]] = q;
     } else {
-      chain.push_back(best);
+      chain.push_back(slot[best]);
     }
   }
   // scipy orders the merges by height; the ids of later merges must follow that order

@@ -7,6 +7,9 @@ frames of a random policy). For each: median wall time of `clrvis tsne` over --r
 sklearn Barnes-Hut run (and, with --exact, one exact run), the exact KL(P||Q) of every
 embedding under the same P (computed by `clrvis tsne --kl-of`), and trustworthiness (k=10,
 sklearn's implementation). Run on one core: taskset -c 1 bench/tsne_vs_sklearn.py
+
+With --sizes N,N,...: blobs and the manifold at each size instead (the map of a round with
+more states), to see how both scale.
 """
 import argparse, os, subprocess, sys, tempfile, time
 import numpy as np
@@ -34,6 +37,17 @@ def datasets(tmp):
     return {"blobs": blobs, "manifold": manifold, "frames": frames}
 
 
+def sized_datasets(n):
+    rng = np.random.default_rng(n)
+    centres = rng.normal(0, 8, (10, 50))
+    blobs = centres[np.arange(n) % 10] + rng.normal(0, 1, (n, 50))
+    t = 1.5 * np.pi * (1 + 2 * rng.random(n))
+    roll = np.stack([t * np.cos(t), 20 * rng.random(n), t * np.sin(t)], 1)
+    q, _ = np.linalg.qr(rng.normal(size=(50, 50)))
+    manifold = np.hstack([roll, np.zeros((n, 47))]) @ q.T + rng.normal(0, 0.1, (n, 50))
+    return {"blobs-%d" % n: blobs, "manifold-%d" % n: manifold}
+
+
 def kl_of(x_path, y):
     y_path = x_path.replace(".npy", "_y.npy")
     np.save(y_path, y.astype(np.float64))
@@ -48,10 +62,17 @@ def main():
     ap.add_argument("--exact", action="store_true", help="also run sklearn's exact method")
     ap.add_argument("--clrvis-args", default="", help="extra options for clrvis tsne")
     ap.add_argument("--no-sklearn", action="store_true", help="only run clrvis")
+    ap.add_argument("--sizes", default="", help="comma-separated sizes: blobs and manifold each")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         rows = []
-        for name, x in datasets(tmp).items():
+        if args.sizes:
+            data = {}
+            for n in args.sizes.split(","):
+                data.update(sized_datasets(int(n)))
+        else:
+            data = datasets(tmp)
+        for name, x in data.items():
             x_path = os.path.join(tmp, name + ".npy")
             np.save(x_path, x.astype(np.float32))
             x = np.load(x_path).astype(np.float64)  # both tools see the same float32 values

@@ -69,4 +69,12 @@ void ThreadPool::ParallelFor(int n, const std::function<void(int, int)>& task) {
   task_ = nullptr;
 }
 
+void ParallelFor(ThreadPool* pool, int n, const std::function<void(int, int)>& task) {
+  if (pool != nullptr) {
+    pool->ParallelFor(n, task);
+  } else {
+    for (int i = 0; i < n; ++i) task(i, 0);
+  }
+}
+
 }  // namespace clrvis

@@ -49,6 +49,9 @@ class ThreadPool {
   bool stopping_ = false;
 };
 
+// pool->ParallelFor(n, task), or every task in order on the calling thread if pool is null.
+void ParallelFor(ThreadPool* pool, int n, const std::function<void(int task, int worker)>& task);
+
 // The range [begin, end) of piece `index` when `total` items are cut into pieces of `piece`
 // (the last one shorter).
 inline void PieceRange(int64_t total, int64_t piece, int index, int64_t* begin, int64_t* end) {

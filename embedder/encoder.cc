@@ -112,14 +112,6 @@ void ContrastiveEncoder::CopyCrop(const Image& image, int x0, int y0, float* out
   }
 }
 
-void ContrastiveEncoder::Run(int tasks, const std::function<void(int, int)>& task) {
-  if (pool_ != nullptr) {
-    pool_->ParallelFor(tasks, task);
-  } else {
-    for (int i = 0; i < tasks; ++i) task(i, 0);
-  }
-}
-
 void ContrastiveEncoder::ForwardConvs(Shard* shard) const {
   shard->acts.resize(convs_.size());
   shard->caches.resize(convs_.size());
@@ -174,7 +166,7 @@ StatusOr<EncoderTrainStats> ContrastiveEncoder::Train(const std::vector<Image>& 
   // the head (a matrix product over the whole batch) goes by fixed blocks of rows: of its
   // output forward, of its weight gradient and of its input gradient backward
   const int out_blocks = NumPieces(head.output, kHeadRows);
-  const int in_blocks = NumPieces(head.input, kHeadRows * 8);
+  const int in_blocks = NumPieces(head.input, kHeadInputRows);
   shards_.resize(num_shards);
   z_.resize(head.output, columns);
   head_input_.resize(head.input, columns);
@@ -199,7 +191,7 @@ StatusOr<EncoderTrainStats> ContrastiveEncoder::Train(const std::vector<Image>& 
         corner[view * b + k] = {x0, y0};
       }
     }
-    Run(num_shards, [&](int s, int) {
+    ParallelFor(pool_, num_shards, [&](int s, int) {
       int64_t begin, end;
       PieceRange(columns, kShardColumns, s, &begin, &end);
       Shard& shard = shards_[s];
@@ -211,26 +203,26 @@ StatusOr<EncoderTrainStats> ContrastiveEncoder::Train(const std::vector<Image>& 
       ForwardConvs(&shard);
       head_input_.middleCols(begin, end - begin) = shard.acts.back();
     });
-    Run(out_blocks, [&](int block, int) {
+    ParallelFor(pool_, out_blocks, [&](int block, int) {
       int64_t r0, r1;
       PieceRange(head.output, kHeadRows, block, &r0, &r1);
       HeadRows(r0, r1, head_input_, z_);
     });
     double top1 = 0;
     const double loss = NtXentLoss(z_, config_.temperature, &d_z_, &top1);
-    Run(out_blocks + in_blocks, [&](int task, int) {
+    ParallelFor(pool_, out_blocks + in_blocks, [&](int task, int) {
       int64_t r0, r1;
       if (task < out_blocks) {  // dW = dz input^T
         PieceRange(head.output, kHeadRows, task, &r0, &r1);
         dw.middleRows(r0, r1 - r0).noalias() =
             d_z_.middleRows(r0, r1 - r0) * head_input_.transpose();
       } else {  // d input = W^T dz
-        PieceRange(head.input, kHeadRows * 8, task - out_blocks, &r0, &r1);
+        PieceRange(head.input, kHeadInputRows, task - out_blocks, &r0, &r1);
         d_head_input_.middleRows(r0, r1 - r0).noalias() =
             w.middleCols(r0, r1 - r0).transpose() * d_z_;
       }
     });
-    Run(num_shards, [&](int s, int) {
+    ParallelFor(pool_, num_shards, [&](int s, int) {
       int64_t begin, end;
       PieceRange(columns, kShardColumns, s, &begin, &end);
       BackwardConvs(&shards_[s], d_head_input_.middleCols(begin, end - begin));
@@ -261,7 +253,7 @@ Status ContrastiveEncoder::Embed(const std::vector<Image>& frames, nn::MatX<floa
   const int64_t n = static_cast<int64_t>(frames.size());
   out->resize(config_.embedding_dim, n);
   workers_.resize(pool_ != nullptr ? pool_->threads() : 1);
-  Run(NumPieces(n, kShardColumns), [&](int piece, int worker) {
+  ParallelFor(pool_, NumPieces(n, kShardColumns), [&](int piece, int worker) {
     int64_t begin, end;
     PieceRange(n, kShardColumns, piece, &begin, &end);
     Shard& shard = workers_[worker];

@@ -13,7 +13,6 @@
 // thread-safe itself: one caller at a time.
 #pragma once
 
-#include <functional>
 #include <random>
 #include <vector>
 
@@ -53,7 +52,8 @@ class ContrastiveEncoder {
   // Runs the batch's shards on `pool` (null: on the calling thread); the results are the same.
   void set_pool(ThreadPool* pool) { pool_ = pool; }
   static constexpr int kShardColumns = 10;
-  static constexpr int kHeadRows = 64;
+  static constexpr int kHeadRows = 64;        // of the head's output (its weight gradient)
+  static constexpr int kHeadInputRows = 512;  // of its input gradient
 
   // `steps` minibatches of batch_size frames drawn from `frames`, two random crops each.
   StatusOr<EncoderTrainStats> Train(const std::vector<Image>& frames, int steps,
@@ -86,7 +86,6 @@ class ContrastiveEncoder {
                 Eigen::Ref<nn::MatX<float>> z) const;
   // dL/d(the head's input) of the shard's columns -> shard->conv_grad
   void BackwardConvs(Shard* shard, const Eigen::Ref<const nn::MatX<float>>& d_in) const;
-  void Run(int tasks, const std::function<void(int, int)>& task);
 
   int image_size_;
   EncoderConfig config_;

@@ -106,11 +106,7 @@ double RewardModel::LossAndGradient(const float* params, const PairBatch& batch,
     PieceRange(n, kShardPairs, s, &begin, &end);
     ShardLossAndGradient(params, batch, begin, end, &shards_[s]);
   };
-  if (pool_ != nullptr) {
-    pool_->ParallelFor(shards, task);
-  } else {
-    for (int s = 0; s < shards; ++s) task(s, 0);
-  }
+  ParallelFor(pool_, shards, task);
   // the shards' sums in shard order
   double loss = 0;
   Eigen::Map<nn::VecX<float>> g(grad, net_.spec().NumParams());

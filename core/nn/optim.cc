@@ -37,11 +37,7 @@ void Adam<S>::Step(const S* grad, S* params, ThreadPool* pool) {
     PieceRange(m_.size(), kPiece, piece, &begin, &end);
     update(begin, end - begin);
   };
-  if (pool == nullptr || pieces == 1) {
-    for (int piece = 0; piece < pieces; ++piece) run(piece, 0);
-  } else {
-    pool->ParallelFor(pieces, run);
-  }
+  ParallelFor(pool, pieces, run);
 }
 
 template <typename S>

@@ -119,6 +119,21 @@ TEST(ConfigTest, OutOfRangeValueFailsValidate) {
   EXPECT_NE(m.find("got 'hopper'"), std::string::npos) << m;
 }
 
+TEST(ConfigTest, ThreadCountsAreReadAndANegativeOneIsRejected) {
+  auto config = LoadRunConfig(
+      WriteFile("threads.yaml", "embedder:\n  threads: 3\nlearner:\n  threads: 1\n"));
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  EXPECT_EQ(config->embedder.threads, 3);
+  EXPECT_EQ(config->learner.threads, 1);
+  for (const char* section : {"embedder", "learner"}) {
+    auto bad = LoadRunConfig(
+        WriteFile("threads_bad.yaml", std::string(section) + ":\n  threads: -1\n"));
+    ASSERT_FALSE(bad.ok()) << section;
+    const std::string& m = bad.status().message();
+    EXPECT_NE(m.find("field '" + std::string(section) + ".threads'"), std::string::npos) << m;
+  }
+}
+
 TEST(ConfigTest, DrlhpScheduleWithARoundWithoutComparisonsIsRejected) {
   // 8 rounds after the first and 3 comparisons: rounds would get none and the learner wait
   auto few = LoadRunConfig(WriteFile(

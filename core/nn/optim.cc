@@ -20,24 +20,20 @@ void Adam<S>::Step(const S* grad, S* params, ThreadPool* pool) {
   const S sqrt_bc2 = static_cast<S>(std::sqrt(bc2));
   const S eps = static_cast<S>(options_.eps);
   // torch: m = b1 m + (1-b1) g; v = b2 v + (1-b2) g^2; p -= lr/bc1 * m / (sqrt(v)/sqrt(bc2) + eps)
-  auto update = [&](Eigen::Index begin, Eigen::Index size) {
-    Eigen::Map<const VecX<S>> g(grad + begin, size);
-    Eigen::Map<VecX<S>> p(params + begin, size);
-    auto m = m_.segment(begin, size);
-    auto v = v_.segment(begin, size);
+  // the same pieces with or without a pool (a multiple of every SIMD width: each starts aligned)
+  constexpr int64_t kPiece = 1 << 16;
+  auto update = [&](int piece, int) {
+    int64_t begin, end;
+    PieceRange(m_.size(), kPiece, piece, &begin, &end);
+    Eigen::Map<const VecX<S>> g(grad + begin, end - begin);
+    Eigen::Map<VecX<S>> p(params + begin, end - begin);
+    auto m = m_.segment(begin, end - begin);
+    auto v = v_.segment(begin, end - begin);
     m = b1 * m + (S(1) - b1) * g;
     v = b2 * v + (S(1) - b2) * g.cwiseProduct(g);
     p.array() -= step_size * m.array() / (v.array().sqrt() / sqrt_bc2 + eps);
   };
-  // the same pieces with or without a pool (a multiple of every SIMD width: each starts aligned)
-  constexpr int64_t kPiece = 1 << 16;
-  const int pieces = NumPieces(m_.size(), kPiece);
-  auto run = [&](int piece, int) {
-    int64_t begin, end;
-    PieceRange(m_.size(), kPiece, piece, &begin, &end);
-    update(begin, end - begin);
-  };
-  ParallelFor(pool, pieces, run);
+  ParallelFor(pool, NumPieces(m_.size(), kPiece), update);
 }
 
 template <typename S>

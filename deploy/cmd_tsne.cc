@@ -68,6 +68,10 @@ void AddTsneCommand(CLI::App* app) {
   cmd->add_option("--exaggeration-iterations", args->config.exaggeration_iterations,
                   "iterations of early exaggeration")
       ->capture_default_str();
+  cmd->add_option("--grid-min-points", args->config.grid_min_points,
+                  "maps of this many points or more sum the repulsion on a grid (O(N)); a "
+                  "larger number keeps the exact O(N^2) sum")
+      ->capture_default_str();
   cmd->add_option("--learning-rate", args->config.learning_rate, "0 = auto (sklearn)")
       ->capture_default_str();
   cmd->add_flag("--random-init", args->random_init, "random instead of PCA initialisation");

@@ -5,6 +5,7 @@ clrvis_library(clrvis_embedder
     pca.cc
     tsne.cc
     tsne_kernel.cc
+    tsne_grid.cc
     npy.cc
     conv.cc
     nt_xent.cc
@@ -13,12 +14,14 @@ clrvis_library(clrvis_embedder
     embedder_checkpoint.cc
     round_collector.cc
     embedder_config.cc
-  DEPS clrvis_core clrvis_nn clrvis_image Eigen3::Eigen)
+  DEPS clrvis_core clrvis_nn clrvis_image Eigen3::Eigen ${OpenCV_LIBS})
+# the large-map repulsion's FFT (tsne_grid.cc) is OpenCV's
+target_include_directories(clrvis_embedder PRIVATE ${OpenCV_INCLUDE_DIRS})
 # the repulsion loop is written for the compiler's vectoriser (omp simd, no OpenMP runtime)
 set_source_files_properties(tsne_kernel.cc PROPERTIES
   COMPILE_OPTIONS "-O3;-ffast-math;-mrecip;-fopenmp-simd")
 
-clrvis_test(embedder_test SOURCES tsne_test.cc pca_test.cc conv_test.cc round_collector_test.cc
+clrvis_test(embedder_test SOURCES tsne_test.cc tsne_grid_test.cc pca_test.cc conv_test.cc round_collector_test.cc
   DEPS clrvis_embedder clrvis_nn)
 
 # the node: LabelFrame, SampleRequest and RewardModelWeights in, StateMap out

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <random>
 
 #include "core/yaml_fields.h"
@@ -28,6 +27,10 @@ Status TsneConfig::Validate(const std::string& where, int num_points) const {
   if (!(early_exaggeration >= 1.0)) {
     return FieldError(where, "tsne.early_exaggeration", "a number >= 1");
   }
+  if (grid_min_points < 0) {
+    return FieldError(where, "tsne.grid_min_points",
+                      "a number of points >= 0 (maps this large or larger use the grid)");
+  }
   if (!(learning_rate >= 0.0)) {
     return FieldError(where, "tsne.learning_rate", "a number >= 0 (0 = auto)");
   }
@@ -42,6 +45,7 @@ void ReadFields(YamlFields* f, TsneConfig* out) {
   f->Read("learning_rate", &out->learning_rate);
   f->Read("pca_init", &out->pca_init);
   f->Read("seed", &out->seed);
+  f->Read("grid_min_points", &out->grid_min_points);
 }
 
 StatusOr<SparseAffinities> ComputeAffinities(const Eigen::MatrixXd& x, double perplexity) {
@@ -68,7 +72,7 @@ StatusOr<SparseAffinities> ComputeAffinities(const Eigen::MatrixXd& x, double pe
   const Eigen::MatrixXd xt = x.transpose();
   constexpr int kBlock = 64;
   Eigen::MatrixXd gram(n, kBlock);
-  std::vector<int> order(n);
+  std::vector<int> order(k);
   std::vector<double> di(n), dist(k), p(k);
   for (int block = 0; block < n; block += kBlock) {
     const int width = std::min(kBlock, n - block);
@@ -76,11 +80,22 @@ StatusOr<SparseAffinities> ComputeAffinities(const Eigen::MatrixXd& x, double pe
     for (int c = 0; c < width; ++c) {
       const int i = block + c;
       for (int a = 0; a < n; ++a) di[a] = norms(a) + norms(i) - 2.0 * gram(a, c);
-      // the k nearest others of point i (ties by index, so the result is deterministic)
+      // the k nearest others of point i, ties by index (so the result is deterministic): one
+      // scan in index order keeping the k best in a max-heap; a later point replaces the worst
+      // only when strictly closer, so among equals the lower index stays
       auto closer = [&di](int a, int b) { return di[a] < di[b] || (di[a] == di[b] && a < b); };
-      std::iota(order.begin(), order.end(), 0);
-      std::swap(order[i], order[n - 1]);
-      std::nth_element(order.begin(), order.begin() + (k - 1), order.end() - 1, closer);
+      int kept = 0;
+      for (int a = 0; a < n; ++a) {
+        if (a == i) continue;
+        if (kept < k) {
+          order[kept++] = a;
+          std::push_heap(order.begin(), order.begin() + kept, closer);
+        } else if (di[a] < di[order[0]]) {
+          std::pop_heap(order.begin(), order.begin() + k, closer);
+          order[k - 1] = a;
+          std::push_heap(order.begin(), order.begin() + k, closer);
+        }
+      }
       std::sort(order.begin(), order.begin() + k, closer);
       const double nearest = std::max(0.0, di[order[0]]);
       for (int m = 0; m < k; ++m) dist[m] = std::max(0.0, di[order[m]]) - nearest;
@@ -171,7 +186,11 @@ void TsneGradient(const SparseAffinities& p, const float* pval, const float* px,
   w->sum_q.resize(n);
   w->fx.resize(n);
   w->fy.resize(n);
-  TsneRepulsion(n, px, py, w->sum_q.data(), w->fx.data(), w->fy.data());
+  if (w->grid) {
+    w->grid->Compute(n, px, py, w->sum_q.data(), w->fx.data(), w->fy.data());
+  } else {
+    TsneRepulsion(n, px, py, w->sum_q.data(), w->fx.data(), w->fy.data());
+  }
   double z = 0;
   for (int i = 0; i < n; ++i) z += w->sum_q[i];
   const float inv_z = static_cast<float>(1.0 / z);
@@ -247,6 +266,7 @@ StatusOr<TsneResult> RunTsne(const Eigen::MatrixXd& x, const TsneConfig& config,
   std::vector<float> dx(n), dy(n);
   std::vector<float> pval(p.val.begin(), p.val.end());
   TsneWorkspace workspace;
+  if (n >= config.grid_min_points) workspace.grid = std::make_unique<TsneGridRepulsion>();
   for (int it = 0; it < config.iterations; ++it) {
     const bool early = it < config.exaggeration_iterations;
     const float exaggeration = early ? static_cast<float>(config.early_exaggeration) : 1.f;

@@ -3,10 +3,11 @@
 //      bandwidth found by bisection so its entropy is log(perplexity), symmetrised
 //      p_ij = (p_j|i + p_i|j) / 2N (as sklearn and bhtsne);
 //   Q: Student-t, q_ij = (1 + |y_i - y_j|^2)^-1 / Z over all pairs.
-// The gradient 4 sum_j (p_ij - q_ij) q_ij Z (y_i - y_j) is computed exactly: attraction over
-// the sparse P, repulsion over all N^2 pairs in a vectorised float loop (at N = 2000 this
-// beats Barnes-Hut and FFT interpolation, whose per-point overheads only pay off at larger N;
-// see bench/RESULTS.md). Optimiser as sklearn: early exaggeration with momentum 0.5, then
+// The gradient 4 sum_j (p_ij - q_ij) q_ij Z (y_i - y_j): attraction over the sparse P,
+// repulsion over all N^2 pairs in a vectorised float loop (at N = 2000 this beats Barnes-Hut
+// and FFT interpolation, whose per-point overheads only pay off at larger N; see
+// bench/RESULTS.md) or, from grid_min_points up, by a grid far field and an exact near field
+// (tsne_grid.h). Optimiser as sklearn: early exaggeration with momentum 0.5, then
 // momentum 0.8, delta-bar-delta gains (min 0.01). PCA initialisation scaled to std 1e-4.
 // A config with iterations 1000 and learning_rate N / 48 reproduces sklearn 1.2's defaults.
 // Deterministic: the same input and seed give the same output bit for bit. Not thread-safe.
@@ -15,9 +16,11 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "core/status.h"
+#include "embedder/tsne_grid.h"
 
 namespace clrvis {
 
@@ -35,6 +38,9 @@ struct TsneConfig {
   double momentum_early = 0.5, momentum_late = 0.8;  // sklearn
   double min_gain = 0.01;                            // sklearn
   bool pca_init = true;                              // PCA initialisation (sklearn >= 1.2 default)
+  // maps of this many points or more sum the repulsion on a grid (tsne_grid.h), O(N) instead
+  // of O(N^2); smaller ones exactly. Above the map's size = always exact.
+  int grid_min_points = 5000;
   uint64_t seed = 0;                                 // random initialisation when pca_init is false
   Status Validate(const std::string& where, int num_points) const;
 };
@@ -66,8 +72,10 @@ StatusOr<TsneResult> RunTsne(const Eigen::MatrixXd& x, const TsneConfig& config,
 
 // The gradient of KL(P || Q) (P scaled by `exaggeration`) at the embedding (px, py), as the
 // optimiser uses it: dx[i] = dC/dy_i,x. pval is p.val in float.
+// With `grid` the repulsion is the grid's, else exact.
 struct TsneWorkspace {
   std::vector<float> sum_q, fx, fy, ax, ay;
+  std::unique_ptr<TsneGridRepulsion> grid;
 };
 void TsneGradient(const SparseAffinities& p, const float* pval, const float* px, const float* py,
                   float exaggeration, TsneWorkspace* workspace, float* dx, float* dy);

@@ -15,4 +15,16 @@ void TsneRepulsion(int n, const float* x, const float* y, float* sum_q, float* f
 void TsneAttraction(int n, const int* row_start, const int* col, const float* p, const float* x,
                     const float* y, float* ax, float* ay);
 
+// The sums of TsneRepulsion for the pairs (i, j < i), i in [first, n), added in place.
+void TsnePairsBefore(int first, int n, const float* x, const float* y, float* sum_q, float* fx,
+                     float* fy);
+
+// The near field of TsneGridRepulsion (tsne_grid.h), points sorted by cell: for every i, the
+// pairs (i, j) with j in (i, a_end[i]) and in [b_begin[i], b_end[i]) closer than rc = sqrt(sc)
+// add the exact kernel less the far field's smooth one to both sides, in place:
+//   sum_q += q - G1(s),   f += (q^2 - G2(s)) (y_i - y_j) (and the opposite to j),
+// G1, G2 the Taylor polynomials of q and q^2 in s = |d|^2 at sc, to third and second order.
+void TsneNearField(int n, const float* x, const float* y, const int* a_end, const int* b_begin,
+                   const int* b_end, float sc, float* sum_q, float* fx, float* fy);
+
 }  // namespace clrvis

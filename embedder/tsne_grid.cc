@@ -17,7 +17,7 @@ struct TsneGridWorkspace {
   cv::Mat kernel_spectrum[3];  // G1, G2 dx, G2 dy; for spectrum_key below
   int spectrum_step = 0, spectrum_rows = 0, spectrum_cols = 0;
   // near field, points sorted by cell
-  std::vector<int> cell_of, cell_start, order, a_end, b_begin, b_end;
+  std::vector<int> cell_of, cell_start, fill, order, reach;
   std::vector<float> xs, ys, sq, fx, fy;
   // the bulk and the outliers
   std::vector<int> bulk, outliers, all;
@@ -28,6 +28,8 @@ TsneGridRepulsion::TsneGridRepulsion() : w_(std::make_unique<TsneGridWorkspace>(
 TsneGridRepulsion::~TsneGridRepulsion() = default;
 
 namespace {
+
+constexpr int kCellReach = TsneNearFieldReach;
 
 // cubic Lagrange weights of the nodes at -1, 0, 1, 2 at t in [0, 1)
 inline void CubicWeights(double t, float* w) {
@@ -140,9 +142,11 @@ void GridAndNearField(TsneGridWorkspace& w, int n, const float* x, const float* 
     fy[i] = phi[2];
   }
 
-  // near field: points sorted by cell of side >= rc (row by row, index order inside a cell)
-  const int cells_x = std::max(1, static_cast<int>(span_x / rc));
-  const int cells_y = std::max(1, static_cast<int>(span_y / rc));
+  // near field: points sorted by cell of side >= rc / kCellReach (row by row, index order
+  // inside a cell)
+  const double cell_min = rc / kCellReach;
+  const int cells_x = std::max(1, static_cast<int>(span_x / cell_min));
+  const int cells_y = std::max(1, static_cast<int>(span_y / cell_min));
   const double cell_w = std::max(span_x / cells_x, 1e-30), cell_h = std::max(span_y / cells_y, 1e-30);
   const int cells = cells_x * cells_y;
   w.cell_of.resize(n);
@@ -155,10 +159,10 @@ void GridAndNearField(TsneGridWorkspace& w, int n, const float* x, const float* 
   }
   for (int c = 0; c < cells; ++c) w.cell_start[c + 1] += w.cell_start[c];
   w.order.resize(n);
-  w.xs.resize(n);
-  w.ys.resize(n);
+  w.xs.assign(n + TsneNearFieldPadding, 0.f);
+  w.ys.assign(n + TsneNearFieldPadding, 0.f);
   {
-    std::vector<int>& fill = w.b_begin;  // scratch
+    std::vector<int>& fill = w.fill;
     fill.assign(w.cell_start.begin(), w.cell_start.end() - 1);
     for (int i = 0; i < n; ++i) {
       const int slot = fill[w.cell_of[i]]++;
@@ -167,30 +171,26 @@ void GridAndNearField(TsneGridWorkspace& w, int n, const float* x, const float* 
       w.ys[slot] = y[i];
     }
   }
-  w.a_end.resize(n);
-  w.b_begin.resize(n);
-  w.b_end.resize(n);
+  // what each cell's points meet: the rest of their cell and the next kCellReach in the row,
+  // and in each of the next kCellReach rows the cells within kCellReach columns
+  constexpr int kStride = 1 + 2 * kCellReach;
+  w.reach.assign(static_cast<size_t>(cells) * kStride, 0);
   for (int cy = 0; cy < cells_y; ++cy) {
     for (int cx = 0; cx < cells_x; ++cx) {
       const int c = cy * cells_x + cx;
-      // this cell after i and the next one in the row; the three cells of the next row
-      const int a_end = w.cell_start[cx + 1 < cells_x ? c + 2 : c + 1];
-      int b_begin = 0, b_end = 0;
-      if (cy + 1 < cells_y) {
-        b_begin = w.cell_start[(cy + 1) * cells_x + std::max(cx - 1, 0)];
-        b_end = w.cell_start[(cy + 1) * cells_x + std::min(cx + 1, cells_x - 1) + 1];
-      }
-      for (int s = w.cell_start[c]; s < w.cell_start[c + 1]; ++s) {
-        w.a_end[s] = a_end;
-        w.b_begin[s] = b_begin;
-        w.b_end[s] = b_end;
+      int* r = &w.reach[static_cast<size_t>(c) * kStride];
+      r[0] = w.cell_start[cy * cells_x + std::min(cx + kCellReach, cells_x - 1) + 1];
+      for (int row = 1; row <= kCellReach && cy + row < cells_y; ++row) {
+        const int base = (cy + row) * cells_x;
+        r[2 * row - 1] = w.cell_start[base + std::max(cx - kCellReach, 0)];
+        r[2 * row] = w.cell_start[base + std::min(cx + kCellReach, cells_x - 1) + 1];
       }
     }
   }
-  w.sq.assign(n, 0.f);
-  w.fx.assign(n, 0.f);
-  w.fy.assign(n, 0.f);
-  TsneNearField(n, w.xs.data(), w.ys.data(), w.a_end.data(), w.b_begin.data(), w.b_end.data(),
+  w.sq.assign(n + TsneNearFieldPadding, 0.f);
+  w.fx.assign(n + TsneNearFieldPadding, 0.f);
+  w.fy.assign(n + TsneNearFieldPadding, 0.f);
+  TsneNearField(cells, w.cell_start.data(), w.reach.data(), w.xs.data(), w.ys.data(),
                 static_cast<float>(sc), w.sq.data(), w.fx.data(), w.fy.data());
   for (int s = 0; s < n; ++s) {
     const int i = w.order[s];

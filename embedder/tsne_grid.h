@@ -6,8 +6,10 @@
 //     and both are C^2 at rc). Charges are spread to a uniform grid of spacing h by cubic
 //     Lagrange weights (4 x 4 nodes a point), convolved with G1, G2 dx and G2 dy by FFT (OpenCV's
 //     real DFT; linear, not circular, convolution) and gathered back with the same weights;
-//   near field: every pair closer than rc, found in cells of side rc, adds the exact kernel
-//     less the smooth one (q - G1, (q^2 - G2) d) in float, vectorised.
+//   near field: every pair closer than rc, found in cells of side rc / 2 (a cell meets the
+//     next two in its row and five in each of the next two rows), adds the exact kernel less
+//     the smooth one (q - G1, (q^2 - G2) d) in float, vectorised in whole masked vectors, four
+//     points of a cell against each run of slots.
 // The grid has at most kMaxNodes nodes a side: h follows the span of the bulk of the map (on
 // a ladder of 2^(1/8) steps, so the kernels' spectra are rebuilt only when the span crosses a
 // step) and rc = kCutoffSpacings * h, so the near field stays a few hundred pairs a point at

@@ -115,6 +115,7 @@ void TsneAttraction(int n, const int* __restrict row_start, const int* __restric
 }
 
 namespace {
+constexpr int kLanes = TsneNearFieldPadding;
 // pairs (i, j in [begin, end)) of the near field, the i side returned, the j side updated
 inline void NearPairs(float xi, float yi, int begin, int end, const float* __restrict x,
                       const float* __restrict y, float sc, float u, float* __restrict sum_q,
@@ -122,15 +123,17 @@ inline void NearPairs(float xi, float yi, int begin, int end, const float* __res
                       float* fy_i) {
   const float u2 = u * u, u3 = u2 * u, u4 = u3 * u;
   float sq = 0.f, ax = 0.f, ay = 0.f;
-#pragma omp simd reduction(+ : sq, ax, ay)
-  for (int j = begin; j < end; ++j) {
+  // whole vectors: the slots past `end` (the arrays are padded) are masked out
+  const int padded_end = begin + ((end - begin + kLanes - 1) / kLanes) * kLanes;
+#pragma omp simd reduction(+ : sq, ax, ay) simdlen(kLanes)
+  for (int j = begin; j < padded_end; ++j) {
     const float dx = xi - x[j], dy = yi - y[j];
     const float s = dx * dx + dy * dy;
     const float q = 1.f / (1.f + s);
     const float t = s - sc;
     const float g1 = u + t * (-u2 + t * (u3 - u4 * t));
     const float g2 = u2 + t * (-2.f * u3 + 3.f * u4 * t);
-    const bool inside = s < sc;
+    const bool inside = s < sc && j < end;
     const float c1 = inside ? q - g1 : 0.f;
     const float c2 = inside ? q * q - g2 : 0.f;
     const float c2dx = c2 * dx, c2dy = c2 * dy;
@@ -170,18 +173,98 @@ void TsnePairsBefore(int first, int n, const float* __restrict x, const float* _
   }
 }
 
-void TsneNearField(int n, const float* __restrict x, const float* __restrict y,
-                   const int* __restrict a_end, const int* __restrict b_begin,
-                   const int* __restrict b_end, float sc, float* __restrict sum_q,
-                   float* __restrict fx, float* __restrict fy) {
+namespace {
+// four points i of one cell against the same slots [begin, end) of other cells: the slots'
+// coordinates loaded once for all four, their updates summed over the four before the store
+inline void NearPairsOfFour(const float* xi, const float* yi, int begin, int end,
+                            const float* __restrict x, const float* __restrict y, float sc,
+                            float u, float* __restrict sum_q, float* __restrict fx,
+                            float* __restrict fy, float* acc) {
+  const float u2 = u * u, u3 = u2 * u, u4 = u3 * u;
+  const float x0 = xi[0], x1 = xi[1], x2 = xi[2], x3 = xi[3];
+  const float y0 = yi[0], y1 = yi[1], y2 = yi[2], y3 = yi[3];
+  float q0 = 0.f, q1 = 0.f, q2 = 0.f, q3 = 0.f;
+  float a0 = 0.f, a1 = 0.f, a2 = 0.f, a3 = 0.f;
+  float b0 = 0.f, b1 = 0.f, b2 = 0.f, b3 = 0.f;
+  const int padded_end = begin + ((end - begin + kLanes - 1) / kLanes) * kLanes;
+#pragma omp simd reduction(+ : q0, q1, q2, q3, a0, a1, a2, a3, b0, b1, b2, b3) simdlen(kLanes)
+  for (int j = begin; j < padded_end; ++j) {
+    const float xj = x[j], yj = y[j];
+    float cq = 0.f, cx = 0.f, cy = 0.f;
+#define CLRVIS_NEAR_PAIR(XI, YI, Q, A, B)                          \
+  {                                                                \
+    const float dx = XI - xj, dy = YI - yj;                        \
+    const float s = dx * dx + dy * dy;                             \
+    const float q = 1.f / (1.f + s);                               \
+    const float t = s - sc;                                        \
+    const float g1 = u + t * (-u2 + t * (u3 - u4 * t));            \
+    const float g2 = u2 + t * (-2.f * u3 + 3.f * u4 * t);          \
+    const bool inside = s < sc && j < end;                         \
+    const float c1 = inside ? q - g1 : 0.f;                        \
+    const float c2 = inside ? q * q - g2 : 0.f;                    \
+    Q += c1;                                                       \
+    A += c2 * dx;                                                  \
+    B += c2 * dy;                                                  \
+    cq += c1;                                                      \
+    cx += c2 * dx;                                                 \
+    cy += c2 * dy;                                                 \
+  }
+    CLRVIS_NEAR_PAIR(x0, y0, q0, a0, b0)
+    CLRVIS_NEAR_PAIR(x1, y1, q1, a1, b1)
+    CLRVIS_NEAR_PAIR(x2, y2, q2, a2, b2)
+    CLRVIS_NEAR_PAIR(x3, y3, q3, a3, b3)
+#undef CLRVIS_NEAR_PAIR
+    sum_q[j] += cq;
+    fx[j] -= cx;
+    fy[j] -= cy;
+  }
+  const float sums[12] = {q0, q1, q2, q3, a0, a1, a2, a3, b0, b1, b2, b3};
+  for (int k = 0; k < 12; ++k) acc[k] += sums[k];
+}
+}  // namespace
+
+void TsneNearField(int cells, const int* __restrict cell_start, const int* __restrict reach,
+                   const float* __restrict x, const float* __restrict y, float sc,
+                   float* __restrict sum_q, float* __restrict fx, float* __restrict fy) {
   const float u = 1.f / (1.f + sc);
-  for (int i = 0; i < n; ++i) {
-    float sq = 0.f, ax = 0.f, ay = 0.f;
-    NearPairs(x[i], y[i], i + 1, a_end[i], x, y, sc, u, sum_q, fx, fy, &sq, &ax, &ay);
-    NearPairs(x[i], y[i], b_begin[i], b_end[i], x, y, sc, u, sum_q, fx, fy, &sq, &ax, &ay);
-    sum_q[i] += sq;
-    fx[i] += ax;
-    fy[i] += ay;
+  constexpr int kStride = 1 + 2 * TsneNearFieldReach;
+  for (int c = 0; c < cells; ++c) {
+    const int* r = reach + static_cast<size_t>(c) * kStride;
+    const int first = cell_start[c], last = cell_start[c + 1];
+    // within the cell, point by point
+    for (int i = first; i < last; ++i) {
+      float sq = 0.f, ax = 0.f, ay = 0.f;
+      NearPairs(x[i], y[i], i + 1, last, x, y, sc, u, sum_q, fx, fy, &sq, &ax, &ay);
+      sum_q[i] += sq;
+      fx[i] += ax;
+      fy[i] += ay;
+    }
+    // against the other cells (the same slots for every point of the cell): four at a time
+    int i = first;
+    for (; i + 4 <= last; i += 4) {
+      float acc[12] = {0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f};
+      NearPairsOfFour(x + i, y + i, last, r[0], x, y, sc, u, sum_q, fx, fy, acc);
+      for (int row = 1; row <= TsneNearFieldReach; ++row) {
+        NearPairsOfFour(x + i, y + i, r[2 * row - 1], r[2 * row], x, y, sc, u, sum_q, fx, fy,
+                        acc);
+      }
+      for (int k = 0; k < 4; ++k) {
+        sum_q[i + k] += acc[k];
+        fx[i + k] += acc[4 + k];
+        fy[i + k] += acc[8 + k];
+      }
+    }
+    for (; i < last; ++i) {
+      float sq = 0.f, ax = 0.f, ay = 0.f;
+      NearPairs(x[i], y[i], last, r[0], x, y, sc, u, sum_q, fx, fy, &sq, &ax, &ay);
+      for (int row = 1; row <= TsneNearFieldReach; ++row) {
+        NearPairs(x[i], y[i], r[2 * row - 1], r[2 * row], x, y, sc, u, sum_q, fx, fy, &sq, &ax,
+                  &ay);
+      }
+      sum_q[i] += sq;
+      fx[i] += ax;
+      fy[i] += ay;
+    }
   }
 }
 

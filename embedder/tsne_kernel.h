@@ -19,12 +19,19 @@ void TsneAttraction(int n, const int* row_start, const int* col, const float* p,
 void TsnePairsBefore(int first, int n, const float* x, const float* y, float* sum_q, float* fx,
                      float* fy);
 
-// The near field of TsneGridRepulsion (tsne_grid.h), points sorted by cell: for every i, the
-// pairs (i, j) with j in (i, a_end[i]) and in [b_begin[i], b_end[i]) closer than rc = sqrt(sc)
-// add the exact kernel less the far field's smooth one to both sides, in place:
+// The near field of TsneGridRepulsion (tsne_grid.h), points sorted by cell, cells row by row,
+// cell c holding [cell_start[c], cell_start[c + 1]). reach[c * (1 + 2 R) ...], R =
+// TsneNearFieldReach, names what the points of cell c meet: the slots up to reach[0] after
+// each point, and for each of the next R rows the slots [reach[2r - 1], reach[2r]). Of those
+// pairs, the ones closer than rc = sqrt(sc) add the exact kernel less the far field's smooth
+// one to both sides, in place:
 //   sum_q += q - G1(s),   f += (q^2 - G2(s)) (y_i - y_j) (and the opposite to j),
 // G1, G2 the Taylor polynomials of q and q^2 in s = |d|^2 at sc, to third and second order.
-void TsneNearField(int n, const float* x, const float* y, const int* a_end, const int* b_begin,
-                   const int* b_end, float sc, float* sum_q, float* fx, float* fy);
+// The arrays hold TsneNearFieldPadding slots past the last point (whole vectors are loaded
+// and stored; the slots past a range are masked out and left unchanged).
+constexpr int TsneNearFieldReach = 2;
+constexpr int TsneNearFieldPadding = 16;
+void TsneNearField(int cells, const int* cell_start, const int* reach, const float* x,
+                   const float* y, float sc, float* sum_q, float* fx, float* fy);
 
 }  // namespace clrvis

@@ -9,7 +9,8 @@ embedding under the same P (computed by `clrvis tsne --kl-of`), and trustworthin
 sklearn's implementation). Run on one core: taskset -c 1 bench/tsne_vs_sklearn.py
 
 With --sizes N,N,...: blobs and the manifold at each size instead (the map of a round with
-more states), to see how both scale.
+more states), to see how both scale; --with-exact adds clrvis with the exact O(N^2)
+repulsion at every size (the grid takes over from tsne.grid_min_points, 5000).
 """
 import argparse, os, subprocess, sys, tempfile, time
 import numpy as np
@@ -62,6 +63,9 @@ def main():
     ap.add_argument("--exact", action="store_true", help="also run sklearn's exact method")
     ap.add_argument("--clrvis-args", default="", help="extra options for clrvis tsne")
     ap.add_argument("--no-sklearn", action="store_true", help="only run clrvis")
+    ap.add_argument("--with-exact", action="store_true",
+                    help="also run clrvis with the exact repulsion at every size "
+                         "(--grid-min-points above the size)")
     ap.add_argument("--sizes", default="", help="comma-separated sizes: blobs and manifold each")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
@@ -76,19 +80,24 @@ def main():
             x_path = os.path.join(tmp, name + ".npy")
             np.save(x_path, x.astype(np.float32))
             x = np.load(x_path).astype(np.float64)  # both tools see the same float32 values
-            times, walls = [], []
-            for r in range(args.runs):
-                out_path = os.path.join(tmp, name + "_ours.npy")
-                t0 = time.perf_counter()
-                out = subprocess.run([clrvis, "tsne", x_path, out_path, "--quiet"] +
-                                     args.clrvis_args.split(), check=True, capture_output=True,
-                                     text=True).stdout
-                walls.append(time.perf_counter() - t0)
-                # the t-SNE's own time (affinities, optimisation, final KL), without process start
-                times.append(float(out.split(" in ")[1].split(" s")[0]))
-            ours = np.load(out_path).astype(np.float64)
-            print("%-9s clrvis process wall time (median) %.3f s" % (name, np.median(walls)))
-            methods = [("clrvis", float(np.median(times)), ours)]
+            methods = []
+            clrvis_variants = [("clrvis", args.clrvis_args.split())]
+            if args.with_exact:
+                clrvis_variants.append(("clrvis-exact", ["--grid-min-points", str(len(x) + 1)]))
+            for label, extra in clrvis_variants:
+                times, walls = [], []
+                for r in range(args.runs):
+                    out_path = os.path.join(tmp, name + "_ours.npy")
+                    t0 = time.perf_counter()
+                    out = subprocess.run([clrvis, "tsne", x_path, out_path, "--quiet"] + extra,
+                                         check=True, capture_output=True, text=True).stdout
+                    walls.append(time.perf_counter() - t0)
+                    # the t-SNE's own time (affinities, optimisation, final KL), without
+                    # process start
+                    times.append(float(out.split(" in ")[1].split(" s")[0]))
+                ours = np.load(out_path).astype(np.float64)
+                print("%-9s %s process wall time (median) %.3f s" % (name, label, np.median(walls)))
+                methods.append((label, float(np.median(times)), ours))
             variants = [] if args.no_sklearn else ["barnes_hut"] + (["exact"] if args.exact else [])
             for method in variants:
                 t0 = time.perf_counter()

@@ -131,5 +131,36 @@ TEST(StateSamplerTest, ASlotGivesTheSameFramesWhoeverSamplesIt) {
   EXPECT_EQ(again[3].state, a[3].state);
 }
 
+// A random-policy request (DRLHP's first round) takes no action from the policy: two very
+// different policies give the same frames; a mixed request's frames depend on the policy.
+TEST(StateSamplerTest, ARandomPolicyRequestIgnoresThePolicy) {
+  PolicySnapshot other = SmallPolicy();
+  for (float& p : other.params) p = -0.7f;
+  auto frames_of = [&](const PolicySnapshot& snapshot, bool random) {
+    auto s = Sampler("actor-0");
+    SampleRequest r = Request(0, 1, 20, 1, {{0, "actor-0"}});
+    r.mixed_policy = true;
+    r.random_policy = random;
+    EXPECT_EQ(s->Offer(r), StateSampler::Offered::kQueued);
+    SnapshotPolicy policy(snapshot);
+    std::vector<LabelFrame> frames;
+    while (s->current() != nullptr) {
+      EXPECT_TRUE(*s->SampleEpisode(&policy, [&](const LabelFrame& f) {
+        frames.push_back(f);
+        return Status::Ok();
+      }));
+    }
+    return frames;
+  };
+  const auto a = frames_of(SmallPolicy(), true), b = frames_of(other, true);
+  ASSERT_EQ(a.size(), 20u);
+  ASSERT_EQ(b.size(), 20u);
+  for (size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k].state, b[k].state) << k;
+  const auto c = frames_of(SmallPolicy(), false), d = frames_of(other, false);
+  bool differ = false;
+  for (size_t k = 0; k < c.size(); ++k) differ = differ || c[k].state != d[k].state;
+  EXPECT_TRUE(differ);
+}
+
 }  // namespace
 }  // namespace clrvis

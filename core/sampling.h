@@ -41,6 +41,7 @@ struct SampleRequest {
   std::vector<SampleWork> work;       // which actor samples which slot
   uint32_t frame_readers = 0;         // frames go out once this many readers are matched
   uint64_t reward_model_version = 0;  // the reward model the round's map joins (0: none yet)
+  bool random_policy = false;         // uniform random actions from the first step
 };
 
 struct LabelFrame {

@@ -164,6 +164,12 @@ void AddExperimentCommand(CLI::App* app) {
   cmd->add_option("--drlhp-totals", args->plan.drlhp_totals, "long mode: comparisons per DRLHP run")
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--drlhp-training", args->plan.drlhp_training,
+                  "paper: DRLHP's reward model per the paper's DRLHP table (200 initial epochs, "
+                  "2 a round, batch 50) on random-policy states first; clrvis: the config's "
+                  "reward_model and states, as CLRVis")
+      ->check(CLI::IsMember({"paper", "clrvis"}))
+      ->capture_default_str();
   cmd->add_option("--clrvis-rounds", args->plan.clrvis_rounds,
                   "rounds of the CLRVis runs (default: the config's learner.rounds); the paper's "
                   "long-term figure runs CLRVis longer than DRLHP")

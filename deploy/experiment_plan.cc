@@ -32,6 +32,15 @@ YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base
     drlhp["schedule"]["rounds"] = base.learner.rounds - 1;
     drlhp["schedule"]["steps_per_round"] = base.learner.feedback_interval;
   }
+  if (options.drlhp_training == "paper") {  // the paper's Table 1 and appendix "DRLHP"
+    YAML::Node model = root["reward_model"];
+    model["schedule"] = "epochs";
+    model["initial_epochs"] = 200;
+    model["epochs_per_round"] = 2;
+    model["batch_size"] = 50;
+    model["learning_rate"] = 3e-4;
+    root["learner"]["first_round_states"] = "random";
+  }
   return root;
 }
 

@@ -4,7 +4,8 @@
 //               if given (the paper's long-term figure runs CLRVis longer than DRLHP);
 //   drlhp-sS    the same run with the DRLHP labeler (oracle comparisons, 3 s each) at CLRVis's
 //               seconds per round (short mode), or drlhp-N-sS, one per total N of comparisons
-//               over the run on DRLHP's schedule (long mode);
+//               over the run on DRLHP's schedule (long mode); its reward model trained as
+//               drlhp_training says (the paper's DRLHP table by default);
 //   oracle-sS   PPO on the oracle reward for the config's env steps (`clrvis oracle`).
 // Each job has its folder OUT/jobs/NAME/ with its config.yaml (the experiment's config with
 // the job's seed and labeler), job.log, run/ and, once it finished, DONE. A finished job is
@@ -32,6 +33,11 @@ struct ExperimentPlanOptions {
   std::vector<int64_t> drlhp_totals = {1000, 3000, 10000};  // long mode
   int clrvis_rounds = 0;                                    // 0: the config's learner.rounds
   bool oracle = true;                                       // the oracle PPO jobs
+  // how DRLHP's reward model is trained: "paper" (its Table 1: 200 initial epochs over its
+  // comparisons, 2 a round, batch 50, lr 3e-4; the initial model on states of a random policy,
+  // as the appendix says) or "clrvis" (the config's reward_model and round-0 states, CLRVis's
+  // Table 2 settings: the comparison before issue 18)
+  std::string drlhp_training = "paper";
 };
 
 struct JobSpec {

@@ -65,6 +65,24 @@ TEST_F(ExperimentPlanTest, EachJobsConfigHasItsSeedAndLabeler) {
   EXPECT_EQ(drlhp.labeler.kind, LabelerKind::kDrlhp);
   EXPECT_EQ(drlhp.labeler.drlhp.mode, DrlhpMode::kEqualTime);
   EXPECT_EQ(drlhp.labeler.drlhp.clrvis_seconds_per_round, 60);
+  // DRLHP's reward model as the paper's Table 1 trains it, first on random-policy states;
+  // CLRVis keeps the config's (Table 2) schedule and its policy's states
+  EXPECT_TRUE(drlhp.reward_model.by_epochs());
+  EXPECT_EQ(drlhp.reward_model.initial_epochs, 200);
+  EXPECT_EQ(drlhp.reward_model.epochs_per_round, 2);
+  EXPECT_EQ(drlhp.reward_model.batch_size, 50);
+  EXPECT_DOUBLE_EQ(drlhp.reward_model.learning_rate, 3e-4);
+  EXPECT_TRUE(drlhp.learner.random_first_round());
+  EXPECT_FALSE(clrvis.reward_model.by_epochs());
+  EXPECT_EQ(clrvis.reward_model.batch_size, base_.reward_model.batch_size);
+  EXPECT_FALSE(clrvis.learner.random_first_round());
+  // --drlhp-training clrvis: DRLHP trained as CLRVis (the comparison before issue 18)
+  options_.drlhp_training = "clrvis";
+  ASSERT_TRUE(WriteJobConfig(options_, base_, jobs[4]).ok());
+  const RunConfig as_clrvis = *LoadRunConfig(jobs[4].dir + "/config.yaml");
+  EXPECT_FALSE(as_clrvis.reward_model.by_epochs());
+  EXPECT_FALSE(as_clrvis.learner.random_first_round());
+  options_.drlhp_training = "paper";
 
   options_.mode = ExperimentMode::kLong;
   options_.drlhp_totals = {2000};

@@ -134,6 +134,28 @@ TEST(ConfigTest, ThreadCountsAreReadAndANegativeOneIsRejected) {
   }
 }
 
+TEST(ConfigTest, DrlhpsTrainingFieldsAreReadAndCheckedByName) {
+  auto config = LoadRunConfig(WriteFile(
+      "table1.yaml",
+      "learner:\n  first_round_states: random\nreward_model:\n  schedule: epochs\n"
+      "  initial_epochs: 150\n  epochs_per_round: 3\n"));
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  EXPECT_TRUE(config->learner.random_first_round());
+  EXPECT_TRUE(config->reward_model.by_epochs());
+  EXPECT_EQ(config->reward_model.initial_epochs, 150);
+  EXPECT_EQ(config->reward_model.epochs_per_round, 3);
+  const std::pair<const char*, const char*> bad[] = {
+      {"learner:\n  first_round_states: sometimes\n", "learner.first_round_states"},
+      {"reward_model:\n  schedule: forever\n", "reward_model.schedule"},
+      {"reward_model:\n  epochs_per_round: -2\n", "reward_model.epochs_per_round"}};
+  for (const auto& [text, field] : bad) {
+    auto refused = LoadRunConfig(WriteFile("table1_bad.yaml", text));
+    ASSERT_FALSE(refused.ok()) << text;
+    EXPECT_NE(refused.status().message().find(field), std::string::npos)
+        << refused.status().message();
+  }
+}
+
 TEST(ConfigTest, DrlhpScheduleWithARoundWithoutComparisonsIsRejected) {
   // 8 rounds after the first and 3 comparisons: rounds would get none and the learner wait
   auto few = LoadRunConfig(WriteFile(

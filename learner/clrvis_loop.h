@@ -7,7 +7,7 @@
 //             round), keep the round's frames, wait for all of them and the round's feedback (a
 //             ClusterRanking, or DRLHP Comparisons), store both in the comparison dataset (its
 //             fsync is the acknowledgement), fit the reward model (initial_steps the first time,
-//             steps_per_round after) and publish it;
+//             steps_per_round after; or epochs, reward_model.schedule) and publish it;
 //   training  PPO on the learned reward for feedback_interval env steps: publish the policy
 //             with the rollout order (which actor steps which rollout slot how far, from which
 //             state: core/rollout_slot.h), take the chunks of exactly those parameters, update,

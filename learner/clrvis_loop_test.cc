@@ -35,6 +35,7 @@ TEST_F(ClrvisLoopTest, WaitsForTheRunsActorsThenAsksForTheRoundsSampleSlots) {
   EXPECT_EQ(r.seed, SeedOf(3, "round", {0}));
   EXPECT_EQ(r.states_per_episode, 10u);
   EXPECT_TRUE(r.mixed_policy);
+  EXPECT_FALSE(r.random_policy);
   Tick(loop.get());
   EXPECT_EQ(out_.requests.size(), 1u);  // asked once
   EXPECT_EQ(loop->phase(), LoopPhase::kFeedback);
@@ -173,6 +174,21 @@ TEST_F(ClrvisLoopTest, EndsTheRoundAfterItsStepsThenFinishesTheRun) {
   clock_.Advance(100);
   Tick(loop.get());
   EXPECT_EQ(out_.policies.size(), published);
+}
+
+// learner.first_round_states: random (DRLHP's initial model, the paper's appendix) asks the
+// actors for round 0's states from a random policy, and only round 0's
+TEST_F(ClrvisLoopTest, ARandomFirstRoundAsksForRandomPolicyStatesOnce) {
+  options_.learner.first_round_states = "random";
+  auto loop = Make();
+  GiveFeedback(loop.get());
+  ASSERT_EQ(out_.requests.size(), 1u);
+  EXPECT_TRUE(out_.requests[0].random_policy);
+  Train(loop.get(), 2);
+  GiveFeedback(loop.get());
+  EXPECT_EQ(out_.requests.back().round, 1u);
+  EXPECT_FALSE(out_.requests.back().random_policy);
+  EXPECT_TRUE(out_.requests.back().mixed_policy);
 }
 
 // An asked actor that goes quiet before its sample slots are complete has them given to the

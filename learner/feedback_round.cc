@@ -45,6 +45,7 @@ Status FeedbackRound::Ask(const std::vector<std::string>& actors, uint64_t polic
   request_.policy_version = policy_version;
   request_.seed = SeedOf(options_.seed, "round", {round_});
   request_.mixed_policy = c.mixed_policy;
+  request_.random_policy = round_ == 0 && c.random_first_round();
   request_.states_per_episode = static_cast<uint32_t>(c.states_per_episode);
   request_.frame_readers = static_cast<uint32_t>(c.frame_readers);
   request_.reward_model_version = reward_model_version;

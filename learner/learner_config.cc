@@ -28,6 +28,10 @@ Status LearnerConfig::Validate(const std::string& file) const {
     return FieldError(file, "learner.checkpoint_every_updates", "updates >= 1");
   }
   if (eval_episodes < 1) return FieldError(file, "learner.eval_episodes", "episodes >= 1");
+  if (first_round_states != "policy" && first_round_states != "random") {
+    return FieldError(file, "learner.first_round_states",
+                      "policy or random, got '" + first_round_states + "'");
+  }
   return Status::Ok();
 }
 
@@ -37,6 +41,7 @@ void ReadFields(YamlFields* f, LearnerConfig* out) {
   f->Read("states_per_round", &out->states_per_round);
   f->Read("states_per_episode", &out->states_per_episode);
   f->Read("mixed_policy", &out->mixed_policy);
+  f->Read("first_round_states", &out->first_round_states);
   f->Read("frame_readers", &out->frame_readers);
   f->Read("actor_timeout_s", &out->actor_timeout_s);
   f->Read("actors_wait_s", &out->actors_wait_s);

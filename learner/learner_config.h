@@ -20,6 +20,11 @@ struct LearnerConfig {
   int states_per_round = 2000;  // paper: "We show 2000 states to the user each time"
   int states_per_episode = 10;  // states picked from each mixed-policy episode (our choice)
   bool mixed_policy = true;     // paper, section 4: current policy, then random from step T
+  // the states of round 0: "policy" (the run's policy, mixed as above; CLRVis) or "random"
+  // (uniform random actions throughout: the paper's appendix trains DRLHP's initial reward
+  // model "on states sampled from a random policy")
+  std::string first_round_states = "policy";
+  bool random_first_round() const { return first_round_states == "random"; }
   // LabelFrame readers an actor waits for before it samples (learner, embedder, labeler):
   // frames are volatile, a reader that is not matched yet would miss them
   int frame_readers = 3;

@@ -10,9 +10,16 @@ RewardFitter::RewardFitter(RewardModel* model, const ComparisonDataset* dataset,
                            uint64_t seed)
     : model_(model), dataset_(dataset), sampler_(dataset), batch_size_(batch_size), rng_(seed) {}
 
-int RewardFitter::StepsForEpochs(int epochs) const {
-  const double pairs = sampler_.total_weight();
-  return static_cast<int>(epochs * std::ceil(pairs / batch_size_));
+StatusOr<FitStats> RewardFitter::FitEpochs(int epochs) {
+  sampler_.Refresh();
+  const double steps = epochs * std::ceil(sampler_.total_weight() / batch_size_);
+  if (!(steps <= static_cast<double>(kMaxFitSteps))) {
+    return FailedPrecondition(std::to_string(epochs) + " epochs over " +
+                              std::to_string(sampler_.total_weight()) +
+                              " comparisons are more than " + std::to_string(kMaxFitSteps) +
+                              " minibatches; use reward_model.schedule: steps");
+  }
+  return Fit(static_cast<int>(steps));
 }
 
 StatusOr<FitStats> RewardFitter::Fit(int steps) {

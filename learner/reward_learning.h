@@ -1,7 +1,7 @@
 // Reward learning from the comparison dataset: RewardFitter runs the paper's schedule of
 // reward-model training (initial_steps on the first feedback, steps_per_round after each
-// later one, minibatches drawn by PairSampler), and RewardModelSource plugs the model into PPO
-// as its RewardSource. Neither ever sees the oracle reward. Not thread-safe.
+// later one, or DRLHP's epochs over the comparisons; minibatches drawn by PairSampler), and
+// RewardModelSource plugs the model into PPO as its RewardSource. Neither ever sees the oracle reward. Not thread-safe.
 #pragma once
 
 #include <cmath>
@@ -28,8 +28,10 @@ class RewardFitter {
   // Trains `steps` minibatches on everything in the dataset now. On the first call the input
   // standardisation is fixed from the dataset's states.
   StatusOr<FitStats> Fit(int steps);
-  // Steps for a number of passes over the comparison set (DRLHP's "epochs").
-  int StepsForEpochs(int epochs) const;
+  // `epochs` passes over the comparison set as it is now (DRLHP's schedule): ceil(comparisons /
+  // batch) minibatches each. An error if that is more than kMaxFitSteps.
+  StatusOr<FitStats> FitEpochs(int epochs);
+  static constexpr int64_t kMaxFitSteps = 100000000;
 
   bool fitted_once() const { return fitted_once_; }
 

@@ -21,8 +21,17 @@ Status RewardModelConfig::Validate(const std::string& file) const {
   if (!(random_response >= 0 && random_response < 1)) {
     return FieldError(file, "reward_model.random_response", "a probability in [0, 1)");
   }
+  if (schedule != "steps" && schedule != "epochs") {
+    return FieldError(file, "reward_model.schedule", "steps or epochs, got '" + schedule + "'");
+  }
   if (initial_steps < 0 || steps_per_round < 0) {
     return FieldError(file, "reward_model.initial_steps", "non-negative step counts");
+  }
+  if (initial_epochs < 0 || initial_epochs > 100000) {
+    return FieldError(file, "reward_model.initial_epochs", "an epoch count in 0..100000");
+  }
+  if (epochs_per_round < 0 || epochs_per_round > 100000) {
+    return FieldError(file, "reward_model.epochs_per_round", "an epoch count in 0..100000");
   }
   return Status::Ok();
 }
@@ -34,6 +43,9 @@ void ReadFields(YamlFields* f, RewardModelConfig* out) {
   f->Read("batch_size", &out->batch_size);
   f->Read("initial_steps", &out->initial_steps);
   f->Read("steps_per_round", &out->steps_per_round);
+  f->Read("schedule", &out->schedule);
+  f->Read("initial_epochs", &out->initial_epochs);
+  f->Read("epochs_per_round", &out->epochs_per_round);
   f->Read("random_response", &out->random_response);
 }
 

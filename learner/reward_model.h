@@ -12,6 +12,7 @@
 #pragma once
 
 #include <random>
+#include <string>
 #include <vector>
 
 #include "core/binary_io.h"
@@ -30,8 +31,16 @@ struct RewardModelConfig {
   std::string activation = "relu";
   double learning_rate = 3e-4;  // paper, CLRVis and DRLHP tables
   int batch_size = 500;         // paper, CLRVis table ("reward batch size")
+  // how long each fit trains: "steps" (the CLRVis table: initial_steps minibatches on the first
+  // feedback, steps_per_round after each later one) or "epochs" (the DRLHP table: passes over
+  // the comparisons, initial_epochs then epochs_per_round, each ceil(comparisons / batch)
+  // minibatches)
+  std::string schedule = "steps";
   int initial_steps = 2000;     // paper, CLRVis table: steps on the first ranking
   int steps_per_round = 500;    // paper, CLRVis table: steps after each later ranking
+  int initial_epochs = 200;     // paper, DRLHP table ("initial reward training epochs")
+  int epochs_per_round = 2;     // paper, DRLHP table ("reward training epochs")
+  bool by_epochs() const { return schedule == "epochs"; }
   // Probability that a label is a coin flip, as DRLHP's model assumes (Christiano et al. 2017
   // use 0.1): P(s0 > s1) = random_response / 2 + (1 - random_response) sigmoid(r0 - r1). 0 is the
   // paper's plain Bradley-Terry model, which drives the many easy cluster pairs to a step

@@ -15,6 +15,7 @@
 
 #include "core/nn/testing.h"
 #include "core/thread_pool.h"
+#include "learner/comparison_dataset.h"
 #include "learner/reward_learning.h"
 
 namespace clrvis {
@@ -230,6 +231,47 @@ TEST(RewardModelTest, CheckpointPartRoundTrips) {
   BinaryReader short_reader(cut, "cut");
   EXPECT_FALSE(c.LoadFrom(&short_reader).ok());
   EXPECT_TRUE(c.params() == before);
+}
+
+// DRLHP's schedule (the paper's Table 1): an epoch is ceil(comparisons / batch) minibatches
+// over the comparisons there are at the time of the fit
+TEST(RewardFitterTest, EpochsArePassesOverTheComparisons) {
+  RewardModelConfig config;
+  config.hidden = {8};
+  RewardModel model(3, config, 1);
+  auto dataset = std::move(ComparisonDataset::Open("", 3)).value();
+  std::vector<uint64_t> ids(40);
+  std::iota(ids.begin(), ids.end(), 1);
+  ASSERT_TRUE(dataset->AddStates(ids, Gaussian(3, 40, 2)).ok());  // obs_dim x n
+  auto compare = [&](uint32_t round, int count) {
+    ComparisonSet set;
+    set.round = round;
+    set.labeler_id = "drlhp";
+    for (int k = 0; k < count; ++k) {
+      set.pairs.push_back({ids[k % 40], ids[(k + 1 + round) % 40], k % 2 ? 1.f : 0.f});
+    }
+    ASSERT_TRUE(dataset->AddComparisons(set).ok());
+  };
+  RewardFitter fitter(&model, dataset.get(), 50, 3);
+  compare(0, 25);  // 25 comparisons: one minibatch an epoch
+  auto first = fitter.FitEpochs(200);
+  ASSERT_TRUE(first.ok()) << first.status().message();
+  EXPECT_EQ(first->steps, 200);
+  EXPECT_LT(first->last_loss, first->first_loss);
+  compare(1, 101);  // 126: three minibatches an epoch
+  auto second = fitter.FitEpochs(2);
+  ASSERT_TRUE(second.ok());
+  EXPECT_EQ(second->steps, 6);
+  // an absurd count is an error, not a loop of years
+  EXPECT_FALSE(fitter.FitEpochs(100000000).ok());
+  // the config names the schedule
+  config.schedule = "passes";
+  const Status bad = config.Validate("r.yaml");
+  EXPECT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("reward_model.schedule"), std::string::npos) << bad.message();
+  config.schedule = "epochs";
+  config.initial_epochs = -1;
+  EXPECT_FALSE(config.Validate("r.yaml").ok());
 }
 
 TEST(RewardAgreementTest, CountsOrderedPairsOverallAndInTheTopQuarter) {

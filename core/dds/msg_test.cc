@@ -131,6 +131,7 @@ TEST(MsgTest, SampleRequestAndLabelFrameRoundTrip) {
   r.work = {{0, "actor-0"}, {1, "actor-1"}, {3, "actor-0"}};
   r.frame_readers = 3;
   r.reward_model_version = 2;
+  r.random_policy = true;
   const SampleRequest rb = FromMessage(ToMessage(r));
   EXPECT_EQ(rb.round, 3u);
   EXPECT_EQ(rb.request, r.request);
@@ -143,6 +144,7 @@ TEST(MsgTest, SampleRequestAndLabelFrameRoundTrip) {
   EXPECT_EQ(rb.work, r.work);
   EXPECT_EQ(rb.frame_readers, 3u);
   EXPECT_EQ(rb.reward_model_version, 2u);
+  EXPECT_TRUE(rb.random_policy);
 
   LabelFrame f;
   f.round = 3;

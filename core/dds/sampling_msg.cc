@@ -20,6 +20,7 @@ msg::SampleRequest ToMessage(const SampleRequest& r) {
   }
   m.frame_readers(r.frame_readers);
   m.reward_model_version(r.reward_model_version);
+  m.random_policy(r.random_policy);
   return m;
 }
 
@@ -36,6 +37,7 @@ SampleRequest FromMessage(const msg::SampleRequest& m) {
   for (const msg::SampleWork& mw : m.work()) r.work.push_back({mw.slot(), mw.actor_id()});
   r.frame_readers = m.frame_readers();
   r.reward_model_version = m.reward_model_version();
+  r.random_policy = m.random_policy();
   return r;
 }
 

@@ -13,6 +13,7 @@ clrvis_library(clrvis_deploy
     job_scheduler.cc
     experiment_results.cc
     experiment_report.cc
+    experiment_stats.cc
   DEPS clrvis_core clrvis_dds clrvis_learner clrvis_embedder clrvis_labeler
        nlohmann_json::nlohmann_json)
 target_compile_definitions(clrvis_deploy PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
@@ -25,7 +26,8 @@ target_link_libraries(clrvis PRIVATE clrvis_deploy clrvis_learner clrvis_learner
   clrvis_capture clrvis_mcap clrvis_embedder clrvis_actors clrvis_dds clrvis_core CLI11::CLI11)
 
 clrvis_test(run_config_test SOURCES run_config_test.cc DEPS clrvis_deploy)
-clrvis_test(experiment_report_test SOURCES experiment_report_test.cc DEPS clrvis_deploy)
+clrvis_test(experiment_report_test SOURCES experiment_report_test.cc experiment_stats_test.cc
+  DEPS clrvis_deploy)
 clrvis_test(launch_test SOURCES run_folder_test.cc supervisor_test.cc run_compare_test.cc
   DEPS clrvis_deploy)
 clrvis_test(experiment_plan_test SOURCES experiment_plan_test.cc job_scheduler_test.cc

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <utility>
 
+#include "deploy/experiment_stats.h"
+
 namespace clrvis::cli {
 
 // per method, per round: means over the seeds that have it
@@ -45,6 +47,80 @@ ByMethod<Reach> ReachSeconds(const Summary& summary, double target) {
   }
   return t;
 }
+
+namespace {
+
+// CLRVis against DRLHP in the short-term (equal-human-time) figure: per seed, the return at
+// each round both methods reached in every seed (round k of both is the same human seconds)
+std::string EqualTimeStatistics(const std::vector<Row>& rows) {
+  const ExperimentMethod clrvis = ExperimentMethod::Clrvis(), drlhp = ExperimentMethod::Drlhp();
+  std::map<int, std::map<int, double>> by_seed[2];  // method -> seed -> round -> return
+  for (const Row& row : rows) {
+    if (std::isnan(row.oracle_return)) continue;
+    if (row.method == clrvis) by_seed[0][row.seed][row.round] = row.oracle_return;
+    if (row.method == drlhp) by_seed[1][row.seed][row.round] = row.oracle_return;
+  }
+  if (by_seed[0].empty() || by_seed[1].empty()) return "";
+  // the rounds every seed of both has
+  std::vector<int> grid;
+  for (const auto& [round, value] : by_seed[0].begin()->second) {
+    bool everywhere = true;
+    for (const auto& method : by_seed) {
+      for (const auto& [seed, rounds] : method) everywhere = everywhere && rounds.count(round);
+    }
+    if (everywhere) grid.push_back(round);
+  }
+  if (grid.empty()) return "";
+  std::vector<std::vector<double>> runs[2];
+  std::vector<double> finals[2];
+  for (int m = 0; m < 2; ++m) {
+    for (const auto& [seed, rounds] : by_seed[m]) {
+      std::vector<double> run;
+      for (int round : grid) run.push_back(rounds.at(round));
+      finals[m].push_back(run.back());
+      runs[m].push_back(std::move(run));
+    }
+  }
+  std::ostringstream r;
+  char line[512];
+  r << "\n## Statistics: CLRVis against DRLHP at equal human time\n\n"
+    << "Final return (round " << grid.back() << ") over seeds.\n\n"
+    << "| method | seeds | mean ± s.e. | median |\n|---|---|---|---|\n";
+  for (int m = 0; m < 2; ++m) {
+    const Describe d = DescribeSample(finals[m]);
+    std::snprintf(line, sizeof(line), "| %s | %d | %.3f ± %.3f | %.3f |\n",
+                  (m == 0 ? clrvis : drlhp).Name().c_str(), d.n, d.mean, d.se, d.median);
+    r << line;
+  }
+  const BootstrapInterval diff = BootstrapMeanDifference(runs[0], runs[1]);
+  const Welch welch = WelchTest(finals[0], finals[1]);
+  if (diff.valid) {
+    std::snprintf(line, sizeof(line),
+                  "\nMean over the %zu rounds of the equal-human-time grid of (CLRVis - DRLHP) "
+                  "mean return: %.3f, 95%% bootstrap interval [%.3f, %.3f] (%d resamples of "
+                  "each method's seeds).\n",
+                  grid.size(), diff.estimate, diff.low, diff.high, diff.resamples);
+    r << line;
+  }
+  if (welch.valid) {
+    std::snprintf(line, sizeof(line),
+                  "Welch's one-sided t-test of the final returns (CLRVis > DRLHP): t = %.3f, "
+                  "df = %.1f, p = %.4f.\n",
+                  welch.t, welch.df, welch.p_greater);
+    r << line;
+  }
+  if (diff.valid && welch.valid) {
+    const bool holds = diff.low > 0 && welch.p_greater < 0.05;
+    r << "\n**H1 (CLRVis recovers better rewards than DRLHP with the same labeling time) "
+      << (holds ? "holds" : "does not hold")
+      << " at 95%** (it holds when the interval lies above 0 and p < 0.05).\n";
+  } else {
+    r << "\nToo few seeds for the interval and the test (2 a method at least).\n";
+  }
+  return r.str();
+}
+
+}  // namespace
 
 std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const Summary& summary) {
   std::ostringstream r;
@@ -138,6 +214,7 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
       reach_table("CLRVis's best mean return", own);
     }
   }
+  if (info.mode == "short") r << EqualTimeStatistics(rows);
   // how well each method's reward model orders the states the next round brings
   struct AgreementSum {
     double all = 0, top = 0;

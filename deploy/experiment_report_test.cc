@@ -119,5 +119,42 @@ TEST(ExperimentReportTest, AgreementIsAveragedOverTheRoundsThatHaveIt) {
   EXPECT_NE(report.find("| clrvis | 0.850 | 0.500 |"), std::string::npos) << report;
 }
 
+// The short-term report's statistics: final returns per method, the bootstrap interval of the
+// mean difference over the rounds every seed of both has, Welch's test, and the H1 verdict
+TEST(ExperimentReportTest, TheShortTermReportTestsH1) {
+  auto rows_with = [](double clrvis_ahead) {
+    std::vector<Row> rows;
+    for (int seed = 0; seed < 4; ++seed) {
+      const double noise = 0.1 * ((seed * 7) % 5 - 2);
+      for (int round = 0; round < 3; ++round) {
+        rows.push_back(R("clrvis", seed, round, 75.0 * (round + 1),
+                         -3 + round + clrvis_ahead + noise));
+        rows.push_back(R("drlhp", seed, round, 75.0 * (round + 1), -3 + round - noise));
+      }
+    }
+    rows.push_back(R("clrvis", 0, 3, 300, 5));  // a round only one seed has: off the grid
+    return rows;
+  };
+  ReportInfo info;
+  info.env = "reacher";
+  info.mode = "short";
+  std::vector<Row> rows = rows_with(1.0);
+  const std::string ahead = Report(info, rows, Summarise(rows));
+  EXPECT_NE(ahead.find("## Statistics: CLRVis against DRLHP at equal human time"),
+            std::string::npos);
+  EXPECT_NE(ahead.find("Final return (round 2)"), std::string::npos) << ahead;
+  EXPECT_NE(ahead.find("Mean over the 3 rounds"), std::string::npos) << ahead;
+  EXPECT_NE(ahead.find("Welch's one-sided t-test"), std::string::npos);
+  EXPECT_NE(ahead.find("**H1 (CLRVis recovers better rewards than DRLHP with the same labeling "
+                       "time) holds at 95%**"),
+            std::string::npos)
+      << ahead;
+  rows = rows_with(0.0);
+  const std::string level = Report(info, rows, Summarise(rows));
+  EXPECT_NE(level.find("does not hold at 95%"), std::string::npos) << level;
+  info.mode = "long";  // human times differ between the methods: no equal-time grid
+  EXPECT_EQ(Report(info, rows, Summarise(rows)).find("## Statistics"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace clrvis::cli

@@ -1,0 +1,48 @@
+// The statistics of `clrvis experiment`'s report: is CLRVis's return higher than DRLHP's at
+// equal human time, beyond what the spread over seeds explains?
+//   - Welch's t-test (unequal variances, Welch-Satterthwaite degrees of freedom), one-sided:
+//     the probability of a difference of means at least this large if the true means were
+//     equal; Student's t distribution through the regularised incomplete beta function
+//     (continued fraction, modified Lentz);
+//   - a percentile bootstrap interval of the difference of mean returns, averaged over the
+//     points of an equal-human-time grid: the seeds of each method resampled with replacement,
+//     independently (the two methods' runs are independent samples), from a fixed seed so the
+//     report is the same bits every time.
+// Pure functions; no DDS, no files.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace clrvis::cli {
+
+struct Describe {
+  int n = 0;
+  double mean = 0, se = 0, median = 0;  // se: sample std / sqrt(n) (0 for n < 2)
+};
+Describe DescribeSample(const std::vector<double>& x);
+
+// P(T <= t) for Student's t with `df` > 0 degrees of freedom.
+double StudentTCdf(double t, double df);
+
+struct Welch {
+  double t = 0, df = 0;
+  double p_greater = 1;  // one-sided: H0 mean(a) <= mean(b) against mean(a) > mean(b)
+  bool valid = false;    // false with fewer than 2 values on a side or no variance at all
+};
+Welch WelchTest(const std::vector<double>& a, const std::vector<double>& b);
+
+// a[seed][point], b[seed][point]: each method's return per seed at the same grid points (every
+// seed has every point). The statistic: mean over points of (mean over a's seeds - mean over
+// b's seeds). Its value and the [alpha/2, 1 - alpha/2] percentile interval over `resamples`.
+struct BootstrapInterval {
+  double estimate = 0, low = 0, high = 0;
+  int resamples = 0;
+  bool valid = false;  // false without a point or with fewer than 2 seeds on a side
+};
+BootstrapInterval BootstrapMeanDifference(const std::vector<std::vector<double>>& a,
+                                          const std::vector<std::vector<double>>& b,
+                                          int resamples = 10000, double alpha = 0.05,
+                                          uint64_t seed = 1);
+
+}  // namespace clrvis::cli

@@ -35,10 +35,12 @@ int Record(const RecordArgs& args) {
   o.topics = args.topics;
   o.compression = args.compression == "none" ? "" : args.compression;
   o.duration_s = args.duration_s;
-  auto recorder = dds::Recorder::Open(o);
-  if (!recorder.ok()) return Fail("record", recorder.status(), 2);
+  // before the readers exist: a Ctrl-C as soon as a writer sees them matched still closes the
+  // capture with what was acknowledged (Run drains after the stop)
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
+  auto recorder = dds::Recorder::Open(o);
+  if (!recorder.ok()) return Fail("record", recorder.status(), 2);
   std::printf("record: %zu topics on domain %d, partition '%s' -> %s\n", (*recorder)->channels(),
               o.participant.domain_id, o.participant.partition.c_str(), args.out.c_str());
   std::fflush(stdout);

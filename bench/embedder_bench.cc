@@ -16,24 +16,12 @@
 #include "actors/renderer.h"
 #include "core/thread_pool.h"
 #include "embedder/map_builder.h"
+#include "embedder/map_quality.h"
 #include "labeler/drlhp.h"
 #include "learner/reward_learning.h"
 
 namespace clrvis {
 namespace {
-
-double NeighbourRewardGap(const Eigen::MatrixXd& xy, const std::vector<double>& reward, int k) {
-  const Eigen::Index n = xy.rows();
-  double total = 0;
-  std::vector<std::pair<double, int>> d(static_cast<size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = 0; j < n; ++j)
-      d[j] = {(xy.row(i) - xy.row(j)).squaredNorm(), static_cast<int>(j)};
-    std::partial_sort(d.begin(), d.begin() + k + 1, d.end());
-    for (int m = 1; m <= k; ++m) total += std::abs(reward[i] - reward[d[m].second]);
-  }
-  return total / (n * k);
-}
 
 int Main(int argc, char** argv) {
   int n = 2000, steps = EncoderConfig{}.steps, crop = EncoderConfig{}.crop, threads = 1;
@@ -91,7 +79,8 @@ int Main(int argc, char** argv) {
 
   Eigen::MatrixXd random_xy(n, 2);
   for (int i = 0; i < n; ++i) random_xy.row(i) << u(rng), u(rng);
-  std::printf("random map: neighbour reward gap %.4f\n", NeighbourRewardGap(random_xy, reward, 10));
+  std::printf("random map: neighbour reward gap %.4f\n",
+              NeighbourRewardGap(random_xy, reward, 10).neighbours);
   struct Variant {
     const char* name;
     bool contrastive, reward;
@@ -119,7 +108,7 @@ int Main(int argc, char** argv) {
         "pca %.3f, tsne %.2f); neighbour reward gap %.4f\n",
         v.name, total, map->seconds.train, map->encoder.steps, map->encoder.first_loss,
         map->encoder.last_loss, map->seconds.embed, map->seconds.pca, map->seconds.tsne,
-        NeighbourRewardGap(map->xy, reward, 10));
+        NeighbourRewardGap(map->xy, reward, 10).neighbours);
     if (only_first) break;
   }
   return 0;

@@ -4,9 +4,11 @@
 // same command after an interruption goes on; a finished job whose config differs from what
 // the command now asks for is refused), then the results (deploy/experiment_results.h), the
 // report (deploy/experiment_report.h) and the figures (deploy/plot_experiment.gp).
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "core/child_process.h"
@@ -42,12 +44,12 @@ std::string SourceRoot() {
 // The figures: return against human seconds and against env steps, and the t-SNE progression
 // of the first CLRVis seed (its first, middle and last round's map).
 void DrawFigures(const ExperimentPlanOptions& plan, const std::string& env,
-                 const std::vector<JobSpec>& jobs) {
+                 const std::vector<JobSpec>& jobs, const std::map<int, MapGapPoint>& gaps) {
   std::ifstream methods_file(plan.out + "/methods.txt");
   std::string methods;
   std::getline(methods_file, methods);
   const JobSpec& first_clrvis = jobs.front();  // clrvis-s0
-  std::string maps, map_rounds;
+  std::string maps, map_rounds, map_gaps;
   for (int round : std::set<int>{0, first_clrvis.rounds / 2, first_clrvis.rounds - 1}) {
     char name[32];
     std::snprintf(name, sizeof(name), "/maps/round_%03d.csv", round);
@@ -55,11 +57,17 @@ void DrawFigures(const ExperimentPlanOptions& plan, const std::string& env,
     if (!PathExists(map)) continue;
     maps += (maps.empty() ? "" : " ") + map;
     map_rounds += (map_rounds.empty() ? "" : " ") + std::to_string(round);
+    char gap[32];
+    const auto it = gaps.find(round);
+    std::snprintf(gap, sizeof(gap), "%.2f",
+                  it == gaps.end() ? std::nan("") : it->second.first_seed_ratio);
+    map_gaps += (map_gaps.empty() ? "" : " ") + std::string(gap);
   }
   const std::string script = SourceRoot() + "/deploy/plot_experiment.gp";
   const std::string cmd = "gnuplot -e \"dir='" + plan.out + "'; env='" + env + "'; mode='" +
                           ExperimentModeName(plan.mode) + "'; methods='" + methods + "'; maps='" +
-                          maps + "'; maprounds='" + map_rounds + "'\" '" + script + "'";
+                          maps + "'; maprounds='" + map_rounds + "'; mapgaps='" + map_gaps +
+                          "'\" '" + script + "'";
   if (std::system(cmd.c_str()) != 0) {
     std::fprintf(stderr, "experiment: the figures failed (%s)\n", cmd.c_str());
   }
@@ -129,9 +137,10 @@ int RunExperiment(ExperimentArgs args) {
                           WriteFigureInputs(plan.out, summary)}) {
     if (!s.ok()) return Fail("experiment", s);
   }
-  const ReportInfo info{env, args.mode, plan.seeds, args.jobs, scheduler.JobSeconds(), wall};
+  ReportInfo info{env, args.mode, plan.seeds, args.jobs, scheduler.JobSeconds(), wall, {}};
+  info.map_gaps = ReadMapGaps(jobs, jobs.front().name);
   std::ofstream(plan.out + "/report.md") << Report(info, rows, summary);
-  if (!args.no_figures) DrawFigures(plan, env, jobs);
+  if (!args.no_figures) DrawFigures(plan, env, jobs, info.map_gaps);
   const int failed = scheduler.count(JobScheduler::State::kFailed);
   std::printf(
       "experiment: %s/results.csv, summary.csv, report.md, return_vs_human_seconds.png, "

@@ -38,9 +38,10 @@ ByMethod<Reach> ReachSeconds(const Summary& summary, double target) {
     if (!method.takes_feedback()) continue;
     Reach& reach = t[method];
     for (const auto& [round, p] : points) {
+      if (round == kBeforeFeedback) continue;
       if (p.mean >= target) {
         reach.seconds = p.human_seconds;
-        reach.first_round = round == points.begin()->first;
+        reach.first_round = round == 0;
         break;
       }
     }
@@ -64,6 +65,7 @@ std::string EqualTimeStatistics(const std::vector<Row>& rows) {
   // the rounds every seed of both has
   std::vector<int> grid;
   for (const auto& [round, value] : by_seed[0].begin()->second) {
+    if (round == kBeforeFeedback) continue;  // shared by both: no difference to test
     bool everywhere = true;
     for (const auto& method : by_seed) {
       for (const auto& [seed, rounds] : method) everywhere = everywhere && rounds.count(round);
@@ -137,7 +139,8 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
     if (points.empty()) continue;
     const Point& last = points.rbegin()->second;
     const bool oracle = !method.takes_feedback();
-    const std::string rounds = oracle ? "-" : std::to_string(points.size());
+    const size_t feedback_rounds = points.size() - points.count(kBeforeFeedback);
+    const std::string rounds = oracle ? "-" : std::to_string(feedback_rounds);
     const std::string human = oracle ? "-" : std::to_string(std::lround(last.human_seconds));
     std::snprintf(line, sizeof(line), "| %s | %s | %s | %.0f | %.3f ± %.3f (n=%d) |\n",
                   method.Name().c_str(), rounds.c_str(), human.c_str(), last.env_steps, last.mean,
@@ -150,6 +153,7 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
     for (const auto& [method, points] : summary) {
       if (method.kind != kind) continue;
       for (const auto& [round, p] : points) {
+        if (round == kBeforeFeedback) continue;
         if (p.mean > best) {
           best = p.mean;
           *best_method = method;
@@ -215,6 +219,20 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
     }
   }
   if (info.mode == "short") r << EqualTimeStatistics(rows);
+  if (!info.map_gaps.empty()) {
+    r << "\nThe maps CLRVis's labeler saw: the neighbour reward gap (the mean |oracle reward "
+         "difference| between a state and its 10 nearest states on the map) over the same "
+         "mean for all pairs of the round's states; 0: neighbours share their reward, about 1: "
+         "no better than a random layout (embedder/map_quality.h). The t-SNE progression "
+         "figure shows the first seed's.\n\n"
+         "| round | gap ratio (mean over seeds) | neighbour gap | seeds | first seed's ratio |\n"
+         "|---|---|---|---|---|\n";
+    for (const auto& [round, g] : info.map_gaps) {
+      std::snprintf(line, sizeof(line), "| %d | %.3f | %.4g | %d | %.3f |\n", round, g.ratio,
+                    g.neighbours, g.seeds, g.first_seed_ratio);
+      r << line;
+    }
+  }
   // how well each method's reward model orders the states the next round brings
   struct AgreementSum {
     double all = 0, top = 0;

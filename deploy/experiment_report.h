@@ -12,9 +12,13 @@
 
 namespace clrvis::cli {
 
+// The round of a feedback method's row at x = 0: the return of its initial policy, before any
+// feedback changed it (the first rollout's episodes; the same for every method of a seed)
+constexpr int kBeforeFeedback = -1;
+
 struct Row {
   ExperimentMethod method;
-  int seed = 0, round = 0;
+  int seed = 0, round = 0;  // round kBeforeFeedback: the initial policy
   double human_seconds = 0, env_steps = 0, oracle_return = NAN;
   // the reward model's agreement with the oracle on the round's states before it is refitted
   // (learner metrics.csv; NaN for the oracle, round 0 and runs without the columns)
@@ -44,10 +48,19 @@ struct Reach {
 // per method but the oracle
 ByMethod<Reach> ReachSeconds(const Summary& summary, double target);
 
+// The CLRVis maps' neighbour reward gap at a round (embedder/map_quality.h), over the seeds
+// whose map of that round was read; first_seed: the seed the t-SNE progression shows
+struct MapGapPoint {
+  double ratio = 0, neighbours = 0;  // means over the seeds
+  double first_seed_ratio = NAN;
+  int seeds = 0;
+};
+
 struct ReportInfo {
   std::string env, mode;  // mode: short or long
   int seeds = 0, jobs = 0;
   double job_s = 0, wall_s = 0;  // what the jobs took in all, and this invocation's wall time
+  std::map<int, MapGapPoint> map_gaps;  // by round; empty: no table
 };
 
 // The Markdown report: final returns, the speed-up tables and the reward model's agreement.

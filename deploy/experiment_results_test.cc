@@ -56,6 +56,19 @@ TEST_F(ExperimentResultsTest, RowsFromRunsAndTheOracle) {
   EXPECT_DOUBLE_EQ(rows[1].heldout_agreement, 0.8);
   EXPECT_TRUE(std::isnan(rows[0].heldout_agreement));
   EXPECT_EQ(CsvRows(clrvis.run_dir() + "/metrics.csv"), 2u);
+  // with its curve.csv, the x = 0 point first: the first rollout's return, at 0 s and 0 steps
+  std::ofstream(clrvis.run_dir() + "/curve.csv")
+      << "update,env_steps,round,episodes,oracle_return,learned_return\n"
+      << "1,512,0,10,-9.25,3\n2,1024,0,10,-8,4\n";
+  rows = ReadJobRows(clrvis);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].round, kBeforeFeedback);
+  EXPECT_EQ(rows[0].human_seconds, 0);
+  EXPECT_EQ(rows[0].env_steps, 0);
+  EXPECT_EQ(rows[0].oracle_return, -9.25);
+  EXPECT_EQ(rows[0].seed, 1);
+  EXPECT_EQ(rows[1].round, 0);
+  EXPECT_EQ(CsvRows(clrvis.run_dir() + "/metrics.csv"), 2u);  // rounds done: still 2
 
   const JobSpec oracle = Job("oracle-s0", ExperimentMethod::Oracle(), 0);
   std::ofstream curve(oracle.run_dir() + "/curve.csv");
@@ -71,6 +84,32 @@ TEST_F(ExperimentResultsTest, RowsFromRunsAndTheOracle) {
   std::ofstream(broken.run_dir() + "/metrics.csv") << "round,human_seconds\n0,lots\n";
   EXPECT_TRUE(ReadJobRows(broken).empty());
   EXPECT_TRUE(ReadJobRows(Job("none", ExperimentMethod::Drlhp(), 0)).empty());
+}
+
+TEST_F(ExperimentResultsTest, MapGapsOfTheClrvisMapsByRound) {
+  JobSpec a = Job("clrvis-s0", ExperimentMethod::Clrvis(), 0);
+  JobSpec b = Job("clrvis-s1", ExperimentMethod::Clrvis(), 1);
+  a.rounds = b.rounds = 2;
+  std::system(("mkdir -p " + a.run_dir() + "/maps " + b.run_dir() + "/maps").c_str());
+  // 60 states on a line: by reward (a's round 0), and alternating low and high (b's round 0)
+  auto write = [](const std::string& path, bool ordered) {
+    std::ofstream map(path);
+    map << "state_id,x,y,oracle_reward\n";
+    for (int i = 0; i < 60; ++i) {
+      const double reward = ordered ? i : (i % 2 ? 30 + i / 2 : i / 2);
+      map << i << "," << i << ",0," << reward << "\n";
+    }
+  };
+  write(a.run_dir() + "/maps/round_000.csv", true);
+  write(b.run_dir() + "/maps/round_000.csv", false);
+  std::ofstream(a.run_dir() + "/maps/round_001.csv") << "state_id,x,y,oracle_reward\n1,2,x,4\n";
+  const JobSpec drlhp = Job("drlhp-s0", ExperimentMethod::Drlhp(), 0);
+  const auto gaps = ReadMapGaps({a, drlhp, b}, "clrvis-s0");
+  ASSERT_EQ(gaps.size(), 1u);  // round 1's only map is malformed
+  const MapGapPoint& g = gaps.at(0);
+  EXPECT_EQ(g.seeds, 2);
+  EXPECT_LT(g.first_seed_ratio, 0.25);
+  EXPECT_GT(g.ratio, g.first_seed_ratio);
 }
 
 TEST_F(ExperimentResultsTest, TheFilesItWrites) {

@@ -39,7 +39,8 @@ plot for [k = 1:words(all)] file every ::1 \
        with lines lw 2 lc k title word(all, k)
 
 # the t-SNE progression (the paper's figure): the maps a labeler saw at three rounds of the
-# first CLRVis seed, each state coloured by its oracle reward (which the labeler never sees)
+# first CLRVis seed, each state coloured by its oracle reward (which the labeler never sees),
+# titled with its neighbour reward gap ratio (mapgaps; report.md has every round)
 if (exists("maps") && strlen(maps) > 0) {
   set output dir."/tsne_progression.png"
   set terminal pngcairo size 1500,520 font "DejaVu Sans,11"
@@ -52,7 +53,7 @@ if (exists("maps") && strlen(maps) > 0) {
   unset grid
   set palette defined (0 "#2c3e91", 0.5 "#f1c40f", 1 "#c0392b")
   do for [k = 1:words(maps)] {
-    set title "round ".word(maprounds, k)
+    set title "round ".word(maprounds, k).(exists("mapgaps") ? " (neighbour reward gap ratio ".word(mapgaps, k).")" : "")
     plot word(maps, k) every ::1 using 2:3:4 with points pt 7 ps 0.4 lc palette
   }
   unset multiplot

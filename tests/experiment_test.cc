@@ -78,7 +78,8 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
     EXPECT_GE(Size(out + "/jobs/" + job + "/DONE"), 0) << job;
   }
 
-  // results.csv: every method and seed, CLRVis and DRLHP with one row per round
+  // results.csv: every method and seed, CLRVis and DRLHP with one row per round and one for
+  // x = 0 (round -1: the initial policy's return, the same for both methods of a seed)
   std::map<std::string, std::set<std::string>> rounds;  // "method seed" -> iterations
   std::istringstream results(ReadFile(out + "/results.csv"));
   std::string line;
@@ -87,6 +88,7 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
             "method,env,seed,round,human_seconds,env_steps,oracle_return,heldout_agreement,"
             "heldout_agreement_top");
   std::map<std::string, double> last_human;
+  std::map<std::string, std::string> initial;  // "method seed" -> the x = 0 return
   while (std::getline(results, line)) {
     std::vector<std::string> f;
     std::stringstream s(line);
@@ -95,7 +97,7 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
     EXPECT_EQ(f[1], "reacher");
     // the reward model's agreement on a round's new states: none before the first fit (and
     // none for the oracle), a fraction of the pairs after it
-    if (f[0] == "oracle" || f[3] == "0") {
+    if (f[0] == "oracle" || f[3] == "0" || f[3] == "-1") {
       EXPECT_EQ(f[7], "nan") << line;
     } else {
       EXPECT_GT(std::stod(f[7]), 0.0) << line;
@@ -103,11 +105,18 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
     }
     rounds[f[0] + " " + f[2]].insert(f[3]);
     last_human[f[0] + " " + f[2]] = std::stod(f[4]);
+    if (f[3] == "-1") {
+      EXPECT_EQ(f[4], "0.000") << line;
+      initial[f[0] + " " + f[2]] = f[6];
+    }
   }
   for (const char* m : {"clrvis", "drlhp"}) {
     for (const char* seed : {"0", "1"}) {
-      EXPECT_EQ(rounds[std::string(m) + " " + seed].size(), 3u) << m << " seed " << seed;
+      EXPECT_EQ(rounds[std::string(m) + " " + seed].size(), 4u) << m << " seed " << seed;
     }
+  }
+  for (const char* seed : {"0", "1"}) {
+    EXPECT_EQ(initial[std::string("clrvis ") + seed], initial[std::string("drlhp ") + seed]);
   }
   EXPECT_GT(rounds["oracle 0"].size(), 10u);
   EXPECT_GT(rounds["oracle 1"].size(), 10u);
@@ -122,6 +131,13 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
   EXPECT_NE(report.find("DRLHP's best mean return"), std::string::npos) << report;
   EXPECT_NE(report.find("The reward model's agreement with the oracle"), std::string::npos)
       << report;
+  // the maps' neighbour reward gap, every round of both CLRVis seeds
+  EXPECT_NE(report.find("| round | gap ratio (mean over seeds) |"), std::string::npos) << report;
+  for (const char* round : {"\n| 0 | ", "\n| 1 | ", "\n| 2 | "}) {
+    const size_t at = report.find(round, report.find("| round | gap ratio"));
+    ASSERT_NE(at, std::string::npos) << round << report;
+    EXPECT_NE(report.substr(at, 60).find(" | 2 | "), std::string::npos) << report.substr(at, 60);
+  }
   for (const char* png :
        {"return_vs_human_seconds.png", "return_vs_env_steps.png", "tsne_progression.png"}) {
     EXPECT_GT(Size(out + "/" + png), 10000) << png;
@@ -173,8 +189,8 @@ TEST(ExperimentTest, ClrvisRoundsRunsClrvisLongerThanDrlhpAndARerunGivesTheSameR
   std::string line;
   std::getline(results, line);
   while (std::getline(results, line)) ++rows[line.substr(0, line.find(','))];
-  EXPECT_EQ(rows["clrvis"], 3) << ReadFile(out + "/results.csv");
-  EXPECT_EQ(rows["drlhp"], 2) << ReadFile(out + "/results.csv");
+  EXPECT_EQ(rows["clrvis"], 4) << ReadFile(out + "/results.csv");  // with x = 0
+  EXPECT_EQ(rows["drlhp"], 3) << ReadFile(out + "/results.csv");
   EXPECT_NE(ReadFile(out + "/summary.csv").find("clrvis,2,135.000,15360,"), std::string::npos)
       << ReadFile(out + "/summary.csv");
   run(again);

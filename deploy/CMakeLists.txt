@@ -14,12 +14,14 @@ clrvis_library(clrvis_deploy
     experiment_results.cc
     experiment_report.cc
     experiment_stats.cc
+    learner_options.cc
   DEPS clrvis_core clrvis_dds clrvis_learner clrvis_embedder clrvis_labeler
        nlohmann_json::nlohmann_json)
 target_compile_definitions(clrvis_deploy PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 
 add_executable(clrvis clrvis_main.cc cmd_env.cc cmd_oracle.cc cmd_tsne.cc cmd_nodes.cc
-  cmd_calibrate.cc cmd_run.cc cmd_experiment.cc cmd_capture.cc cmd_record.cc cmd_replay.cc)
+  cmd_calibrate.cc cmd_run.cc cmd_experiment.cc cmd_capture.cc cmd_record.cc cmd_replay.cc
+  cmd_behaviour.cc)
 target_compile_options(clrvis PRIVATE ${CLRVIS_WARNINGS})
 target_link_libraries(clrvis PRIVATE clrvis_deploy clrvis_learner clrvis_learner_node
   clrvis_embedder_node clrvis_labeler_node clrvis_labeler_calibration clrvis_actor_node

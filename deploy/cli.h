@@ -27,5 +27,12 @@ void AddExperimentCommand(CLI::App* app);
 void AddCaptureCommand(CLI::App* app);
 void AddRecordCommand(CLI::App* app);
 void AddReplayCommand(CLI::App* app);
+void AddBehaviourCommand(CLI::App* app);
+
+// The end-behaviour figure of a finished (or checkpointed) run: one mean-action episode of the
+// policy in RUN/learner.ckpt as a strip of `frames` frames, written to `png`; its oracle return
+// in *oracle_return. (cmd_behaviour.cc; `clrvis experiment` draws one per experiment.)
+Status WriteEndBehaviour(const std::string& run_dir, const std::string& png, int frames,
+                         double* oracle_return);
 
 }  // namespace clrvis::cli

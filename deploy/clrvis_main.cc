@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   clrvis::cli::AddRecordCommand(&app);
   clrvis::cli::AddReplayCommand(&app);
   clrvis::cli::AddCaptureCommand(&app);
+  clrvis::cli::AddBehaviourCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

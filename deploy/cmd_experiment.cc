@@ -140,7 +140,21 @@ int RunExperiment(ExperimentArgs args) {
   ReportInfo info{env, args.mode, plan.seeds, args.jobs, scheduler.JobSeconds(), wall, {}};
   info.map_gaps = ReadMapGaps(jobs, jobs.front().name);
   std::ofstream(plan.out + "/report.md") << Report(info, rows, summary);
-  if (!args.no_figures) DrawFigures(plan, env, jobs, info.map_gaps);
+  if (!args.no_figures) {
+    DrawFigures(plan, env, jobs, info.map_gaps);
+    // what the first CLRVis seed's agent does at the end (the paper's end-behaviour figure)
+    double oracle_return = 0;
+    const JobSpec& first_clrvis = jobs.front();
+    if (const Status s = WriteEndBehaviour(first_clrvis.run_dir(), plan.out + "/end_behaviour.png",
+                                           8, &oracle_return);
+        !s.ok()) {
+      std::fprintf(stderr, "experiment: no end_behaviour.png (%s)\n", s.ToString().c_str());
+    } else {
+      std::printf("experiment: end_behaviour.png: an episode of %s's final policy, oracle return "
+                  "%.3f\n",
+                  first_clrvis.name.c_str(), oracle_return);
+    }
+  }
   const int failed = scheduler.count(JobScheduler::State::kFailed);
   std::printf(
       "experiment: %s/results.csv, summary.csv, report.md, return_vs_human_seconds.png, "

@@ -9,6 +9,7 @@
 
 #include "actors/actor_node.h"
 #include "deploy/cli.h"
+#include "deploy/learner_options.h"
 #include "deploy/run_config.h"
 #include "embedder/embedder_node.h"
 #include "labeler/labeler_node.h"
@@ -127,17 +128,8 @@ int RunLearner(const NodeArgs& args) {
       "learner", "learner", args,
       [&args](const RunConfig& config) {
         LearnerNodeOptions o;
-        LoopOptions& l = o.loop;
-        l.env = config.env.name;
-        l.seed = config.env.seed + args.seed;
-        l.ppo = config.ppo;
-        l.reward_model = config.reward_model;
-        l.learner = config.learner;
-        l.run_dir = args.run_dir;
-        l.resume = args.resume;
-        l.human_log = config.labeler.human.log_file;
-        l.actors = config.actors.count;
-        l.envs = config.actors.envs;
+        o.loop = LoopOptionsOf(config, args.seed, args.run_dir);
+        o.loop.resume = args.resume;
         o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, "learner");
         return LearnerNode::Create(o);
       },

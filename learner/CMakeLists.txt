@@ -21,11 +21,12 @@ clrvis_library(clrvis_learner
     learner_checkpoint.cc
     learner_session.cc
     clrvis_loop.cc
+    checkpoint_policy.cc
   DEPS clrvis_core clrvis_nn)
 
 clrvis_test(learner_test SOURCES ppo_test.cc run_logs_test.cc actor_roster_test.cc
   round_states_test.cc learner_checkpoint_test.cc learner_session_test.cc clrvis_loop_test.cc
-  clrvis_loop_repeat_test.cc
+  clrvis_loop_repeat_test.cc checkpoint_policy_test.cc
   DEPS clrvis_learner)
 clrvis_test(reward_test SOURCES reward_model_test.cc comparison_dataset_test.cc
   DEPS clrvis_learner)

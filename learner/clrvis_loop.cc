@@ -29,13 +29,7 @@ StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, c
   CLRVIS_RETURN_IF_ERROR(MakeDirectories(o.run_dir));
   CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* task, FindTask(o.env));
   std::unique_ptr<ClrvisLoop> loop(new ClrvisLoop(o, clock, outputs));
-  PpoLearnerOptions po;
-  po.env = o.env;
-  po.seed = o.seed;
-  po.ppo = o.ppo;
-  po.total_steps = o.learner.total_steps();
-  po.slots = o.actors * o.envs;
-  CLRVIS_ASSIGN_OR_RETURN(loop->ppo_, PpoLearner::Create(po));
+  CLRVIS_ASSIGN_OR_RETURN(loop->ppo_, PpoLearner::Create(PpoOptionsOf(o)));
   loop->reward_model_ =
       std::make_unique<RewardModel>(task->obs_dim, o.reward_model, o.seed ^ 0x7265776172640000ull);
   loop->pool_ = std::make_unique<ThreadPool>(o.learner.threads);

@@ -74,6 +74,17 @@ struct LoopOptions {
   int envs = 1;
 };
 
+// The PPO learner a loop with these options trains (its env, seed, schedule and rollout slots).
+inline PpoLearnerOptions PpoOptionsOf(const LoopOptions& o) {
+  PpoLearnerOptions po;
+  po.env = o.env;
+  po.seed = o.seed;
+  po.ppo = o.ppo;
+  po.total_steps = o.learner.total_steps();
+  po.slots = o.actors * o.envs;
+  return po;
+}
+
 // What the loop tells the rest of the run. The node sends it over DDS; tests record it.
 class LoopOutputs {
  public:

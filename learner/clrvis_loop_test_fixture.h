@@ -27,9 +27,10 @@ class RecordingOutputs : public LoopOutputs {
   struct Policy {
     uint64_t version;
     RolloutOrder order;
+    std::vector<float> params;
   };
   Status PublishPolicy(const PolicySnapshot& policy, const RolloutOrder& order) override {
-    policies.push_back({policy.version, order});
+    policies.push_back({policy.version, order, policy.params});
     return Status::Ok();
   }
   Status PublishRewardModel(const RewardNetWeights& weights) override {

@@ -113,6 +113,11 @@ TEST_F(CliTest, RenderAndTsneTools) {
   // perplexity too large for 60 points
   EXPECT_EQ(Clrvis("tsne " + csv + " " + dir_ + "_x.csv --perplexity 80", out_, err_), 2);
   EXPECT_NE(ReadFile(err_).find("perplexity"), std::string::npos);
+  // the end behaviour of a folder that holds no run: a clear error, no file
+  EXPECT_EQ(Clrvis("behaviour " + dir_ + "_none --out " + dir_ + "_b.png", out_, err_), 1);
+  EXPECT_NE(ReadFile(err_).find(dir_ + "_none/config.yaml"), std::string::npos)
+      << ReadFile(err_);
+  EXPECT_FALSE(Exists(dir_ + "_b.png"));
 }
 
 TEST_F(CliTest, BadConfigNamesFileFieldAndExpectation) {

@@ -139,7 +139,8 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
     EXPECT_NE(report.substr(at, 60).find(" | 2 | "), std::string::npos) << report.substr(at, 60);
   }
   for (const char* png :
-       {"return_vs_human_seconds.png", "return_vs_env_steps.png", "tsne_progression.png"}) {
+       {"return_vs_human_seconds.png", "return_vs_env_steps.png", "tsne_progression.png",
+        "end_behaviour.png"}) {
     EXPECT_GT(Size(out + "/" + png), 10000) << png;
   }
   // every run's metrics.csv has its header once, the interrupted and resumed one too

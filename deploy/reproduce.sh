@@ -46,6 +46,8 @@ for env in ${ENVS:-reacher swimmer half_cheetah}; do
   mkdir -p "$dest"
   cp "$out"/{results.csv,summary.csv,report.md,return_vs_human_seconds.png,return_vs_env_steps.png} \
     "$dest/"
-  [[ -f "$out/tsne_progression.png" ]] && cp "$out/tsne_progression.png" "$dest/"
+  for figure in tsne_progression.png end_behaviour.png; do
+    if [[ -f "$out/$figure" ]]; then cp "$out/$figure" "$dest/"; fi
+  done
   echo "reproduce.sh: $env ($mode) done in $(($(date +%s) - start)) s -> $dest/"
 done

@@ -13,8 +13,9 @@ StatusOr<EpisodeStrip> RenderEpisodeStrip(Env* env, Renderer* renderer, Snapshot
     return InvalidArgument("frames must be 1.." + std::to_string(length) + ", got " +
                            std::to_string(frames));
   }
-  if (policy->snapshot().obs_dim != env->obs_dim() || policy->snapshot().act_dim != env->act_dim()) {
-    return InvalidArgument("the policy is for " + policy->snapshot().env + ", not " +
+  const PolicySnapshot& snapshot = policy->snapshot();
+  if (snapshot.obs_dim != env->obs_dim() || snapshot.act_dim != env->act_dim()) {
+    return InvalidArgument("the policy is for " + snapshot.env + ", not " +
                            env->spec().name);
   }
   constexpr int kGap = 4;

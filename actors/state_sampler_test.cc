@@ -47,9 +47,9 @@ SampleRequest Request(uint32_t round, uint64_t number, uint32_t wanted, uint32_t
   return r;
 }
 
-// Samples everything queued; the frames.
-std::vector<LabelFrame> SampleAll(StateSampler* s) {
-  SnapshotPolicy policy(SmallPolicy());
+// Samples everything queued with `snapshot`; the frames.
+std::vector<LabelFrame> SampleAll(StateSampler* s, const PolicySnapshot& snapshot = SmallPolicy()) {
+  SnapshotPolicy policy(snapshot);
   std::vector<LabelFrame> frames;
   while (s->current() != nullptr) {
     EXPECT_TRUE(*s->SampleEpisode(&policy, [&](const LabelFrame& f) {
@@ -142,15 +142,7 @@ TEST(StateSamplerTest, ARandomPolicyRequestIgnoresThePolicy) {
     r.mixed_policy = true;
     r.random_policy = random;
     EXPECT_EQ(s->Offer(r), StateSampler::Offered::kQueued);
-    SnapshotPolicy policy(snapshot);
-    std::vector<LabelFrame> frames;
-    while (s->current() != nullptr) {
-      EXPECT_TRUE(*s->SampleEpisode(&policy, [&](const LabelFrame& f) {
-        frames.push_back(f);
-        return Status::Ok();
-      }));
-    }
-    return frames;
+    return SampleAll(s.get(), snapshot);
   };
   const auto a = frames_of(SmallPolicy(), true), b = frames_of(other, true);
   ASSERT_EQ(a.size(), 20u);

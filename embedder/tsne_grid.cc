@@ -147,7 +147,8 @@ void GridAndNearField(TsneGridWorkspace& w, int n, const float* x, const float* 
   const double cell_min = rc / kCellReach;
   const int cells_x = std::max(1, static_cast<int>(span_x / cell_min));
   const int cells_y = std::max(1, static_cast<int>(span_y / cell_min));
-  const double cell_w = std::max(span_x / cells_x, 1e-30), cell_h = std::max(span_y / cells_y, 1e-30);
+  const double cell_w = std::max(span_x / cells_x, 1e-30);
+  const double cell_h = std::max(span_y / cells_y, 1e-30);
   const int cells = cells_x * cells_y;
   w.cell_of.resize(n);
   w.cell_start.assign(cells + 1, 0);

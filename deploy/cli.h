@@ -4,6 +4,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
 
 #include "core/status.h"
 
@@ -30,9 +32,10 @@ void AddReplayCommand(CLI::App* app);
 void AddBehaviourCommand(CLI::App* app);
 
 // The end-behaviour figure of a finished (or checkpointed) run: one mean-action episode of the
-// policy in RUN/learner.ckpt as a strip of `frames` frames, written to `png`; its oracle return
-// in *oracle_return. (cmd_behaviour.cc; `clrvis experiment` draws one per experiment.)
+// policy in RUN/learner.ckpt (reset with env.seed + seed) as a strip of `frames` frames of
+// `size` pixels a side, written to `png`; its oracle return in *oracle_return.
+// (cmd_behaviour.cc; `clrvis experiment` draws one per experiment.)
 Status WriteEndBehaviour(const std::string& run_dir, const std::string& png, int frames,
-                         double* oracle_return);
+                         double* oracle_return, int size = 200, uint64_t seed = 0);
 
 }  // namespace clrvis::cli

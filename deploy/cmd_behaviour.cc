@@ -25,8 +25,8 @@ struct BehaviourArgs {
 
 }  // namespace
 
-Status WriteEndBehaviourOf(const std::string& run_dir, const std::string& png, int frames,
-                           int size, uint64_t seed, double* oracle_return) {
+Status WriteEndBehaviour(const std::string& run_dir, const std::string& png, int frames,
+                         double* oracle_return, int size, uint64_t seed) {
   CLRVIS_ASSIGN_OR_RETURN(const RunConfig config, LoadRunConfig(run_dir + "/config.yaml"));
   CLRVIS_ASSIGN_OR_RETURN(
       PolicySnapshot snapshot,
@@ -42,11 +42,6 @@ Status WriteEndBehaviourOf(const std::string& run_dir, const std::string& png, i
   CLRVIS_RETURN_IF_ERROR(WritePng(strip.strip, png));
   if (oracle_return != nullptr) *oracle_return = strip.oracle_return;
   return Status::Ok();
-}
-
-Status WriteEndBehaviour(const std::string& run_dir, const std::string& png, int frames,
-                         double* oracle_return) {
-  return WriteEndBehaviourOf(run_dir, png, frames, 200, 0, oracle_return);
 }
 
 void AddBehaviourCommand(CLI::App* app) {
@@ -67,8 +62,8 @@ void AddBehaviourCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->callback([args] {
     double oracle_return = 0;
-    const Status s = WriteEndBehaviourOf(args->run_dir, args->out, args->frames, args->size,
-                                         args->seed, &oracle_return);
+    const Status s = WriteEndBehaviour(args->run_dir, args->out, args->frames, &oracle_return,
+                                       args->size, args->seed);
     if (!s.ok()) {
       ExitCode() = Fail("behaviour", s, s.code() == StatusCode::kInvalidArgument ? 2 : 1);
       return;

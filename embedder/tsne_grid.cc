@@ -102,7 +102,8 @@ void GridAndNearField(TsneGridWorkspace& w, int n, const float* x, const float* 
   w.node_y.resize(n);
   w.wx.resize(4 * static_cast<size_t>(n));
   w.wy.resize(4 * static_cast<size_t>(n));
-  w.charge = cv::Mat::zeros(rows, cols, CV_32F);
+  w.charge.create(rows, cols, CV_32F);  // reused while the size stays
+  w.charge.setTo(0);
   for (int i = 0; i < n; ++i) {
     const double u = (x[i] - x0) / h, v = (y[i] - y0) / h;
     const int bx = std::clamp(static_cast<int>(u), 1, nodes_x - 3);

@@ -19,11 +19,15 @@ StatusOr<FitStats> RewardFitter::FitEpochs(int epochs) {
                               " comparisons are more than " + std::to_string(kMaxFitSteps) +
                               " minibatches; use reward_model.schedule: steps");
   }
-  return Fit(static_cast<int>(steps));
+  return FitRefreshed(static_cast<int>(steps));
 }
 
 StatusOr<FitStats> RewardFitter::Fit(int steps) {
   sampler_.Refresh();
+  return FitRefreshed(steps);
+}
+
+StatusOr<FitStats> RewardFitter::FitRefreshed(int steps) {
   FitStats stats;
   stats.implied_comparisons = sampler_.total_weight();
   if (stats.implied_comparisons == 0) return FailedPrecondition("no feedback to fit on yet");

@@ -41,6 +41,8 @@ class RewardFitter {
   Status LoadFrom(BinaryReader* in);
 
  private:
+  StatusOr<FitStats> FitRefreshed(int steps);  // Fit on the sampler as last refreshed
+
   RewardModel* model_;
   const ComparisonDataset* dataset_;
   PairSampler sampler_;

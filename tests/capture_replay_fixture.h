@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "core/build_info.h"
+#include "core/dds/capture_topics.h"
 #include "core/dds/endpoint.h"
 #include "core/mcap/mcap.h"
 #include "tests/support/processes.h"
@@ -31,13 +32,9 @@ inline const std::string kConfig = kCaptures + "reacher.yaml";
 
 template <typename T>
 T Decode(const std::string& bytes) {
-  typename dds::TopicTraits<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
-  std::memcpy(payload.data, bytes.data(), bytes.size());
-  payload.length = static_cast<uint32_t>(bytes.size());
-  T sample;
-  EXPECT_TRUE(type.deserialize(&payload, &sample)) << dds::TopicTraits<T>::kName;
-  return sample;
+  StatusOr<T> sample = dds::DecodeCaptured<T>(bytes);
+  EXPECT_TRUE(sample.ok()) << sample.status().ToString();
+  return sample.ok() ? std::move(sample).value() : T{};
 }
 
 template <typename T>

@@ -12,7 +12,8 @@
 # long-term figure does (CLRVis to 1330 s on Reacher, 1800 s on HalfCheetah: 18 and 24 rounds
 # at the 75 s a ranking was charged before the human-time model; at its ~250 s the config's 8
 # rounds already pass both), into results/ENV-long-clrvisR/; the DRLHP and oracle runs are the same as without
-# it, so finished ones in runs/experiment-ENV-long/ are reused (hard links), not run again:
+# it, so finished ones in runs/experiment-ENV-long/ are reused (hard links), not run again, as
+# MODE=long reuses the CLRVis and oracle runs of runs/experiment-ENV-short/:
 #   MODE=long CLRVIS_ROUNDS=18 ENVS=reacher deploy/reproduce.sh
 # MODE=break-even sweeps CLRVis over M (RANKED, default "4,6,8,12,16"; each charged its
 # modelled seconds from results/human_time/ENV/table.csv, deploy/human_time.sh) and DRLHP over
@@ -41,14 +42,29 @@ case $mode in
         suffix=-break-even name=$suffix ;;
   *) echo "reproduce.sh: MODE must be short, long or break-even, not '$mode'" >&2; exit 2 ;;
 esac
+reuse() {  # FROM OUT NAME...: FROM's finished jobs NAME-sK (NAME a glob) with K < $seeds
+  local from=$1 to=$2 job base
+  shift 2
+  [[ -d $from/jobs ]] || return 0
+  mkdir -p "$to/jobs"
+  for name in "$@"; do
+    for job in "$from/jobs/"$name-s*; do
+      base=$(basename "$job")
+      if [[ -f $job/DONE && ! -e $to/jobs/$base && ${base##*-s} -lt $seeds ]]; then
+        cp -al "$job" "$to/jobs/"
+      fi
+    done
+  done
+}
 for env in ${ENVS:-reacher swimmer half_cheetah}; do
   out=runs/experiment-$env$name
   start=$(date +%s)
-  if [[ $suffix == -long-clrvis* && -d runs/experiment-$env-long/jobs ]]; then
-    mkdir -p "$out/jobs"
-    for job in runs/experiment-$env-long/jobs/{drlhp,oracle}-*; do
-      [[ -f $job/DONE && ! -e $out/jobs/$(basename "$job") ]] && cp -al "$job" "$out/jobs/"
-    done
+  # finished jobs another mode ran with the same config are reused (hard links), not run again;
+  # `clrvis experiment` refuses one whose config is not what this invocation asks for
+  if [[ $suffix == -long-clrvis* ]]; then
+    reuse runs/experiment-$env-long "$out" "drlhp-*" oracle
+  elif [[ $mode == long ]]; then
+    reuse runs/experiment-$env-short "$out" clrvis oracle
   fi
   modelled=()
   if [[ $mode == break-even && -f results/human_time/$env/table.csv ]]; then

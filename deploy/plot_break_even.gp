@@ -2,7 +2,7 @@
 # return against the seconds one ranking costs. DRLHP at each budget sits at the seconds its
 # comparisons of a round take (B x 3 s: at equal human time, what one ranking buys). CLRVis at
 # each M is a horizontal line (its return does not depend on what a ranking costs) with its
-# modelled seconds marked; where the line meets DRLHP's curve is the break-even time s*, drawn
+# modelled seconds marked and labelled; where the line meets DRLHP's curve is the break-even time s*, drawn
 # with its 95% bootstrap interval (an end beyond the budgets run is drawn at the budget it is
 # bounded by). CLRVis wins at equal human time left of s*.
 # gnuplot -e "dir='runs/break-even-reacher'; env='reacher'" deploy/plot_break_even.gp
@@ -28,10 +28,11 @@ set ylabel "final oracle episode return"
 set logscale x
 set xrange [lo:hi]
 set grid
+set offsets 0, 0, graph 0.1, 0  # room above the highest point for its M label
 set key bottom right box opaque
 plot budgets every ::1 using 2:4:5 with yerrorlines pt 7 lw 2 lc rgb "#c0392b" title "DRLHP", \
      table every ::1 using (lo):3:(hi - lo):(0) with vectors nohead dt 3 lc rgb "#2c3e91" title "CLRVis at M (any cost)", \
-     table every ::1 using (hi):3:(sprintf("M=%d ", $1)) with labels right offset 0,0.7 tc rgb "#2c3e91" notitle, \
+     table every ::1 using 5:3:(sprintf("M=%d", $1)) with labels left rotate by 90 offset -1,0.5 tc rgb "#2c3e91" notitle, \
      table every ::1 using 5:3:4 with yerrorbars pt 9 ps 1.6 lc rgb "#2c3e91" title "CLRVis at its modelled seconds", \
      table every ::1 using (strcol(7) eq "" ? $6 : NaN):3:8:10 \
        with xerrorbars pt 6 ps 1.4 lw 2 lc rgb "#16a085" title "break-even s* (95% interval, cut at the budgets run)"

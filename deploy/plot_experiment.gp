@@ -18,11 +18,15 @@ set output dir."/return_vs_human_seconds.png"
 set title env.": oracle return after each round of feedback (mean ± s.e. over seeds)"
 set xlabel "human seconds"
 set ylabel "oracle episode return"
-if (exists("mode") && mode eq "long") { set logscale x; set xlabel "human seconds (log scale)" }
+logx = exists("mode") && mode eq "long"
+if (logx) { set logscale x; set xlabel "human seconds (log scale)" }
+# the x = 0 point (before any feedback) has no place on a log axis: the curves and their bands
+# start at the first feedback there
+hx(x) = logx && x <= 0 ? NaN : x
 plot for [k = 1:words(methods)] file every ::1 \
-       using 3:(is(word(methods, k)) ? $5 - $6 : NaN):(is(word(methods, k)) ? $5 + $6 : NaN) \
+       using (hx($3)):(is(word(methods, k)) ? $5 - $6 : NaN):(is(word(methods, k)) ? $5 + $6 : NaN) \
        with filledcurves fs transparent solid 0.2 noborder lc k notitle, \
-     for [k = 1:words(methods)] file every ::1 using 3:(is(word(methods, k)) ? $5 : NaN) \
+     for [k = 1:words(methods)] file every ::1 using (hx($3)):(is(word(methods, k)) ? $5 : NaN) \
        with linespoints pt 7 lw 2 lc k title word(methods, k), \
      dir."/oracle_line.csv" using 1:2 with lines dt 2 lw 2 lc rgb "#333333" title "PPO on the oracle reward (final)"
 

@@ -6,7 +6,7 @@
 #   SEEDS=10 JOBS=2 ENVS="reacher swimmer half_cheetah" deploy/reproduce.sh
 # MODE=long makes the paper's long-term figure instead (DRLHP with DRLHP_TOTALS comparisons
 # over the run, default "1000 3000 10000"; the paper runs it on Reacher and HalfCheetah) into
-# results/ENV-long/:
+# results/ENV-long/ (SEEDS defaults to 5 there: seeds 0-4 of the short-term runs are reused):
 #   MODE=long ENVS="reacher half_cheetah" deploy/reproduce.sh
 # CLRVIS_ROUNDS=R runs CLRVis for R rounds there instead of the config's 8, as the paper's
 # long-term figure does (CLRVis to 1330 s on Reacher, 1800 s on HalfCheetah: 18 and 24 rounds
@@ -31,7 +31,8 @@ jobs=${JOBS:-2}
 mode=${MODE:-short}
 case $mode in
   short) extra=() suffix="" name=-short ;;  # results/ENV/, runs/experiment-ENV-short/
-  long) read -r -a totals <<<"${DRLHP_TOTALS:-1000 3000 10000}"
+  long) seeds=${SEEDS:-5}
+        read -r -a totals <<<"${DRLHP_TOTALS:-1000 3000 10000}"
         extra=(--drlhp-totals "${totals[@]}") suffix=-long
         if [[ -n ${CLRVIS_ROUNDS:-} ]]; then
           extra+=(--clrvis-rounds "$CLRVIS_ROUNDS") suffix=-long-clrvis$CLRVIS_ROUNDS

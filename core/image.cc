@@ -1,5 +1,6 @@
 #include "core/image.h"
 
+#include <algorithm>
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -25,7 +26,32 @@ StatusOr<std::vector<uint8_t>> EncodePng(const Image& image) {
   return png;
 }
 
-StatusOr<Image> DecodePng(const std::vector<uint8_t>& png) {
+StatusOr<std::pair<int, int>> PngDimensions(const std::vector<uint8_t>& png) {
+  static const uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  // signature, then the IHDR chunk: length 13, type, width and height (big-endian)
+  if (png.size() < 24 || !std::equal(kSignature, kSignature + 8, png.begin()) ||
+      !std::equal(png.begin() + 12, png.begin() + 16, "IHDR")) {
+    return InvalidArgument("not a PNG image (no PNG signature and IHDR header)");
+  }
+  const auto be32 = [&png](size_t at) {
+    return uint32_t{png[at]} << 24 | uint32_t{png[at + 1]} << 16 | uint32_t{png[at + 2]} << 8 |
+           uint32_t{png[at + 3]};
+  };
+  const uint32_t width = be32(16), height = be32(20);
+  if (width == 0 || height == 0 || width > (1u << 30) || height > (1u << 30)) {
+    return InvalidArgument("PNG header with an impossible size " + std::to_string(width) + "x" +
+                           std::to_string(height));
+  }
+  return std::make_pair(static_cast<int>(width), static_cast<int>(height));
+}
+
+StatusOr<Image> DecodePng(const std::vector<uint8_t>& png, int max_side) {
+  CLRVIS_ASSIGN_OR_RETURN(const auto size, PngDimensions(png));
+  if (size.first > max_side || size.second > max_side) {
+    return InvalidArgument("PNG image of " + std::to_string(size.first) + "x" +
+                           std::to_string(size.second) + " pixels: at most " +
+                           std::to_string(max_side) + " a side is decoded");
+  }
   cv::Mat bgr;
   try {
     bgr = cv::imdecode(png, cv::IMREAD_COLOR);

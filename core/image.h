@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/status.h"
@@ -20,7 +21,12 @@ struct Image {
 };
 
 StatusOr<std::vector<uint8_t>> EncodePng(const Image& image);
-StatusOr<Image> DecodePng(const std::vector<uint8_t>& png);
+// Width and height from a PNG's header (its signature and IHDR), without decoding it.
+StatusOr<std::pair<int, int>> PngDimensions(const std::vector<uint8_t>& png);
+// Only PNG, and only when its header's width and height are at most `max_side`: what is
+// decoded is bounded before OpenCV allocates for it.
+inline constexpr int kMaxPngSide = 2048;
+StatusOr<Image> DecodePng(const std::vector<uint8_t>& png, int max_side = kMaxPngSide);
 Status WritePng(const Image& image, const std::string& path);
 
 }  // namespace clrvis

@@ -1,5 +1,6 @@
 #include "embedder/npy.h"
 
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -92,9 +93,22 @@ StatusOr<Eigen::MatrixXd> ReadNpy(const std::string& path) {
   if (rows > (1LL << 26) || cols > (1LL << 20) || rows * cols > (1LL << 31)) {
     return InvalidArgument("'" + path + "': array of shape " + shape + " is too large");
   }
-  std::vector<char> raw(static_cast<size_t>(rows * cols) * item);
+  // the data the shape asks for must be in the file before anything of its size is allocated
+  const uint64_t need = static_cast<uint64_t>(rows * cols) * item;
+  const std::streamoff data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff file_end = in.tellg();
+  if (data_start < 0 || file_end < data_start ||
+      static_cast<uint64_t>(file_end - data_start) < need) {
+    return InvalidArgument("'" + path + "': data shorter than shape " + shape + " says (" +
+                           std::to_string(need) + " bytes needed, " +
+                           std::to_string(file_end > data_start ? file_end - data_start : 0) +
+                           " there)");
+  }
+  in.seekg(data_start);
+  std::vector<char> raw(static_cast<size_t>(need));
   if (!in.read(raw.data(), static_cast<std::streamsize>(raw.size()))) {
-    return InvalidArgument("'" + path + "': data shorter than shape " + shape + " says");
+    return InvalidArgument("'" + path + "': cannot read its data");
   }
   Eigen::MatrixXd m(rows, cols);
   const bool fortran = order == "True";

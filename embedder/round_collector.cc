@@ -76,7 +76,7 @@ Status RoundCollector::Accept(uint64_t state_id, const std::vector<float>& state
                            std::to_string(state.size()) + " values (expected " +
                            std::to_string(obs_dim_) + ", finite)");
   }
-  auto image = DecodePng(png);
+  auto image = DecodePng(png, image_size_);  // a larger header is refused undecoded
   if (!image.ok() || image->width != image_size_ || image->height != image_size_) {
     ++counters_.malformed;
     return InvalidArgument("frame " + std::to_string(state_id) + " has no decodable " +

@@ -83,5 +83,28 @@ TEST_F(PolicySnapshotTest, MalformedMessagesAreRejected) {
   EXPECT_FALSE(FromMessage(m).ok());
 }
 
+// A shape whose parameter count overflows 32 bits (65536 x 65536 is 2^32, which an int count
+// wraps to a small number): refused on its size, before anything reads the parameters.
+TEST_F(PolicySnapshotTest, AShapeTooLargeToCountIsRefused) {
+  PolicySnapshot s = TrainedSnapshot();
+  s.hidden = {65536, 65536};
+  nn::MlpSpec wrapped = s.ActorSpec();
+  int32_t count32 = 0;  // what the count was in int arithmetic (wrapping, done unsigned here)
+  for (int l = 0; l < wrapped.num_layers(); ++l) {
+    count32 = static_cast<int32_t>(static_cast<uint32_t>(count32) +
+                                   static_cast<uint32_t>(wrapped.out_of(l)) *
+                                       static_cast<uint32_t>(wrapped.in_of(l)) +
+                                   static_cast<uint32_t>(wrapped.out_of(l)));
+  }
+  ASSERT_GT(count32, 0);
+  ASSERT_LT(count32, 1 << 20);  // small: a buffer of it once passed the size check
+  s.params.assign(static_cast<size_t>(count32) + s.act_dim, 0.5f);
+  const Status v = s.Validate();
+  ASSERT_FALSE(v.ok());
+  EXPECT_NE(v.message().find("parameters: at most"), std::string::npos) << v.ToString();
+  EXPECT_GT(wrapped.NumParams(), int64_t{1} << 32);
+  EXPECT_FALSE(FromMessage(ToMessage(s)).ok());
+}
+
 }  // namespace
 }  // namespace clrvis

@@ -10,9 +10,9 @@
 //
 // McapReader: opens a file with or without a summary (a file cut short is read linearly up to
 // its last complete record, and says so), checks every length against the bytes that are
-// there and every chunk's CRC, and decompresses with the declared size as a hard bound: a
-// corrupt, truncated or hostile file gives an error naming the offset, never a crash or an
-// allocation larger than the file allows.
+// there and every chunk's CRC, and decompresses by streaming with the declared size (at most
+// ReaderLimits) as a hard bound: a corrupt, truncated or hostile file gives an error naming the
+// offset, never a crash or an allocation larger than the file's data decompresses to.
 #pragma once
 
 #include <cstdint>
@@ -85,7 +85,9 @@ struct Statistics {
 };
 
 struct ReaderLimits {
-  uint64_t max_chunk_uncompressed = uint64_t{1} << 30;  // 1 GiB
+  // a chunk declaring more is refused; our writer's chunks are 1 MiB (a larger message makes a
+  // chunk of its own), and a zstd chunk's memory grows only as its data decompresses
+  uint64_t max_chunk_uncompressed = uint64_t{64} << 20;  // 64 MiB
 };
 
 class McapReader {

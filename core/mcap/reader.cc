@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "core/files.h"
@@ -14,6 +15,31 @@
 namespace clrvis::mcap {
 
 using namespace internal;
+
+namespace {
+
+// Decompresses `stored` (zstd frames) into *out, which must come to exactly `size` bytes. The
+// output grows only as the data produces it, never to the declared size up front: a chunk that
+// declares more than it holds costs what it holds.
+bool DecompressZstd(const std::string& stored, uint64_t size, std::string* out) {
+  std::unique_ptr<ZSTD_DStream, size_t (*)(ZSTD_DStream*)> stream(ZSTD_createDStream(),
+                                                                  ZSTD_freeDStream);
+  if (!stream || ZSTD_isError(ZSTD_initDStream(stream.get()))) return false;
+  out->clear();
+  std::string buffer(ZSTD_DStreamOutSize(), '\0');
+  ZSTD_inBuffer in{stored.data(), stored.size(), 0};
+  size_t hint = 1;  // 0 once a frame is complete
+  while (in.pos < in.size || hint != 0) {
+    ZSTD_outBuffer o{buffer.data(), buffer.size(), 0};
+    hint = ZSTD_decompressStream(stream.get(), &o, &in);
+    if (ZSTD_isError(hint) || out->size() + o.pos > size) return false;
+    out->append(buffer.data(), o.pos);
+    if (o.pos == 0 && in.pos == in.size && hint != 0) return false;  // a frame cut short
+  }
+  return out->size() == size;
+}
+
+}  // namespace
 
 StatusOr<std::unique_ptr<McapReader>> McapReader::Open(const std::string& path,
                                                        const ReaderLimits& limits) {
@@ -114,9 +140,7 @@ Status McapReader::ReadChunk(size_t offset, size_t length,
   if (compression.empty()) {
     records = std::move(stored);
   } else if (compression == "zstd") {
-    records.resize(uncompressed_size);
-    const size_t n = ZSTD_decompress(records.data(), records.size(), stored.data(), stored.size());
-    if (ZSTD_isError(n) || n != uncompressed_size) {
+    if (!DecompressZstd(stored, uncompressed_size, &records)) {
       return InvalidArgument(path_ + ": chunk at " + std::to_string(offset) +
                              ": zstd data does not decompress to its declared size");
     }

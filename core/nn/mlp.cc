@@ -10,27 +10,34 @@ StatusOr<Activation> ParseActivation(const std::string& name) {
 
 const char* ActivationName(Activation a) { return a == Activation::kTanh ? "tanh" : "relu"; }
 
-int MlpSpec::NumParams() const {
-  int n = 0;
-  for (int l = 0; l < num_layers(); ++l) n += out_of(l) * in_of(l) + out_of(l);
+int64_t MlpSpec::WeightOffset(int layer) const {
+  int64_t n = 0;
+  for (int l = 0; l < layer; ++l) {
+    n += int64_t{out_of(l)} * in_of(l) + out_of(l);
+  }
   return n;
 }
 
-int MlpSpec::WeightOffset(int layer) const {
-  int n = 0;
-  for (int l = 0; l < layer; ++l) n += out_of(l) * in_of(l) + out_of(l);
-  return n;
-}
+int64_t MlpSpec::NumParams() const { return WeightOffset(num_layers()); }
 
 Status MlpSpec::Validate() const {
-  if (input < 1 || output < 1) {
-    return InvalidArgument("MLP needs input and output sizes >= 1, got " + std::to_string(input) +
-                           " and " + std::to_string(output));
+  const auto width_ok = [](int w) { return w >= 1 && w <= kMaxMlpWidth; };
+  const std::string range = " is outside 1.." + std::to_string(kMaxMlpWidth);
+  if (!width_ok(input)) return InvalidArgument("MLP input size " + std::to_string(input) + range);
+  if (!width_ok(output)) {
+    return InvalidArgument("MLP output size " + std::to_string(output) + range);
+  }
+  if (hidden.size() >= static_cast<size_t>(kMaxMlpLayers)) {
+    return InvalidArgument("MLP with " + std::to_string(hidden.size()) +
+                           " hidden layers: at most " + std::to_string(kMaxMlpLayers - 1));
   }
   for (int h : hidden) {
-    if (h < 1 || h > 65536) {
-      return InvalidArgument("MLP hidden width " + std::to_string(h) + " is outside 1..65536");
-    }
+    if (!width_ok(h)) return InvalidArgument("MLP hidden width " + std::to_string(h) + range);
+  }
+  // each layer is at most 2^32 + 2^16 parameters and there are at most 64: no overflow
+  if (NumParams() > kMaxMlpParams) {
+    return InvalidArgument("MLP with " + std::to_string(NumParams()) + " parameters: at most " +
+                           std::to_string(kMaxMlpParams));
   }
   return Status::Ok();
 }
@@ -46,7 +53,7 @@ void Mlp<S>::Forward(const S* params, const Eigen::Ref<const MatX<S>>& x,
     const int in = spec_.in_of(l), out = spec_.out_of(l);
     const S* w = params + spec_.WeightOffset(l);
     Eigen::Map<const MatX<S>> W(w, out, in);
-    Eigen::Map<const VecX<S>> b(w + out * in, out);
+    Eigen::Map<const VecX<S>> b(w + Eigen::Index{out} * in, out);
     MatX<S>& z = cache->z[l + 1];
     z.resize(out, batch);
     z.noalias() = W * cache->z[l];
@@ -70,10 +77,10 @@ void Mlp<S>::Backward(const S* params, const Eigen::Ref<const MatX<S>>& d_output
   delta = d_output;  // dL/d(pre-activation) of the output layer: it is linear
   for (int l = layers - 1; l >= 0; --l) {
     const int in = spec_.in_of(l), out = spec_.out_of(l);
-    const int offset = spec_.WeightOffset(l);
+    const int64_t offset = spec_.WeightOffset(l);
     Eigen::Map<const MatX<S>> W(params + offset, out, in);
     Eigen::Map<MatX<S>> dW(grad + offset, out, in);
-    Eigen::Map<VecX<S>> db(grad + offset + out * in, out);
+    Eigen::Map<VecX<S>> db(grad + offset + Eigen::Index{out} * in, out);
     // d_loss_d_W = delta * input^T, d_loss_d_b = sum of delta over the batch
     dW.noalias() += delta * cache->z[l].transpose();
     db.noalias() += delta.rowwise().sum();

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,12 @@ enum class Activation { kTanh, kRelu };
 StatusOr<Activation> ParseActivation(const std::string& name);
 const char* ActivationName(Activation a);
 
+// Bounds on every shape, whatever it came from (a config, a message, a file): Validate() checks
+// them in 64-bit arithmetic before anything of the shape's size is allocated or read.
+inline constexpr int kMaxMlpWidth = 65536;
+inline constexpr int kMaxMlpLayers = 64;
+inline constexpr int64_t kMaxMlpParams = int64_t{1} << 24;  // 16.8M scalars, 64 MiB of floats
+
 struct MlpSpec {
   int input = 0;
   std::vector<int> hidden;  // widths of the hidden layers, each followed by the activation
@@ -35,9 +42,11 @@ struct MlpSpec {
   int num_layers() const { return static_cast<int>(hidden.size()) + 1; }
   int in_of(int layer) const { return layer == 0 ? input : hidden[layer - 1]; }
   int out_of(int layer) const { return layer == num_layers() - 1 ? output : hidden[layer]; }
-  int NumParams() const;
+  // In 64 bits, so that no shape overflows them (Validate() bounds them further).
+  int64_t NumParams() const;
   // offset of layer l's W in the flat vector; its b follows W
-  int WeightOffset(int layer) const;
+  int64_t WeightOffset(int layer) const;
+  // Sizes in 1..kMaxMlpWidth, at most kMaxMlpLayers layers and kMaxMlpParams parameters.
   Status Validate() const;
 };
 

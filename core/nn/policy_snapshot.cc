@@ -15,8 +15,10 @@ Status PolicySnapshot::Validate() const {
                            std::to_string(hidden.size()) + " hidden layers)");
   }
   const nn::MlpSpec spec = ActorSpec();
-  CLRVIS_RETURN_IF_ERROR(spec.Validate());
-  const size_t want = static_cast<size_t>(spec.NumParams() + act_dim);
+  if (Status s = spec.Validate(); !s.ok()) {
+    return InvalidArgument("PolicyWeights v" + std::to_string(version) + ": " + s.message());
+  }
+  const size_t want = static_cast<size_t>(spec.NumParams()) + static_cast<size_t>(act_dim);
   if (params.size() != want) {
     return InvalidArgument("policy v" + std::to_string(version) + " has " +
                            std::to_string(params.size()) + " parameters, its shape needs " +

@@ -16,6 +16,7 @@ Status RewardNetWeights::Validate() const {
       return InvalidArgument(what + ": hidden width " + std::to_string(h) + " outside 1..4096");
     }
   }
+  if (Status s = spec.Validate(); !s.ok()) return InvalidArgument(what + ": " + s.message());
   if (params.size() != static_cast<size_t>(spec.NumParams()) ||
       input_mean.size() != static_cast<size_t>(spec.input) ||
       input_std.size() != static_cast<size_t>(spec.input)) {

@@ -69,6 +69,12 @@ TEST(RewardNetTest, InvalidWeightsAreRefused) {
   w = Weights();
   w.spec.hidden = {5000};
   EXPECT_FALSE(RewardNet::FromWeights(w).ok());
+  // 16 layers of 4096 are 268M parameters (1 GiB of floats): refused on the shape alone,
+  // whatever the params vector holds
+  w = Weights();
+  w.spec.hidden = std::vector<int>(16, 4096);
+  EXPECT_NE(RewardNet::FromWeights(w).status().message().find("parameters: at most"),
+            std::string::npos);
   // a net of another shape is left as it was
   RewardNet other(nn::MlpSpec{4, {8}, 1, nn::Activation::kRelu});
   const nn::VecX<float> before = other.params();

@@ -10,10 +10,9 @@
 #include "core/mcap/mcap.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  clrvis::mcap::ReaderLimits limits;
-  limits.max_chunk_uncompressed = uint64_t{64} << 20;  // a chunk may claim at most 64 MiB
+  // the production limits: what `clrvis capture info` and replay read with
   auto reader = clrvis::mcap::McapReader::FromBytes(
-      std::string(reinterpret_cast<const char*>(data), size), "fuzz input", limits);
+      std::string(reinterpret_cast<const char*>(data), size), "fuzz input");
   if (!reader.ok()) return 0;
   size_t bytes = 0;
   (void)(*reader)->ReadMessages([&bytes](const clrvis::mcap::Message& m) {

@@ -13,6 +13,7 @@ clrvis_library(clrvis_core
   SOURCES
     status.cc
     task_spec.cc
+    yaml_tree.cc
     yaml_fields.cc
     config.cc
     binary_io.cc
@@ -78,7 +79,7 @@ clrvis_library(clrvis_dds
   DEPS clrvis_core clrvis_nn clrvis_idl fastrtps fastcdr)
 target_compile_definitions(clrvis_dds PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 
-clrvis_test(core_test SOURCES status_test.cc ranking_log_test.cc node_report_test.cc
+clrvis_test(core_test SOURCES status_test.cc yaml_tree_test.cc ranking_log_test.cc node_report_test.cc
   rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc DEPS clrvis_core)
 clrvis_test(nn_test SOURCES nn/nn_test.cc nn/reward_net_test.cc DEPS clrvis_nn)
 # every conversion to and from a wire type round-trips (no participant needed)

@@ -5,6 +5,8 @@
 #include <set>
 #include <sstream>
 
+#include "core/yaml_tree.h"
+
 namespace clrvis {
 namespace {
 
@@ -160,39 +162,16 @@ Status YamlFields::Finish() {
   return Status::Ok();
 }
 
-namespace {
-
-// yaml-cpp keeps the first of two equal keys silently; a config that says a thing twice is a
-// mistake, so it is an error naming the line of the second one
-Status CheckDuplicateKeys(const YAML::Node& node, const std::string& path,
-                          const std::string& prefix) {
-  if (node.IsMap()) {
-    std::set<std::string> seen;
-    for (const auto& kv : node) {
-      const std::string key = kv.first.Scalar();
-      if (!seen.insert(key).second) {
-        return InvalidArgument(path + ":" + std::to_string(kv.first.Mark().line + 1) + ": field '" +
-                               prefix + key + "' is given twice");
-      }
-      CLRVIS_RETURN_IF_ERROR(CheckDuplicateKeys(kv.second, path, prefix + key + "."));
-    }
-  } else if (node.IsSequence()) {
-    for (const auto& item : node) CLRVIS_RETURN_IF_ERROR(CheckDuplicateKeys(item, path, prefix));
-  }
-  return Status::Ok();
-}
-
-}  // namespace
-
 StatusOr<YAML::Node> LoadYamlFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) return NotFound("cannot open config file '" + path + "'");
   std::stringstream text;
   text << in.rdbuf();
   try {
-    YAML::Node root = YAML::Load(text.str());
-    CLRVIS_RETURN_IF_ERROR(CheckDuplicateKeys(root, path, ""));
-    return root;
+    // the shape first (scalar keys, each once, no aliases): then nothing below throws on a
+    // key and no walk of the graph is exponential
+    CLRVIS_RETURN_IF_ERROR(CheckYamlTree(text.str(), path));
+    return YAML::Load(text.str());
   } catch (const YAML::Exception& e) {
     return InvalidArgument(path + ":" + std::to_string(e.mark.line + 1) +
                            ": YAML syntax error: " + e.msg);

@@ -46,6 +46,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help exits 0; any usage error exits 2, as a bad config does
     return app.exit(e) == 0 ? 0 : 2;
+  } catch (const std::exception& e) {
+    // a command's bug, not the input's fault (bad input is a Status, exit 2): one line, and an
+    // exit code of its own (EX_SOFTWARE) that the broken-input tests look for
+    std::cerr << "clrvis: internal error: " << e.what() << "\n";
+    return 70;
   }
   if (app.get_subcommands().empty()) {  // neither a subcommand nor --version
     std::cerr << app.help() << "clrvis: give a subcommand (clrvis --help)\n";

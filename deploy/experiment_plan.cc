@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "core/files.h"
+#include "core/yaml_fields.h"
 
 namespace clrvis::cli {
 namespace {
@@ -14,6 +15,7 @@ using Kind = ExperimentMethod::Kind;
 // The job's run config: the experiment's with its seed and labeler set for the method.
 YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base,
                      const JobSpec& job) {
+  // the text LoadRunConfig checked (CheckYamlTree) and read into `base`
   YAML::Node root = YAML::LoadFile(options.config);
   root["env"]["seed"] = base.env.seed + static_cast<uint64_t>(job.seed);
   if (job.method.kind == Kind::kClrvis) {
@@ -120,12 +122,7 @@ Status CheckFinishedJob(const ExperimentPlanOptions& options, const RunConfig& b
                         const JobSpec& job) {
   if (!job.method.takes_feedback()) return Status::Ok();  // runs the experiment's config
   const std::string path = job.dir + "/config.yaml";
-  YAML::Node ran;
-  try {
-    ran = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    return InvalidArgument("'" + path + "': " + e.what());
-  }
+  CLRVIS_ASSIGN_OR_RETURN(const YAML::Node ran, LoadYamlFile(path));
   if (YAML::Dump(ran) == YAML::Dump(JobConfig(options, base, job))) return Status::Ok();
   return FailedPrecondition("the finished job " + job.name + " ran another config (" + path +
                             ") than this invocation asks for (a changed " + options.config +

@@ -50,6 +50,9 @@ add_dependencies(labeler_node_test clrvis)
 
 clrvis_test(cli_test SOURCES cli_test.cc DEPS clrvis_mcap clrvis_test_support LABELS integration)
 add_dependencies(cli_test clrvis)
+clrvis_test(hostile_inputs_test SOURCES hostile_inputs_test.cc
+  DEPS clrvis_mcap clrvis_image clrvis_test_support LABELS integration)
+add_dependencies(hostile_inputs_test clrvis)
 
 # the labeling page in Debian's Chromium (playwright-core from labeler/web/node_modules)
 clrvis_test(labeler_page_test SOURCES labeler_page_test.cc

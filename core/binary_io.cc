@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "core/crc32.h"
 #include "core/files.h"
 
 namespace clrvis {
@@ -30,16 +31,36 @@ void BinaryWriter::F64s(const double* data, size_t n) {
   Raw(data, n * sizeof(double));
 }
 
+namespace {
+constexpr char kSealTag[8] = {'C', 'L', 'R', 'V', 'C', 'R', 'C', '1'};
+constexpr size_t kSealBytes = 4 + sizeof(kSealTag);  // CRC-32 of the content, then the tag
+constexpr size_t kMaxFileBytes = size_t{1} << 30;
+}  // namespace
+
 Status BinaryWriter::CommitTo(const std::string& path) const {
-  return ReplaceFile(path, bytes_.data(), bytes_.size());
+  std::vector<uint8_t> sealed = bytes_;
+  const uint32_t crc = Crc32(bytes_.data(), bytes_.size());
+  const auto* c = reinterpret_cast<const uint8_t*>(&crc);
+  sealed.insert(sealed.end(), c, c + 4);
+  sealed.insert(sealed.end(), kSealTag, kSealTag + sizeof(kSealTag));
+  return ReplaceFile(path, sealed.data(), sealed.size());
 }
 
 StatusOr<BinaryReader> BinaryReader::FromFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return NotFound("cannot open '" + path + "'");
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                             std::istreambuf_iterator<char>());
-  return BinaryReader(std::move(bytes), path);
+  if (!PathExists(path)) return NotFound("cannot open '" + path + "'");
+  CLRVIS_ASSIGN_OR_RETURN(const std::string text, ReadFileUpTo(path, kMaxFileBytes));
+  const size_t n = text.size();
+  if (n < kSealBytes || text.compare(n - sizeof(kSealTag), sizeof(kSealTag), kSealTag,
+                                     sizeof(kSealTag)) != 0) {
+    return DataLoss("'" + path + "' does not end in its checksum: it is damaged, cut short, " +
+                    "or was written by a clrvis older than its checksums");
+  }
+  uint32_t crc = 0;
+  std::memcpy(&crc, text.data() + n - kSealBytes, 4);
+  if (Crc32(text.data(), n - kSealBytes) != crc) {
+    return DataLoss("'" + path + "' does not match its checksum: it is damaged");
+  }
+  return BinaryReader(std::vector<uint8_t>(text.begin(), text.end() - kSealBytes), path);
 }
 
 void BinaryReader::Fail(const std::string& what) {

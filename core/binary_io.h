@@ -1,7 +1,9 @@
 // BinaryWriter / BinaryReader: a little-endian, length-prefixed binary format for checkpoints.
 // The writer builds the bytes in memory and commits them atomically (write to FILE.tmp, fsync,
-// rename), so a crash leaves either the old file or the new one, never half of one. The reader
-// bounds-checks every read and reports the first problem with the file's name and offset.
+// rename, fsync of the folder), so a crash leaves either the old file or the new one, never
+// half of one; the file ends in a CRC-32 of its content and a tag, which FromFile checks (a
+// damaged file is DataLoss). The reader bounds-checks every read and reports the first problem
+// with the file's name and offset.
 #pragma once
 
 #include <cstdint>

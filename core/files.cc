@@ -48,6 +48,19 @@ Status ReplaceFile(const std::string& path, const void* data, size_t n) {
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     return IoError("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(errno));
   }
+  return SyncParentDirectory(path);
+}
+
+Status SyncParentDirectory(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  const std::string dir =
+      slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return IoError("cannot open the folder '" + dir + "': " + std::strerror(errno));
+  const bool synced = ::fsync(fd) == 0;
+  const int error = errno;
+  ::close(fd);
+  if (!synced) return IoError("cannot sync the folder '" + dir + "': " + std::strerror(error));
   return Status::Ok();
 }
 

@@ -14,8 +14,12 @@ Status MakeDirectories(const std::string& path);
 // Writes all n bytes to fd (retrying short writes and EINTR); the error names `path`.
 Status WriteAll(int fd, const void* data, size_t n, const std::string& path);
 
-// Replaces the file at `path` with `n` bytes, atomically: written to PATH.tmp, fsync'd, then
-// renamed over PATH, so a crash leaves the old file or the new one, never a part.
+// fsync of the folder that holds `path`: a file created or renamed there survives a crash.
+Status SyncParentDirectory(const std::string& path);
+
+// Replaces the file at `path` with `n` bytes, atomically: written to PATH.tmp, fsync'd,
+// renamed over PATH, then the folder fsync'd, so a crash leaves the old file or the new one,
+// never a part.
 Status ReplaceFile(const std::string& path, const void* data, size_t n);
 inline Status ReplaceFile(const std::string& path, const std::string& text) {
   return ReplaceFile(path, text.data(), text.size());

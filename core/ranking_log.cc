@@ -98,9 +98,12 @@ StatusOr<std::vector<ClusterRanking>> LoggedRankingsOf(const std::string& path, 
 
 StatusOr<std::unique_ptr<RankingLogWriter>> RankingLogWriter::Open(const std::string& path,
                                                                    const std::string& env) {
+  const bool existed = PathExists(path);
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) return IoError("cannot open '" + path + "': " + std::strerror(errno));
-  return std::unique_ptr<RankingLogWriter>(new RankingLogWriter(path, env, fd));
+  std::unique_ptr<RankingLogWriter> writer(new RankingLogWriter(path, env, fd));
+  if (!existed) CLRVIS_RETURN_IF_ERROR(SyncParentDirectory(path));
+  return writer;
 }
 
 RankingLogWriter::~RankingLogWriter() { ::close(fd_); }
@@ -114,11 +117,14 @@ Status RankingLogWriter::Append(const ClusterRanking& r) {
                                .dump() +
                            "\n";
   std::lock_guard<std::mutex> lock(mutex_);
-  CLRVIS_RETURN_IF_ERROR(WriteAll(fd_, line.data(), line.size(), path_));
-  if (::fdatasync(fd_) != 0) {
-    return IoError("cannot sync '" + path_ + "': " + std::strerror(errno));
+  // after a failed write the log may end in a part of a line: nothing more goes after it
+  if (!failed_.ok()) return failed_;
+  Status written = WriteAll(fd_, line.data(), line.size(), path_);
+  if (written.ok() && ::fdatasync(fd_) != 0) {
+    written = IoError("cannot sync '" + path_ + "': " + std::strerror(errno));
   }
-  return Status::Ok();
+  if (!written.ok()) failed_ = written.WithContext("the ranking log can no longer be written");
+  return written.ok() ? written : failed_;
 }
 
 }  // namespace clrvis

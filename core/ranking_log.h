@@ -46,7 +46,8 @@ class RankingLogWriter {
   RankingLogWriter(const RankingLogWriter&) = delete;
   RankingLogWriter& operator=(const RankingLogWriter&) = delete;
 
-  // Appends the ranking and returns once it is on disk (fdatasync); an error means it is not.
+  // Appends the ranking and returns once it is on disk (fdatasync); an error means it is not,
+  // and every later Append fails with it (the log may end in a part of a line).
   Status Append(const ClusterRanking& ranking);
   const std::string& path() const { return path_; }
 
@@ -56,6 +57,7 @@ class RankingLogWriter {
   std::string path_, env_;
   int fd_;
   std::mutex mutex_;
+  Status failed_;  // the first failed write, under mutex_
 };
 
 }  // namespace clrvis

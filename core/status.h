@@ -25,6 +25,7 @@ enum class StatusCode {
   kDeadlineExceeded,    // a wait ran out of time
   kCancelled,           // a stop was requested
   kAlreadyExists,       // a repeated message or record: recognised and not applied twice
+  kDataLoss,            // stored data is damaged: going on would lose what it holds
 };
 
 const char* StatusCodeName(StatusCode code);
@@ -66,6 +67,7 @@ inline Status DeadlineExceeded(std::string m) {
 }
 inline Status Cancelled(std::string m) { return {StatusCode::kCancelled, std::move(m)}; }
 inline Status AlreadyExists(std::string m) { return {StatusCode::kAlreadyExists, std::move(m)}; }
+inline Status DataLoss(std::string m) { return {StatusCode::kDataLoss, std::move(m)}; }
 
 // A value or the Status saying why there is none.
 template <typename T>

@@ -70,6 +70,15 @@ void LabelerNode::OnMap(const msg::StateMap& map) {
 }
 
 void LabelerNode::MaybeAnswer() {
+  {
+    std::lock_guard<std::mutex> lock(log_failure_mutex_);
+    if (!log_failure_.ok()) {
+      // the person was told (HTTP 500) and the log takes nothing more: stop with the reason
+      failure_ = log_failure_;
+      loop_.Stop();
+      return;
+    }
+  }
   if (!pending_) return;
   size_t known = 0;
   for (uint64_t id : pending_->state_ids()) known += known_.count(id);
@@ -165,7 +174,13 @@ Status LabelerNode::ShowToHuman(const msg::StateMap& map) {
 
 // Called on an HTTP thread, one ranking at a time: first to disk, then to DDS.
 Status LabelerNode::PublishHumanRanking(const ClusterRanking& r) {
-  CLRVIS_RETURN_IF_ERROR(ranking_log_->Append(r));
+  if (Status logged = ranking_log_->Append(r); !logged.ok()) {
+    std::lock_guard<std::mutex> lock(log_failure_mutex_);
+    log_failure_ = Status(logged.code(), "round " + std::to_string(r.round) +
+                                             ": a person's ranking could not be logged: " +
+                                             logged.message());
+    return logged;
+  }
   CLRVIS_RETURN_IF_ERROR(rankings_->Write(ToMessage(r)));
   std::printf("labeler: round %u ranked by a person: %zu clusters, %.1f s\n", r.round,
               r.clusters.size(), r.human_seconds);

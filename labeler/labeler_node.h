@@ -13,6 +13,7 @@
 #include <atomic>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <random>
 
 #include "core/dds/endpoint.h"
@@ -69,6 +70,9 @@ class LabelerNode {
   std::chrono::steady_clock::time_point pending_since_;
   int64_t last_round_ = -1;
   Status failure_;  // a round that could not be answered: the run cannot go on without it
+  // a person's ranking that could not be logged (set on an HTTP thread): the labeler stops
+  std::mutex log_failure_mutex_;
+  Status log_failure_;
   int answered_ = 0;
   uint64_t malformed_maps_ = 0;  // no states, or positions that do not match them
   std::vector<int64_t> schedule_;

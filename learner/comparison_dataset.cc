@@ -59,6 +59,38 @@ std::string KindKey(uint32_t type, const std::string& labeler) {
   return std::to_string(type) + ":" + labeler;
 }
 
+// The size of the whole, CRC-correct record at `pos`, or 0 if there is none there.
+size_t RecordAt(const std::vector<uint8_t>& bytes, size_t pos) {
+  uint32_t header[3];
+  if (bytes.size() - pos < sizeof(header) + 4) return 0;
+  std::memcpy(header, bytes.data() + pos, sizeof(header));
+  const uint32_t length = header[2];
+  if (header[0] != kMagic || length > kMaxPayload ||
+      bytes.size() - pos - sizeof(header) - 4 < length) {
+    return 0;
+  }
+  uint32_t crc = 0;
+  std::memcpy(&crc, bytes.data() + pos + sizeof(header) + length, 4);
+  if (Crc32(bytes.data() + pos + 4, 8 + length) != crc) return 0;
+  return sizeof(header) + length + 4;
+}
+
+// Whole records that start after the damaged one at `pos` (found by their magic and CRC):
+// none for a torn tail, some for damage in the middle of the log.
+size_t RecordsAfter(const std::vector<uint8_t>& bytes, size_t pos) {
+  size_t count = 0;
+  for (size_t q = pos + 1; q + 16 <= bytes.size();) {
+    const size_t n = RecordAt(bytes, q);
+    if (n == 0) {
+      ++q;
+    } else {
+      ++count;
+      q += n;
+    }
+  }
+  return count;
+}
+
 }  // namespace
 
 StatusOr<std::unique_ptr<ComparisonDataset>> ComparisonDataset::Open(const std::string& path,
@@ -67,10 +99,12 @@ StatusOr<std::unique_ptr<ComparisonDataset>> ComparisonDataset::Open(const std::
   std::unique_ptr<ComparisonDataset> d(new ComparisonDataset(obs_dim));
   d->path_ = path;
   if (path.empty()) return d;
+  const bool existed = PathExists(path);
   d->fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (d->fd_ < 0) {
     return IoError("cannot open comparison dataset '" + path + "': " + std::strerror(errno));
   }
+  if (!existed) CLRVIS_RETURN_IF_ERROR(SyncParentDirectory(path));
   CLRVIS_RETURN_IF_ERROR(d->Load());
   return d;
 }
@@ -95,24 +129,28 @@ Status ComparisonDataset::Load() {
   }
   size_t pos = 0;
   while (pos < bytes.size()) {
-    uint32_t header[3];
-    if (bytes.size() - pos < sizeof(header) + 4) break;  // torn header
-    std::memcpy(header, bytes.data() + pos, sizeof(header));
-    const uint32_t length = header[2];
-    if (header[0] != kMagic || length > kMaxPayload ||
-        bytes.size() - pos - sizeof(header) - 4 < length) {
-      break;  // torn or corrupt record: everything from here on is the unacknowledged tail
-    }
-    uint32_t crc = 0;
-    std::memcpy(&crc, bytes.data() + pos + sizeof(header) + length, 4);
-    if (Crc32(bytes.data() + pos + 4, 8 + length) != crc) break;
-    const std::vector<uint8_t> payload(bytes.begin() + pos + sizeof(header),
-                                       bytes.begin() + pos + sizeof(header) + length);
-    Status applied = Apply(header[1], payload);
+    const size_t n = RecordAt(bytes, pos);
+    if (n == 0) break;  // torn or damaged: see below
+    uint32_t type = 0;
+    std::memcpy(&type, bytes.data() + pos + 4, 4);
+    const std::vector<uint8_t> payload(bytes.begin() + pos + 12, bytes.begin() + pos + n - 4);
+    Status applied = Apply(type, payload);
     if (!applied.ok()) return applied.WithContext("comparison dataset '" + path_ + "'");
-    pos += sizeof(header) + length + 4;
+    pos += n;
   }
-  tail_bytes_ = bytes.size() - pos;
+  if (const size_t after = pos < bytes.size() ? RecordsAfter(bytes, pos) : 0; after > 0) {
+    // damage in the middle: the records after it were acknowledged. Nothing is cut; the bytes
+    // from the damage on are copied aside (for recovery by hand) and the learner stops.
+    const std::string aside = path_ + ".from-" + std::to_string(pos);
+    CLRVIS_RETURN_IF_ERROR(ReplaceFile(aside, bytes.data() + pos, bytes.size() - pos));
+    return DataLoss("comparison dataset '" + path_ + "': the record at offset " +
+                    std::to_string(pos) + " is damaged and " + std::to_string(after) +
+                    " whole record(s) follow it; the log is left as it is and its bytes from "
+                    "offset " + std::to_string(pos) + " on are copied to '" + aside +
+                    "'. To go on without them: truncate -s " + std::to_string(pos) + " " +
+                    path_);
+  }
+  tail_bytes_ = bytes.size() - pos;  // a torn tail: never acknowledged
   if (tail_bytes_ > 0 && ::ftruncate(fd_, static_cast<off_t>(pos)) != 0) {
     return IoError("cannot cut the torn tail of '" + path_ + "': " + std::strerror(errno));
   }
@@ -121,15 +159,21 @@ Status ComparisonDataset::Load() {
 
 Status ComparisonDataset::Append(uint32_t type, const std::vector<uint8_t>& payload) {
   if (fd_ < 0) return Status::Ok();
+  // after a failed write the file may end in a part of a record: nothing more is appended
+  if (!failed_.ok()) return failed_;
   std::vector<uint8_t> record(12 + payload.size() + 4);
   const uint32_t header[3] = {kMagic, type, static_cast<uint32_t>(payload.size())};
   std::memcpy(record.data(), header, 12);
   std::memcpy(record.data() + 12, payload.data(), payload.size());
   const uint32_t crc = Crc32(record.data() + 4, 8 + payload.size());
   std::memcpy(record.data() + 12 + payload.size(), &crc, 4);
-  CLRVIS_RETURN_IF_ERROR(WriteAll(fd_, record.data(), record.size(), path_));
-  if (::fdatasync(fd_) != 0) {
-    return IoError("cannot sync '" + path_ + "': " + std::strerror(errno));
+  Status written = WriteAll(fd_, record.data(), record.size(), path_);
+  if (written.ok() && ::fdatasync(fd_) != 0) {
+    written = IoError("cannot sync '" + path_ + "': " + std::strerror(errno));
+  }
+  if (!written.ok()) {
+    failed_ = written.WithContext("the comparison dataset can no longer be written");
+    return failed_;
   }
   return Status::Ok();
 }

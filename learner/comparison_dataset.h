@@ -3,7 +3,10 @@
 //
 // Durability: Add*() returns OK only after the record is written and fdatasync'd; that is the
 // acknowledgement. After a crash (kill -9 at any moment) Open() loads every acknowledged record
-// and cuts off a torn last record (length or CRC mismatch), so later appends start clean.
+// and cuts off a torn last record (length or CRC mismatch), so later appends start clean. A
+// damaged record with whole records after it (damage in the middle, not a torn write) is a
+// DataLoss error: nothing is cut, the bytes from it on are copied to PATH.from-OFFSET. After
+// a failed write or sync every later Add*() fails with that error: the caller stops.
 // Validation: a ranking that names an unknown state id, puts an id in two clusters, or has
 // fewer than two clusters is rejected with the reason and nothing is written; a ranking or
 // comparison set repeated for the same round and labeler is refused as AlreadyExists.
@@ -75,6 +78,7 @@ class ComparisonDataset {
   size_t num_pairs_ = 0;
   double human_seconds_ = 0;
   size_t tail_bytes_ = 0;
+  Status failed_;  // the first failed write: the file may end in a part of a record
 };
 
 }  // namespace clrvis

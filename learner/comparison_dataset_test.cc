@@ -1,10 +1,13 @@
 // The comparison dataset: persistence and reload, rejection of bad feedback with the file
-// untouched, repeated feedback refused, torn or corrupt tails cut off; the pair sampler's
-// weighting over implied comparisons.
+// untouched, repeated feedback refused, torn or corrupt tails cut off, damage in the middle
+// and failed writes stopping; the pair sampler's weighting over implied comparisons.
 #include "learner/comparison_dataset.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -145,6 +148,72 @@ TEST(ComparisonDatasetTest, TornOrCorruptTailIsCutOff) {
   ASSERT_EQ(d->rankings().size(), 1u);
   EXPECT_EQ(d->rankings()[0].round, 0u);
   EXPECT_EQ(d->num_states(), 10u);
+}
+
+// Damage in the middle (a flipped byte in the first ranking, with a whole ranking after it) is
+// not a torn write: Open refuses with the offset and the records after it, cuts nothing, and
+// copies the bytes from the damage on aside.
+TEST(ComparisonDatasetTest, DamageInTheMiddleStopsAndKeepsEverything) {
+  const std::string path = FreshPath("middle");
+  off_t first_ranking = 0;
+  {
+    auto d = std::move(ComparisonDataset::Open(path, 2)).value();
+    AddTenStates(d.get());
+    first_ranking = FileSize(path);
+    ASSERT_TRUE(d->AddRanking(Ranking(0, {{0}, {1}})).ok());
+    ASSERT_TRUE(d->AddRanking(Ranking(1, {{2}, {3}})).ok());
+  }
+  const off_t whole = FileSize(path);
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(first_ranking + 20);
+    f.put('\x7f');
+  }
+  const auto reopened = ComparisonDataset::Open(path, 2);
+  ASSERT_FALSE(reopened.ok());
+  EXPECT_EQ(reopened.status().code(), StatusCode::kDataLoss);
+  const std::string& m = reopened.status().message();
+  EXPECT_NE(m.find("offset " + std::to_string(first_ranking)), std::string::npos) << m;
+  EXPECT_NE(m.find("1 whole record(s) follow"), std::string::npos) << m;
+  EXPECT_EQ(FileSize(path), whole);  // nothing cut
+  const std::string aside = path + ".from-" + std::to_string(first_ranking);
+  EXPECT_EQ(FileSize(aside), whole - first_ranking);
+  unlink(aside.c_str());
+}
+
+// A write that fails (here: the file-size limit, as a full disk would) is an IoError, and every
+// later append fails too: the file may end in a part of a record, and nothing goes after it.
+TEST(ComparisonDatasetTest, AFailedWriteFailsEveryLaterAppend) {
+  const std::string path = FreshPath("full");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    signal(SIGXFSZ, SIG_IGN);  // write() returns EFBIG instead
+    auto d = std::move(ComparisonDataset::Open(path, 2)).value();
+    AddTenStates(d.get());
+    struct rlimit limit = {static_cast<rlim_t>(FileSize(path) + 10),
+                           static_cast<rlim_t>(FileSize(path) + 10)};
+    setrlimit(RLIMIT_FSIZE, &limit);
+    const Status first = d->AddRanking(Ranking(0, {{0}, {1}}));
+    if (first.code() != StatusCode::kIoError) _exit(1);
+    limit = {RLIM_INFINITY, RLIM_INFINITY};
+    setrlimit(RLIMIT_FSIZE, &limit);  // room again: still refused
+    const Status second = d->AddRanking(Ranking(1, {{2}, {3}}));
+    if (second.code() != StatusCode::kIoError ||
+        second.message().find("can no longer be written") == std::string::npos) {
+      _exit(2);
+    }
+    if (d->rankings().size() != 0) _exit(3);
+    _exit(0);
+  }
+  int status = -1;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  // reopened: the torn part is cut, the states are there, no ranking was acknowledged
+  auto d = std::move(ComparisonDataset::Open(path, 2)).value();
+  EXPECT_EQ(d->num_states(), 10u);
+  EXPECT_TRUE(d->rankings().empty());
+  EXPECT_EQ(d->recovered_tail_bytes(), 10u);
 }
 
 // clusters of sizes 1, 2, 3 imply 2 + 3 + 6 = 11 comparisons; each is equally likely

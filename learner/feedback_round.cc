@@ -12,6 +12,13 @@
 namespace clrvis {
 namespace {
 
+// The dataset refused the feedback itself (malformed, naming states that are not the round's,
+// or already stored); anything else (a write or sync that failed, damaged data) is the
+// learner's to stop on: the labeler answered its round once and will not send it again.
+bool IsRefusal(const Status& s) {
+  return s.code() == StatusCode::kInvalidArgument || s.code() == StatusCode::kAlreadyExists;
+}
+
 // seconds between two looks for asked actors that went quiet
 constexpr double kReaskCheckSeconds = 1.0;
 
@@ -149,10 +156,12 @@ StatusOr<bool> FeedbackRound::TakeLoggedHumanRanking() {
   if (log.empty() || !PathExists(log)) return false;
   CLRVIS_ASSIGN_OR_RETURN(std::vector<ClusterRanking> logged, LoggedRankingsOf(log, round_));
   for (const ClusterRanking& r : logged) {
-    if (dataset_->AddRanking(r).ok()) {
+    const Status s = dataset_->AddRanking(r);
+    if (s.ok()) {
       std::printf("learner: round %u: took the person's ranking from %s\n", round_, log.c_str());
       return true;
     }
+    if (!IsRefusal(s)) return s;
   }
   return false;
 }
@@ -171,6 +180,7 @@ StatusOr<bool> FeedbackRound::TakeFeedback() {
     const Status s = dataset_->AddRanking(*pending_ranking_);
     pending_ranking_.reset();
     if (s.ok() || s.code() == StatusCode::kAlreadyExists) return true;
+    if (!IsRefusal(s)) return s;      // not stored, and the labeler answered: stop, loudly
     ++counters_->malformed_feedback;  // e.g. it names states that are not the round's
     std::fprintf(stderr, "learner: round %u: ranking refused: %s\n", round_, s.ToString().c_str());
   }
@@ -178,6 +188,7 @@ StatusOr<bool> FeedbackRound::TakeFeedback() {
     const Status s = dataset_->AddComparisons(*pending_comparisons_);
     pending_comparisons_.reset();
     if (s.ok() || s.code() == StatusCode::kAlreadyExists) return true;
+    if (!IsRefusal(s)) return s;
     ++counters_->malformed_feedback;
     std::fprintf(stderr, "learner: round %u: comparisons refused: %s\n", round_,
                  s.ToString().c_str());

@@ -85,8 +85,10 @@ TEST_F(LearnerCheckpointTest, BadFilesAreRefused) {
     EXPECT_FALSE(s.ok()) << keep;
     EXPECT_NE(s.message().find(cut), std::string::npos) << s.ToString();
   }
+  // a byte after the end: the file no longer ends in its checksum
   std::ofstream(cut, std::ios::binary) << bytes << "x";
-  EXPECT_NE(LoadLearnerCheckpoint(cut, 8, State(&back)).message().find("trailing"),
+  EXPECT_EQ(LoadLearnerCheckpoint(cut, 8, State(&back)).code(), StatusCode::kDataLoss);
+  EXPECT_NE(LoadLearnerCheckpoint(cut, 8, State(&back)).message().find("checksum"),
             std::string::npos);
   EXPECT_EQ(LoadLearnerCheckpoint(path_ + ".none", 8, State(&back)).code(), StatusCode::kNotFound);
 }

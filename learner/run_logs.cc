@@ -2,27 +2,38 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <vector>
+
+#include "core/files.h"
 
 namespace clrvis {
 
 StatusOr<std::unique_ptr<CsvLog>> CsvLog::Open(const std::string& path, const char* header,
                                                int64_t keep_rows) {
-  // what is there: the header, then the rows to keep
+  // what is there: the header, then the rows to keep; a last line without its newline was
+  // torn by a crash while it was written, and is dropped
   std::vector<std::string> lines;
+  bool torn = false;
   {
-    std::ifstream in(path);
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string all = text.str();
+    size_t begin = 0;
+    for (size_t end; (end = all.find('\n', begin)) != std::string::npos; begin = end + 1) {
+      lines.push_back(all.substr(begin, end - begin));
+    }
+    torn = begin < all.size();
   }
   const bool has_header = !lines.empty();
   const int64_t rows_there = has_header ? static_cast<int64_t>(lines.size()) - 1 : 0;
   const int64_t rows = keep_rows < 0 ? rows_there : std::min(keep_rows, rows_there);
-  if (has_header && rows < rows_there) {
+  if (rows < rows_there || torn) {
+    // replaced whole (tmp, fsync, rename): a kill now leaves the old file or the new one
     std::string kept;
-    for (int64_t k = 0; k <= rows; ++k) kept += lines[static_cast<size_t>(k)] + "\n";
-    std::ofstream rewrite(path, std::ios::trunc);
-    rewrite << kept;
-    if (!rewrite) return IoError("cannot rewrite '" + path + "'");
+    for (int64_t k = 0; has_header && k <= rows; ++k) kept += lines[static_cast<size_t>(k)] + "\n";
+    CLRVIS_RETURN_IF_ERROR(ReplaceFile(path, kept));
   }
   std::unique_ptr<CsvLog> log(new CsvLog(path, rows));
   log->out_.open(path, std::ios::app);

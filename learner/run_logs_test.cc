@@ -1,5 +1,6 @@
-// The run's CSV logs: one header, a row per call, the clock in its own file, and a resumed run
-// that drops the rows written after its checkpoint instead of writing them twice.
+// The run's CSV logs: one header, a row per call, the clock in its own file, a resumed run
+// that drops the rows written after its checkpoint instead of writing them twice, and a row
+// torn by a crash dropped.
 #include "learner/run_logs.h"
 
 #include <gtest/gtest.h>
@@ -91,6 +92,20 @@ TEST(RunLogsTest, AResumedLogDropsTheRowsAfterItsCheckpoint) {
   EXPECT_EQ(std::move(MetricsLog::Open(dir, 0)).value()->rows(), 0);
   EXPECT_EQ(Lines(path).size(), 1u);
   EXPECT_EQ(Lines(dir + "/metrics_wall.csv").size(), 1u);
+}
+
+// a row torn by a crash (no newline yet) is dropped on open, not continued by the next row
+TEST(RunLogsTest, ATornLastRowIsDropped) {
+  const std::string dir = Fresh("torn"), path = dir + "/log.csv";
+  std::ofstream(path) << "a,b\n1,2\n3,";
+  auto log = std::move(CsvLog::Open(path, "a,b")).value();
+  EXPECT_EQ(log->rows(), 1);
+  ASSERT_TRUE(log->Append("5,6").ok());
+  EXPECT_EQ(Lines(path), (std::vector<std::string>{"a,b", "1,2", "5,6"}));
+  std::ofstream(path, std::ios::trunc) << "a,";  // a torn header: the file starts again
+  log = std::move(CsvLog::Open(path, "a,b")).value();
+  EXPECT_EQ(log->rows(), 0);
+  EXPECT_EQ(Lines(path), (std::vector<std::string>{"a,b"}));
 }
 
 }  // namespace

@@ -87,6 +87,13 @@ TEST(PpoTrainerTest, BadCheckpointIsRejectedAndChangesNothing) {
     EXPECT_FALSE(s.ok()) << keep;
     EXPECT_NE(s.message().find(cut), std::string::npos) << s.message();
   }
+  // one bit flipped inside (a bad sector, not a short write): the checksum says so
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x10;
+  std::ofstream(cut, std::ios::binary | std::ios::trunc) << flipped;
+  const Status damaged = t->Load(cut);
+  EXPECT_EQ(damaged.code(), StatusCode::kDataLoss) << damaged.ToString();
+  EXPECT_NE(damaged.message().find("does not match its checksum"), std::string::npos);
   EXPECT_TRUE(t->params() == before);
   EXPECT_EQ(t->update(), 1);
   EXPECT_EQ(t->Load("/nonexistent.ckpt").code(), StatusCode::kNotFound);

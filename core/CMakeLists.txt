@@ -24,6 +24,8 @@ clrvis_library(clrvis_core
     child_process.cc
     crc32.cc
     files.cc
+    folder_lock.cc
+    shm_cleanup.cc
     build_info.cc
     thread_pool.cc
   DEPS yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
@@ -79,7 +81,7 @@ clrvis_library(clrvis_dds
   DEPS clrvis_core clrvis_nn clrvis_idl fastrtps fastcdr)
 target_compile_definitions(clrvis_dds PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 
-clrvis_test(core_test SOURCES status_test.cc yaml_tree_test.cc ranking_log_test.cc node_report_test.cc
+clrvis_test(core_test SOURCES status_test.cc yaml_tree_test.cc shm_cleanup_test.cc ranking_log_test.cc node_report_test.cc
   rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc DEPS clrvis_core)
 clrvis_test(nn_test SOURCES nn/nn_test.cc nn/reward_net_test.cc DEPS clrvis_nn)
 # every conversion to and from a wire type round-trips (no participant needed)

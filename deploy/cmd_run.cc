@@ -129,6 +129,7 @@ int Launch(const RunArgs& args) {
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
+  CleanDeadNodesShm();  // what a killed run (this one, before --resume, or another) left
   Supervisor supervisor(*run, *nodes);
   if (Status s = supervisor.Start(); !s.ok()) return Fail("run", s);
   const std::string& dir = run->dir;

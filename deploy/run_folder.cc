@@ -77,6 +77,7 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
                       "/launch.json' is missing or not JSON: not a run folder of "
                       "clrvis run");
     }
+    CLRVIS_ASSIGN_OR_RETURN(run.lock, FolderLock::Acquire(run.dir));
   }
   CLRVIS_ASSIGN_OR_RETURN(run.config,
                           LoadRunConfig(run.resumed ? run.config_path : request.config));
@@ -87,15 +88,19 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
       return AlreadyExists("'" + run.dir + "' already holds a run: --resume it");
     }
     CLRVIS_RETURN_IF_ERROR(MakeDirectories(run.dir + "/logs"));
-    std::ifstream source(request.config, std::ios::binary);
-    std::ofstream(run.dir + "/config.yaml", std::ios::binary) << source.rdbuf();
+    CLRVIS_ASSIGN_OR_RETURN(run.lock, FolderLock::Acquire(run.dir));
+    if (PathExists(run.dir + "/launch.json")) {  // another process's run, started meanwhile
+      return AlreadyExists("'" + run.dir + "' already holds a run: --resume it");
+    }
+    CLRVIS_ASSIGN_OR_RETURN(const std::string text, ReadFileUpTo(request.config, 1 << 20));
     run.config_path = run.dir + "/config.yaml";
+    CLRVIS_RETURN_IF_ERROR(ReplaceFile(run.config_path, text));
     launch = {
         {"actors", request.actors >= 0 ? request.actors : run.config.actors.count},
         {"domain", request.dds.domain_id >= 0 ? request.dds.domain_id : run.config.dds.domain_id},
         {"env", run.config.env.name},
         {"started", Timestamp()}};
-    std::ofstream(run.dir + "/launch.json") << launch.dump(1) << "\n";
+    CLRVIS_RETURN_IF_ERROR(ReplaceFile(run.dir + "/launch.json", launch.dump(1) + "\n"));
   }
   run.actors = request.actors >= 0 ? request.actors : launch.value("actors", 1);
   CLRVIS_RETURN_IF_ERROR(RecordBuild(&run));

@@ -9,13 +9,17 @@
 // hosts), and with --serve-discovery Fast DDS's discovery server first; every
 // node with the config, the run's domain and partition, the discovery settings, and its
 // status file RUN/logs/NAME.status.json (core/node_report.h). Logs go to RUN/logs/NAME.log.
+// The folder is locked (RUN/.lock, core/folder_lock.h) from before anything is written in it
+// until the RunFolder is gone; config.yaml and launch.json are written atomically.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "core/build_info.h"
+#include "core/folder_lock.h"
 #include "core/dds/participant.h"
 #include "core/status.h"
 #include "deploy/run_config.h"
@@ -41,6 +45,8 @@ struct RunFolder {
   // resumed by a binary other than the one that started it (its bytes may differ from an
   // uninterrupted run's): that binary's build
   std::optional<BuildInfo> other_build;
+  // held while the run runs: a second `clrvis run --resume` of the folder is refused
+  std::shared_ptr<FolderLock> lock;
 };
 
 // Creates the folder of a new run, or reopens one to resume; an error names what is wrong (a

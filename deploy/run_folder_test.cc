@@ -83,8 +83,16 @@ TEST_F(RunFolderTest, AResumedRunReadsItsLaunchBack) {
   ASSERT_TRUE(nodes.ok());
   EXPECT_NE(std::find((*nodes)[0].argv.begin(), (*nodes)[0].argv.end(), "--resume"),
             (*nodes)[0].argv.end());
-  again.actors = 1;  // an override wins
-  EXPECT_EQ(OpenRunFolder(again)->actors, 1);
+  // while this process has the folder, a second resume is refused, naming the holder
+  again.actors = 1;
+  const auto second = OpenRunFolder(again);
+  ASSERT_FALSE(second.ok());
+  EXPECT_EQ(second.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(second.status().message().find("in use by pid " + std::to_string(getpid())),
+            std::string::npos)
+      << second.status().ToString();
+  run->lock.reset();  // the lock goes with the RunFolder
+  EXPECT_EQ(OpenRunFolder(again)->actors, 1);  // an override wins
 }
 
 TEST_F(RunFolderTest, MistakesAreClearErrors) {

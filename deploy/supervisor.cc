@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <thread>
 
+#include "core/shm_cleanup.h"
+
 namespace clrvis::cli {
 
 ExitAction OnNodeExit(NodeRole role, int status) {
@@ -58,6 +60,7 @@ Supervisor::Outcome Supervisor::Poll() {
         if (Clock::now() - n.started < std::chrono::seconds(2)) {
           std::this_thread::sleep_for(std::chrono::seconds(1));  // no restart storm
         }
+        CleanDeadNodesShm();  // what it held in /dev/shm, before its replacement adds more
         if (Status s = StartNode(&n); !s.ok()) {
           std::fprintf(stderr, "run: %s cannot be started again: %s\n", n.spec.name.c_str(),
                        s.ToString().c_str());
@@ -86,6 +89,17 @@ void Supervisor::Stop() {
       n.process.Wait(std::chrono::seconds(5));
     }
   }
+  CleanDeadNodesShm();  // of a node that was killed, or died before the run stopped
+}
+
+void CleanDeadNodesShm() {
+  // at least 2 s old: a participant starting elsewhere has locked its files by then
+  const ShmCleanup c = CleanStaleShm(2.0);
+  if (c.removed.empty()) return;
+  std::printf("run: removed %zu shared-memory file(s) that dead DDS participants left in "
+              "/dev/shm\n",
+              c.removed.size());
+  std::fflush(stdout);
 }
 
 int Supervisor::restarts(const std::string& node) const {

@@ -7,8 +7,9 @@
 //   an actor, otherwise         it is started again (it takes the newest weights, which are
 //                               transient-local), a second later if it lived under two seconds
 //   any other node              the run failed
-// Stop() sends every node SIGINT and kills one that has not stopped within 20 s. Not
-// thread-safe.
+// Stop() sends every node SIGINT and kills one that has not stopped within 20 s. A dead node's
+// shared-memory files (Fast DDS's, in /dev/shm) are removed before it is started again and
+// when the run stops (CleanDeadNodesShm). Not thread-safe.
 #pragma once
 
 #include <chrono>
@@ -23,6 +24,10 @@ namespace clrvis::cli {
 
 enum class ExitAction { kRunFinished, kRunFailed, kNothing, kRestart };
 ExitAction OnNodeExit(NodeRole role, int status);
+
+// Removes the shared-memory files no living DDS participant holds (core/shm_cleanup.h): a
+// killed node's, this run's or an earlier one's; says how many it removed.
+void CleanDeadNodesShm();
 
 class Supervisor {
  public:

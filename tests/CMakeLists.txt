@@ -15,6 +15,7 @@ clrvis_test(dds_roundtrip_test SOURCES dds_roundtrip_test.cc
 add_dependencies(dds_roundtrip_test dds_peer)
 clrvis_test(dds_shm_test SOURCES dds_shm_test.cc
   DEPS clrvis_dds clrvis_test_support LABELS integration SERIAL)
+add_dependencies(dds_shm_test dds_peer)
 
 clrvis_test(oracle_learning_test SOURCES oracle_learning_test.cc
   DEPS clrvis_deploy clrvis_learner clrvis_actors LABELS slow)

@@ -1,12 +1,16 @@
 // A participant that exchanged data over shared memory and was destroyed normally leaves
-// nothing in /dev/shm. Runs alone (SERIAL): it watches a machine-wide directory.
+// nothing in /dev/shm; one killed leaves files that CleanStaleShm removes. Runs alone
+// (SERIAL): it watches a machine-wide directory.
 #include <dirent.h>
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <set>
 #include <string>
+#include <thread>
 
 #include "core/dds/endpoint.h"
+#include "core/shm_cleanup.h"
 #include "tests/support/processes.h"
 #include "tests/support/samples.h"
 
@@ -60,6 +64,51 @@ TEST(DdsShmTest, NormalTeardownLeavesNoSharedMemoryFiles) {
   std::string names;
   for (const auto& f : left) names += f + " ";
   EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << names;
+}
+
+// A participant's process killed with SIGKILL leaves its segments and ports; CleanStaleShm (what
+// the launcher runs before restarting a node and when a run starts or stops) removes all of
+// them and nothing a living participant holds.
+TEST(DdsShmTest, AKilledParticipantsFilesAreCleanedAndALivingOnesKept) {
+  const int domain = testing::UniqueDomainId() + 5;
+  const std::set<std::string> none = ShmFiles();
+  auto alive = MakeParticipant(domain);  // ours, living through the clean-up
+  auto reader = dds::Reader<msg::PolicyWeights>::Create(alive.get());
+  ASSERT_TRUE(reader.ok());
+  const std::set<std::string> before = ShmFiles();
+  std::set<std::string> ours;
+  for (const auto& f : before) {
+    if (none.count(f) == 0) ours.insert(f);
+  }
+  ASSERT_FALSE(ours.empty());
+  auto peer = testing::StartProcess({testing::BuiltProgram("tests/dds_peer"), "latest",
+                                     std::to_string(domain), testing::UniquePartition()});
+  ASSERT_TRUE(peer.has_value());
+  std::set<std::string> peers;
+  for (int i = 0; i < 200 && peers.empty(); ++i) {
+    std::this_thread::sleep_for(100ms);
+    for (const auto& f : ShmFiles()) {
+      if (before.count(f) == 0 && f.find("_el") != std::string::npos) peers.insert(f);
+    }
+  }
+  ASSERT_FALSE(peers.empty()) << "the peer made no shared-memory segment";
+  std::this_thread::sleep_for(500ms);  // its files complete
+  peer->Signal(SIGKILL);
+  ASSERT_TRUE(peer->Wait(10s).has_value());
+  std::set<std::string> zombies;
+  for (const auto& f : ShmFiles()) {
+    if (before.count(f) == 0) zombies.insert(f);
+  }
+  ASSERT_FALSE(zombies.empty());  // SIGKILL left them
+  const ShmCleanup c = CleanStaleShm(0);
+  const std::set<std::string> removed(c.removed.begin(), c.removed.end());
+  for (const auto& f : zombies) EXPECT_EQ(removed.count(f), 1u) << f << " was left";
+  const std::set<std::string> after = ShmFiles();
+  for (const auto& f : zombies) EXPECT_EQ(after.count(f), 0u) << f;
+  // the living participant's segment is kept (its ports may be shared with the peer's)
+  for (const auto& f : ours) {
+    if (f.find("port") == std::string::npos) EXPECT_EQ(after.count(f), 1u) << f << " removed";
+  }
 }
 
 }  // namespace

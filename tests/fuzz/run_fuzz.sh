@@ -1,13 +1,20 @@
 #!/bin/sh
-# Runs the MCAP reader fuzzer for SECONDS from a fresh seed corpus in WORK; any crash, leak,
-# timeout or allocation over 512 MiB fails (libFuzzer leaves the input as WORK/crash-*).
-# Usage: run_fuzz.sh FUZZER SEED_MAKER SECONDS WORK
-# A longer campaign (documented in README): the same with SECONDS=3600, keeping WORK/corpus.
+# Runs a fuzzer for SECONDS from a fresh seed corpus in WORK; any crash, leak, timeout or
+# allocation over 512 MiB fails (libFuzzer leaves the input as WORK/crash-*).
+# Usage: run_fuzz.sh FUZZER SECONDS WORK SEEDS DICT
+#   SEEDS  a program that writes seeds into the folder it is given, or a folder of seeds
+#   DICT   a libFuzzer dictionary, or - for none
+# A campaign (bench/RESULTS.md): the same with SECONDS=600, keeping WORK/corpus.
 set -eu
-fuzzer=$1 seeds=$2 seconds=$3 work=$4
-dict=$(cd "$(dirname "$0")" && pwd)/mcap.dict
+fuzzer=$1 seconds=$2 work=$3 seeds=$4 dict=$5
 mkdir -p "$work/corpus" "$work/seeds"
-"$seeds" "$work/seeds"
+if [ -d "$seeds" ]; then
+  cp "$seeds"/* "$work/seeds/"
+else
+  "$seeds" "$work/seeds"
+fi
+set --
+if [ "$dict" != - ]; then set -- -dict="$dict"; fi
 cd "$work"
 exec "$fuzzer" -max_total_time="$seconds" -malloc_limit_mb=512 -rss_limit_mb=2048 -timeout=10 \
-  -max_len=65536 -dict="$dict" -print_final_stats=1 corpus seeds
+  -max_len=65536 -print_final_stats=1 "$@" corpus seeds

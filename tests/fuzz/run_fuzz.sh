@@ -6,7 +6,8 @@
 #   DICT   a libFuzzer dictionary, or - for none
 # A campaign (bench/RESULTS.md): the same with SECONDS=600, keeping WORK/corpus.
 set -eu
-fuzzer=$1 seconds=$2 work=$3 seeds=$4 dict=$5
+fuzzer=$(readlink -f "$1") seconds=$2 work=$3 seeds=$(readlink -f "$4") dict=$5
+if [ "$dict" != - ]; then dict=$(readlink -f "$dict"); fi
 mkdir -p "$work/corpus" "$work/seeds"
 if [ -d "$seeds" ]; then
   cp "$seeds"/* "$work/seeds/"

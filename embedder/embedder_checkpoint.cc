@@ -40,7 +40,8 @@ StatusOr<std::optional<PublishedMap>> LoadEmbedderCheckpoint(const std::string& 
   for (uint64_t k = 0; r.status().ok() && k < n; ++k) map.state_ids.push_back(r.U64());
   map.xy = r.F32s();
   if (!r.status().ok()) return r.status();
-  if (map.xy.size() != 2 * map.state_ids.size()) {
+  // no coordinates: a map of states only (a DRLHP run's: its labeler needs no positions)
+  if (!map.xy.empty() && map.xy.size() != 2 * map.state_ids.size()) {
     return InvalidArgument("'" + path + "' holds " + std::to_string(map.xy.size()) +
                            " coordinates for " + std::to_string(map.state_ids.size()) + " states");
   }

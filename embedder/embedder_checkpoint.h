@@ -20,7 +20,7 @@ struct PublishedMap {
   uint32_t round = 0;
   uint64_t reward_model_version = 0;
   std::vector<uint64_t> state_ids;
-  std::vector<float> xy;  // x, y per state
+  std::vector<float> xy;  // x, y per state; empty for states without positions (DRLHP)
 };
 
 Status SaveEmbedderCheckpoint(const std::string& path, const MapBuilder& builder,

@@ -94,6 +94,17 @@ class HostileInputsTest : public ::testing::Test {
   Outcome baseline_;
 };
 
+// "a billion laughs": eleven levels of aliases, each nine of the level below
+std::string AliasBomb() {
+  std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x]\n";
+  for (char c = 'b'; c <= 'k'; ++c) {
+    bomb += std::string(1, c) + ": &" + c + " [";
+    for (int k = 0; k < 9; ++k) bomb += std::string(k ? ", *" : "*") + static_cast<char>(c - 1);
+    bomb += "]\n";
+  }
+  return bomb;
+}
+
 // a real zstd capture whose first chunk then declares `declared` uncompressed bytes
 std::string CaptureDeclaring(const std::string& path, uint64_t declared) {
   {
@@ -140,12 +151,7 @@ TEST_F(HostileInputsTest, BrokenYamlIsALineNotAnExceptionOrAnHour) {
   const std::string key = Write("key.yaml", "env:\n  name: reacher\n? [a, b]\n: 1\n");
   ExpectRefused({"config", "check", key}, key + ":3: a key that is not a plain value");
   // an alias bomb (a 506-byte one walked for 29 s)
-  std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x]\n";
-  for (char c = 'b'; c <= 'k'; ++c) {
-    bomb += std::string(1, c) + ": &" + c + " [";
-    for (int k = 0; k < 9; ++k) bomb += std::string(k ? ", *" : "*") + static_cast<char>(c - 1);
-    bomb += "]\n";
-  }
+  const std::string bomb = AliasBomb();
   const std::string aliases = Write("bomb.yaml", bomb);
   ExpectRefused({"config", "check", aliases}, aliases + ":1: an anchor");
   // a lone comma, on which yaml-cpp's parser reports documents for ever (the YAML fuzzer's
@@ -158,12 +164,7 @@ TEST_F(HostileInputsTest, BrokenYamlIsALineNotAnExceptionOrAnHour) {
 // Every command that reads a run config, on every kind of broken YAML: exit 2 and one line
 // naming the file, never an uncaught exception (which aborts, exit 134) or a hang.
 TEST_F(HostileInputsTest, EveryConfigReadingCommandAnswersBrokenYamlWithOneLine) {
-  std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x]\n";
-  for (char c = 'b'; c <= 'k'; ++c) {
-    bomb += std::string(1, c) + ": &" + c + " [";
-    for (int k = 0; k < 9; ++k) bomb += std::string(k ? ", *" : "*") + static_cast<char>(c - 1);
-    bomb += "]\n";
-  }
+  const std::string bomb = AliasBomb();
   const std::vector<std::pair<std::string, std::string>> corpus = {
       {"key", "env:\n  name: reacher\n? [a, b]\n: 1\n"},
       {"bomb", bomb},

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -14,6 +15,48 @@
 
 namespace clrvis {
 namespace {
+
+// "states": [[id, [x, ...]], ...]: one finite observation of one size for every clustered
+// state, and no other
+Status ParseStates(const nlohmann::json& j, const std::string& where, LoggedRanking* r) {
+  const std::string expected = where + ": states must be [[state id, [numbers]], ...]";
+  if (!j.is_array()) return InvalidArgument(expected);
+  size_t dim = 0;
+  for (const nlohmann::json& entry : j) {
+    if (!entry.is_array() || entry.size() != 2 || !entry[0].is_number_unsigned() ||
+        !entry[1].is_array() || entry[1].empty()) {
+      return InvalidArgument(expected);
+    }
+    std::vector<float> state;
+    for (const nlohmann::json& x : entry[1]) {
+      if (!x.is_number() || !std::isfinite(x.get<double>()) ||
+          std::abs(x.get<double>()) > std::numeric_limits<float>::max()) {
+        return InvalidArgument(where + ": a state holds a value that is not a finite number");
+      }
+      state.push_back(static_cast<float>(x.get<double>()));
+    }
+    if (dim != 0 && state.size() != dim) {
+      return InvalidArgument(where + ": the states are not all of one size");
+    }
+    dim = state.size();
+    if (!r->states.emplace(entry[0].get<uint64_t>(), std::move(state)).second) {
+      return InvalidArgument(where + ": state " + entry[0].dump() + " is given twice");
+    }
+  }
+  size_t clustered = 0;
+  for (const auto& cluster : r->clusters) {
+    for (uint64_t id : cluster) {
+      ++clustered;
+      if (r->states.count(id) == 0) {
+        return InvalidArgument(where + ": ranked state " + std::to_string(id) + " has no state");
+      }
+    }
+  }
+  if (clustered != r->states.size()) {
+    return InvalidArgument(where + ": states holds states that are not ranked");
+  }
+  return Status::Ok();
+}
 
 StatusOr<LoggedRanking> ParseRecord(const std::string& line, const std::string& where) {
   const nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
@@ -51,6 +94,7 @@ StatusOr<LoggedRanking> ParseRecord(const std::string& line, const std::string& 
       return InvalidArgument(where + ": clusters must be lists of state ids");
     }
   }
+  if (j.contains("states")) CLRVIS_RETURN_IF_ERROR(ParseStates(j["states"], where, &r));
   return r;
 }
 
@@ -80,18 +124,19 @@ StatusOr<std::vector<LoggedRanking>> ReadRankingLog(const std::string& path) {
   return out;
 }
 
-StatusOr<std::vector<ClusterRanking>> LoggedRankingsOf(const std::string& path, uint32_t round) {
+StatusOr<std::vector<HumanRanking>> LoggedRankingsOf(const std::string& path, uint32_t round) {
   CLRVIS_ASSIGN_OR_RETURN(std::vector<LoggedRanking> records, ReadRankingLog(path));
-  std::vector<ClusterRanking> rankings;
-  for (const LoggedRanking& r : records) {
+  std::vector<HumanRanking> rankings;
+  for (LoggedRanking& r : records) {
     if (!r.round || *r.round != round || r.clusters.empty()) continue;
-    ClusterRanking ranking;
-    ranking.round = round;
-    ranking.labeler_id = r.labeler_id.empty() ? "human" : r.labeler_id;
-    ranking.labeler_kind = "human";
-    ranking.human_seconds = r.human_seconds;
-    ranking.clusters = r.clusters;
-    rankings.push_back(std::move(ranking));
+    HumanRanking h;
+    h.ranking.round = round;
+    h.ranking.labeler_id = r.labeler_id.empty() ? "human" : r.labeler_id;
+    h.ranking.labeler_kind = "human";
+    h.ranking.human_seconds = r.human_seconds;
+    h.ranking.clusters = std::move(r.clusters);
+    h.states = std::move(r.states);
+    rankings.push_back(std::move(h));
   }
   return rankings;
 }
@@ -108,12 +153,25 @@ StatusOr<std::unique_ptr<RankingLogWriter>> RankingLogWriter::Open(const std::st
 
 RankingLogWriter::~RankingLogWriter() { ::close(fd_); }
 
-Status RankingLogWriter::Append(const ClusterRanking& r) {
+Status RankingLogWriter::Append(const ClusterRanking& r, const StateObservations& states) {
+  // floats go out as doubles: JSON's shortest text of a double reads back to the same float
+  nlohmann::json ranked = nlohmann::json::array();
+  for (const auto& cluster : r.clusters) {
+    for (uint64_t id : cluster) {
+      const auto it = states.find(id);
+      if (it == states.end() || it->second.empty()) {
+        return InvalidArgument("round " + std::to_string(r.round) + ": ranked state " +
+                               std::to_string(id) + " has no observation to log");
+      }
+      ranked.push_back(nlohmann::json::array({id, it->second}));
+    }
+  }
   const std::string line = nlohmann::json{{"round", r.round},
                                           {"env", env_},
                                           {"labeler_id", r.labeler_id},
                                           {"human_seconds", r.human_seconds},
-                                          {"clusters", r.clusters}}
+                                          {"clusters", r.clusters},
+                                          {"states", std::move(ranked)}}
                                .dump() +
                            "\n";
   std::lock_guard<std::mutex> lock(mutex_);

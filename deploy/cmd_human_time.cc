@@ -103,7 +103,7 @@ StatusOr<std::vector<CapturedRound>> ReadRounds(const std::string& path) {
       p.oracle_reward = f->second.oracle_reward();
       r.points.push_back(p);
       r.states.push_back({std::to_string(p.state_id), map.xy()[2 * i], map.xy()[2 * i + 1],
-                          f->second.image_png()});
+                          f->second.image_png(), f->second.state()});
     }
     if (r.points.size() != map.state_ids().size()) {
       std::fprintf(stderr, "human-time: %s: round %u's map names states without frames: skipped\n",
@@ -174,7 +174,8 @@ int RunHumanTime(const HumanTimeArgs& args) {
   HumanServerOptions server_options;
   server_options.labeler_id = "human-time";
   auto server = HumanLabelServer::Start(
-      server_options, [&box](const ClusterRanking& r) { return box.Put(r); });
+      server_options,
+      [&box](const ClusterRanking& r, const StateObservations&) { return box.Put(r); });
   if (!server.ok()) return Fail("human-time", server.status());
 
   std::ostringstream rows;

@@ -182,14 +182,18 @@ void HumanLabelServer::Routes() {
           return Reply(res, status, reason);
         }
         std::lock_guard<std::mutex> sink_lock(sink_mutex_);
+        StateObservations ranked;
         {
           std::lock_guard<std::mutex> lock(mutex_);
           if (answered_ || round_ != ranking.round) {
             ++counters_.rejected;
             return Reply(res, 409, "round " + std::to_string(ranking.round) + " is already ranked");
           }
+          for (const auto& cluster : ranking.clusters) {
+            for (uint64_t id : cluster) ranked[id] = states_[index_.at(std::to_string(id))].state;
+          }
         }
-        if (Status s = sink_(ranking); !s.ok()) return Reply(res, 500, s.message());
+        if (Status s = sink_(ranking, ranked); !s.ok()) return Reply(res, 500, s.message());
         std::lock_guard<std::mutex> lock(mutex_);
         answered_ = true;
         ++counters_.accepted;

@@ -7,7 +7,8 @@
 // and changes nothing.
 //
 // Threads: cpp-httplib answers on its own threads. A valid ranking is handed to `on_ranking`
-// synchronously, one at a time; the 200 is sent only after it returned OK (it persists and
+// synchronously, one at a time, with the observations of the states it ranks (the map's, never
+// sent to the page); the 200 is sent only after it returned OK (it persists and
 // publishes), so a person who saw "submitted" never loses the ranking. Map updates may come
 // from any thread.
 #pragma once
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "core/feedback.h"
+#include "core/ranking_log.h"
 #include "core/status.h"
 
 namespace httplib {
@@ -44,11 +46,12 @@ struct HumanMapState {
   std::string id;  // decimal state id as the page sees it
   float x = 0, y = 0;
   std::vector<uint8_t> png;
+  std::vector<float> state;  // the observation: logged with a ranking of it, never served
 };
 
 class HumanLabelServer {
  public:
-  using RankingSink = std::function<Status(const ClusterRanking&)>;
+  using RankingSink = std::function<Status(const ClusterRanking&, const StateObservations&)>;
   static StatusOr<std::unique_ptr<HumanLabelServer>> Start(const HumanServerOptions& options,
                                                            RankingSink on_ranking);
   ~HumanLabelServer();

@@ -1,6 +1,7 @@
 // The human labeler's HTTP server: the token, the map without the oracle reward, the images,
 // and every kind of bad ranking refused with a 4xx and a reason while nothing is published;
-// one good ranking accepted once.
+// one good ranking accepted once, handed on with the observations of exactly the states it
+// ranks (which the page never sees).
 #include "labeler/human_server.h"
 
 #include <gtest/gtest.h>
@@ -17,16 +18,19 @@ class HumanServerTest : public ::testing::Test {
   void SetUp() override {
     HumanServerOptions options;
     options.max_body_bytes = 4096;
-    auto server = HumanLabelServer::Start(options, [this](const ClusterRanking& r) {
-      published_.push_back(r);
-      return Status::Ok();
-    });
+    auto server = HumanLabelServer::Start(
+        options, [this](const ClusterRanking& r, const StateObservations& states) {
+          published_.push_back(r);
+          published_states_.push_back(states);
+          return Status::Ok();
+        });
     ASSERT_TRUE(server.ok()) << server.status().ToString();
     server_ = std::move(server).value();
     std::vector<HumanMapState> states;
     for (int i = 0; i < 50; ++i) {
       states.push_back({std::to_string(100 + i), static_cast<float>(i), static_cast<float>(-i),
-                        std::vector<uint8_t>{0x89, 'P', 'N', 'G', static_cast<uint8_t>(i)}});
+                        std::vector<uint8_t>{0x89, 'P', 'N', 'G', static_cast<uint8_t>(i)},
+                        std::vector<float>{0.5f * i, 1e-3f}});
     }
     server_->SetMap(2, states);
     client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
@@ -40,6 +44,7 @@ class HumanServerTest : public ::testing::Test {
   }
 
   std::vector<ClusterRanking> published_;
+  std::vector<StateObservations> published_states_;
   std::unique_ptr<HumanLabelServer> server_;
   std::unique_ptr<httplib::Client> client_;
 };
@@ -54,6 +59,7 @@ TEST_F(HumanServerTest, ServesTheMapAndImagesOnlyWithTheToken) {
   EXPECT_EQ(j["ids"].size(), 50u);
   EXPECT_EQ(j["xy"].size(), 100u);
   EXPECT_EQ(res->body.find("reward"), std::string::npos);  // never the oracle
+  EXPECT_EQ(res->body.find("0.001"), std::string::npos);   // nor the observations
   auto image = client_->Get(Q("/api/image/105").c_str());
   ASSERT_EQ(image->status, 200);
   EXPECT_EQ(image->get_header_value("Content-Type"), "image/png");
@@ -113,6 +119,12 @@ TEST_F(HumanServerTest, AGoodRankingIsPublishedOnce) {
   EXPECT_EQ(published_[0].labeler_kind, "human");
   EXPECT_EQ(published_[0].clusters[1], (std::vector<uint64_t>{110, 111, 112}));
   EXPECT_DOUBLE_EQ(published_[0].human_seconds, 0.2);
+  const StateObservations expected = {{100, {0.f, 1e-3f}},
+                                      {102, {1.f, 1e-3f}},
+                                      {110, {5.f, 1e-3f}},
+                                      {111, {5.5f, 1e-3f}},
+                                      {112, {6.f, 1e-3f}}};
+  EXPECT_EQ(published_states_[0], expected);
   EXPECT_EQ(nlohmann::json::parse(reason)["implied_comparisons"], 6);
   EXPECT_EQ(Post(good), 409);  // the round is ranked
   EXPECT_EQ(published_.size(), 1u);

@@ -5,6 +5,7 @@
 
 #include "core/dds/feedback_msg.h"
 #include "core/random.h"
+#include "core/task_spec.h"
 
 namespace clrvis {
 
@@ -17,6 +18,10 @@ LabelerNode::~LabelerNode() {
 StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOptions& o) {
   CLRVIS_RETURN_IF_ERROR(o.config.Validate("labeler options"));
   std::unique_ptr<LabelerNode> node(new LabelerNode(o));
+  if (!o.env.empty()) {
+    CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* task, FindTask(o.env));
+    node->obs_dim_ = static_cast<size_t>(task->obs_dim);
+  }
   if (o.config.kind == LabelerKind::kDrlhp && o.config.drlhp.mode == DrlhpMode::kSchedule) {
     CLRVIS_ASSIGN_OR_RETURN(node->schedule_, DrlhpSchedule(o.config.drlhp.schedule));
   }
@@ -32,8 +37,9 @@ StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOpti
     server.labeler_id = o.labeler_id;
     LabelerNode* self = node.get();
     CLRVIS_ASSIGN_OR_RETURN(node->server_,
-                            HumanLabelServer::Start(server, [self](const ClusterRanking& r) {
-                              return self->PublishHumanRanking(r);
+                            HumanLabelServer::Start(server, [self](const ClusterRanking& r,
+                                                                   const StateObservations& s) {
+                              return self->PublishHumanRanking(r, s);
                             }));
   }
   auto* p = node->participant_.get();
@@ -50,9 +56,17 @@ StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOpti
 }
 
 void LabelerNode::OnFrame(const msg::LabelFrame& frame) {
-  if (!std::isfinite(frame.oracle_reward())) return;  // malformed: never applied
-  Known k{frame.round(), frame.oracle_reward(), {}};
-  if (server_) k.png = frame.image_png();
+  bool finite = std::isfinite(frame.oracle_reward());
+  for (float x : frame.state()) finite = finite && std::isfinite(x);
+  if (!finite || frame.state().empty() || (obs_dim_ != 0 && frame.state().size() != obs_dim_)) {
+    ++malformed_frames_;  // never applied
+    return;
+  }
+  Known k{frame.round(), frame.oracle_reward(), {}, {}};
+  if (server_) {
+    k.png = frame.image_png();
+    k.state = frame.state();
+  }
   known_[frame.state_id()] = std::move(k);
 }
 
@@ -162,8 +176,8 @@ Status LabelerNode::ShowToHuman(const msg::StateMap& map) {
   for (size_t i = 0; i < map.state_ids().size(); ++i) {
     auto it = known_.find(map.state_ids()[i]);
     if (it == known_.end()) continue;
-    states.push_back(
-        {std::to_string(map.state_ids()[i]), map.xy()[2 * i], map.xy()[2 * i + 1], it->second.png});
+    states.push_back({std::to_string(map.state_ids()[i]), map.xy()[2 * i], map.xy()[2 * i + 1],
+                      it->second.png, it->second.state});
   }
   server_->SetMap(map.round(), std::move(states));
   std::printf("labeler: round %u is on the page: %s\n", map.round(), server_->Url().c_str());
@@ -173,8 +187,8 @@ Status LabelerNode::ShowToHuman(const msg::StateMap& map) {
 }
 
 // Called on an HTTP thread, one ranking at a time: first to disk, then to DDS.
-Status LabelerNode::PublishHumanRanking(const ClusterRanking& r) {
-  if (Status logged = ranking_log_->Append(r); !logged.ok()) {
+Status LabelerNode::PublishHumanRanking(const ClusterRanking& r, const StateObservations& states) {
+  if (Status logged = ranking_log_->Append(r, states); !logged.ok()) {
     std::lock_guard<std::mutex> lock(log_failure_mutex_);
     log_failure_ = Status(logged.code(), "round " + std::to_string(r.round) +
                                              ": a person's ranking could not be logged: " +
@@ -197,6 +211,7 @@ NodeReport LabelerNode::Report() const {
   r.detail = failure_.ok() ? "" : failure_.message();
   r.Add("maps_answered", static_cast<uint64_t>(answered_));
   r.Add("malformed_maps", malformed_maps_);
+  r.Add("malformed_frames", malformed_frames_);
   r.Add("known_frames", known_.size());
   return r;
 }

@@ -3,8 +3,10 @@
 // on each round's StateMap publishes feedback: the simulated CLRVis human's ClusterRanking, or
 // DRLHP's Comparisons, with the human seconds charged; for a real person ("human") it shows
 // the map on the web page (labeler/human_server.h) and publishes the ranking submitted there,
-// after appending it to labeler.human.log_file (core/ranking_log.h: on disk before the person
-// is told it was received, so a ranking a person gave is never lost). One answer per round: a
+// after appending it with the observations of the states it ranks to labeler.human.log_file
+// (core/ranking_log.h: on disk before the person is told it was received, so a ranking a person
+// gave is never lost, even if the learner never got it). A frame whose state is not the env's
+// size or not finite is counted and never applied. One answer per round: a
 // repeated or older map is dropped. A map naming states whose frames have not arrived waits for
 // them up to labeler.frame_timeout_s, then goes on with the states it knows (and says so). All work
 // on the thread that calls Run().
@@ -51,7 +53,7 @@ class LabelerNode {
   void MaybeAnswer();
   Status Answer(const msg::StateMap& map);
   Status ShowToHuman(const msg::StateMap& map);
-  Status PublishHumanRanking(const ClusterRanking& ranking);
+  Status PublishHumanRanking(const ClusterRanking& ranking, const StateObservations& states);
 
   LabelerNodeOptions options_;
   std::unique_ptr<dds::Participant> participant_;
@@ -64,6 +66,7 @@ class LabelerNode {
     uint32_t round;
     double oracle;             // for the simulated labelers only
     std::vector<uint8_t> png;  // for the human kind only
+    std::vector<float> state;  // for the human kind only (logged with a ranking)
   };
   std::map<uint64_t, Known> known_;  // state id -> what the round's frame said
   std::unique_ptr<msg::StateMap> pending_;
@@ -74,7 +77,9 @@ class LabelerNode {
   std::mutex log_failure_mutex_;
   Status log_failure_;
   int answered_ = 0;
-  uint64_t malformed_maps_ = 0;  // no states, or positions that do not match them
+  uint64_t malformed_maps_ = 0;    // no states, or positions that do not match them
+  uint64_t malformed_frames_ = 0;  // a state of the wrong size, or values that are not finite
+  size_t obs_dim_ = 0;             // the env's; 0 if the env is not known (not checked)
   std::vector<int64_t> schedule_;
   std::unique_ptr<RankingLogWriter> ranking_log_;  // the human kind only
   // last: destroyed first, so no HTTP thread can reach the log or the writers after them

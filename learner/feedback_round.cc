@@ -118,17 +118,38 @@ bool FeedbackRound::AddFrame(const LabelFrame& f) {
   return states_.Add(f.state_id, {f.state, f.oracle_reward, f.actor_id});
 }
 
-Status FeedbackRound::StoreStates() {
+Status FeedbackRound::StoreStates(const StateObservations& logged) {
+  // the round's states in id order, then any the person ranked that are not among them
   std::vector<uint64_t> ids;
   for (const auto& [id, frame] : states_.frames()) {
     if (!dataset_->HasState(id)) ids.push_back(id);
   }
+  for (const auto& [id, state] : logged) {
+    if (states_.frames().count(id) == 0 && !dataset_->HasState(id)) ids.push_back(id);
+  }
   if (ids.empty()) return Status::Ok();
   const int obs_dim = dataset_->obs_dim();
   Eigen::MatrixXd states(obs_dim, static_cast<Eigen::Index>(ids.size()));
+  int differ = 0;
   for (size_t k = 0; k < ids.size(); ++k) {
-    const std::vector<float>& s = states_.frames().at(ids[k]).state;
+    const auto came = states_.frames().find(ids[k]);
+    const auto seen = logged.find(ids[k]);
+    const std::vector<float>& s = seen != logged.end() ? seen->second : came->second.state;
+    if (static_cast<int>(s.size()) != obs_dim) {
+      return InvalidArgument("round " + std::to_string(round_) + ": the logged state " +
+                             std::to_string(ids[k]) + " has " + std::to_string(s.size()) +
+                             " values, the env's observations " + std::to_string(obs_dim));
+    }
+    if (seen != logged.end() && (came == states_.frames().end() || came->second.state != s)) {
+      ++differ;
+    }
     for (int i = 0; i < obs_dim; ++i) states(i, static_cast<Eigen::Index>(k)) = s[i];
+  }
+  if (differ > 0) {
+    std::fprintf(stderr,
+                 "learner: round %u: %d of the states the person ranked are not what the actors "
+                 "sampled again; the dataset keeps the person's\n",
+                 round_, differ);
   }
   return dataset_->AddStates(ids, states);
 }
@@ -150,31 +171,34 @@ RewardAgreement FeedbackRound::Agreement(RewardModel* model) const {
   return MeasureAgreement(predicted, oracle);
 }
 
-StatusOr<bool> FeedbackRound::TakeLoggedHumanRanking() {
+StatusOr<std::vector<HumanRanking>> FeedbackRound::LoggedHumanRankings() {
+  if (!options_.resume || human_log_checked_) return std::vector<HumanRanking>();
   human_log_checked_ = true;
   const std::string& log = options_.human_log;
-  if (log.empty() || !PathExists(log)) return false;
-  CLRVIS_ASSIGN_OR_RETURN(std::vector<ClusterRanking> logged, LoggedRankingsOf(log, round_));
-  for (const ClusterRanking& r : logged) {
-    const Status s = dataset_->AddRanking(r);
-    if (s.ok()) {
-      std::printf("learner: round %u: took the person's ranking from %s\n", round_, log.c_str());
-      return true;
-    }
-    if (!IsRefusal(s)) return s;
+  if (log.empty() || !PathExists(log) || dataset_->HasFeedbackFor(round_)) {
+    return std::vector<HumanRanking>();
   }
-  return false;
+  return LoggedRankingsOf(log, round_);
 }
 
 StatusOr<bool> FeedbackRound::TakeFeedback() {
   // the round's states first: the logs read all of them, and the dataset stores all of them
   if (!states_.AllComplete()) return false;
-  CLRVIS_RETURN_IF_ERROR(StoreStates());
+  // a person's ranking the labeler logged but this learner never acknowledged: the first of
+  // the round's in the log, with the states the person saw
+  CLRVIS_ASSIGN_OR_RETURN(std::vector<HumanRanking> logged, LoggedHumanRankings());
+  CLRVIS_RETURN_IF_ERROR(StoreStates(logged.empty() ? StateObservations() : logged[0].states));
   if (dataset_->HasFeedbackFor(round_)) return true;  // acknowledged before a restart
-  if (options_.resume && !human_log_checked_) {
-    // a person's ranking the labeler logged but this learner never acknowledged
-    CLRVIS_ASSIGN_OR_RETURN(bool took, TakeLoggedHumanRanking());
-    if (took) return true;
+  for (const HumanRanking& h : logged) {
+    const Status s = dataset_->AddRanking(h.ranking);
+    if (s.ok()) {
+      std::printf("learner: round %u: took the person's ranking from %s\n", round_,
+                  options_.human_log.c_str());
+      return true;
+    }
+    if (!IsRefusal(s)) return s;
+    std::fprintf(stderr, "learner: round %u: a logged ranking refused: %s\n", round_,
+                 s.ToString().c_str());
   }
   if (pending_ranking_) {
     const Status s = dataset_->AddRanking(*pending_ranking_);

@@ -8,7 +8,9 @@
 // the dataset stores of a round does not depend on which actors took part. A resumed run asks
 // for the round's states again even if its feedback was acknowledged (the round's logs read
 // them), and first looks in the human labeler's log for a ranking of the round it resumed at
-// that it never acknowledged. Not thread-safe.
+// that it never acknowledged: the ranking's states go into the dataset as the person saw them
+// (the log carries them; a re-sampled state that differs is reported, and the person's kept).
+// Not thread-safe.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "core/feedback.h"
+#include "core/ranking_log.h"
 #include "core/sampling.h"
 #include "core/status.h"
 #include "learner/actor_roster.h"
@@ -74,8 +77,10 @@ class FeedbackRound {
 
  private:
   Status Request(const std::vector<uint32_t>& slots, const std::vector<std::string>& actors);
-  StatusOr<bool> TakeLoggedHumanRanking();
-  Status StoreStates();
+  // the round's rankings in the human log (read once, on resume; none otherwise)
+  StatusOr<std::vector<HumanRanking>> LoggedHumanRankings();
+  // the round's states not yet in the dataset, with `logged` in place of what came again
+  Status StoreStates(const StateObservations& logged);
 
   FeedbackRoundOptions options_;
   ComparisonDataset* dataset_;

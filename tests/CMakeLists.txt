@@ -70,6 +70,10 @@ add_dependencies(human_time_page_test clrvis)
 clrvis_test(system_test SOURCES system_test.cc DEPS clrvis_dds clrvis_test_support
   LABELS integration system SERIAL)
 add_dependencies(system_test clrvis)
+# a person's ranking the killed learner never got, taken from the labeler's log on resume
+clrvis_test(human_resume_test SOURCES human_resume_test.cc
+  DEPS clrvis_learner clrvis_test_support PkgConfig::HTTPLIB LABELS integration system SERIAL)
+add_dependencies(human_resume_test clrvis)
 # runs that repeat bit for bit: beside other tests (not SERIAL), where timing differs most
 clrvis_test(repeat_test SOURCES repeat_test.cc DEPS clrvis_test_support clrvis_deploy
   LABELS integration system)

@@ -2,7 +2,8 @@
 // round (real Reacher renders, six groups of states on the map) over DDS to `clrvis labeler`
 // in human mode, runs labeler/web/test/page_driver.mjs (Debian's Chromium via playwright-core:
 // hover, lasso, remove + undo, typed order, drag, submit) and checks that the ClusterRanking
-// arriving over DDS is exactly what the page showed, with the page's measured seconds. The
+// arriving over DDS is exactly what the page showed, with the page's measured seconds, and that
+// it was logged first with the observations of the states it ranks. The
 // screenshot before submitting is kept in the build tree (tests/artifacts/labeler_page.png).
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -21,6 +22,7 @@
 #include "core/dds/feedback_msg.h"
 #include "core/files.h"
 #include "core/image.h"
+#include "core/ranking_log.h"
 #include "tests/support/processes.h"
 
 namespace clrvis {
@@ -61,7 +63,10 @@ Round MakeRound() {
       msg::LabelFrame f;
       f.round(kRound);
       f.state_id(id);
-      f.state(std::vector<float>(11, 0.f));
+      std::vector<float> state(11, 0.f);  // what the labeler logs with a ranking of it
+      state[0] = static_cast<float>(angle);
+      state[1] = 0.01f * k + 1e-7f;
+      f.state(state);
       f.oracle_reward(static_cast<float>(g));
       f.image_png(*EncodePng(image));
       r.frames.push_back(f);
@@ -151,10 +156,22 @@ TEST(LabelerPageTest, APersonRanksClustersInARealBrowser) {
     std::set<std::string> shown(result["clusters"][c].begin(), result["clusters"][c].end());
     EXPECT_EQ(shown, want) << "what the page showed as cluster " << c;
   }
-  std::ifstream in(log);
-  std::string line;
-  ASSERT_TRUE(std::getline(in, line)) << "the ranking was not logged before publishing";
-  EXPECT_NE(line.find("\"round\":5"), std::string::npos);
+  // logged before it was published, with the observation of every state it ranks
+  const auto logged = LoggedRankingsOf(log, kRound);
+  ASSERT_TRUE(logged.ok()) << logged.status().ToString();
+  ASSERT_EQ(logged->size(), 1u) << "the ranking was not logged before publishing";
+  EXPECT_EQ((*logged)[0].ranking.clusters, ranking.clusters);
+  std::map<uint64_t, std::vector<float>> sent;
+  for (const auto& f : round.frames) sent[f.state_id()] = f.state();
+  size_t ranked = 0;
+  for (const auto& cluster : ranking.clusters) {
+    for (uint64_t id : cluster) {
+      ++ranked;
+      ASSERT_EQ((*logged)[0].states.count(id), 1u) << id;
+      EXPECT_EQ((*logged)[0].states.at(id), sent.at(id)) << id;
+    }
+  }
+  EXPECT_EQ((*logged)[0].states.size(), ranked);
 
   node->Signal(SIGINT);
   EXPECT_EQ(node->Wait(20s), std::optional<int>(0));

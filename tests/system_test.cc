@@ -4,13 +4,16 @@
 // run goes on; a learner killed with SIGKILL stops the run, and `clrvis run --resume`
 // continues it with every acknowledged ranking; a stranger's malformed and stale samples are
 // counted and dropped; Ctrl-C stops every node and leaves neither
-// processes nor shared-memory files behind (that the runs' bytes are the same through all of
-// this is tests/repeat_test.cc's). The tests follow the run by the nodes' NodeStatus
+// processes nor shared-memory files behind, and so does a SIGKILL of each node kind (that the
+// runs' bytes are the same through all of this is tests/repeat_test.cc's). The tests follow the run by the nodes' NodeStatus
 // and check what they did by the status files they leave (RUN/logs/NODE.status.json) and the
 // run's CSVs, never by their logs' wording.
 #include <dirent.h>
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -50,11 +53,51 @@ std::set<std::string> ShmFiles() {
   return files;
 }
 
+// The /dev/shm lock files ("..._el") that process `pid` holds (flock, per /proc/locks): one per
+// segment and port its participant owns.
+std::set<std::string> ShmLocksOf(pid_t pid) {
+  std::set<unsigned long> inodes;
+  std::istringstream locks(ReadFile("/proc/locks"));
+  for (std::string line; std::getline(locks, line);) {
+    std::istringstream fields(line);
+    std::string number, kind, mode, access, device;
+    long owner = 0;
+    if (!(fields >> number >> kind >> mode >> access >> owner >> device)) continue;
+    const size_t colon = device.rfind(':');
+    if (kind == "FLOCK" && owner == pid && colon != std::string::npos) {
+      inodes.insert(std::stoul(device.substr(colon + 1)));
+    }
+  }
+  std::set<std::string> held;
+  for (const std::string& f : ShmFiles()) {
+    struct stat st;
+    const bool lock = f.size() > 3 && f.compare(f.size() - 3, 3, "_el") == 0;
+    if (lock && stat(("/dev/shm/" + f).c_str(), &st) == 0 && inodes.count(st.st_ino) != 0) {
+      held.insert(f);
+    }
+  }
+  return held;
+}
+
+// Lock files not in `before` that no living process holds: what a dead participant left.
+std::vector<std::string> DeadLocksSince(const std::set<std::string>& before) {
+  std::vector<std::string> dead;
+  for (const std::string& f : ShmFiles()) {
+    if (before.count(f) != 0 || f.size() < 3 || f.compare(f.size() - 3, 3, "_el") != 0) continue;
+    const int fd = open(("/dev/shm/" + f).c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) continue;
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0) dead.push_back(f);
+    close(fd);
+  }
+  return dead;
+}
+
 class SystemTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    base_ = ::testing::TempDir() + "/system_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::replace(name.begin(), name.end(), '/', '_');  // a parameterised test's "Name/0"
+    base_ = ::testing::TempDir() + "/system_" + std::to_string(getpid()) + "_" + name;
     run_dir_ = base_ + "/run";
     config_ = base_ + ".yaml";
     std::system(("rm -rf " + base_ + " && mkdir -p " + base_).c_str());
@@ -89,7 +132,7 @@ class SystemTest : public ::testing::Test {
   }
   std::string launcher_log() { return ReadFile(base_ + "/launcher.log"); }
 
-  std::string base_, run_dir_, config_;
+  std::string base_, run_dir_, config_;  // base_ is one folder per test (and parameter)
   int domain_ = testing::UniqueDomainId() + 20;
   std::string partition_ = testing::UniquePartition();
   // the test's own participant: gone before a test counts shared-memory segments
@@ -269,6 +312,62 @@ TEST_F(SystemTest, CtrlCStopsEveryNodeAndLeavesNothingBehind) {
   EXPECT_EQ(learner.round, 0u);
   EXPECT_EQ(Status("launcher").detail, "interrupted");
 }
+
+// SERIAL: it reads /dev/shm. A node killed with SIGKILL leaves the segment and ports its
+// participant owned; the launcher removes them before it starts the node again (an actor) or
+// when the run stops (any other node), and nothing any node of the run held is left at the end.
+class SystemKillTest : public SystemTest, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(SystemKillTest, AKilledNodeLeavesNoSharedMemoryBehind) {
+  const std::string node = GetParam();
+  const bool actor = node == "actor-0";
+  const std::set<std::string> shm_before = ShmFiles();
+  WriteConfig(/*rounds=*/3, /*interval=*/51200, /*actors=*/2);
+  auto run = Launch(config_ + " --out " + run_dir_);
+  ASSERT_TRUE(WaitForLearner("reward_fits", 1, 120s)) << launcher_log();
+  const std::vector<std::string> words = {run_dir_, actor ? "--id actor-0" : " " + node + " "};
+  const auto pids = FindProcesses(words);
+  ASSERT_EQ(pids.size(), 1u);
+  const std::set<std::string> owned = ShmLocksOf(pids[0]);
+  ASSERT_FALSE(owned.empty()) << node << " holds no shared-memory lock file";
+  kill(pids[0], SIGKILL);
+  if (actor) {
+    // started again, and what the dead one owned is gone by then
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    std::vector<pid_t> again;
+    while (std::chrono::steady_clock::now() < deadline) {
+      again = FindProcesses(words);
+      if (again.size() == 1 && again[0] != pids[0]) break;
+      std::this_thread::sleep_for(100ms);
+    }
+    ASSERT_EQ(again.size(), 1u) << launcher_log();
+    ASSERT_NE(again[0], pids[0]);
+    for (const std::string& f : owned) {
+      const std::string base = f.substr(0, f.size() - 3);
+      EXPECT_NE(access(("/dev/shm/" + f).c_str(), F_OK), 0) << f << " is still there";
+      EXPECT_NE(access(("/dev/shm/" + base).c_str(), F_OK), 0) << base << " is still there";
+    }
+    run.Signal(SIGINT);
+    EXPECT_EQ(run.Wait(60s), std::optional<int>(130)) << launcher_log();
+  } else {
+    EXPECT_EQ(run.Wait(60s), std::optional<int>(1)) << launcher_log();
+  }
+  EXPECT_TRUE(FindProcesses({run_dir_}).empty());
+  watch_.reset();
+  for (const std::string& f : owned) {
+    EXPECT_NE(access(("/dev/shm/" + f.substr(0, f.size() - 3)).c_str(), F_OK), 0) << f;
+  }
+  const std::vector<std::string> dead = DeadLocksSince(shm_before);
+  EXPECT_TRUE(dead.empty()) << dead.size() << " files of dead participants, the first " << dead[0];
+}
+
+INSTANTIATE_TEST_SUITE_P(EachNodeKind, SystemKillTest,
+                         ::testing::Values("actor-0", "embedder", "labeler", "learner"),
+                         [](const ::testing::TestParamInfo<const char*>& param) {
+                           std::string name = param.param;
+                           name.erase(std::remove(name.begin(), name.end(), '-'), name.end());
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace clrvis

@@ -154,6 +154,8 @@ int RunOracle(const OracleArgs& args) {
     }
     if (args.save_every > 0 && log.update % args.save_every == 0) {
       episodes.flush();
+      // the curve's rows the checkpoint counts are on disk before it is
+      if (Status st = (*curve)->Sync(); !st.ok()) return Fail("oracle", st);
       if (Status st = t.Save(args.out + "/checkpoint.ckpt"); !st.ok()) return Fail("oracle", st);
     }
   }

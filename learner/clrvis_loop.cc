@@ -339,6 +339,9 @@ Status ClrvisLoop::EndRound() {
 }
 
 Status ClrvisLoop::Checkpoint() {
+  // the rows the checkpoint counts are on disk before it is
+  CLRVIS_RETURN_IF_ERROR(curve_->Sync());
+  CLRVIS_RETURN_IF_ERROR(metrics_->Sync());
   LoopPosition at = position_;
   at.curve_rows = static_cast<uint64_t>(curve_->rows());
   at.metrics_rows = static_cast<uint64_t>(metrics_->rows());

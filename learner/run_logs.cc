@@ -1,7 +1,13 @@
 #include "learner/run_logs.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -28,29 +34,41 @@ StatusOr<std::unique_ptr<CsvLog>> CsvLog::Open(const std::string& path, const ch
   }
   const bool has_header = !lines.empty();
   const int64_t rows_there = has_header ? static_cast<int64_t>(lines.size()) - 1 : 0;
-  const int64_t rows = keep_rows < 0 ? rows_there : std::min(keep_rows, rows_there);
+  if (keep_rows > rows_there) {
+    return DataLoss("'" + path + "' has " + std::to_string(rows_there) +
+                    " rows, its checkpoint counted " + std::to_string(keep_rows) +
+                    ": rows written before the checkpoint are gone");
+  }
+  const int64_t rows = keep_rows < 0 ? rows_there : keep_rows;
   if (rows < rows_there || torn) {
     // replaced whole (tmp, fsync, rename): a kill now leaves the old file or the new one
     std::string kept;
     for (int64_t k = 0; has_header && k <= rows; ++k) kept += lines[static_cast<size_t>(k)] + "\n";
     CLRVIS_RETURN_IF_ERROR(ReplaceFile(path, kept));
   }
-  std::unique_ptr<CsvLog> log(new CsvLog(path, rows));
-  log->out_.open(path, std::ios::app);
-  if (!log->out_) return IoError("cannot write '" + path + "'");
+  const bool existed = PathExists(path);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) return IoError("cannot write '" + path + "': " + std::strerror(errno));
+  std::unique_ptr<CsvLog> log(new CsvLog(path, rows, fd));
+  if (!existed) CLRVIS_RETURN_IF_ERROR(SyncParentDirectory(path));
   if (!has_header) {
-    log->out_ << header << "\n";
-    log->out_.flush();
-    if (!log->out_) return IoError("cannot write '" + path + "'");
+    const std::string line = std::string(header) + "\n";
+    CLRVIS_RETURN_IF_ERROR(WriteAll(fd, line.data(), line.size(), path));
   }
   return log;
 }
 
+CsvLog::~CsvLog() { ::close(fd_); }
+
 Status CsvLog::Append(const std::string& row) {
-  out_ << row << "\n";
-  out_.flush();
-  if (!out_) return IoError("cannot write '" + path_ + "'");
+  const std::string line = row + "\n";
+  CLRVIS_RETURN_IF_ERROR(WriteAll(fd_, line.data(), line.size(), path_));
   ++rows_;
+  return Status::Ok();
+}
+
+Status CsvLog::Sync() {
+  if (::fdatasync(fd_) != 0) return IoError("cannot sync '" + path_ + "': " + std::strerror(errno));
   return Status::Ok();
 }
 
@@ -86,6 +104,11 @@ Status CurveLog::Append(const UpdateLog& log, int round, double wall_s) {
   return wall_->Append(row);
 }
 
+Status CurveLog::Sync() {
+  CLRVIS_RETURN_IF_ERROR(csv_->Sync());
+  return wall_->Sync();
+}
+
 StatusOr<std::unique_ptr<MetricsLog>> MetricsLog::Open(const std::string& dir, int64_t keep_rows) {
   CLRVIS_ASSIGN_OR_RETURN(auto csv,
                           CsvLog::Open(dir + "/metrics.csv",
@@ -107,6 +130,11 @@ Status MetricsLog::Append(const MetricsRow& r) {
   CLRVIS_RETURN_IF_ERROR(csv_->Append(row));
   std::snprintf(row, sizeof(row), "%d,%.2f", r.round, r.wall_s);
   return wall_->Append(row);
+}
+
+Status MetricsLog::Sync() {
+  CLRVIS_RETURN_IF_ERROR(csv_->Sync());
+  return wall_->Sync();
 }
 
 }  // namespace clrvis

@@ -17,12 +17,13 @@
 // round's: the last eval_episodes episodes), NaN before any; `round` is 0 in `clrvis oracle`
 // (no feedback); wall_s counts the run's sessions (a resumed run goes on from the last). A
 // resumed run opens a log at the row count its checkpoint recorded: rows written after that
-// checkpoint are dropped and written again, a header is written only to an empty file. Not
-// thread-safe.
+// checkpoint are dropped and written again (the file is replaced whole: a kill at any moment
+// leaves the old rows or the kept ones), a header is written only to an empty file. The logs
+// are synced (Sync) before a checkpoint counts their rows, so a log with fewer rows than its
+// checkpoint says has lost some: DataLoss, never a log with a gap. Not thread-safe.
 #pragma once
 
 #include <cstdint>
-#include <fstream>
 #include <memory>
 #include <string>
 
@@ -35,18 +36,22 @@ namespace clrvis {
 class CsvLog {
  public:
   // Keeps the header and the first `keep_rows` rows of an existing file (all of them if
-  // negative) and appends after them.
+  // negative; DataLoss if it has fewer) and appends after them.
   static StatusOr<std::unique_ptr<CsvLog>> Open(const std::string& path, const char* header,
                                                 int64_t keep_rows = -1);
+  ~CsvLog();
+  CsvLog(const CsvLog&) = delete;
+  CsvLog& operator=(const CsvLog&) = delete;
   Status Append(const std::string& row);  // a line without its newline
+  Status Sync();                          // every row appended is on disk
   int64_t rows() const { return rows_; }
   const std::string& path() const { return path_; }
 
  private:
-  CsvLog(std::string path, int64_t rows) : path_(std::move(path)), rows_(rows) {}
+  CsvLog(std::string path, int64_t rows, int fd) : path_(std::move(path)), rows_(rows), fd_(fd) {}
   std::string path_;
-  std::ofstream out_;
   int64_t rows_;
+  int fd_;
 };
 
 // DIR/curve.csv and DIR/curve_wall.csv.
@@ -55,6 +60,7 @@ class CurveLog {
   static StatusOr<std::unique_ptr<CurveLog>> Open(const std::string& dir, int64_t keep_rows = -1);
   // One update: its statistics and episodes (from the log), the round and wall seconds.
   Status Append(const UpdateLog& log, int round, double wall_s);
+  Status Sync();
   int64_t rows() const { return csv_->rows(); }
 
  private:
@@ -81,6 +87,7 @@ class MetricsLog {
  public:
   static StatusOr<std::unique_ptr<MetricsLog>> Open(const std::string& dir, int64_t keep_rows = -1);
   Status Append(const MetricsRow& row);
+  Status Sync();
   int64_t rows() const { return csv_->rows(); }
 
  private:

@@ -1,13 +1,18 @@
 // The run's CSV logs: one header, a row per call, the clock in its own file, a resumed run
-// that drops the rows written after its checkpoint instead of writing them twice, and a row
-// torn by a crash dropped.
+// that drops the rows written after its checkpoint instead of writing them twice (and refuses
+// a log with fewer), a row torn by a crash dropped, and a resume killed at any moment losing
+// no row.
 #include "learner/run_logs.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <random>
 
 namespace clrvis {
 namespace {
@@ -106,6 +111,82 @@ TEST(RunLogsTest, ATornLastRowIsDropped) {
   log = std::move(CsvLog::Open(path, "a,b")).value();
   EXPECT_EQ(log->rows(), 0);
   EXPECT_EQ(Lines(path), (std::vector<std::string>{"a,b"}));
+}
+
+// A log with fewer rows than its checkpoint counted lost some: refused, never continued with a
+// gap.
+TEST(RunLogsTest, FewerRowsThanTheCheckpointCountedIsDataLoss) {
+  const std::string dir = Fresh("short"), path = dir + "/log.csv";
+  std::ofstream(path) << "a,b\n1,2\n3,4\n";
+  const auto log = CsvLog::Open(path, "a,b", 3);
+  ASSERT_FALSE(log.ok());
+  EXPECT_EQ(log.status().code(), StatusCode::kDataLoss);
+  EXPECT_NE(log.status().message().find("has 2 rows, its checkpoint counted 3"), std::string::npos)
+      << log.status().ToString();
+  EXPECT_EQ(Lines(path), (std::vector<std::string>{"a,b", "1,2", "3,4"}));  // left as it was
+}
+
+// A resume killed (SIGKILL) at any moment of opening its logs and writing its first rows never
+// loses a row its checkpoint counted: each of many children opens a 12-row log keeping 6 rows
+// and appends 3, and is killed after a delay drawn over the whole of that work; the file is
+// then the old one or the kept rows with some of the new ones, and the next resume keeps
+// exactly the 6 rows.
+TEST(RunLogsTest, AKillDuringResumeNeverLosesARow) {
+  const std::string dir = Fresh("killed"), path = dir + "/log.csv";
+  std::vector<std::string> old = {"a,b"};
+  for (int k = 0; k < 12; ++k) old.push_back(std::to_string(k) + "," + std::to_string(k * k));
+  const auto write_old = [&] {
+    std::ofstream out(path, std::ios::trunc);
+    for (const std::string& line : old) out << line << "\n";
+  };
+  const auto resume = [&]() -> int {
+    auto log = CsvLog::Open(path, "a,b", 6);
+    if (!log.ok()) return 1;
+    for (int k = 0; k < 3; ++k) {
+      if (!(*log)->Append("new," + std::to_string(k)).ok()) return 1;
+    }
+    return (*log)->Sync().ok() ? 0 : 1;
+  };
+  // how long the whole of it takes here, uninterrupted
+  write_old();
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(resume(), 0);
+  const double took_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> delay_us(0.0, 3.0 * took_us + 200.0);
+  int old_seen = 0, new_seen = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    write_old();
+    const useconds_t delay = static_cast<useconds_t>(delay_us(rng));
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) _exit(resume());
+    usleep(delay);
+    kill(child, SIGKILL);
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    if (WIFEXITED(status)) {
+      ASSERT_EQ(WEXITSTATUS(status), 0);
+    }
+    const std::vector<std::string> lines = Lines(path);
+    ASSERT_GE(lines.size(), 7u) << "trial " << trial << ": rows lost";
+    for (size_t k = 0; k < 7; ++k) ASSERT_EQ(lines[k], old[k]) << "trial " << trial;
+    (lines == old ? old_seen : new_seen) += 1;
+    if (lines != old) {
+      for (size_t k = 7; k < lines.size(); ++k) {
+        ASSERT_EQ(lines[k].rfind("new,", 0), 0u) << "trial " << trial << ": " << lines[k];
+      }
+    }
+    auto again = CsvLog::Open(path, "a,b", 6);
+    ASSERT_TRUE(again.ok()) << "trial " << trial << ": " << again.status().ToString();
+    EXPECT_EQ((*again)->rows(), 6);
+    again->reset();
+    EXPECT_EQ(Lines(path), std::vector<std::string>(old.begin(), old.begin() + 7));
+  }
+  // which moments the kills hit depends on the machine; both ends are the usual outcome
+  std::printf("kills before the replace: %d, after it: %d (the whole took %.0f us)\n", old_seen,
+              new_seen, took_us);
 }
 
 }  // namespace

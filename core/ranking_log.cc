@@ -166,14 +166,12 @@ Status RankingLogWriter::Append(const ClusterRanking& r, const StateObservations
       ranked.push_back(nlohmann::json::array({id, it->second}));
     }
   }
-  const std::string line = nlohmann::json{{"round", r.round},
-                                          {"env", env_},
-                                          {"labeler_id", r.labeler_id},
-                                          {"human_seconds", r.human_seconds},
-                                          {"clusters", r.clusters},
-                                          {"states", std::move(ranked)}}
-                               .dump() +
-                           "\n";
+  const std::string line =
+      nlohmann::json{{"round", r.round},           {"env", env_},
+                     {"labeler_id", r.labeler_id}, {"human_seconds", r.human_seconds},
+                     {"clusters", r.clusters},     {"states", std::move(ranked)}}
+          .dump() +
+      "\n";
   std::lock_guard<std::mutex> lock(mutex_);
   // after a failed write the log may end in a part of a line: nothing more goes after it
   if (!failed_.ok()) return failed_;

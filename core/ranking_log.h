@@ -36,8 +36,8 @@ struct LoggedRanking {
   std::string labeler_id;
   double human_seconds = 0;                     // > 0
   std::vector<std::vector<uint64_t>> clusters;  // lowest reward first; may be absent (empty)
-  StateObservations states;  // of every clustered state; empty in older logs
-  int line = 0;              // 1-based, in its file
+  StateObservations states;                     // of every clustered state; empty in older logs
+  int line = 0;                                 // 1-based, in its file
 };
 
 // A ranking of a round from the log, with the states it ranks (empty for older logs).

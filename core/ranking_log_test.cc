@@ -58,7 +58,7 @@ TEST(RankingLogTest, WhatIsAppendedIsReadBack) {
   EXPECT_EQ((*records)[0].labeler_id, "human-0");
   EXPECT_EQ((*records)[0].human_seconds, 41.5);
   EXPECT_EQ((*records)[0].clusters, Ranking(0, 41.5).clusters);  // 64-bit ids exactly
-  EXPECT_EQ((*records)[0].states, StatesOf(Ranking(0, 41.5)));     // floats exactly
+  EXPECT_EQ((*records)[0].states, StatesOf(Ranking(0, 41.5)));   // floats exactly
   EXPECT_EQ((*records)[1].line, 2);
 
   auto of_round = LoggedRankingsOf(path, 1);

@@ -201,13 +201,14 @@ int RunHumanTime(const HumanTimeArgs& args) {
           return Fail("human-time", s);
         }
         (*server)->SetMap(served, round.states);
-        std::vector<std::string> argv = {args.node, args.driver, "--url", (*server)->Url(),
-                                         "--plan", tag + ".plan.json", "--out",
-                                         tag + ".result.json", "--chromium", args.chromium};
+        std::vector<std::string> argv = {
+            args.node,    args.driver,        "--url", (*server)->Url(),
+            "--plan",     tag + ".plan.json", "--out", tag + ".result.json",
+            "--chromium", args.chromium};
         if (args.keep) {
-          argv.insert(argv.end(), {"--screenshot", args.out + "/round" +
-                                                       std::to_string(round.round) + "_m" +
-                                                       std::to_string(m) + ".png"});
+          argv.insert(argv.end(),
+                      {"--screenshot", args.out + "/round" + std::to_string(round.round) + "_m" +
+                                           std::to_string(m) + ".png"});
         }
         ChildOptions child;
         child.argv = argv;
@@ -216,11 +217,11 @@ int RunHumanTime(const HumanTimeArgs& args) {
         if (!driver.ok()) return Fail("human-time", driver.status());
         const std::optional<int> exit = driver->Wait(600s);
         if (exit != std::optional<int>(0)) {
-          return Fail("human-time",
-                      Internal("the page driver failed on " + args.captures[capture] + " round " +
-                               std::to_string(round.round) + " M " + std::to_string(m) + " (" +
-                               (exit ? DescribeExit(*exit) : "timed out") + "): see " +
-                               child.log_file));
+          return Fail(
+              "human-time",
+              Internal("the page driver failed on " + args.captures[capture] + " round " +
+                       std::to_string(round.round) + " M " + std::to_string(m) + " (" +
+                       (exit ? DescribeExit(*exit) : "timed out") + "): see " + child.log_file));
         }
         std::optional<ClusterRanking> got = box.Take(10s);
         if (!got) return Fail("human-time", Internal("the page said submitted; no ranking came"));
@@ -232,8 +233,8 @@ int RunHumanTime(const HumanTimeArgs& args) {
           unlink((tag + ".plan.json").c_str());
           unlink((tag + ".result.json").c_str());
         }
-        const HumanTime t = ModelHumanTime(*operations, static_cast<int>(plan->clusters.size()),
-                                           args.klm);
+        const HumanTime t =
+            ModelHumanTime(*operations, static_cast<int>(plan->clusters.size()), args.klm);
         size_t states = 0;
         for (const auto& c : plan->clusters) states += c.size();
         const size_t off_plan = OffPlan(*plan, *got);
@@ -241,18 +242,19 @@ int RunHumanTime(const HumanTimeArgs& args) {
         std::snprintf(line, sizeof(line),
                       "%s,%zu,%u,%d,%zu,%d,%d,%d,%d,%.0f,%.1f,%d,%.0f,%zu,%.2f,%.2f,%.2f,%.2f,"
                       "%.2f,%.2f,%.2f\n",
-                      config->env.name.c_str(), capture, round.round, m, states, t.hovers,
-                      t.clicks, t.strokes, t.remove_strokes, t.stroke_px, t.steering_id, t.keys,
-                      t.pointer_px, off_plan, t.mental, t.pointing, t.buttons,
-                      t.keystrokes, t.homing, t.steering, t.Total());
+                      config->env.name.c_str(), capture, round.round, m, states, t.hovers, t.clicks,
+                      t.strokes, t.remove_strokes, t.stroke_px, t.steering_id, t.keys, t.pointer_px,
+                      off_plan, t.mental, t.pointing, t.buttons, t.keystrokes, t.homing, t.steering,
+                      t.Total());
         rows << line;
         seconds_by_m[m].push_back(t.Total());
         ++served;
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-        std::printf("human-time: capture %zu round %u M %2d: %3d hovers %2d strokes -> %6.1f s "
-                    "(%zu states off the plan) [%.0f s]\n",
-                    capture, round.round, m, t.hovers, t.strokes, t.Total(), off_plan, elapsed);
+        std::printf(
+            "human-time: capture %zu round %u M %2d: %3d hovers %2d strokes -> %6.1f s "
+            "(%zu states off the plan) [%.0f s]\n",
+            capture, round.round, m, t.hovers, t.strokes, t.Total(), off_plan, elapsed);
         std::fflush(stdout);
       }
     }

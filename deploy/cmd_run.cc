@@ -147,9 +147,17 @@ int Launch(const RunArgs& args) {
   const auto start = Clock::now();
   auto last_print = start;
   Supervisor::Outcome outcome;
-  while (!outcome.over) {
+  std::map<std::string, NodeReport> last;  // each node's last status, by its id
+  const auto take_statuses = [&] {
     msg::NodeStatus s;
-    while ((*statuses)->TakeNext(&s)) progress.Update(FromMessage(s));
+    while ((*statuses)->TakeNext(&s)) {
+      NodeReport r = FromMessage(s);
+      progress.Update(r);
+      last[r.node_id] = std::move(r);
+    }
+  };
+  while (!outcome.over) {
+    take_statuses();
     if (human) page.Poll();
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     if (std::chrono::duration<double>(Clock::now() - last_print).count() >= args.status_every_s) {
@@ -169,8 +177,13 @@ int Launch(const RunArgs& args) {
   }
   supervisor.Stop();
   if (outcome.failed) {
+    take_statuses();  // a node that stopped on an error said why (its log may be on a full disk)
+    const auto said = last.find(outcome.node);
+    const std::string why = said != last.end() && said->second.health == Health::kDegraded
+                                ? ": " + said->second.detail
+                                : "";
     const std::string ended =
-        "the " + outcome.node + " stopped (" + DescribeExit(outcome.exit_status) + ")";
+        "the " + outcome.node + " stopped (" + DescribeExit(outcome.exit_status) + ")" + why;
     std::fprintf(stderr, "run: %s; see %s/logs/%s.log. Continue with: clrvis run --resume %s\n",
                  ended.c_str(), dir.c_str(), outcome.node.c_str(), dir.c_str());
     WriteLauncherReport(*run, *nodes, supervisor, ended, true);

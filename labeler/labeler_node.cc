@@ -36,11 +36,11 @@ StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOpti
     server.static_dir = h.static_dir;
     server.labeler_id = o.labeler_id;
     LabelerNode* self = node.get();
-    CLRVIS_ASSIGN_OR_RETURN(node->server_,
-                            HumanLabelServer::Start(server, [self](const ClusterRanking& r,
-                                                                   const StateObservations& s) {
-                              return self->PublishHumanRanking(r, s);
-                            }));
+    CLRVIS_ASSIGN_OR_RETURN(
+        node->server_, HumanLabelServer::Start(
+                           server, [self](const ClusterRanking& r, const StateObservations& s) {
+                             return self->PublishHumanRanking(r, s);
+                           }));
   }
   auto* p = node->participant_.get();
   CLRVIS_ASSIGN_OR_RETURN(node->frames_, dds::Reader<msg::LabelFrame>::Create(p));
@@ -190,9 +190,9 @@ Status LabelerNode::ShowToHuman(const msg::StateMap& map) {
 Status LabelerNode::PublishHumanRanking(const ClusterRanking& r, const StateObservations& states) {
   if (Status logged = ranking_log_->Append(r, states); !logged.ok()) {
     std::lock_guard<std::mutex> lock(log_failure_mutex_);
-    log_failure_ = Status(logged.code(), "round " + std::to_string(r.round) +
-                                             ": a person's ranking could not be logged: " +
-                                             logged.message());
+    log_failure_ =
+        Status(logged.code(), "round " + std::to_string(r.round) +
+                                  ": a person's ranking could not be logged: " + logged.message());
     return logged;
   }
   CLRVIS_RETURN_IF_ERROR(rankings_->Write(ToMessage(r)));

@@ -251,10 +251,10 @@ Status ClrvisLoop::FitAndPublish() {
       fitter_->fitted_once() ? feedback_->Agreement(reward_model_.get()) : RewardAgreement{};
   const RewardModelConfig& c = options_.reward_model;
   const bool first = !fitter_->fitted_once();
-  CLRVIS_ASSIGN_OR_RETURN(
-      FitStats fit,
-      c.by_epochs() ? fitter_->FitEpochs(first ? c.initial_epochs : c.epochs_per_round)
-                    : fitter_->Fit(first ? c.initial_steps : c.steps_per_round));
+  CLRVIS_ASSIGN_OR_RETURN(FitStats fit,
+                          c.by_epochs()
+                              ? fitter_->FitEpochs(first ? c.initial_epochs : c.epochs_per_round)
+                              : fitter_->Fit(first ? c.initial_steps : c.steps_per_round));
   CLRVIS_RETURN_IF_ERROR(outputs_->PublishRewardModel(
       reward_model_->Weights(++position_.reward_version, static_cast<uint32_t>(round()))));
   ++counters_.reward_fits;

@@ -58,8 +58,17 @@ Status LearnerNode::RequestStates(const SampleRequest& request) {
   return requests_->Write(ToMessage(request));
 }
 
+NodeReport LearnerNode::Report() const {
+  NodeReport r = loop_->Report();
+  if (!failure_.ok()) {
+    r.health = Health::kDegraded;
+    r.detail = failure_.ToString();
+  }
+  return r;
+}
+
 void LearnerNode::PublishStatus() {
-  (void)status_->Write(ToMessage(loop_->Report()));  // best effort
+  (void)status_->Write(ToMessage(Report()));  // best effort
   last_status_s_ = clock_.Seconds();
 }
 
@@ -74,9 +83,11 @@ Status LearnerNode::Run(const std::atomic<bool>* stop_flag) {
         if (!error.ok() || loop_->done()) take_loop_.Stop();
       },
       stop_flag));
+  failure_ = error;
   PublishStatus();
-  if (loop_->done()) {
-    // best effort, so say it a few times: actors on other hosts stop when they hear it
+  if (loop_->done() || !failure_.ok()) {
+    // best effort, so say it a few times: actors on other hosts stop when they hear it, the
+    // launcher says why the learner stopped
     for (int k = 0; k < 3; ++k) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
       PublishStatus();

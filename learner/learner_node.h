@@ -3,8 +3,9 @@
 // NodeStatus, hands each to the loop as a plain value, ticks the loop every 20 ms, and
 // publishes what the loop asks for (PolicyWeights, RewardModelWeights, SampleRequest) and the
 // learner's NodeStatus about once a second (STOPPING when the run is over, a few times: actors
-// on other hosts stop when they hear it). All work happens on the thread that calls Run();
-// Stop() may be called from any thread.
+// on other hosts stop when they hear it; DEGRADED with the error when it stops on one, a few
+// times too: the launcher repeats it, as the learner's own log may be on a full disk). All work
+// happens on the thread that calls Run(); Stop() may be called from any thread.
 #pragma once
 
 #include <atomic>
@@ -30,7 +31,8 @@ class LearnerNode : private LoopOutputs {
   Status Run(const std::atomic<bool>* stop_flag);
   void Stop() { take_loop_.Stop(); }
   bool finished() const { return loop_->done(); }
-  NodeReport Report() const { return loop_->Report(); }
+  // the loop's report; DEGRADED with the error the node stopped on, if it did
+  NodeReport Report() const;
   const ClrvisLoop& loop() const { return *loop_; }
 
  private:
@@ -54,6 +56,7 @@ class LearnerNode : private LoopOutputs {
   std::unique_ptr<dds::Reader<msg::NodeStatus>> statuses_;
   dds::TakeLoop take_loop_;
   double last_status_s_ = -1e300;
+  Status failure_;  // what Run() stopped on
 };
 
 }  // namespace clrvis

@@ -74,6 +74,10 @@ add_dependencies(system_test clrvis)
 clrvis_test(human_resume_test SOURCES human_resume_test.cc
   DEPS clrvis_learner clrvis_test_support PkgConfig::HTTPLIB LABELS integration system SERIAL)
 add_dependencies(human_resume_test clrvis)
+# a full disk under comparisons.log: the learner stops with the reason, a resume loses nothing
+clrvis_test(disk_full_test SOURCES disk_full_test.cc
+  DEPS clrvis_learner clrvis_test_support LABELS integration system SERIAL)
+add_dependencies(disk_full_test clrvis)
 # runs that repeat bit for bit: beside other tests (not SERIAL), where timing differs most
 clrvis_test(repeat_test SOURCES repeat_test.cc DEPS clrvis_test_support clrvis_deploy
   LABELS integration system)

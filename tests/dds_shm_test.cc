@@ -107,7 +107,9 @@ TEST(DdsShmTest, AKilledParticipantsFilesAreCleanedAndALivingOnesKept) {
   for (const auto& f : zombies) EXPECT_EQ(after.count(f), 0u) << f;
   // the living participant's segment is kept (its ports may be shared with the peer's)
   for (const auto& f : ours) {
-    if (f.find("port") == std::string::npos) EXPECT_EQ(after.count(f), 1u) << f << " removed";
+    if (f.find("port") == std::string::npos) {
+      EXPECT_EQ(after.count(f), 1u) << f << " removed";
+    }
   }
 }
 

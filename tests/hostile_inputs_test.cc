@@ -3,8 +3,8 @@
 // line naming the file) at a peak RSS within 64 MB of `clrvis --help`'s. And the in-process
 // parsers the nodes use on what arrives from the network (PNG frames).
 #include <fcntl.h>
-#include <signal.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -111,7 +111,8 @@ std::string CaptureDeclaring(const std::string& path, uint64_t declared) {
     auto w = std::move(mcap::McapWriter::Open(path)).value();
     const uint16_t s = *w->AddSchema("clrvis::msg::StateMap", "omgidl", "struct StateMap {};");
     const uint16_t c = *w->AddChannel("clrvis/StateMap", s, "cdr");
-    for (uint32_t k = 0; k < 20; ++k) EXPECT_TRUE(w->Write({c, k, k, k, std::string(100, 'x')}).ok());
+    for (uint32_t k = 0; k < 20; ++k)
+      EXPECT_TRUE(w->Write({c, k, k, k, std::string(100, 'x')}).ok());
     EXPECT_TRUE(w->Close().ok());
   }
   std::string bytes = ReadFile(path);
@@ -226,7 +227,8 @@ TEST(HostilePngTest, APngHeaderIsCheckedBeforeDecoding) {
   getrusage(RUSAGE_SELF, &after);
   EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 64 * 1024);
   // not a PNG at all (OpenCV would try every format it knows)
-  EXPECT_FALSE(DecodePng({'B', 'M', 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}).ok());
+  EXPECT_FALSE(
+      DecodePng({'B', 'M', 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}).ok());
 }
 
 }  // namespace

@@ -44,14 +44,13 @@ class HumanResumeTest : public ::testing::Test {
     base_ = ::testing::TempDir() + "/human_resume_" + std::to_string(getpid());
     run_dir_ = base_ + "/run";
     std::system(("rm -rf " + base_ + " && mkdir -p " + base_).c_str());
-    std::ofstream(base_ + "/run.yaml")
-        << testing::ShippedConfigSections("reacher", {"env", "ppo"})
-        << "learner: {feedback_interval: 10240, rounds: 1, states_per_round: 200}\n"
-        << "actors: {count: 1}\n"
-        << "reward_model: {initial_steps: 200, steps_per_round: 100}\n"
-        << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
-        << "labeler: {kind: human, human: {port: " << port_ << ", token: " << kToken << "}}\n"
-        << "dds: {domain_id: " << testing::UniqueDomainId() + 32 << "}\n";
+    testing::ShortRun run;
+    run.rounds = 1;
+    run.states = 200;
+    run.labeler =
+        "{kind: human, human: {port: " + std::to_string(port_) + ", token: " + kToken + "}}";
+    run.domain = testing::UniqueDomainId() + 32;
+    std::ofstream(base_ + "/run.yaml") << testing::ShortRunConfig(run);
   }
   ChildProcess Launch(const std::string& args) {
     auto p = testing::StartClrvis(
@@ -88,8 +87,8 @@ TEST_F(HumanResumeTest, ARankingTheLearnerNeverGotIsTakenFromTheLogOnResume) {
   ASSERT_GE(ids.size(), 4u);
   // two clusters: the first half of the map's states below the second
   const size_t half = ids.size() / 2;
-  const std::vector<std::string> low(ids.begin(), ids.begin() + half), high(ids.begin() + half,
-                                                                           ids.end());
+  const std::vector<std::string> low(ids.begin(), ids.begin() + half),
+      high(ids.begin() + half, ids.end());
   std::this_thread::sleep_for(1500ms);  // the person's time on the page
 
   const auto learner = FindProcesses({run_dir_, " learner "});

@@ -5,12 +5,12 @@
 // continues it with every acknowledged ranking; a stranger's malformed and stale samples are
 // counted and dropped; Ctrl-C stops every node and leaves neither
 // processes nor shared-memory files behind, and so does a SIGKILL of each node kind (that the
-// runs' bytes are the same through all of this is tests/repeat_test.cc's). The tests follow the run by the nodes' NodeStatus
-// and check what they did by the status files they leave (RUN/logs/NODE.status.json) and the
-// run's CSVs, never by their logs' wording.
+// runs' bytes are the same through all of this is tests/repeat_test.cc's). The tests follow the run
+// by the nodes' NodeStatus and check what they did by the status files they leave
+// (RUN/logs/NODE.status.json) and the run's CSVs, never by their logs' wording.
 #include <dirent.h>
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -104,15 +104,13 @@ class SystemTest : public ::testing::Test {
   }
   // a short CLRVis run on Reacher: `rounds` rounds of `interval` PPO steps, `states` states
   // each; the shipped config's env and ppo sections
-  void WriteConfig(int rounds, int interval, int actors, int states = 300) {
-    std::ofstream(config_) << testing::ShippedConfigSections("reacher", {"env", "ppo"})
-                           << "learner: {feedback_interval: " << interval << ", rounds: " << rounds
-                           << ", states_per_round: " << states << "}\n"
-                           << "actors: {count: " << actors << "}\n"
-                           << "reward_model: {initial_steps: 200, steps_per_round: 100}\n"
-                           << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
-                           << "labeler: {kind: simulated}\n"
-                           << "dds: {domain_id: " << domain_ << "}\n";
+  void WriteConfig(int rounds, int interval, int actors) {
+    testing::ShortRun run;
+    run.rounds = rounds;
+    run.interval = interval;
+    run.actors = actors;
+    run.domain = domain_;
+    std::ofstream(config_) << testing::ShortRunConfig(run);
   }
   // `clrvis run ARGS` on the test's partition, its output in base_/launcher.log
   ChildProcess Launch(const std::string& args) {

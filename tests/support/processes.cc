@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <thread>
 
 namespace clrvis::testing {
@@ -60,6 +61,19 @@ std::string ShippedConfigSections(const std::string& env,
     if (keep) out += line + "\n";
   }
   return out;
+}
+
+std::string ShortRunConfig(const ShortRun& run) {
+  std::ostringstream out;
+  out << ShippedConfigSections("reacher", {"env", "ppo"})
+      << "learner: {feedback_interval: " << run.interval << ", rounds: " << run.rounds
+      << ", states_per_round: " << run.states << "}\n"
+      << "actors: {count: " << run.actors << "}\n"
+      << "reward_model: {initial_steps: 200, steps_per_round: 100}\n"
+      << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
+      << "labeler: " << run.labeler << "\n"
+      << "dds: {domain_id: " << run.domain << "}\n";
+  return out.str();
 }
 
 std::vector<pid_t> FindProcesses(const std::vector<std::string>& words) {

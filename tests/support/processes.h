@@ -39,4 +39,17 @@ std::vector<pid_t> FindProcesses(const std::vector<std::string>& words);
 // YAML text: tests write their own learner, actors, ... sections after it.
 std::string ShippedConfigSections(const std::string& env, const std::vector<std::string>& sections);
 
+// A short CLRVis run on Reacher, as the whole-run tests start it through `clrvis run`.
+struct ShortRun {
+  int rounds = 2;
+  int interval = 10240;  // PPO steps a round
+  int actors = 1;
+  int states = 300;  // a round's
+  std::string labeler = "{kind: simulated}";
+  int domain = 0;
+};
+// Its config: the shipped env and ppo sections, then the run's learner, actors, reward_model,
+// embedder, labeler and dds sections.
+std::string ShortRunConfig(const ShortRun& run);
+
 }  // namespace clrvis::testing

@@ -68,7 +68,7 @@ clrvis_fuzzer(png_frame_fuzz
   LIBS -lopencv_imgcodecs -lopencv_imgproc -lopencv_core)
 
 # what a hostile participant can publish, through the learner loop, the actor's policy and the
-# embedder's reward net (the generated DDS types compiled here too)
+# embedder's reward net and frame collector (the generated DDS types compiled here too)
 file(GLOB dds_fuzz_learner ${CLRVIS_SOURCE_ROOT}/learner/*.cc)
 list(FILTER dds_fuzz_learner EXCLUDE REGEX "_test\\.cc$|learner_node\\.cc$")
 file(GLOB dds_fuzz_nn ${CLRVIS_SOURCE_ROOT}/core/nn/*.cc)
@@ -83,8 +83,9 @@ list(TRANSFORM dds_fuzz_msgs PREPEND ${CLRVIS_SOURCE_ROOT}/core/dds/)
 list(TRANSFORM dds_fuzz_msgs APPEND .cc)
 clrvis_fuzzer(dds_message_fuzz
   SOURCES ${dds_fuzz_learner} ${dds_fuzz_nn} ${dds_fuzz_core} ${dds_fuzz_msgs}
-          ${fuzz_idl_dir}/idl/clrvis.cxx
-  LIBS -lyaml-cpp -lfastcdr -lpthread
+          ${fuzz_idl_dir}/idl/clrvis.cxx ${CLRVIS_SOURCE_ROOT}/embedder/round_collector.cc
+          ${CLRVIS_SOURCE_ROOT}/core/image.cc
+  LIBS -lyaml-cpp -lfastcdr -lopencv_imgcodecs -lopencv_imgproc -lopencv_core -lpthread
   AFTER clrvis_idl)
 
 # the checkpoints a resumed run reads: the learner's through ClrvisLoop, the embedder's
@@ -100,7 +101,7 @@ target_compile_options(mcap_fuzz_seeds PRIVATE ${CLRVIS_WARNINGS})
 target_link_libraries(mcap_fuzz_seeds PRIVATE clrvis_mcap)
 add_executable(dds_fuzz_seeds make_dds_seeds.cc)
 target_compile_options(dds_fuzz_seeds PRIVATE ${CLRVIS_WARNINGS})
-target_link_libraries(dds_fuzz_seeds PRIVATE clrvis_dds clrvis_nn)
+target_link_libraries(dds_fuzz_seeds PRIVATE clrvis_dds clrvis_nn clrvis_image)
 add_executable(checkpoint_fuzz_seeds make_checkpoint_seeds.cc)
 target_compile_options(checkpoint_fuzz_seeds PRIVATE ${CLRVIS_WARNINGS})
 target_link_libraries(checkpoint_fuzz_seeds PRIVATE clrvis_learner clrvis_embedder)

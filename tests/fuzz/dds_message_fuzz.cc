@@ -10,7 +10,9 @@
 //   - PolicyWeights: converted and validated as an actor does, and if accepted, acted with
 //     (SnapshotPolicy: normalise, forward, the mean action);
 //   - RewardModelWeights: converted and validated as the embedder does, and if accepted, a net
-//     of their shape predicts and embeds a state.
+//     of their shape predicts and embeds a state;
+//   - SampleRequest and LabelFrame, also as the embedder takes them: a round opened in its
+//     frame collector (embedder/round_collector.h), each frame offered to it (the PNG decoded).
 // A crash, a sanitizer report, an exception, a leak or a timeout is a finding; a refused
 // sample is the expected answer.
 #include <fastcdr/Cdr.h>
@@ -33,6 +35,7 @@
 #include "core/dds/weights_msg.h"
 #include "core/nn/policy_snapshot.h"
 #include "core/nn/reward_net.h"
+#include "embedder/round_collector.h"
 #include "learner/clrvis_loop.h"
 #include "tests/fuzz/fuzz_run.h"
 
@@ -99,6 +102,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       ClrvisLoop::Create(RunOptions(base), &clock, &outputs);
   if (!created.ok()) std::abort();
   ClrvisLoop& loop = **created;
+  RoundCollector collector(kImageSize, 11, std::chrono::milliseconds(0), 0);
   loop.OnActorStatus("actor-0");
   if (!loop.Start().ok() || !loop.Tick().ok()) std::abort();  // the round's states are asked for
   size_t at = 0;
@@ -116,7 +120,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       }
       case kFrame: {
         msg::LabelFrame m;
-        if (Deserialize(sample, length, &m)) loop.OnFrame(FromMessage(m));
+        if (Deserialize(sample, length, &m)) {
+          loop.OnFrame(FromMessage(m));
+          (void)collector.Add(m.round(), m.state_id(), m.state(), m.image_png(), m.oracle_reward());
+        }
         break;
       }
       case kRanking: {
@@ -140,6 +147,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       case kPolicy: {
         msg::PolicyWeights m;
         if (Deserialize(sample, length, &m)) Act(m);
+        break;
+      }
+      case kRequest: {
+        msg::SampleRequest m;
+        if (Deserialize(sample, length, &m)) {
+          collector.Open(m.round(), m.states_wanted(), m.slots(), RoundCollector::Clock::now());
+        }
         break;
       }
       case kRewardModel: {

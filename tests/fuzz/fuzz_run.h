@@ -34,7 +34,7 @@ inline LoopOptions RunOptions(const std::string& run_dir) {
   return o;
 }
 
-// The embedder of the checkpoint fuzzer's run: 16-pixel frames, a one-layer encoder.
+// The embedder of the fuzzers' run: 16-pixel frames, a one-layer encoder.
 inline constexpr int kImageSize = 16;
 inline MapConfig EmbedderMapConfig() {
   MapConfig c;
@@ -59,6 +59,7 @@ enum Topic : uint8_t {
   kStatus,
   kPolicy,
   kRewardModel,
+  kRequest,
   kTopics
 };
 

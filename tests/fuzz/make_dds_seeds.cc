@@ -16,6 +16,7 @@
 #include "core/dds/rollout_msg.h"
 #include "core/dds/sampling_msg.h"
 #include "core/dds/weights_msg.h"
+#include "core/image.h"
 #include "core/nn/reward_net.h"
 #include "core/sampling.h"
 #include "tests/fuzz/fuzz_run.h"
@@ -57,6 +58,13 @@ std::vector<uint64_t> RoundIds() {
 
 std::string Round() {
   std::string out = Record(kStatus, ActorStatus());
+  SampleRequest request;  // as the embedder hears it
+  request.round = 0;
+  request.request = 1;
+  request.states_wanted = 4;
+  request.slots = 1;
+  request.work = {{0, "actor-0"}};
+  out += Record(kRequest, ToMessage(request));
   const std::vector<uint64_t> ids = RoundIds();
   for (size_t k = 0; k < ids.size(); ++k) {
     LabelFrame f;
@@ -65,6 +73,10 @@ std::string Round() {
     f.actor_id = "actor-0";
     f.state = std::vector<float>(11, 0.1f * static_cast<float>(k));
     f.oracle_reward = -static_cast<double>(k);
+    Image image{kImageSize, kImageSize, std::vector<uint8_t>(kImageSize * kImageSize * 3)};
+    for (size_t i = 0; i < image.rgb.size(); ++i) image.rgb[i] = static_cast<uint8_t>(i + 40 * k);
+    f.width = f.height = kImageSize;
+    f.image_png = *EncodePng(image);
     out += Record(kFrame, ToMessage(f));
   }
   ClusterRanking r;

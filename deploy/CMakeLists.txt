@@ -17,7 +17,7 @@ clrvis_library(clrvis_deploy
     break_even.cc
     learner_options.cc
   DEPS clrvis_core clrvis_dds clrvis_learner clrvis_embedder clrvis_labeler
-       nlohmann_json::nlohmann_json)
+       clrvis_labeler_guard nlohmann_json::nlohmann_json)
 target_compile_definitions(clrvis_deploy PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 
 add_executable(clrvis clrvis_main.cc cmd_env.cc cmd_oracle.cc cmd_tsne.cc cmd_nodes.cc

@@ -46,8 +46,7 @@ std::string SourceRoot() {
 // The figures: return against human seconds and against env steps, and the t-SNE progression
 // of the first CLRVis seed (its first, middle and last round's map).
 void DrawFigures(const ExperimentPlanOptions& plan, const std::string& env,
-                 const std::vector<JobSpec>& jobs, const JobSpec& first_clrvis,
-                 const std::map<int, MapGapPoint>& gaps) {
+                 const JobSpec& first_clrvis, const std::map<int, MapGapPoint>& gaps) {
   std::ifstream methods_file(plan.out + "/methods.txt");
   std::string methods;
   std::getline(methods_file, methods);
@@ -77,8 +76,8 @@ void DrawFigures(const ExperimentPlanOptions& plan, const std::string& env,
 
 // The break-even figure (deploy/plot_break_even.gp) from break_even.csv and drlhp_budgets.csv.
 void DrawBreakEven(const std::string& dir, const std::string& env) {
-  const std::string cmd = "gnuplot -e \"dir='" + dir + "'; env='" + env + "'\" '" +
-                          SourceRoot() + "/deploy/plot_break_even.gp'";
+  const std::string cmd = "gnuplot -e \"dir='" + dir + "'; env='" + env + "'\" '" + SourceRoot() +
+                          "/deploy/plot_break_even.gp'";
   if (std::system(cmd.c_str()) != 0) {
     std::fprintf(stderr, "experiment: the break-even figure failed (%s)\n", cmd.c_str());
   }
@@ -176,18 +175,19 @@ int RunExperiment(ExperimentArgs args) {
   }
   std::ofstream(plan.out + "/report.md") << report;
   if (!args.no_figures) {
-    DrawFigures(plan, env, jobs, *first_clrvis, info.map_gaps);
+    DrawFigures(plan, env, *first_clrvis, info.map_gaps);
     if (plan.mode == ExperimentMode::kBreakEven) DrawBreakEven(plan.out, env);
     // what the first CLRVis seed's agent does at the end (the paper's end-behaviour figure)
     double oracle_return = 0;
-    if (const Status s = WriteEndBehaviour(first_clrvis->run_dir(),
-                                           plan.out + "/end_behaviour.png", 8, &oracle_return);
+    if (const Status s = WriteEndBehaviour(first_clrvis->run_dir(), plan.out + "/end_behaviour.png",
+                                           8, &oracle_return);
         !s.ok()) {
       std::fprintf(stderr, "experiment: no end_behaviour.png (%s)\n", s.ToString().c_str());
     } else {
-      std::printf("experiment: end_behaviour.png: an episode of %s's final policy, oracle return "
-                  "%.3f\n",
-                  first_clrvis->name.c_str(), oracle_return);
+      std::printf(
+          "experiment: end_behaviour.png: an episode of %s's final policy, oracle return "
+          "%.3f\n",
+          first_clrvis->name.c_str(), oracle_return);
     }
   }
   const int failed = scheduler.count(JobScheduler::State::kFailed);

@@ -4,6 +4,7 @@
 // NodeReport there (core/node_report.h). Exit codes: 0 done or stopped, 1 runtime failure,
 // 2 bad config.
 #include <csignal>
+#include <cstdlib>
 #include <functional>
 #include <iostream>
 
@@ -11,6 +12,7 @@
 #include "deploy/cli.h"
 #include "deploy/learner_options.h"
 #include "deploy/run_config.h"
+#include "deploy/run_folder.h"
 #include "embedder/embedder_node.h"
 #include "labeler/labeler_node.h"
 #include "learner/learner_node.h"
@@ -86,8 +88,12 @@ int RunLabeler(const NodeArgs& args) {
         o.labeler_id = std::string(LabelerKindName(config.labeler.kind)) + "-0";
         o.env = config.env.name;
         o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, "labeler");
+        // `clrvis run` gives the token through the environment and shows the address on its
+        // own terminal: this process's output is the run's labeler.log
+        const char* given = std::getenv(kLabelerTokenVariable);
+        if (given != nullptr) o.token = given;
         CLRVIS_ASSIGN_OR_RETURN(auto node, LabelerNode::Create(o));
-        if (!node->url().empty()) {
+        if (!node->url().empty() && given == nullptr) {
           std::cout << "labeler: the labeling page is at " << node->url() << std::endl;
         }
         return node;

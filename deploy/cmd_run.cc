@@ -70,11 +70,12 @@ class Progress {
   double last_steps_ = 0, last_elapsed_ = 0;
 };
 
-// Echoes the labeling page's address from the human labeler's log as it appears there: the
-// person at this terminal needs it.
+// Echoes the labeling page's address from the human labeler's log as it appears there, with
+// the page's token (which only this terminal shows): the person at it needs them.
 class PageAddress {
  public:
-  explicit PageAddress(std::string log) : log_(std::move(log)) {}
+  PageAddress(std::string log, std::string token)
+      : log_(std::move(log)), token_(std::move(token)) {}
   void Poll() {
     std::ifstream in(log_);
     in.seekg(static_cast<std::streamoff>(offset_));
@@ -83,14 +84,14 @@ class PageAddress {
       if (in.eof()) break;  // a line still being written: read it whole next time
       offset_ += line.size() + 1;
       if (line.find("http://") != std::string::npos) {
-        std::printf("run: %s\n", line.c_str());
+        std::printf("run: %s?token=%s\n", line.c_str(), token_.c_str());
         std::fflush(stdout);
       }
     }
   }
 
  private:
-  std::string log_;
+  std::string log_, token_;
   size_t offset_ = 0;
 };
 
@@ -142,7 +143,7 @@ int Launch(const RunArgs& args) {
   std::fflush(stdout);
 
   Progress progress;
-  PageAddress page(dir + "/logs/labeler.log");
+  PageAddress page(dir + "/logs/labeler.log", run->page_token);
   const bool human = run->config.labeler.kind == LabelerKind::kHuman;
   const auto start = Clock::now();
   auto last_print = start;

@@ -1,7 +1,9 @@
 #include "deploy/run_folder.h"
 
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
+#include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -9,6 +11,7 @@
 
 #include "core/files.h"
 #include "deploy/run_record.h"
+#include "labeler/page_guard.h"
 
 namespace clrvis::cli {
 namespace {
@@ -58,6 +61,19 @@ Status RecordBuild(RunFolder* run) {
   return Status::Ok();
 }
 
+// The config's text for RUN/config.yaml: as it is, unless it sets the labeling page's token,
+// which is taken out (the file is then written again by yaml-cpp, without its comments).
+std::string WithoutPageToken(const std::string& text) {
+  YAML::Node root = YAML::Load(text);  // already loaded once: it parses
+  YAML::Node human = root["labeler"]["human"];
+  if (!human.IsMap() || !human["token"]) return text;
+  human.remove("token");
+  YAML::Emitter out;
+  out << root;
+  std::printf("run: labeler.human.token is not copied into the run folder's config.yaml\n");
+  return std::string("# copied by clrvis run, without labeler.human.token\n") + out.c_str() + "\n";
+}
+
 }  // namespace
 
 StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
@@ -94,7 +110,7 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
     }
     CLRVIS_ASSIGN_OR_RETURN(const std::string text, ReadFileUpTo(request.config, 1 << 20));
     run.config_path = run.dir + "/config.yaml";
-    CLRVIS_RETURN_IF_ERROR(ReplaceFile(run.config_path, text));
+    CLRVIS_RETURN_IF_ERROR(ReplaceFile(run.config_path, WithoutPageToken(text)));
     launch = {
         {"actors", request.actors >= 0 ? request.actors : run.config.actors.count},
         {"domain", request.dds.domain_id >= 0 ? request.dds.domain_id : run.config.dds.domain_id},
@@ -112,6 +128,12 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
   if (run.dds.discovery_server.empty()) run.dds.discovery_server = run.config.dds.discovery_server;
   if (request.serve_discovery && run.dds.discovery_server.empty()) {
     return InvalidArgument("--serve-discovery needs --discovery-server HOST:PORT");
+  }
+  if (run.config.labeler.kind == LabelerKind::kHuman) {
+    run.page_token = run.config.labeler.human.token;
+    if (run.page_token.empty()) {
+      CLRVIS_ASSIGN_OR_RETURN(run.page_token, PageGuard::NewToken());
+    }
   }
   return run;
 }
@@ -164,6 +186,9 @@ StatusOr<std::vector<NodeSpec>> PlanNodes(const RunFolder& run, const std::strin
   add("embedder", NodeRole::kEmbedder,
       {"--map-dir", run.dir + "/maps", "--checkpoint", run.dir + "/embedder.ckpt"});
   add("labeler", NodeRole::kLabeler, {});
+  if (!run.page_token.empty()) {
+    nodes.back().env.push_back(std::string(kLabelerTokenVariable) + "=" + run.page_token);
+  }
   for (int k = 0; k < run.actors; ++k) {
     const std::string id = "actor-" + std::to_string(k);
     add(id, NodeRole::kActor, {"--id", id});

@@ -8,7 +8,8 @@
 // ("actor-K"; --actors N starts N here instead, the rest of the run's joining from other
 // hosts), and with --serve-discovery Fast DDS's discovery server first; every
 // node with the config, the run's domain and partition, the discovery settings, and its
-// status file RUN/logs/NAME.status.json (core/node_report.h). Logs go to RUN/logs/NAME.log.
+// status file RUN/logs/NAME.status.json (core/node_report.h); the human labeler also with
+// its page's token in its environment. Logs go to RUN/logs/NAME.log.
 // The folder is locked (RUN/.lock, core/folder_lock.h) from before anything is written in it
 // until the RunFolder is gone; config.yaml and launch.json are written atomically.
 #pragma once
@@ -19,8 +20,8 @@
 #include <vector>
 
 #include "core/build_info.h"
-#include "core/folder_lock.h"
 #include "core/dds/participant.h"
+#include "core/folder_lock.h"
 #include "core/status.h"
 #include "deploy/run_config.h"
 
@@ -35,6 +36,10 @@ struct RunRequest {
   bool serve_discovery = false;
 };
 
+// The environment variable through which the launcher gives the human labeler its page's
+// token (never argv, a log or a file of the run).
+inline constexpr char kLabelerTokenVariable[] = "CLRVIS_LABELER_TOKEN";
+
 struct RunFolder {
   std::string dir;          // absolute
   std::string config_path;  // RUN/config.yaml
@@ -47,6 +52,9 @@ struct RunFolder {
   std::optional<BuildInfo> other_build;
   // held while the run runs: a second `clrvis run --resume` of the folder is refused
   std::shared_ptr<FolderLock> lock;
+  // the labeling page's token this session (human labeler): the config's, else a new one; the
+  // copied config.yaml never holds it
+  std::string page_token;
 };
 
 // Creates the folder of a new run, or reopens one to resume; an error names what is wrong (a
@@ -59,6 +67,7 @@ struct NodeSpec {
   std::string name;  // "learner", "actor-0", ...: its log and status file are named after it
   NodeRole role;
   std::vector<std::string> argv;
+  std::vector<std::string> env = {};  // "NAME=VALUE" entries for it alone
 };
 
 // The nodes of the run, in the order they start; `clrvis` is this program's path.

@@ -27,6 +27,7 @@ ExitAction OnNodeExit(NodeRole role, int status) {
 Status Supervisor::StartNode(Node* node) {
   ChildOptions o;
   o.argv = node->spec.argv;
+  o.extra_env = node->spec.env;
   o.log_file = LogPath(run_, node->spec);
   o.cwd = run_.dir;
   CLRVIS_ASSIGN_OR_RETURN(node->process, ChildProcess::Start(o));
@@ -96,9 +97,10 @@ void CleanDeadNodesShm() {
   // at least 2 s old: a participant starting elsewhere has locked its files by then
   const ShmCleanup c = CleanStaleShm(2.0);
   if (c.removed.empty()) return;
-  std::printf("run: removed %zu shared-memory file(s) that dead DDS participants left in "
-              "/dev/shm\n",
-              c.removed.size());
+  std::printf(
+      "run: removed %zu shared-memory file(s) that dead DDS participants left in "
+      "/dev/shm\n",
+      c.removed.size());
   std::fflush(stdout);
 }
 

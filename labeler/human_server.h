@@ -1,10 +1,13 @@
 // HumanLabelServer: the HTTP side of the human labeler. Serves the round's map (state ids and
 // 2-D points; never the oracle reward) and each state's rendered image, and takes the ranking
-// a person submits. Bound to 127.0.0.1 by default; every request must carry the run's token
-// (`?token=...`, printed with the URL); request bodies are limited in size; every field of a
-// submitted ranking is validated (known state ids of the current round, no state twice, at
-// least two non-empty clusters, plausible seconds) and a bad request gets a 4xx with the reason
-// and changes nothing.
+// a person submits. Bound to 127.0.0.1 by default (another address only with allow_remote: the
+// traffic is plaintext); who may use it is PageGuard's (labeler/page_guard.h): the run's
+// token, once in the URL and then as a cookie, the page's header on POSTs, this server's own
+// Host, and security headers on every answer. Request bodies are limited in size; every field
+// of a submitted ranking is validated (known state ids of the current round, no state twice,
+// at least two non-empty clusters, plausible seconds) and a bad request gets a 4xx with the
+// reason and changes nothing. The port is not shared (no SO_REUSEPORT): a second server on it
+// fails to start.
 //
 // Threads: cpp-httplib answers on its own threads. A valid ranking is handed to `on_ranking`
 // synchronously, one at a time, with the observations of the states it ranks (the map's, never
@@ -26,6 +29,7 @@
 #include "core/feedback.h"
 #include "core/ranking_log.h"
 #include "core/status.h"
+#include "labeler/page_guard.h"
 
 namespace httplib {
 class Server;
@@ -36,7 +40,8 @@ namespace clrvis {
 struct HumanServerOptions {
   std::string host = "127.0.0.1";
   int port = 0;                     // 0: any free port
-  std::string token;                // empty: a random one per run
+  std::string token;                // empty: a new one (PageGuard::NewToken)
+  bool allow_remote = false;        // a host that is not a loopback address needs it
   size_t max_body_bytes = 1 << 20;  // rankings of 2000 ids are ~30 KB
   std::string static_dir;           // serve the page from here; empty: the built-in one
   std::string labeler_id = "human-0";
@@ -62,10 +67,13 @@ class HumanLabelServer {
 
   int port() const { return port_; }
   const std::string& token() const { return options_.token; }
-  std::string Url() const;
+  std::string Url() const;      // with the token: for the person's terminal only
+  std::string Address() const;  // without it: for logs
 
   struct Counters {
-    uint64_t accepted = 0, rejected = 0, unauthorised = 0;
+    // rejected: a bad ranking; unauthorised: no valid token; forbidden: a foreign Host, or a
+    // POST without the page's header
+    uint64_t accepted = 0, rejected = 0, unauthorised = 0, forbidden = 0;
   };
   Counters counters() const;
 
@@ -76,6 +84,7 @@ class HumanLabelServer {
   std::pair<int, std::string> Parse(const std::string& body, ClusterRanking* out);
 
   HumanServerOptions options_;
+  std::unique_ptr<PageGuard> guard_;
   RankingSink sink_;
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;

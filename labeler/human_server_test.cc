@@ -1,7 +1,11 @@
 // The human labeler's HTTP server: the token, the map without the oracle reward, the images,
 // and every kind of bad ranking refused with a 4xx and a reason while nothing is published;
 // one good ranking accepted once, handed on with the observations of exactly the states it
-// ranks (which the page never sees).
+// ranks (which the page never sees). Hardened as Jupyter's server: the URL's token traded for
+// an HttpOnly, SameSite=Strict cookie by a redirect, and accepted nowhere else; a POST without
+// the page's header refused (CSRF); a foreign Host refused (DNS rebinding); security headers
+// on every answer; the port not shared with a second server; no listening beyond loopback
+// without allow_remote.
 #include "labeler/human_server.h"
 
 #include <gtest/gtest.h>
@@ -33,11 +37,13 @@ class HumanServerTest : public ::testing::Test {
                         std::vector<float>{0.5f * i, 1e-3f}});
     }
     server_->SetMap(2, states);
-    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());  // no token
+    page_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+    page_->set_default_headers(
+        {{"Authorization", "token " + server_->token()}, {"X-Requested-With", "clrvis"}});
   }
-  std::string Q(const std::string& path) { return path + "?token=" + server_->token(); }
   int Post(const std::string& body, std::string* reason = nullptr) {
-    auto res = client_->Post(Q("/api/ranking").c_str(), body, "application/json");
+    auto res = page_->Post("/api/ranking", body, "application/json");
     if (!res) return -1;
     if (reason != nullptr) *reason = res->body;
     return res->status;
@@ -46,13 +52,13 @@ class HumanServerTest : public ::testing::Test {
   std::vector<ClusterRanking> published_;
   std::vector<StateObservations> published_states_;
   std::unique_ptr<HumanLabelServer> server_;
-  std::unique_ptr<httplib::Client> client_;
+  std::unique_ptr<httplib::Client> client_, page_;  // a stranger; the page, with its token
 };
 
 TEST_F(HumanServerTest, ServesTheMapAndImagesOnlyWithTheToken) {
   EXPECT_EQ(client_->Get("/api/map")->status, 403);
   EXPECT_EQ(client_->Get("/api/map?token=wrong")->status, 403);
-  auto res = client_->Get(Q("/api/map").c_str());
+  auto res = page_->Get("/api/map");
   ASSERT_EQ(res->status, 200);
   const auto j = nlohmann::json::parse(res->body);
   EXPECT_EQ(j["round"], 2);
@@ -60,17 +66,17 @@ TEST_F(HumanServerTest, ServesTheMapAndImagesOnlyWithTheToken) {
   EXPECT_EQ(j["xy"].size(), 100u);
   EXPECT_EQ(res->body.find("reward"), std::string::npos);  // never the oracle
   EXPECT_EQ(res->body.find("0.001"), std::string::npos);   // nor the observations
-  auto image = client_->Get(Q("/api/image/105").c_str());
+  auto image = page_->Get("/api/image/105");
   ASSERT_EQ(image->status, 200);
   EXPECT_EQ(image->get_header_value("Content-Type"), "image/png");
   EXPECT_EQ(image->body.size(), 5u);
   EXPECT_EQ(static_cast<uint8_t>(image->body[4]), 5);
-  EXPECT_EQ(client_->Get(Q("/api/image/999").c_str())->status, 404);
+  EXPECT_EQ(page_->Get("/api/image/999")->status, 404);
   EXPECT_EQ(client_->Get("/api/image/105?token=x")->status, 403);
 }
 
 TEST_F(HumanServerTest, BadRankingsAreRefusedAndNothingIsPublished) {
-  ASSERT_EQ(client_->Get(Q("/api/map").c_str())->status, 200);  // the human clock starts
+  ASSERT_EQ(page_->Get("/api/map")->status, 200);  // the human clock starts
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   struct Case {
     std::string body;
@@ -108,7 +114,7 @@ TEST_F(HumanServerTest, BadRankingsAreRefusedAndNothingIsPublished) {
 TEST_F(HumanServerTest, AGoodRankingIsPublishedOnce) {
   // a ranking before the map was ever shown has no human time: refused
   EXPECT_EQ(Post(R"({"round": 2, "clusters": [["100"], ["101"]], "seconds": 1})"), 422);
-  ASSERT_EQ(client_->Get(Q("/api/map").c_str())->status, 200);
+  ASSERT_EQ(page_->Get("/api/map")->status, 200);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const std::string good =
       R"({"round": 2, "clusters": [["100", "102"], ["110", "111", "112"]], "seconds": 0.2})";
@@ -142,6 +148,85 @@ TEST_F(HumanServerTest, ServesTheBuiltInPage) {
   EXPECT_EQ(client_->Get("/index.html")->body, page->body);
   EXPECT_EQ(client_->Get("/etc/passwd")->status, 404);
   EXPECT_EQ(client_->Get("/../CMakeLists.txt")->status, 404);
+}
+
+TEST_F(HumanServerTest, TheURLsTokenBecomesACookie) {
+  auto opened = client_->Get(("/?token=" + server_->token()).c_str());
+  ASSERT_EQ(opened->status, 303);
+  EXPECT_EQ(opened->get_header_value("Location"), "/");  // the token leaves the address bar
+  const std::string cookie = opened->get_header_value("Set-Cookie");
+  EXPECT_NE(cookie.find("HttpOnly"), std::string::npos) << cookie;
+  EXPECT_NE(cookie.find("SameSite=Strict"), std::string::npos) << cookie;
+  const std::string pair = cookie.substr(0, cookie.find(';'));
+  auto map = client_->Get("/api/map", {{"Cookie", pair}});
+  EXPECT_EQ(map->status, 200);
+  auto ranking = client_->Post("/api/ranking", {{"Cookie", pair}, {"X-Requested-With", "clrvis"}},
+                               "{}", "application/json");
+  EXPECT_EQ(ranking->status, 400);  // authorised: the body is what is wrong
+  // a wrong token in the URL, and the token anywhere but the page's address
+  EXPECT_EQ(client_->Get("/?token=wrong")->status, 403);
+  EXPECT_EQ(client_->Get(("/api/map?token=" + server_->token()).c_str())->status, 403);
+  EXPECT_EQ(client_->Get("/api/map", {{"Cookie", "clrvis_token=wrong"}})->status, 403);
+  EXPECT_GE(server_->counters().unauthorised, 3u);
+}
+
+TEST_F(HumanServerTest, APostWithoutThePagesHeaderIsRefused) {
+  ASSERT_EQ(page_->Get("/api/map")->status, 200);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const std::string good = R"({"round": 2, "clusters": [["100"], ["101"]], "seconds": 0.1})";
+  // what a form or a script of another site could send with the browser's cookie
+  auto forged = client_->Post("/api/ranking", {{"Authorization", "token " + server_->token()}},
+                              good, "application/json");
+  EXPECT_EQ(forged->status, 403);
+  EXPECT_NE(forged->body.find("X-Requested-With"), std::string::npos) << forged->body;
+  EXPECT_TRUE(published_.empty());
+  EXPECT_EQ(server_->counters().forbidden, 1u);
+  EXPECT_EQ(Post(good), 200);
+}
+
+TEST_F(HumanServerTest, AForeignHostIsRefused) {
+  // DNS rebinding: a page of evil.example, whose name now resolves to 127.0.0.1
+  for (const char* path : {"/", "/api/map", "/app.js"}) {
+    auto res = page_->Get(path, {{"Host", "evil.example:8765"}});
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, 403) << path;
+  }
+  EXPECT_EQ(page_->Get("/api/map", {{"Host", "localhost:1"}})->status, 200);
+  EXPECT_EQ(server_->counters().forbidden, 3u);
+}
+
+TEST_F(HumanServerTest, EveryAnswerCarriesTheSecurityHeaders) {
+  for (const char* path : {"/", "/app.js", "/api/map", "/api/image/100", "/nowhere"}) {
+    auto res = page_->Get(path);
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->get_header_value("X-Content-Type-Options"), "nosniff") << path;
+    EXPECT_EQ(res->get_header_value("X-Frame-Options"), "DENY") << path;
+    EXPECT_NE(res->get_header_value("Content-Security-Policy").find("frame-ancestors 'none'"),
+              std::string::npos)
+        << path;
+  }
+  EXPECT_EQ(page_->Get("/api/map")->get_header_value("Cache-Control"), "no-store");
+}
+
+TEST_F(HumanServerTest, ThePortIsNotSharedAndRemoteListeningIsOnPurpose) {
+  HumanServerOptions same;
+  same.port = server_->port();
+  auto second = HumanLabelServer::Start(
+      same, [](const ClusterRanking&, const StateObservations&) { return Status::Ok(); });
+  ASSERT_FALSE(second.ok());
+  EXPECT_NE(second.status().message().find("in use"), std::string::npos)
+      << second.status().ToString();
+  HumanServerOptions remote;
+  remote.host = "0.0.0.0";
+  auto refused = HumanLabelServer::Start(
+      remote, [](const ClusterRanking&, const StateObservations&) { return Status::Ok(); });
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("allow_remote"), std::string::npos);
+  remote.allow_remote = true;
+  auto allowed = HumanLabelServer::Start(
+      remote, [](const ClusterRanking&, const StateObservations&) { return Status::Ok(); });
+  ASSERT_TRUE(allowed.ok()) << allowed.status().ToString();
+  EXPECT_EQ((*allowed)->token().size(), 64u);
 }
 
 }  // namespace

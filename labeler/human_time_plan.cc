@@ -86,8 +86,8 @@ std::string PlanJson(const RankingPlan& plan) {
   nlohmann::json clusters = nlohmann::json::array(), inspect = nlohmann::json::array();
   for (const auto& c : plan.clusters) clusters.push_back(strings(c));
   for (const auto& c : plan.inspect) inspect.push_back(strings(c));
-  return nlohmann::json{{"clusters", clusters}, {"survey", strings(plan.survey)},
-                        {"inspect", inspect}}
+  return nlohmann::json{
+      {"clusters", clusters}, {"survey", strings(plan.survey)}, {"inspect", inspect}}
       .dump();
 }
 

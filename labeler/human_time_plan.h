@@ -21,7 +21,7 @@ namespace clrvis {
 struct RankingPlan {
   std::vector<std::vector<uint64_t>> clusters;  // the ranking, lowest reward first
   std::vector<uint64_t> survey;
-  std::vector<std::vector<uint64_t>> inspect;   // per ranked cluster
+  std::vector<std::vector<uint64_t>> inspect;  // per ranked cluster
 };
 
 StatusOr<RankingPlan> PlanRanking(const std::vector<MapPoint>& points,

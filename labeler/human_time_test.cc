@@ -71,7 +71,8 @@ TEST(HumanTimeModelTest, TheDriversOperationsAreReadAndChecked) {
       {R"({"operations": [{"op": "hover"}]})", "operation 0: \"distance\" must be a number"},
       {R"({"operations": [{"op": "hover", "distance": -1}]})", "\"distance\" out of range"},
       {R"({"operations": [{"op": "stroke", "distance": 1, "length": 1, "steering_id": 1,
-           "mode": "paint"}]})", "\"mode\""},
+           "mode": "paint"}]})",
+       "\"mode\""},
       {R"({"operations": [{"op": "type", "keys": 2.5}]})", "\"keys\" must be whole"},
       {R"({"operations": [{"op": "type", "keys": 1e9}]})", "\"keys\" out of range"},
   };

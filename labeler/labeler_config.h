@@ -30,10 +30,13 @@ void ReadFields(YamlFields* fields, DrlhpLabelerConfig* out);
 
 // A real person through the web page (labeler/human_server.h).
 struct HumanLabelerConfig {
-  std::string host = "127.0.0.1";  // loopback only unless set otherwise
+  std::string host = "127.0.0.1";  // loopback only unless set otherwise (and allow_remote)
+  bool allow_remote = false;       // a host other machines can reach: plaintext HTTP, on purpose
   int port = 8765;                 // 0: any free port
-  std::string token;               // empty: a random one per run (printed with the URL)
-  std::string static_dir;          // a page to serve instead of the built-in one (development)
+  // empty: a new one per session (256 random bits), shown on the terminal only; a set one has
+  // at least 32 characters and is never copied into the run folder
+  std::string token;
+  std::string static_dir;  // a page to serve instead of the built-in one (development)
   std::string log_file = "human_rankings.jsonl";  // every accepted ranking, fsync'd first
   Status Validate(const std::string& file) const;
 };

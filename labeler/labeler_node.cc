@@ -32,7 +32,8 @@ StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOpti
     HumanServerOptions server;
     server.host = h.host;
     server.port = h.port;
-    server.token = h.token;
+    server.token = o.token.empty() ? h.token : o.token;
+    server.allow_remote = h.allow_remote;
     server.static_dir = h.static_dir;
     server.labeler_id = o.labeler_id;
     LabelerNode* self = node.get();
@@ -180,7 +181,8 @@ Status LabelerNode::ShowToHuman(const msg::StateMap& map) {
                       it->second.png, it->second.state});
   }
   server_->SetMap(map.round(), std::move(states));
-  std::printf("labeler: round %u is on the page: %s\n", map.round(), server_->Url().c_str());
+  // the address without the token: this goes into the labeler's log
+  std::printf("labeler: round %u is on the page: %s\n", map.round(), server_->Address().c_str());
   std::fflush(stdout);
   ++answered_;
   return Status::Ok();

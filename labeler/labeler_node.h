@@ -32,7 +32,8 @@ struct LabelerNodeOptions {
   dds::ParticipantOptions dds;
   uint64_t seed = 0;
   std::string labeler_id = "labeler-0";
-  std::string env;  // the run's environment; written with each human ranking (for calibrate)
+  std::string env;    // the run's environment; written with each human ranking (for calibrate)
+  std::string token;  // the page's (human kind); empty: the config's, else a new one
 };
 
 class LabelerNode {
@@ -43,7 +44,7 @@ class LabelerNode {
   int answered() const { return answered_; }
   // role labeler; counters: maps answered, rankings and comparison sets published
   NodeReport Report() const;
-  // the web page's address (human kind), empty otherwise
+  // the web page's address with its token (human kind), empty otherwise: for a terminal only
   std::string url() const { return server_ ? server_->Url() : std::string(); }
 
  private:

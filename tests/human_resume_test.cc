@@ -4,7 +4,9 @@
 // read the ranking from DDS. The person got a 200, so the ranking is in the labeler's log (with
 // the states it ranks) and not in the learner's dataset; the run stops, and `clrvis run
 // --resume` takes it from the log: the dataset holds exactly the person's ranking, of exactly
-// the states the page showed, and the round's metrics charge the person's seconds.
+// the states the page showed, and the round's metrics charge the person's seconds. The page's
+// token is read where the person reads it, the launcher's output, and is in no file of the run.
+#include <dirent.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -29,13 +31,29 @@ using namespace std::chrono_literals;
 using testing::FindProcesses;
 using testing::ReadFile;
 
-constexpr char kToken[] = "a-test-token";
-
 std::vector<std::string> Lines(const std::string& path) {
   std::vector<std::string> lines;
   std::istringstream in(ReadFile(path));
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
+}
+
+// every regular file under `dir`
+std::vector<std::string> FilesUnder(const std::string& dir) {
+  std::vector<std::string> files;
+  if (DIR* d = opendir(dir.c_str())) {
+    while (const dirent* e = readdir(d)) {
+      const std::string name = e->d_name, path = dir + "/" + name;
+      if (name == "." || name == "..") continue;
+      if (e->d_type == DT_DIR) {
+        for (std::string& f : FilesUnder(path)) files.push_back(std::move(f));
+      } else if (e->d_type == DT_REG) {
+        files.push_back(path);
+      }
+    }
+    closedir(d);
+  }
+  return files;
 }
 
 class HumanResumeTest : public ::testing::Test {
@@ -47,8 +65,7 @@ class HumanResumeTest : public ::testing::Test {
     testing::ShortRun run;
     run.rounds = 1;
     run.states = 200;
-    run.labeler =
-        "{kind: human, human: {port: " + std::to_string(port_) + ", token: " + kToken + "}}";
+    run.labeler = "{kind: human, human: {port: " + std::to_string(port_) + "}}";
     run.domain = testing::UniqueDomainId() + 32;
     std::ofstream(base_ + "/run.yaml") << testing::ShortRunConfig(run);
   }
@@ -59,8 +76,14 @@ class HumanResumeTest : public ::testing::Test {
     EXPECT_TRUE(p.has_value());
     return std::move(*p);
   }
-  std::string Q(const std::string& path) { return path + "?token=" + kToken; }
   std::string launcher_log() { return ReadFile(base_ + "/launcher.log"); }
+  // the page's token, from the launcher's output (the person's terminal); "" until it is there
+  std::string TokenShown() {
+    const std::string said = launcher_log(), key = "/?token=";
+    const size_t at = said.find(key);
+    if (at == std::string::npos || said.size() < at + key.size() + 64) return "";
+    return said.substr(at + key.size(), 64);
+  }
 
   std::string base_, run_dir_;
   const int port_ = 20000 + static_cast<int>((getpid() + 4099) % 20000);
@@ -68,13 +91,20 @@ class HumanResumeTest : public ::testing::Test {
 
 TEST_F(HumanResumeTest, ARankingTheLearnerNeverGotIsTakenFromTheLogOnResume) {
   auto run = Launch(base_ + "/run.yaml --out " + run_dir_);
+  // the person opens the page with the address the launcher shows: round 0's map, once the
+  // actors' states are embedded
+  std::string token;
+  const auto deadline = std::chrono::steady_clock::now() + 240s;
+  while ((token = TokenShown()).empty() && std::chrono::steady_clock::now() < deadline) {
+    ASSERT_FALSE(run.Wait(200ms).has_value()) << launcher_log();
+  }
+  ASSERT_EQ(token.size(), 64u) << launcher_log();
   httplib::Client page("127.0.0.1", port_);
   page.set_connection_timeout(2);
-  // the person opens the page: round 0's map, once the actors' states are embedded
+  page.set_default_headers({{"Authorization", "token " + token}, {"X-Requested-With", "clrvis"}});
   nlohmann::json map;
-  const auto deadline = std::chrono::steady_clock::now() + 240s;
   while (std::chrono::steady_clock::now() < deadline) {
-    auto res = page.Get(Q("/api/map").c_str());
+    auto res = page.Get("/api/map");
     if (res && res->status == 200) {
       map = nlohmann::json::parse(res->body);
       break;
@@ -96,12 +126,18 @@ TEST_F(HumanResumeTest, ARankingTheLearnerNeverGotIsTakenFromTheLogOnResume) {
   ASSERT_EQ(kill(learner[0], SIGSTOP), 0);
   const std::string body =
       nlohmann::json{{"round", 0}, {"clusters", {low, high}}, {"seconds", 1.5}}.dump();
-  auto submitted = page.Post(Q("/api/ranking").c_str(), body, "application/json");
+  auto submitted = page.Post("/api/ranking", body, "application/json");
   ASSERT_TRUE(submitted);
   ASSERT_EQ(submitted->status, 200) << submitted->body;  // the person is told it was received
   ASSERT_EQ(kill(learner[0], SIGKILL), 0);
   EXPECT_EQ(run.Wait(60s), std::optional<int>(1)) << launcher_log();
   EXPECT_TRUE(FindProcesses({run_dir_}).empty());
+  // the token was on the terminal only: in no file of the run (its logs, its config copy)
+  std::string holding;
+  for (const std::string& file : FilesUnder(run_dir_)) {
+    if (ReadFile(file).find(token) != std::string::npos) holding += " " + file;
+  }
+  EXPECT_TRUE(holding.empty()) << "the page's token is in" << holding;
   {
     // the learner never stored it: the log is all there is
     auto dataset = ComparisonDataset::Open(run_dir_ + "/comparisons.log", 11);

@@ -184,14 +184,16 @@ TEST_F(LabelerNodeTest, HumanRankingFromThePageArrivesOverDds) {
   const std::string log = ::testing::TempDir() + "/human_" + std::to_string(getpid()) + ".jsonl";
   unlink(log.c_str());
   Start("  kind: human\n  human: {port: " + std::to_string(port) +
-        ", token: t0ken, log_file: " + log + "}\n");
+        ", token: t0ken-of-the-labeler-node-test-0123, log_file: " + log + "}\n");
   Round round = MakeRound(2);
   for (auto& f : round.frames) f.image_png({0x89, 'P', 'N', 'G'});
   Publish(round);
   httplib::Client page("127.0.0.1", port);
+  page.set_default_headers({{"Authorization", "token t0ken-of-the-labeler-node-test-0123"},
+                            {"X-Requested-With", "clrvis"}});
   std::string map_body;
   for (int k = 0; k < 100 && map_body.empty(); ++k) {
-    auto res = page.Get("/api/map?token=t0ken");
+    auto res = page.Get("/api/map");
     if (res && res->status == 200) {
       map_body = res->body;
     } else {
@@ -200,20 +202,21 @@ TEST_F(LabelerNodeTest, HumanRankingFromThePageArrivesOverDds) {
   }
   ASSERT_FALSE(map_body.empty());
   EXPECT_EQ(map_body.find("reward"), std::string::npos);
-  EXPECT_EQ(page.Get("/api/map?token=wrong")->status, 403);
+  httplib::Client stranger("127.0.0.1", port);
+  EXPECT_EQ(stranger.Get("/api/map", {{"Authorization", "token wrong"}})->status, 403);
   const std::string first = std::to_string(round.map.state_ids()[0]);
-  EXPECT_EQ(page.Get(("/api/image/" + first + "?token=t0ken").c_str())->body.size(), 4u);
+  EXPECT_EQ(page.Get(("/api/image/" + first).c_str())->body.size(), 4u);
   std::this_thread::sleep_for(300ms);
   const std::string a = std::to_string(round.map.state_ids()[0]);
   const std::string b = std::to_string(round.map.state_ids()[1]);
   const std::string c = std::to_string(round.map.state_ids()[150]);
-  auto bad = page.Post("/api/ranking?token=t0ken",
-                       R"({"round": 2, "clusters": [[")" + a + R"("]], "seconds": 0.2})",
-                       "application/json");
+  auto bad =
+      page.Post("/api/ranking", R"({"round": 2, "clusters": [[")" + a + R"("]], "seconds": 0.2})",
+                "application/json");
   EXPECT_EQ(bad->status, 422);
   msg::ClusterRanking m;
   EXPECT_FALSE(rankings_->TakeWithin(500ms, &m).ok());  // nothing published for it
-  auto good = page.Post("/api/ranking?token=t0ken",
+  auto good = page.Post("/api/ranking",
                         R"({"round": 2, "clusters": [[")" + a + R"(", ")" + b + R"("], [")" + c +
                             R"("]], "seconds": 0.25})",
                         "application/json");

@@ -96,7 +96,8 @@ TEST(LabelerPageTest, APersonRanksClustersInARealBrowser) {
   unlink(result_file.c_str());
   const int port = 20000 + static_cast<int>((getpid() + 7919) % 20000);
   std::ofstream(config) << "env: {name: reacher}\nlabeler:\n  kind: human\n  human: {port: " << port
-                        << ", token: s3cret, log_file: " << log << "}\n";
+                        << ", token: s3cret-of-the-labeler-page-test-456789, log_file: " << log
+                        << "}\n";
 
   const int domain = testing::UniqueDomainId() + 14;
   dds::ParticipantOptions o;
@@ -126,8 +127,9 @@ TEST(LabelerPageTest, APersonRanksClustersInARealBrowser) {
   const auto started = std::chrono::steady_clock::now();
   auto driver = testing::StartProcess(
       {CLRVIS_NODE, std::string(CLRVIS_SOURCE_DIR) + "/labeler/web/test/page_driver.mjs", "--url",
-       "http://127.0.0.1:" + std::to_string(port) + "/?token=s3cret", "--groups", groups_file,
-       "--screenshot", dir + "/labeler_page.png", "--out", result_file});
+       "http://127.0.0.1:" + std::to_string(port) +
+           "/?token=s3cret-of-the-labeler-page-test-456789",
+       "--groups", groups_file, "--screenshot", dir + "/labeler_page.png", "--out", result_file});
   ASSERT_TRUE(driver.has_value());
   ASSERT_EQ(driver->Wait(120s), std::optional<int>(0)) << "the page driver failed (its stderr)";
   const double wall =

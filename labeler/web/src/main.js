@@ -1,14 +1,13 @@
 // The labeling page: shows the round's t-SNE map (regl-scatterplot), the hovered state's image,
 // the person's clusters (ClusterBoard) and their order, and submits the ranking with the time
 // it took, measured from the map's first display. It only knows the labeler's API
-// (labeler/human_server.h): GET /api/map, GET /api/image/ID, POST /api/ranking, each with
-// ?token=. The map has no rewards in it; neither has this page.
+// (labeler/human_server.h): GET /api/map, GET /api/image/ID, POST /api/ranking, authorised by
+// the cookie the server set when the page was opened with its token (the token itself never
+// reaches this script). The map has no rewards in it; neither has this page.
 import createScatterplot from 'regl-scatterplot';
 
 import { ClusterBoard, PALETTE, UNASSIGNED } from './clusters.js';
 
-const token = new URLSearchParams(window.location.search).get('token') ?? '';
-const withToken = (path) => `${path}?token=${encodeURIComponent(token)}`;
 const $ = (id) => document.getElementById(id);
 const THUMBNAILS = 5;
 
@@ -125,7 +124,7 @@ function onHover(index) {
   if (!page.map) return;
   page.hovered = index;
   const id = page.map.ids[index];
-  $('preview-image').src = withToken(`/api/image/${id}`);
+  $('preview-image').src = `/api/image/${id}`;
   $('preview-image').dataset.stateId = id;
   const label = page.board.owner[index];
   $('preview-caption').textContent = `state ${id}` + (label >= 0 ? ` · cluster ${label}` : '');
@@ -182,7 +181,7 @@ function clusterItem(c, position) {
   thumbs.className = 'thumbs';
   for (const i of thumbnailsOf(c.members)) {
     const img = document.createElement('img');
-    img.src = withToken(`/api/image/${map.ids[i]}`);
+    img.src = `/api/image/${map.ids[i]}`;
     img.alt = `state ${map.ids[i]}`;
     img.draggable = false;
     thumbs.append(img);
@@ -245,9 +244,10 @@ async function submit() {
   setMessage('Submitting…');
   let res;
   try {
-    res = await fetch(withToken('/api/ranking'), {
+    res = await fetch('/api/ranking', {
       method: 'POST',
-      headers: { 'Content-Type': 'application/json' },
+      // the page's own header: a page of another site cannot send it here (CSRF)
+      headers: { 'Content-Type': 'application/json', 'X-Requested-With': 'clrvis' },
       body: JSON.stringify(body),
     });
   } catch (e) {
@@ -274,7 +274,7 @@ async function submit() {
 // --- rounds -----------------------------------------------------------------------------------
 
 async function fetchMap() {
-  const res = await fetch(withToken('/api/map'), { cache: 'no-store' });
+  const res = await fetch('/api/map', { cache: 'no-store' });
   if (res.status === 403) throw new Error('this page needs the link with the token the labeler printed');
   if (res.status === 404) return null;
   if (!res.ok) throw new Error(`the labeler answered ${res.status}`);

@@ -89,8 +89,8 @@ BoundedSeconds CrossingSeconds(const std::vector<int>& per_round, const std::vec
   for (size_t k = 0; k + 1 < means.size(); ++k) {
     if (means[k] < target && means[k + 1] >= target) {
       const double t = (target - means[k]) / (means[k + 1] - means[k]);
-      const double log_b = std::log(per_round[k]) +
-                           t * (std::log(per_round[k + 1]) - std::log(per_round[k]));
+      const double log_b =
+          std::log(per_round[k]) + t * (std::log(per_round[k + 1]) - std::log(per_round[k]));
       return {BoundedSeconds::Kind::kValue, seconds_per_comparison * std::exp(log_b)};
     }
   }
@@ -114,8 +114,8 @@ BreakEven AnalyseBreakEven(const std::vector<Row>& rows,
     if (finals.empty()) continue;
     const Describe d = DescribeSample(finals);
     if (m.kind == Kind::kDrlhp && m.drlhp_per_round > 0) {
-      out.drlhp.push_back({m.drlhp_per_round, seconds_per_comparison * m.drlhp_per_round,
-                           finals, d.mean, d.se});
+      out.drlhp.push_back(
+          {m.drlhp_per_round, seconds_per_comparison * m.drlhp_per_round, finals, d.mean, d.se});
     } else if (m.kind == Kind::kClrvis && m.ranked_clusters > 0) {
       MResult r;
       r.ranked_clusters = m.ranked_clusters;
@@ -188,7 +188,8 @@ StatusOr<std::map<int, double>> ReadRankingSeconds(const std::string& table,
   std::string line;
   std::getline(in, line);
   if (line.rfind("env,ranked_clusters,rankings,mean_s", 0) != 0) {
-    return InvalidArgument(table + ": line 1: expected the header of `clrvis human-time`'s "
+    return InvalidArgument(table +
+                           ": line 1: expected the header of `clrvis human-time`'s "
                            "table.csv (env,ranked_clusters,rankings,mean_s,...)");
   }
   std::map<int, double> out;
@@ -223,8 +224,9 @@ Status WriteBreakEven(const std::string& dir, const BreakEven& b) {
        "break_even_seconds,break_even_bound,low_seconds,low_bound,high_seconds,high_bound,"
        "p_modelled_below,p_modelled_above\n";
   auto bound = [](const BoundedSeconds& s) {
-    return s.kind == BoundedSeconds::Kind::kValue ? "" :
-           s.kind == BoundedSeconds::Kind::kBelow ? "at_most" : "above";
+    return s.kind == BoundedSeconds::Kind::kValue   ? ""
+           : s.kind == BoundedSeconds::Kind::kBelow ? "at_most"
+                                                    : "above";
   };
   for (const MResult& r : b.clrvis) {
     char line[512];
@@ -279,17 +281,15 @@ std::string BreakEvenSection(const BreakEven& b, double seconds_per_comparison) 
       std::snprintf(modelled, sizeof(modelled), "%.0f", r.modelled_seconds);
       std::snprintf(below, sizeof(below), "%.2f", r.p_cheaper);
       std::snprintf(above, sizeof(above), "%.2f", r.p_dearer);
-      verdict = r.p_cheaper >= 0.95  ? "CLRVis ahead (95%)"
-                : r.p_dearer >= 0.95 ? "DRLHP ahead (95%)"
-                : r.p_cheaper + r.p_dearer < 0.95
-                    ? "not resolved (beyond the budgets run)"
-                    : "not resolved";
+      verdict = r.p_cheaper >= 0.95               ? "CLRVis ahead (95%)"
+                : r.p_dearer >= 0.95              ? "DRLHP ahead (95%)"
+                : r.p_cheaper + r.p_dearer < 0.95 ? "not resolved (beyond the budgets run)"
+                                                  : "not resolved";
     }
-    std::snprintf(line, sizeof(line),
-                  "| %d | %zu | %.3f ± %.3f | %s | [%s, %s] | %s | %s | %s | %s |\n",
-                  r.ranked_clusters, r.finals.size(), r.mean, r.se, r.break_even.Text().c_str(),
-                  r.low.Text().c_str(), r.high.Text().c_str(), modelled, below, above,
-                  verdict.c_str());
+    std::snprintf(
+        line, sizeof(line), "| %d | %zu | %.3f ± %.3f | %s | [%s, %s] | %s | %s | %s | %s |\n",
+        r.ranked_clusters, r.finals.size(), r.mean, r.se, r.break_even.Text().c_str(),
+        r.low.Text().c_str(), r.high.Text().c_str(), modelled, below, above, verdict.c_str());
     o << line;
   }
   return o.str();

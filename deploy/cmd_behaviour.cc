@@ -36,9 +36,8 @@ Status WriteEndBehaviour(const std::string& run_dir, const std::string& png, int
   CLRVIS_ASSIGN_OR_RETURN(std::unique_ptr<Renderer> renderer,
                           Renderer::Create(env->model(), size, size, env->spec().camera));
   SnapshotPolicy policy(std::move(snapshot));
-  CLRVIS_ASSIGN_OR_RETURN(EpisodeStrip strip,
-                          RenderEpisodeStrip(env.get(), renderer.get(), &policy, frames,
-                                             config.env.seed + seed));
+  CLRVIS_ASSIGN_OR_RETURN(EpisodeStrip strip, RenderEpisodeStrip(env.get(), renderer.get(), &policy,
+                                                                 frames, config.env.seed + seed));
   CLRVIS_RETURN_IF_ERROR(WritePng(strip.strip, png));
   if (oracle_return != nullptr) *oracle_return = strip.oracle_return;
   return Status::Ok();
@@ -68,9 +67,10 @@ void AddBehaviourCommand(CLI::App* app) {
       ExitCode() = Fail("behaviour", s, s.code() == StatusCode::kInvalidArgument ? 2 : 1);
       return;
     }
-    std::printf("behaviour: %s: one episode of the policy in %s/learner.ckpt, oracle return "
-                "%.3f\n",
-                args->out.c_str(), args->run_dir.c_str(), oracle_return);
+    std::printf(
+        "behaviour: %s: one episode of the policy in %s/learner.ckpt, oracle return "
+        "%.3f\n",
+        args->out.c_str(), args->run_dir.c_str(), oracle_return);
   });
 }
 

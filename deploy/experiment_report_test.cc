@@ -139,8 +139,8 @@ TEST(ExperimentReportTest, TheShortTermReportTestsH1) {
     for (int seed = 0; seed < 4; ++seed) {
       const double noise = 0.1 * ((seed * 7) % 5 - 2);
       for (int round = 0; round < 3; ++round) {
-        rows.push_back(R("clrvis", seed, round, 75.0 * (round + 1),
-                         -3 + round + clrvis_ahead + noise));
+        rows.push_back(
+            R("clrvis", seed, round, 75.0 * (round + 1), -3 + round + clrvis_ahead + noise));
         rows.push_back(R("drlhp", seed, round, 75.0 * (round + 1), -3 + round - noise));
       }
     }

@@ -57,8 +57,8 @@ double BetaContinuedFraction(double a, double b, double x) {
 double RegularisedBeta(double x, double a, double b) {
   if (x <= 0) return 0;
   if (x >= 1) return 1;
-  const double log_front = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
-                           a * std::log(x) + b * std::log1p(-x);
+  const double log_front =
+      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
   if (x < (a + 1) / (a + b + 2)) return std::exp(log_front) * BetaContinuedFraction(a, b, x) / a;
   return 1 - std::exp(log_front) * BetaContinuedFraction(b, a, 1 - x) / b;
 }
@@ -87,8 +87,8 @@ Welch WelchTest(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 BootstrapInterval BootstrapMeanDifference(const std::vector<std::vector<double>>& a,
-                                          const std::vector<std::vector<double>>& b,
-                                          int resamples, double alpha, uint64_t seed) {
+                                          const std::vector<std::vector<double>>& b, int resamples,
+                                          double alpha, uint64_t seed) {
   BootstrapInterval out;
   if (a.size() < 2 || b.size() < 2 || a[0].empty() || resamples < 1) return out;
   const size_t points = a[0].size();

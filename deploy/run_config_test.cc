@@ -120,14 +120,14 @@ TEST(ConfigTest, OutOfRangeValueFailsValidate) {
 }
 
 TEST(ConfigTest, ThreadCountsAreReadAndANegativeOneIsRejected) {
-  auto config = LoadRunConfig(
-      WriteFile("threads.yaml", "embedder:\n  threads: 3\nlearner:\n  threads: 1\n"));
+  auto config =
+      LoadRunConfig(WriteFile("threads.yaml", "embedder:\n  threads: 3\nlearner:\n  threads: 1\n"));
   ASSERT_TRUE(config.ok()) << config.status().ToString();
   EXPECT_EQ(config->embedder.threads, 3);
   EXPECT_EQ(config->learner.threads, 1);
   for (const char* section : {"embedder", "learner"}) {
-    auto bad = LoadRunConfig(
-        WriteFile("threads_bad.yaml", std::string(section) + ":\n  threads: -1\n"));
+    auto bad =
+        LoadRunConfig(WriteFile("threads_bad.yaml", std::string(section) + ":\n  threads: -1\n"));
     ASSERT_FALSE(bad.ok()) << section;
     const std::string& m = bad.status().message();
     EXPECT_NE(m.find("field '" + std::string(section) + ".threads'"), std::string::npos) << m;
@@ -135,10 +135,10 @@ TEST(ConfigTest, ThreadCountsAreReadAndANegativeOneIsRejected) {
 }
 
 TEST(ConfigTest, DrlhpsTrainingFieldsAreReadAndCheckedByName) {
-  auto config = LoadRunConfig(WriteFile(
-      "table1.yaml",
-      "learner:\n  first_round_states: random\nreward_model:\n  schedule: epochs\n"
-      "  initial_epochs: 150\n  epochs_per_round: 3\n"));
+  auto config = LoadRunConfig(
+      WriteFile("table1.yaml",
+                "learner:\n  first_round_states: random\nreward_model:\n  schedule: epochs\n"
+                "  initial_epochs: 150\n  epochs_per_round: 3\n"));
   ASSERT_TRUE(config.ok()) << config.status().ToString();
   EXPECT_TRUE(config->learner.random_first_round());
   EXPECT_TRUE(config->reward_model.by_epochs());

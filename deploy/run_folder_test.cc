@@ -91,7 +91,7 @@ TEST_F(RunFolderTest, AResumedRunReadsItsLaunchBack) {
   EXPECT_NE(second.status().message().find("in use by pid " + std::to_string(getpid())),
             std::string::npos)
       << second.status().ToString();
-  run->lock.reset();  // the lock goes with the RunFolder
+  run->lock.reset();                           // the lock goes with the RunFolder
   EXPECT_EQ(OpenRunFolder(again)->actors, 1);  // an override wins
 }
 

@@ -115,8 +115,7 @@ TEST_F(CliTest, RenderAndTsneTools) {
   EXPECT_NE(ReadFile(err_).find("perplexity"), std::string::npos);
   // the end behaviour of a folder that holds no run: a clear error, no file
   EXPECT_EQ(Clrvis("behaviour " + dir_ + "_none --out " + dir_ + "_b.png", out_, err_), 1);
-  EXPECT_NE(ReadFile(err_).find(dir_ + "_none/config.yaml"), std::string::npos)
-      << ReadFile(err_);
+  EXPECT_NE(ReadFile(err_).find(dir_ + "_none/config.yaml"), std::string::npos) << ReadFile(err_);
   EXPECT_FALSE(Exists(dir_ + "_b.png"));
 }
 

@@ -138,9 +138,8 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
     ASSERT_NE(at, std::string::npos) << round << report;
     EXPECT_NE(report.substr(at, 60).find(" | 2 | "), std::string::npos) << report.substr(at, 60);
   }
-  for (const char* png :
-       {"return_vs_human_seconds.png", "return_vs_env_steps.png", "tsne_progression.png",
-        "end_behaviour.png"}) {
+  for (const char* png : {"return_vs_human_seconds.png", "return_vs_env_steps.png",
+                          "tsne_progression.png", "end_behaviour.png"}) {
     EXPECT_GT(Size(out + "/" + png), 10000) << png;
   }
   // every run's metrics.csv has its header once, the interrupted and resumed one too
@@ -204,9 +203,11 @@ TEST(ExperimentTest, TheBreakEvenSweepFindsWhenARankingCostsTooMuch) {
   const std::string out = base + "/out", table = base + "/table.csv";
   std::ofstream(table) << "env,ranked_clusters,rankings,mean_s,sd_s,median_s,min_s,max_s\n"
                           "reacher,2,3,41.5,1,41,40,43\nswimmer,2,3,99,1,99,99,99\n";
-  auto p = testing::StartClrvis("experiment " + base + "/reacher.yaml --mode break-even "
-                                "--seeds 2 --ranked-clusters 2,3 --drlhp-per-round 2,8 "
-                                "--human-time " + table + " --out " + out,
+  auto p = testing::StartClrvis("experiment " + base +
+                                    "/reacher.yaml --mode break-even "
+                                    "--seeds 2 --ranked-clusters 2,3 --drlhp-per-round 2,8 "
+                                    "--human-time " +
+                                    table + " --out " + out,
                                 out + ".log");
   ASSERT_TRUE(p.has_value());
   ASSERT_EQ(p->Wait(900s), std::optional<int>(0)) << ReadFile(out + ".log");

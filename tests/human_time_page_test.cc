@@ -48,10 +48,10 @@ TEST(HumanTimePageTest, AScriptedPersonGivesTheSimulatedHumansRankingInTheRealPa
       << "Debian's chromium is needed (deploy/install-deps.sh installs it)";
   const std::string out = ::testing::TempDir() + "/human_time_" + std::to_string(getpid());
   const std::string log = out + ".log";
-  auto run = testing::StartClrvis("human-time " + kCaptures + "round.mcap --config " + kCaptures +
-                                      "reacher.yaml --rounds 1 --ranked-clusters 3 --keep --out " +
-                                      out,
-                                  log);
+  auto run =
+      testing::StartClrvis("human-time " + kCaptures + "round.mcap --config " + kCaptures +
+                               "reacher.yaml --rounds 1 --ranked-clusters 3 --keep --out " + out,
+                           log);
   ASSERT_TRUE(run.has_value());
   ASSERT_EQ(run->Wait(300s), std::optional<int>(0)) << testing::ReadFile(log);
 

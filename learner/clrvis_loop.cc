@@ -85,6 +85,13 @@ double ClrvisLoop::MeanRecentReturn() const {
 
 void ClrvisLoop::OnChunk(const RolloutChunk& c) {
   if (done()) return;
+  // malformed in itself first: what a sample says of itself does not depend on when it came
+  if (Status s = c.Validate(ppo_->obs_dim(), ppo_->act_dim()); !s.ok()) {
+    if (++counters_.malformed_chunks <= 5) {
+      std::fprintf(stderr, "learner: dropped a chunk: %s\n", s.ToString().c_str());
+    }
+    return;
+  }
   if (c.policy_version < accept_from_version_) {
     ++counters_.stale_chunks;  // made by parameters PPO has moved on from
     return;
@@ -107,13 +114,13 @@ void ClrvisLoop::OnChunk(const RolloutChunk& c) {
 void ClrvisLoop::OnFrame(const LabelFrame& f) {
   // the state vector is what is learnt from; the frame's oracle reward is for the simulated
   // labelers and, here, only for the reward model's agreement in metrics.csv
-  if (position_.phase != LoopPhase::kFeedback || f.round != static_cast<uint32_t>(round())) {
-    ++counters_.stale_frames;
-    return;
-  }
   if (f.state.size() != static_cast<size_t>(ppo_->obs_dim()) ||
       !std::all_of(f.state.begin(), f.state.end(), [](float x) { return std::isfinite(x); })) {
-    ++counters_.malformed_frames;
+    ++counters_.malformed_frames;  // whenever it came
+    return;
+  }
+  if (position_.phase != LoopPhase::kFeedback || f.round != static_cast<uint32_t>(round())) {
+    ++counters_.stale_frames;
     return;
   }
   if (!feedback_->AddFrame(f)) {

@@ -23,7 +23,8 @@
 // The oracle reward never reaches training: the frames' and chunks' oracle rewards feed only
 // the logs (metrics.csv, curve.csv: learner/run_logs.h). Inputs are plain values that the node
 // converts from DDS; a malformed, stale or repeated input is counted and dropped, never
-// applied. Time comes from the injected Clock, outputs go through LoopOutputs, and everything
+// applied (malformed is judged first, from the input alone, so a sample that is both counts as
+// malformed whenever it comes; stale is well-formed but for a round or policy gone by). Time comes from the injected Clock, outputs go through LoopOutputs, and everything
 // happens on the thread that calls the loop.
 //
 // Durability: every round's states and feedback are in RUN/comparisons.log before they are

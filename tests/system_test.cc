@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "core/dds/endpoint.h"
+#include "core/dds/rollout_msg.h"
 #include "tests/support/processes.h"
 #include "tests/support/status_watch.h"
 
@@ -34,13 +35,6 @@ using testing::CounterOf;
 using testing::FindProcesses;
 using testing::ReadFile;
 using testing::StatusFile;
-
-std::vector<std::string> Lines(const std::string& path) {
-  std::vector<std::string> lines;
-  std::istringstream in(ReadFile(path));
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
 
 std::set<std::string> ShmFiles() {
   std::set<std::string> files;
@@ -114,11 +108,7 @@ class SystemTest : public ::testing::Test {
   }
   // `clrvis run ARGS` on the test's partition, its output in base_/launcher.log
   ChildProcess Launch(const std::string& args) {
-    auto p =
-        testing::StartClrvis("run " + args + " --partition " + partition_ + " --status-every 1",
-                             base_ + "/launcher.log");
-    EXPECT_TRUE(p.has_value());
-    return std::move(*p);
+    return testing::StartRun(args, base_ + "/launcher.log");
   }
   // waits until the learner's counter `name` reaches `value`
   bool WaitForLearner(const std::string& name, uint64_t value, std::chrono::seconds timeout) {
@@ -142,12 +132,13 @@ TEST_F(SystemTest, ARunFinishesAndWritesItsFolder) {
   WriteConfig(/*rounds=*/3, /*interval=*/10240, /*actors=*/2);
   auto run = Launch(config_ + " --out " + run_dir_);
   ASSERT_EQ(run.Wait(240s), std::optional<int>(0)) << launcher_log();
-  const auto metrics = Lines(run_dir_ + "/metrics.csv");
+  const auto metrics = testing::ReadLines(run_dir_ + "/metrics.csv");
   ASSERT_EQ(metrics.size(), 4u) << ReadFile(run_dir_ + "/metrics.csv");
   EXPECT_EQ(metrics[0].rfind("round,human_seconds,env_steps,oracle_return", 0), 0u);
   EXPECT_EQ(metrics[1].rfind("0,45.000,10240,", 0), 0u) << metrics[1];
   EXPECT_EQ(metrics[3].rfind("2,135.000,30720,", 0), 0u) << metrics[3];
-  EXPECT_EQ(Lines(run_dir_ + "/curve.csv").size(), 61u);  // header + 30720 / 512 updates
+  EXPECT_EQ(testing::ReadLines(run_dir_ + "/curve.csv").size(),
+            61u);  // header + 30720 / 512 updates
   for (const char* f : {"config.yaml", "launch.json", "repeat.json", "comparisons.log",
                         "learner.ckpt", "learner.session", "embedder.ckpt", "curve_wall.csv",
                         "metrics_wall.csv", "logs/learner.log", "logs/embedder.log",
@@ -184,7 +175,7 @@ TEST_F(SystemTest, AKilledActorIsRestartedAndTheRunGoesOn) {
   // the restarted actor (whose status file this is) took the newest weights and contributed
   EXPECT_GT(CounterOf(Status("actor-0"), "steps"), 0) << ReadFile(run_dir_ + "/logs/actor-0.log");
   EXPECT_GT(CounterOf(Status("actor-0"), "policy_version"), 1);
-  EXPECT_EQ(Lines(run_dir_ + "/metrics.csv").size(), 4u);
+  EXPECT_EQ(testing::ReadLines(run_dir_ + "/metrics.csv").size(), 4u);
 }
 
 TEST_F(SystemTest, AKilledLearnerResumesWithEveryAcknowledgedRanking) {
@@ -209,7 +200,7 @@ TEST_F(SystemTest, AKilledLearnerResumesWithEveryAcknowledgedRanking) {
   // kill was not asked for again (the resumed learner asked for round 2's states only)
   EXPECT_EQ(CounterOf(status, "sample_requests"), 1);
   EXPECT_EQ(CounterOf(status, "rankings"), 3);
-  const auto metrics = Lines(run_dir_ + "/metrics.csv");
+  const auto metrics = testing::ReadLines(run_dir_ + "/metrics.csv");
   ASSERT_EQ(metrics.size(), 4u) << ReadFile(run_dir_ + "/metrics.csv");
   EXPECT_EQ(metrics[3].rfind("2,135.000,76800,", 0), 0u) << metrics[3];
   EXPECT_NE(metrics[3].find(",3,0,"), std::string::npos) << metrics[3];  // 3 rankings
@@ -247,6 +238,12 @@ TEST_F(SystemTest, MalformedAndStaleSamplesAreCountedAndDropped) {
   c.oracle_rewards(std::vector<float>(10, 0.f));
   ASSERT_TRUE(chunks->Write(c).ok());  // not finite
   c.obs(std::vector<float>(110, 0.f));
+  SlotState end;  // from here on well-formed in itself: 10 steps of slot 0
+  end.steps = 10;
+  end.episode = 1;
+  end.episode_step = 10;
+  end.started = true;
+  c.end(ToMessage(end));
   c.policy_version(current + 1000000);
   ASSERT_TRUE(chunks->Write(c).ok());  // weights never published
   c.policy_version(7);
@@ -279,7 +276,7 @@ TEST_F(SystemTest, MalformedAndStaleSamplesAreCountedAndDropped) {
   EXPECT_EQ(CounterOf(learner, "malformed_feedback"), 1);
   EXPECT_EQ(CounterOf(learner, "finished"), 1);
   EXPECT_EQ(learner.round, 1u);
-  const auto metrics = Lines(run_dir_ + "/metrics.csv");
+  const auto metrics = testing::ReadLines(run_dir_ + "/metrics.csv");
   ASSERT_EQ(metrics.size(), 3u);
   EXPECT_EQ(metrics[2].rfind("1,90.000,20480,", 0), 0u) << metrics[2];
 }

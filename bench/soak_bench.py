@@ -21,19 +21,10 @@ import sys
 import tempfile
 import time
 
+from system_bench import shipped_sections  # the shipped config's sections, as text
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-
-
-def shipped_sections(names):
-    out, keep = [], False
-    with open(os.path.join(ROOT, "deploy/configs/reacher.yaml")) as f:
-        for line in f:
-            if line.strip() and not line.startswith((" ", "#")):
-                keep = line.split(":")[0] in names
-            if keep:
-                out.append(line)
-    return "".join(out)
 
 
 def node_processes(run_dir):

@@ -161,6 +161,9 @@ CLI::App* AddNode(CLI::App* app, const char* name, const char* description,
       ->delimiter(',');
   cmd->add_option("--discovery-server", args->dds.discovery_server,
                   "HOST:PORT of a Fast DDS discovery server (overrides dds.discovery_server)");
+  cmd->add_flag("--loopback-only", args->dds.loopback_only,
+                "UDP on 127.0.0.1 only: nothing off this machine can reach the node (clrvis run "
+                "gives it to the nodes of a run with no peers, discovery server or remote actors)");
   cmd->add_option("--status-file", args->status_file,
                   "write the node's last status (role, round, health, counters) here as JSON "
                   "when it stops");

@@ -136,10 +136,11 @@ int Launch(const RunArgs& args) {
   const std::string& dir = run->dir;
   std::printf(
       "run: %s %s: learner, embedder, %s labeler, %d actor(s) on DDS domain %d, "
-      "partition %s\nrun: folder %s (logs in logs/)\n",
+      "partition %s%s\nrun: folder %s (logs in logs/)\n",
       run->resumed ? "resuming" : "started", run->config.env.name.c_str(),
       LabelerKindName(run->config.labeler.kind), run->actors, run->dds.domain_id,
-      run->dds.partition.c_str(), dir.c_str());
+      run->dds.partition.c_str(),
+      run->dds.loopback_only ? " (this host only: UDP on 127.0.0.1)" : "", dir.c_str());
   std::fflush(stdout);
 
   Progress progress;

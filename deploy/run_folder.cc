@@ -129,6 +129,9 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
   if (request.serve_discovery && run.dds.discovery_server.empty()) {
     return InvalidArgument("--serve-discovery needs --discovery-server HOST:PORT");
   }
+  // one host, and no DDS Security: UDP on loopback only, so nothing off the machine can join
+  run.dds.loopback_only = run.dds.peers.empty() && run.dds.discovery_server.empty() &&
+                          run.actors >= run.config.actors.count;
   if (run.config.labeler.kind == LabelerKind::kHuman) {
     run.page_token = run.config.labeler.human.token;
     if (run.page_token.empty()) {
@@ -167,6 +170,7 @@ StatusOr<std::vector<NodeSpec>> PlanNodes(const RunFolder& run, const std::strin
         n.argv.insert(n.argv.end(), {"--discovery-server", run.dds.discovery_server});
       }
       for (const std::string& p : run.dds.peers) n.argv.insert(n.argv.end(), {"--peers", p});
+      if (run.dds.loopback_only) n.argv.push_back("--loopback-only");
       n.argv.insert(n.argv.end(), extra.begin(), extra.end());
     }
     nodes.push_back(std::move(n));

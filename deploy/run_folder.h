@@ -8,7 +8,9 @@
 // ("actor-K"; --actors N starts N here instead, the rest of the run's joining from other
 // hosts), and with --serve-discovery Fast DDS's discovery server first; every
 // node with the config, the run's domain and partition, the discovery settings, and its
-// status file RUN/logs/NAME.status.json (core/node_report.h); the human labeler also with
+// status file RUN/logs/NAME.status.json (core/node_report.h), and --loopback-only when the
+// run is all on this host (no peers, no discovery server, every actor local); the human
+// labeler also with
 // its page's token in its environment. Logs go to RUN/logs/NAME.log.
 // The folder is locked (RUN/.lock, core/folder_lock.h) from before anything is written in it
 // until the RunFolder is gone; config.yaml and launch.json are written atomically.

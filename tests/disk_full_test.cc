@@ -24,13 +24,6 @@ namespace {
 using namespace std::chrono_literals;
 using testing::ReadFile;
 
-std::vector<std::string> Lines(const std::string& path) {
-  std::vector<std::string> lines;
-  std::istringstream in(ReadFile(path));
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 class DiskFullTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -58,11 +51,7 @@ class DiskFullTest : public ::testing::Test {
     if (mounted_) umount2(disk_.c_str(), MNT_DETACH);
   }
   ChildProcess Launch(const std::string& args) {
-    auto p = testing::StartClrvis(
-        "run " + args + " --partition " + testing::UniquePartition() + " --status-every 1",
-        base_ + "/launcher.log");
-    EXPECT_TRUE(p.has_value());
-    return std::move(*p);
+    return testing::StartRun(args, base_ + "/launcher.log");
   }
   std::string launcher_log() { return ReadFile(base_ + "/launcher.log"); }
 
@@ -79,7 +68,7 @@ TEST_F(DiskFullTest, TheLearnerStopsWithTheReasonAndAResumeLosesNothing) {
   EXPECT_NE(said.find("No space left on device"), std::string::npos) << said;
   EXPECT_NE(said.find("comparisons.log"), std::string::npos) << said;
   // round 0 was acknowledged and trained; nothing after the failed write was
-  const auto before = Lines(run_dir_ + "/metrics.csv");
+  const auto before = testing::ReadLines(run_dir_ + "/metrics.csv");
   ASSERT_EQ(before.size(), 2u) << ReadFile(run_dir_ + "/metrics.csv");
   EXPECT_EQ(before[1].rfind("0,45.000,10240,", 0), 0u) << before[1];
 
@@ -87,7 +76,7 @@ TEST_F(DiskFullTest, TheLearnerStopsWithTheReasonAndAResumeLosesNothing) {
       << std::strerror(errno);
   auto resumed = Launch("--resume " + run_dir_);
   ASSERT_EQ(resumed.Wait(240s), std::optional<int>(0)) << launcher_log();
-  const auto metrics = Lines(run_dir_ + "/metrics.csv");
+  const auto metrics = testing::ReadLines(run_dir_ + "/metrics.csv");
   ASSERT_EQ(metrics.size(), 4u) << ReadFile(run_dir_ + "/metrics.csv");
   EXPECT_EQ(metrics[1], before[1]);
   EXPECT_EQ(metrics[3].rfind("2,135.000,30720,", 0), 0u) << metrics[3];

@@ -31,13 +31,6 @@ using namespace std::chrono_literals;
 using testing::FindProcesses;
 using testing::ReadFile;
 
-std::vector<std::string> Lines(const std::string& path) {
-  std::vector<std::string> lines;
-  std::istringstream in(ReadFile(path));
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 // every regular file under `dir`
 std::vector<std::string> FilesUnder(const std::string& dir) {
   std::vector<std::string> files;
@@ -70,11 +63,7 @@ class HumanResumeTest : public ::testing::Test {
     std::ofstream(base_ + "/run.yaml") << testing::ShortRunConfig(run);
   }
   ChildProcess Launch(const std::string& args) {
-    auto p = testing::StartClrvis(
-        "run " + args + " --partition " + testing::UniquePartition() + " --status-every 1",
-        base_ + "/launcher.log");
-    EXPECT_TRUE(p.has_value());
-    return std::move(*p);
+    return testing::StartRun(args, base_ + "/launcher.log");
   }
   std::string launcher_log() { return ReadFile(base_ + "/launcher.log"); }
   // the page's token, from the launcher's output (the person's terminal); "" until it is there
@@ -172,7 +161,7 @@ TEST_F(HumanResumeTest, ARankingTheLearnerNeverGotIsTakenFromTheLogOnResume) {
       EXPECT_EQ((*dataset)->State(id)[i], static_cast<double>(state[i])) << id << " " << i;
     }
   }
-  const auto metrics = Lines(run_dir_ + "/metrics.csv");
+  const auto metrics = testing::ReadLines(run_dir_ + "/metrics.csv");
   ASSERT_EQ(metrics.size(), 2u) << ReadFile(run_dir_ + "/metrics.csv");
   EXPECT_EQ(metrics[1].rfind("0,1.500,10240,", 0), 0u) << metrics[1];
 }

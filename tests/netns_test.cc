@@ -5,8 +5,8 @@
 // through a Fast DDS discovery server (started by `clrvis run --serve-discovery`) or through
 // unicast peers; the run finishes with the remote actors' rollouts and frames, the remote
 // actors stop by themselves when the learner is done, and what the run computed is, byte for
-// byte, what the same config computes with both actors on one host. Needs root (CI runs as
-// root).
+// byte, what the same config computes with both actors on one host. And a run all on one host
+// cannot be joined from the other. Needs root (CI runs as root).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -60,13 +60,15 @@ class NetnsTest : public ::testing::Test {
     run_.reset();
     if (created_) Sh("ip netns del " + a_ + "; ip netns del " + b_);
   }
-  // `clrvis run` in namespace A with `discovery` options for its nodes
-  void StartRun(const std::string& discovery) {
+  // `clrvis run` in namespace A with `discovery` options for its nodes and `local_actors` of
+  // its own
+  void StartRun(const std::string& discovery, int local_actors = 0) {
     auto p = testing::StartProcess(
         {"/bin/sh", "-c",
          "exec ip netns exec " + a_ + " " + testing::BuiltProgram("deploy/clrvis") + " run " +
-             config_ + " --out " + dir_ + "/run --actors 0 --domain 7 --partition p" + tag_ +
-             " --status-every 2 " + discovery + " > " + dir_ + "/launcher.log 2>&1"});
+             config_ + " --out " + dir_ + "/run --actors " + std::to_string(local_actors) +
+             " --domain 7 --partition p" + tag_ + " --status-every 2 " + discovery + " > " + dir_ +
+             "/launcher.log 2>&1"});
     ASSERT_TRUE(p.has_value());
     run_.emplace(std::move(*p));
   }
@@ -135,6 +137,25 @@ TEST_F(NetnsTest, RemoteActorsJoinThroughUnicastPeers) {
   StartActor(0, "--peers " + subnet_ + ".1");
   StartActor(1, "--peers " + subnet_ + ".1");
   ExpectTheRunFinishedOnRemoteActors();
+}
+
+// A run all on one host (every actor local, no peers, no discovery server) has UDP on loopback
+// only: an actor on the other host that knows the run's address and partition (unicast peers)
+// never joins it, and the run finishes with its own actors alone.
+TEST_F(NetnsTest, AOneHostRunCannotBeJoinedFromAnotherHost) {
+  StartRun("", /*local_actors=*/2);
+  StartActor(0, "--peers " + subnet_ + ".1");
+  ASSERT_EQ(run_->Wait(600s), std::optional<int>(0)) << ReadFile(dir_ + "/launcher.log");
+  EXPECT_NE(ReadFile(dir_ + "/launcher.log").find("this host only"), std::string::npos);
+  actors_[0].Signal(SIGINT);
+  ASSERT_TRUE(actors_[0].Wait(30s).has_value());
+  const NodeReport remote = testing::StatusFile(dir_ + "/remote-0.status.json");
+  EXPECT_EQ(testing::CounterOf(remote, "steps"), 0) << ReadFile(dir_ + "/remote-0.log");
+  EXPECT_EQ(testing::CounterOf(remote, "policy_version"), 0);
+  EXPECT_EQ(testing::CounterOf(remote, "learner_finished"), 0);
+  const NodeReport learner = testing::StatusFile(dir_ + "/run/logs/learner.status.json");
+  EXPECT_EQ(testing::CounterOf(learner, "finished"), 1);
+  EXPECT_EQ(testing::CounterOf(learner, "frames"), 600);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "core/dds/participant.h"
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include <cstdlib>
@@ -29,6 +30,7 @@ ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const DdsOverr
   o.peers = overrides.peers.empty() ? config.peers : overrides.peers;
   o.discovery_server =
       overrides.discovery_server.empty() ? config.discovery_server : overrides.discovery_server;
+  o.loopback_only = overrides.loopback_only;
   return o;
 }
 
@@ -53,6 +55,30 @@ eprosima::fastrtps::rtps::Locator_t UdpLocator(const std::string& address, int p
   eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address);
   locator.port = static_cast<uint32_t>(port);
   return locator;
+}
+
+// The profile's UDP transports, each a copy bound to 127.0.0.1 (the profile's own descriptors
+// are shared by every participant made from it), and discovery by unicast to this host's
+// participants 0..15 (multicast does not go over the loopback interface).
+Status ApplyLoopbackOnly(const ParticipantOptions& o, fdds::DomainParticipantQos* qos) {
+  auto& transports = qos->transport().user_transports;
+  for (auto& t : transports) {
+    const auto udp =
+        std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t);
+    if (!udp) continue;
+    auto local = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+    local->interfaceWhiteList = {"127.0.0.1"};
+    t = local;
+  }
+  if (qos->transport().use_builtin_transports) {
+    return InvalidArgument("a loopback-only participant needs a profile with its own transports");
+  }
+  auto& builtin = qos->wire_protocol().builtin;
+  for (int participant = 0; participant < 16; ++participant) {
+    builtin.initialPeersList.push_back(
+        UdpLocator("127.0.0.1", DiscoveryUnicastPort(o.domain_id, participant)));
+  }
+  return Status::Ok();
 }
 
 Status ApplyDiscovery(const ParticipantOptions& o, fdds::DomainParticipantQos* qos) {
@@ -112,6 +138,12 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   }
   qos.name(resolved.name);
   CLRVIS_RETURN_IF_ERROR(ApplyDiscovery(resolved, &qos));
+  if (resolved.loopback_only) {
+    if (!resolved.peers.empty() || !resolved.discovery_server.empty()) {
+      return InvalidArgument("a loopback-only participant cannot have peers or a discovery server");
+    }
+    CLRVIS_RETURN_IF_ERROR(ApplyLoopbackOnly(resolved, &qos));
+  }
 
   std::unique_ptr<Participant> self(new Participant(resolved));
   self->participant_ = factory->create_participant(resolved.domain_id, qos);

@@ -44,6 +44,10 @@ struct ParticipantOptions {
   // "HOST:PORT" of a Fast DDS discovery server (fast-discovery-server -i 0): the participant
   // becomes its client and finds the others through it, no multicast needed. Empty: none.
   std::string discovery_server;
+  // UDP on 127.0.0.1 only (the profile's UDP transports restricted to it, discovery by unicast
+  // to this host's participants besides shared memory): a one-host run without DDS Security,
+  // which nothing off the machine can join or read
+  bool loopback_only = false;
 };
 
 // What a command line may change of a run config's dds section (empty or negative: keep).
@@ -52,6 +56,7 @@ struct DdsOverrides {
   std::string partition;
   std::vector<std::string> peers;
   std::string discovery_server;
+  bool loopback_only = false;  // (ParticipantOptions::loopback_only)
 };
 
 // The options of a participant named `name` of a run with this dds section and overrides: the

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -61,6 +62,23 @@ std::string ShippedConfigSections(const std::string& env,
     if (keep) out += line + "\n";
   }
   return out;
+}
+
+std::vector<std::string> ReadLines(const std::string& path) {
+  std::vector<std::string> lines;
+  std::istringstream in(ReadFile(path));
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+ChildProcess StartRun(const std::string& args, const std::string& log) {
+  auto p =
+      StartClrvis("run " + args + " --partition " + UniquePartition() + " --status-every 1", log);
+  if (!p) {
+    std::fprintf(stderr, "cannot start clrvis run %s\n", args.c_str());
+    std::abort();
+  }
+  return std::move(*p);
 }
 
 std::string ShortRunConfig(const ShortRun& run) {

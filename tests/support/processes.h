@@ -23,14 +23,18 @@ std::optional<ChildProcess> StartProcess(const std::vector<std::string>& argv,
 int UniqueDomainId();
 const std::string& UniquePartition();
 
-// The whole file as text ("" if it cannot be read).
+// The whole file as text ("" if it cannot be read), and as lines (without their newlines).
 std::string ReadFile(const std::string& path);
+std::vector<std::string> ReadLines(const std::string& path);
 
 // Path of a program built next to the tests ("tests/dds_peer").
 std::string BuiltProgram(const std::string& relative);
 
 // `clrvis ARGS` (ARGS split by the shell), its stdout and stderr appended to `log`.
 std::optional<ChildProcess> StartClrvis(const std::string& args, const std::string& log);
+// `clrvis run ARGS` on the test's partition with a status line every second, as StartClrvis;
+// the whole-run tests' launcher (a failure to start it fails the test).
+ChildProcess StartRun(const std::string& args, const std::string& log);
 
 // pids of this machine's processes (not this one) whose command line holds every one of `words`
 std::vector<pid_t> FindProcesses(const std::vector<std::string>& words);

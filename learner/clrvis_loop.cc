@@ -85,13 +85,13 @@ double ClrvisLoop::MeanRecentReturn() const {
 
 void ClrvisLoop::OnChunk(const RolloutChunk& c) {
   if (done()) return;
-  // malformed in itself first: what a sample says of itself does not depend on when it came
-  if (Status s = c.Validate(ppo_->obs_dim(), ppo_->act_dim()); !s.ok()) {
+  const auto malformed = [this](const Status& why) {
     if (++counters_.malformed_chunks <= 5) {
-      std::fprintf(stderr, "learner: dropped a chunk: %s\n", s.ToString().c_str());
+      std::fprintf(stderr, "learner: dropped a chunk: %s\n", why.ToString().c_str());
     }
-    return;
-  }
+  };
+  // malformed in itself first: what a sample says of itself does not depend on when it came
+  if (Status s = c.Validate(ppo_->obs_dim(), ppo_->act_dim()); !s.ok()) return malformed(s);
   if (c.policy_version < accept_from_version_) {
     ++counters_.stale_chunks;  // made by parameters PPO has moved on from
     return;
@@ -101,12 +101,7 @@ void ClrvisLoop::OnChunk(const RolloutChunk& c) {
     return;
   }
   auto took = ppo_->AddChunk(c);
-  if (!took.ok()) {
-    if (++counters_.malformed_chunks <= 5) {
-      std::fprintf(stderr, "learner: dropped a chunk: %s\n", took.status().ToString().c_str());
-    }
-    return;
-  }
+  if (!took.ok()) return malformed(took.status());
   ++counters_.chunks;
   if (*took > 0) last_progress_s_ = Now();
 }

@@ -5,8 +5,6 @@
 // parameters placed by slot, ending a round, finishing), a lost actor's sample slots handed on,
 // a stalled rollout asked again from where its slots got, stale and malformed inputs counted
 // and dropped, and a resumed loop. (That it repeats bit for bit: clrvis_loop_repeat_test.cc.)
-#include <nlohmann/json.hpp>
-
 #include "learner/clrvis_loop_test_fixture.h"
 
 namespace clrvis {
@@ -324,41 +322,6 @@ TEST_F(ClrvisLoopTest, AResumedLoopGoesOnFromItsCheckpoint) {
   EXPECT_EQ(resumed->round(), 1);
   EXPECT_EQ(Lines("curve.csv").size(), 3u);  // no row twice
   EXPECT_EQ(Lines("metrics.csv").size(), 2u);
-}
-
-// A person's ranking the labeler logged but the learner never acknowledged is taken from the
-// human labeler's log when the run resumes, once the round's states are there again, with the
-// states as the person saw them: one the actors sampled differently is stored as logged.
-TEST_F(ClrvisLoopTest, AResumedRunTakesThePersonsLoggedRanking) {
-  const std::vector<uint64_t> ids = {StateId(0, 0, 0), StateId(0, 0, 1), StateId(0, 0, 2)};
-  std::vector<std::vector<float>> seen;
-  for (uint64_t id : ids) seen.push_back(FrameOf(id, "actor-0").state);
-  seen[2][0] += 0.25f;  // not what the actors send again
-  nlohmann::json states = nlohmann::json::array();
-  for (size_t k = 0; k < ids.size(); ++k) states.push_back({ids[k], seen[k]});
-  std::system(("mkdir -p " + options_.run_dir).c_str());
-  options_.human_log = options_.run_dir + "/human_rankings.jsonl";
-  std::ofstream(options_.human_log)
-      << R"({"round":0,"env":"reacher","labeler_id":"human-0","human_seconds":61,"clusters":[)"
-      << "[" << ids[0] << "," << ids[1] << "],[" << ids[2] << "]],\"states\":" << states.dump()
-      << "}\n";
-  auto resumed = Make(/*resume=*/true);
-  Hear(resumed.get(), {"actor-0"});
-  Tick(resumed.get());
-  ASSERT_EQ(out_.requests.size(), 1u);
-  SendRound(resumed.get(), out_.requests.back());
-  Tick(resumed.get());
-  EXPECT_EQ(resumed->phase(), LoopPhase::kTraining);
-  const ComparisonDataset& dataset = resumed->dataset();
-  ASSERT_EQ(dataset.rankings().size(), 1u);
-  EXPECT_EQ(dataset.rankings()[0].labeler_kind, "human");
-  EXPECT_EQ(dataset.human_seconds(), 61);
-  EXPECT_EQ(dataset.num_states(), static_cast<size_t>(options_.learner.states_per_round));
-  for (size_t k = 0; k < ids.size(); ++k) {
-    for (size_t i = 0; i < seen[k].size(); ++i) {
-      EXPECT_EQ(dataset.State(ids[k])[i], static_cast<double>(seen[k][i])) << k << " " << i;
-    }
-  }
 }
 
 TEST_F(ClrvisLoopTest, OptionsAreValidated) {

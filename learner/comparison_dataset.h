@@ -45,7 +45,7 @@ class ComparisonDataset {
   // The stored vector of a known id (obs_dim values).
   const double* State(uint64_t id) const { return states_.data() + index_.at(id) * obs_dim_; }
   size_t num_states() const { return index_.size(); }
-  // The largest stored state id (0 if none): new rounds number their states above it.
+  // The largest stored state id (0 if none).
   uint64_t MaxStateId() const;
   // Whether feedback (a ranking or a comparison set) of `round` is stored.
   bool HasFeedbackFor(uint32_t round) const;

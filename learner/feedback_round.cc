@@ -119,30 +119,26 @@ bool FeedbackRound::AddFrame(const LabelFrame& f) {
 }
 
 Status FeedbackRound::StoreStates(const StateObservations& logged) {
-  // the round's states in id order, then any the person ranked that are not among them
+  // the round's states in id order (a logged state that is not one of them is not stored: a
+  // ranking naming it is refused as any ranking of states not the round's)
   std::vector<uint64_t> ids;
   for (const auto& [id, frame] : states_.frames()) {
     if (!dataset_->HasState(id)) ids.push_back(id);
-  }
-  for (const auto& [id, state] : logged) {
-    if (states_.frames().count(id) == 0 && !dataset_->HasState(id)) ids.push_back(id);
   }
   if (ids.empty()) return Status::Ok();
   const int obs_dim = dataset_->obs_dim();
   Eigen::MatrixXd states(obs_dim, static_cast<Eigen::Index>(ids.size()));
   int differ = 0;
   for (size_t k = 0; k < ids.size(); ++k) {
-    const auto came = states_.frames().find(ids[k]);
+    const std::vector<float>& came = states_.frames().at(ids[k]).state;
     const auto seen = logged.find(ids[k]);
-    const std::vector<float>& s = seen != logged.end() ? seen->second : came->second.state;
+    const std::vector<float>& s = seen != logged.end() ? seen->second : came;
     if (static_cast<int>(s.size()) != obs_dim) {
       return InvalidArgument("round " + std::to_string(round_) + ": the logged state " +
                              std::to_string(ids[k]) + " has " + std::to_string(s.size()) +
                              " values, the env's observations " + std::to_string(obs_dim));
     }
-    if (seen != logged.end() && (came == states_.frames().end() || came->second.state != s)) {
-      ++differ;
-    }
+    differ += s != came ? 1 : 0;
     for (int i = 0; i < obs_dim; ++i) states(i, static_cast<Eigen::Index>(k)) = s[i];
   }
   if (differ > 0) {

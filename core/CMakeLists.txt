@@ -71,6 +71,8 @@ target_include_directories(clrvis_image PRIVATE ${OpenCV_INCLUDE_DIRS})
 clrvis_library(clrvis_dds
   SOURCES
     dds/participant.cc
+    dds/roles.cc
+    dds/security.cc
     dds/topics.cc
     dds/take_loop.cc
     dds/feedback_msg.cc

@@ -70,6 +70,14 @@ Status DdsConfig::Validate(const std::string& file) const {
   return Status::Ok();
 }
 
+Status SecurityConfig::Validate(const std::string& file) const {
+  if (!keystore.empty() && keystore.front() != '/') {
+    return FieldError(file, "security.keystore",
+                      "an absolute path after loading, got '" + keystore + "'");
+  }
+  return Status::Ok();
+}
+
 void ReadFields(YamlFields* f, EnvConfig* out) {
   f->Read("name", &out->name);
   f->Read("seed", &out->seed);
@@ -108,5 +116,7 @@ void ReadFields(YamlFields* f, DdsConfig* out) {
   f->Read("peers", &out->peers);
   f->Read("discovery_server", &out->discovery_server);
 }
+
+void ReadFields(YamlFields* f, SecurityConfig* out) { f->Read("keystore", &out->keystore); }
 
 }  // namespace clrvis

@@ -44,6 +44,14 @@ struct DdsConfig {
   Status Validate(const std::string& file) const;
 };
 
+// DDS Security of every participant of a run (core/dds/security.h). Empty keystore: none; a
+// one-host run then keeps its UDP on loopback, and a run across hosts needs --insecure.
+struct SecurityConfig {
+  // the folder `clrvis security init` made; relative to the config file's folder
+  std::string keystore;
+  Status Validate(const std::string& file) const;
+};
+
 // The rollout actors of a run: how many there are and how many environments each steps. They
 // set the run's layout: count * envs rollout slots and as many sample slots per round
 // (core/rollout_slot.h, core/sampling.h), which the results depend on; which actor process
@@ -60,5 +68,6 @@ void ReadFields(YamlFields* fields, EnvConfig* out);
 void ReadFields(YamlFields* fields, ActorsConfig* out);
 void ReadFields(YamlFields* fields, RenderConfig* out);
 void ReadFields(YamlFields* fields, DdsConfig* out);
+void ReadFields(YamlFields* fields, SecurityConfig* out);
 
 }  // namespace clrvis

@@ -28,6 +28,12 @@ inline Status ReplaceFile(const std::string& path, const std::string& text) {
 // The whole file at `path`, refused if it holds more than `max_bytes` (checked before reading).
 StatusOr<std::string> ReadFileUpTo(const std::string& path, size_t max_bytes);
 
+// `path` made absolute against the current folder (unchanged when it already is).
+std::string Absolute(const std::string& path);
+
+// The folder part of `path` ("a/b" of "a/b/c", "." of "c").
+std::string ParentFolder(const std::string& path);
+
 // Whether something exists at `path`.
 bool PathExists(const std::string& path);
 

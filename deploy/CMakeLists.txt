@@ -20,23 +20,30 @@ clrvis_library(clrvis_deploy
        clrvis_labeler_guard nlohmann_json::nlohmann_json)
 target_compile_definitions(clrvis_deploy PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 
+# DDS Security keystores (OpenSSL: Debian libssl-dev, which Fast DDS itself links)
+find_package(OpenSSL REQUIRED)
+clrvis_library(clrvis_keystore
+  SOURCES keystore.cc security_documents.cc
+  DEPS clrvis_core clrvis_dds OpenSSL::Crypto)
+
 add_executable(clrvis clrvis_main.cc cmd_env.cc cmd_oracle.cc cmd_tsne.cc cmd_nodes.cc
   cmd_calibrate.cc cmd_run.cc cmd_experiment.cc cmd_capture.cc cmd_record.cc cmd_replay.cc
-  cmd_behaviour.cc cmd_human_time.cc)
+  cmd_behaviour.cc cmd_human_time.cc cmd_security.cc)
 target_compile_options(clrvis PRIVATE ${CLRVIS_WARNINGS})
 # `clrvis human-time` runs the scripted person of labeler/web/tools with Node.js
 target_compile_definitions(clrvis PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}"
   CLRVIS_NODE="${NODE_EXECUTABLE}")
 target_link_libraries(clrvis PRIVATE clrvis_deploy clrvis_learner clrvis_learner_node
   clrvis_embedder_node clrvis_labeler_node clrvis_labeler_calibration clrvis_labeler_human_time
-  clrvis_labeler_web clrvis_actor_node
+  clrvis_labeler_web clrvis_actor_node clrvis_keystore
   clrvis_capture clrvis_mcap clrvis_embedder clrvis_actors clrvis_dds clrvis_core CLI11::CLI11)
 
 clrvis_test(run_config_test SOURCES run_config_test.cc DEPS clrvis_deploy)
+clrvis_test(keystore_test SOURCES keystore_test.cc DEPS clrvis_keystore clrvis_deploy)
 clrvis_test(experiment_report_test SOURCES experiment_report_test.cc experiment_stats_test.cc
   break_even_test.cc
   DEPS clrvis_deploy)
 clrvis_test(launch_test SOURCES run_folder_test.cc supervisor_test.cc run_compare_test.cc
-  DEPS clrvis_deploy)
+  DEPS clrvis_deploy clrvis_keystore)
 clrvis_test(experiment_plan_test SOURCES experiment_plan_test.cc job_scheduler_test.cc
   experiment_results_test.cc DEPS clrvis_deploy)

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   clrvis::cli::AddCaptureCommand(&app);
   clrvis::cli::AddBehaviourCommand(&app);
   clrvis::cli::AddHumanTimeCommand(&app);
+  clrvis::cli::AddSecurityCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -43,6 +43,11 @@ int RunNode(const char* role, const std::string& name, const NodeArgs& args,
             const std::function<std::string(const Node&)>& on_stop) {
   auto config = LoadRunConfig(args.config);
   if (!config.ok()) return Fail(role, config.status(), 2);
+  const dds::ParticipantOptions dds =
+      dds::ParticipantOptionsFor(config->dds, config->security, args.dds, role);
+  if (Status s = dds::CheckSecureAcrossHosts(dds, args.dds.insecure); !s.ok()) {
+    return Fail(role, s, 2);
+  }
   auto node = make(*config);
   if (!node.ok()) return Fail(role, node.status(), 1);
   std::signal(SIGINT, OnSignal);
@@ -70,7 +75,7 @@ int RunEmbedder(const NodeArgs& args) {
         o.map_dir = args.map_dir;
         o.checkpoint = args.checkpoint;
         o.positions = config.labeler.kind != LabelerKind::kDrlhp;  // DRLHP needs the states only
-        o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, "embedder");
+        o.dds = dds::ParticipantOptionsFor(config.dds, config.security, args.dds, "embedder");
         return EmbedderNode::Create(o);
       },
       [](const EmbedderNode& n) {
@@ -87,7 +92,7 @@ int RunLabeler(const NodeArgs& args) {
         o.seed = config.env.seed + args.seed;
         o.labeler_id = std::string(LabelerKindName(config.labeler.kind)) + "-0";
         o.env = config.env.name;
-        o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, "labeler");
+        o.dds = dds::ParticipantOptionsFor(config.dds, config.security, args.dds, "labeler");
         // `clrvis run` gives the token through the environment and shows the address on its
         // own terminal: this process's output is the run's labeler.log
         const char* given = std::getenv(kLabelerTokenVariable);
@@ -115,7 +120,8 @@ int RunActor(const NodeArgs& args) {
         r.max_chunk_steps = config.actors.max_chunk_steps;
         o.envs = config.actors.envs;
         o.render = config.render;
-        o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, args.actor_id);
+        o.dds = dds::ParticipantOptionsFor(config.dds, config.security, args.dds, args.actor_id,
+                                           "actor");
         return ActorNode::Create(o);
       },
       [](const ActorNode& n) {
@@ -136,7 +142,7 @@ int RunLearner(const NodeArgs& args) {
         LearnerNodeOptions o;
         o.loop = LoopOptionsOf(config, args.seed, args.run_dir);
         o.loop.resume = args.resume;
-        o.dds = dds::ParticipantOptionsFor(config.dds, args.dds, "learner");
+        o.dds = dds::ParticipantOptionsFor(config.dds, config.security, args.dds, "learner");
         return LearnerNode::Create(o);
       },
       [](const LearnerNode& n) {
@@ -164,6 +170,12 @@ CLI::App* AddNode(CLI::App* app, const char* name, const char* description,
   cmd->add_flag("--loopback-only", args->dds.loopback_only,
                 "UDP on 127.0.0.1 only: nothing off this machine can reach the node (clrvis run "
                 "gives it to the nodes of a run with no peers, discovery server or remote actors)");
+  cmd->add_option("--keystore", args->dds.keystore,
+                  "DDS Security keystore (clrvis security init; overrides security.keystore): "
+                  "the node authenticates as its role, encrypts, and accepts only the run's own");
+  cmd->add_flag("--insecure", args->dds.insecure,
+                "with --peers or --discovery-server and no keystore: join a run across hosts "
+                "without DDS Security (anyone on the network can join it)");
   cmd->add_option("--status-file", args->status_file,
                   "write the node's last status (role, round, health, counters) here as JSON "
                   "when it stops");

@@ -23,14 +23,19 @@ struct RecordArgs {
 };
 
 int Record(const RecordArgs& args) {
-  DdsConfig dds;  // the defaults, or the config's dds section
+  DdsConfig dds;  // the defaults, or the config's dds and security sections
+  SecurityConfig security;
   if (!args.config.empty()) {
     auto config = LoadRunConfig(args.config);
     if (!config.ok()) return Fail("record", config.status(), 2);
     dds = config->dds;
+    security = config->security;
   }
   dds::RecorderOptions o;
-  o.participant = dds::ParticipantOptionsFor(dds, args.dds, "recorder");
+  o.participant = dds::ParticipantOptionsFor(dds, security, args.dds, "recorder");
+  if (Status s = dds::CheckSecureAcrossHosts(o.participant, args.dds.insecure); !s.ok()) {
+    return Fail("record", s, 2);
+  }
   o.out = args.out;
   o.topics = args.topics;
   o.compression = args.compression == "none" ? "" : args.compression;
@@ -65,6 +70,11 @@ void AddRecordCommand(CLI::App* app) {
   cmd->add_option("--peers", args->dds.peers, "hosts to discover by unicast")->delimiter(',');
   cmd->add_option("--discovery-server", args->dds.discovery_server,
                   "HOST:PORT of a discovery server");
+  cmd->add_option("--keystore", args->dds.keystore,
+                  "DDS Security keystore of a secure run: records as its 'recorder' identity");
+  cmd->add_flag("--insecure", args->dds.insecure, "with --peers and no keystore: allowed");
+  cmd->add_flag("--loopback-only", args->dds.loopback_only,
+                "UDP on 127.0.0.1 only (as the nodes of a one-host run)");
   cmd->add_option("--duration", args->duration_s, "stop after this many seconds (0: on Ctrl-C)");
   cmd->add_option("--compression", args->compression, "zstd or none")
       ->check(CLI::IsMember({"zstd", "none"}))

@@ -17,6 +17,8 @@ struct ReplayArgs {
   dds::ReplayOptions replay;
   int domain = 0;
   std::string partition;
+  std::string keystore;
+  bool loopback_only = false;
 };
 
 int Replay(const ReplayArgs& args) {
@@ -24,7 +26,10 @@ int Replay(const ReplayArgs& args) {
   dds::DdsOverrides dds;
   dds.domain_id = args.domain;
   dds.partition = args.partition;
-  o.participant = dds::ParticipantOptionsFor(DdsConfig{}, dds, "replay");
+  dds.keystore = args.keystore;
+  dds.loopback_only = args.loopback_only;
+  o.participant =
+      dds::ParticipantOptionsFor(DdsConfig{}, SecurityConfig{}, dds, "replay", "replayer");
   auto replayer = dds::Replayer::Open(o);
   if (!replayer.ok()) return Fail("replay", replayer.status(), 2);
   if (!(*replayer)->truncation().empty()) {
@@ -67,6 +72,10 @@ void AddReplayCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--domain", args->domain, "DDS domain")->capture_default_str();
   cmd->add_option("--partition", args->partition, "DDS partition");
+  cmd->add_option("--keystore", args->keystore,
+                  "DDS Security keystore: replays as its 'replayer' identity, to the readers of "
+                  "that keystore only");
+  cmd->add_flag("--loopback-only", args->loopback_only, "UDP on 127.0.0.1 only");
   cmd->callback([args] { ExitCode() = Replay(*args); });
 }
 

@@ -122,8 +122,8 @@ int Launch(const RunArgs& args) {
   }
 
   // the launcher's own view: the learner's status
-  auto participant =
-      dds::Participant::Create(dds::ParticipantOptionsFor(run->config.dds, run->dds, "launcher"));
+  auto participant = dds::Participant::Create(
+      dds::ParticipantOptionsFor(run->config.dds, run->config.security, run->dds, "launcher"));
   if (!participant.ok()) return Fail("run", participant.status());
   auto statuses = dds::Reader<msg::NodeStatus>::Create(participant->get());
   if (!statuses.ok()) return Fail("run", statuses.status());
@@ -136,11 +136,13 @@ int Launch(const RunArgs& args) {
   const std::string& dir = run->dir;
   std::printf(
       "run: %s %s: learner, embedder, %s labeler, %d actor(s) on DDS domain %d, "
-      "partition %s%s\nrun: folder %s (logs in logs/)\n",
+      "partition %s%s%s\nrun: folder %s (logs in logs/)\n",
       run->resumed ? "resuming" : "started", run->config.env.name.c_str(),
       LabelerKindName(run->config.labeler.kind), run->actors, run->dds.domain_id,
       run->dds.partition.c_str(),
-      run->dds.loopback_only ? " (this host only: UDP on 127.0.0.1)" : "", dir.c_str());
+      run->dds.loopback_only ? " (this host only: UDP on 127.0.0.1)" : "",
+      run->dds.keystore.empty() ? "" : (", DDS Security: keystore " + run->dds.keystore).c_str(),
+      dir.c_str());
   std::fflush(stdout);
 
   Progress progress;
@@ -285,6 +287,12 @@ void AddRunCommand(CLI::App* app) {
                   "HOST:PORT of a Fast DDS discovery server every node uses");
   cmd->add_flag("--serve-discovery", r.serve_discovery,
                 "also start that discovery server (fast-discovery-server) as part of the run");
+  cmd->add_option("--keystore", r.dds.keystore,
+                  "DDS Security keystore of every node (clrvis security init; overrides "
+                  "security.keystore)");
+  cmd->add_flag("--insecure", r.dds.insecure,
+                "run across hosts without DDS Security (refused otherwise): anyone on the "
+                "network can join the run");
   cmd->add_option("--status-every", args->status_every_s, "seconds between progress lines")
       ->capture_default_str();
   cmd->callback(

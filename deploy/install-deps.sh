@@ -10,6 +10,8 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   # middleware and its code generator / tools
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # DDS Security keystores (clrvis security init): OpenSSL, as Fast DDS itself uses
+  libssl-dev
   # physics (Debian's mujoco CMake config names the qhull headers), rendering, maths, images
   libmujoco-dev libqhull-dev libosmesa6-dev libeigen3-dev libopencv-dev
   # command line, config, logging, json, http

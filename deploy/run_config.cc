@@ -1,5 +1,6 @@
 #include "deploy/run_config.h"
 
+#include "core/files.h"
 #include "core/yaml_fields.h"
 
 namespace clrvis {
@@ -8,6 +9,7 @@ Status RunConfig::Validate() const {
   CLRVIS_RETURN_IF_ERROR(env.Validate(file));
   CLRVIS_RETURN_IF_ERROR(render.Validate(file));
   CLRVIS_RETURN_IF_ERROR(dds.Validate(file));
+  CLRVIS_RETURN_IF_ERROR(security.Validate(file));
   CLRVIS_RETURN_IF_ERROR(actors.Validate(file));
   CLRVIS_RETURN_IF_ERROR(learner.Validate(file));
   CLRVIS_RETURN_IF_ERROR(ppo.Validate(file));
@@ -33,6 +35,7 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path) {
   ReadSection(&top, "env", &config.env);
   ReadSection(&top, "render", &config.render);
   ReadSection(&top, "dds", &config.dds);
+  ReadSection(&top, "security", &config.security);
   ReadSection(&top, "actors", &config.actors);
   ReadSection(&top, "learner", &config.learner);
   ReadSection(&top, "ppo", &config.ppo);
@@ -40,6 +43,10 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path) {
   ReadSection(&top, "embedder", &config.embedder);
   ReadSection(&top, "labeler", &config.labeler);
   CLRVIS_RETURN_IF_ERROR(top.Finish());
+  std::string& keystore = config.security.keystore;
+  if (!keystore.empty() && keystore.front() != '/') {  // relative to the config's folder
+    keystore = Absolute(ParentFolder(path) + "/" + keystore);
+  }
   CLRVIS_RETURN_IF_ERROR(config.Validate());
   return config;
 }

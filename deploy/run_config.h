@@ -19,6 +19,7 @@ struct RunConfig {
   EnvConfig env;
   RenderConfig render;
   DdsConfig dds;
+  SecurityConfig security;
   ActorsConfig actors;
   LearnerConfig learner;
   PpoConfig ppo;

@@ -9,18 +9,13 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "core/dds/security.h"
 #include "core/files.h"
 #include "deploy/run_record.h"
 #include "labeler/page_guard.h"
 
 namespace clrvis::cli {
 namespace {
-
-std::string Absolute(const std::string& path) {
-  if (!path.empty() && path[0] == '/') return path;
-  char cwd[4096];
-  return std::string(::getcwd(cwd, sizeof(cwd)) ? cwd : ".") + "/" + path;
-}
 
 std::string Timestamp() {
   const std::time_t t = std::time(nullptr);
@@ -74,6 +69,41 @@ std::string WithoutPageToken(const std::string& text) {
   return std::string("# copied by clrvis run, without labeler.human.token\n") + out.c_str() + "\n";
 }
 
+// The run's keystore: --keystore, else the one in launch.json (the run's start resolved a
+// relative security.keystore against its config's folder); every identity the run's nodes use
+// checked. A run across hosts needs one, or --insecure (when it started or now).
+Status ResolveSecurity(const nlohmann::json& launch, RunFolder* run) {
+  std::string& keystore = run->dds.keystore;
+  if (!keystore.empty()) {
+    keystore = Absolute(keystore);
+  } else if (launch.contains("keystore") && launch["keystore"].is_string()) {
+    keystore = launch["keystore"].get<std::string>();
+  }
+  run->dds.insecure =
+      run->dds.insecure || (launch.contains("insecure") && launch["insecure"].is_boolean() &&
+                            launch["insecure"].get<bool>());
+  if (keystore.empty()) {
+    if (!run->dds.loopback_only && !run->dds.insecure) {
+      return FailedPrecondition(
+          "a run across hosts (peers, a discovery server, or actors started elsewhere) uses DDS "
+          "Security: give it a keystore (security.keystore in the config, or --keystore DIR; made "
+          "by `clrvis security init DIR`), or say --insecure to let anyone on the network join "
+          "it");
+    }
+    return Status::Ok();
+  }
+  if (!run->dds.discovery_server.empty()) {
+    return InvalidArgument(
+        "a discovery server is not used with DDS Security here: give the hosts as --peers");
+  }
+  std::vector<std::string> identities = {"launcher", "learner", "embedder", "labeler"};
+  if (run->actors > 0) identities.push_back("actor");
+  for (const std::string& identity : identities) {
+    CLRVIS_RETURN_IF_ERROR(dds::CheckKeystore(keystore, identity));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
@@ -97,6 +127,31 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
   }
   CLRVIS_ASSIGN_OR_RETURN(run.config,
                           LoadRunConfig(run.resumed ? run.config_path : request.config));
+  if (!run.resumed) {  // what launch.json will say
+    launch = {
+        {"actors", request.actors >= 0 ? request.actors : run.config.actors.count},
+        {"domain", request.dds.domain_id >= 0 ? request.dds.domain_id : run.config.dds.domain_id},
+        {"env", run.config.env.name},
+        {"keystore", request.dds.keystore.empty() ? run.config.security.keystore
+                                                  : Absolute(request.dds.keystore)},
+        {"insecure", request.dds.insecure},
+        {"started", Timestamp()}};
+  }
+  run.actors = request.actors >= 0 ? request.actors : launch.value("actors", 1);
+  run.dds = request.dds;
+  run.dds.domain_id =
+      request.dds.domain_id >= 0 ? request.dds.domain_id : launch.value("domain", 0);
+  if (run.dds.partition.empty()) run.dds.partition = RandomPartition();
+  if (run.dds.peers.empty()) run.dds.peers = run.config.dds.peers;
+  if (run.dds.discovery_server.empty()) run.dds.discovery_server = run.config.dds.discovery_server;
+  if (request.serve_discovery && run.dds.discovery_server.empty()) {
+    return InvalidArgument("--serve-discovery needs --discovery-server HOST:PORT");
+  }
+  // one host: UDP on loopback only, so nothing off the machine can join or read
+  run.dds.loopback_only = run.dds.peers.empty() && run.dds.discovery_server.empty() &&
+                          run.actors >= run.config.actors.count;
+  CLRVIS_RETURN_IF_ERROR(ResolveSecurity(launch, &run));  // before anything is written
+
   if (!run.resumed) {
     run.dir = Absolute(request.out.empty() ? "runs/" + run.config.env.name + "-" + Timestamp()
                                            : request.out);
@@ -111,27 +166,9 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
     CLRVIS_ASSIGN_OR_RETURN(const std::string text, ReadFileUpTo(request.config, 1 << 20));
     run.config_path = run.dir + "/config.yaml";
     CLRVIS_RETURN_IF_ERROR(ReplaceFile(run.config_path, WithoutPageToken(text)));
-    launch = {
-        {"actors", request.actors >= 0 ? request.actors : run.config.actors.count},
-        {"domain", request.dds.domain_id >= 0 ? request.dds.domain_id : run.config.dds.domain_id},
-        {"env", run.config.env.name},
-        {"started", Timestamp()}};
     CLRVIS_RETURN_IF_ERROR(ReplaceFile(run.dir + "/launch.json", launch.dump(1) + "\n"));
   }
-  run.actors = request.actors >= 0 ? request.actors : launch.value("actors", 1);
   CLRVIS_RETURN_IF_ERROR(RecordBuild(&run));
-  run.dds = request.dds;
-  run.dds.domain_id =
-      request.dds.domain_id >= 0 ? request.dds.domain_id : launch.value("domain", 0);
-  if (run.dds.partition.empty()) run.dds.partition = RandomPartition();
-  if (run.dds.peers.empty()) run.dds.peers = run.config.dds.peers;
-  if (run.dds.discovery_server.empty()) run.dds.discovery_server = run.config.dds.discovery_server;
-  if (request.serve_discovery && run.dds.discovery_server.empty()) {
-    return InvalidArgument("--serve-discovery needs --discovery-server HOST:PORT");
-  }
-  // one host, and no DDS Security: UDP on loopback only, so nothing off the machine can join
-  run.dds.loopback_only = run.dds.peers.empty() && run.dds.discovery_server.empty() &&
-                          run.actors >= run.config.actors.count;
   if (run.config.labeler.kind == LabelerKind::kHuman) {
     run.page_token = run.config.labeler.human.token;
     if (run.page_token.empty()) {
@@ -171,6 +208,8 @@ StatusOr<std::vector<NodeSpec>> PlanNodes(const RunFolder& run, const std::strin
       }
       for (const std::string& p : run.dds.peers) n.argv.insert(n.argv.end(), {"--peers", p});
       if (run.dds.loopback_only) n.argv.push_back("--loopback-only");
+      if (!run.dds.keystore.empty()) n.argv.insert(n.argv.end(), {"--keystore", run.dds.keystore});
+      if (run.dds.insecure) n.argv.push_back("--insecure");
       n.argv.insert(n.argv.end(), extra.begin(), extra.end());
     }
     nodes.push_back(std::move(n));

@@ -4,10 +4,13 @@
 #include "deploy/run_folder.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
+
+#include "deploy/keystore.h"
 
 namespace clrvis::cli {
 namespace {
@@ -70,6 +73,7 @@ TEST_F(RunFolderTest, AResumedRunReadsItsLaunchBack) {
   r.out = base_ + "/run";
   r.actors = 2;
   r.dds.domain_id = 9;
+  r.dds.insecure = true;  // the config's other actors join from other hosts, without security
   ASSERT_TRUE(OpenRunFolder(r).ok());
   RunRequest again;
   again.resume = base_ + "/run";
@@ -109,6 +113,8 @@ TEST_F(RunFolderTest, MistakesAreClearErrors) {
   RunRequest with_server = serve;
   with_server.out = base_ + "/served";
   with_server.dds.discovery_server = "127.0.0.1:11900";
+  EXPECT_NE(OpenRunFolder(with_server).status().message().find("--insecure"), std::string::npos);
+  with_server.dds.insecure = true;
   auto run = OpenRunFolder(with_server);
   ASSERT_TRUE(run.ok());
   auto nodes = PlanNodes(*run, "/bin/clrvis", true);
@@ -116,6 +122,48 @@ TEST_F(RunFolderTest, MistakesAreClearErrors) {
   EXPECT_EQ((*nodes)[0].role, NodeRole::kDiscoveryServer);
   EXPECT_TRUE(Has((*nodes)[0].argv, "-p", "11900"));
   EXPECT_TRUE(Has((*nodes)[1].argv, "--discovery-server", "127.0.0.1:11900"));
+  EXPECT_NE(std::find((*nodes)[1].argv.begin(), (*nodes)[1].argv.end(), "--insecure"),
+            (*nodes)[1].argv.end());
+}
+
+// A run across hosts is secure unless told otherwise; its keystore goes to every node, is kept
+// for --resume, and is checked before anything starts.
+TEST_F(RunFolderTest, ARunAcrossHostsNeedsAKeystoreOrInsecure) {
+  RunRequest peers;
+  peers.config = config_;
+  peers.out = base_ + "/peers";
+  peers.dds.peers = {"10.0.0.2"};
+  const Status refused = OpenRunFolder(peers).status();
+  EXPECT_EQ(refused.code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(refused.message().find("clrvis security init"), std::string::npos)
+      << refused.ToString();
+  RunRequest remote_actors;  // actors started elsewhere, found by multicast
+  remote_actors.config = config_;
+  remote_actors.out = base_ + "/remote";
+  remote_actors.actors = 0;
+  EXPECT_EQ(OpenRunFolder(remote_actors).status().code(), StatusCode::kFailedPrecondition);
+
+  ASSERT_TRUE(InitKeystore({base_ + "/keys"}).ok());
+  peers.dds.keystore = base_ + "/keys";
+  auto run = OpenRunFolder(peers);
+  ASSERT_TRUE(run.ok()) << run.status().ToString();
+  auto nodes = PlanNodes(*run, "/bin/clrvis", false);
+  ASSERT_TRUE(nodes.ok());
+  for (const NodeSpec& n : *nodes)
+    EXPECT_TRUE(Has(n.argv, "--keystore", base_ + "/keys")) << n.name;
+  run = StatusOr<RunFolder>(InvalidArgument("closed"));  // its lock
+  RunRequest resume;
+  resume.resume = base_ + "/peers";
+  resume.dds.peers = {"10.0.0.2"};
+  auto resumed = OpenRunFolder(resume);
+  ASSERT_TRUE(resumed.ok()) << resumed.status().ToString();
+  EXPECT_EQ(resumed->dds.keystore, base_ + "/keys");
+  resumed = StatusOr<RunFolder>(InvalidArgument("closed"));
+
+  RunRequest open_key = peers;  // a key others can read is refused before anything starts
+  open_key.out = base_ + "/open";
+  ASSERT_EQ(::chmod((base_ + "/keys/identities/actor/key.pem").c_str(), 0640), 0);
+  EXPECT_NE(OpenRunFolder(open_key).status().message().find("chmod 600"), std::string::npos);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 # Multi-process and integration tests. Unit tests live beside their sources.
 add_library(clrvis_test_support STATIC support/processes.cc support/samples.cc
-  support/status_watch.cc)
+  support/status_watch.cc support/hostile.cc)
 target_include_directories(clrvis_test_support PUBLIC ${CLRVIS_SOURCE_ROOT})
 target_compile_definitions(clrvis_test_support PRIVATE CLRVIS_BINARY_DIR="${CMAKE_BINARY_DIR}"
   CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
@@ -16,6 +16,10 @@ add_dependencies(dds_roundtrip_test dds_peer)
 clrvis_test(dds_shm_test SOURCES dds_shm_test.cc
   DEPS clrvis_dds clrvis_test_support LABELS integration SERIAL)
 add_dependencies(dds_shm_test dds_peer)
+
+# DDS Security between participants of one process: keystores, authentication, permissions
+clrvis_test(secure_dds_test SOURCES secure_dds_test.cc
+  DEPS clrvis_dds clrvis_keystore clrvis_test_support LABELS integration)
 
 clrvis_test(oracle_learning_test SOURCES oracle_learning_test.cc
   DEPS clrvis_deploy clrvis_learner clrvis_actors LABELS slow)
@@ -78,6 +82,11 @@ add_dependencies(human_resume_test clrvis)
 clrvis_test(disk_full_test SOURCES disk_full_test.cc
   DEPS clrvis_learner clrvis_test_support LABELS integration system SERIAL)
 add_dependencies(disk_full_test clrvis)
+# whole runs with DDS Security: strangers and another CA's nodes cannot touch them; recorded
+# and replayed with the keystore
+clrvis_test(secure_run_test SOURCES secure_run_test.cc DEPS clrvis_test_support clrvis_deploy
+  clrvis_mcap LABELS integration system)
+add_dependencies(secure_run_test clrvis)
 # runs that repeat bit for bit: beside other tests (not SERIAL), where timing differs most
 clrvis_test(repeat_test SOURCES repeat_test.cc DEPS clrvis_test_support clrvis_deploy
   LABELS integration system)

@@ -2,8 +2,10 @@
 // machines. `clrvis run` (learner, embedder, labeler, no actors of its own) runs in the first;
 // two `clrvis actor`s run in the second, each with a private /dev/shm, so shared memory cannot
 // carry anything between the "hosts" and every byte goes over UDP. They find the learner
-// through a Fast DDS discovery server (started by `clrvis run --serve-discovery`) or through
-// unicast peers; the run finishes with the remote actors' rollouts and frames, the remote
+// through a Fast DDS discovery server (started by `clrvis run --serve-discovery`, without
+// security: --insecure) or through unicast peers with DDS Security (the run's keystore made by
+// `clrvis security init`, the actors' host given only `clrvis security export --identity
+// actor`); the run finishes with the remote actors' rollouts and frames, the remote
 // actors stop by themselves when the learner is done, and what the run computed is, byte for
 // byte, what the same config computes with both actors on one host. And a run all on one host
 // cannot be joined from the other. Needs root (CI runs as root).
@@ -124,7 +126,7 @@ class NetnsTest : public ::testing::Test {
 };
 
 TEST_F(NetnsTest, RemoteActorsJoinThroughADiscoveryServer) {
-  const std::string server = "--discovery-server " + subnet_ + ".1:11811";
+  const std::string server = "--discovery-server " + subnet_ + ".1:11811 --insecure";
   StartRun(server + " --serve-discovery");
   std::this_thread::sleep_for(1s);
   StartActor(0, server);
@@ -132,11 +134,28 @@ TEST_F(NetnsTest, RemoteActorsJoinThroughADiscoveryServer) {
   ExpectTheRunFinishedOnRemoteActors();
 }
 
-TEST_F(NetnsTest, RemoteActorsJoinThroughUnicastPeers) {
+TEST_F(NetnsTest, RemoteActorsJoinASecureRunThroughUnicastPeers) {
+  const std::string clrvis = testing::BuiltProgram("deploy/clrvis");
+  ASSERT_EQ(Sh(clrvis + " security init " + dir_ + "/keys > " + dir_ + "/keys.log && " + clrvis +
+               " security export " + dir_ + "/keys --identity actor --out " + dir_ +
+               "/actor-host-keys >> " + dir_ + "/keys.log"),
+            0)
+      << ReadFile(dir_ + "/keys.log");
+  std::ofstream(config_, std::ios::app) << "security: {keystore: keys}\n";
   StartRun("--peers " + subnet_ + ".2");
-  StartActor(0, "--peers " + subnet_ + ".1");
-  StartActor(1, "--peers " + subnet_ + ".1");
+  const std::string joins = "--peers " + subnet_ + ".1 --keystore " + dir_ + "/actor-host-keys";
+  StartActor(0, joins);
+  StartActor(1, joins);
   ExpectTheRunFinishedOnRemoteActors();
+  EXPECT_NE(ReadFile(dir_ + "/launcher.log").find("DDS Security"), std::string::npos);
+}
+
+// Without a keystore, a run across hosts is refused unless it says --insecure.
+TEST_F(NetnsTest, ARunAcrossHostsWithoutAKeystoreIsRefused) {
+  StartRun("--peers " + subnet_ + ".2");
+  ASSERT_EQ(run_->Wait(60s), std::optional<int>(2));
+  EXPECT_NE(ReadFile(dir_ + "/launcher.log").find("--insecure"), std::string::npos)
+      << ReadFile(dir_ + "/launcher.log");
 }
 
 // A run all on one host (every actor local, no peers, no discovery server) has UDP on loopback
@@ -144,7 +163,7 @@ TEST_F(NetnsTest, RemoteActorsJoinThroughUnicastPeers) {
 // never joins it, and the run finishes with its own actors alone.
 TEST_F(NetnsTest, AOneHostRunCannotBeJoinedFromAnotherHost) {
   StartRun("", /*local_actors=*/2);
-  StartActor(0, "--peers " + subnet_ + ".1");
+  StartActor(0, "--peers " + subnet_ + ".1 --insecure");
   ASSERT_EQ(run_->Wait(600s), std::optional<int>(0)) << ReadFile(dir_ + "/launcher.log");
   EXPECT_NE(ReadFile(dir_ + "/launcher.log").find("this host only"), std::string::npos);
   actors_[0].Signal(SIGINT);

@@ -14,13 +14,15 @@
 #include <fstream>
 
 #include "core/config.h"
+#include "core/dds/security.h"
 
 namespace clrvis::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
-ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const DdsOverrides& overrides,
-                                         const std::string& name) {
+ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const SecurityConfig& security,
+                                         const DdsOverrides& overrides, const std::string& name,
+                                         const std::string& identity) {
   ParticipantOptions o;
   o.profile_file = config.profile_file;
   o.profile_name = config.profile;
@@ -31,7 +33,18 @@ ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const DdsOverr
   o.discovery_server =
       overrides.discovery_server.empty() ? config.discovery_server : overrides.discovery_server;
   o.loopback_only = overrides.loopback_only;
+  o.keystore = overrides.keystore.empty() ? security.keystore : overrides.keystore;
+  o.identity = identity.empty() ? name : identity;
   return o;
+}
+
+Status CheckSecureAcrossHosts(const ParticipantOptions& o, bool insecure) {
+  const bool across_hosts = !o.peers.empty() || !o.discovery_server.empty();
+  if (!across_hosts || !o.keystore.empty() || insecure) return Status::Ok();
+  return FailedPrecondition(
+      "a run across hosts uses DDS Security: give it a keystore (security.keystore in the "
+      "config, or --keystore DIR; made by `clrvis security init DIR`), or say --insecure to "
+      "let anyone on the network join it");
 }
 
 std::string DefaultProfileFile() {
@@ -145,12 +158,28 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
     CLRVIS_RETURN_IF_ERROR(ApplyLoopbackOnly(resolved, &qos));
   }
 
+  if (!resolved.keystore.empty()) {
+    if (!resolved.discovery_server.empty()) {
+      return InvalidArgument(
+          "a discovery server is not used with DDS Security here: give the hosts as peers");
+    }
+    CLRVIS_RETURN_IF_ERROR(CheckKeystore(resolved.keystore, resolved.identity));
+    for (const auto& [name, value] : SecurityProperties(resolved.keystore, resolved.identity)) {
+      qos.properties().properties().emplace_back(name, value);
+    }
+  }
+
   std::unique_ptr<Participant> self(new Participant(resolved));
   self->participant_ = factory->create_participant(resolved.domain_id, qos);
   if (self->participant_ == nullptr) {
-    return Internal("Fast DDS refused to create participant '" + resolved.name + "' on domain " +
-                    std::to_string(resolved.domain_id) + " with profile '" + resolved.profile_name +
-                    "'");
+    return Internal(
+        "Fast DDS refused to create participant '" + resolved.name + "' on domain " +
+        std::to_string(resolved.domain_id) + " with profile '" + resolved.profile_name + "'" +
+        (resolved.keystore.empty()
+             ? std::string()
+             : " and identity '" + resolved.identity + "' of keystore '" + resolved.keystore +
+                   "' (its certificate, permissions or governance were refused: "
+                   "see Fast DDS's message above)"));
   }
   fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
   fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;

@@ -48,6 +48,10 @@ struct ParticipantOptions {
   // to this host's participants besides shared memory): a one-host run without DDS Security,
   // which nothing off the machine can join or read
   bool loopback_only = false;
+  // DDS Security (core/dds/security.h): the keystore's folder (absolute), and which of its
+  // identities this participant is ("learner", "actor", ...). Empty keystore: no security.
+  std::string keystore;
+  std::string identity;
 };
 
 // What a command line may change of a run config's dds section (empty or negative: keep).
@@ -57,12 +61,22 @@ struct DdsOverrides {
   std::vector<std::string> peers;
   std::string discovery_server;
   bool loopback_only = false;  // (ParticipantOptions::loopback_only)
+  std::string keystore;        // overrides security.keystore
+  // a run across hosts without a keystore: said explicitly (otherwise refused)
+  bool insecure = false;
 };
 
-// The options of a participant named `name` of a run with this dds section and overrides: the
-// one place a run config becomes participant options.
-ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const DdsOverrides& overrides,
-                                         const std::string& name);
+// The options of a participant named `name` of a run with these dds and security sections and
+// overrides, as `identity` of the keystore (empty: `name`): the one place a run config becomes
+// participant options.
+ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const SecurityConfig& security,
+                                         const DdsOverrides& overrides, const std::string& name,
+                                         const std::string& identity = "");
+
+// Whether participants with these options would talk to other hosts (peers, a discovery
+// server, or not restricted to loopback) without DDS Security, and nobody said --insecure:
+// refused, naming the way out.
+Status CheckSecureAcrossHosts(const ParticipantOptions& options, bool insecure);
 
 // The XML profile file to use: $CLRVIS_DDS_PROFILE if set, else deploy/profiles/clrvis.xml
 // of the source tree this binary was built from.

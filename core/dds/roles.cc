@@ -1,0 +1,63 @@
+#include "core/dds/roles.h"
+
+#include "core/dds/topics.h"
+
+namespace clrvis::dds {
+
+namespace {
+
+template <typename T>
+std::string Name() {
+  return TopicTraits<T>::kName;
+}
+
+std::vector<std::string> AllTopics() {
+  return {Name<msg::PolicyWeights>(),  Name<msg::RewardModelWeights>(), Name<msg::RolloutChunk>(),
+          Name<msg::SampleRequest>(),  Name<msg::LabelFrame>(),         Name<msg::StateMap>(),
+          Name<msg::ClusterRanking>(), Name<msg::Comparisons>(),        Name<msg::NodeStatus>()};
+}
+
+std::vector<RoleTopics> MakeRoles() {
+  using namespace msg;
+  const std::string status = Name<NodeStatus>();
+  return {
+      {"learner",
+       {Name<PolicyWeights>(), Name<RewardModelWeights>(), Name<SampleRequest>(), status},
+       {Name<RolloutChunk>(), Name<LabelFrame>(), Name<ClusterRanking>(), Name<Comparisons>(),
+        status}},
+      {"embedder",
+       {Name<StateMap>(), status},
+       {Name<SampleRequest>(), Name<LabelFrame>(), Name<RewardModelWeights>(), status}},
+      {"labeler",
+       {Name<ClusterRanking>(), Name<Comparisons>(), status},
+       {Name<LabelFrame>(), Name<StateMap>(), status}},
+      {"actor",
+       {Name<RolloutChunk>(), Name<LabelFrame>(), status},
+       {Name<PolicyWeights>(), Name<SampleRequest>(), status}},
+      {"launcher", {}, {status}},
+      {"recorder", {}, AllTopics()},
+      {"replayer", AllTopics(), {}},
+  };
+}
+
+}  // namespace
+
+const std::vector<RoleTopics>& Roles() {
+  static const std::vector<RoleTopics> roles = MakeRoles();
+  return roles;
+}
+
+const RoleTopics* FindRole(const std::string& role) {
+  for (const RoleTopics& r : Roles()) {
+    if (r.role == role) return &r;
+  }
+  return nullptr;
+}
+
+std::string RoleNames() {
+  std::string names;
+  for (const RoleTopics& r : Roles()) names += (names.empty() ? "" : ", ") + r.role;
+  return names;
+}
+
+}  // namespace clrvis::dds

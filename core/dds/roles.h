@@ -1,0 +1,28 @@
+// The roles of a run's participants and the topics each may publish and subscribe: who may
+// say what (shared/DESIGN.md, "Repeatability and trust"). DDS Security's permissions grant each
+// role exactly these topics (deploy/security_documents.h); the same table says which role's
+// writer a control sample must come from.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace clrvis::dds {
+
+struct RoleTopics {
+  std::string role;  // "learner", "actor", ...: an identity of a keystore
+  std::vector<std::string> publish;
+  std::vector<std::string> subscribe;
+};
+
+// learner, embedder, labeler, actor; launcher (the run's own view of NodeStatus); recorder
+// (subscribes to every topic) and replayer (publishes every topic).
+const std::vector<RoleTopics>& Roles();
+
+// The role named `role`, or nullptr.
+const RoleTopics* FindRole(const std::string& role);
+
+// "learner, embedder, ...": for messages.
+std::string RoleNames();
+
+}  // namespace clrvis::dds

@@ -1,0 +1,23 @@
+// The XML documents of DDS Security's builtin access control (OMG DDS Security 1.1, 9.4), as
+// `clrvis security init` writes them before signing (deploy/keystore.h):
+// - governance: every domain 0..232, no unauthenticated participant, join access control,
+//   discovery and liveliness encrypted, RTPS messages signed; every topic with read and write
+//   access control, its submessages signed and its data encrypted;
+// - permissions of one role: the topics core/dds/roles.h grants it, in any partition, on every
+//   domain, for the validity of its certificate; everything else denied.
+#pragma once
+
+#include <string>
+
+#include "core/dds/roles.h"
+
+namespace clrvis::cli {
+
+std::string GovernanceXml();
+
+// `subject`: the identity certificate's subject in RFC 2253 form ("CN=actor,O=CLRVis ...");
+// `not_before`/`not_after`: "YYYY-MM-DDTHH:MM:SS" (UTC).
+std::string PermissionsXml(const dds::RoleTopics& role, const std::string& subject,
+                           const std::string& not_before, const std::string& not_after);
+
+}  // namespace clrvis::cli

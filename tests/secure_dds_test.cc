@@ -1,0 +1,193 @@
+// DDS Security between real participants (tests/secure_run_test.cc runs a whole secure run):
+// the identities of one keystore talk, encrypted, with large samples fragmented; a participant
+// without security, and one holding another CA's certificates, never match anything of theirs;
+// the permissions of a role are enforced (an actor cannot publish PolicyWeights or
+// ClusterRanking, nor subscribe to rankings), and a certificate with permissions not its own,
+// or a permissions document changed after signing, is refused.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <thread>
+
+#include "core/dds/endpoint.h"
+#include "core/dds/security.h"
+#include "core/files.h"
+#include "deploy/keystore.h"
+#include "tests/support/processes.h"
+#include "tests/support/samples.h"
+
+namespace clrvis {
+namespace {
+
+using namespace std::chrono_literals;
+
+class SecureDdsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    char pattern[] = "/tmp/clrvis-secure-dds-XXXXXX";
+    root_ = ::mkdtemp(pattern);
+    ASSERT_TRUE(cli::InitKeystore({root_ + "/keys"}).ok());
+    ASSERT_TRUE(cli::InitKeystore({root_ + "/other"}).ok());  // another CA, same roles
+  }
+  static void TearDownTestSuite() { std::system(("rm -rf " + root_).c_str()); }
+
+  // A participant of this test's domain and partition as `identity` of `keystore` (none:
+  // without security).
+  StatusOr<std::unique_ptr<dds::Participant>> Make(const std::string& identity,
+                                                   const std::string& keystore) {
+    dds::ParticipantOptions o;
+    o.domain_id = domain_;
+    o.partition = testing::UniquePartition();
+    o.name = identity.empty() ? "stranger" : identity;
+    o.loopback_only = true;
+    o.keystore = keystore;
+    o.identity = identity;
+    return dds::Participant::Create(o);
+  }
+  std::unique_ptr<dds::Participant> MakeOk(const std::string& identity,
+                                           const std::string& keystore) {
+    auto p = Make(identity, keystore);
+    EXPECT_TRUE(p.ok()) << p.status().ToString();
+    return p.ok() ? std::move(p).value() : nullptr;
+  }
+  std::string Keys() const { return root_ + "/keys"; }
+  std::string Other() const { return root_ + "/other"; }
+
+  static std::string root_;
+  const int domain_ = testing::UniqueDomainId();
+};
+std::string SecureDdsTest::root_;
+
+msg::PolicyWeights BigWeights(uint64_t version) {
+  return testing::SamplePolicyWeights(version, 600000);  // 2.4 MB: fragmented, encrypted
+}
+
+TEST_F(SecureDdsTest, TheIdentitiesOfOneKeystoreTalkWithLargeSamples) {
+  auto learner = MakeOk("learner", Keys());
+  auto actor = MakeOk("actor", Keys());
+  ASSERT_TRUE(learner && actor);
+  auto writer = std::move(dds::Writer<msg::PolicyWeights>::Create(learner.get())).value();
+  auto reader = std::move(dds::Reader<msg::PolicyWeights>::Create(actor.get())).value();
+  ASSERT_TRUE(writer->WaitForReaders(1, 30s).ok());
+  const msg::PolicyWeights sent = BigWeights(7);
+  ASSERT_TRUE(writer->Write(sent).ok());
+  msg::PolicyWeights got;
+  ASSERT_TRUE(reader->TakeWithin(30s, &got).ok());
+  EXPECT_TRUE(got == sent);
+
+  // and the other way: an actor's frames reach the learner
+  auto frames_in = std::move(dds::Reader<msg::LabelFrame>::Create(learner.get())).value();
+  auto frames_out = std::move(dds::Writer<msg::LabelFrame>::Create(actor.get())).value();
+  ASSERT_TRUE(frames_out->WaitForReaders(1, 30s).ok());
+  const msg::LabelFrame frame = testing::SampleLabelFrame(42);
+  ASSERT_TRUE(frames_out->Write(frame).ok());
+  msg::LabelFrame got_frame;
+  ASSERT_TRUE(frames_in->TakeWithin(30s, &got_frame).ok());
+  EXPECT_TRUE(got_frame == frame);
+}
+
+TEST_F(SecureDdsTest, AStrangerAndAnotherCasLearnerNeverMatch) {
+  auto learner = MakeOk("learner", Keys());
+  auto actor = MakeOk("actor", Keys());
+  auto stranger = MakeOk("", "");              // no security at all
+  auto impostor = MakeOk("learner", Other());  // a learner's certificate of another CA
+  ASSERT_TRUE(learner && actor && stranger && impostor);
+  using dds::Reader;
+  using dds::Writer;
+  auto weights_out = std::move(Writer<msg::PolicyWeights>::Create(learner.get())).value();
+  auto weights_in = std::move(Reader<msg::PolicyWeights>::Create(actor.get())).value();
+  auto requests_in = std::move(Reader<msg::SampleRequest>::Create(actor.get())).value();
+  auto statuses_in = std::move(Reader<msg::NodeStatus>::Create(actor.get())).value();
+  // the stranger eavesdrops on the weights and sends a stop and a request from far ahead
+  auto eavesdrop = std::move(Reader<msg::PolicyWeights>::Create(stranger.get())).value();
+  auto stop_out = std::move(Writer<msg::NodeStatus>::Create(stranger.get())).value();
+  auto request_out = std::move(Writer<msg::SampleRequest>::Create(stranger.get())).value();
+  // the impostor sends weights of the last version there can be
+  auto impostor_out = std::move(Writer<msg::PolicyWeights>::Create(impostor.get())).value();
+
+  // the run's own pair matches; then the others have had as long, and more, to match
+  ASSERT_TRUE(weights_out->WaitForReaders(1, 30s).ok());
+  std::this_thread::sleep_for(3s);
+  EXPECT_EQ(weights_out->Matched(), 1);
+  EXPECT_EQ(weights_in->Matched(), 1);
+  EXPECT_EQ(eavesdrop->Matched(), 0);
+  EXPECT_EQ(stop_out->Matched(), 0);
+  EXPECT_EQ(request_out->Matched(), 0);
+  EXPECT_EQ(impostor_out->Matched(), 0);
+
+  // the hostile samples go out anyway (to whoever might listen); only the learner's arrive
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(impostor_out->Write(BigWeights(~uint64_t{0})).ok());
+    msg::NodeStatus stop = testing::SampleNodeStatus(1);
+    stop.role("learner");
+    stop.health(msg::HEALTH_STOPPING);
+    ASSERT_TRUE(stop_out->Write(stop).ok());
+    ASSERT_TRUE(request_out->Write(testing::SampleSampleRequest(1000000)).ok());
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_TRUE(weights_out->Write(BigWeights(3)).ok());
+  msg::PolicyWeights got;
+  ASSERT_TRUE(weights_in->TakeWithin(30s, &got).ok());
+  EXPECT_EQ(got.version(), 3u);
+  std::this_thread::sleep_for(1s);
+  EXPECT_FALSE(weights_in->TakeNext(&got)) << "a second sample, version " << got.version();
+  msg::NodeStatus status;
+  EXPECT_FALSE(statuses_in->TakeNext(&status)) << "a status from " << status.role();
+  msg::SampleRequest request;
+  EXPECT_FALSE(requests_in->TakeNext(&request)) << "a request of round " << request.round();
+  EXPECT_FALSE(eavesdrop->TakeNext(&got));
+}
+
+TEST_F(SecureDdsTest, AnActorsPermissionsAreEnforced) {
+  auto actor = MakeOk("actor", Keys());
+  ASSERT_TRUE(actor);
+  // what an actor may do
+  EXPECT_TRUE(dds::Writer<msg::RolloutChunk>::Create(actor.get()).ok());
+  EXPECT_TRUE(dds::Writer<msg::LabelFrame>::Create(actor.get()).ok());
+  EXPECT_TRUE(dds::Reader<msg::PolicyWeights>::Create(actor.get()).ok());
+  // and what it may not: Fast DDS refuses the endpoints
+  EXPECT_FALSE(dds::Writer<msg::PolicyWeights>::Create(actor.get()).ok());
+  EXPECT_FALSE(dds::Writer<msg::ClusterRanking>::Create(actor.get()).ok());
+  EXPECT_FALSE(dds::Writer<msg::Comparisons>::Create(actor.get()).ok());
+  EXPECT_FALSE(dds::Writer<msg::SampleRequest>::Create(actor.get()).ok());
+  EXPECT_FALSE(dds::Writer<msg::StateMap>::Create(actor.get()).ok());
+  EXPECT_FALSE(dds::Reader<msg::ClusterRanking>::Create(actor.get()).ok());
+  // the recorder reads everything and writes nothing
+  auto recorder = MakeOk("recorder", Keys());
+  ASSERT_TRUE(recorder);
+  EXPECT_TRUE(dds::Reader<msg::ClusterRanking>::Create(recorder.get()).ok());
+  EXPECT_FALSE(dds::Writer<msg::NodeStatus>::Create(recorder.get()).ok());
+}
+
+// A keystore folder whose "actor" identity is the actor's certificate and key with `permissions`
+std::string ForgedKeystore(const std::string& keys, const std::string& name,
+                           const std::string& permissions) {
+  const std::string dir = ParentFolder(keys) + "/" + name;
+  std::system(("rm -rf " + dir + " && cp -a " + keys + " " + dir).c_str());
+  std::ofstream(dir + "/identities/actor/permissions.p7s") << permissions;
+  return dir;
+}
+
+TEST_F(SecureDdsTest, PermissionsNotOfTheCertificateOrChangedAreRefused) {
+  // the learner's permissions (signed by the CA) with the actor's certificate
+  const std::string borrowed = ForgedKeystore(
+      Keys(), "borrowed", testing::ReadFile(Keys() + "/identities/learner/permissions.p7s"));
+  auto p = Make("actor", borrowed);
+  EXPECT_FALSE(p.ok());
+  // the actor's own permissions, granting one more topic after they were signed
+  std::string text = testing::ReadFile(Keys() + "/identities/actor/permissions.p7s");
+  const std::string grant = "<topic>clrvis/RolloutChunk</topic>";
+  const size_t at = text.find(grant);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "<topic>clrvis/PolicyWeights</topic>");
+  const std::string changed = ForgedKeystore(Keys(), "changed", text);
+  p = Make("actor", changed);
+  EXPECT_FALSE(p.ok());
+  // the untouched identity, as a control
+  EXPECT_TRUE(Make("actor", Keys()).ok());
+}
+
+}  // namespace
+}  // namespace clrvis

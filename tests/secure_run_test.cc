@@ -1,0 +1,182 @@
+// Whole runs with DDS Security, as a user makes them: `clrvis security init`, a config whose
+// `security: {keystore: keys}` is relative to it, `clrvis run`. A stranger without security and
+// another CA's replayer (it may publish every topic, with its own CA) publish the hostile
+// samples of tests/support/hostile.h into the run's domain and partition for the whole run:
+// none of their writers ever matches a reader of the run, and the run computes the same bytes
+// as an undisturbed one. A secure run is recorded by `clrvis record --keystore` (and not at all
+// by a recorder without one), and `clrvis replay --keystore` publishes the capture to the
+// keystore's readers only.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "core/mcap/mcap.h"
+#include "deploy/run_compare.h"
+#include "tests/support/hostile.h"
+#include "tests/support/processes.h"
+#include "tests/support/status_watch.h"
+
+namespace clrvis {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::CounterOf;
+using testing::ReadFile;
+
+class SecureRunTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    base_ = ::testing::TempDir() + "/secure_run_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::system(("rm -rf " + base_ + " && mkdir -p " + base_).c_str());
+    for (const char* keys : {"keys", "other"}) {
+      auto init =
+          testing::StartClrvis(std::string("security init ") + base_ + "/" + keys, Log("init"));
+      ASSERT_TRUE(init.has_value());
+      ASSERT_EQ(init->Wait(60s), std::optional<int>(0)) << ReadFile(Log("init"));
+    }
+    testing::ShortRun run;
+    run.domain = domain_;
+    std::ofstream(base_ + "/config.yaml")
+        << testing::ShortRunConfig(run) << "security: {keystore: keys}\n";
+  }
+  void TearDown() override {
+    if (!HasFailure()) std::system(("rm -rf " + base_).c_str());
+  }
+
+  std::string Log(const std::string& name) const { return base_ + "/" + name + ".log"; }
+  std::string Dir(const std::string& name) const { return base_ + "/" + name; }
+  std::string Partition(const std::string& name) const { return partition_ + "-" + name; }
+  ChildProcess Clrvis(const std::string& args, const std::string& name) {
+    auto p = testing::StartClrvis(args, Log(name));
+    EXPECT_TRUE(p.has_value());
+    return std::move(*p);
+  }
+  ChildProcess StartRun(const std::string& name) {
+    return Clrvis("run " + base_ + "/config.yaml --out " + Dir(name) + " --partition " +
+                      Partition(name) + " --status-every 2",
+                  name);
+  }
+  dds::ParticipantOptions Options(const std::string& partition, int domain,
+                                  const std::string& keystore = "",
+                                  const std::string& identity = "") const {
+    dds::ParticipantOptions o;
+    o.domain_id = domain;
+    o.partition = partition;
+    o.name = "stranger";
+    o.loopback_only = true;  // as the run's nodes: over loopback and shared memory
+    o.keystore = keystore;
+    o.identity = identity;
+    return o;
+  }
+  NodeReport Status(const std::string& run, const std::string& node) {
+    return testing::StatusFile(Dir(run) + "/logs/" + node + ".status.json");
+  }
+
+  std::string base_;
+  const int domain_ = testing::UniqueDomainId() + 40;
+  const std::string partition_ = testing::UniquePartition();
+};
+
+TEST_F(SecureRunTest, StrangersWithoutTheCaCannotTouchASecureRun) {
+  ChildProcess a = StartRun("a");
+  ASSERT_EQ(a.Wait(300s), std::optional<int>(0)) << ReadFile(Log("a"));
+  EXPECT_NE(ReadFile(Log("a")).find("DDS Security: keystore " + base_ + "/keys"), std::string::npos)
+      << ReadFile(Log("a"));
+
+  ChildProcess b = StartRun("b");
+  auto stranger = testing::HostileStranger::Create(Options(Partition("b"), domain_));
+  auto impostor = testing::HostileStranger::Create(
+      Options(Partition("b"), domain_, base_ + "/other", "replayer"));
+  ASSERT_TRUE(stranger && impostor);
+  std::optional<int> exit;
+  const auto deadline = std::chrono::steady_clock::now() + 300s;
+  while (!exit && std::chrono::steady_clock::now() < deadline) {
+    stranger->Publish();
+    impostor->Publish();
+    exit = b.Wait(100ms);
+  }
+  ASSERT_EQ(exit, std::optional<int>(0)) << ReadFile(Log("b"));
+  EXPECT_GT(stranger->published(), 20);
+  EXPECT_EQ(stranger->max_matched(), 0);
+  EXPECT_EQ(impostor->max_matched(), 0);
+
+  std::vector<std::string> compared;
+  const auto d = cli::FirstDifference(Dir("a"), Dir("b"), &compared);
+  EXPECT_FALSE(d.has_value()) << d->Describe();
+  EXPECT_EQ(compared.size(), 7u);  // curve, metrics, dataset, both checkpoints, both maps
+  const NodeReport learner = Status("b", "learner");
+  for (const char* c : {"stale_chunks", "malformed_chunks", "stale_frames", "malformed_frames",
+                        "stale_feedback", "malformed_feedback"}) {
+    EXPECT_EQ(CounterOf(learner, c), 0) << c;
+  }
+  EXPECT_EQ(CounterOf(learner, "finished"), 1);
+}
+
+std::map<std::string, int> MessagesPerTopic(const std::string& capture) {
+  std::map<std::string, int> count;
+  auto reader = mcap::McapReader::Open(capture);
+  EXPECT_TRUE(reader.ok()) << reader.status().ToString();
+  if (!reader.ok()) return count;
+  const auto channels = (*reader)->channels();
+  EXPECT_TRUE((*reader)
+                  ->ReadMessages([&](const mcap::Message& m) {
+                    ++count[channels.at(m.channel_id).topic];
+                    return true;
+                  })
+                  .ok());
+  return count;
+}
+
+TEST_F(SecureRunTest, ASecureRunIsRecordedWithTheKeystoreAndReplayedToItsReadersOnly) {
+  const std::string joined =
+      " --loopback-only --domain " + std::to_string(domain_) + " --partition " + Partition("c");
+  ChildProcess recorder =
+      Clrvis("record --out " + base_ + "/c.mcap --keystore " + base_ + "/keys" + joined, "record");
+  ChildProcess eavesdropper =
+      Clrvis("record --out " + base_ + "/eavesdropped.mcap" + joined, "eavesdrop");
+  std::this_thread::sleep_for(2s);  // both readers exist before the run's first sample
+  ChildProcess run = StartRun("c");
+  ASSERT_EQ(run.Wait(300s), std::optional<int>(0)) << ReadFile(Log("c"));
+  recorder.Signal(SIGINT);
+  eavesdropper.Signal(SIGINT);
+  ASSERT_EQ(recorder.Wait(30s), std::optional<int>(0)) << ReadFile(Log("record"));
+  ASSERT_EQ(eavesdropper.Wait(30s), std::optional<int>(0)) << ReadFile(Log("eavesdrop"));
+
+  const auto recorded = MessagesPerTopic(base_ + "/c.mcap");
+  for (const char* topic :
+       {"clrvis/PolicyWeights", "clrvis/RewardModelWeights", "clrvis/RolloutChunk",
+        "clrvis/SampleRequest", "clrvis/LabelFrame", "clrvis/StateMap", "clrvis/ClusterRanking"}) {
+    EXPECT_GT(recorded.count(topic) ? recorded.at(topic) : 0, 0) << topic;
+  }
+  EXPECT_EQ(recorded.at("clrvis/ClusterRanking"), 2);  // one per round
+  EXPECT_TRUE(MessagesPerTopic(base_ + "/eavesdropped.mcap").empty());
+
+  // the capture replayed on another domain: the keystore's actor gets the policies, a
+  // participant without security never matches the replayer
+  const int replay_domain = domain_ + 1;
+  auto secure =
+      dds::Participant::Create(Options(Partition("r"), replay_domain, base_ + "/keys", "actor"));
+  auto open = dds::Participant::Create(Options(Partition("r"), replay_domain));
+  ASSERT_TRUE(secure.ok() && open.ok());
+  auto policies = std::move(dds::Reader<msg::PolicyWeights>::Create(secure->get())).value();
+  auto overheard = std::move(dds::Reader<msg::PolicyWeights>::Create(open->get())).value();
+  ChildProcess replay = Clrvis("replay " + base_ +
+                                   "/c.mcap --as-fast-as-possible --topics clrvis/PolicyWeights "
+                                   "--wait-readers 1 --keystore " +
+                                   base_ + "/keys --loopback-only --domain " +
+                                   std::to_string(replay_domain) + " --partition " + Partition("r"),
+                               "replay");
+  ASSERT_EQ(replay.Wait(120s), std::optional<int>(0)) << ReadFile(Log("replay"));
+  msg::PolicyWeights w;
+  ASSERT_TRUE(policies->TakeWithin(10s, &w).ok());  // keep-last 1: at least the last one
+  EXPECT_GT(w.version(), 0u);
+  EXPECT_EQ(overheard->Matched(), 0);
+  EXPECT_FALSE(overheard->TakeNext(&w));
+}
+
+}  // namespace
+}  // namespace clrvis

@@ -1,0 +1,36 @@
+// A stranger on a run's domain and partition, as issue 20 found one could be: well-formed
+// samples only, each one meant to take the run over if it were accepted: policy and reward
+// weights of the last version there can be, a sample request and a map of a round far ahead,
+// the learner's "stopping" status, a fake actor's status, rankings and comparisons of the
+// first rounds, label frames of the first rounds' state ids. It makes every writer its
+// participant may have (all of them without security or as another CA's replayer).
+#pragma once
+
+#include <memory>
+
+#include "core/dds/endpoint.h"
+
+namespace clrvis::testing {
+
+class HostileStranger {
+ public:
+  // a participant with `options` (their partition, domain and security as the test chose)
+  static std::unique_ptr<HostileStranger> Create(const dds::ParticipantOptions& options);
+  ~HostileStranger();
+
+  // One of each hostile sample.
+  void Publish();
+  // The most readers any of its writers has matched so far (checked at each Publish).
+  int max_matched() const { return max_matched_; }
+  int published() const { return published_; }
+
+ private:
+  HostileStranger() = default;
+  struct Writers;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<Writers> writers_;
+  int max_matched_ = 0;
+  int published_ = 0;
+};
+
+}  // namespace clrvis::testing

@@ -5,8 +5,11 @@
 //            of the four has taken it (the send time travels in the message; one machine, one
 //            monotonic clock), for a Reacher-sized policy (5k parameters) and a 300k one; and,
 //            apart, until all four acknowledged it (reliable protocol round trip).
-// Each is measured `--runs` times; medians are reported.
-//   dds_bench [--runs 5] [--frames 20000] [--broadcasts 200]
+// Each is measured `--runs` times; medians are reported. With --security, every measure is
+// taken both without and with DDS Security (a keystore made for the bench by
+// `clrvis security init`'s code: authentication, data encrypted, RTPS messages signed),
+// interleaved run by run, and the ratio of the medians is reported.
+//   dds_bench [--runs 5] [--frames 20000] [--broadcasts 200] [--security]
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,18 +24,33 @@
 
 #include "core/child_process.h"
 #include "core/dds/endpoint.h"
+#include "deploy/keystore.h"
 
 namespace clrvis {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-dds::ParticipantOptions Options(int domain, const std::string& partition, const char* name) {
+// The keystore of the secure measures ("" for the plain ones): the process's, or a reader's
+// from its command line.
+std::string keystore;
+
+dds::ParticipantOptions Options(int domain, const std::string& partition, const char* name,
+                                const char* identity) {
   dds::ParticipantOptions o;
   o.domain_id = domain;
   o.partition = partition;
   o.name = name;
+  o.keystore = keystore;
+  o.identity = identity;
   return o;
+}
+
+// A reader's argv: this program, the role flag, then the keystore ("-": none) and `args`.
+std::vector<std::string> ReaderArgv(const char* flag, std::vector<std::string> args) {
+  std::vector<std::string> argv = {SelfExecutable(), flag, keystore.empty() ? "-" : keystore};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return argv;
 }
 
 // a reader process of this program (core/child_process.h)
@@ -51,7 +69,9 @@ double Median(std::vector<double> v) {
 
 // reader side of the frames benchmark: takes `count` frames, exits 0 if all arrived in order
 int FrameReader(int domain, const std::string& partition, int count) {
-  auto p = std::move(dds::Participant::Create(Options(domain, partition, "frame-reader"))).value();
+  auto p =
+      std::move(dds::Participant::Create(Options(domain, partition, "frame-reader", "embedder")))
+          .value();
   auto reader = std::move(dds::Reader<msg::LabelFrame>::Create(p.get())).value();
   msg::LabelFrame f;
   for (int k = 0; k < count; ++k) {
@@ -77,7 +97,8 @@ double NowNs() {
 // reader side of the weights benchmark: takes weights until version 0, writes "version
 // latency_us" lines to `out`
 int WeightsReader(int domain, const std::string& partition, const std::string& out) {
-  auto p = std::move(dds::Participant::Create(Options(domain, partition, "actor"))).value();
+  auto p =
+      std::move(dds::Participant::Create(Options(domain, partition, "actor", "actor"))).value();
   auto reader = std::move(dds::Reader<msg::PolicyWeights>::Create(p.get())).value();
   msg::PolicyWeights w;
   FILE* f = std::fopen(out.c_str(), "w");
@@ -93,10 +114,11 @@ int WeightsReader(int domain, const std::string& partition, const std::string& o
 }
 
 double FramesRun(int domain, const std::string& partition, int count) {
-  auto p = std::move(dds::Participant::Create(Options(domain, partition, "frame-writer"))).value();
+  auto p = std::move(dds::Participant::Create(Options(domain, partition, "frame-writer", "actor")))
+               .value();
   auto writer = std::move(dds::Writer<msg::LabelFrame>::Create(p.get())).value();
-  ChildProcess child = Spawn({SelfExecutable(), "--frame-reader", std::to_string(domain), partition,
-                              std::to_string(count)});
+  ChildProcess child = Spawn(
+      ReaderArgv("--frame-reader", {std::to_string(domain), partition, std::to_string(count)}));
   if (!writer->WaitForReaders(1, std::chrono::seconds(30)).ok()) return -1;
   msg::LabelFrame f;
   f.round(1);
@@ -127,14 +149,15 @@ struct Broadcast {
 };
 
 Broadcast WeightsRun(int domain, const std::string& partition, size_t params, int broadcasts) {
-  auto p = std::move(dds::Participant::Create(Options(domain, partition, "learner"))).value();
+  auto p =
+      std::move(dds::Participant::Create(Options(domain, partition, "learner", "learner"))).value();
   auto writer = std::move(dds::Writer<msg::PolicyWeights>::Create(p.get())).value();
   std::vector<ChildProcess> children;
   std::vector<std::string> files;
   for (int k = 0; k < 4; ++k) {
     files.push_back("/tmp/dds_bench_" + std::to_string(getpid()) + "_" + std::to_string(k));
-    children.push_back(Spawn(
-        {SelfExecutable(), "--weights-reader", std::to_string(domain), partition, files.back()}));
+    children.push_back(
+        Spawn(ReaderArgv("--weights-reader", {std::to_string(domain), partition, files.back()})));
   }
   Broadcast b;
   if (!writer->WaitForReaders(4, std::chrono::seconds(30)).ok()) return b;
@@ -179,57 +202,110 @@ Broadcast WeightsRun(int domain, const std::string& partition, size_t params, in
 }  // namespace
 }  // namespace clrvis
 
+struct Measures {
+  std::vector<double> rates;  // frames/s per run
+  // per parameter count: per run, the median delivery, its p99 and the median acknowledgement
+  std::vector<double> delivered[2], delivered99[2], acked[2];
+};
+
+constexpr size_t kParams[2] = {5000, 300000};
+
+// One run of every measure into *m; false if one failed. `tag` keeps the runs apart.
+bool MeasureOnce(int domain, const std::string& tag, int r, int frames, int broadcasts,
+                 Measures* m) {
+  const double rate = clrvis::FramesRun(domain, "bench-frames-" + tag + std::to_string(r), frames);
+  if (rate < 0) {
+    std::fprintf(stderr, "frames run %d%s failed (frames lost or late)\n", r, tag.c_str());
+    return false;
+  }
+  m->rates.push_back(rate);
+  std::printf("frames run %d%s: %d x 30 KB frames, all received in order: %.0f frames/s\n", r,
+              tag.c_str(), frames, rate);
+  for (int k = 0; k < 2; ++k) {
+    clrvis::Broadcast b = clrvis::WeightsRun(domain, "bench-weights-" + tag + std::to_string(r),
+                                             kParams[k], broadcasts);
+    if (b.acked_us.size() != static_cast<size_t>(broadcasts) || b.delivered_us.empty()) {
+      std::fprintf(stderr, "weights run %d%s failed\n", r, tag.c_str());
+      return false;
+    }
+    std::sort(b.delivered_us.begin(), b.delivered_us.end());
+    m->delivered[k].push_back(clrvis::Median(b.delivered_us));
+    m->delivered99[k].push_back(b.delivered_us[b.delivered_us.size() * 99 / 100]);
+    m->acked[k].push_back(clrvis::Median(b.acked_us));
+  }
+  std::fflush(stdout);
+  return true;
+}
+
+void Report(const char* what, const Measures& m, int runs, int broadcasts) {
+  using clrvis::Median;
+  std::printf("%s: LabelFrame throughput, median of %d: %.0f frames/s\n", what, runs,
+              Median(m.rates));
+  for (int k = 0; k < 2; ++k) {
+    std::printf(
+        "%s: PolicyWeights of %zu parameters to 4 actor processes: taken by all four after "
+        "median %.0f us (p99 %.0f us); acknowledged by all four after median %.0f us "
+        "(medians over %d runs of %d broadcasts)\n",
+        what, kParams[k], Median(m.delivered[k]), Median(m.delivered99[k]), Median(m.acked[k]),
+        runs, broadcasts);
+  }
+}
+
 int main(int argc, char** argv) {
   using namespace clrvis;
-  if (argc >= 5 && std::strcmp(argv[1], "--frame-reader") == 0) {
-    return FrameReader(std::atoi(argv[2]), argv[3], std::atoi(argv[4]));
+  if (argc >= 6 && std::strcmp(argv[1], "--frame-reader") == 0) {
+    if (std::strcmp(argv[2], "-") != 0) keystore = argv[2];
+    return FrameReader(std::atoi(argv[3]), argv[4], std::atoi(argv[5]));
   }
-  if (argc >= 5 && std::strcmp(argv[1], "--weights-reader") == 0) {
-    return WeightsReader(std::atoi(argv[2]), argv[3], argv[4]);
+  if (argc >= 6 && std::strcmp(argv[1], "--weights-reader") == 0) {
+    if (std::strcmp(argv[2], "-") != 0) keystore = argv[2];
+    return WeightsReader(std::atoi(argv[3]), argv[4], argv[5]);
   }
   int runs = 5, frames = 20000, broadcasts = 200;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  bool security = false;
+  for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
-    if (flag == "--runs")
-      runs = std::atoi(argv[i + 1]);
-    else if (flag == "--frames")
-      frames = std::atoi(argv[i + 1]);
-    else if (flag == "--broadcasts")
-      broadcasts = std::atoi(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "usage: dds_bench [--runs N] [--frames N] [--broadcasts N]\n");
+    if (flag == "--security") {
+      security = true;
+    } else if (flag == "--runs" && i + 1 < argc) {
+      runs = std::atoi(argv[++i]);
+    } else if (flag == "--frames" && i + 1 < argc) {
+      frames = std::atoi(argv[++i]);
+    } else if (flag == "--broadcasts" && i + 1 < argc) {
+      broadcasts = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr,
+                   "usage: dds_bench [--runs N] [--frames N] [--broadcasts N] [--security]\n");
       return 2;
     }
   }
   const int domain = 100 + static_cast<int>(getpid() % 100);
-  std::vector<double> rates;
-  for (int r = 0; r < runs; ++r) {
-    const double rate = FramesRun(domain, "bench-frames-" + std::to_string(r), frames);
-    if (rate < 0) {
-      std::fprintf(stderr, "frames run %d failed (frames lost or late)\n", r);
+  const std::string keys = "/tmp/dds_bench_keys_" + std::to_string(getpid());
+  if (security) {
+    if (Status s = cli::InitKeystore({keys}).status(); !s.ok()) {
+      std::fprintf(stderr, "dds_bench: %s\n", s.ToString().c_str());
       return 1;
     }
-    rates.push_back(rate);
-    std::printf(
-        "frames run %d: %d x 30 KB frames, all received in order: %.0f frames/s (%.0f MB/s)\n", r,
-        frames, rate, rate * 30000 / 1e6);
   }
-  std::printf("LabelFrame throughput, median of %d: %.0f frames/s\n", runs, Median(rates));
-  for (size_t params : {size_t{5000}, size_t{300000}}) {
-    std::vector<double> delivered, delivered99, acked;
-    for (int r = 0; r < runs; ++r) {
-      Broadcast b = WeightsRun(domain, "bench-weights-" + std::to_string(r), params, broadcasts);
-      if (b.acked_us.size() != static_cast<size_t>(broadcasts) || b.delivered_us.empty()) return 1;
-      std::sort(b.delivered_us.begin(), b.delivered_us.end());
-      delivered.push_back(Median(b.delivered_us));
-      delivered99.push_back(b.delivered_us[b.delivered_us.size() * 99 / 100]);
-      acked.push_back(Median(b.acked_us));
+  Measures plain, secure;
+  bool ok = true;
+  for (int r = 0; r < runs && ok; ++r) {
+    keystore.clear();
+    ok = MeasureOnce(domain, "", r, frames, broadcasts, &plain);
+    if (ok && security) {
+      keystore = keys;
+      ok = MeasureOnce(domain, "-secure", r, frames, broadcasts, &secure);
     }
-    std::printf(
-        "PolicyWeights of %zu parameters to 4 actor processes: taken by all four after "
-        "median %.0f us (p99 %.0f us); acknowledged by all four after median %.0f us "
-        "(medians over %d runs of %d broadcasts)\n",
-        params, Median(delivered), Median(delivered99), Median(acked), runs, broadcasts);
+  }
+  if (security) std::system(("rm -rf " + keys).c_str());
+  if (!ok) return 1;
+  Report("without security", plain, runs, broadcasts);
+  if (security) {
+    Report("with DDS Security", secure, runs, broadcasts);
+    std::printf("with/without: frames/s %.2f; delivery of 5k %.2f, of 300k %.2f\n",
+                Median(secure.rates) / Median(plain.rates),
+                Median(secure.delivered[0]) / Median(plain.delivered[0]),
+                Median(secure.delivered[1]) / Median(plain.delivered[1]));
   }
   return 0;
 }

@@ -96,7 +96,8 @@ StatusOr<bool> ActorNode::Work() {
   }
   const SampleRequest* request = sampler_->current();
   if (request == nullptr || version_ < request->policy_version ||
-      frames_->Matched() < static_cast<int>(request->frame_readers)) {
+      frames_->MatchedOf({"learner", "embedder", "labeler"}) <
+          static_cast<int>(request->frame_readers)) {
     return false;
   }
   return sampler_->SampleEpisode(
@@ -116,6 +117,7 @@ NodeReport ActorNode::Report() const {
   r.Add("stale_weights", counters_.stale_weights);
   r.Add("malformed_weights", counters_.malformed_weights);
   r.Add("ignored_requests", counters_.ignored_requests);
+  r.Add("foreign_samples", participant_->foreign_samples());
   r.Add("policy_version", version_);
   r.Add("learner_finished", learner_finished_ ? 1 : 0);
   return r;

@@ -73,6 +73,7 @@ clrvis_library(clrvis_dds
     dds/participant.cc
     dds/roles.cc
     dds/security.cc
+    dds/run_identity.cc
     dds/topics.cc
     dds/take_loop.cc
     dds/feedback_msg.cc
@@ -87,7 +88,7 @@ clrvis_test(core_test SOURCES status_test.cc yaml_tree_test.cc shm_cleanup_test.
   rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc DEPS clrvis_core)
 clrvis_test(nn_test SOURCES nn/nn_test.cc nn/reward_net_test.cc DEPS clrvis_nn)
 # every conversion to and from a wire type round-trips (no participant needed)
-clrvis_test(dds_msg_test SOURCES dds/msg_test.cc DEPS clrvis_dds)
+clrvis_test(dds_msg_test SOURCES dds/msg_test.cc dds/run_identity_test.cc DEPS clrvis_dds)
 
 # MCAP files (topic captures), zstd-compressed chunks (Debian libzstd-dev)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)

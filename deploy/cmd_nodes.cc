@@ -173,6 +173,10 @@ CLI::App* AddNode(CLI::App* app, const char* name, const char* description,
   cmd->add_option("--keystore", args->dds.keystore,
                   "DDS Security keystore (clrvis security init; overrides security.keystore): "
                   "the node authenticates as its role, encrypts, and accepts only the run's own");
+  cmd->add_option("--run-id", args->dds.run_id,
+                  "the run's id (clrvis run gives it; an actor joining from another host takes "
+                  "it from the run's first line): without a keystore, samples are taken only "
+                  "from the run's nodes of the roles that publish them");
   cmd->add_flag("--insecure", args->dds.insecure,
                 "with --peers or --discovery-server and no keystore: join a run across hosts "
                 "without DDS Security (anyone on the network can join it)");

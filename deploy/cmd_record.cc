@@ -73,6 +73,8 @@ void AddRecordCommand(CLI::App* app) {
   cmd->add_option("--keystore", args->dds.keystore,
                   "DDS Security keystore of a secure run: records as its 'recorder' identity");
   cmd->add_flag("--insecure", args->dds.insecure, "with --peers and no keystore: allowed");
+  cmd->add_option("--run-id", args->dds.run_id,
+                  "record only the samples of the run with this id (its first line says it)");
   cmd->add_flag("--loopback-only", args->dds.loopback_only,
                 "UDP on 127.0.0.1 only (as the nodes of a one-host run)");
   cmd->add_option("--duration", args->duration_s, "stop after this many seconds (0: on Ctrl-C)");

@@ -18,6 +18,7 @@ struct ReplayArgs {
   int domain = 0;
   std::string partition;
   std::string keystore;
+  std::string run_id;
   bool loopback_only = false;
 };
 
@@ -27,6 +28,7 @@ int Replay(const ReplayArgs& args) {
   dds.domain_id = args.domain;
   dds.partition = args.partition;
   dds.keystore = args.keystore;
+  dds.run_id = args.run_id;
   dds.loopback_only = args.loopback_only;
   o.participant =
       dds::ParticipantOptionsFor(DdsConfig{}, SecurityConfig{}, dds, "replay", "replayer");
@@ -76,6 +78,8 @@ void AddReplayCommand(CLI::App* app) {
                   "DDS Security keystore: replays as its 'replayer' identity, to the readers of "
                   "that keystore only");
   cmd->add_flag("--loopback-only", args->loopback_only, "UDP on 127.0.0.1 only");
+  cmd->add_option("--run-id", args->run_id,
+                  "publish as a replayer of the run with this id (its nodes take its samples)");
   cmd->callback([args] { ExitCode() = Replay(*args); });
 }
 

@@ -143,6 +143,12 @@ int Launch(const RunArgs& args) {
       run->dds.loopback_only ? " (this host only: UDP on 127.0.0.1)" : "",
       run->dds.keystore.empty() ? "" : (", DDS Security: keystore " + run->dds.keystore).c_str(),
       dir.c_str());
+  if (!run->dds.loopback_only) {
+    std::printf("run: nodes on other hosts join with --domain %d --partition %s%s%s\n",
+                run->dds.domain_id, run->dds.partition.c_str(),
+                run->dds.keystore.empty() ? " --run-id " : " --keystore (an export of) ",
+                run->dds.keystore.empty() ? run->dds.run_id.c_str() : run->dds.keystore.c_str());
+  }
   std::fflush(stdout);
 
   Progress progress;

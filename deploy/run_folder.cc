@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "core/dds/run_identity.h"
 #include "core/dds/security.h"
 #include "core/files.h"
 #include "deploy/run_record.h"
@@ -128,7 +129,9 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
   CLRVIS_ASSIGN_OR_RETURN(run.config,
                           LoadRunConfig(run.resumed ? run.config_path : request.config));
   if (!run.resumed) {  // what launch.json will say
+    CLRVIS_ASSIGN_OR_RETURN(const std::string run_id, dds::NewRunId());
     launch = {
+        {"run_id", run_id},
         {"actors", request.actors >= 0 ? request.actors : run.config.actors.count},
         {"domain", request.dds.domain_id >= 0 ? request.dds.domain_id : run.config.dds.domain_id},
         {"env", run.config.env.name},
@@ -151,6 +154,14 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
   run.dds.loopback_only = run.dds.peers.empty() && run.dds.discovery_server.empty() &&
                           run.actors >= run.config.actors.count;
   CLRVIS_RETURN_IF_ERROR(ResolveSecurity(launch, &run));  // before anything is written
+  if (run.dds.keystore.empty() && run.dds.run_id.empty()) {
+    if (launch.contains("run_id") && launch["run_id"].is_string()) {
+      run.dds.run_id = launch["run_id"].get<std::string>();
+    } else {  // a run started before runs had ids
+      CLRVIS_ASSIGN_OR_RETURN(run.dds.run_id, dds::NewRunId());
+    }
+  }
+  if (!run.dds.run_id.empty()) CLRVIS_RETURN_IF_ERROR(dds::ParseRunId(run.dds.run_id).status());
 
   if (!run.resumed) {
     run.dir = Absolute(request.out.empty() ? "runs/" + run.config.env.name + "-" + Timestamp()
@@ -210,6 +221,7 @@ StatusOr<std::vector<NodeSpec>> PlanNodes(const RunFolder& run, const std::strin
       if (run.dds.loopback_only) n.argv.push_back("--loopback-only");
       if (!run.dds.keystore.empty()) n.argv.insert(n.argv.end(), {"--keystore", run.dds.keystore});
       if (run.dds.insecure) n.argv.push_back("--insecure");
+      if (!run.dds.run_id.empty()) n.argv.insert(n.argv.end(), {"--run-id", run.dds.run_id});
       n.argv.insert(n.argv.end(), extra.begin(), extra.end());
     }
     nodes.push_back(std::move(n));

@@ -8,7 +8,8 @@
 // ("actor-K"; --actors N starts N here instead, the rest of the run's joining from other
 // hosts), and with --serve-discovery Fast DDS's discovery server first; every
 // node with the config, the run's domain and partition, the discovery settings, and its
-// status file RUN/logs/NAME.status.json (core/node_report.h), and --loopback-only when the
+// status file RUN/logs/NAME.status.json (core/node_report.h), the run's keystore or else its
+// run id (core/dds/run_identity.h, drawn once, in launch.json), and --loopback-only when the
 // run is all on this host (no peers, no discovery server, every actor local); the human
 // labeler also with
 // its page's token in its environment. Logs go to RUN/logs/NAME.log.

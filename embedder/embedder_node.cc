@@ -226,6 +226,7 @@ NodeReport EmbedderNode::Report() const {
   r.health = Health::kOk;
   const RoundCounters& c = collector_->counters();
   r.Add("maps", static_cast<uint64_t>(maps_published_));
+  r.Add("foreign_samples", participant_->foreign_samples());
   r.Add("timed_out_rounds", timed_out_rounds_);
   r.Add("unrepeatable_maps", unrepeatable_maps_);
   r.Add("frames", c.accepted);

@@ -215,6 +215,7 @@ NodeReport LabelerNode::Report() const {
   r.Add("malformed_maps", malformed_maps_);
   r.Add("malformed_frames", malformed_frames_);
   r.Add("known_frames", known_.size());
+  r.Add("foreign_samples", participant_->foreign_samples());
   return r;
 }
 

@@ -60,6 +60,7 @@ Status LearnerNode::RequestStates(const SampleRequest& request) {
 
 NodeReport LearnerNode::Report() const {
   NodeReport r = loop_->Report();
+  r.Add("foreign_samples", participant_->foreign_samples());
   if (!failure_.ok()) {
     r.health = Health::kDegraded;
     r.detail = failure_.ToString();

@@ -4,7 +4,8 @@ add_library(clrvis_test_support STATIC support/processes.cc support/samples.cc
 target_include_directories(clrvis_test_support PUBLIC ${CLRVIS_SOURCE_ROOT})
 target_compile_definitions(clrvis_test_support PRIVATE CLRVIS_BINARY_DIR="${CMAKE_BINARY_DIR}"
   CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
-target_link_libraries(clrvis_test_support PUBLIC clrvis_core clrvis_dds clrvis_idl)
+target_link_libraries(clrvis_test_support PUBLIC clrvis_core clrvis_dds clrvis_idl
+  nlohmann_json::nlohmann_json)
 
 add_executable(dds_peer dds_peer.cc)
 target_compile_options(dds_peer PRIVATE ${CLRVIS_WARNINGS})
@@ -87,6 +88,10 @@ add_dependencies(disk_full_test clrvis)
 clrvis_test(secure_run_test SOURCES secure_run_test.cc DEPS clrvis_test_support clrvis_deploy
   clrvis_mcap LABELS integration system)
 add_dependencies(secure_run_test clrvis)
+# without security: a run's nodes take samples from the run's writers of each topic only
+clrvis_test(run_writers_test SOURCES run_writers_test.cc DEPS clrvis_test_support clrvis_deploy
+  LABELS integration system)
+add_dependencies(run_writers_test clrvis)
 # runs that repeat bit for bit: beside other tests (not SERIAL), where timing differs most
 clrvis_test(repeat_test SOURCES repeat_test.cc DEPS clrvis_test_support clrvis_deploy
   LABELS integration system)

@@ -36,6 +36,7 @@ class ActorNodeTest : public ::testing::Test {
     dds::ParticipantOptions o;
     o.domain_id = domain;
     o.partition = testing::UniquePartition();
+    o.name = "learner";  // the actor sends frames to the run's learner, embedder and labeler
     participant_ = std::move(dds::Participant::Create(o)).value();
     weights_ = std::move(dds::Writer<msg::PolicyWeights>::Create(participant_.get())).value();
     requests_ = std::move(dds::Writer<msg::SampleRequest>::Create(participant_.get())).value();
@@ -191,6 +192,33 @@ TEST_F(ActorNodeTest, SamplesItsSampleSlotsWithTheirIds) {
   EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());  // its slot, no more
   ASSERT_TRUE(requests_->Write(r).ok());               // the same request again: ignored
   EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());
+}
+
+// Frames go out once the request's frame readers of the run's roles are matched: a recorder
+// reading frames is not one of them (its frames would be the ones the labeler missed).
+TEST_F(ActorNodeTest, FramesWaitForTheRunsReadersNotForARecorder) {
+  ASSERT_TRUE(frames_->WaitForWriters(1, 30s).ok());
+  auto named = [this](const char* name) {
+    dds::ParticipantOptions o = participant_->options();
+    o.name = name;
+    return std::move(dds::Participant::Create(o)).value();
+  };
+  auto recorder = named("recorder");
+  auto recorded = std::move(dds::Reader<msg::LabelFrame>::Create(recorder.get())).value();
+  ASSERT_TRUE(recorded->WaitForWriters(1, 30s).ok());
+  SendWeights(1);
+  msg::SampleRequest r = Request(1, 25, {{0, "actor-9"}, {1, "actor-0"}});
+  r.frame_readers(2);  // this test's "learner" and a labeler
+  ASSERT_TRUE(requests_->Write(r).ok());
+  msg::LabelFrame f;
+  EXPECT_FALSE(frames_->TakeWithin(3s, &f).ok()) << "frames before the labeler was there";
+  auto labeler = named("labeler");
+  auto labelled = std::move(dds::Reader<msg::LabelFrame>::Create(labeler.get())).value();
+  for (int k = 0; k < 12; ++k) {
+    ASSERT_TRUE(labelled->TakeWithin(20s, &f).ok()) << k;
+    ASSERT_TRUE(frames_->TakeWithin(20s, &f).ok()) << k;
+    ASSERT_TRUE(recorded->TakeWithin(20s, &f).ok()) << k;
+  }
 }
 
 // The learner lost an actor mid-round and gives its sample slot to this one with another

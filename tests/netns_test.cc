@@ -128,9 +128,9 @@ class NetnsTest : public ::testing::Test {
 TEST_F(NetnsTest, RemoteActorsJoinThroughADiscoveryServer) {
   const std::string server = "--discovery-server " + subnet_ + ".1:11811 --insecure";
   StartRun(server + " --serve-discovery");
-  std::this_thread::sleep_for(1s);
-  StartActor(0, server);
-  StartActor(1, server);
+  const std::string joins = server + " --run-id " + testing::RunIdOf(dir_ + "/run");
+  StartActor(0, joins);
+  StartActor(1, joins);
   ExpectTheRunFinishedOnRemoteActors();
 }
 

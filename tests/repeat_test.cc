@@ -172,7 +172,9 @@ TEST_F(RepeatTest, AnActorLostMidRoundHasItsWorkTakenWithoutAByteChanged) {
   RunToEnd("a");
   auto requests = RequestsOfB();
   ChildProcess run = Start("b", "--actors 1 --insecure");  // an actor from "another host"
-  auto remote = Clrvis("actor --config " + config_ + " --id remote-1", "remote", "b");
+  auto remote =
+      Clrvis("actor --config " + config_ + " --id remote-1 --run-id " + testing::RunIdOf(Dir("b")),
+             "remote", "b");
   // round 0's request, the moment it gives the remote actor its slots (the learner waited for
   // the run's two actors)
   ASSERT_TRUE(WaitForRequest(requests.get(), [](const msg::SampleRequest& r) {

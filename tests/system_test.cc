@@ -206,14 +206,18 @@ TEST_F(SystemTest, AKilledLearnerResumesWithEveryAcknowledgedRanking) {
   EXPECT_NE(metrics[3].find(",3,0,"), std::string::npos) << metrics[3];  // 3 rankings
 }
 
-// A stranger on the run's partition sends malformed and stale samples of every topic the
-// learner reads: each is counted and dropped, and the run finishes as if they never came.
+// A participant of the run sends malformed and stale samples of every topic the learner reads:
+// each is counted and dropped, and the run finishes as if they never came.
 TEST_F(SystemTest, MalformedAndStaleSamplesAreCountedAndDropped) {
   WriteConfig(/*rounds=*/2, /*interval=*/10240, /*actors=*/1);
   auto run = Launch(config_ + " --out " + run_dir_);
   dds::ParticipantOptions o;
   o.domain_id = domain_;
   o.partition = partition_;
+  // a broken node of the run itself (strangers' samples never reach the learner: run_writers_test)
+  o.run_id = testing::RunIdOf(run_dir_);
+  o.identity = "replayer";  // the one role that may publish chunks, frames and rankings
+  ASSERT_FALSE(o.run_id.empty());
   auto participant = std::move(dds::Participant::Create(o)).value();
   auto chunks = std::move(dds::Writer<msg::RolloutChunk>::Create(participant.get())).value();
   auto frames = std::move(dds::Writer<msg::LabelFrame>::Create(participant.get())).value();

@@ -1,20 +1,26 @@
 // Writer<T> and Reader<T>: typed DataWriter / DataReader of one project topic, created with
 // the QoS of that topic (core/dds/topics.h) on a Participant that outlives them.
 //
-// Write() and Take() may be called from any one thread at a time per object. Nothing runs on
-// Fast DDS listener threads: readers are drained by their owner, typically from a TakeLoop.
+// Write() and Take() may be called from any one thread at a time per object. Nothing of the
+// project's logic runs on Fast DDS listener threads: readers are drained by their owner,
+// typically from a TakeLoop (a writer's listener only records which readers it matched).
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "core/dds/participant.h"
@@ -28,6 +34,34 @@ inline eprosima::fastrtps::Duration_t ToDuration(std::chrono::milliseconds ms) {
   return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms.count() / 1000),
                                         static_cast<uint32_t>((ms.count() % 1000) * 1000000));
 }
+// The readers a writer has matched, by their GUID, kept by Fast DDS's listener thread (the
+// only listener of the project: it records, nothing else).
+class Matches : public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+    const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(s.last_subscription_handle);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (s.current_count_change > 0) readers_.insert(guid);
+    if (s.current_count_change < 0) readers_.erase(guid);
+  }
+  // the participants (GUID prefixes) of the matched readers, one entry per reader
+  std::vector<GuidPrefix> Participants() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<GuidPrefix> out;
+    for (const auto& guid : readers_) {
+      GuidPrefix p;
+      std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), p.begin());
+      out.push_back(p);
+    }
+    return out;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::set<eprosima::fastrtps::rtps::GUID_t> readers_;
+};
+
 }  // namespace internal
 
 template <typename T>
@@ -37,11 +71,14 @@ class Writer {
     using Traits = TopicTraits<T>;
     CLRVIS_ASSIGN_OR_RETURN(auto* topic,
                             participant->GetTopic(Traits::kName, new typename Traits::PubSubType));
-    auto* writer = participant->publisher()->create_datawriter(topic, WriterQos(Traits::kKind));
+    auto matches = std::make_unique<internal::Matches>();
+    auto* writer = participant->publisher()->create_datawriter(
+        topic, WriterQos(Traits::kKind), matches.get(),
+        eprosima::fastdds::dds::StatusMask::publication_matched());
     if (writer == nullptr) {
       return Internal(std::string("cannot create DDS writer on topic '") + Traits::kName + "'");
     }
-    return std::unique_ptr<Writer>(new Writer(participant, writer));
+    return std::unique_ptr<Writer>(new Writer(participant, writer, std::move(matches)));
   }
 
   ~Writer() { participant_->publisher()->delete_datawriter(writer_); }
@@ -63,6 +100,17 @@ class Writer {
     eprosima::fastdds::dds::PublicationMatchedStatus status;
     writer_->get_publication_matched_status(status);
     return status.current_count;
+  }
+
+  // Number of readers matched whose participants are of one of `roles`
+  // (Participant::RoleOfPeer): a recorder or a stranger reading the topic is not one of them.
+  int MatchedOf(const std::vector<std::string>& roles) const {
+    int n = 0;
+    for (const GuidPrefix& p : matches_->Participants()) {
+      const std::string role = participant_->RoleOfPeer(p);
+      if (std::find(roles.begin(), roles.end(), role) != roles.end()) ++n;
+    }
+    return n;
   }
 
   // Waits until at least `count` readers are matched.
@@ -93,10 +141,12 @@ class Writer {
   eprosima::fastdds::dds::DataWriter* raw() { return writer_; }
 
  private:
-  Writer(Participant* participant, eprosima::fastdds::dds::DataWriter* writer)
-      : participant_(participant), writer_(writer) {}
+  Writer(Participant* participant, eprosima::fastdds::dds::DataWriter* writer,
+         std::unique_ptr<internal::Matches> matches)
+      : participant_(participant), matches_(std::move(matches)), writer_(writer) {}
 
   Participant* participant_;
+  std::unique_ptr<internal::Matches> matches_;  // outlives writer_ (deleted in ~Writer)
   eprosima::fastdds::dds::DataWriter* writer_;
 };
 
@@ -119,12 +169,18 @@ class Reader {
   Reader& operator=(const Reader&) = delete;
 
   // Takes the next valid sample into *out; false when none is waiting. Samples that carry
-  // only an instance-state change (no data) are skipped.
+  // only an instance-state change (no data) are skipped, and so are those the participant does
+  // not accept from their writer (core/dds/run_identity.h).
   bool TakeNext(T* out, eprosima::fastdds::dds::SampleInfo* info = nullptr) {
     eprosima::fastdds::dds::SampleInfo local;
     eprosima::fastdds::dds::SampleInfo* i = info != nullptr ? info : &local;
     while (reader_->take_next_sample(out, i) == ReturnCode_t::RETCODE_OK) {
-      if (i->valid_data) return true;
+      if (!i->valid_data) continue;
+      const std::string* claimed = nullptr;
+      if constexpr (std::is_same_v<T, msg::NodeStatus>) claimed = &out->role();
+      if (participant_->Accepts(i->publication_handle, TopicTraits<T>::kName, claimed)) {
+        return true;
+      }
     }
     return false;
   }

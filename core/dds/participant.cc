@@ -1,19 +1,24 @@
 #include "core/dds/participant.h"
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fstream>
+#include <map>
 
 #include "core/config.h"
+#include "core/dds/roles.h"
 #include "core/dds/security.h"
 
 namespace clrvis::dds {
@@ -35,6 +40,7 @@ ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const Security
   o.loopback_only = overrides.loopback_only;
   o.keystore = overrides.keystore.empty() ? security.keystore : overrides.keystore;
   o.identity = identity.empty() ? name : identity;
+  o.run_id = overrides.run_id;
   return o;
 }
 
@@ -131,6 +137,43 @@ Status ApplyDiscovery(const ParticipantOptions& o, fdds::DomainParticipantQos* q
 
 }  // namespace
 
+class Participant::Discovery : public fdds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    GuidPrefix prefix;
+    std::copy(std::begin(info.info.m_guid.guidPrefix.value),
+              std::end(info.info.m_guid.guidPrefix.value), prefix.begin());
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (info.status == Info::DISCOVERED_PARTICIPANT ||
+        info.status == Info::CHANGED_QOS_PARTICIPANT) {
+      names_[prefix] = info.info.m_participantName.to_string();
+    } else {
+      names_.erase(prefix);
+    }
+  }
+  std::string NameOf(const GuidPrefix& prefix) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = names_.find(prefix);
+    return it == names_.end() ? std::string() : it->second;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<GuidPrefix, std::string> names_;
+};
+
+Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {}
+
+std::string Participant::RoleOfPeer(const GuidPrefix& prefix) const {
+  if (run_id_) return RoleOf(*run_id_, prefix).value_or("");
+  const std::string name = discovery_->NameOf(prefix);
+  const std::string role = name.substr(0, name.find('-'));
+  return FindRole(role) != nullptr ? role : "";
+}
+
 StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOptions& options) {
   ParticipantOptions resolved = options;
   if (resolved.profile_file.empty()) resolved.profile_file = DefaultProfileFile();
@@ -170,7 +213,18 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   }
 
   std::unique_ptr<Participant> self(new Participant(resolved));
-  self->participant_ = factory->create_participant(resolved.domain_id, qos);
+  // the run's writers known by their GUID prefix; under DDS Security the authentication plugin
+  // derives the prefix from the certificate, and the permissions decide instead
+  if (!resolved.run_id.empty() && resolved.keystore.empty()) {
+    CLRVIS_ASSIGN_OR_RETURN(const RunId id, ParseRunId(resolved.run_id));
+    CLRVIS_ASSIGN_OR_RETURN(const GuidPrefix prefix, PrefixOf(id, resolved.identity));
+    std::copy(prefix.begin(), prefix.end(), qos.wire_protocol().prefix.value);
+    self->run_id_ = id;
+  }
+  self->discovery_ = std::make_unique<Discovery>();
+  // the listener is told of participants found and lost (no status of the mask is wanted)
+  self->participant_ = factory->create_participant(resolved.domain_id, qos, self->discovery_.get(),
+                                                   fdds::StatusMask::none());
   if (self->participant_ == nullptr) {
     return Internal(
         "Fast DDS refused to create participant '" + resolved.name + "' on domain " +
@@ -215,6 +269,20 @@ StatusOr<fdds::Topic*> Participant::GetTopic(const std::string& topic_name,
   fdds::Topic* topic = participant_->create_topic(topic_name, type_name, fdds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr) return Internal("cannot create DDS topic '" + topic_name + "'");
   return topic;
+}
+
+bool Participant::Accepts(const eprosima::fastrtps::rtps::InstanceHandle_t& writer,
+                          const char* topic, const std::string* claimed_role) {
+  if (!run_id_) return true;
+  const eprosima::fastrtps::rtps::GUID_t guid = eprosima::fastrtps::rtps::iHandle2GUID(writer);
+  GuidPrefix prefix;
+  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), prefix.begin());
+  const std::optional<std::string> role = RoleOf(*run_id_, prefix);
+  // a replayer of the run speaks for the roles it recorded
+  const bool ok = role && MayPublish(*role, topic) &&
+                  (claimed_role == nullptr || *claimed_role == *role || *role == "replayer");
+  if (!ok) foreign_.fetch_add(1);
+  return ok;
 }
 
 Participant::~Participant() {

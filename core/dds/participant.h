@@ -7,13 +7,20 @@
 // destruction are not thread-safe; the entities themselves may be used from any thread.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/config.h"
+#include "core/dds/run_identity.h"
 #include "core/status.h"
+
+namespace eprosima::fastrtps::rtps {
+struct InstanceHandle_t;
+}  // namespace eprosima::fastrtps::rtps
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
@@ -52,6 +59,10 @@ struct ParticipantOptions {
   // identities this participant is ("learner", "actor", ...). Empty keystore: no security.
   std::string keystore;
   std::string identity;
+  // Without a keystore: the run's id (core/dds/run_identity.h, 14 hex digits). The
+  // participant's GUID prefix then says its run and role (`identity`), and its readers take
+  // samples only from the run's writers of the topic's roles. Empty: every writer is taken.
+  std::string run_id;
 };
 
 // What a command line may change of a run config's dds section (empty or negative: keep).
@@ -62,6 +73,7 @@ struct DdsOverrides {
   std::string discovery_server;
   bool loopback_only = false;  // (ParticipantOptions::loopback_only)
   std::string keystore;        // overrides security.keystore
+  std::string run_id;          // (ParticipantOptions::run_id)
   // a run across hosts without a keystore: said explicitly (otherwise refused)
   bool insecure = false;
 };
@@ -99,11 +111,28 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
   const ParticipantOptions& options() const { return options_; }
 
+  // Whether a sample of `topic` from the writer with this handle is the run's to take (always,
+  // without a run id); `claimed_role`: the role a NodeStatus says it is of (nullptr for other
+  // topics). A sample refused is counted. Thread-safe.
+  bool Accepts(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, const char* topic,
+               const std::string* claimed_role);
+  // samples refused by Accepts: not from a writer of the run that may publish their topic
+  uint64_t foreign_samples() const { return foreign_.load(); }
+
+  // The role of the discovered participant with GUID prefix `prefix`: by the run id in it when
+  // this participant has one, else by the name it announced ("actor-3": actor); "" if unknown
+  // or not of the run. Thread-safe.
+  std::string RoleOfPeer(const GuidPrefix& prefix) const;
+
  private:
-  explicit Participant(ParticipantOptions options) : options_(std::move(options)) {}
+  explicit Participant(ParticipantOptions options);
 
   ParticipantOptions options_;
+  std::optional<RunId> run_id_;  // when options_.run_id is given and there is no keystore
+  std::atomic<uint64_t> foreign_{0};
   std::mutex mutex_;
+  class Discovery;  // the names of the participants discovered, by GUID prefix
+  std::unique_ptr<Discovery> discovery_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -1,5 +1,7 @@
 #include "core/dds/roles.h"
 
+#include <algorithm>
+
 #include "core/dds/topics.h"
 
 namespace clrvis::dds {
@@ -52,6 +54,11 @@ const RoleTopics* FindRole(const std::string& role) {
     if (r.role == role) return &r;
   }
   return nullptr;
+}
+
+bool MayPublish(const std::string& role, const std::string& topic) {
+  const RoleTopics* r = FindRole(role);
+  return r != nullptr && std::find(r->publish.begin(), r->publish.end(), topic) != r->publish.end();
 }
 
 std::string RoleNames() {

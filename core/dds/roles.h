@@ -16,11 +16,15 @@ struct RoleTopics {
 };
 
 // learner, embedder, labeler, actor; launcher (the run's own view of NodeStatus); recorder
-// (subscribes to every topic) and replayer (publishes every topic).
+// (subscribes to every topic) and replayer (publishes every topic). The order is part of the
+// wire: a role's place in it is its code in a run's GUID prefixes (core/dds/run_identity.h).
 const std::vector<RoleTopics>& Roles();
 
 // The role named `role`, or nullptr.
 const RoleTopics* FindRole(const std::string& role);
+
+// Whether `role` may publish `topic`.
+bool MayPublish(const std::string& role, const std::string& topic);
 
 // "learner, embedder, ...": for messages.
 std::string RoleNames();

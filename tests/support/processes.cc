@@ -4,9 +4,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -111,6 +113,18 @@ std::vector<pid_t> FindProcesses(const std::vector<std::string>& words) {
   }
   closedir(proc);
   return pids;
+}
+
+std::string RunIdOf(const std::string& run_dir) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+  while (std::chrono::steady_clock::now() < deadline) {
+    const auto launch = nlohmann::json::parse(ReadFile(run_dir + "/launch.json"), nullptr, false);
+    if (launch.is_object() && launch.contains("run_id") && launch["run_id"].is_string()) {
+      return launch["run_id"].get<std::string>();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return "";
 }
 
 }  // namespace clrvis::testing

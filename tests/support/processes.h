@@ -36,6 +36,10 @@ std::optional<ChildProcess> StartClrvis(const std::string& args, const std::stri
 // the whole-run tests' launcher (a failure to start it fails the test).
 ChildProcess StartRun(const std::string& args, const std::string& log);
 
+// The run id (core/dds/run_identity.h) in RUN/launch.json of a run started by `clrvis run`,
+// waiting up to a minute for the file ("" if it never holds one).
+std::string RunIdOf(const std::string& run_dir);
+
 // pids of this machine's processes (not this one) whose command line holds every one of `words`
 std::vector<pid_t> FindProcesses(const std::vector<std::string>& words);
 

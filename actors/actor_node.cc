@@ -1,5 +1,7 @@
 #include "actors/actor_node.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 
 #include "core/dds/node_status_msg.h"
@@ -85,6 +87,26 @@ void ActorNode::OnStatus(const msg::NodeStatus& s) {
   }
 }
 
+void ActorNode::SayWhyWaiting(const SampleRequest& request, const std::vector<std::string>& readers,
+                              int matched) {
+  const auto now = std::chrono::steady_clock::now();
+  if (!waiting_since_) waiting_since_ = now;
+  if (now - *waiting_since_ < std::chrono::seconds(10) ||
+      (last_said_ && now - *last_said_ < std::chrono::seconds(10))) {
+    return;
+  }
+  last_said_ = now;
+  std::string roles;
+  for (const std::string& r : readers) roles += (roles.empty() ? "" : ", ") + (r.empty() ? "?" : r);
+  std::fprintf(stderr,
+               "%s: round %u's states wait for policy %llu (have %llu) and %u frame readers of "
+               "the run (%d matched; readers: %s; %d matched in all)\n",
+               options_.rollout.actor_id.c_str(), request.round,
+               static_cast<unsigned long long>(request.policy_version),
+               static_cast<unsigned long long>(version_), request.frame_readers, matched,
+               roles.empty() ? "none" : roles.c_str(), frames_->Matched());
+}
+
 StatusOr<bool> ActorNode::Work() {
   if (!policy_) return false;
   if (worker_->has_work() && chunks_->Matched() > 0) {  // a learner to send to
@@ -95,11 +117,17 @@ StatusOr<bool> ActorNode::Work() {
     if (steps > 0) return true;
   }
   const SampleRequest* request = sampler_->current();
-  if (request == nullptr || version_ < request->policy_version ||
-      frames_->MatchedOf({"learner", "embedder", "labeler"}) <
-          static_cast<int>(request->frame_readers)) {
+  if (request == nullptr) return false;
+  const std::vector<std::string> readers = frames_->ReaderRoles();
+  const int matched =
+      static_cast<int>(std::count_if(readers.begin(), readers.end(), [](const auto& r) {
+        return r == "learner" || r == "embedder" || r == "labeler";
+      }));
+  if (version_ < request->policy_version || matched < static_cast<int>(request->frame_readers)) {
+    SayWhyWaiting(*request, readers, matched);
     return false;
   }
+  waiting_since_.reset();
   return sampler_->SampleEpisode(
       policy_.get(), [this](const LabelFrame& f) { return frames_->Write(ToMessage(f)); });
 }

@@ -16,8 +16,11 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "actors/rollout_worker.h"
 #include "actors/state_sampler.h"
@@ -57,6 +60,9 @@ class ActorNode {
   void OnStatus(const msg::NodeStatus& status);
   // a slice of work: some rollout steps, or else one sampling episode; false if there was none
   StatusOr<bool> Work();
+  // every 10 s while a request's states wait for their policy or frame readers, says which
+  void SayWhyWaiting(const SampleRequest& request, const std::vector<std::string>& readers,
+                     int matched);
   void PublishStatus();
 
   ActorNodeOptions options_;
@@ -66,6 +72,7 @@ class ActorNode {
   uint64_t version_ = 0;
   bool learner_finished_ = false;
   ActorCounters counters_;
+  std::optional<std::chrono::steady_clock::time_point> waiting_since_, last_said_;
   std::chrono::steady_clock::time_point last_status_{};
 
   std::unique_ptr<dds::Participant> participant_;

@@ -102,12 +102,19 @@ class Writer {
     return status.current_count;
   }
 
-  // Number of readers matched whose participants are of one of `roles`
-  // (Participant::RoleOfPeer): a recorder or a stranger reading the topic is not one of them.
+  // The roles of the participants of the matched readers (Participant::RoleOfPeer; "" for one
+  // not known as a participant of the run), one entry per reader.
+  std::vector<std::string> ReaderRoles() const {
+    std::vector<std::string> roles;
+    for (const GuidPrefix& p : matches_->Participants())
+      roles.push_back(participant_->RoleOfPeer(p));
+    return roles;
+  }
+  // Number of matched readers of one of `roles`: a recorder or a stranger reading the topic is
+  // not one of them.
   int MatchedOf(const std::vector<std::string>& roles) const {
     int n = 0;
-    for (const GuidPrefix& p : matches_->Participants()) {
-      const std::string role = participant_->RoleOfPeer(p);
+    for (const std::string& role : ReaderRoles()) {
       if (std::find(roles.begin(), roles.end(), role) != roles.end()) ++n;
     }
     return n;

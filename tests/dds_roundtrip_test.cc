@@ -157,3 +157,33 @@ TEST(DdsRoundTripTest, PartitionsIsolateRunsOnOneDomain) {
 
 }  // namespace
 }  // namespace clrvis
+
+namespace clrvis {
+namespace {
+
+// Loopback-only participants find each other by unicast to this host's participant ports: a
+// domain shared by many (two runs on one host, each with its launcher, nodes and 8 actors) still
+// matches two participants that came after the sixteenth.
+TEST(DdsRoundTripTest, ALoopbackOnlyDomainHoldsMoreThanSixteenParticipants) {
+  dds::ParticipantOptions o;
+  o.domain_id = testing::UniqueDomainId() + 6;
+  o.partition = testing::UniquePartition();
+  o.loopback_only = true;
+  std::vector<std::unique_ptr<dds::Participant>> participants;
+  for (int k = 0; k < 24; ++k) {
+    o.name = "p" + std::to_string(k);
+    participants.push_back(std::move(dds::Participant::Create(o)).value());
+  }
+  // both past the sixteenth: neither is in the other's first announcements' ports 0..15
+  auto writer = std::move(dds::Writer<msg::SampleRequest>::Create(participants[20].get())).value();
+  auto reader =
+      std::move(dds::Reader<msg::SampleRequest>::Create(participants.back().get())).value();
+  ASSERT_TRUE(writer->WaitForReaders(1, 30s).ok());
+  ASSERT_TRUE(writer->Write(testing::SampleSampleRequest(4)).ok());
+  msg::SampleRequest got;
+  ASSERT_TRUE(reader->TakeWithin(30s, &got).ok());
+  EXPECT_EQ(got.round(), 4u);
+}
+
+}  // namespace
+}  // namespace clrvis

@@ -61,7 +61,7 @@ class RunWritersTest : public ::testing::Test {
   }
 
   std::string base_;
-  const int domain_ = testing::UniqueDomainId() + 50;
+  const int domain_ = testing::UniqueDomainId() + 43;  // at most 232
   const std::string partition_ = testing::UniquePartition();
 };
 
@@ -82,13 +82,8 @@ TEST_F(RunWritersTest, StrangersSamplesReachTheNodesAndChangeNothing) {
   strangers.push_back(Stranger(Partition("b"), other_run, "learner"));
   strangers.push_back(Stranger(Partition("b"), run_id, "launcher"));
   for (const auto& s : strangers) ASSERT_TRUE(s);
-  std::optional<int> exit;
-  const auto deadline = std::chrono::steady_clock::now() + 300s;
-  while (!exit && std::chrono::steady_clock::now() < deadline) {
-    for (const auto& s : strangers) s->Publish();
-    exit = b.Wait(100ms);
-  }
-  ASSERT_EQ(exit, std::optional<int>(0)) << ReadFile(Log("b"));
+  ASSERT_EQ(testing::PublishUntilExit(strangers, &b, 300s), std::optional<int>(0))
+      << ReadFile(Log("b"));
   for (const auto& s : strangers) EXPECT_GT(s->max_matched(), 0);  // they did reach the run
 
   // every node took foreign samples off the wire, and dropped them

@@ -88,21 +88,15 @@ TEST_F(SecureRunTest, StrangersWithoutTheCaCannotTouchASecureRun) {
       << ReadFile(Log("a"));
 
   ChildProcess b = StartRun("b");
-  auto stranger = testing::HostileStranger::Create(Options(Partition("b"), domain_));
-  auto impostor = testing::HostileStranger::Create(
-      Options(Partition("b"), domain_, base_ + "/other", "replayer"));
-  ASSERT_TRUE(stranger && impostor);
-  std::optional<int> exit;
-  const auto deadline = std::chrono::steady_clock::now() + 300s;
-  while (!exit && std::chrono::steady_clock::now() < deadline) {
-    stranger->Publish();
-    impostor->Publish();
-    exit = b.Wait(100ms);
-  }
-  ASSERT_EQ(exit, std::optional<int>(0)) << ReadFile(Log("b"));
-  EXPECT_GT(stranger->published(), 20);
-  EXPECT_EQ(stranger->max_matched(), 0);
-  EXPECT_EQ(impostor->max_matched(), 0);
+  std::vector<std::unique_ptr<testing::HostileStranger>> strangers;
+  strangers.push_back(testing::HostileStranger::Create(Options(Partition("b"), domain_)));
+  strangers.push_back(testing::HostileStranger::Create(
+      Options(Partition("b"), domain_, base_ + "/other", "replayer")));  // another CA's
+  ASSERT_TRUE(strangers[0] && strangers[1]);
+  ASSERT_EQ(testing::PublishUntilExit(strangers, &b, 300s), std::optional<int>(0))
+      << ReadFile(Log("b"));
+  EXPECT_GT(strangers[0]->published(), 20);
+  for (const auto& s : strangers) EXPECT_EQ(s->max_matched(), 0);
 
   std::vector<std::string> compared;
   const auto d = cli::FirstDifference(Dir("a"), Dir("b"), &compared);

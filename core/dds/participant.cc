@@ -64,6 +64,8 @@ namespace {
 
 // RTPS well-known ports (PB 7400, DG 250, PG 2, d0 0, d1 10)
 int DiscoveryMulticastPort(int domain) { return 7400 + 250 * domain; }
+// participant ids whose ports fit in a domain's block of 250 (the last: 7400 + 250 d + 249)
+constexpr int kParticipantsPerDomain = 120;
 int DiscoveryUnicastPort(int domain, int participant) {
   return 7400 + 250 * domain + 10 + 2 * participant;
 }
@@ -77,8 +79,8 @@ eprosima::fastrtps::rtps::Locator_t UdpLocator(const std::string& address, int p
 }
 
 // The profile's UDP transports, each a copy bound to 127.0.0.1 (the profile's own descriptors
-// are shared by every participant made from it), and discovery by unicast to this host's
-// participants 0..15 (multicast does not go over the loopback interface).
+// are shared by every participant made from it), and discovery by unicast to every participant
+// port of the domain on this host (multicast does not go over the loopback interface).
 Status ApplyLoopbackOnly(const ParticipantOptions& o, fdds::DomainParticipantQos* qos) {
   auto& transports = qos->transport().user_transports;
   for (auto& t : transports) {
@@ -92,8 +94,11 @@ Status ApplyLoopbackOnly(const ParticipantOptions& o, fdds::DomainParticipantQos
   if (qos->transport().use_builtin_transports) {
     return InvalidArgument("a loopback-only participant needs a profile with its own transports");
   }
+  // every participant id a domain's ports leave room for (a host may hold many participants of
+  // one domain: two runs, each with its nodes and actors; two that both came after the
+  // sixteenth would never announce to each other with fewer)
   auto& builtin = qos->wire_protocol().builtin;
-  for (int participant = 0; participant < 16; ++participant) {
+  for (int participant = 0; participant < kParticipantsPerDomain; ++participant) {
     builtin.initialPeersList.push_back(
         UdpLocator("127.0.0.1", DiscoveryUnicastPort(o.domain_id, participant)));
   }

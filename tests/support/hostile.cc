@@ -91,4 +91,15 @@ void HostileStranger::Publish() {
   ++published_;
 }
 
+std::optional<int> PublishUntilExit(const std::vector<std::unique_ptr<HostileStranger>>& strangers,
+                                    ChildProcess* run, std::chrono::seconds limit) {
+  std::optional<int> exit;
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (!exit && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& s : strangers) s->Publish();
+    exit = run->Wait(std::chrono::milliseconds(100));
+  }
+  return exit;
+}
+
 }  // namespace clrvis::testing

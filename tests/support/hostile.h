@@ -6,8 +6,12 @@
 // participant may have (all of them without security or as another CA's replayer).
 #pragma once
 
+#include <chrono>
 #include <memory>
+#include <optional>
+#include <vector>
 
+#include "core/child_process.h"
 #include "core/dds/endpoint.h"
 
 namespace clrvis::testing {
@@ -32,5 +36,10 @@ class HostileStranger {
   int max_matched_ = 0;
   int published_ = 0;
 };
+
+// Every stranger publishes once each 100 ms until `run` exits (its exit code) or `limit` passes
+// (nullopt).
+std::optional<int> PublishUntilExit(const std::vector<std::unique_ptr<HostileStranger>>& strangers,
+                                    ChildProcess* run, std::chrono::seconds limit);
 
 }  // namespace clrvis::testing

@@ -1,6 +1,5 @@
 #include "actors/actor_node.h"
 
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -87,8 +86,7 @@ void ActorNode::OnStatus(const msg::NodeStatus& s) {
   }
 }
 
-void ActorNode::SayWhyWaiting(const SampleRequest& request, const std::vector<std::string>& readers,
-                              int matched) {
+void ActorNode::SayWhyWaiting(const SampleRequest& request, int matched) {
   const auto now = std::chrono::steady_clock::now();
   if (!waiting_since_) waiting_since_ = now;
   if (now - *waiting_since_ < std::chrono::seconds(10) ||
@@ -97,7 +95,8 @@ void ActorNode::SayWhyWaiting(const SampleRequest& request, const std::vector<st
   }
   last_said_ = now;
   std::string roles;
-  for (const std::string& r : readers) roles += (roles.empty() ? "" : ", ") + (r.empty() ? "?" : r);
+  for (const std::string& r : frames_->ReaderRoles())
+    roles += (roles.empty() ? "" : ", ") + (r.empty() ? "?" : r);
   std::fprintf(stderr,
                "%s: round %u's states wait for policy %llu (have %llu) and %u frame readers of "
                "the run (%d matched; readers: %s; %d matched in all)\n",
@@ -118,13 +117,9 @@ StatusOr<bool> ActorNode::Work() {
   }
   const SampleRequest* request = sampler_->current();
   if (request == nullptr) return false;
-  const std::vector<std::string> readers = frames_->ReaderRoles();
-  const int matched =
-      static_cast<int>(std::count_if(readers.begin(), readers.end(), [](const auto& r) {
-        return r == "learner" || r == "embedder" || r == "labeler";
-      }));
+  const int matched = frames_->MatchedOf({"learner", "embedder", "labeler"});
   if (version_ < request->policy_version || matched < static_cast<int>(request->frame_readers)) {
-    SayWhyWaiting(*request, readers, matched);
+    SayWhyWaiting(*request, matched);
     return false;
   }
   waiting_since_.reset();

@@ -61,8 +61,7 @@ class ActorNode {
   // a slice of work: some rollout steps, or else one sampling episode; false if there was none
   StatusOr<bool> Work();
   // every 10 s while a request's states wait for their policy or frame readers, says which
-  void SayWhyWaiting(const SampleRequest& request, const std::vector<std::string>& readers,
-                     int matched);
+  void SayWhyWaiting(const SampleRequest& request, int matched);
   void PublishStatus();
 
   ActorNodeOptions options_;

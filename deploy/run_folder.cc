@@ -84,13 +84,7 @@ Status ResolveSecurity(const nlohmann::json& launch, RunFolder* run) {
       run->dds.insecure || (launch.contains("insecure") && launch["insecure"].is_boolean() &&
                             launch["insecure"].get<bool>());
   if (keystore.empty()) {
-    if (!run->dds.loopback_only && !run->dds.insecure) {
-      return FailedPrecondition(
-          "a run across hosts (peers, a discovery server, or actors started elsewhere) uses DDS "
-          "Security: give it a keystore (security.keystore in the config, or --keystore DIR; made "
-          "by `clrvis security init DIR`), or say --insecure to let anyone on the network join "
-          "it");
-    }
+    if (!run->dds.loopback_only && !run->dds.insecure) return dds::AcrossHostsWithoutSecurity();
     return Status::Ok();
   }
   if (!run->dds.discovery_server.empty()) {

@@ -49,11 +49,7 @@ class Matches : public eprosima::fastdds::dds::DataWriterListener {
   std::vector<GuidPrefix> Participants() const {
     std::lock_guard<std::mutex> lock(mutex_);
     std::vector<GuidPrefix> out;
-    for (const auto& guid : readers_) {
-      GuidPrefix p;
-      std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), p.begin());
-      out.push_back(p);
-    }
+    for (const auto& guid : readers_) out.push_back(PrefixOfGuid(guid));
     return out;
   }
 

@@ -44,13 +44,23 @@ ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const Security
   return o;
 }
 
+GuidPrefix PrefixOfGuid(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  GuidPrefix prefix;
+  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), prefix.begin());
+  return prefix;
+}
+
+Status AcrossHostsWithoutSecurity() {
+  return FailedPrecondition(
+      "a run across hosts (peers, a discovery server, or actors started elsewhere) uses DDS "
+      "Security: give it a keystore (security.keystore in the config, or --keystore DIR; made by "
+      "`clrvis security init DIR`), or say --insecure to let anyone on the network join it");
+}
+
 Status CheckSecureAcrossHosts(const ParticipantOptions& o, bool insecure) {
   const bool across_hosts = !o.peers.empty() || !o.discovery_server.empty();
   if (!across_hosts || !o.keystore.empty() || insecure) return Status::Ok();
-  return FailedPrecondition(
-      "a run across hosts uses DDS Security: give it a keystore (security.keystore in the "
-      "config, or --keystore DIR; made by `clrvis security init DIR`), or say --insecure to "
-      "let anyone on the network join it");
+  return AcrossHostsWithoutSecurity();
 }
 
 std::string DefaultProfileFile() {
@@ -148,9 +158,7 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
       fdds::DomainParticipant*,
       eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-    GuidPrefix prefix;
-    std::copy(std::begin(info.info.m_guid.guidPrefix.value),
-              std::end(info.info.m_guid.guidPrefix.value), prefix.begin());
+    const GuidPrefix prefix = PrefixOfGuid(info.info.m_guid);
     std::lock_guard<std::mutex> lock(mutex_);
     if (info.status == Info::DISCOVERED_PARTICIPANT ||
         info.status == Info::CHANGED_QOS_PARTICIPANT) {
@@ -279,10 +287,8 @@ StatusOr<fdds::Topic*> Participant::GetTopic(const std::string& topic_name,
 bool Participant::Accepts(const eprosima::fastrtps::rtps::InstanceHandle_t& writer,
                           const char* topic, const std::string* claimed_role) {
   if (!run_id_) return true;
-  const eprosima::fastrtps::rtps::GUID_t guid = eprosima::fastrtps::rtps::iHandle2GUID(writer);
-  GuidPrefix prefix;
-  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), prefix.begin());
-  const std::optional<std::string> role = RoleOf(*run_id_, prefix);
+  const std::optional<std::string> role =
+      RoleOf(*run_id_, PrefixOfGuid(eprosima::fastrtps::rtps::iHandle2GUID(writer)));
   // a replayer of the run speaks for the roles it recorded
   const bool ok = role && MayPublish(*role, topic) &&
                   (claimed_role == nullptr || *claimed_role == *role || *role == "replayer");

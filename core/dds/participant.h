@@ -20,6 +20,7 @@
 
 namespace eprosima::fastrtps::rtps {
 struct InstanceHandle_t;
+struct GUID_t;
 }  // namespace eprosima::fastrtps::rtps
 
 namespace eprosima::fastdds::dds {
@@ -84,6 +85,12 @@ struct DdsOverrides {
 ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const SecurityConfig& security,
                                          const DdsOverrides& overrides, const std::string& name,
                                          const std::string& identity = "");
+
+// The participant part (GUID prefix) of a Fast DDS GUID.
+GuidPrefix PrefixOfGuid(const eprosima::fastrtps::rtps::GUID_t& guid);
+
+// The refusal of a run across hosts with neither a keystore nor --insecure, naming both ways out.
+Status AcrossHostsWithoutSecurity();
 
 // Whether participants with these options would talk to other hosts (peers, a discovery
 // server, or not restricted to loopback) without DDS Security, and nobody said --insecure:

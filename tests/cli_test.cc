@@ -61,7 +61,8 @@ TEST_F(CliTest, OracleWritesItsRunIntoNestedDirectories) {
 
 // `clrvis --version` says what a run's bytes depend on besides its config (the flavour of the
 // build: the one core/build_info.h reports to this test, built with the same flags); `clrvis`
-// alone is a usage error that shows the subcommands; a node's refused option exits 2.
+// alone is a usage error that shows the subcommands, an unknown one names the nearest; a node's
+// refused option exits 2.
 TEST_F(CliTest, VersionSaysTheBuildAndAMissingSubcommandIsAUsageError) {
   ASSERT_EQ(Clrvis("--version", out_, err_), 0) << ReadFile(err_);
   const std::string version = ReadFile(out_);
@@ -70,6 +71,20 @@ TEST_F(CliTest, VersionSaysTheBuildAndAMissingSubcommandIsAUsageError) {
   EXPECT_NE(version.find("\n" + ThisBuild().Flavour() + "\n"), std::string::npos) << version;
   EXPECT_EQ(Clrvis("", out_, err_), 2);
   EXPECT_NE((ReadFile(out_) + ReadFile(err_)).find("run"), std::string::npos);
+  // an unknown subcommand is an error with the nearest names, also with --help after it, and
+  // at every level of subcommands
+  for (const char* args : {"rnu", "rnu --help"}) {
+    EXPECT_EQ(Clrvis(args, out_, err_), 2) << args;
+    EXPECT_NE(ReadFile(err_).find("clrvis: 'rnu' is not a command; the nearest: run"),
+              std::string::npos)
+        << ReadFile(err_);
+  }
+  EXPECT_EQ(Clrvis("security exprot --help", out_, err_), 2);
+  EXPECT_NE(ReadFile(err_).find("clrvis security: 'exprot' is not a command; the nearest: export"),
+            std::string::npos)
+      << ReadFile(err_);
+  EXPECT_EQ(Clrvis("run --help", out_, err_), 0);  // a command's own help still works
+  EXPECT_NE(ReadFile(out_).find("--resume"), std::string::npos);
   // an actor computes nothing of its own seed: it has none to take
   EXPECT_EQ(Clrvis("actor --config x.yaml --seed 3", out_, err_), 2);
 }

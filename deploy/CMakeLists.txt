@@ -11,6 +11,7 @@ clrvis_library(clrvis_deploy
     experiment_method.cc
     experiment_plan.cc
     job_scheduler.cc
+    job_progress.cc
     experiment_results.cc
     experiment_report.cc
     experiment_stats.cc
@@ -46,4 +47,5 @@ clrvis_test(experiment_report_test SOURCES experiment_report_test.cc experiment_
 clrvis_test(launch_test SOURCES run_folder_test.cc supervisor_test.cc run_compare_test.cc
   DEPS clrvis_deploy clrvis_keystore)
 clrvis_test(experiment_plan_test SOURCES experiment_plan_test.cc job_scheduler_test.cc
+  job_progress_test.cc
   experiment_results_test.cc DEPS clrvis_deploy)

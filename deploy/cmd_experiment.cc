@@ -125,11 +125,7 @@ int RunExperiment(ExperimentArgs args) {
         if (command.fresh) std::system(("rm -rf '" + job.run_dir() + "'").c_str());
         return command.argv;
       },
-      [](const JobSpec& job) -> std::string {
-        if (!job.method.takes_feedback()) return "";
-        return std::to_string(CsvRows(job.run_dir() + "/metrics.csv")) + "/" +
-               std::to_string(job.rounds) + " rounds";
-      });
+      [&](const JobSpec& job) { return ReadJobProgress(job, base->learner.feedback_interval); });
   std::signal(SIGINT, OnExperimentSignal);
   std::signal(SIGTERM, OnExperimentSignal);
   const auto start = std::chrono::steady_clock::now();

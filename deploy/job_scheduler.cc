@@ -20,9 +20,13 @@ JobScheduler::JobScheduler(std::vector<JobSpec> jobs, int parallel, Launch launc
       progress_(std::move(progress)),
       state_(specs_.size(), State::kPending),
       process_(specs_.size()),
-      started_(specs_.size()) {
+      started_(specs_.size()),
+      start_fraction_(specs_.size(), 0.0) {
   for (size_t j = 0; j < specs_.size(); ++j) {
-    if (specs_[j].finished()) state_[j] = State::kDone;
+    if (!specs_[j].finished()) continue;
+    state_[j] = State::kDone;
+    std::ifstream done(specs_[j].dir + "/DONE");
+    if (double s = 0; done >> s && s > 0) durations_[specs_[j].method].push_back(s);
   }
 }
 
@@ -74,6 +78,7 @@ Status JobScheduler::StartPending() {
     o.cwd = ".";
     CLRVIS_ASSIGN_OR_RETURN(process_[j], ChildProcess::Start(o));
     started_[j] = Clock::now();
+    start_fraction_[j] = progress_ ? progress_(specs_[j]).fraction() : 0.0;
     state_[j] = State::kRunning;
     ++running_;
   }
@@ -81,25 +86,31 @@ Status JobScheduler::StartPending() {
 }
 
 void JobScheduler::PrintProgress(double wall_s) const {
-  double left_s = 0;
+  std::map<ExperimentMethod, double> typical;
+  for (const auto& [method, seconds] : durations_) {
+    typical[method] =
+        std::accumulate(seconds.begin(), seconds.end(), 0.0) / static_cast<double>(seconds.size());
+  }
+  std::vector<RunningJob> running;
+  std::vector<ExperimentMethod> pending;
   std::string now;
   for (size_t j = 0; j < specs_.size(); ++j) {
-    const auto it = durations_.find(specs_[j].method);
-    const double typical = it == durations_.end()
-                               ? NAN
-                               : std::accumulate(it->second.begin(), it->second.end(), 0.0) /
-                                     static_cast<double>(it->second.size());
-    if (state_[j] == State::kPending) left_s += typical;
-    if (state_[j] == State::kRunning) {
-      const std::string progress = progress_ ? progress_(specs_[j]) : std::string();
-      now += " " + specs_[j].name + (progress.empty() ? "" : " (" + progress + ")");
-      const double ran = std::chrono::duration<double>(Clock::now() - started_[j]).count();
-      left_s += std::max(0.0, typical - ran);
+    if (state_[j] == State::kPending) pending.push_back(specs_[j].method);
+    if (state_[j] != State::kRunning) continue;
+    RunningJob r{specs_[j].method};
+    r.ran_s = std::chrono::duration<double>(Clock::now() - started_[j]).count();
+    r.start_fraction = start_fraction_[j];
+    now += " " + specs_[j].name;
+    if (progress_) {
+      const JobProgress p = progress_(specs_[j]);
+      r.fraction = p.fraction();
+      now += " (" + p.Text() + ")";
     }
+    running.push_back(r);
   }
-  const std::string eta = std::isnan(left_s)
-                              ? "after the first job of each method"
-                              : std::to_string(std::lround(left_s / parallel_)) + " s";
+  const std::optional<double> left = SecondsLeft(running, pending, typical, parallel_);
+  const std::string eta =
+      left ? std::to_string(std::lround(*left)) + " s" : "once each method has progressed";
   std::printf("[%6.0f s] %d/%zu done, %d pending, running:%s · ETA %s\n", wall_s,
               count(State::kDone), specs_.size(), count(State::kPending), now.c_str(), eta.c_str());
   std::fflush(stdout);

@@ -3,8 +3,8 @@
 // state: a job whose JOB/DONE exists is done and never run again; one that exits 0 is done and
 // gets DONE (its seconds); one that fails stays failed (the next invocation retries it). An
 // interruption (the flag) stops the running jobs with SIGINT, so each keeps its checkpoint.
-// Prints a progress line (jobs done, pending, running with their rounds, ETA from the mean
-// duration of finished jobs of each method) every status_every_s. Not thread-safe.
+// Prints a progress line (jobs done, pending, running with their rounds and env steps, ETA as
+// deploy/job_progress.h estimates it) every status_every_s. Not thread-safe.
 #pragma once
 
 #include <atomic>
@@ -16,6 +16,7 @@
 
 #include "core/child_process.h"
 #include "deploy/experiment_plan.h"
+#include "deploy/job_progress.h"
 
 namespace clrvis::cli {
 
@@ -24,8 +25,8 @@ class JobScheduler {
   enum class State { kPending, kRunning, kDone, kFailed };
   // What a job runs when it starts; an error stops the scheduler.
   using Launch = std::function<StatusOr<std::vector<std::string>>(const JobSpec&)>;
-  // Its progress for the status line ("4/8 rounds"), "" if it has none.
-  using Progress = std::function<std::string(const JobSpec&)>;
+  // How far a job is (for the status line and the ETA).
+  using Progress = std::function<JobProgress(const JobSpec&)>;
 
   JobScheduler(std::vector<JobSpec> jobs, int parallel, Launch launch, Progress progress = {});
 
@@ -52,7 +53,8 @@ class JobScheduler {
   std::vector<State> state_;
   std::vector<ChildProcess> process_;
   std::vector<Clock::time_point> started_;
-  std::map<ExperimentMethod, std::vector<double>> durations_;  // of jobs done in this run
+  std::vector<double> start_fraction_;                         // its progress when started
+  std::map<ExperimentMethod, std::vector<double>> durations_;  // of done jobs (also earlier)
   int running_ = 0;
 };
 

@@ -71,6 +71,12 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
   const off_t first_job_log = Size(out + "/jobs/clrvis-s0/job.log");
   ChildProcess second = launch();
   ASSERT_EQ(second.Wait(600s), std::optional<int>(0)) << ReadFile(base + "/experiment.log");
+  // its progress lines name each running job's rounds and env steps, and never promise the end
+  // in 0 s while a job runs
+  const std::string progress = ReadFile(base + "/experiment.log");
+  EXPECT_NE(progress.find(" rounds, "), std::string::npos) << progress;
+  EXPECT_NE(progress.find(" steps)"), std::string::npos) << progress;
+  EXPECT_EQ(progress.find("ETA 0 s"), std::string::npos) << progress;
   // the finished job did not run again: its log and its DONE are as they were
   EXPECT_EQ(Size(out + "/jobs/clrvis-s0/job.log"), first_job_log);
   EXPECT_EQ(ReadFile(out + "/jobs/clrvis-s0/DONE"), first_done);

@@ -22,6 +22,7 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
       static_cast<size_t>(o.config.min_frames));
   node->pool_ = std::make_unique<ThreadPool>(o.config.threads);
   node->builder_ = std::make_unique<MapBuilder>(100, o.config.map, o.seed, node->pool_.get());
+  node->builder_->set_progress(&node->progress_);
   if (!o.checkpoint.empty()) {
     CLRVIS_ASSIGN_OR_RETURN(node->last_map_,
                             LoadEmbedderCheckpoint(o.checkpoint, node->builder_.get()));
@@ -48,6 +49,9 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
   CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::RewardModelWeights>(
       node->reward_weights_.get(),
       [self](const msg::RewardModelWeights& w) { self->OnRewardModel(w); }));
+  CLRVIS_ASSIGN_OR_RETURN(
+      node->beacon_, dds::StatusBeacon::Start(p, node->Report(),
+                                              [self](NodeReport* r) { self->AddLiveProgress(r); }));
   return node;
 }
 
@@ -100,11 +104,21 @@ void EmbedderNode::OnRewardModel(const msg::RewardModelWeights& message) {
 
 void EmbedderNode::MaybeBuild() {
   const auto now = RoundCollector::Clock::now();
+  if (!collector_->Complete()) complete_since_ = now;
   const bool complete = collector_->Complete() && reward_version_ >= wanted_reward_version_;
-  if (!complete && !collector_->TimedOut(now)) return;
+  if (!complete && !collector_->TimedOut(now)) {
+    beacon_->Update(Report());
+    return;
+  }
+  NodeReport building = Report();
+  building.detail = "round " + std::to_string(collector_->round()) + ": building the map of " +
+                    std::to_string(collector_->have()) + " frames";
+  beacon_->Update(std::move(building));
   if (Status s = BuildAndPublish(); !s.ok()) {
+    degraded_ = "round " + std::to_string(collector_->round()) + ": " + s.message();
     std::fprintf(stderr, "embedder: round %u: %s\n", collector_->round(), s.ToString().c_str());
   }
+  beacon_->Update(Report());
 }
 
 Status EmbedderNode::BuildAndPublish() {
@@ -126,8 +140,16 @@ Status EmbedderNode::BuildAndPublish() {
                 static_cast<unsigned long long>(reward_version_),
                 static_cast<unsigned long long>(wanted_reward_version_));
   }
+  degraded_.clear();
   if (!repeatable) {
     ++unrepeatable_maps_;
+    degraded_ =
+        "round " + std::to_string(round) + "'s map is not what a repeated run would build (" +
+        (frames.size() < wanted
+             ? std::to_string(frames.size()) + " of " + std::to_string(wanted) + " frames came"
+             : "reward model v" + std::to_string(reward_version_) + ", not v" +
+                   std::to_string(wanted_reward_version_)) +
+        ")";
     std::printf("embedder: round %u's map is not what a repeated run would build\n", round);
   }
   if (!options_.positions) return PublishStates(round, frames);
@@ -138,10 +160,12 @@ Status EmbedderNode::BuildAndPublish() {
     for (int d = 0; d < obs_dim_; ++d) states(d, static_cast<Eigen::Index>(i)) = frames[i].state[d];
   }
   Eigen::MatrixXd reward_block;
+  nn::VecX<float> learned;  // each state's learned reward, for the figures and the dashboard
   if (join_reward) {
     nn::MatX<float> embedding;
     reward_model_->Embed(states.cast<float>(), &embedding);
     reward_block = embedding.cast<double>();
+    reward_model_->Predict(states.cast<float>(), &learned);
   }
   CLRVIS_ASSIGN_OR_RETURN(MapResult map,
                           builder_->Build(round, images, join_reward ? &reward_block : nullptr));
@@ -155,7 +179,7 @@ Status EmbedderNode::BuildAndPublish() {
   }
   // the figures' copy, then the checkpoint, then the map: a map that went out is in the
   // checkpoint
-  if (Status s = WriteMapCsv(frames, out); !s.ok()) {
+  if (Status s = WriteMapCsv(frames, out, learned); !s.ok()) {
     std::fprintf(stderr, "embedder: round %u: %s\n", round, s.ToString().c_str());
   }
   if (!options_.checkpoint.empty()) {
@@ -204,16 +228,22 @@ Status EmbedderNode::Publish(const PublishedMap& map) {
   return Status::Ok();
 }
 
-Status EmbedderNode::WriteMapCsv(const std::vector<RoundFrame>& frames,
-                                 const PublishedMap& map) const {
+Status EmbedderNode::WriteMapCsv(const std::vector<RoundFrame>& frames, const PublishedMap& map,
+                                 const nn::VecX<float>& learned) const {
   if (options_.map_dir.empty()) return Status::Ok();
   char name[32];
   std::snprintf(name, sizeof(name), "/round_%03u.csv", map.round);
   std::ostringstream csv;
-  csv << "state_id,x,y,oracle_reward\n";
+  csv << "state_id,x,y,oracle_reward,learned_reward\n";
   for (size_t i = 0; i < frames.size(); ++i) {
     csv << frames[i].state_id << "," << map.xy[2 * i] << "," << map.xy[2 * i + 1] << ","
-        << frames[i].oracle_reward << "\n";
+        << frames[i].oracle_reward << ",";
+    if (static_cast<Eigen::Index>(i) < learned.size()) {
+      csv << learned[static_cast<Eigen::Index>(i)];
+    } else {
+      csv << "nan";  // before the first reward model
+    }
+    csv << "\n";
   }
   return ReplaceFile(options_.map_dir + name, csv.str());
 }
@@ -224,23 +254,67 @@ NodeReport EmbedderNode::Report() const {
   r.node_id = "embedder";
   r.round = collector_->round();
   r.health = Health::kOk;
+  const std::string round = "round " + std::to_string(collector_->round());
+  const bool waiting_for_model = collector_->Complete() && reward_version_ < wanted_reward_version_;
+  if (collector_->open() && waiting_for_model) {
+    r.detail = round + ": its frames came; waiting for reward model v" +
+               std::to_string(wanted_reward_version_) + " (have v" +
+               std::to_string(reward_version_) + ")";
+    if (RoundCollector::Clock::now() - complete_since_ > std::chrono::seconds(10)) {
+      r.health = Health::kDegraded;
+    }
+  } else if (collector_->open()) {
+    r.detail = round + ": collecting frames, " + std::to_string(collector_->have()) + " of " +
+               std::to_string(collector_->wanted());
+  } else if (maps_published_ > 0 || last_map_) {
+    r.detail = round + "'s map published; waiting for the next round";
+  } else {
+    r.detail = "waiting for the first round";
+  }
+  if (!degraded_.empty()) {
+    r.health = Health::kDegraded;
+    r.detail = degraded_ + "; " + r.detail;
+  }
   const RoundCounters& c = collector_->counters();
   r.Add("maps", static_cast<uint64_t>(maps_published_));
   r.Add("foreign_samples", participant_->foreign_samples());
   r.Add("timed_out_rounds", timed_out_rounds_);
   r.Add("unrepeatable_maps", unrepeatable_maps_);
   r.Add("frames", c.accepted);
+  r.Add("round_frames", collector_->open() ? collector_->have() : 0);
+  r.Add("round_frames_wanted", collector_->open() ? collector_->wanted() : 0);
   r.Add("stale_frames", c.stale);
   r.Add("repeated_frames", c.duplicate);
   r.Add("malformed_frames", c.malformed);
   r.Add("dropped_reward_models", dropped_weights_);
   r.Add("reward_model_version", reward_version_);
+  r.Add("train_step", static_cast<uint64_t>(progress_.train_step.load()));
+  r.Add("train_steps", static_cast<uint64_t>(options_.config.map.encoder.steps));
   return r;
 }
 
+void EmbedderNode::AddLiveProgress(NodeReport* r) const {
+  const int phase = progress_.phase.load(std::memory_order_relaxed);
+  const int step = progress_.train_step.load(std::memory_order_relaxed);
+  for (auto& [name, value] : r->counters) {
+    if (name == "train_step") value = static_cast<uint64_t>(step);
+  }
+  if (phase == MapProgress::kIdle) return;
+  r->detail = "round " + std::to_string(r->round) + ": " + MapPhaseName(phase);
+  if (phase == MapProgress::kTraining) {
+    r->detail += ", step " + std::to_string(step) + " of " +
+                 std::to_string(options_.config.map.encoder.steps);
+  }
+}
+
 Status EmbedderNode::Run(const std::atomic<bool>* stop_flag) {
-  return loop_.Run(
+  const Status ran = loop_.Run(
       std::chrono::milliseconds(100), [this] { MaybeBuild(); }, stop_flag);
+  NodeReport last = Report();
+  last.health = Health::kStopping;
+  beacon_->Update(std::move(last));
+  beacon_->PublishNow();
+  return ran;
 }
 
 }  // namespace clrvis

@@ -7,12 +7,17 @@
 // WaitSet loop; Stop() may be called from any thread. Malformed, stale and repeated samples are
 // counted and dropped; a map that cannot be what a repeated run would build (a round that
 // timed out, another reward model than the one asked for) is counted as unrepeatable.
+// Its NodeStatus (core/dds/status_beacon.h, also while a map is being built) says what it is
+// doing (collecting a round's frames, training the encoder at step s of S, t-SNE, waiting for
+// the reward model the round asks for) and turns DEGRADED, with the reason, while its last map
+// was not what a repeated run would build or the reward model it waits for is 10 s late.
 #pragma once
 
 #include <atomic>
 #include <memory>
 
 #include "core/dds/endpoint.h"
+#include "core/dds/status_beacon.h"
 #include "core/dds/take_loop.h"
 #include "core/nn/reward_net.h"
 #include "core/node_report.h"
@@ -28,8 +33,9 @@ struct EmbedderNodeOptions {
   EmbedderConfig config;
   dds::ParticipantOptions dds;
   uint64_t seed = 0;
-  // if set, each round's map is also written to MAP_DIR/round_NNN.csv (state_id, x, y and the
-  // frame's oracle reward, for figures such as the t-SNE progression; never read back)
+  // if set, each round's map is also written to MAP_DIR/round_NNN.csv (state_id, x, y, the
+  // frame's oracle reward and the learned reward of the model the map joined (nan before the
+  // first), for figures such as the t-SNE progression and the dashboard; never read back)
   std::string map_dir;
   std::string checkpoint;  // if set: saved after every map, and gone on from at the start
   // false: each round's "map" is its states alone, in state-id order, without positions (no
@@ -56,7 +62,9 @@ class EmbedderNode {
   Status BuildAndPublish();
   Status PublishStates(uint32_t round, const std::vector<RoundFrame>& frames);
   Status Publish(const PublishedMap& map);
-  Status WriteMapCsv(const std::vector<RoundFrame>& frames, const PublishedMap& map) const;
+  Status WriteMapCsv(const std::vector<RoundFrame>& frames, const PublishedMap& map,
+                     const nn::VecX<float>& learned) const;
+  void AddLiveProgress(NodeReport* report) const;  // on the beacon's thread: atomics only
 
   EmbedderNodeOptions options_;
   int obs_dim_ = 0;
@@ -68,6 +76,7 @@ class EmbedderNode {
   dds::TakeLoop loop_;
   std::unique_ptr<RoundCollector> collector_;
   std::unique_ptr<ThreadPool> pool_;  // the encoder's; asleep outside a map's training
+  MapProgress progress_;              // the builder's, read by the beacon
   std::unique_ptr<MapBuilder> builder_;
   std::unique_ptr<RewardNet> reward_model_;
   uint64_t reward_version_ = 0;
@@ -77,6 +86,9 @@ class EmbedderNode {
   int maps_published_ = 0;
   uint64_t timed_out_rounds_ = 0;  // maps built with fewer frames than the round wanted
   uint64_t unrepeatable_maps_ = 0;
+  std::string degraded_;  // why the last map is not what a repeated run would build
+  RoundCollector::Clock::time_point complete_since_;  // the round's frames all came (then)
+  std::unique_ptr<dds::StatusBeacon> beacon_;         // last: stopped before what it reads goes
 };
 
 }  // namespace clrvis

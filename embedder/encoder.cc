@@ -174,6 +174,7 @@ StatusOr<EncoderTrainStats> ContrastiveEncoder::Train(const std::vector<Image>& 
   std::uniform_int_distribution<int> pick(0, static_cast<int>(frames.size()) - 1);
   std::uniform_int_distribution<int> offset(0, image_size_ - config_.crop);
   EncoderTrainStats stats;
+  if (steps_done_ != nullptr) steps_done_->store(0, std::memory_order_relaxed);
   std::vector<int> chosen;
   std::vector<std::pair<int, int>> corner(columns);
   Eigen::Map<const nn::MatX<float>> w(params_.data() + head_offset_, head.output, head.input);
@@ -236,6 +237,7 @@ StatusOr<EncoderTrainStats> ContrastiveEncoder::Train(const std::vector<Image>& 
     stats.last_loss = loss;
     stats.last_top1 = top1;
     stats.steps = step + 1;
+    if (steps_done_ != nullptr) steps_done_->store(step + 1, std::memory_order_relaxed);
   }
   return stats;
 }

@@ -13,6 +13,7 @@
 // thread-safe itself: one caller at a time.
 #pragma once
 
+#include <atomic>
 #include <random>
 #include <vector>
 
@@ -51,6 +52,8 @@ class ContrastiveEncoder {
 
   // Runs the batch's shards on `pool` (null: on the calling thread); the results are the same.
   void set_pool(ThreadPool* pool) { pool_ = pool; }
+  // Counts the steps of each Train call as they finish (from 0; for a status thread to read).
+  void set_step_counter(std::atomic<int>* steps_done) { steps_done_ = steps_done; }
   static constexpr int kShardColumns = 10;
   static constexpr int kHeadRows = 64;        // of the head's output (its weight gradient)
   static constexpr int kHeadInputRows = 512;  // of its input gradient
@@ -96,6 +99,7 @@ class ContrastiveEncoder {
   nn::VecX<float> params_, grad_;
   nn::Adam<float> adam_;
   ThreadPool* pool_ = nullptr;
+  std::atomic<int>* steps_done_ = nullptr;
   std::vector<Shard> shards_;   // a training batch's, by shard number
   std::vector<Shard> workers_;  // Embed's, by worker (scratch only)
   // the batch's embeddings, dL/dz, the head's inputs and their gradient

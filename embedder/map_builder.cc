@@ -1,6 +1,7 @@
 #include "embedder/map_builder.h"
 
 #include <chrono>
+#include <functional>
 
 #include "core/random.h"
 #include "embedder/pca.h"
@@ -42,6 +43,19 @@ Status MapBuilder::LoadFrom(BinaryReader* in) {
   return Status::Ok();
 }
 
+const char* MapPhaseName(int phase) {
+  switch (phase) {
+    case MapProgress::kTraining:
+      return "training the encoder";
+    case MapProgress::kEmbedding:
+      return "embedding";
+    case MapProgress::kTsne:
+      return "t-SNE";
+    default:
+      return "idle";
+  }
+}
+
 StatusOr<MapResult> MapBuilder::Build(uint32_t round, const std::vector<Image>& frames,
                                       const Eigen::MatrixXd* reward_embedding) {
   const Eigen::Index n = static_cast<Eigen::Index>(frames.size());
@@ -52,6 +66,14 @@ StatusOr<MapResult> MapBuilder::Build(uint32_t round, const std::vector<Image>& 
   const bool contrastive = config_.use_contrastive;
   const bool reward = config_.use_reward && reward_embedding != nullptr;
   if (!contrastive && !reward) return InvalidArgument("the map needs at least one embedding block");
+  // says how far it is, and idle again however it returns
+  auto phase = [this](int p) {
+    if (progress_ != nullptr) progress_->phase.store(p, std::memory_order_relaxed);
+  };
+  struct Idle {
+    std::function<void(int)> set;
+    ~Idle() { set(MapProgress::kIdle); }
+  } idle{phase};
   MapResult result;
   std::vector<Eigen::MatrixXd> blocks;
   if (contrastive) {
@@ -61,9 +83,12 @@ StatusOr<MapResult> MapBuilder::Build(uint32_t round, const std::vector<Image>& 
       encoder_->set_pool(pool_);
     }
     std::mt19937_64 rng(SeedOf(seed_, "map", {round}));
+    encoder_->set_step_counter(progress_ != nullptr ? &progress_->train_step : nullptr);
+    phase(MapProgress::kTraining);
     auto start = std::chrono::steady_clock::now();
     CLRVIS_ASSIGN_OR_RETURN(result.encoder, encoder_->Train(frames, config_.encoder.steps, &rng));
     result.seconds.train = Since(start);
+    phase(MapProgress::kEmbedding);
     start = std::chrono::steady_clock::now();
     nn::MatX<float> features;
     CLRVIS_RETURN_IF_ERROR(encoder_->Embed(frames, &features));
@@ -79,6 +104,7 @@ StatusOr<MapResult> MapBuilder::Build(uint32_t round, const std::vector<Image>& 
     result.joint.middleCols(at, b.rows()) = b.transpose();
     at += b.rows();
   }
+  phase(MapProgress::kTsne);  // PCA first: a fraction of t-SNE's time
   auto start = std::chrono::steady_clock::now();
   const int dim = static_cast<int>(std::min<Eigen::Index>(config_.pca_dim, rows));
   CLRVIS_ASSIGN_OR_RETURN(Eigen::MatrixXd reduced, PcaProject(result.joint, dim));

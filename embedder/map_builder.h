@@ -13,6 +13,7 @@
 // encoder runs on `pool` if given, with the same results (embedder/encoder.h). Not thread-safe.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <vector>
 
@@ -45,12 +46,22 @@ struct MapResult {
   MapTimings seconds;
 };
 
+// How far the map being built is, for the embedder's status thread to read.
+struct MapProgress {
+  enum Phase : int { kIdle, kTraining, kEmbedding, kTsne };
+  std::atomic<int> phase{kIdle};
+  std::atomic<int> train_step{0};  // of the encoder's steps this round
+};
+const char* MapPhaseName(int phase);  // "idle", "training the encoder", "embedding", "t-SNE"
+
 // Scales the centred rows of `block` (dims x N) to total variance 1 (no-op if it is constant).
 Eigen::MatrixXd StandardiseBlock(const Eigen::MatrixXd& block);
 
 class MapBuilder {
  public:
   MapBuilder(int image_size, const MapConfig& config, uint64_t seed, ThreadPool* pool = nullptr);
+  // Where Build says how far it is (null: nowhere); must outlive the builder.
+  void set_progress(MapProgress* progress) { progress_ = progress; }
 
   // The map of round `round`; reward_embedding: dims x N, or null before the first reward
   // model.
@@ -66,6 +77,7 @@ class MapBuilder {
   MapConfig config_;
   uint64_t seed_;
   ThreadPool* pool_;
+  MapProgress* progress_ = nullptr;
   std::unique_ptr<ContrastiveEncoder> encoder_;
 };
 

@@ -1,7 +1,9 @@
 #include "labeler/labeler_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 
 #include "core/dds/feedback_msg.h"
 #include "core/random.h"
@@ -13,6 +15,7 @@ LabelerNode::LabelerNode(const LabelerNodeOptions& options) : options_(options) 
 
 LabelerNode::~LabelerNode() {
   server_.reset();  // stops the HTTP threads before anything they use goes
+  beacon_.reset();
 }
 
 StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOptions& o) {
@@ -53,6 +56,7 @@ StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOpti
       node->frames_.get(), [self](const msg::LabelFrame& f) { self->OnFrame(f); }));
   CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::StateMap>(
       node->maps_.get(), [self](const msg::StateMap& m) { self->OnMap(m); }));
+  CLRVIS_ASSIGN_OR_RETURN(node->beacon_, dds::StatusBeacon::Start(p, node->Report()));
   return node;
 }
 
@@ -85,6 +89,11 @@ void LabelerNode::OnMap(const msg::StateMap& map) {
 }
 
 void LabelerNode::MaybeAnswer() {
+  Label();
+  beacon_->Update(Report());
+}
+
+void LabelerNode::Label() {
   {
     std::lock_guard<std::mutex> lock(log_failure_mutex_);
     if (!log_failure_.ok()) {
@@ -101,7 +110,11 @@ void LabelerNode::MaybeAnswer() {
   const bool waited = std::chrono::steady_clock::now() - pending_since_ >=
                       std::chrono::duration<double>(options_.config.frame_timeout_s);
   if (!all && !waited) return;
+  degraded_.clear();
   if (!all) {
+    degraded_ = "round " + std::to_string(pending_->round()) + " was labelled without " +
+                std::to_string(pending_->state_ids().size() - known) + " of its " +
+                std::to_string(pending_->state_ids().size()) + " frames (they never came)";
     std::printf(
         "labeler: round %u: frames of %zu of %zu mapped states never came; labelling "
         "the rest\n",
@@ -181,6 +194,8 @@ Status LabelerNode::ShowToHuman(const msg::StateMap& map) {
                       it->second.png, it->second.state});
   }
   server_->SetMap(map.round(), std::move(states));
+  shown_round_ = map.round();
+  shown_since_ = std::chrono::system_clock::now();
   // the address without the token: this goes into the labeler's log
   std::printf("labeler: round %u is on the page: %s\n", map.round(), server_->Address().c_str());
   std::fflush(stdout);
@@ -197,6 +212,8 @@ Status LabelerNode::PublishHumanRanking(const ClusterRanking& r, const StateObse
                                   ": a person's ranking could not be logged: " + logged.message());
     return logged;
   }
+  ++rankings_logged_;
+  ranked_round_ = std::max<int64_t>(ranked_round_.load(), r.round);
   CLRVIS_RETURN_IF_ERROR(rankings_->Write(ToMessage(r)));
   std::printf("labeler: round %u ranked by a person: %zu clusters, %.1f s\n", r.round,
               r.clusters.size(), r.human_seconds);
@@ -209,19 +226,61 @@ NodeReport LabelerNode::Report() const {
   r.role = "labeler";
   r.node_id = options_.labeler_id;
   r.round = last_round_ < 0 ? 0 : static_cast<uint32_t>(last_round_);
-  r.health = failure_.ok() ? Health::kOk : Health::kDegraded;
-  r.detail = failure_.ok() ? "" : failure_.message();
+  r.health = Health::kOk;
+  uint64_t waiting_for_person_s = 0;
+  if (pending_) {
+    size_t known = 0;
+    for (uint64_t id : pending_->state_ids()) known += known_.count(id);
+    const size_t missing = pending_->state_ids().size() - known;
+    r.detail = "round " + std::to_string(pending_->round()) + "'s map: waiting for " +
+               std::to_string(missing) + " of its " + std::to_string(pending_->state_ids().size()) +
+               " frames";
+    if (std::chrono::steady_clock::now() - pending_since_ > std::chrono::seconds(5)) {
+      r.health = Health::kDegraded;
+    }
+  } else if (server_ && shown_round_ >= 0 && ranked_round_.load() < shown_round_) {
+    const auto since = std::chrono::system_clock::to_time_t(shown_since_);
+    char when[32];
+    std::strftime(when, sizeof(when), "%H:%M:%S", std::localtime(&since));
+    waiting_for_person_s = static_cast<uint64_t>(std::max<int64_t>(
+        0, std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now() -
+                                                            shown_since_)
+               .count()));
+    r.detail = "round " + std::to_string(shown_round_) +
+               " is on the page: waiting for a person since " + when;
+  } else {
+    r.detail = last_round_ < 0
+                   ? "waiting for the first map"
+                   : "round " + std::to_string(last_round_) + " answered; waiting for the next map";
+  }
+  if (!degraded_.empty()) {
+    r.health = Health::kDegraded;
+    r.detail = degraded_ + "; " + r.detail;
+  }
+  if (!failure_.ok()) {
+    r.health = Health::kDegraded;
+    r.detail = failure_.message();
+  }
   r.Add("maps_answered", static_cast<uint64_t>(answered_));
   r.Add("malformed_maps", malformed_maps_);
   r.Add("malformed_frames", malformed_frames_);
   r.Add("known_frames", known_.size());
   r.Add("foreign_samples", participant_->foreign_samples());
+  if (server_) {
+    r.Add("rankings_logged", rankings_logged_.load());
+    r.Add("waiting_for_person_s", waiting_for_person_s);
+  }
   return r;
 }
 
 Status LabelerNode::Run(const std::atomic<bool>* stop_flag) {
-  CLRVIS_RETURN_IF_ERROR(loop_.Run(
-      std::chrono::milliseconds(100), [this] { MaybeAnswer(); }, stop_flag));
+  const Status ran = loop_.Run(
+      std::chrono::milliseconds(100), [this] { MaybeAnswer(); }, stop_flag);
+  NodeReport last = Report();
+  last.health = failure_.ok() && ran.ok() ? Health::kStopping : Health::kDegraded;
+  beacon_->Update(std::move(last));
+  beacon_->PublishNow();
+  CLRVIS_RETURN_IF_ERROR(ran);
   return failure_;
 }
 

@@ -9,7 +9,10 @@
 // size or not finite is counted and never applied. One answer per round: a
 // repeated or older map is dropped. A map naming states whose frames have not arrived waits for
 // them up to labeler.frame_timeout_s, then goes on with the states it knows (and says so). All work
-// on the thread that calls Run().
+// on the thread that calls Run(). Its NodeStatus (core/dds/status_beacon.h) says what it does
+// (waiting for a map, for a map's frames, for a person since when) and turns DEGRADED, with
+// the reason, while a map waits for its frames over 5 s, after a round labelled without some of
+// its frames (until a whole one), and when a round could not be labelled.
 #pragma once
 
 #include <atomic>
@@ -19,6 +22,7 @@
 #include <random>
 
 #include "core/dds/endpoint.h"
+#include "core/dds/status_beacon.h"
 #include "core/dds/take_loop.h"
 #include "core/node_report.h"
 #include "core/ranking_log.h"
@@ -51,7 +55,8 @@ class LabelerNode {
   explicit LabelerNode(const LabelerNodeOptions& options);
   void OnFrame(const msg::LabelFrame& frame);
   void OnMap(const msg::StateMap& map);
-  void MaybeAnswer();
+  void MaybeAnswer();  // Label, then the status
+  void Label();
   Status Answer(const msg::StateMap& map);
   Status ShowToHuman(const msg::StateMap& map);
   Status PublishHumanRanking(const ClusterRanking& ranking, const StateObservations& states);
@@ -78,11 +83,19 @@ class LabelerNode {
   std::mutex log_failure_mutex_;
   Status log_failure_;
   int answered_ = 0;
+  std::string degraded_;  // the last round was labelled without some of its frames
+  // the human kind: the round on the page since when, and the last one a person ranked (set
+  // on an HTTP thread)
+  int64_t shown_round_ = -1;
+  std::chrono::system_clock::time_point shown_since_;
+  std::atomic<int64_t> ranked_round_{-1};
+  std::atomic<uint64_t> rankings_logged_{0};
   uint64_t malformed_maps_ = 0;    // no states, or positions that do not match them
   uint64_t malformed_frames_ = 0;  // a state of the wrong size, or values that are not finite
   size_t obs_dim_ = 0;             // the env's; 0 if the env is not known (not checked)
   std::vector<int64_t> schedule_;
   std::unique_ptr<RankingLogWriter> ranking_log_;  // the human kind only
+  std::unique_ptr<dds::StatusBeacon> beacon_;
   // last: destroyed first, so no HTTP thread can reach the log or the writers after them
   std::unique_ptr<HumanLabelServer> server_;
 };

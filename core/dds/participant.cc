@@ -4,8 +4,10 @@
 #include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -18,6 +20,7 @@
 #include <map>
 
 #include "core/config.h"
+#include "core/dds/builtin_profile.h"
 #include "core/dds/roles.h"
 #include "core/dds/security.h"
 
@@ -67,7 +70,7 @@ std::string DefaultProfileFile() {
   if (const char* env = std::getenv("CLRVIS_DDS_PROFILE"); env != nullptr && *env != '\0') {
     return env;
   }
-  return std::string(CLRVIS_SOURCE_DIR) + "/deploy/profiles/clrvis.xml";
+  return "";
 }
 
 namespace {
@@ -163,9 +166,18 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
     if (info.status == Info::DISCOVERED_PARTICIPANT ||
         info.status == Info::CHANGED_QOS_PARTICIPANT) {
       names_[prefix] = info.info.m_participantName.to_string();
+      for (const auto& property : info.info.m_properties) {
+        if (property.first() == kHostProperty) hosts_[prefix] = property.second();
+      }
     } else {
       names_.erase(prefix);
+      hosts_.erase(prefix);
     }
+  }
+  std::string HostOf(const GuidPrefix& prefix) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = hosts_.find(prefix);
+    return it == hosts_.end() ? std::string() : it->second;
   }
   std::string NameOf(const GuidPrefix& prefix) const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -176,9 +188,14 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
  private:
   mutable std::mutex mutex_;
   std::map<GuidPrefix, std::string> names_;
+  std::map<GuidPrefix, std::string> hosts_;
 };
 
 Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {}
+
+std::string Participant::HostOfPeer(const GuidPrefix& prefix) const {
+  return discovery_->HostOf(prefix);
+}
 
 std::string Participant::RoleOfPeer(const GuidPrefix& prefix) const {
   if (run_id_) return RoleOf(*run_id_, prefix).value_or("");
@@ -190,22 +207,31 @@ std::string Participant::RoleOfPeer(const GuidPrefix& prefix) const {
 StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOptions& options) {
   ParticipantOptions resolved = options;
   if (resolved.profile_file.empty()) resolved.profile_file = DefaultProfileFile();
-  if (!std::ifstream(resolved.profile_file)) {
-    return NotFound("DDS profile file '" + resolved.profile_file + "' cannot be opened");
-  }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  // loading the same file twice is harmless: profiles already known are kept
-  if (factory->load_XML_profiles_file(resolved.profile_file) != ReturnCode_t::RETCODE_OK) {
-    return InvalidArgument("DDS profile file '" + resolved.profile_file +
-                           "' is not a valid Fast DDS XML profile file");
+  // loading the same profiles twice is harmless: profiles already known are kept
+  std::string profiles = "the built-in DDS profile (deploy/profiles/clrvis.xml)";
+  if (resolved.profile_file.empty()) {
+    const std::string xml = BuiltinDdsProfile("clrvis.xml");
+    if (factory->load_XML_profiles_string(xml.data(), xml.size()) != ReturnCode_t::RETCODE_OK) {
+      return Internal(profiles + " does not load");
+    }
+  } else {
+    profiles = "DDS profile file '" + resolved.profile_file + "'";
+    if (!std::ifstream(resolved.profile_file)) return NotFound(profiles + " cannot be opened");
+    if (factory->load_XML_profiles_file(resolved.profile_file) != ReturnCode_t::RETCODE_OK) {
+      return InvalidArgument(profiles + " is not a valid Fast DDS XML profile file");
+    }
   }
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(resolved.profile_name, qos) !=
       ReturnCode_t::RETCODE_OK) {
-    return NotFound("DDS profile file '" + resolved.profile_file +
-                    "' has no participant profile '" + resolved.profile_name + "'");
+    return NotFound(profiles + " has no participant profile '" + resolved.profile_name + "'");
   }
   qos.name(resolved.name);
+  // the host it runs on, announced with it (for `clrvis status`)
+  char host[256] = {};
+  if (gethostname(host, sizeof(host) - 1) != 0) std::snprintf(host, sizeof(host), "unknown");
+  qos.properties().properties().emplace_back(kHostProperty, host, /*propagate=*/true);
   CLRVIS_RETURN_IF_ERROR(ApplyDiscovery(resolved, &qos));
   if (resolved.loopback_only) {
     if (!resolved.peers.empty() || !resolved.discovery_server.empty()) {

@@ -34,7 +34,7 @@ class TopicDataType;
 namespace clrvis::dds {
 
 struct ParticipantOptions {
-  // Fast DDS XML profile file; empty means the one found by DefaultProfileFile().
+  // Fast DDS XML profile file; empty means DefaultProfileFile() (the built-in one).
   std::string profile_file;
   // participant profile inside that file
   std::string profile_name = "clrvis_participant";
@@ -97,8 +97,8 @@ Status AcrossHostsWithoutSecurity();
 // refused, naming the way out.
 Status CheckSecureAcrossHosts(const ParticipantOptions& options, bool insecure);
 
-// The XML profile file to use: $CLRVIS_DDS_PROFILE if set, else deploy/profiles/clrvis.xml
-// of the source tree this binary was built from.
+// The XML profile file to use: $CLRVIS_DDS_PROFILE if set, else "": the profile compiled into
+// the binary (deploy/profiles/clrvis.xml, core/dds/builtin_profile.h).
 std::string DefaultProfileFile();
 
 class Participant {
@@ -130,6 +130,9 @@ class Participant {
   // this participant has one, else by the name it announced ("actor-3": actor); "" if unknown
   // or not of the run. Thread-safe.
   std::string RoleOfPeer(const GuidPrefix& prefix) const;
+  // The host name the discovered participant announced (kHostProperty); "" if unknown.
+  std::string HostOfPeer(const GuidPrefix& prefix) const;
+  static constexpr const char* kHostProperty = "clrvis.host";
 
  private:
   explicit Participant(ParticipantOptions options);

@@ -31,16 +31,20 @@ int CodeOf(const std::string& role) {
 
 }  // namespace
 
-StatusOr<std::string> NewRunId() {
-  RunId id;
-  CLRVIS_RETURN_IF_ERROR(Random(id.data(), id.size()));
+std::string Hex(const uint8_t* bytes, size_t n) {
   std::string hex;
   char byte[3];
-  for (uint8_t b : id) {
-    std::snprintf(byte, sizeof(byte), "%02x", b);
+  for (size_t k = 0; k < n; ++k) {
+    std::snprintf(byte, sizeof(byte), "%02x", bytes[k]);
     hex += byte;
   }
   return hex;
+}
+
+StatusOr<std::string> NewRunId() {
+  RunId id;
+  CLRVIS_RETURN_IF_ERROR(Random(id.data(), id.size()));
+  return Hex(id.data(), id.size());
 }
 
 StatusOr<RunId> ParseRunId(const std::string& hex) {

@@ -25,6 +25,9 @@ namespace clrvis::dds {
 using RunId = std::array<uint8_t, 7>;
 using GuidPrefix = std::array<uint8_t, 12>;
 
+// Lowercase hex digits of `n` bytes (a GUID prefix: 24).
+std::string Hex(const uint8_t* bytes, size_t n);
+
 // 14 lowercase hex digits of 7 bytes from getrandom(2).
 StatusOr<std::string> NewRunId();
 // A run id from its 14 hex digits; anything else is an error naming what was expected.

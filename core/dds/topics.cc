@@ -10,6 +10,7 @@ namespace {
 // gets this far ahead of its slowest reader blocks in Write() for up to kMaxBlocking.
 constexpr int32_t kStreamMaxSamples = 4096;
 constexpr int32_t kEventsDepth = 32;
+constexpr int32_t kLatestStateReaderDepth = 8;
 const eprosima::fastrtps::Duration_t kMaxBlocking{5, 0};
 
 struct Policies {
@@ -81,6 +82,12 @@ fdds::DataReaderQos ReaderQos(TopicKind kind) {
   const Policies p = PoliciesOf(kind);
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   ApplyCommon(p, &qos);
+  if (kind == TopicKind::kLatestState) {
+    // samples from writers not of the run (a stranger, another run) are dropped only when
+    // taken (Participant::Accepts): with room for one, a burst of them arriving before the loop
+    // takes the run's own (the reward model a round waits for) would push it out for good
+    qos.history().depth = kLatestStateReaderDepth;
+  }
   qos.data_sharing().off();
   return qos;
 }

@@ -12,7 +12,7 @@
 namespace clrvis::dds {
 
 enum class TopicKind {
-  kLatestState,  // reliable, transient-local, keep-last 1: the newest weights win
+  kLatestState,  // reliable, transient-local, keep-last 1 (readers 8): the newest weights win
   kStream,       // reliable, volatile, keep-all within resource limits: rollout data
   kEvents,       // reliable, transient-local, keep-last 32: requests, maps, rankings
   kFrames,       // reliable, volatile, keep-all: label frames of a round

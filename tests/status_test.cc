@@ -1,0 +1,95 @@
+// `clrvis status` on a live run, as a user watches one: every node of the run (learner,
+// embedder, labeler, actor) appears with its host, health, round and the counters that say
+// what it is doing, found through RUN/session.json; without the folder, the domain's every
+// partition ('*') shows them too; a folder that is not a run's is a clear error.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "tests/support/processes.h"
+
+namespace clrvis {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::ReadFile;
+
+// `clrvis status ARGS --once --json`'s nodes by role (the last of a role), or an empty map
+std::map<std::string, nlohmann::json> StatusOnce(const std::string& args, const std::string& out) {
+  auto p = testing::StartProcess({"/bin/sh", "-c",
+                                  testing::BuiltProgram("deploy/clrvis") + " status " + args +
+                                      " --once --json --wait 1.5 > " + out + " 2>&1"});
+  EXPECT_TRUE(p.has_value());
+  if (!p || p->Wait(60s) != std::optional<int>(0)) return {};
+  const nlohmann::json nodes = nlohmann::json::parse(ReadFile(out), nullptr, false);
+  std::map<std::string, nlohmann::json> by_role;
+  if (!nodes.is_array()) return by_role;
+  for (const auto& n : nodes) by_role[n.value("role", "")] = n;
+  return by_role;
+}
+
+TEST(StatusTest, ShowsEveryNodeOfALiveRun) {
+  const std::string base = ::testing::TempDir() + "/status_" + std::to_string(getpid());
+  std::system(("rm -rf " + base + " && mkdir -p " + base).c_str());
+  testing::ShortRun config;
+  config.rounds = 3;
+  config.domain = testing::UniqueDomainId();
+  std::ofstream(base + "/run.yaml") << testing::ShortRunConfig(config);
+  const std::string run_dir = base + "/run";
+  ChildProcess run = testing::StartRun(base + "/run.yaml --out " + run_dir, base + "/launcher.log");
+
+  char host[256] = {};
+  gethostname(host, sizeof(host) - 1);
+  std::map<std::string, nlohmann::json> seen;  // the first status of each role with a host
+  std::map<std::string, nlohmann::json> everywhere;
+  const auto deadline = std::chrono::steady_clock::now() + 300s;
+  while (std::chrono::steady_clock::now() < deadline && !run.Poll()) {
+    for (const auto& [role, node] : StatusOnce(run_dir, base + "/status.json")) {
+      if (!node.value("host", "").empty() && !seen.count(role)) seen[role] = node;
+    }
+    if (seen.size() >= 4 && everywhere.empty()) {
+      everywhere = StatusOnce("--domain " + std::to_string(config.domain), base + "/any.json");
+    }
+    if (seen.size() >= 4 && !everywhere.empty()) break;
+    std::this_thread::sleep_for(200ms);
+  }
+  for (const char* role : {"learner", "embedder", "labeler", "actor"}) {
+    ASSERT_TRUE(seen.count(role)) << role << "\n" << ReadFile(base + "/status.json");
+    const nlohmann::json& n = seen[role];
+    EXPECT_EQ(n["host"], host) << n;
+    EXPECT_TRUE(n["age_s"].get<double>() < 10) << n;
+    EXPECT_NE(std::string("degraded"), n["health"].get<std::string>()) << n;
+  }
+  // what each says it is doing
+  EXPECT_TRUE(seen["learner"]["counters"].contains("env_steps")) << seen["learner"];
+  for (const char* c : {"round_frames", "round_frames_wanted", "train_step", "maps", "frames"}) {
+    EXPECT_TRUE(seen["embedder"]["counters"].contains(c)) << c << " " << seen["embedder"];
+  }
+  EXPECT_FALSE(seen["embedder"]["detail"].get<std::string>().empty()) << seen["embedder"];
+  EXPECT_TRUE(seen["labeler"]["counters"].contains("maps_answered")) << seen["labeler"];
+  EXPECT_FALSE(seen["labeler"]["detail"].get<std::string>().empty()) << seen["labeler"];
+  EXPECT_EQ(seen["actor"]["node_id"], "actor-0");
+  // the domain's every partition shows the run's learner too
+  EXPECT_TRUE(everywhere.count("learner")) << ReadFile(base + "/any.json");
+
+  EXPECT_EQ(run.Wait(300s), std::optional<int>(0)) << ReadFile(base + "/launcher.log");
+  // the run's folder names the way to watch it
+  EXPECT_NE(ReadFile(base + "/launcher.log").find("clrvis status " + run_dir), std::string::npos);
+
+  // not a run's folder: exit 2, naming the file
+  auto p = testing::StartProcess({"/bin/sh", "-c",
+                                  testing::BuiltProgram("deploy/clrvis") + " status " + base +
+                                      " --once > " + base + "/bad.txt 2>&1"});
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(p->Wait(60s), std::optional<int>(2));
+  EXPECT_NE(ReadFile(base + "/bad.txt").find(base + "/session.json"), std::string::npos)
+      << ReadFile(base + "/bad.txt");
+  std::system(("rm -rf " + base).c_str());
+}
+
+}  // namespace
+}  // namespace clrvis

@@ -68,8 +68,12 @@ clrvis_library(clrvis_image
   DEPS clrvis_core ${OpenCV_LIBS})
 target_include_directories(clrvis_image PRIVATE ${OpenCV_INCLUDE_DIRS})
 
+set(builtin_profile ${CMAKE_CURRENT_BINARY_DIR}/builtin_profile.cc)
+clrvis_embed_files(OUT ${builtin_profile} HEADER core/dds/builtin_profile.h
+                   FUNCTION BuiltinDdsProfile FILES ${CLRVIS_SOURCE_ROOT}/deploy/profiles/clrvis.xml)
 clrvis_library(clrvis_dds
   SOURCES
+    ${builtin_profile}
     dds/participant.cc
     dds/roles.cc
     dds/security.cc
@@ -81,8 +85,8 @@ clrvis_library(clrvis_dds
     dds/rollout_msg.cc
     dds/sampling_msg.cc
     dds/node_status_msg.cc
+    dds/status_beacon.cc
   DEPS clrvis_core clrvis_nn clrvis_idl fastrtps fastcdr)
-target_compile_definitions(clrvis_dds PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
 
 clrvis_test(core_test SOURCES status_test.cc yaml_tree_test.cc shm_cleanup_test.cc ranking_log_test.cc node_report_test.cc
   rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc DEPS clrvis_core)
@@ -90,11 +94,12 @@ clrvis_test(nn_test SOURCES nn/nn_test.cc nn/reward_net_test.cc DEPS clrvis_nn)
 # every conversion to and from a wire type round-trips (no participant needed)
 clrvis_test(dds_msg_test SOURCES dds/msg_test.cc dds/run_identity_test.cc DEPS clrvis_dds)
 
-# MCAP files (topic captures), zstd-compressed chunks (Debian libzstd-dev)
+# MCAP files (topic captures), zstd- or lz4-compressed chunks (Debian libzstd-dev, liblz4-dev)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 clrvis_library(clrvis_mcap
-  SOURCES mcap/writer.cc mcap/reader.cc
-  DEPS clrvis_core PkgConfig::ZSTD)
+  SOURCES mcap/writer.cc mcap/reader.cc mcap/compression.cc
+  DEPS clrvis_core PkgConfig::ZSTD PkgConfig::LZ4)
 clrvis_test(mcap_test SOURCES mcap/mcap_test.cc DEPS clrvis_mcap)
 
 # topic captures over DDS: recording every topic to MCAP and replaying it

@@ -78,8 +78,9 @@ void AddRecordCommand(CLI::App* app) {
   cmd->add_flag("--loopback-only", args->dds.loopback_only,
                 "UDP on 127.0.0.1 only (as the nodes of a one-host run)");
   cmd->add_option("--duration", args->duration_s, "stop after this many seconds (0: on Ctrl-C)");
-  cmd->add_option("--compression", args->compression, "zstd or none")
-      ->check(CLI::IsMember({"zstd", "none"}))
+  cmd->add_option("--compression", args->compression,
+                  "chunk compression: zstd (smaller), lz4 (faster) or none")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}))
       ->capture_default_str();
   cmd->callback([args] { ExitCode() = Record(*args); });
 }

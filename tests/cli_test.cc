@@ -186,6 +186,9 @@ TEST_F(CliTest, CaptureInfoDescribesACaptureAndSaysWhenItWasCutShort) {
   EXPECT_NE(out.find("clrvis/StateMap"), std::string::npos) << out;
   EXPECT_NE(out.find("events"), std::string::npos) << out;
   EXPECT_EQ(out.find("cut short"), std::string::npos) << out;
+  EXPECT_NE(out.find("(from its summary)"), std::string::npos) << out;
+  ASSERT_EQ(Clrvis("capture info --verify " + file, out_, err_), 0) << ReadFile(err_);
+  EXPECT_NE(ReadFile(out_).find("verified: 50 messages read"), std::string::npos) << ReadFile(out_);
   const std::string whole = ReadFile(file);
   std::ofstream(file, std::ios::binary | std::ios::trunc) << whole.substr(0, whole.size() / 2);
   ASSERT_EQ(Clrvis("capture info " + file, out_, err_), 0) << ReadFile(err_);

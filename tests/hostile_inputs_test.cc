@@ -129,10 +129,10 @@ std::string CaptureDeclaring(const std::string& path, uint64_t declared) {
 TEST_F(HostileInputsTest, ACaptureChunkDeclaringGigabytesCostsWhatItHolds) {
   // under the 64 MiB limit: streamed, so the declaration allocates nothing
   const std::string under = Write("under.mcap", CaptureDeclaring(dir_ + "u.mcap", 60u << 20));
-  ExpectRefused({"capture", "info", under}, "does not decompress to its declared size");
+  ExpectRefused({"capture", "info", "--verify", under}, "does not decompress to its declared size");
   // over it: refused on the declaration
   const std::string over = Write("over.mcap", CaptureDeclaring(dir_ + "o.mcap", 1ull << 30));
-  ExpectRefused({"capture", "info", over}, "more than the limit");
+  ExpectRefused({"capture", "info", "--verify", over}, "more than the limit");
 }
 
 TEST_F(HostileInputsTest, ANpyHeaderAskingFor16GiBIsCheckedAgainstTheFile) {

@@ -1,6 +1,6 @@
 // A capture written by core/mcap is valid for another implementation: npm's @mcap/core reads
 // it (indexed and streamed, CRCs checked) and finds the channels, schemas and message counts
-// written, with zstd chunks and without (tests/mcap_js/check.mjs).
+// written, with zstd and lz4 chunks and without (tests/mcap_js/check.mjs).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -15,7 +15,7 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(McapJsTest, AnotherImplementationReadsOurCaptures) {
-  for (const std::string compression : {"zstd", ""}) {
+  for (const std::string compression : {"zstd", "lz4", ""}) {
     const std::string file = ::testing::TempDir() + "/js_" + compression + ".mcap";
     mcap::WriterOptions o;
     o.compression = compression;

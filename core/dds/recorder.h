@@ -23,7 +23,7 @@ struct RecorderOptions {
   ParticipantOptions participant;
   std::string out;                   // the capture (.mcap)
   std::vector<std::string> topics;   // empty: every topic a capture can hold
-  std::string compression = "zstd";  // "zstd" or "" (none)
+  std::string compression = "zstd";  // "zstd", "lz4" or "" (none)
   double duration_s = 0;             // stop after this long; 0: only when asked
 };
 

@@ -8,11 +8,14 @@
 // whole when it fills (or on Flush), so a file whose writer was killed holds every message up
 // to its last complete chunk.
 //
-// McapReader: opens a file with or without a summary (a file cut short is read linearly up to
-// its last complete record, and says so), checks every length against the bytes that are
-// there and every chunk's CRC, and decompresses by streaming with the declared size (at most
+// McapReader: reads a file from disk as it goes (pread), one record and at most one chunk in
+// memory at a time, so its memory does not grow with the file. With a whole file's summary
+// (footer, summary CRC) it takes the schemas, channels and statistics from there without
+// reading the data; a file without one (cut short) is scanned up to its last complete record,
+// and says so. Every length is checked against the bytes that are there and every chunk's CRC
+// as it is read, and chunks decompress by streaming with the declared size (at most
 // ReaderLimits) as a hard bound: a corrupt, truncated or hostile file gives an error naming the
-// offset, never a crash or an allocation larger than the file's data decompresses to.
+// offset, never a crash or an allocation larger than the limits.
 #pragma once
 
 #include <cstdint>
@@ -47,7 +50,7 @@ struct Message {
 };
 
 struct WriterOptions {
-  std::string compression = "zstd";  // "zstd" or "" (none)
+  std::string compression = "zstd";  // "zstd", "lz4" or "" (none)
   size_t chunk_size = 1 << 20;       // uncompressed bytes before a chunk is closed
   std::string profile;               // the Header's profile ("" for none)
   std::string library = "clrvis";
@@ -86,8 +89,11 @@ struct Statistics {
 
 struct ReaderLimits {
   // a chunk declaring more is refused; our writer's chunks are 1 MiB (a larger message makes a
-  // chunk of its own), and a zstd chunk's memory grows only as its data decompresses
+  // chunk of its own), and a chunk's memory grows only as its data decompresses
   uint64_t max_chunk_uncompressed = uint64_t{64} << 20;  // 64 MiB
+  // a record outside chunks (and a chunk's stored bytes), and the summary section
+  uint64_t max_record = uint64_t{64} << 20;
+  uint64_t max_summary = uint64_t{64} << 20;
 };
 
 class McapReader {
@@ -97,13 +103,14 @@ class McapReader {
   // The same for a file's bytes already in memory; `name` is what errors call it.
   static StatusOr<std::unique_ptr<McapReader>> FromBytes(std::string bytes, const std::string& name,
                                                          const ReaderLimits& limits = {});
+  ~McapReader();
   // Every message in file order (chunk by chunk); stops at the first error, or when the
   // callback returns false.
   Status ReadMessages(const std::function<bool(const Message&)>& on_message);
 
   const std::map<uint16_t, Schema>& schemas() const { return schemas_; }
   const std::map<uint16_t, Channel>& channels() const { return channels_; }
-  // From the summary, or counted by a linear read when the file has none.
+  // From the summary, or counted by a scan when the file has none.
   const Statistics& statistics() const { return statistics_; }
   const std::string& profile() const { return profile_; }
   // Empty for a whole file; else why reading stopped early (a file cut short).
@@ -111,23 +118,34 @@ class McapReader {
   bool has_summary() const { return has_summary_; }
 
  private:
+  class Source;  // the file (pread) or bytes in memory
   McapReader() = default;
-  Status Scan();  // the data section, record by record
-  // the chunk record's body at `offset`; messages to on_message (nullptr: count them)
-  Status ReadChunk(size_t offset, size_t length,
+  static StatusOr<std::unique_ptr<McapReader>> Start(std::unique_ptr<Source> source,
+                                                     const std::string& name,
+                                                     const ReaderLimits& limits);
+  Status ReadHeader();
+  bool ReadSummary();  // false: no usable summary (then Scan)
+  Status Scan();       // the data section, record by record
+  // Visits the data section's records from `from`: op, offset, body length; stops at Data End,
+  // the footer, the first torn record (noted in truncation_ when `note`), or a false return.
+  Status Walk(uint64_t from, bool note,
+              const std::function<StatusOr<bool>(uint8_t, uint64_t, uint64_t)>& visit);
+  // The chunk record's body at `offset`; messages to on_message (nullptr: count them)
+  Status ReadChunk(uint64_t offset, uint64_t length,
                    const std::function<bool(const Message&)>* on_message, bool* go_on);
-  Status ParseRecords(const std::string& bytes, size_t base,
+  Status ParseRecords(const std::string& bytes, uint64_t base,
                       const std::function<bool(const Message&)>* on_message, bool* go_on);
 
   std::string path_;
-  std::string bytes_;
+  std::unique_ptr<Source> source_;
   ReaderLimits limits_;
   std::map<uint16_t, Schema> schemas_;
   std::map<uint16_t, Channel> channels_;
   Statistics statistics_;
   std::string profile_, truncation_;
   bool has_summary_ = false;
-  size_t data_end_ = 0;  // where the data section's records stop
+  uint64_t data_start_ = 0;  // the first record after the Header
+  uint64_t data_end_ = 0;    // where the data section's records stop
 };
 
 }  // namespace clrvis::mcap

@@ -1,6 +1,7 @@
-// The MCAP writer and reader: a round trip with and without zstd over many chunks, the
-// summary's statistics, a file cut anywhere still read up to its last complete chunk, and
-// corrupt files refused with the offset, not read.
+// The MCAP writer and reader: a round trip with zstd, lz4 and no compression over many chunks,
+// the summary's statistics (taken from the summary, the data unread until messages are asked
+// for), a file cut anywhere still read up to its last complete chunk, and corrupt files refused
+// with the offset, not read.
 #include "core/mcap/mcap.h"
 
 #include <gtest/gtest.h>
@@ -43,7 +44,7 @@ void WriteSample(const std::string& path, const std::string& compression) {
 }
 
 TEST(McapTest, RoundTripsWithAndWithoutCompression) {
-  for (const std::string compression : {"zstd", ""}) {
+  for (const std::string compression : {"zstd", "lz4", ""}) {
     const std::string path = Path("round_" + compression + ".mcap");
     WriteSample(path, compression);
     auto r = McapReader::Open(path);
@@ -73,6 +74,7 @@ TEST(McapTest, RoundTripsWithAndWithoutCompression) {
     EXPECT_EQ(next, 600u);
   }
   EXPECT_LT(ReadAll(Path("round_zstd.mcap")).size(), ReadAll(Path("round_.mcap")).size() / 10);
+  EXPECT_LT(ReadAll(Path("round_lz4.mcap")).size(), ReadAll(Path("round_.mcap")).size() / 10);
 }
 
 // A writer killed mid-file leaves whole chunks then a torn one: all whole chunks are read.
@@ -96,14 +98,33 @@ TEST(McapTest, AFileCutShortIsReadUpToItsLastCompleteChunk) {
   EXPECT_GT(previous, 400u);
 }
 
+// What a reader opens with and without reading the messages: Open's error, else
+// ReadMessages's (a whole file's summary is trusted for what it holds; its chunks are checked
+// when read).
+Status OpenAndRead(const std::string& path, const ReaderLimits& limits = {}) {
+  auto r = McapReader::Open(path, limits);
+  if (!r.ok()) return r.status();
+  return (*r)->ReadMessages([](const Message&) { return true; });
+}
+
 TEST(McapTest, CorruptFilesAreRefusedWithTheOffset) {
   const std::string whole = ReadAll((WriteSample(Path("bad.mcap"), ""), Path("bad.mcap")));
   std::string flipped = whole;
   flipped[whole.size() / 2] ^= 0x5a;  // inside an uncompressed chunk: its CRC no longer fits
   WriteAll(Path("flipped.mcap"), flipped);
-  auto r = McapReader::Open(Path("flipped.mcap"));
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("chunk at"), std::string::npos) << r.status().ToString();
+  {
+    auto r = McapReader::Open(Path("flipped.mcap"));
+    ASSERT_TRUE(r.ok()) << r.status().ToString();  // its summary is whole
+    EXPECT_EQ((*r)->statistics().message_count, 600u);
+    const Status read = (*r)->ReadMessages([](const Message&) { return true; });
+    ASSERT_FALSE(read.ok());
+    EXPECT_NE(read.message().find("chunk at"), std::string::npos) << read.ToString();
+  }
+  // without its summary (cut in the footer), Open scans and finds it
+  WriteAll(Path("flipped_cut.mcap"), flipped.substr(0, flipped.size() - 4));
+  const Status scanned = McapReader::Open(Path("flipped_cut.mcap")).status();
+  ASSERT_FALSE(scanned.ok());
+  EXPECT_NE(scanned.message().find("chunk at"), std::string::npos) << scanned.ToString();
 
   WriteAll(Path("notmcap.mcap"), "hello, this is not an MCAP file at all");
   EXPECT_FALSE(McapReader::Open(Path("notmcap.mcap")).ok());
@@ -111,9 +132,17 @@ TEST(McapTest, CorruptFilesAreRefusedWithTheOffset) {
   // a chunk declaring a huge uncompressed size: refused before any allocation of that size
   ReaderLimits small;
   small.max_chunk_uncompressed = 1000;
-  auto limited = McapReader::Open(Path("bad.mcap"), small);
+  const Status limited = OpenAndRead(Path("bad.mcap"), small);
   ASSERT_FALSE(limited.ok());
-  EXPECT_NE(limited.status().message().find("more than the limit"), std::string::npos);
+  EXPECT_NE(limited.message().find("more than the limit"), std::string::npos);
+  // a summary whose CRC does not fit is not trusted: the data section is scanned
+  std::string summary_flipped = whole;
+  summary_flipped[whole.size() - 60] ^= 0x01;
+  WriteAll(Path("summary_flipped.mcap"), summary_flipped);
+  auto r = McapReader::Open(Path("summary_flipped.mcap"));
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_FALSE((*r)->has_summary());
+  EXPECT_EQ((*r)->statistics().message_count, 600u);  // counted
 }
 
 }  // namespace

@@ -1,6 +1,5 @@
 #include <fcntl.h>
 #include <unistd.h>
-#include <zstd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -8,6 +7,7 @@
 #include <sstream>
 
 #include "core/files.h"
+#include "core/mcap/compression.h"
 #include "core/mcap/mcap.h"
 #include "core/mcap/records.h"
 
@@ -61,14 +61,9 @@ struct McapWriter::Impl {
   Status FlushChunk() {
     if (chunk.str().empty()) return Status::Ok();
     const std::string& raw = chunk.str();
-    std::string stored = raw;
-    std::string compression = options.compression;
-    if (compression == "zstd") {
-      stored.resize(ZSTD_compressBound(raw.size()));
-      const size_t n = ZSTD_compress(stored.data(), stored.size(), raw.data(), raw.size(), 3);
-      if (ZSTD_isError(n)) return Internal(std::string("zstd: ") + ZSTD_getErrorName(n));
-      stored.resize(n);
-    }
+    std::string stored;
+    const std::string& compression = options.compression;
+    CLRVIS_RETURN_IF_ERROR(Compress(compression, raw, &stored));
     Out c;
     c.U64(chunk_start);
     c.U64(chunk_end);
@@ -204,9 +199,9 @@ McapWriter::~McapWriter() {
 
 StatusOr<std::unique_ptr<McapWriter>> McapWriter::Open(const std::string& path,
                                                        const WriterOptions& options) {
-  if (options.compression != "zstd" && !options.compression.empty()) {
+  if (!KnownCompression(options.compression)) {
     return InvalidArgument("MCAP compression '" + options.compression +
-                           "' is not supported here: \"zstd\" or \"\"");
+                           "' is not supported here: \"zstd\", \"lz4\" or \"\"");
   }
   auto impl = std::make_unique<Impl>();
   impl->options = options;

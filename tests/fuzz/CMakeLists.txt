@@ -57,8 +57,8 @@ endfunction()
 
 clrvis_fuzzer(mcap_reader_fuzz
   SOURCES ${CLRVIS_SOURCE_ROOT}/core/mcap/reader.cc ${CLRVIS_SOURCE_ROOT}/core/mcap/writer.cc
-          ${CLRVIS_SOURCE_ROOT}/core/crc32.cc
-  LIBS -lzstd)
+          ${CLRVIS_SOURCE_ROOT}/core/mcap/compression.cc ${CLRVIS_SOURCE_ROOT}/core/crc32.cc
+  LIBS -lzstd -llz4)
 clrvis_fuzzer(yaml_config_fuzz
   SOURCES ${CLRVIS_SOURCE_ROOT}/core/yaml_tree.cc ${CLRVIS_SOURCE_ROOT}/core/yaml_fields.cc
   LIBS -lyaml-cpp)

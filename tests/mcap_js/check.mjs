@@ -9,6 +9,7 @@ import { readFileSync } from 'node:fs';
 
 import { McapIndexedReader, McapStreamReader } from '@mcap/core';
 import { decompress } from 'fzstd';
+import lz4js from 'lz4js';
 
 const [file, expectedFile] = process.argv.slice(2);
 if (!file || !expectedFile) {
@@ -19,6 +20,7 @@ const expected = JSON.parse(readFileSync(expectedFile, 'utf8'));
 const bytes = new Uint8Array(readFileSync(file));
 const decompressHandlers = {
   zstd: (buffer, size) => decompress(buffer, new Uint8Array(Number(size))),
+  lz4: (buffer, size) => Uint8Array.from(lz4js.decompress(buffer, Number(size))),
 };
 const failures = [];
 const expect = (ok, what) => ok || failures.push(what);

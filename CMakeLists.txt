@@ -66,6 +66,22 @@ function(clrvis_library name)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
 endfunction()
 
+# clrvis_embed_files(OUT FILE.cc HEADER H FUNCTION F FILES... [NAMES...]): generates FILE.cc
+# defining `const char* clrvis::F(const std::string& name)` over the files' texts
+# (core/embed_files.cmake).
+function(clrvis_embed_files)
+  cmake_parse_arguments(ARG "" "OUT;HEADER;FUNCTION" "FILES;NAMES" ${ARGN})
+  get_filename_component(out_name ${ARG_OUT} NAME)
+  add_custom_command(
+    OUTPUT ${ARG_OUT}
+    COMMAND ${CMAKE_COMMAND} "-DFILES=${ARG_FILES}" "-DNAMES=${ARG_NAMES}" -DOUT=${ARG_OUT}
+            -DHEADER=${ARG_HEADER} -DFUNCTION=${ARG_FUNCTION}
+            -P ${CLRVIS_SOURCE_ROOT}/core/embed_files.cmake
+    DEPENDS ${ARG_FILES} ${CLRVIS_SOURCE_ROOT}/core/embed_files.cmake
+    COMMENT "compiling in ${out_name}"
+    VERBATIM)
+endfunction()
+
 # clrvis_test(NAME SOURCES... DEPS ... [LABELS ...] [SERIAL]): a gtest program registered with
 # ctest; SERIAL tests never run beside another test (they watch machine-wide state).
 function(clrvis_test name)
@@ -106,3 +122,26 @@ endif()
 if(CLRVIS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# `cpack -G DEB` in a build folder: build/*/clrvis_VERSION_ARCH.deb of what `cmake --install`
+# installs, its Depends the Debian runtime packages of the libraries the binary links
+# (dpkg-shlibdeps), so a host needs only `apt install ./clrvis_*.deb`. Build it with the
+# `package` preset (deploy/package.sh): without -march=native, it runs on any x86-64 host.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME clrvis)
+set(CPACK_PACKAGE_VENDOR "CLRVis developers")
+set(CPACK_PACKAGE_CONTACT "CLRVis developers <clrvis@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "reward learning from rankings of clusters of states on a t-SNE map, over Fast DDS")
+set(CPACK_PACKAGE_DESCRIPTION
+    "CLRVis as a distributed actor/learner system over Fast DDS: MuJoCo actors, a contrastive "
+    "embedder with t-SNE maps, simulated, DRLHP and human labelers (a web page), a "
+    "Bradley-Terry reward model and PPO, in one binary, clrvis.")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# the figures of `clrvis experiment` (not needed on an actor host); Fast DDS's discovery server
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "fastdds-tools")
+include(CPack)
+

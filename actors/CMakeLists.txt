@@ -5,13 +5,8 @@ set(models
   ${CMAKE_CURRENT_SOURCE_DIR}/models/swimmer.xml
   ${CMAKE_CURRENT_SOURCE_DIR}/models/half_cheetah.xml)
 set(builtin_models ${CMAKE_CURRENT_BINARY_DIR}/builtin_models.cc)
-add_custom_command(
-  OUTPUT ${builtin_models}
-  COMMAND ${CMAKE_COMMAND} "-DMODELS=${models}" -DOUT=${builtin_models}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_models.cmake
-  DEPENDS ${models} ${CMAKE_CURRENT_SOURCE_DIR}/embed_models.cmake
-  COMMENT "embedding MJCF models"
-  VERBATIM)
+clrvis_embed_files(OUT ${builtin_models} HEADER actors/env_spec.h FUNCTION BuiltinModelXml
+                   FILES ${models})
 
 clrvis_library(clrvis_actors
   SOURCES

@@ -59,7 +59,7 @@ int Main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--runs")) runs = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--curve")) curve_path = argv[i + 1];
   }
-  auto config = LoadRunConfig(DefaultConfigPath("reacher"));
+  auto config = LoadShippedConfig("reacher");
   if (!config.ok()) {
     std::fprintf(stderr, "%s\n", config.status().ToString().c_str());
     return 1;

@@ -167,13 +167,17 @@ StatusOr<YAML::Node> LoadYamlFile(const std::string& path) {
   if (!in) return NotFound("cannot open config file '" + path + "'");
   std::stringstream text;
   text << in.rdbuf();
+  return LoadYamlText(text.str(), path);
+}
+
+StatusOr<YAML::Node> LoadYamlText(const std::string& text, const std::string& what) {
   try {
     // the shape first (scalar keys, each once, no aliases): then nothing below throws on a
     // key and no walk of the graph is exponential
-    CLRVIS_RETURN_IF_ERROR(CheckYamlTree(text.str(), path));
-    return YAML::Load(text.str());
+    CLRVIS_RETURN_IF_ERROR(CheckYamlTree(text, what));
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    return InvalidArgument(path + ":" + std::to_string(e.mark.line + 1) +
+    return InvalidArgument(what + ":" + std::to_string(e.mark.line + 1) +
                            ": YAML syntax error: " + e.msg);
   }
 }

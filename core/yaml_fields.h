@@ -82,6 +82,8 @@ void ReadSection(YamlFields* top, const char* key, T* out) {
 
 // Loads a YAML file; the error names the file and the line of a syntax error.
 StatusOr<YAML::Node> LoadYamlFile(const std::string& path);
+// The same for YAML text; errors name `what` as they would a file.
+StatusOr<YAML::Node> LoadYamlText(const std::string& text, const std::string& what);
 
 // "file: field 'path': message" for Validate() functions.
 Status FieldError(const std::string& file, const std::string& field, const std::string& message);

@@ -148,6 +148,20 @@ void AddConfigCommand(CLI::App* app) {
     std::cout << *file << ": OK (env " << config->env.name << ", seed " << config->env.seed
               << ")\n";
   });
+  auto env = std::make_shared<std::string>();
+  auto* show = cmd->add_subcommand(
+      "show", "Print an environment's shipped config (the paper's settings), to copy and edit");
+  show->add_option("ENV", *env, "reacher, swimmer or half_cheetah")->required();
+  show->callback([env] {
+    const char* text = ShippedConfigText(*env);
+    if (text == nullptr) {
+      ExitCode() = Fail(
+          "config show",
+          NotFound("no shipped config for '" + *env + "' (reacher, swimmer, half_cheetah)"), 2);
+      return;
+    }
+    std::cout << text;
+  });
 }
 
 }  // namespace clrvis::cli

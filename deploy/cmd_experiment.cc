@@ -20,6 +20,7 @@
 #include "deploy/experiment_results.h"
 #include "deploy/job_scheduler.h"
 #include "deploy/run_config.h"
+#include "deploy/shipped_files.h"
 
 namespace clrvis::cli {
 namespace {
@@ -36,11 +37,15 @@ struct ExperimentArgs {
   double status_every_s = 10;
 };
 
-std::string SourceRoot() {
-  // build/PRESET/deploy/clrvis -> the source tree (the figures' gnuplot script lives there)
-  std::string self = SelfExecutable();
-  for (int k = 0; k < 4 && !self.empty(); ++k) self = self.substr(0, self.find_last_of('/'));
-  return self;
+// The shipped gnuplot script `name` (compiled in: deploy/shipped_files.h) written into `dir`,
+// beside the figures it draws (so they can be drawn again by hand); "" if it cannot be written.
+std::string FigureScript(const std::string& dir, const std::string& name) {
+  const std::string path = dir + "/" + name;
+  if (Status s = ReplaceFile(path, ShippedFile(name)); !s.ok()) {
+    std::fprintf(stderr, "experiment: %s\n", s.ToString().c_str());
+    return "";
+  }
+  return path;
 }
 
 // The figures: return against human seconds and against env steps, and the t-SNE progression
@@ -64,7 +69,8 @@ void DrawFigures(const ExperimentPlanOptions& plan, const std::string& env,
                   it == gaps.end() ? std::nan("") : it->second.first_seed_ratio);
     map_gaps += (map_gaps.empty() ? "" : " ") + std::string(gap);
   }
-  const std::string script = SourceRoot() + "/deploy/plot_experiment.gp";
+  const std::string script = FigureScript(plan.out, "plot_experiment.gp");
+  if (script.empty()) return;
   const std::string cmd = "gnuplot -e \"dir='" + plan.out + "'; env='" + env + "'; mode='" +
                           ExperimentModeName(plan.mode) + "'; methods='" + methods + "'; maps='" +
                           maps + "'; maprounds='" + map_rounds + "'; mapgaps='" + map_gaps +
@@ -76,8 +82,9 @@ void DrawFigures(const ExperimentPlanOptions& plan, const std::string& env,
 
 // The break-even figure (deploy/plot_break_even.gp) from break_even.csv and drlhp_budgets.csv.
 void DrawBreakEven(const std::string& dir, const std::string& env) {
-  const std::string cmd = "gnuplot -e \"dir='" + dir + "'; env='" + env + "'\" '" + SourceRoot() +
-                          "/deploy/plot_break_even.gp'";
+  const std::string script = FigureScript(dir, "plot_break_even.gp");
+  if (script.empty()) return;
+  const std::string cmd = "gnuplot -e \"dir='" + dir + "'; env='" + env + "'\" '" + script + "'";
   if (std::system(cmd.c_str()) != 0) {
     std::fprintf(stderr, "experiment: the break-even figure failed (%s)\n", cmd.c_str());
   }

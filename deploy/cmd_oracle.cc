@@ -87,8 +87,9 @@ Status Evaluate(PpoTrainer* trainer, const std::string& model_file, int episodes
 }
 
 int RunOracle(const OracleArgs& args) {
-  const std::string config_path = args.config.empty() ? DefaultConfigPath(args.env) : args.config;
-  auto config = LoadRunConfig(config_path);
+  const std::string config_path =
+      args.config.empty() ? "the shipped " + args.env + ".yaml" : args.config;
+  auto config = args.config.empty() ? LoadShippedConfig(args.env) : LoadRunConfig(args.config);
   if (!config.ok()) return Fail("oracle", config.status(), 2);
   if (config->env.name != args.env) {
     return Fail("oracle",
@@ -190,7 +191,8 @@ void AddOracleCommand(CLI::App* app) {
   cmd->add_option("--env", args->env, "reacher | swimmer | half_cheetah")
       ->check(CLI::IsMember(KnownEnvNames()))
       ->capture_default_str();
-  cmd->add_option("--config", args->config, "run config (default deploy/configs/ENV.yaml)");
+  cmd->add_option("--config", args->config,
+                  "run config (default: ENV's shipped config; `clrvis config show ENV` prints it)");
   cmd->add_option("--steps", args->steps, "total environment steps")
       ->check(CLI::Range(int64_t{1}, int64_t{1} << 40))
       ->capture_default_str();

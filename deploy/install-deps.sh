@@ -16,8 +16,8 @@ packages=(
   libmujoco-dev libqhull-dev libosmesa6-dev libeigen3-dev libopencv-dev
   # command line, config, logging, json, http
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libcpp-httplib-dev
-  # topic captures: MCAP chunks are zstd-compressed
-  libzstd-dev
+  # topic captures: MCAP chunks are zstd- or lz4-compressed
+  libzstd-dev liblz4-dev
   # tests and benchmarks; clang + compiler-rt build the MCAP reader's libFuzzer target
   libgtest-dev libgmock-dev libbenchmark-dev clang-14 libclang-rt-14-dev
   # reference tools used by tests, benchmarks and figures (plots)
@@ -26,6 +26,8 @@ packages=(
   nodejs chromium fonts-dejavu-core
   # the actors-across-hosts test: network namespaces (ip), a private /dev/shm (unshare, mount)
   iproute2 util-linux mount
+  # the Debian package (cpack -G DEB finds its Depends with dpkg-shlibdeps)
+  dpkg-dev
 )
 
 missing=()

@@ -2,6 +2,7 @@
 
 #include "core/files.h"
 #include "core/yaml_fields.h"
+#include "deploy/shipped_files.h"
 
 namespace clrvis {
 
@@ -27,8 +28,10 @@ Status RunConfig::Validate() const {
   return Status::Ok();
 }
 
-StatusOr<RunConfig> LoadRunConfig(const std::string& path) {
-  CLRVIS_ASSIGN_OR_RETURN(YAML::Node root, LoadYamlFile(path));
+namespace {
+
+// `path`: the file it came from (relative paths in it are relative to its folder).
+StatusOr<RunConfig> ParseRunConfig(const YAML::Node& root, const std::string& path) {
   RunConfig config;
   config.file = path;
   YamlFields top(root, path, "");
@@ -51,8 +54,26 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path) {
   return config;
 }
 
-std::string DefaultConfigPath(const std::string& env_name) {
-  return std::string(CLRVIS_SOURCE_DIR) + "/deploy/configs/" + env_name + ".yaml";
+}  // namespace
+
+StatusOr<RunConfig> LoadRunConfig(const std::string& path) {
+  CLRVIS_ASSIGN_OR_RETURN(YAML::Node root, LoadYamlFile(path));
+  return ParseRunConfig(root, path);
+}
+
+const char* ShippedConfigText(const std::string& env_name) {
+  return ShippedFile("configs/" + env_name + ".yaml");
+}
+
+StatusOr<RunConfig> LoadShippedConfig(const std::string& env_name) {
+  const char* text = ShippedConfigText(env_name);
+  if (text == nullptr) {
+    return NotFound("no shipped config for environment '" + env_name +
+                    "' (reacher, swimmer, half_cheetah)");
+  }
+  const std::string what = "the shipped " + env_name + ".yaml";
+  CLRVIS_ASSIGN_OR_RETURN(YAML::Node root, LoadYamlText(text, what));
+  return ParseRunConfig(root, what);
 }
 
 }  // namespace clrvis

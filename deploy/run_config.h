@@ -31,7 +31,9 @@ struct RunConfig {
 
 StatusOr<RunConfig> LoadRunConfig(const std::string& path);
 
-// The shipped config of an environment: deploy/configs/ENV.yaml of the source tree.
-std::string DefaultConfigPath(const std::string& env_name);
+// The shipped config of an environment (deploy/configs/ENV.yaml, compiled in; installed as
+// share/clrvis/configs/ENV.yaml): its text (nullptr for an unknown env), and loaded.
+const char* ShippedConfigText(const std::string& env_name);
+StatusOr<RunConfig> LoadShippedConfig(const std::string& env_name);
 
 }  // namespace clrvis

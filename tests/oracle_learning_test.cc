@@ -50,7 +50,7 @@ double RandomPolicyReturn(const std::string& env_name, int episodes) {
 }
 
 double TrainedPolicyReturn(const std::string& env_name, int64_t steps, int episodes) {
-  auto config = LoadRunConfig(DefaultConfigPath(env_name));
+  auto config = LoadShippedConfig(env_name);
   EXPECT_TRUE(config.ok()) << config.status().ToString();
   TrainerOptions options;
   options.env = env_name;

@@ -107,6 +107,7 @@ int main(int argc, char** argv) {
   clrvis::cli::AddBehaviourCommand(&app);
   clrvis::cli::AddHumanTimeCommand(&app);
   clrvis::cli::AddSecurityCommand(&app);
+  clrvis::cli::AddStatusCommand(&app);
   if (UnknownCommand(&app, argc, argv)) return 2;
   try {
     app.parse(argc, argv);

@@ -3,8 +3,10 @@
 // that dies is started again; the run ends when the learner finishes; any other node dying
 // stops the run, which `--resume` continues from its last checkpoint with all acknowledged
 // feedback), one DDS partition per launch (runs sharing a domain never mix), the learner's
-// progress shown from its NodeStatus. Ctrl-C stops every node cleanly. At the end the launcher
-// writes RUN/logs/launcher.status.json: how the run ended and every node's restarts.
+// progress shown from its NodeStatus, and a live dashboard of it (deploy/dashboard_server.h, on
+// 127.0.0.1 at a free port, its address with its token on this terminal; --no-dashboard for
+// none). Ctrl-C stops every node cleanly. At the end the launcher writes
+// RUN/logs/launcher.status.json: how the run ended and every node's restarts.
 //
 // `clrvis run --check-repeat RUN [--out DIR]` runs RUN's config again (all its actors on this
 // machine: where they ran does not change the bytes) and reports whether what it computed is
@@ -20,8 +22,10 @@
 #include "core/files.h"
 #include "core/node_report.h"
 #include "deploy/cli.h"
+#include "deploy/dashboard_server.h"
 #include "deploy/run_compare.h"
 #include "deploy/run_record.h"
+#include "deploy/run_session.h"
 #include "deploy/supervisor.h"
 
 namespace clrvis::cli {
@@ -35,6 +39,9 @@ struct RunArgs {
   RunRequest request;
   double status_every_s = 5;
   std::string check_repeat;  // a run folder to repeat and compare with
+  bool dashboard = true;
+  DashboardOptions dashboard_options;
+  std::string oracle_baseline;  // an oracle PPO run's folder, for the dashboard's curves
 };
 
 // What the launcher shows: the learner's NodeStatus.
@@ -128,6 +135,17 @@ int Launch(const RunArgs& args) {
   auto statuses = dds::Reader<msg::NodeStatus>::Create(participant->get());
   if (!statuses.ok()) return Fail("run", statuses.status());
 
+  // how `clrvis status RUN` and the dashboard reach this session's nodes
+  if (Status s = WriteSession(run->dir, run->dds); !s.ok()) return Fail("run", s);
+  std::unique_ptr<DashboardServer> dashboard;
+  if (args.dashboard) {  // before any node starts: a port in use stops nothing
+    DashboardSources sources{run->dir, run->config.env.name,
+                             LabelerKindName(run->config.labeler.kind), run->config.learner.rounds,
+                             args.oracle_baseline.empty() ? "" : Absolute(args.oracle_baseline)};
+    auto started = DashboardServer::Start(args.dashboard_options, sources);
+    if (!started.ok()) return Fail("run", started.status(), 2);
+    dashboard = std::move(*started);
+  }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   CleanDeadNodesShm();  // what a killed run (this one, before --resume, or another) left
@@ -136,19 +154,21 @@ int Launch(const RunArgs& args) {
   const std::string& dir = run->dir;
   std::printf(
       "run: %s %s: learner, embedder, %s labeler, %d actor(s) on DDS domain %d, "
-      "partition %s%s%s\nrun: folder %s (logs in logs/)\n",
+      "partition %s%s%s\nrun: folder %s (logs in logs/; its nodes: clrvis status %s)\n",
       run->resumed ? "resuming" : "started", run->config.env.name.c_str(),
       LabelerKindName(run->config.labeler.kind), run->actors, run->dds.domain_id,
       run->dds.partition.c_str(),
       run->dds.loopback_only ? " (this host only: UDP on 127.0.0.1)" : "",
       run->dds.keystore.empty() ? "" : (", DDS Security: keystore " + run->dds.keystore).c_str(),
-      dir.c_str());
+      dir.c_str(), dir.c_str());
   if (!run->dds.loopback_only) {
     std::printf("run: nodes on other hosts join with --domain %d --partition %s%s%s\n",
                 run->dds.domain_id, run->dds.partition.c_str(),
                 run->dds.keystore.empty() ? " --run-id " : " --keystore (an export of) ",
                 run->dds.keystore.empty() ? run->dds.run_id.c_str() : run->dds.keystore.c_str());
   }
+  // the token only on this terminal (the dashboard's address goes nowhere else)
+  if (dashboard) std::printf("run: dashboard %s\n", dashboard->Url().c_str());
   std::fflush(stdout);
 
   Progress progress;
@@ -160,9 +180,15 @@ int Launch(const RunArgs& args) {
   std::map<std::string, NodeReport> last;  // each node's last status, by its id
   const auto take_statuses = [&] {
     msg::NodeStatus s;
-    while ((*statuses)->TakeNext(&s)) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while ((*statuses)->TakeNext(&s, &info)) {
       NodeReport r = FromMessage(s);
       progress.Update(r);
+      if (dashboard) {
+        const dds::GuidPrefix writer = dds::PrefixOfGuid(info.sample_identity.writer_guid());
+        dashboard->Heard(dds::Hex(writer.data(), writer.size()), (*participant)->HostOfPeer(writer),
+                         r);
+      }
       last[r.node_id] = std::move(r);
     }
   };
@@ -246,6 +272,7 @@ int CheckRepeat(const RunArgs& args) {
   repeat.request.resume.clear();
   if (repeat.request.out.empty()) repeat.request.out = dir + "-repeat";
   repeat.request.actors = record->actors;  // all of them here
+  repeat.dashboard = args.dashboard;
   std::fflush(stdout);
   if (const int rc = Launch(repeat); rc != 0) {
     std::fprintf(stderr, "check-repeat: the repeated run did not finish (exit %d)\n", rc);
@@ -301,6 +328,16 @@ void AddRunCommand(CLI::App* app) {
                 "network can join the run");
   cmd->add_option("--status-every", args->status_every_s, "seconds between progress lines")
       ->capture_default_str();
+  cmd->add_flag("!--no-dashboard", args->dashboard, "serve no dashboard");
+  cmd->add_option("--dashboard-port", args->dashboard_options.port,
+                  "the dashboard's port (default: a free one)");
+  cmd->add_option("--dashboard-host", args->dashboard_options.host,
+                  "the address the dashboard listens on")
+      ->capture_default_str();
+  cmd->add_flag("--dashboard-allow-remote", args->dashboard_options.allow_remote,
+                "let the dashboard listen on an address other machines reach (plaintext HTTP)");
+  cmd->add_option("--oracle-baseline", args->oracle_baseline,
+                  "an oracle PPO run's folder (clrvis oracle --out) to draw beside the run");
   cmd->callback(
       [args] { ExitCode() = args->check_repeat.empty() ? Launch(*args) : CheckRepeat(*args); });
 }

@@ -146,9 +146,11 @@ JobCommand CommandOf(const ExperimentPlanOptions& options, const RunConfig& base
     return c;
   }
   if (PathExists(run + "/learner.ckpt")) {
-    return {{clrvis, "run", "--resume", run, "--status-every", "30"}, false};
+    return {{clrvis, "run", "--resume", run, "--status-every", "30", "--no-dashboard"}, false};
   }
-  return {{clrvis, "run", job.dir + "/config.yaml", "--out", run, "--status-every", "30"}, true};
+  return {{clrvis, "run", job.dir + "/config.yaml", "--out", run, "--status-every", "30",
+           "--no-dashboard"},
+          true};
 }
 
 }  // namespace clrvis::cli

@@ -7,28 +7,15 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "deploy/csv_table.h"
 #include "embedder/map_quality.h"
 
 namespace clrvis::cli {
 namespace {
 
-using Table = std::vector<std::vector<std::string>>;
-
-Table ReadCsv(const std::string& path) {
-  Table rows;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> row;
-    std::stringstream s(line);
-    for (std::string field; std::getline(s, field, ',');) row.push_back(field);
-    rows.push_back(row);
-  }
-  return rows;
-}
-
+using Table = CsvTable;
 int Column(const std::vector<std::string>& header, const std::string& name) {
-  const auto it = std::find(header.begin(), header.end(), name);
-  return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  return CsvColumn(header, name);
 }
 
 // The oracle's rows: one per update of its curve.csv, thinned to at most 200 points.

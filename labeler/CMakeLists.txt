@@ -19,7 +19,7 @@ if(NOT NODE_EXECUTABLE OR NOT EXISTS ${web_dir}/node_modules/esbuild/package.jso
   message(FATAL_ERROR "the labeling page needs Node.js and labeler/web/node_modules: "
                       "run deploy/install-deps.sh (it runs `npm ci` in labeler/web)")
 endif()
-file(GLOB web_sources CONFIGURE_DEPENDS ${web_dir}/src/*)
+file(GLOB_RECURSE web_sources CONFIGURE_DEPENDS ${web_dir}/src/*)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
   COMMAND ${NODE_EXECUTABLE} ${web_dir}/build.mjs --out-dir ${CMAKE_CURRENT_BINARY_DIR}/web
@@ -33,7 +33,7 @@ clrvis_library(clrvis_labeler_guard SOURCES page_guard.cc DEPS clrvis_core)
 clrvis_test(page_guard_test SOURCES page_guard_test.cc DEPS clrvis_labeler_guard)
 # the human labeler's HTTP server (cpp-httplib, nlohmann-json) with the page
 clrvis_library(clrvis_labeler_web
-  SOURCES human_server.cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
+  SOURCES guarded_server.cc human_server.cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
   DEPS clrvis_core clrvis_labeler_guard PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 clrvis_test(human_server_test SOURCES human_server_test.cc DEPS clrvis_labeler_web)
 

@@ -1,13 +1,12 @@
 // HumanLabelServer: the HTTP side of the human labeler. Serves the round's map (state ids and
 // 2-D points; never the oracle reward) and each state's rendered image, and takes the ranking
-// a person submits. Bound to 127.0.0.1 by default (another address only with allow_remote: the
-// traffic is plaintext); who may use it is PageGuard's (labeler/page_guard.h): the run's
-// token, once in the URL and then as a cookie, the page's header on POSTs, this server's own
-// Host, and security headers on every answer. Request bodies are limited in size; every field
-// of a submitted ranking is validated (known state ids of the current round, no state twice,
-// at least two non-empty clusters, plausible seconds) and a bad request gets a 4xx with the
-// reason and changes nothing. The port is not shared (no SO_REUSEPORT): a second server on it
-// fails to start.
+// a person submits. Who may use it is GuardedHttpServer's (labeler/guarded_server.h: 127.0.0.1
+// by default, the run's token once in the URL and then as a cookie, this server's own Host,
+// security headers on every answer, the port not shared), and POSTs must carry the page's
+// header (PageGuard). Request bodies are limited in size; every field of a submitted ranking is
+// validated (known state ids of the current round, no state twice, at least two non-empty
+// clusters, plausible seconds) and a bad request gets a 4xx with the reason and changes
+// nothing.
 //
 // Threads: cpp-httplib answers on its own threads. A valid ranking is handed to `on_ranking`
 // synchronously, one at a time, with the observations of the states it ranks (the map's, never
@@ -29,11 +28,7 @@
 #include "core/feedback.h"
 #include "core/ranking_log.h"
 #include "core/status.h"
-#include "labeler/page_guard.h"
-
-namespace httplib {
-class Server;
-}
+#include "labeler/guarded_server.h"
 
 namespace clrvis {
 
@@ -65,8 +60,8 @@ class HumanLabelServer {
   // when the page first fetches it.
   void SetMap(uint32_t round, std::vector<HumanMapState> states);
 
-  int port() const { return port_; }
-  const std::string& token() const { return options_.token; }
+  int port() const { return http_->port(); }
+  const std::string& token() const { return http_->token(); }
   std::string Url() const;      // with the token: for the person's terminal only
   std::string Address() const;  // without it: for logs
 
@@ -84,12 +79,7 @@ class HumanLabelServer {
   std::pair<int, std::string> Parse(const std::string& body, ClusterRanking* out);
 
   HumanServerOptions options_;
-  std::unique_ptr<PageGuard> guard_;
   RankingSink sink_;
-  std::unique_ptr<httplib::Server> server_;
-  std::thread thread_;
-  std::atomic<bool> listen_ended_{false};
-  int port_ = 0;
 
   mutable std::mutex mutex_;  // guards everything below
   bool has_map_ = false;
@@ -100,8 +90,9 @@ class HumanLabelServer {
   bool map_served_ = false;
   std::chrono::steady_clock::time_point first_served_;
   bool answered_ = false;
-  Counters counters_;
+  Counters counters_;  // accepted and rejected (the rest are http_'s)
   std::mutex sink_mutex_;
+  std::unique_ptr<GuardedHttpServer> http_;  // last: stopped before what its routes use goes
 };
 
 }  // namespace clrvis

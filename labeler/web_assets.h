@@ -1,5 +1,6 @@
-// The labeling page (labeler/web), built by labeler/web/build.mjs and compiled into the binary:
-// the labeler serves it from memory, so a run needs neither the source tree nor the internet.
+// The run's web pages (labeler/web: the labeling page, and the dashboard under /dashboard/),
+// built by labeler/web/build.mjs and compiled into the binary:
+// served from memory, so a run needs neither the source tree nor the internet.
 #pragma once
 
 #include <cstddef>

@@ -66,6 +66,13 @@ clrvis_test(labeler_page_test SOURCES labeler_page_test.cc
 target_compile_definitions(labeler_page_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")
 add_dependencies(labeler_page_test clrvis)
 
+# the run's dashboard in Debian's Chromium, on a live run (labeler/web/test/dashboard_driver.mjs)
+clrvis_test(dashboard_page_test SOURCES dashboard_page_test.cc
+  DEPS clrvis_core clrvis_test_support PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+  LABELS integration browser system)
+target_compile_definitions(dashboard_page_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")
+add_dependencies(dashboard_page_test clrvis)
+
 # the human-time model's scripted person in the page (Chromium), through `clrvis human-time`
 clrvis_test(human_time_page_test SOURCES human_time_page_test.cc
   DEPS clrvis_labeler_human_time clrvis_test_support LABELS integration browser)
@@ -83,6 +90,14 @@ add_dependencies(human_resume_test clrvis)
 clrvis_test(disk_full_test SOURCES disk_full_test.cc
   DEPS clrvis_learner clrvis_test_support LABELS integration system SERIAL)
 add_dependencies(disk_full_test clrvis)
+# `cmake --install`, the .deb, and the packaged binary with the source tree hidden
+clrvis_test(install_test SOURCES install_test.cc DEPS clrvis_test_support
+  LABELS integration system)
+add_dependencies(install_test clrvis)
+# `clrvis status` on a live run: every node with its host, health and counters
+clrvis_test(status_test SOURCES status_test.cc DEPS clrvis_test_support
+  nlohmann_json::nlohmann_json LABELS integration system)
+add_dependencies(status_test clrvis)
 # whole runs with DDS Security: strangers and another CA's nodes cannot touch them; recorded
 # and replayed with the keystore
 clrvis_test(secure_run_test SOURCES secure_run_test.cc DEPS clrvis_test_support clrvis_deploy

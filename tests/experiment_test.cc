@@ -158,9 +158,9 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
     }
     EXPECT_EQ(headers, 1u) << job << ":\n" << metrics;
   }
-  // the maps behind the progression: each state with its position and oracle reward
+  // the maps behind the progression: each state with its position, oracle and learned reward
   const std::string map = ReadFile(out + "/jobs/clrvis-s0/run/maps/round_002.csv");
-  EXPECT_EQ(map.rfind("state_id,x,y,oracle_reward\n", 0), 0u);
+  EXPECT_EQ(map.rfind("state_id,x,y,oracle_reward,learned_reward\n", 0), 0u);
   EXPECT_EQ(std::count(map.begin(), map.end(), '\n'), 301);
 
   // the finished folder asked for something else: refused, and nothing in it changes

@@ -1,0 +1,18 @@
+// The run's CSV files (learner/run_logs.h, the embedder's maps) as rows of fields: what
+// `clrvis experiment` and the dashboard read back. Comma-separated, a header row first, no
+// quoting (the run's files have none).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace clrvis::cli {
+
+using CsvTable = std::vector<std::vector<std::string>>;
+
+// Every row of the file (the header first); none if it cannot be read.
+CsvTable ReadCsv(const std::string& path);
+// The index of the column `name` in `header`, or -1.
+int CsvColumn(const std::vector<std::string>& header, const std::string& name);
+
+}  // namespace clrvis::cli

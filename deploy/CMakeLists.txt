@@ -42,7 +42,7 @@ clrvis_library(clrvis_keystore
 
 add_executable(clrvis clrvis_main.cc cmd_env.cc cmd_oracle.cc cmd_tsne.cc cmd_nodes.cc
   cmd_calibrate.cc cmd_run.cc cmd_experiment.cc cmd_capture.cc cmd_record.cc cmd_replay.cc
-  cmd_behaviour.cc cmd_human_time.cc cmd_security.cc cmd_status.cc)
+  cmd_behaviour.cc cmd_human_time.cc cmd_security.cc cmd_status.cc cli_options.cc)
 target_compile_options(clrvis PRIVATE ${CLRVIS_WARNINGS})
 # `clrvis human-time` runs the scripted person of labeler/web/tools with Node.js
 target_compile_definitions(clrvis PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}"

@@ -7,12 +7,18 @@
 #include <cstdint>
 #include <string>
 
+#include "core/dds/participant.h"
 #include "core/status.h"
 
 namespace clrvis::cli {
 
 // Set by a subcommand's callback; main() returns it.
 int& ExitCode();
+
+// The options by which a tool (record, status) reaches a run's nodes: --domain, --partition,
+// --peers, --discovery-server, --keystore (as `identity` of it), --insecure, --run-id,
+// --loopback-only. (cli_options.cc)
+void AddReachOptions(CLI::App* cmd, dds::DdsOverrides* dds, const std::string& identity);
 
 // Prints "clrvis COMMAND: <status>" to stderr and returns `code` (the exit code to use).
 int Fail(const char* command, const Status& status, int code = 1);

@@ -64,19 +64,7 @@ void AddRecordCommand(CLI::App* app) {
   cmd->add_option("--out", args->out, "the capture to write (.mcap)")->required();
   cmd->add_option("--topics", args->topics, "topics to record (default: all)")->delimiter(',');
   cmd->add_option("--config", args->config, "take dds settings from this run config");
-  cmd->add_option("--domain", args->dds.domain_id, "DDS domain");
-  cmd->add_option("--partition", args->dds.partition,
-                  "DDS partition of the run (clrvis run prints it)");
-  cmd->add_option("--peers", args->dds.peers, "hosts to discover by unicast")->delimiter(',');
-  cmd->add_option("--discovery-server", args->dds.discovery_server,
-                  "HOST:PORT of a discovery server");
-  cmd->add_option("--keystore", args->dds.keystore,
-                  "DDS Security keystore of a secure run: records as its 'recorder' identity");
-  cmd->add_flag("--insecure", args->dds.insecure, "with --peers and no keystore: allowed");
-  cmd->add_option("--run-id", args->dds.run_id,
-                  "record only the samples of the run with this id (its first line says it)");
-  cmd->add_flag("--loopback-only", args->dds.loopback_only,
-                "UDP on 127.0.0.1 only (as the nodes of a one-host run)");
+  AddReachOptions(cmd, &args->dds, "recorder");
   cmd->add_option("--duration", args->duration_s, "stop after this many seconds (0: on Ctrl-C)");
   cmd->add_option("--compression", args->compression,
                   "chunk compression: zstd (smaller), lz4 (faster) or none")

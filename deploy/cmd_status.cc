@@ -115,23 +115,14 @@ int ShowStatus(const StatusArgs& args) {
 void AddStatusCommand(CLI::App* app) {
   auto args = std::make_shared<StatusArgs>();
   auto* cmd = app->add_subcommand(
-      "status", "Show a live run's nodes: role, host, health, round, counters (Ctrl-C stops)");
+      "status",
+      "Show a live run's nodes: role, host, health, round, counters (Ctrl-C stops); without "
+      "RUN or --partition, every run of the domain");
   cmd->add_option("run", args->run_dir,
                   "the run's folder (its session.json says the domain, partition, run id and "
                   "keystore)");
   cmd->add_option("--config", args->config, "take dds and security settings from this config");
-  cmd->add_option("--domain", args->dds.domain_id, "DDS domain");
-  cmd->add_option("--partition", args->dds.partition,
-                  "DDS partition of the run (default with no RUN: '*', every run of the domain)");
-  cmd->add_option("--peers", args->dds.peers, "hosts to discover by unicast")->delimiter(',');
-  cmd->add_option("--discovery-server", args->dds.discovery_server,
-                  "HOST:PORT of a discovery server");
-  cmd->add_option("--keystore", args->dds.keystore,
-                  "DDS Security keystore of a secure run (reads as its 'launcher' identity)");
-  cmd->add_flag("--insecure", args->dds.insecure, "with --peers and no keystore: allowed");
-  cmd->add_option("--run-id", args->dds.run_id, "only the nodes of the run with this id");
-  cmd->add_flag("--loopback-only", args->dds.loopback_only,
-                "UDP on 127.0.0.1 only (as the nodes of a one-host run)");
+  AddReachOptions(cmd, &args->dds, "launcher");
   cmd->add_flag("--once", args->once, "print once (after --wait seconds) and exit");
   cmd->add_flag("--json", args->json, "JSON: one array of nodes per refresh");
   cmd->add_option("--wait", args->wait_s, "with --once: seconds to listen first")

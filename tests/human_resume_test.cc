@@ -67,8 +67,9 @@ class HumanResumeTest : public ::testing::Test {
   }
   std::string launcher_log() { return ReadFile(base_ + "/launcher.log"); }
   // the page's token, from the launcher's output (the person's terminal); "" until it is there
+  // (the labeling page's line: the dashboard's link has another port and token)
   std::string TokenShown() {
-    const std::string said = launcher_log(), key = "/?token=";
+    const std::string said = launcher_log(), key = ":" + std::to_string(port_) + "/?token=";
     const size_t at = said.find(key);
     if (at == std::string::npos || said.size() < at + key.size() + 64) return "";
     return said.substr(at + key.size(), 64);

@@ -18,11 +18,7 @@ set_target_properties(clrvis_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # the IDL text itself, for captures that embed the schema (omgidl)
 set(CLRVIS_IDL_FILE ${CMAKE_CURRENT_SOURCE_DIR}/clrvis.idl CACHE INTERNAL "")
 set(idl_text ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cc)
-add_custom_command(
-  OUTPUT ${idl_text}
-  COMMAND ${CMAKE_COMMAND} -DIDL=${CMAKE_CURRENT_SOURCE_DIR}/clrvis.idl -DOUT=${idl_text}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_idl.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/clrvis.idl ${CMAKE_CURRENT_SOURCE_DIR}/embed_idl.cmake
-  COMMENT "embedding clrvis.idl"
-  VERBATIM)
+clrvis_embed_files(OUT ${idl_text} HEADER idl/idl_text.h FUNCTION IdlFile
+                   FILES ${CMAKE_CURRENT_SOURCE_DIR}/clrvis.idl)
 target_sources(clrvis_idl PRIVATE ${idl_text})
+target_include_directories(clrvis_idl PRIVATE ${CLRVIS_SOURCE_ROOT})

@@ -14,10 +14,7 @@
 #include "core/dds/raw.h"
 #include "core/dds/topics.h"
 #include "core/mcap/mcap.h"
-
-namespace clrvis {
-const char* IdlText();  // idl/embed_idl.cmake
-}
+#include "idl/idl_text.h"
 
 namespace clrvis::dds {
 

@@ -39,22 +39,15 @@ void StatusBeacon::PublishNow() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     r = report_;
-    ++published_;
   }
   if (live_) live_(&r);
   (void)writer_->Write(ToMessage(r));
-}
-
-uint64_t StatusBeacon::published() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return published_;
 }
 
 void StatusBeacon::Loop() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stop_) {
     NodeReport r = report_;
-    ++published_;
     lock.unlock();
     if (live_) live_(&r);
     (void)writer_->Write(ToMessage(r));

@@ -31,7 +31,6 @@ class StatusBeacon {
   void Update(NodeReport report);
   // Publishes the latest report now (e.g. a last STOPPING one), on the calling thread.
   void PublishNow();
-  uint64_t published() const;
 
  private:
   StatusBeacon(std::unique_ptr<Writer<msg::NodeStatus>> writer, NodeReport first, Live live,
@@ -45,7 +44,6 @@ class StatusBeacon {
   std::condition_variable wake_;
   NodeReport report_;
   bool stop_ = false;
-  uint64_t published_ = 0;
   std::thread thread_;  // last: started once everything above exists
 };
 

@@ -70,7 +70,7 @@ clrvis_test(experiment_report_test SOURCES experiment_report_test.cc experiment_
   break_even_test.cc
   DEPS clrvis_deploy)
 clrvis_test(launch_test SOURCES run_folder_test.cc supervisor_test.cc run_compare_test.cc
-  node_table_test.cc
+  node_table_test.cc dashboard_data_test.cc
   DEPS clrvis_deploy clrvis_keystore)
 clrvis_test(experiment_plan_test SOURCES experiment_plan_test.cc job_scheduler_test.cc
   job_progress_test.cc

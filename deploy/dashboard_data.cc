@@ -106,6 +106,8 @@ std::string DashboardJson(const DashboardSources& s, const NodeTable& nodes,
     const CsvTable table = ReadBounded(s.run_dir + name);
     // a map has as many states as a round asks for (thousands): never thinned
     map = {{"round", round}};
+    // a person labelling must not see the oracle's reward of the states they rank
+    const bool oracle_shown = s.labeler != "human";
     const std::vector<std::string> names = {"x", "y", "oracle_reward", "learned_reward"};
     for (const std::string& n : names) map[n] = Json::array();
     if (table.size() > 1) {
@@ -113,7 +115,7 @@ std::string DashboardJson(const DashboardSources& s, const NodeTable& nodes,
       for (const std::string& n : names) index.push_back(CsvColumn(table[0], n));
       for (size_t r = 1; r < table.size() && r <= 20000; ++r) {
         for (size_t k = 0; k < names.size(); ++k) {
-          const int c = index[k];
+          const int c = names[k] == "oracle_reward" && !oracle_shown ? -1 : index[k];
           map[names[k]].push_back(c >= 0 && static_cast<size_t>(c) < table[r].size()
                                       ? Number(table[r][static_cast<size_t>(c)])
                                       : Json(nullptr));

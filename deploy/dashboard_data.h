@@ -7,7 +7,8 @@
 //            and the reward model's agreement (on the round's states; on held-out states)
 //   oracle   an oracle PPO run's curve.csv (`clrvis oracle`), when one is given: its curve and
 //            its final return (the mean of its last 10 updates), the line of the figures
-//   map      the latest RUN/maps/round_NNN.csv: x, y, oracle and learned reward of each state
+//   map      the latest RUN/maps/round_NNN.csv: x, y, learned and (for the simulated
+//            labelers: a person labelling must not see it) oracle reward of each state
 //   nodes    the NodeTable (deploy/node_table.h)
 // Long curves are thinned to at most kMaxPoints (the last point kept); missing files give
 // empty arrays; a value that is not a number (nan) is null. Files are read up to kMaxFileBytes.

@@ -94,6 +94,10 @@ add_dependencies(disk_full_test clrvis)
 clrvis_test(install_test SOURCES install_test.cc DEPS clrvis_test_support
   LABELS integration system)
 add_dependencies(install_test clrvis)
+# slow: a second build out of tree, and `clrvis experiment` with its figures from there
+add_test(NAME out_of_tree_build_test
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_build.sh ${CLRVIS_SOURCE_ROOT})
+set_tests_properties(out_of_tree_build_test PROPERTIES LABELS "slow" TIMEOUT 1800)
 # `clrvis status` on a live run: every node with its host, health and counters
 clrvis_test(status_test SOURCES status_test.cc DEPS clrvis_test_support
   nlohmann_json::nlohmann_json LABELS integration system)

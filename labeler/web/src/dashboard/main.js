@@ -93,8 +93,12 @@ function drawMap(s) {
   }
   $('map-round').textContent = `(round ${m.round})`;
   const x = nums(m.x), y = nums(m.y);
+  // the oracle's reward is not sent when a person labels: its switch is off then
+  const oracle = nums(m.oracle_reward);
+  const oracleInput = document.querySelector('input[value=oracle_reward]');
+  oracleInput.disabled = oracle.every((v) => v === null);
   let values = nums(m[page.colour]);
-  if (values.every((v) => v === null)) values = nums(m.oracle_reward);  // no model yet
+  if (values.every((v) => v === null)) values = oracle;  // no reward model yet
   const finite = values.filter((v) => v !== null);
   const lo = Math.min(...finite), hi = Math.max(...finite);
   const [x0, x1] = [Math.min(...x), Math.max(...x)];

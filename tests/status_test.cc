@@ -36,7 +36,7 @@ TEST(StatusTest, ShowsEveryNodeOfALiveRun) {
   const std::string base = ::testing::TempDir() + "/status_" + std::to_string(getpid());
   std::system(("rm -rf " + base + " && mkdir -p " + base).c_str());
   testing::ShortRun config;
-  config.rounds = 3;
+  config.rounds = 4;
   config.domain = testing::UniqueDomainId();
   std::ofstream(base + "/run.yaml") << testing::ShortRunConfig(config);
   const std::string run_dir = base + "/run";
@@ -51,10 +51,12 @@ TEST(StatusTest, ShowsEveryNodeOfALiveRun) {
     for (const auto& [role, node] : StatusOnce(run_dir, base + "/status.json")) {
       if (!node.value("host", "").empty() && !seen.count(role)) seen[role] = node;
     }
-    if (seen.size() >= 4 && everywhere.empty()) {
+    // (a participant that is not loopback-only finds the run's loopback-only ones when they
+    // announce themselves, every few seconds: asked again until the learner is among them)
+    if (seen.size() >= 4 && !everywhere.count("learner")) {
       everywhere = StatusOnce("--domain " + std::to_string(config.domain), base + "/any.json");
     }
-    if (seen.size() >= 4 && !everywhere.empty()) break;
+    if (seen.size() >= 4 && everywhere.count("learner")) break;
     std::this_thread::sleep_for(200ms);
   }
   for (const char* role : {"learner", "embedder", "labeler", "actor"}) {

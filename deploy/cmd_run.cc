@@ -185,9 +185,8 @@ int Launch(const RunArgs& args) {
       NodeReport r = FromMessage(s);
       progress.Update(r);
       if (dashboard) {
-        const dds::GuidPrefix writer = dds::PrefixOfGuid(info.sample_identity.writer_guid());
-        dashboard->Heard(dds::Hex(writer.data(), writer.size()), (*participant)->HostOfPeer(writer),
-                         r);
+        const auto writer = (*participant)->WriterOf(info);
+        dashboard->Heard(writer.key, writer.host, r);
       }
       last[r.node_id] = std::move(r);
     }

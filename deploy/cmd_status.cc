@@ -78,9 +78,8 @@ int ShowStatus(const StatusArgs& args) {
     msg::NodeStatus s;
     eprosima::fastdds::dds::SampleInfo info;
     while ((*reader)->TakeNext(&s, &info)) {
-      const dds::GuidPrefix writer = dds::PrefixOfGuid(info.sample_identity.writer_guid());
-      table.Add(dds::Hex(writer.data(), writer.size()), (*participant)->HostOfPeer(writer),
-                FromMessage(s), NodeTable::Clock::now());
+      const auto writer = (*participant)->WriterOf(info);
+      table.Add(writer.key, writer.host, FromMessage(s), NodeTable::Clock::now());
     }
   };
   const bool terminal = isatty(STDOUT_FILENO) == 1;

@@ -13,6 +13,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
@@ -193,8 +194,10 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
 
 Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {}
 
-std::string Participant::HostOfPeer(const GuidPrefix& prefix) const {
-  return discovery_->HostOf(prefix);
+Participant::SampleWriter Participant::WriterOf(
+    const eprosima::fastdds::dds::SampleInfo& info) const {
+  const GuidPrefix prefix = PrefixOfGuid(info.sample_identity.writer_guid());
+  return {Hex(prefix.data(), prefix.size()), discovery_->HostOf(prefix)};
 }
 
 std::string Participant::RoleOfPeer(const GuidPrefix& prefix) const {

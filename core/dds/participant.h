@@ -25,6 +25,7 @@ struct GUID_t;
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
+struct SampleInfo;
 class Publisher;
 class Subscriber;
 class Topic;
@@ -130,8 +131,12 @@ class Participant {
   // this participant has one, else by the name it announced ("actor-3": actor); "" if unknown
   // or not of the run. Thread-safe.
   std::string RoleOfPeer(const GuidPrefix& prefix) const;
-  // The host name the discovered participant announced (kHostProperty); "" if unknown.
-  std::string HostOfPeer(const GuidPrefix& prefix) const;
+  // Who wrote a sample: its participant's GUID prefix as hex (a key per participant), and the
+  // host name that participant announced (kHostProperty; "" if unknown). Thread-safe.
+  struct SampleWriter {
+    std::string key, host;
+  };
+  SampleWriter WriterOf(const eprosima::fastdds::dds::SampleInfo& info) const;
   static constexpr const char* kHostProperty = "clrvis.host";
 
  private:

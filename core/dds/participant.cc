@@ -211,13 +211,15 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   ParticipantOptions resolved = options;
   if (resolved.profile_file.empty()) resolved.profile_file = DefaultProfileFile();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  // loading the same profiles twice is harmless: profiles already known are kept
+  // a file loaded twice is harmless (Fast DDS knows it by name); the built-in profile is
+  // loaded once per process (a second load of the same string logs an error for each profile)
   std::string profiles = "the built-in DDS profile (deploy/profiles/clrvis.xml)";
   if (resolved.profile_file.empty()) {
-    const std::string xml = BuiltinDdsProfile("clrvis.xml");
-    if (factory->load_XML_profiles_string(xml.data(), xml.size()) != ReturnCode_t::RETCODE_OK) {
-      return Internal(profiles + " does not load");
-    }
+    static const bool loaded = [factory] {
+      const std::string xml = BuiltinDdsProfile("clrvis.xml");
+      return factory->load_XML_profiles_string(xml.data(), xml.size()) == ReturnCode_t::RETCODE_OK;
+    }();
+    if (!loaded) return Internal(profiles + " does not load");
   } else {
     profiles = "DDS profile file '" + resolved.profile_file + "'";
     if (!std::ifstream(resolved.profile_file)) return NotFound(profiles + " cannot be opened");

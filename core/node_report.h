@@ -16,6 +16,10 @@
 
 namespace clrvis {
 
+// The learner's NodeStatus names each actor it holds suspect (learner/actor_roster.h) by a
+// counter "suspect:ACTOR_ID" (seconds since); the actor reads its own and says it is degraded.
+inline constexpr char kSuspectCounterPrefix[] = "suspect:";
+
 enum class Health { kStarting, kOk, kDegraded, kStopping };
 const char* HealthName(Health health);  // "starting", "ok", "degraded", "stopping"
 

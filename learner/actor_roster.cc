@@ -20,6 +20,31 @@ bool ActorRoster::IsLive(const std::string& actor_id, double now_s) const {
   return it != last_seen_s_.end() && now_s - it->second <= timeout_s_;
 }
 
+void ActorRoster::Suspect(const std::string& actor_id, double now_s) {
+  if (actor_id.empty() || actor_id.size() > 128) return;
+  suspect_since_s_.emplace(actor_id, now_s);
+}
+
+std::vector<std::string> ActorRoster::Dealable(double now_s) const {
+  const std::vector<std::string> live = Live(now_s);
+  std::vector<std::string> trusted;
+  for (const std::string& id : live) {
+    if (!IsSuspect(id)) trusted.push_back(id);
+  }
+  return trusted.empty() ? live : trusted;
+}
+
+std::vector<std::string> ActorRoster::OnProbation(double now_s) const {
+  std::vector<std::string> live_suspects;
+  size_t live = 0;
+  for (const std::string& id : Live(now_s)) {
+    ++live;
+    if (IsSuspect(id)) live_suspects.push_back(id);
+  }
+  if (live_suspects.size() == live) return {};  // all suspect: they do the work itself
+  return live_suspects;
+}
+
 StatusOr<bool> ActorRoster::AllHere(int expected, double now_s, double waited_s,
                                     double wait_s) const {
   const std::vector<std::string> live = Live(now_s);

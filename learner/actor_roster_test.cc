@@ -38,5 +38,27 @@ TEST(ActorRosterTest, WaitingForTheRunsActorsEndsInAnErrorNamingTheLiveOnes) {
   EXPECT_TRUE(*roster.AllHere(3, 2.0, 61.0, 60.0));
 }
 
+// A suspect (it sat on its work) is dealt nothing of its own while a trusted actor is live,
+// only a copy on probation; when all live actors are suspect they do the work; a delivery
+// trusts it again.
+TEST(ActorRosterTest, SuspectsAreDealtOnlyCopiesUntilTheyDeliver) {
+  ActorRoster roster(3.0);
+  for (const char* id : {"actor-0", "actor-1", "actor-2"}) roster.Heard(id, 10.0);
+  roster.Suspect("actor-0", 10.0);
+  roster.Suspect("actor-0", 11.0);  // a suspect since the first time
+  EXPECT_EQ(roster.suspects().at("actor-0"), 10.0);
+  EXPECT_EQ(roster.Dealable(11.0), (std::vector<std::string>{"actor-1", "actor-2"}));
+  EXPECT_EQ(roster.OnProbation(11.0), std::vector<std::string>{"actor-0"});
+  roster.Suspect("actor-1", 11.0);
+  roster.Suspect("actor-2", 11.0);
+  EXPECT_EQ(roster.Dealable(11.0).size(), 3u);  // all suspect: the work has to go somewhere
+  EXPECT_TRUE(roster.OnProbation(11.0).empty());
+  roster.Delivered("actor-1");
+  EXPECT_FALSE(roster.IsSuspect("actor-1"));
+  EXPECT_EQ(roster.Dealable(11.0), std::vector<std::string>{"actor-1"});
+  // a suspect that is not live is neither dealt nor on probation
+  EXPECT_EQ(roster.OnProbation(13.5), (std::vector<std::string>{}));
+}
+
 }  // namespace
 }  // namespace clrvis

@@ -3,18 +3,26 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numeric>
 
 #include "core/files.h"
 #include "core/task_spec.h"
 
 namespace clrvis {
+namespace {
+
+// the learner's status names at most this many suspects (the rest are counted)
+constexpr size_t kNamedSuspects = 16;
+
+}  // namespace
 
 ClrvisLoop::ClrvisLoop(const LoopOptions& options, const Clock* clock, LoopOutputs* outputs)
     : options_(options),
       clock_(clock),
       outputs_(outputs),
-      roster_(options.learner.actor_timeout_s) {}
+      roster_(options.learner.actor_timeout_s),
+      rollout_ledger_(WorkDeadlines{options.learner.progress_deadline_s}) {}
 
 StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, const Clock* clock,
                                                          LoopOutputs* outputs) {
@@ -71,7 +79,7 @@ StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, c
                           CurveLog::Open(o.run_dir, static_cast<int64_t>(p.curve_rows)));
   CLRVIS_ASSIGN_OR_RETURN(loop->metrics_,
                           MetricsLog::Open(o.run_dir, static_cast<int64_t>(p.metrics_rows)));
-  loop->started_s_ = loop->last_progress_s_ = loop->Now();
+  loop->started_s_ = loop->Now();
   return loop;
 }
 
@@ -103,7 +111,11 @@ void ClrvisLoop::OnChunk(const RolloutChunk& c) {
   auto took = ppo_->AddChunk(c);
   if (!took.ok()) return malformed(took.status());
   ++counters_.chunks;
-  if (*took > 0) last_progress_s_ = Now();
+  roster_.Delivered(c.actor_id);
+  if (*took > 0) {
+    rollout_ledger_.Moved(c.slot, Now());
+    if (ppo_->SlotFilled(c.slot)) rollout_ledger_.Finished(c.slot);
+  }
 }
 
 void ClrvisLoop::OnFrame(const LabelFrame& f) {
@@ -118,11 +130,12 @@ void ClrvisLoop::OnFrame(const LabelFrame& f) {
     ++counters_.stale_frames;
     return;
   }
-  if (!feedback_->AddFrame(f)) {
+  if (!feedback_->AddFrame(f, Now())) {
     ++counters_.malformed_frames;  // not a state of the round
     return;
   }
   ++counters_.frames;
+  roster_.Delivered(f.actor_id);
 }
 
 void ClrvisLoop::OnRanking(const ClusterRanking& r) {
@@ -179,7 +192,7 @@ Status ClrvisLoop::Tick() {
         return Status::Ok();
       }
       if (!feedback_->asked()) return StartRound();
-      return feedback_->ReaskLostActors(Now());
+      return feedback_->Redeal(Now());
     }
     case LoopPhase::kTraining:
       if (publish_pending_) {
@@ -187,8 +200,8 @@ Status ClrvisLoop::Tick() {
         return PublishWeights(true);
       }
       if (ppo_->ready()) return Train();
-      if (Now() - last_progress_s_ > options_.learner.rollout_timeout_s) {
-        ++counters_.republished;  // an actor went quiet: split what is missing anew
+      if (RolloutStalled()) {
+        ++counters_.republished;  // deal what is missing anew
         return PublishWeights(true);
       }
       return Status::Ok();
@@ -212,38 +225,78 @@ StatusOr<bool> ClrvisLoop::ActorsArrived() {
 Status ClrvisLoop::StartRound() {
   CLRVIS_ASSIGN_OR_RETURN(bool arrived, ActorsArrived());
   if (!arrived) return Status::Ok();
-  const std::vector<std::string> live = roster_.Live(Now());
-  if (live.empty()) return Status::Ok();          // wait for an actor
+  const std::vector<std::string> actors = roster_.Dealable(Now());
+  if (actors.empty()) return Status::Ok();        // wait for an actor
   CLRVIS_RETURN_IF_ERROR(PublishWeights(false));  // the policy the states are sampled with
-  return feedback_->Ask(live, last_version_, position_.reward_version);
+  return feedback_->Ask(actors, last_version_, position_.reward_version, Now());
 }
 
 Status ClrvisLoop::PublishWeights(bool with_rollout) {
+  const bool fresh = ppo_->update() != published_update_;  // new parameters
   RolloutOrder order;
   order.seed = options_.seed;
   if (with_rollout) {
-    // what is missing of the rollout, slot by slot, dealt to the live actors in id order
-    const std::vector<std::string> live = roster_.Live(Now());
-    if (live.empty()) {
-      last_progress_s_ = Now();  // no actor yet: ask again after the rollout timeout
-      return Status::Ok();
-    }
+    // what is missing of the rollout, slot by slot: a fresh rollout dealt to the actors in id
+    // order; after a stall a slot stays with a holder that is live and not suspect, and goes
+    // from any other to another actor (learner/work_ledger.h)
+    const std::vector<std::string> actors = roster_.Dealable(Now());
+    if (actors.empty()) return Status::Ok();  // no actor yet: dealt once one is live
+    if (fresh) rollout_ledger_.Clear();
     size_t k = 0;
     for (const PpoLearner::Missing& m : ppo_->MissingSteps()) {
-      order.work.push_back(
-          {m.slot, live[k++ % live.size()], static_cast<uint32_t>(m.steps), m.from});
+      const std::string& holder = rollout_ledger_.HolderOf(m.slot);
+      std::string to;
+      if (holder.empty()) {
+        to = actors[k++ % actors.size()];
+      } else if (roster_.IsLive(holder, Now()) && !roster_.IsSuspect(holder)) {
+        to = holder;
+      } else {
+        to = rollout_ledger_.PickFor(m.slot, holder, actors);
+      }
+      order.work.push_back({m.slot, to, static_cast<uint32_t>(m.steps), m.from});
+    }
+    for (const SlotWork& w : order.work) rollout_ledger_.Deal(w.slot, w.actor_id, Now());
+    // a suspect steps a copy of another's slot: if it delivers, it is trusted again
+    const std::vector<std::string> probation = roster_.OnProbation(Now());
+    const size_t dealt = order.work.size();
+    for (size_t i = 0; i < probation.size() && dealt > 0; ++i) {
+      SlotWork copy = order.work[i % dealt];
+      copy.actor_id = probation[i];
+      order.work.push_back(copy);
     }
   }
   last_version_ = session_.Tag(++publications_);
   const PolicySnapshot policy = ppo_->Policy(last_version_);
-  if (ppo_->update() != published_update_) {
+  if (fresh) {
     accept_from_version_ = last_version_;  // new parameters: older chunks are stale
     published_update_ = ppo_->update();
     rollout_started_s_ = Now();
   }
-  CLRVIS_RETURN_IF_ERROR(outputs_->PublishPolicy(policy, order));
-  last_progress_s_ = Now();
-  return Status::Ok();
+  return outputs_->PublishPolicy(policy, order);
+}
+
+bool ClrvisLoop::RolloutStalled() {
+  // looked at twice a second: a deadline is seconds
+  if (Now() - last_stall_check_s_ < 0.5) return false;
+  last_stall_check_s_ = Now();
+  if (roster_.Dealable(Now()).empty()) return false;  // no one to deal to
+  bool stalled = false;
+  for (const std::string& actor : rollout_ledger_.Overdue(Now())) {
+    std::printf(
+        "learner: round %d: %s delivered nothing of its rollout slots for %.1f s (its deadline "
+        "%.1f s): suspect until it delivers; its slots go to another actor\n",
+        round(), actor.c_str(), rollout_ledger_.IdleOf(actor, Now()),
+        rollout_ledger_.DeadlineOf(actor));
+    roster_.Suspect(actor, Now());
+    ++counters_.overdue_actors;
+    stalled = true;
+  }
+  for (const PpoLearner::Missing& m : ppo_->MissingSteps()) {
+    const std::string& holder = rollout_ledger_.HolderOf(m.slot);
+    if (holder.empty() || !roster_.IsLive(holder, Now())) stalled = true;
+  }
+  if (stalled) std::fflush(stdout);
+  return stalled;
 }
 
 Status ClrvisLoop::FitAndPublish() {
@@ -364,6 +417,14 @@ NodeReport ClrvisLoop::Report() const {
   r.round = static_cast<uint32_t>(round());
   r.health = done() ? Health::kStopping : Health::kOk;
   r.detail = detail;
+  const std::map<std::string, double>& suspects = roster_.suspects();
+  if (!done() && !suspects.empty()) {
+    // an actor that sits on its work: the run goes on without it, slower
+    r.health = Health::kDegraded;
+    std::string names;
+    for (const auto& [id, since] : suspects) names += (names.empty() ? "" : ", ") + id;
+    r.detail += " suspect actors (held work past their deadline, dealt to others): " + names;
+  }
   const LearnerCounters& c = counters_;
   r.Add("env_steps", static_cast<uint64_t>(ppo_->global_step()));
   r.Add("total_steps", static_cast<uint64_t>(options_.learner.total_steps()));
@@ -384,6 +445,15 @@ NodeReport ClrvisLoop::Report() const {
   r.Add("sample_requests", c.sample_requests);
   r.Add("asked_actors", c.asked_actors);
   r.Add("lost_actors", c.lost_actors);
+  r.Add("overdue_actors", c.overdue_actors);
+  r.Add("suspect_actors", suspects.size());
+  // each suspect by name (an actor reads its own: actors/actor_node.h), the first few
+  size_t named = 0;
+  for (const auto& [id, since] : suspects) {
+    if (++named > kNamedSuspects) break;
+    r.Add(std::string(kSuspectCounterPrefix) + id,
+          static_cast<uint64_t>(std::max(0.0, Now() - since)));
+  }
   r.Add("reasked_states", c.reasked_states);
   r.Add("reward_fits", c.reward_fits);
   r.Add("session", session_.number);

@@ -11,8 +11,10 @@
 //   training  PPO on the learned reward for feedback_interval env steps: publish the policy
 //             with the rollout order (which actor steps which rollout slot how far, from which
 //             state: core/rollout_slot.h), take the chunks of exactly those parameters, update,
-//             publish again; a rollout that stalls (an actor died) goes out again under a new
-//             version, what is missing of it dealt to the live actors.
+//             publish again; a rollout that stalls goes out again under a new version, the
+//             slots of an actor that died or sat on them past its progress deadline dealt to
+//             another live actor (learner/work_ledger.h: liveness by progress; such an actor
+//             is suspect, and the learner DEGRADED, until it delivers again).
 //
 // Repeatable: what the loop computes depends on the run's config and seed alone, never on
 // which actor took which slot, how many there were, or the order inputs came in (slots and
@@ -24,8 +26,9 @@
 // the logs (metrics.csv, curve.csv: learner/run_logs.h). Inputs are plain values that the node
 // converts from DDS; a malformed, stale or repeated input is counted and dropped, never
 // applied (malformed is judged first, from the input alone, so a sample that is both counts as
-// malformed whenever it comes; stale is well-formed but for a round or policy gone by). Time comes from the injected Clock, outputs go through LoopOutputs, and everything
-// happens on the thread that calls the loop.
+// malformed whenever it comes; stale is well-formed but for a round or policy gone by). Time comes
+// from the injected Clock, outputs go through LoopOutputs, and everything happens on the thread
+// that calls the loop.
 //
 // Durability: every round's states and feedback are in RUN/comparisons.log before they are
 // used; RUN/learner.ckpt (learner/learner_checkpoint.h, at every round and every
@@ -57,6 +60,7 @@
 #include "learner/reward_learning.h"
 #include "learner/reward_model.h"
 #include "learner/run_logs.h"
+#include "learner/work_ledger.h"
 
 namespace clrvis {
 
@@ -99,10 +103,11 @@ struct LearnerCounters {
   uint64_t chunks = 0, stale_chunks = 0, malformed_chunks = 0;
   uint64_t frames = 0, stale_frames = 0, malformed_frames = 0;
   uint64_t stale_feedback = 0, malformed_feedback = 0;
-  uint64_t republished = 0;      // rollouts asked again after a stall
+  uint64_t republished = 0;      // rollouts dealt again after a stall
   uint64_t sample_requests = 0;  // in this session, re-asks included
   uint64_t asked_actors = 0;     // the actors the round's last request asked
   uint64_t lost_actors = 0;      // asked actors that went quiet before sending their share
+  uint64_t overdue_actors = 0;   // live holders of slots that sat on them past their deadline
   uint64_t reasked_states = 0;   // the states they owed, asked of the others
   uint64_t reward_fits = 0;      // in this session
 };
@@ -155,6 +160,9 @@ class ClrvisLoop {
   Status FitAndPublish();
   // training phase
   Status PublishWeights(bool with_rollout);
+  // whether the rollout must be dealt again: a slot nobody holds while an actor is live, or
+  // whose holder is not live or sat on it past its deadline (held suspect from now)
+  bool RolloutStalled();
   Status Train();
   Status EndRound();
   Status Checkpoint();
@@ -183,9 +191,10 @@ class ClrvisLoop {
   uint64_t accept_from_version_ = 0;  // chunks of versions >= this are of the current params
   int64_t published_update_ = -1;     // the PPO update whose parameters were last published
   double rollout_started_s_ = 0;      // when those parameters were first published
-  double last_progress_s_ = 0;        // the last publication or chunk that moved the rollout
-  bool publish_pending_ = false;      // the fit is done: publish the policy on the next tick
+  double last_stall_check_s_ = -1e300;
+  bool publish_pending_ = false;  // the fit is done: publish the policy on the next tick
   ActorRoster roster_;
+  WorkLedger rollout_ledger_;  // who holds which rollout slot of the current parameters
   LearnerCounters counters_;
   std::unique_ptr<FeedbackRound> feedback_;
 };

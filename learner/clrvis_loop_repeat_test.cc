@@ -1,7 +1,7 @@
 // The property the CLRVis loop's results rest on, with a simulated world whose actors answer as
 // the real ones do (frames and rows that are functions of their ids and slots alone): the
-// run's files are the same bytes however the work is dealt, whichever actor dies, and wherever
-// the learner is killed and resumed.
+// run's files are the same bytes however the work is dealt, whichever actor dies or sits on its
+// work while its status still comes, and wherever the learner is killed and resumed.
 #include "learner/clrvis_loop_test_fixture.h"
 
 namespace clrvis {
@@ -12,10 +12,10 @@ namespace {
 // in chunks of `chunk_rows`, and a labeler that ranks every round it is asked for. What they
 // send arrives `per_tick` messages a tick (what was sent to a learner that died arrives at the
 // next one, as DDS samples in flight would). An actor in `dead` is not heard and sends nothing
-// more.
+// more; one in `stuck` is heard and takes work, but sends nothing of what it takes from then on.
 struct World {
   std::vector<std::string> actors = {"actor-0", "actor-1"};
-  std::set<std::string> dead;
+  std::set<std::string> dead, stuck;
   int chunk_rows = 24;
   size_t per_tick = 3;
   bool reverse = false;  // answer the work in the opposite order
@@ -32,6 +32,7 @@ struct World {
       std::vector<SampleWork> work = r.work;
       if (reverse) std::reverse(work.begin(), work.end());
       for (const SampleWork& w : work) {
+        if (stuck.count(w.actor_id) != 0) continue;
         const int share = SampleShare(static_cast<int>(r.states_wanted), static_cast<int>(r.slots),
                                       static_cast<int>(w.slot));
         for (int j = 0; j < share; ++j) {
@@ -48,6 +49,7 @@ struct World {
       std::vector<SlotWork> work = p.order.work;
       if (reverse) std::reverse(work.begin(), work.end());
       for (const SlotWork& w : work) {
+        if (stuck.count(w.actor_id) != 0) continue;
         for (uint32_t done = 0; done < w.steps; done += static_cast<uint32_t>(chunk_rows)) {
           const int rows = static_cast<int>(std::min<uint32_t>(chunk_rows, w.steps - done));
           const RolloutChunk c = ChunkOf(p.version, w.slot, w.start.steps + done, rows, w.actor_id);
@@ -89,18 +91,21 @@ class RepeatableLoopTest : public ClrvisLoopTest {
     ClrvisLoopTest::SetUp();
     options_.actors = 2;
     options_.envs = 2;  // four rollout and sample slots
-    options_.learner.rollout_timeout_s = 2;
+    options_.learner.progress_deadline_s = 2;
   }
   // A whole run in `dir` with `world`; `kill_at` > 0: the learner is dropped without a word at
   // that tick (as by SIGKILL: only what it made durable stays) and resumed. `lose` > 0: actor-1
-  // dies at that tick. Returns the run's files.
-  std::string Run(const std::string& name, World world, int kill_at = 0, int lose = 0) {
+  // dies at that tick; `stick` > 0: actor-1 sits on its work from that tick (its status still
+  // comes). Returns the run's files.
+  std::string Run(const std::string& name, World world, int kill_at = 0, int lose = 0,
+                  int stick = 0) {
     options_.run_dir = Dir(name);
     auto out = std::make_unique<RecordingOutputs>();
     auto loop = Make(false, out.get());
     EXPECT_TRUE(loop->Start().ok());
     for (int tick = 1; tick < 2000 && !loop->done(); ++tick) {
       if (tick == lose) world.dead.insert("actor-1");
+      if (tick == stick) world.stuck.insert("actor-1");
       if (tick == kill_at) {
         loop.reset();  // no Stop(): nothing more reaches the disk
         out = std::make_unique<RecordingOutputs>();
@@ -117,11 +122,19 @@ class RepeatableLoopTest : public ClrvisLoopTest {
       EXPECT_TRUE(s.ok()) << s.ToString();
       if (!s.ok()) break;
       ticks_ = tick;
+      const NodeReport report = loop->Report();
+      if (report.health == Health::kDegraded &&
+          report.Counter(std::string(kSuspectCounterPrefix) + "actor-1").has_value()) {
+        ++degraded_ticks_;
+      }
     }
+    overdue_ = loop->counters().overdue_actors;
     EXPECT_TRUE(loop->done()) << name;
     return RunBytes(options_.run_dir);
   }
-  int ticks_ = 0;  // of the last run
+  int ticks_ = 0;           // of the last run
+  uint64_t overdue_ = 0;    // its learner's overdue_actors (of its last session)
+  int degraded_ticks_ = 0;  // ticks it said it was degraded with actor-1 suspect (all runs)
 };
 
 TEST_F(RepeatableLoopTest, TheSameRunGivesTheSameBytes) {
@@ -144,6 +157,24 @@ TEST_F(RepeatableLoopTest, WhicheverActorDies) {
   ASSERT_GT(ticks_, 20);
   for (int lose : {2, ticks_ / 4, ticks_ / 2, ticks_ - 2}) {
     EXPECT_EQ(Run("lose" + std::to_string(lose), World(), 0, lose), a) << "lost at tick " << lose;
+  }
+}
+
+// A live actor that never delivers: its slots (sample and rollout) go to the other after the
+// progress deadline, it stays suspect (the learner degraded, naming it), and the run ends with
+// the undisturbed run's bytes. Before liveness by progress this run never ended.
+TEST_F(RepeatableLoopTest, WhicheverActorSitsOnItsWork) {
+  const std::string a = Run("a", World());
+  const int ticks = ticks_;
+  ASSERT_GT(ticks, 20);
+  for (int stick : {1, ticks / 4, ticks / 2, ticks - 2}) {
+    degraded_ticks_ = 0;
+    EXPECT_EQ(Run("stick" + std::to_string(stick), World(), 0, 0, stick), a)
+        << "stuck from tick " << stick;
+    if (stick < ticks / 2) {  // it held work after it stuck
+      EXPECT_GT(overdue_, 0u) << "stuck from tick " << stick;
+      EXPECT_GT(degraded_ticks_, 0) << "stuck from tick " << stick;
+    }
   }
 }
 

@@ -233,7 +233,7 @@ TEST_F(ClrvisLoopTest, AStalledRolloutIsAskedAgainFromWhereItsSlotGot) {
   GiveFeedback(loop.get());
   const RecordingOutputs::Policy before = out_.policies.back();
   loop->OnChunk(ChunkOf(before.version, 0, 0, 20));
-  clock_.Advance(options_.learner.rollout_timeout_s + 0.5);
+  clock_.Advance(options_.learner.progress_deadline_s + 0.5);
   Hear(loop.get(), {"actor-0"});
   Tick(loop.get());
   EXPECT_EQ(loop->counters().republished, 1u);

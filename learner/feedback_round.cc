@@ -1,6 +1,7 @@
 #include "learner/feedback_round.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cstdio>
 #include <set>
 
@@ -19,31 +20,32 @@ bool IsRefusal(const Status& s) {
   return s.code() == StatusCode::kInvalidArgument || s.code() == StatusCode::kAlreadyExists;
 }
 
-// seconds between two looks for asked actors that went quiet
-constexpr double kReaskCheckSeconds = 1.0;
+// seconds between two looks for asked actors that went quiet or sit on their slots
+constexpr double kRedealCheckSeconds = 1.0;
 
 }  // namespace
 
 FeedbackRound::FeedbackRound(FeedbackRoundOptions options, ComparisonDataset* dataset,
-                             const ActorRoster* roster, LoopOutputs* outputs,
-                             LearnerCounters* counters)
+                             ActorRoster* roster, LoopOutputs* outputs, LearnerCounters* counters)
     : options_(std::move(options)),
       dataset_(dataset),
       roster_(roster),
       outputs_(outputs),
       counters_(counters),
-      next_request_(options_.first_request) {}
+      next_request_(options_.first_request),
+      ledger_(WorkDeadlines{options_.config.progress_deadline_s}) {}
 
 void FeedbackRound::Begin(uint32_t round) {
   round_ = round;
   asked_ = false;
   states_.Begin(round, options_.slots, options_.config.states_per_round);
+  ledger_.Clear();
   pending_ranking_.reset();
   pending_comparisons_.reset();
 }
 
 Status FeedbackRound::Ask(const std::vector<std::string>& actors, uint64_t policy_version,
-                          uint64_t reward_model_version) {
+                          uint64_t reward_model_version, double now_s) {
   const LearnerConfig& c = options_.config;
   request_ = SampleRequest();
   request_.round = round_;
@@ -56,11 +58,17 @@ Status FeedbackRound::Ask(const std::vector<std::string>& actors, uint64_t polic
   request_.states_per_episode = static_cast<uint32_t>(c.states_per_episode);
   request_.frame_readers = static_cast<uint32_t>(c.frame_readers);
   request_.reward_model_version = reward_model_version;
-  std::vector<uint32_t> all;
+  std::vector<SampleWork> work, copies;
   for (int k = 0; k < options_.slots; ++k) {
-    if (!states_.complete(static_cast<uint32_t>(k))) all.push_back(static_cast<uint32_t>(k));
+    const uint32_t slot = static_cast<uint32_t>(k);
+    if (!states_.complete(slot)) work.push_back({slot, actors[work.size() % actors.size()]});
   }
-  CLRVIS_RETURN_IF_ERROR(Request(all, actors));
+  // a suspect samples a copy of another's slot: if it delivers, it is trusted again
+  const std::vector<std::string> probation = roster_->OnProbation(now_s);
+  for (size_t i = 0; i < probation.size() && !work.empty(); ++i) {
+    copies.push_back({work[i % work.size()].slot, probation[i]});
+  }
+  CLRVIS_RETURN_IF_ERROR(Request(work, now_s, copies));
   asked_ = true;
   std::printf(
       "learner: round %u: asked %zu actor(s) for %d states (%d sample slots) of policy "
@@ -71,51 +79,82 @@ Status FeedbackRound::Ask(const std::vector<std::string>& actors, uint64_t polic
   return Status::Ok();
 }
 
-Status FeedbackRound::Request(const std::vector<uint32_t>& slots,
-                              const std::vector<std::string>& actors) {
+Status FeedbackRound::Request(const std::vector<SampleWork>& work, double now_s,
+                              const std::vector<SampleWork>& copies) {
   SampleRequest r = request_;
   r.request = next_request_++;
-  for (size_t k = 0; k < slots.size(); ++k) {
-    const std::string& actor = actors[k % actors.size()];
-    r.work.push_back({slots[k], actor});
-    states_.Assign(slots[k], actor);
+  r.work = work;
+  r.work.insert(r.work.end(), copies.begin(), copies.end());
+  std::set<std::string> asked;
+  for (const SampleWork& w : work) {
+    ledger_.Deal(w.slot, w.actor_id, now_s);
+    asked.insert(w.actor_id);
   }
   CLRVIS_RETURN_IF_ERROR(outputs_->RequestStates(r));
   states_.CountRequest();
   ++counters_->sample_requests;
-  counters_->asked_actors = std::min(actors.size(), slots.size());
+  counters_->asked_actors = asked.size();
   return Status::Ok();
 }
 
-Status FeedbackRound::ReaskLostActors(double now_s) {
-  if (!asked_ || now_s - last_reask_check_s_ < kReaskCheckSeconds) return Status::Ok();
-  last_reask_check_s_ = now_s;
-  const auto is_live = [&](const std::string& actor) { return roster_->IsLive(actor, now_s); };
-  const std::vector<uint32_t> abandoned = states_.Abandoned(is_live);
-  if (abandoned.empty()) return Status::Ok();
-  const std::vector<std::string> live = roster_->Live(now_s);
-  if (live.empty()) return Status::Ok();  // no one to ask yet
-  std::set<std::string> lost;
-  int owed = 0;
-  for (uint32_t slot : abandoned) {
-    lost.insert(states_.actor_of(slot));
-    owed += states_.share(slot) - states_.received(slot);
+Status FeedbackRound::Redeal(double now_s) {
+  if (!asked_ || now_s - last_redeal_check_s_ < kRedealCheckSeconds) return Status::Ok();
+  last_redeal_check_s_ = now_s;
+  const std::vector<std::string> overdue = ledger_.Overdue(now_s);
+  std::set<std::string> lost, late;
+  std::vector<uint32_t> slots;  // to deal again, in slot order
+  for (int k = 0; k < options_.slots; ++k) {
+    const uint32_t slot = static_cast<uint32_t>(k);
+    const std::string& holder = ledger_.HolderOf(slot);
+    if (states_.complete(slot) || holder.empty()) continue;
+    if (!roster_->IsLive(holder, now_s)) {
+      lost.insert(holder);
+    } else if (std::find(overdue.begin(), overdue.end(), holder) != overdue.end()) {
+      late.insert(holder);
+    } else {
+      continue;
+    }
+    slots.push_back(slot);
   }
+  if (slots.empty()) return Status::Ok();
+  for (const std::string& actor : late) {
+    std::printf(
+        "learner: round %u: %s delivered nothing of its sample slots for %.1f s (its deadline "
+        "%.1f s): suspect until it delivers; its slots go to another actor\n",
+        round_, actor.c_str(), ledger_.IdleOf(actor, now_s), ledger_.DeadlineOf(actor));
+    roster_->Suspect(actor, now_s);
+  }
+  const std::vector<std::string> candidates = roster_->Dealable(now_s);
+  if (candidates.empty()) return Status::Ok();  // no one to ask yet
   for (const std::string& actor : lost) {
     std::printf("learner: round %u: %s went quiet before its sample slots were complete\n", round_,
                 actor.c_str());
   }
+  std::vector<SampleWork> work;
+  int owed = 0;
+  for (uint32_t slot : slots) {
+    work.push_back({slot, ledger_.PickFor(slot, ledger_.HolderOf(slot), candidates)});
+    owed += states_.share(slot) - states_.received(slot);
+  }
   counters_->lost_actors += lost.size();
-  CLRVIS_RETURN_IF_ERROR(Request(abandoned, live));
+  counters_->overdue_actors += late.size();
+  CLRVIS_RETURN_IF_ERROR(Request(work, now_s));
   counters_->reasked_states += static_cast<uint64_t>(owed);
-  std::printf("learner: round %u: gave %zu sample slot(s) (%d states owed) to %zu live actor(s)\n",
-              round_, abandoned.size(), owed, live.size());
+  std::printf("learner: round %u: gave %zu sample slot(s) (%d states owed) to %zu actor(s)\n",
+              round_, slots.size(), owed, candidates.size());
   std::fflush(stdout);
   return Status::Ok();
 }
 
-bool FeedbackRound::AddFrame(const LabelFrame& f) {
-  return states_.Add(f.state_id, {f.state, f.oracle_reward, f.actor_id});
+bool FeedbackRound::AddFrame(const LabelFrame& f, double now_s) {
+  const size_t before = states_.size();
+  if (!states_.Add(f.state_id, {f.state, f.oracle_reward, f.actor_id})) return false;
+  if (states_.size() > before) {  // a state not seen before: its slot moved
+    const uint32_t slot = PlaceOf(f.state_id).slot;
+    ledger_.Moved(slot, now_s);
+    if (states_.complete(slot)) ledger_.Finished(slot);
+  }
+  return true;
 }
 
 Status FeedbackRound::StoreStates(const StateObservations& logged) {

@@ -1,7 +1,9 @@
 // FeedbackRound: the feedback phase of one round of the CLRVis loop (learner/clrvis_loop.h):
 // asks the actors for the round's states (one SampleRequest: the round's sample slots,
-// core/sampling.h, dealt to the live actors in id order), hands the slots of an actor that went
-// quiet to the live ones (another request of the round, at most once a second), keeps the
+// core/sampling.h, dealt to the live actors that are not suspect, in id order), deals again the
+// slots of an actor that went quiet or that sat on them past its progress deadline (a
+// WorkLedger, learner/work_ledger.h; another request of the round, looked for at most once a
+// second; the latter holder is held suspect in the roster until it delivers), keeps the
 // frames that come (learner/round_states.h), and takes the round's feedback once all of the
 // round's states are there: the states and the feedback go into the comparison dataset, whose
 // fsync is the acknowledgement. The round's states are the same whoever sampled them, so what
@@ -28,6 +30,7 @@
 #include "learner/reward_learning.h"
 #include "learner/reward_model.h"
 #include "learner/round_states.h"
+#include "learner/work_ledger.h"
 
 namespace clrvis {
 
@@ -46,7 +49,7 @@ struct FeedbackRoundOptions {
 class FeedbackRound {
  public:
   // All pointers outlive it.
-  FeedbackRound(FeedbackRoundOptions options, ComparisonDataset* dataset, const ActorRoster* roster,
+  FeedbackRound(FeedbackRoundOptions options, ComparisonDataset* dataset, ActorRoster* roster,
                 LoopOutputs* outputs, LearnerCounters* counters);
 
   // A new round: nothing asked yet. Frames of the round that came before are kept.
@@ -55,15 +58,16 @@ class FeedbackRound {
   void End() { states_.Clear(); }
 
   bool asked() const { return asked_; }
-  // Asks `actors` (live, in id order) for the round's states, sampled with the policy
+  // Asks `actors` (in id order) at `now_s` for the round's states, sampled with the policy
   // `policy_version`; the round's map joins the reward model `reward_model_version`.
   Status Ask(const std::vector<std::string>& actors, uint64_t policy_version,
-             uint64_t reward_model_version);
-  // Gives the slots of asked actors that went quiet to the live ones (at most once a second).
-  Status ReaskLostActors(double now_s);
+             uint64_t reward_model_version, double now_s);
+  // Deals the incomplete slots of asked actors that are not live, or are overdue (held
+  // suspect from now), to other live actors (looks at most once a second).
+  Status Redeal(double now_s);
 
   // Inputs of this round (the loop has checked the round). False: not one of its states.
-  bool AddFrame(const LabelFrame& frame);
+  bool AddFrame(const LabelFrame& frame, double now_s);
   void SetRanking(const ClusterRanking& ranking) { pending_ranking_ = ranking; }
   void SetComparisons(const ComparisonSet& set) { pending_comparisons_ = set; }
 
@@ -76,7 +80,9 @@ class FeedbackRound {
   RewardAgreement Agreement(RewardModel* model) const;
 
  private:
-  Status Request(const std::vector<uint32_t>& slots, const std::vector<std::string>& actors);
+  // `work` dealt (in the ledger), `copies` asked of suspects besides (not held by them)
+  Status Request(const std::vector<SampleWork>& work, double now_s,
+                 const std::vector<SampleWork>& copies = {});
   // the round's rankings in the human log (read once, on resume; none otherwise)
   StatusOr<std::vector<HumanRanking>> LoggedHumanRankings();
   // the round's states not yet in the dataset, with `logged` in place of what came again
@@ -84,7 +90,7 @@ class FeedbackRound {
 
   FeedbackRoundOptions options_;
   ComparisonDataset* dataset_;
-  const ActorRoster* roster_;
+  ActorRoster* roster_;
   LoopOutputs* outputs_;
   LearnerCounters* counters_;
 
@@ -93,8 +99,9 @@ class FeedbackRound {
   bool human_log_checked_ = false;
   uint64_t next_request_;
   SampleRequest request_;  // the round's first request (the others differ in number and work)
-  double last_reask_check_s_ = -1e300;
+  double last_redeal_check_s_ = -1e300;
   RoundStates states_;
+  WorkLedger ledger_;  // who holds which of the round's sample slots
   std::optional<ClusterRanking> pending_ranking_;
   std::optional<ComparisonSet> pending_comparisons_;
 };

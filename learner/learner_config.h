@@ -33,8 +33,11 @@ struct LearnerConfig {
   // a session's first round waits this long for all the run's actors (actors.count), then
   // stops the learner with an error naming how many are missing
   double actors_wait_s = 120.0;
-  // a rollout that gets no chunk for this long is re-asked of the actors alive
-  double rollout_timeout_s = 5.0;
+  // liveness by progress (learner/work_ledger.h): an actor that holds rollout or sample slots
+  // and delivers nothing of them for this long (or for 4x its measured time between two
+  // deliveries, if longer; twice that for its first delivery of a deal) is suspect, and its
+  // slots are dealt to another live actor
+  double progress_deadline_s = 5.0;
   int checkpoint_every_updates = 50;  // and at every round
   int eval_episodes = 20;  // the logged oracle return: mean of the last this many episodes
   // threads of the reward model's fit (0: one per core, 1: the learner's thread alone); the

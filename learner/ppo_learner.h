@@ -63,6 +63,10 @@ class PpoLearner {
   StatusOr<int> AddChunk(const RolloutChunk& chunk);
   int needed() const;
   bool ready() const { return needed() == 0; }
+  // whether slot `slot` has all of its steps of the rollout
+  bool SlotFilled(uint32_t slot) const {
+    return slot < share_.size() && filled_[slot] >= share_[slot];
+  }
   // What is still to be stepped of the rollout: per slot with steps missing, how many and from
   // which state.
   struct Missing {

@@ -10,7 +10,6 @@ void RoundStates::Begin(uint32_t round, int slots, int wanted) {
   wanted_ = wanted;
   share_.assign(static_cast<size_t>(slots), 0);
   for (int k = 0; k < slots; ++k) share_[k] = SampleShare(wanted, slots, k);
-  actor_.assign(static_cast<size_t>(slots), std::string());
   received_.assign(static_cast<size_t>(slots), 0);
   for (auto it = frames_.begin(); it != frames_.end();) {
     if (IsStateOfRound(it->first, round, wanted, slots)) {
@@ -27,7 +26,6 @@ void RoundStates::Clear() {
   frames_.clear();
   share_.clear();
   received_.clear();
-  actor_.clear();
   requests_ = 0;
 }
 
@@ -46,17 +44,6 @@ bool RoundStates::Add(uint64_t state_id, Frame frame) {
   // a state's frame is the same whoever sends it: the first one counts
   if (frames_.try_emplace(state_id, std::move(frame)).second) ++received_[slot];
   return true;
-}
-
-std::vector<uint32_t> RoundStates::Abandoned(
-    const std::function<bool(const std::string&)>& is_live) const {
-  std::vector<uint32_t> out;
-  for (size_t k = 0; k < share_.size(); ++k) {
-    if (received_[k] < share_[k] && !actor_[k].empty() && !is_live(actor_[k])) {
-      out.push_back(static_cast<uint32_t>(k));
-    }
-  }
-  return out;
 }
 
 }  // namespace clrvis

@@ -1,14 +1,12 @@
 // RoundStates: one feedback round's states as the learner asks for them and receives them. The
 // round's states come from its sample slots (core/sampling.h): slot k gives SampleShare(wanted,
-// slots, k) states with the ids StateId(round, k, j). It knows which actor each slot was last
-// given to, and keeps the frames received (state vector, oracle reward, sender) by state id, so
-// their arrival order does not matter and a state sent twice counts once. A slot whose actor
-// went quiet before the slot was complete is handed on: the loop gives it to a live actor by
-// another request of the round. Not thread-safe.
+// slots, k) states with the ids StateId(round, k, j). It keeps the frames received (state vector,
+// oracle reward, sender) by state id, so their arrival order does not matter and a state sent twice
+// counts once. Who holds which slot is the round's WorkLedger's (learner/feedback_round.h). Not
+// thread-safe.
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -31,9 +29,6 @@ class RoundStates {
 
   int slots() const { return static_cast<int>(share_.size()); }
   int share(uint32_t slot) const { return share_[slot]; }
-  // Slot `slot` is given to `actor`.
-  void Assign(uint32_t slot, const std::string& actor) { actor_[slot] = actor; }
-  const std::string& actor_of(uint32_t slot) const { return actor_[slot]; }
   int received(uint32_t slot) const { return received_[slot]; }
   bool complete(uint32_t slot) const { return received_[slot] >= share_[slot]; }
   // every slot has all of its states
@@ -41,8 +36,6 @@ class RoundStates {
 
   // Takes a frame if its id is one of the round's states; false (and nothing kept) if not.
   bool Add(uint64_t state_id, Frame frame);
-  // The incomplete slots whose actor is not live (by `is_live`), in slot order.
-  std::vector<uint32_t> Abandoned(const std::function<bool(const std::string&)>& is_live) const;
 
   bool Has(uint64_t state_id) const { return frames_.count(state_id) != 0; }
   size_t size() const { return frames_.size(); }
@@ -56,7 +49,6 @@ class RoundStates {
   int wanted_ = 0;
   std::map<uint64_t, Frame> frames_;
   std::vector<int> share_, received_;
-  std::vector<std::string> actor_;
   int requests_ = 0;
 };
 

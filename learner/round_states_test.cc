@@ -1,6 +1,5 @@
-// RoundStates: a round's states by sample slot (shares, who was given which slot, which are
-// complete), frames kept by state id whatever order they came in, ids that are not the round's
-// refused, and the incomplete slots of actors that are not live.
+// RoundStates: a round's states by sample slot (shares, which are complete), frames kept by
+// state id whatever order they came in, ids that are not the round's refused.
 #include "learner/round_states.h"
 
 #include <gtest/gtest.h>
@@ -12,28 +11,18 @@ namespace {
 
 RoundStates::Frame FrameBy(const std::string& actor, float x = 0.f) { return {{x}, 0.0, actor}; }
 
-TEST(RoundStatesTest, SlotsTheirSharesAndWhoHasThem) {
+TEST(RoundStatesTest, SlotsTheirSharesAndWhichAreComplete) {
   RoundStates round;
   round.Begin(2, 3, 10);  // shares 4, 3, 3
   EXPECT_EQ(round.slots(), 3);
   EXPECT_EQ(round.share(0), 4);
   EXPECT_EQ(round.share(2), 3);
-  round.Assign(0, "a");
-  round.Assign(1, "b");
-  round.Assign(2, "c");
   for (uint32_t j = 0; j < 4; ++j) EXPECT_TRUE(round.Add(StateId(2, 0, j), FrameBy("a")));
   for (uint32_t j = 0; j < 2; ++j) EXPECT_TRUE(round.Add(StateId(2, 1, j), FrameBy("b")));
   EXPECT_TRUE(round.complete(0));
   EXPECT_FALSE(round.complete(1));
   EXPECT_EQ(round.received(1), 2);
   EXPECT_FALSE(round.AllComplete());
-  // only "a" is live: the slots of "b" and "c" are abandoned, not "a"'s (complete)
-  const auto live = [](const std::string& actor) { return actor == "a"; };
-  EXPECT_EQ(round.Abandoned(live), (std::vector<uint32_t>{1, 2}));
-  round.Assign(1, "a");
-  round.Assign(2, "a");
-  EXPECT_TRUE(round.Abandoned(live).empty());
-  EXPECT_EQ(round.actor_of(1), "a");
   for (uint32_t j = 0; j < 3; ++j) round.Add(StateId(2, 1, j), FrameBy("a"));
   for (uint32_t j = 0; j < 3; ++j) round.Add(StateId(2, 2, j), FrameBy("a"));
   EXPECT_TRUE(round.AllComplete());

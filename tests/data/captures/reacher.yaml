@@ -28,7 +28,7 @@ learner:
   states_per_round: 120
   frame_readers: 4        # learner, embedder, labeler and the round recorder
   actor_timeout_s: 600    # a replayed actor status stays "live" through a test
-  rollout_timeout_s: 600  # never re-ask a rollout: the chunks' versions are those of the live run
+  progress_deadline_s: 600  # never deal work again: the chunks' versions are those of the live run
 actors:
   count: 2
   envs: 1

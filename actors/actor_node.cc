@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/dds/node_status_msg.h"
+#include "core/dds/roles.h"
 #include "core/dds/rollout_msg.h"
 #include "core/dds/sampling_msg.h"
 #include "core/dds/weights_msg.h"
@@ -80,10 +81,15 @@ void ActorNode::OnRequest(const msg::SampleRequest& request) {
 }
 
 void ActorNode::OnStatus(const msg::NodeStatus& s) {
-  if (s.role() == "learner" && s.health() == msg::Health::HEALTH_STOPPING) {
+  if (s.role() != "learner") return;
+  if (s.health() == msg::Health::HEALTH_STOPPING) {
     learner_finished_ = true;
     loop_.Stop();
+    return;
   }
+  const NodeReport learner = FromMessage(s);
+  suspect_ = learner.Counter(kSuspectCounterPrefix + options_.rollout.actor_id).has_value();
+  if (suspect_) ++suspected_;
 }
 
 void ActorNode::SayWhyWaiting(const SampleRequest& request, int matched) {
@@ -98,8 +104,8 @@ void ActorNode::SayWhyWaiting(const SampleRequest& request, int matched) {
   for (const std::string& r : frames_->ReaderRoles())
     roles += (roles.empty() ? "" : ", ") + (r.empty() ? "?" : r);
   std::fprintf(stderr,
-               "%s: round %u's states wait for policy %llu (have %llu) and %u frame readers of "
-               "the run (%d matched; readers: %s; %d matched in all)\n",
+               "%s: round %u's states wait for policy %llu (have %llu) and readers of %u of the "
+               "run's frame-reading roles (%d matched; readers: %s; %d matched in all)\n",
                options_.rollout.actor_id.c_str(), request.round,
                static_cast<unsigned long long>(request.policy_version),
                static_cast<unsigned long long>(version_), request.frame_readers, matched,
@@ -107,7 +113,7 @@ void ActorNode::SayWhyWaiting(const SampleRequest& request, int matched) {
 }
 
 StatusOr<bool> ActorNode::Work() {
-  if (!policy_) return false;
+  if (!policy_ || options_.never_deliver) return false;
   if (worker_->has_work() && chunks_->Matched() > 0) {  // a learner to send to
     CLRVIS_ASSIGN_OR_RETURN(int steps,
                             worker_->Step(policy_.get(), kStepSlice, [this](const RolloutChunk& c) {
@@ -117,7 +123,10 @@ StatusOr<bool> ActorNode::Work() {
   }
   const SampleRequest* request = sampler_->current();
   if (request == nullptr) return false;
-  const int matched = frames_->MatchedOf({"learner", "embedder", "labeler"});
+  // the run's roles that read frames (learner, embedder, labeler), each matched at least once
+  static const std::vector<std::string> kReaders =
+      dds::NodeReadersOf(dds::TopicTraits<msg::LabelFrame>::kName);
+  const int matched = frames_->RolesMatched(kReaders);
   if (version_ < request->policy_version || matched < static_cast<int>(request->frame_readers)) {
     SayWhyWaiting(*request, matched);
     return false;
@@ -133,6 +142,17 @@ NodeReport ActorNode::Report() const {
   r.node_id = options_.rollout.actor_id;
   r.round = sampler_->last_round() < 0 ? 0 : static_cast<uint32_t>(sampler_->last_round());
   r.health = Health::kOk;
+  if (options_.never_deliver) {
+    r.detail = "fault never-deliver: takes its slots, sends nothing of them";
+  }
+  if (suspect_) {
+    r.health = Health::kDegraded;
+    r.detail =
+        "the learner holds this actor suspect: it held work past its progress deadline, "
+        "which went to another actor" +
+        (r.detail.empty() ? "" : "; " + r.detail);
+  }
+  r.Add("suspected", suspected_);
   r.Add("envs", static_cast<uint64_t>(options_.envs));
   r.Add("steps", worker_->steps());
   r.Add("chunks", worker_->chunks());

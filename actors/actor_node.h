@@ -13,6 +13,11 @@
 //   policy version); the learner counts live actors by it.
 // - Stops by itself (Run() returns, learner_finished() true) when the learner says the run is
 //   over (its NodeStatus health STOPPING): actors on other hosts need no one to stop them.
+// - Says it is DEGRADED while the learner's NodeStatus names it suspect (it held work past its
+//   progress deadline: learner/work_ledger.h), and counts the statuses that did (`suspected`).
+// - The fault `never_deliver` (tests only: `clrvis actor --fault never-deliver` under
+//   CLRVIS_TEST_FAULTS=1; no config can ask for it) takes its slots and sends nothing of them,
+//   its status still coming every second: a live actor that is stuck.
 #pragma once
 
 #include <atomic>
@@ -36,6 +41,7 @@ struct ActorNodeOptions {
   int envs = 1;                  // slots it steps at once (told to the learner)
   RenderConfig render;
   dds::ParticipantOptions dds;
+  bool never_deliver = false;  // a fault for tests (see above)
 };
 
 struct ActorCounters {
@@ -70,6 +76,8 @@ class ActorNode {
   std::unique_ptr<SnapshotPolicy> policy_;
   uint64_t version_ = 0;
   bool learner_finished_ = false;
+  bool suspect_ = false;    // the learner's last status named this actor suspect
+  uint64_t suspected_ = 0;  // learner statuses that did
   ActorCounters counters_;
   std::optional<std::chrono::steady_clock::time_point> waiting_since_, last_said_;
   std::chrono::steady_clock::time_point last_status_{};

@@ -33,7 +33,24 @@ struct NodeArgs {
   bool resume = false;
   // actor
   std::string actor_id = "actor-0";
+  std::string fault;  // tests only: "never-deliver" (under CLRVIS_TEST_FAULTS=1)
 };
+
+// A fault switch is for tests: it is refused unless the environment says a test set it (no run
+// config can ask for one, so no real run has one by mistake).
+constexpr char kTestFaultsVariable[] = "CLRVIS_TEST_FAULTS";
+Status CheckFault(const std::string& fault) {
+  if (fault.empty()) return Status::Ok();
+  if (fault != "never-deliver") {
+    return InvalidArgument("--fault '" + fault + "': the one fault is never-deliver");
+  }
+  const char* allowed = std::getenv(kTestFaultsVariable);
+  if (allowed == nullptr || std::string(allowed) != "1") {
+    return InvalidArgument(std::string("--fault is a switch for tests: set ") +
+                           kTestFaultsVariable + "=1 to use it");
+  }
+  return Status::Ok();
+}
 
 // Loads the config, builds the node with `make`, runs it with the signal flag, writes its
 // report, says how it ended (as `name`: the role, or the actor's id).
@@ -109,6 +126,7 @@ int RunLabeler(const NodeArgs& args) {
 }
 
 int RunActor(const NodeArgs& args) {
+  if (Status s = CheckFault(args.fault); !s.ok()) return Fail(args.actor_id.c_str(), s, 2);
   return RunNode<ActorNode>(
       "actor", args.actor_id, args,
       [&args](const RunConfig& config) {
@@ -122,6 +140,11 @@ int RunActor(const NodeArgs& args) {
         o.render = config.render;
         o.dds = dds::ParticipantOptionsFor(config.dds, config.security, args.dds, args.actor_id,
                                            "actor");
+        o.never_deliver = args.fault == "never-deliver";
+        if (o.never_deliver) {
+          std::cerr << args.actor_id << ": fault never-deliver: takes its slots and sends "
+                    << "nothing of them (a test's)" << std::endl;
+        }
         return ActorNode::Create(o);
       },
       [](const ActorNode& n) {
@@ -205,6 +228,9 @@ void AddNodeCommands(CLI::App* app) {
                   "actor id, unique in the run (what it computes does not depend on it: the "
                   "learner says which rollout and sample slots it takes)")
       ->capture_default_str();
+  cmd->add_option("--fault", actor->fault,
+                  "tests only (with CLRVIS_TEST_FAULTS=1): never-deliver takes its slots and "
+                  "sends nothing of them while its status still comes");
   cmd->callback([actor] { ExitCode() = RunActor(*actor); });
 
   auto learner = std::make_shared<NodeArgs>();

@@ -194,8 +194,9 @@ TEST_F(ActorNodeTest, SamplesItsSampleSlotsWithTheirIds) {
   EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());
 }
 
-// Frames go out once the request's frame readers of the run's roles are matched: a recorder
-// reading frames is not one of them (its frames would be the ones the labeler missed).
+// Frames go out once readers of the request's frame_readers roles of the run are matched: a
+// recorder reading frames is none of them (its frames would be the ones the labeler missed),
+// nor is a second reader of a role already there (roles are counted, not endpoints).
 TEST_F(ActorNodeTest, FramesWaitForTheRunsReadersNotForARecorder) {
   ASSERT_TRUE(frames_->WaitForWriters(1, 30s).ok());
   auto named = [this](const char* name) {
@@ -206,6 +207,9 @@ TEST_F(ActorNodeTest, FramesWaitForTheRunsReadersNotForARecorder) {
   auto recorder = named("recorder");
   auto recorded = std::move(dds::Reader<msg::LabelFrame>::Create(recorder.get())).value();
   ASSERT_TRUE(recorded->WaitForWriters(1, 30s).ok());
+  auto second = named("learner");
+  auto seconded = std::move(dds::Reader<msg::LabelFrame>::Create(second.get())).value();
+  ASSERT_TRUE(seconded->WaitForWriters(1, 30s).ok());
   SendWeights(1);
   msg::SampleRequest r = Request(1, 25, {{0, "actor-9"}, {1, "actor-0"}});
   r.frame_readers(2);  // this test's "learner" and a labeler

@@ -151,6 +151,18 @@ TEST_F(CliTest, BadConfigNamesFileFieldAndExpectation) {
   EXPECT_NE(ReadFile(out_).find("oracle"), std::string::npos);
 }
 
+// The fault switch is for tests: without CLRVIS_TEST_FAULTS=1 an actor refuses it (exit 2,
+// saying how), so no real run has a stuck actor by mistake; an unknown fault is refused too.
+TEST_F(CliTest, TheFaultSwitchIsRefusedOutsideATest) {
+  const std::string config = dir_ + "_fault.yaml";
+  std::ofstream(config) << "env:\n  name: reacher\n";
+  unsetenv("CLRVIS_TEST_FAULTS");
+  EXPECT_EQ(Clrvis("actor --config " + config + " --fault never-deliver", out_, err_), 2);
+  EXPECT_NE(ReadFile(err_).find("CLRVIS_TEST_FAULTS=1"), std::string::npos) << ReadFile(err_);
+  EXPECT_EQ(Clrvis("actor --config " + config + " --fault slow", out_, err_), 2);
+  EXPECT_NE(ReadFile(err_).find("never-deliver"), std::string::npos) << ReadFile(err_);
+}
+
 TEST_F(CliTest, CalibratePrintsTheAverageSecondsPerEnvironment) {
   const std::string log = dir_ + ".jsonl";
   std::ofstream(log) << R"({"round":0,"env":"reacher","human_seconds":41})"

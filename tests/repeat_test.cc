@@ -4,7 +4,8 @@
 // maps/) every time: run again by `clrvis run --check-repeat`; with an actor killed by SIGKILL
 // mid-rollout and restarted; with the learner killed by SIGKILL (in training, then in a
 // feedback round) and the run resumed each time; and with an actor the run did not start (on
-// "another host") lost mid-round, its sample slots taken by the other. Each test makes its own
+// "another host") lost mid-round, its sample slots taken by the other; and with one that takes
+// its slots and never delivers while its status still comes. Each test makes its own
 // uninterrupted run to compare with. Not SERIAL: they run beside other tests, under load, where
 // the processes' timing differs most from one run to the next.
 #include <gtest/gtest.h>
@@ -188,6 +189,35 @@ TEST_F(RepeatTest, AnActorLostMidRoundHasItsWorkTakenWithoutAByteChanged) {
   EXPECT_GT(CounterOf(learner, "reasked_states"), 0);
   EXPECT_LE(CounterOf(learner, "reasked_states"), 150);
   EXPECT_EQ(CounterOf(Status("b", "embedder"), "unrepeatable_maps"), 0);
+  ExpectTheSameBytes("a", "b");
+}
+
+// One of the run's two actors is alive but stuck (the test fault never-deliver: it takes its
+// slots and sends nothing, its status coming every second): after its progress deadline the
+// learner deals its sample and rollout slots to the other actor, holds it suspect (the learner
+// degraded, the actor saying so of itself), and the run ends with the same bytes as the run
+// whose two actors worked. Before liveness by progress this run waited for ever.
+TEST_F(RepeatTest, AnActorThatTakesItsSlotsAndNeverDeliversChangesNoByte) {
+  RunToEnd("a");
+  ChildProcess run = Start("b", "--actors 1 --insecure");
+  setenv("CLRVIS_TEST_FAULTS", "1", 1);  // for the stuck actor alone
+  auto stuck = Clrvis("actor --config " + config_ + " --id remote-1 --fault never-deliver " +
+                          "--status-file " + Dir("b") + "/remote-1.status.json --run-id " +
+                          testing::RunIdOf(Dir("b")),
+                      "remote", "b");
+  unsetenv("CLRVIS_TEST_FAULTS");
+  ASSERT_EQ(run.Wait(300s), std::optional<int>(0)) << ReadFile(Log("b"));
+  const NodeReport learner = Status("b", "learner");
+  EXPECT_GE(CounterOf(learner, "overdue_actors"), 1) << ReadFile(Dir("b") + "/logs/learner.log");
+  EXPECT_GT(CounterOf(learner, "reasked_states"), 0);
+  EXPECT_EQ(CounterOf(learner, "lost_actors"), 0);  // it never went quiet
+  EXPECT_EQ(CounterOf(Status("b", "embedder"), "unrepeatable_maps"), 0);
+  // the stuck actor heard the learner name it, and stopped when the run was over
+  ASSERT_EQ(stuck.Wait(60s), std::optional<int>(0)) << ReadFile(Log("remote"));
+  const NodeReport remote = testing::StatusFile(Dir("b") + "/remote-1.status.json");
+  EXPECT_GT(CounterOf(remote, "suspected"), 0);
+  EXPECT_EQ(CounterOf(remote, "chunks"), 0);
+  EXPECT_EQ(CounterOf(remote, "frames"), 0);
   ExpectTheSameBytes("a", "b");
 }
 

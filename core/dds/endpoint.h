@@ -106,12 +106,13 @@ class Writer {
       roles.push_back(participant_->RoleOfPeer(p));
     return roles;
   }
-  // Number of matched readers of one of `roles`: a recorder or a stranger reading the topic is
-  // not one of them.
-  int MatchedOf(const std::vector<std::string>& roles) const {
+  // How many of `roles` have a matched reader: roles, not endpoints, so neither a recorder nor
+  // a second reader of one role (a stranger's, a node's predecessor's) stands in for another.
+  int RolesMatched(const std::vector<std::string>& roles) const {
+    const std::vector<std::string> matched = ReaderRoles();
     int n = 0;
-    for (const std::string& role : ReaderRoles()) {
-      if (std::find(roles.begin(), roles.end(), role) != roles.end()) ++n;
+    for (const std::string& role : roles) {
+      if (std::find(matched.begin(), matched.end(), role) != matched.end()) ++n;
     }
     return n;
   }

@@ -61,6 +61,18 @@ bool MayPublish(const std::string& role, const std::string& topic) {
   return r != nullptr && std::find(r->publish.begin(), r->publish.end(), topic) != r->publish.end();
 }
 
+std::vector<std::string> NodeReadersOf(const std::string& topic) {
+  std::vector<std::string> readers;
+  for (const RoleTopics& r : Roles()) {
+    const bool node =
+        r.role == "learner" || r.role == "embedder" || r.role == "labeler" || r.role == "actor";
+    if (node && std::find(r.subscribe.begin(), r.subscribe.end(), topic) != r.subscribe.end()) {
+      readers.push_back(r.role);
+    }
+  }
+  return readers;
+}
+
 std::string RoleNames() {
   std::string names;
   for (const RoleTopics& r : Roles()) names += (names.empty() ? "" : ", ") + r.role;

@@ -115,8 +115,13 @@ void EmbedderNode::MaybeBuild() {
                     std::to_string(collector_->have()) + " frames";
   beacon_->Update(std::move(building));
   if (Status s = BuildAndPublish(); !s.ok()) {
-    degraded_ = "round " + std::to_string(collector_->round()) + ": " + s.message();
-    std::fprintf(stderr, "embedder: round %u: %s\n", collector_->round(), s.ToString().c_str());
+    // the learner waits for this round's map: a map not written, checkpointed or sent would
+    // stall the run for ever, so the node stops with the reason (the run says it; --resume
+    // continues from the checkpoint)
+    failure_ =
+        Status(s.code(), "round " + std::to_string(collector_->round()) + "'s map: " + s.message());
+    std::fprintf(stderr, "embedder: %s; stopping\n", failure_.ToString().c_str());
+    loop_.Stop();
   }
   beacon_->Update(Report());
 }
@@ -179,9 +184,7 @@ Status EmbedderNode::BuildAndPublish() {
   }
   // the figures' copy, then the checkpoint, then the map: a map that went out is in the
   // checkpoint
-  if (Status s = WriteMapCsv(frames, out, learned); !s.ok()) {
-    std::fprintf(stderr, "embedder: round %u: %s\n", round, s.ToString().c_str());
-  }
+  CLRVIS_RETURN_IF_ERROR(WriteMapCsv(frames, out, learned));
   if (!options_.checkpoint.empty()) {
     CLRVIS_RETURN_IF_ERROR(SaveEmbedderCheckpoint(options_.checkpoint, *builder_, out));
   }
@@ -271,7 +274,10 @@ NodeReport EmbedderNode::Report() const {
   } else {
     r.detail = "waiting for the first round";
   }
-  if (!degraded_.empty()) {
+  if (!failure_.ok()) {
+    r.health = Health::kDegraded;
+    r.detail = "stopping: " + failure_.message() + "; " + r.detail;
+  } else if (!degraded_.empty()) {
     r.health = Health::kDegraded;
     r.detail = degraded_ + "; " + r.detail;
   }
@@ -314,6 +320,7 @@ Status EmbedderNode::Run(const std::atomic<bool>* stop_flag) {
   last.health = Health::kStopping;
   beacon_->Update(std::move(last));
   beacon_->PublishNow();
+  if (!failure_.ok()) return failure_;
   return ran;
 }
 

@@ -87,6 +87,7 @@ class EmbedderNode {
   uint64_t timed_out_rounds_ = 0;  // maps built with fewer frames than the round wanted
   uint64_t unrepeatable_maps_ = 0;
   std::string degraded_;  // why the last map is not what a repeated run would build
+  Status failure_;        // a map that could not be built, made durable or sent: the node stops
   RoundCollector::Clock::time_point complete_since_;  // the round's frames all came (then)
   std::unique_ptr<dds::StatusBeacon> beacon_;         // last: stopped before what it reads goes
 };

@@ -2,7 +2,8 @@
 // exactly the round's valid frames (stale, malformed and foreign ones dropped); a round that
 // stays short is built after its timeout from what arrived; a round's map waits for the reward
 // model its request names; an embedder restarted on its checkpoint publishes the last map
-// again and builds the next as one that never stopped; SIGINT stops it cleanly.
+// again and builds the next as one that never stopped; SIGINT stops it cleanly; a map it
+// cannot write or checkpoint stops it with the reason (exit 1), never a map that stalls.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -238,6 +239,28 @@ TEST_F(EmbedderNodeTest, ARestartedEmbedderGoesOnFromItsCheckpoint) {
   EXPECT_EQ(Round(2, 45), straight[1]);
   node.Signal(SIGINT);
   EXPECT_EQ(node.Wait(20s), std::optional<int>(0));
+}
+
+// A map that cannot be made durable (its CSV, its checkpoint) is not published and stops the
+// node with the reason (exit 1; `clrvis run` then stops the run saying so, and --resume
+// continues): the learner would otherwise wait for a map that never comes.
+TEST_F(EmbedderNodeTest, AMapThatCannotBeWrittenStopsTheNodeWithTheReason) {
+  // the maps' folder is there when the node starts (it checks), and a file by the time the
+  // round's map is written; the checkpoint's folder is a file from the start
+  const std::string maps = ::testing::TempDir() + "/embedder_maps_" + std::to_string(getpid());
+  for (const std::vector<std::string>& where :
+       {std::vector<std::string>{"--map-dir", maps},
+        std::vector<std::string>{"--checkpoint", "/dev/null/embedder.ckpt"}}) {
+    std::system(("rm -rf " + maps + " && mkdir -p " + maps).c_str());
+    ChildProcess node = Start(where);
+    std::system(("rm -rf " + maps + " && touch " + maps).c_str());
+    Request(0, 45);
+    for (uint32_t j = 0; j < 45; ++j) ASSERT_TRUE(frames_->Write(Frame(0, j)).ok());
+    EXPECT_EQ(node.Wait(120s), std::optional<int>(1)) << where[0];
+    msg::StateMap map;
+    EXPECT_FALSE(maps_->TakeWithin(1s, &map).ok()) << where[0] << ": a map went out";
+  }
+  std::remove(maps.c_str());
 }
 
 }  // namespace

@@ -86,13 +86,15 @@ clrvis_library(clrvis_dds
     dds/sampling_msg.cc
     dds/node_status_msg.cc
     dds/status_beacon.cc
+    dds/peer_watch.cc
   DEPS clrvis_core clrvis_nn clrvis_idl fastrtps fastcdr)
 
 clrvis_test(core_test SOURCES status_test.cc yaml_tree_test.cc shm_cleanup_test.cc ranking_log_test.cc node_report_test.cc
   rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc DEPS clrvis_core)
 clrvis_test(nn_test SOURCES nn/nn_test.cc nn/reward_net_test.cc DEPS clrvis_nn)
 # every conversion to and from a wire type round-trips (no participant needed)
-clrvis_test(dds_msg_test SOURCES dds/msg_test.cc dds/run_identity_test.cc DEPS clrvis_dds)
+clrvis_test(dds_msg_test SOURCES dds/msg_test.cc dds/run_identity_test.cc dds/peer_watch_test.cc
+  DEPS clrvis_dds)
 
 # MCAP files (topic captures), zstd- or lz4-compressed chunks (Debian libzstd-dev, liblz4-dev)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)

@@ -51,6 +51,9 @@ Status RenderConfig::Validate(const std::string& file) const {
 }
 
 Status DdsConfig::Validate(const std::string& file) const {
+  if (!(discovery_deadline_s >= 0 && discovery_deadline_s <= 86400)) {
+    return FieldError(file, "dds.discovery_deadline_s", "seconds 0..86400 (0: wait for ever)");
+  }
   if (domain_id < 0 || domain_id > 232) {
     return FieldError(file, "dds.domain_id", "expected 0..232, got " + std::to_string(domain_id));
   }
@@ -111,6 +114,7 @@ void ReadFields(YamlFields* f, RenderConfig* out) {
 
 void ReadFields(YamlFields* f, DdsConfig* out) {
   f->Read("domain_id", &out->domain_id);
+  f->Read("discovery_deadline_s", &out->discovery_deadline_s);
   f->Read("profile_file", &out->profile_file);
   f->Read("profile", &out->profile);
   f->Read("peers", &out->peers);

@@ -41,6 +41,10 @@ struct DdsConfig {
   // discovery server ("a.b.c.d:port"); empty: multicast discovery only
   std::vector<std::string> peers;
   std::string discovery_server;
+  // a node that has not met every role it works with (an endpoint matched with one of each;
+  // with DDS Security, after their handshake) this long after its participant was made starts
+  // again with a new participant (core/dds/peer_watch.h); 0: it waits for ever
+  double discovery_deadline_s = 60;
   Status Validate(const std::string& file) const;
 };
 

@@ -149,7 +149,7 @@ Status YamlFields::Finish() {
       for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
       // fields an older config may still use
       static const std::map<std::string, std::string> kRenamed = {
-          {"steps_per_iteration", "steps_per_round"}};
+          {"steps_per_iteration", "steps_per_round"}, {"rollout_timeout_s", "progress_deadline_s"}};
       const auto renamed = kRenamed.find(key);
       const std::string hint = renamed != kRenamed.end() && known_.count(renamed->second) != 0
                                    ? "; it is called '" + renamed->second + "' now"

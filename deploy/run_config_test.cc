@@ -103,6 +103,11 @@ TEST(ConfigTest, ARenamedFieldSaysItsNewName) {
       << s.ToString();
   EXPECT_NE(s.message().find("it is called 'steps_per_round' now"), std::string::npos)
       << s.ToString();
+  // the rollout's timeout became every unit of work's progress deadline (issue 33)
+  const Status t =
+      LoadRunConfig(WriteFile("timeout.yaml", "learner:\n  rollout_timeout_s: 5\n")).status();
+  EXPECT_NE(t.message().find("it is called 'progress_deadline_s' now"), std::string::npos)
+      << t.ToString();
 }
 
 TEST(ConfigTest, NegativeSeedIsRejected) {

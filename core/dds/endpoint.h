@@ -12,6 +12,7 @@
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
@@ -38,12 +39,17 @@ inline eprosima::fastrtps::Duration_t ToDuration(std::chrono::milliseconds ms) {
 // only listener of the project: it records, nothing else).
 class Matches : public eprosima::fastdds::dds::DataWriterListener {
  public:
+  explicit Matches(Participant* participant) : participant_(participant) {}
   void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
     const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(s.last_subscription_handle);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (s.current_count_change > 0) readers_.insert(guid);
-    if (s.current_count_change < 0) readers_.erase(guid);
+    if (s.current_count_change > 0 && readers_.insert(guid).second) {
+      participant_->CountMatch(PrefixOfGuid(guid), +1);
+    }
+    if (s.current_count_change < 0 && readers_.erase(guid) != 0) {
+      participant_->CountMatch(PrefixOfGuid(guid), -1);
+    }
   }
   // the participants (GUID prefixes) of the matched readers, one entry per reader
   std::vector<GuidPrefix> Participants() const {
@@ -54,8 +60,33 @@ class Matches : public eprosima::fastdds::dds::DataWriterListener {
   }
 
  private:
+  Participant* participant_;
   mutable std::mutex mutex_;
   std::set<eprosima::fastrtps::rtps::GUID_t> readers_;
+};
+
+// The writers a reader has matched, counted into its participant's matched roles (the same
+// record-only listener as the writers').
+class ReaderMatches : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  explicit ReaderMatches(Participant* participant) : participant_(participant) {}
+  void on_subscription_matched(
+      eprosima::fastdds::dds::DataReader*,
+      const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(s.last_publication_handle);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (s.current_count_change > 0 && writers_.insert(guid).second) {
+      participant_->CountMatch(PrefixOfGuid(guid), +1);
+    }
+    if (s.current_count_change < 0 && writers_.erase(guid) != 0) {
+      participant_->CountMatch(PrefixOfGuid(guid), -1);
+    }
+  }
+
+ private:
+  Participant* participant_;
+  std::mutex mutex_;
+  std::set<eprosima::fastrtps::rtps::GUID_t> writers_;
 };
 
 }  // namespace internal
@@ -67,7 +98,7 @@ class Writer {
     using Traits = TopicTraits<T>;
     CLRVIS_ASSIGN_OR_RETURN(auto* topic,
                             participant->GetTopic(Traits::kName, new typename Traits::PubSubType));
-    auto matches = std::make_unique<internal::Matches>();
+    auto matches = std::make_unique<internal::Matches>(participant);
     auto* writer = participant->publisher()->create_datawriter(
         topic, WriterQos(Traits::kKind), matches.get(),
         eprosima::fastdds::dds::StatusMask::publication_matched());
@@ -161,11 +192,14 @@ class Reader {
     using Traits = TopicTraits<T>;
     CLRVIS_ASSIGN_OR_RETURN(auto* topic,
                             participant->GetTopic(Traits::kName, new typename Traits::PubSubType));
-    auto* reader = participant->subscriber()->create_datareader(topic, ReaderQos(Traits::kKind));
+    auto matches = std::make_unique<internal::ReaderMatches>(participant);
+    auto* reader = participant->subscriber()->create_datareader(
+        topic, ReaderQos(Traits::kKind), matches.get(),
+        eprosima::fastdds::dds::StatusMask::subscription_matched());
     if (reader == nullptr) {
       return Internal(std::string("cannot create DDS reader on topic '") + Traits::kName + "'");
     }
-    return std::unique_ptr<Reader>(new Reader(participant, reader));
+    return std::unique_ptr<Reader>(new Reader(participant, reader, std::move(matches)));
   }
 
   ~Reader() { participant_->subscriber()->delete_datareader(reader_); }
@@ -228,10 +262,12 @@ class Reader {
   eprosima::fastdds::dds::DataReader* raw() { return reader_; }
 
  private:
-  Reader(Participant* participant, eprosima::fastdds::dds::DataReader* reader)
-      : participant_(participant), reader_(reader) {}
+  Reader(Participant* participant, eprosima::fastdds::dds::DataReader* reader,
+         std::unique_ptr<internal::ReaderMatches> matches)
+      : participant_(participant), matches_(std::move(matches)), reader_(reader) {}
 
   Participant* participant_;
+  std::unique_ptr<internal::ReaderMatches> matches_;  // outlives reader_ (deleted in ~Reader)
   eprosima::fastdds::dds::DataReader* reader_;
 };
 

@@ -19,6 +19,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "core/config.h"
 #include "core/dds/builtin_profile.h"
@@ -45,6 +46,7 @@ ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const Security
   o.keystore = overrides.keystore.empty() ? security.keystore : overrides.keystore;
   o.identity = identity.empty() ? name : identity;
   o.run_id = overrides.run_id;
+  o.discovery_deadline_s = config.discovery_deadline_s;
   return o;
 }
 
@@ -325,6 +327,31 @@ bool Participant::Accepts(const eprosima::fastrtps::rtps::InstanceHandle_t& writ
                   (claimed_role == nullptr || *claimed_role == *role || *role == "replayer");
   if (!ok) foreign_.fetch_add(1);
   return ok;
+}
+
+void Participant::CountMatch(const GuidPrefix& remote, int delta) {
+  std::lock_guard<std::mutex> lock(matches_mutex_);
+  int& n = matches_[remote];
+  n += delta;
+  if (n <= 0) matches_.erase(remote);
+}
+
+std::vector<std::string> Participant::MatchedRoles() const {
+  std::vector<GuidPrefix> peers;
+  {
+    std::lock_guard<std::mutex> lock(matches_mutex_);
+    for (const auto& [prefix, n] : matches_) peers.push_back(prefix);
+  }
+  std::set<std::string> seen;
+  for (const GuidPrefix& p : peers) {
+    const std::string role = RoleOfPeer(p);
+    if (!role.empty()) seen.insert(role);
+  }
+  std::vector<std::string> roles;
+  for (const RoleTopics& r : Roles()) {
+    if (seen.count(r.role) != 0) roles.push_back(r.role);
+  }
+  return roles;
 }
 
 Participant::~Participant() {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -65,6 +66,12 @@ struct ParticipantOptions {
   // participant's GUID prefix then says its run and role (`identity`), and its readers take
   // samples only from the run's writers of the topic's roles. Empty: every writer is taken.
   std::string run_id;
+  // how long a node may take to meet every role it works with (core/dds/peer_watch.h);
+  // 0: for ever
+  double discovery_deadline_s = 0;
+  // how many participants the node made before this one, each given up when its discovery
+  // stalled (said in the node's status as discovery_restarts)
+  int discovery_restarts = 0;
 };
 
 // What a command line may change of a run config's dds section (empty or negative: keep).
@@ -139,6 +146,15 @@ class Participant {
   SampleWriter WriterOf(const eprosima::fastdds::dds::SampleInfo& info) const;
   static constexpr const char* kHostProperty = "clrvis.host";
 
+  // The roles of the participants this one has an endpoint matched with, in the roles table's
+  // order, each once. With DDS Security endpoints match only after the two participants'
+  // handshake (discovery alone matches none), so a role here is one this participant can talk
+  // to. Thread-safe.
+  std::vector<std::string> MatchedRoles() const;
+  // By the endpoints' listeners (core/dds/endpoint.h): an endpoint of participant `remote`
+  // matched one of this participant's (+1) or stopped matching (-1). Thread-safe.
+  void CountMatch(const GuidPrefix& remote, int delta);
+
  private:
   explicit Participant(ParticipantOptions options);
 
@@ -146,7 +162,9 @@ class Participant {
   std::optional<RunId> run_id_;  // when options_.run_id is given and there is no keystore
   std::atomic<uint64_t> foreign_{0};
   std::mutex mutex_;
-  class Discovery;  // the names of the participants discovered, by GUID prefix
+  mutable std::mutex matches_mutex_;
+  std::map<GuidPrefix, int> matches_;  // matched endpoint pairs, by the remote participant
+  class Discovery;                     // the names of the participants discovered, by GUID prefix
   std::unique_ptr<Discovery> discovery_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

@@ -42,6 +42,14 @@ std::vector<RoleTopics> MakeRoles() {
   };
 }
 
+bool IsNodeRole(const std::string& role) {
+  return role == "learner" || role == "embedder" || role == "labeler" || role == "actor";
+}
+
+bool Has(const std::vector<std::string>& topics, const std::string& topic) {
+  return std::find(topics.begin(), topics.end(), topic) != topics.end();
+}
+
 }  // namespace
 
 const std::vector<RoleTopics>& Roles() {
@@ -64,13 +72,24 @@ bool MayPublish(const std::string& role, const std::string& topic) {
 std::vector<std::string> NodeReadersOf(const std::string& topic) {
   std::vector<std::string> readers;
   for (const RoleTopics& r : Roles()) {
-    const bool node =
-        r.role == "learner" || r.role == "embedder" || r.role == "labeler" || r.role == "actor";
-    if (node && std::find(r.subscribe.begin(), r.subscribe.end(), topic) != r.subscribe.end()) {
-      readers.push_back(r.role);
-    }
+    if (IsNodeRole(r.role) && Has(r.subscribe, topic)) readers.push_back(r.role);
   }
   return readers;
+}
+
+std::vector<std::string> PeersOf(const std::string& role) {
+  const RoleTopics* self = FindRole(role);
+  std::vector<std::string> peers;
+  if (self == nullptr || !IsNodeRole(role)) return peers;
+  const std::string status = TopicTraits<msg::NodeStatus>::kName;
+  for (const RoleTopics& r : Roles()) {
+    if (r.role == role || !IsNodeRole(r.role)) continue;
+    bool shares = false;
+    for (const std::string& t : self->subscribe) shares |= t != status && Has(r.publish, t);
+    for (const std::string& t : self->publish) shares |= t != status && Has(r.subscribe, t);
+    if (shares) peers.push_back(r.role);
+  }
+  return peers;
 }
 
 std::string RoleNames() {

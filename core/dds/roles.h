@@ -30,6 +30,11 @@ bool MayPublish(const std::string& role, const std::string& topic);
 // the table's order: whom a writer of it waits for (a recorder or a launcher is none of them).
 std::vector<std::string> NodeReadersOf(const std::string& topic);
 
+// The node roles `role` works with: those that publish a topic it subscribes or subscribe one it
+// publishes, NodeStatus aside (every node speaks it), in the table's order. A node waits to
+// meet each of them (core/dds/peer_watch.h).
+std::vector<std::string> PeersOf(const std::string& role);
+
 // "learner, embedder, ...": for messages.
 std::string RoleNames();
 

@@ -1,0 +1,64 @@
+#include "core/dds/peer_watch.h"
+
+#include <algorithm>
+
+namespace clrvis::dds {
+namespace {
+
+constexpr char kStallPrefix[] = "discovery stalled: ";
+
+std::string Joined(const std::vector<std::string>& roles) {
+  std::string out;
+  for (const std::string& r : roles) out += (out.empty() ? "" : ", ") + r;
+  return out;
+}
+
+}  // namespace
+
+PeerWatch::PeerWatch(std::vector<std::string> needed, double deadline_s, const Clock* clock,
+                     MatchedRoles matched, int restarts)
+    : needed_(std::move(needed)),
+      missing_(needed_),
+      deadline_s_(deadline_s),
+      clock_(clock),
+      matched_(std::move(matched)),
+      started_s_(clock->Seconds()),
+      restarts_(restarts) {}
+
+Status PeerWatch::Check() {
+  if (missing_.empty()) return Status::Ok();
+  const std::vector<std::string> matched = matched_();
+  const bool replayer = std::find(matched.begin(), matched.end(), "replayer") != matched.end();
+  std::vector<std::string> missing;
+  for (const std::string& role : missing_) {
+    if (!replayer && std::find(matched.begin(), matched.end(), role) == matched.end()) {
+      missing.push_back(role);
+    }
+  }
+  missing_ = std::move(missing);
+  if (missing_.empty() || deadline_s_ <= 0 || waited_s() <= deadline_s_) return Status::Ok();
+  stalled_ = true;
+  return Unavailable(std::string(kStallPrefix) + "no endpoint matched with a participant of " +
+                     Joined(missing_) + " within " + std::to_string(static_cast<int>(deadline_s_)) +
+                     " s (dds.discovery_deadline_s): the peers are not up, cannot be reached, or "
+                     "a DDS Security handshake never finished");
+}
+
+std::string PeerWatch::Waiting() const {
+  if (missing_.empty()) return "";
+  return "waiting " + std::to_string(static_cast<int>(waited_s())) + " s for its " +
+         Joined(missing_) + " to match";
+}
+
+void AddPeerWaiting(const PeerWatch& watch, NodeReport* report) {
+  report->Add("discovery_restarts", static_cast<uint64_t>(watch.restarts()));
+  if (watch.all_met() || watch.waited_s() <= 10) return;
+  report->health = Health::kDegraded;
+  report->detail = watch.Waiting() + (report->detail.empty() ? "" : "; " + report->detail);
+}
+
+bool IsDiscoveryStall(const Status& status) {
+  return status.code() == StatusCode::kUnavailable && status.message().rfind(kStallPrefix, 0) == 0;
+}
+
+}  // namespace clrvis::dds

@@ -1,0 +1,64 @@
+// PeerWatch: discovery that recovers. A node has to meet every role it works with
+// (core/dds/roles.h PeersOf: an endpoint of its participant matched with a participant of each;
+// with DDS Security endpoints match only once the two participants' handshake is done) within
+// a deadline of its participant's creation. Past the deadline with a role never met, Check()
+// says the discovery stalled (kUnavailable, naming the roles): the node's runner makes the node
+// again with a new participant, whose handshakes start anew (deploy/cmd_nodes.cc). Fast DDS
+// 2.9 retries no handshake, so a handshake that stalled stays stalled without this. Once every
+// role was met the watch never fires again: a peer that dies later is the supervisor's and the
+// learner's to handle. A replayer meets every role (it speaks for those it recorded).
+//
+// Plain logic: the matched roles come from a function (Participant::MatchedRoles), time from an
+// injected clock. Not thread-safe.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/clock.h"
+#include "core/node_report.h"
+#include "core/status.h"
+
+namespace clrvis::dds {
+
+class PeerWatch {
+ public:
+  using MatchedRoles = std::function<std::vector<std::string>()>;
+  // `deadline_s` 0: never stalls.
+  // `restarts`: the participants the node gave up before this one (for its status).
+  PeerWatch(std::vector<std::string> needed, double deadline_s, const Clock* clock,
+            MatchedRoles matched, int restarts = 0);
+
+  // Ok while every needed role was met, or the deadline has not passed; then kUnavailable
+  // naming the roles never met.
+  Status Check();
+  bool stalled() const { return stalled_; }
+  bool all_met() const { return missing_.empty(); }
+  // the roles not met yet (as of the last Check), in the order given
+  const std::vector<std::string>& missing() const { return missing_; }
+  // seconds since the watch started
+  double waited_s() const { return clock_->Seconds() - started_s_; }
+  // "waiting 12 s for its embedder, labeler to match", or "" once all were met
+  std::string Waiting() const;
+  int restarts() const { return restarts_; }
+
+ private:
+  std::vector<std::string> needed_, missing_;
+  double deadline_s_;
+  const Clock* clock_;
+  MatchedRoles matched_;
+  double started_s_;
+  int restarts_;
+  bool stalled_ = false;
+};
+
+// What a node's status says of the watch: the counter discovery_restarts; past 10 s with a role
+// not met, DEGRADED, its detail saying which it waits for (a node never reports ok while it
+// waits).
+void AddPeerWaiting(const PeerWatch& watch, NodeReport* report);
+
+// Whether a node's Run() ended because its discovery stalled (PeerWatch::Check's status).
+bool IsDiscoveryStall(const Status& status);
+
+}  // namespace clrvis::dds

@@ -12,7 +12,7 @@
 namespace clrvis {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using SteadyTime = std::chrono::steady_clock;
 
 // the slice of env steps between two polls of DDS: short enough that new weights, requests
 // and Stop() are seen within a few milliseconds
@@ -32,6 +32,9 @@ StatusOr<std::unique_ptr<ActorNode>> ActorNode::Create(const ActorNodeOptions& o
                                                                o.render, o.rollout.actor_id));
   CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
   auto* p = node->participant_.get();
+  node->peers_ = std::make_unique<dds::PeerWatch>(
+      dds::PeersOf("actor"), o.dds.discovery_deadline_s, &node->clock_,
+      [p] { return p->MatchedRoles(); }, o.dds.discovery_restarts);
   CLRVIS_ASSIGN_OR_RETURN(node->weights_, dds::Reader<msg::PolicyWeights>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->requests_, dds::Reader<msg::SampleRequest>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->chunks_, dds::Writer<msg::RolloutChunk>::Create(p));
@@ -152,6 +155,7 @@ NodeReport ActorNode::Report() const {
         "which went to another actor" +
         (r.detail.empty() ? "" : "; " + r.detail);
   }
+  dds::AddPeerWaiting(*peers_, &r);
   r.Add("suspected", suspected_);
   r.Add("envs", static_cast<uint64_t>(options_.envs));
   r.Add("steps", worker_->steps());
@@ -168,12 +172,13 @@ NodeReport ActorNode::Report() const {
 
 void ActorNode::PublishStatus() {
   (void)status_->Write(ToMessage(Report()));  // best effort: the next one follows in a second
-  last_status_ = Clock::now();
+  last_status_ = SteadyTime::now();
 }
 
 Status ActorNode::Run(const std::atomic<bool>* stop_flag) {
   while (!loop_.stopped() && !(stop_flag != nullptr && stop_flag->load())) {
-    if (Clock::now() - last_status_ >= std::chrono::seconds(1)) PublishStatus();
+    CLRVIS_RETURN_IF_ERROR(peers_->Check());
+    if (SteadyTime::now() - last_status_ >= std::chrono::seconds(1)) PublishStatus();
     CLRVIS_ASSIGN_OR_RETURN(bool worked, Work());
     if (worked) {
       loop_.Poll();

@@ -15,6 +15,8 @@
 //   over (its NodeStatus health STOPPING): actors on other hosts need no one to stop them.
 // - Says it is DEGRADED while the learner's NodeStatus names it suspect (it held work past its
 //   progress deadline: learner/work_ledger.h), and counts the statuses that did (`suspected`).
+// - Meets the learner, embedder and labeler within dds.discovery_deadline_s, or Run() returns
+//   the discovery stall (core/dds/peer_watch.h) for its runner to make it again.
 // - The fault `never_deliver` (tests only: `clrvis actor --fault never-deliver` under
 //   CLRVIS_TEST_FAULTS=1; no config can ask for it) takes its slots and sends nothing of them,
 //   its status still coming every second: a live actor that is stuck.
@@ -29,8 +31,10 @@
 
 #include "actors/rollout_worker.h"
 #include "actors/state_sampler.h"
+#include "core/clock.h"
 #include "core/config.h"
 #include "core/dds/endpoint.h"
+#include "core/dds/peer_watch.h"
 #include "core/dds/take_loop.h"
 #include "core/node_report.h"
 
@@ -58,6 +62,7 @@ class ActorNode {
   const ActorCounters& counters() const { return counters_; }
   uint64_t policy_version() const { return version_; }
   bool learner_finished() const { return learner_finished_; }
+  const dds::PeerWatch& peers() const { return *peers_; }
 
  private:
   explicit ActorNode(const ActorNodeOptions& options) : options_(options) {}
@@ -82,7 +87,9 @@ class ActorNode {
   std::optional<std::chrono::steady_clock::time_point> waiting_since_, last_said_;
   std::chrono::steady_clock::time_point last_status_{};
 
+  SteadyClock clock_;
   std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::PeerWatch> peers_;  // the learner, embedder and labeler met in time
   std::unique_ptr<dds::Reader<msg::PolicyWeights>> weights_;
   std::unique_ptr<dds::Reader<msg::SampleRequest>> requests_;
   std::unique_ptr<dds::Writer<msg::RolloutChunk>> chunks_;

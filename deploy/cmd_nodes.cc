@@ -7,12 +7,14 @@
 #include <cstdlib>
 #include <functional>
 #include <iostream>
+#include <thread>
 
 #include "actors/actor_node.h"
 #include "deploy/cli.h"
 #include "deploy/learner_options.h"
 #include "deploy/run_config.h"
 #include "deploy/run_folder.h"
+#include "deploy/supervisor.h"
 #include "embedder/embedder_node.h"
 #include "labeler/labeler_node.h"
 #include "learner/learner_node.h"
@@ -21,6 +23,8 @@ namespace clrvis::cli {
 namespace {
 
 std::atomic<bool> stop_requested{false};
+// how many participants a node other than an actor tries before its discovery stall ends it
+constexpr int kNodeTries = 3;
 void OnSignal(int) { stop_requested.store(true); }
 
 struct NodeArgs {
@@ -53,10 +57,15 @@ Status CheckFault(const std::string& fault) {
 }
 
 // Loads the config, builds the node with `make`, runs it with the signal flag, writes its
-// report, says how it ended (as `name`: the role, or the actor's id).
+// report, says how it ended (as `name`: the role, or the actor's id). A node whose discovery
+// stalled (core/dds/peer_watch.h: a role it works with never matched, e.g. a DDS Security
+// handshake that never finished) is made again with a new participant after a back-off (2 s,
+// 4 s, ... at most 60 s), saying so: `tries` times in all (0: for ever, an actor's way: on
+// another host nobody else would start it again), then it exits kExitDiscoveryStalled for the
+// supervisor to start it again.
 template <typename Node>
-int RunNode(const char* role, const std::string& name, const NodeArgs& args,
-            const std::function<StatusOr<std::unique_ptr<Node>>(const RunConfig&)>& make,
+int RunNode(const char* role, const std::string& name, const NodeArgs& args, int tries,
+            const std::function<StatusOr<std::unique_ptr<Node>>(const RunConfig&, int)>& make,
             const std::function<std::string(const Node&)>& on_stop) {
   auto config = LoadRunConfig(args.config);
   if (!config.ok()) return Fail(role, config.status(), 2);
@@ -65,26 +74,42 @@ int RunNode(const char* role, const std::string& name, const NodeArgs& args,
   if (Status s = dds::CheckSecureAcrossHosts(dds, args.dds.insecure); !s.ok()) {
     return Fail(role, s, 2);
   }
-  auto node = make(*config);
-  if (!node.ok()) return Fail(role, node.status(), 1);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  std::cout << name << ": running" << std::endl;
-  const Status s = (*node)->Run(&stop_requested);
-  std::cout << name << ": " << on_stop(**node) << std::endl;
-  if (!args.status_file.empty()) {
-    if (Status w = WriteReport((*node)->Report(), args.status_file); !w.ok()) {
-      return Fail(role, w, 1);
+  for (int attempt = 1;; ++attempt) {
+    auto node = make(*config, attempt - 1);
+    if (!node.ok()) return Fail(role, node.status(), 1);
+    std::cout << name << ": running" << std::endl;
+    const Status s = (*node)->Run(&stop_requested);
+    const bool stalled = dds::IsDiscoveryStall(s) && !stop_requested.load();
+    if (stalled && (tries == 0 || attempt < tries)) {
+      const int wait_s = std::min(60, 1 << std::min(attempt, 6));
+      std::cout << name << ": " << s.message() << "; starting again with a new participant in "
+                << wait_s << " s (attempt " << attempt + 1
+                << (tries == 0 ? "" : " of " + std::to_string(tries)) << ")" << std::endl;
+      node->reset();  // the participant goes, with its half-done handshakes
+      for (int k = 0; k < wait_s * 10 && !stop_requested.load(); ++k) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+      if (stop_requested.load()) return 0;
+      continue;
     }
+    std::cout << name << ": " << on_stop(**node) << std::endl;
+    if (!args.status_file.empty()) {
+      if (Status w = WriteReport((*node)->Report(), args.status_file); !w.ok()) {
+        return Fail(role, w, 1);
+      }
+    }
+    if (stalled) return Fail(role, s, kExitDiscoveryStalled);
+    if (!s.ok()) return Fail(role, s, 1);
+    return 0;
   }
-  if (!s.ok()) return Fail(role, s, 1);
-  return 0;
 }
 
 int RunEmbedder(const NodeArgs& args) {
   return RunNode<EmbedderNode>(
-      "embedder", "embedder", args,
-      [&args](const RunConfig& config) {
+      "embedder", "embedder", args, kNodeTries,
+      [&args](const RunConfig& config, int restarts) {
         EmbedderNodeOptions o;
         o.env = config.env.name;
         o.config = config.embedder;
@@ -93,6 +118,7 @@ int RunEmbedder(const NodeArgs& args) {
         o.checkpoint = args.checkpoint;
         o.positions = config.labeler.kind != LabelerKind::kDrlhp;  // DRLHP needs the states only
         o.dds = dds::ParticipantOptionsFor(config.dds, config.security, args.dds, "embedder");
+        o.dds.discovery_restarts = restarts;
         return EmbedderNode::Create(o);
       },
       [](const EmbedderNode& n) {
@@ -102,14 +128,15 @@ int RunEmbedder(const NodeArgs& args) {
 
 int RunLabeler(const NodeArgs& args) {
   return RunNode<LabelerNode>(
-      "labeler", "labeler", args,
-      [&args](const RunConfig& config) -> StatusOr<std::unique_ptr<LabelerNode>> {
+      "labeler", "labeler", args, kNodeTries,
+      [&args](const RunConfig& config, int restarts) -> StatusOr<std::unique_ptr<LabelerNode>> {
         LabelerNodeOptions o;
         o.config = config.labeler;
         o.seed = config.env.seed + args.seed;
         o.labeler_id = std::string(LabelerKindName(config.labeler.kind)) + "-0";
         o.env = config.env.name;
         o.dds = dds::ParticipantOptionsFor(config.dds, config.security, args.dds, "labeler");
+        o.dds.discovery_restarts = restarts;
         // `clrvis run` gives the token through the environment and shows the address on its
         // own terminal: this process's output is the run's labeler.log
         const char* given = std::getenv(kLabelerTokenVariable);
@@ -128,8 +155,8 @@ int RunLabeler(const NodeArgs& args) {
 int RunActor(const NodeArgs& args) {
   if (Status s = CheckFault(args.fault); !s.ok()) return Fail(args.actor_id.c_str(), s, 2);
   return RunNode<ActorNode>(
-      "actor", args.actor_id, args,
-      [&args](const RunConfig& config) {
+      "actor", args.actor_id, args, /*tries=*/0,
+      [&args](const RunConfig& config, int restarts) {
         ActorNodeOptions o;
         RolloutWorkerOptions& r = o.rollout;
         r.env = config.env.name;
@@ -140,6 +167,7 @@ int RunActor(const NodeArgs& args) {
         o.render = config.render;
         o.dds = dds::ParticipantOptionsFor(config.dds, config.security, args.dds, args.actor_id,
                                            "actor");
+        o.dds.discovery_restarts = restarts;
         o.never_deliver = args.fault == "never-deliver";
         if (o.never_deliver) {
           std::cerr << args.actor_id << ": fault never-deliver: takes its slots and sends "
@@ -160,8 +188,8 @@ int RunActor(const NodeArgs& args) {
 
 int RunLearner(const NodeArgs& args) {
   return RunNode<LearnerNode>(
-      "learner", "learner", args,
-      [&args](const RunConfig& config) {
+      "learner", "learner", args, kNodeTries,
+      [&args](const RunConfig& config, int /*restarts: its discovery never stalls*/) {
         LearnerNodeOptions o;
         o.loop = LoopOptionsOf(config, args.seed, args.run_dir);
         o.loop.resume = args.resume;

@@ -18,6 +18,8 @@ ExitAction OnNodeExit(NodeRole role, int status) {
       return status == 0 ? ExitAction::kNothing : ExitAction::kRestart;
     case NodeRole::kEmbedder:
     case NodeRole::kLabeler:
+      // its discovery stalled: it has done nothing yet (core/dds/peer_watch.h), start it again
+      return status == kExitDiscoveryStalled ? ExitAction::kRestart : ExitAction::kRunFailed;
     case NodeRole::kDiscoveryServer:
       return ExitAction::kRunFailed;
   }

@@ -6,6 +6,8 @@
 //                               follows
 //   an actor, otherwise         it is started again (it takes the newest weights, which are
 //                               transient-local), a second later if it lived under two seconds
+//   the embedder or labeler,    it is started again (its discovery stalled: a role it works
+//     exit 75                   with never matched after a few participants; cmd_nodes.cc)
 //   any other node              the run failed
 // Stop() sends every node SIGINT and kills one that has not stopped within 20 s. A dead node's
 // shared-memory files (Fast DDS's, in /dev/shm) are removed before it is started again and
@@ -21,6 +23,9 @@
 #include "deploy/run_folder.h"
 
 namespace clrvis::cli {
+
+// A node's exit code when its discovery stalled (EX_TEMPFAIL: try again).
+inline constexpr int kExitDiscoveryStalled = 75;
 
 enum class ExitAction { kRunFinished, kRunFailed, kNothing, kRestart };
 ExitAction OnNodeExit(NodeRole role, int status);

@@ -22,6 +22,11 @@ TEST(SupervisorTest, TheRestartPolicy) {
     EXPECT_EQ(OnNodeExit(role, 0), ExitAction::kRunFailed);
     EXPECT_EQ(OnNodeExit(role, 2), ExitAction::kRunFailed);
   }
+  // a stalled discovery: the embedder and labeler have done nothing yet and start again
+  EXPECT_EQ(OnNodeExit(NodeRole::kEmbedder, kExitDiscoveryStalled), ExitAction::kRestart);
+  EXPECT_EQ(OnNodeExit(NodeRole::kLabeler, kExitDiscoveryStalled), ExitAction::kRestart);
+  EXPECT_EQ(OnNodeExit(NodeRole::kLearner, kExitDiscoveryStalled), ExitAction::kRunFailed);
+  EXPECT_EQ(OnNodeExit(NodeRole::kDiscoveryServer, kExitDiscoveryStalled), ExitAction::kRunFailed);
 }
 
 class SupervisorProcessTest : public ::testing::Test {

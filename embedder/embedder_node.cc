@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/dds/roles.h"
 #include "core/dds/weights_msg.h"
 #include "core/files.h"
 #include "core/task_spec.h"
@@ -37,6 +38,9 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
   }
   CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
   auto* p = node->participant_.get();
+  node->peers_ = std::make_unique<dds::PeerWatch>(
+      dds::PeersOf("embedder"), o.dds.discovery_deadline_s, &node->clock_,
+      [p] { return p->MatchedRoles(); }, o.dds.discovery_restarts);
   CLRVIS_ASSIGN_OR_RETURN(node->requests_, dds::Reader<msg::SampleRequest>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->frames_, dds::Reader<msg::LabelFrame>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->reward_weights_, dds::Reader<msg::RewardModelWeights>::Create(p));
@@ -103,6 +107,12 @@ void EmbedderNode::OnRewardModel(const msg::RewardModelWeights& message) {
 }
 
 void EmbedderNode::MaybeBuild() {
+  const bool fresh = collector_->counters().accepted == 0 && !last_map_ && maps_published_ == 0;
+  if (Status s = peers_->Check(); !s.ok() && fresh) {
+    failure_ = s;  // Run() returns it: the node is made again with a new participant
+    loop_.Stop();
+    return;
+  }
   const auto now = RoundCollector::Clock::now();
   if (!collector_->Complete()) complete_since_ = now;
   const bool complete = collector_->Complete() && reward_version_ >= wanted_reward_version_;
@@ -274,6 +284,7 @@ NodeReport EmbedderNode::Report() const {
   } else {
     r.detail = "waiting for the first round";
   }
+  dds::AddPeerWaiting(*peers_, &r);
   if (!failure_.ok()) {
     r.health = Health::kDegraded;
     r.detail = "stopping: " + failure_.message() + "; " + r.detail;

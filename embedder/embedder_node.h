@@ -16,7 +16,9 @@
 #include <atomic>
 #include <memory>
 
+#include "core/clock.h"
 #include "core/dds/endpoint.h"
+#include "core/dds/peer_watch.h"
 #include "core/dds/status_beacon.h"
 #include "core/dds/take_loop.h"
 #include "core/nn/reward_net.h"
@@ -68,7 +70,11 @@ class EmbedderNode {
 
   EmbedderNodeOptions options_;
   int obs_dim_ = 0;
+  SteadyClock clock_;
   std::unique_ptr<dds::Participant> participant_;
+  // the learner, labeler and actors met in time; it may stall the node only while it has
+  // taken no frame and made no map (a new participant would miss the frames it had)
+  std::unique_ptr<dds::PeerWatch> peers_;
   std::unique_ptr<dds::Reader<msg::SampleRequest>> requests_;
   std::unique_ptr<dds::Reader<msg::LabelFrame>> frames_;
   std::unique_ptr<dds::Reader<msg::RewardModelWeights>> reward_weights_;

@@ -6,6 +6,7 @@
 #include <ctime>
 
 #include "core/dds/feedback_msg.h"
+#include "core/dds/roles.h"
 #include "core/random.h"
 #include "core/task_spec.h"
 
@@ -47,6 +48,9 @@ StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOpti
                            }));
   }
   auto* p = node->participant_.get();
+  node->peers_ = std::make_unique<dds::PeerWatch>(
+      dds::PeersOf("labeler"), o.dds.discovery_deadline_s, &node->clock_,
+      [p] { return p->MatchedRoles(); }, o.dds.discovery_restarts);
   CLRVIS_ASSIGN_OR_RETURN(node->frames_, dds::Reader<msg::LabelFrame>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->maps_, dds::Reader<msg::StateMap>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->rankings_, dds::Writer<msg::ClusterRanking>::Create(p));
@@ -89,6 +93,12 @@ void LabelerNode::OnMap(const msg::StateMap& map) {
 }
 
 void LabelerNode::MaybeAnswer() {
+  const bool fresh = answered_ == 0 && !pending_ && last_round_ < 0 && !server_;
+  if (Status s = peers_->Check(); !s.ok() && fresh) {
+    failure_ = s;  // Run() returns it: the node is made again with a new participant
+    loop_.Stop();
+    return;
+  }
   Label();
   beacon_->Update(Report());
 }
@@ -262,6 +272,7 @@ NodeReport LabelerNode::Report() const {
     r.detail = failure_.message();
   }
   r.Add("maps_answered", static_cast<uint64_t>(answered_));
+  dds::AddPeerWaiting(*peers_, &r);
   r.Add("malformed_maps", malformed_maps_);
   r.Add("malformed_frames", malformed_frames_);
   r.Add("known_frames", known_.size());

@@ -21,7 +21,9 @@
 #include <mutex>
 #include <random>
 
+#include "core/clock.h"
 #include "core/dds/endpoint.h"
+#include "core/dds/peer_watch.h"
 #include "core/dds/status_beacon.h"
 #include "core/dds/take_loop.h"
 #include "core/node_report.h"
@@ -62,7 +64,11 @@ class LabelerNode {
   Status PublishHumanRanking(const ClusterRanking& ranking, const StateObservations& states);
 
   LabelerNodeOptions options_;
+  SteadyClock clock_;
   std::unique_ptr<dds::Participant> participant_;
+  // the learner, embedder and actors met in time; it may stall the node only while it has
+  // answered nothing and holds no map (and never a person's page: it stays where it is)
+  std::unique_ptr<dds::PeerWatch> peers_;
   std::unique_ptr<dds::Reader<msg::LabelFrame>> frames_;
   std::unique_ptr<dds::Reader<msg::StateMap>> maps_;
   std::unique_ptr<dds::Writer<msg::ClusterRanking>> rankings_;

@@ -4,6 +4,7 @@
 
 #include "core/dds/feedback_msg.h"
 #include "core/dds/node_status_msg.h"
+#include "core/dds/roles.h"
 #include "core/dds/rollout_msg.h"
 #include "core/dds/sampling_msg.h"
 #include "core/dds/weights_msg.h"
@@ -17,6 +18,8 @@ StatusOr<std::unique_ptr<LearnerNode>> LearnerNode::Create(const LearnerNodeOpti
   CLRVIS_ASSIGN_OR_RETURN(node->loop_, ClrvisLoop::Create(o.loop, &node->clock_, node.get()));
   CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
   auto* p = node->participant_.get();
+  node->peers_ = std::make_unique<dds::PeerWatch>(dds::PeersOf("learner"), /*deadline_s=*/0,
+                                                  &node->clock_, [p] { return p->MatchedRoles(); });
   CLRVIS_ASSIGN_OR_RETURN(node->weights_, dds::Writer<msg::PolicyWeights>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->reward_weights_, dds::Writer<msg::RewardModelWeights>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->requests_, dds::Writer<msg::SampleRequest>::Create(p));
@@ -60,6 +63,7 @@ Status LearnerNode::RequestStates(const SampleRequest& request) {
 
 NodeReport LearnerNode::Report() const {
   NodeReport r = loop_->Report();
+  if (r.health != Health::kStopping) dds::AddPeerWaiting(*peers_, &r);
   r.Add("foreign_samples", participant_->foreign_samples());
   if (!failure_.ok()) {
     r.health = Health::kDegraded;
@@ -79,6 +83,7 @@ Status LearnerNode::Run(const std::atomic<bool>* stop_flag) {
   CLRVIS_RETURN_IF_ERROR(take_loop_.Run(
       std::chrono::milliseconds(20),
       [this, &error] {
+        (void)peers_->Check();  // never stalls (deadline 0): what it has met, for the status
         if (clock_.Seconds() - last_status_s_ >= 1.0) PublishStatus();
         error = loop_->Tick();
         if (!error.ok() || loop_->done()) take_loop_.Stop();

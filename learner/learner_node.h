@@ -13,6 +13,7 @@
 
 #include "core/clock.h"
 #include "core/dds/endpoint.h"
+#include "core/dds/peer_watch.h"
 #include "core/dds/take_loop.h"
 #include "learner/clrvis_loop.h"
 
@@ -45,6 +46,9 @@ class LearnerNode : private LoopOutputs {
   SteadyClock clock_;
   std::unique_ptr<ClrvisLoop> loop_;
   std::unique_ptr<dds::Participant> participant_;
+  // shows in the status which roles it has not met; never stalls the learner: the node on the
+  // other side of a stalled handshake makes itself again (core/dds/peer_watch.h)
+  std::unique_ptr<dds::PeerWatch> peers_;
   std::unique_ptr<dds::Writer<msg::PolicyWeights>> weights_;
   std::unique_ptr<dds::Writer<msg::RewardModelWeights>> reward_weights_;
   std::unique_ptr<dds::Writer<msg::SampleRequest>> requests_;

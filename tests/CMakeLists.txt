@@ -116,6 +116,11 @@ clrvis_test(repeat_test SOURCES repeat_test.cc DEPS clrvis_test_support clrvis_d
   LABELS integration system)
 add_dependencies(repeat_test clrvis)
 
+# discovery that recovers: lone nodes make themselves again, the embedder gives up for its
+# supervisor, a node waiting for its peers says so
+clrvis_test(discovery_test SOURCES discovery_test.cc DEPS clrvis_test_support
+  LABELS integration)
+add_dependencies(discovery_test clrvis)
 clrvis_test(actor_node_test SOURCES actor_node_test.cc
   DEPS clrvis_dds clrvis_actors clrvis_learner clrvis_test_support LABELS integration)
 add_dependencies(actor_node_test clrvis)

@@ -32,7 +32,10 @@ class ActorNodeTest : public ::testing::Test {
   void SetUp() override {
     const int domain = testing::UniqueDomainId() + 16;
     config_ = ::testing::TempDir() + "/actor_" + std::to_string(getpid()) + ".yaml";
-    std::ofstream(config_) << "env: {name: reacher}\nrender: {width: 64, height: 64}\n";
+    // the test plays the learner alone: the actor never meets an embedder or labeler, and must
+    // not make itself again for it (ActorDiscoveryTest has a lone actor that does)
+    std::ofstream(config_) << "env: {name: reacher}\nrender: {width: 64, height: 64}\n"
+                           << "dds: {discovery_deadline_s: 0}\n";
     dds::ParticipantOptions o;
     o.domain_id = domain;
     o.partition = testing::UniquePartition();

@@ -34,7 +34,8 @@ class EmbedderNodeTest : public ::testing::Test {
                               "  encoder: {steps: 3, channels: [8, 8, 16], embedding_dim: 32}\n"
                               "  tsne: {perplexity: 10, iterations: 300}\n"
                               "  min_frames: 40\n"
-                              "  round_timeout_s: 3\n";
+                              "  round_timeout_s: 3\n"
+                              "dds: {discovery_deadline_s: 0}\n";  // the test plays its peers
     dds::ParticipantOptions o;
     o.domain_id = domain_;
     o.partition = testing::UniquePartition();

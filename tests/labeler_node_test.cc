@@ -59,7 +59,8 @@ class LabelerNodeTest : public ::testing::Test {
   void Start(const std::string& labeler_yaml) {
     domain_ = testing::UniqueDomainId() + 12;
     config_ = ::testing::TempDir() + "/labeler_" + std::to_string(getpid()) + ".yaml";
-    std::ofstream(config_) << "env: {name: reacher}\nlabeler:\n" << labeler_yaml;
+    std::ofstream(config_) << "env: {name: reacher}\ndds: {discovery_deadline_s: 0}\nlabeler:\n"
+                           << labeler_yaml;  // the test plays the labeler's peers
     dds::ParticipantOptions o;
     o.domain_id = domain_;
     o.partition = testing::UniquePartition();

@@ -180,6 +180,7 @@ Status ClrvisLoop::Start() {
 Status ClrvisLoop::Tick() {
   switch (position_.phase) {
     case LoopPhase::kFeedback: {
+      if (feedback_->asked() && feedback_->states().AllComplete()) feedback_->NoteComplete(Now());
       CLRVIS_ASSIGN_OR_RETURN(bool have_feedback, feedback_->TakeFeedback());
       if (have_feedback) {
         CLRVIS_RETURN_IF_ERROR(FitAndPublish());
@@ -417,6 +418,16 @@ NodeReport ClrvisLoop::Report() const {
   r.round = static_cast<uint32_t>(round());
   r.health = done() ? Health::kStopping : Health::kOk;
   r.detail = detail;
+  if (position_.phase == LoopPhase::kFeedback) {
+    std::string waiting = feedback_->asked() ? feedback_->Waiting(Now()) : "";
+    if (!feedback_->asked()) {
+      waiting = "round " + std::to_string(round()) + ": waiting for " +
+                (actors_arrived_ ? std::string("a live actor")
+                                 : "the run's " + std::to_string(options_.actors) + " actors (" +
+                                       std::to_string(live) + " live)");
+    }
+    r.detail = waiting + "; " + r.detail;
+  }
   const std::map<std::string, double>& suspects = roster_.suspects();
   if (!done() && !suspects.empty()) {
     // an actor that sits on its work: the run goes on without it, slower

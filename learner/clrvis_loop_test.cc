@@ -228,6 +228,32 @@ TEST_F(ClrvisLoopTest, GivesALostActorsSampleSlotsToTheLiveOnes) {
   EXPECT_EQ(loop->dataset().num_states(), 20u);
 }
 
+// The learner's waits are never silent: its status says what the round waits for and since
+// when (its actors, its states, its feedback).
+TEST_F(ClrvisLoopTest, ItsStatusSaysWhatTheRoundWaitsFor) {
+  options_.actors = 2;
+  auto loop = Make();
+  Tick(loop.get());
+  EXPECT_EQ(loop->Report().detail.rfind("round 0: waiting for the run's 2 actors (0 live)", 0), 0u)
+      << loop->Report().detail;
+  Hear(loop.get(), {"actor-0", "actor-1"});
+  Tick(loop.get());
+  const SampleRequest request = out_.requests.back();
+  clock_.Advance(12);
+  Hear(loop.get(), {"actor-0", "actor-1"});
+  SendFrames(loop.get(), request, 0, 3);
+  EXPECT_EQ(loop->Report().detail.rfind("round 0: 3 of 20 states in, asked 12 s ago", 0), 0u)
+      << loop->Report().detail;
+  SendRound(loop.get(), request);
+  Tick(loop.get());
+  clock_.Advance(40);
+  EXPECT_EQ(loop->Report().detail.rfind("round 0: its 20 states are in; waiting 40 s for its "
+                                        "feedback",
+                                        0),
+            0u)
+      << loop->Report().detail;
+}
+
 TEST_F(ClrvisLoopTest, AStalledRolloutIsAskedAgainFromWhereItsSlotGot) {
   auto loop = Make();
   GiveFeedback(loop.get());

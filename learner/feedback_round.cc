@@ -40,6 +40,7 @@ void FeedbackRound::Begin(uint32_t round) {
   asked_ = false;
   states_.Begin(round, options_.slots, options_.config.states_per_round);
   ledger_.Clear();
+  complete_at_s_ = -1;
   pending_ranking_.reset();
   pending_comparisons_.reset();
 }
@@ -70,6 +71,7 @@ Status FeedbackRound::Ask(const std::vector<std::string>& actors, uint64_t polic
   }
   CLRVIS_RETURN_IF_ERROR(Request(work, now_s, copies));
   asked_ = true;
+  asked_at_s_ = now_s;
   std::printf(
       "learner: round %u: asked %zu actor(s) for %d states (%d sample slots) of policy "
       "%llu\n",
@@ -187,6 +189,21 @@ Status FeedbackRound::StoreStates(const StateObservations& logged) {
                  round_, differ);
   }
   return dataset_->AddStates(ids, states);
+}
+
+std::string FeedbackRound::Waiting(double now_s) const {
+  if (!asked_) return "";
+  char out[160];
+  const int wanted = options_.config.states_per_round;
+  if (complete_at_s_ < 0) {
+    std::snprintf(out, sizeof(out), "round %u: %zu of %d states in, asked %.0f s ago", round_,
+                  states_.size(), wanted, now_s - asked_at_s_);
+  } else {
+    std::snprintf(out, sizeof(out),
+                  "round %u: its %d states are in; waiting %.0f s for its feedback", round_, wanted,
+                  now_s - complete_at_s_);
+  }
+  return out;
 }
 
 RewardAgreement FeedbackRound::Agreement(RewardModel* model) const {

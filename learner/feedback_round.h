@@ -62,6 +62,10 @@ class FeedbackRound {
   // `policy_version`; the round's map joins the reward model `reward_model_version`.
   Status Ask(const std::vector<std::string>& actors, uint64_t policy_version,
              uint64_t reward_model_version, double now_s);
+  // The round's states are all here: from when (for Waiting).
+  void NoteComplete(double now_s) {
+    if (complete_at_s_ < 0) complete_at_s_ = now_s;
+  }
   // Deals the incomplete slots of asked actors that are not live, or are overdue (held
   // suspect from now), to other live actors (looks at most once a second).
   Status Redeal(double now_s);
@@ -76,6 +80,10 @@ class FeedbackRound {
   StatusOr<bool> TakeFeedback();
 
   const RoundStates& states() const { return states_; }
+  // What the round waits for at `now_s`, for the learner's status (a wait of the learner is
+  // never silent): "round 3: 1200 of 2000 states in, asked 12 s ago", "round 3: its 2000
+  // states are in; waiting 40 s for its feedback"; "" before the round asked.
+  std::string Waiting(double now_s) const;
   // How well `model` orders the round's states as their oracle rewards do (for metrics.csv).
   RewardAgreement Agreement(RewardModel* model) const;
 
@@ -96,6 +104,8 @@ class FeedbackRound {
 
   uint32_t round_ = 0;
   bool asked_ = false;
+  double asked_at_s_ = 0;      // the round's first request
+  double complete_at_s_ = -1;  // when all of its states were in (-1: not yet)
   bool human_log_checked_ = false;
   uint64_t next_request_;
   SampleRequest request_;  // the round's first request (the others differ in number and work)

@@ -177,6 +177,24 @@ Status ClrvisLoop::Start() {
   return Status::Ok();
 }
 
+Status ClrvisLoop::Republish() {
+  if (position_.reward_version > 0) {
+    CLRVIS_RETURN_IF_ERROR(outputs_->PublishRewardModel(
+        reward_model_->Weights(position_.reward_version, static_cast<uint32_t>(round()))));
+  }
+  switch (position_.phase) {
+    case LoopPhase::kTraining:
+      return PublishWeights(true);
+    case LoopPhase::kFeedback:
+      if (!feedback_->asked()) return Status::Ok();
+      CLRVIS_RETURN_IF_ERROR(PublishWeights(false));
+      return feedback_->Republish(last_version_, Now());
+    case LoopPhase::kDone:
+      return PublishWeights(false);
+  }
+  return Status::Ok();
+}
+
 Status ClrvisLoop::Tick() {
   switch (position_.phase) {
     case LoopPhase::kFeedback: {

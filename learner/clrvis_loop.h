@@ -121,6 +121,10 @@ class ClrvisLoop {
   // Once, before the first Tick: a resumed loop publishes again what the others need (the
   // reward model; in training, the policy and its rollout).
   Status Start();
+  // The node's participant is new (its discovery stalled): publishes again what the others
+  // need of the loop now — the reward model, the policy (with its rollout in training) and, in
+  // a round that asked, the round's request for the states still missing.
+  Status Republish();
   // Advances the loop as far as its inputs allow: may start a round, fit, train, publish and
   // checkpoint. Call it often (every few tens of milliseconds) and after taking new inputs.
   Status Tick();

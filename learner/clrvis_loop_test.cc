@@ -254,6 +254,37 @@ TEST_F(ClrvisLoopTest, ItsStatusSaysWhatTheRoundWaitsFor) {
       << loop->Report().detail;
 }
 
+// The node's participant was made again (its discovery stalled): the loop publishes again what
+// the others need of it: in a round that asked, the policy and a new request of the round for
+// the slots still missing states, each of its holder; in training, the policy with its rollout.
+TEST_F(ClrvisLoopTest, RepublishesWhatTheOthersNeedForANewParticipant) {
+  options_.actors = 2;
+  auto loop = Make();
+  Hear(loop.get(), {"actor-0", "actor-1"});
+  Tick(loop.get());
+  const SampleRequest first = out_.requests.back();
+  SendFrames(loop.get(), first, 0, 10);  // actor-0's slot is complete
+  const size_t policies = out_.policies.size();
+  ASSERT_TRUE(loop->Republish().ok());
+  ASSERT_EQ(out_.requests.size(), 2u);
+  const SampleRequest& again = out_.requests.back();
+  EXPECT_EQ(again.round, first.round);
+  EXPECT_GT(again.request, first.request);
+  EXPECT_EQ(again.work, (std::vector<SampleWork>{{1, "actor-1"}}));
+  EXPECT_EQ(out_.policies.size(), policies + 1);
+  EXPECT_EQ(again.policy_version, out_.policies.back().version);
+  SendFrames(loop.get(), again, 1, 10);
+  loop->OnRanking(RankingOf(first));
+  Tick(loop.get());  // the fit
+  Tick(loop.get());  // the rollout
+  ASSERT_EQ(loop->phase(), LoopPhase::kTraining);
+  const size_t models = out_.reward_models.size();
+  ASSERT_TRUE(loop->Republish().ok());
+  EXPECT_EQ(out_.reward_models.size(), models + 1);
+  EXPECT_EQ(out_.reward_models.back().version, 1u);
+  EXPECT_FALSE(out_.policies.back().order.work.empty());  // the rollout, dealt again
+}
+
 TEST_F(ClrvisLoopTest, AStalledRolloutIsAskedAgainFromWhereItsSlotGot) {
   auto loop = Make();
   GiveFeedback(loop.get());

@@ -99,6 +99,18 @@ Status FeedbackRound::Request(const std::vector<SampleWork>& work, double now_s,
   return Status::Ok();
 }
 
+Status FeedbackRound::Republish(uint64_t policy_version, double now_s) {
+  if (!asked_) return Status::Ok();
+  request_.policy_version = policy_version;
+  std::vector<SampleWork> work;
+  for (int k = 0; k < options_.slots; ++k) {
+    const uint32_t slot = static_cast<uint32_t>(k);
+    const std::string& holder = ledger_.HolderOf(slot);
+    if (!states_.complete(slot) && !holder.empty()) work.push_back({slot, holder});
+  }
+  return Request(work, now_s);
+}
+
 Status FeedbackRound::Redeal(double now_s) {
   if (!asked_ || now_s - last_redeal_check_s_ < kRedealCheckSeconds) return Status::Ok();
   last_redeal_check_s_ = now_s;

@@ -66,6 +66,10 @@ class FeedbackRound {
   void NoteComplete(double now_s) {
     if (complete_at_s_ < 0) complete_at_s_ = now_s;
   }
+  // Asks again, by a new request, for the incomplete slots, each of its holder (the learner's
+  // participant is new: the round's requests went with the old one), sampled with the policy
+  // `policy_version` (the same parameters, published again).
+  Status Republish(uint64_t policy_version, double now_s);
   // Deals the incomplete slots of asked actors that are not live, or are overdue (held
   // suspect from now), to other live actors (looks at most once a second).
   Status Redeal(double now_s);

@@ -13,40 +13,79 @@ namespace clrvis {
 
 LearnerNode::~LearnerNode() = default;
 
+namespace {
+
+// participants the learner makes, in all, for one stalled discovery after another
+constexpr int kParticipants = 4;
+
+}  // namespace
+
 StatusOr<std::unique_ptr<LearnerNode>> LearnerNode::Create(const LearnerNodeOptions& o) {
-  std::unique_ptr<LearnerNode> node(new LearnerNode());
+  std::unique_ptr<LearnerNode> node(new LearnerNode(o));
   CLRVIS_ASSIGN_OR_RETURN(node->loop_, ClrvisLoop::Create(o.loop, &node->clock_, node.get()));
-  CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
-  auto* p = node->participant_.get();
-  node->peers_ = std::make_unique<dds::PeerWatch>(dds::PeersOf("learner"), /*deadline_s=*/0,
-                                                  &node->clock_, [p] { return p->MatchedRoles(); });
-  CLRVIS_ASSIGN_OR_RETURN(node->weights_, dds::Writer<msg::PolicyWeights>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->reward_weights_, dds::Writer<msg::RewardModelWeights>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->requests_, dds::Writer<msg::SampleRequest>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->status_, dds::Writer<msg::NodeStatus>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->chunks_, dds::Reader<msg::RolloutChunk>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->frames_, dds::Reader<msg::LabelFrame>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->rankings_, dds::Reader<msg::ClusterRanking>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->comparisons_, dds::Reader<msg::Comparisons>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->statuses_, dds::Reader<msg::NodeStatus>::Create(p));
-  ClrvisLoop* loop = node->loop_.get();
-  dds::TakeLoop& take = node->take_loop_;
-  CLRVIS_RETURN_IF_ERROR(take.Add<msg::RolloutChunk>(
-      node->chunks_.get(), [loop](const msg::RolloutChunk& c) { loop->OnChunk(FromMessage(c)); }));
-  CLRVIS_RETURN_IF_ERROR(take.Add<msg::LabelFrame>(
-      node->frames_.get(), [loop](const msg::LabelFrame& f) { loop->OnFrame(FromMessage(f)); }));
-  CLRVIS_RETURN_IF_ERROR(take.Add<msg::ClusterRanking>(
-      node->rankings_.get(),
-      [loop](const msg::ClusterRanking& r) { loop->OnRanking(FromMessage(r)); }));
-  CLRVIS_RETURN_IF_ERROR(take.Add<msg::Comparisons>(
-      node->comparisons_.get(),
+  CLRVIS_RETURN_IF_ERROR(node->Connect(0));
+  return node;
+}
+
+Status LearnerNode::Connect(int restarts) {
+  {
+    std::lock_guard<std::mutex> lock(take_loop_mutex_);
+    take_loop_.reset();  // the readers' conditions go before the readers
+  }
+  // the old participant's entities, newest first, then the participant
+  statuses_.reset();
+  comparisons_.reset();
+  rankings_.reset();
+  frames_.reset();
+  chunks_.reset();
+  status_.reset();
+  requests_.reset();
+  reward_weights_.reset();
+  weights_.reset();
+  peers_.reset();
+  participant_.reset();
+  dds::ParticipantOptions po = options_.dds;
+  po.discovery_restarts = restarts;
+  CLRVIS_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(po));
+  auto* p = participant_.get();
+  peers_ = std::make_unique<dds::PeerWatch>(
+      dds::PeersOf("learner"), restarts + 1 < kParticipants ? po.discovery_deadline_s : 0, &clock_,
+      [p] { return p->MatchedRoles(); }, restarts);
+  CLRVIS_ASSIGN_OR_RETURN(weights_, dds::Writer<msg::PolicyWeights>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(reward_weights_, dds::Writer<msg::RewardModelWeights>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(requests_, dds::Writer<msg::SampleRequest>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(status_, dds::Writer<msg::NodeStatus>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(chunks_, dds::Reader<msg::RolloutChunk>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(frames_, dds::Reader<msg::LabelFrame>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(rankings_, dds::Reader<msg::ClusterRanking>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(comparisons_, dds::Reader<msg::Comparisons>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(statuses_, dds::Reader<msg::NodeStatus>::Create(p));
+  auto take = std::make_unique<dds::TakeLoop>();
+  ClrvisLoop* loop = loop_.get();
+  CLRVIS_RETURN_IF_ERROR(take->Add<msg::RolloutChunk>(
+      chunks_.get(), [loop](const msg::RolloutChunk& c) { loop->OnChunk(FromMessage(c)); }));
+  CLRVIS_RETURN_IF_ERROR(take->Add<msg::LabelFrame>(
+      frames_.get(), [loop](const msg::LabelFrame& f) { loop->OnFrame(FromMessage(f)); }));
+  CLRVIS_RETURN_IF_ERROR(take->Add<msg::ClusterRanking>(
+      rankings_.get(), [loop](const msg::ClusterRanking& r) { loop->OnRanking(FromMessage(r)); }));
+  CLRVIS_RETURN_IF_ERROR(take->Add<msg::Comparisons>(
+      comparisons_.get(),
       [loop](const msg::Comparisons& c) { loop->OnComparisons(FromMessage(c)); }));
   CLRVIS_RETURN_IF_ERROR(
-      take.Add<msg::NodeStatus>(node->statuses_.get(), [loop](const msg::NodeStatus& s) {
+      take->Add<msg::NodeStatus>(statuses_.get(), [loop](const msg::NodeStatus& s) {
         const NodeReport report = FromMessage(s);
         if (report.role == "actor") loop->OnActorStatus(report.node_id);
       }));
-  return node;
+  std::lock_guard<std::mutex> lock(take_loop_mutex_);
+  take_loop_ = std::move(take);
+  if (stopping_.load()) take_loop_->Stop();
+  return Status::Ok();
+}
+
+void LearnerNode::Stop() {
+  stopping_.store(true);
+  std::lock_guard<std::mutex> lock(take_loop_mutex_);
+  if (take_loop_) take_loop_->Stop();
 }
 
 Status LearnerNode::PublishPolicy(const PolicySnapshot& policy, const RolloutOrder& rollout) {
@@ -80,15 +119,31 @@ void LearnerNode::PublishStatus() {
 Status LearnerNode::Run(const std::atomic<bool>* stop_flag) {
   CLRVIS_RETURN_IF_ERROR(loop_->Start());
   Status error;
-  CLRVIS_RETURN_IF_ERROR(take_loop_.Run(
-      std::chrono::milliseconds(20),
-      [this, &error] {
-        (void)peers_->Check();  // never stalls (deadline 0): what it has met, for the status
-        if (clock_.Seconds() - last_status_s_ >= 1.0) PublishStatus();
-        error = loop_->Tick();
-        if (!error.ok() || loop_->done()) take_loop_.Stop();
-      },
-      stop_flag));
+  for (;;) {
+    Status stalled;
+    CLRVIS_RETURN_IF_ERROR(take_loop_->Run(
+        std::chrono::milliseconds(20),
+        [this, &error, &stalled] {
+          stalled = peers_->Check();
+          if (clock_.Seconds() - last_status_s_ >= 1.0) PublishStatus();
+          error = loop_->Tick();
+          if (!error.ok() || loop_->done() || !stalled.ok()) take_loop_->Stop();
+        },
+        stop_flag));
+    const bool stop = stopping_.load() || (stop_flag != nullptr && stop_flag->load());
+    if (stalled.ok() || !error.ok() || loop_->done() || stop) break;
+    // a new participant, the loop as it is; then what the others need of it again
+    const int restarts = peers_->restarts() + 1;
+    const int wait_s = 1 << std::min(restarts, 5);
+    std::printf("learner: %s; a new participant in %d s (the run's state stays)\n",
+                stalled.message().c_str(), wait_s);
+    std::fflush(stdout);
+    for (int k = 0; k < wait_s * 10 && !(stop_flag != nullptr && stop_flag->load()); ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    CLRVIS_RETURN_IF_ERROR(Connect(restarts));
+    CLRVIS_RETURN_IF_ERROR(loop_->Republish());
+  }
   failure_ = error;
   PublishStatus();
   if (loop_->done() || !failure_.ok()) {

@@ -93,7 +93,8 @@ void LabelerNode::OnMap(const msg::StateMap& map) {
 }
 
 void LabelerNode::MaybeAnswer() {
-  const bool fresh = answered_ == 0 && !pending_ && last_round_ < 0 && !server_;
+  // a new participant would miss the frames this one took (they are volatile)
+  const bool fresh = answered_ == 0 && !pending_ && last_round_ < 0 && known_.empty() && !server_;
   if (Status s = peers_->Check(); !s.ok() && fresh) {
     failure_ = s;  // Run() returns it: the node is made again with a new participant
     loop_.Stop();

@@ -171,10 +171,12 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
       names_[prefix] = info.info.m_participantName.to_string();
       for (const auto& property : info.info.m_properties) {
         if (property.first() == kHostProperty) hosts_[prefix] = property.second();
+        if (property.first() == kRoleProperty) roles_[prefix] = property.second();
       }
     } else {
       names_.erase(prefix);
       hosts_.erase(prefix);
+      roles_.erase(prefix);
     }
   }
   std::string HostOf(const GuidPrefix& prefix) const {
@@ -187,11 +189,17 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
     const auto it = names_.find(prefix);
     return it == names_.end() ? std::string() : it->second;
   }
+  std::string RoleOf(const GuidPrefix& prefix) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = roles_.find(prefix);
+    return it == roles_.end() ? std::string() : it->second;
+  }
 
  private:
   mutable std::mutex mutex_;
   std::map<GuidPrefix, std::string> names_;
   std::map<GuidPrefix, std::string> hosts_;
+  std::map<GuidPrefix, std::string> roles_;
 };
 
 Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {}
@@ -204,8 +212,12 @@ Participant::SampleWriter Participant::WriterOf(
 
 std::string Participant::RoleOfPeer(const GuidPrefix& prefix) const {
   if (run_id_) return RoleOf(*run_id_, prefix).value_or("");
-  const std::string name = discovery_->NameOf(prefix);
-  const std::string role = name.substr(0, name.find('-'));
+  // the role it announced, else the one its name starts with ("actor-3": actor)
+  std::string role = discovery_->RoleOf(prefix);
+  if (role.empty()) {
+    const std::string name = discovery_->NameOf(prefix);
+    role = name.substr(0, name.find('-'));
+  }
   return FindRole(role) != nullptr ? role : "";
 }
 
@@ -239,6 +251,10 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   char host[256] = {};
   if (gethostname(host, sizeof(host) - 1) != 0) std::snprintf(host, sizeof(host), "unknown");
   qos.properties().properties().emplace_back(kHostProperty, host, /*propagate=*/true);
+  if (!resolved.identity.empty()) {
+    qos.properties().properties().emplace_back(kRoleProperty, resolved.identity,
+                                               /*propagate=*/true);
+  }
   CLRVIS_RETURN_IF_ERROR(ApplyDiscovery(resolved, &qos));
   if (resolved.loopback_only) {
     if (!resolved.peers.empty() || !resolved.discovery_server.empty()) {

@@ -135,8 +135,8 @@ class Participant {
   uint64_t foreign_samples() const { return foreign_.load(); }
 
   // The role of the discovered participant with GUID prefix `prefix`: by the run id in it when
-  // this participant has one, else by the name it announced ("actor-3": actor); "" if unknown
-  // or not of the run. Thread-safe.
+  // this participant has one, else by the role it announced (kRoleProperty) or, failing that,
+  // its name ("actor-3": actor); "" if unknown or not of the run. Thread-safe.
   std::string RoleOfPeer(const GuidPrefix& prefix) const;
   // Who wrote a sample: its participant's GUID prefix as hex (a key per participant), and the
   // host name that participant announced (kHostProperty; "" if unknown). Thread-safe.
@@ -145,6 +145,9 @@ class Participant {
   };
   SampleWriter WriterOf(const eprosima::fastdds::dds::SampleInfo& info) const;
   static constexpr const char* kHostProperty = "clrvis.host";
+  // the role (ParticipantOptions::identity) a participant announces, for peers without a run
+  // id (a secure run's: there, too, it is what the participant claims, as its name is)
+  static constexpr const char* kRoleProperty = "clrvis.role";
 
   // The roles of the participants this one has an endpoint matched with, in the roles table's
   // order, each once. With DDS Security endpoints match only after the two participants'

@@ -26,6 +26,9 @@ packages=(
   nodejs chromium fonts-dejavu-core
   # the actors-across-hosts test: network namespaces (ip), a private /dev/shm (unshare, mount)
   iproute2 util-linux mount
+  # the chaos tests: packets dropped at random and partitions (iptables), slow links (tc, in
+  # iproute2)
+  iptables
   # the Debian package (cpack -G DEB finds its Depends with dpkg-shlibdeps)
   dpkg-dev
 )

@@ -1,6 +1,6 @@
 # Multi-process and integration tests. Unit tests live beside their sources.
 add_library(clrvis_test_support STATIC support/processes.cc support/samples.cc
-  support/status_watch.cc support/hostile.cc)
+  support/status_watch.cc support/hostile.cc support/netns.cc)
 target_include_directories(clrvis_test_support PUBLIC ${CLRVIS_SOURCE_ROOT})
 target_compile_definitions(clrvis_test_support PRIVATE CLRVIS_BINARY_DIR="${CMAKE_BINARY_DIR}"
   CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
@@ -116,6 +116,11 @@ clrvis_test(repeat_test SOURCES repeat_test.cc DEPS clrvis_test_support clrvis_d
   LABELS integration system)
 add_dependencies(repeat_test clrvis)
 
+# the cluster as it really is: a secure run across three namespaces under each fault, the
+# undisturbed run's bytes after each (root; minutes each: label chaos, run by bench/chaos_bench)
+clrvis_test(chaos_test SOURCES chaos_test.cc DEPS clrvis_test_support clrvis_deploy
+  nlohmann_json::nlohmann_json LABELS chaos slow netns)
+add_dependencies(chaos_test clrvis)
 # discovery that recovers: lone nodes make themselves again, the embedder gives up for its
 # supervisor, a node waiting for its peers says so
 clrvis_test(discovery_test SOURCES discovery_test.cc DEPS clrvis_test_support

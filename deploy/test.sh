@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The test suite: installs every dependency, builds, and runs all ctest tests (unit,
 # integration with real processes over real Fast DDS, and the `slow` learning tests).
-#   deploy/test.sh                 everything
+#   deploy/test.sh                 everything (of the chaos suite, three faults: bench/chaos_bench
+#                                  runs them all)
 #   CLRVIS_SKIP_SLOW=1 deploy/test.sh   without the tests labelled slow
 #   CLRVIS_PRESET=asan deploy/test.sh   under AddressSanitizer + UBSan
 set -euo pipefail
@@ -14,5 +15,12 @@ cd "$here"
 # node it supervised was SIGKILLed (SystemTest.AKilledLearnerResumesWithEveryAcknowledgedRanking,
 # 1 in ~6 runs, during Fast DDS teardown; not yet understood: README, Status)
 args=(--preset "$preset" -j "$(nproc)" --output-on-failure --timeout 900 --repeat until-pass:2)
-if [[ "${CLRVIS_SKIP_SLOW:-0}" == 1 ]]; then args+=(--label-exclude slow); fi
-ctest "${args[@]}"
+# the chaos suite (tests/chaos_test.cc: a run across network namespaces under each fault) is
+# bench/chaos_bench's; the suite runs three of its faults
+chaos_subset='ChaosTest.*/(handshake|never_deliver|kill_learner)( |$)'
+if [[ "${CLRVIS_SKIP_SLOW:-0}" == 1 ]]; then
+  ctest "${args[@]}" --label-exclude 'slow|chaos'
+else
+  ctest "${args[@]}" --label-exclude chaos
+  ctest "${args[@]}" --label-regex chaos --tests-regex "$chaos_subset"
+fi

@@ -191,6 +191,15 @@ int Launch(const RunArgs& args) {
       last[r.node_id] = std::move(r);
     }
   };
+  // the launcher's own DDS entities go before the shared memory of dead nodes is cleaned (no
+  // participant of this process may still use a file the clean-up removes), the dashboard
+  // before the participant whose statuses it shows, every step in reverse order of creation
+  const auto tear_down = [&] {
+    dashboard.reset();
+    statuses->reset();
+    participant->reset();
+    CleanDeadNodesShm();
+  };
   while (!outcome.over) {
     take_statuses();
     if (human) page.Poll();
@@ -203,16 +212,18 @@ int Launch(const RunArgs& args) {
       std::printf("run: interrupted: stopping every node (resume with clrvis run --resume %s)\n",
                   dir.c_str());
       std::fflush(stdout);
-      supervisor.Stop();
+      supervisor.StopNodes();
+      tear_down();
       WriteLauncherReport(*run, *nodes, supervisor, "interrupted", true);
       return 130;
     }
     outcome = supervisor.Poll();
     if (!outcome.over) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  supervisor.Stop();
+  supervisor.StopNodes();
+  take_statuses();  // a node that stopped on an error said why (its log may be on a full disk)
+  tear_down();
   if (outcome.failed) {
-    take_statuses();  // a node that stopped on an error said why (its log may be on a full disk)
     const auto said = last.find(outcome.node);
     const std::string why = said != last.end() && said->second.health == Health::kDegraded
                                 ? ": " + said->second.detail

@@ -84,6 +84,11 @@ Supervisor::Outcome Supervisor::Poll() {
 }
 
 void Supervisor::Stop() {
+  StopNodes();
+  CleanDeadNodesShm();  // of a node that was killed, or died before the run stopped
+}
+
+void Supervisor::StopNodes() {
   for (Node& n : running_) n.process.Signal(SIGINT);
   for (Node& n : running_) {
     if (!n.process.Wait(std::chrono::seconds(20))) {
@@ -92,7 +97,6 @@ void Supervisor::Stop() {
       n.process.Wait(std::chrono::seconds(5));
     }
   }
-  CleanDeadNodesShm();  // of a node that was killed, or died before the run stopped
 }
 
 void CleanDeadNodesShm() {

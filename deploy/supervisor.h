@@ -53,6 +53,10 @@ class Supervisor {
   Outcome Poll();
 
   void Stop();
+  // Stop() without the shared-memory clean-up, for a caller whose own participant is still
+  // up: it deletes it first, then calls CleanDeadNodesShm() (files are cleaned after every
+  // participant that could use them is gone).
+  void StopNodes();
   int restarts(const std::string& node) const;
 
  private:

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -35,6 +36,12 @@ inline eprosima::fastrtps::Duration_t ToDuration(std::chrono::milliseconds ms) {
   return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms.count() / 1000),
                                         static_cast<uint32_t>((ms.count() % 1000) * 1000000));
 }
+// A reader or writer Fast DDS would not delete (it still has loans or conditions attached):
+// said, for the participant deletes it with the rest.
+inline void SayNotDeleted(const char* what, const char* topic) {
+  std::fprintf(stderr, "dds: the %s of '%s' could not be deleted\n", what, topic);
+}
+
 // The readers a writer has matched, by their GUID, kept by Fast DDS's listener thread (the
 // only listener of the project: it records, nothing else).
 class Matches : public eprosima::fastdds::dds::DataWriterListener {
@@ -108,7 +115,13 @@ class Writer {
     return std::unique_ptr<Writer>(new Writer(participant, writer, std::move(matches)));
   }
 
-  ~Writer() { participant_->publisher()->delete_datawriter(writer_); }
+  // the listener detached first: no match callback runs while the writer goes
+  ~Writer() {
+    (void)writer_->set_listener(nullptr);
+    if (participant_->publisher()->delete_datawriter(writer_) != ReturnCode_t::RETCODE_OK) {
+      internal::SayNotDeleted("writer", TopicTraits<T>::kName);
+    }
+  }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
@@ -202,7 +215,13 @@ class Reader {
     return std::unique_ptr<Reader>(new Reader(participant, reader, std::move(matches)));
   }
 
-  ~Reader() { participant_->subscriber()->delete_datareader(reader_); }
+  // the listener detached first: no match callback runs while the reader goes
+  ~Reader() {
+    (void)reader_->set_listener(nullptr);
+    if (participant_->subscriber()->delete_datareader(reader_) != ReturnCode_t::RETCODE_OK) {
+      internal::SayNotDeleted("reader", TopicTraits<T>::kName);
+    }
+  }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 

@@ -372,9 +372,18 @@ std::vector<std::string> Participant::MatchedRoles() const {
 
 Participant::~Participant() {
   if (participant_ == nullptr) return;
-  // readers and writers first, then publisher/subscriber and topics, then the participant
-  participant_->delete_contained_entities();
-  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  // the listener first (no discovery callback reaches a half-deleted participant), then
+  // readers and writers, publisher/subscriber and topics, then the participant; a refusal is
+  // said (a participant left behind keeps its shared memory until Fast DDS sweeps it)
+  (void)participant_->set_listener(nullptr);
+  if (participant_->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
+    std::fprintf(stderr, "dds: participant '%s': its entities could not all be deleted\n",
+                 options_.name.c_str());
+  }
+  if (fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_) !=
+      ReturnCode_t::RETCODE_OK) {
+    std::fprintf(stderr, "dds: participant '%s' could not be deleted\n", options_.name.c_str());
+  }
 }
 
 }  // namespace clrvis::dds

@@ -21,6 +21,9 @@ std::optional<TestNetwork> TestNetwork::Create(const std::vector<std::string>& n
   const int pid = static_cast<int>(getpid());
   TestNetwork net(names, tag, "10.4" + std::to_string(pid % 10) + "." + std::to_string(pid % 250));
   const std::string sw = net.Switch();
+  // what a test killed before its clean-up left under the same names goes first
+  for (const std::string& h : names) Sh("ip netns del " + net.Ns(h));
+  Sh("ip netns del " + sw);
   std::string setup = "ip netns add " + sw + " && ip -n " + sw +
                       " link add br0 type bridge && ip -n " + sw + " link set br0 up";
   for (size_t k = 0; k < names.size(); ++k) {

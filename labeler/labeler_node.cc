@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <thread>
 
 #include "core/dds/feedback_msg.h"
 #include "core/dds/roles.h"
@@ -11,6 +12,12 @@
 #include "core/task_spec.h"
 
 namespace clrvis {
+namespace {
+
+// participants the labeler makes, in all, for one stalled discovery after another
+constexpr int kParticipants = 4;
+
+}  // namespace
 
 LabelerNode::LabelerNode(const LabelerNodeOptions& options) : options_(options) {}
 
@@ -29,7 +36,7 @@ StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOpti
   if (o.config.kind == LabelerKind::kDrlhp && o.config.drlhp.mode == DrlhpMode::kSchedule) {
     CLRVIS_ASSIGN_OR_RETURN(node->schedule_, DrlhpSchedule(o.config.drlhp.schedule));
   }
-  CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
+  CLRVIS_RETURN_IF_ERROR(node->Connect(o.dds.discovery_restarts));
   if (o.config.kind == LabelerKind::kHuman) {
     const HumanLabelerConfig& h = o.config.human;
     CLRVIS_ASSIGN_OR_RETURN(node->ranking_log_, RankingLogWriter::Open(h.log_file, o.env));
@@ -47,21 +54,42 @@ StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOpti
                              return self->PublishHumanRanking(r, s);
                            }));
   }
-  auto* p = node->participant_.get();
-  node->peers_ = std::make_unique<dds::PeerWatch>(
-      dds::PeersOf("labeler"), o.dds.discovery_deadline_s, &node->clock_,
-      [p] { return p->MatchedRoles(); }, o.dds.discovery_restarts);
-  CLRVIS_ASSIGN_OR_RETURN(node->frames_, dds::Reader<msg::LabelFrame>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->maps_, dds::Reader<msg::StateMap>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->rankings_, dds::Writer<msg::ClusterRanking>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->comparisons_, dds::Writer<msg::Comparisons>::Create(p));
-  LabelerNode* self = node.get();
-  CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::LabelFrame>(
-      node->frames_.get(), [self](const msg::LabelFrame& f) { self->OnFrame(f); }));
-  CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::StateMap>(
-      node->maps_.get(), [self](const msg::StateMap& m) { self->OnMap(m); }));
-  CLRVIS_ASSIGN_OR_RETURN(node->beacon_, dds::StatusBeacon::Start(p, node->Report()));
   return node;
+}
+
+Status LabelerNode::Connect(int restarts) {
+  beacon_.reset();
+  loop_.reset();  // the readers' conditions go before the readers
+  comparisons_.reset();
+  rankings_.reset();
+  maps_.reset();
+  frames_.reset();
+  peers_.reset();
+  participant_.reset();
+  dds::ParticipantOptions po = options_.dds;
+  po.discovery_restarts = restarts;
+  CLRVIS_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(po));
+  auto* p = participant_.get();
+  // a person's page keeps its participant: an HTTP thread publishes the person's rankings
+  const bool may_reconnect =
+      options_.config.kind != LabelerKind::kHuman && restarts + 1 < kParticipants;
+  peers_ = std::make_unique<dds::PeerWatch>(
+      dds::PeersOf("labeler"), may_reconnect ? po.discovery_deadline_s : 0, &clock_,
+      [p] { return p->MatchedRoles(); }, restarts);
+  CLRVIS_ASSIGN_OR_RETURN(frames_, dds::Reader<msg::LabelFrame>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(maps_, dds::Reader<msg::StateMap>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(rankings_, dds::Writer<msg::ClusterRanking>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(comparisons_, dds::Writer<msg::Comparisons>::Create(p));
+  loop_ = std::make_unique<dds::TakeLoop>();
+  CLRVIS_RETURN_IF_ERROR(
+      loop_->Add<msg::LabelFrame>(frames_.get(), [this](const msg::LabelFrame& f) { OnFrame(f); }));
+  CLRVIS_RETURN_IF_ERROR(
+      loop_->Add<msg::StateMap>(maps_.get(), [this](const msg::StateMap& m) { OnMap(m); }));
+  CLRVIS_ASSIGN_OR_RETURN(beacon_, dds::StatusBeacon::Start(p, Report()));
+  // the last answer again: the old participant's history went with it
+  if (last_ranking_) CLRVIS_RETURN_IF_ERROR(rankings_->Write(*last_ranking_));
+  if (last_comparisons_) CLRVIS_RETURN_IF_ERROR(comparisons_->Write(*last_comparisons_));
+  return Status::Ok();
 }
 
 void LabelerNode::OnFrame(const msg::LabelFrame& frame) {
@@ -93,11 +121,9 @@ void LabelerNode::OnMap(const msg::StateMap& map) {
 }
 
 void LabelerNode::MaybeAnswer() {
-  // a new participant would miss the frames this one took (they are volatile)
-  const bool fresh = answered_ == 0 && !pending_ && last_round_ < 0 && known_.empty() && !server_;
-  if (Status s = peers_->Check(); !s.ok() && fresh) {
-    failure_ = s;  // Run() returns it: the node is made again with a new participant
-    loop_.Stop();
+  if (Status s = peers_->Check(); !s.ok()) {
+    stalled_ = s;  // Run() makes a new participant, keeping what this node holds
+    loop_->Stop();
     return;
   }
   Label();
@@ -110,7 +136,7 @@ void LabelerNode::Label() {
     if (!log_failure_.ok()) {
       // the person was told (HTTP 500) and the log takes nothing more: stop with the reason
       failure_ = log_failure_;
-      loop_.Stop();
+      loop_->Stop();
       return;
     }
   }
@@ -138,7 +164,7 @@ void LabelerNode::Label() {
     // the reason instead (`clrvis run` then stops the run and names this log)
     failure_ = Status(
         s.code(), "round " + std::to_string(map->round()) + " cannot be labelled: " + s.message());
-    loop_.Stop();
+    loop_->Stop();
     return;
   }
   // forget the rewards of rounds before this one
@@ -161,7 +187,8 @@ Status LabelerNode::Answer(const msg::StateMap& map) {
     CLRVIS_ASSIGN_OR_RETURN(
         ClusterRanking ranking,
         SimulatedHumanRanking(points, c.simulated_human, map.round(), options_.labeler_id));
-    CLRVIS_RETURN_IF_ERROR(rankings_->Write(ToMessage(ranking)));
+    last_ranking_ = ToMessage(ranking);
+    CLRVIS_RETURN_IF_ERROR(rankings_->Write(*last_ranking_));
     std::printf("labeler: round %u ranked %zu clusters (%lld implied comparisons), %.0f s\n",
                 map.round(), ranking.clusters.size(),
                 static_cast<long long>(ranking.NumImpliedComparisons()), ranking.human_seconds);
@@ -187,7 +214,8 @@ Status LabelerNode::Answer(const msg::StateMap& map) {
     CLRVIS_ASSIGN_OR_RETURN(ComparisonSet set, DrlhpLabel(states, count, c.drlhp.teacher,
                                                           c.drlhp.seconds_per_comparison,
                                                           map.round(), options_.labeler_id, &rng));
-    CLRVIS_RETURN_IF_ERROR(comparisons_->Write(ToMessage(set)));
+    last_comparisons_ = ToMessage(set);
+    CLRVIS_RETURN_IF_ERROR(comparisons_->Write(*last_comparisons_));
     std::printf("labeler: round %u: %zu DRLHP comparisons, %.0f s\n", map.round(), set.pairs.size(),
                 set.human_seconds);
   }
@@ -286,8 +314,24 @@ NodeReport LabelerNode::Report() const {
 }
 
 Status LabelerNode::Run(const std::atomic<bool>* stop_flag) {
-  const Status ran = loop_.Run(
-      std::chrono::milliseconds(100), [this] { MaybeAnswer(); }, stop_flag);
+  Status ran;
+  for (;;) {
+    stalled_ = Status::Ok();
+    ran = loop_->Run(
+        std::chrono::milliseconds(100), [this] { MaybeAnswer(); }, stop_flag);
+    const bool stop = stop_flag != nullptr && stop_flag->load();
+    if (stalled_.ok() || !ran.ok() || !failure_.ok() || stop) break;
+    // a new participant, the frames and answers it holds kept
+    const int restarts = peers_->restarts() + 1;
+    const int wait_s = 1 << std::min(restarts, 5);
+    std::printf("labeler: %s; a new participant in %d s (what it holds stays)\n",
+                stalled_.message().c_str(), wait_s);
+    std::fflush(stdout);
+    for (int k = 0; k < wait_s * 10 && !(stop_flag != nullptr && stop_flag->load()); ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    CLRVIS_RETURN_IF_ERROR(Connect(restarts));
+  }
   NodeReport last = Report();
   last.health = failure_.ok() && ran.ok() ? Health::kStopping : Health::kDegraded;
   beacon_->Update(std::move(last));

@@ -13,12 +13,18 @@
 // (waiting for a map, for a map's frames, for a person since when) and turns DEGRADED, with
 // the reason, while a map waits for its frames over 5 s, after a round labelled without some of
 // its frames (until a whole one), and when a round could not be labelled.
+//
+// Discovery that recovers (core/dds/peer_watch.h): a role not met within
+// dds.discovery_deadline_s has the simulated kinds make a new participant (a few times, with a
+// back-off) keeping everything the node holds — the frames, the pending map, its last answer,
+// which it publishes again; a person's page keeps its participant and shows the wait.
 #pragma once
 
 #include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <random>
 
 #include "core/clock.h"
@@ -55,6 +61,9 @@ class LabelerNode {
 
  private:
   explicit LabelerNode(const LabelerNodeOptions& options);
+  // The participant, its endpoints, the take loop and the status beacon, made (again: the
+  // participant's `restarts`-th; its last answer is published again).
+  Status Connect(int restarts);
   void OnFrame(const msg::LabelFrame& frame);
   void OnMap(const msg::StateMap& map);
   void MaybeAnswer();  // Label, then the status
@@ -73,7 +82,7 @@ class LabelerNode {
   std::unique_ptr<dds::Reader<msg::StateMap>> maps_;
   std::unique_ptr<dds::Writer<msg::ClusterRanking>> rankings_;
   std::unique_ptr<dds::Writer<msg::Comparisons>> comparisons_;
-  dds::TakeLoop loop_;
+  std::unique_ptr<dds::TakeLoop> loop_;
   struct Known {
     uint32_t round;
     double oracle;             // for the simulated labelers only
@@ -85,6 +94,9 @@ class LabelerNode {
   std::chrono::steady_clock::time_point pending_since_;
   int64_t last_round_ = -1;
   Status failure_;  // a round that could not be answered: the run cannot go on without it
+  Status stalled_;  // this participant's discovery stalled: Run() makes a new one
+  std::optional<msg::ClusterRanking> last_ranking_;  // the simulated kinds' last answer
+  std::optional<msg::Comparisons> last_comparisons_;
   // a person's ranking that could not be logged (set on an HTTP thread): the labeler stops
   std::mutex log_failure_mutex_;
   Status log_failure_;

@@ -42,58 +42,55 @@ inline void SayNotDeleted(const char* what, const char* topic) {
   std::fprintf(stderr, "dds: the %s of '%s' could not be deleted\n", what, topic);
 }
 
-// The readers a writer has matched, by their GUID, kept by Fast DDS's listener thread (the
-// only listener of the project: it records, nothing else).
-class Matches : public eprosima::fastdds::dds::DataWriterListener {
+// The remote endpoints one endpoint has matched, by their GUID, each counted into its
+// participant's matched roles (Participant::MatchedRoles). Kept by Fast DDS's listener thread
+// (the project's listeners record, nothing else).
+class MatchSet {
  public:
-  explicit Matches(Participant* participant) : participant_(participant) {}
-  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
-                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
-    const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(s.last_subscription_handle);
+  explicit MatchSet(Participant* participant) : participant_(participant) {}
+  void Record(const eprosima::fastrtps::rtps::InstanceHandle_t& remote, int32_t change) {
+    const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(remote);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (s.current_count_change > 0 && readers_.insert(guid).second) {
+    if (change > 0 && matched_.insert(guid).second) {
       participant_->CountMatch(PrefixOfGuid(guid), +1);
     }
-    if (s.current_count_change < 0 && readers_.erase(guid) != 0) {
+    if (change < 0 && matched_.erase(guid) != 0) {
       participant_->CountMatch(PrefixOfGuid(guid), -1);
     }
   }
-  // the participants (GUID prefixes) of the matched readers, one entry per reader
+  // the participants (GUID prefixes) of the matched endpoints, one entry per endpoint
   std::vector<GuidPrefix> Participants() const {
     std::lock_guard<std::mutex> lock(mutex_);
     std::vector<GuidPrefix> out;
-    for (const auto& guid : readers_) out.push_back(PrefixOfGuid(guid));
+    for (const auto& guid : matched_) out.push_back(PrefixOfGuid(guid));
     return out;
   }
 
  private:
   Participant* participant_;
   mutable std::mutex mutex_;
-  std::set<eprosima::fastrtps::rtps::GUID_t> readers_;
+  std::set<eprosima::fastrtps::rtps::GUID_t> matched_;
 };
 
-// The writers a reader has matched, counted into its participant's matched roles (the same
-// record-only listener as the writers').
-class ReaderMatches : public eprosima::fastdds::dds::DataReaderListener {
+// A writer's matched readers.
+class Matches : public eprosima::fastdds::dds::DataWriterListener, public MatchSet {
  public:
-  explicit ReaderMatches(Participant* participant) : participant_(participant) {}
+  using MatchSet::MatchSet;
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+    Record(s.last_subscription_handle, s.current_count_change);
+  }
+};
+
+// A reader's matched writers.
+class ReaderMatches : public eprosima::fastdds::dds::DataReaderListener, public MatchSet {
+ public:
+  using MatchSet::MatchSet;
   void on_subscription_matched(
       eprosima::fastdds::dds::DataReader*,
       const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
-    const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(s.last_publication_handle);
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (s.current_count_change > 0 && writers_.insert(guid).second) {
-      participant_->CountMatch(PrefixOfGuid(guid), +1);
-    }
-    if (s.current_count_change < 0 && writers_.erase(guid) != 0) {
-      participant_->CountMatch(PrefixOfGuid(guid), -1);
-    }
+    Record(s.last_publication_handle, s.current_count_change);
   }
-
- private:
-  Participant* participant_;
-  std::mutex mutex_;
-  std::set<eprosima::fastrtps::rtps::GUID_t> writers_;
 };
 
 }  // namespace internal

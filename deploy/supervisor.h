@@ -7,7 +7,8 @@
 //   an actor, otherwise         it is started again (it takes the newest weights, which are
 //                               transient-local), a second later if it lived under two seconds
 //   the embedder or labeler,    it is started again (its discovery stalled: a role it works
-//     exit 75                   with never matched after a few participants; cmd_nodes.cc)
+//     exit 75                   with never matched after a few participants; cmd_nodes.cc;
+//                               the labeler makes its new participants itself and waits on)
 //   any other node              the run failed
 // Stop() sends every node SIGINT and kills one that has not stopped within 20 s. A dead node's
 // shared-memory files (Fast DDS's, in /dev/shm) are removed before it is started again and

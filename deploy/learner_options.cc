@@ -12,6 +12,7 @@ LoopOptions LoopOptionsOf(const RunConfig& config, uint64_t seed_offset,
   l.learner = config.learner;
   l.run_dir = run_dir;
   l.human_log = config.labeler.human.log_file;
+  l.person_labels = config.labeler.kind == LabelerKind::kHuman;
   l.actors = config.actors.count;
   l.envs = config.actors.envs;
   return l;

@@ -8,8 +8,7 @@
 
 namespace clrvis {
 
-StatusOr<PolicySnapshot> LoadCheckpointPolicy(const LoopOptions& o,
-                                              const std::string& checkpoint) {
+StatusOr<PolicySnapshot> LoadCheckpointPolicy(const LoopOptions& o, const std::string& checkpoint) {
   CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* task, FindTask(o.env));
   CLRVIS_ASSIGN_OR_RETURN(std::unique_ptr<PpoLearner> ppo, PpoLearner::Create(PpoOptionsOf(o)));
   RewardModel model(task->obs_dim, o.reward_model, 0);
@@ -17,8 +16,8 @@ StatusOr<PolicySnapshot> LoadCheckpointPolicy(const LoopOptions& o,
                           ComparisonDataset::Open("", task->obs_dim));  // memory only
   RewardFitter fitter(&model, dataset.get(), o.reward_model.batch_size, 0);
   LoopPosition position;
-  CLRVIS_RETURN_IF_ERROR(LoadLearnerCheckpoint(checkpoint, o.learner.rounds,
-                                               {ppo.get(), &model, &fitter, &position}));
+  CLRVIS_RETURN_IF_ERROR(
+      LoadLearnerCheckpoint(checkpoint, o.learner.rounds, {ppo.get(), &model, &fitter, &position}));
   return ppo->Policy(ppo->update());
 }
 

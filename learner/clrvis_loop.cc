@@ -60,6 +60,7 @@ StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, c
   fo.first_request = loop->session_.Tag(0);
   fo.resume = o.resume;
   fo.human_log = o.human_log;
+  fo.person_labels = o.person_labels;
   loop->feedback_ = std::make_unique<FeedbackRound>(fo, loop->dataset_.get(), &loop->roster_,
                                                     outputs, &loop->counters_);
   LoopPosition& p = loop->position_;
@@ -484,6 +485,7 @@ NodeReport ClrvisLoop::Report() const {
           static_cast<uint64_t>(std::max(0.0, Now() - since)));
   }
   r.Add("reasked_states", c.reasked_states);
+  r.Add("reasked_rounds", c.reasked_rounds);
   r.Add("reward_fits", c.reward_fits);
   r.Add("session", session_.number);
   r.Add("resumed", resumed() ? 1 : 0);

@@ -70,9 +70,10 @@ struct LoopOptions {
   PpoConfig ppo;
   RewardModelConfig reward_model;
   LearnerConfig learner;
-  std::string run_dir;    // comparisons.log, learner.ckpt, metrics.csv, curve.csv
-  bool resume = false;    // continue from run_dir's checkpoint
-  std::string human_log;  // the human labeler's ranking log, read on resume (may not exist)
+  std::string run_dir;         // comparisons.log, learner.ckpt, metrics.csv, curve.csv
+  bool resume = false;         // continue from run_dir's checkpoint
+  std::string human_log;       // the human labeler's ranking log, read on resume (may not exist)
+  bool person_labels = false;  // labeler.kind human: no feedback deadline (learner_config.h)
   // the run's layout (actors.count, actors.envs): actors * envs rollout slots, as many sample
   // slots per round; a session's first round waits for `actors` live actors
   int actors = 1;
@@ -109,6 +110,7 @@ struct LearnerCounters {
   uint64_t lost_actors = 0;      // asked actors that went quiet before sending their share
   uint64_t overdue_actors = 0;   // live holders of slots that sat on them past their deadline
   uint64_t reasked_states = 0;   // the states they owed, asked of the others
+  uint64_t reasked_rounds = 0;   // rounds asked again whole: their feedback was late
   uint64_t reward_fits = 0;      // in this session
 };
 

@@ -285,6 +285,47 @@ TEST_F(ClrvisLoopTest, RepublishesWhatTheOthersNeedForANewParticipant) {
   EXPECT_FALSE(out_.policies.back().order.work.empty());  // the rollout, dealt again
 }
 
+// A round whose states are all in and whose feedback does not come (a node missed the frames:
+// they are volatile) is asked again whole after learner.feedback_deadline_s, and again a
+// deadline later; never while a person labels.
+TEST_F(ClrvisLoopTest, ARoundWhoseFeedbackIsLateIsAskedAgainWhole) {
+  options_.learner.feedback_deadline_s = 60;
+  for (const bool person : {false, true}) {
+    options_.person_labels = person;
+    options_.run_dir = Dir(person ? "person" : "simulated");
+    out_ = RecordingOutputs();
+    auto loop = Make();
+    Hear(loop.get(), {"actor-0"});
+    Tick(loop.get());
+    const SampleRequest first = out_.requests.back();
+    SendRound(loop.get(), first);
+    Tick(loop.get());
+    for (int s = 0; s < 62; ++s) {
+      clock_.Advance(1.0);
+      Hear(loop.get(), {"actor-0"});
+      Tick(loop.get());
+    }
+    if (person) {
+      EXPECT_EQ(out_.requests.size(), 1u);  // only the person can end this wait
+      EXPECT_EQ(loop->counters().reasked_rounds, 0u);
+      continue;
+    }
+    ASSERT_EQ(out_.requests.size(), 2u);
+    EXPECT_EQ(out_.requests.back().round, first.round);
+    EXPECT_EQ(out_.requests.back().work.size(), first.work.size());  // every slot
+    EXPECT_EQ(loop->counters().reasked_rounds, 1u);
+    for (int s = 0; s < 62; ++s) {
+      clock_.Advance(1.0);
+      Hear(loop.get(), {"actor-0"});
+      Tick(loop.get());
+    }
+    EXPECT_EQ(loop->counters().reasked_rounds, 2u);
+    loop->OnRanking(RankingOf(first));
+    Tick(loop.get());
+    EXPECT_EQ(loop->phase(), LoopPhase::kTraining);
+  }
+}
+
 TEST_F(ClrvisLoopTest, AStalledRolloutIsAskedAgainFromWhereItsSlotGot) {
   auto loop = Make();
   GiveFeedback(loop.get());

@@ -146,9 +146,9 @@ Status ComparisonDataset::Load() {
     return DataLoss("comparison dataset '" + path_ + "': the record at offset " +
                     std::to_string(pos) + " is damaged and " + std::to_string(after) +
                     " whole record(s) follow it; the log is left as it is and its bytes from "
-                    "offset " + std::to_string(pos) + " on are copied to '" + aside +
-                    "'. To go on without them: truncate -s " + std::to_string(pos) + " " +
-                    path_);
+                    "offset " +
+                    std::to_string(pos) + " on are copied to '" + aside +
+                    "'. To go on without them: truncate -s " + std::to_string(pos) + " " + path_);
   }
   tail_bytes_ = bytes.size() - pos;  // a torn tail: never acknowledged
   if (tail_bytes_ > 0 && ::ftruncate(fd_, static_cast<off_t>(pos)) != 0) {

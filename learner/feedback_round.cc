@@ -41,6 +41,7 @@ void FeedbackRound::Begin(uint32_t round) {
   states_.Begin(round, options_.slots, options_.config.states_per_round);
   ledger_.Clear();
   complete_at_s_ = -1;
+  asked_whole_at_s_ = -1;
   pending_ranking_.reset();
   pending_comparisons_.reset();
 }
@@ -114,6 +115,31 @@ Status FeedbackRound::Republish(uint64_t policy_version, double now_s) {
 Status FeedbackRound::Redeal(double now_s) {
   if (!asked_ || now_s - last_redeal_check_s_ < kRedealCheckSeconds) return Status::Ok();
   last_redeal_check_s_ = now_s;
+  const double deadline = options_.config.feedback_deadline_s;
+  const double since = std::max(complete_at_s_, asked_whole_at_s_);
+  if (complete_at_s_ >= 0 && !options_.person_labels && now_s - since > deadline) {
+    // every slot again, of its holder (or another if it is gone): the frames go out again to
+    // every reader, and a node that missed them gets them (the others keep one of each)
+    const std::vector<std::string> candidates = roster_->Dealable(now_s);
+    if (candidates.empty()) return Status::Ok();
+    std::vector<SampleWork> work;
+    for (int k = 0; k < options_.slots; ++k) {
+      const uint32_t slot = static_cast<uint32_t>(k);
+      const std::string& holder = ledger_.HolderOf(slot);
+      const bool keep =
+          !holder.empty() && roster_->IsLive(holder, now_s) && !roster_->IsSuspect(holder);
+      work.push_back({slot, keep ? holder : ledger_.PickFor(slot, holder, candidates)});
+    }
+    std::printf(
+        "learner: round %u: no feedback %.0f s after its states were in "
+        "(learner.feedback_deadline_s %.0f): the round's states asked again, for a node that "
+        "missed their frames\n",
+        round_, now_s - complete_at_s_, deadline);
+    std::fflush(stdout);
+    asked_whole_at_s_ = now_s;
+    ++counters_->reasked_rounds;
+    return Request(work, now_s);
+  }
   const std::vector<std::string> overdue = ledger_.Overdue(now_s);
   std::set<std::string> lost, late;
   std::vector<uint32_t> slots;  // to deal again, in slot order

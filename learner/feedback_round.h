@@ -43,7 +43,8 @@ struct FeedbackRoundOptions {
   int slots = 1;               // sample slots per round
   uint64_t first_request = 0;  // the session's requests are numbered from here (above older ones)
   bool resume = false;
-  std::string human_log;  // read once, at a resumed run's first round
+  std::string human_log;       // read once, at a resumed run's first round
+  bool person_labels = false;  // no feedback deadline
 };
 
 class FeedbackRound {
@@ -71,7 +72,8 @@ class FeedbackRound {
   // `policy_version` (the same parameters, published again).
   Status Republish(uint64_t policy_version, double now_s);
   // Deals the incomplete slots of asked actors that are not live, or are overdue (held
-  // suspect from now), to other live actors (looks at most once a second).
+  // suspect from now), to other live actors; asks a round whose feedback is past
+  // feedback_deadline_s again whole (looks at most once a second).
   Status Redeal(double now_s);
 
   // Inputs of this round (the loop has checked the round). False: not one of its states.
@@ -110,6 +112,7 @@ class FeedbackRound {
   bool asked_ = false;
   double asked_at_s_ = 0;      // the round's first request
   double complete_at_s_ = -1;  // when all of its states were in (-1: not yet)
+  double asked_whole_at_s_ = -1;  // the last time it was asked again whole
   bool human_log_checked_ = false;
   uint64_t next_request_;
   SampleRequest request_;  // the round's first request (the others differ in number and work)

@@ -18,6 +18,9 @@ Status LearnerConfig::Validate(const std::string& file) const {
   }
   if (!(actor_timeout_s > 0)) return FieldError(file, "learner.actor_timeout_s", "seconds > 0");
   if (!(actors_wait_s > 0)) return FieldError(file, "learner.actors_wait_s", "seconds > 0");
+  if (!(feedback_deadline_s > 0)) {
+    return FieldError(file, "learner.feedback_deadline_s", "seconds > 0");
+  }
   if (!(progress_deadline_s > 0)) {
     return FieldError(file, "learner.progress_deadline_s", "seconds > 0");
   }
@@ -46,6 +49,7 @@ void ReadFields(YamlFields* f, LearnerConfig* out) {
   f->Read("actor_timeout_s", &out->actor_timeout_s);
   f->Read("actors_wait_s", &out->actors_wait_s);
   f->Read("progress_deadline_s", &out->progress_deadline_s);
+  f->Read("feedback_deadline_s", &out->feedback_deadline_s);
   f->Read("checkpoint_every_updates", &out->checkpoint_every_updates);
   f->Read("threads", &out->threads);
   f->Read("eval_episodes", &out->eval_episodes);

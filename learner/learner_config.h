@@ -38,6 +38,11 @@ struct LearnerConfig {
   // deliveries, if longer; twice that for its first delivery of a deal) is suspect, and its
   // slots are dealt to another live actor
   double progress_deadline_s = 5.0;
+  // a round whose states are all in and whose feedback has not come for this long is asked
+  // again whole (the actors sample its slots again), for a node that missed its frames (they
+  // are volatile: an embedder that joined late, or made a new participant); never while a
+  // person labels (only the person can end that wait; it is shown)
+  double feedback_deadline_s = 300.0;
   int checkpoint_every_updates = 50;  // and at every round
   int eval_episodes = 20;  // the logged oracle return: mean of the last this many episodes
   // threads of the reward model's fit (0: one per core, 1: the learner's thread alone); the

@@ -1,7 +1,8 @@
 // Reward learning from the comparison dataset: RewardFitter runs the paper's schedule of
 // reward-model training (initial_steps on the first feedback, steps_per_round after each
 // later one, or DRLHP's epochs over the comparisons; minibatches drawn by PairSampler), and
-// RewardModelSource plugs the model into PPO as its RewardSource. Neither ever sees the oracle reward. Not thread-safe.
+// RewardModelSource plugs the model into PPO as its RewardSource. Neither ever sees the oracle
+// reward. Not thread-safe.
 #pragma once
 
 #include <cmath>

@@ -36,10 +36,10 @@ struct RewardModelConfig {
   // the comparisons, initial_epochs then epochs_per_round, each ceil(comparisons / batch)
   // minibatches)
   std::string schedule = "steps";
-  int initial_steps = 2000;     // paper, CLRVis table: steps on the first ranking
-  int steps_per_round = 500;    // paper, CLRVis table: steps after each later ranking
-  int initial_epochs = 200;     // paper, DRLHP table ("initial reward training epochs")
-  int epochs_per_round = 2;     // paper, DRLHP table ("reward training epochs")
+  int initial_steps = 2000;   // paper, CLRVis table: steps on the first ranking
+  int steps_per_round = 500;  // paper, CLRVis table: steps after each later ranking
+  int initial_epochs = 200;   // paper, DRLHP table ("initial reward training epochs")
+  int epochs_per_round = 2;   // paper, DRLHP table ("reward training epochs")
   bool by_epochs() const { return schedule == "epochs"; }
   // Probability that a label is a coin flip, as DRLHP's model assumes (Christiano et al. 2017
   // use 0.1): P(s0 > s1) = random_response / 2 + (1 - random_response) sigmoid(r0 - r1). 0 is the

@@ -23,25 +23,38 @@ PeerWatch::PeerWatch(std::vector<std::string> needed, double deadline_s, const C
       clock_(clock),
       matched_(std::move(matched)),
       started_s_(clock->Seconds()),
-      restarts_(restarts) {}
+      restarts_(restarts) {
+  for (const std::string& role : needed_) met_s_[role] = started_s_;
+}
 
 Status PeerWatch::Check() {
-  if (missing_.empty()) return Status::Ok();
+  const double now = clock_->Seconds();
   const std::vector<std::string> matched = matched_();
   const bool replayer = std::find(matched.begin(), matched.end(), "replayer") != matched.end();
-  std::vector<std::string> missing;
-  for (const std::string& role : missing_) {
-    if (!replayer && std::find(matched.begin(), matched.end(), role) == matched.end()) {
-      missing.push_back(role);
+  missing_.clear();
+  bool late = false;
+  for (const std::string& role : needed_) {
+    if (replayer || std::find(matched.begin(), matched.end(), role) != matched.end()) {
+      met_s_[role] = now;
+    } else {
+      missing_.push_back(role);
+      late |= now - met_s_[role] > deadline_s_;
     }
   }
-  missing_ = std::move(missing);
-  if (missing_.empty() || deadline_s_ <= 0 || waited_s() <= deadline_s_) return Status::Ok();
+  if (!late || deadline_s_ <= 0) return Status::Ok();
   stalled_ = true;
   return Unavailable(std::string(kStallPrefix) + "no endpoint matched with a participant of " +
-                     Joined(missing_) + " within " + std::to_string(static_cast<int>(deadline_s_)) +
+                     Joined(missing_) + " for " + std::to_string(static_cast<int>(deadline_s_)) +
                      " s (dds.discovery_deadline_s): the peers are not up, cannot be reached, or "
                      "a DDS Security handshake never finished");
+}
+
+double PeerWatch::waited_s() const {
+  double longest = 0;
+  for (const std::string& role : missing_) {
+    longest = std::max(longest, clock_->Seconds() - met_s_.at(role));
+  }
+  return longest;
 }
 
 std::string PeerWatch::Waiting() const {

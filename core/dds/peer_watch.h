@@ -13,6 +13,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -30,15 +31,15 @@ class PeerWatch {
   PeerWatch(std::vector<std::string> needed, double deadline_s, const Clock* clock,
             MatchedRoles matched, int restarts = 0);
 
-  // Ok while every needed role was met, or the deadline has not passed; then kUnavailable
-  // naming the roles never met.
+  // Ok while every needed role is matched or was within the deadline; then kUnavailable
+  // naming the roles not matched.
   Status Check();
   bool stalled() const { return stalled_; }
   bool all_met() const { return missing_.empty(); }
-  // the roles not met yet (as of the last Check), in the order given
+  // the roles not matched (as of the last Check), in the order given
   const std::vector<std::string>& missing() const { return missing_; }
-  // seconds since the watch started
-  double waited_s() const { return clock_->Seconds() - started_s_; }
+  // seconds the longest-missing of them has been missing (0 if none is)
+  double waited_s() const;
   // "waiting 12 s for its embedder, labeler to match", or "" once all were met
   std::string Waiting() const;
   int restarts() const { return restarts_; }
@@ -49,6 +50,7 @@ class PeerWatch {
   const Clock* clock_;
   MatchedRoles matched_;
   double started_s_;
+  std::map<std::string, double> met_s_;  // when each role was last matched (or the start)
   int restarts_;
   bool stalled_ = false;
 };

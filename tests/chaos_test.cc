@@ -233,10 +233,15 @@ class ChaosTest : public ::testing::TestWithParam<std::string> {
       ASSERT_TRUE(WaitForLearner("updates", static_cast<uint64_t>(Draw(1, 25))));
       ASSERT_FALSE(NodeProcesses(WordsOf(kind)).empty()) << WordsOf(kind);
       Signal(WordsOf(kind), SIGKILL);
-      if (kind != "actor") {  // the run stops, saying why; resumed, it goes on
-        ASSERT_EQ(run_->Wait(120s), std::optional<int>(1)) << ReadFile(dir_ + "/launcher.log");
-        StartRun(/*resume=*/true);
-        StartMonitor();
+      if (kind != "actor") {
+        // the run stops, saying why, and resumed it goes on; or it finished first (the node
+        // killed after its last work, the learner done before the launcher saw the death)
+        const std::optional<int> code = run_->Wait(120s);
+        ASSERT_TRUE(code == 1 || code == 0) << ReadFile(dir_ + "/launcher.log");
+        if (code == 1) {
+          StartRun(/*resume=*/true);
+          StartMonitor();
+        }
       }
     }
   }

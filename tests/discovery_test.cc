@@ -50,9 +50,10 @@ class DiscoveryTest : public ::testing::Test {
 };
 
 TEST_F(DiscoveryTest, ALoneActorMakesItselfAgainForAsLongAsItRuns) {
-  WriteConfig(1);
+  // each participant lives 3 s, long enough for its statuses to reach the test's reader
+  WriteConfig(3);
   ChildProcess actor = Start("actor");
-  // 1 s deadline, then 2 s and 4 s of back-off: its third participant, seconds later
+  // 3 s deadline, then 2 s and 4 s of back-off: its third participant, seconds later
   ASSERT_TRUE(watch_.WaitForCounter("actor-0", "discovery_restarts", 2, 60s))
       << ReadFile(Log("actor"));
   actor.Signal(SIGINT);

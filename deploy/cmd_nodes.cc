@@ -83,14 +83,12 @@ int RunNode(const char* role, const std::string& name, const NodeArgs& args, int
     const Status s = (*node)->Run(&stop_requested);
     const bool stalled = dds::IsDiscoveryStall(s) && !stop_requested.load();
     if (stalled && (tries == 0 || attempt < tries)) {
-      const int wait_s = std::min(60, 1 << std::min(attempt, 6));
+      const int wait_s = dds::BackOffSeconds(attempt);
       std::cout << name << ": " << s.message() << "; starting again with a new participant in "
                 << wait_s << " s (attempt " << attempt + 1
                 << (tries == 0 ? "" : " of " + std::to_string(tries)) << ")" << std::endl;
       node->reset();  // the participant goes, with its half-done handshakes
-      for (int k = 0; k < wait_s * 10 && !stop_requested.load(); ++k) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      }
+      dds::SleepUnless(wait_s, &stop_requested);
       if (stop_requested.load()) return 0;
       continue;
     }

@@ -323,13 +323,11 @@ Status LabelerNode::Run(const std::atomic<bool>* stop_flag) {
     if (stalled_.ok() || !ran.ok() || !failure_.ok() || stop) break;
     // a new participant, the frames and answers it holds kept
     const int restarts = peers_->restarts() + 1;
-    const int wait_s = 1 << std::min(restarts, 5);
+    const int wait_s = dds::BackOffSeconds(restarts);
     std::printf("labeler: %s; a new participant in %d s (what it holds stays)\n",
                 stalled_.message().c_str(), wait_s);
     std::fflush(stdout);
-    for (int k = 0; k < wait_s * 10 && !(stop_flag != nullptr && stop_flag->load()); ++k) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
+    dds::SleepUnless(wait_s, stop_flag);
     CLRVIS_RETURN_IF_ERROR(Connect(restarts));
   }
   NodeReport last = Report();

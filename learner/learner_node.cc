@@ -134,13 +134,11 @@ Status LearnerNode::Run(const std::atomic<bool>* stop_flag) {
     if (stalled.ok() || !error.ok() || loop_->done() || stop) break;
     // a new participant, the loop as it is; then what the others need of it again
     const int restarts = peers_->restarts() + 1;
-    const int wait_s = 1 << std::min(restarts, 5);
+    const int wait_s = dds::BackOffSeconds(restarts);
     std::printf("learner: %s; a new participant in %d s (the run's state stays)\n",
                 stalled.message().c_str(), wait_s);
     std::fflush(stdout);
-    for (int k = 0; k < wait_s * 10 && !(stop_flag != nullptr && stop_flag->load()); ++k) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
+    dds::SleepUnless(wait_s, stop_flag);
     CLRVIS_RETURN_IF_ERROR(Connect(restarts));
     CLRVIS_RETURN_IF_ERROR(loop_->Republish());
   }

@@ -1,6 +1,8 @@
 #include "core/dds/peer_watch.h"
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 
 namespace clrvis::dds {
 namespace {
@@ -68,6 +70,14 @@ void AddPeerWaiting(const PeerWatch& watch, NodeReport* report) {
   if (watch.all_met() || watch.waited_s() <= 10) return;
   report->health = Health::kDegraded;
   report->detail = watch.Waiting() + (report->detail.empty() ? "" : "; " + report->detail);
+}
+
+int BackOffSeconds(int restarts) { return std::min(60, 1 << std::min(std::max(restarts, 1), 6)); }
+
+void SleepUnless(int seconds, const std::atomic<bool>* stop) {
+  for (int k = 0; k < seconds * 10 && !(stop != nullptr && stop->load()); ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
 }
 
 bool IsDiscoveryStall(const Status& status) {

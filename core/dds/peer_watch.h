@@ -12,6 +12,7 @@
 // injected clock. Not thread-safe.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <map>
 #include <string>
@@ -59,6 +60,11 @@ class PeerWatch {
 // not met, DEGRADED, its detail saying which it waits for (a node never reports ok while it
 // waits).
 void AddPeerWaiting(const PeerWatch& watch, NodeReport* report);
+
+// Seconds a node waits before its `restarts`-th new participant: 2, 4, 8, ... at most 60.
+int BackOffSeconds(int restarts);
+// Sleeps `seconds`, waking early once *stop (if given) is set.
+void SleepUnless(int seconds, const std::atomic<bool>* stop);
 
 // Whether a node's Run() ended because its discovery stalled (PeerWatch::Check's status).
 bool IsDiscoveryStall(const Status& status);

@@ -32,9 +32,7 @@ StatusOr<std::unique_ptr<ActorNode>> ActorNode::Create(const ActorNodeOptions& o
                                                                o.render, o.rollout.actor_id));
   CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
   auto* p = node->participant_.get();
-  node->peers_ = std::make_unique<dds::PeerWatch>(
-      dds::PeersOf("actor"), o.dds.discovery_deadline_s, &node->clock_,
-      [p] { return p->MatchedRoles(); }, o.dds.discovery_restarts);
+  node->peers_ = dds::WatchPeersOf(p, "actor", o.dds.discovery_deadline_s, &node->clock_);
   CLRVIS_ASSIGN_OR_RETURN(node->weights_, dds::Reader<msg::PolicyWeights>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->requests_, dds::Reader<msg::SampleRequest>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->chunks_, dds::Writer<msg::RolloutChunk>::Create(p));

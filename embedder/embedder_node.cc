@@ -38,9 +38,7 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
   }
   CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
   auto* p = node->participant_.get();
-  node->peers_ = std::make_unique<dds::PeerWatch>(
-      dds::PeersOf("embedder"), o.dds.discovery_deadline_s, &node->clock_,
-      [p] { return p->MatchedRoles(); }, o.dds.discovery_restarts);
+  node->peers_ = dds::WatchPeersOf(p, "embedder", o.dds.discovery_deadline_s, &node->clock_);
   CLRVIS_ASSIGN_OR_RETURN(node->requests_, dds::Reader<msg::SampleRequest>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->frames_, dds::Reader<msg::LabelFrame>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->reward_weights_, dds::Reader<msg::RewardModelWeights>::Create(p));

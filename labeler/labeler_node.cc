@@ -73,9 +73,7 @@ Status LabelerNode::Connect(int restarts) {
   // a person's page keeps its participant: an HTTP thread publishes the person's rankings
   const bool may_reconnect =
       options_.config.kind != LabelerKind::kHuman && restarts + 1 < kParticipants;
-  peers_ = std::make_unique<dds::PeerWatch>(
-      dds::PeersOf("labeler"), may_reconnect ? po.discovery_deadline_s : 0, &clock_,
-      [p] { return p->MatchedRoles(); }, restarts);
+  peers_ = dds::WatchPeersOf(p, "labeler", may_reconnect ? po.discovery_deadline_s : 0, &clock_);
   CLRVIS_ASSIGN_OR_RETURN(frames_, dds::Reader<msg::LabelFrame>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(maps_, dds::Reader<msg::StateMap>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(rankings_, dds::Writer<msg::ClusterRanking>::Create(p));

@@ -48,9 +48,8 @@ Status LearnerNode::Connect(int restarts) {
   po.discovery_restarts = restarts;
   CLRVIS_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(po));
   auto* p = participant_.get();
-  peers_ = std::make_unique<dds::PeerWatch>(
-      dds::PeersOf("learner"), restarts + 1 < kParticipants ? po.discovery_deadline_s : 0, &clock_,
-      [p] { return p->MatchedRoles(); }, restarts);
+  peers_ = dds::WatchPeersOf(p, "learner",
+                             restarts + 1 < kParticipants ? po.discovery_deadline_s : 0, &clock_);
   CLRVIS_ASSIGN_OR_RETURN(weights_, dds::Writer<msg::PolicyWeights>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(reward_weights_, dds::Writer<msg::RewardModelWeights>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(requests_, dds::Writer<msg::SampleRequest>::Create(p));

@@ -4,6 +4,9 @@
 #include <chrono>
 #include <thread>
 
+#include "core/dds/participant.h"
+#include "core/dds/roles.h"
+
 namespace clrvis::dds {
 namespace {
 
@@ -63,6 +66,13 @@ std::string PeerWatch::Waiting() const {
   if (missing_.empty()) return "";
   return "waiting " + std::to_string(static_cast<int>(waited_s())) + " s for its " +
          Joined(missing_) + " to match";
+}
+
+std::unique_ptr<PeerWatch> WatchPeersOf(Participant* participant, const std::string& role,
+                                        double deadline_s, const Clock* clock) {
+  return std::make_unique<PeerWatch>(
+      PeersOf(role), deadline_s, clock, [participant] { return participant->MatchedRoles(); },
+      participant->options().discovery_restarts);
 }
 
 void AddPeerWaiting(const PeerWatch& watch, NodeReport* report) {

@@ -15,6 +15,7 @@
 #include <atomic>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,12 @@ class PeerWatch {
   int restarts_;
   bool stalled_ = false;
 };
+
+class Participant;
+// The watch of a node of `role` over `participant`: PeersOf(role), its matched roles, the
+// restarts its options say, and `deadline_s` (0: it never stalls).
+std::unique_ptr<PeerWatch> WatchPeersOf(Participant* participant, const std::string& role,
+                                        double deadline_s, const Clock* clock);
 
 // What a node's status says of the watch: the counter discovery_restarts; past 10 s with a role
 // not met, DEGRADED, its detail saying which it waits for (a node never reports ok while it

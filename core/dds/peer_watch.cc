@@ -34,6 +34,9 @@ PeerWatch::PeerWatch(std::vector<std::string> needed, double deadline_s, const C
 
 Status PeerWatch::Check() {
   const double now = clock_->Seconds();
+  // nodes call it from their loops (an actor's every step slice): a look a quarter second
+  if (now - last_check_s_ < kCheckSeconds) return Status::Ok();
+  last_check_s_ = now;
   const std::vector<std::string> matched = matched_();
   const bool replayer = std::find(matched.begin(), matched.end(), "replayer") != matched.end();
   missing_.clear();

@@ -55,6 +55,8 @@ class PeerWatch {
   std::map<std::string, double> met_s_;  // when each role was last matched (or the start)
   int restarts_;
   bool stalled_ = false;
+  static constexpr double kCheckSeconds = 0.25;  // between two looks at the matched roles
+  double last_check_s_ = -1e300;
 };
 
 class Participant;

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <csignal>
+
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -36,7 +38,7 @@ TEST(StatusTest, ShowsEveryNodeOfALiveRun) {
   const std::string base = ::testing::TempDir() + "/status_" + std::to_string(getpid());
   std::system(("rm -rf " + base + " && mkdir -p " + base).c_str());
   testing::ShortRun config;
-  config.rounds = 4;
+  config.rounds = 200;  // longer than the test looks: it stops the run once it has seen it all
   config.domain = testing::UniqueDomainId();
   std::ofstream(base + "/run.yaml") << testing::ShortRunConfig(config);
   const std::string run_dir = base + "/run";
@@ -78,7 +80,10 @@ TEST(StatusTest, ShowsEveryNodeOfALiveRun) {
   // the domain's every partition shows the run's learner too
   EXPECT_TRUE(everywhere.count("learner")) << ReadFile(base + "/any.json");
 
-  EXPECT_EQ(run.Wait(300s), std::optional<int>(0)) << ReadFile(base + "/launcher.log");
+  // stopped by the test: the launcher stops every node and says how to resume
+  ASSERT_FALSE(run.Poll()) << ReadFile(base + "/launcher.log");
+  run.Signal(SIGINT);
+  EXPECT_EQ(run.Wait(300s), std::optional<int>(130)) << ReadFile(base + "/launcher.log");
   // the run's folder names the way to watch it
   EXPECT_NE(ReadFile(base + "/launcher.log").find("clrvis status " + run_dir), std::string::npos);
 

@@ -22,6 +22,7 @@ clrvis_library(clrvis_core
     node_report.cc
     ranking_log.cc
     child_process.cc
+    crash_report.cc
     crc32.cc
     files.cc
     folder_lock.cc
@@ -90,7 +91,7 @@ clrvis_library(clrvis_dds
   DEPS clrvis_core clrvis_nn clrvis_idl fastrtps fastcdr)
 
 clrvis_test(core_test SOURCES status_test.cc yaml_tree_test.cc shm_cleanup_test.cc ranking_log_test.cc node_report_test.cc
-  rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc DEPS clrvis_core)
+  rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc crash_report_test.cc DEPS clrvis_core)
 clrvis_test(nn_test SOURCES nn/nn_test.cc nn/reward_net_test.cc DEPS clrvis_nn)
 # every conversion to and from a wire type round-trips (no participant needed)
 clrvis_test(dds_msg_test SOURCES dds/msg_test.cc dds/run_identity_test.cc dds/peer_watch_test.cc

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/build_info.h"
+#include "core/crash_report.h"
 #include "deploy/cli.h"
 
 namespace clrvis::cli {
@@ -83,6 +84,7 @@ bool UnknownCommand(CLI::App* app, int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  clrvis::InstallCrashReport();  // a crash leaves its stack in the node's log
   CLI::App app{
       "CLRVis over DDS: reward learning from rankings of clusters of states on a t-SNE "
       "map, as a distributed actor/learner system over Fast DDS."};

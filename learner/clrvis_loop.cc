@@ -238,6 +238,7 @@ StatusOr<bool> ClrvisLoop::ActorsArrived() {
     CLRVIS_ASSIGN_OR_RETURN(actors_arrived_,
                             roster_.AllHere(options_.actors, Now(), Now() - started_s_,
                                             options_.learner.actors_wait_s));
+    if (actors_arrived_) actors_met_s_ = Now() - started_s_;
   }
   return actors_arrived_;
 }
@@ -460,6 +461,8 @@ NodeReport ClrvisLoop::Report() const {
   r.Add("total_steps", static_cast<uint64_t>(options_.learner.total_steps()));
   r.Add("updates", static_cast<uint64_t>(ppo_->update()));
   r.Add("live_actors", live);
+  // how long this session took to meet its actors (discovery, security handshakes): 0 before
+  if (actors_met_s_ >= 0) r.Add("actors_met_ms", static_cast<uint64_t>(std::llround(actors_met_s_ * 1000)));
   r.Add("chunks", c.chunks);
   r.Add("stale_chunks", c.stale_chunks);
   r.Add("malformed_chunks", c.malformed_chunks);

@@ -236,8 +236,12 @@ TEST_F(ClrvisLoopTest, ItsStatusSaysWhatTheRoundWaitsFor) {
   Tick(loop.get());
   EXPECT_EQ(loop->Report().detail.rfind("round 0: waiting for the run's 2 actors (0 live)", 0), 0u)
       << loop->Report().detail;
+  EXPECT_FALSE(loop->Report().Counter("actors_met_ms").has_value());
+  clock_.Advance(3.5);
   Hear(loop.get(), {"actor-0", "actor-1"});
   Tick(loop.get());
+  // how long the session took to meet its actors (discovery and handshakes)
+  EXPECT_EQ(loop->Report().Counter("actors_met_ms"), std::optional<uint64_t>(3500));
   const SampleRequest request = out_.requests.back();
   clock_.Advance(12);
   Hear(loop.get(), {"actor-0", "actor-1"});

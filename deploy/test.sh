@@ -10,17 +10,14 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 preset=${CLRVIS_PRESET:-release}
 bash "$here/deploy/build.sh" "$preset"
 cd "$here"
-# --repeat until-pass:2: a failed test runs once more (its failure stays in the output). A
-# stop-gap for one observed rare crash: `clrvis run`'s launcher exiting with SIGSEGV after a
-# node it supervised was SIGKILLed (SystemTest.AKilledLearnerResumesWithEveryAcknowledgedRanking,
-# 1 in ~6 runs, during Fast DDS teardown; not yet understood: README, Status)
-args=(--preset "$preset" -j "$(nproc)" --output-on-failure --timeout 900 --repeat until-pass:2)
+# every test runs once: a retry would hide a race a user meets
+args=(--preset "$preset" -j "$(nproc)" --output-on-failure --timeout 900)
 # the chaos suite (tests/chaos_test.cc: a run across network namespaces under each fault) is
 # bench/chaos_bench's; the suite runs three of its faults
 chaos_subset='ChaosTest.*/(handshake|never_deliver|kill_learner)( |$)'
 if [[ "${CLRVIS_SKIP_SLOW:-0}" == 1 ]]; then
-  ctest "${args[@]}" --label-exclude 'slow|chaos'
+  ctest "${args[@]}" --label-exclude 'slow|chaos|scale'
 else
-  ctest "${args[@]}" --label-exclude chaos
+  ctest "${args[@]}" --label-exclude 'chaos|scale'
   ctest "${args[@]}" --label-regex chaos --tests-regex "$chaos_subset"
 fi

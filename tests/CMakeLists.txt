@@ -1,10 +1,10 @@
 # Multi-process and integration tests. Unit tests live beside their sources.
 add_library(clrvis_test_support STATIC support/processes.cc support/samples.cc
-  support/status_watch.cc support/hostile.cc support/netns.cc)
+  support/status_watch.cc support/hostile.cc support/netns.cc support/reference_run.cc)
 target_include_directories(clrvis_test_support PUBLIC ${CLRVIS_SOURCE_ROOT})
 target_compile_definitions(clrvis_test_support PRIVATE CLRVIS_BINARY_DIR="${CMAKE_BINARY_DIR}"
   CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
-target_link_libraries(clrvis_test_support PUBLIC clrvis_core clrvis_dds clrvis_idl
+target_link_libraries(clrvis_test_support PUBLIC clrvis_core clrvis_dds clrvis_idl GTest::gtest
   nlohmann_json::nlohmann_json)
 
 add_executable(dds_peer dds_peer.cc)
@@ -121,6 +121,11 @@ add_dependencies(repeat_test clrvis)
 clrvis_test(chaos_test SOURCES chaos_test.cc DEPS clrvis_test_support clrvis_deploy
   nlohmann_json::nlohmann_json LABELS chaos slow netns)
 add_dependencies(chaos_test clrvis)
+# scale: 1-16 actors on one host, and 4-16 spread over four namespaces (by peers, by a discovery
+# server) with the one-host run's bytes (minutes each: label scale, run by bench/scale_bench)
+clrvis_test(scale_test SOURCES scale_test.cc DEPS clrvis_test_support clrvis_deploy
+  LABELS scale slow netns)
+add_dependencies(scale_test clrvis)
 # discovery that recovers: lone nodes make themselves again, the embedder gives up for its
 # supervisor, a node waiting for its peers says so
 clrvis_test(discovery_test SOURCES discovery_test.cc DEPS clrvis_test_support

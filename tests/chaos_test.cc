@@ -20,11 +20,8 @@
 // host, cached for the binary). The test prints one "chaos:" line with the fault, the seconds
 // it took and the undisturbed run's, which bench/chaos_bench collects; no time is asserted.
 // Label `chaos` (minutes each, root only: skipped without it).
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/file.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -37,6 +34,7 @@
 #include "deploy/run_compare.h"
 #include "tests/support/netns.h"
 #include "tests/support/processes.h"
+#include "tests/support/reference_run.h"
 #include "tests/support/status_watch.h"
 
 namespace clrvis {
@@ -65,36 +63,6 @@ std::string ChaosConfig() {
 uint64_t ChaosTry() {
   const char* t = std::getenv("CLRVIS_CHAOS_TRY");
   return t == nullptr ? 0 : std::strtoull(t, nullptr, 10);
-}
-
-// The undisturbed run of the config, made once per binary (every chaos test of this build
-// shares it; an flock keeps two from making it at once). Returns its folder and its seconds.
-std::pair<std::string, double> Undisturbed() {
-  struct stat st {};
-  stat(Clrvis().c_str(), &st);
-  const std::string dir = ::testing::TempDir() + "/clrvis_chaos_undisturbed_" +
-                          std::to_string(static_cast<long long>(st.st_mtime)) + "_" +
-                          std::to_string(std::hash<std::string>()(ChaosConfig()) % 100000);
-  Sh("mkdir -p " + dir);
-  const int lock = open((dir + "/.lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-  flock(lock, LOCK_EX);
-  if (access((dir + "/seconds").c_str(), F_OK) != 0) {
-    std::ofstream(dir + "/config.yaml") << ChaosConfig();
-    Sh("rm -rf " + dir + "/run");
-    const auto start = Clock::now();
-    auto run = testing::StartProcess(
-        {"/bin/sh", "-c",
-         Clrvis() + " run " + dir + "/config.yaml --out " + dir + "/run --domain " +
-             std::to_string(testing::UniqueDomainId() + 42) + " --partition undisturbed" +
-             std::to_string(getpid()) + " --no-dashboard > " + dir + "/run.log 2>&1"});
-    EXPECT_TRUE(run.has_value());
-    EXPECT_EQ(run->Wait(900s), std::optional<int>(0)) << ReadFile(dir + "/run.log");
-    std::ofstream(dir + "/seconds")
-        << std::chrono::duration<double>(Clock::now() - start).count() << "\n";
-  }
-  flock(lock, LOCK_UN);
-  close(lock);
-  return {dir + "/run", std::stod(ReadFile(dir + "/seconds"))};
 }
 
 class ChaosTest : public ::testing::TestWithParam<std::string> {
@@ -254,7 +222,10 @@ class ChaosTest : public ::testing::TestWithParam<std::string> {
 };
 
 TEST_P(ChaosTest, TheRunFinishesWithTheUndisturbedRunsBytes) {
-  const auto [undisturbed, undisturbed_s] = Undisturbed();
+  const testing::ReferenceRun reference = testing::CachedRun("chaos", ChaosConfig());
+  ASSERT_TRUE(reference.ok);
+  const std::string& undisturbed = reference.dir;
+  const double undisturbed_s = reference.seconds;
   const std::string fault = GetParam();
   const auto start = Clock::now();
   // everything at once: the run and both actors (the handshake case, in every test)

@@ -187,3 +187,37 @@ TEST(DdsRoundTripTest, ALoopbackOnlyDomainHoldsMoreThanSixteenParticipants) {
 
 }  // namespace
 }  // namespace clrvis
+
+namespace clrvis {
+namespace {
+
+// NodeStatus is keyed by node id: a reader keeps the latest status of every node, however
+// many there are (Fast DDS's default holds 10 instances: a run of 16 actors had 9 of them
+// never heard by its learner, which waited for them until its actors_wait_s).
+TEST(DdsRoundTripTest, AStatusReaderHearsEveryNodeOfARunOfManyActors) {
+  dds::ParticipantOptions o;
+  o.domain_id = testing::UniqueDomainId() + 7;
+  o.partition = testing::UniquePartition();
+  o.loopback_only = true;
+  o.name = "statuses";
+  auto participant = std::move(dds::Participant::Create(o)).value();
+  auto writer = std::move(dds::Writer<msg::NodeStatus>::Create(participant.get())).value();
+  auto reader = std::move(dds::Reader<msg::NodeStatus>::Create(participant.get())).value();
+  ASSERT_TRUE(writer->WaitForReaders(1, 30s).ok());
+  constexpr int kNodes = 200;
+  for (int k = 0; k < kNodes; ++k) {
+    msg::NodeStatus s = testing::SampleNodeStatus(1);
+    s.node_id("actor-" + std::to_string(k));
+    ASSERT_TRUE(writer->Write(s).ok());
+  }
+  std::set<std::string> heard;
+  msg::NodeStatus got;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (heard.size() < kNodes && std::chrono::steady_clock::now() < deadline) {
+    if (reader->TakeWithin(1s, &got).ok()) heard.insert(got.node_id());
+  }
+  EXPECT_EQ(heard.size(), static_cast<size_t>(kNodes));
+}
+
+}  // namespace
+}  // namespace clrvis

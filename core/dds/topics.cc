@@ -11,6 +11,9 @@ namespace {
 constexpr int32_t kStreamMaxSamples = 4096;
 constexpr int32_t kEventsDepth = 32;
 constexpr int32_t kLatestStateReaderDepth = 8;
+// NodeStatus is keyed by node id, one sample each: room for every node a reader may hear
+// (Fast DDS's default of 10 instances would drop the statuses of a run's eighth actor on)
+constexpr int32_t kStatusInstances = 4096;
 const eprosima::fastrtps::Duration_t kMaxBlocking{5, 0};
 
 struct Policies {
@@ -44,7 +47,7 @@ Policies PoliciesOf(TopicKind kind) {
 }
 
 template <typename Qos>
-void ApplyCommon(const Policies& p, Qos* qos) {
+void ApplyCommon(TopicKind kind, const Policies& p, Qos* qos) {
   qos->reliability().kind = p.reliability;
   qos->durability().kind = p.durability;
   qos->history().kind = p.history;
@@ -52,6 +55,11 @@ void ApplyCommon(const Policies& p, Qos* qos) {
   if (p.history == fdds::KEEP_ALL_HISTORY_QOS) {
     qos->resource_limits().max_samples = p.depth;
     qos->resource_limits().max_instances = 1;
+    qos->resource_limits().max_samples_per_instance = p.depth;
+  }
+  if (kind == TopicKind::kStatus) {
+    qos->resource_limits().max_instances = kStatusInstances;
+    qos->resource_limits().max_samples = kStatusInstances * p.depth;
     qos->resource_limits().max_samples_per_instance = p.depth;
   }
   // unbounded sequences: payloads are sized per sample, never by the type's maximum
@@ -64,7 +72,7 @@ void ApplyCommon(const Policies& p, Qos* qos) {
 fdds::DataWriterQos WriterQos(TopicKind kind) {
   const Policies p = PoliciesOf(kind);
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
-  ApplyCommon(p, &qos);
+  ApplyCommon(kind, p, &qos);
   qos.reliability().max_blocking_time = kMaxBlocking;
   // heartbeats every 100 ms instead of Fast DDS's 3 s: a keep-all writer whose history is
   // full waits for acknowledgements, which readers send in answer to heartbeats
@@ -81,7 +89,7 @@ fdds::DataWriterQos WriterQos(TopicKind kind) {
 fdds::DataReaderQos ReaderQos(TopicKind kind) {
   const Policies p = PoliciesOf(kind);
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
-  ApplyCommon(p, &qos);
+  ApplyCommon(kind, p, &qos);
   if (kind == TopicKind::kLatestState) {
     // samples from writers not of the run (a stranger, another run) are dropped only when
     // taken (Participant::Accepts): with room for one, a burst of them arriving before the loop

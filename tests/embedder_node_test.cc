@@ -18,6 +18,7 @@
 #include "core/sampling.h"
 #include "learner/reward_model.h"
 #include "tests/support/processes.h"
+#include "tests/support/status_watch.h"
 
 namespace clrvis {
 namespace {
@@ -46,6 +47,7 @@ class EmbedderNodeTest : public ::testing::Test {
     env_ = std::move(Env::Create("reacher")).value();
     renderer_ = std::move(Renderer::Create(env_->model(), 100, 100, "label")).value();
     ASSERT_TRUE(env_->Reset(0).ok());
+    watch_ = std::make_unique<testing::StatusWatch>(domain_, testing::UniquePartition());
   }
 
   // the j-th state of round `round` (one sample slot); the same frame every time it is asked for
@@ -85,6 +87,23 @@ class EmbedderNodeTest : public ::testing::Test {
     r.reward_model_version(reward_model_version);
     ASSERT_TRUE(requests_->Write(r).ok());
   }
+  // Waits until the node says it collects round `round`'s `wanted` frames: what is sent after
+  // is of the round it opened.
+  void WaitForRound(uint32_t round, uint32_t wanted) {
+    ASSERT_TRUE(watch_->WaitFor(
+        "embedder",
+        [&](const NodeReport& r) {
+          return r.round == round && r.Counter("round_frames_wanted") == uint64_t{wanted};
+        },
+        60s))
+        << "round " << round << ": " << watch_->last("embedder").detail;
+  }
+  // Waits until the node's counter `name` is `value`.
+  void WaitForCounter(const std::string& name, uint64_t value) {
+    ASSERT_TRUE(watch_->WaitFor(
+        "embedder", [&](const NodeReport& r) { return r.Counter(name) == value; }, 60s))
+        << name << " " << value << ": " << watch_->last("embedder").detail;
+  }
   // An embedder process; the requests before it are not in the history it gets (a new writer,
   // as a resumed run's learner is a new process).
   ChildProcess Start(std::vector<std::string> extra = {}) {
@@ -108,7 +127,7 @@ class EmbedderNodeTest : public ::testing::Test {
   // one round: its request, its `wanted` frames, its map
   msg::StateMap Round(uint32_t round, uint32_t wanted) {
     Request(round, wanted);
-    std::this_thread::sleep_for(200ms);
+    WaitForRound(round, wanted);
     for (uint32_t j = 0; j < wanted; ++j) EXPECT_TRUE(frames_->Write(Frame(round, j)).ok());
     msg::StateMap map;
     EXPECT_TRUE(maps_->TakeWithin(60s, &map).ok()) << "round " << round;
@@ -121,6 +140,7 @@ class EmbedderNodeTest : public ::testing::Test {
   std::unique_ptr<dds::Writer<msg::SampleRequest>> requests_;
   std::unique_ptr<dds::Writer<msg::LabelFrame>> frames_;
   std::unique_ptr<dds::Reader<msg::StateMap>> maps_;
+  std::unique_ptr<testing::StatusWatch> watch_;  // the node's NodeStatus
   std::unique_ptr<Env> env_;
   std::unique_ptr<Renderer> renderer_;
   std::map<uint64_t, msg::LabelFrame> made_;
@@ -132,7 +152,7 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
   // round 1: late frames of round 0, a frame with a broken image, one that is not the round's,
   // a repeat, 60 good frames
   Request(1, 60);
-  std::this_thread::sleep_for(200ms);
+  WaitForRound(1, 60);
   for (uint32_t j = 0; j < 5; ++j) ASSERT_TRUE(frames_->Write(Frame(0, j)).ok());
   msg::LabelFrame broken = Frame(1, 0);
   broken.image_png(std::vector<uint8_t>(100, 7));
@@ -163,14 +183,14 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
       std::move(dds::Writer<msg::RewardModelWeights>::Create(participant_.get())).value();
   ASSERT_TRUE(weights->WaitForReaders(1, 30s).ok());
   ASSERT_TRUE(weights->Write(ToMessage(model.Weights(5, 1))).ok());
-  std::this_thread::sleep_for(500ms);  // taken by the node (keep-last 1: a later write replaces)
+  WaitForCounter("reward_model_version", 5);  // taken (keep-last 1: a later write replaces)
   ASSERT_TRUE(weights->Write(ToMessage(model.Weights(4, 1))).ok());
-  std::this_thread::sleep_for(300ms);
+  WaitForCounter("dropped_reward_models", 1);
 
   // round 2 names that model and stays short: after its 3 s timeout the 50 frames that came
   // are mapped, the model's embedding joined
   Request(2, 80, 5);
-  std::this_thread::sleep_for(200ms);
+  WaitForRound(2, 80);
   for (uint32_t j = 0; j < 50; ++j) ASSERT_TRUE(frames_->Write(Frame(2, j)).ok());
   ASSERT_TRUE(maps_->TakeWithin(60s, &map).ok());
   EXPECT_EQ(map.round(), 2u);
@@ -179,7 +199,7 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
 
   // round 3 names a model that has not come: its complete round waits for it
   Request(3, 45, 6);
-  std::this_thread::sleep_for(200ms);
+  WaitForRound(3, 45);
   for (uint32_t j = 0; j < 45; ++j) ASSERT_TRUE(frames_->Write(Frame(3, j)).ok());
   EXPECT_FALSE(maps_->TakeWithin(2s, &map).ok());
   ASSERT_TRUE(weights->Write(ToMessage(model.Weights(6, 2))).ok());
@@ -201,7 +221,7 @@ TEST_F(EmbedderNodeTest, ForADrlhpLabelerARoundIsItsStatesWithoutPositions) {
       << "labeler: {kind: drlhp, drlhp: {mode: equal_time, clrvis_seconds_per_round: 45}}\n";
   ChildProcess node = Start();
   Request(0, 50);
-  std::this_thread::sleep_for(200ms);
+  WaitForRound(0, 50);
   for (uint32_t j = 50; j-- > 0;) ASSERT_TRUE(frames_->Write(Frame(0, j)).ok());
   msg::StateMap map;
   ASSERT_TRUE(maps_->TakeWithin(60s, &map).ok());

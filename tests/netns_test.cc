@@ -143,13 +143,8 @@ TEST_F(NetnsTest, RemoteActorsJoinASecureRunThroughUnicastPeers) {
       << ReadFile(dir_ + "/keys.log");
   std::ofstream(config_, std::ios::app) << "security: {keystore: keys}\n";
   StartRun("--peers " + subnet_ + ".2");
-  // the actors start once the run's nodes are up (see README, Status: started at the same
-  // moment, a secure handshake between two participants was seen to stall for good)
-  for (int k = 0;
-       k < 300 && ReadFile(dir_ + "/launcher.log").find("run: folder") == std::string::npos; ++k) {
-    std::this_thread::sleep_for(100ms);
-  }
-  std::this_thread::sleep_for(3s);
+  // the actors start at the same moment as the run: a secure handshake that stalls is made
+  // again (core/dds/peer_watch.h)
   const std::string joins = "--peers " + subnet_ + ".1 --keystore " + dir_ + "/actor-host-keys";
   StartActor(0, joins);
   StartActor(1, joins);

@@ -132,7 +132,9 @@ TEST_F(SecureRunTest, ASecureRunIsRecordedWithTheKeystoreAndReplayedToItsReaders
       Clrvis("record --out " + base_ + "/c.mcap --keystore " + base_ + "/keys" + joined, "record");
   ChildProcess eavesdropper =
       Clrvis("record --out " + base_ + "/eavesdropped.mcap" + joined, "eavesdrop");
-  std::this_thread::sleep_for(2s);  // both readers exist before the run's first sample
+  // both readers exist before the run's first sample (each says so once it made them)
+  ASSERT_TRUE(testing::WaitForLog(Log("record"), "record: ")) << ReadFile(Log("record"));
+  ASSERT_TRUE(testing::WaitForLog(Log("eavesdrop"), "record: ")) << ReadFile(Log("eavesdrop"));
   ChildProcess run = StartRun("c");
   ASSERT_EQ(run.Wait(300s), std::optional<int>(0)) << ReadFile(Log("c"));
   recorder.Signal(SIGINT);

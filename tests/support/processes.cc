@@ -115,6 +115,15 @@ std::vector<pid_t> FindProcesses(const std::vector<std::string>& words) {
   return pids;
 }
 
+bool WaitForLog(const std::string& log, const std::string& text, std::chrono::seconds within) {
+  const auto deadline = std::chrono::steady_clock::now() + within;
+  while (ReadFile(log).find(text) == std::string::npos) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return true;
+}
+
 std::string RunIdOf(const std::string& run_dir) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(1);
   while (std::chrono::steady_clock::now() < deadline) {

@@ -5,6 +5,7 @@
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +40,11 @@ ChildProcess StartRun(const std::string& args, const std::string& log);
 // The run id (core/dds/run_identity.h) in RUN/launch.json of a run started by `clrvis run`,
 // waiting up to a minute for the file ("" if it never holds one).
 std::string RunIdOf(const std::string& run_dir);
+
+// Whether `log` holds `text` within `within` (polled every 50 ms): a process that says it is
+// ready (e.g. `clrvis record`'s "record: N topics").
+bool WaitForLog(const std::string& log, const std::string& text,
+                std::chrono::seconds within = std::chrono::seconds(60));
 
 // pids of this machine's processes (not this one) whose command line holds every one of `words`
 std::vector<pid_t> FindProcesses(const std::vector<std::string>& words);

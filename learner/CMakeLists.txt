@@ -17,6 +17,7 @@ clrvis_library(clrvis_learner
     run_logs.cc
     actor_roster.cc
     work_ledger.cc
+    work_deal.cc
     round_states.cc
     feedback_round.cc
     learner_checkpoint.cc
@@ -26,7 +27,7 @@ clrvis_library(clrvis_learner
   DEPS clrvis_core clrvis_nn)
 
 clrvis_test(learner_test SOURCES ppo_test.cc run_logs_test.cc actor_roster_test.cc
-  work_ledger_test.cc
+  work_ledger_test.cc work_deal_test.cc
   round_states_test.cc learner_checkpoint_test.cc learner_session_test.cc clrvis_loop_test.cc
   clrvis_loop_human_log_test.cc
   clrvis_loop_repeat_test.cc checkpoint_policy_test.cc

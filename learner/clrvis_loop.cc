@@ -8,6 +8,7 @@
 
 #include "core/files.h"
 #include "core/task_spec.h"
+#include "learner/work_deal.h"
 
 namespace clrvis {
 namespace {
@@ -257,32 +258,25 @@ Status ClrvisLoop::PublishWeights(bool with_rollout) {
   RolloutOrder order;
   order.seed = options_.seed;
   if (with_rollout) {
-    // what is missing of the rollout, slot by slot: a fresh rollout dealt to the actors in id
-    // order; after a stall a slot stays with a holder that is live and not suspect, and goes
-    // from any other to another actor (learner/work_ledger.h)
+    // what is missing of the rollout, slot by slot, dealt by learner/work_deal.h: a fresh
+    // rollout to the actors in id order; after a stall a slot stays with a holder that keeps
+    // up and goes from any other to another actor
     const std::vector<std::string> actors = roster_.Dealable(Now());
     if (actors.empty()) return Status::Ok();  // no actor yet: dealt once one is live
     if (fresh) rollout_ledger_.Clear();
-    size_t k = 0;
-    for (const PpoLearner::Missing& m : ppo_->MissingSteps()) {
-      const std::string& holder = rollout_ledger_.HolderOf(m.slot);
-      std::string to;
-      if (holder.empty()) {
-        to = actors[k++ % actors.size()];
-      } else if (roster_.IsLive(holder, Now()) && !roster_.IsSuspect(holder)) {
-        to = holder;
-      } else {
-        to = rollout_ledger_.PickFor(m.slot, holder, actors);
-      }
-      order.work.push_back({m.slot, to, static_cast<uint32_t>(m.steps), m.from});
+    const std::vector<PpoLearner::Missing> missing = ppo_->MissingSteps();
+    std::vector<uint32_t> slots;
+    for (const PpoLearner::Missing& m : missing) slots.push_back(m.slot);
+    const std::vector<std::string> to = DealUnits(slots, actors, rollout_ledger_, roster_, Now());
+    for (size_t i = 0; i < missing.size(); ++i) {
+      order.work.push_back(
+          {missing[i].slot, to[i], static_cast<uint32_t>(missing[i].steps), missing[i].from});
+      rollout_ledger_.Deal(missing[i].slot, to[i], Now());
     }
-    for (const SlotWork& w : order.work) rollout_ledger_.Deal(w.slot, w.actor_id, Now());
-    // a suspect steps a copy of another's slot: if it delivers, it is trusted again
-    const std::vector<std::string> probation = roster_.OnProbation(Now());
     const size_t dealt = order.work.size();
-    for (size_t i = 0; i < probation.size() && dealt > 0; ++i) {
-      SlotWork copy = order.work[i % dealt];
-      copy.actor_id = probation[i];
+    for (const auto& [k, actor] : ProbationCopies(dealt, roster_.OnProbation(Now()))) {
+      SlotWork copy = order.work[k];
+      copy.actor_id = actor;
       order.work.push_back(copy);
     }
   }

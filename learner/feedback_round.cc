@@ -9,6 +9,7 @@
 #include "core/random.h"
 #include "core/ranking_log.h"
 #include "learner/clrvis_loop.h"
+#include "learner/work_deal.h"
 
 namespace clrvis {
 namespace {
@@ -60,15 +61,14 @@ Status FeedbackRound::Ask(const std::vector<std::string>& actors, uint64_t polic
   request_.states_per_episode = static_cast<uint32_t>(c.states_per_episode);
   request_.frame_readers = static_cast<uint32_t>(c.frame_readers);
   request_.reward_model_version = reward_model_version;
-  std::vector<SampleWork> work, copies;
+  // the incomplete slots (a resumed round has some complete), dealt in id order
+  std::vector<uint32_t> slots;
   for (int k = 0; k < options_.slots; ++k) {
-    const uint32_t slot = static_cast<uint32_t>(k);
-    if (!states_.complete(slot)) work.push_back({slot, actors[work.size() % actors.size()]});
+    if (!states_.complete(static_cast<uint32_t>(k))) slots.push_back(static_cast<uint32_t>(k));
   }
-  // a suspect samples a copy of another's slot: if it delivers, it is trusted again
-  const std::vector<std::string> probation = roster_->OnProbation(now_s);
-  for (size_t i = 0; i < probation.size() && !work.empty(); ++i) {
-    copies.push_back({work[i % work.size()].slot, probation[i]});
+  std::vector<SampleWork> work = Deal(slots, actors, now_s), copies;
+  for (const auto& [k, actor] : ProbationCopies(work.size(), roster_->OnProbation(now_s))) {
+    copies.push_back({work[k].slot, actor});
   }
   CLRVIS_RETURN_IF_ERROR(Request(work, now_s, copies));
   asked_ = true;
@@ -80,6 +80,15 @@ Status FeedbackRound::Ask(const std::vector<std::string>& actors, uint64_t polic
       static_cast<unsigned long long>(policy_version));
   std::fflush(stdout);
   return Status::Ok();
+}
+
+std::vector<SampleWork> FeedbackRound::Deal(const std::vector<uint32_t>& slots,
+                                            const std::vector<std::string>& candidates,
+                                            double now_s) const {
+  const std::vector<std::string> to = DealUnits(slots, candidates, ledger_, *roster_, now_s);
+  std::vector<SampleWork> work;
+  for (size_t i = 0; i < slots.size(); ++i) work.push_back({slots[i], to[i]});
+  return work;
 }
 
 Status FeedbackRound::Request(const std::vector<SampleWork>& work, double now_s,
@@ -122,14 +131,9 @@ Status FeedbackRound::Redeal(double now_s) {
     // every reader, and a node that missed them gets them (the others keep one of each)
     const std::vector<std::string> candidates = roster_->Dealable(now_s);
     if (candidates.empty()) return Status::Ok();
-    std::vector<SampleWork> work;
-    for (int k = 0; k < options_.slots; ++k) {
-      const uint32_t slot = static_cast<uint32_t>(k);
-      const std::string& holder = ledger_.HolderOf(slot);
-      const bool keep =
-          !holder.empty() && roster_->IsLive(holder, now_s) && !roster_->IsSuspect(holder);
-      work.push_back({slot, keep ? holder : ledger_.PickFor(slot, holder, candidates)});
-    }
+    std::vector<uint32_t> slots;
+    for (int k = 0; k < options_.slots; ++k) slots.push_back(static_cast<uint32_t>(k));
+    const std::vector<SampleWork> work = Deal(slots, candidates, now_s);
     std::printf(
         "learner: round %u: no feedback %.0f s after its states were in "
         "(learner.feedback_deadline_s %.0f): the round's states asked again, for a node that "
@@ -170,12 +174,10 @@ Status FeedbackRound::Redeal(double now_s) {
     std::printf("learner: round %u: %s went quiet before its sample slots were complete\n", round_,
                 actor.c_str());
   }
-  std::vector<SampleWork> work;
+  // (each holder is gone or now suspect: its slots go to another actor)
+  const std::vector<SampleWork> work = Deal(slots, candidates, now_s);
   int owed = 0;
-  for (uint32_t slot : slots) {
-    work.push_back({slot, ledger_.PickFor(slot, ledger_.HolderOf(slot), candidates)});
-    owed += states_.share(slot) - states_.received(slot);
-  }
+  for (uint32_t slot : slots) owed += states_.share(slot) - states_.received(slot);
   counters_->lost_actors += lost.size();
   counters_->overdue_actors += late.size();
   CLRVIS_RETURN_IF_ERROR(Request(work, now_s));

@@ -94,6 +94,9 @@ class FeedbackRound {
   RewardAgreement Agreement(RewardModel* model) const;
 
  private:
+  // who samples each of `slots` (learner/work_deal.h)
+  std::vector<SampleWork> Deal(const std::vector<uint32_t>& slots,
+                               const std::vector<std::string>& candidates, double now_s) const;
   // `work` dealt (in the ledger), `copies` asked of suspects besides (not held by them)
   Status Request(const std::vector<SampleWork>& work, double now_s,
                  const std::vector<SampleWork>& copies = {});

@@ -43,8 +43,11 @@ struct DdsConfig {
   std::string discovery_server;
   // a node that has not met every role it works with (an endpoint matched with one of each;
   // with DDS Security, after their handshake) this long after its participant was made starts
-  // again with a new participant (core/dds/peer_watch.h); 0: it waits for ever
-  double discovery_deadline_s = 60;
+  // again with a new participant (core/dds/peer_watch.h); 0: it waits for ever. Nodes that
+  // meet do so in 2-7 s here (16 actors over 4 hosts, bench/RESULTS.md "Scale"), but a secure
+  // handshake between nodes started at once stalls for good often enough that every secure
+  // spread run of the scale bench met one: this deadline is what it costs
+  double discovery_deadline_s = 20;
   Status Validate(const std::string& file) const;
 };
 

@@ -82,9 +82,8 @@ class ChaosTest : public ::testing::TestWithParam<std::string> {
               0)
         << ReadFile(dir_ + "/keys.log");
     config_ = dir_ + "/config.yaml";
-    // a stalled discovery is given up sooner than by default: the test's time is bounded
-    std::ofstream(config_) << ChaosConfig() << "security: {keystore: keys}\n"
-                           << "dds: {discovery_deadline_s: 20}\n";
+    // (a stalled discovery is given up after the default dds.discovery_deadline_s, 20 s)
+    std::ofstream(config_) << ChaosConfig() << "security: {keystore: keys}\n";
     rng_.seed(std::hash<std::string>()(GetParam()) ^ (ChaosTry() * 0x9e3779b97f4a7c15ull));
   }
   void TearDown() override {

@@ -189,7 +189,6 @@ TEST_P(ScaleTest, TheRunComputesTheOneHostRunsBytes) {
   const auto difference = cli::FirstDifference(reference.dir, dir + "/run");
   EXPECT_FALSE(difference.has_value()) << difference->Describe();
   Report(p, dir + "/run", seconds_, difference ? "DIFFERENT" : "identical");
-  if (!HasFailure()) Sh("rm -rf " + dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Placements, ScaleTest,

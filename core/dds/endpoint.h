@@ -42,20 +42,21 @@ inline void SayNotDeleted(const char* what, const char* topic) {
   std::fprintf(stderr, "dds: the %s of '%s' could not be deleted\n", what, topic);
 }
 
-// The remote endpoints one endpoint has matched, by their GUID, each counted into its
-// participant's matched roles (Participant::MatchedRoles). Kept by Fast DDS's listener thread
-// (the project's listeners record, nothing else).
+// The remote endpoints one endpoint (of topic `topic`) has matched, by their GUID, each counted
+// into its participant's matched roles (Participant::MatchedRoles, MatchedRolesOn). Kept by
+// Fast DDS's listener thread (the project's listeners record, nothing else).
 class MatchSet {
  public:
-  explicit MatchSet(Participant* participant) : participant_(participant) {}
+  MatchSet(Participant* participant, std::string topic)
+      : participant_(participant), topic_(std::move(topic)) {}
   void Record(const eprosima::fastrtps::rtps::InstanceHandle_t& remote, int32_t change) {
     const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(remote);
     std::lock_guard<std::mutex> lock(mutex_);
     if (change > 0 && matched_.insert(guid).second) {
-      participant_->CountMatch(PrefixOfGuid(guid), +1);
+      participant_->CountMatch(topic_, PrefixOfGuid(guid), +1);
     }
     if (change < 0 && matched_.erase(guid) != 0) {
-      participant_->CountMatch(PrefixOfGuid(guid), -1);
+      participant_->CountMatch(topic_, PrefixOfGuid(guid), -1);
     }
   }
   // the participants (GUID prefixes) of the matched endpoints, one entry per endpoint
@@ -68,6 +69,7 @@ class MatchSet {
 
  private:
   Participant* participant_;
+  std::string topic_;
   mutable std::mutex mutex_;
   std::set<eprosima::fastrtps::rtps::GUID_t> matched_;
 };
@@ -102,7 +104,7 @@ class Writer {
     using Traits = TopicTraits<T>;
     CLRVIS_ASSIGN_OR_RETURN(auto* topic,
                             participant->GetTopic(Traits::kName, new typename Traits::PubSubType));
-    auto matches = std::make_unique<internal::Matches>(participant);
+    auto matches = std::make_unique<internal::Matches>(participant, Traits::kName);
     auto* writer = participant->publisher()->create_datawriter(
         topic, WriterQos(Traits::kKind), matches.get(),
         eprosima::fastdds::dds::StatusMask::publication_matched());
@@ -202,7 +204,7 @@ class Reader {
     using Traits = TopicTraits<T>;
     CLRVIS_ASSIGN_OR_RETURN(auto* topic,
                             participant->GetTopic(Traits::kName, new typename Traits::PubSubType));
-    auto matches = std::make_unique<internal::ReaderMatches>(participant);
+    auto matches = std::make_unique<internal::ReaderMatches>(participant, Traits::kName);
     auto* reader = participant->subscriber()->create_datareader(
         topic, ReaderQos(Traits::kKind), matches.get(),
         eprosima::fastdds::dds::StatusMask::subscription_matched());

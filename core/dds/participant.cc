@@ -345,19 +345,15 @@ bool Participant::Accepts(const eprosima::fastrtps::rtps::InstanceHandle_t& writ
   return ok;
 }
 
-void Participant::CountMatch(const GuidPrefix& remote, int delta) {
+void Participant::CountMatch(const std::string& topic, const GuidPrefix& remote, int delta) {
   std::lock_guard<std::mutex> lock(matches_mutex_);
-  int& n = matches_[remote];
+  std::map<GuidPrefix, int>& of_topic = matches_[topic];
+  int& n = of_topic[remote];
   n += delta;
-  if (n <= 0) matches_.erase(remote);
+  if (n <= 0) of_topic.erase(remote);
 }
 
-std::vector<std::string> Participant::MatchedRoles() const {
-  std::vector<GuidPrefix> peers;
-  {
-    std::lock_guard<std::mutex> lock(matches_mutex_);
-    for (const auto& [prefix, n] : matches_) peers.push_back(prefix);
-  }
+std::vector<std::string> Participant::RolesOf(const std::vector<GuidPrefix>& peers) const {
   std::set<std::string> seen;
   for (const GuidPrefix& p : peers) {
     const std::string role = RoleOfPeer(p);
@@ -368,6 +364,29 @@ std::vector<std::string> Participant::MatchedRoles() const {
     if (seen.count(r.role) != 0) roles.push_back(r.role);
   }
   return roles;
+}
+
+std::vector<std::string> Participant::MatchedRoles() const {
+  std::vector<GuidPrefix> peers;
+  {
+    std::lock_guard<std::mutex> lock(matches_mutex_);
+    for (const auto& [topic, of_topic] : matches_) {
+      for (const auto& [prefix, n] : of_topic) peers.push_back(prefix);
+    }
+  }
+  return RolesOf(peers);
+}
+
+std::vector<std::string> Participant::MatchedRolesOn(const std::string& topic) const {
+  std::vector<GuidPrefix> peers;
+  {
+    std::lock_guard<std::mutex> lock(matches_mutex_);
+    const auto it = matches_.find(topic);
+    if (it != matches_.end()) {
+      for (const auto& [prefix, n] : it->second) peers.push_back(prefix);
+    }
+  }
+  return RolesOf(peers);
 }
 
 Participant::~Participant() {

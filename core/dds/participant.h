@@ -154,19 +154,24 @@ class Participant {
   // handshake (discovery alone matches none), so a role here is one this participant can talk
   // to. Thread-safe.
   std::vector<std::string> MatchedRoles() const;
+  // The same, of the endpoints of `topic` alone. Thread-safe.
+  std::vector<std::string> MatchedRolesOn(const std::string& topic) const;
   // By the endpoints' listeners (core/dds/endpoint.h): an endpoint of participant `remote`
-  // matched one of this participant's (+1) or stopped matching (-1). Thread-safe.
-  void CountMatch(const GuidPrefix& remote, int delta);
+  // matched this participant's endpoint of `topic` (+1) or stopped matching (-1). Thread-safe.
+  void CountMatch(const std::string& topic, const GuidPrefix& remote, int delta);
 
  private:
   explicit Participant(ParticipantOptions options);
+  // the roles of `peers` (RoleOfPeer), in the roles table's order, each once
+  std::vector<std::string> RolesOf(const std::vector<GuidPrefix>& peers) const;
 
   ParticipantOptions options_;
   std::optional<RunId> run_id_;  // when options_.run_id is given and there is no keystore
   std::atomic<uint64_t> foreign_{0};
   std::mutex mutex_;
   mutable std::mutex matches_mutex_;
-  std::map<GuidPrefix, int> matches_;  // matched endpoint pairs, by the remote participant
+  // matched endpoint pairs, by topic and the remote participant
+  std::map<std::string, std::map<GuidPrefix, int>> matches_;
   class Discovery;                     // the names of the participants discovered, by GUID prefix
   std::unique_ptr<Discovery> discovery_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;

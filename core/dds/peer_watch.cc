@@ -51,8 +51,9 @@ Status PeerWatch::Check() {
   }
   if (!late || deadline_s_ <= 0) return Status::Ok();
   stalled_ = true;
-  return Unavailable(std::string(kStallPrefix) + "no endpoint matched with a participant of " +
-                     Joined(missing_) + " for " + std::to_string(static_cast<int>(deadline_s_)) +
+  return Unavailable(std::string(kStallPrefix) + "not every topic shared with " +
+                     Joined(missing_) + " matched an endpoint of its participants for " +
+                     std::to_string(static_cast<int>(deadline_s_)) +
                      " s (dds.discovery_deadline_s): the peers are not up, cannot be reached, or "
                      "a DDS Security handshake never finished");
 }
@@ -71,10 +72,36 @@ std::string PeerWatch::Waiting() const {
          Joined(missing_) + " to match";
 }
 
+std::vector<std::string> RolesMetOnEveryTopic(
+    const std::string& role,
+    const std::function<std::vector<std::string>(const std::string& topic)>& matched_on,
+    const std::vector<std::string>& anywhere) {
+  const auto has = [](const std::vector<std::string>& roles, const std::string& r) {
+    return std::find(roles.begin(), roles.end(), r) != roles.end();
+  };
+  std::vector<std::string> met;
+  if (has(anywhere, "replayer")) met.push_back("replayer");
+  std::map<std::string, std::vector<std::string>> on;  // each topic looked at once
+  for (const std::string& peer : PeersOf(role)) {
+    bool all = true;
+    for (const std::string& topic : SharedTopics(role, peer)) {
+      if (on.count(topic) == 0) on[topic] = matched_on(topic);
+      all = all && has(on[topic], peer);
+    }
+    if (all) met.push_back(peer);
+  }
+  return met;
+}
+
 std::unique_ptr<PeerWatch> WatchPeersOf(Participant* participant, const std::string& role,
                                         double deadline_s, const Clock* clock) {
   return std::make_unique<PeerWatch>(
-      PeersOf(role), deadline_s, clock, [participant] { return participant->MatchedRoles(); },
+      PeersOf(role), deadline_s, clock,
+      [participant, role] {
+        return RolesMetOnEveryTopic(
+            role, [participant](const std::string& t) { return participant->MatchedRolesOn(t); },
+            participant->MatchedRoles());
+      },
       participant->options().discovery_restarts);
 }
 

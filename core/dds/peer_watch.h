@@ -1,6 +1,7 @@
 // PeerWatch: discovery that recovers. A node has to meet every role it works with
-// (core/dds/roles.h PeersOf: an endpoint of its participant matched with a participant of each;
-// with DDS Security endpoints match only once the two participants' handshake is done) within
+// (core/dds/roles.h PeersOf: on every topic it shares with the role, its endpoint matched with
+// one of a participant of that role, RolesMetOnEveryTopic; with DDS Security endpoints match
+// only once the two participants' handshake is done, and each pair on its own after it) within
 // a deadline of its participant's creation. Past the deadline with a role never met, Check()
 // says the discovery stalled (kUnavailable, naming the roles): the node's runner makes the node
 // again with a new participant, whose handshakes start anew (deploy/cmd_nodes.cc). Fast DDS
@@ -58,6 +59,14 @@ class PeerWatch {
   static constexpr double kCheckSeconds = 0.25;  // between two looks at the matched roles
   double last_check_s_ = -1e300;
 };
+
+// The roles of PeersOf(`role`) met on every topic they share with it (SharedTopics), given the
+// roles matched on each topic's endpoints (`matched_on`), and "replayer" first if one is matched
+// on any (`anywhere`): a replayer meets every role.
+std::vector<std::string> RolesMetOnEveryTopic(
+    const std::string& role,
+    const std::function<std::vector<std::string>(const std::string& topic)>& matched_on,
+    const std::vector<std::string>& anywhere);
 
 class Participant;
 // The watch of a node of `role` over `participant`: PeersOf(role), its matched roles, the

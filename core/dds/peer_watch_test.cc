@@ -1,10 +1,13 @@
 // PeerWatch and the roles it waits for: each node role meets the others it shares a topic with
 // (NodeStatus aside); the watch stalls only past its deadline with a role not met (never met,
 // or lost and not met again), names the missing roles, never with a deadline of 0; a replayer
-// stands in for every role.
+// stands in for every role; a role is met only when every topic it shares with the node has an
+// endpoint matched with one of its participants.
 #include "core/dds/peer_watch.h"
 
 #include <gtest/gtest.h>
+
+#include <map>
 
 #include "core/dds/roles.h"
 #include "core/dds/topics.h"
@@ -41,7 +44,9 @@ TEST(PeerWatchTest, StallsPastItsDeadlineNamingTheRolesNotMet) {
   EXPECT_EQ(s.code(), StatusCode::kUnavailable);
   EXPECT_TRUE(IsDiscoveryStall(s));
   EXPECT_TRUE(watch.stalled());
-  EXPECT_NE(s.message().find("participant of embedder for 60 s"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("shared with embedder matched an endpoint of its participants for 60 s"),
+            std::string::npos)
+      << s.message();
   EXPECT_FALSE(IsDiscoveryStall(Unavailable("another thing")));
 }
 
@@ -77,6 +82,34 @@ TEST(PeerWatchTest, NeverFiresWithoutADeadlineAndAReplayerIsEveryRole) {
   PeerWatch replayed({"learner", "embedder"}, 5, &clock, [] { return Roles{"replayer"}; });
   EXPECT_TRUE(replayed.Check().ok());
   EXPECT_TRUE(replayed.all_met());
+}
+
+// A secure pair of endpoints matches on its own after the participants' handshake (each pair's
+// crypto tokens): one topic matched with a role is not the role met. Seen in a 16-actor run: the
+// labeler and the learner each matched the other on some topic while the round's ranking never
+// reached the learner, which asked the round again only at its 300 s feedback deadline.
+TEST(PeerWatchTest, ARoleIsMetOnlyOnEveryTopicItSharesWithTheNode) {
+  const std::string ranking = TopicTraits<msg::ClusterRanking>::kName;
+  const std::string comparisons = TopicTraits<msg::Comparisons>::kName;
+  const std::string frames = TopicTraits<msg::LabelFrame>::kName;
+  const std::string map = TopicTraits<msg::StateMap>::kName;
+  EXPECT_EQ(SharedTopics("labeler", "learner"), (Roles{ranking, comparisons}));
+  EXPECT_EQ(SharedTopics("labeler", "embedder"), (Roles{map}));
+  EXPECT_EQ(SharedTopics("labeler", "actor"), (Roles{frames}));
+  EXPECT_TRUE(SharedTopics("labeler", "launcher").empty());  // NodeStatus alone
+  // the labeler's topics: its ranking writer matched the learner, its comparisons writer not
+  std::map<std::string, Roles> on = {
+      {ranking, {"learner", "recorder"}}, {map, {"embedder"}}, {frames, {"actor"}}};
+  const auto matched_on = [&on](const std::string& t) { return on[t]; };
+  EXPECT_EQ(RolesMetOnEveryTopic("labeler", matched_on, {"learner", "embedder", "actor"}),
+            (Roles{"embedder", "actor"}));
+  on[comparisons] = {"learner"};
+  EXPECT_EQ(RolesMetOnEveryTopic("labeler", matched_on, {"learner", "embedder", "actor"}),
+            (Roles{"learner", "embedder", "actor"}));
+  // a replayer matched anywhere stands in for every role (it speaks for those it recorded)
+  EXPECT_EQ(RolesMetOnEveryTopic("labeler", [](const std::string&) { return Roles{}; },
+                                 {"replayer"}),
+            (Roles{"replayer"}));
 }
 
 }  // namespace

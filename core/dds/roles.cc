@@ -92,6 +92,22 @@ std::vector<std::string> PeersOf(const std::string& role) {
   return peers;
 }
 
+std::vector<std::string> SharedTopics(const std::string& role, const std::string& peer) {
+  const RoleTopics* self = FindRole(role);
+  const RoleTopics* other = FindRole(peer);
+  std::vector<std::string> shared;
+  if (self == nullptr || other == nullptr) return shared;
+  const std::string status = TopicTraits<msg::NodeStatus>::kName;
+  for (const std::string& t : AllTopics()) {
+    if (t == status) continue;
+    if ((Has(self->subscribe, t) && Has(other->publish, t)) ||
+        (Has(self->publish, t) && Has(other->subscribe, t))) {
+      shared.push_back(t);
+    }
+  }
+  return shared;
+}
+
 std::string RoleNames() {
   std::string names;
   for (const RoleTopics& r : Roles()) names += (names.empty() ? "" : ", ") + r.role;

@@ -35,6 +35,10 @@ std::vector<std::string> NodeReadersOf(const std::string& topic);
 // meet each of them (core/dds/peer_watch.h).
 std::vector<std::string> PeersOf(const std::string& role);
 
+// The topics `role` shares with `peer`: those `peer` publishes and `role` subscribes, or `role`
+// publishes and `peer` subscribes, NodeStatus aside, in the table's topic order.
+std::vector<std::string> SharedTopics(const std::string& role, const std::string& peer);
+
 // "learner, embedder, ...": for messages.
 std::string RoleNames();
 

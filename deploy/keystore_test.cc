@@ -46,6 +46,10 @@ TEST_F(KeystoreTest, EveryRoleHasAnIdentityOfTheCaWithItsOwnPermissions) {
   ASSERT_TRUE(governance.ok()) << governance.status().ToString();
   EXPECT_NE(governance->find("<allow_unauthenticated_participants>false"), std::string::npos);
   EXPECT_NE(governance->find("<data_protection_kind>ENCRYPT"), std::string::npos);
+  EXPECT_NE(governance->find("<metadata_protection_kind>SIGN"), std::string::npos);
+  EXPECT_NE(governance->find("<discovery_protection_kind>ENCRYPT"), std::string::npos);
+  // each submessage protected, not the message (Fast DDS 2.9.1 aborts signing one of no readers)
+  EXPECT_NE(governance->find("<rtps_protection_kind>NONE"), std::string::npos);
 
   for (const dds::RoleTopics& role : dds::Roles()) {
     SCOPED_TRACE(role.role);

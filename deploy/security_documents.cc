@@ -56,7 +56,11 @@ std::string GovernanceXml() {
          "      <enable_join_access_control>true</enable_join_access_control>\n"
          "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
          "      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>\n"
-         "      <rtps_protection_kind>SIGN</rtps_protection_kind>\n"
+         // not the whole RTPS message: every submessage of every topic and of discovery is signed
+         // or encrypted already (below), and Debian's Fast DDS 2.9.1 aborts on an assertion
+         // when it signs a message whose readers all left (SecurityManager::encode_rtps_message,
+         // seen in a secure learner's teardown)
+         "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
          "      <topic_access_rules>\n"
          "        <topic_rule>\n"
          "          <topic_expression>*</topic_expression>\n"

@@ -1,8 +1,9 @@
 // The XML documents of DDS Security's builtin access control (OMG DDS Security 1.1, 9.4), as
 // `clrvis security init` writes them before signing (deploy/keystore.h):
 // - governance: every domain 0..232, no unauthenticated participant, join access control,
-//   discovery and liveliness encrypted, RTPS messages signed; every topic with read and write
-//   access control, its submessages signed and its data encrypted;
+//   discovery and liveliness encrypted (RTPS messages as a whole not protected: each of their
+//   submessages is); every topic with read and write access control, its submessages signed
+//   and its data encrypted;
 // - permissions of one role: the topics core/dds/roles.h grants it, in any partition, on every
 //   domain, for the validity of its certificate; everything else denied.
 #pragma once

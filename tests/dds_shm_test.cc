@@ -3,8 +3,10 @@
 // (SERIAL): it watches a machine-wide directory.
 #include <dirent.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <csignal>
+#include <fstream>
 #include <set>
 #include <string>
 #include <thread>
@@ -26,6 +28,29 @@ std::unique_ptr<dds::Participant> MakeParticipant(int domain) {
   auto p = dds::Participant::Create(options);
   EXPECT_TRUE(p.ok()) << p.status().ToString();
   return p.ok() ? std::move(p).value() : nullptr;
+}
+
+// The /dev/shm files (names) process `pid` has open or mapped: its own, not those of other
+// tests running at the same time.
+std::set<std::string> ShmFilesOf(pid_t pid) {
+  std::set<std::string> files;
+  const std::string prefix = "/dev/shm/";
+  std::ifstream maps("/proc/" + std::to_string(pid) + "/maps");
+  for (std::string line; std::getline(maps, line);) {
+    const size_t at = line.find(prefix);
+    if (at != std::string::npos) files.insert(line.substr(at + prefix.size()));
+  }
+  const std::string fds = "/proc/" + std::to_string(pid) + "/fd";
+  if (DIR* d = opendir(fds.c_str())) {
+    while (const dirent* e = readdir(d)) {
+      char target[4096] = {};
+      const ssize_t n = readlink((fds + "/" + e->d_name).c_str(), target, sizeof(target) - 1);
+      const std::string t(target, n > 0 ? static_cast<size_t>(n) : 0);
+      if (t.rfind(prefix, 0) == 0) files.insert(t.substr(prefix.size()));
+    }
+    closedir(d);
+  }
+  return files;
 }
 
 std::set<std::string> ShmFiles() {
@@ -93,11 +118,13 @@ TEST(DdsShmTest, AKilledParticipantsFilesAreCleanedAndALivingOnesKept) {
   }
   ASSERT_FALSE(peers.empty()) << "the peer made no shared-memory segment";
   std::this_thread::sleep_for(500ms);  // its files complete
+  // the peer's own files (other tests may make theirs meanwhile: not this test's to judge)
+  const std::set<std::string> its = ShmFilesOf(peer->pid());
   peer->Signal(SIGKILL);
   ASSERT_TRUE(peer->Wait(10s).has_value());
   std::set<std::string> zombies;
   for (const auto& f : ShmFiles()) {
-    if (before.count(f) == 0) zombies.insert(f);
+    if (before.count(f) == 0 && its.count(f) != 0) zombies.insert(f);
   }
   ASSERT_FALSE(zombies.empty());  // SIGKILL left them
   const ShmCleanup c = CleanStaleShm(0);

@@ -35,7 +35,7 @@ class EmbedderNodeTest : public ::testing::Test {
                               "  encoder: {steps: 3, channels: [8, 8, 16], embedding_dim: 32}\n"
                               "  tsne: {perplexity: 10, iterations: 300}\n"
                               "  min_frames: 40\n"
-                              "  round_timeout_s: 3\n"
+                              "  round_timeout_s: 5\n"
                               "dds: {discovery_deadline_s: 0}\n";  // the test plays its peers
     dds::ParticipantOptions o;
     o.domain_id = domain_;
@@ -79,6 +79,8 @@ class EmbedderNodeTest : public ::testing::Test {
   }
 
   void Request(uint32_t round, uint32_t wanted, uint64_t reward_model_version = 0) {
+    // the round's frames rendered before it opens: its timeout runs from the request
+    for (uint32_t j = 0; j < wanted; ++j) Frame(round, j);
     msg::SampleRequest r;
     r.round(round);
     r.request(++requests_sent_);
@@ -187,7 +189,7 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
   ASSERT_TRUE(weights->Write(ToMessage(model.Weights(4, 1))).ok());
   WaitForCounter("dropped_reward_models", 1);
 
-  // round 2 names that model and stays short: after its 3 s timeout the 50 frames that came
+  // round 2 names that model and stays short: after its 5 s timeout the 50 frames that came
   // are mapped, the model's embedding joined
   Request(2, 80, 5);
   WaitForRound(2, 80);

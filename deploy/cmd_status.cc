@@ -4,11 +4,14 @@
 // takes the run's domain, partition, run id and keystore from RUN/session.json; without it
 // the partition defaults to '*', every run on the domain. Refreshes every --every seconds
 // until Ctrl-C (the screen redrawn on a terminal, a JSON line each with --json); --once waits
-// --wait seconds, prints once and exits 0, or 1 if it heard no node.
+// --wait seconds, prints once and exits 0, or 1 if it heard no node. Watching a run (RUN, no
+// --once), it makes a new participant when the learner, embedder or labeler has not been heard
+// for dds.discovery_deadline_s (a DDS Security handshake that stalled would hide it for good).
 #include <unistd.h>
 
 #include <csignal>
 #include <cstdio>
+#include <map>
 #include <thread>
 
 #include "core/dds/endpoint.h"
@@ -22,6 +25,8 @@ namespace clrvis::cli {
 namespace {
 
 std::atomic<bool> stop_status{false};
+// the nodes every run has (its actors may all be on other hosts, or none yet)
+constexpr const char* kRunRoles[] = {"learner", "embedder", "labeler"};
 void OnStatusSignal(int) { stop_status.store(true); }
 
 struct StatusArgs {
@@ -60,10 +65,16 @@ int ShowStatus(const StatusArgs& args) {
   if (Status s = dds::CheckSecureAcrossHosts(options, o.insecure); !s.ok()) {
     return Fail("status", s, 2);
   }
-  auto participant = dds::Participant::Create(options);
-  if (!participant.ok()) return Fail("status", participant.status(), 2);
-  auto reader = dds::Reader<msg::NodeStatus>::Create(participant->get());
-  if (!reader.ok()) return Fail("status", reader.status());
+  std::unique_ptr<dds::Participant> participant;
+  std::unique_ptr<dds::Reader<msg::NodeStatus>> reader;
+  const auto connect = [&]() -> Status {
+    reader.reset();  // before its participant
+    participant.reset();
+    CLRVIS_ASSIGN_OR_RETURN(participant, dds::Participant::Create(options));
+    CLRVIS_ASSIGN_OR_RETURN(reader, dds::Reader<msg::NodeStatus>::Create(participant.get()));
+    return Status::Ok();
+  };
+  if (Status s = connect(); !s.ok()) return Fail("status", s, 2);
   std::signal(SIGINT, OnStatusSignal);
   std::signal(SIGTERM, OnStatusSignal);
   if (!args.json && !args.once) {
@@ -74,13 +85,31 @@ int ShowStatus(const StatusArgs& args) {
   }
 
   NodeTable table;
+  // when each of a run's own roles was last heard (or since this participant was made)
+  const bool watch_run = !args.run_dir.empty() && !args.once && dds.discovery_deadline_s > 0;
+  std::map<std::string, NodeTable::Clock::time_point> heard;
+  const auto reset_heard = [&] {
+    for (const char* role : kRunRoles) heard[role] = NodeTable::Clock::now();
+  };
+  reset_heard();
   const auto take = [&] {
     msg::NodeStatus s;
     eprosima::fastdds::dds::SampleInfo info;
-    while ((*reader)->TakeNext(&s, &info)) {
-      const auto writer = (*participant)->WriterOf(info);
-      table.Add(writer.key, writer.host, FromMessage(s), NodeTable::Clock::now());
+    while (reader->TakeNext(&s, &info)) {
+      const auto writer = participant->WriterOf(info);
+      NodeReport r = FromMessage(s);
+      if (heard.count(r.role) != 0) heard[r.role] = NodeTable::Clock::now();
+      table.Add(writer.key, writer.host, std::move(r), NodeTable::Clock::now());
     }
+  };
+  const auto unheard = [&](NodeTable::Clock::time_point now) {
+    std::string roles;
+    for (const char* role : kRunRoles) {
+      if (std::chrono::duration<double>(now - heard[role]).count() > dds.discovery_deadline_s) {
+        roles += (roles.empty() ? "" : ", ") + std::string(role);
+      }
+    }
+    return roles;
   };
   const bool terminal = isatty(STDOUT_FILENO) == 1;
   const auto started = NodeTable::Clock::now();
@@ -94,6 +123,14 @@ int ShowStatus(const StatusArgs& args) {
       continue;
     }
     table.Forget(now);
+    if (const std::string missing = watch_run ? unheard(now) : ""; !missing.empty()) {
+      std::fprintf(stderr,
+                   "status: no status of the run's %s for %.0f s (dds.discovery_deadline_s): a "
+                   "new participant (a DDS Security handshake may have stalled)\n",
+                   missing.c_str(), dds.discovery_deadline_s);
+      if (Status s = connect(); !s.ok()) return Fail("status", s);
+      reset_heard();
+    }
     if (args.json) {
       std::printf("%s\n", table.Json(now).c_str());
     } else {

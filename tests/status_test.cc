@@ -6,7 +6,6 @@
 #include <unistd.h>
 
 #include <csignal>
-
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -86,6 +85,27 @@ TEST(StatusTest, ShowsEveryNodeOfALiveRun) {
   EXPECT_EQ(run.Wait(300s), std::optional<int>(130)) << ReadFile(base + "/launcher.log");
   // the run's folder names the way to watch it
   EXPECT_NE(ReadFile(base + "/launcher.log").find("clrvis status " + run_dir), std::string::npos);
+
+  // watching a run it no longer hears (as a stalled DDS Security handshake would hide its
+  // nodes): a new participant after dds.discovery_deadline_s, and it goes on watching
+  std::string yaml = testing::ShortRunConfig(config);
+  const std::string dds = "dds: {domain_id: " + std::to_string(config.domain) + "}";
+  ASSERT_NE(yaml.find(dds), std::string::npos) << yaml;
+  yaml.replace(yaml.find(dds), dds.size(),
+               "dds: {domain_id: " + std::to_string(config.domain) + ", discovery_deadline_s: 1}");
+  std::ofstream(base + "/watch.yaml") << yaml;
+  auto watch = testing::StartProcess(
+      {"/bin/sh", "-c",
+       "exec " + testing::BuiltProgram("deploy/clrvis") + " status " + run_dir + " --config " +
+           base + "/watch.yaml --json --every 0.5 > " + base + "/watch.txt 2>&1"});
+  ASSERT_TRUE(watch.has_value());
+  EXPECT_TRUE(testing::WaitForLog(base + "/watch.txt", "a new participant"))
+      << ReadFile(base + "/watch.txt");
+  watch->Signal(SIGINT);
+  EXPECT_EQ(watch->Wait(30s), std::optional<int>(0)) << ReadFile(base + "/watch.txt");
+  EXPECT_NE(ReadFile(base + "/watch.txt").find("no status of the run's learner, embedder, labeler"),
+            std::string::npos)
+      << ReadFile(base + "/watch.txt");
 
   // not a run's folder: exit 2, naming the file
   auto p = testing::StartProcess({"/bin/sh", "-c",

@@ -456,7 +456,8 @@ NodeReport ClrvisLoop::Report() const {
   r.Add("updates", static_cast<uint64_t>(ppo_->update()));
   r.Add("live_actors", live);
   // how long this session took to meet its actors (discovery, security handshakes): 0 before
-  if (actors_met_s_ >= 0) r.Add("actors_met_ms", static_cast<uint64_t>(std::llround(actors_met_s_ * 1000)));
+  if (actors_met_s_ >= 0)
+    r.Add("actors_met_ms", static_cast<uint64_t>(std::llround(actors_met_s_ * 1000)));
   r.Add("chunks", c.chunks);
   r.Add("stale_chunks", c.stale_chunks);
   r.Add("malformed_chunks", c.malformed_chunks);

@@ -192,7 +192,7 @@ class ClrvisLoop {
   int resumed_round_ = -1;
   double started_s_ = 0;
   bool actors_arrived_ = false;
-  double actors_met_s_ = -1;  // seconds from the session's start until its actors were all live
+  double actors_met_s_ = -1;   // seconds from the session's start until its actors were all live
   uint64_t publications_ = 0;  // policies published; the last one's version:
   uint64_t last_version_ = 0;
   uint64_t accept_from_version_ = 0;  // chunks of versions >= this are of the current params

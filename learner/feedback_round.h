@@ -113,8 +113,8 @@ class FeedbackRound {
 
   uint32_t round_ = 0;
   bool asked_ = false;
-  double asked_at_s_ = 0;      // the round's first request
-  double complete_at_s_ = -1;  // when all of its states were in (-1: not yet)
+  double asked_at_s_ = 0;         // the round's first request
+  double complete_at_s_ = -1;     // when all of its states were in (-1: not yet)
   double asked_whole_at_s_ = -1;  // the last time it was asked again whole
   bool human_log_checked_ = false;
   uint64_t next_request_;

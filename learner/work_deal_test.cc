@@ -19,8 +19,7 @@ TEST(WorkDealTest, UnitsNoOneHoldsGoRoundRobinInIdOrder) {
             (Ids{"a", "b", "c", "a", "b"}));
   // the round robin is over the units no one holds: a held unit between them takes no turn
   ledger.Deal(1, "c", 0.0);
-  EXPECT_EQ(DealUnits({0, 1, 2}, roster.Dealable(0.0), ledger, roster, 0.0),
-            (Ids{"a", "c", "b"}));
+  EXPECT_EQ(DealUnits({0, 1, 2}, roster.Dealable(0.0), ledger, roster, 0.0), (Ids{"a", "c", "b"}));
 }
 
 TEST(WorkDealTest, AHolderThatKeepsUpKeepsItsUnitAndAnyOtherLosesIt) {
@@ -32,7 +31,7 @@ TEST(WorkDealTest, AHolderThatKeepsUpKeepsItsUnitAndAnyOtherLosesIt) {
   ledger.Deal(2, "c", 0.0);
   roster.Suspect("b", 1.0);  // sat on its unit
   roster.Heard("a", 2.5);
-  roster.Heard("b", 2.5);    // c is not heard again: gone at 4 s
+  roster.Heard("b", 2.5);  // c is not heard again: gone at 4 s
   const double now = 4.0;
   const Ids to = DealUnits({0, 1, 2}, roster.Dealable(now), ledger, roster, now);
   EXPECT_EQ(to[0], "a");  // live and trusted: stays

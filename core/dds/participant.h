@@ -172,7 +172,7 @@ class Participant {
   mutable std::mutex matches_mutex_;
   // matched endpoint pairs, by topic and the remote participant
   std::map<std::string, std::map<GuidPrefix, int>> matches_;
-  class Discovery;                     // the names of the participants discovered, by GUID prefix
+  class Discovery;  // the names of the participants discovered, by GUID prefix
   std::unique_ptr<Discovery> discovery_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

@@ -51,8 +51,8 @@ Status PeerWatch::Check() {
   }
   if (!late || deadline_s_ <= 0) return Status::Ok();
   stalled_ = true;
-  return Unavailable(std::string(kStallPrefix) + "not every topic shared with " +
-                     Joined(missing_) + " matched an endpoint of its participants for " +
+  return Unavailable(std::string(kStallPrefix) + "not every topic shared with " + Joined(missing_) +
+                     " matched an endpoint of its participants for " +
                      std::to_string(static_cast<int>(deadline_s_)) +
                      " s (dds.discovery_deadline_s): the peers are not up, cannot be reached, or "
                      "a DDS Security handshake never finished");

@@ -44,8 +44,9 @@ TEST(PeerWatchTest, StallsPastItsDeadlineNamingTheRolesNotMet) {
   EXPECT_EQ(s.code(), StatusCode::kUnavailable);
   EXPECT_TRUE(IsDiscoveryStall(s));
   EXPECT_TRUE(watch.stalled());
-  EXPECT_NE(s.message().find("shared with embedder matched an endpoint of its participants for 60 s"),
-            std::string::npos)
+  EXPECT_NE(
+      s.message().find("shared with embedder matched an endpoint of its participants for 60 s"),
+      std::string::npos)
       << s.message();
   EXPECT_FALSE(IsDiscoveryStall(Unavailable("another thing")));
 }
@@ -107,9 +108,9 @@ TEST(PeerWatchTest, ARoleIsMetOnlyOnEveryTopicItSharesWithTheNode) {
   EXPECT_EQ(RolesMetOnEveryTopic("labeler", matched_on, {"learner", "embedder", "actor"}),
             (Roles{"learner", "embedder", "actor"}));
   // a replayer matched anywhere stands in for every role (it speaks for those it recorded)
-  EXPECT_EQ(RolesMetOnEveryTopic("labeler", [](const std::string&) { return Roles{}; },
-                                 {"replayer"}),
-            (Roles{"replayer"}));
+  EXPECT_EQ(
+      RolesMetOnEveryTopic("labeler", [](const std::string&) { return Roles{}; }, {"replayer"}),
+      (Roles{"replayer"}));
 }
 
 }  // namespace

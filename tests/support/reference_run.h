@@ -9,9 +9,9 @@
 namespace clrvis::testing {
 
 struct ReferenceRun {
-  std::string dir;       // the run folder
-  double seconds = 0;    // how long `clrvis run` took to make it
-  bool ok = false;       // the run finished (exit 0); otherwise the test failed already
+  std::string dir;     // the run folder
+  double seconds = 0;  // how long `clrvis run` took to make it
+  bool ok = false;     // the run finished (exit 0); otherwise the test failed already
 };
 
 // `clrvis run` of `config` (the file's text) with `args` (e.g. "--actors 4"), under

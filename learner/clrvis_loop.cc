@@ -168,6 +168,17 @@ void ClrvisLoop::OnComparisons(const ComparisonSet& c) {
 
 void ClrvisLoop::OnActorStatus(const std::string& actor_id) { roster_.Heard(actor_id, Now()); }
 
+void ClrvisLoop::OnNodeStatus(const NodeReport& report) {
+  if (report.role != "embedder" && report.role != "labeler") return;
+  const uint64_t restarts = report.Counter("discovery_restarts").value_or(0);
+  uint64_t& known = reader_restarts_[report.node_id];  // 0 before it was heard
+  // (a restart outside a round's wait for feedback missed no frame of it)
+  if (restarts > known && position_.phase == LoopPhase::kFeedback && feedback_->asked()) {
+    reader_restarted_ = report.node_id;
+  }
+  known = std::max(known, restarts);
+}
+
 // --- the loop -----------------------------------------------------------------------------------
 
 Status ClrvisLoop::Start() {
@@ -213,6 +224,11 @@ Status ClrvisLoop::Tick() {
         return Status::Ok();
       }
       if (!feedback_->asked()) return StartRound();
+      if (!reader_restarted_.empty()) {
+        const std::string who = reader_restarted_;
+        reader_restarted_.clear();
+        return feedback_->AskAgainWhole(Now(), "the " + who + " made a new participant");
+      }
       return feedback_->Redeal(Now());
     }
     case LoopPhase::kTraining:

@@ -39,6 +39,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -139,6 +140,10 @@ class ClrvisLoop {
   void OnComparisons(const ComparisonSet& comparisons);
   // An actor's status: it is live.
   void OnActorStatus(const std::string& actor_id);
+  // Another node's status (its `discovery_restarts` counter): a frame reader (an embedder, a
+  // labeler) that made a new participant since it was last heard may have missed the frames of
+  // the round asked: the round is asked again whole at the next Tick, not at its deadline.
+  void OnNodeStatus(const NodeReport& report);
 
   bool done() const { return position_.phase == LoopPhase::kDone; }
   int round() const { return position_.round; }
@@ -192,8 +197,10 @@ class ClrvisLoop {
   int resumed_round_ = -1;
   double started_s_ = 0;
   bool actors_arrived_ = false;
-  double actors_met_s_ = -1;   // seconds from the session's start until its actors were all live
-  uint64_t publications_ = 0;  // policies published; the last one's version:
+  double actors_met_s_ = -1;  // seconds from the session's start until its actors were all live
+  std::map<std::string, uint64_t> reader_restarts_;  // each frame reader's discovery_restarts
+  std::string reader_restarted_;  // a frame reader that made a new participant ("" if none)
+  uint64_t publications_ = 0;     // policies published; the last one's version:
   uint64_t last_version_ = 0;
   uint64_t accept_from_version_ = 0;  // chunks of versions >= this are of the current params
   int64_t published_update_ = -1;     // the PPO update whose parameters were last published

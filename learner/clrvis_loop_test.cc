@@ -330,6 +330,47 @@ TEST_F(ClrvisLoopTest, ARoundWhoseFeedbackIsLateIsAskedAgainWhole) {
   }
 }
 
+// A frame reader that made a new participant after the round's frames went out missed them:
+// the round is asked again whole at once (its feedback deadline would be minutes away), once
+// for each new participant, and not for one made while the loop trained.
+TEST_F(ClrvisLoopTest, ARoundIsAskedAgainWholeWhenAFrameReaderStartsAgain) {
+  auto loop = Make();
+  Hear(loop.get(), {"actor-0"});
+  NodeReport embedder;
+  embedder.role = "embedder";
+  embedder.node_id = "embedder";
+  embedder.Add("discovery_restarts", 0);
+  loop->OnNodeStatus(embedder);
+  Tick(loop.get());
+  const SampleRequest first = out_.requests.back();
+  SendRound(loop.get(), first);
+  Tick(loop.get());
+  loop->OnNodeStatus(embedder);  // no new participant: nothing
+  Tick(loop.get());
+  ASSERT_EQ(out_.requests.size(), 1u);
+  NodeReport again = embedder;
+  again.counters.clear();
+  again.Add("discovery_restarts", 1);
+  loop->OnNodeStatus(again);
+  Tick(loop.get());
+  ASSERT_EQ(out_.requests.size(), 2u);
+  EXPECT_EQ(out_.requests.back().round, first.round);
+  EXPECT_EQ(out_.requests.back().work.size(), first.work.size());  // every slot
+  EXPECT_EQ(loop->counters().reasked_rounds, 1u);
+  loop->OnNodeStatus(again);  // the same participant heard again
+  Tick(loop.get());
+  EXPECT_EQ(out_.requests.size(), 2u);
+  loop->OnRanking(RankingOf(first));
+  Tick(loop.get());
+  ASSERT_EQ(loop->phase(), LoopPhase::kTraining);
+  NodeReport during = embedder;
+  during.counters.clear();
+  during.Add("discovery_restarts", 2);
+  loop->OnNodeStatus(during);  // while training: no round to ask again
+  Tick(loop.get());
+  EXPECT_EQ(loop->counters().reasked_rounds, 1u);
+}
+
 TEST_F(ClrvisLoopTest, AStalledRolloutIsAskedAgainFromWhereItsSlotGot) {
   auto loop = Make();
   GiveFeedback(loop.get());

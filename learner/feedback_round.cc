@@ -121,28 +121,32 @@ Status FeedbackRound::Republish(uint64_t policy_version, double now_s) {
   return Request(work, now_s);
 }
 
+Status FeedbackRound::AskAgainWhole(double now_s, const std::string& why) {
+  if (!asked_) return Status::Ok();
+  const std::vector<std::string> candidates = roster_->Dealable(now_s);
+  if (candidates.empty()) return Status::Ok();
+  std::vector<uint32_t> slots;
+  for (int k = 0; k < options_.slots; ++k) slots.push_back(static_cast<uint32_t>(k));
+  const std::vector<SampleWork> work = Deal(slots, candidates, now_s);
+  std::printf("learner: round %u: %s: the round's states asked again\n", round_, why.c_str());
+  std::fflush(stdout);
+  asked_whole_at_s_ = now_s;
+  ++counters_->reasked_rounds;
+  return Request(work, now_s);
+}
+
 Status FeedbackRound::Redeal(double now_s) {
   if (!asked_ || now_s - last_redeal_check_s_ < kRedealCheckSeconds) return Status::Ok();
   last_redeal_check_s_ = now_s;
   const double deadline = options_.config.feedback_deadline_s;
   const double since = std::max(complete_at_s_, asked_whole_at_s_);
   if (complete_at_s_ >= 0 && !options_.person_labels && now_s - since > deadline) {
-    // every slot again, of its holder (or another if it is gone): the frames go out again to
-    // every reader, and a node that missed them gets them (the others keep one of each)
-    const std::vector<std::string> candidates = roster_->Dealable(now_s);
-    if (candidates.empty()) return Status::Ok();
-    std::vector<uint32_t> slots;
-    for (int k = 0; k < options_.slots; ++k) slots.push_back(static_cast<uint32_t>(k));
-    const std::vector<SampleWork> work = Deal(slots, candidates, now_s);
-    std::printf(
-        "learner: round %u: no feedback %.0f s after its states were in "
-        "(learner.feedback_deadline_s %.0f): the round's states asked again, for a node that "
-        "missed their frames\n",
-        round_, now_s - complete_at_s_, deadline);
-    std::fflush(stdout);
-    asked_whole_at_s_ = now_s;
-    ++counters_->reasked_rounds;
-    return Request(work, now_s);
+    char why[160];
+    std::snprintf(why, sizeof(why),
+                  "no feedback %.0f s after its states were in (learner.feedback_deadline_s "
+                  "%.0f), for a node that missed their frames",
+                  now_s - complete_at_s_, deadline);
+    return AskAgainWhole(now_s, why);
   }
   const std::vector<std::string> overdue = ledger_.Overdue(now_s);
   std::set<std::string> lost, late;

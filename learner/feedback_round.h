@@ -75,6 +75,10 @@ class FeedbackRound {
   // suspect from now), to other live actors; asks a round whose feedback is past
   // feedback_deadline_s again whole (looks at most once a second).
   Status Redeal(double now_s);
+  // Asks an asked round again whole, every slot of its holder (or another if it is gone): the
+  // frames go out again to every reader, and a node that missed them (it made a new
+  // participant, `why`) gets them; the others keep one of each. Nothing before the round asked.
+  Status AskAgainWhole(double now_s, const std::string& why);
 
   // Inputs of this round (the loop has checked the round). False: not one of its states.
   bool AddFrame(const LabelFrame& frame, double now_s);

@@ -74,6 +74,7 @@ Status LearnerNode::Connect(int restarts) {
       take->Add<msg::NodeStatus>(statuses_.get(), [loop](const msg::NodeStatus& s) {
         const NodeReport report = FromMessage(s);
         if (report.role == "actor") loop->OnActorStatus(report.node_id);
+        loop->OnNodeStatus(report);
       }));
   std::lock_guard<std::mutex> lock(take_loop_mutex_);
   take_loop_ = std::move(take);

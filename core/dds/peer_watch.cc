@@ -95,14 +95,19 @@ std::vector<std::string> RolesMetOnEveryTopic(
 
 std::unique_ptr<PeerWatch> WatchPeersOf(Participant* participant, const std::string& role,
                                         double deadline_s, const Clock* clock) {
+  const int restarts = participant->options().discovery_restarts;
   return std::make_unique<PeerWatch>(
-      PeersOf(role), deadline_s, clock,
+      PeersOf(role), DeadlineAfter(deadline_s, restarts), clock,
       [participant, role] {
         return RolesMetOnEveryTopic(
             role, [participant](const std::string& t) { return participant->MatchedRolesOn(t); },
             participant->MatchedRoles());
       },
-      participant->options().discovery_restarts);
+      restarts);
+}
+
+double DeadlineAfter(double deadline_s, int restarts) {
+  return deadline_s * static_cast<double>(1 << std::min(std::max(restarts, 0), 3));
 }
 
 void AddPeerWaiting(const PeerWatch& watch, NodeReport* report) {

@@ -79,6 +79,11 @@ std::unique_ptr<PeerWatch> WatchPeersOf(Participant* participant, const std::str
 // waits).
 void AddPeerWaiting(const PeerWatch& watch, NodeReport* report);
 
+// The discovery deadline of a node's participant after `restarts` new ones: `deadline_s`
+// doubled with each, at most 8x (20, 40, 80, 160 s): on a link so lossy that meeting every role
+// takes longer than the deadline, a node must not throw away its handshakes for ever.
+double DeadlineAfter(double deadline_s, int restarts);
+
 // Seconds a node waits before its `restarts`-th new participant: 2, 4, 8, ... at most 60.
 int BackOffSeconds(int restarts);
 // Sleeps `seconds`, waking early once *stop (if given) is set.

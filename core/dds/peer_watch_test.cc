@@ -74,6 +74,17 @@ TEST(PeerWatchTest, ARoleLostIsGivenTheDeadlineToBeMetAgain) {
   EXPECT_TRUE(IsDiscoveryStall(watch.Check()));  // and this one never came back
 }
 
+// A node that starts again with a new participant gives it longer each time (a lossy link can
+// need more than the deadline to meet every role), at most 8x; 0 stays 0 (never).
+TEST(PeerWatchTest, EachNewParticipantIsGivenTwiceTheDeadlineOfTheLast) {
+  EXPECT_EQ(DeadlineAfter(20, 0), 20);
+  EXPECT_EQ(DeadlineAfter(20, 1), 40);
+  EXPECT_EQ(DeadlineAfter(20, 2), 80);
+  EXPECT_EQ(DeadlineAfter(20, 3), 160);
+  EXPECT_EQ(DeadlineAfter(20, 9), 160);
+  EXPECT_EQ(DeadlineAfter(0, 5), 0);
+}
+
 TEST(PeerWatchTest, NeverFiresWithoutADeadlineAndAReplayerIsEveryRole) {
   ManualClock clock;
   PeerWatch patient({"learner"}, 0, &clock, [] { return Roles{}; });

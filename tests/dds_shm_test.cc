@@ -68,6 +68,7 @@ std::set<std::string> ShmFiles() {
 // A participant that exchanged data and was destroyed normally leaves no segment behind.
 TEST(DdsShmTest, NormalTeardownLeavesNoSharedMemoryFiles) {
   const std::set<std::string> before = ShmFiles();
+  std::set<std::string> ours;  // the files the two participants made
   {
     const int domain = testing::UniqueDomainId() + 3;
     auto a = MakeParticipant(domain);
@@ -79,12 +80,15 @@ TEST(DdsShmTest, NormalTeardownLeavesNoSharedMemoryFiles) {
     ASSERT_TRUE((*writer)->Write(testing::SampleLabelFrame(1)).ok());
     msg::LabelFrame got;
     ASSERT_TRUE((*reader)->TakeWithin(20s, &got).ok());
-    // the profile's shared-memory transport is really in use while the participants live
-    EXPECT_GT(ShmFiles().size(), before.size());
+    // the profile's shared-memory transport is really in use while the participants live;
+    // the files judged are this process's own (another suite may make its own meanwhile)
+    ours = ShmFilesOf(getpid());
+    for (auto f = ours.begin(); f != ours.end();) f = before.count(*f) ? ours.erase(f) : ++f;
+    EXPECT_FALSE(ours.empty());
   }
   std::set<std::string> left;
   for (const auto& f : ShmFiles()) {
-    if (before.count(f) == 0) left.insert(f);
+    if (ours.count(f) != 0) left.insert(f);
   }
   std::string names;
   for (const auto& f : left) names += f + " ";

@@ -179,7 +179,9 @@ TEST_F(SystemTest, AKilledActorIsRestartedAndTheRunGoesOn) {
 }
 
 TEST_F(SystemTest, AKilledLearnerResumesWithEveryAcknowledgedRanking) {
-  WriteConfig(/*rounds=*/3, /*interval=*/25600, /*actors=*/1);
+  // round 1 trains for seconds (102400 steps): the kill, a status period after its fit, comes
+  // while it trains (with 25600 steps it had once finished, checkpointing round 2, first)
+  WriteConfig(/*rounds=*/3, /*interval=*/102400, /*actors=*/1);
   auto run = Launch(config_ + " --out " + run_dir_);
   ASSERT_TRUE(WaitForLearner("reward_fits", 2, 180s)) << launcher_log();  // round 1's fit
   const auto learner = FindProcesses({run_dir_, " learner "});
@@ -202,7 +204,7 @@ TEST_F(SystemTest, AKilledLearnerResumesWithEveryAcknowledgedRanking) {
   EXPECT_EQ(CounterOf(status, "rankings"), 3);
   const auto metrics = testing::ReadLines(run_dir_ + "/metrics.csv");
   ASSERT_EQ(metrics.size(), 4u) << ReadFile(run_dir_ + "/metrics.csv");
-  EXPECT_EQ(metrics[3].rfind("2,135.000,76800,", 0), 0u) << metrics[3];
+  EXPECT_EQ(metrics[3].rfind("2,135.000,307200,", 0), 0u) << metrics[3];
   EXPECT_NE(metrics[3].find(",3,0,"), std::string::npos) << metrics[3];  // 3 rankings
 }
 

@@ -76,6 +76,7 @@ clrvis_library(clrvis_dds
   SOURCES
     ${builtin_profile}
     dds/participant.cc
+    dds/discovery_qos.cc
     dds/roles.cc
     dds/security.cc
     dds/run_identity.cc

@@ -1,9 +1,6 @@
 #include "core/dds/participant.h"
 
-#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/common/InstanceHandle.h>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,6 +20,7 @@
 
 #include "core/config.h"
 #include "core/dds/builtin_profile.h"
+#include "core/dds/discovery_qos.h"
 #include "core/dds/roles.h"
 #include "core/dds/security.h"
 
@@ -75,88 +73,6 @@ std::string DefaultProfileFile() {
   }
   return "";
 }
-
-namespace {
-
-// RTPS well-known ports (PB 7400, DG 250, PG 2, d0 0, d1 10)
-int DiscoveryMulticastPort(int domain) { return 7400 + 250 * domain; }
-// participant ids whose ports fit in a domain's block of 250 (the last: 7400 + 250 d + 249)
-constexpr int kParticipantsPerDomain = 120;
-int DiscoveryUnicastPort(int domain, int participant) {
-  return 7400 + 250 * domain + 10 + 2 * participant;
-}
-
-eprosima::fastrtps::rtps::Locator_t UdpLocator(const std::string& address, int port) {
-  eprosima::fastrtps::rtps::Locator_t locator;
-  locator.kind = LOCATOR_KIND_UDPv4;
-  eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address);
-  locator.port = static_cast<uint32_t>(port);
-  return locator;
-}
-
-// The profile's UDP transports, each a copy bound to 127.0.0.1 (the profile's own descriptors
-// are shared by every participant made from it), and discovery by unicast to every participant
-// port of the domain on this host (multicast does not go over the loopback interface).
-Status ApplyLoopbackOnly(const ParticipantOptions& o, fdds::DomainParticipantQos* qos) {
-  auto& transports = qos->transport().user_transports;
-  for (auto& t : transports) {
-    const auto udp =
-        std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t);
-    if (!udp) continue;
-    auto local = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
-    local->interfaceWhiteList = {"127.0.0.1"};
-    t = local;
-  }
-  if (qos->transport().use_builtin_transports) {
-    return InvalidArgument("a loopback-only participant needs a profile with its own transports");
-  }
-  // every participant id a domain's ports leave room for (a host may hold many participants of
-  // one domain: two runs, each with its nodes and actors; two that both came after the
-  // sixteenth would never announce to each other with fewer)
-  auto& builtin = qos->wire_protocol().builtin;
-  for (int participant = 0; participant < kParticipantsPerDomain; ++participant) {
-    builtin.initialPeersList.push_back(
-        UdpLocator("127.0.0.1", DiscoveryUnicastPort(o.domain_id, participant)));
-  }
-  return Status::Ok();
-}
-
-Status ApplyDiscovery(const ParticipantOptions& o, fdds::DomainParticipantQos* qos) {
-  auto& builtin = qos->wire_protocol().builtin;
-  if (!o.peers.empty()) {
-    // unicast to the peers, and multicast still, so this host's own nodes keep finding us
-    builtin.initialPeersList.push_back(
-        UdpLocator("239.255.0.1", DiscoveryMulticastPort(o.domain_id)));
-    for (const std::string& peer : o.peers) {
-      std::string address;
-      int port = 0;
-      CLRVIS_RETURN_IF_ERROR(ParseHostPort(peer, &address, &port));
-      if (port != 0) {
-        builtin.initialPeersList.push_back(UdpLocator(address, port));
-        continue;
-      }
-      for (int participant = 0; participant < 16; ++participant) {
-        builtin.initialPeersList.push_back(
-            UdpLocator(address, DiscoveryUnicastPort(o.domain_id, participant)));
-      }
-    }
-  }
-  if (!o.discovery_server.empty()) {
-    std::string address;
-    int port = 0;
-    CLRVIS_RETURN_IF_ERROR(ParseHostPort(o.discovery_server, &address, &port));
-    eprosima::fastdds::rtps::RemoteServerAttributes server;
-    eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
-    server.metatrafficUnicastLocatorList.push_back(
-        UdpLocator(address, port == 0 ? eprosima::fastdds::rtps::DEFAULT_ROS2_SERVER_PORT : port));
-    builtin.discovery_config.discoveryProtocol =
-        eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
-    builtin.discovery_config.m_DiscoveryServers.push_back(server);
-  }
-  return Status::Ok();
-}
-
-}  // namespace
 
 class Participant::Discovery : public fdds::DomainParticipantListener {
  public:
@@ -366,24 +282,19 @@ std::vector<std::string> Participant::RolesOf(const std::vector<GuidPrefix>& pee
   return roles;
 }
 
-std::vector<std::string> Participant::MatchedRoles() const {
-  std::vector<GuidPrefix> peers;
-  {
-    std::lock_guard<std::mutex> lock(matches_mutex_);
-    for (const auto& [topic, of_topic] : matches_) {
-      for (const auto& [prefix, n] : of_topic) peers.push_back(prefix);
-    }
-  }
-  return RolesOf(peers);
-}
+std::vector<std::string> Participant::MatchedRoles() const { return RolesMatchedOn(nullptr); }
 
 std::vector<std::string> Participant::MatchedRolesOn(const std::string& topic) const {
+  return RolesMatchedOn(&topic);
+}
+
+std::vector<std::string> Participant::RolesMatchedOn(const std::string* topic) const {
   std::vector<GuidPrefix> peers;
   {
     std::lock_guard<std::mutex> lock(matches_mutex_);
-    const auto it = matches_.find(topic);
-    if (it != matches_.end()) {
-      for (const auto& [prefix, n] : it->second) peers.push_back(prefix);
+    for (const auto& [t, of_topic] : matches_) {
+      if (topic != nullptr && t != *topic) continue;
+      for (const auto& [prefix, n] : of_topic) peers.push_back(prefix);
     }
   }
   return RolesOf(peers);

@@ -164,6 +164,8 @@ class Participant {
   explicit Participant(ParticipantOptions options);
   // the roles of `peers` (RoleOfPeer), in the roles table's order, each once
   std::vector<std::string> RolesOf(const std::vector<GuidPrefix>& peers) const;
+  // the roles matched on the endpoints of `*topic`, or of every topic (nullptr)
+  std::vector<std::string> RolesMatchedOn(const std::string* topic) const;
 
   ParticipantOptions options_;
   std::optional<RunId> run_id_;  // when options_.run_id is given and there is no keystore

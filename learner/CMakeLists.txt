@@ -29,6 +29,7 @@ clrvis_library(clrvis_learner
 clrvis_test(learner_test SOURCES ppo_test.cc run_logs_test.cc actor_roster_test.cc
   work_ledger_test.cc work_deal_test.cc
   round_states_test.cc learner_checkpoint_test.cc learner_session_test.cc clrvis_loop_test.cc
+  clrvis_loop_recovery_test.cc
   clrvis_loop_human_log_test.cc
   clrvis_loop_repeat_test.cc checkpoint_policy_test.cc
   DEPS clrvis_learner)

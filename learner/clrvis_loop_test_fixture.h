@@ -1,7 +1,8 @@
-// The CLRVis loop's test fixture (learner/clrvis_loop_test.cc, clrvis_loop_repeat_test.cc):
-// outputs that record what the loop published, frames, chunks and rankings that are functions
-// of their ids alone, and a fixture with a manual clock and a small run's options that feeds a
-// loop its actors' statuses, a round's states and feedback, and rollouts.
+// The CLRVis loop's test fixture (learner/clrvis_loop_test.cc, clrvis_loop_recovery_test.cc,
+// clrvis_loop_repeat_test.cc): outputs that record what the loop published, frames, chunks and
+// rankings that are functions of their ids alone, and a fixture with a manual clock and a small
+// run's options that feeds a loop its actors' statuses, a round's states and feedback, and
+// rollouts.
 #pragma once
 
 #include <gtest/gtest.h>

@@ -11,11 +11,17 @@ namespace {
 
 [[gnu::noinline]] void Crash(volatile int* p) { *p = 1; }
 
-TEST(CrashReportDeathTest, ASegmentationFaultPrintsItsSignalAndStackAndStillKillsTheProcess) {
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
+class CrashReportDeathTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    GTEST_FLAG_SET(death_test_style, "threadsafe");
 #if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "the sanitizer reports fatal signals itself";
+    GTEST_SKIP() << "the sanitizer reports fatal signals itself";
 #endif
+  }
+};
+
+TEST_F(CrashReportDeathTest, ASegmentationFaultPrintsItsSignalAndStackAndStillKillsTheProcess) {
   EXPECT_EXIT(
       {
         InstallCrashReport();
@@ -27,11 +33,7 @@ TEST(CrashReportDeathTest, ASegmentationFaultPrintsItsSignalAndStackAndStillKill
       "\\(addr2line[^\n]*\n.*(core_test|libclrvis)");
 }
 
-TEST(CrashReportDeathTest, AnAbortIsReportedToo) {
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "the sanitizer reports fatal signals itself";
-#endif
+TEST_F(CrashReportDeathTest, AnAbortIsReportedToo) {
   EXPECT_EXIT(
       {
         InstallCrashReport();

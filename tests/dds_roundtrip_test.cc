@@ -164,11 +164,17 @@ namespace {
 // Loopback-only participants find each other by unicast to this host's participant ports: a
 // domain shared by many (two runs on one host, each with its launcher, nodes and 8 actors) still
 // matches two participants that came after the sixteenth.
-TEST(DdsRoundTripTest, ALoopbackOnlyDomainHoldsMoreThanSixteenParticipants) {
+// A loopback-only participant's options on this test's partition and a domain of its own.
+dds::ParticipantOptions LoopbackOnly(int domain_offset) {
   dds::ParticipantOptions o;
-  o.domain_id = testing::UniqueDomainId() + 6;
+  o.domain_id = testing::UniqueDomainId() + domain_offset;
   o.partition = testing::UniquePartition();
   o.loopback_only = true;
+  return o;
+}
+
+TEST(DdsRoundTripTest, ALoopbackOnlyDomainHoldsMoreThanSixteenParticipants) {
+  dds::ParticipantOptions o = LoopbackOnly(6);
   std::vector<std::unique_ptr<dds::Participant>> participants;
   for (int k = 0; k < 24; ++k) {
     o.name = "p" + std::to_string(k);
@@ -185,20 +191,11 @@ TEST(DdsRoundTripTest, ALoopbackOnlyDomainHoldsMoreThanSixteenParticipants) {
   EXPECT_EQ(got.round(), 4u);
 }
 
-}  // namespace
-}  // namespace clrvis
-
-namespace clrvis {
-namespace {
-
 // NodeStatus is keyed by node id: a reader keeps the latest status of every node, however
 // many there are (Fast DDS's default holds 10 instances: a run of 16 actors had 9 of them
 // never heard by its learner, which waited for them until its actors_wait_s).
 TEST(DdsRoundTripTest, AStatusReaderHearsEveryNodeOfARunOfManyActors) {
-  dds::ParticipantOptions o;
-  o.domain_id = testing::UniqueDomainId() + 7;
-  o.partition = testing::UniquePartition();
-  o.loopback_only = true;
+  dds::ParticipantOptions o = LoopbackOnly(7);
   o.name = "statuses";
   auto participant = std::move(dds::Participant::Create(o)).value();
   auto writer = std::move(dds::Writer<msg::NodeStatus>::Create(participant.get())).value();

@@ -50,14 +50,12 @@ std::string Clrvis() { return testing::BuiltProgram("deploy/clrvis"); }
 
 // The run every fault is put on: two rounds, two actors of one env each.
 std::string ChaosConfig() {
-  return testing::ShippedConfigSections("reacher", {"env", "ppo"}) +
-         // a round whose feedback is late (a node missed its frames) is asked again sooner
-         // than by default: the test's time is bounded
-         "learner: {feedback_interval: 10240, rounds: 2, states_per_round: 300, "
-         "feedback_deadline_s: 45}\n"
-         "reward_model: {initial_steps: 200, steps_per_round: 100}\n"
-         "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
-         "actors: {count: 2}\n";
+  testing::ShortRun run;
+  run.actors = 2;
+  // a round whose feedback is late (a node missed its frames) is asked again sooner than by
+  // default: the test's time is bounded
+  run.feedback_deadline_s = 45;
+  return testing::ShortRunConfig(run);
 }
 
 uint64_t ChaosTry() {

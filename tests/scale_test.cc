@@ -39,12 +39,11 @@ std::string Clrvis() { return testing::BuiltProgram("deploy/clrvis"); }
 // Two rounds of 32 rollouts of 512 steps each (whatever N divides them into), 320 states a
 // round: short PPO, the whole loop.
 std::string ScaleConfig(int actors) {
-  return testing::ShippedConfigSections("reacher", {"env", "ppo"}) +
-         "learner: {feedback_interval: 16384, rounds: 2, states_per_round: 320}\n"
-         "reward_model: {initial_steps: 200, steps_per_round: 100}\n"
-         "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
-         "actors: {count: " +
-         std::to_string(actors) + "}\n";
+  testing::ShortRun run;
+  run.interval = 16384;
+  run.states = 320;
+  run.actors = actors;
+  return testing::ShortRunConfig(run);
 }
 
 struct Placement {

@@ -87,7 +87,11 @@ std::string ShortRunConfig(const ShortRun& run) {
   std::ostringstream out;
   out << ShippedConfigSections("reacher", {"env", "ppo"})
       << "learner: {feedback_interval: " << run.interval << ", rounds: " << run.rounds
-      << ", states_per_round: " << run.states << "}\n"
+      << ", states_per_round: " << run.states
+      << (run.feedback_deadline_s > 0
+              ? ", feedback_deadline_s: " + std::to_string(run.feedback_deadline_s)
+              : std::string())
+      << "}\n"
       << "actors: {count: " << run.actors << "}\n"
       << "reward_model: {initial_steps: 200, steps_per_round: 100}\n"
       << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"

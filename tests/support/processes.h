@@ -61,6 +61,7 @@ struct ShortRun {
   int states = 300;  // a round's
   std::string labeler = "{kind: simulated}";
   int domain = 0;
+  double feedback_deadline_s = 0;  // learner.feedback_deadline_s (0: its default)
 };
 // Its config: the shipped env and ppo sections, then the run's learner, actors, reward_model,
 // embedder, labeler and dds sections.

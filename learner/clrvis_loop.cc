@@ -15,6 +15,8 @@ namespace {
 
 // the learner's status names at most this many suspects (the rest are counted)
 constexpr size_t kNamedSuspects = 16;
+// frame readers (embedders, labelers) whose restarts the loop keeps: ids come from the network
+constexpr size_t kMaxFrameReaders = 64;
 
 }  // namespace
 
@@ -171,6 +173,8 @@ void ClrvisLoop::OnActorStatus(const std::string& actor_id) { roster_.Heard(acto
 void ClrvisLoop::OnNodeStatus(const NodeReport& report) {
   if (report.role != "embedder" && report.role != "labeler") return;
   const uint64_t restarts = report.Counter("discovery_restarts").value_or(0);
+  const bool heard_before = reader_restarts_.count(report.node_id) != 0;
+  if (!heard_before && reader_restarts_.size() >= kMaxFrameReaders) return;  // ids from outside
   uint64_t& known = reader_restarts_[report.node_id];  // 0 before it was heard
   // (a restart outside a round's wait for feedback missed no frame of it)
   if (restarts > known && position_.phase == LoopPhase::kFeedback && feedback_->asked()) {

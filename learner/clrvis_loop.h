@@ -142,7 +142,8 @@ class ClrvisLoop {
   void OnActorStatus(const std::string& actor_id);
   // Another node's status (its `discovery_restarts` counter): a frame reader (an embedder, a
   // labeler) that made a new participant since it was last heard may have missed the frames of
-  // the round asked: the round is asked again whole at the next Tick, not at its deadline.
+  // the round asked: the round is asked again whole at the next Tick, not at its deadline. At
+  // most 64 frame readers are kept (their ids come from the network).
   void OnNodeStatus(const NodeReport& report);
 
   bool done() const { return position_.phase == LoopPhase::kDone; }

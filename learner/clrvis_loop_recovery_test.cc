@@ -190,6 +190,32 @@ TEST_F(ClrvisLoopRecoveryTest, ARoundIsAskedAgainWholeWhenAFrameReaderStartsAgai
   EXPECT_EQ(loop->counters().reasked_rounds, 1u);
 }
 
+// The node ids come from the network: the loop keeps the restarts of at most 64 frame readers,
+// and statuses of further ids change nothing.
+TEST_F(ClrvisLoopRecoveryTest, FrameReadersBeyondSixtyFourAreNotKept) {
+  auto loop = Make();
+  Hear(loop.get(), {"actor-0"});
+  Tick(loop.get());
+  const SampleRequest first = out_.requests.back();
+  SendRound(loop.get(), first);
+  Tick(loop.get());
+  for (int k = 0; k < 64; ++k) {
+    NodeReport r;
+    r.role = "labeler";
+    r.node_id = "labeler-" + std::to_string(k);
+    r.Add("discovery_restarts", 0);
+    loop->OnNodeStatus(r);
+  }
+  NodeReport stranger;
+  stranger.role = "embedder";
+  stranger.node_id = "embedder-65";
+  stranger.Add("discovery_restarts", 7);
+  loop->OnNodeStatus(stranger);
+  Tick(loop.get());
+  EXPECT_EQ(out_.requests.size(), 1u);
+  EXPECT_EQ(loop->counters().reasked_rounds, 0u);
+}
+
 TEST_F(ClrvisLoopRecoveryTest, AStalledRolloutIsAskedAgainFromWhereItsSlotGot) {
   auto loop = Make();
   GiveFeedback(loop.get());

@@ -110,6 +110,12 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
     const auto it = roles_.find(prefix);
     return it == roles_.end() ? std::string() : it->second;
   }
+  std::vector<GuidPrefix> Known() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<GuidPrefix> known;
+    for (const auto& [prefix, name] : names_) known.push_back(prefix);
+    return known;
+  }
 
  private:
   mutable std::mutex mutex_;
@@ -283,6 +289,16 @@ std::vector<std::string> Participant::RolesOf(const std::vector<GuidPrefix>& pee
 }
 
 std::vector<std::string> Participant::MatchedRoles() const { return RolesMatchedOn(nullptr); }
+
+std::vector<GuidPrefix> Participant::DiscoveredOfRole(const std::string& role) const {
+  std::vector<GuidPrefix> of_role;
+  for (const GuidPrefix& p : discovery_->Known()) {
+    if (RoleOfPeer(p) == role) of_role.push_back(p);
+  }
+  return of_role;
+}
+
+GuidPrefix Participant::prefix() const { return PrefixOfGuid(participant_->guid()); }
 
 std::vector<std::string> Participant::MatchedRolesOn(const std::string& topic) const {
   return RolesMatchedOn(&topic);

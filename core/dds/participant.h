@@ -156,6 +156,11 @@ class Participant {
   std::vector<std::string> MatchedRoles() const;
   // The same, of the endpoints of `topic` alone. Thread-safe.
   std::vector<std::string> MatchedRolesOn(const std::string& topic) const;
+  // The participants of `role` this one has discovered (with DDS Security: whose handshake
+  // finished), matched or not, by GUID prefix. Thread-safe.
+  std::vector<GuidPrefix> DiscoveredOfRole(const std::string& role) const;
+  // this participant's GUID prefix (with DDS Security: the one derived from its certificate)
+  GuidPrefix prefix() const;
   // By the endpoints' listeners (core/dds/endpoint.h): an endpoint of participant `remote`
   // matched this participant's endpoint of `topic` (+1) or stopped matching (-1). Thread-safe.
   void CountMatch(const std::string& topic, const GuidPrefix& remote, int delta);

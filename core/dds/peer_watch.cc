@@ -21,12 +21,15 @@ std::string Joined(const std::vector<std::string>& roles) {
 }  // namespace
 
 PeerWatch::PeerWatch(std::vector<std::string> needed, double deadline_s, const Clock* clock,
-                     MatchedRoles matched, int restarts)
+                     MatchedRoles matched, int restarts, Discovered discovered,
+                     DescribeMissing describe)
     : needed_(std::move(needed)),
       missing_(needed_),
       deadline_s_(deadline_s),
       clock_(clock),
       matched_(std::move(matched)),
+      discovered_(std::move(discovered)),
+      describe_(std::move(describe)),
       started_s_(clock->Seconds()),
       restarts_(restarts) {
   for (const std::string& role : needed_) met_s_[role] = started_s_;
@@ -40,22 +43,43 @@ Status PeerWatch::Check() {
   const std::vector<std::string> matched = matched_();
   const bool replayer = std::find(matched.begin(), matched.end(), "replayer") != matched.end();
   missing_.clear();
-  bool late = false;
   for (const std::string& role : needed_) {
     if (replayer || std::find(matched.begin(), matched.end(), role) != matched.end()) {
       met_s_[role] = now;
     } else {
       missing_.push_back(role);
-      late |= now - met_s_[role] > deadline_s_;
     }
   }
-  if (!late || deadline_s_ <= 0) return Status::Ok();
+  const double deadline = Deadline();
+  bool late = false;
+  for (const std::string& role : missing_) late |= now - met_s_[role] > deadline;
+  if (!late || deadline <= 0) return Status::Ok();
   stalled_ = true;
+  std::string details;
+  for (const std::string& role : missing_) {
+    const std::string d = describe_ ? describe_(role) : "";
+    if (!d.empty()) details += (details.empty() ? " (" : "; ") + role + ": " + d;
+  }
+  if (!details.empty()) details += ")";
   return Unavailable(std::string(kStallPrefix) + "not every topic shared with " + Joined(missing_) +
                      " matched an endpoint of its participants for " +
-                     std::to_string(static_cast<int>(deadline_s_)) +
-                     " s (dds.discovery_deadline_s): the peers are not up, cannot be reached, or "
-                     "a DDS Security handshake never finished");
+                     std::to_string(static_cast<int>(deadline)) + " s (dds.discovery_deadline_s)" +
+                     details +
+                     ": the peers are not up, cannot be reached, or a DDS Security handshake "
+                     "never finished");
+}
+
+double PeerWatch::Deadline() const {
+  bool all_discovered = discovered_ != nullptr;
+  bool peer_first = false;
+  for (const std::string& role : missing_) {
+    if (!all_discovered) break;
+    const Seen seen = discovered_(role);
+    all_discovered = seen.participants > 0;
+    peer_first |= seen.peer_restarts_first;
+  }
+  if (!all_discovered) return DeadlineAfter(deadline_s_, restarts_);
+  return peer_first ? 1.5 * deadline_s_ : deadline_s_;
 }
 
 double PeerWatch::waited_s() const {
@@ -97,13 +121,38 @@ std::unique_ptr<PeerWatch> WatchPeersOf(Participant* participant, const std::str
                                         double deadline_s, const Clock* clock) {
   const int restarts = participant->options().discovery_restarts;
   return std::make_unique<PeerWatch>(
-      PeersOf(role), DeadlineAfter(deadline_s, restarts), clock,
+      PeersOf(role), deadline_s, clock,
       [participant, role] {
         return RolesMetOnEveryTopic(
             role, [participant](const std::string& t) { return participant->MatchedRolesOn(t); },
             participant->MatchedRoles());
       },
-      restarts);
+      restarts,
+      [participant, role](const std::string& peer) {
+        PeerWatch::Seen seen;
+        const GuidPrefix self = participant->prefix();
+        // a peer gives up on this node only if it watches this node's role
+        const std::vector<std::string> its = PeersOf(peer);
+        const bool watches = std::find(its.begin(), its.end(), role) != its.end();
+        for (const GuidPrefix& p : participant->DiscoveredOfRole(peer)) {
+          ++seen.participants;
+          seen.peer_restarts_first |= watches && self < p;
+        }
+        return seen;
+      },
+      [participant, role](const std::string& peer) {
+        // a participant discovered (with DDS Security: authenticated) but a topic unmatched
+        // points at endpoint discovery; none discovered at the participants' handshake
+        std::string unmatched;
+        for (const std::string& topic : SharedTopics(role, peer)) {
+          const std::vector<std::string> on = participant->MatchedRolesOn(topic);
+          if (std::find(on.begin(), on.end(), peer) == on.end()) {
+            unmatched += (unmatched.empty() ? "" : ", ") + topic;
+          }
+        }
+        return std::to_string(participant->DiscoveredOfRole(peer).size()) +
+               " participant(s) discovered, unmatched on " + unmatched;
+      });
 }
 
 double DeadlineAfter(double deadline_s, int restarts) {

@@ -29,10 +29,22 @@ namespace clrvis::dds {
 class PeerWatch {
  public:
   using MatchedRoles = std::function<std::vector<std::string>()>;
-  // `deadline_s` 0: never stalls.
-  // `restarts`: the participants the node gave up before this one (for its status).
+  // What a node knows of a role's participants: how many it discovered (with DDS Security:
+  // authenticated), and whether one of them gives up first when their endpoints do not match
+  // (the pair's participant of the greater GUID prefix does, if it watches this node's role;
+  // see Deadline()).
+  struct Seen {
+    int participants = 0;
+    bool peer_restarts_first = false;
+  };
+  using Discovered = std::function<Seen(const std::string& role)>;
+  // what a stall's message says of a role not met (e.g. which of its topics matched nothing)
+  using DescribeMissing = std::function<std::string(const std::string& role)>;
+  // `deadline_s` 0: never stalls. `restarts`: the participants the node gave up before this one
+  // (for its status, and the deadline: see Deadline()).
   PeerWatch(std::vector<std::string> needed, double deadline_s, const Clock* clock,
-            MatchedRoles matched, int restarts = 0);
+            MatchedRoles matched, int restarts = 0, Discovered discovered = nullptr,
+            DescribeMissing describe = nullptr);
 
   // Ok while every needed role is matched or was within the deadline; then kUnavailable
   // naming the roles not matched.
@@ -46,12 +58,25 @@ class PeerWatch {
   // "waiting 12 s for its embedder, labeler to match", or "" once all were met
   std::string Waiting() const;
   int restarts() const { return restarts_; }
+  // The deadline that applies now. When a participant of every role not met was discovered (an
+  // endpoint that did not match: Fast DDS 2.9.1 loses one now and then when secure
+  // participants start together, and a new participant is the cure however often it is
+  // needed): `deadline_s`, or half as long again if a peer of one of them gives up first —
+  // both ends of a stalled pair see it at the same moment, and if both made new participants
+  // at once they would start together again, the start that stalls; the half is for the
+  // peer's new participant to match, and bounds the wait when only this end saw the stall (one
+  // side of a pair can match without the other). Otherwise
+  // DeadlineAfter(deadline_s, restarts) (peers not up, unreachable, or a handshake that takes
+  // longer over a poor link: a node must not give up its handshakes for ever).
+  double Deadline() const;
 
  private:
   std::vector<std::string> needed_, missing_;
   double deadline_s_;
   const Clock* clock_;
   MatchedRoles matched_;
+  Discovered discovered_;
+  DescribeMissing describe_;
   double started_s_;
   std::map<std::string, double> met_s_;  // when each role was last matched (or the start)
   int restarts_;
@@ -79,9 +104,10 @@ std::unique_ptr<PeerWatch> WatchPeersOf(Participant* participant, const std::str
 // waits).
 void AddPeerWaiting(const PeerWatch& watch, NodeReport* report);
 
-// The discovery deadline of a node's participant after `restarts` new ones: `deadline_s`
-// doubled with each, at most 8x (20, 40, 80, 160 s): on a link so lossy that meeting every role
-// takes longer than the deadline, a node must not throw away its handshakes for ever.
+// The discovery deadline of a node's participant after `restarts` new ones when a role it needs
+// was not even discovered: `deadline_s` doubled with each, at most 8x (20, 40, 80, 160 s): on a
+// link so lossy that meeting every role takes longer than the deadline, a node must not throw
+// away its handshakes for ever.
 double DeadlineAfter(double deadline_s, int restarts);
 
 // Seconds a node waits before its `restarts`-th new participant: 2, 4, 8, ... at most 60.

@@ -51,6 +51,23 @@ TEST(PeerWatchTest, StallsPastItsDeadlineNamingTheRolesNotMet) {
   EXPECT_FALSE(IsDiscoveryStall(Unavailable("another thing")));
 }
 
+// A stall's message says, for each role not met, what the watch's describer tells of it (the
+// node's: how many of its participants were discovered, which shared topics matched nothing).
+TEST(PeerWatchTest, AStallSaysWhatItKnowsOfEachRoleNotMet) {
+  ManualClock clock;
+  PeerWatch watch(
+      {"learner", "embedder"}, 20, &clock, [] { return Roles{"learner"}; }, 0, nullptr,
+      [](const std::string& role) { return role == "embedder" ? "none discovered" : "?"; });
+  EXPECT_TRUE(watch.Check().ok());
+  clock.Advance(21);
+  const Status s = watch.Check();
+  ASSERT_TRUE(IsDiscoveryStall(s));
+  EXPECT_NE(s.message().find("for 20 s (dds.discovery_deadline_s) (embedder: none discovered)"),
+            std::string::npos)
+      << s.message();
+  EXPECT_EQ(s.message().find("learner: ?"), std::string::npos) << s.message();
+}
+
 // A role met and then lost (its node died; its successor's handshake with this participant
 // stalled) stalls the watch a deadline after it was last matched, not before.
 TEST(PeerWatchTest, ARoleLostIsGivenTheDeadlineToBeMetAgain) {
@@ -83,6 +100,43 @@ TEST(PeerWatchTest, EachNewParticipantIsGivenTwiceTheDeadlineOfTheLast) {
   EXPECT_EQ(DeadlineAfter(20, 3), 160);
   EXPECT_EQ(DeadlineAfter(20, 9), 160);
   EXPECT_EQ(DeadlineAfter(0, 5), 0);
+}
+
+// After restarts the longer deadline is for a role none of whose participants was discovered;
+// a role discovered whose endpoints did not all match gets the first deadline again, however
+// many new participants it took (Fast DDS 2.9.1 loses an endpoint's match now and then).
+TEST(PeerWatchTest, ARoleDiscoveredButNotMatchedGetsTheFirstDeadlineAfterRestarts) {
+  ManualClock clock;
+  PeerWatch::Seen seen;
+  PeerWatch watch(
+      {"learner", "embedder"}, 20, &clock, [] { return Roles{"learner"}; },
+      /*restarts=*/2, [&](const std::string&) { return seen; });
+  EXPECT_TRUE(watch.Check().ok());
+  EXPECT_EQ(watch.Deadline(), 80);  // nothing of the embedder's heard: 20 s doubled twice
+  clock.Advance(21);
+  EXPECT_TRUE(watch.Check().ok());
+  seen.participants = 1;  // its participant was discovered, an endpoint of it never matched
+  clock.Advance(0.5);
+  const Status s = watch.Check();
+  EXPECT_EQ(watch.Deadline(), 20);
+  ASSERT_TRUE(IsDiscoveryStall(s));
+  EXPECT_NE(s.message().find("for 20 s"), std::string::npos) << s.message();
+}
+
+// Of the two ends of a stalled pair only one gives up at the deadline (the greater GUID
+// prefix): the other waits half as long again and meets the new participant instead.
+TEST(PeerWatchTest, OfAStalledPairThePeerThatGivesUpFirstIsWaitedFor) {
+  ManualClock clock;
+  const PeerWatch::Seen seen{1, /*peer_restarts_first=*/true};
+  PeerWatch watch(
+      {"embedder"}, 20, &clock, [] { return Roles{}; }, 0,
+      [&](const std::string&) { return seen; });
+  EXPECT_TRUE(watch.Check().ok());
+  EXPECT_EQ(watch.Deadline(), 30);
+  clock.Advance(25);
+  EXPECT_TRUE(watch.Check().ok());
+  clock.Advance(5.5);
+  EXPECT_TRUE(IsDiscoveryStall(watch.Check()));  // it did not: this end goes after all
 }
 
 TEST(PeerWatchTest, NeverFiresWithoutADeadlineAndAReplayerIsEveryRole) {

@@ -138,6 +138,10 @@ double FramesRun(int domain, const std::string& partition, int count) {
       return -1;
     }
   }
+  if (writer->write_retries() > 0) {  // Fast DDS gave up early on a write (Writer::Write)
+    std::printf("frames: %llu write(s) refused early and tried again\n",
+                static_cast<unsigned long long>(writer->write_retries()));
+  }
   const int status = WaitChild(&child);  // the reader has all of them (or failed)
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return status == 0 ? count / seconds : -1;

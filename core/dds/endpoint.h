@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -35,6 +36,9 @@ namespace internal {
 inline eprosima::fastrtps::Duration_t ToDuration(std::chrono::milliseconds ms) {
   return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms.count() / 1000),
                                         static_cast<uint32_t>((ms.count() % 1000) * 1000000));
+}
+inline std::chrono::nanoseconds ToChrono(const eprosima::fastrtps::Duration_t& d) {
+  return std::chrono::seconds(d.seconds) + std::chrono::nanoseconds(d.nanosec);
 }
 // A reader or writer Fast DDS would not delete (it still has loans or conditions attached):
 // said, for the participant deletes it with the rest.
@@ -125,14 +129,30 @@ class Writer {
   Writer& operator=(const Writer&) = delete;
 
   // Publishes one sample. Fails if a reliable keep-all history stayed full for the topic's
-  // blocking time (the slowest reader is that far behind).
+  // blocking time (the slowest reader is that far behind). Fast DDS 2.9.1 now and then gives
+  // up on a write into a full keep-all history within milliseconds, although the next write
+  // finds room (measured: 1 in ~5 runs of bench/dds_bench's 20,000 frames): such a write is
+  // tried again until the blocking time has passed, and counted (write_retries).
   Status Write(const T& sample) {
-    if (!writer_->write(const_cast<T*>(&sample))) {
-      return Unavailable(std::string("DDS write on '") + TopicTraits<T>::kName +
-                         "' failed (history full or sample not serializable)");
+    using eprosima::fastrtps::types::ReturnCode_t;
+    const auto deadline = std::chrono::steady_clock::now() + blocking_;
+    for (;;) {
+      const ReturnCode_t rc = writer_->write(const_cast<T*>(&sample),
+                                             eprosima::fastrtps::rtps::c_InstanceHandle_Unknown);
+      if (rc == ReturnCode_t::RETCODE_OK) return Status::Ok();
+      const bool full =
+          rc == ReturnCode_t::RETCODE_TIMEOUT || rc == ReturnCode_t::RETCODE_OUT_OF_RESOURCES;
+      if (!full || std::chrono::steady_clock::now() >= deadline) {
+        return Unavailable(std::string("DDS write on '") + TopicTraits<T>::kName +
+                           "' failed (Fast DDS return code " + std::to_string(rc()) +
+                           (full ? ": the history stayed full past its blocking time)" : ")"));
+      }
+      ++write_retries_;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    return Status::Ok();
   }
+  // writes Fast DDS refused before their blocking time had passed, and were tried again
+  uint64_t write_retries() const { return write_retries_.load(); }
 
   // Number of readers currently matched.
   int Matched() const {
@@ -190,11 +210,16 @@ class Writer {
  private:
   Writer(Participant* participant, eprosima::fastdds::dds::DataWriter* writer,
          std::unique_ptr<internal::Matches> matches)
-      : participant_(participant), matches_(std::move(matches)), writer_(writer) {}
+      : participant_(participant),
+        matches_(std::move(matches)),
+        writer_(writer),
+        blocking_(internal::ToChrono(writer->get_qos().reliability().max_blocking_time)) {}
 
   Participant* participant_;
   std::unique_ptr<internal::Matches> matches_;  // outlives writer_ (deleted in ~Writer)
   eprosima::fastdds::dds::DataWriter* writer_;
+  std::chrono::nanoseconds blocking_;  // the topic's max_blocking_time
+  std::atomic<uint64_t> write_retries_{0};
 };
 
 template <typename T>

@@ -118,11 +118,7 @@ TEST_F(ClrvisLoopRecoveryTest, ARoundWhoseFeedbackIsLateIsAskedAgainWhole) {
     options_.run_dir = Dir(person ? "person" : "simulated");
     out_ = RecordingOutputs();
     auto loop = Make();
-    Hear(loop.get(), {"actor-0"});
-    Tick(loop.get());
-    const SampleRequest first = out_.requests.back();
-    SendRound(loop.get(), first);
-    Tick(loop.get());
+    const SampleRequest first = AwaitFeedback(loop.get());
     for (int s = 0; s < 62; ++s) {
       clock_.Advance(1.0);
       Hear(loop.get(), {"actor-0"});
@@ -194,11 +190,7 @@ TEST_F(ClrvisLoopRecoveryTest, ARoundIsAskedAgainWholeWhenAFrameReaderStartsAgai
 // and statuses of further ids change nothing.
 TEST_F(ClrvisLoopRecoveryTest, FrameReadersBeyondSixtyFourAreNotKept) {
   auto loop = Make();
-  Hear(loop.get(), {"actor-0"});
-  Tick(loop.get());
-  const SampleRequest first = out_.requests.back();
-  SendRound(loop.get(), first);
-  Tick(loop.get());
+  const SampleRequest first = AwaitFeedback(loop.get());
   for (int k = 0; k < 64; ++k) {
     NodeReport r;
     r.role = "labeler";

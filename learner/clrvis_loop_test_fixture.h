@@ -180,6 +180,16 @@ class ClrvisLoopTest : public ::testing::Test {
   void Hear(ClrvisLoop* loop, std::initializer_list<const char*> actors) {
     for (const char* a : actors) loop->OnActorStatus(a);
   }
+  // the first round asked of actor-0, its states all in, the loop waiting for its feedback;
+  // the request it was
+  SampleRequest AwaitFeedback(ClrvisLoop* loop) {
+    Hear(loop, {"actor-0"});
+    Tick(loop);
+    const SampleRequest request = out_.requests.back();
+    SendRound(loop, request);
+    Tick(loop);
+    return request;
+  }
   // a round's feedback phase, from the actors' statuses to the fit and the rollout's policy
   void GiveFeedback(ClrvisLoop* loop) {
     Hear(loop, {"actor-0"});

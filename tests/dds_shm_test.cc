@@ -105,8 +105,8 @@ TEST(DdsShmTest, AKilledParticipantsFilesAreCleanedAndALivingOnesKept) {
   auto reader = dds::Reader<msg::PolicyWeights>::Create(alive.get());
   ASSERT_TRUE(reader.ok());
   const std::set<std::string> before = ShmFiles();
-  std::set<std::string> ours;
-  for (const auto& f : before) {
+  std::set<std::string> ours;  // this process's own (another may make and remove its own)
+  for (const auto& f : ShmFilesOf(getpid())) {
     if (none.count(f) == 0) ours.insert(f);
   }
   ASSERT_FALSE(ours.empty());

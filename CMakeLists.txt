@@ -30,6 +30,8 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# DDS Security keystores and identities (Debian libssl-dev, which Fast DDS itself links)
+find_package(OpenSSL REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 # warnings for the project's own targets (generated IDL code is compiled without -Werror)

@@ -79,6 +79,7 @@ clrvis_library(clrvis_dds
     dds/discovery_qos.cc
     dds/roles.cc
     dds/security.cc
+    dds/identity_roster.cc
     dds/run_identity.cc
     dds/topics.cc
     dds/take_loop.cc
@@ -89,7 +90,7 @@ clrvis_library(clrvis_dds
     dds/node_status_msg.cc
     dds/status_beacon.cc
     dds/peer_watch.cc
-  DEPS clrvis_core clrvis_nn clrvis_idl fastrtps fastcdr)
+  DEPS clrvis_core clrvis_nn clrvis_idl fastrtps fastcdr OpenSSL::Crypto)
 
 clrvis_test(core_test SOURCES status_test.cc yaml_tree_test.cc shm_cleanup_test.cc ranking_log_test.cc node_report_test.cc
   rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc crash_report_test.cc DEPS clrvis_core)

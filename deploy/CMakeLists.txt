@@ -34,10 +34,9 @@ clrvis_library(clrvis_deploy
   DEPS clrvis_core clrvis_dds clrvis_learner clrvis_embedder clrvis_labeler
        clrvis_labeler_guard clrvis_labeler_web nlohmann_json::nlohmann_json)
 
-# DDS Security keystores (OpenSSL: Debian libssl-dev, which Fast DDS itself links)
-find_package(OpenSSL REQUIRED)
+# DDS Security keystores (OpenSSL)
 clrvis_library(clrvis_keystore
-  SOURCES keystore.cc security_documents.cc
+  SOURCES keystore.cc pki.cc security_documents.cc
   DEPS clrvis_core clrvis_dds OpenSSL::Crypto)
 
 add_executable(clrvis clrvis_main.cc cmd_env.cc cmd_oracle.cc cmd_tsne.cc cmd_nodes.cc

@@ -222,6 +222,10 @@ CLI::App* AddNode(CLI::App* app, const char* name, const char* description,
   cmd->add_option("--keystore", args->dds.keystore,
                   "DDS Security keystore (clrvis security init; overrides security.keystore): "
                   "the node authenticates as its role, encrypts, and accepts only the run's own");
+  cmd->add_option(
+      "--identity", args->dds.identity,
+      "with a keystore: the identity to authenticate as (e.g. actor-host3, made by "
+      "`clrvis security add`; default: the node's role); its certificate names the role");
   cmd->add_option("--run-id", args->dds.run_id,
                   "the run's id (clrvis run gives it; an actor joining from another host takes "
                   "it from the run's first line): without a keystore, samples are taken only "

@@ -186,7 +186,7 @@ int Launch(const RunArgs& args) {
       progress.Update(r);
       if (dashboard) {
         const auto writer = (*participant)->WriterOf(info);
-        dashboard->Heard(writer.key, writer.host, r);
+        dashboard->Heard(writer.key, writer.host, r, writer.identity);
       }
       last[r.node_id] = std::move(r);
     }

@@ -1,5 +1,6 @@
-// `clrvis security init DIR [--days N]`: a keystore for DDS Security (deploy/keystore.h);
-// `clrvis security export DIR --identity actor --out OUT`: the part of it one host needs.
+// `clrvis security init DIR [--ca CADIR] [--days N]`: a keystore for DDS Security and its
+// offline CA folder (deploy/keystore.h); `security add|revoke|renew DIR NAME`: one identity;
+// `security export DIR --identity NAME,... --out OUT`: the part of it one host needs.
 #include <cstdio>
 
 #include "core/dds/roles.h"
@@ -12,6 +13,7 @@ namespace {
 
 struct SecurityArgs {
   KeystoreOptions init;
+  IdentityOptions identity;
   std::string dir, out;
   std::vector<std::string> identities;
 };
@@ -19,14 +21,47 @@ struct SecurityArgs {
 int Init(const SecurityArgs& args) {
   auto ca = InitKeystore(args.init);
   if (!ca.ok()) return Fail("security init", ca.status(), 2);
+  const std::string ca_dir =
+      args.init.ca_dir.empty() ? DefaultCaDir(args.init.dir) : args.init.ca_dir;
+  std::string names;
+  for (const std::string& n : DefaultIdentities()) names += (names.empty() ? "" : ", ") + n;
   std::printf(
-      "security: keystore %s made, CA '%s', valid %d days\n"
-      "security: identities: %s\n"
-      "security: a run uses it with `security: {keystore: %s}` in its config (or --keystore);\n"
+      "security: keystore %s made, identity CA '%s'; identities %s, valid %d days\n"
+      "security: the CAs' keys are in %s: keep that folder off the nodes' hosts (offline); "
+      "`security add|revoke|renew` need it\n"
+      "security: a run uses the keystore with `security: {keystore: %s}` in its config (or "
+      "--keystore);\n"
       "security: a host of actors needs only `clrvis security export %s --identity actor --out "
-      "DIR` (never ca.key.pem)\n",
-      args.init.dir.c_str(), ca->c_str(), args.init.days, dds::RoleNames().c_str(),
-      args.init.dir.c_str(), args.init.dir.c_str());
+      "DIR` (better: one identity per host, `security add %s actor-HOST --role actor`)\n",
+      args.init.dir.c_str(), ca->c_str(), names.c_str(), args.init.days, ca_dir.c_str(),
+      args.init.dir.c_str(), args.init.dir.c_str(), args.init.dir.c_str());
+  return 0;
+}
+
+int Add(const SecurityArgs& args) {
+  auto subject = AddIdentity(args.identity);
+  if (!subject.ok()) return Fail("security add", subject.status(), 2);
+  std::printf("security: identity %s (%s) added to %s, valid %d days\n", args.identity.name.c_str(),
+              subject->c_str(), args.identity.dir.c_str(), args.identity.days);
+  return 0;
+}
+
+int Revoke(const SecurityArgs& args) {
+  if (Status s = RevokeIdentity(args.identity); !s.ok()) return Fail("security revoke", s, 2);
+  std::printf(
+      "security: identity %s revoked: %s/identity_crl.pem lists it; copy that file to every "
+      "host's keystore (a node refuses a revoked peer at its next handshake)\n",
+      args.identity.name.c_str(), args.identity.dir.c_str());
+  return 0;
+}
+
+int Renew(const SecurityArgs& args) {
+  auto subject = RenewIdentity(args.identity);
+  if (!subject.ok()) return Fail("security renew", subject.status(), 2);
+  std::printf(
+      "security: identity %s (%s) renewed for %d days, its old certificate revoked; copy "
+      "identities/%s and identity_crl.pem to the hosts that use them\n",
+      args.identity.name.c_str(), subject->c_str(), args.identity.days, args.identity.name.c_str());
   return 0;
 }
 
@@ -36,9 +71,21 @@ int Export(const SecurityArgs& args) {
   }
   std::string names;
   for (const std::string& i : args.identities) names += (names.empty() ? "" : ", ") + i;
-  std::printf("security: %s holds the CA certificate, the governance and identities %s\n",
-              args.out.c_str(), names.c_str());
+  std::printf(
+      "security: %s holds the CAs' certificates, the CRL, the governance, every identity's "
+      "certificate, and the keys of %s\n",
+      args.out.c_str(), names.c_str());
   return 0;
+}
+
+void AddIdentityOptions(CLI::App* cmd, IdentityOptions* o, bool with_days) {
+  cmd->add_option("dir", o->dir, "the keystore")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("name", o->name, "the identity (e.g. actor-host3)")->required();
+  cmd->add_option("--ca", o->ca_dir, "the keystore's offline CA folder (default: DIR.ca)");
+  if (with_days) {
+    cmd->add_option("--days", o->days, "validity of the certificate and permissions")
+        ->capture_default_str();
+  }
 }
 
 }  // namespace
@@ -49,14 +96,34 @@ void AddSecurityCommand(CLI::App* app) {
       app->add_subcommand("security", "DDS Security keystores: only a run's own nodes can join it");
   security->require_subcommand(1);
   auto* init = security->add_subcommand(
-      "init", "Make a keystore: a CA, an identity per role (" + dds::RoleNames() +
-                  "), and the governance and permissions documents signed by the CA");
+      "init",
+      "Make a keystore: an identity CA and a permissions CA (their keys in an offline folder), "
+      "an identity per node role, and the signed governance and permissions");
   init->add_option("dir", args->init.dir, "the keystore's folder (new)")->required();
-  init->add_option("--days", args->init.days, "validity of certificates and permissions")
+  init->add_option("--ca", args->init.ca_dir, "the CAs' offline folder (new; default: DIR.ca)");
+  init->add_option("--days", args->init.days, "validity of the identities and their permissions")
       ->capture_default_str();
+  init->add_option("--ca-days", args->init.ca_days, "validity of the CAs")->capture_default_str();
   init->callback([args] { ExitCode() = Init(*args); });
+
+  auto* add = security->add_subcommand(
+      "add", "Issue an identity of a role, for one host or node (e.g. actor-host3 --role actor)");
+  AddIdentityOptions(add, &args->identity, true);
+  add->add_option("--role", args->identity.role, "its role: one of " + dds::RoleNames())
+      ->required();
+  add->callback([args] { ExitCode() = Add(*args); });
+  auto* revoke = security->add_subcommand(
+      "revoke",
+      "Revoke an identity (a lost host's key): every node that has the new CRL refuses it");
+  AddIdentityOptions(revoke, &args->identity, false);
+  revoke->callback([args] { ExitCode() = Revoke(*args); });
+  auto* renew = security->add_subcommand(
+      "renew", "Issue an identity again with a new key and validity, revoking the old one");
+  AddIdentityOptions(renew, &args->identity, true);
+  renew->callback([args] { ExitCode() = Renew(*args); });
+
   auto* exp = security->add_subcommand(
-      "export", "Copy what a host of some roles needs (no CA key) into a new folder");
+      "export", "Copy what a host of some identities needs (no CA key) into a new folder");
   exp->add_option("dir", args->dir, "the keystore")->required()->check(CLI::ExistingDirectory);
   exp->add_option("--identity", args->identities, "identities to take (e.g. actor)")
       ->required()

@@ -99,7 +99,7 @@ int ShowStatus(const StatusArgs& args) {
       const auto writer = participant->WriterOf(info);
       NodeReport r = FromMessage(s);
       if (heard.count(r.role) != 0) heard[r.role] = NodeTable::Clock::now();
-      table.Add(writer.key, writer.host, std::move(r), NodeTable::Clock::now());
+      table.Add(writer.key, writer.host, std::move(r), NodeTable::Clock::now(), writer.identity);
     }
   };
   const auto unheard = [&](NodeTable::Clock::time_point now) {

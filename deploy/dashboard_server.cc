@@ -25,10 +25,11 @@ StatusOr<std::unique_ptr<DashboardServer>> DashboardServer::Start(const Dashboar
 
 DashboardServer::~DashboardServer() { http_.reset(); }
 
-void DashboardServer::Heard(const std::string& writer, const std::string& host, NodeReport report) {
+void DashboardServer::Heard(const std::string& writer, const std::string& host, NodeReport report,
+                            const std::string& identity) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto now = NodeTable::Clock::now();
-  nodes_.Add(writer, host, std::move(report), now);
+  nodes_.Add(writer, host, std::move(report), now, identity);
   nodes_.Forget(now);
 }
 

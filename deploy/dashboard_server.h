@@ -35,7 +35,8 @@ class DashboardServer {
                                                           DashboardSources sources);
   ~DashboardServer();
 
-  void Heard(const std::string& writer, const std::string& host, NodeReport report);
+  void Heard(const std::string& writer, const std::string& host, NodeReport report,
+             const std::string& identity = "");
 
   std::string Url() const { return http_->Url(); }          // with the token: terminal only
   std::string Address() const { return http_->Address(); }  // without it

@@ -1,61 +1,53 @@
 #include "deploy/keystore.h"
 
+#include <dirent.h>
 #include <fcntl.h>
-#include <openssl/bio.h>
-#include <openssl/err.h>
-#include <openssl/evp.h>
-#include <openssl/pem.h>
-#include <openssl/pkcs7.h>
 #include <openssl/rand.h>
-#include <openssl/x509.h>
-#include <openssl/x509v3.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <memory>
 
 #include "core/dds/roles.h"
 #include "core/dds/security.h"
 #include "core/files.h"
+#include "deploy/pki.h"
 #include "deploy/security_documents.h"
 
 namespace clrvis::cli {
 
+CaFiles CaFilesOf(const std::string& ca_dir) {
+  return {ca_dir + "/identity_ca.cert.pem", ca_dir + "/identity_ca.key.pem",
+          ca_dir + "/permissions_ca.cert.pem", ca_dir + "/permissions_ca.key.pem",
+          ca_dir + "/identity_crl.pem"};
+}
+
+std::string DefaultCaDir(const std::string& dir) {
+  std::string d = Absolute(dir);
+  while (d.size() > 1 && d.back() == '/') d.pop_back();
+  return d + ".ca";
+}
+
+std::vector<std::string> DefaultIdentities() {
+  return {"learner", "embedder", "labeler", "actor", "launcher"};
+}
+
 namespace {
 
-template <typename T, void (*Free)(T*)>
-struct Deleter {
-  void operator()(T* p) const { Free(p); }
-};
-using Key = std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>>;
-using Cert = std::unique_ptr<X509, Deleter<X509, X509_free>>;
-using Bio = std::unique_ptr<BIO, Deleter<BIO, BIO_free_all>>;
-using Pkcs7 = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
-using Store = std::unique_ptr<X509_STORE, Deleter<X509_STORE, X509_STORE_free>>;
-using StoreContext = std::unique_ptr<X509_STORE_CTX, Deleter<X509_STORE_CTX, X509_STORE_CTX_free>>;
+constexpr size_t kMaxPem = 1 << 20;
+// an hour of slack for clocks of other hosts that run a little behind
+constexpr std::time_t kClockSlack = 3600;
 
-// OpenSSL's last error, as text, after `what`
-Status OpenSslError(const std::string& what) {
-  char text[256] = "unknown error";
-  if (const unsigned long e = ERR_get_error(); e != 0) ERR_error_string_n(e, text, sizeof(text));
-  ERR_clear_error();
-  return Internal(what + " (OpenSSL: " + text + ")");
-}
-
-std::string BioText(BIO* bio) {
-  BUF_MEM* mem = nullptr;
-  BIO_get_mem_ptr(bio, &mem);
-  return mem == nullptr ? std::string() : std::string(mem->data, mem->length);
-}
-
-// A new file with `text`, created with `mode` (never over an existing one), fsync'd.
+// A new file with `text`, created with `mode` (never over an existing one, never through a
+// symbolic link), fsync'd.
 Status WriteNewFile(const std::string& path, const std::string& text, mode_t mode) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
   if (fd < 0) return IoError("cannot create '" + path + "': " + std::strerror(errno));
   Status s = WriteAll(fd, text.data(), text.size(), path);
+  if (s.ok() && ::fchmod(fd, mode) != 0) s = IoError("cannot chmod '" + path + "'");
   if (s.ok() && ::fsync(fd) != 0) s = IoError("cannot sync '" + path + "'");
   ::close(fd);
   return s;
@@ -68,170 +60,252 @@ Status MakePrivateFolder(const std::string& path) {
   return Status::Ok();
 }
 
-StatusOr<Key> NewKey() {
-  Key key(EVP_EC_gen("P-256"));
-  if (!key) return OpenSslError("cannot make an EC P-256 key");
-  return key;
+Status MakeNewPrivateFolder(const std::string& path) {
+  if (::mkdir(path.c_str(), 0700) != 0) {
+    return errno == EEXIST
+               ? AlreadyExists("'" + path + "' exists (it is never overwritten)")
+               : IoError("cannot create folder '" + path + "': " + std::strerror(errno));
+  }
+  return Status::Ok();
 }
 
-std::string PemOfKey(EVP_PKEY* key) {
-  Bio bio(BIO_new(BIO_s_mem()));
-  PEM_write_bio_PrivateKey(bio.get(), key, nullptr, nullptr, 0, nullptr, nullptr);
-  return BioText(bio.get());
+StatusOr<std::string> Read(const std::string& path) { return ReadFileUpTo(path, kMaxPem); }
+
+StatusOr<pki::KeyAndCertificate> ReadPair(const std::string& key, const std::string& cert) {
+  auto key_pem = Read(key);
+  if (!key_pem.ok()) {
+    return NotFound("cannot read the CA key '" + key +
+                    "': name the keystore's CA folder with --ca (made by `security init`)");
+  }
+  CLRVIS_ASSIGN_OR_RETURN(std::string cert_pem, Read(cert));
+  return pki::KeyAndCertificate{std::move(*key_pem), std::move(cert_pem)};
 }
 
-std::string PemOfCert(X509* cert) {
-  Bio bio(BIO_new(BIO_s_mem()));
-  PEM_write_bio_X509(bio.get(), cert);
-  return BioText(bio.get());
-}
-
-std::string Rfc2253(X509_NAME* name) {
-  Bio bio(BIO_new(BIO_s_mem()));
-  X509_NAME_print_ex(bio.get(), name, 0, XN_FLAG_RFC2253);
-  return BioText(bio.get());
-}
-
-Status AddExtension(X509* cert, X509* issuer, int nid, const char* value) {
-  X509V3_CTX ctx;
-  X509V3_set_ctx_nodb(&ctx);
-  X509V3_set_ctx(&ctx, issuer, cert, nullptr, nullptr, 0);
-  X509_EXTENSION* ext = X509V3_EXT_conf_nid(nullptr, &ctx, nid, value);
-  if (ext == nullptr) return OpenSslError(std::string("cannot make extension ") + value);
-  const int ok = X509_add_ext(cert, ext, -1);
-  X509_EXTENSION_free(ext);
-  return ok == 1 ? Status::Ok() : OpenSslError("cannot add a certificate extension");
-}
-
-struct Validity {
-  std::time_t not_before, not_after;
+struct Cas {
+  pki::KeyAndCertificate identity, permissions;
+  std::string organization;
+  std::time_t not_after = 0;  // of the identity CA: the CRL's next update
 };
 
-// A certificate of `key` with subject CN=`common_name`,O=`organization`, signed by
-// `issuer_key` (and named after `issuer`; itself when null: the CA).
-StatusOr<Cert> NewCertificate(EVP_PKEY* key, const std::string& common_name,
-                              const std::string& organization, const Validity& validity,
-                              X509* issuer, EVP_PKEY* issuer_key) {
-  Cert cert(X509_new());
-  if (!cert) return OpenSslError("cannot allocate a certificate");
-  X509_set_version(cert.get(), 2);
-  unsigned char serial[16];
-  if (RAND_bytes(serial, sizeof(serial)) != 1) return OpenSslError("no random serial number");
-  serial[0] &= 0x7f;  // a positive integer
-  BIGNUM* bn = BN_bin2bn(serial, sizeof(serial), nullptr);
-  BN_to_ASN1_INTEGER(bn, X509_get_serialNumber(cert.get()));
-  BN_free(bn);
-  std::time_t not_before = validity.not_before, not_after = validity.not_after;
-  X509_time_adj_ex(X509_getm_notBefore(cert.get()), 0, 0, &not_before);
-  X509_time_adj_ex(X509_getm_notAfter(cert.get()), 0, 0, &not_after);
-  X509_set_pubkey(cert.get(), key);
-  X509_NAME* name = X509_get_subject_name(cert.get());
-  X509_NAME_add_entry_by_txt(name, "O", MBSTRING_UTF8,
-                             reinterpret_cast<const unsigned char*>(organization.c_str()), -1, -1,
-                             0);
-  X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_UTF8,
-                             reinterpret_cast<const unsigned char*>(common_name.c_str()), -1, -1,
-                             0);
-  X509* signer = issuer == nullptr ? cert.get() : issuer;
-  X509_set_issuer_name(cert.get(), X509_get_subject_name(signer));
-  if (issuer == nullptr) {
-    CLRVIS_RETURN_IF_ERROR(
-        AddExtension(cert.get(), signer, NID_basic_constraints, "critical,CA:TRUE"));
-    CLRVIS_RETURN_IF_ERROR(AddExtension(cert.get(), signer, NID_key_usage,
-                                        "critical,digitalSignature,keyCertSign,cRLSign"));
-  } else {
-    CLRVIS_RETURN_IF_ERROR(
-        AddExtension(cert.get(), signer, NID_basic_constraints, "critical,CA:FALSE"));
-    CLRVIS_RETURN_IF_ERROR(
-        AddExtension(cert.get(), signer, NID_key_usage, "critical,digitalSignature,keyAgreement"));
+// The two CAs of `ca_dir`, checked to be the ones the keystore `dir` trusts
+StatusOr<Cas> ReadCas(const std::string& dir, const std::string& ca_dir) {
+  const CaFiles ca = CaFilesOf(ca_dir);
+  const dds::KeystoreFiles top = dds::KeystoreFilesOf(dir, "");
+  Cas cas;
+  CLRVIS_ASSIGN_OR_RETURN(cas.identity, ReadPair(ca.identity_key, ca.identity_cert));
+  CLRVIS_ASSIGN_OR_RETURN(cas.permissions, ReadPair(ca.permissions_key, ca.permissions_cert));
+  for (const auto& [ours, theirs] : {std::pair{ca.identity_cert, top.identity_ca},
+                                     std::pair{ca.permissions_cert, top.permissions_ca}}) {
+    auto in_keystore = Read(theirs);
+    if (!in_keystore.ok()) return NotFound("'" + dir + "' is not a keystore (no '" + theirs + "')");
+    const auto in_ca_folder = Read(ours);
+    if (!in_ca_folder.ok() || *in_keystore != *in_ca_folder) {
+      return FailedPrecondition("the CA folder '" + ca_dir + "' is not the keystore '" + dir +
+                                "''s ('" + ours + "' differs from '" + theirs + "')");
+    }
   }
-  CLRVIS_RETURN_IF_ERROR(AddExtension(cert.get(), signer, NID_subject_key_identifier, "hash"));
-  if (X509_sign(cert.get(), issuer_key, EVP_sha256()) == 0) {
-    return OpenSslError("cannot sign the certificate of '" + common_name + "'");
-  }
-  return cert;
+  CLRVIS_ASSIGN_OR_RETURN(const pki::CertificateFacts facts, pki::FactsOf(cas.identity.cert_pem));
+  cas.organization = facts.parts.organization;
+  cas.not_after = facts.not_after;
+  return cas;
 }
 
-// `text` signed by the CA as S/MIME with the text detached (openssl smime -sign -text)
-StatusOr<std::string> SignDocument(const std::string& text, X509* ca, EVP_PKEY* ca_key) {
-  const int flags = PKCS7_DETACHED | PKCS7_STREAM | PKCS7_TEXT;
-  Bio in(BIO_new_mem_buf(text.data(), static_cast<int>(text.size())));
-  Pkcs7 p7(PKCS7_sign(ca, ca_key, nullptr, in.get(), flags));
-  if (!p7) return OpenSslError("cannot sign a document");
-  Bio out(BIO_new(BIO_s_mem()));
-  if (SMIME_write_PKCS7(out.get(), p7.get(), in.get(), flags) != 1) {
-    return OpenSslError("cannot write a signed document");
+Status CheckDays(const char* option, int days) {
+  if (days < 1 || days > 36500) {
+    return InvalidArgument(std::string(option) + ": expected 1..36500 days, got " +
+                           std::to_string(days));
   }
-  return BioText(out.get());
+  return Status::Ok();
 }
 
-std::string IsoTime(std::time_t t) {
-  char s[32];
-  std::strftime(s, sizeof(s), "%Y-%m-%dT%H:%M:%S", std::gmtime(&t));
-  return s;
+pki::Validity ValidFor(int days) {
+  const std::time_t now = std::time(nullptr);
+  return {now - kClockSlack, now + static_cast<std::time_t>(days) * 86400};
 }
 
-StatusOr<Cert> ReadCertificate(const std::string& path) {
-  Bio bio(BIO_new_file(path.c_str(), "r"));
-  if (!bio) return NotFound("cannot open certificate '" + path + "'");
-  Cert cert(PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr));
-  if (!cert) return OpenSslError("'" + path + "' is not a PEM certificate");
-  return cert;
+// NAME of ROLE made in `folder` (new): key, certificate, permissions (the XML and the signed)
+StatusOr<std::string> MakeIdentity(const Cas& cas, const std::string& folder,
+                                   const std::string& name, const dds::RoleTopics& role, int days) {
+  const pki::Validity validity = ValidFor(days);
+  CLRVIS_ASSIGN_OR_RETURN(
+      const pki::KeyAndCertificate mine,
+      pki::NewCertificate({name, role.role, cas.organization}, validity, &cas.identity));
+  CLRVIS_ASSIGN_OR_RETURN(const pki::CertificateFacts facts, pki::FactsOf(mine.cert_pem));
+  const std::string permissions = PermissionsXml(
+      role, facts.subject, pki::IsoTime(validity.not_before), pki::IsoTime(validity.not_after));
+  CLRVIS_ASSIGN_OR_RETURN(const std::string signed_permissions,
+                          pki::SignDocument(permissions, cas.permissions));
+  CLRVIS_RETURN_IF_ERROR(MakeNewPrivateFolder(folder));
+  CLRVIS_RETURN_IF_ERROR(WriteNewFile(folder + "/key.pem", mine.key_pem, 0600));
+  CLRVIS_RETURN_IF_ERROR(WriteNewFile(folder + "/cert.pem", mine.cert_pem, 0644));
+  CLRVIS_RETURN_IF_ERROR(WriteNewFile(folder + "/permissions.xml", permissions, 0644));
+  CLRVIS_RETURN_IF_ERROR(WriteNewFile(folder + "/permissions.p7s", signed_permissions, 0644));
+  CLRVIS_RETURN_IF_ERROR(SyncParentDirectory(folder + "/key.pem"));
+  return facts.subject;
+}
+
+// A folder appears complete or not at all: made as a hidden sibling, then renamed into place
+Status RenameNew(const std::string& from, const std::string& to) {
+  if (PathExists(to)) return AlreadyExists("'" + to + "' exists (it is never overwritten)");
+  if (::rename(from.c_str(), to.c_str()) != 0) {
+    return IoError("cannot rename '" + from + "' to '" + to + "': " + std::strerror(errno));
+  }
+  return SyncParentDirectory(to);
+}
+
+Status CheckNewIdentity(const IdentityOptions& o, const dds::RoleTopics** role) {
+  if (!dds::IsIdentityName(o.name)) {
+    return InvalidArgument("'" + o.name +
+                           "' is not an identity's name (1-64 of a-z, 0-9, '.', '_', '-', "
+                           "starting with a letter or digit)");
+  }
+  *role = dds::FindRole(o.role);
+  if (*role == nullptr) {
+    return InvalidArgument("--role: '" + o.role + "' is not a role (one of " + dds::RoleNames() +
+                           ")");
+  }
+  return CheckDays("--days", o.days);
+}
+
+// A half-made identity an interrupted command left behind: said, never removed for the user
+Status CheckNoStaging(const std::string& staging) {
+  if (!PathExists(staging)) return Status::Ok();
+  return FailedPrecondition("'" + staging +
+                            "' is a half-made identity of an interrupted command: remove it, "
+                            "then run the command again");
+}
+
+std::string CaDirOf(const IdentityOptions& o) {
+  return o.ca_dir.empty() ? DefaultCaDir(o.dir) : Absolute(o.ca_dir);
+}
+
+// The new CRL of `cas` revoking what `ca_dir`'s revokes and `serial`, written to the CA folder
+// and then into the keystore (each replaced atomically)
+Status Revoke(const Cas& cas, const std::string& ca_dir, const std::string& dir,
+              const std::string& serial) {
+  const CaFiles ca = CaFilesOf(ca_dir);
+  CLRVIS_ASSIGN_OR_RETURN(const std::string old_crl, Read(ca.crl));
+  CLRVIS_ASSIGN_OR_RETURN(std::vector<std::string> serials, pki::RevokedSerials(old_crl));
+  serials.push_back(serial);
+  CLRVIS_ASSIGN_OR_RETURN(
+      const std::string crl,
+      pki::NewCrl(cas.identity, serials, {std::time(nullptr) - kClockSlack, cas.not_after}));
+  CLRVIS_RETURN_IF_ERROR(ReplaceFile(ca.crl, crl));
+  return ReplaceFile(dds::KeystoreFilesOf(dir, "").crl, crl);
 }
 
 }  // namespace
 
 StatusOr<std::string> InitKeystore(const KeystoreOptions& options) {
-  if (options.days < 1 || options.days > 36500) {
-    return InvalidArgument("--days: expected 1..36500, got " + std::to_string(options.days));
-  }
+  CLRVIS_RETURN_IF_ERROR(CheckDays("--days", options.days));
+  CLRVIS_RETURN_IF_ERROR(CheckDays("--ca-days", options.ca_days));
   const std::string dir = Absolute(options.dir);
-  const dds::KeystoreFiles top = dds::KeystoreFilesOf(dir, "");
-  if (PathExists(top.ca_cert) || PathExists(top.ca_key)) {
-    return AlreadyExists("'" + dir + "' already holds a keystore (it is never overwritten)");
+  const std::string ca_dir = options.ca_dir.empty() ? DefaultCaDir(dir) : Absolute(options.ca_dir);
+  if (ca_dir == dir || ca_dir.rfind(dir + "/", 0) == 0) {
+    return InvalidArgument("the CA folder '" + ca_dir + "' must not be in the keystore '" + dir +
+                           "': the nodes' hosts get the keystore, never the CAs' keys");
+  }
+  for (const std::string& d : {dir, ca_dir}) {
+    if (PathExists(d)) return AlreadyExists("'" + d + "' exists (a keystore is never overwritten)");
   }
   CLRVIS_RETURN_IF_ERROR(MakeDirectories(ParentFolder(dir)));
-  CLRVIS_RETURN_IF_ERROR(MakePrivateFolder(dir));
+  CLRVIS_RETURN_IF_ERROR(MakeDirectories(ParentFolder(ca_dir)));
+  CLRVIS_RETURN_IF_ERROR(MakeNewPrivateFolder(ca_dir));
+  CLRVIS_RETURN_IF_ERROR(MakeNewPrivateFolder(dir));
   CLRVIS_RETURN_IF_ERROR(MakePrivateFolder(dir + "/identities"));
 
   unsigned char tag[4];
-  if (RAND_bytes(tag, sizeof(tag)) != 1) return OpenSslError("no random keystore id");
+  if (RAND_bytes(tag, sizeof(tag)) != 1) return Internal("no random keystore id");
   char id[16];
   std::snprintf(id, sizeof(id), "%02x%02x%02x%02x", tag[0], tag[1], tag[2], tag[3]);
-  const std::string organization = std::string("CLRVis keystore ") + id;
-  const std::time_t now = std::time(nullptr);
-  // an hour of slack for clocks of other hosts that run a little behind
-  const Validity validity{now - 3600, now + static_cast<std::time_t>(options.days) * 86400};
+  Cas cas;
+  cas.organization = std::string("CLRVis keystore ") + id;
+  const pki::Validity validity = ValidFor(options.ca_days);
+  cas.not_after = validity.not_after;
+  CLRVIS_ASSIGN_OR_RETURN(
+      cas.identity,
+      pki::NewCertificate({"CLRVis identity CA", "", cas.organization}, validity, nullptr));
+  CLRVIS_ASSIGN_OR_RETURN(
+      cas.permissions,
+      pki::NewCertificate({"CLRVis permissions CA", "", cas.organization}, validity, nullptr));
+  CLRVIS_ASSIGN_OR_RETURN(const std::string crl, pki::NewCrl(cas.identity, {}, validity));
+  const CaFiles ca = CaFilesOf(ca_dir);
+  CLRVIS_RETURN_IF_ERROR(WriteNewFile(ca.identity_key, cas.identity.key_pem, 0600));
+  CLRVIS_RETURN_IF_ERROR(WriteNewFile(ca.identity_cert, cas.identity.cert_pem, 0644));
+  CLRVIS_RETURN_IF_ERROR(WriteNewFile(ca.permissions_key, cas.permissions.key_pem, 0600));
+  CLRVIS_RETURN_IF_ERROR(WriteNewFile(ca.permissions_cert, cas.permissions.cert_pem, 0644));
+  CLRVIS_RETURN_IF_ERROR(WriteNewFile(ca.crl, crl, 0644));
+  CLRVIS_RETURN_IF_ERROR(SyncParentDirectory(ca.crl));
 
-  CLRVIS_ASSIGN_OR_RETURN(Key ca_key, NewKey());
-  CLRVIS_ASSIGN_OR_RETURN(Cert ca, NewCertificate(ca_key.get(), "CLRVis CA", organization, validity,
-                                                  nullptr, ca_key.get()));
-  CLRVIS_RETURN_IF_ERROR(WriteNewFile(top.ca_key, PemOfKey(ca_key.get()), 0600));
-  CLRVIS_RETURN_IF_ERROR(WriteNewFile(top.ca_cert, PemOfCert(ca.get()), 0644));
+  const dds::KeystoreFiles top = dds::KeystoreFilesOf(dir, "");
+  CLRVIS_RETURN_IF_ERROR(WriteNewFile(top.identity_ca, cas.identity.cert_pem, 0644));
+  CLRVIS_RETURN_IF_ERROR(WriteNewFile(top.permissions_ca, cas.permissions.cert_pem, 0644));
+  CLRVIS_RETURN_IF_ERROR(WriteNewFile(top.crl, crl, 0644));
   const std::string governance = GovernanceXml();
   CLRVIS_RETURN_IF_ERROR(WriteNewFile(dir + "/governance.xml", governance, 0644));
   CLRVIS_ASSIGN_OR_RETURN(const std::string signed_governance,
-                          SignDocument(governance, ca.get(), ca_key.get()));
+                          pki::SignDocument(governance, cas.permissions));
   CLRVIS_RETURN_IF_ERROR(WriteNewFile(top.governance, signed_governance, 0644));
-
-  for (const dds::RoleTopics& role : dds::Roles()) {
-    const dds::KeystoreFiles f = dds::KeystoreFilesOf(dir, role.role);
-    CLRVIS_RETURN_IF_ERROR(MakePrivateFolder(f.identity_dir));
-    CLRVIS_ASSIGN_OR_RETURN(Key key, NewKey());
-    CLRVIS_ASSIGN_OR_RETURN(Cert cert, NewCertificate(key.get(), role.role, organization, validity,
-                                                      ca.get(), ca_key.get()));
-    CLRVIS_RETURN_IF_ERROR(WriteNewFile(f.key, PemOfKey(key.get()), 0600));
-    CLRVIS_RETURN_IF_ERROR(WriteNewFile(f.cert, PemOfCert(cert.get()), 0644));
-    const std::string permissions =
-        PermissionsXml(role, Rfc2253(X509_get_subject_name(cert.get())),
-                       IsoTime(validity.not_before), IsoTime(validity.not_after));
-    CLRVIS_RETURN_IF_ERROR(WriteNewFile(f.identity_dir + "/permissions.xml", permissions, 0644));
-    CLRVIS_ASSIGN_OR_RETURN(const std::string signed_permissions,
-                            SignDocument(permissions, ca.get(), ca_key.get()));
-    CLRVIS_RETURN_IF_ERROR(WriteNewFile(f.permissions, signed_permissions, 0644));
+  for (const std::string& name : DefaultIdentities()) {
+    CLRVIS_RETURN_IF_ERROR(MakeIdentity(cas, dds::KeystoreFilesOf(dir, name).identity_dir, name,
+                                        *dds::FindRole(name), options.days)
+                               .status());
   }
-  CLRVIS_RETURN_IF_ERROR(SyncParentDirectory(top.ca_cert));
-  return Rfc2253(X509_get_subject_name(ca.get()));
+  CLRVIS_RETURN_IF_ERROR(SyncParentDirectory(top.identity_ca));
+  CLRVIS_ASSIGN_OR_RETURN(const pki::CertificateFacts facts, pki::FactsOf(cas.identity.cert_pem));
+  return facts.subject;
+}
+
+StatusOr<std::string> AddIdentity(const IdentityOptions& o) {
+  const dds::RoleTopics* role = nullptr;
+  CLRVIS_RETURN_IF_ERROR(CheckNewIdentity(o, &role));
+  const std::string dir = Absolute(o.dir);
+  CLRVIS_ASSIGN_OR_RETURN(const Cas cas, ReadCas(dir, CaDirOf(o)));
+  const std::string folder = dds::KeystoreFilesOf(dir, o.name).identity_dir;
+  if (PathExists(folder)) {
+    return AlreadyExists("the keystore has an identity '" + o.name + "' ('" + folder +
+                         "'): revoke it first, or renew it");
+  }
+  const std::string staging = dir + "/identities/.new." + o.name;
+  CLRVIS_RETURN_IF_ERROR(CheckNoStaging(staging));
+  CLRVIS_ASSIGN_OR_RETURN(const std::string subject,
+                          MakeIdentity(cas, staging, o.name, *role, o.days));
+  CLRVIS_RETURN_IF_ERROR(RenameNew(staging, folder));
+  return subject;
+}
+
+Status RevokeIdentity(const IdentityOptions& o) {
+  const std::string dir = Absolute(o.dir);
+  if (!dds::IsIdentityName(o.name))
+    return InvalidArgument("'" + o.name + "' is no identity's name");
+  const dds::KeystoreFiles f = dds::KeystoreFilesOf(dir, o.name);
+  auto cert = Read(f.cert);
+  if (!cert.ok()) return NotFound("the keystore '" + dir + "' has no identity '" + o.name + "'");
+  CLRVIS_ASSIGN_OR_RETURN(const Cas cas, ReadCas(dir, CaDirOf(o)));
+  CLRVIS_ASSIGN_OR_RETURN(const pki::CertificateFacts facts, pki::FactsOf(*cert));
+  CLRVIS_RETURN_IF_ERROR(Revoke(cas, CaDirOf(o), dir, facts.serial_hex));
+  CLRVIS_RETURN_IF_ERROR(MakePrivateFolder(dir + "/revoked"));
+  return RenameNew(f.identity_dir, dir + "/revoked/" + o.name + "." + facts.serial_hex);
+}
+
+StatusOr<std::string> RenewIdentity(const IdentityOptions& o) {
+  const std::string dir = Absolute(o.dir);
+  if (!dds::IsIdentityName(o.name))
+    return InvalidArgument("'" + o.name + "' is no identity's name");
+  CLRVIS_ASSIGN_OR_RETURN(const std::string role, dds::RoleOfIdentity(dir, o.name));
+  IdentityOptions renewed = o;
+  renewed.role = role;
+  const dds::RoleTopics* topics = nullptr;
+  CLRVIS_RETURN_IF_ERROR(CheckNewIdentity(renewed, &topics));
+  CLRVIS_ASSIGN_OR_RETURN(const Cas cas, ReadCas(dir, CaDirOf(o)));
+  // the new identity first, beside the old; then the old revoked and the new put in its place
+  const std::string staging = dir + "/identities/.new." + o.name;
+  CLRVIS_RETURN_IF_ERROR(CheckNoStaging(staging));
+  CLRVIS_ASSIGN_OR_RETURN(const std::string subject,
+                          MakeIdentity(cas, staging, o.name, *topics, o.days));
+  CLRVIS_RETURN_IF_ERROR(RevokeIdentity(o));
+  CLRVIS_RETURN_IF_ERROR(RenameNew(staging, dds::KeystoreFilesOf(dir, o.name).identity_dir));
+  return subject;
 }
 
 Status ExportKeystore(const std::string& dir, const std::vector<std::string>& identities,
@@ -242,64 +316,40 @@ Status ExportKeystore(const std::string& dir, const std::vector<std::string>& id
   }
   if (PathExists(out)) return AlreadyExists("'" + out + "' exists: export into a new folder");
   CLRVIS_RETURN_IF_ERROR(MakeDirectories(ParentFolder(Absolute(out))));
-  CLRVIS_RETURN_IF_ERROR(MakePrivateFolder(out));
+  CLRVIS_RETURN_IF_ERROR(MakeNewPrivateFolder(out));
   CLRVIS_RETURN_IF_ERROR(MakePrivateFolder(out + "/identities"));
   auto copy = [](const std::string& from, const std::string& to, mode_t mode) -> Status {
-    CLRVIS_ASSIGN_OR_RETURN(const std::string text, ReadFileUpTo(from, 1 << 20));
+    CLRVIS_ASSIGN_OR_RETURN(const std::string text, Read(from));
     return WriteNewFile(to, text, mode);
   };
   const dds::KeystoreFiles from_top = dds::KeystoreFilesOf(dir, "");
   const dds::KeystoreFiles to_top = dds::KeystoreFilesOf(out, "");
-  CLRVIS_RETURN_IF_ERROR(copy(from_top.ca_cert, to_top.ca_cert, 0644));
+  CLRVIS_RETURN_IF_ERROR(copy(from_top.identity_ca, to_top.identity_ca, 0644));
+  CLRVIS_RETURN_IF_ERROR(copy(from_top.permissions_ca, to_top.permissions_ca, 0644));
+  CLRVIS_RETURN_IF_ERROR(copy(from_top.crl, to_top.crl, 0644));
   CLRVIS_RETURN_IF_ERROR(copy(from_top.governance, to_top.governance, 0644));
+  // every identity's certificate: who each peer is
+  std::vector<std::string> all;
+  if (DIR* d = ::opendir((dir + "/identities").c_str()); d != nullptr) {
+    while (const dirent* e = ::readdir(d)) {
+      if (dds::IsIdentityName(e->d_name)) all.push_back(e->d_name);
+    }
+    ::closedir(d);
+  }
+  for (const std::string& name : all) {
+    const dds::KeystoreFiles from = dds::KeystoreFilesOf(dir, name);
+    const dds::KeystoreFiles to = dds::KeystoreFilesOf(out, name);
+    if (!PathExists(from.cert)) continue;
+    CLRVIS_RETURN_IF_ERROR(MakePrivateFolder(to.identity_dir));
+    CLRVIS_RETURN_IF_ERROR(copy(from.cert, to.cert, 0644));
+  }
   for (const std::string& identity : identities) {
     const dds::KeystoreFiles from = dds::KeystoreFilesOf(dir, identity);
     const dds::KeystoreFiles to = dds::KeystoreFilesOf(out, identity);
-    CLRVIS_RETURN_IF_ERROR(MakePrivateFolder(to.identity_dir));
-    CLRVIS_RETURN_IF_ERROR(copy(from.cert, to.cert, 0644));
     CLRVIS_RETURN_IF_ERROR(copy(from.key, to.key, 0600));
     CLRVIS_RETURN_IF_ERROR(copy(from.permissions, to.permissions, 0644));
   }
-  return SyncParentDirectory(to_top.ca_cert);
-}
-
-StatusOr<std::string> CertificateSubject(const std::string& path) {
-  CLRVIS_ASSIGN_OR_RETURN(Cert cert, ReadCertificate(path));
-  return Rfc2253(X509_get_subject_name(cert.get()));
-}
-
-StatusOr<std::string> VerifySignedDocument(const std::string& signed_path,
-                                           const std::string& ca_path) {
-  CLRVIS_ASSIGN_OR_RETURN(Cert ca, ReadCertificate(ca_path));
-  Bio in(BIO_new_file(signed_path.c_str(), "r"));
-  if (!in) return NotFound("cannot open '" + signed_path + "'");
-  BIO* content = nullptr;
-  Pkcs7 p7(SMIME_read_PKCS7(in.get(), &content));
-  Bio content_owner(content);
-  if (!p7) return OpenSslError("'" + signed_path + "' is not an S/MIME document");
-  STACK_OF(X509)* signers = sk_X509_new_null();
-  sk_X509_push(signers, ca.get());
-  Bio out(BIO_new(BIO_s_mem()));
-  const int ok = PKCS7_verify(p7.get(), signers, nullptr, content, out.get(),
-                              PKCS7_TEXT | PKCS7_NOVERIFY | PKCS7_NOINTERN);
-  sk_X509_free(signers);
-  if (ok != 1) return OpenSslError("'" + signed_path + "' is not signed by '" + ca_path + "'");
-  return BioText(out.get());
-}
-
-Status VerifyCertificate(const std::string& cert_path, const std::string& ca_path) {
-  CLRVIS_ASSIGN_OR_RETURN(Cert ca, ReadCertificate(ca_path));
-  CLRVIS_ASSIGN_OR_RETURN(Cert cert, ReadCertificate(cert_path));
-  Store store(X509_STORE_new());
-  X509_STORE_add_cert(store.get(), ca.get());
-  StoreContext ctx(X509_STORE_CTX_new());
-  X509_STORE_CTX_init(ctx.get(), store.get(), cert.get(), nullptr);
-  if (X509_verify_cert(ctx.get()) != 1) {
-    return FailedPrecondition(
-        "'" + cert_path + "' is not a valid certificate of the CA '" + ca_path +
-        "': " + X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get())));
-  }
-  return Status::Ok();
+  return SyncParentDirectory(to_top.identity_ca);
 }
 
 }  // namespace clrvis::cli

@@ -1,9 +1,19 @@
-// `clrvis security init DIR`: a keystore for DDS Security (layout: core/dds/security.h), as
-// SROS2 makes one for ROS 2. With OpenSSL: a CA (EC P-256, self-signed), for every role of
-// core/dds/roles.h an identity key and certificate signed by the CA, the governance document
-// and each role's permissions document (deploy/security_documents.h) signed by the CA as
-// S/MIME (what Fast DDS's Access-Permissions plugin reads). Private keys are 0600 in 0700
-// folders; nothing is overwritten.
+// `clrvis security init|add|revoke|renew|export`: the keystores of DDS Security (layout:
+// core/dds/security.h), as SROS2 makes them for ROS 2, with two CAs kept apart:
+//
+// - the **offline CA folder** (`security init DIR --ca CADIR`; default DIR.ca) holds the two
+//   CAs' keys: the identity CA, which issues one certificate per node or host
+//   (CN=NAME,OU=ROLE), and the permissions CA, which signs the governance and each identity's
+//   permissions and issues nothing (so that no node's key can sign permissions Fast DDS 2.9.1
+//   accepts: CVE-2023-24010). It is needed only to add, revoke or renew an identity; keep it
+//   off the hosts that run nodes;
+// - the **runtime keystore** DIR holds both CAs' certificates, the identity CA's CRL, the
+//   signed governance and the identities (each one's key 0600 in a 0700 folder). Nodes run with
+//   it, and refuse it if it holds a private key at its top.
+//
+// `init` makes one identity per node role, named after it (learner, embedder, labeler, actor,
+// launcher); a recorder or a replayer only on request (`add NAME --role recorder`). Nothing is
+// ever overwritten; a revoked identity's folder moves to DIR/revoked/.
 #pragma once
 
 #include <string>
@@ -13,29 +23,53 @@
 
 namespace clrvis::cli {
 
+// The offline CA folder's files.
+struct CaFiles {
+  std::string identity_cert, identity_key, permissions_cert, permissions_key, crl;
+};
+CaFiles CaFilesOf(const std::string& ca_dir);
+
+// The CA folder of the keystore `dir` when none is named: DIR.ca beside it.
+std::string DefaultCaDir(const std::string& dir);
+
 struct KeystoreOptions {
-  std::string dir;  // created if missing; must not hold a keystore yet
-  int days = 3650;  // validity of the certificates and permissions
+  std::string dir;     // the runtime keystore: created, must not hold a keystore yet
+  std::string ca_dir;  // the offline CA folder: created, new; empty: DefaultCaDir(dir)
+  int days = 180;      // validity of each identity's certificate and permissions
+  int ca_days = 3650;  // validity of the two CAs and of the CRL
 };
 
-// What was made: the CA's subject, for the command to print.
+// The identities `init` makes: one per node role, and the launcher (`clrvis run`, `status`).
+std::vector<std::string> DefaultIdentities();
+
+// What was made: the identity CA's subject, for the command to print.
 StatusOr<std::string> InitKeystore(const KeystoreOptions& options);
 
-// A keystore for one host: the CA certificate, the signed governance and the identities named
-// (their keys 0600), never the CA's key, copied from `dir` into the new folder `out` (0700) to
-// carry to a host that runs those roles (README, "Actors across hosts").
+struct IdentityOptions {
+  std::string dir, ca_dir;  // the runtime keystore and its CA folder (empty: DefaultCaDir)
+  std::string name;         // core/dds/security.h IsIdentityName: "actor-host3"
+  std::string role;         // one of core/dds/roles.h; for renew: empty (the certificate's)
+  int days = 180;
+};
+
+// A new identity NAME of ROLE: a key, a certificate of the identity CA, and ROLE's permissions
+// signed by the permissions CA. Its certificate's subject, for the command to print.
+StatusOr<std::string> AddIdentity(const IdentityOptions& options);
+
+// NAME's certificate in the identity CA's CRL (DIR's copy replaced atomically: copy it to
+// every host, as the README says), its folder moved to DIR/revoked/NAME.SERIAL. A participant
+// refuses a revoked certificate at its next handshake (Fast DDS's `identity_crl`), its own too.
+Status RevokeIdentity(const IdentityOptions& options);
+
+// NAME made again with a new key and certificate of the same role for `days`, and the old one
+// revoked.
+StatusOr<std::string> RenewIdentity(const IdentityOptions& options);
+
+// A keystore for one host: the CAs' certificates, the CRL, the signed governance, every
+// identity's certificate (so that the host's nodes know who each peer is:
+// core/dds/identity_roster.h), and the key and permissions of the identities named; never a
+// CA's key. Into the new folder `out` (0700).
 Status ExportKeystore(const std::string& dir, const std::vector<std::string>& identities,
                       const std::string& out);
-
-// The subject of the PEM certificate at `path` in RFC 2253 form ("CN=actor,O=...").
-StatusOr<std::string> CertificateSubject(const std::string& path);
-
-// Whether the S/MIME document at `signed_path` carries a valid signature by the CA certificate
-// at `ca_path`; the signed text when it does.
-StatusOr<std::string> VerifySignedDocument(const std::string& signed_path,
-                                           const std::string& ca_path);
-
-// Whether the PEM certificate at `cert_path` was issued and signed by the CA at `ca_path`.
-Status VerifyCertificate(const std::string& cert_path, const std::string& ca_path);
 
 }  // namespace clrvis::cli

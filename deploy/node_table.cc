@@ -41,7 +41,7 @@ std::string Displayable(const std::string& text, size_t limit) {
 }
 
 void NodeTable::Add(const std::string& writer, const std::string& host, NodeReport report,
-                    Clock::time_point now) {
+                    Clock::time_point now, const std::string& identity) {
   report.role = Displayable(report.role, 32);
   report.node_id = Displayable(report.node_id, 48);
   report.detail = Displayable(report.detail);
@@ -58,7 +58,8 @@ void NodeTable::Add(const std::string& writer, const std::string& host, NodeRepo
   if (const auto it = rows_.find(writer); known_host.empty() && it != rows_.end()) {
     known_host = it->second.host;
   }
-  rows_[writer] = Row{writer, std::move(known_host), std::move(report), now};
+  rows_[writer] =
+      Row{writer, std::move(known_host), Displayable(identity, 64), std::move(report), now};
 }
 
 void NodeTable::Forget(Clock::time_point now) {
@@ -81,15 +82,22 @@ std::vector<NodeTable::Row> NodeTable::Rows() const {
 
 std::string NodeTable::Text(Clock::time_point now) const {
   const std::vector<Row> rows = Rows();
-  size_t id_width = 4, host_width = 4;
+  size_t id_width = 4, host_width = 4, identity_width = 0;
   for (const Row& r : rows) {
     id_width = std::max(id_width, r.report.node_id.size());
     host_width = std::max(host_width, r.host.size());
+    if (!r.identity.empty()) identity_width = std::max<size_t>(11, r.identity.size());
   }
+  // the certificate column only under DDS Security
+  const auto identity_cell = [identity_width](const std::string& text) {
+    if (identity_width == 0) return std::string();
+    return text + std::string(identity_width - std::min(identity_width, text.size()) + 2, ' ');
+  };
   char line[512];
-  std::snprintf(line, sizeof(line), "%-*s  %-8s  %-*s  %-8s  %5s  %6s  %s\n",
+  std::snprintf(line, sizeof(line), "%-*s  %-8s  %-*s  %s%-8s  %5s  %6s  %s\n",
                 static_cast<int>(id_width), "NODE", "ROLE", static_cast<int>(host_width), "HOST",
-                "HEALTH", "ROUND", "AGE", "COUNTERS · DETAIL");
+                identity_cell("CERTIFICATE").c_str(), "HEALTH", "ROUND", "AGE",
+                "COUNTERS · DETAIL");
   std::string out = line;
   for (const Row& r : rows) {
     std::string counters;
@@ -98,9 +106,10 @@ std::string NodeTable::Text(Clock::time_point now) const {
         counters += (counters.empty() ? "" : " ") + name + "=" + std::to_string(*value);
       }
     }
-    std::snprintf(line, sizeof(line), "%-*s  %-8s  %-*s  %-8s  %5u  %5.1fs  ",
+    std::snprintf(line, sizeof(line), "%-*s  %-8s  %-*s  %s%-8s  %5u  %5.1fs  ",
                   static_cast<int>(id_width), r.report.node_id.c_str(), r.report.role.c_str(),
                   static_cast<int>(host_width), r.host.empty() ? "?" : r.host.c_str(),
+                  identity_cell(r.identity.empty() ? "?" : r.identity).c_str(),
                   HealthName(r.report.health), r.report.round, AgeSeconds(r, now));
     out += line + counters + (r.report.detail.empty() ? "" : " · " + r.report.detail) + "\n";
   }
@@ -116,6 +125,7 @@ std::string NodeTable::Json(Clock::time_point now) const {
     nodes.push_back({{"node_id", r.report.node_id},
                      {"role", r.report.role},
                      {"host", r.host},
+                     {"identity", r.identity},
                      {"health", HealthName(r.report.health)},
                      {"round", r.report.round},
                      {"age_s", std::round(AgeSeconds(r, now) * 10) / 10},

@@ -27,23 +27,27 @@ class NodeTable {
   static constexpr std::chrono::seconds kForgetAfter{60};
 
   struct Row {
-    std::string writer;  // the participant's GUID prefix (hex): the row's key
-    std::string host;    // "" if it announced none
+    std::string writer;    // the participant's GUID prefix (hex): the row's key
+    std::string host;      // "" if it announced none
+    std::string identity;  // its certificate's name under DDS Security, else ""
     NodeReport report;
     Clock::time_point heard;
   };
 
-  // `writer`: the GUID prefix of the participant that wrote it.
+  // `writer`: the GUID prefix of the participant that wrote it; `identity`: the name of its
+  // authenticated certificate (Participant::WriterOf), if any.
   void Add(const std::string& writer, const std::string& host, NodeReport report,
-           Clock::time_point now);
+           Clock::time_point now, const std::string& identity = "");
   void Forget(Clock::time_point now);  // the nodes not heard for kForgetAfter
   // by role (learner, embedder, labeler, actor, others), then node id
   std::vector<Row> Rows() const;
   size_t size() const { return rows_.size(); }
 
-  // Columns NODE ROLE HOST HEALTH ROUND AGE, the role's key counters, the detail.
+  // Columns NODE ROLE HOST HEALTH ROUND AGE, the role's key counters, the detail; under DDS
+  // Security CERTIFICATE after HOST.
   std::string Text(Clock::time_point now) const;
-  // [{"node_id", "role", "host", "health", "round", "age_s", "detail", "counters": {...}}, ...]
+  // [{"node_id", "role", "host", "identity", "health", "round", "age_s", "detail",
+  //   "counters": {...}}, ...]
   std::string Json(Clock::time_point now) const;
 
  private:

@@ -51,8 +51,22 @@ TEST(NodeTableTest, KeepsOneRowPerWriterInRoleOrder) {
   EXPECT_EQ(json[0]["counters"]["chunks"], 7);
   EXPECT_EQ(json[0]["health"], "ok");
   EXPECT_DOUBLE_EQ(json[4]["age_s"].get<double>(), 2.0);
+  EXPECT_EQ(text.find("CERTIFICATE"), std::string::npos) << text;  // none without security
   table.Forget(t0 + NodeTable::kForgetAfter + std::chrono::milliseconds(500));
   EXPECT_EQ(table.size(), 1u);  // actor-1 was heard a second later
+}
+
+TEST(NodeTableTest, UnderDdsSecurityEachNodesCertificateIsShown) {
+  NodeTable table;
+  const auto t0 = NodeTable::Clock::now();
+  table.Add("aa", "host-3", Report("actor", "actor-0", 1), t0, "actor-host3");
+  table.Add("bb", "host-1", Report("learner", "learner", 1), t0, "learner");
+  const std::string text = table.Text(t0);
+  EXPECT_NE(text.find("CERTIFICATE"), std::string::npos) << text;
+  EXPECT_NE(text.find("host-3  actor-host3  ok"), std::string::npos) << text;
+  const nlohmann::json json = nlohmann::json::parse(table.Json(t0));
+  EXPECT_EQ(json[0]["identity"], "learner");
+  EXPECT_EQ(json[1]["identity"], "actor-host3");
 }
 
 TEST(NodeTableTest, AHostileStatusCannotMoveTheCursorNorGrowTheTable) {

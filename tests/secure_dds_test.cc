@@ -3,18 +3,24 @@
 // without security, and one holding another CA's certificates, never match anything of theirs;
 // the permissions of a role are enforced (an actor cannot publish PolicyWeights or
 // ClusterRanking, nor subscribe to rankings), and a certificate with permissions not its own,
-// or a permissions document changed after signing, is refused.
+// or a permissions document changed after signing, is refused; permissions or a governance
+// signed by a node's own key (CVE-2023-24010's class) grant nothing to its holder and are
+// refused by the run's nodes.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdlib>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fstream>
+#include <map>
 #include <thread>
 
 #include "core/dds/endpoint.h"
 #include "core/dds/security.h"
 #include "core/files.h"
 #include "deploy/keystore.h"
+#include "deploy/pki.h"
+#include "deploy/security_documents.h"
 #include "tests/support/processes.h"
 #include "tests/support/samples.h"
 
@@ -29,7 +35,9 @@ class SecureDdsTest : public ::testing::Test {
     char pattern[] = "/tmp/clrvis-secure-dds-XXXXXX";
     root_ = ::mkdtemp(pattern);
     ASSERT_TRUE(cli::InitKeystore({root_ + "/keys"}).ok());
-    ASSERT_TRUE(cli::InitKeystore({root_ + "/other"}).ok());  // another CA, same roles
+    ASSERT_TRUE(cli::AddIdentity({root_ + "/keys", "", "recorder", "recorder"}).ok());
+    ASSERT_TRUE(cli::AddIdentity({root_ + "/keys", "", "actor-host3", "actor"}).ok());
+    ASSERT_TRUE(cli::InitKeystore({root_ + "/other"}).ok());  // other CAs, same roles
   }
   static void TearDownTestSuite() { std::system(("rm -rf " + root_).c_str()); }
 
@@ -140,6 +148,65 @@ TEST_F(SecureDdsTest, AStrangerAndAnotherCasLearnerNeverMatch) {
   EXPECT_FALSE(eavesdrop->TakeNext(&got));
 }
 
+TEST_F(SecureDdsTest, AStatusIsTakenOnlyAsTheRoleOfItsWritersCertificate) {
+  // an identity of one role cannot be used as another's
+  dds::ParticipantOptions as_learner;
+  as_learner.domain_id = domain_;
+  as_learner.loopback_only = true;
+  as_learner.keystore = Keys();
+  as_learner.identity = "actor-host3";
+  as_learner.role = "learner";
+  const auto refused = dds::Participant::Create(as_learner);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("is a actor's, not a learner's"), std::string::npos)
+      << refused.status().ToString();
+
+  auto watcher = MakeOk("actor", Keys());
+  auto learner = MakeOk("learner", Keys());
+  auto host3 = MakeOk("actor-host3", Keys());
+  ASSERT_TRUE(watcher && learner && host3);
+  auto statuses = std::move(dds::Reader<msg::NodeStatus>::Create(watcher.get())).value();
+  auto from_learner = std::move(dds::Writer<msg::NodeStatus>::Create(learner.get())).value();
+  auto from_host3 = std::move(dds::Writer<msg::NodeStatus>::Create(host3.get())).value();
+  ASSERT_TRUE(from_learner->WaitForReaders(1, 30s).ok());
+  ASSERT_TRUE(from_host3->WaitForReaders(1, 30s).ok());
+  // the actor's certificate says it is the learner, stopping the run (NodeStatus is best
+  // effort: sent until one arrived and was refused); then each says its own role
+  msg::NodeStatus forged = testing::SampleNodeStatus(1);
+  forged.role("learner");
+  forged.health(msg::HEALTH_STOPPING);
+  msg::NodeStatus learners = testing::SampleNodeStatus(2);
+  learners.role("learner");
+  msg::NodeStatus host3s = testing::SampleNodeStatus(2);
+  host3s.role("actor");
+  host3s.node_id("actor-7");
+  std::map<std::string, std::string> taken;  // role -> the certificate that wrote it
+  const auto take = [&] {
+    msg::NodeStatus s;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (statuses->TakeNext(&s, &info)) {
+      EXPECT_NE(s.health(), msg::HEALTH_STOPPING) << "the forged status was taken";
+      taken[s.role()] = watcher->WriterOf(info).identity;
+    }
+  };
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (watcher->foreign_samples() == 0 && std::chrono::steady_clock::now() < deadline) {
+    ASSERT_TRUE(from_host3->Write(forged).ok());
+    std::this_thread::sleep_for(50ms);
+    take();
+  }
+  EXPECT_GE(watcher->foreign_samples(), 1u);
+  EXPECT_TRUE(taken.empty());
+  while (taken.size() < 2 && std::chrono::steady_clock::now() < deadline) {
+    ASSERT_TRUE(from_learner->Write(learners).ok());
+    ASSERT_TRUE(from_host3->Write(host3s).ok());
+    std::this_thread::sleep_for(50ms);
+    take();
+  }
+  EXPECT_EQ(taken["learner"], "learner");
+  EXPECT_EQ(taken["actor"], "actor-host3");
+}
+
 TEST_F(SecureDdsTest, AnActorsPermissionsAreEnforced) {
   auto actor = MakeOk("actor", Keys());
   ASSERT_TRUE(actor);
@@ -187,6 +254,83 @@ TEST_F(SecureDdsTest, PermissionsNotOfTheCertificateOrChangedAreRefused) {
   EXPECT_FALSE(p.ok());
   // the untouched identity, as a control
   EXPECT_TRUE(Make("actor", Keys()).ok());
+}
+
+// What an attacker holding identity `signer`'s files makes of a copy of the keystore (Fast DDS
+// 2.9.1 predates the fix of CVE-2023-24010, which took any signer that chains to the
+// permissions CA): the actor's permissions granting every topic and a governance, both signed
+// by `signer`'s own key, and the identity CA put where the permissions CA was, so that its own
+// participant accepts them.
+std::string AttackersKeystore(const std::string& keys, const std::string& name,
+                              const std::string& signer) {
+  const std::string dir = ParentFolder(keys) + "/" + name;
+  std::system(("rm -rf " + dir + " && cp -a " + keys + " " + dir).c_str());
+  const dds::KeystoreFiles top = dds::KeystoreFilesOf(dir, "");
+  const dds::KeystoreFiles actor = dds::KeystoreFilesOf(dir, "actor");
+  const dds::KeystoreFiles by = dds::KeystoreFilesOf(dir, signer);
+  const cli::pki::KeyAndCertificate key{testing::ReadFile(by.key), testing::ReadFile(by.cert)};
+  const std::string subject = cli::pki::FactsOf(testing::ReadFile(actor.cert)).value().subject;
+  const dds::RoleTopics everything{"actor", dds::FindRole("replayer")->publish,
+                                   dds::FindRole("recorder")->subscribe};
+  const std::string permissions =
+      cli::PermissionsXml(everything, subject, "2020-01-01T00:00:00", "2099-01-01T00:00:00");
+  std::ofstream(actor.permissions) << cli::pki::SignDocument(permissions, key).value();
+  std::ofstream(top.governance) << cli::pki::SignDocument(cli::GovernanceXml(), key).value();
+  std::ofstream(top.permissions_ca) << testing::ReadFile(top.identity_ca);
+  return dir;
+}
+
+TEST_F(SecureDdsTest, PermissionsANodeSignedItselfGrantNothing) {
+  for (const char* signer : {"actor", "learner"}) {
+    SCOPED_TRACE(std::string("signed by the key of ") + signer);
+    const std::string forged = AttackersKeystore(Keys(), std::string("forged-") + signer, signer);
+    // the attacker's participant is made, and may publish rankings and maps (for itself)
+    auto attacker = MakeOk("actor", forged);
+    ASSERT_TRUE(attacker);
+    auto rankings_out = dds::Writer<msg::ClusterRanking>::Create(attacker.get());
+    auto maps_out = dds::Writer<msg::StateMap>::Create(attacker.get());
+    ASSERT_TRUE(rankings_out.ok() && maps_out.ok()) << rankings_out.status().ToString();
+
+    // the run's learner and labeler, and the labeler's own ranking writer as the control
+    auto learner = MakeOk("learner", Keys());
+    auto labeler = MakeOk("labeler", Keys());
+    ASSERT_TRUE(learner && labeler);
+    auto rankings_in = std::move(dds::Reader<msg::ClusterRanking>::Create(learner.get())).value();
+    auto maps_in = std::move(dds::Reader<msg::StateMap>::Create(labeler.get())).value();
+    auto real_rankings = std::move(dds::Writer<msg::ClusterRanking>::Create(labeler.get())).value();
+    ASSERT_TRUE(real_rankings->WaitForReaders(1, 30s).ok());
+    std::this_thread::sleep_for(3s);  // as long again for the attacker's to match, if they could
+    EXPECT_EQ((*rankings_out)->Matched(), 0);
+    EXPECT_EQ((*maps_out)->Matched(), 0);
+    EXPECT_EQ(rankings_in->Matched(), 1);
+    for (int i = 0; i < 5; ++i) {
+      ASSERT_TRUE((*rankings_out)->Write(testing::SampleClusterRanking(1000 + i)).ok());
+      ASSERT_TRUE((*maps_out)->Write(testing::SampleStateMap(1000 + i)).ok());
+    }
+    ASSERT_TRUE(real_rankings->Write(testing::SampleClusterRanking(7)).ok());
+    msg::ClusterRanking ranking;
+    ASSERT_TRUE(rankings_in->TakeWithin(30s, &ranking).ok());
+    EXPECT_EQ(ranking.round(), 7u);
+    std::this_thread::sleep_for(1s);
+    EXPECT_FALSE(rankings_in->TakeNext(&ranking)) << "a ranking of round " << ranking.round();
+    msg::StateMap map;
+    EXPECT_FALSE(maps_in->TakeNext(&map)) << "a map of round " << map.round();
+  }
+}
+
+TEST_F(SecureDdsTest, AGovernanceOrPermissionsSignedByANodeAreRefusedByTheRunsOwn) {
+  // the attacker's documents put into a legitimate node's keystore (the CAs left as they are)
+  const std::string forged = AttackersKeystore(Keys(), "planted", "actor");
+  const std::string planted = ParentFolder(Keys()) + "/planted-governance";
+  std::system(("rm -rf " + planted + " && cp -a " + Keys() + " " + planted).c_str());
+  std::ofstream(planted + "/governance.p7s") << testing::ReadFile(forged + "/governance.p7s");
+  EXPECT_FALSE(Make("learner", planted).ok());
+  const std::string permissions = ParentFolder(Keys()) + "/planted-permissions";
+  std::system(("rm -rf " + permissions + " && cp -a " + Keys() + " " + permissions).c_str());
+  std::ofstream(permissions + "/identities/actor/permissions.p7s")
+      << testing::ReadFile(forged + "/identities/actor/permissions.p7s");
+  EXPECT_FALSE(Make("actor", permissions).ok());
+  EXPECT_TRUE(Make("actor", Keys()).ok());  // the control
 }
 
 }  // namespace

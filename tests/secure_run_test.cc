@@ -32,11 +32,16 @@ class SecureRunTest : public ::testing::Test {
     base_ = ::testing::TempDir() + "/secure_run_" + std::to_string(getpid()) + "_" +
             ::testing::UnitTest::GetInstance()->current_test_info()->name();
     std::system(("rm -rf " + base_ + " && mkdir -p " + base_).c_str());
+    // each keystore with a recorder and a replayer, made on request
     for (const char* keys : {"keys", "other"}) {
-      auto init =
-          testing::StartClrvis(std::string("security init ") + base_ + "/" + keys, Log("init"));
-      ASSERT_TRUE(init.has_value());
-      ASSERT_EQ(init->Wait(60s), std::optional<int>(0)) << ReadFile(Log("init"));
+      const std::string dir = base_ + "/" + keys;
+      for (const std::string& command :
+           {"security init " + dir, "security add " + dir + " recorder --role recorder",
+            "security add " + dir + " replayer --role replayer"}) {
+        auto made = testing::StartClrvis(command, Log("init"));
+        ASSERT_TRUE(made.has_value());
+        ASSERT_EQ(made->Wait(60s), std::optional<int>(0)) << ReadFile(Log("init"));
+      }
     }
     testing::ShortRun run;
     run.domain = domain_;

@@ -30,7 +30,7 @@ namespace fdds = eprosima::fastdds::dds;
 
 ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const SecurityConfig& security,
                                          const DdsOverrides& overrides, const std::string& name,
-                                         const std::string& identity) {
+                                         const std::string& role) {
   ParticipantOptions o;
   o.profile_file = config.profile_file;
   o.profile_name = config.profile;
@@ -42,7 +42,8 @@ ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const Security
       overrides.discovery_server.empty() ? config.discovery_server : overrides.discovery_server;
   o.loopback_only = overrides.loopback_only;
   o.keystore = overrides.keystore.empty() ? security.keystore : overrides.keystore;
-  o.identity = identity.empty() ? name : identity;
+  o.role = role.empty() ? name : role;
+  o.identity = overrides.identity.empty() ? o.role : overrides.identity;
   o.run_id = overrides.run_id;
   o.discovery_deadline_s = config.discovery_deadline_s;
   return o;
@@ -129,10 +130,16 @@ Participant::Participant(ParticipantOptions options) : options_(std::move(option
 Participant::SampleWriter Participant::WriterOf(
     const eprosima::fastdds::dds::SampleInfo& info) const {
   const GuidPrefix prefix = PrefixOfGuid(info.sample_identity.writer_guid());
-  return {Hex(prefix.data(), prefix.size()), discovery_->HostOf(prefix)};
+  KnownIdentity who;
+  if (roster_ == nullptr || !roster_->Find(prefix, &who)) who.name.clear();
+  return {Hex(prefix.data(), prefix.size()), discovery_->HostOf(prefix), who.name};
 }
 
 std::string Participant::RoleOfPeer(const GuidPrefix& prefix) const {
+  if (roster_ != nullptr) {
+    KnownIdentity who;
+    return roster_->Find(prefix, &who) && FindRole(who.role) != nullptr ? who.role : "";
+  }
   if (run_id_) return RoleOf(*run_id_, prefix).value_or("");
   // the role it announced, else the one its name starts with ("actor-3": actor)
   std::string role = discovery_->RoleOf(prefix);
@@ -173,9 +180,21 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   char host[256] = {};
   if (gethostname(host, sizeof(host) - 1) != 0) std::snprintf(host, sizeof(host), "unknown");
   qos.properties().properties().emplace_back(kHostProperty, host, /*propagate=*/true);
-  if (!resolved.identity.empty()) {
-    qos.properties().properties().emplace_back(kRoleProperty, resolved.identity,
-                                               /*propagate=*/true);
+  if (resolved.identity.empty()) resolved.identity = resolved.role;
+  if (!resolved.keystore.empty()) {
+    CLRVIS_RETURN_IF_ERROR(CheckKeystore(resolved.keystore, resolved.identity));
+    CLRVIS_ASSIGN_OR_RETURN(const std::string role,
+                            RoleOfIdentity(resolved.keystore, resolved.identity));
+    if (resolved.role.empty()) resolved.role = role;
+    if (role != resolved.role) {
+      return InvalidArgument("identity '" + resolved.identity + "' of keystore '" +
+                             resolved.keystore + "' is a " + role + "'s, not a " + resolved.role +
+                             "'s: give the node an identity of its role (--identity NAME)");
+    }
+  }
+  if (resolved.role.empty()) resolved.role = resolved.identity;
+  if (!resolved.role.empty()) {
+    qos.properties().properties().emplace_back(kRoleProperty, resolved.role, /*propagate=*/true);
   }
   CLRVIS_RETURN_IF_ERROR(ApplyDiscovery(resolved, &qos));
   if (resolved.loopback_only) {
@@ -190,7 +209,6 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
       return InvalidArgument(
           "a discovery server is not used with DDS Security here: give the hosts as peers");
     }
-    CLRVIS_RETURN_IF_ERROR(CheckKeystore(resolved.keystore, resolved.identity));
     for (const auto& [name, value] : SecurityProperties(resolved.keystore, resolved.identity)) {
       qos.properties().properties().emplace_back(name, value);
     }
@@ -201,9 +219,12 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   // derives the prefix from the certificate, and the permissions decide instead
   if (!resolved.run_id.empty() && resolved.keystore.empty()) {
     CLRVIS_ASSIGN_OR_RETURN(const RunId id, ParseRunId(resolved.run_id));
-    CLRVIS_ASSIGN_OR_RETURN(const GuidPrefix prefix, PrefixOf(id, resolved.identity));
+    CLRVIS_ASSIGN_OR_RETURN(const GuidPrefix prefix, PrefixOf(id, resolved.role));
     std::copy(prefix.begin(), prefix.end(), qos.wire_protocol().prefix.value);
     self->run_id_ = id;
+  }
+  if (!resolved.keystore.empty()) {
+    self->roster_ = std::make_unique<IdentityRoster>(resolved.keystore);
   }
   self->discovery_ = std::make_unique<Discovery>();
   // the listener is told of participants found and lost (no status of the mask is wanted)
@@ -257,9 +278,14 @@ StatusOr<fdds::Topic*> Participant::GetTopic(const std::string& topic_name,
 
 bool Participant::Accepts(const eprosima::fastrtps::rtps::InstanceHandle_t& writer,
                           const char* topic, const std::string* claimed_role) {
-  if (!run_id_) return true;
-  const std::optional<std::string> role =
-      RoleOf(*run_id_, PrefixOfGuid(eprosima::fastrtps::rtps::iHandle2GUID(writer)));
+  if (!run_id_ && roster_ == nullptr) return true;
+  const GuidPrefix prefix = PrefixOfGuid(eprosima::fastrtps::rtps::iHandle2GUID(writer));
+  std::optional<std::string> role;
+  if (roster_ != nullptr) {
+    if (std::string r = RoleOfPeer(prefix); !r.empty()) role = r;
+  } else {
+    role = RoleOf(*run_id_, prefix);
+  }
   // a replayer of the run speaks for the roles it recorded
   const bool ok = role && MayPublish(*role, topic) &&
                   (claimed_role == nullptr || *claimed_role == *role || *role == "replayer");

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/config.h"
+#include "core/dds/identity_roster.h"
 #include "core/dds/run_identity.h"
 #include "core/status.h"
 
@@ -58,8 +59,12 @@ struct ParticipantOptions {
   // to this host's participants besides shared memory): a one-host run without DDS Security,
   // which nothing off the machine can join or read
   bool loopback_only = false;
+  // what this participant is ("learner", "actor", ...: core/dds/roles.h). Empty: with a
+  // keystore, the role its identity's certificate names; without, `identity`.
+  std::string role;
   // DDS Security (core/dds/security.h): the keystore's folder (absolute), and which of its
-  // identities this participant is ("learner", "actor", ...). Empty keystore: no security.
+  // identities this participant is ("learner", "actor-host3", ...; empty: `role`), whose
+  // certificate must name `role`. Empty keystore: no security.
   std::string keystore;
   std::string identity;
   // Without a keystore: the run's id (core/dds/run_identity.h, 14 hex digits). The
@@ -82,17 +87,18 @@ struct DdsOverrides {
   std::string discovery_server;
   bool loopback_only = false;  // (ParticipantOptions::loopback_only)
   std::string keystore;        // overrides security.keystore
+  std::string identity;        // the keystore's identity to use (default: the node's role)
   std::string run_id;          // (ParticipantOptions::run_id)
   // a run across hosts without a keystore: said explicitly (otherwise refused)
   bool insecure = false;
 };
 
-// The options of a participant named `name` of a run with these dds and security sections and
-// overrides, as `identity` of the keystore (empty: `name`): the one place a run config becomes
-// participant options.
+// The options of a participant named `name` of `role` (empty: `name`) of a run with these dds
+// and security sections and overrides, as the overrides' identity of the keystore (none: the
+// role's own): the one place a run config becomes participant options.
 ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const SecurityConfig& security,
                                          const DdsOverrides& overrides, const std::string& name,
-                                         const std::string& identity = "");
+                                         const std::string& role = "");
 
 // The participant part (GUID prefix) of a Fast DDS GUID.
 GuidPrefix PrefixOfGuid(const eprosima::fastrtps::rtps::GUID_t& guid);
@@ -126,22 +132,26 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
   const ParticipantOptions& options() const { return options_; }
 
-  // Whether a sample of `topic` from the writer with this handle is the run's to take (always,
-  // without a run id); `claimed_role`: the role a NodeStatus says it is of (nullptr for other
-  // topics). A sample refused is counted. Thread-safe.
+  // Whether a sample of `topic` from the writer with this handle is the run's to take: its
+  // writer's role (with a keystore: its authenticated certificate's, core/dds/identity_roster.h;
+  // else by the run id; without either, every sample is taken) may publish `topic`, and is
+  // `claimed_role`, the role a NodeStatus says it is of (nullptr for other topics). A sample
+  // refused is counted. Thread-safe.
   bool Accepts(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, const char* topic,
                const std::string* claimed_role);
   // samples refused by Accepts: not from a writer of the run that may publish their topic
   uint64_t foreign_samples() const { return foreign_.load(); }
 
-  // The role of the discovered participant with GUID prefix `prefix`: by the run id in it when
-  // this participant has one, else by the role it announced (kRoleProperty) or, failing that,
-  // its name ("actor-3": actor); "" if unknown or not of the run. Thread-safe.
+  // The role of the discovered participant with GUID prefix `prefix`: with a keystore, its
+  // certificate's; else by the run id in it when this participant has one, else by the role it
+  // announced (kRoleProperty) or, failing that, its name ("actor-3": actor); "" if unknown or
+  // not of the run. Thread-safe.
   std::string RoleOfPeer(const GuidPrefix& prefix) const;
-  // Who wrote a sample: its participant's GUID prefix as hex (a key per participant), and the
-  // host name that participant announced (kHostProperty; "" if unknown). Thread-safe.
+  // Who wrote a sample: its participant's GUID prefix as hex (a key per participant), the host
+  // name that participant announced (kHostProperty; "" if unknown), and with a keystore the
+  // name of its certificate ("" if none of the keystore's). Thread-safe.
   struct SampleWriter {
-    std::string key, host;
+    std::string key, host, identity;
   };
   SampleWriter WriterOf(const eprosima::fastdds::dds::SampleInfo& info) const;
   static constexpr const char* kHostProperty = "clrvis.host";
@@ -174,6 +184,7 @@ class Participant {
 
   ParticipantOptions options_;
   std::optional<RunId> run_id_;  // when options_.run_id is given and there is no keystore
+  std::unique_ptr<IdentityRoster> roster_;  // with a keystore
   std::atomic<uint64_t> foreign_{0};
   std::mutex mutex_;
   mutable std::mutex matches_mutex_;

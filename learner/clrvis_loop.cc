@@ -95,8 +95,12 @@ double ClrvisLoop::MeanRecentReturn() const {
 
 // --- inputs -------------------------------------------------------------------------------------
 
-void ClrvisLoop::OnChunk(const RolloutChunk& c) {
+void ClrvisLoop::OnChunk(const RolloutChunk& c, const std::string& identity) {
   if (done()) return;
+  if (!identities_.Speaks(c.actor_id, identity)) {
+    ++counters_.impersonations;
+    return;
+  }
   const auto malformed = [this](const Status& why) {
     if (++counters_.malformed_chunks <= 5) {
       std::fprintf(stderr, "learner: dropped a chunk: %s\n", why.ToString().c_str());
@@ -112,6 +116,10 @@ void ClrvisLoop::OnChunk(const RolloutChunk& c) {
     ++counters_.malformed_chunks;  // weights this learner never published
     return;
   }
+  if (!rollout_ledger_.WasOffered(c.slot, c.actor_id)) {
+    ++counters_.undealt_work;  // the first copy of a slot is not for any actor to send
+    return;
+  }
   auto took = ppo_->AddChunk(c);
   if (!took.ok()) return malformed(took.status());
   ++counters_.chunks;
@@ -122,7 +130,11 @@ void ClrvisLoop::OnChunk(const RolloutChunk& c) {
   }
 }
 
-void ClrvisLoop::OnFrame(const LabelFrame& f) {
+void ClrvisLoop::OnFrame(const LabelFrame& f, const std::string& identity) {
+  if (!identities_.Speaks(f.actor_id, identity)) {
+    ++counters_.impersonations;
+    return;
+  }
   // the state vector is what is learnt from; the frame's oracle reward is for the simulated
   // labelers and, here, only for the reward model's agreement in metrics.csv
   if (f.state.size() != static_cast<size_t>(ppo_->obs_dim()) ||
@@ -132,6 +144,10 @@ void ClrvisLoop::OnFrame(const LabelFrame& f) {
   }
   if (position_.phase != LoopPhase::kFeedback || f.round != static_cast<uint32_t>(round())) {
     ++counters_.stale_frames;
+    return;
+  }
+  if (!feedback_->OfferedTo(f)) {
+    ++counters_.undealt_work;
     return;
   }
   if (!feedback_->AddFrame(f, Now())) {
@@ -168,7 +184,13 @@ void ClrvisLoop::OnComparisons(const ComparisonSet& c) {
   feedback_->SetComparisons(c);
 }
 
-void ClrvisLoop::OnActorStatus(const std::string& actor_id) { roster_.Heard(actor_id, Now()); }
+void ClrvisLoop::OnActorStatus(const std::string& actor_id, const std::string& identity) {
+  if (!identities_.Claim(actor_id, identity)) {
+    ++counters_.impersonations;
+    return;
+  }
+  roster_.Heard(actor_id, Now());
+}
 
 void ClrvisLoop::OnNodeStatus(const NodeReport& report) {
   if (report.role != "embedder" && report.role != "labeler") return;
@@ -484,6 +506,8 @@ NodeReport ClrvisLoop::Report() const {
   r.Add("frames", c.frames);
   r.Add("stale_frames", c.stale_frames);
   r.Add("malformed_frames", c.malformed_frames);
+  r.Add("undealt_work", c.undealt_work);
+  r.Add("impersonations", c.impersonations);
   r.Add("stale_feedback", c.stale_feedback);
   r.Add("malformed_feedback", c.malformed_feedback);
   r.Add("republished", c.republished);

@@ -51,6 +51,7 @@
 #include "core/rollout_chunk.h"
 #include "core/sampling.h"
 #include "core/thread_pool.h"
+#include "learner/actor_identities.h"
 #include "learner/actor_roster.h"
 #include "learner/comparison_dataset.h"
 #include "learner/feedback_round.h"
@@ -104,6 +105,11 @@ class LoopOutputs {
 struct LearnerCounters {
   uint64_t chunks = 0, stale_chunks = 0, malformed_chunks = 0;
   uint64_t frames = 0, stale_frames = 0, malformed_frames = 0;
+  // chunks and frames of a slot never given to the actor that says it made them
+  uint64_t undealt_work = 0;
+  // statuses, chunks and frames of an actor id sent under another certificate than the one
+  // that announced it (learner/actor_identities.h)
+  uint64_t impersonations = 0;
   uint64_t stale_feedback = 0, malformed_feedback = 0;
   uint64_t republished = 0;      // rollouts dealt again after a stall
   uint64_t sample_requests = 0;  // in this session, re-asks included
@@ -134,12 +140,14 @@ class ClrvisLoop {
   // Stopped before the end: keeps the place (checkpoint).
   Status Stop();
 
-  void OnChunk(const RolloutChunk& chunk);
-  void OnFrame(const LabelFrame& frame);
+  // `identity`: the certificate of the sample's writer under DDS Security (Participant::
+  // WriterOf), "" without it; an actor id is its first announcer's (learner/actor_identities.h).
+  void OnChunk(const RolloutChunk& chunk, const std::string& identity = "");
+  void OnFrame(const LabelFrame& frame, const std::string& identity = "");
   void OnRanking(const ClusterRanking& ranking);
   void OnComparisons(const ComparisonSet& comparisons);
-  // An actor's status: it is live.
-  void OnActorStatus(const std::string& actor_id);
+  // An actor's status, written under `identity`: it is live (if the id is that identity's).
+  void OnActorStatus(const std::string& actor_id, const std::string& identity = "");
   // Another node's status (its `discovery_restarts` counter): a frame reader (an embedder, a
   // labeler) that made a new participant since it was last heard may have missed the frames of
   // the round asked: the round is asked again whole at the next Tick, not at its deadline. At
@@ -209,6 +217,7 @@ class ClrvisLoop {
   double last_stall_check_s_ = -1e300;
   bool publish_pending_ = false;  // the fit is done: publish the policy on the next tick
   ActorRoster roster_;
+  ActorIdentities identities_;
   WorkLedger rollout_ledger_;  // who holds which rollout slot of the current parameters
   LearnerCounters counters_;
   std::unique_ptr<FeedbackRound> feedback_;

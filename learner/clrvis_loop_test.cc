@@ -115,9 +115,10 @@ TEST_F(ClrvisLoopTest, TrainsOnChunksOfThePublishedParametersPlacedBySlot) {
   RolloutChunk bad = ChunkOf(v, 0, 0, 64);
   bad.obs_dim = 17;
   loop->OnChunk(bad);
-  loop->OnChunk(ChunkOf(v, 1, 0, 64));   // a slot the run does not have
+  loop->OnChunk(ChunkOf(v, 1, 0, 64));  // a slot the run does not have: dealt to no one
+  EXPECT_EQ(loop->counters().undealt_work, 1u);
   loop->OnChunk(ChunkOf(v, 0, 30, 10));  // steps 0..29 never came: a gap
-  EXPECT_EQ(loop->counters().malformed_chunks, 4u);
+  EXPECT_EQ(loop->counters().malformed_chunks, 3u);
   loop->OnChunk(ChunkOf(v, 0, 0, 40));
   Tick(loop.get());
   EXPECT_EQ(loop->ppo().update(), 0);    // 40 of 64 steps
@@ -140,6 +141,29 @@ TEST_F(ClrvisLoopTest, TrainsOnChunksOfThePublishedParametersPlacedBySlot) {
   EXPECT_EQ(curve[0].rfind("update,env_steps,round,episodes,oracle_return", 0), 0u);
   EXPECT_EQ(curve[1].rfind("1,64,0,", 0), 0u) << curve[1];
   EXPECT_EQ(Lines("curve_wall.csv").size(), 2u);
+}
+
+// Under DDS Security an actor id is the certificate's that announced it first; and work of a
+// slot is taken only from an actor it was given to.
+TEST_F(ClrvisLoopTest, WorkIsTakenOnlyFromTheActorItWasDealtToUnderItsOwnCertificate) {
+  auto loop = Make();
+  loop->OnActorStatus("actor-0", "actor-host1");
+  loop->OnActorStatus("actor-0", "actor-host2");  // another host's key says it is actor-0
+  EXPECT_EQ(loop->counters().impersonations, 1u);
+  GiveFeedback(loop.get());
+  const uint64_t v = out_.policies.back().version;
+  ASSERT_EQ(out_.policies.back().order.work.size(), 1u);
+  EXPECT_EQ(out_.policies.back().order.work[0].actor_id, "actor-0");
+  loop->OnChunk(ChunkOf(v, 0, 0, 64), "actor-host2");  // the first copy, under another key
+  EXPECT_EQ(loop->counters().impersonations, 2u);
+  loop->OnActorStatus("actor-9", "actor-host2");
+  loop->OnChunk(ChunkOf(v, 0, 0, 64, "actor-9"), "actor-host2");  // its own id, not its slot
+  EXPECT_EQ(loop->counters().undealt_work, 1u);
+  EXPECT_EQ(loop->counters().chunks, 0u);
+  loop->OnChunk(ChunkOf(v, 0, 0, 64), "actor-host1");  // the holder's
+  Tick(loop.get());
+  EXPECT_EQ(loop->counters().chunks, 1u);
+  EXPECT_EQ(loop->ppo().update(), 1);
 }
 
 TEST_F(ClrvisLoopTest, EndsTheRoundAfterItsStepsThenFinishesTheRun) {

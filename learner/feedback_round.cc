@@ -102,6 +102,7 @@ Status FeedbackRound::Request(const std::vector<SampleWork>& work, double now_s,
     ledger_.Deal(w.slot, w.actor_id, now_s);
     asked.insert(w.actor_id);
   }
+  for (const SampleWork& w : copies) ledger_.Offer(w.slot, w.actor_id);
   CLRVIS_RETURN_IF_ERROR(outputs_->RequestStates(r));
   states_.CountRequest();
   ++counters_->sample_requests;
@@ -190,6 +191,10 @@ Status FeedbackRound::Redeal(double now_s) {
               round_, slots.size(), owed, candidates.size());
   std::fflush(stdout);
   return Status::Ok();
+}
+
+bool FeedbackRound::OfferedTo(const LabelFrame& f) const {
+  return ledger_.WasOffered(PlaceOf(f.state_id).slot, f.actor_id);
 }
 
 bool FeedbackRound::AddFrame(const LabelFrame& f, double now_s) {

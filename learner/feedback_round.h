@@ -82,6 +82,9 @@ class FeedbackRound {
 
   // Inputs of this round (the loop has checked the round). False: not one of its states.
   bool AddFrame(const LabelFrame& frame, double now_s);
+  // Whether the frame's sample slot was asked of the actor that says it sent it (dealt, or a
+  // copy) in this round: a frame of a slot not its own is not taken.
+  bool OfferedTo(const LabelFrame& frame) const;
   void SetRanking(const ClusterRanking& ranking) { pending_ranking_ = ranking; }
   void SetComparisons(const ComparisonSet& set) { pending_comparisons_ = set; }
 

@@ -61,19 +61,25 @@ Status LearnerNode::Connect(int restarts) {
   CLRVIS_ASSIGN_OR_RETURN(statuses_, dds::Reader<msg::NodeStatus>::Create(p));
   auto take = std::make_unique<dds::TakeLoop>();
   ClrvisLoop* loop = loop_.get();
-  CLRVIS_RETURN_IF_ERROR(take->Add<msg::RolloutChunk>(
-      chunks_.get(), [loop](const msg::RolloutChunk& c) { loop->OnChunk(FromMessage(c)); }));
-  CLRVIS_RETURN_IF_ERROR(take->Add<msg::LabelFrame>(
-      frames_.get(), [loop](const msg::LabelFrame& f) { loop->OnFrame(FromMessage(f)); }));
+  // an actor's work and status with the certificate it came under (learner/actor_identities.h)
+  using Writer = dds::Participant::SampleWriter;
+  CLRVIS_RETURN_IF_ERROR(take->AddWithWriter<msg::RolloutChunk>(
+      chunks_.get(), [loop](const msg::RolloutChunk& c, const Writer& w) {
+        loop->OnChunk(FromMessage(c), w.identity);
+      }));
+  CLRVIS_RETURN_IF_ERROR(take->AddWithWriter<msg::LabelFrame>(
+      frames_.get(), [loop](const msg::LabelFrame& f, const Writer& w) {
+        loop->OnFrame(FromMessage(f), w.identity);
+      }));
   CLRVIS_RETURN_IF_ERROR(take->Add<msg::ClusterRanking>(
       rankings_.get(), [loop](const msg::ClusterRanking& r) { loop->OnRanking(FromMessage(r)); }));
   CLRVIS_RETURN_IF_ERROR(take->Add<msg::Comparisons>(
       comparisons_.get(),
       [loop](const msg::Comparisons& c) { loop->OnComparisons(FromMessage(c)); }));
-  CLRVIS_RETURN_IF_ERROR(
-      take->Add<msg::NodeStatus>(statuses_.get(), [loop](const msg::NodeStatus& s) {
+  CLRVIS_RETURN_IF_ERROR(take->AddWithWriter<msg::NodeStatus>(
+      statuses_.get(), [loop](const msg::NodeStatus& s, const Writer& w) {
         const NodeReport report = FromMessage(s);
-        if (report.role == "actor") loop->OnActorStatus(report.node_id);
+        if (report.role == "actor") loop->OnActorStatus(report.node_id, w.identity);
         loop->OnNodeStatus(report);
       }));
   std::lock_guard<std::mutex> lock(take_loop_mutex_);

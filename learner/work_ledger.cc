@@ -26,9 +26,20 @@ void WorkLedger::Deal(uint32_t unit, const std::string& actor, double now_s) {
   u.holder = actor;
   u.finished = false;
   ++u.deals;
+  u.offered.insert(actor);
   Holder& h = holders_[actor];
   h.clock_s = now_s;
   if (!was_busy) h.last_move_s = -1;  // the time it held nothing is no interval of its work
+}
+
+void WorkLedger::Offer(uint32_t unit, const std::string& actor) {
+  const auto u = units_.find(unit);
+  if (u != units_.end()) u->second.offered.insert(actor);
+}
+
+bool WorkLedger::WasOffered(uint32_t unit, const std::string& actor) const {
+  const auto u = units_.find(unit);
+  return u != units_.end() && u->second.offered.count(actor) != 0;
 }
 
 void WorkLedger::Moved(uint32_t unit, double now_s) {

@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,11 @@ class WorkLedger {
   void Clear();
   // `unit` is `actor`'s from `now_s`; the actor's clock restarts.
   void Deal(uint32_t unit, const std::string& actor, double now_s);
+  // `actor` was given a copy of `unit` (its holder stays who it was).
+  void Offer(uint32_t unit, const std::string& actor);
+  // Whether `unit` was dealt to `actor`, or a copy of it given, since the last Clear(): work of
+  // it from any other actor is not the learner's to take.
+  bool WasOffered(uint32_t unit, const std::string& actor) const;
   // Work of `unit` arrived at `now_s`: its holder's clock restarts, the interval is measured.
   void Moved(uint32_t unit, double now_s);
   // `unit` needs nothing more: it no longer keeps its holder on the clock.
@@ -72,6 +78,7 @@ class WorkLedger {
     std::string holder;
     bool finished = false;
     int deals = 0;
+    std::set<std::string> offered;  // every actor dealt it or given a copy
   };
   struct Holder {
     double clock_s = 0;       // when its clock last started

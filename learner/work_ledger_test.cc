@@ -26,6 +26,23 @@ TEST(WorkLedgerTest, AHolderThatDeliversNothingIsOverdueAfterItsFirstDeadline) {
   EXPECT_EQ(ledger.UnitsOf("a"), std::vector<uint32_t>{0});
 }
 
+TEST(WorkLedgerTest, AUnitIsOfferedToEveryActorDealtItOrGivenACopyUntilCleared) {
+  WorkLedger ledger;
+  ledger.Deal(0, "a", 1.0);
+  ledger.Offer(0, "c");      // a copy: a stays the holder
+  ledger.Deal(0, "b", 2.0);  // taken from a: a's work of it still counts
+  ledger.Offer(7, "c");      // a unit never dealt has no copies
+  EXPECT_TRUE(ledger.WasOffered(0, "a"));
+  EXPECT_TRUE(ledger.WasOffered(0, "b"));
+  EXPECT_TRUE(ledger.WasOffered(0, "c"));
+  EXPECT_EQ(ledger.HolderOf(0), "b");
+  EXPECT_FALSE(ledger.WasOffered(0, "d"));
+  EXPECT_FALSE(ledger.WasOffered(1, "a"));
+  EXPECT_FALSE(ledger.WasOffered(7, "c"));
+  ledger.Clear();
+  EXPECT_FALSE(ledger.WasOffered(0, "a"));
+}
+
 TEST(WorkLedgerTest, FinishedUnitsAndIdleActorsAreNeverOverdue) {
   WorkLedger ledger(WorkDeadlines{5.0, 4.0, 2.0});
   ledger.Deal(0, "a", 0.0);

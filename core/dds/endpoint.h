@@ -282,6 +282,8 @@ class Reader {
     return Status::Ok();
   }
 
+  Participant* participant() const { return participant_; }
+
   int Matched() const {
     eprosima::fastdds::dds::SubscriptionMatchedStatus status;
     reader_->get_subscription_matched_status(status);

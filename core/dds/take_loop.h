@@ -28,6 +28,17 @@ class TakeLoop {
   // outlive the loop.
   template <typename T>
   Status Add(Reader<T>* reader, std::function<void(const T&)> handler) {
+    return AddWithWriter<T>(
+        reader, [handler = std::move(handler)](const T& sample, const Participant::SampleWriter&) {
+          handler(sample);
+        });
+  }
+
+  // The same, with who wrote each sample (Participant::WriterOf: under DDS Security, the
+  // certificate of its writer).
+  template <typename T>
+  Status AddWithWriter(Reader<T>* reader,
+                       std::function<void(const T&, const Participant::SampleWriter&)> handler) {
     auto* condition = reader->raw()->create_readcondition(
         eprosima::fastdds::dds::NOT_READ_SAMPLE_STATE, eprosima::fastdds::dds::ANY_VIEW_STATE,
         eprosima::fastdds::dds::ANY_INSTANCE_STATE);
@@ -41,8 +52,9 @@ class TakeLoop {
     entry.reader = reader->raw();
     entry.drain = [reader, sample, handler = std::move(handler)](size_t budget) {
       size_t taken = 0;
-      while (taken < budget && reader->TakeNext(sample.get())) {
-        handler(*sample);
+      eprosima::fastdds::dds::SampleInfo info;
+      while (taken < budget && reader->TakeNext(sample.get(), &info)) {
+        handler(*sample, reader->participant()->WriterOf(info));
         ++taken;
       }
       return taken;

@@ -11,6 +11,7 @@ StatusOr<std::unique_ptr<DashboardServer>> DashboardServer::Start(const Dashboar
   std::unique_ptr<DashboardServer> d(new DashboardServer(std::move(sources)));
   GuardedServerOptions http;
   http.what = "the dashboard";
+  http.cookie_role = "dashboard";
   http.host = options.host;
   http.port = options.port;
   http.token = options.token;

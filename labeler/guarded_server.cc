@@ -3,10 +3,69 @@
 #include <httplib.h>
 #include <sys/socket.h>
 
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 namespace clrvis {
+
+namespace {
+
+// cpp-httplib's connections, each on a thread of its own up to `max` at once (threads are
+// made as they are needed and kept), the rest queued: a slow client holds only its own thread
+class ConnectionThreads : public httplib::TaskQueue {
+ public:
+  explicit ConnectionThreads(size_t max) : max_(max) {}
+  ~ConnectionThreads() override { shutdown(); }
+
+  void enqueue(std::function<void()> fn) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    tasks_.push_back(std::move(fn));
+    if (idle_ == 0 && threads_.size() < max_) {
+      threads_.emplace_back([this] { Work(); });
+    } else {
+      ready_.notify_one();
+    }
+  }
+
+  void shutdown() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (stopping_) return;
+      stopping_ = true;
+    }
+    ready_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+
+ private:
+  void Work() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      ++idle_;
+      ready_.wait(lock, [this] { return stopping_ || !tasks_.empty(); });
+      --idle_;
+      if (tasks_.empty()) return;  // stopping, nothing left
+      std::function<void()> task = std::move(tasks_.front());
+      tasks_.pop_front();
+      lock.unlock();
+      task();  // serves the connection and closes its socket
+      lock.lock();
+    }
+  }
+
+  const size_t max_;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<std::function<void()>> tasks_;
+  std::vector<std::thread> threads_;
+  size_t idle_ = 0;
+  bool stopping_ = false;
+};
+
+}  // namespace
 
 void GuardedHttpServer::Reply(httplib::Response& res, int status, const std::string& reason) {
   res.status = status;
@@ -28,13 +87,18 @@ StatusOr<std::unique_ptr<GuardedHttpServer>> GuardedHttpServer::Create(
   if (s->options_.token.empty()) {
     CLRVIS_ASSIGN_OR_RETURN(s->options_.token, PageGuard::NewToken());
   }
-  s->guard_ = std::make_unique<PageGuard>(s->options_.token, options.host);
   s->server_->set_payload_max_length(options.max_body_bytes);
+  const size_t max_connections = std::max<size_t>(1, options.max_connections);
+  s->server_->new_task_queue = [max_connections] { return new ConnectionThreads(max_connections); };
+  s->server_->set_read_timeout(options.read_timeout_s, 0);
+  s->server_->set_keep_alive_timeout(options.read_timeout_s);
   // cpp-httplib's default also sets SO_REUSEPORT, with which a second process could bind the
   // port and take half of the connections: reusing an address in TIME_WAIT is all that is needed
-  s->server_->set_socket_options([](socket_t sock) {
+  int listening = -1;
+  s->server_->set_socket_options([&listening](socket_t sock) {
     int yes = 1;
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+    listening = sock;
   });
   GuardedHttpServer* self = s.get();
   // before any route: the Host, and the first load's token traded for the cookie
@@ -75,6 +139,17 @@ StatusOr<std::unique_ptr<GuardedHttpServer>> GuardedHttpServer::Create(
                        " for " + options.what +
                        ": the port is in use or the address is not this machine's");
   }
+  // Debian's cpp-httplib listens with a backlog of 5: while slow clients wait to be accepted a
+  // real one's SYN is dropped (and sent again a second later). A listening socket takes a new
+  // backlog from listen() again.
+  if (listening >= 0) ::listen(listening, static_cast<int>(std::max<size_t>(max_connections, 128)));
+  s->server_->set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+  });
+  // the guard knows the server's port: its cookie is the server's own
+  s->guard_ = std::make_unique<PageGuard>(s->options_.token, options.host,
+                                          PageGuard::CookieNameOf(options.cookie_role, s->port_));
   if (!IsLoopbackHost(options.host)) {
     std::fprintf(stderr,
                  "%s listens on %s:%d for other machines; its traffic, the token included, is "

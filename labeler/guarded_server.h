@@ -8,6 +8,12 @@
 // /api/. Authorised() is the check the routes that carry data make. Request bodies are limited
 // in size. The port is not shared (no SO_REUSEPORT): a second server on it fails to start.
 //
+// Slow clients (slowloris): each connection has a thread of its own, up to max_connections at
+// once (beyond, they wait for one to end), so connections that trickle a request in cannot keep
+// a real one waiting; a connection that sends nothing for read_timeout_s is closed. (cpp-httplib
+// 0.11 bounds each read, not a whole request: one trickling a byte a second holds its thread
+// until its headers' size limits end it.)
+//
 // Routes are added to http() between Create and Listen; cpp-httplib answers on its own threads.
 #pragma once
 
@@ -29,13 +35,16 @@ struct Response;
 namespace clrvis {
 
 struct GuardedServerOptions {
-  std::string what = "the page";  // for messages: "the labeling page", "the dashboard"
+  std::string what = "the page";     // for messages: "the labeling page", "the dashboard"
+  std::string cookie_role = "page";  // in the server's cookie name (PageGuard::CookieNameOf)
   std::string host = "127.0.0.1";
   int port = 0;                  // 0: any free port
   std::string token;             // empty: a new one (PageGuard::NewToken)
   bool allow_remote = false;     // a host that is not a loopback address needs it
   std::string allow_remote_how;  // what to set to mean it ("labeler.human.allow_remote: true")
   size_t max_body_bytes = 1 << 20;
+  size_t max_connections = 256;  // served at once
+  int read_timeout_s = 2;        // a connection silent this long is closed
 };
 
 class GuardedHttpServer {
@@ -56,6 +65,8 @@ class GuardedHttpServer {
   static void Reply(httplib::Response& res, int status, const std::string& reason);
 
   int port() const { return port_; }
+  // the name of the cookie that authorises a browser here (PageGuard::CookieNameOf)
+  const std::string& cookie_name() const { return guard_->cookie_name(); }
   const std::string& token() const { return options_.token; }
   std::string Url() const;      // with the token: for the person's terminal only
   std::string Address() const;  // without it: for logs

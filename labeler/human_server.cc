@@ -26,6 +26,7 @@ StatusOr<std::unique_ptr<HumanLabelServer>> HumanLabelServer::Start(
   std::unique_ptr<HumanLabelServer> s(new HumanLabelServer(options, std::move(on_ranking)));
   GuardedServerOptions http;
   http.what = "the labeling page";
+  http.cookie_role = "labeler";
   http.host = options.host;
   http.port = options.port;
   http.token = options.token;
@@ -187,10 +188,6 @@ void HumanLabelServer::Routes() {
                             .dump(),
                         "application/json");
       });
-  if (!options_.static_dir.empty()) {
-    server.set_mount_point("/", options_.static_dir);
-    return;
-  }
   // the page itself carries no data: it is served without the token, its API calls carry the
   // cookie
   server.Get(R"(/|/index\.html|/app\.js|/app\.css)", [](const httplib::Request& req,

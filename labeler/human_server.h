@@ -38,7 +38,6 @@ struct HumanServerOptions {
   std::string token;                // empty: a new one (PageGuard::NewToken)
   bool allow_remote = false;        // a host that is not a loopback address needs it
   size_t max_body_bytes = 1 << 20;  // rankings of 2000 ids are ~30 KB
-  std::string static_dir;           // serve the page from here; empty: the built-in one
   std::string labeler_id = "human-0";
 };
 

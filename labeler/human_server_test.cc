@@ -8,8 +8,12 @@
 // without allow_remote.
 #include "labeler/human_server.h"
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -148,6 +152,37 @@ TEST_F(HumanServerTest, ServesTheBuiltInPage) {
   EXPECT_EQ(client_->Get("/index.html")->body, page->body);
   EXPECT_EQ(client_->Get("/etc/passwd")->status, 404);
   EXPECT_EQ(client_->Get("/../CMakeLists.txt")->status, 404);
+}
+
+// 200 connections that send half a request and then nothing, held open: each holds only a
+// thread of its own, and a real request is answered at once.
+TEST_F(HumanServerTest, SlowClientsDoNotKeepARealRequestWaiting) {
+  std::vector<int> slow;
+  for (int i = 0; i < 200; ++i) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    ASSERT_GE(fd, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(server_->port()));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+    const char head[] = "GET /api/map HTTP/1.1\r\nHost: 127.0.0.1\r\n";  // and no end
+    ASSERT_GT(::send(fd, head, sizeof(head) - 1, 0), 0);
+    slow.push_back(fd);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto res = page_->Get("/api/map");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_LT(seconds, 1.0);
+  // a connection that sends nothing more is ended after the read timeout (2 s), unanswered
+  std::string answer;
+  char buffer[512];
+  for (ssize_t n; (n = ::recv(slow[0], buffer, sizeof(buffer), 0)) > 0;) answer.append(buffer, n);
+  EXPECT_EQ(answer.find("200 OK"), std::string::npos) << answer;
+  for (int fd : slow) ::close(fd);
 }
 
 TEST_F(HumanServerTest, TheURLsTokenBecomesACookie) {

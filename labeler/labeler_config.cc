@@ -56,7 +56,6 @@ void ReadFields(YamlFields* f, HumanLabelerConfig* out) {
   f->Read("allow_remote", &out->allow_remote);
   f->Read("port", &out->port);
   f->Read("token", &out->token);
-  f->Read("static_dir", &out->static_dir);
   f->Read("log_file", &out->log_file);
 }
 

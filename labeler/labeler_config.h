@@ -36,7 +36,6 @@ struct HumanLabelerConfig {
   // empty: a new one per session (256 random bits), shown on the terminal only; a set one has
   // at least 32 characters and is never copied into the run folder
   std::string token;
-  std::string static_dir;  // a page to serve instead of the built-in one (development)
   std::string log_file = "human_rankings.jsonl";  // every accepted ranking, fsync'd first
   Status Validate(const std::string& file) const;
 };

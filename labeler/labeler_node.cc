@@ -45,7 +45,6 @@ StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOpti
     server.port = h.port;
     server.token = o.token.empty() ? h.token : o.token;
     server.allow_remote = h.allow_remote;
-    server.static_dir = h.static_dir;
     server.labeler_id = o.labeler_id;
     LabelerNode* self = node.get();
     CLRVIS_ASSIGN_OR_RETURN(

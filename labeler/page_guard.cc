@@ -34,7 +34,8 @@ std::string HostName(const std::string& header) {
 
 }  // namespace
 
-PageGuard::PageGuard(std::string token, std::string host) : token_(std::move(token)) {
+PageGuard::PageGuard(std::string token, std::string host, std::string cookie_name)
+    : token_(std::move(token)), cookie_name_(std::move(cookie_name)) {
   hosts_ = {"localhost", "127.0.0.1", "[::1]"};
   std::string own = Lower(host);
   if (own.find(':') != std::string::npos && own[0] != '[') own = "[" + own + "]";  // IPv6
@@ -83,7 +84,7 @@ bool PageGuard::Authorised(const std::string& cookie_header,
     const size_t end = std::min(cookie_header.find(';', at), cookie_header.size());
     const std::string pair = Trim(cookie_header.substr(at, end - at));
     const size_t eq = pair.find('=');
-    if (eq != std::string::npos && pair.substr(0, eq) == kCookieName) {
+    if (eq != std::string::npos && pair.substr(0, eq) == cookie_name_) {
       ok = TokenIs(pair.substr(eq + 1)) || ok;  // every such cookie is looked at
     }
     at = end + 1;
@@ -101,7 +102,11 @@ bool PageGuard::FromThePage(const std::string& requested_with) {
 }
 
 std::string PageGuard::SessionCookie() const {
-  return std::string(kCookieName) + "=" + token_ + "; Path=/; HttpOnly; SameSite=Strict";
+  return cookie_name_ + "=" + token_ + "; Path=/; HttpOnly; SameSite=Strict";
+}
+
+std::string PageGuard::CookieNameOf(const std::string& what, int port) {
+  return std::string(kCookieName) + "_" + what + "_" + std::to_string(port);
 }
 
 const std::vector<std::pair<std::string, std::string>>& PageGuard::SecurityHeaders() {

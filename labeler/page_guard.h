@@ -1,7 +1,9 @@
 // PageGuard: who may use the labeling page (labeler/human_server.h), as Jupyter's server decides
 // it: a token of 256 bits from the OS's random source, compared in constant time; the page's
 // first load carries it in the URL (`/?token=...`) and gets it back as a cookie (HttpOnly,
-// SameSite=Strict; the URL's token is then dropped by a redirect), after which every request
+// SameSite=Strict; the URL's token is then dropped by a redirect) whose name is the server's own
+// (browsers keep cookies apart by host, not by port: the labeling page and the dashboard of one
+// run, both on 127.0.0.1, would otherwise replace each other's), after which every request
 // is authorised by the cookie (or by `Authorization: token ...`, for scripts), never by the
 // URL; a POST must carry the page's own header (X-Requested-With: clrvis), which no other site's
 // page can send here; a request whose Host is not this server's (localhost, 127.0.0.1, [::1],
@@ -20,8 +22,9 @@ namespace clrvis {
 
 class PageGuard {
  public:
-  // `host`: the address the server is bound to (allowed as a Host besides the loopback names).
-  PageGuard(std::string token, std::string host);
+  // `host`: the address the server is bound to (allowed as a Host besides the loopback names);
+  // `cookie_name`: the server's own (CookieNameOf).
+  PageGuard(std::string token, std::string host, std::string cookie_name = kCookieName);
 
   // 64 hex digits from getrandom(2).
   static StatusOr<std::string> NewToken();
@@ -41,11 +44,15 @@ class PageGuard {
   static const std::vector<std::pair<std::string, std::string>>& SecurityHeaders();
 
   static constexpr const char* kCookieName = "clrvis_token";
+  // "clrvis_token_labeler_8765": a server's own cookie, by what it serves and its port
+  static std::string CookieNameOf(const std::string& what, int port);
+  const std::string& cookie_name() const { return cookie_name_; }
   static constexpr const char* kPageHeader = "X-Requested-With";
   static constexpr const char* kPageHeaderValue = "clrvis";
 
  private:
   std::string token_;
+  std::string cookie_name_;
   std::vector<std::string> hosts_;  // lower case, without ports
 };
 

@@ -68,6 +68,24 @@ TEST(PageGuardTest, OnlyThisServersHostPasses) {
   EXPECT_FALSE(any.HostAllowed("evil.example"));
 }
 
+TEST(PageGuardTest, EachServerHasACookieOfItsOwn) {
+  // the labeling page and the dashboard of one run, both on 127.0.0.1: a browser sends both
+  // cookies to both, and neither may shadow the other
+  const PageGuard page("a" + kToken.substr(1), "127.0.0.1",
+                       PageGuard::CookieNameOf("labeler", 8765));
+  const PageGuard dashboard(kToken, "127.0.0.1", PageGuard::CookieNameOf("dashboard", 8766));
+  EXPECT_EQ(page.cookie_name(), "clrvis_token_labeler_8765");
+  const std::string page_cookie = page.SessionCookie().substr(0, page.SessionCookie().find(';'));
+  const std::string dashboard_cookie =
+      dashboard.SessionCookie().substr(0, dashboard.SessionCookie().find(';'));
+  EXPECT_EQ(dashboard_cookie, "clrvis_token_dashboard_8766=" + kToken);
+  const std::string both = page_cookie + "; " + dashboard_cookie;
+  EXPECT_TRUE(page.Authorised(both, ""));
+  EXPECT_TRUE(dashboard.Authorised(both, ""));
+  EXPECT_FALSE(page.Authorised(dashboard_cookie, ""));
+  EXPECT_FALSE(dashboard.Authorised("clrvis_token=" + kToken, ""));  // another server's name
+}
+
 TEST(PageGuardTest, CookieHeadersAndThePagesHeader) {
   const PageGuard guard(kToken, "127.0.0.1");
   const std::string cookie = guard.SessionCookie();

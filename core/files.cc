@@ -34,19 +34,24 @@ Status WriteAll(int fd, const void* data, size_t n, const std::string& path) {
   return Status::Ok();
 }
 
-Status ReplaceFile(const std::string& path, const void* data, size_t n) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+Status ReplaceFile(const std::string& path, const void* data, size_t n, mode_t mode) {
+  std::string tmp = path + ".tmp.XXXXXX";
+  const int fd = ::mkostemp(tmp.data(), O_CLOEXEC);  // O_CREAT | O_EXCL, 0600
   if (fd < 0) return IoError("cannot create '" + tmp + "': " + std::strerror(errno));
-  if (Status s = WriteAll(fd, data, n, tmp); !s.ok()) {
-    ::close(fd);
+  Status s = ::fchmod(fd, mode) == 0
+                 ? WriteAll(fd, data, n, tmp)
+                 : IoError("cannot chmod '" + tmp + "': " + std::strerror(errno));
+  if (s.ok() && ::fsync(fd) != 0)
+    s = IoError("cannot flush '" + tmp + "': " + std::strerror(errno));
+  if (::close(fd) != 0 && s.ok()) {
+    s = IoError("cannot flush '" + tmp + "': " + std::strerror(errno));
+  }
+  if (s.ok() && ::rename(tmp.c_str(), path.c_str()) != 0) {
+    s = IoError("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(errno));
+  }
+  if (!s.ok()) {
+    ::unlink(tmp.c_str());
     return s;
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    return IoError("cannot flush '" + tmp + "': " + std::strerror(errno));
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    return IoError("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(errno));
   }
   return SyncParentDirectory(path);
 }

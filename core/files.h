@@ -1,6 +1,8 @@
 // Small filesystem helpers with Status errors.
 #pragma once
 
+#include <sys/types.h>
+
 #include <cstddef>
 #include <string>
 
@@ -17,12 +19,13 @@ Status WriteAll(int fd, const void* data, size_t n, const std::string& path);
 // fsync of the folder that holds `path`: a file created or renamed there survives a crash.
 Status SyncParentDirectory(const std::string& path);
 
-// Replaces the file at `path` with `n` bytes, atomically: written to PATH.tmp, fsync'd,
-// renamed over PATH, then the folder fsync'd, so a crash leaves the old file or the new one,
-// never a part.
-Status ReplaceFile(const std::string& path, const void* data, size_t n);
-inline Status ReplaceFile(const std::string& path, const std::string& text) {
-  return ReplaceFile(path, text.data(), text.size());
+// Replaces the file at `path` with `n` bytes, atomically: written to a new file of its own
+// beside it (PATH.tmp.XXXXXX, made with O_EXCL: never through a link another user planted),
+// given `mode`, fsync'd, renamed over PATH, then the folder fsync'd, so a crash leaves the old
+// file or the new one, never a part.
+Status ReplaceFile(const std::string& path, const void* data, size_t n, mode_t mode = 0644);
+inline Status ReplaceFile(const std::string& path, const std::string& text, mode_t mode = 0644) {
+  return ReplaceFile(path, text.data(), text.size(), mode);
 }
 
 // The whole file at `path`, refused if it holds more than `max_bytes` (checked before reading).

@@ -239,6 +239,15 @@ CLI::App* AddNode(CLI::App* app, const char* name, const char* description,
   return cmd;
 }
 
+// The partition and run id `clrvis run` gives its nodes by their environment
+// (deploy/run_folder.h), where --partition and --run-id are not given.
+void TakeRunFromEnvironment(dds::DdsOverrides* dds) {
+  const char* partition = std::getenv(kPartitionVariable);
+  if (dds->partition.empty() && partition != nullptr) dds->partition = partition;
+  const char* run_id = std::getenv(kRunIdVariable);
+  if (dds->run_id.empty() && run_id != nullptr) dds->run_id = run_id;
+}
+
 // The learner, embedder and labeler draw from the run's seed; an actor draws only from the
 // seeds the learner sends it (its slots' streams), so it has no --seed
 void AddSeed(CLI::App* cmd, NodeArgs* args) {
@@ -261,7 +270,10 @@ void AddNodeCommands(CLI::App* app) {
   cmd->add_option("--fault", actor->fault,
                   "tests only (with CLRVIS_TEST_FAULTS=1): never-deliver takes its slots and "
                   "sends nothing of them while its status still comes");
-  cmd->callback([actor] { ExitCode() = RunActor(*actor); });
+  cmd->callback([actor] {
+    TakeRunFromEnvironment(&actor->dds);
+    ExitCode() = RunActor(*actor);
+  });
 
   auto learner = std::make_shared<NodeArgs>();
   cmd = AddNode(app, "learner",
@@ -272,7 +284,10 @@ void AddNodeCommands(CLI::App* app) {
       ->required();
   cmd->add_flag("--resume", learner->resume, "continue the run in --run-dir from its checkpoint");
   AddSeed(cmd, learner.get());
-  cmd->callback([learner] { ExitCode() = RunLearner(*learner); });
+  cmd->callback([learner] {
+    TakeRunFromEnvironment(&learner->dds);
+    ExitCode() = RunLearner(*learner);
+  });
 
   auto embedder = std::make_shared<NodeArgs>();
   cmd = AddNode(app, "embedder",
@@ -284,7 +299,10 @@ void AddNodeCommands(CLI::App* app) {
                   "save the encoder and the last map here after every map, and go on from it "
                   "when started again (a resumed run's embedder)");
   AddSeed(cmd, embedder.get());
-  cmd->callback([embedder] { ExitCode() = RunEmbedder(*embedder); });
+  cmd->callback([embedder] {
+    TakeRunFromEnvironment(&embedder->dds);
+    ExitCode() = RunEmbedder(*embedder);
+  });
 
   auto labeler = std::make_shared<NodeArgs>();
   cmd = AddNode(app, "labeler",
@@ -292,7 +310,10 @@ void AddNodeCommands(CLI::App* app) {
                 "LabelFrames in, ClusterRanking or Comparisons out",
                 labeler);
   AddSeed(cmd, labeler.get());
-  cmd->callback([labeler] { ExitCode() = RunLabeler(*labeler); });
+  cmd->callback([labeler] {
+    TakeRunFromEnvironment(&labeler->dds);
+    ExitCode() = RunLabeler(*labeler);
+  });
 }
 
 }  // namespace clrvis::cli

@@ -11,6 +11,8 @@
 // `clrvis run --check-repeat RUN [--out DIR]` runs RUN's config again (all its actors on this
 // machine: where they ran does not change the bytes) and reports whether what it computed is
 // the same, byte for byte (deploy/run_compare.h), or the first file and line that differ.
+#include <sys/stat.h>
+
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -117,6 +119,9 @@ void WriteLauncherReport(const RunFolder& run, const std::vector<NodeSpec>& node
 }
 
 int Launch(const RunArgs& args) {
+  // what the run and its nodes make is their user's alone: folders 0700, files 0600, Fast DDS's
+  // shared-memory segments too
+  ::umask(077);
   auto run = OpenRunFolder(args.request);
   if (!run.ok()) return Fail("run", run.status(), 2);
   auto nodes = PlanNodes(*run, SelfExecutable(), args.request.serve_discovery);
@@ -128,9 +133,16 @@ int Launch(const RunArgs& args) {
         run->other_build->binary.c_str(), run->other_build->commit.c_str());
   }
 
-  // the launcher's own view: the learner's status
-  auto participant = dds::Participant::Create(
-      dds::ParticipantOptionsFor(run->config.dds, run->config.security, run->dds, "launcher"));
+  // the launcher's own view: the learner's status. Over UDP alone with the built-in profile:
+  // the launcher removes a killed node's shared-memory files (CleanStaleShm), which must never
+  // race its own participant's use of them
+  dds::ParticipantOptions launcher =
+      dds::ParticipantOptionsFor(run->config.dds, run->config.security, run->dds, "launcher");
+  if (launcher.profile_file.empty() && dds::DefaultProfileFile().empty() &&
+      launcher.profile_name == "clrvis_participant") {
+    launcher.profile_name = "clrvis_udp_only";
+  }
+  auto participant = dds::Participant::Create(launcher);
   if (!participant.ok()) return Fail("run", participant.status());
   auto statuses = dds::Reader<msg::NodeStatus>::Create(participant->get());
   if (!statuses.ok()) return Fail("run", statuses.status());

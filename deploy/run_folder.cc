@@ -1,9 +1,12 @@
 #include "deploy/run_folder.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -99,6 +102,31 @@ Status ResolveSecurity(const nlohmann::json& launch, RunFolder* run) {
   return Status::Ok();
 }
 
+// A run folder this user may use: if it exists, a folder (not a symbolic link) of this user's;
+// it is made readable by its owner only
+Status CheckOwnFolder(const std::string& dir) {
+  struct stat st {};
+  if (::lstat(dir.c_str(), &st) != 0) return Status::Ok();  // made here
+  if (S_ISLNK(st.st_mode)) {
+    return FailedPrecondition("the run folder '" + dir +
+                              "' is a symbolic link: give the folder it points to");
+  }
+  if (!S_ISDIR(st.st_mode)) return FailedPrecondition("'" + dir + "' is not a folder");
+  if (st.st_uid != ::geteuid()) {
+    return FailedPrecondition("the run folder '" + dir + "' belongs to user " +
+                              std::to_string(st.st_uid) +
+                              ", not to this one: a run writes only into its own folders");
+  }
+  return Status::Ok();
+}
+
+Status MakePrivate(const std::string& dir) {
+  if (::chmod(dir.c_str(), 0700) != 0) {
+    return IoError("cannot chmod 700 '" + dir + "': " + std::strerror(errno));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
@@ -110,6 +138,7 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
   run.resumed = !request.resume.empty();
   if (run.resumed) {
     run.dir = Absolute(request.resume);
+    CLRVIS_RETURN_IF_ERROR(CheckOwnFolder(run.dir));
     run.config_path = run.dir + "/config.yaml";
     std::ifstream in(run.dir + "/launch.json");
     launch = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -163,15 +192,17 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
     if (PathExists(run.dir + "/launch.json")) {
       return AlreadyExists("'" + run.dir + "' already holds a run: --resume it");
     }
+    CLRVIS_RETURN_IF_ERROR(CheckOwnFolder(run.dir));
     CLRVIS_RETURN_IF_ERROR(MakeDirectories(run.dir + "/logs"));
+    CLRVIS_RETURN_IF_ERROR(MakePrivate(run.dir));
     CLRVIS_ASSIGN_OR_RETURN(run.lock, FolderLock::Acquire(run.dir));
     if (PathExists(run.dir + "/launch.json")) {  // another process's run, started meanwhile
       return AlreadyExists("'" + run.dir + "' already holds a run: --resume it");
     }
     CLRVIS_ASSIGN_OR_RETURN(const std::string text, ReadFileUpTo(request.config, 1 << 20));
     run.config_path = run.dir + "/config.yaml";
-    CLRVIS_RETURN_IF_ERROR(ReplaceFile(run.config_path, WithoutPageToken(text)));
-    CLRVIS_RETURN_IF_ERROR(ReplaceFile(run.dir + "/launch.json", launch.dump(1) + "\n"));
+    CLRVIS_RETURN_IF_ERROR(ReplaceFile(run.config_path, WithoutPageToken(text), 0600));
+    CLRVIS_RETURN_IF_ERROR(ReplaceFile(run.dir + "/launch.json", launch.dump(1) + "\n", 0600));
   }
   CLRVIS_RETURN_IF_ERROR(RecordBuild(&run));
   if (run.config.labeler.kind == LabelerKind::kHuman) {
@@ -203,11 +234,13 @@ StatusOr<std::vector<NodeSpec>> PlanNodes(const RunFolder& run, const std::strin
                             : role == NodeRole::kEmbedder ? "embedder"
                             : role == NodeRole::kLabeler  ? "labeler"
                                                           : "actor";
-      n.argv = {clrvis,          command,
-                "--config",      run.config_path,
-                "--domain",      std::to_string(run.dds.domain_id),
-                "--partition",   run.dds.partition,
+      n.argv = {clrvis,          command,           "--config",
+                run.config_path, "--domain",        std::to_string(run.dds.domain_id),
                 "--status-file", StatusPath(run, n)};
+      n.env.push_back(std::string(kPartitionVariable) + "=" + run.dds.partition);
+      if (!run.dds.run_id.empty()) {
+        n.env.push_back(std::string(kRunIdVariable) + "=" + run.dds.run_id);
+      }
       if (!run.dds.discovery_server.empty()) {
         n.argv.insert(n.argv.end(), {"--discovery-server", run.dds.discovery_server});
       }
@@ -215,7 +248,6 @@ StatusOr<std::vector<NodeSpec>> PlanNodes(const RunFolder& run, const std::strin
       if (run.dds.loopback_only) n.argv.push_back("--loopback-only");
       if (!run.dds.keystore.empty()) n.argv.insert(n.argv.end(), {"--keystore", run.dds.keystore});
       if (run.dds.insecure) n.argv.push_back("--insecure");
-      if (!run.dds.run_id.empty()) n.argv.insert(n.argv.end(), {"--run-id", run.dds.run_id});
       n.argv.insert(n.argv.end(), extra.begin(), extra.end());
     }
     nodes.push_back(std::move(n));

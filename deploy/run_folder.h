@@ -42,6 +42,10 @@ struct RunRequest {
 // The environment variable through which the launcher gives the human labeler its page's
 // token (never argv, a log or a file of the run).
 inline constexpr char kLabelerTokenVariable[] = "CLRVIS_LABELER_TOKEN";
+// The variables through which it gives every node the run's partition and id: not argv, which
+// every local user can read (/proc/PID/cmdline); a node's --partition and --run-id win.
+inline constexpr char kPartitionVariable[] = "CLRVIS_PARTITION";
+inline constexpr char kRunIdVariable[] = "CLRVIS_RUN_ID";
 
 struct RunFolder {
   std::string dir;          // absolute

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "core/files.h"
 #include "deploy/keystore.h"
 
 namespace clrvis::cli {
@@ -54,7 +55,12 @@ TEST_F(RunFolderTest, ANewRunAndItsNodes) {
     SCOPED_TRACE(n.name);
     EXPECT_EQ(n.argv[0], "/bin/clrvis");
     EXPECT_TRUE(Has(n.argv, "--domain", "7"));
-    EXPECT_TRUE(Has(n.argv, "--partition", "p-1"));
+    // the partition by the environment, never argv (which every local user can read)
+    EXPECT_FALSE(Has(n.argv, "--partition", "p-1"));
+    EXPECT_NE(std::find(n.env.begin(), n.env.end(), "CLRVIS_PARTITION=p-1"), n.env.end());
+    EXPECT_EQ(std::find(n.argv.begin(), n.argv.end(), "--run-id"), n.argv.end());
+    EXPECT_NE(std::find(n.env.begin(), n.env.end(), "CLRVIS_RUN_ID=" + run->dds.run_id),
+              n.env.end());
     EXPECT_TRUE(Has(n.argv, "--config", run->config_path));
     EXPECT_TRUE(Has(n.argv, "--status-file", run->dir + "/logs/" + n.name + ".status.json"));
   }
@@ -65,6 +71,40 @@ TEST_F(RunFolderTest, ANewRunAndItsNodes) {
   EXPECT_EQ(LogPath(*run, (*nodes)[2]), run->dir + "/logs/labeler.log");
   // the folder holds a run now
   EXPECT_EQ(OpenRunFolder(r).status().code(), StatusCode::kAlreadyExists);
+}
+
+// What other local users may see of a run: nothing. Its folder is 0700, what says its id and
+// partition 0600; a folder of another user's, or a symbolic link, is not written into.
+TEST_F(RunFolderTest, ARunFolderIsItsUsersAlone) {
+  RunRequest r;
+  r.config = config_;
+  r.out = base_ + "/run";
+  auto run = OpenRunFolder(r);
+  ASSERT_TRUE(run.ok()) << run.status().ToString();
+  struct stat st {};
+  ASSERT_EQ(::stat(r.out.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0700u);
+  for (const char* file : {"launch.json", "config.yaml"}) {
+    ASSERT_EQ(::stat((r.out + "/" + file).c_str(), &st), 0) << file;
+    EXPECT_EQ(st.st_mode & 0777, 0600u) << file;
+  }
+
+  ASSERT_EQ(::mkdir((base_ + "/elsewhere").c_str(), 0755), 0);
+  ASSERT_EQ(::symlink((base_ + "/elsewhere").c_str(), (base_ + "/link").c_str()), 0);
+  r.out = base_ + "/link";
+  Status s = OpenRunFolder(r).status();
+  EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(s.message().find("symbolic link"), std::string::npos) << s.ToString();
+  if (::geteuid() == 0) {  // a folder of another user's (only root can make one here)
+    ASSERT_EQ(::mkdir((base_ + "/theirs").c_str(), 0777), 0);
+    ASSERT_EQ(::chown((base_ + "/theirs").c_str(), 65534, 65534), 0);
+    r.out = base_ + "/theirs";
+    s = OpenRunFolder(r).status();
+    EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
+    EXPECT_NE(s.message().find("belongs to user 65534"), std::string::npos) << s.ToString();
+    EXPECT_FALSE(PathExists(base_ + "/theirs/launch.json"));
+  }
+  EXPECT_FALSE(PathExists(base_ + "/elsewhere/launch.json"));
 }
 
 TEST_F(RunFolderTest, AResumedRunReadsItsLaunchBack) {

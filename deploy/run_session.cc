@@ -15,7 +15,7 @@ Status WriteSession(const std::string& run_dir, const dds::DdsOverrides& dds) {
                                           {"discovery_server", dds.discovery_server},
                                           {"loopback_only", dds.loopback_only},
                                           {"insecure", dds.insecure}};
-  return ReplaceFile(run_dir + "/session.json", session.dump(1) + "\n");
+  return ReplaceFile(run_dir + "/session.json", session.dump(1) + "\n", 0600);
 }
 
 StatusOr<dds::DdsOverrides> ReadSession(const std::string& run_dir) {

@@ -97,7 +97,10 @@ TEST(DdsShmTest, NormalTeardownLeavesNoSharedMemoryFiles) {
 
 // A participant's process killed with SIGKILL leaves its segments and ports; CleanStaleShm (what
 // the launcher runs before restarting a node and when a run starts or stops) removes all of
-// them and nothing a living participant holds.
+// them and nothing a living participant holds. The living one is on another domain than the
+// killed one, so that it never opened the dead one's port: removing a port a living participant
+// of this process sends to races Fast DDS's own threads (seen once: this test's process died of
+// SIGSEGV), which is why the launcher's own participant uses no shared memory.
 TEST(DdsShmTest, AKilledParticipantsFilesAreCleanedAndALivingOnesKept) {
   const int domain = testing::UniqueDomainId() + 5;
   const std::set<std::string> none = ShmFiles();
@@ -111,7 +114,7 @@ TEST(DdsShmTest, AKilledParticipantsFilesAreCleanedAndALivingOnesKept) {
   }
   ASSERT_FALSE(ours.empty());
   auto peer = testing::StartProcess({testing::BuiltProgram("tests/dds_peer"), "latest",
-                                     std::to_string(domain), testing::UniquePartition()});
+                                     std::to_string(domain + 1), testing::UniquePartition()});
   ASSERT_TRUE(peer.has_value());
   std::set<std::string> peers;
   for (int i = 0; i < 200 && peers.empty(); ++i) {
@@ -136,12 +139,8 @@ TEST(DdsShmTest, AKilledParticipantsFilesAreCleanedAndALivingOnesKept) {
   for (const auto& f : zombies) EXPECT_EQ(removed.count(f), 1u) << f << " was left";
   const std::set<std::string> after = ShmFiles();
   for (const auto& f : zombies) EXPECT_EQ(after.count(f), 0u) << f;
-  // the living participant's segment is kept (its ports may be shared with the peer's)
-  for (const auto& f : ours) {
-    if (f.find("port") == std::string::npos) {
-      EXPECT_EQ(after.count(f), 1u) << f << " removed";
-    }
-  }
+  // the living participant's segment and ports are kept
+  for (const auto& f : ours) EXPECT_EQ(after.count(f), 1u) << f << " removed";
 }
 
 }  // namespace

@@ -97,11 +97,17 @@ TEST_F(SecureRunTest, StrangersWithoutTheCaCannotTouchASecureRun) {
   strangers.push_back(testing::HostileStranger::Create(Options(Partition("b"), domain_)));
   strangers.push_back(testing::HostileStranger::Create(
       Options(Partition("b"), domain_, base_ + "/other", "replayer")));  // another CA's
-  ASSERT_TRUE(strangers[0] && strangers[1]);
+  // the run's own keystore's replayer: it matches, and a run's nodes take nothing of it (what
+  // it publishes is what a capture of another run, of a later learner session, would say)
+  strangers.push_back(testing::HostileStranger::Create(
+      Options(Partition("b"), domain_, base_ + "/keys", "replayer")));
+  ASSERT_TRUE(strangers[0] && strangers[1] && strangers[2]);
   ASSERT_EQ(testing::PublishUntilExit(strangers, &b, 300s), std::optional<int>(0))
       << ReadFile(Log("b"));
   EXPECT_GT(strangers[0]->published(), 20);
-  for (const auto& s : strangers) EXPECT_EQ(s->max_matched(), 0);
+  EXPECT_EQ(strangers[0]->max_matched(), 0);
+  EXPECT_EQ(strangers[1]->max_matched(), 0);
+  EXPECT_GT(strangers[2]->max_matched(), 0);
 
   std::vector<std::string> compared;
   const auto d = cli::FirstDifference(Dir("a"), Dir("b"), &compared);
@@ -113,6 +119,7 @@ TEST_F(SecureRunTest, StrangersWithoutTheCaCannotTouchASecureRun) {
     EXPECT_EQ(CounterOf(learner, c), 0) << c;
   }
   EXPECT_EQ(CounterOf(learner, "finished"), 1);
+  EXPECT_GT(CounterOf(learner, "foreign_samples"), 0);  // the replayer's, refused
 }
 
 std::map<std::string, int> MessagesPerTopic(const std::string& capture) {
@@ -156,18 +163,22 @@ TEST_F(SecureRunTest, ASecureRunIsRecordedWithTheKeystoreAndReplayedToItsReaders
   EXPECT_EQ(recorded.at("clrvis/ClusterRanking"), 2);  // one per round
   EXPECT_TRUE(MessagesPerTopic(base_ + "/eavesdropped.mcap").empty());
 
-  // the capture replayed on another domain: the keystore's actor gets the policies, a
-  // participant without security never matches the replayer
+  // the capture replayed on another domain: the keystore's recorder (a tool) gets the
+  // policies, the keystore's actor (a run's node) refuses them, a participant without security
+  // never matches the replayer
   const int replay_domain = domain_ + 1;
   auto secure =
+      dds::Participant::Create(Options(Partition("r"), replay_domain, base_ + "/keys", "recorder"));
+  auto node =
       dds::Participant::Create(Options(Partition("r"), replay_domain, base_ + "/keys", "actor"));
   auto open = dds::Participant::Create(Options(Partition("r"), replay_domain));
-  ASSERT_TRUE(secure.ok() && open.ok());
+  ASSERT_TRUE(secure.ok() && node.ok() && open.ok());
   auto policies = std::move(dds::Reader<msg::PolicyWeights>::Create(secure->get())).value();
+  auto refused = std::move(dds::Reader<msg::PolicyWeights>::Create(node->get())).value();
   auto overheard = std::move(dds::Reader<msg::PolicyWeights>::Create(open->get())).value();
   ChildProcess replay = Clrvis("replay " + base_ +
                                    "/c.mcap --as-fast-as-possible --topics clrvis/PolicyWeights "
-                                   "--wait-readers 1 --keystore " +
+                                   "--wait-readers 2 --keystore " +
                                    base_ + "/keys --loopback-only --domain " +
                                    std::to_string(replay_domain) + " --partition " + Partition("r"),
                                "replay");
@@ -175,6 +186,14 @@ TEST_F(SecureRunTest, ASecureRunIsRecordedWithTheKeystoreAndReplayedToItsReaders
   msg::PolicyWeights w;
   ASSERT_TRUE(policies->TakeWithin(10s, &w).ok());  // keep-last 1: at least the last one
   EXPECT_GT(w.version(), 0u);
+  // the node's reader is handed the replayed samples and refuses each (waited for, as they come)
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while ((*node)->foreign_samples() == 0 && std::chrono::steady_clock::now() < deadline) {
+    EXPECT_FALSE(refused->TakeNext(&w)) << "a node took a replayed policy";
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_GT((*node)->foreign_samples(), 0u);
+  EXPECT_FALSE(refused->TakeNext(&w));
   EXPECT_EQ(overheard->Matched(), 0);
   EXPECT_FALSE(overheard->TakeNext(&w));
 }

@@ -286,8 +286,12 @@ bool Participant::Accepts(const eprosima::fastrtps::rtps::InstanceHandle_t& writ
   } else {
     role = RoleOf(*run_id_, prefix);
   }
-  // a replayer of the run speaks for the roles it recorded
-  const bool ok = role && MayPublish(*role, topic) &&
+  // a replayer of the run speaks for the roles it recorded; under DDS Security never to a run's
+  // own nodes (its identity may publish every topic: a capture of another run must not move a
+  // live one's version or round marks), only to tools
+  const bool replayed_to_node =
+      roster_ != nullptr && role && *role == "replayer" && IsNodeRole(options_.role);
+  const bool ok = role && MayPublish(*role, topic) && !replayed_to_node &&
                   (claimed_role == nullptr || *claimed_role == *role || *role == "replayer");
   if (!ok) foreign_.fetch_add(1);
   return ok;

@@ -135,8 +135,9 @@ class Participant {
   // Whether a sample of `topic` from the writer with this handle is the run's to take: its
   // writer's role (with a keystore: its authenticated certificate's, core/dds/identity_roster.h;
   // else by the run id; without either, every sample is taken) may publish `topic`, and is
-  // `claimed_role`, the role a NodeStatus says it is of (nullptr for other topics). A sample
-  // refused is counted. Thread-safe.
+  // `claimed_role`, the role a NodeStatus says it is of (nullptr for other topics); under DDS
+  // Security a replayer's samples reach tools, never a run's own nodes. A sample refused is
+  // counted. Thread-safe.
   bool Accepts(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, const char* topic,
                const std::string* claimed_role);
   // samples refused by Accepts: not from a writer of the run that may publish their topic

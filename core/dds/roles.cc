@@ -42,15 +42,15 @@ std::vector<RoleTopics> MakeRoles() {
   };
 }
 
-bool IsNodeRole(const std::string& role) {
-  return role == "learner" || role == "embedder" || role == "labeler" || role == "actor";
-}
-
 bool Has(const std::vector<std::string>& topics, const std::string& topic) {
   return std::find(topics.begin(), topics.end(), topic) != topics.end();
 }
 
 }  // namespace
+
+bool IsNodeRole(const std::string& role) {
+  return role == "learner" || role == "embedder" || role == "labeler" || role == "actor";
+}
 
 const std::vector<RoleTopics>& Roles() {
   static const std::vector<RoleTopics> roles = MakeRoles();

@@ -26,6 +26,9 @@ const RoleTopics* FindRole(const std::string& role);
 // Whether `role` may publish `topic`.
 bool MayPublish(const std::string& role, const std::string& topic);
 
+// Whether `role` is one of a run's own nodes: learner, embedder, labeler or actor.
+bool IsNodeRole(const std::string& role);
+
 // The roles of a run's own nodes (learner, embedder, labeler, actor) that subscribe `topic`, in
 // the table's order: whom a writer of it waits for (a recorder or a launcher is none of them).
 std::vector<std::string> NodeReadersOf(const std::string& topic);

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "actors/actor_node.h"
+#include "core/dds/security.h"
 #include "deploy/cli.h"
 #include "deploy/learner_options.h"
 #include "deploy/run_config.h"
@@ -73,6 +74,9 @@ int RunNode(const char* role, const std::string& name, const NodeArgs& args, int
       dds::ParticipantOptionsFor(config->dds, config->security, args.dds, role);
   if (Status s = dds::CheckSecureAcrossHosts(dds, args.dds.insecure); !s.ok()) {
     return Fail(role, s, 2);
+  }
+  if (!dds.keystore.empty()) {  // a keystore that cannot be used: the user's to fix
+    if (Status s = dds::CheckKeystore(dds.keystore, dds.identity); !s.ok()) return Fail(role, s, 2);
   }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);

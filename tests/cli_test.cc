@@ -151,6 +151,28 @@ TEST_F(CliTest, BadConfigNamesFileFieldAndExpectation) {
   EXPECT_NE(ReadFile(out_).find("oracle"), std::string::npos);
 }
 
+// The CAs' keys stay in their own (offline) folder: `clrvis run` refuses a keystore that holds
+// one, naming the file, before it starts anything; the same keystore without it is taken.
+TEST_F(CliTest, ARunRefusesAKeystoreThatHoldsACaKey) {
+  const std::string keys = dir_ + "_keys";
+  std::system(("rm -rf " + keys + " " + keys + ".ca " + dir_ + "_run*").c_str());
+  ASSERT_EQ(Clrvis("security init " + keys, out_, err_), 0) << ReadFile(err_);
+  EXPECT_NE(ReadFile(out_).find(keys + ".ca"), std::string::npos) << ReadFile(out_);
+  EXPECT_FALSE(Exists(keys + "/identity_ca.key.pem"));
+  ASSERT_EQ(std::system(("cp " + keys + ".ca/permissions_ca.key.pem " + keys + "/").c_str()), 0);
+  const std::string config = dir_ + "_secure.yaml";
+  std::ofstream(config) << "env:\n  name: reacher\nsecurity: {keystore: " << keys << "}\n";
+  EXPECT_EQ(Clrvis("run " + config + " --out " + dir_ + "_run", out_, err_), 2);
+  const std::string err = ReadFile(err_);
+  EXPECT_NE(err.find(keys + "/permissions_ca.key.pem"), std::string::npos) << err;
+  EXPECT_NE(err.find("offline"), std::string::npos) << err;
+  EXPECT_FALSE(Exists(dir_ + "_run"));  // nothing was made
+  // nor does a node take it
+  EXPECT_EQ(Clrvis("actor --config " + config, out_, err_), 2);
+  EXPECT_NE(ReadFile(err_).find("permissions_ca.key.pem"), std::string::npos) << ReadFile(err_);
+  std::system(("rm -rf " + keys + " " + keys + ".ca " + config).c_str());
+}
+
 // The fault switch is for tests: without CLRVIS_TEST_FAULTS=1 an actor refuses it (exit 2,
 // saying how), so no real run has a stuck actor by mistake; an unknown fault is refused too.
 TEST_F(CliTest, TheFaultSwitchIsRefusedOutsideATest) {

@@ -207,6 +207,33 @@ TEST_F(SecureDdsTest, AStatusIsTakenOnlyAsTheRoleOfItsWritersCertificate) {
   EXPECT_EQ(taken["actor"], "actor-host3");
 }
 
+TEST_F(SecureDdsTest, ARevokedIdentityIsRefusedAtItsNextJoin) {
+  // a host's identity, exported to it; then the host is lost and its identity revoked
+  ASSERT_TRUE(cli::AddIdentity({Keys(), "", "actor-lost", "actor"}).ok());
+  const std::string lost_host = root_ + "/lost-host";
+  ASSERT_TRUE(cli::ExportKeystore(Keys(), {"actor-lost"}, lost_host).ok());
+  ASSERT_TRUE(cli::RevokeIdentity({Keys(), "", "actor-lost"}).ok());
+  // with the keystore's new CRL its own participant is refused outright
+  ASSERT_TRUE(cli::ExportKeystore(Keys(), {"actor"}, root_ + "/after").ok());
+  std::system(
+      ("cp -a " + lost_host + "/identities/actor-lost " + root_ + "/after/identities/actor-lost")
+          .c_str());
+  EXPECT_FALSE(Make("actor-lost", root_ + "/after").ok());
+
+  // the lost host's own copy (the old CRL) still makes one: the run's nodes refuse it
+  auto lost = MakeOk("actor-lost", lost_host);
+  auto actor = MakeOk("actor", Keys());
+  auto learner = MakeOk("learner", Keys());
+  ASSERT_TRUE(lost && actor && learner);
+  auto chunks_in = std::move(dds::Reader<msg::RolloutChunk>::Create(learner.get())).value();
+  auto from_lost = std::move(dds::Writer<msg::RolloutChunk>::Create(lost.get())).value();
+  auto from_actor = std::move(dds::Writer<msg::RolloutChunk>::Create(actor.get())).value();
+  ASSERT_TRUE(from_actor->WaitForReaders(1, 30s).ok());  // the control matches
+  std::this_thread::sleep_for(3s);  // as long again for the revoked one, if it could
+  EXPECT_EQ(from_lost->Matched(), 0);
+  EXPECT_EQ(chunks_in->Matched(), 1);
+}
+
 TEST_F(SecureDdsTest, AnActorsPermissionsAreEnforced) {
   auto actor = MakeOk("actor", Keys());
   ASSERT_TRUE(actor);

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -150,6 +151,7 @@ double FramesRun(int domain, const std::string& partition, int count) {
 struct Broadcast {
   std::vector<double> delivered_us;  // per broadcast: until the last reader took it
   std::vector<double> acked_us;      // per broadcast: until all readers acknowledged it
+  int matched = 0;                   // readers matched before the first broadcast
 };
 
 Broadcast WeightsRun(int domain, const std::string& partition, size_t params, int broadcasts) {
@@ -164,7 +166,14 @@ Broadcast WeightsRun(int domain, const std::string& partition, size_t params, in
         Spawn(ReaderArgv("--weights-reader", {std::to_string(domain), partition, files.back()})));
   }
   Broadcast b;
-  if (!writer->WaitForReaders(4, std::chrono::seconds(30)).ok()) return b;
+  const bool all = writer->WaitForReaders(4, std::chrono::seconds(30)).ok();
+  b.matched = writer->Matched();
+  if (!all) {
+    for (ChildProcess& c : children) c.Signal(SIGKILL);
+    for (ChildProcess& c : children) WaitChild(&c);
+    for (const auto& file : files) std::remove(file.c_str());
+    return b;
+  }
   msg::PolicyWeights w;
   w.env("reacher");
   w.params(std::vector<float>(params, 0.25f));
@@ -210,6 +219,7 @@ struct Measures {
   std::vector<double> rates;  // frames/s per run
   // per parameter count: per run, the median delivery, its p99 and the median acknowledgement
   std::vector<double> delivered[2], delivered99[2], acked[2];
+  int stalled_starts = 0;  // weights runs whose readers did not all match (made again)
 };
 
 constexpr size_t kParams[2] = {5000, 300000};
@@ -228,6 +238,18 @@ bool MeasureOnce(int domain, const std::string& tag, int r, int frames, int broa
   for (int k = 0; k < 2; ++k) {
     clrvis::Broadcast b = clrvis::WeightsRun(domain, "bench-weights-" + tag + std::to_string(r),
                                              kParams[k], broadcasts);
+    if (b.matched < 4) {
+      // Fast DDS 2.9.1 now and then leaves a pair of endpoints unmatched when secure
+      // participants start together (the stall the nodes' peer watch recovers from): the
+      // measure is made again with new participants, and the stall is said and counted
+      ++m->stalled_starts;
+      std::fprintf(stderr,
+                   "weights run %d%s: %d of 4 readers matched in 30 s (a discovery stall): made "
+                   "again with new participants\n",
+                   r, tag.c_str(), b.matched);
+      b = clrvis::WeightsRun(domain, "bench-weights-" + tag + std::to_string(r) + "-again",
+                             kParams[k], broadcasts);
+    }
     if (b.acked_us.size() != static_cast<size_t>(broadcasts) || b.delivered_us.empty()) {
       std::fprintf(stderr, "weights run %d%s failed\n", r, tag.c_str());
       return false;
@@ -252,6 +274,10 @@ void Report(const char* what, const Measures& m, int runs, int broadcasts) {
         "(medians over %d runs of %d broadcasts)\n",
         what, kParams[k], Median(m.delivered[k]), Median(m.delivered99[k]), Median(m.acked[k]),
         runs, broadcasts);
+  }
+  if (m.stalled_starts > 0) {
+    std::printf("%s: %d weights run(s) made again: not every reader matched in 30 s\n", what,
+                m.stalled_starts);
   }
 }
 

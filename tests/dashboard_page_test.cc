@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -156,6 +157,57 @@ TEST(DashboardPageTest, ShowsTheLiveRunsRealNumbers) {
   EXPECT_NE(std::find(shown["hosts"].begin(), shown["hosts"].end(), host), shown["hosts"].end())
       << shown["hosts"];
   EXPECT_NE(shown["run_text"].get<std::string>().find("reacher"), std::string::npos);
+  std::system(("rm -rf " + base).c_str());
+}
+
+// The labeling page of a human-labelled run and its dashboard, both on 127.0.0.1, in two tabs of
+// one browser (labeler/web/test/two_pages_driver.mjs): each one's API answers 200 after the
+// other was opened, either way round (each server's cookie has a name of its own; with one
+// name, the second page's cookie replaced the first's and the labeling page answered 403).
+std::string Link(const std::string& log_file, const std::regex& pattern) {
+  std::smatch m;
+  for (auto deadline = std::chrono::steady_clock::now() + 120s;
+       std::chrono::steady_clock::now() < deadline; std::this_thread::sleep_for(100ms)) {
+    const std::string log = ReadFile(log_file);
+    if (std::regex_search(log, m, pattern)) return m[1];
+  }
+  return "";
+}
+
+TEST(DashboardPageTest, ThePageAndTheDashboardWorkSideBySideInOneBrowser) {
+  ASSERT_EQ(access("/usr/bin/chromium", X_OK), 0)
+      << "Debian's chromium is needed (deploy/install-deps.sh installs it)";
+  const std::string base = ::testing::TempDir() + "/two_pages_" + std::to_string(getpid());
+  std::system(("rm -rf " + base + " && mkdir -p " + base).c_str());
+  testing::ShortRun config;
+  config.labeler = "{kind: human}";
+  config.domain = testing::UniqueDomainId() + 1;
+  std::ofstream(base + "/run.yaml") << testing::ShortRunConfig(config);
+  const std::string launcher_log = base + "/launcher.log";
+  ChildProcess run = testing::StartRun(base + "/run.yaml --out " + base + "/run", launcher_log);
+  const std::string page =
+      Link(launcher_log,
+           std::regex(R"(run: labeler: [^\n]*(http://127\.0\.0\.1:\d+/\?token=[0-9a-f]+))"));
+  const std::string dashboard = Link(
+      launcher_log, std::regex(R"(run: dashboard (http://127\.0\.0\.1:\d+/\?token=[0-9a-f]+))"));
+  ASSERT_FALSE(page.empty()) << ReadFile(launcher_log);
+  ASSERT_FALSE(dashboard.empty()) << ReadFile(launcher_log);
+
+  const std::string result_file = base + "/two_pages.json";
+  auto driver = testing::StartProcess(
+      {CLRVIS_NODE, std::string(CLRVIS_SOURCE_DIR) + "/labeler/web/test/two_pages_driver.mjs",
+       "--page", page, "--dashboard", dashboard, "--out", result_file});
+  ASSERT_TRUE(driver.has_value());
+  EXPECT_EQ(driver->Wait(300s), std::optional<int>(0)) << ReadFile(result_file) << "\n"
+                                                       << ReadFile(launcher_log);
+  const nlohmann::json shown = nlohmann::json::parse(ReadFile(result_file), nullptr, false);
+  ASSERT_TRUE(shown.is_object()) << ReadFile(result_file);
+  for (const char* k : {"page", "dashboard", "page_again", "dashboard_after"}) {
+    EXPECT_EQ(shown.value(k, 0), 200) << k << ": " << shown.dump();
+  }
+  EXPECT_EQ(shown["cookies"].size(), 2u) << shown.dump();  // one of each server's
+  run.Signal(SIGINT);  // the person never ranks: the run is stopped
+  EXPECT_TRUE(run.Wait(120s).has_value()) << ReadFile(launcher_log);
   std::system(("rm -rf " + base).c_str());
 }
 

@@ -158,6 +158,19 @@ class ChaosTest : public ::testing::TestWithParam<std::string> {
     }
     return false;
   }
+  // Waits until the learner has made `n` PPO updates: rows of the run's curve.csv, which it
+  // writes as each update ends (the monitor's status, once a second, can miss a whole round's
+  // training: a round of 20 updates takes about a second); false if the run ended first.
+  bool WaitForUpdates(int n) {
+    const std::string curve = dir_ + "/run/curve.csv";
+    const auto deadline = Clock::now() + 600s;
+    while (Clock::now() < deadline && !run_->Poll().has_value()) {
+      const std::vector<std::string> rows = testing::ReadLines(curve);
+      if (static_cast<int>(rows.size()) >= n + 1) return true;  // the header, then n updates
+      std::this_thread::sleep_for(20ms);                        // the file's next row
+    }
+    return false;
+  }
   // pids of the run's node `words` (e.g. " learner ", "--id remote-a")
   std::vector<pid_t> NodeProcesses(const std::string& words) {
     return testing::FindProcesses({dir_, words});
@@ -181,13 +194,12 @@ class ChaosTest : public ::testing::TestWithParam<std::string> {
     } else if (fault == "partition_feedback" || fault == "partition_ppo") {
       // round 1's request (the second) while it is sampled, or a seeded update of round 0's
       const bool feedback = fault == "partition_feedback";
-      ASSERT_TRUE(feedback ? WaitForLearner("sample_requests", 2)
-                           : WaitForLearner("updates", static_cast<uint64_t>(Draw(1, 12))));
+      ASSERT_TRUE(feedback ? WaitForLearner("sample_requests", 2) : WaitForUpdates(Draw(1, 12)));
       ASSERT_TRUE(net_->Partition("a", true));
       std::this_thread::sleep_for(30s);  // the fault's duration: a partition of 30 s
       ASSERT_TRUE(net_->Partition("a", false));
     } else if (fault.rfind("stop_", 0) == 0) {
-      ASSERT_TRUE(WaitForLearner("updates", static_cast<uint64_t>(Draw(1, 25))));
+      ASSERT_TRUE(WaitForUpdates(Draw(1, 25)));
       const std::string words = WordsOf(fault.substr(5));
       ASSERT_FALSE(NodeProcesses(words).empty()) << words;
       Signal(words, SIGSTOP);
@@ -195,7 +207,7 @@ class ChaosTest : public ::testing::TestWithParam<std::string> {
       Signal(words, SIGCONT);
     } else if (fault.rfind("kill_", 0) == 0) {
       const std::string kind = fault.substr(5);
-      ASSERT_TRUE(WaitForLearner("updates", static_cast<uint64_t>(Draw(1, 25))));
+      ASSERT_TRUE(WaitForUpdates(Draw(1, 25)));
       ASSERT_FALSE(NodeProcesses(WordsOf(kind)).empty()) << WordsOf(kind);
       Signal(WordsOf(kind), SIGKILL);
       if (kind != "actor") {

@@ -75,8 +75,8 @@ TEST_F(KeystoreTest, EveryNodeRoleHasAnIdentityOfOneCaAndPermissionsOfTheOther) 
     EXPECT_EQ(dds::RoleOfIdentity(dir_, name).value(), name);
     EXPECT_EQ(Mode(f.identity_dir), 0700);
     EXPECT_EQ(Mode(f.key), 0600);
-    EXPECT_TRUE(pki::VerifyCertificate(Text(f.cert), Text(top.identity_ca), Text(top.crl)).ok());
-    EXPECT_FALSE(pki::VerifyCertificate(Text(f.cert), Text(top.permissions_ca)).ok());
+    EXPECT_TRUE(dds::VerifyIssuedBy(Text(f.cert), Text(top.identity_ca), Text(top.crl)).ok());
+    EXPECT_FALSE(dds::VerifyIssuedBy(Text(f.cert), Text(top.permissions_ca)).ok());
     const pki::CertificateFacts facts = pki::FactsOf(Text(f.cert)).value();
     EXPECT_EQ(facts.subject.rfind("CN=" + name + ",OU=" + name + ",O=CLRVis keystore ", 0), 0u)
         << facts.subject;
@@ -144,8 +144,7 @@ TEST_F(KeystoreTest, NothingIsOverwrittenAndAnotherKeystoreHasOtherCas) {
   ASSERT_TRUE(InitKeystore({root_ + "/other"}).ok());
   const dds::KeystoreFiles other = dds::KeystoreFilesOf(root_ + "/other", "");
   EXPECT_FALSE(
-      pki::VerifyCertificate(Text(dir_ + "/identities/actor/cert.pem"), Text(other.identity_ca))
-          .ok());
+      dds::VerifyIssuedBy(Text(dir_ + "/identities/actor/cert.pem"), Text(other.identity_ca)).ok());
   EXPECT_FALSE(pki::VerifySignedDocument(Text(Top().governance), Text(other.permissions_ca)).ok());
   EXPECT_FALSE(InitKeystore({root_ + "/short", "", 0}).ok());
   // another keystore's CA folder adds nothing to this one
@@ -181,7 +180,7 @@ TEST_F(KeystoreTest, AnIdentityIsAddedRevokedAndRenewed) {
   ASSERT_EQ(revoked.size(), 1u);
   EXPECT_EQ(revoked[0], serial);
   EXPECT_EQ(Text(Top().crl), Text(CaFilesOf(ca_dir_).crl));
-  EXPECT_FALSE(pki::VerifyCertificate(cert, Text(Top().identity_ca), Text(Top().crl)).ok());
+  EXPECT_FALSE(dds::VerifyIssuedBy(cert, Text(Top().identity_ca), Text(Top().crl)).ok());
   EXPECT_FALSE(PathExists(host3.identity_dir));
   EXPECT_TRUE(PathExists(dir_ + "/revoked/actor-host3." + serial + "/cert.pem"));
   EXPECT_EQ(dds::CheckKeystore(dir_, "actor-host3").code(), StatusCode::kNotFound);
@@ -197,8 +196,8 @@ TEST_F(KeystoreTest, AnIdentityIsAddedRevokedAndRenewed) {
   EXPECT_EQ(dds::RoleOfIdentity(dir_, "learner").value(), "learner");
   EXPECT_TRUE(dds::CheckKeystore(dir_, "learner").ok());
   EXPECT_TRUE(
-      pki::VerifyCertificate(Text(learner.cert), Text(Top().identity_ca), Text(Top().crl)).ok());
-  EXPECT_FALSE(pki::VerifyCertificate(old_cert, Text(Top().identity_ca), Text(Top().crl)).ok());
+      dds::VerifyIssuedBy(Text(learner.cert), Text(Top().identity_ca), Text(Top().crl)).ok());
+  EXPECT_FALSE(dds::VerifyIssuedBy(old_cert, Text(Top().identity_ca), Text(Top().crl)).ok());
   EXPECT_EQ(pki::RevokedSerials(Text(Top().crl)).value().size(), 2u);
 }
 

@@ -9,7 +9,10 @@
 #include <openssl/x509.h>
 #include <openssl/x509v3.h>
 
+#include <cctype>
 #include <memory>
+
+#include "core/dds/identity_roster.h"
 
 namespace clrvis::cli::pki {
 
@@ -24,8 +27,6 @@ using Cert = std::unique_ptr<X509, Deleter<X509, X509_free>>;
 using Crl = std::unique_ptr<X509_CRL, Deleter<X509_CRL, X509_CRL_free>>;
 using Bio = std::unique_ptr<BIO, Deleter<BIO, BIO_free_all>>;
 using Pkcs7 = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
-using Store = std::unique_ptr<X509_STORE, Deleter<X509_STORE, X509_STORE_free>>;
-using StoreContext = std::unique_ptr<X509_STORE_CTX, Deleter<X509_STORE_CTX, X509_STORE_CTX_free>>;
 using Integer = std::unique_ptr<ASN1_INTEGER, Deleter<ASN1_INTEGER, ASN1_INTEGER_free>>;
 using Time = std::unique_ptr<ASN1_TIME, Deleter<ASN1_TIME, ASN1_TIME_free>>;
 
@@ -66,20 +67,6 @@ StatusOr<Crl> ReadCrl(const std::string& pem) {
   Crl crl(PEM_read_bio_X509_CRL(bio.get(), nullptr, nullptr, nullptr));
   if (!crl) return OpenSslError("not a PEM certificate revocation list");
   return crl;
-}
-
-std::string Rfc2253(const X509_NAME* name) {
-  Bio bio(BIO_new(BIO_s_mem()));
-  X509_NAME_print_ex(bio.get(), name, 0, XN_FLAG_RFC2253);
-  return BioText(bio.get());
-}
-
-std::string EntryOf(const X509_NAME* name, int nid) {
-  const int at = X509_NAME_get_index_by_NID(name, nid, -1);
-  if (at < 0) return "";
-  const ASN1_STRING* data = X509_NAME_ENTRY_get_data(X509_NAME_get_entry(name, at));
-  return std::string(reinterpret_cast<const char*>(ASN1_STRING_get0_data(data)),
-                     ASN1_STRING_length(data));
 }
 
 std::string HexOf(const ASN1_INTEGER* serial) {
@@ -212,32 +199,12 @@ StatusOr<std::string> VerifySignedDocument(const std::string& signed_text,
   return BioText(out.get());
 }
 
-Status VerifyCertificate(const std::string& cert_pem, const std::string& ca_pem,
-                         const std::string& crl_pem) {
-  CLRVIS_ASSIGN_OR_RETURN(Cert ca, ReadCertificate(ca_pem));
-  CLRVIS_ASSIGN_OR_RETURN(Cert cert, ReadCertificate(cert_pem));
-  Store store(X509_STORE_new());
-  X509_STORE_add_cert(store.get(), ca.get());
-  if (!crl_pem.empty()) {
-    CLRVIS_ASSIGN_OR_RETURN(Crl crl, ReadCrl(crl_pem));
-    X509_STORE_add_crl(store.get(), crl.get());
-    X509_STORE_set_flags(store.get(), X509_V_FLAG_CRL_CHECK);
-  }
-  StoreContext ctx(X509_STORE_CTX_new());
-  X509_STORE_CTX_init(ctx.get(), store.get(), cert.get(), nullptr);
-  if (X509_verify_cert(ctx.get()) != 1) {
-    return FailedPrecondition(X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get())));
-  }
-  return Status::Ok();
-}
-
 StatusOr<CertificateFacts> FactsOf(const std::string& cert_pem) {
   CLRVIS_ASSIGN_OR_RETURN(Cert cert, ReadCertificate(cert_pem));
-  const X509_NAME* name = X509_get_subject_name(cert.get());
+  CLRVIS_ASSIGN_OR_RETURN(const dds::KnownIdentity id, dds::IdentityOfCertificate(cert_pem));
   CertificateFacts f;
-  f.subject = Rfc2253(name);
-  f.parts = {EntryOf(name, NID_commonName), EntryOf(name, NID_organizationalUnitName),
-             EntryOf(name, NID_organizationName)};
+  f.subject = id.subject;
+  f.parts = {id.name, id.role, id.organization};
   f.serial_hex = HexOf(X509_get0_serialNumber(cert.get()));
   f.not_before = TimeOf(X509_get0_notBefore(cert.get()));
   f.not_after = TimeOf(X509_get0_notAfter(cert.get()));

@@ -42,10 +42,8 @@ StatusOr<std::string> SignDocument(const std::string& text, const KeyAndCertific
 StatusOr<std::string> VerifySignedDocument(const std::string& signed_text,
                                            const std::string& signer_pem);
 
-// Whether `cert_pem` was issued by the CA `ca_pem`, is within its validity and, given a CRL
-// of the CA (`crl_pem` non-empty), not revoked.
-Status VerifyCertificate(const std::string& cert_pem, const std::string& ca_pem,
-                         const std::string& crl_pem = "");
+// (Whether a certificate is a CA's and not revoked: dds::VerifyIssuedBy,
+// core/dds/identity_roster.h, which the participants' roster uses too.)
 
 struct CertificateFacts {
   std::string subject;     // RFC 2253 ("CN=actor,OU=actor,O=CLRVis keystore 0a1b2c3d")

@@ -38,30 +38,6 @@ std::string Entry(const X509_NAME* name, int nid) {
                      ASN1_STRING_length(data));
 }
 
-// Whether `cert` is the CA `ca_pem`'s and not revoked by the CRL `crl_pem` (if any)
-bool IssuedAndValid(X509* cert, const std::string& ca_pem, const std::string& crl_pem) {
-  auto ca = Parse(ca_pem);
-  if (!ca.ok()) return false;
-  X509_STORE* store = X509_STORE_new();
-  X509_STORE_add_cert(store, ca->get());
-  if (!crl_pem.empty()) {
-    BIO* bio = BIO_new_mem_buf(crl_pem.data(), static_cast<int>(crl_pem.size()));
-    X509_CRL* crl = PEM_read_bio_X509_CRL(bio, nullptr, nullptr, nullptr);
-    BIO_free(bio);
-    if (crl != nullptr) {
-      X509_STORE_add_crl(store, crl);
-      X509_CRL_free(crl);
-      X509_STORE_set_flags(store, X509_V_FLAG_CRL_CHECK);
-    }
-  }
-  X509_STORE_CTX* ctx = X509_STORE_CTX_new();
-  X509_STORE_CTX_init(ctx, store, cert, nullptr);
-  const bool ok = X509_verify_cert(ctx) == 1;
-  X509_STORE_CTX_free(ctx);
-  X509_STORE_free(store);
-  return ok;
-}
-
 long long MtimeNs(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return -1;
@@ -92,6 +68,7 @@ StatusOr<KnownIdentity> IdentityOfCertificate(const std::string& cert_pem) {
   KnownIdentity id;
   id.name = Entry(name, NID_commonName);
   id.role = Entry(name, NID_organizationalUnitName);
+  id.organization = Entry(name, NID_organizationName);
   BIO* bio = BIO_new(BIO_s_mem());
   X509_NAME_print_ex(bio, name, 0, XN_FLAG_RFC2253);
   BUF_MEM* mem = nullptr;
@@ -99,6 +76,34 @@ StatusOr<KnownIdentity> IdentityOfCertificate(const std::string& cert_pem) {
   if (mem != nullptr) id.subject.assign(mem->data, mem->length);
   BIO_free(bio);
   return id;
+}
+
+Status VerifyIssuedBy(const std::string& cert_pem, const std::string& ca_pem,
+                      const std::string& crl_pem) {
+  CLRVIS_ASSIGN_OR_RETURN(Cert ca, Parse(ca_pem));
+  CLRVIS_ASSIGN_OR_RETURN(Cert cert, Parse(cert_pem));
+  X509_STORE* store = X509_STORE_new();
+  X509_STORE_add_cert(store, ca.get());
+  if (!crl_pem.empty()) {
+    BIO* bio = BIO_new_mem_buf(crl_pem.data(), static_cast<int>(crl_pem.size()));
+    X509_CRL* crl = PEM_read_bio_X509_CRL(bio, nullptr, nullptr, nullptr);
+    BIO_free(bio);
+    if (crl == nullptr) {
+      X509_STORE_free(store);
+      return InvalidArgument("not a PEM certificate revocation list");
+    }
+    X509_STORE_add_crl(store, crl);
+    X509_CRL_free(crl);
+    X509_STORE_set_flags(store, X509_V_FLAG_CRL_CHECK);
+  }
+  X509_STORE_CTX* ctx = X509_STORE_CTX_new();
+  X509_STORE_CTX_init(ctx, store, cert.get(), nullptr);
+  const bool ok = X509_verify_cert(ctx) == 1;
+  const int error = X509_STORE_CTX_get_error(ctx);
+  X509_STORE_CTX_free(ctx);
+  X509_STORE_free(store);
+  if (!ok) return FailedPrecondition(X509_verify_cert_error_string(error));
+  return Status::Ok();
 }
 
 IdentityRoster::IdentityRoster(std::string dir) : dir_(std::move(dir)) {
@@ -143,8 +148,7 @@ void IdentityRoster::Read() {
   for (const std::string& name : names) {
     const auto pem = ReadFileUpTo(KeystoreFilesOf(dir_, name).cert, 1 << 20);
     if (!pem.ok()) continue;
-    auto cert = Parse(*pem);
-    if (!cert.ok() || !IssuedAndValid(cert->get(), *ca, crl)) continue;
+    if (!VerifyIssuedBy(*pem, *ca, crl).ok()) continue;
     auto id = IdentityOfCertificate(*pem);
     auto start = PrefixStartOf(*pem);
     if (!id.ok() || !start.ok() || id->name != name) continue;

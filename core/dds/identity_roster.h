@@ -20,17 +20,23 @@
 namespace clrvis::dds {
 
 struct KnownIdentity {
-  std::string name;     // CN
-  std::string role;     // OU
-  std::string subject;  // RFC 2253
+  std::string name;          // CN
+  std::string role;          // OU
+  std::string organization;  // O: the keystore's
+  std::string subject;       // RFC 2253
 };
 
 // The 6 first bytes of the GUID prefix Fast DDS gives a participant of the certificate
 // `cert_pem`.
 StatusOr<std::array<uint8_t, 6>> PrefixStartOf(const std::string& cert_pem);
 
-// The identity of the certificate `cert_pem`: its CN, OU and subject.
+// The identity of the certificate `cert_pem`: its CN, OU, O and subject.
 StatusOr<KnownIdentity> IdentityOfCertificate(const std::string& cert_pem);
+
+// Whether `cert_pem` was issued by the CA `ca_pem`, is within its validity and, given a CRL of
+// the CA (`crl_pem` non-empty), not revoked; if not, OpenSSL's reason.
+Status VerifyIssuedBy(const std::string& cert_pem, const std::string& ca_pem,
+                      const std::string& crl_pem = "");
 
 class IdentityRoster {
  public:

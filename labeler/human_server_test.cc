@@ -178,10 +178,14 @@ TEST_F(HumanServerTest, SlowClientsDoNotKeepARealRequestWaiting) {
   EXPECT_EQ(res->status, 200);
   EXPECT_LT(seconds, 1.0);
   // a connection that sends nothing more is ended after the read timeout (2 s), unanswered
+  // (this side gives up after 30 s: the test never waits for ever)
+  timeval give_up{30, 0};
+  ASSERT_EQ(::setsockopt(slow[0], SOL_SOCKET, SO_RCVTIMEO, &give_up, sizeof(give_up)), 0);
   std::string answer;
   char buffer[512];
   for (ssize_t n; (n = ::recv(slow[0], buffer, sizeof(buffer), 0)) > 0;) answer.append(buffer, n);
   EXPECT_EQ(answer.find("200 OK"), std::string::npos) << answer;
+  EXPECT_EQ(::recv(slow[0], buffer, sizeof(buffer), 0), 0) << "not closed by the server";
   for (int fd : slow) ::close(fd);
 }
 

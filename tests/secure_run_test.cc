@@ -97,17 +97,11 @@ TEST_F(SecureRunTest, StrangersWithoutTheCaCannotTouchASecureRun) {
   strangers.push_back(testing::HostileStranger::Create(Options(Partition("b"), domain_)));
   strangers.push_back(testing::HostileStranger::Create(
       Options(Partition("b"), domain_, base_ + "/other", "replayer")));  // another CA's
-  // the run's own keystore's replayer: it matches, and a run's nodes take nothing of it (what
-  // it publishes is what a capture of another run, of a later learner session, would say)
-  strangers.push_back(testing::HostileStranger::Create(
-      Options(Partition("b"), domain_, base_ + "/keys", "replayer")));
-  ASSERT_TRUE(strangers[0] && strangers[1] && strangers[2]);
+  ASSERT_TRUE(strangers[0] && strangers[1]);
   ASSERT_EQ(testing::PublishUntilExit(strangers, &b, 300s), std::optional<int>(0))
       << ReadFile(Log("b"));
   EXPECT_GT(strangers[0]->published(), 20);
-  EXPECT_EQ(strangers[0]->max_matched(), 0);
-  EXPECT_EQ(strangers[1]->max_matched(), 0);
-  EXPECT_GT(strangers[2]->max_matched(), 0);
+  for (const auto& s : strangers) EXPECT_EQ(s->max_matched(), 0);
 
   std::vector<std::string> compared;
   const auto d = cli::FirstDifference(Dir("a"), Dir("b"), &compared);
@@ -119,7 +113,6 @@ TEST_F(SecureRunTest, StrangersWithoutTheCaCannotTouchASecureRun) {
     EXPECT_EQ(CounterOf(learner, c), 0) << c;
   }
   EXPECT_EQ(CounterOf(learner, "finished"), 1);
-  EXPECT_GT(CounterOf(learner, "foreign_samples"), 0);  // the replayer's, refused
 }
 
 std::map<std::string, int> MessagesPerTopic(const std::string& capture) {

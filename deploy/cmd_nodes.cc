@@ -230,6 +230,10 @@ CLI::App* AddNode(CLI::App* app, const char* name, const char* description,
       "--identity", args->dds.identity,
       "with a keystore: the identity to authenticate as (e.g. actor-host3, made by "
       "`clrvis security add`; default: the node's role); its certificate names the role");
+  cmd->add_option("--permissions", args->dds.permissions,
+                  "with a keystore: signed permissions for the run's partition only, instead of "
+                  "the identity's standing ones (clrvis run --permissions-ca makes them for its "
+                  "nodes; `clrvis security grant` for a node on another host)");
   cmd->add_option("--run-id", args->dds.run_id,
                   "the run's id (clrvis run gives it; an actor joining from another host takes "
                   "it from the run's first line): without a keystore, samples are taken only "
@@ -243,9 +247,11 @@ CLI::App* AddNode(CLI::App* app, const char* name, const char* description,
   return cmd;
 }
 
-// The partition and run id `clrvis run` gives its nodes by their environment
-// (deploy/run_folder.h), where --partition and --run-id are not given.
+// The partition, run id and run's permissions `clrvis run` gives its nodes by their
+// environment (deploy/run_folder.h), where --partition, --run-id and --permissions are not given.
 void TakeRunFromEnvironment(dds::DdsOverrides* dds) {
+  const char* permissions = std::getenv(kPermissionsVariable);
+  if (dds->permissions.empty() && permissions != nullptr) dds->permissions = permissions;
   const char* partition = std::getenv(kPartitionVariable);
   if (dds->partition.empty() && partition != nullptr) dds->partition = partition;
   const char* run_id = std::getenv(kRunIdVariable);

@@ -1,10 +1,14 @@
 // `clrvis replay FILE.mcap [--rate R | --as-fast-as-possible] [--topics T,...] [--start S]
 // [--end S] [--wait-readers N]`: a capture's messages published again in log-time order, each
-// with its topic's QoS and its payload as recorded (core/dds/replayer.h).
+// with its topic's QoS and its payload as recorded (core/dds/replayer.h). Under DDS Security
+// (--keystore) only into a capture partition (capture-*, core/dds/roles.h), where no run ever is:
+// the replayer identity's permissions grant nothing else, and a run's nodes never take its
+// samples.
 #include <csignal>
 #include <cstdio>
 
 #include "core/dds/replayer.h"
+#include "core/dds/roles.h"
 #include "deploy/cli.h"
 
 namespace clrvis::cli {
@@ -24,6 +28,15 @@ struct ReplayArgs {
 
 int Replay(const ReplayArgs& args) {
   dds::ReplayOptions o = args.replay;
+  if (!args.keystore.empty() && !dds::IsCapturePartition(args.partition)) {
+    return Fail("replay",
+                InvalidArgument(std::string("with a keystore a capture is replayed into a capture "
+                                            "partition only (--partition ") +
+                                dds::kCapturePartitionPrefix + "NAME), not '" + args.partition +
+                                "': the replayer's permissions grant no other, and no run's "
+                                "partition is one"),
+                2);
+  }
   dds::DdsOverrides dds;
   dds.domain_id = args.domain;
   dds.partition = args.partition;
@@ -74,9 +87,11 @@ void AddReplayCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--domain", args->domain, "DDS domain")->capture_default_str();
   cmd->add_option("--partition", args->partition, "DDS partition");
-  cmd->add_option("--keystore", args->keystore,
-                  "DDS Security keystore: replays as its 'replayer' identity, to the readers of "
-                  "that keystore only");
+  cmd->add_option(
+      "--keystore", args->keystore,
+      "DDS Security keystore: replays as its 'replayer' identity (made by `security add "
+      "DIR replayer --role replayer`) into a capture partition (capture-NAME), to "
+      "that keystore's recorders only");
   cmd->add_flag("--loopback-only", args->loopback_only, "UDP on 127.0.0.1 only");
   cmd->add_option("--run-id", args->run_id,
                   "publish as a replayer of the run with this id (its nodes take its samples)");

@@ -138,6 +138,7 @@ int Launch(const RunArgs& args) {
   // race its own participant's use of them
   dds::ParticipantOptions launcher =
       dds::ParticipantOptionsFor(run->config.dds, run->config.security, run->dds, "launcher");
+  launcher.permissions = PermissionsOf(*run, "launcher");
   if (launcher.profile_file.empty() && dds::DefaultProfileFile().empty() &&
       launcher.profile_name == "clrvis_participant") {
     launcher.profile_name = "clrvis_udp_only";
@@ -164,20 +165,30 @@ int Launch(const RunArgs& args) {
   Supervisor supervisor(*run, *nodes);
   if (Status s = supervisor.Start(); !s.ok()) return Fail("run", s);
   const std::string& dir = run->dir;
+  std::string security;
+  if (!run->dds.keystore.empty()) {
+    security = ", DDS Security: keystore " + run->dds.keystore +
+               (run->permissions_dir.empty() ? "" : ", permissions for this partition only");
+  }
   std::printf(
       "run: %s %s: learner, embedder, %s labeler, %d actor(s) on DDS domain %d, "
       "partition %s%s%s\nrun: folder %s (logs in logs/; its nodes: clrvis status %s)\n",
       run->resumed ? "resuming" : "started", run->config.env.name.c_str(),
       LabelerKindName(run->config.labeler.kind), run->actors, run->dds.domain_id,
       run->dds.partition.c_str(),
-      run->dds.loopback_only ? " (this host only: UDP on 127.0.0.1)" : "",
-      run->dds.keystore.empty() ? "" : (", DDS Security: keystore " + run->dds.keystore).c_str(),
+      run->dds.loopback_only ? " (this host only: UDP on 127.0.0.1)" : "", security.c_str(),
       dir.c_str(), dir.c_str());
   if (!run->dds.loopback_only) {
     std::printf("run: nodes on other hosts join with --domain %d --partition %s%s%s\n",
                 run->dds.domain_id, run->dds.partition.c_str(),
                 run->dds.keystore.empty() ? " --run-id " : " --keystore (an export of) ",
                 run->dds.keystore.empty() ? run->dds.run_id.c_str() : run->dds.keystore.c_str());
+    if (!run->permissions_dir.empty()) {
+      std::printf(
+          "run: ... and --permissions FILE of `clrvis security grant KEYSTORE NAME "
+          "--partition %s`\n",
+          run->dds.partition.c_str());
+    }
   }
   // the token only on this terminal (the dashboard's address goes nowhere else)
   if (dashboard) std::printf("run: dashboard %s\n", dashboard->Url().c_str());
@@ -345,6 +356,11 @@ void AddRunCommand(CLI::App* app) {
   cmd->add_option("--keystore", r.dds.keystore,
                   "DDS Security keystore of every node (clrvis security init; overrides "
                   "security.keystore)");
+  cmd->add_option("--permissions-ca", r.permissions_ca,
+                  "with a keystore: the CA folder (security init's DIR.ca, or a copy of its "
+                  "permissions CA) that signs, at each launch, every node's and the launcher's "
+                  "permissions for this launch's partition only (RUN/permissions/); nodes on "
+                  "other hosts then need theirs from `clrvis security grant`");
   cmd->add_flag("--insecure", r.dds.insecure,
                 "run across hosts without DDS Security (refused otherwise): anyone on the "
                 "network can join the run");

@@ -1,10 +1,12 @@
 // `clrvis security init DIR [--ca CADIR] [--days N]`: a keystore for DDS Security and its
 // offline CA folder (deploy/keystore.h); `security add|revoke|renew DIR NAME`: one identity;
-// `security export DIR --identity NAME,... --out OUT`: the part of it one host needs.
+// `security export DIR --identity NAME,... --out OUT`: the part of it one host needs;
+// `security grant DIR NAME --partition P --out FILE`: NAME's permissions for one run's partition.
 #include <cstdio>
 
 #include "core/dds/roles.h"
 #include "core/dds/security.h"
+#include "core/files.h"
 #include "deploy/cli.h"
 #include "deploy/keystore.h"
 
@@ -14,6 +16,7 @@ namespace {
 struct SecurityArgs {
   KeystoreOptions init;
   IdentityOptions identity;
+  PartitionGrant grant;
   std::string dir, out;
   std::vector<std::string> identities;
 };
@@ -78,6 +81,23 @@ int Export(const SecurityArgs& args) {
   return 0;
 }
 
+int Grant(const SecurityArgs& args) {
+  auto signed_text = GrantPartition(args.grant);
+  if (!signed_text.ok()) return Fail("security grant", signed_text.status(), 2);
+  if (PathExists(args.out)) {
+    return Fail("security grant",
+                AlreadyExists("'" + args.out + "' exists (it is never overwritten)"), 2);
+  }
+  if (Status s = ReplaceFile(args.out, *signed_text, 0600); !s.ok()) {
+    return Fail("security grant", s, 2);
+  }
+  std::printf(
+      "security: %s holds %s's permissions for partition %s only; its node joins the run with "
+      "--permissions %s\n",
+      args.out.c_str(), args.grant.name.c_str(), args.grant.partition.c_str(), args.out.c_str());
+  return 0;
+}
+
 void AddIdentityOptions(CLI::App* cmd, IdentityOptions* o, bool with_days) {
   cmd->add_option("dir", o->dir, "the keystore")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("name", o->name, "the identity (e.g. actor-host3)")->required();
@@ -130,6 +150,22 @@ void AddSecurityCommand(CLI::App* app) {
       ->delimiter(',');
   exp->add_option("--out", args->out, "the new folder")->required();
   exp->callback([args] { ExitCode() = Export(*args); });
+
+  auto* grant = security->add_subcommand(
+      "grant",
+      "Sign an identity's permissions for one run's partition only (for a node on another host "
+      "of a run started with --permissions-ca)");
+  grant->add_option("dir", args->grant.dir, "the keystore")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  grant->add_option("name", args->grant.name, "the identity (e.g. actor-host3)")->required();
+  grant
+      ->add_option("--partition", args->grant.partition, "the run's partition (clrvis run says it)")
+      ->required();
+  grant->add_option("--ca", args->grant.ca_dir,
+                    "the keystore's CA folder, or one with its permissions CA (default: DIR.ca)");
+  grant->add_option("--out", args->out, "the signed permissions' file (new)")->required();
+  grant->callback([args] { ExitCode() = Grant(*args); });
 }
 
 }  // namespace clrvis::cli

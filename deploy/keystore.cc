@@ -131,8 +131,9 @@ StatusOr<std::string> MakeIdentity(const Cas& cas, const std::string& folder,
       const pki::KeyAndCertificate mine,
       pki::NewCertificate({name, role.role, cas.organization}, validity, &cas.identity));
   CLRVIS_ASSIGN_OR_RETURN(const pki::CertificateFacts facts, pki::FactsOf(mine.cert_pem));
-  const std::string permissions = PermissionsXml(
-      role, facts.subject, pki::IsoTime(validity.not_before), pki::IsoTime(validity.not_after));
+  const std::string permissions =
+      PermissionsXml(role, facts.subject, pki::IsoTime(validity.not_before),
+                     pki::IsoTime(validity.not_after), dds::StandingPartitionsOf(role.role));
   CLRVIS_ASSIGN_OR_RETURN(const std::string signed_permissions,
                           pki::SignDocument(permissions, cas.permissions));
   CLRVIS_RETURN_IF_ERROR(MakeNewPrivateFolder(folder));
@@ -306,6 +307,45 @@ StatusOr<std::string> RenewIdentity(const IdentityOptions& o) {
   CLRVIS_RETURN_IF_ERROR(RevokeIdentity(o));
   CLRVIS_RETURN_IF_ERROR(RenameNew(staging, dds::KeystoreFilesOf(dir, o.name).identity_dir));
   return subject;
+}
+
+StatusOr<std::string> GrantPartition(const PartitionGrant& g) {
+  const std::string dir = Absolute(g.dir);
+  if (!dds::IsIdentityName(g.name))
+    return InvalidArgument("'" + g.name + "' is no identity's name");
+  if (g.partition.empty() || g.partition.find_first_of("*?[]\\") != std::string::npos) {
+    return InvalidArgument("--partition: expected one partition's name (no pattern), got '" +
+                           g.partition + "'");
+  }
+  if (dds::IsCapturePartition(g.partition)) {
+    return InvalidArgument("'" + g.partition + "' is a capture partition (" +
+                           dds::kCapturePartitionPrefix + "*): a run's partition is never one");
+  }
+  auto cert = Read(dds::KeystoreFilesOf(dir, g.name).cert);
+  if (!cert.ok()) return NotFound("the keystore '" + dir + "' has no identity '" + g.name + "'");
+  CLRVIS_ASSIGN_OR_RETURN(const pki::CertificateFacts facts, pki::FactsOf(*cert));
+  const dds::RoleTopics* role = dds::FindRole(facts.parts.unit);
+  if (role == nullptr || role->role == "replayer" || role->role == "recorder") {
+    return InvalidArgument("identity '" + g.name + "' is a " + facts.parts.unit +
+                           "'s: a run's partition is granted to a run's nodes and launcher only");
+  }
+  const std::string ca_dir = g.ca_dir.empty() ? DefaultCaDir(dir) : Absolute(g.ca_dir);
+  const CaFiles ca = CaFilesOf(ca_dir);
+  CLRVIS_ASSIGN_OR_RETURN(const pki::KeyAndCertificate signer,
+                          ReadPair(ca.permissions_key, ca.permissions_cert));
+  auto trusted = Read(dds::KeystoreFilesOf(dir, "").permissions_ca);
+  if (!trusted.ok() || *trusted != signer.cert_pem) {
+    return FailedPrecondition("the CA folder '" + ca_dir + "' is not the keystore '" + dir +
+                              "''s (its permissions CA differs)");
+  }
+  const std::time_t now = std::time(nullptr);
+  if (facts.not_after <= now) {
+    return FailedPrecondition("identity '" + g.name + "''s certificate has expired: renew it");
+  }
+  const std::string permissions =
+      PermissionsXml(*role, facts.subject, pki::IsoTime(now - kClockSlack),
+                     pki::IsoTime(facts.not_after), {g.partition});
+  return pki::SignDocument(permissions, signer);
 }
 
 Status ExportKeystore(const std::string& dir, const std::vector<std::string>& identities,

@@ -65,6 +65,19 @@ Status RevokeIdentity(const IdentityOptions& options);
 // revoked.
 StatusOr<std::string> RenewIdentity(const IdentityOptions& options);
 
+struct PartitionGrant {
+  std::string dir, ca_dir;  // the runtime keystore and its CA folder (empty: DefaultCaDir)
+  std::string name;         // an identity of the keystore, not a replayer or recorder
+  std::string partition;    // one partition's name (no pattern), not a capture partition
+};
+
+// NAME's permissions for one partition only: the topics of its certificate's role, there and
+// nowhere else, valid until its certificate expires, signed by the permissions CA of the CA
+// folder (only its permissions CA is read). What `clrvis run --permissions-ca` gives each of a
+// run's nodes for the run's partition, and `security grant` a node on another host. The S/MIME
+// text of the signed document (what a node's --permissions FILE holds).
+StatusOr<std::string> GrantPartition(const PartitionGrant& grant);
+
 // A keystore for one host: the CAs' certificates, the CRL, the signed governance, every
 // identity's certificate (so that the host's nodes know who each peer is:
 // core/dds/identity_roster.h), and the key and permissions of the identities named; never a

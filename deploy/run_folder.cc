@@ -12,9 +12,11 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "core/dds/roles.h"
 #include "core/dds/run_identity.h"
 #include "core/dds/security.h"
 #include "core/files.h"
+#include "deploy/keystore.h"
 #include "deploy/run_record.h"
 #include "labeler/page_guard.h"
 
@@ -94,9 +96,9 @@ Status ResolveSecurity(const nlohmann::json& launch, RunFolder* run) {
     return InvalidArgument(
         "a discovery server is not used with DDS Security here: give the hosts as --peers");
   }
-  std::vector<std::string> identities = {"launcher", "learner", "embedder", "labeler"};
-  if (run->actors > 0) identities.push_back("actor");
-  for (const std::string& identity : identities) {
+  run->identities = {"launcher", "learner", "embedder", "labeler"};
+  if (run->actors > 0) run->identities.push_back("actor");
+  for (const std::string& identity : run->identities) {
     CLRVIS_RETURN_IF_ERROR(dds::CheckKeystore(keystore, identity));
   }
   return Status::Ok();
@@ -124,6 +126,35 @@ Status MakePrivate(const std::string& dir) {
   if (::chmod(dir.c_str(), 0700) != 0) {
     return IoError("cannot chmod 700 '" + dir + "': " + std::strerror(errno));
   }
+  return Status::Ok();
+}
+
+// Every local identity's permissions for this launch's partition, signed with the permissions
+// CA of `ca_dir` (before anything is written: a refusal changes nothing)
+using SignedPermissions = std::vector<std::pair<std::string, std::string>>;  // identity, text
+StatusOr<SignedPermissions> SignRunPermissions(const std::string& ca_dir, const RunFolder& run) {
+  if (run.dds.keystore.empty()) {
+    return InvalidArgument(
+        "--permissions-ca is for a run with a keystore (security.keystore or --keystore)");
+  }
+  SignedPermissions signed_permissions;
+  for (const std::string& identity : run.identities) {
+    CLRVIS_ASSIGN_OR_RETURN(
+        std::string text, GrantPartition({run.dds.keystore, ca_dir, identity, run.dds.partition}));
+    signed_permissions.emplace_back(identity, std::move(text));
+  }
+  return signed_permissions;
+}
+
+// ... into RUN/permissions/ (replaced at each launch: a launch has a partition of its own)
+Status WriteRunPermissions(const SignedPermissions& signed_permissions, RunFolder* run) {
+  const std::string dir = run->dir + "/permissions";
+  CLRVIS_RETURN_IF_ERROR(MakeDirectories(dir));
+  CLRVIS_RETURN_IF_ERROR(MakePrivate(dir));
+  for (const auto& [identity, text] : signed_permissions) {
+    CLRVIS_RETURN_IF_ERROR(ReplaceFile(dir + "/" + identity + ".p7s", text, 0600));
+  }
+  run->permissions_dir = dir;
   return Status::Ok();
 }
 
@@ -168,6 +199,11 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
   run.dds.domain_id =
       request.dds.domain_id >= 0 ? request.dds.domain_id : launch.value("domain", 0);
   if (run.dds.partition.empty()) run.dds.partition = RandomPartition();
+  if (dds::IsCapturePartition(run.dds.partition)) {
+    return InvalidArgument("--partition '" + run.dds.partition + "' is a capture partition (" +
+                           dds::kCapturePartitionPrefix +
+                           "*, where captures are replayed): a run's is never one");
+  }
   if (run.dds.peers.empty()) run.dds.peers = run.config.dds.peers;
   if (run.dds.discovery_server.empty()) run.dds.discovery_server = run.config.dds.discovery_server;
   if (request.serve_discovery && run.dds.discovery_server.empty()) {
@@ -177,6 +213,10 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
   run.dds.loopback_only = run.dds.peers.empty() && run.dds.discovery_server.empty() &&
                           run.actors >= run.config.actors.count;
   CLRVIS_RETURN_IF_ERROR(ResolveSecurity(launch, &run));  // before anything is written
+  SignedPermissions permissions;
+  if (!request.permissions_ca.empty()) {
+    CLRVIS_ASSIGN_OR_RETURN(permissions, SignRunPermissions(request.permissions_ca, run));
+  }
   if (run.dds.keystore.empty() && run.dds.run_id.empty()) {
     if (launch.contains("run_id") && launch["run_id"].is_string()) {
       run.dds.run_id = launch["run_id"].get<std::string>();
@@ -204,6 +244,7 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
     CLRVIS_RETURN_IF_ERROR(ReplaceFile(run.config_path, WithoutPageToken(text), 0600));
     CLRVIS_RETURN_IF_ERROR(ReplaceFile(run.dir + "/launch.json", launch.dump(1) + "\n", 0600));
   }
+  if (!permissions.empty()) CLRVIS_RETURN_IF_ERROR(WriteRunPermissions(permissions, &run));
   CLRVIS_RETURN_IF_ERROR(RecordBuild(&run));
   if (run.config.labeler.kind == LabelerKind::kHuman) {
     run.page_token = run.config.labeler.human.token;
@@ -212,6 +253,10 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
     }
   }
   return run;
+}
+
+std::string PermissionsOf(const RunFolder& run, const std::string& identity) {
+  return run.permissions_dir.empty() ? "" : run.permissions_dir + "/" + identity + ".p7s";
 }
 
 std::string LogPath(const RunFolder& run, const NodeSpec& node) {
@@ -240,6 +285,9 @@ StatusOr<std::vector<NodeSpec>> PlanNodes(const RunFolder& run, const std::strin
       n.env.push_back(std::string(kPartitionVariable) + "=" + run.dds.partition);
       if (!run.dds.run_id.empty()) {
         n.env.push_back(std::string(kRunIdVariable) + "=" + run.dds.run_id);
+      }
+      if (!run.permissions_dir.empty()) {  // a node's identity is its role's
+        n.env.push_back(std::string(kPermissionsVariable) + "=" + PermissionsOf(run, command));
       }
       if (!run.dds.discovery_server.empty()) {
         n.argv.insert(n.argv.end(), {"--discovery-server", run.dds.discovery_server});

@@ -12,7 +12,9 @@
 // run id (core/dds/run_identity.h, drawn once, in launch.json), and --loopback-only when the
 // run is all on this host (no peers, no discovery server, every actor local); the human
 // labeler also with
-// its page's token in its environment. Logs go to RUN/logs/NAME.log.
+// its page's token in its environment. Logs go to RUN/logs/NAME.log. A run's partition is never
+// a capture partition (core/dds/roles.h). With --permissions-ca every node and the launcher get
+// permissions for this launch's partition only (RUN/permissions/, 0700).
 // The folder is locked (RUN/.lock, core/folder_lock.h) from before anything is written in it
 // until the RunFolder is gone; config.yaml and launch.json are written atomically.
 #pragma once
@@ -37,6 +39,11 @@ struct RunRequest {
   int actors = -1;     // actor processes to start here (default actors.count; launch.json's)
   dds::DdsOverrides dds;
   bool serve_discovery = false;
+  // with a keystore: the offline CA folder whose permissions CA signs, at each launch, every
+  // local node's and the launcher's permissions for this launch's partition only
+  // (RUN/permissions/IDENTITY.p7s, deploy/keystore.h GrantPartition). Empty: the identities'
+  // standing permissions (every partition).
+  std::string permissions_ca;
 };
 
 // The environment variable through which the launcher gives the human labeler its page's
@@ -46,6 +53,8 @@ inline constexpr char kLabelerTokenVariable[] = "CLRVIS_LABELER_TOKEN";
 // every local user can read (/proc/PID/cmdline); a node's --partition and --run-id win.
 inline constexpr char kPartitionVariable[] = "CLRVIS_PARTITION";
 inline constexpr char kRunIdVariable[] = "CLRVIS_RUN_ID";
+// ... and, with --permissions-ca, its permissions for the run's partition (a file's path)
+inline constexpr char kPermissionsVariable[] = "CLRVIS_PERMISSIONS";
 
 struct RunFolder {
   std::string dir;          // absolute
@@ -62,7 +71,14 @@ struct RunFolder {
   // the labeling page's token this session (human labeler): the config's, else a new one; the
   // copied config.yaml never holds it
   std::string page_token;
+  // the identities the run's local participants use (under a keystore), and where their
+  // permissions for this launch's partition are (RunRequest::permissions_ca; empty: none)
+  std::vector<std::string> identities;
+  std::string permissions_dir;
 };
+
+// RUN/permissions/IDENTITY.p7s of a run with --permissions-ca ("" without).
+std::string PermissionsOf(const RunFolder& run, const std::string& identity);
 
 // Creates the folder of a new run, or reopens one to resume; an error names what is wrong (a
 // folder that already holds a run, one that is not a run's, a bad config).

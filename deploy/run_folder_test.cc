@@ -206,5 +206,60 @@ TEST_F(RunFolderTest, ARunAcrossHostsNeedsAKeystoreOrInsecure) {
   EXPECT_NE(OpenRunFolder(open_key).status().message().find("chmod 600"), std::string::npos);
 }
 
+// --permissions-ca: every local identity's permissions for this launch's partition, 0600 in
+// RUN/permissions/, each node told its own by its environment; a capture partition is never a
+// run's.
+TEST_F(RunFolderTest, ARunsPermissionsAreForItsPartitionOnly) {
+  ASSERT_TRUE(InitKeystore({base_ + "/keys"}).ok());
+  RunRequest r;
+  r.config = config_;
+  r.out = base_ + "/run";
+  r.dds.keystore = base_ + "/keys";
+  r.dds.partition = "p-2";
+  r.permissions_ca = base_ + "/keys.ca";
+  auto run = OpenRunFolder(r);
+  ASSERT_TRUE(run.ok()) << run.status().ToString();
+  for (const char* identity : {"launcher", "learner", "embedder", "labeler", "actor"}) {
+    const std::string file = PermissionsOf(*run, identity);
+    EXPECT_EQ(file, run->dir + "/permissions/" + identity + ".p7s");
+    struct stat st {};
+    ASSERT_EQ(::stat(file.c_str(), &st), 0) << file;
+    EXPECT_EQ(st.st_mode & 0777, 0600u) << file;
+    auto text = ReadFileUpTo(file, 1 << 20);
+    ASSERT_TRUE(text.ok());
+    EXPECT_NE(text->find("<partition>p-2</partition>"), std::string::npos) << *text;
+    EXPECT_EQ(text->find("<partition>*</partition>"), std::string::npos) << *text;
+  }
+  auto nodes = PlanNodes(*run, "/bin/clrvis", false);
+  ASSERT_TRUE(nodes.ok());
+  for (const NodeSpec& n : *nodes) {
+    const std::string role = n.role == NodeRole::kActor ? "actor" : n.name;
+    EXPECT_NE(std::find(n.env.begin(), n.env.end(),
+                        "CLRVIS_PERMISSIONS=" + run->dir + "/permissions/" + role + ".p7s"),
+              n.env.end())
+        << n.name;
+  }
+  run = StatusOr<RunFolder>(InvalidArgument("closed"));
+
+  RunRequest capture = r;
+  capture.out = base_ + "/capture";
+  capture.dds.partition = "capture-p";
+  EXPECT_NE(OpenRunFolder(capture).status().message().find("capture partition"), std::string::npos);
+  RunRequest no_keystore = r;
+  no_keystore.out = base_ + "/plain";
+  no_keystore.dds.keystore.clear();
+  EXPECT_NE(OpenRunFolder(no_keystore).status().message().find("--permissions-ca"),
+            std::string::npos);
+  RunRequest other_ca = r;
+  other_ca.out = base_ + "/other";
+  ASSERT_TRUE(InitKeystore({base_ + "/other-keys"}).ok());
+  other_ca.permissions_ca = base_ + "/other-keys.ca";
+  EXPECT_NE(OpenRunFolder(other_ca).status().message().find("permissions CA differs"),
+            std::string::npos);
+  for (const char* refused : {"/capture", "/plain", "/other"}) {  // nothing written
+    EXPECT_FALSE(PathExists(base_ + refused)) << refused;
+  }
+}
+
 }  // namespace
 }  // namespace clrvis::cli

@@ -32,12 +32,14 @@ std::string Escaped(const std::string& text) {
   return out;
 }
 
-std::string Criteria(const char* tag, const std::vector<std::string>& topics) {
+std::string Criteria(const char* tag, const std::vector<std::string>& topics,
+                     const std::vector<std::string>& partitions) {
   if (topics.empty()) return "";
   std::string out = std::string("        <") + tag + ">\n          <topics>\n";
   for (const std::string& t : topics) out += "            <topic>" + Escaped(t) + "</topic>\n";
-  // the run's partition is random per run: any partition, the topics are what is granted
-  out += "          </topics>\n          <partitions><partition>*</partition></partitions>\n";
+  out += "          </topics>\n          <partitions>";
+  for (const std::string& p : partitions) out += "<partition>" + Escaped(p) + "</partition>";
+  out += "</partitions>\n";
   out += std::string("        </") + tag + ">\n";
   return out;
 }
@@ -78,7 +80,8 @@ std::string GovernanceXml() {
 }
 
 std::string PermissionsXml(const dds::RoleTopics& role, const std::string& subject,
-                           const std::string& not_before, const std::string& not_after) {
+                           const std::string& not_before, const std::string& not_after,
+                           const std::vector<std::string>& partitions) {
   return std::string(kHeader) +
          "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\">\n"
          "  <permissions>\n"
@@ -93,8 +96,8 @@ std::string PermissionsXml(const dds::RoleTopics& role, const std::string& subje
          "</not_after></validity>\n"
          "      <allow_rule>\n"
          "        " +
-         kDomains + "\n" + Criteria("publish", role.publish) +
-         Criteria("subscribe", role.subscribe) +
+         kDomains + "\n" + Criteria("publish", role.publish, partitions) +
+         Criteria("subscribe", role.subscribe, partitions) +
          "      </allow_rule>\n"
          "      <default>DENY</default>\n"
          "    </grant>\n"

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "core/dds/endpoint.h"
+#include "core/dds/roles.h"
 #include "core/dds/security.h"
 #include "core/files.h"
 #include "deploy/keystore.h"
@@ -37,6 +38,7 @@ class SecureDdsTest : public ::testing::Test {
     ASSERT_TRUE(cli::InitKeystore({root_ + "/keys"}).ok());
     ASSERT_TRUE(cli::AddIdentity({root_ + "/keys", "", "recorder", "recorder"}).ok());
     ASSERT_TRUE(cli::AddIdentity({root_ + "/keys", "", "actor-host3", "actor"}).ok());
+    ASSERT_TRUE(cli::AddIdentity({root_ + "/keys", "", "replayer", "replayer"}).ok());
     ASSERT_TRUE(cli::InitKeystore({root_ + "/other"}).ok());  // other CAs, same roles
   }
   static void TearDownTestSuite() { std::system(("rm -rf " + root_).c_str()); }
@@ -44,19 +46,23 @@ class SecureDdsTest : public ::testing::Test {
   // A participant of this test's domain and partition as `identity` of `keystore` (none:
   // without security).
   StatusOr<std::unique_ptr<dds::Participant>> Make(const std::string& identity,
-                                                   const std::string& keystore) {
+                                                   const std::string& keystore,
+                                                   const std::string& partition = "",
+                                                   const std::string& permissions = "") {
     dds::ParticipantOptions o;
     o.domain_id = domain_;
-    o.partition = testing::UniquePartition();
+    o.partition = partition.empty() ? testing::UniquePartition() : partition;
+    o.permissions = permissions;
     o.name = identity.empty() ? "stranger" : identity;
     o.loopback_only = true;
     o.keystore = keystore;
     o.identity = identity;
     return dds::Participant::Create(o);
   }
-  std::unique_ptr<dds::Participant> MakeOk(const std::string& identity,
-                                           const std::string& keystore) {
-    auto p = Make(identity, keystore);
+  std::unique_ptr<dds::Participant> MakeOk(const std::string& identity, const std::string& keystore,
+                                           const std::string& partition = "",
+                                           const std::string& permissions = "") {
+    auto p = Make(identity, keystore, partition, permissions);
     EXPECT_TRUE(p.ok()) << p.status().ToString();
     return p.ok() ? std::move(p).value() : nullptr;
   }
@@ -255,6 +261,65 @@ TEST_F(SecureDdsTest, AnActorsPermissionsAreEnforced) {
   EXPECT_FALSE(dds::Writer<msg::NodeStatus>::Create(recorder.get()).ok());
 }
 
+// Permissions for one run's partition (`clrvis run --permissions-ca`, `security grant`): the
+// identity's topics there and in no other partition; a replayer publishes in capture
+// partitions only, and a capture partition, a pattern, a replayer or another keystore's CA is
+// never granted.
+TEST_F(SecureDdsTest, PermissionsOfOneRunGrantItsPartitionOnly) {
+  const std::string run = testing::UniquePartition() + "-run";
+  auto granted = cli::GrantPartition({Keys(), "", "actor", run});
+  ASSERT_TRUE(granted.ok()) << granted.status().ToString();
+  const std::string file = root_ + "/actor-" + run + ".p7s";
+  ASSERT_TRUE(ReplaceFile(file, *granted, 0600).ok());
+
+  // in the run's partition: an actor's frames reach the run's learner, and only its topics
+  auto actor = MakeOk("actor", Keys(), run, file);
+  auto learner = MakeOk("learner", Keys(), run);
+  ASSERT_TRUE(actor && learner);
+  auto frames_out = std::move(dds::Writer<msg::LabelFrame>::Create(actor.get())).value();
+  auto frames_in = std::move(dds::Reader<msg::LabelFrame>::Create(learner.get())).value();
+  ASSERT_TRUE(frames_out->WaitForReaders(1, 30s).ok());
+  const msg::LabelFrame frame = testing::SampleLabelFrame(7);
+  ASSERT_TRUE(frames_out->Write(frame).ok());
+  msg::LabelFrame got;
+  ASSERT_TRUE(frames_in->TakeWithin(30s, &got).ok());
+  EXPECT_TRUE(got == frame);
+  EXPECT_FALSE(dds::Writer<msg::PolicyWeights>::Create(actor.get()).ok());
+  // in any other partition: nothing
+  auto elsewhere = MakeOk("actor", Keys(), run + "-other", file);
+  ASSERT_TRUE(elsewhere);
+  EXPECT_FALSE(dds::Writer<msg::LabelFrame>::Create(elsewhere.get()).ok());
+  EXPECT_FALSE(dds::Writer<msg::NodeStatus>::Create(elsewhere.get()).ok());
+  EXPECT_FALSE(dds::Reader<msg::PolicyWeights>::Create(elsewhere.get()).ok());
+
+  // a replayer: no writer in a run's partition; in a capture partition, to a recorder
+  auto replayer_in_run = MakeOk("replayer", Keys(), run);
+  ASSERT_TRUE(replayer_in_run);
+  EXPECT_FALSE(dds::Writer<msg::PolicyWeights>::Create(replayer_in_run.get()).ok());
+  EXPECT_FALSE(dds::Writer<msg::NodeStatus>::Create(replayer_in_run.get()).ok());
+  const std::string capture = std::string(dds::kCapturePartitionPrefix) + run;
+  auto replayer = MakeOk("replayer", Keys(), capture);
+  auto recorder = MakeOk("recorder", Keys(), capture);
+  ASSERT_TRUE(replayer && recorder);
+  auto replayed = std::move(dds::Writer<msg::LabelFrame>::Create(replayer.get())).value();
+  auto recorded = std::move(dds::Reader<msg::LabelFrame>::Create(recorder.get())).value();
+  ASSERT_TRUE(replayed->WaitForReaders(1, 30s).ok());
+  ASSERT_TRUE(replayed->Write(frame).ok());
+  ASSERT_TRUE(recorded->TakeWithin(30s, &got).ok());
+  EXPECT_TRUE(got == frame);
+
+  // never granted
+  for (const cli::PartitionGrant& bad :
+       {cli::PartitionGrant{Keys(), "", "actor", capture},
+        cli::PartitionGrant{Keys(), "", "actor", "*"},
+        cli::PartitionGrant{Keys(), "", "actor", "run-?"},
+        cli::PartitionGrant{Keys(), "", "replayer", run},
+        cli::PartitionGrant{Keys(), "", "nobody", run},
+        cli::PartitionGrant{Keys(), Other() + ".ca", "actor", run}}) {
+    EXPECT_FALSE(cli::GrantPartition(bad).ok()) << bad.name << " " << bad.partition;
+  }
+}
+
 // A keystore folder whose "actor" identity is the actor's certificate and key with `permissions`
 std::string ForgedKeystore(const std::string& keys, const std::string& name,
                            const std::string& permissions) {
@@ -300,7 +365,7 @@ std::string AttackersKeystore(const std::string& keys, const std::string& name,
   const dds::RoleTopics everything{"actor", dds::FindRole("replayer")->publish,
                                    dds::FindRole("recorder")->subscribe};
   const std::string permissions =
-      cli::PermissionsXml(everything, subject, "2020-01-01T00:00:00", "2099-01-01T00:00:00");
+      cli::PermissionsXml(everything, subject, "2020-01-01T00:00:00", "2099-01-01T00:00:00", {"*"});
   std::ofstream(actor.permissions) << cli::pki::SignDocument(permissions, key).value();
   std::ofstream(top.governance) << cli::pki::SignDocument(cli::GovernanceXml(), key).value();
   std::ofstream(top.permissions_ca) << testing::ReadFile(top.identity_ca);

@@ -8,11 +8,13 @@
 // keystore's readers only.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 
 #include <fstream>
 #include <map>
 #include <thread>
 
+#include "core/dds/roles.h"
 #include "core/mcap/mcap.h"
 #include "deploy/run_compare.h"
 #include "tests/support/hostile.h"
@@ -55,14 +57,18 @@ class SecureRunTest : public ::testing::Test {
   std::string Log(const std::string& name) const { return base_ + "/" + name + ".log"; }
   std::string Dir(const std::string& name) const { return base_ + "/" + name; }
   std::string Partition(const std::string& name) const { return partition_ + "-" + name; }
+  // where a capture is replayed under DDS Security (core/dds/roles.h)
+  std::string CapturePartition(const std::string& name) const {
+    return dds::kCapturePartitionPrefix + Partition(name);
+  }
   ChildProcess Clrvis(const std::string& args, const std::string& name) {
     auto p = testing::StartClrvis(args, Log(name));
     EXPECT_TRUE(p.has_value());
     return std::move(*p);
   }
-  ChildProcess StartRun(const std::string& name) {
+  ChildProcess StartRun(const std::string& name, const std::string& extra = "") {
     return Clrvis("run " + base_ + "/config.yaml --out " + Dir(name) + " --partition " +
-                      Partition(name) + " --status-every 2",
+                      Partition(name) + " --status-every 2" + extra,
                   name);
   }
   dds::ParticipantOptions Options(const std::string& partition, int domain,
@@ -92,16 +98,40 @@ TEST_F(SecureRunTest, StrangersWithoutTheCaCannotTouchASecureRun) {
   EXPECT_NE(ReadFile(Log("a")).find("DDS Security: keystore " + base_ + "/keys"), std::string::npos)
       << ReadFile(Log("a"));
 
-  ChildProcess b = StartRun("b");
+  // run b with permissions for its partition only, signed by the permissions CA at its launch
+  ChildProcess b = StartRun("b", " --permissions-ca " + base_ + "/keys.ca");
   std::vector<std::unique_ptr<testing::HostileStranger>> strangers;
   strangers.push_back(testing::HostileStranger::Create(Options(Partition("b"), domain_)));
   strangers.push_back(testing::HostileStranger::Create(
       Options(Partition("b"), domain_, base_ + "/other", "replayer")));  // another CA's
   ASSERT_TRUE(strangers[0] && strangers[1]);
+  // the run's own keystore's replayer may publish in capture partitions only: in the run's,
+  // Fast DDS lets it make no writer
+  auto replayer = testing::HostileStranger::Create(
+      Options(Partition("b"), domain_, base_ + "/keys", "replayer"));
+  ASSERT_TRUE(replayer);
+  EXPECT_EQ(replayer->writers_made(), 0);
+  // and `clrvis replay` says why, before it tries
+  ChildProcess replay =
+      Clrvis("replay " + std::string(CLRVIS_SOURCE_DIR) + "/tests/data/captures/round.mcap" +
+                 " --as-fast-as-possible --keystore " + base_ + "/keys --loopback-only --domain " +
+                 std::to_string(domain_) + " --partition " + Partition("b"),
+             "replay-into-b");
+  EXPECT_EQ(replay.Wait(60s), std::optional<int>(2)) << ReadFile(Log("replay-into-b"));
+  EXPECT_NE(ReadFile(Log("replay-into-b")).find("capture partition"), std::string::npos)
+      << ReadFile(Log("replay-into-b"));
   ASSERT_EQ(testing::PublishUntilExit(strangers, &b, 300s), std::optional<int>(0))
       << ReadFile(Log("b"));
   EXPECT_GT(strangers[0]->published(), 20);
   for (const auto& s : strangers) EXPECT_EQ(s->max_matched(), 0);
+  EXPECT_NE(ReadFile(Log("b")).find("permissions for this partition only"), std::string::npos)
+      << ReadFile(Log("b"));
+  for (const char* identity : {"launcher", "learner", "embedder", "labeler", "actor"}) {
+    const std::string file = Dir("b") + "/permissions/" + identity + ".p7s";
+    struct stat st {};
+    ASSERT_EQ(::stat(file.c_str(), &st), 0) << file;
+    EXPECT_EQ(st.st_mode & 0777, 0600u) << file;
+  }
 
   std::vector<std::string> compared;
   const auto d = cli::FirstDifference(Dir("a"), Dir("b"), &compared);
@@ -160,11 +190,10 @@ TEST_F(SecureRunTest, ASecureRunIsRecordedWithTheKeystoreAndReplayedToItsReaders
   // policies, the keystore's actor (a run's node) refuses them, a participant without security
   // never matches the replayer
   const int replay_domain = domain_ + 1;
-  auto secure =
-      dds::Participant::Create(Options(Partition("r"), replay_domain, base_ + "/keys", "recorder"));
-  auto node =
-      dds::Participant::Create(Options(Partition("r"), replay_domain, base_ + "/keys", "actor"));
-  auto open = dds::Participant::Create(Options(Partition("r"), replay_domain));
+  const std::string r = CapturePartition("r");
+  auto secure = dds::Participant::Create(Options(r, replay_domain, base_ + "/keys", "recorder"));
+  auto node = dds::Participant::Create(Options(r, replay_domain, base_ + "/keys", "actor"));
+  auto open = dds::Participant::Create(Options(r, replay_domain));
   ASSERT_TRUE(secure.ok() && node.ok() && open.ok());
   auto policies = std::move(dds::Reader<msg::PolicyWeights>::Create(secure->get())).value();
   auto refused = std::move(dds::Reader<msg::PolicyWeights>::Create(node->get())).value();
@@ -173,7 +202,7 @@ TEST_F(SecureRunTest, ASecureRunIsRecordedWithTheKeystoreAndReplayedToItsReaders
                                    "/c.mcap --as-fast-as-possible --topics clrvis/PolicyWeights "
                                    "--wait-readers 2 --keystore " +
                                    base_ + "/keys --loopback-only --domain " +
-                                   std::to_string(replay_domain) + " --partition " + Partition("r"),
+                                   std::to_string(replay_domain) + " --partition " + r,
                                "replay");
   ASSERT_EQ(replay.Wait(120s), std::optional<int>(0)) << ReadFile(Log("replay"));
   msg::PolicyWeights w;

@@ -23,6 +23,7 @@
 #include "core/dds/discovery_qos.h"
 #include "core/dds/roles.h"
 #include "core/dds/security.h"
+#include "core/files.h"
 
 namespace clrvis::dds {
 
@@ -44,6 +45,7 @@ ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const Security
   o.keystore = overrides.keystore.empty() ? security.keystore : overrides.keystore;
   o.role = role.empty() ? name : role;
   o.identity = overrides.identity.empty() ? o.role : overrides.identity;
+  o.permissions = overrides.permissions;
   o.run_id = overrides.run_id;
   o.discovery_deadline_s = config.discovery_deadline_s;
   return o;
@@ -191,6 +193,16 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
                              resolved.keystore + "' is a " + role + "'s, not a " + resolved.role +
                              "'s: give the node an identity of its role (--identity NAME)");
     }
+    if (!resolved.permissions.empty()) {
+      resolved.permissions = Absolute(resolved.permissions);
+      if (::access(resolved.permissions.c_str(), R_OK) != 0) {
+        return NotFound("cannot read the signed permissions '" + resolved.permissions +
+                        "' (--permissions; a run's are made by clrvis run --permissions-ca)");
+      }
+    }
+  } else if (!resolved.permissions.empty()) {
+    return InvalidArgument("permissions '" + resolved.permissions +
+                           "' are given without a keystore (--keystore DIR)");
   }
   if (resolved.role.empty()) resolved.role = resolved.identity;
   if (!resolved.role.empty()) {
@@ -209,7 +221,8 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
       return InvalidArgument(
           "a discovery server is not used with DDS Security here: give the hosts as peers");
     }
-    for (const auto& [name, value] : SecurityProperties(resolved.keystore, resolved.identity)) {
+    for (const auto& [name, value] :
+         SecurityProperties(resolved.keystore, resolved.identity, resolved.permissions)) {
       qos.properties().properties().emplace_back(name, value);
     }
   }
@@ -286,12 +299,13 @@ bool Participant::Accepts(const eprosima::fastrtps::rtps::InstanceHandle_t& writ
   } else {
     role = RoleOf(*run_id_, prefix);
   }
-  // a replayer of the run speaks for the roles it recorded; under DDS Security never to a run's
-  // own nodes (its identity may publish every topic: a capture of another run must not move a
-  // live one's version or round marks), only to tools
-  const bool replayed_to_node =
-      roster_ != nullptr && role && *role == "replayer" && IsNodeRole(options_.role);
-  const bool ok = role && MayPublish(*role, topic) && !replayed_to_node &&
+  // a replayer of the run speaks for the roles it recorded; under DDS Security only to a
+  // recorder (its identity may publish every topic, if only in capture partitions: a capture of
+  // another run must move no node's version or round marks, and no launcher's or status tool's
+  // view of who is running)
+  const bool replayed_to_other =
+      roster_ != nullptr && role && *role == "replayer" && options_.role != "recorder";
+  const bool ok = role && MayPublish(*role, topic) && !replayed_to_other &&
                   (claimed_role == nullptr || *claimed_role == *role || *role == "replayer");
   if (!ok) foreign_.fetch_add(1);
   return ok;

@@ -67,6 +67,10 @@ struct ParticipantOptions {
   // certificate must name `role`. Empty keystore: no security.
   std::string keystore;
   std::string identity;
+  // A signed permissions document to use instead of the identity's standing one (its
+  // permissions.p7s): one run's, for its partition only (deploy/keystore.h GrantPartition).
+  // Empty: the standing one.
+  std::string permissions;
   // Without a keystore: the run's id (core/dds/run_identity.h, 14 hex digits). The
   // participant's GUID prefix then says its run and role (`identity`), and its readers take
   // samples only from the run's writers of the topic's roles. Empty: every writer is taken.
@@ -88,6 +92,7 @@ struct DdsOverrides {
   bool loopback_only = false;  // (ParticipantOptions::loopback_only)
   std::string keystore;        // overrides security.keystore
   std::string identity;        // the keystore's identity to use (default: the node's role)
+  std::string permissions;     // (ParticipantOptions::permissions)
   std::string run_id;          // (ParticipantOptions::run_id)
   // a run across hosts without a keystore: said explicitly (otherwise refused)
   bool insecure = false;
@@ -136,7 +141,8 @@ class Participant {
   // writer's role (with a keystore: its authenticated certificate's, core/dds/identity_roster.h;
   // else by the run id; without either, every sample is taken) may publish `topic`, and is
   // `claimed_role`, the role a NodeStatus says it is of (nullptr for other topics); under DDS
-  // Security a replayer's samples reach tools, never a run's own nodes. A sample refused is
+  // Security a replayer's samples reach a recorder only, never a run's nodes, launcher or status
+  // tool. A sample refused is
   // counted. Thread-safe.
   bool Accepts(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, const char* topic,
                const std::string* claimed_role);

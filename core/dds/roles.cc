@@ -52,6 +52,15 @@ bool IsNodeRole(const std::string& role) {
   return role == "learner" || role == "embedder" || role == "labeler" || role == "actor";
 }
 
+bool IsCapturePartition(const std::string& partition) {
+  return partition.rfind(kCapturePartitionPrefix, 0) == 0;
+}
+
+std::vector<std::string> StandingPartitionsOf(const std::string& role) {
+  if (role == "replayer") return {std::string(kCapturePartitionPrefix) + "*"};
+  return {"*"};
+}
+
 const std::vector<RoleTopics>& Roles() {
   static const std::vector<RoleTopics> roles = MakeRoles();
   return roles;

@@ -42,6 +42,18 @@ std::vector<std::string> PeersOf(const std::string& role);
 // publishes and `peer` subscribes, NodeStatus aside, in the table's topic order.
 std::vector<std::string> SharedTopics(const std::string& role, const std::string& peer);
 
+// Capture partitions: those whose name starts with kCapturePartitionPrefix ("capture-ours").
+// Under DDS Security a replayer may publish only in them (its permissions say so,
+// deploy/security_documents.h) and a run's partition is never one, so no replayed capture
+// reaches a live run's readers.
+inline constexpr char kCapturePartitionPrefix[] = "capture-";
+bool IsCapturePartition(const std::string& partition);
+
+// The partitions `role`'s standing permissions grant (deploy/security_documents.h): a
+// replayer's, the capture partitions ("capture-*"); any other role's, every partition ("*": a
+// run's is random, and `clrvis run --permissions-ca` narrows it to one run's).
+std::vector<std::string> StandingPartitionsOf(const std::string& role);
+
 // "learner, embedder, ...": for messages.
 std::string RoleNames();
 

@@ -115,8 +115,8 @@ StatusOr<std::string> RoleOfIdentity(const std::string& dir, const std::string& 
   return id->role;
 }
 
-std::vector<std::pair<std::string, std::string>> SecurityProperties(const std::string& dir,
-                                                                    const std::string& identity) {
+std::vector<std::pair<std::string, std::string>> SecurityProperties(
+    const std::string& dir, const std::string& identity, const std::string& permissions) {
   const KeystoreFiles f = KeystoreFilesOf(dir, identity);
   const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
   const std::string access = "dds.sec.access.builtin.Access-Permissions.";
@@ -129,7 +129,7 @@ std::vector<std::pair<std::string, std::string>> SecurityProperties(const std::s
       {"dds.sec.access.plugin", "builtin.Access-Permissions"},
       {access + "permissions_ca", "file://" + f.permissions_ca},
       {access + "governance", "file://" + f.governance},
-      {access + "permissions", "file://" + f.permissions},
+      {access + "permissions", "file://" + (permissions.empty() ? f.permissions : permissions)},
       {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
   };
 }

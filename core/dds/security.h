@@ -54,8 +54,9 @@ Status CheckKeystore(const std::string& dir, const std::string& identity);
 StatusOr<std::string> RoleOfIdentity(const std::string& dir, const std::string& identity);
 
 // The Fast DDS participant properties (name, value) that turn on authentication, access
-// control and encryption with `identity` of the keystore at `dir` (an absolute path).
-std::vector<std::pair<std::string, std::string>> SecurityProperties(const std::string& dir,
-                                                                    const std::string& identity);
+// control and encryption with `identity` of the keystore at `dir` (an absolute path), and the
+// signed permissions document `permissions` (absolute) if not empty, else the identity's own.
+std::vector<std::pair<std::string, std::string>> SecurityProperties(
+    const std::string& dir, const std::string& identity, const std::string& permissions = "");
 
 }  // namespace clrvis::dds

@@ -48,10 +48,11 @@ std::unique_ptr<HostileStranger> HostileStranger::Create(const dds::ParticipantO
   w.ranking = Make<msg::ClusterRanking>(raw);
   w.comparisons = Make<msg::Comparisons>(raw);
   w.frame = Make<msg::LabelFrame>(raw);
-  if (!w.policy || !w.reward || !w.request || !w.map || !w.status || !w.ranking || !w.comparisons ||
-      !w.frame) {
-    return nullptr;
-  }
+  // under DDS Security a stranger's permissions may refuse some of its writers: it publishes
+  // with those it was let make
+  s->writers_made_ = (w.policy != nullptr) + (w.reward != nullptr) + (w.request != nullptr) +
+                     (w.map != nullptr) + (w.status != nullptr) + (w.ranking != nullptr) +
+                     (w.comparisons != nullptr) + (w.frame != nullptr);
   return s;
 }
 

@@ -27,6 +27,9 @@ class HostileStranger {
   // The most readers any of its writers has matched so far (checked at each Publish).
   int max_matched() const { return max_matched_; }
   int published() const { return published_; }
+  // how many of its 8 writers it could make (all of them without security; under it, those its
+  // permissions grant in its partition)
+  int writers_made() const { return writers_made_; }
 
  private:
   HostileStranger() = default;
@@ -35,6 +38,7 @@ class HostileStranger {
   std::unique_ptr<Writers> writers_;
   int max_matched_ = 0;
   int published_ = 0;
+  int writers_made_ = 0;
 };
 
 // Every stranger publishes once each 100 ms until `run` exits (its exit code) or `limit` passes

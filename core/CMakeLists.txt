@@ -29,6 +29,7 @@ clrvis_library(clrvis_core
     shm_cleanup.cc
     build_info.cc
     thread_pool.cc
+    actor_identities.cc
   DEPS yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 # what a run's bytes depend on (core/build_info.h): the commit and flags of this configuration
 execute_process(COMMAND git -C ${CLRVIS_SOURCE_ROOT} rev-parse --short=12 HEAD
@@ -93,7 +94,8 @@ clrvis_library(clrvis_dds
   DEPS clrvis_core clrvis_nn clrvis_idl fastrtps fastcdr OpenSSL::Crypto)
 
 clrvis_test(core_test SOURCES status_test.cc yaml_tree_test.cc shm_cleanup_test.cc ranking_log_test.cc node_report_test.cc
-  rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc crash_report_test.cc DEPS clrvis_core)
+  rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc crash_report_test.cc
+  actor_identities_test.cc frame_gate_test.cc DEPS clrvis_core)
 clrvis_test(nn_test SOURCES nn/nn_test.cc nn/reward_net_test.cc DEPS clrvis_nn)
 # every conversion to and from a wire type round-trips (no participant needed)
 clrvis_test(dds_msg_test SOURCES dds/msg_test.cc dds/run_identity_test.cc dds/peer_watch_test.cc

@@ -21,6 +21,7 @@
 #include "core/dds/peer_watch.h"
 #include "core/dds/status_beacon.h"
 #include "core/dds/take_loop.h"
+#include "core/frame_gate.h"
 #include "core/nn/reward_net.h"
 #include "core/node_report.h"
 #include "core/thread_pool.h"
@@ -77,6 +78,8 @@ class EmbedderNode {
   std::unique_ptr<dds::PeerWatch> peers_;
   std::unique_ptr<dds::Reader<msg::SampleRequest>> requests_;
   std::unique_ptr<dds::Reader<msg::LabelFrame>> frames_;
+  std::unique_ptr<dds::Reader<msg::NodeStatus>> statuses_;  // actors' (core/frame_gate.h)
+  FrameGate<msg::LabelFrame> gate_;
   std::unique_ptr<dds::Reader<msg::RewardModelWeights>> reward_weights_;
   std::unique_ptr<dds::Writer<msg::StateMap>> maps_;
   dds::TakeLoop loop_;

@@ -63,6 +63,7 @@ Status LabelerNode::Connect(int restarts) {
   rankings_.reset();
   maps_.reset();
   frames_.reset();
+  statuses_.reset();
   peers_.reset();
   participant_.reset();
   dds::ParticipantOptions po = options_.dds;
@@ -78,8 +79,17 @@ Status LabelerNode::Connect(int restarts) {
   CLRVIS_ASSIGN_OR_RETURN(rankings_, dds::Writer<msg::ClusterRanking>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(comparisons_, dds::Writer<msg::Comparisons>::Create(p));
   loop_ = std::make_unique<dds::TakeLoop>();
-  CLRVIS_RETURN_IF_ERROR(
-      loop_->Add<msg::LabelFrame>(frames_.get(), [this](const msg::LabelFrame& f) { OnFrame(f); }));
+  CLRVIS_ASSIGN_OR_RETURN(statuses_, dds::Reader<msg::NodeStatus>::Create(p));
+  // an actor's frames under the certificate its id belongs to (core/frame_gate.h)
+  CLRVIS_RETURN_IF_ERROR(loop_->AddWithWriter<msg::LabelFrame>(
+      frames_.get(), [this](const msg::LabelFrame& f, const dds::Participant::SampleWriter& w) {
+        if (auto taken = gate_.Offer(f.state_id(), f.actor_id(), w.identity, f)) OnFrame(*taken);
+      }));
+  CLRVIS_RETURN_IF_ERROR(loop_->AddWithWriter<msg::NodeStatus>(
+      statuses_.get(), [this](const msg::NodeStatus& s, const dds::Participant::SampleWriter& w) {
+        if (s.role() != "actor") return;
+        for (const msg::LabelFrame& f : gate_.Announce(s.node_id(), w.identity)) OnFrame(f);
+      }));
   CLRVIS_RETURN_IF_ERROR(
       loop_->Add<msg::StateMap>(maps_.get(), [this](const msg::StateMap& m) { OnMap(m); }));
   CLRVIS_ASSIGN_OR_RETURN(beacon_, dds::StatusBeacon::Start(p, Report()));
@@ -302,6 +312,8 @@ NodeReport LabelerNode::Report() const {
   r.Add("malformed_maps", malformed_maps_);
   r.Add("malformed_frames", malformed_frames_);
   r.Add("known_frames", known_.size());
+  r.Add("impersonations", gate_.refused());
+  r.Add("held_frames", static_cast<uint64_t>(gate_.held()));
   r.Add("foreign_samples", participant_->foreign_samples());
   if (server_) {
     r.Add("rankings_logged", rankings_logged_.load());

@@ -32,6 +32,7 @@
 #include "core/dds/peer_watch.h"
 #include "core/dds/status_beacon.h"
 #include "core/dds/take_loop.h"
+#include "core/frame_gate.h"
 #include "core/node_report.h"
 #include "core/ranking_log.h"
 #include "labeler/human_server.h"
@@ -79,6 +80,8 @@ class LabelerNode {
   // answered nothing and holds no map (and never a person's page: it stays where it is)
   std::unique_ptr<dds::PeerWatch> peers_;
   std::unique_ptr<dds::Reader<msg::LabelFrame>> frames_;
+  std::unique_ptr<dds::Reader<msg::NodeStatus>> statuses_;  // actors' (core/frame_gate.h)
+  FrameGate<msg::LabelFrame> gate_;                         // kept across participants
   std::unique_ptr<dds::Reader<msg::StateMap>> maps_;
   std::unique_ptr<dds::Writer<msg::ClusterRanking>> rankings_;
   std::unique_ptr<dds::Writer<msg::Comparisons>> comparisons_;

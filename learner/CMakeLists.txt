@@ -16,7 +16,6 @@ clrvis_library(clrvis_learner
     learner_config.cc
     run_logs.cc
     actor_roster.cc
-    actor_identities.cc
     work_ledger.cc
     work_deal.cc
     round_states.cc
@@ -29,7 +28,6 @@ clrvis_library(clrvis_learner
   DEPS clrvis_core clrvis_nn)
 
 clrvis_test(learner_test SOURCES ppo_test.cc run_logs_test.cc actor_roster_test.cc
-  actor_identities_test.cc
   work_ledger_test.cc work_deal_test.cc
   round_states_test.cc learner_checkpoint_test.cc learner_session_test.cc clrvis_loop_test.cc
   clrvis_loop_recovery_test.cc

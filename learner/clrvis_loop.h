@@ -51,7 +51,7 @@
 #include "core/rollout_chunk.h"
 #include "core/sampling.h"
 #include "core/thread_pool.h"
-#include "learner/actor_identities.h"
+#include "core/actor_identities.h"
 #include "learner/actor_roster.h"
 #include "learner/comparison_dataset.h"
 #include "learner/feedback_round.h"
@@ -108,7 +108,7 @@ struct LearnerCounters {
   // chunks and frames of a slot never given to the actor that says it made them
   uint64_t undealt_work = 0;
   // statuses, chunks and frames of an actor id sent under another certificate than the one
-  // that announced it (learner/actor_identities.h)
+  // that announced it (core/actor_identities.h)
   uint64_t impersonations = 0;
   uint64_t stale_feedback = 0, malformed_feedback = 0;
   uint64_t republished = 0;      // rollouts dealt again after a stall
@@ -141,7 +141,7 @@ class ClrvisLoop {
   Status Stop();
 
   // `identity`: the certificate of the sample's writer under DDS Security (Participant::
-  // WriterOf), "" without it; an actor id is its first announcer's (learner/actor_identities.h).
+  // WriterOf), "" without it; an actor id is its first announcer's (core/actor_identities.h).
   void OnChunk(const RolloutChunk& chunk, const std::string& identity = "");
   void OnFrame(const LabelFrame& frame, const std::string& identity = "");
   void OnRanking(const ClusterRanking& ranking);

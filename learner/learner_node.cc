@@ -61,7 +61,7 @@ Status LearnerNode::Connect(int restarts) {
   CLRVIS_ASSIGN_OR_RETURN(statuses_, dds::Reader<msg::NodeStatus>::Create(p));
   auto take = std::make_unique<dds::TakeLoop>();
   ClrvisLoop* loop = loop_.get();
-  // an actor's work and status with the certificate it came under (learner/actor_identities.h)
+  // an actor's work and status with the certificate it came under (core/actor_identities.h)
   using Writer = dds::Participant::SampleWriter;
   CLRVIS_RETURN_IF_ERROR(take->AddWithWriter<msg::RolloutChunk>(
       chunks_.get(), [loop](const msg::RolloutChunk& c, const Writer& w) {

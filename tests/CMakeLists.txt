@@ -4,7 +4,7 @@ add_library(clrvis_test_support STATIC support/processes.cc support/samples.cc
 target_include_directories(clrvis_test_support PUBLIC ${CLRVIS_SOURCE_ROOT})
 target_compile_definitions(clrvis_test_support PRIVATE CLRVIS_BINARY_DIR="${CMAKE_BINARY_DIR}"
   CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}")
-target_link_libraries(clrvis_test_support PUBLIC clrvis_core clrvis_dds clrvis_idl GTest::gtest
+target_link_libraries(clrvis_test_support PUBLIC clrvis_core clrvis_dds clrvis_idl clrvis_image GTest::gtest
   nlohmann_json::nlohmann_json)
 
 add_executable(dds_peer dds_peer.cc)

@@ -2,8 +2,12 @@
 // `security: {keystore: keys}` is relative to it, `clrvis run`. A stranger without security and
 // another CA's replayer (it may publish every topic, with its own CA) publish the hostile
 // samples of tests/support/hostile.h into the run's domain and partition for the whole run:
-// none of their writers ever matches a reader of the run, and the run computes the same bytes
-// as an undisturbed one. A secure run is recorded by `clrvis record --keystore` (and not at all
+// none of their writers ever matches a reader of the run; the keystore's own replayer can make
+// no writer there (capture partitions only); and a certificate in the wrong hands (another
+// actor host's of the keystore) sending the learner's "stopping", a fake actor and well-formed
+// frames of the round's states is refused by role and by actor id. The run, whose nodes have
+// permissions for its partition only (--permissions-ca), computes the same bytes as an
+// undisturbed one. A secure run is recorded by `clrvis record --keystore` (and not at all
 // by a recorder without one), and `clrvis replay --keystore` publishes the capture to the
 // keystore's readers only.
 #include <gtest/gtest.h>
@@ -39,7 +43,8 @@ class SecureRunTest : public ::testing::Test {
       const std::string dir = base_ + "/" + keys;
       for (const std::string& command :
            {"security init " + dir, "security add " + dir + " recorder --role recorder",
-            "security add " + dir + " replayer --role replayer"}) {
+            "security add " + dir + " replayer --role replayer",
+            "security add " + dir + " actor-host3 --role actor"}) {
         auto made = testing::StartClrvis(command, Log("init"));
         ASSERT_TRUE(made.has_value());
         ASSERT_EQ(made->Wait(60s), std::optional<int>(0)) << ReadFile(Log("init"));
@@ -104,7 +109,13 @@ TEST_F(SecureRunTest, StrangersWithoutTheCaCannotTouchASecureRun) {
   strangers.push_back(testing::HostileStranger::Create(Options(Partition("b"), domain_)));
   strangers.push_back(testing::HostileStranger::Create(
       Options(Partition("b"), domain_, base_ + "/other", "replayer")));  // another CA's
-  ASSERT_TRUE(strangers[0] && strangers[1]);
+  // a certificate in the wrong hands: another actor host's of the run's own keystore, which
+  // may publish what an actor may (statuses, frames) in any partition
+  strangers.push_back(testing::HostileStranger::Create(
+      Options(Partition("b"), domain_, base_ + "/keys", "actor-host3")));
+  ASSERT_TRUE(strangers[0] && strangers[1] && strangers[2]);
+  EXPECT_EQ(strangers[2]->writers_made(), 2);   // NodeStatus and LabelFrame
+  strangers[2]->MakeFramesWellFormed(11, 100);  // Reacher's observation, the run's frames
   // the run's own keystore's replayer may publish in capture partitions only: in the run's,
   // Fast DDS lets it make no writer
   auto replayer = testing::HostileStranger::Create(
@@ -123,7 +134,8 @@ TEST_F(SecureRunTest, StrangersWithoutTheCaCannotTouchASecureRun) {
   ASSERT_EQ(testing::PublishUntilExit(strangers, &b, 300s), std::optional<int>(0))
       << ReadFile(Log("b"));
   EXPECT_GT(strangers[0]->published(), 20);
-  for (const auto& s : strangers) EXPECT_EQ(s->max_matched(), 0);
+  EXPECT_EQ(strangers[0]->max_matched(), 0);
+  EXPECT_EQ(strangers[1]->max_matched(), 0);
   EXPECT_NE(ReadFile(Log("b")).find("permissions for this partition only"), std::string::npos)
       << ReadFile(Log("b"));
   for (const char* identity : {"launcher", "learner", "embedder", "labeler", "actor"}) {
@@ -143,6 +155,17 @@ TEST_F(SecureRunTest, StrangersWithoutTheCaCannotTouchASecureRun) {
     EXPECT_EQ(CounterOf(learner, c), 0) << c;
   }
   EXPECT_EQ(CounterOf(learner, "finished"), 1);
+  // ... and were refused: when and how many of the wrong-hands actor's samples arrived depends
+  // on its handshakes (what the bytes above must not), so their counts are said, not asserted
+  // (with the embedder's and labeler's check of a frame's certificate off, its frames change
+  // the run's bytes: measured, see core/frame_gate.h)
+  std::printf(
+      "wrong-hands actor: learner foreign_samples %lld impersonations %lld; embedder "
+      "held_frames %lld; labeler held_frames %lld\n",
+      static_cast<long long>(CounterOf(learner, "foreign_samples")),
+      static_cast<long long>(CounterOf(learner, "impersonations")),
+      static_cast<long long>(CounterOf(Status("b", "embedder"), "held_frames")),
+      static_cast<long long>(CounterOf(Status("b", "labeler"), "held_frames")));
 }
 
 std::map<std::string, int> MessagesPerTopic(const std::string& capture) {

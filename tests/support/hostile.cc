@@ -1,8 +1,10 @@
 #include "tests/support/hostile.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
 
+#include "core/image.h"
 #include "tests/support/samples.h"
 
 namespace clrvis::testing {
@@ -86,10 +88,28 @@ void HostileStranger::Publish() {
     for (uint64_t j = 0; j < 4; ++j) {
       msg::LabelFrame f = SampleLabelFrame((uint64_t{round} << 40) + j);
       f.round(round);
+      if (obs_dim_ > 0) {
+        f.state(std::vector<float>(obs_dim_, 0.5f));
+        f.width(static_cast<uint16_t>(image_size_));
+        f.height(static_cast<uint16_t>(image_size_));
+        f.image_png(png_);
+        f.oracle_reward(1000.0);  // a state the simulated person would rank first
+      }
       Send(w.frame.get(), f, &m);
     }
   }
   ++published_;
+}
+
+void HostileStranger::MakeFramesWellFormed(int obs_dim, int image_size) {
+  Image image;
+  image.width = image.height = image_size;
+  image.rgb.assign(static_cast<size_t>(image_size) * image_size * 3, 200);
+  auto png = EncodePng(image);
+  if (!png.ok()) std::abort();
+  png_ = std::move(png).value();
+  obs_dim_ = obs_dim;
+  image_size_ = image_size;
 }
 
 std::optional<int> PublishUntilExit(const std::vector<std::unique_ptr<HostileStranger>>& strangers,

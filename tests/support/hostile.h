@@ -24,6 +24,10 @@ class HostileStranger {
 
   // One of each hostile sample.
   void Publish();
+  // From now on its label frames pass every check of their form for a run of this
+  // observation size and image size (a state of `obs_dim` finite values, a decodable PNG of
+  // image_size x image_size): only who sent them can tell them from a real actor's.
+  void MakeFramesWellFormed(int obs_dim, int image_size);
   // The most readers any of its writers has matched so far (checked at each Publish).
   int max_matched() const { return max_matched_; }
   int published() const { return published_; }
@@ -39,6 +43,8 @@ class HostileStranger {
   int max_matched_ = 0;
   int published_ = 0;
   int writers_made_ = 0;
+  int obs_dim_ = 0, image_size_ = 0;  // 0: the frames of tests/support/samples.h
+  std::vector<uint8_t> png_;
 };
 
 // Every stranger publishes once each 100 ms until `run` exits (its exit code) or `limit` passes

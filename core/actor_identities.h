@@ -28,6 +28,12 @@ class ActorIdentities {
   // (without DDS Security: always). Refusals are counted.
   bool Speaks(const std::string& actor_id, const std::string& identity);
 
+  // The identity `actor_id` is bound to, or nullptr if it is not (yet).
+  const std::string* OwnerOf(const std::string& actor_id) const {
+    const auto it = owner_.find(actor_id);
+    return it == owner_.end() ? nullptr : &it->second;
+  }
+
   // statuses, chunks and frames refused: of an id bound to another identity, or not bound
   uint64_t refused() const { return refused_; }
 

@@ -1,4 +1,4 @@
-#include "learner/actor_identities.h"
+#include "core/actor_identities.h"
 
 namespace clrvis {
 

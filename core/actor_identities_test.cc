@@ -1,6 +1,6 @@
 // ActorIdentities: an actor id belongs to the certificate that announced it first; work and
 // statuses of it under another are refused and counted; without DDS Security nothing is bound.
-#include "learner/actor_identities.h"
+#include "core/actor_identities.h"
 
 #include <gtest/gtest.h>
 

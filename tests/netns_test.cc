@@ -4,8 +4,9 @@
 // carry anything between the "hosts" and every byte goes over UDP. They find the learner
 // through a Fast DDS discovery server (started by `clrvis run --serve-discovery`, without
 // security: --insecure) or through unicast peers with DDS Security (the run's keystore made by
-// `clrvis security init`, the actors' host given only `clrvis security export --identity
-// actor`); the run finishes with the remote actors' rollouts and frames, the remote
+// `clrvis security init`, the actors' host given only an identity of its own by `clrvis
+// security add` and `export`, and permissions for the run's partition only by `security
+// grant`); the run finishes with the remote actors' rollouts and frames, the remote
 // actors stop by themselves when the learner is done, and what the run computed is, byte for
 // byte, what the same config computes with both actors on one host. And a run all on one host
 // cannot be joined from the other. Needs root (CI runs as root).
@@ -138,21 +139,31 @@ TEST_F(NetnsTest, RemoteActorsJoinThroughADiscoveryServer) {
 }
 
 TEST_F(NetnsTest, RemoteActorsJoinASecureRunThroughUnicastPeers) {
+  // as the README says: the actors' host has an identity of its own (actor-host2), the run
+  // permissions for its partition only (--permissions-ca), and the actors' host those of
+  // `security grant` for that partition
   const std::string clrvis = testing::BuiltProgram("deploy/clrvis");
-  ASSERT_EQ(Sh(clrvis + " security init " + dir_ + "/keys > " + dir_ + "/keys.log && " + clrvis +
-               " security export " + dir_ + "/keys --identity actor --out " + dir_ +
-               "/actor-host-keys >> " + dir_ + "/keys.log"),
+  const std::string keys = dir_ + "/keys", log = " >> " + dir_ + "/keys.log";
+  ASSERT_EQ(Sh(clrvis + " security init " + keys + log + " && " + clrvis + " security add " + keys +
+               " actor-host2 --role actor" + log + " && " + clrvis + " security export " + keys +
+               " --identity actor-host2 --out " + dir_ + "/actor-host-keys" + log + " && " +
+               clrvis + " security grant " + keys + " actor-host2 --partition p" + tag_ +
+               " --out " + dir_ + "/actor-host2.p7s" + log),
             0)
       << ReadFile(dir_ + "/keys.log");
   std::ofstream(config_, std::ios::app) << "security: {keystore: keys}\n";
-  StartRun("--peers " + subnet_ + ".2");
+  StartRun("--peers " + subnet_ + ".2 --permissions-ca " + keys + ".ca");
   // the actors start at the same moment as the run: a secure handshake that stalls is made
   // again (core/dds/peer_watch.h)
-  const std::string joins = "--peers " + subnet_ + ".1 --keystore " + dir_ + "/actor-host-keys";
+  const std::string joins = "--peers " + subnet_ + ".1 --keystore " + dir_ +
+                            "/actor-host-keys --identity actor-host2 --permissions " + dir_ +
+                            "/actor-host2.p7s";
   StartActor(0, joins);
   StartActor(1, joins);
   ExpectTheRunFinishedOnRemoteActors();
-  EXPECT_NE(ReadFile(dir_ + "/launcher.log").find("DDS Security"), std::string::npos);
+  EXPECT_NE(ReadFile(dir_ + "/launcher.log").find("permissions for this partition only"),
+            std::string::npos)
+      << ReadFile(dir_ + "/launcher.log");
 }
 
 // Without a keystore, a run across hosts is refused unless it says --insecure.

@@ -23,6 +23,7 @@ clrvis_library(clrvis_learner
     learner_checkpoint.cc
     learner_session.cc
     clrvis_loop.cc
+    clrvis_loop_inputs.cc
     clrvis_loop_report.cc
     checkpoint_policy.cc
   DEPS clrvis_core clrvis_nn)

@@ -36,6 +36,10 @@
 // all acknowledged feedback, and ends as a run that never stopped would; a ranking a person
 // gave that the learner had not acknowledged is taken from the human labeler's log
 // (core/ranking_log.h). RUN/learner.session numbers the sessions (learner/learner_session.h).
+//
+// Its parts: clrvis_loop.cc (made from a run folder, and the steps of the loop),
+// clrvis_loop_inputs.cc (how each sample from outside is judged), clrvis_loop_report.cc (what
+// its status says).
 #pragma once
 
 #include <cstdint>

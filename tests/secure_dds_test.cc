@@ -1,78 +1,25 @@
 // DDS Security between real participants (tests/secure_run_test.cc runs a whole secure run):
 // the identities of one keystore talk, encrypted, with large samples fragmented; a participant
 // without security, and one holding another CA's certificates, never match anything of theirs;
-// the permissions of a role are enforced (an actor cannot publish PolicyWeights or
-// ClusterRanking, nor subscribe to rankings), and a certificate with permissions not its own,
-// or a permissions document changed after signing, is refused; permissions or a governance
-// signed by a node's own key (CVE-2023-24010's class) grant nothing to its holder and are
-// refused by the run's nodes.
+// a status is taken only as the role of its writer's certificate; a revoked identity is refused
+// at its next join; the permissions of a role are enforced (an actor cannot publish
+// PolicyWeights or ClusterRanking, nor subscribe to rankings), and permissions for one run's
+// partition open no other. (Documents an attacker forged: tests/forged_permissions_test.cc.)
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fstream>
 #include <map>
 #include <thread>
 
-#include "core/dds/endpoint.h"
 #include "core/dds/roles.h"
-#include "core/dds/security.h"
-#include "core/files.h"
-#include "deploy/keystore.h"
-#include "deploy/pki.h"
-#include "deploy/security_documents.h"
-#include "tests/support/processes.h"
+#include "tests/secure_dds_fixture.h"
 #include "tests/support/samples.h"
 
 namespace clrvis {
 namespace {
 
 using namespace std::chrono_literals;
-
-class SecureDdsTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    char pattern[] = "/tmp/clrvis-secure-dds-XXXXXX";
-    root_ = ::mkdtemp(pattern);
-    ASSERT_TRUE(cli::InitKeystore({root_ + "/keys"}).ok());
-    ASSERT_TRUE(cli::AddIdentity({root_ + "/keys", "", "recorder", "recorder"}).ok());
-    ASSERT_TRUE(cli::AddIdentity({root_ + "/keys", "", "actor-host3", "actor"}).ok());
-    ASSERT_TRUE(cli::AddIdentity({root_ + "/keys", "", "replayer", "replayer"}).ok());
-    ASSERT_TRUE(cli::InitKeystore({root_ + "/other"}).ok());  // other CAs, same roles
-  }
-  static void TearDownTestSuite() { std::system(("rm -rf " + root_).c_str()); }
-
-  // A participant of this test's domain and partition as `identity` of `keystore` (none:
-  // without security).
-  StatusOr<std::unique_ptr<dds::Participant>> Make(const std::string& identity,
-                                                   const std::string& keystore,
-                                                   const std::string& partition = "",
-                                                   const std::string& permissions = "") {
-    dds::ParticipantOptions o;
-    o.domain_id = domain_;
-    o.partition = partition.empty() ? testing::UniquePartition() : partition;
-    o.permissions = permissions;
-    o.name = identity.empty() ? "stranger" : identity;
-    o.loopback_only = true;
-    o.keystore = keystore;
-    o.identity = identity;
-    return dds::Participant::Create(o);
-  }
-  std::unique_ptr<dds::Participant> MakeOk(const std::string& identity, const std::string& keystore,
-                                           const std::string& partition = "",
-                                           const std::string& permissions = "") {
-    auto p = Make(identity, keystore, partition, permissions);
-    EXPECT_TRUE(p.ok()) << p.status().ToString();
-    return p.ok() ? std::move(p).value() : nullptr;
-  }
-  std::string Keys() const { return root_ + "/keys"; }
-  std::string Other() const { return root_ + "/other"; }
-
-  static std::string root_;
-  const int domain_ = testing::UniqueDomainId();
-};
-std::string SecureDdsTest::root_;
 
 msg::PolicyWeights BigWeights(uint64_t version) {
   return testing::SamplePolicyWeights(version, 600000);  // 2.4 MB: fragmented, encrypted
@@ -82,24 +29,9 @@ TEST_F(SecureDdsTest, TheIdentitiesOfOneKeystoreTalkWithLargeSamples) {
   auto learner = MakeOk("learner", Keys());
   auto actor = MakeOk("actor", Keys());
   ASSERT_TRUE(learner && actor);
-  auto writer = std::move(dds::Writer<msg::PolicyWeights>::Create(learner.get())).value();
-  auto reader = std::move(dds::Reader<msg::PolicyWeights>::Create(actor.get())).value();
-  ASSERT_TRUE(writer->WaitForReaders(1, 30s).ok());
-  const msg::PolicyWeights sent = BigWeights(7);
-  ASSERT_TRUE(writer->Write(sent).ok());
-  msg::PolicyWeights got;
-  ASSERT_TRUE(reader->TakeWithin(30s, &got).ok());
-  EXPECT_TRUE(got == sent);
-
+  EXPECT_TRUE(Delivered(learner.get(), actor.get(), BigWeights(7)));
   // and the other way: an actor's frames reach the learner
-  auto frames_in = std::move(dds::Reader<msg::LabelFrame>::Create(learner.get())).value();
-  auto frames_out = std::move(dds::Writer<msg::LabelFrame>::Create(actor.get())).value();
-  ASSERT_TRUE(frames_out->WaitForReaders(1, 30s).ok());
-  const msg::LabelFrame frame = testing::SampleLabelFrame(42);
-  ASSERT_TRUE(frames_out->Write(frame).ok());
-  msg::LabelFrame got_frame;
-  ASSERT_TRUE(frames_in->TakeWithin(30s, &got_frame).ok());
-  EXPECT_TRUE(got_frame == frame);
+  EXPECT_TRUE(Delivered(actor.get(), learner.get(), testing::SampleLabelFrame(42)));
 }
 
 TEST_F(SecureDdsTest, AStrangerAndAnotherCasLearnerNeverMatch) {
@@ -276,14 +208,8 @@ TEST_F(SecureDdsTest, PermissionsOfOneRunGrantItsPartitionOnly) {
   auto actor = MakeOk("actor", Keys(), run, file);
   auto learner = MakeOk("learner", Keys(), run);
   ASSERT_TRUE(actor && learner);
-  auto frames_out = std::move(dds::Writer<msg::LabelFrame>::Create(actor.get())).value();
-  auto frames_in = std::move(dds::Reader<msg::LabelFrame>::Create(learner.get())).value();
-  ASSERT_TRUE(frames_out->WaitForReaders(1, 30s).ok());
   const msg::LabelFrame frame = testing::SampleLabelFrame(7);
-  ASSERT_TRUE(frames_out->Write(frame).ok());
-  msg::LabelFrame got;
-  ASSERT_TRUE(frames_in->TakeWithin(30s, &got).ok());
-  EXPECT_TRUE(got == frame);
+  EXPECT_TRUE(Delivered(actor.get(), learner.get(), frame));
   EXPECT_FALSE(dds::Writer<msg::PolicyWeights>::Create(actor.get()).ok());
   // in any other partition: nothing
   auto elsewhere = MakeOk("actor", Keys(), run + "-other", file);
@@ -301,12 +227,7 @@ TEST_F(SecureDdsTest, PermissionsOfOneRunGrantItsPartitionOnly) {
   auto replayer = MakeOk("replayer", Keys(), capture);
   auto recorder = MakeOk("recorder", Keys(), capture);
   ASSERT_TRUE(replayer && recorder);
-  auto replayed = std::move(dds::Writer<msg::LabelFrame>::Create(replayer.get())).value();
-  auto recorded = std::move(dds::Reader<msg::LabelFrame>::Create(recorder.get())).value();
-  ASSERT_TRUE(replayed->WaitForReaders(1, 30s).ok());
-  ASSERT_TRUE(replayed->Write(frame).ok());
-  ASSERT_TRUE(recorded->TakeWithin(30s, &got).ok());
-  EXPECT_TRUE(got == frame);
+  EXPECT_TRUE(Delivered(replayer.get(), recorder.get(), frame));
 
   // never granted
   for (const cli::PartitionGrant& bad :
@@ -318,111 +239,6 @@ TEST_F(SecureDdsTest, PermissionsOfOneRunGrantItsPartitionOnly) {
         cli::PartitionGrant{Keys(), Other() + ".ca", "actor", run}}) {
     EXPECT_FALSE(cli::GrantPartition(bad).ok()) << bad.name << " " << bad.partition;
   }
-}
-
-// A keystore folder whose "actor" identity is the actor's certificate and key with `permissions`
-std::string ForgedKeystore(const std::string& keys, const std::string& name,
-                           const std::string& permissions) {
-  const std::string dir = ParentFolder(keys) + "/" + name;
-  std::system(("rm -rf " + dir + " && cp -a " + keys + " " + dir).c_str());
-  std::ofstream(dir + "/identities/actor/permissions.p7s") << permissions;
-  return dir;
-}
-
-TEST_F(SecureDdsTest, PermissionsNotOfTheCertificateOrChangedAreRefused) {
-  // the learner's permissions (signed by the CA) with the actor's certificate
-  const std::string borrowed = ForgedKeystore(
-      Keys(), "borrowed", testing::ReadFile(Keys() + "/identities/learner/permissions.p7s"));
-  auto p = Make("actor", borrowed);
-  EXPECT_FALSE(p.ok());
-  // the actor's own permissions, granting one more topic after they were signed
-  std::string text = testing::ReadFile(Keys() + "/identities/actor/permissions.p7s");
-  const std::string grant = "<topic>clrvis/RolloutChunk</topic>";
-  const size_t at = text.find(grant);
-  ASSERT_NE(at, std::string::npos);
-  text.insert(at, "<topic>clrvis/PolicyWeights</topic>");
-  const std::string changed = ForgedKeystore(Keys(), "changed", text);
-  p = Make("actor", changed);
-  EXPECT_FALSE(p.ok());
-  // the untouched identity, as a control
-  EXPECT_TRUE(Make("actor", Keys()).ok());
-}
-
-// What an attacker holding identity `signer`'s files makes of a copy of the keystore (Fast DDS
-// 2.9.1 predates the fix of CVE-2023-24010, which took any signer that chains to the
-// permissions CA): the actor's permissions granting every topic and a governance, both signed
-// by `signer`'s own key, and the identity CA put where the permissions CA was, so that its own
-// participant accepts them.
-std::string AttackersKeystore(const std::string& keys, const std::string& name,
-                              const std::string& signer) {
-  const std::string dir = ParentFolder(keys) + "/" + name;
-  std::system(("rm -rf " + dir + " && cp -a " + keys + " " + dir).c_str());
-  const dds::KeystoreFiles top = dds::KeystoreFilesOf(dir, "");
-  const dds::KeystoreFiles actor = dds::KeystoreFilesOf(dir, "actor");
-  const dds::KeystoreFiles by = dds::KeystoreFilesOf(dir, signer);
-  const cli::pki::KeyAndCertificate key{testing::ReadFile(by.key), testing::ReadFile(by.cert)};
-  const std::string subject = cli::pki::FactsOf(testing::ReadFile(actor.cert)).value().subject;
-  const dds::RoleTopics everything{"actor", dds::FindRole("replayer")->publish,
-                                   dds::FindRole("recorder")->subscribe};
-  const std::string permissions =
-      cli::PermissionsXml(everything, subject, "2020-01-01T00:00:00", "2099-01-01T00:00:00", {"*"});
-  std::ofstream(actor.permissions) << cli::pki::SignDocument(permissions, key).value();
-  std::ofstream(top.governance) << cli::pki::SignDocument(cli::GovernanceXml(), key).value();
-  std::ofstream(top.permissions_ca) << testing::ReadFile(top.identity_ca);
-  return dir;
-}
-
-TEST_F(SecureDdsTest, PermissionsANodeSignedItselfGrantNothing) {
-  for (const char* signer : {"actor", "learner"}) {
-    SCOPED_TRACE(std::string("signed by the key of ") + signer);
-    const std::string forged = AttackersKeystore(Keys(), std::string("forged-") + signer, signer);
-    // the attacker's participant is made, and may publish rankings and maps (for itself)
-    auto attacker = MakeOk("actor", forged);
-    ASSERT_TRUE(attacker);
-    auto rankings_out = dds::Writer<msg::ClusterRanking>::Create(attacker.get());
-    auto maps_out = dds::Writer<msg::StateMap>::Create(attacker.get());
-    ASSERT_TRUE(rankings_out.ok() && maps_out.ok()) << rankings_out.status().ToString();
-
-    // the run's learner and labeler, and the labeler's own ranking writer as the control
-    auto learner = MakeOk("learner", Keys());
-    auto labeler = MakeOk("labeler", Keys());
-    ASSERT_TRUE(learner && labeler);
-    auto rankings_in = std::move(dds::Reader<msg::ClusterRanking>::Create(learner.get())).value();
-    auto maps_in = std::move(dds::Reader<msg::StateMap>::Create(labeler.get())).value();
-    auto real_rankings = std::move(dds::Writer<msg::ClusterRanking>::Create(labeler.get())).value();
-    ASSERT_TRUE(real_rankings->WaitForReaders(1, 30s).ok());
-    std::this_thread::sleep_for(3s);  // as long again for the attacker's to match, if they could
-    EXPECT_EQ((*rankings_out)->Matched(), 0);
-    EXPECT_EQ((*maps_out)->Matched(), 0);
-    EXPECT_EQ(rankings_in->Matched(), 1);
-    for (int i = 0; i < 5; ++i) {
-      ASSERT_TRUE((*rankings_out)->Write(testing::SampleClusterRanking(1000 + i)).ok());
-      ASSERT_TRUE((*maps_out)->Write(testing::SampleStateMap(1000 + i)).ok());
-    }
-    ASSERT_TRUE(real_rankings->Write(testing::SampleClusterRanking(7)).ok());
-    msg::ClusterRanking ranking;
-    ASSERT_TRUE(rankings_in->TakeWithin(30s, &ranking).ok());
-    EXPECT_EQ(ranking.round(), 7u);
-    std::this_thread::sleep_for(1s);
-    EXPECT_FALSE(rankings_in->TakeNext(&ranking)) << "a ranking of round " << ranking.round();
-    msg::StateMap map;
-    EXPECT_FALSE(maps_in->TakeNext(&map)) << "a map of round " << map.round();
-  }
-}
-
-TEST_F(SecureDdsTest, AGovernanceOrPermissionsSignedByANodeAreRefusedByTheRunsOwn) {
-  // the attacker's documents put into a legitimate node's keystore (the CAs left as they are)
-  const std::string forged = AttackersKeystore(Keys(), "planted", "actor");
-  const std::string planted = ParentFolder(Keys()) + "/planted-governance";
-  std::system(("rm -rf " + planted + " && cp -a " + Keys() + " " + planted).c_str());
-  std::ofstream(planted + "/governance.p7s") << testing::ReadFile(forged + "/governance.p7s");
-  EXPECT_FALSE(Make("learner", planted).ok());
-  const std::string permissions = ParentFolder(Keys()) + "/planted-permissions";
-  std::system(("rm -rf " + permissions + " && cp -a " + Keys() + " " + permissions).c_str());
-  std::ofstream(permissions + "/identities/actor/permissions.p7s")
-      << testing::ReadFile(forged + "/identities/actor/permissions.p7s");
-  EXPECT_FALSE(Make("actor", permissions).ok());
-  EXPECT_TRUE(Make("actor", Keys()).ok());  // the control
 }
 
 }  // namespace

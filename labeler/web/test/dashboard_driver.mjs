@@ -9,33 +9,24 @@
 // oracle_final, map_round, map_points, roles: [..], degraded, polls_seen, charts, errors}.
 // Any failed expectation exits 1 with the reason.
 import { writeFileSync } from 'node:fs';
-import { parseArgs } from 'node:util';
 
-import { chromium } from 'playwright-core';
+import { driverArgs, launchChromium } from '../tools/browser_driver.mjs';
 
-const { values: args } = parseArgs({
-  options: {
+const args = driverArgs(
+  'dashboard_driver',
+  {
     url: { type: 'string' },
     screenshot: { type: 'string' },
     out: { type: 'string' },
-    chromium: { type: 'string', default: '/usr/bin/chromium' },
   },
-});
-for (const k of ['url', 'screenshot', 'out']) {
-  if (!args[k]) {
-    console.error(`dashboard_driver: --${k} is required`);
-    process.exit(2);
-  }
-}
+  ['url', 'screenshot', 'out'],
+);
 
 function expect(condition, what) {
   if (!condition) throw new Error(`expected ${what}`);
 }
 
-const browser = await chromium.launch({
-  executablePath: args.chromium,
-  args: ['--no-sandbox', '--disable-background-networking'],
-});
+const browser = await launchChromium(args.chromium);
 const errors = [];
 let failure = null;
 let result = {};

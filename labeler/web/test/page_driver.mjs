@@ -11,37 +11,26 @@
 // clusters the page submitted, lowest reward first, and the page's answer. Any failed
 // expectation exits 1 with the reason.
 import { readFileSync, writeFileSync } from 'node:fs';
-import { parseArgs } from 'node:util';
 
-import { chromium } from 'playwright-core';
+import { driverArgs, launchChromium } from '../tools/browser_driver.mjs';
 
-const { values: args } = parseArgs({
-  options: {
+const args = driverArgs(
+  'page_driver',
+  {
     url: { type: 'string' },
     groups: { type: 'string' },
     screenshot: { type: 'string' },
     out: { type: 'string' },
-    chromium: { type: 'string', default: '/usr/bin/chromium' },
   },
-});
-for (const k of ['url', 'groups', 'screenshot', 'out']) {
-  if (!args[k]) {
-    console.error(`page_driver: --${k} is required`);
-    process.exit(2);
-  }
-}
+  ['url', 'groups', 'screenshot', 'out'],
+);
 const groups = JSON.parse(readFileSync(args.groups, 'utf8')).groups;
 
 function expect(condition, what) {
   if (!condition) throw new Error(`expected ${what}`);
 }
 
-const browser = await chromium.launch({
-  executablePath: args.chromium,
-  // WebGL without a GPU: SwiftShader
-  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-    '--ignore-gpu-blocklist', '--disable-background-networking'],
-});
+const browser = await launchChromium(args.chromium, { webgl: true });
 let failure = null;
 const errors = [];
 const consoleLines = [];

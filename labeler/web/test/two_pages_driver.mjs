@@ -9,29 +9,20 @@
 // statuses of /api/map (the page's, waited for until the run has a map) and /api/state (the
 // dashboard's). Exits 1 unless all four are 200.
 import { writeFileSync } from 'node:fs';
-import { parseArgs } from 'node:util';
 
-import { chromium } from 'playwright-core';
+import { driverArgs, launchChromium } from '../tools/browser_driver.mjs';
 
-const { values: args } = parseArgs({
-  options: {
+const args = driverArgs(
+  'two_pages_driver',
+  {
     page: { type: 'string' },
     dashboard: { type: 'string' },
     out: { type: 'string' },
-    chromium: { type: 'string', default: '/usr/bin/chromium' },
   },
-});
-for (const k of ['page', 'dashboard', 'out']) {
-  if (!args[k]) {
-    console.error(`two_pages_driver: --${k} is required`);
-    process.exit(2);
-  }
-}
+  ['page', 'dashboard', 'out'],
+);
 
-const browser = await chromium.launch({
-  executablePath: args.chromium,
-  args: ['--no-sandbox', '--disable-background-networking'],
-});
+const browser = await launchChromium(args.chromium);
 const result = {};
 let failure = null;
 try {

@@ -14,36 +14,25 @@
 // planned states missing from the page's cluster and the extra ones, "message"}. A failure
 // exits 1 with the reason.
 import { readFileSync, writeFileSync } from 'node:fs';
-import { parseArgs } from 'node:util';
 
-import { chromium } from 'playwright-core';
-
+import { driverArgs, launchChromium } from './browser_driver.mjs';
 import { nearestGrid, planClusters, steering } from './lasso_plan.mjs';
 
-const { values: args } = parseArgs({
-  options: {
+const args = driverArgs(
+  'human_time_driver',
+  {
     url: { type: 'string' },
     plan: { type: 'string' },
     out: { type: 'string' },
     screenshot: { type: 'string' },
-    chromium: { type: 'string', default: '/usr/bin/chromium' },
   },
-});
-for (const k of ['url', 'plan', 'out']) {
-  if (!args[k]) {
-    console.error(`human_time_driver: --${k} is required`);
-    process.exit(2);
-  }
-}
+  ['url', 'plan', 'out'],
+);
 const plan = JSON.parse(readFileSync(args.plan, 'utf8'));
 // the lasso extends at most every 10 ms (regl-scatterplot's lassoMinDelay): pace the strokes
 const STROKE_PACE_MS = Number(process.env.PACE ?? 12);
 
-const browser = await chromium.launch({
-  executablePath: args.chromium,
-  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-    '--ignore-gpu-blocklist', '--disable-background-networking'],
-});
+const browser = await launchChromium(args.chromium, { webgl: true });
 const operations = [];
 const began = performance.now();
 let failure = null;

@@ -69,6 +69,20 @@ Status SyncParentDirectory(const std::string& path) {
   return Status::Ok();
 }
 
+Status WriteNewFile(const std::string& path, const std::string& text, mode_t mode) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
+  if (fd < 0) {
+    if (errno == EEXIST) return AlreadyExists("'" + path + "' exists (it is never overwritten)");
+    return IoError("cannot create '" + path + "': " + std::strerror(errno));
+  }
+  Status s = WriteAll(fd, text.data(), text.size(), path);
+  if (s.ok() && ::fchmod(fd, mode) != 0) s = IoError("cannot chmod '" + path + "'");
+  if (s.ok() && ::fsync(fd) != 0) s = IoError("cannot sync '" + path + "'");
+  if (::close(fd) != 0 && s.ok()) s = IoError("cannot close '" + path + "'");
+  if (!s.ok()) ::unlink(path.c_str());
+  return s;
+}
+
 StatusOr<std::string> ReadFileUpTo(const std::string& path, size_t max_bytes) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return IoError("cannot open " + path + ": " + std::strerror(errno));

@@ -28,6 +28,11 @@ inline Status ReplaceFile(const std::string& path, const std::string& text, mode
   return ReplaceFile(path, text.data(), text.size(), mode);
 }
 
+// A new file at `path` with `text`, created with `mode` — never over an existing one
+// (AlreadyExists) nor through a symbolic link — and fsync'd; one that could not be written whole
+// is removed. The folder is not fsync'd (SyncParentDirectory, once after a batch of them).
+Status WriteNewFile(const std::string& path, const std::string& text, mode_t mode);
+
 // The whole file at `path`, refused if it holds more than `max_bytes` (checked before reading).
 StatusOr<std::string> ReadFileUpTo(const std::string& path, size_t max_bytes);
 

@@ -84,13 +84,9 @@ int Export(const SecurityArgs& args) {
 int Grant(const SecurityArgs& args) {
   auto signed_text = GrantPartition(args.grant);
   if (!signed_text.ok()) return Fail("security grant", signed_text.status(), 2);
-  if (PathExists(args.out)) {
-    return Fail("security grant",
-                AlreadyExists("'" + args.out + "' exists (it is never overwritten)"), 2);
-  }
-  if (Status s = ReplaceFile(args.out, *signed_text, 0600); !s.ok()) {
-    return Fail("security grant", s, 2);
-  }
+  Status s = WriteNewFile(args.out, *signed_text, 0600);
+  if (s.ok()) s = SyncParentDirectory(args.out);
+  if (!s.ok()) return Fail("security grant", s, 2);
   std::printf(
       "security: %s holds %s's permissions for partition %s only; its node joins the run with "
       "--permissions %s\n",

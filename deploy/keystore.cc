@@ -41,18 +41,6 @@ constexpr size_t kMaxPem = 1 << 20;
 // an hour of slack for clocks of other hosts that run a little behind
 constexpr std::time_t kClockSlack = 3600;
 
-// A new file with `text`, created with `mode` (never over an existing one, never through a
-// symbolic link), fsync'd.
-Status WriteNewFile(const std::string& path, const std::string& text, mode_t mode) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
-  if (fd < 0) return IoError("cannot create '" + path + "': " + std::strerror(errno));
-  Status s = WriteAll(fd, text.data(), text.size(), path);
-  if (s.ok() && ::fchmod(fd, mode) != 0) s = IoError("cannot chmod '" + path + "'");
-  if (s.ok() && ::fsync(fd) != 0) s = IoError("cannot sync '" + path + "'");
-  ::close(fd);
-  return s;
-}
-
 Status MakePrivateFolder(const std::string& path) {
   if (::mkdir(path.c_str(), 0700) != 0 && errno != EEXIST) {
     return IoError("cannot create folder '" + path + "': " + std::strerror(errno));

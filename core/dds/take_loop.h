@@ -28,40 +28,22 @@ class TakeLoop {
   // outlive the loop.
   template <typename T>
   Status Add(Reader<T>* reader, std::function<void(const T&)> handler) {
-    return AddWithWriter<T>(
-        reader, [handler = std::move(handler)](const T& sample, const Participant::SampleWriter&) {
-          handler(sample);
-        });
+    return AddTaker<T>(reader, [handler = std::move(handler)](
+                                   const T& sample, const eprosima::fastdds::dds::SampleInfo&) {
+      handler(sample);
+    });
   }
 
   // The same, with who wrote each sample (Participant::WriterOf: under DDS Security, the
-  // certificate of its writer).
+  // certificate of its writer), looked up for the readers that ask only.
   template <typename T>
   Status AddWithWriter(Reader<T>* reader,
                        std::function<void(const T&, const Participant::SampleWriter&)> handler) {
-    auto* condition = reader->raw()->create_readcondition(
-        eprosima::fastdds::dds::NOT_READ_SAMPLE_STATE, eprosima::fastdds::dds::ANY_VIEW_STATE,
-        eprosima::fastdds::dds::ANY_INSTANCE_STATE);
-    if (condition == nullptr) {
-      return Internal(std::string("cannot create a read condition on '") + TopicTraits<T>::kName +
-                      "'");
-    }
-    auto sample = std::make_shared<T>();
-    Entry entry;
-    entry.condition = condition;
-    entry.reader = reader->raw();
-    entry.drain = [reader, sample, handler = std::move(handler)](size_t budget) {
-      size_t taken = 0;
-      eprosima::fastdds::dds::SampleInfo info;
-      while (taken < budget && reader->TakeNext(sample.get(), &info)) {
-        handler(*sample, reader->participant()->WriterOf(info));
-        ++taken;
-      }
-      return taken;
-    };
-    waitset_.attach_condition(*condition);
-    entries_.push_back(std::move(entry));
-    return Status::Ok();
+    return AddTaker<T>(reader,
+                       [reader, handler = std::move(handler)](
+                           const T& sample, const eprosima::fastdds::dds::SampleInfo& info) {
+                         handler(sample, reader->participant()->WriterOf(info));
+                       });
   }
 
   // Runs until Stop() (or until *stop_flag turns true, checked every tick: a signal handler
@@ -86,6 +68,35 @@ class TakeLoop {
     eprosima::fastdds::dds::DataReader* reader = nullptr;
     std::function<size_t(size_t)> drain;
   };
+
+  template <typename T>
+  Status AddTaker(
+      Reader<T>* reader,
+      std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)> handler) {
+    auto* condition = reader->raw()->create_readcondition(
+        eprosima::fastdds::dds::NOT_READ_SAMPLE_STATE, eprosima::fastdds::dds::ANY_VIEW_STATE,
+        eprosima::fastdds::dds::ANY_INSTANCE_STATE);
+    if (condition == nullptr) {
+      return Internal(std::string("cannot create a read condition on '") + TopicTraits<T>::kName +
+                      "'");
+    }
+    auto sample = std::make_shared<T>();
+    Entry entry;
+    entry.condition = condition;
+    entry.reader = reader->raw();
+    entry.drain = [reader, sample, handler = std::move(handler)](size_t budget) {
+      size_t taken = 0;
+      eprosima::fastdds::dds::SampleInfo info;
+      while (taken < budget && reader->TakeNext(sample.get(), &info)) {
+        handler(*sample, info);
+        ++taken;
+      }
+      return taken;
+    };
+    waitset_.attach_condition(*condition);
+    entries_.push_back(std::move(entry));
+    return Status::Ok();
+  }
 
   eprosima::fastdds::dds::WaitSet waitset_;
   eprosima::fastdds::dds::GuardCondition wake_;

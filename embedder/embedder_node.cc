@@ -48,21 +48,9 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
       node->requests_.get(), [self](const msg::SampleRequest& r) { self->OnRequest(r); }));
   CLRVIS_ASSIGN_OR_RETURN(node->statuses_, dds::Reader<msg::NodeStatus>::Create(p));
   // an actor's frames under the certificate its id belongs to (core/frame_gate.h)
-  CLRVIS_RETURN_IF_ERROR(node->loop_.AddWithWriter<msg::LabelFrame>(
-      node->frames_.get(),
-      [self](const msg::LabelFrame& f, const dds::Participant::SampleWriter& w) {
-        if (auto taken = self->gate_.Offer(f.state_id(), f.actor_id(), w.identity, f)) {
-          self->OnFrame(*taken);
-        }
-      }));
-  CLRVIS_RETURN_IF_ERROR(node->loop_.AddWithWriter<msg::NodeStatus>(
-      node->statuses_.get(),
-      [self](const msg::NodeStatus& s, const dds::Participant::SampleWriter& w) {
-        if (s.role() != "actor") return;
-        for (const msg::LabelFrame& f : self->gate_.Announce(s.node_id(), w.identity)) {
-          self->OnFrame(f);
-        }
-      }));
+  CLRVIS_RETURN_IF_ERROR(
+      dds::AddGatedFrames(&node->loop_, node->frames_.get(), node->statuses_.get(), &node->gate_,
+                          [self](const msg::LabelFrame& f) { self->OnFrame(f); }));
   CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::RewardModelWeights>(
       node->reward_weights_.get(),
       [self](const msg::RewardModelWeights& w) { self->OnRewardModel(w); }));

@@ -81,15 +81,8 @@ Status LabelerNode::Connect(int restarts) {
   loop_ = std::make_unique<dds::TakeLoop>();
   CLRVIS_ASSIGN_OR_RETURN(statuses_, dds::Reader<msg::NodeStatus>::Create(p));
   // an actor's frames under the certificate its id belongs to (core/frame_gate.h)
-  CLRVIS_RETURN_IF_ERROR(loop_->AddWithWriter<msg::LabelFrame>(
-      frames_.get(), [this](const msg::LabelFrame& f, const dds::Participant::SampleWriter& w) {
-        if (auto taken = gate_.Offer(f.state_id(), f.actor_id(), w.identity, f)) OnFrame(*taken);
-      }));
-  CLRVIS_RETURN_IF_ERROR(loop_->AddWithWriter<msg::NodeStatus>(
-      statuses_.get(), [this](const msg::NodeStatus& s, const dds::Participant::SampleWriter& w) {
-        if (s.role() != "actor") return;
-        for (const msg::LabelFrame& f : gate_.Announce(s.node_id(), w.identity)) OnFrame(f);
-      }));
+  CLRVIS_RETURN_IF_ERROR(dds::AddGatedFrames(loop_.get(), frames_.get(), statuses_.get(), &gate_,
+                                             [this](const msg::LabelFrame& f) { OnFrame(f); }));
   CLRVIS_RETURN_IF_ERROR(
       loop_->Add<msg::StateMap>(maps_.get(), [this](const msg::StateMap& m) { OnMap(m); }));
   CLRVIS_ASSIGN_OR_RETURN(beacon_, dds::StatusBeacon::Start(p, Report()));

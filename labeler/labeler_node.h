@@ -29,10 +29,10 @@
 
 #include "core/clock.h"
 #include "core/dds/endpoint.h"
+#include "core/dds/gated_frames.h"
 #include "core/dds/peer_watch.h"
 #include "core/dds/status_beacon.h"
 #include "core/dds/take_loop.h"
-#include "core/frame_gate.h"
 #include "core/node_report.h"
 #include "core/ranking_log.h"
 #include "labeler/human_server.h"

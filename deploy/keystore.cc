@@ -75,23 +75,38 @@ struct Cas {
   std::time_t not_after = 0;  // of the identity CA: the CRL's next update
 };
 
+// The CA `what` ("identity", "permissions") of `ca_dir`: its key and certificate, checked to be
+// the one the keystore `dir` trusts (its copy `trusted` of the certificate)
+StatusOr<pki::KeyAndCertificate> ReadTrustedCa(const std::string& dir, const std::string& ca_dir,
+                                               const char* what, const std::string& key,
+                                               const std::string& cert,
+                                               const std::string& trusted) {
+  CLRVIS_ASSIGN_OR_RETURN(pki::KeyAndCertificate ca, ReadPair(key, cert));
+  auto in_keystore = Read(trusted);
+  if (!in_keystore.ok()) return NotFound("'" + dir + "' is not a keystore (no '" + trusted + "')");
+  if (*in_keystore != ca.cert_pem) {
+    return FailedPrecondition("the CA folder '" + ca_dir + "' is not the keystore '" + dir +
+                              "''s (its " + what + " CA differs: '" + cert + "' is not '" +
+                              trusted + "')");
+  }
+  return ca;
+}
+
+StatusOr<pki::KeyAndCertificate> ReadPermissionsCa(const std::string& dir,
+                                                   const std::string& ca_dir) {
+  const CaFiles ca = CaFilesOf(ca_dir);
+  return ReadTrustedCa(dir, ca_dir, "permissions", ca.permissions_key, ca.permissions_cert,
+                       dds::KeystoreFilesOf(dir, "").permissions_ca);
+}
+
 // The two CAs of `ca_dir`, checked to be the ones the keystore `dir` trusts
 StatusOr<Cas> ReadCas(const std::string& dir, const std::string& ca_dir) {
   const CaFiles ca = CaFilesOf(ca_dir);
-  const dds::KeystoreFiles top = dds::KeystoreFilesOf(dir, "");
   Cas cas;
-  CLRVIS_ASSIGN_OR_RETURN(cas.identity, ReadPair(ca.identity_key, ca.identity_cert));
-  CLRVIS_ASSIGN_OR_RETURN(cas.permissions, ReadPair(ca.permissions_key, ca.permissions_cert));
-  for (const auto& [ours, theirs] : {std::pair{ca.identity_cert, top.identity_ca},
-                                     std::pair{ca.permissions_cert, top.permissions_ca}}) {
-    auto in_keystore = Read(theirs);
-    if (!in_keystore.ok()) return NotFound("'" + dir + "' is not a keystore (no '" + theirs + "')");
-    const auto in_ca_folder = Read(ours);
-    if (!in_ca_folder.ok() || *in_keystore != *in_ca_folder) {
-      return FailedPrecondition("the CA folder '" + ca_dir + "' is not the keystore '" + dir +
-                                "''s ('" + ours + "' differs from '" + theirs + "')");
-    }
-  }
+  CLRVIS_ASSIGN_OR_RETURN(cas.identity,
+                          ReadTrustedCa(dir, ca_dir, "identity", ca.identity_key, ca.identity_cert,
+                                        dds::KeystoreFilesOf(dir, "").identity_ca));
+  CLRVIS_ASSIGN_OR_RETURN(cas.permissions, ReadPermissionsCa(dir, ca_dir));
   CLRVIS_ASSIGN_OR_RETURN(const pki::CertificateFacts facts, pki::FactsOf(cas.identity.cert_pem));
   cas.organization = facts.parts.organization;
   cas.not_after = facts.not_after;
@@ -164,9 +179,11 @@ Status CheckNoStaging(const std::string& staging) {
                             "then run the command again");
 }
 
-std::string CaDirOf(const IdentityOptions& o) {
-  return o.ca_dir.empty() ? DefaultCaDir(o.dir) : Absolute(o.ca_dir);
+// the CA folder named, else the keystore's default
+std::string CaDirOf(const std::string& dir, const std::string& ca_dir) {
+  return ca_dir.empty() ? DefaultCaDir(dir) : Absolute(ca_dir);
 }
+std::string CaDirOf(const IdentityOptions& o) { return CaDirOf(o.dir, o.ca_dir); }
 
 // The new CRL of `cas` revoking what `ca_dir`'s revokes and `serial`, written to the CA folder
 // and then into the keystore (each replaced atomically)
@@ -317,15 +334,8 @@ StatusOr<std::string> GrantPartition(const PartitionGrant& g) {
     return InvalidArgument("identity '" + g.name + "' is a " + facts.parts.unit +
                            "'s: a run's partition is granted to a run's nodes and launcher only");
   }
-  const std::string ca_dir = g.ca_dir.empty() ? DefaultCaDir(dir) : Absolute(g.ca_dir);
-  const CaFiles ca = CaFilesOf(ca_dir);
   CLRVIS_ASSIGN_OR_RETURN(const pki::KeyAndCertificate signer,
-                          ReadPair(ca.permissions_key, ca.permissions_cert));
-  auto trusted = Read(dds::KeystoreFilesOf(dir, "").permissions_ca);
-  if (!trusted.ok() || *trusted != signer.cert_pem) {
-    return FailedPrecondition("the CA folder '" + ca_dir + "' is not the keystore '" + dir +
-                              "''s (its permissions CA differs)");
-  }
+                          ReadPermissionsCa(dir, CaDirOf(g.dir, g.ca_dir)));
   const std::time_t now = std::time(nullptr);
   if (facts.not_after <= now) {
     return FailedPrecondition("identity '" + g.name + "''s certificate has expired: renew it");

@@ -23,7 +23,9 @@ class ConnectionThreads : public httplib::TaskQueue {
   void enqueue(std::function<void()> fn) override {
     std::lock_guard<std::mutex> lock(mutex_);
     tasks_.push_back(std::move(fn));
-    if (idle_ == 0 && threads_.size() < max_) {
+    // a thread for every task no idle thread will take (an idle one may not have woken for
+    // the task before this one yet)
+    if (tasks_.size() > idle_ && threads_.size() < max_) {
       threads_.emplace_back([this] { Work(); });
     } else {
       ready_.notify_one();

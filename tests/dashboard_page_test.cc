@@ -67,7 +67,10 @@ TEST(DashboardPageTest, ShowsTheLiveRunsRealNumbers) {
   ASSERT_EQ(oracle->Wait(300s), std::optional<int>(0)) << ReadFile(base + "/oracle.log");
 
   testing::ShortRun config;
-  config.rounds = 4;
+  // the dashboard ends with the run, and the page must poll it twice more (2 s apart) after it
+  // first shows a round and a map: 4 rounds (11 s here) left too little of the run for that
+  // (the driver timed out in 2 of 6 tries), 8 leave it about 10 s
+  config.rounds = 8;
   config.domain = testing::UniqueDomainId();
   std::ofstream(base + "/run.yaml") << testing::ShortRunConfig(config);
   const std::string run_dir = base + "/run";

@@ -1,53 +1,61 @@
-// FrameGate: the embedder and the labeler take an actor's frames only under the certificate its
-// actor id belongs to (core/actor_identities.h), as the learner does: each actor id is bound to
-// the identity whose status first announced it, and a frame of that id from any other identity
-// is refused and counted, so that one host's key cannot send the first (or last) copy of
-// another actor's frames. A frame that arrives before any status of its actor (two writers: DDS
-// gives no order between them) is held until that status comes, at most kMaxHeld frames, one
-// per actor, identity and state (a repeated one replaces nothing); a frame beyond that is
-// refused. Without DDS Security (identity "") every frame passes at once. (Measured: with this
-// check off, another actor host's key sending well-formed frames of round states as "actor-1"
-// changed a secure run's bytes, tests/secure_run_test.cc.)
+// FrameGate: the embedder and the labeler take an actor's frames as the learner does: only
+// under the certificate its actor id belongs to (core/actor_identities.h: each actor id is bound
+// to the identity whose status first announced it), and only of a sample slot the learner dealt
+// to that actor (a request's `work`, whose copies for actors on probation count too; every
+// request of the round counts: a slot dealt again went to another actor, and the first actor's
+// copy is the same bytes). So one host's key can send neither another actor's frames nor frames
+// of a slot no one asked it for: the first (or last) copy of a state the person sees. A frame
+// of another identity than its id's is refused and counted.
 //
-// It does not know which actor each slot was dealt to (the learner does: WorkLedger), so a
-// holder of one actor's key can still send frames of its own id for any state; the learner then
-// never takes them, but these two nodes might. Plain values; not thread-safe.
+// A frame that comes before its actor's status or before the request that dealt its slot (other
+// writers: DDS gives no order between them) is held until both came: one per actor, identity
+// and state (a repeated one replaces nothing), at most kMaxHeld per identity, so that a key
+// sending frames no one asked for fills only its own share; a frame beyond that is refused. A
+// request of round r drops (and counts refused) what is held of rounds before r - 1 and forgets
+// their deals: those rounds are over for both nodes. Without DDS Security (identity "") every
+// frame passes at once: nothing tells a run's nodes from attackers then (core/dds/run_identity.h).
+// (Measured: with this check off, another actor host's key sending well-formed frames of round
+// states as "actor-1" changed a secure run's bytes, tests/secure_run_test.cc.)
+//
+// Plain values; not thread-safe.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <tuple>
 #include <utility>
 #include <vector>
 
 #include "core/actor_identities.h"
+#include "core/sampling.h"
 
 namespace clrvis {
 
 template <typename Frame>
 class FrameGate {
  public:
-  static constexpr size_t kMaxHeld = 4096;
+  static constexpr size_t kMaxHeld = 4096;  // per identity
 
-  // A status of actor `actor_id` from `identity`: binds the id if it is new; the frames held for
-  // it that are now its own, in state-id order (those of other identities are refused).
+  // A status of actor `actor_id` from `identity`: binds the id if it is new; the frames held
+  // for it that are now to be taken, in state-id order (those of other identities are refused).
   std::vector<Frame> Announce(const std::string& actor_id, const std::string& identity) {
-    std::vector<Frame> released;
-    if (identity.empty() || !identities_.Claim(actor_id, identity)) return released;
-    const std::string& owner = *identities_.OwnerOf(actor_id);
-    for (auto it = held_.lower_bound({actor_id, "", 0}); it != held_.end();) {
-      if (std::get<0>(it->first) != actor_id) break;
-      if (std::get<1>(it->first) == owner) {
-        released.push_back(std::move(it->second));
-      } else {
-        ++refused_;
-      }
-      it = held_.erase(it);
-    }
-    return released;
+    if (identity.empty() || !identities_.Claim(actor_id, identity)) return {};
+    return Release([&](const Key& k) { return std::get<0>(k) == actor_id; });
+  }
+
+  // A request of round `round` whose work deals (or gives a copy of) slot `first` to actor
+  // `second`, for each of `work`: the frames held that are now to be taken.
+  std::vector<Frame> Deal(uint32_t round,
+                          const std::vector<std::pair<uint32_t, std::string>>& work) {
+    if (round < floor_) return {};  // a request of a round already forgotten
+    if (round >= 1 && round - 1 > floor_) Forget(round - 1);
+    std::set<std::pair<uint32_t, std::string>>& dealt = deals_[round];
+    for (const auto& w : work) dealt.insert(w);
+    return Release([&](const Key& k) { return PlaceOf(std::get<2>(k)).round == round; });
   }
 
   // A frame of state `state_id` of actor `actor_id` from `identity`: the frame, if it is to be
@@ -55,31 +63,91 @@ class FrameGate {
   std::optional<Frame> Offer(uint64_t state_id, const std::string& actor_id,
                              const std::string& identity, Frame frame) {
     if (identity.empty()) return frame;
-    if (const std::string* owner = identities_.OwnerOf(actor_id); owner != nullptr) {
-      if (*owner == identity) return frame;
-      ++refused_;
+    const std::string* owner = identities_.OwnerOf(actor_id);
+    if (owner != nullptr && *owner != identity) {
+      ++impersonations_;
       return std::nullopt;
     }
-    const auto key = std::make_tuple(actor_id, identity, state_id);
+    if (owner != nullptr && Dealt(state_id, actor_id)) return frame;
+    if (PlaceOf(state_id).round < floor_) {
+      ++foreign_;  // of a round that is over
+      return std::nullopt;
+    }
+    const Key key = std::make_tuple(actor_id, identity, state_id);
     if (held_.count(key) == 0) {
-      if (held_.size() >= kMaxHeld) {
-        ++refused_;
+      size_t& of_identity = held_of_[identity];
+      if (of_identity >= kMaxHeld) {
+        ++foreign_;
         return std::nullopt;
       }
+      ++of_identity;
       held_.emplace(key, std::move(frame));
     }
     return std::nullopt;
   }
 
-  // frames refused (of an id bound to another identity, or beyond kMaxHeld) and statuses
-  // refused (of an id bound to another identity)
-  uint64_t refused() const { return refused_ + identities_.refused(); }
+  // frames and statuses of an id bound to another identity
+  uint64_t impersonations() const { return impersonations_ + identities_.refused(); }
+  // frames never dealt to their actor (of a round that is over when refused) or beyond kMaxHeld
+  uint64_t foreign() const { return foreign_; }
+  uint64_t refused() const { return impersonations() + foreign(); }
   size_t held() const { return held_.size(); }
 
  private:
+  using Key = std::tuple<std::string, std::string, uint64_t>;  // actor, identity, state
+
+  bool Dealt(uint64_t state_id, const std::string& actor_id) const {
+    const StatePlace place = PlaceOf(state_id);
+    const auto it = deals_.find(static_cast<uint32_t>(place.round));
+    return it != deals_.end() && it->second.count({place.slot, actor_id}) != 0;
+  }
+
+  // Takes out of the held frames those `looked_at` picks that are now to be taken (their id
+  // bound to their identity, their slot dealt to their actor) or refused (their id bound to
+  // another identity); the taken ones in key order.
+  template <typename Pick>
+  std::vector<Frame> Release(const Pick& looked_at) {
+    std::vector<Frame> released;
+    for (auto it = held_.begin(); it != held_.end();) {
+      const auto& [actor_id, identity, state_id] = it->first;
+      const std::string* owner = identities_.OwnerOf(actor_id);
+      const bool ours = owner != nullptr && *owner == identity;
+      if (!looked_at(it->first) || owner == nullptr || (ours && !Dealt(state_id, actor_id))) {
+        ++it;
+        continue;
+      }
+      if (ours) {
+        released.push_back(std::move(it->second));
+      } else {
+        ++impersonations_;
+      }
+      --held_of_[identity];
+      it = held_.erase(it);
+    }
+    return released;
+  }
+
+  // Forgets the rounds before `floor`: their deals, and their held frames (refused).
+  void Forget(uint32_t floor) {
+    floor_ = floor;
+    deals_.erase(deals_.begin(), deals_.lower_bound(floor));
+    for (auto it = held_.begin(); it != held_.end();) {
+      if (PlaceOf(std::get<2>(it->first)).round >= floor) {
+        ++it;
+        continue;
+      }
+      ++foreign_;
+      --held_of_[std::get<1>(it->first)];
+      it = held_.erase(it);
+    }
+  }
+
   ActorIdentities identities_;
-  std::map<std::tuple<std::string, std::string, uint64_t>, Frame> held_;  // actor, identity, state
-  uint64_t refused_ = 0;
+  std::map<uint32_t, std::set<std::pair<uint32_t, std::string>>> deals_;  // round -> slot, actor
+  uint32_t floor_ = 0;  // rounds before it are forgotten
+  std::map<Key, Frame> held_;
+  std::map<std::string, size_t> held_of_;  // identity -> frames held
+  uint64_t impersonations_ = 0, foreign_ = 0;
 };
 
 }  // namespace clrvis

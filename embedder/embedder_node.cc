@@ -44,13 +44,13 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
   CLRVIS_ASSIGN_OR_RETURN(node->reward_weights_, dds::Reader<msg::RewardModelWeights>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->maps_, dds::Writer<msg::StateMap>::Create(p));
   EmbedderNode* self = node.get();
-  CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::SampleRequest>(
-      node->requests_.get(), [self](const msg::SampleRequest& r) { self->OnRequest(r); }));
   CLRVIS_ASSIGN_OR_RETURN(node->statuses_, dds::Reader<msg::NodeStatus>::Create(p));
-  // an actor's frames under the certificate its id belongs to (core/frame_gate.h)
-  CLRVIS_RETURN_IF_ERROR(
-      dds::AddGatedFrames(&node->loop_, node->frames_.get(), node->statuses_.get(), &node->gate_,
-                          [self](const msg::LabelFrame& f) { self->OnFrame(f); }));
+  // an actor's frames under the certificate its id belongs to, of the slots it was dealt
+  // (core/frame_gate.h); a request opens its round before the frames it lets through
+  CLRVIS_RETURN_IF_ERROR(dds::AddGatedFrames(
+      &node->loop_, node->frames_.get(), node->statuses_.get(), node->requests_.get(), &node->gate_,
+      [self](const msg::LabelFrame& f) { self->OnFrame(f); },
+      [self](const msg::SampleRequest& r) { self->OnRequest(r); }));
   CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::RewardModelWeights>(
       node->reward_weights_.get(),
       [self](const msg::RewardModelWeights& w) { self->OnRewardModel(w); }));
@@ -304,7 +304,8 @@ NodeReport EmbedderNode::Report() const {
   r.Add("stale_frames", c.stale);
   r.Add("repeated_frames", c.duplicate);
   r.Add("malformed_frames", c.malformed);
-  r.Add("impersonations", gate_.refused());
+  r.Add("impersonations", gate_.impersonations());
+  r.Add("foreign_frames", gate_.foreign());
   r.Add("held_frames", static_cast<uint64_t>(gate_.held()));
   r.Add("dropped_reward_models", dropped_weights_);
   r.Add("reward_model_version", reward_version_);

@@ -64,6 +64,7 @@ Status LabelerNode::Connect(int restarts) {
   maps_.reset();
   frames_.reset();
   statuses_.reset();
+  requests_.reset();
   peers_.reset();
   participant_.reset();
   dds::ParticipantOptions po = options_.dds;
@@ -80,8 +81,11 @@ Status LabelerNode::Connect(int restarts) {
   CLRVIS_ASSIGN_OR_RETURN(comparisons_, dds::Writer<msg::Comparisons>::Create(p));
   loop_ = std::make_unique<dds::TakeLoop>();
   CLRVIS_ASSIGN_OR_RETURN(statuses_, dds::Reader<msg::NodeStatus>::Create(p));
-  // an actor's frames under the certificate its id belongs to (core/frame_gate.h)
-  CLRVIS_RETURN_IF_ERROR(dds::AddGatedFrames(loop_.get(), frames_.get(), statuses_.get(), &gate_,
+  CLRVIS_ASSIGN_OR_RETURN(requests_, dds::Reader<msg::SampleRequest>::Create(p));
+  // an actor's frames under the certificate its id belongs to, of the slots it was dealt
+  // (core/frame_gate.h)
+  CLRVIS_RETURN_IF_ERROR(dds::AddGatedFrames(loop_.get(), frames_.get(), statuses_.get(),
+                                             requests_.get(), &gate_,
                                              [this](const msg::LabelFrame& f) { OnFrame(f); }));
   CLRVIS_RETURN_IF_ERROR(
       loop_->Add<msg::StateMap>(maps_.get(), [this](const msg::StateMap& m) { OnMap(m); }));
@@ -305,7 +309,8 @@ NodeReport LabelerNode::Report() const {
   r.Add("malformed_maps", malformed_maps_);
   r.Add("malformed_frames", malformed_frames_);
   r.Add("known_frames", known_.size());
-  r.Add("impersonations", gate_.refused());
+  r.Add("impersonations", gate_.impersonations());
+  r.Add("foreign_frames", gate_.foreign());
   r.Add("held_frames", static_cast<uint64_t>(gate_.held()));
   r.Add("foreign_samples", participant_->foreign_samples());
   if (server_) {

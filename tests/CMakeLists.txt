@@ -23,6 +23,8 @@ clrvis_test(secure_dds_test SOURCES secure_dds_test.cc
   DEPS clrvis_dds clrvis_keystore clrvis_test_support LABELS integration)
 clrvis_test(forged_permissions_test SOURCES forged_permissions_test.cc
   DEPS clrvis_dds clrvis_keystore clrvis_test_support LABELS integration)
+clrvis_test(frame_deal_test SOURCES frame_deal_test.cc
+  DEPS clrvis_dds clrvis_keystore clrvis_test_support LABELS integration)
 
 clrvis_test(oracle_learning_test SOURCES oracle_learning_test.cc
   DEPS clrvis_deploy clrvis_learner clrvis_actors LABELS slow)

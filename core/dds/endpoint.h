@@ -99,6 +99,19 @@ class ReaderMatches : public eprosima::fastdds::dds::DataReaderListener, public 
   }
 };
 
+// Why a writer or reader of `topic` could not be made: under DDS Security most likely the
+// identity's permissions (a keystore made before its role was granted the topic).
+inline Status EndpointRefused(const Participant& participant, const char* kind,
+                              const std::string& topic) {
+  std::string why = std::string("cannot create DDS ") + kind + " on topic '" + topic + "'";
+  if (!participant.options().keystore.empty()) {
+    why += ": the permissions of identity '" + participant.options().identity +
+           "' may not grant it (signed before its role took this topic?): sign them again with "
+           "`clrvis security renew KEYSTORE NAME`, or run with --permissions-ca";
+  }
+  return Internal(why);
+}
+
 }  // namespace internal
 
 template <typename T>
@@ -113,7 +126,7 @@ class Writer {
         topic, WriterQos(Traits::kKind), matches.get(),
         eprosima::fastdds::dds::StatusMask::publication_matched());
     if (writer == nullptr) {
-      return Internal(std::string("cannot create DDS writer on topic '") + Traits::kName + "'");
+      return internal::EndpointRefused(*participant, "writer", Traits::kName);
     }
     return std::unique_ptr<Writer>(new Writer(participant, writer, std::move(matches)));
   }
@@ -234,7 +247,7 @@ class Reader {
         topic, ReaderQos(Traits::kKind), matches.get(),
         eprosima::fastdds::dds::StatusMask::subscription_matched());
     if (reader == nullptr) {
-      return Internal(std::string("cannot create DDS reader on topic '") + Traits::kName + "'");
+      return internal::EndpointRefused(*participant, "reader", Traits::kName);
     }
     return std::unique_ptr<Reader>(new Reader(participant, reader, std::move(matches)));
   }

@@ -159,19 +159,31 @@ TEST(PeerWatchTest, ARoleIsMetOnlyOnEveryTopicItSharesWithTheNode) {
   const std::string comparisons = TopicTraits<msg::Comparisons>::kName;
   const std::string frames = TopicTraits<msg::LabelFrame>::kName;
   const std::string map = TopicTraits<msg::StateMap>::kName;
-  EXPECT_EQ(SharedTopics("labeler", "learner"), (Roles{ranking, comparisons}));
+  const std::string requests = TopicTraits<msg::SampleRequest>::kName;
+  const std::string status = TopicTraits<msg::NodeStatus>::kName;
+  EXPECT_EQ(SharedTopics("labeler", "learner"), (Roles{requests, ranking, comparisons}));
   EXPECT_EQ(SharedTopics("labeler", "embedder"), (Roles{map}));
-  EXPECT_EQ(SharedTopics("labeler", "actor"), (Roles{frames}));
+  // the labeler's frame gate works from the actors' statuses (core/frame_gate.h)
+  EXPECT_EQ(SharedTopics("labeler", "actor"), (Roles{frames, status}));
+  EXPECT_EQ(SharedTopics("actor", "labeler"), (Roles{frames, status}));
+  EXPECT_EQ(SharedTopics("actor", "learner"), SharedTopics("learner", "actor"));
   EXPECT_TRUE(SharedTopics("labeler", "launcher").empty());  // NodeStatus alone
   // the labeler's topics: its ranking writer matched the learner, its comparisons writer not
-  std::map<std::string, Roles> on = {
-      {ranking, {"learner", "recorder"}}, {map, {"embedder"}}, {frames, {"actor"}}};
+  std::map<std::string, Roles> on = {{requests, {"learner"}},
+                                     {ranking, {"learner", "recorder"}},
+                                     {map, {"embedder"}},
+                                     {frames, {"actor"}},
+                                     {status, {"actor", "launcher"}}};
   const auto matched_on = [&on](const std::string& t) { return on[t]; };
   EXPECT_EQ(RolesMetOnEveryTopic("labeler", matched_on, {"learner", "embedder", "actor"}),
             (Roles{"embedder", "actor"}));
   on[comparisons] = {"learner"};
   EXPECT_EQ(RolesMetOnEveryTopic("labeler", matched_on, {"learner", "embedder", "actor"}),
             (Roles{"learner", "embedder", "actor"}));
+  // the actors' frames matched but not their statuses: the actors are not met
+  on[status] = {"launcher"};
+  EXPECT_EQ(RolesMetOnEveryTopic("labeler", matched_on, {"learner", "embedder", "actor"}),
+            (Roles{"learner", "embedder"}));
   // a replayer matched anywhere stands in for every role (it speaks for those it recorded)
   EXPECT_EQ(
       RolesMetOnEveryTopic("labeler", [](const std::string&) { return Roles{}; }, {"replayer"}),

@@ -26,19 +26,23 @@ std::vector<RoleTopics> MakeRoles() {
       {"learner",
        {Name<PolicyWeights>(), Name<RewardModelWeights>(), Name<SampleRequest>(), status},
        {Name<RolloutChunk>(), Name<LabelFrame>(), Name<ClusterRanking>(), Name<Comparisons>(),
-        status}},
+        status},
+       {"actor"}},
       {"embedder",
        {Name<StateMap>(), status},
-       {Name<SampleRequest>(), Name<LabelFrame>(), Name<RewardModelWeights>(), status}},
+       {Name<SampleRequest>(), Name<LabelFrame>(), Name<RewardModelWeights>(), status},
+       {"actor"}},
       {"labeler",
        {Name<ClusterRanking>(), Name<Comparisons>(), status},
-       {Name<LabelFrame>(), Name<StateMap>(), status}},
+       {Name<SampleRequest>(), Name<LabelFrame>(), Name<StateMap>(), status},
+       {"actor"}},
       {"actor",
        {Name<RolloutChunk>(), Name<LabelFrame>(), status},
-       {Name<PolicyWeights>(), Name<SampleRequest>(), status}},
-      {"launcher", {}, {status}},
-      {"recorder", {}, AllTopics()},
-      {"replayer", AllTopics(), {}},
+       {Name<PolicyWeights>(), Name<SampleRequest>(), status},
+       {}},
+      {"launcher", {}, {status}, {}},
+      {"recorder", {}, AllTopics(), {}},
+      {"replayer", AllTopics(), {}, {}},
   };
 }
 
@@ -107,8 +111,10 @@ std::vector<std::string> SharedTopics(const std::string& role, const std::string
   std::vector<std::string> shared;
   if (self == nullptr || other == nullptr) return shared;
   const std::string status = TopicTraits<msg::NodeStatus>::kName;
+  const bool status_shared =
+      Has(self->works_from_status_of, peer) || Has(other->works_from_status_of, role);
   for (const std::string& t : AllTopics()) {
-    if (t == status) continue;
+    if (t == status && !status_shared) continue;
     if ((Has(self->subscribe, t) && Has(other->publish, t)) ||
         (Has(self->publish, t) && Has(other->subscribe, t))) {
       shared.push_back(t);

@@ -120,6 +120,9 @@ void AddSecurityCommand(CLI::App* app) {
   init->add_option("--days", args->init.days, "validity of the identities and their permissions")
       ->capture_default_str();
   init->add_option("--ca-days", args->init.ca_days, "validity of the CAs")->capture_default_str();
+  init->add_flag("--per-run-only", args->init.per_run_only,
+                 "identities whose standing permissions join no run: each run grants its own "
+                 "(clrvis run --permissions-ca, security grant)");
   init->callback([args] { ExitCode() = Init(*args); });
 
   auto* add = security->add_subcommand(
@@ -127,6 +130,9 @@ void AddSecurityCommand(CLI::App* app) {
   AddIdentityOptions(add, &args->identity, true);
   add->add_option("--role", args->identity.role, "its role: one of " + dds::RoleNames())
       ->required();
+  add->add_flag("--per-run-only", args->identity.per_run_only,
+                "its standing permissions join no run: a stolen copy of its files is useless "
+                "without a run's grant (security grant ... --partition P)");
   add->callback([args] { ExitCode() = Add(*args); });
   auto* revoke = security->add_subcommand(
       "revoke",

@@ -16,6 +16,7 @@
 
 #include "core/dds/endpoint.h"
 #include "core/dds/node_status_msg.h"
+#include "core/files.h"
 #include "deploy/cli.h"
 #include "deploy/node_table.h"
 #include "deploy/run_config.h"
@@ -50,7 +51,14 @@ int ShowStatus(const StatusArgs& args) {
     auto session = ReadSession(args.run_dir);
     if (!session.ok()) return Fail("status", session.status(), 2);
     if (o.domain_id < 0) o.domain_id = session->domain_id;
-    if (o.partition.empty()) o.partition = session->partition;
+    if (o.partition.empty()) {
+      o.partition = session->partition;
+      // the launcher's permissions for this run's partition, if the run was given some
+      // (`clrvis run --permissions-ca`): with per-run grants only, the one it can join with
+      const std::string granted = args.run_dir + "/permissions/launcher.p7s";
+      const bool as_launcher = o.identity.empty() || o.identity == "launcher";
+      if (o.permissions.empty() && as_launcher && PathExists(granted)) o.permissions = granted;
+    }
     if (o.run_id.empty()) o.run_id = session->run_id;
     if (o.keystore.empty()) o.keystore = session->keystore;
     if (o.peers.empty()) o.peers = session->peers;

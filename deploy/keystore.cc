@@ -128,15 +128,16 @@ pki::Validity ValidFor(int days) {
 
 // NAME of ROLE made in `folder` (new): key, certificate, permissions (the XML and the signed)
 StatusOr<std::string> MakeIdentity(const Cas& cas, const std::string& folder,
-                                   const std::string& name, const dds::RoleTopics& role, int days) {
+                                   const std::string& name, const dds::RoleTopics& role, int days,
+                                   bool per_run_only) {
   const pki::Validity validity = ValidFor(days);
   CLRVIS_ASSIGN_OR_RETURN(
       const pki::KeyAndCertificate mine,
       pki::NewCertificate({name, role.role, cas.organization}, validity, &cas.identity));
   CLRVIS_ASSIGN_OR_RETURN(const pki::CertificateFacts facts, pki::FactsOf(mine.cert_pem));
-  const std::string permissions =
-      PermissionsXml(role, facts.subject, pki::IsoTime(validity.not_before),
-                     pki::IsoTime(validity.not_after), dds::StandingPartitionsOf(role.role));
+  const std::string permissions = PermissionsXml(
+      role, facts.subject, pki::IsoTime(validity.not_before), pki::IsoTime(validity.not_after),
+      dds::StandingPartitionsOf(role.role, per_run_only));
   CLRVIS_ASSIGN_OR_RETURN(const std::string signed_permissions,
                           pki::SignDocument(permissions, cas.permissions));
   CLRVIS_RETURN_IF_ERROR(MakeNewPrivateFolder(folder));
@@ -167,6 +168,10 @@ Status CheckNewIdentity(const IdentityOptions& o, const dds::RoleTopics** role) 
   if (*role == nullptr) {
     return InvalidArgument("--role: '" + o.role + "' is not a role (one of " + dds::RoleNames() +
                            ")");
+  }
+  if (o.per_run_only && (o.role == "replayer" || o.role == "recorder")) {
+    return InvalidArgument("--per-run-only: a " + o.role +
+                           "'s partitions are the capture partitions, never a run's");
   }
   return CheckDays("--days", o.days);
 }
@@ -253,8 +258,9 @@ StatusOr<std::string> InitKeystore(const KeystoreOptions& options) {
                           pki::SignDocument(governance, cas.permissions));
   CLRVIS_RETURN_IF_ERROR(WriteNewFile(top.governance, signed_governance, 0644));
   for (const std::string& name : DefaultIdentities()) {
+    const bool per_run_only = options.per_run_only && name != "recorder" && name != "replayer";
     CLRVIS_RETURN_IF_ERROR(MakeIdentity(cas, dds::KeystoreFilesOf(dir, name).identity_dir, name,
-                                        *dds::FindRole(name), options.days)
+                                        *dds::FindRole(name), options.days, per_run_only)
                                .status());
   }
   CLRVIS_RETURN_IF_ERROR(SyncParentDirectory(top.identity_ca));
@@ -275,7 +281,7 @@ StatusOr<std::string> AddIdentity(const IdentityOptions& o) {
   const std::string staging = dir + "/identities/.new." + o.name;
   CLRVIS_RETURN_IF_ERROR(CheckNoStaging(staging));
   CLRVIS_ASSIGN_OR_RETURN(const std::string subject,
-                          MakeIdentity(cas, staging, o.name, *role, o.days));
+                          MakeIdentity(cas, staging, o.name, *role, o.days, o.per_run_only));
   CLRVIS_RETURN_IF_ERROR(RenameNew(staging, folder));
   return subject;
 }
@@ -301,14 +307,16 @@ StatusOr<std::string> RenewIdentity(const IdentityOptions& o) {
   CLRVIS_ASSIGN_OR_RETURN(const std::string role, dds::RoleOfIdentity(dir, o.name));
   IdentityOptions renewed = o;
   renewed.role = role;
+  CLRVIS_ASSIGN_OR_RETURN(renewed.per_run_only,
+                          dds::GrantsPerRunOnly(dds::KeystoreFilesOf(dir, o.name).permissions));
   const dds::RoleTopics* topics = nullptr;
   CLRVIS_RETURN_IF_ERROR(CheckNewIdentity(renewed, &topics));
   CLRVIS_ASSIGN_OR_RETURN(const Cas cas, ReadCas(dir, CaDirOf(o)));
   // the new identity first, beside the old; then the old revoked and the new put in its place
   const std::string staging = dir + "/identities/.new." + o.name;
   CLRVIS_RETURN_IF_ERROR(CheckNoStaging(staging));
-  CLRVIS_ASSIGN_OR_RETURN(const std::string subject,
-                          MakeIdentity(cas, staging, o.name, *topics, o.days));
+  CLRVIS_ASSIGN_OR_RETURN(const std::string subject, MakeIdentity(cas, staging, o.name, *topics,
+                                                                  o.days, renewed.per_run_only));
   CLRVIS_RETURN_IF_ERROR(RevokeIdentity(o));
   CLRVIS_RETURN_IF_ERROR(RenameNew(staging, dds::KeystoreFilesOf(dir, o.name).identity_dir));
   return subject;
@@ -322,9 +330,10 @@ StatusOr<std::string> GrantPartition(const PartitionGrant& g) {
     return InvalidArgument("--partition: expected one partition's name (no pattern), got '" +
                            g.partition + "'");
   }
-  if (dds::IsCapturePartition(g.partition)) {
+  if (dds::IsCapturePartition(g.partition) || g.partition == dds::kNoRunPartition) {
     return InvalidArgument("'" + g.partition + "' is a capture partition (" +
-                           dds::kCapturePartitionPrefix + "*): a run's partition is never one");
+                           dds::kCapturePartitionPrefix + "*) or the one of no run (" +
+                           dds::kNoRunPartition + "): a run's partition is never one");
   }
   auto cert = Read(dds::KeystoreFilesOf(dir, g.name).cert);
   if (!cert.ok()) return NotFound("the keystore '" + dir + "' has no identity '" + g.name + "'");

@@ -37,6 +37,9 @@ struct KeystoreOptions {
   std::string ca_dir;  // the offline CA folder: created, new; empty: DefaultCaDir(dir)
   int days = 180;      // validity of each identity's certificate and permissions
   int ca_days = 3650;  // validity of the two CAs and of the CRL
+  // every identity with per-run grants only (IdentityOptions::per_run_only): every run then
+  // needs `clrvis run --permissions-ca`
+  bool per_run_only = false;
 };
 
 // The identities `init` makes: one per node role, and the launcher (`clrvis run`, `status`).
@@ -50,6 +53,11 @@ struct IdentityOptions {
   std::string name;         // core/dds/security.h IsIdentityName: "actor-host3"
   std::string role;         // one of core/dds/roles.h; for renew: empty (the certificate's)
   int days = 180;
+  // Its standing permissions grant no run's partition (core/dds/roles.h kNoRunPartition): a
+  // stolen copy of its files joins no run; each run it serves grants it that run's partition
+  // (GrantPartition). Not for a recorder or replayer (theirs are the capture partitions). Renew
+  // keeps what the identity had.
+  bool per_run_only = false;
 };
 
 // A new identity NAME of ROLE: a key, a certificate of the identity CA, and ROLE's permissions
@@ -68,7 +76,8 @@ StatusOr<std::string> RenewIdentity(const IdentityOptions& options);
 struct PartitionGrant {
   std::string dir, ca_dir;  // the runtime keystore and its CA folder (empty: DefaultCaDir)
   std::string name;         // an identity of the keystore, not a replayer or recorder
-  std::string partition;    // one partition's name (no pattern), not a capture partition
+  std::string partition;    // one partition's name (no pattern), not a capture partition nor
+                            // kNoRunPartition
 };
 
 // NAME's permissions for one partition only: the topics of its certificate's role, there and

@@ -199,6 +199,10 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
   run.dds.domain_id =
       request.dds.domain_id >= 0 ? request.dds.domain_id : launch.value("domain", 0);
   if (run.dds.partition.empty()) run.dds.partition = RandomPartition();
+  if (run.dds.partition == dds::kNoRunPartition) {
+    return InvalidArgument(std::string("--partition '") + dds::kNoRunPartition +
+                           "' is the one of no run (identities with per-run grants only name it)");
+  }
   if (dds::IsCapturePartition(run.dds.partition)) {
     return InvalidArgument("--partition '" + run.dds.partition + "' is a capture partition (" +
                            dds::kCapturePartitionPrefix +
@@ -216,6 +220,17 @@ StatusOr<RunFolder> OpenRunFolder(const RunRequest& request) {
   SignedPermissions permissions;
   if (!request.permissions_ca.empty()) {
     CLRVIS_ASSIGN_OR_RETURN(permissions, SignRunPermissions(request.permissions_ca, run));
+  } else if (!run.dds.keystore.empty()) {
+    for (const std::string& identity : run.identities) {
+      CLRVIS_ASSIGN_OR_RETURN(
+          const bool per_run_only,
+          dds::GrantsPerRunOnly(dds::KeystoreFilesOf(run.dds.keystore, identity).permissions));
+      if (per_run_only) {
+        return FailedPrecondition("identity '" + identity + "' of keystore '" + run.dds.keystore +
+                                  "' has per-run grants only (its standing permissions join no "
+                                  "run): start the run with --permissions-ca CADIR");
+      }
+    }
   }
   if (run.dds.keystore.empty() && run.dds.run_id.empty()) {
     if (launch.contains("run_id") && launch["run_id"].is_string()) {

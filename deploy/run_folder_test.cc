@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <fstream>
 
+#include "core/dds/roles.h"
+#include "core/dds/security.h"
 #include "core/files.h"
 #include "deploy/keystore.h"
 
@@ -256,9 +258,37 @@ TEST_F(RunFolderTest, ARunsPermissionsAreForItsPartitionOnly) {
   other_ca.permissions_ca = base_ + "/other-keys.ca";
   EXPECT_NE(OpenRunFolder(other_ca).status().message().find("permissions CA differs"),
             std::string::npos);
-  for (const char* refused : {"/capture", "/plain", "/other"}) {  // nothing written
+  RunRequest no_run = r;
+  no_run.out = base_ + "/no-run";
+  no_run.dds.partition = dds::kNoRunPartition;
+  EXPECT_NE(OpenRunFolder(no_run).status().message().find("the one of no run"), std::string::npos);
+  for (const char* refused : {"/capture", "/plain", "/other", "/no-run"}) {  // nothing written
     EXPECT_FALSE(PathExists(base_ + refused)) << refused;
   }
+}
+
+// A keystore whose identities have per-run grants only (`security init --per-run-only`): a run
+// of it needs --permissions-ca (said before anything is written), and with it gets its grants.
+TEST_F(RunFolderTest, AKeystoreOfPerRunGrantsOnlyNeedsThePermissionsCa) {
+  KeystoreOptions keys{base_ + "/keys"};
+  keys.per_run_only = true;
+  ASSERT_TRUE(InitKeystore(keys).ok());
+  for (const char* identity : {"launcher", "learner", "embedder", "labeler", "actor"}) {
+    EXPECT_TRUE(dds::GrantsPerRunOnly(dds::KeystoreFilesOf(keys.dir, identity).permissions).value())
+        << identity;
+  }
+  RunRequest r;
+  r.config = config_;
+  r.out = base_ + "/run";
+  r.dds.keystore = keys.dir;
+  const Status refused = OpenRunFolder(r).status();
+  EXPECT_NE(refused.message().find("per-run grants only"), std::string::npos) << refused.ToString();
+  EXPECT_NE(refused.message().find("--permissions-ca"), std::string::npos);
+  EXPECT_FALSE(PathExists(r.out));
+  r.permissions_ca = keys.dir + ".ca";
+  auto run = OpenRunFolder(r);
+  ASSERT_TRUE(run.ok()) << run.status().ToString();
+  EXPECT_TRUE(PathExists(run->dir + "/permissions/actor.p7s"));
 }
 
 }  // namespace

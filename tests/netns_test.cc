@@ -139,16 +139,16 @@ TEST_F(NetnsTest, RemoteActorsJoinThroughADiscoveryServer) {
 }
 
 TEST_F(NetnsTest, RemoteActorsJoinASecureRunThroughUnicastPeers) {
-  // as the README says: the actors' host has an identity of its own (actor-host2), the run
-  // permissions for its partition only (--permissions-ca), and the actors' host those of
-  // `security grant` for that partition
+  // as the README says: the actors' host has an identity of its own (actor-host2) with per-run
+  // grants only, the run permissions for its partition only (--permissions-ca), and the
+  // actors' host those of `security grant` for that partition
   const std::string clrvis = testing::BuiltProgram("deploy/clrvis");
   const std::string keys = dir_ + "/keys", log = " >> " + dir_ + "/keys.log";
   ASSERT_EQ(Sh(clrvis + " security init " + keys + log + " && " + clrvis + " security add " + keys +
-               " actor-host2 --role actor" + log + " && " + clrvis + " security export " + keys +
-               " --identity actor-host2 --out " + dir_ + "/actor-host-keys" + log + " && " +
-               clrvis + " security grant " + keys + " actor-host2 --partition p" + tag_ +
-               " --out " + dir_ + "/actor-host2.p7s" + log),
+               " actor-host2 --role actor --per-run-only" + log + " && " + clrvis +
+               " security export " + keys + " --identity actor-host2 --out " + dir_ +
+               "/actor-host-keys" + log + " && " + clrvis + " security grant " + keys +
+               " actor-host2 --partition p" + tag_ + " --out " + dir_ + "/actor-host2.p7s" + log),
             0)
       << ReadFile(dir_ + "/keys.log");
   std::ofstream(config_, std::ios::app) << "security: {keystore: keys}\n";

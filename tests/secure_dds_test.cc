@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "core/dds/roles.h"
+#include "core/dds/security.h"
 #include "tests/secure_dds_fixture.h"
 #include "tests/support/samples.h"
 
@@ -236,9 +237,57 @@ TEST_F(SecureDdsTest, PermissionsOfOneRunGrantItsPartitionOnly) {
         cli::PartitionGrant{Keys(), "", "actor", "run-?"},
         cli::PartitionGrant{Keys(), "", "replayer", run},
         cli::PartitionGrant{Keys(), "", "nobody", run},
-        cli::PartitionGrant{Keys(), Other() + ".ca", "actor", run}}) {
+        cli::PartitionGrant{Keys(), Other() + ".ca", "actor", run},
+        cli::PartitionGrant{Keys(), "", "actor", dds::kNoRunPartition}}) {
     EXPECT_FALSE(cli::GrantPartition(bad).ok()) << bad.name << " " << bad.partition;
   }
+}
+
+// An identity with per-run grants only (`security add --per-run-only`): its standing
+// permissions join no run — a stolen copy of its files is useless without a run's grant. A node
+// of it refuses to start without one, saying how to get it; used anyway (as an attacker holding
+// the files would), Fast DDS lets it make no endpoint in a run's partition; with the run's grant
+// it works there as its role.
+TEST_F(SecureDdsTest, AnIdentityWithPerRunGrantsOnlyJoinsOnlyTheRunsThatGrantIt) {
+  cli::IdentityOptions add{Keys(), "", "actor-host7", "actor"};
+  add.per_run_only = true;
+  ASSERT_TRUE(cli::AddIdentity(add).ok());
+  const std::string standing = dds::KeystoreFilesOf(Keys(), "actor-host7").permissions;
+  EXPECT_TRUE(dds::GrantsPerRunOnly(standing).value());
+  const std::string run = testing::UniquePartition() + "-run";
+
+  auto refused = Make("actor-host7", Keys(), run);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("per-run grants only"), std::string::npos)
+      << refused.status().ToString();
+  EXPECT_NE(refused.status().message().find("clrvis security grant"), std::string::npos);
+  // the standing permissions given as if they were a run's: Fast DDS grants nothing in the run
+  auto stolen = MakeOk("actor-host7", Keys(), run, standing);
+  ASSERT_TRUE(stolen);
+  EXPECT_FALSE(dds::Writer<msg::LabelFrame>::Create(stolen.get()).ok());
+  EXPECT_FALSE(dds::Writer<msg::NodeStatus>::Create(stolen.get()).ok());
+  EXPECT_FALSE(dds::Reader<msg::SampleRequest>::Create(stolen.get()).ok());
+  // and no participant of ours joins the partition they name
+  EXPECT_FALSE(Make("learner", Keys(), dds::kNoRunPartition).ok());
+
+  // granted this run: its frames reach the run's learner
+  auto granted = cli::GrantPartition({Keys(), "", "actor-host7", run});
+  ASSERT_TRUE(granted.ok()) << granted.status().ToString();
+  const std::string file = root_ + "/actor-host7-" + run + ".p7s";
+  ASSERT_TRUE(ReplaceFile(file, *granted, 0600).ok());
+  auto actor = MakeOk("actor-host7", Keys(), run, file);
+  auto learner = MakeOk("learner", Keys(), run);
+  ASSERT_TRUE(actor && learner);
+  EXPECT_TRUE(Delivered(actor.get(), learner.get(), testing::SampleLabelFrame(7)));
+
+  // renewed, it keeps per-run grants only; a replayer or recorder never has them
+  ASSERT_TRUE(cli::RenewIdentity({Keys(), "", "actor-host7", ""}).ok());
+  EXPECT_TRUE(dds::GrantsPerRunOnly(standing).value());
+  cli::IdentityOptions replayer{Keys(), "", "replayer-7", "replayer"};
+  replayer.per_run_only = true;
+  EXPECT_FALSE(cli::AddIdentity(replayer).ok());
+  // an identity made without it: not
+  EXPECT_FALSE(dds::GrantsPerRunOnly(dds::KeystoreFilesOf(Keys(), "actor").permissions).value());
 }
 
 }  // namespace

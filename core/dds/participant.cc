@@ -154,6 +154,11 @@ std::string Participant::RoleOfPeer(const GuidPrefix& prefix) const {
 
 StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOptions& options) {
   ParticipantOptions resolved = options;
+  if (resolved.partition == kNoRunPartition) {
+    return InvalidArgument(std::string("the partition '") + kNoRunPartition +
+                           "' is the one of no run (the standing permissions of identities with "
+                           "per-run grants only name it): choose another");
+  }
   if (resolved.profile_file.empty()) resolved.profile_file = DefaultProfileFile();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // a file loaded twice is harmless (Fast DDS knows it by name); the built-in profile is
@@ -198,6 +203,19 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
       if (::access(resolved.permissions.c_str(), R_OK) != 0) {
         return NotFound("cannot read the signed permissions '" + resolved.permissions +
                         "' (--permissions; a run's are made by clrvis run --permissions-ca)");
+      }
+    } else {
+      const std::string standing =
+          KeystoreFilesOf(resolved.keystore, resolved.identity).permissions;
+      CLRVIS_ASSIGN_OR_RETURN(const bool per_run_only, GrantsPerRunOnly(standing));
+      if (per_run_only) {
+        return FailedPrecondition(
+            "identity '" + resolved.identity + "' of keystore '" + resolved.keystore +
+            "' has per-run grants only (its standing permissions join no run): give the node "
+            "this run's (--permissions FILE, from `clrvis security grant " +
+            resolved.keystore + " " + resolved.identity +
+            " --partition P --out FILE`), or start the run with "
+            "`clrvis run --permissions-ca CADIR`");
       }
     }
   } else if (!resolved.permissions.empty()) {

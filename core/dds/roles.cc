@@ -60,8 +60,9 @@ bool IsCapturePartition(const std::string& partition) {
   return partition.rfind(kCapturePartitionPrefix, 0) == 0;
 }
 
-std::vector<std::string> StandingPartitionsOf(const std::string& role) {
+std::vector<std::string> StandingPartitionsOf(const std::string& role, bool per_run_only) {
   if (role == "replayer") return {std::string(kCapturePartitionPrefix) + "*"};
+  if (per_run_only) return {kNoRunPartition};
   return {"*"};
 }
 

@@ -55,10 +55,19 @@ std::vector<std::string> SharedTopics(const std::string& role, const std::string
 inline constexpr char kCapturePartitionPrefix[] = "capture-";
 bool IsCapturePartition(const std::string& partition);
 
+// The partition the standing permissions of an identity with per-run grants only (`clrvis
+// security add --per-run-only`) name, and no run's participant may join (Participant::Create
+// refuses it): such a key, stolen with its permissions, joins no run; each run it is to serve
+// grants it that run's partition (`clrvis run --permissions-ca`, `clrvis security grant`).
+// (Fast DDS 2.9.1 refuses an empty <partitions/> and reads a missing one as the default
+// partition "", so a name is needed.)
+inline constexpr char kNoRunPartition[] = "clrvis-granted-per-run";
+
 // The partitions `role`'s standing permissions grant (deploy/security_documents.h): a
 // replayer's, the capture partitions ("capture-*"); any other role's, every partition ("*": a
-// run's is random, and `clrvis run --permissions-ca` narrows it to one run's).
-std::vector<std::string> StandingPartitionsOf(const std::string& role);
+// run's is random, and `clrvis run --permissions-ca` narrows it to one run's), or, with
+// `per_run_only`, kNoRunPartition alone.
+std::vector<std::string> StandingPartitionsOf(const std::string& role, bool per_run_only = false);
 
 // "learner, embedder, ...": for messages.
 std::string RoleNames();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/dds/identity_roster.h"
+#include "core/dds/roles.h"
 #include "core/files.h"
 
 namespace clrvis::dds {
@@ -100,6 +101,13 @@ Status CheckKeystore(const std::string& dir, const std::string& identity) {
                               "' can be read by others than its owner: chmod 600 it");
   }
   return Status::Ok();
+}
+
+StatusOr<bool> GrantsPerRunOnly(const std::string& path) {
+  CLRVIS_ASSIGN_OR_RETURN(const std::string text, ReadFileUpTo(path, 1 << 20));
+  // the signed document carries the XML in clear (S/MIME multipart/signed)
+  return text.find(std::string("<partition>") + kNoRunPartition + "</partition>") !=
+         std::string::npos;
 }
 
 StatusOr<std::string> RoleOfIdentity(const std::string& dir, const std::string& identity) {

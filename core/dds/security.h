@@ -40,6 +40,10 @@ struct KeystoreFiles {
 // The files of `identity` in the keystore at `dir` (absolute paths when `dir` is).
 KeystoreFiles KeystoreFilesOf(const std::string& dir, const std::string& identity);
 
+// Whether the signed permissions at `path` are an identity's with per-run grants only (their
+// partition is kNoRunPartition, core/dds/roles.h): its standing permissions join no run.
+StatusOr<bool> GrantsPerRunOnly(const std::string& path);
+
 // Whether `name` can name an identity: 1-64 of a-z, 0-9, '.', '_', '-', starting with a letter
 // or digit ("actor-host3").
 bool IsIdentityName(const std::string& name);

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "labeler/deadline_http.h"
+
 namespace clrvis {
 
 namespace {
@@ -75,7 +77,8 @@ void GuardedHttpServer::Reply(httplib::Response& res, int status, const std::str
 }
 
 GuardedHttpServer::GuardedHttpServer(const GuardedServerOptions& options)
-    : options_(options), server_(std::make_unique<httplib::Server>()) {}
+    : options_(options),
+      server_(std::make_unique<DeadlineHttpServer>(std::max(1, options.request_deadline_s))) {}
 
 StatusOr<std::unique_ptr<GuardedHttpServer>> GuardedHttpServer::Create(
     const GuardedServerOptions& options) {
@@ -209,9 +212,13 @@ std::string GuardedHttpServer::Address() const {
          std::to_string(port_) + "/";
 }
 
+httplib::Server& GuardedHttpServer::http() { return *server_; }
+
 GuardedHttpServer::Counters GuardedHttpServer::counters() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return counters_;
+  Counters c = counters_;
+  c.late = server_->late();
+  return c;
 }
 
 }  // namespace clrvis

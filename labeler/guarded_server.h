@@ -10,9 +10,10 @@
 //
 // Slow clients (slowloris): each connection has a thread of its own, up to max_connections at
 // once (beyond, they wait for one to end), so connections that trickle a request in cannot keep
-// a real one waiting; a connection that sends nothing for read_timeout_s is closed. (cpp-httplib
-// 0.11 bounds each read, not a whole request: one trickling a byte a second holds its thread
-// until its headers' size limits end it.)
+// a real one waiting; a connection that sends nothing for read_timeout_s is closed, and one
+// whose request has not arrived in full request_deadline_s after its first byte too
+// (labeler/deadline_http.h: cpp-httplib 0.11 bounds each read only), so tricklers free their
+// threads in seconds.
 //
 // Routes are added to http() between Create and Listen; cpp-httplib answers on its own threads.
 #pragma once
@@ -34,6 +35,8 @@ struct Response;
 
 namespace clrvis {
 
+class DeadlineHttpServer;  // labeler/deadline_http.h
+
 struct GuardedServerOptions {
   std::string what = "the page";     // for messages: "the labeling page", "the dashboard"
   std::string cookie_role = "page";  // in the server's cookie name (PageGuard::CookieNameOf)
@@ -45,6 +48,7 @@ struct GuardedServerOptions {
   size_t max_body_bytes = 1 << 20;
   size_t max_connections = 256;  // served at once
   int read_timeout_s = 2;        // a connection silent this long is closed
+  int request_deadline_s = 10;   // a request must arrive in full this soon after its first byte
 };
 
 class GuardedHttpServer {
@@ -53,7 +57,7 @@ class GuardedHttpServer {
   static StatusOr<std::unique_ptr<GuardedHttpServer>> Create(const GuardedServerOptions& options);
   ~GuardedHttpServer();  // stops answering (waits for the server's loop to end)
 
-  httplib::Server& http() { return *server_; }
+  httplib::Server& http();
   // Starts answering; returns once the server's loop runs.
   Status Listen();
 
@@ -74,6 +78,7 @@ class GuardedHttpServer {
   struct Counters {
     // unauthorised: no valid token; forbidden: a foreign Host (or a route's own refusal)
     uint64_t unauthorised = 0, forbidden = 0;
+    uint64_t late = 0;  // requests that had not arrived in full by their deadline
   };
   Counters counters() const;
 
@@ -82,7 +87,7 @@ class GuardedHttpServer {
 
   GuardedServerOptions options_;
   std::unique_ptr<PageGuard> guard_;
-  std::unique_ptr<httplib::Server> server_;
+  std::unique_ptr<DeadlineHttpServer> server_;
   std::thread thread_;
   std::atomic<bool> listen_ended_{false};
   int port_ = 0;

@@ -115,4 +115,5 @@ clrvis_library(clrvis_capture
     dds/capture_topics.cc
     dds/recorder.cc
     dds/replayer.cc
+    dds/captured_rounds.cc
   DEPS clrvis_dds clrvis_mcap)

@@ -21,9 +21,8 @@
 #include <sstream>
 
 #include "core/child_process.h"
-#include "core/dds/capture_topics.h"
+#include "core/dds/captured_rounds.h"
 #include "core/files.h"
-#include "core/mcap/mcap.h"
 #include "deploy/cli.h"
 #include "deploy/experiment_stats.h"
 #include "deploy/run_config.h"
@@ -57,42 +56,18 @@ struct CapturedRound {
 
 // The rounds of a capture whose map's every state has its frame, in round order.
 StatusOr<std::vector<CapturedRound>> ReadRounds(const std::string& path) {
-  CLRVIS_ASSIGN_OR_RETURN(auto reader, mcap::McapReader::Open(path));
-  std::map<uint32_t, std::map<uint64_t, msg::LabelFrame>> frames;
-  std::map<uint32_t, msg::StateMap> maps;
-  Status error;
-  const auto& channels = reader->channels();
-  CLRVIS_RETURN_IF_ERROR(reader->ReadMessages([&](const mcap::Message& m) {
-    auto channel = channels.find(m.channel_id);
-    if (channel == channels.end()) return true;
-    if (channel->second.topic == dds::TopicTraits<msg::LabelFrame>::kName) {
-      auto f = dds::DecodeCaptured<msg::LabelFrame>(m.data);
-      if (!f.ok()) {
-        error = f.status();
-        return false;
-      }
-      frames[f->round()][f->state_id()] = std::move(*f);
-    } else if (channel->second.topic == dds::TopicTraits<msg::StateMap>::kName) {
-      auto s = dds::DecodeCaptured<msg::StateMap>(m.data);
-      if (!s.ok()) {
-        error = s.status();
-        return false;
-      }
-      if (s->xy().size() != 2 * s->state_ids().size()) {
-        error = InvalidArgument("a StateMap of round " + std::to_string(s->round()) +
-                                " whose xy is not two numbers per state");
-        return false;
-      }
-      maps[s->round()] = std::move(*s);
-    }
-    return true;
-  }));
-  if (!error.ok()) return Status(error.code(), path + ": " + error.message());
+  CLRVIS_ASSIGN_OR_RETURN(const dds::CapturedRun run, dds::ReadCapturedRun(path));
   std::vector<CapturedRound> rounds;
-  for (const auto& [round, map] : maps) {
+  for (const auto& [round, captured] : run.rounds) {
+    if (!captured.map) continue;
+    const msg::StateMap& map = *captured.map;
+    if (map.xy().size() != 2 * map.state_ids().size()) {
+      return InvalidArgument(path + ": a StateMap of round " + std::to_string(round) +
+                             " whose xy is not two numbers per state");
+    }
     CapturedRound r;
     r.round = round;
-    const auto& have = frames[round];
+    const auto& have = captured.frames;
     for (size_t i = 0; i < map.state_ids().size(); ++i) {
       auto f = have.find(map.state_ids()[i]);
       if (f == have.end()) break;

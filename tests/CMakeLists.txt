@@ -154,6 +154,9 @@ clrvis_test(record_test SOURCES record_test.cc
 target_compile_definitions(record_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")
 add_dependencies(record_test clrvis)
 
+# the rounds of a committed capture, as the tools that study recorded rounds read them
+clrvis_test(captured_rounds_test SOURCES captured_rounds_test.cc DEPS clrvis_capture)
+
 # nodes fed the committed captures (tests/data/captures) by `clrvis replay`
 clrvis_test(capture_replay_test SOURCES capture_replay_test.cc capture_run_replay_test.cc
   DEPS clrvis_dds clrvis_mcap clrvis_test_support LABELS integration)

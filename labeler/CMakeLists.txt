@@ -5,10 +5,12 @@ clrvis_library(clrvis_labeler
     drlhp.cc
     ward.cc
     simulated_human.cc
+    ranking_agreement.cc
     labeler_config.cc
   DEPS clrvis_core Eigen3::Eigen)
 
-clrvis_test(labeler_test SOURCES drlhp_test.cc ward_test.cc DEPS clrvis_labeler)
+clrvis_test(labeler_test SOURCES drlhp_test.cc ward_test.cc ranking_agreement_test.cc
+  DEPS clrvis_labeler)
 
 
 # the labeling page (labeler/web: npm packages installed by deploy/install-deps.sh), bundled

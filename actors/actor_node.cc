@@ -124,10 +124,13 @@ StatusOr<bool> ActorNode::Work() {
   }
   const SampleRequest* request = sampler_->current();
   if (request == nullptr) return false;
-  // the run's roles that read frames (learner, embedder, labeler), each matched at least once
+  // the run's roles that read frames (learner, embedder, labeler), each matched at least once;
+  // frame_readers beyond them asks for a recorder of the run as well (tests/data/make_captures.sh,
+  // bench/record_rounds.sh: a capture that misses no frame of any round)
   static const std::vector<std::string> kReaders =
       dds::NodeReadersOf(dds::TopicTraits<msg::LabelFrame>::kName);
-  const int matched = frames_->RolesMatched(kReaders);
+  int matched = frames_->RolesMatched(kReaders);
+  if (request->frame_readers > kReaders.size()) matched += frames_->RolesMatched({"recorder"});
   if (version_ < request->policy_version || matched < static_cast<int>(request->frame_readers)) {
     SayWhyWaiting(*request, matched);
     return false;

@@ -84,8 +84,13 @@ StatusOr<std::map<uint32_t, Measure>> Study(const dds::CapturedRun& run, const R
   MapConfig current = config.embedder.map;
   for (const auto& [round, captured] : run.rounds) {
     if (round > last) break;
-    if (!captured.request || captured.frames.empty()) {
-      return InvalidArgument("round " + std::to_string(round) + " has no request or no frames");
+    if (!captured.request || captured.frames.size() != captured.request->states_wanted()) {
+      return InvalidArgument(
+          "round " + std::to_string(round) +
+          " has no request, or the capture "
+          "missed some of its frames (" +
+          std::to_string(captured.frames.size()) + " of " +
+          std::to_string(captured.request ? captured.request->states_wanted() : 0) + ")");
     }
     const int steps = round == 0 ? budget.first : budget.later;
     current.encoder.steps = steps;

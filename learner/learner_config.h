@@ -26,7 +26,8 @@ struct LearnerConfig {
   std::string first_round_states = "policy";
   bool random_first_round() const { return first_round_states == "random"; }
   // LabelFrame readers an actor waits for before it samples (learner, embedder, labeler):
-  // frames are volatile, a reader that is not matched yet would miss them
+  // frames are volatile, a reader that is not matched yet would miss them. 4: a recorder of the
+  // run too (`clrvis record --run-id`, whose participant the actor then knows as the run's)
   int frame_readers = 3;
   // an actor whose status was not heard for this long is left out of rollouts and rounds
   double actor_timeout_s = 3.0;

@@ -156,6 +156,10 @@ add_dependencies(record_test clrvis)
 
 # the rounds of a committed capture, as the tools that study recorded rounds read them
 clrvis_test(captured_rounds_test SOURCES captured_rounds_test.cc DEPS clrvis_capture)
+# a run's own recorder (--run-id, learner.frame_readers 4) captures every frame of every round
+clrvis_test(recorded_rounds_test SOURCES recorded_rounds_test.cc
+  DEPS clrvis_capture clrvis_test_support LABELS integration system)
+add_dependencies(recorded_rounds_test clrvis)
 
 # nodes fed the committed captures (tests/data/captures) by `clrvis replay`
 clrvis_test(capture_replay_test SOURCES capture_replay_test.cc capture_run_replay_test.cc

@@ -19,20 +19,35 @@ clrvis=${1:-$root/build/release/deploy/clrvis}
 domain=${CLRVIS_CAPTURE_DOMAIN:-171}
 partition=captures-$$
 work=$(mktemp -d /tmp/clrvis-captures.XXXXXX)
-trap 'kill $round_pid $rollout_pid 2>/dev/null || true' EXIT
-
-"$clrvis" record --out "$work/round.mcap" --domain "$domain" --partition "$partition" \
-  --topics clrvis/SampleRequest,clrvis/LabelFrame,clrvis/StateMap,clrvis/ClusterRanking,clrvis/RewardModelWeights \
-  > "$work/record-round.log" 2>&1 &
-round_pid=$!
+# the rollout recorder first (no rollout missed; it records whatever the partition carries),
+# then the run, then the round recorder as the run's own (--run-id): the actors wait for it among
+# their frame readers (frame_readers 4 in the config), so it misses no frame
+# (tests/recorded_rounds_test.cc); the round's other topics are transient-local
 "$clrvis" record --out "$work/rollout.mcap" --domain "$domain" --partition "$partition" \
   --topics clrvis/NodeStatus,clrvis/PolicyWeights,clrvis/RolloutChunk \
   > "$work/record-rollout.log" 2>&1 &
 rollout_pid=$!
-sleep 2  # the recorders are up before the run's first message
+trap 'kill ${rollout_pid:-} ${run_pid:-} ${round_pid:-} 2>/dev/null || true' EXIT
+for _ in $(seq 100); do
+  grep -q "^record: .* topics" "$work/record-rollout.log" && break
+  sleep 0.1
+done
 "$clrvis" run "$here/captures/reacher.yaml" --out "$work/run" --domain "$domain" \
-  --partition "$partition" --status-every 5
-sleep 1
+  --partition "$partition" --status-every 5 &
+run_pid=$!
+run_id=""
+for _ in $(seq 300); do
+  run_id=$(sed -n 's/.*"run_id": *"\([0-9a-f]*\)".*/\1/p' "$work/run/launch.json" 2>/dev/null || true)
+  [ -n "$run_id" ] && break
+  sleep 0.1
+done
+[ -n "$run_id" ] || { echo "make_captures: the run wrote no launch.json" >&2; exit 1; }
+"$clrvis" record --out "$work/round.mcap" --domain "$domain" --partition "$partition" \
+  --run-id "$run_id" \
+  --topics clrvis/SampleRequest,clrvis/LabelFrame,clrvis/StateMap,clrvis/ClusterRanking,clrvis/RewardModelWeights \
+  > "$work/record-round.log" 2>&1 &
+round_pid=$!
+wait $run_pid
 kill -INT $round_pid $rollout_pid
 wait $round_pid $rollout_pid
 trap - EXIT

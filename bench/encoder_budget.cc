@@ -11,7 +11,8 @@
 //   encoder_budget --config deploy/configs/reacher.yaml CAPTURE[:SEED] ...
 //       [--rounds 0,3,7] [--budgets 100,50,25,10,100/25] [--threads T]
 //
-// A budget "A/B" trains A steps in round 0 and B in every round after. SEED is the run's seed
+// A budget "A/B" trains A steps in round 0 and B in every round after (embedder.encoder.steps
+// and later_steps). SEED is the run's seed
 // offset (`clrvis run --seed`, 0 by default): the embedder's maps draw from env.seed + SEED, so
 // today's budget then rebuilds the captured maps (said per round: "same map").
 #include <Eigen/Dense>
@@ -80,8 +81,10 @@ StatusOr<std::map<uint32_t, Measure>> Study(const dds::CapturedRun& run, const R
                                             const std::set<uint32_t>& at, ThreadPool* pool) {
   std::map<uint32_t, Measure> measures;
   const uint32_t last = *at.rbegin();
-  std::unique_ptr<MapBuilder> builder;
-  MapConfig current = config.embedder.map;
+  MapConfig map_config = config.embedder.map;
+  map_config.encoder.steps = budget.first;
+  map_config.encoder.later_steps = budget.later;
+  MapBuilder builder(100, map_config, seed, pool);
   for (const auto& [round, captured] : run.rounds) {
     if (round > last) break;
     if (!captured.request || captured.frames.size() != captured.request->states_wanted()) {
@@ -92,18 +95,7 @@ StatusOr<std::map<uint32_t, Measure>> Study(const dds::CapturedRun& run, const R
           std::to_string(captured.frames.size()) + " of " +
           std::to_string(captured.request ? captured.request->states_wanted() : 0) + ")");
     }
-    const int steps = round == 0 ? budget.first : budget.later;
-    current.encoder.steps = steps;
-    if (!builder) builder = std::make_unique<MapBuilder>(100, current, seed, pool);
-    // a schedule's later steps: a new builder (its config is fixed) fed the encoder of the old,
-    // as a restarted embedder is from its checkpoint
-    if (round == 1 && budget.first != budget.later) {
-      BinaryWriter saved;
-      builder->SaveTo(&saved);
-      builder = std::make_unique<MapBuilder>(100, current, seed, pool);
-      BinaryReader load(saved.bytes(), "the encoder of round 0");
-      CLRVIS_RETURN_IF_ERROR(builder->LoadFrom(&load));
-    }
+    const int steps = map_config.encoder.StepsOf(round);
     std::vector<Image> images;
     std::vector<double> oracle;
     std::vector<uint64_t> ids;
@@ -133,7 +125,7 @@ StatusOr<std::map<uint32_t, Measure>> Study(const dds::CapturedRun& run, const R
       reward_block = embedding.cast<double>();
     }
     CLRVIS_ASSIGN_OR_RETURN(MapResult map,
-                            builder->Build(round, images, version > 0 ? &reward_block : nullptr));
+                            builder.Build(round, images, version > 0 ? &reward_block : nullptr));
     if (at.count(round) == 0) continue;
     Measure m;
     m.train_s = map.seconds.train;

@@ -310,7 +310,7 @@ NodeReport EmbedderNode::Report() const {
   r.Add("dropped_reward_models", dropped_weights_);
   r.Add("reward_model_version", reward_version_);
   r.Add("train_step", static_cast<uint64_t>(progress_.train_step.load()));
-  r.Add("train_steps", static_cast<uint64_t>(options_.config.map.encoder.steps));
+  r.Add("train_steps", static_cast<uint64_t>(options_.config.map.encoder.StepsOf(r.round)));
   return r;
 }
 
@@ -324,7 +324,7 @@ void EmbedderNode::AddLiveProgress(NodeReport* r) const {
   r->detail = "round " + std::to_string(r->round) + ": " + MapPhaseName(phase);
   if (phase == MapProgress::kTraining) {
     r->detail += ", step " + std::to_string(step) + " of " +
-                 std::to_string(options_.config.map.encoder.steps);
+                 std::to_string(options_.config.map.encoder.StepsOf(r->round));
   }
 }
 

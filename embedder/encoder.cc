@@ -28,6 +28,9 @@ Status EncoderConfig::Validate(const std::string& file, int image_size) const {
   if (!(learning_rate > 0)) return FieldError(file, "encoder.learning_rate", "a positive number");
   if (!(temperature > 0)) return FieldError(file, "encoder.temperature", "a positive number");
   if (steps < 0) return FieldError(file, "encoder.steps", "a number >= 0");
+  if (later_steps < -1) {
+    return FieldError(file, "encoder.later_steps", "a number >= 0, or -1 (as encoder.steps)");
+  }
   return Status::Ok();
 }
 
@@ -39,6 +42,7 @@ void ReadFields(YamlFields* f, EncoderConfig* out) {
   f->Read("learning_rate", &out->learning_rate);
   f->Read("temperature", &out->temperature);
   f->Read("steps", &out->steps);
+  f->Read("later_steps", &out->later_steps);
 }
 
 namespace {

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -36,6 +37,10 @@ struct EncoderConfig {
   double learning_rate = 5e-5;               // paper ("CL learning rate")
   double temperature = 0.1;                  // NT-Xent temperature (SimCLR's range 0.1-0.5)
   int steps = 100;                           // per round: ~8.5 s of ~10 s (bench/RESULTS.md)
+  // steps in each round after round 0 (the encoder is fine-tuned across rounds); -1: `steps`.
+  // bench/RESULTS.md, "The encoder's budget on recorded rounds"
+  int later_steps = -1;
+  int StepsOf(uint32_t round) const { return round == 0 || later_steps < 0 ? steps : later_steps; }
   Status Validate(const std::string& file, int image_size) const;
 };
 void ReadFields(YamlFields* fields, EncoderConfig* out);

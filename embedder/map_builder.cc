@@ -86,7 +86,8 @@ StatusOr<MapResult> MapBuilder::Build(uint32_t round, const std::vector<Image>& 
     encoder_->set_step_counter(progress_ != nullptr ? &progress_->train_step : nullptr);
     phase(MapProgress::kTraining);
     auto start = std::chrono::steady_clock::now();
-    CLRVIS_ASSIGN_OR_RETURN(result.encoder, encoder_->Train(frames, config_.encoder.steps, &rng));
+    CLRVIS_ASSIGN_OR_RETURN(result.encoder,
+                            encoder_->Train(frames, config_.encoder.StepsOf(round), &rng));
     result.seconds.train = Since(start);
     phase(MapProgress::kEmbedding);
     start = std::chrono::steady_clock::now();

@@ -148,5 +148,21 @@ TEST(EncoderTest, BadInputIsRefused) {
   EXPECT_FALSE(encoder.Embed({wrong}, &e).ok());
 }
 
+// encoder.later_steps: the steps of every round after round 0 (-1, the default: encoder.steps)
+TEST(EncoderTest, LaterStepsAreThoseOfEveryRoundAfterTheFirst) {
+  EncoderConfig config;
+  EXPECT_EQ(config.StepsOf(0), 100);
+  EXPECT_EQ(config.StepsOf(5), 100);
+  config.later_steps = 25;
+  EXPECT_EQ(config.StepsOf(0), 100);
+  EXPECT_EQ(config.StepsOf(1), 25);
+  EXPECT_EQ(config.StepsOf(7), 25);
+  EXPECT_TRUE(config.Validate("f", 100).ok());
+  config.later_steps = -2;
+  const Status bad = config.Validate("f", 100);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("encoder.later_steps"), std::string::npos) << bad.ToString();
+}
+
 }  // namespace
 }  // namespace clrvis

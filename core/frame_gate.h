@@ -44,7 +44,9 @@ class FrameGate {
   // for it that are now to be taken, in state-id order (those of other identities are refused).
   std::vector<Frame> Announce(const std::string& actor_id, const std::string& identity) {
     if (identity.empty() || !identities_.Claim(actor_id, identity)) return {};
-    return Release([&](const Key& k) { return std::get<0>(k) == actor_id; });
+    // the actor's held frames are one run of keys
+    return Release(held_.lower_bound(Key(actor_id, "", 0)),
+                   [&](const Key& k) { return std::get<0>(k) == actor_id; });
   }
 
   // A request of round `round` whose work deals (or gives a copy of) slot `first` to actor
@@ -55,7 +57,7 @@ class FrameGate {
     if (round >= 1 && round - 1 > floor_) Forget(round - 1);
     std::set<std::pair<uint32_t, std::string>>& dealt = deals_[round];
     for (const auto& w : work) dealt.insert(w);
-    return Release([&](const Key& k) { return PlaceOf(std::get<2>(k)).round == round; });
+    return Release(held_.begin(), [](const Key&) { return true; });
   }
 
   // A frame of state `state_id` of actor `actor_id` from `identity`: the frame, if it is to be
@@ -102,17 +104,17 @@ class FrameGate {
     return it != deals_.end() && it->second.count({place.slot, actor_id}) != 0;
   }
 
-  // Takes out of the held frames those `looked_at` picks that are now to be taken (their id
-  // bound to their identity, their slot dealt to their actor) or refused (their id bound to
-  // another identity); the taken ones in key order.
-  template <typename Pick>
-  std::vector<Frame> Release(const Pick& looked_at) {
+  // Of the held frames from `it` on, while `in_range`: takes out those now to be taken (their
+  // id bound to their identity, their slot dealt to their actor) and those refused (their id
+  // bound to another identity); the taken ones in key order.
+  template <typename InRange>
+  std::vector<Frame> Release(typename std::map<Key, Frame>::iterator it, const InRange& in_range) {
     std::vector<Frame> released;
-    for (auto it = held_.begin(); it != held_.end();) {
+    while (it != held_.end() && in_range(it->first)) {
       const auto& [actor_id, identity, state_id] = it->first;
       const std::string* owner = identities_.OwnerOf(actor_id);
       const bool ours = owner != nullptr && *owner == identity;
-      if (!looked_at(it->first) || owner == nullptr || (ours && !Dealt(state_id, actor_id))) {
+      if (owner == nullptr || (ours && !Dealt(state_id, actor_id))) {
         ++it;
         continue;
       }
@@ -121,8 +123,7 @@ class FrameGate {
       } else {
         ++impersonations_;
       }
-      --held_of_[identity];
-      it = held_.erase(it);
+      it = Drop(it);
     }
     return released;
   }
@@ -134,12 +135,17 @@ class FrameGate {
     for (auto it = held_.begin(); it != held_.end();) {
       if (PlaceOf(std::get<2>(it->first)).round >= floor) {
         ++it;
-        continue;
+      } else {
+        ++foreign_;
+        it = Drop(it);
       }
-      ++foreign_;
-      --held_of_[std::get<1>(it->first)];
-      it = held_.erase(it);
     }
+  }
+
+  // A held frame out of the store and its identity's count; the next one.
+  typename std::map<Key, Frame>::iterator Drop(typename std::map<Key, Frame>::iterator it) {
+    --held_of_[std::get<1>(it->first)];
+    return held_.erase(it);
   }
 
   ActorIdentities identities_;

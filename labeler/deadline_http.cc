@@ -27,16 +27,23 @@ bool Ready(socket_t sock, short events, int ms) {
   return r > 0;
 }
 
-void AddressOf(const sockaddr_storage& addr, std::string* ip, int* port) {
+// The address and port of one end of `sock`: `name_of` is getpeername or getsockname.
+void AddressOf(socket_t sock, int (*name_of)(int, sockaddr*, socklen_t*), std::string* ip,
+               int* port) {
+  sockaddr_storage addr{};
+  socklen_t len = sizeof(addr);
   char text[INET6_ADDRSTRLEN] = {};
-  if (addr.ss_family == AF_INET) {
-    const auto& a = reinterpret_cast<const sockaddr_in&>(addr);
-    ::inet_ntop(AF_INET, &a.sin_addr, text, sizeof(text));
-    *port = ntohs(a.sin_port);
-  } else if (addr.ss_family == AF_INET6) {
-    const auto& a = reinterpret_cast<const sockaddr_in6&>(addr);
-    ::inet_ntop(AF_INET6, &a.sin6_addr, text, sizeof(text));
-    *port = ntohs(a.sin6_port);
+  *port = 0;
+  if (name_of(sock, reinterpret_cast<sockaddr*>(&addr), &len) == 0) {
+    if (addr.ss_family == AF_INET) {
+      const auto& a = reinterpret_cast<const sockaddr_in&>(addr);
+      ::inet_ntop(AF_INET, &a.sin_addr, text, sizeof(text));
+      *port = ntohs(a.sin_port);
+    } else if (addr.ss_family == AF_INET6) {
+      const auto& a = reinterpret_cast<const sockaddr_in6&>(addr);
+      ::inet_ntop(AF_INET6, &a.sin6_addr, text, sizeof(text));
+      *port = ntohs(a.sin6_port);
+    }
   }
   *ip = text;
 }
@@ -103,22 +110,10 @@ class DeadlineStream : public httplib::Stream {
   }
 
   void get_remote_ip_and_port(std::string& ip, int& port) const override {
-    sockaddr_storage addr{};
-    socklen_t len = sizeof(addr);
-    port = 0;
-    ip.clear();
-    if (::getpeername(sock_, reinterpret_cast<sockaddr*>(&addr), &len) == 0) {
-      AddressOf(addr, &ip, &port);
-    }
+    AddressOf(sock_, ::getpeername, &ip, &port);
   }
   void get_local_ip_and_port(std::string& ip, int& port) const override {
-    sockaddr_storage addr{};
-    socklen_t len = sizeof(addr);
-    port = 0;
-    ip.clear();
-    if (::getsockname(sock_, reinterpret_cast<sockaddr*>(&addr), &len) == 0) {
-      AddressOf(addr, &ip, &port);
-    }
+    AddressOf(sock_, ::getsockname, &ip, &port);
   }
   socket_t socket() const override { return sock_; }
 

@@ -47,6 +47,7 @@
 #include <memory>
 #include <string>
 
+#include "core/actor_identities.h"
 #include "core/clock.h"
 #include "core/feedback.h"
 #include "core/nn/policy_snapshot.h"
@@ -55,7 +56,6 @@
 #include "core/rollout_chunk.h"
 #include "core/sampling.h"
 #include "core/thread_pool.h"
-#include "core/actor_identities.h"
 #include "learner/actor_roster.h"
 #include "learner/comparison_dataset.h"
 #include "learner/feedback_round.h"
@@ -178,6 +178,9 @@ class ClrvisLoop {
   double MeanRecentReturn() const;  // of the last eval_episodes episodes; NaN before any
 
   // feedback phase (the rest is FeedbackRound's)
+  // Whether feedback (`what`: "a ranking", "comparisons") of `round` that validated as `valid`
+  // is for the round waiting for it; if not, counted (malformed or stale) and dropped.
+  bool TakesFeedback(const Status& valid, uint32_t round, const char* what);
   Status StartRound();
   // whether the run's actors are all here (once per session); an error after actors_wait_s
   StatusOr<bool> ActorsArrived();

@@ -79,30 +79,25 @@ void ClrvisLoop::OnFrame(const LabelFrame& f, const std::string& identity) {
   roster_.Delivered(f.actor_id);
 }
 
-void ClrvisLoop::OnRanking(const ClusterRanking& r) {
-  if (Status s = r.Validate(); !s.ok()) {
+bool ClrvisLoop::TakesFeedback(const Status& valid, uint32_t feedback_round, const char* what) {
+  if (!valid.ok()) {
     ++counters_.malformed_feedback;
-    std::fprintf(stderr, "learner: dropped a ranking: %s\n", s.ToString().c_str());
-    return;
+    std::fprintf(stderr, "learner: dropped %s: %s\n", what, valid.ToString().c_str());
+    return false;
   }
-  if (position_.phase != LoopPhase::kFeedback || r.round != static_cast<uint32_t>(round())) {
+  if (position_.phase != LoopPhase::kFeedback || feedback_round != static_cast<uint32_t>(round())) {
     ++counters_.stale_feedback;
-    return;
+    return false;
   }
-  feedback_->SetRanking(r);
+  return true;
+}
+
+void ClrvisLoop::OnRanking(const ClusterRanking& r) {
+  if (TakesFeedback(r.Validate(), r.round, "a ranking")) feedback_->SetRanking(r);
 }
 
 void ClrvisLoop::OnComparisons(const ComparisonSet& c) {
-  if (Status s = c.Validate(); !s.ok()) {
-    ++counters_.malformed_feedback;
-    std::fprintf(stderr, "learner: dropped comparisons: %s\n", s.ToString().c_str());
-    return;
-  }
-  if (position_.phase != LoopPhase::kFeedback || c.round != static_cast<uint32_t>(round())) {
-    ++counters_.stale_feedback;
-    return;
-  }
-  feedback_->SetComparisons(c);
+  if (TakesFeedback(c.Validate(), c.round, "comparisons")) feedback_->SetComparisons(c);
 }
 
 void ClrvisLoop::OnActorStatus(const std::string& actor_id, const std::string& identity) {

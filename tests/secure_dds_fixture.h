@@ -55,6 +55,18 @@ class SecureDdsTest : public ::testing::Test {
     EXPECT_TRUE(p.ok()) << p.status().ToString();
     return p.ok() ? std::move(p).value() : nullptr;
   }
+  // `identity`'s permissions for `partition` only (cli::GrantPartition), in a file of their own
+  // ("" and a failure if they cannot be made)
+  std::string GrantedFile(const std::string& identity, const std::string& partition) const {
+    auto granted = cli::GrantPartition({Keys(), "", identity, partition});
+    const std::string file = root_ + "/" + identity + "-" + partition + ".p7s";
+    if (!granted.ok() || !ReplaceFile(file, *granted, 0600).ok()) {
+      ADD_FAILURE() << "no permissions of " << identity << " for " << partition << ": "
+                    << granted.status().ToString();
+      return "";
+    }
+    return file;
+  }
   std::string Keys() const { return root_ + "/keys"; }
   std::string Other() const { return root_ + "/other"; }
 

@@ -200,10 +200,8 @@ TEST_F(SecureDdsTest, AnActorsPermissionsAreEnforced) {
 // never granted.
 TEST_F(SecureDdsTest, PermissionsOfOneRunGrantItsPartitionOnly) {
   const std::string run = testing::UniquePartition() + "-run";
-  auto granted = cli::GrantPartition({Keys(), "", "actor", run});
-  ASSERT_TRUE(granted.ok()) << granted.status().ToString();
-  const std::string file = root_ + "/actor-" + run + ".p7s";
-  ASSERT_TRUE(ReplaceFile(file, *granted, 0600).ok());
+  const std::string file = GrantedFile("actor", run);
+  ASSERT_FALSE(file.empty());
 
   // in the run's partition: an actor's frames reach the run's learner, and only its topics
   auto actor = MakeOk("actor", Keys(), run, file);
@@ -271,10 +269,8 @@ TEST_F(SecureDdsTest, AnIdentityWithPerRunGrantsOnlyJoinsOnlyTheRunsThatGrantIt)
   EXPECT_FALSE(Make("learner", Keys(), dds::kNoRunPartition).ok());
 
   // granted this run: its frames reach the run's learner
-  auto granted = cli::GrantPartition({Keys(), "", "actor-host7", run});
-  ASSERT_TRUE(granted.ok()) << granted.status().ToString();
-  const std::string file = root_ + "/actor-host7-" + run + ".p7s";
-  ASSERT_TRUE(ReplaceFile(file, *granted, 0600).ok());
+  const std::string file = GrantedFile("actor-host7", run);
+  ASSERT_FALSE(file.empty());
   auto actor = MakeOk("actor-host7", Keys(), run, file);
   auto learner = MakeOk("learner", Keys(), run);
   ASSERT_TRUE(actor && learner);

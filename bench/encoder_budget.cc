@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -31,6 +32,7 @@
 #include "core/dds/weights_msg.h"
 #include "core/image.h"
 #include "core/nn/reward_net.h"
+#include "core/task_spec.h"
 #include "core/thread_pool.h"
 #include "deploy/run_config.h"
 #include "embedder/map_builder.h"
@@ -75,91 +77,123 @@ struct Measure {
   bool same_map = false;
 };
 
-// Every round of `run` up to `last`, mapped with `budget`; the measures of the rounds in `at`.
-StatusOr<std::map<uint32_t, Measure>> Study(const dds::CapturedRun& run, const RunConfig& config,
-                                            uint64_t seed, const Budget& budget,
-                                            const std::set<uint32_t>& at, ThreadPool* pool) {
-  std::map<uint32_t, Measure> measures;
-  const uint32_t last = *at.rbegin();
-  MapConfig map_config = config.embedder.map;
-  map_config.encoder.steps = budget.first;
-  map_config.encoder.later_steps = budget.later;
-  MapBuilder builder(100, map_config, seed, pool);
-  for (const auto& [round, captured] : run.rounds) {
-    if (round > last) break;
+// A captured round, decoded once for every budget: its frames in state-id order, their oracle
+// rewards, the reward model's block the round's map joins (none before the first model), and the
+// map the run published (if captured).
+struct Round {
+  uint32_t round = 0;
+  std::vector<uint64_t> ids;
+  std::vector<Image> images;
+  std::vector<double> oracle;
+  std::optional<Eigen::MatrixXd> reward_block;
+  std::optional<msg::StateMap> map;
+};
+
+// The rounds of `run` up to `last`, each whole (every frame its request wanted, each of
+// `obs_dim` values and a decodable image).
+StatusOr<std::vector<Round>> PrepareRounds(const dds::CapturedRun& run, int obs_dim,
+                                           uint32_t last) {
+  std::vector<Round> rounds;
+  for (const auto& [number, captured] : run.rounds) {
+    if (number > last) break;
+    const std::string what = "round " + std::to_string(number);
     if (!captured.request || captured.frames.size() != captured.request->states_wanted()) {
       return InvalidArgument(
-          "round " + std::to_string(round) +
-          " has no request, or the capture "
-          "missed some of its frames (" +
+          what + " has no request, or the capture missed some of its frames (" +
           std::to_string(captured.frames.size()) + " of " +
           std::to_string(captured.request ? captured.request->states_wanted() : 0) + ")");
     }
-    const int steps = map_config.encoder.StepsOf(round);
-    std::vector<Image> images;
-    std::vector<double> oracle;
-    std::vector<uint64_t> ids;
-    const int obs_dim = static_cast<int>(captured.frames.begin()->second.state().size());
+    Round r;
+    r.round = number;
+    r.map = captured.map;
     Eigen::MatrixXd states(obs_dim, static_cast<Eigen::Index>(captured.frames.size()));
     for (const auto& [id, frame] : captured.frames) {
-      CLRVIS_ASSIGN_OR_RETURN(Image image, DecodePng(frame.image_png()));
-      images.push_back(std::move(image));
-      oracle.push_back(frame.oracle_reward());
-      for (int d = 0; d < obs_dim; ++d) {
-        states(d, static_cast<Eigen::Index>(ids.size())) = frame.state()[d];
+      if (frame.state().size() != static_cast<size_t>(obs_dim)) {
+        return InvalidArgument(what + ": state " + std::to_string(id) + " has " +
+                               std::to_string(frame.state().size()) + " values, not " +
+                               std::to_string(obs_dim));
       }
-      ids.push_back(id);
+      CLRVIS_ASSIGN_OR_RETURN(Image image, DecodePng(frame.image_png()));
+      for (int d = 0; d < obs_dim; ++d) {
+        states(d, static_cast<Eigen::Index>(r.ids.size())) = frame.state()[d];
+      }
+      r.images.push_back(std::move(image));
+      r.oracle.push_back(frame.oracle_reward());
+      r.ids.push_back(id);
     }
-    Eigen::MatrixXd reward_block;
     const uint64_t version = captured.request->reward_model_version();
     if (version > 0) {
       const auto weights = run.reward_models.find(version);
       if (weights == run.reward_models.end()) {
-        return NotFound("round " + std::to_string(round) + "'s reward model v" +
-                        std::to_string(version) + " is not in the capture");
+        return NotFound(what + "'s reward model v" + std::to_string(version) +
+                        " is not in the capture");
       }
       CLRVIS_ASSIGN_OR_RETURN(const RewardNetWeights w, FromMessage(weights->second));
       CLRVIS_ASSIGN_OR_RETURN(auto model, RewardNet::FromWeights(w));
       nn::MatX<float> embedding;
       model->Embed(states.cast<float>(), &embedding);
-      reward_block = embedding.cast<double>();
+      r.reward_block = embedding.cast<double>();
     }
-    CLRVIS_ASSIGN_OR_RETURN(MapResult map,
-                            builder.Build(round, images, version > 0 ? &reward_block : nullptr));
-    if (at.count(round) == 0) continue;
+    rounds.push_back(std::move(r));
+  }
+  return rounds;
+}
+
+// Whether `xy` (N x 2) is the map the run published for these states.
+bool SameMap(const std::optional<msg::StateMap>& published, const std::vector<uint64_t>& ids,
+             const Eigen::MatrixXd& xy) {
+  if (!published || published->xy().size() != 2 * ids.size()) return false;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    const auto row = static_cast<Eigen::Index>(i);
+    if (published->state_ids()[i] != ids[i] ||
+        published->xy()[2 * i] != static_cast<float>(xy(row, 0)) ||
+        published->xy()[2 * i + 1] != static_cast<float>(xy(row, 1))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The rounds mapped one after another with `budget` (the encoder fine-tuned across them); the
+// measures of the rounds in `at`.
+StatusOr<std::map<uint32_t, Measure>> Study(const std::vector<Round>& rounds,
+                                            const RunConfig& config, uint64_t seed,
+                                            const Budget& budget, const std::set<uint32_t>& at,
+                                            ThreadPool* pool) {
+  MapConfig map_config = config.embedder.map;
+  map_config.encoder.steps = budget.first;
+  map_config.encoder.later_steps = budget.later;
+  MapBuilder builder(100, map_config, seed, pool);
+  std::map<uint32_t, Measure> measures;
+  for (const Round& r : rounds) {
+    CLRVIS_ASSIGN_OR_RETURN(
+        MapResult map,
+        builder.Build(r.round, r.images, r.reward_block ? &*r.reward_block : nullptr));
+    if (at.count(r.round) == 0) continue;
     Measure m;
     m.train_s = map.seconds.train;
-    m.gap_ratio = NeighbourRewardGap(map.xy, oracle, 10).ratio;
+    m.gap_ratio = NeighbourRewardGap(map.xy, r.oracle, 10).ratio;
     std::vector<MapPoint> points;
     std::map<uint64_t, double> reward_of;
-    for (size_t i = 0; i < ids.size(); ++i) {
-      points.push_back({ids[i], map.xy(static_cast<Eigen::Index>(i), 0),
-                        map.xy(static_cast<Eigen::Index>(i), 1), oracle[i]});
-      reward_of[ids[i]] = oracle[i];
+    for (size_t i = 0; i < r.ids.size(); ++i) {
+      const auto row = static_cast<Eigen::Index>(i);
+      points.push_back({r.ids[i], map.xy(row, 0), map.xy(row, 1), r.oracle[i]});
+      reward_of[r.ids[i]] = r.oracle[i];
     }
     CLRVIS_ASSIGN_OR_RETURN(
         const ClusterRanking ranking,
-        SimulatedHumanRanking(points, config.labeler.simulated_human, round, "study"));
+        SimulatedHumanRanking(points, config.labeler.simulated_human, r.round, "study"));
     CLRVIS_ASSIGN_OR_RETURN(
         m.agreement, OracleAgreement(ranking, [&](uint64_t id) { return reward_of.at(id); }));
-    if (captured.map && captured.map->xy().size() == 2 * ids.size()) {
-      m.same_map = true;
-      for (size_t i = 0; i < ids.size() && m.same_map; ++i) {
-        m.same_map = captured.map->state_ids()[i] == ids[i] &&
-                     captured.map->xy()[2 * i] ==
-                         static_cast<float>(map.xy(static_cast<Eigen::Index>(i), 0)) &&
-                     captured.map->xy()[2 * i + 1] ==
-                         static_cast<float>(map.xy(static_cast<Eigen::Index>(i), 1));
-      }
-    }
+    m.same_map = SameMap(r.map, r.ids, map.xy);
     std::printf(
         "  %-8s round %u: %zu frames, train %.2f s (%d steps), gap ratio %.4f, oracle "
         "agrees with %.4f of %lld implied comparisons%s\n",
-        budget.name.c_str(), round, ids.size(), m.train_s, steps, m.gap_ratio, m.agreement,
-        static_cast<long long>(ranking.NumImpliedComparisons()),
+        budget.name.c_str(), r.round, r.ids.size(), m.train_s, map_config.encoder.StepsOf(r.round),
+        m.gap_ratio, m.agreement, static_cast<long long>(ranking.NumImpliedComparisons()),
         m.same_map ? " (same map as the run's)" : "");
     std::fflush(stdout);
-    measures[round] = m;
+    measures[r.round] = m;
   }
   for (uint32_t round : at) {
     if (measures.count(round) == 0) {
@@ -221,8 +255,25 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "encoder_budget: %s\n", config.status().ToString().c_str());
     return 2;
   }
+  auto task = FindTask(config->env.name);
+  if (!task.ok()) {
+    std::fprintf(stderr, "encoder_budget: %s\n", task.status().ToString().c_str());
+    return 2;
+  }
   std::set<uint32_t> at;
-  for (const std::string& r : Split(rounds_text)) at.insert(static_cast<uint32_t>(std::stoul(r)));
+  for (const std::string& r : Split(rounds_text)) {
+    char* end = nullptr;
+    const unsigned long round = std::strtoul(r.c_str(), &end, 10);
+    if (end == r.c_str() || *end != '\0' || round > 1000000) {
+      std::fprintf(stderr, "encoder_budget: --rounds: '%s' is not a round\n", r.c_str());
+      return 2;
+    }
+    at.insert(static_cast<uint32_t>(round));
+  }
+  if (at.empty()) {
+    std::fprintf(stderr, "encoder_budget: --rounds: no round\n");
+    return 2;
+  }
   std::vector<Budget> budgets;
   for (const std::string& b : Split(budgets_text)) {
     auto budget = ParseBudget(b);
@@ -244,8 +295,14 @@ int Main(int argc, char** argv) {
     std::printf("%s (seed %llu): %zu rounds\n", path.c_str(),
                 static_cast<unsigned long long>(config->env.seed + seed_offset),
                 run->rounds.size());
+    auto rounds = PrepareRounds(*run, task.value()->obs_dim, *at.rbegin());
+    if (!rounds.ok()) {
+      std::fprintf(stderr, "encoder_budget: %s: %s\n", path.c_str(),
+                   rounds.status().ToString().c_str());
+      return 1;
+    }
     for (const Budget& budget : budgets) {
-      auto measures = Study(*run, *config, config->env.seed + seed_offset, budget, at, &pool);
+      auto measures = Study(*rounds, *config, config->env.seed + seed_offset, budget, at, &pool);
       if (!measures.ok()) {
         std::fprintf(stderr, "encoder_budget: %s: %s\n", path.c_str(),
                      measures.status().ToString().c_str());

@@ -21,7 +21,7 @@ packages=(
   # tests and benchmarks; clang + compiler-rt build the MCAP reader's libFuzzer target
   libgtest-dev libgmock-dev libbenchmark-dev clang-14 libclang-rt-14-dev
   # reference tools used by tests, benchmarks and figures (plots)
-  python3-numpy gnuplot-nox
+  python3-numpy python3-sklearn gnuplot-nox  # (sklearn: bench/tsne_vs_sklearn.py, ward_vs_sklearn.py)
   # the labeling page: Node.js builds it (esbuild), Chromium runs its browser test
   nodejs chromium fonts-dejavu-core
   # the actors-across-hosts test: network namespaces (ip), a private /dev/shm (unshare, mount)

@@ -18,15 +18,25 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace clrvis {
 
 struct SampleWork {
+  SampleWork() = default;
+  SampleWork(uint32_t slot_, std::string actor_id_, std::string identity_ = "")
+      : slot(slot_), actor_id(std::move(actor_id_)), identity(std::move(identity_)) {}
+
   uint32_t slot = 0;
   std::string actor_id;
+  // under DDS Security, the identity the learner holds actor_id bound to (core/actor_identities.h);
+  // "" without: the embedder's and labeler's frame gates take the slot's frames under it only
+  std::string identity;
 
-  bool operator==(const SampleWork& o) const { return slot == o.slot && actor_id == o.actor_id; }
+  bool operator==(const SampleWork& o) const {
+    return slot == o.slot && actor_id == o.actor_id && identity == o.identity;
+  }
 };
 
 struct SampleRequest {

@@ -44,11 +44,10 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
   CLRVIS_ASSIGN_OR_RETURN(node->reward_weights_, dds::Reader<msg::RewardModelWeights>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(node->maps_, dds::Writer<msg::StateMap>::Create(p));
   EmbedderNode* self = node.get();
-  CLRVIS_ASSIGN_OR_RETURN(node->statuses_, dds::Reader<msg::NodeStatus>::Create(p));
-  // an actor's frames under the certificate its id belongs to, of the slots it was dealt
-  // (core/frame_gate.h); a request opens its round before the frames it lets through
+  // an actor's frames of the slots it was dealt, under the certificate the learner holds its
+  // id bound to (core/frame_gate.h); a request opens its round before the frames it lets through
   CLRVIS_RETURN_IF_ERROR(dds::AddGatedFrames(
-      &node->loop_, node->frames_.get(), node->statuses_.get(), node->requests_.get(), &node->gate_,
+      &node->loop_, node->frames_.get(), node->requests_.get(), &node->gate_,
       [self](const msg::LabelFrame& f) { self->OnFrame(f); },
       [self](const msg::SampleRequest& r) { self->OnRequest(r); }));
   CLRVIS_RETURN_IF_ERROR(node->loop_.Add<msg::RewardModelWeights>(

@@ -78,7 +78,6 @@ class EmbedderNode {
   std::unique_ptr<dds::PeerWatch> peers_;
   std::unique_ptr<dds::Reader<msg::SampleRequest>> requests_;
   std::unique_ptr<dds::Reader<msg::LabelFrame>> frames_;
-  std::unique_ptr<dds::Reader<msg::NodeStatus>> statuses_;  // actors' (core/frame_gate.h)
   FrameGate<msg::LabelFrame> gate_;
   std::unique_ptr<dds::Reader<msg::RewardModelWeights>> reward_weights_;
   std::unique_ptr<dds::Writer<msg::StateMap>> maps_;

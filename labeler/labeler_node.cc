@@ -63,7 +63,6 @@ Status LabelerNode::Connect(int restarts) {
   rankings_.reset();
   maps_.reset();
   frames_.reset();
-  statuses_.reset();
   requests_.reset();
   peers_.reset();
   participant_.reset();
@@ -80,12 +79,10 @@ Status LabelerNode::Connect(int restarts) {
   CLRVIS_ASSIGN_OR_RETURN(rankings_, dds::Writer<msg::ClusterRanking>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(comparisons_, dds::Writer<msg::Comparisons>::Create(p));
   loop_ = std::make_unique<dds::TakeLoop>();
-  CLRVIS_ASSIGN_OR_RETURN(statuses_, dds::Reader<msg::NodeStatus>::Create(p));
   CLRVIS_ASSIGN_OR_RETURN(requests_, dds::Reader<msg::SampleRequest>::Create(p));
-  // an actor's frames under the certificate its id belongs to, of the slots it was dealt
-  // (core/frame_gate.h)
-  CLRVIS_RETURN_IF_ERROR(dds::AddGatedFrames(loop_.get(), frames_.get(), statuses_.get(),
-                                             requests_.get(), &gate_,
+  // an actor's frames of the slots it was dealt, under the certificate the learner holds its
+  // id bound to (core/frame_gate.h)
+  CLRVIS_RETURN_IF_ERROR(dds::AddGatedFrames(loop_.get(), frames_.get(), requests_.get(), &gate_,
                                              [this](const msg::LabelFrame& f) { OnFrame(f); }));
   CLRVIS_RETURN_IF_ERROR(
       loop_->Add<msg::StateMap>(maps_.get(), [this](const msg::StateMap& m) { OnMap(m); }));

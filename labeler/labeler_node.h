@@ -80,7 +80,6 @@ class LabelerNode {
   // answered nothing and holds no map (and never a person's page: it stays where it is)
   std::unique_ptr<dds::PeerWatch> peers_;
   std::unique_ptr<dds::Reader<msg::LabelFrame>> frames_;
-  std::unique_ptr<dds::Reader<msg::NodeStatus>> statuses_;     // actors' (core/frame_gate.h)
   std::unique_ptr<dds::Reader<msg::SampleRequest>> requests_;  // the deals (core/frame_gate.h)
   FrameGate<msg::LabelFrame> gate_;                            // kept across participants
   std::unique_ptr<dds::Reader<msg::StateMap>> maps_;

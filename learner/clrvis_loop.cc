@@ -56,7 +56,7 @@ StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, c
   fo.human_log = o.human_log;
   fo.person_labels = o.person_labels;
   loop->feedback_ = std::make_unique<FeedbackRound>(fo, loop->dataset_.get(), &loop->roster_,
-                                                    outputs, &loop->counters_);
+                                                    &loop->identities_, outputs, &loop->counters_);
   LoopPosition& p = loop->position_;
   if (o.resume && has_checkpoint) {
     CLRVIS_RETURN_IF_ERROR(LoadLearnerCheckpoint(

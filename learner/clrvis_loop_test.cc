@@ -151,6 +151,10 @@ TEST_F(ClrvisLoopTest, WorkIsTakenOnlyFromTheActorItWasDealtToUnderItsOwnCertifi
   loop->OnActorStatus("actor-0", "actor-host2");  // another host's key says it is actor-0
   EXPECT_EQ(loop->counters().impersonations, 1u);
   GiveFeedback(loop.get());
+  // the round's request names the certificate actor-0's frames are to come under: the
+  // embedder's and labeler's frame gates take the learner's word (core/frame_gate.h)
+  ASSERT_EQ(out_.requests.back().work.size(), 1u);
+  EXPECT_EQ(out_.requests.back().work[0].identity, "actor-host1");
   const uint64_t v = out_.policies.back().version;
   ASSERT_EQ(out_.policies.back().order.work.size(), 1u);
   EXPECT_EQ(out_.policies.back().order.work[0].actor_id, "actor-0");
@@ -178,6 +182,7 @@ TEST_F(ClrvisLoopTest, EndsTheRoundAfterItsStepsThenFinishesTheRun) {
   GiveFeedback(loop.get());
   EXPECT_EQ(out_.requests.back().round, 1u);
   EXPECT_EQ(out_.requests.back().seed, SeedOf(3, "round", {1}));
+  EXPECT_EQ(out_.requests.back().work.at(0).identity, "");  // no certificates: no binding
   EXPECT_EQ(out_.reward_models.back().version, 2u);
   EXPECT_EQ(loop->dataset().num_states(), 40u);  // round 1's ids are its own
   Train(loop.get(), 2);

@@ -27,10 +27,12 @@ constexpr double kRedealCheckSeconds = 1.0;
 }  // namespace
 
 FeedbackRound::FeedbackRound(FeedbackRoundOptions options, ComparisonDataset* dataset,
-                             ActorRoster* roster, LoopOutputs* outputs, LearnerCounters* counters)
+                             ActorRoster* roster, const ActorIdentities* identities,
+                             LoopOutputs* outputs, LearnerCounters* counters)
     : options_(std::move(options)),
       dataset_(dataset),
       roster_(roster),
+      identities_(identities),
       outputs_(outputs),
       counters_(counters),
       next_request_(options_.first_request),
@@ -97,6 +99,11 @@ Status FeedbackRound::Request(const std::vector<SampleWork>& work, double now_s,
   r.request = next_request_++;
   r.work = work;
   r.work.insert(r.work.end(), copies.begin(), copies.end());
+  // the certificate each actor's frames are to come under (none without DDS Security)
+  for (SampleWork& w : r.work) {
+    const std::string* owner = identities_->OwnerOf(w.actor_id);
+    w.identity = owner != nullptr ? *owner : "";
+  }
   std::set<std::string> asked;
   for (const SampleWork& w : work) {
     ledger_.Deal(w.slot, w.actor_id, now_s);

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "core/actor_identities.h"
 #include "core/feedback.h"
 #include "core/ranking_log.h"
 #include "core/sampling.h"
@@ -49,9 +50,10 @@ struct FeedbackRoundOptions {
 
 class FeedbackRound {
  public:
-  // All pointers outlive it.
+  // All pointers outlive it. `identities`: whose certificate each actor id is (the loop's
+  // bindings): each request's work names it, for the embedder's and labeler's frame gates.
   FeedbackRound(FeedbackRoundOptions options, ComparisonDataset* dataset, ActorRoster* roster,
-                LoopOutputs* outputs, LearnerCounters* counters);
+                const ActorIdentities* identities, LoopOutputs* outputs, LearnerCounters* counters);
 
   // A new round: nothing asked yet. Frames of the round that came before are kept.
   void Begin(uint32_t round);
@@ -115,6 +117,7 @@ class FeedbackRound {
   FeedbackRoundOptions options_;
   ComparisonDataset* dataset_;
   ActorRoster* roster_;
+  const ActorIdentities* identities_;
   LoopOutputs* outputs_;
   LearnerCounters* counters_;
 

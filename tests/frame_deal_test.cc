@@ -1,8 +1,8 @@
 // A labeler's frames between real secure participants (core/dds/gated_frames.h): from actors'
-// writers under their own certificates, in any order with their statuses and the learner's
-// requests, it takes exactly the frames of the slots each actor was dealt. A second actor
-// host's key (actor-host3, of the run's own keystore) can send neither another actor's frames
-// nor frames of a slot no request gave its own actor.
+// writers under their own certificates, in any order with the learner's requests, it takes
+// exactly the frames of the slots each actor was dealt under the certificate the request names.
+// A second actor host's key (actor-host3, of the run's own keystore) can send neither another
+// actor's frames nor frames of a slot no request gave its own actor. No actor status is read.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -30,13 +30,7 @@ msg::LabelFrame FrameOf(const std::string& actor_id, uint64_t state_id) {
   return f;
 }
 
-msg::NodeStatus ActorStatus(const std::string& actor_id) {
-  msg::NodeStatus s = testing::SampleNodeStatus(0);
-  s.role("actor");
-  s.node_id(actor_id);
-  return s;
-}
-
+// as the learner deals: actor-0 is the identity "actor"'s, actor-9 "actor-host3"'s
 msg::SampleRequest RequestOf(uint32_t round, uint64_t request,
                              const std::vector<std::pair<uint32_t, std::string>>& work) {
   msg::SampleRequest r = testing::SampleSampleRequest(round);
@@ -46,6 +40,7 @@ msg::SampleRequest RequestOf(uint32_t round, uint64_t request,
     msg::SampleWork one;
     one.slot(slot);
     one.actor_id(actor);
+    one.identity(actor == "actor-0" ? "actor" : "actor-host3");
     w.push_back(one);
   }
   r.work(w);
@@ -63,13 +58,12 @@ TEST_F(SecureDdsTest, ALabelerTakesAnActorsFramesOfTheSlotsItWasDealtOnly) {
   // the labeler's side, as labeler/labeler_node.cc wires it (its permissions grant the
   // requests it reads the deals from)
   auto frames = dds::Reader<msg::LabelFrame>::Create(labeler.get());
-  auto statuses = dds::Reader<msg::NodeStatus>::Create(labeler.get());
   auto requests = dds::Reader<msg::SampleRequest>::Create(labeler.get());
-  ASSERT_TRUE(frames.ok() && statuses.ok() && requests.ok()) << requests.status().ToString();
+  ASSERT_TRUE(frames.ok() && requests.ok()) << requests.status().ToString();
   FrameGate<msg::LabelFrame> gate;
   Taken taken;
   dds::TakeLoop loop;
-  ASSERT_TRUE(dds::AddGatedFrames(&loop, frames->get(), statuses->get(), requests->get(), &gate,
+  ASSERT_TRUE(dds::AddGatedFrames(&loop, frames->get(), requests->get(), &gate,
                                   [&taken](const msg::LabelFrame& f) {
                                     taken.emplace_back(f.actor_id(), f.state_id());
                                   })
@@ -77,19 +71,14 @@ TEST_F(SecureDdsTest, ALabelerTakesAnActorsFramesOfTheSlotsItWasDealtOnly) {
 
   auto request = dds::Writer<msg::SampleRequest>::Create(learner.get());
   auto actor_frames = dds::Writer<msg::LabelFrame>::Create(actor.get());
-  auto actor_status = dds::Writer<msg::NodeStatus>::Create(actor.get());
   auto host3_frames = dds::Writer<msg::LabelFrame>::Create(host3.get());
-  auto host3_status = dds::Writer<msg::NodeStatus>::Create(host3.get());
-  ASSERT_TRUE(request.ok() && actor_frames.ok() && actor_status.ok() && host3_frames.ok() &&
-              host3_status.ok());
+  ASSERT_TRUE(request.ok() && actor_frames.ok() && host3_frames.ok());
   ASSERT_TRUE((*request)->WaitForReaders(1, 30s).ok());
   ASSERT_TRUE((*actor_frames)->WaitForReaders(1, 30s).ok());
   ASSERT_TRUE((*host3_frames)->WaitForReaders(1, 30s).ok());
-  ASSERT_TRUE((*actor_status)->WaitForReaders(1, 30s).ok());
-  ASSERT_TRUE((*host3_status)->WaitForReaders(1, 30s).ok());
 
-  // the frames first (held: no status, no request yet), then the request, then the statuses
-  // (best-effort: again on every poll); DDS gives no order between writers anyway
+  // the frames first (held: no request yet), then the request; DDS gives no order between
+  // writers anyway
   ASSERT_TRUE((*actor_frames)->Write(FrameOf("actor-0", StateId(0, 0, 0))).ok());
   ASSERT_TRUE((*actor_frames)->Write(FrameOf("actor-0", StateId(0, 0, 1))).ok());
   ASSERT_TRUE((*actor_frames)->Write(FrameOf("actor-0", StateId(0, 1, 0))).ok());  // actor-9's
@@ -100,8 +89,6 @@ TEST_F(SecureDdsTest, ALabelerTakesAnActorsFramesOfTheSlotsItWasDealtOnly) {
   const auto poll_until = [&](const std::function<bool()>& done) {
     const auto deadline = std::chrono::steady_clock::now() + 60s;
     while (!done() && std::chrono::steady_clock::now() < deadline) {
-      (void)(*actor_status)->Write(ActorStatus("actor-0"));
-      (void)(*host3_status)->Write(ActorStatus("actor-9"));
       (void)loop.WaitAndPoll(100ms);
     }
     std::sort(taken.begin(), taken.end());

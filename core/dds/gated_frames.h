@@ -1,7 +1,7 @@
 // The label frames of a node that takes them from actors it was not dealing work to (the
-// embedder, the labeler): through a FrameGate (core/frame_gate.h), each actor's frames under the
-// certificate its id belongs to and of the slots the learner dealt it, the ids bound by the
-// actors' statuses, the deals read from the learner's requests. Wiring only.
+// embedder, the labeler): through a FrameGate (core/frame_gate.h), each actor's frames of the
+// slots the learner dealt it and under the certificate the learner holds its id bound to, both
+// read from the learner's requests. Wiring only.
 #pragma once
 
 #include <functional>
@@ -14,12 +14,10 @@
 
 namespace clrvis::dds {
 
-// `on_frame` for each frame of `frames` the gate lets through, now or once its actor's status
-// (one of `statuses`) and the request that dealt its slot (one of `requests`) came;
-// `on_request` (if given) for each request, before the frames it lets through. The readers and
-// the gate must outlive the loop.
+// `on_frame` for each frame of `frames` the gate lets through, now or once the request that
+// dealt its slot (one of `requests`) came; `on_request` (if given) for each request, before the
+// frames it lets through. The readers and the gate must outlive the loop.
 inline Status AddGatedFrames(TakeLoop* loop, Reader<msg::LabelFrame>* frames,
-                             Reader<msg::NodeStatus>* statuses,
                              Reader<msg::SampleRequest>* requests, FrameGate<msg::LabelFrame>* gate,
                              std::function<void(const msg::LabelFrame&)> on_frame,
                              std::function<void(const msg::SampleRequest&)> on_request = nullptr) {
@@ -27,17 +25,14 @@ inline Status AddGatedFrames(TakeLoop* loop, Reader<msg::LabelFrame>* frames,
       frames, [gate, on_frame](const msg::LabelFrame& f, const Participant::SampleWriter& w) {
         if (auto taken = gate->Offer(f.state_id(), f.actor_id(), w.identity, f)) on_frame(*taken);
       }));
-  CLRVIS_RETURN_IF_ERROR(loop->Add<msg::SampleRequest>(
+  return loop->Add<msg::SampleRequest>(
       requests, [gate, on_frame, on_request](const msg::SampleRequest& r) {
         if (on_request) on_request(r);
-        std::vector<std::pair<uint32_t, std::string>> work;
-        for (const msg::SampleWork& w : r.work()) work.emplace_back(w.slot(), w.actor_id());
+        std::vector<DealtWork> work;
+        for (const msg::SampleWork& w : r.work()) {
+          work.push_back({w.slot(), w.actor_id(), w.identity()});
+        }
         for (const msg::LabelFrame& f : gate->Deal(r.round(), work)) on_frame(f);
-      }));
-  return loop->AddWithWriter<msg::NodeStatus>(
-      statuses, [gate, on_frame](const msg::NodeStatus& s, const Participant::SampleWriter& w) {
-        if (s.role() != "actor") return;
-        for (const msg::LabelFrame& f : gate->Announce(s.node_id(), w.identity)) on_frame(f);
       });
 }
 

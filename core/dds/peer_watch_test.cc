@@ -163,9 +163,13 @@ TEST(PeerWatchTest, ARoleIsMetOnlyOnEveryTopicItSharesWithTheNode) {
   const std::string status = TopicTraits<msg::NodeStatus>::kName;
   EXPECT_EQ(SharedTopics("labeler", "learner"), (Roles{requests, ranking, comparisons}));
   EXPECT_EQ(SharedTopics("labeler", "embedder"), (Roles{map}));
-  // the labeler's frame gate works from the actors' statuses (core/frame_gate.h)
-  EXPECT_EQ(SharedTopics("labeler", "actor"), (Roles{frames, status}));
-  EXPECT_EQ(SharedTopics("actor", "labeler"), (Roles{frames, status}));
+  // the labeler's frame gate takes the learner's word for an actor's certificate
+  // (core/frame_gate.h), not the actors' statuses; the learner's roster works from them
+  EXPECT_EQ(SharedTopics("labeler", "actor"), (Roles{frames}));
+  EXPECT_EQ(SharedTopics("actor", "labeler"), (Roles{frames}));
+  const std::string chunks = TopicTraits<msg::RolloutChunk>::kName;
+  const std::string policy = TopicTraits<msg::PolicyWeights>::kName;
+  EXPECT_EQ(SharedTopics("learner", "actor"), (Roles{policy, chunks, requests, frames, status}));
   EXPECT_EQ(SharedTopics("actor", "learner"), SharedTopics("learner", "actor"));
   EXPECT_TRUE(SharedTopics("labeler", "launcher").empty());  // NodeStatus alone
   // the labeler's topics: its ranking writer matched the learner, its comparisons writer not
@@ -180,8 +184,8 @@ TEST(PeerWatchTest, ARoleIsMetOnlyOnEveryTopicItSharesWithTheNode) {
   on[comparisons] = {"learner"};
   EXPECT_EQ(RolesMetOnEveryTopic("labeler", matched_on, {"learner", "embedder", "actor"}),
             (Roles{"learner", "embedder", "actor"}));
-  // the actors' frames matched but not their statuses: the actors are not met
-  on[status] = {"launcher"};
+  // the actors' statuses matched but not their frames: the actors are not met
+  on[frames] = {};
   EXPECT_EQ(RolesMetOnEveryTopic("labeler", matched_on, {"learner", "embedder", "actor"}),
             (Roles{"learner", "embedder"}));
   // a replayer matched anywhere stands in for every role (it speaks for those it recorded)

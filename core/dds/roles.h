@@ -13,8 +13,9 @@ struct RoleTopics {
   std::string role;  // "learner", "actor", ...: an identity of a keystore
   std::vector<std::string> publish;
   std::vector<std::string> subscribe;
-  // the node roles whose NodeStatus this one works from, not only shows: the learner's roster,
-  // the embedder's and labeler's frame gates (core/frame_gate.h) take actors' statuses
+  // the node roles whose NodeStatus this one works from, not only shows: the learner's roster
+  // takes actors' statuses (the embedder's and labeler's frame gates take the learner's word
+  // for an actor's certificate from its requests, core/frame_gate.h: no status of theirs)
   std::vector<std::string> works_from_status_of;
 };
 
@@ -43,9 +44,8 @@ std::vector<std::string> PeersOf(const std::string& role);
 
 // The topics `role` shares with `peer`: those `peer` publishes and `role` subscribes, or `role`
 // publishes and `peer` subscribes, in the table's topic order; NodeStatus only if one of the two
-// works from the other's status (works_from_status_of): a frame gate whose actors' statuses never
-// match would hold their frames until the round's deadline, so the watch makes a new
-// participant instead.
+// works from the other's status (works_from_status_of): a roster whose actors' statuses never
+// match would never deal them work, so the watch makes a new participant instead.
 std::vector<std::string> SharedTopics(const std::string& role, const std::string& peer);
 
 // Capture partitions: those whose name starts with kCapturePartitionPrefix ("capture-ours").

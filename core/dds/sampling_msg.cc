@@ -16,6 +16,7 @@ msg::SampleRequest ToMessage(const SampleRequest& r) {
     msg::SampleWork mw;
     mw.slot(w.slot);
     mw.actor_id(w.actor_id);
+    mw.identity(w.identity);
     m.work().push_back(std::move(mw));
   }
   m.frame_readers(r.frame_readers);
@@ -34,7 +35,9 @@ SampleRequest FromMessage(const msg::SampleRequest& m) {
   r.seed = m.seed();
   r.mixed_policy = m.mixed_policy();
   r.states_per_episode = m.states_per_episode();
-  for (const msg::SampleWork& mw : m.work()) r.work.push_back({mw.slot(), mw.actor_id()});
+  for (const msg::SampleWork& mw : m.work()) {
+    r.work.push_back({mw.slot(), mw.actor_id(), mw.identity()});
+  }
   r.frame_readers = m.frame_readers();
   r.reward_model_version = m.reward_model_version();
   r.random_policy = m.random_policy();

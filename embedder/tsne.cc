@@ -73,6 +73,9 @@ StatusOr<SparseAffinities> ComputeAffinities(const Eigen::MatrixXd& x, double pe
   constexpr int kBlock = 64;
   Eigen::MatrixXd gram(n, kBlock);
   std::vector<int> order(k);
+  std::vector<double> sample;
+  std::vector<std::pair<double, int>> near;  // (squared distance, index) of the candidates
+  near.reserve(n);
   std::vector<double> di(n), dist(k), p(k);
   for (int block = 0; block < n; block += kBlock) {
     const int width = std::min(kBlock, n - block);
@@ -80,23 +83,27 @@ StatusOr<SparseAffinities> ComputeAffinities(const Eigen::MatrixXd& x, double pe
     for (int c = 0; c < width; ++c) {
       const int i = block + c;
       for (int a = 0; a < n; ++a) di[a] = norms(a) + norms(i) - 2.0 * gram(a, c);
-      // the k nearest others of point i, ties by index (so the result is deterministic): one
-      // scan in index order keeping the k best in a max-heap; a later point replaces the worst
-      // only when strictly closer, so among equals the lower index stays
-      auto closer = [&di](int a, int b) { return di[a] < di[b] || (di[a] == di[b] && a < b); };
-      int kept = 0;
-      for (int a = 0; a < n; ++a) {
-        if (a == i) continue;
-        if (kept < k) {
-          order[kept++] = a;
-          std::push_heap(order.begin(), order.begin() + kept, closer);
-        } else if (di[a] < di[order[0]]) {
-          std::pop_heap(order.begin(), order.begin() + k, closer);
-          order[k - 1] = a;
-          std::push_heap(order.begin(), order.begin() + k, closer);
-        }
+      // the k nearest others of point i, ties by index (so the result is deterministic): the
+      // k least of the pairs (squared distance, index). A threshold first: the k-th least
+      // distance of a sample of the others (every stride-th), which at least k others are
+      // within; of the others within it (about stride * k) the k least are selected, in order
+      const int stride = std::max(1, n / (8 * k));
+      sample.clear();
+      for (int a = 0; a < n; a += stride) {
+        if (a != i) sample.push_back(di[a]);
       }
-      std::sort(order.begin(), order.begin() + k, closer);
+      double threshold = std::numeric_limits<double>::infinity();
+      if (static_cast<int>(sample.size()) >= k) {
+        std::nth_element(sample.begin(), sample.begin() + (k - 1), sample.end());
+        threshold = sample[k - 1];
+      }
+      near.clear();
+      for (int a = 0; a < n; ++a) {
+        if (di[a] <= threshold && a != i) near.emplace_back(di[a], a);
+      }
+      std::nth_element(near.begin(), near.begin() + (k - 1), near.end());
+      std::sort(near.begin(), near.begin() + k);
+      for (int m = 0; m < k; ++m) order[m] = near[m].second;
       const double nearest = std::max(0.0, di[order[0]]);
       for (int m = 0; m < k; ++m) dist[m] = std::max(0.0, di[order[m]]) - nearest;
       // beta = 1 / (2 sigma^2) with H(p) = log(perplexity): Newton steps on the monotone

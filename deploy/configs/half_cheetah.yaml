@@ -35,6 +35,11 @@ learner:
 actors:
   count: 2
   envs: 1
+# the contrastive encoder keeps its 100 steps in every round (embedder.encoder.steps, the
+# default): measured end to end on 8 seeds (bench/RESULTS.md, "The encoder's budget"), 25
+# steps after round 0 lost return (median -98.8 against -57.9) and 50 every round too (median
+# -144 against -50 on 5 seeds), though both maps were within the noise on recorded rounds
+
 # the simulated human ranks 12 of the map's 30 Ward clusters (the paper does not say how many;
 # with 6, equally spaced targets put a single cluster in the top quarter of the states, so the
 # reward model learns nothing about precision near the goal: results/README.md) and is charged

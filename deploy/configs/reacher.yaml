@@ -35,6 +35,14 @@ learner:
 actors:
   count: 2
   envs: 1
+# the contrastive encoder: its 100 steps in round 0, 25 in each round after (it is fine-tuned
+# across rounds; the paper fixes its learning rate, batch and embedding size, not its steps).
+# Chosen by measurement (bench/RESULTS.md, "The encoder's budget"): on recorded rounds the maps
+# are within the noise of 100 steps every round, and on 8 seeds end to end the final return is
+# as good (median -1.73 against -1.90; better on 6 of 8) in a fifth less wall time (81 s
+# against 105 s). Not so on HalfCheetah, whose config keeps 100 steps every round.
+embedder:
+  encoder: {later_steps: 25}
 # the simulated human ranks 12 of the map's 30 Ward clusters (the paper does not say how many;
 # with 6, equally spaced targets put a single cluster in the top quarter of the states, so the
 # reward model learns nothing about precision near the goal: results/README.md) and is charged

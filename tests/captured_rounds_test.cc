@@ -29,7 +29,9 @@ TEST(CapturedRoundsTest, EachRoundHasItsFramesMapAndRequest) {
     }
     // the reward model the round's map joins is there (none before the first fit)
     const uint64_t version = r.request->reward_model_version();
-    if (version > 0) EXPECT_EQ(run->reward_models.count(version), 1u) << round;
+    if (version > 0) {
+      EXPECT_EQ(run->reward_models.count(version), 1u) << round;
+    }
   }
 }
 

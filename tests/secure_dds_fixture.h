@@ -24,11 +24,14 @@ class SecureDdsTest : public ::testing::Test {
   static void SetUpTestSuite() {
     char pattern[] = "/tmp/clrvis-secure-dds-XXXXXX";
     root_ = ::mkdtemp(pattern);
-    ASSERT_TRUE(cli::InitKeystore({root_ + "/keys"}).ok());
+    cli::KeystoreOptions keys, other;
+    keys.dir = root_ + "/keys";
+    other.dir = root_ + "/other";
+    ASSERT_TRUE(cli::InitKeystore(keys).ok());
     ASSERT_TRUE(cli::AddIdentity({root_ + "/keys", "", "recorder", "recorder"}).ok());
     ASSERT_TRUE(cli::AddIdentity({root_ + "/keys", "", "actor-host3", "actor"}).ok());
     ASSERT_TRUE(cli::AddIdentity({root_ + "/keys", "", "replayer", "replayer"}).ok());
-    ASSERT_TRUE(cli::InitKeystore({root_ + "/other"}).ok());  // other CAs, same roles
+    ASSERT_TRUE(cli::InitKeystore(other).ok());  // other CAs, same roles
   }
   static void TearDownTestSuite() { std::system(("rm -rf " + root_).c_str()); }
 

@@ -25,6 +25,9 @@ class ExperimentPlanTest : public ::testing::Test {
            "labeler: {simulated_human: {seconds_per_ranking: 60}}\n";
     base_ = *LoadRunConfig(options_.config);
   }
+  void TearDown() override {
+    if (!HasFailure()) std::system(("rm -rf " + options_.out).c_str());
+  }
   ExperimentPlanOptions options_;
   RunConfig base_;
 };

@@ -10,6 +10,11 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 preset=${CLRVIS_PRESET:-release}
 bash "$here/deploy/build.sh" "$preset"
 cd "$here"
+# the tests' files (::testing::TempDir()) in a folder of this run's: a passed suite leaves
+# nothing behind, a failed one keeps them to look at and says where
+tests_tmp=$(mktemp -d /tmp/clrvis-tests.XXXXXX)
+export TEST_TMPDIR=$tests_tmp
+trap 'rc=$?; if [[ $rc == 0 ]]; then rm -rf "$tests_tmp"; else echo "test.sh: the tests'"'"' files are in $tests_tmp" >&2; fi' EXIT
 # every test runs once: a retry would hide a race a user meets
 args=(--preset "$preset" -j "$(nproc)" --output-on-failure --timeout 900)
 # the chaos suite (tests/chaos_test.cc: a run across network namespaces under each fault) is

@@ -15,6 +15,8 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/random.h"
 #include "learner/clrvis_loop.h"
@@ -139,7 +141,13 @@ class ClrvisLoopTest : public ::testing::Test {
                             "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() +
                             "_" + name;
     std::system(("rm -rf " + dir).c_str());
+    dirs_.push_back(dir);
     return dir;
+  }
+  // a passed test leaves nothing in the temporary folder (a failed one its files, to look at)
+  void TearDown() override {
+    if (HasFailure()) return;
+    for (const std::string& dir : dirs_) std::system(("rm -rf " + dir).c_str());
   }
   std::unique_ptr<ClrvisLoop> Make(bool resume = false, RecordingOutputs* out = nullptr) {
     options_.resume = resume;
@@ -216,6 +224,7 @@ class ClrvisLoopTest : public ::testing::Test {
   }
 
   LoopOptions options_;
+  std::vector<std::string> dirs_;  // made by Dir()
   ManualClock clock_;
   RecordingOutputs out_;
 };

@@ -130,6 +130,10 @@ class CaptureReplayTest : public ::testing::Test {
     std::getline(in, recorded_flavour_);
     recording_build_ = recorded_flavour_ == ThisBuild().Flavour();
   }
+  void TearDown() override {
+    if (!HasFailure()) std::system(("rm -rf " + base_).c_str());
+  }
+
   // `clrvis NODE --config reacher.yaml` (or `config`) on this test's domain and partition
   ChildProcess StartNode(const std::string& node, std::vector<std::string> extra = {},
                          const std::string& config = kConfig) {

@@ -28,6 +28,9 @@ class DiscoveryTest : public ::testing::Test {
     std::system(("rm -rf " + base_ + " && mkdir -p " + base_).c_str());
     config_ = base_ + "/config.yaml";
   }
+  void TearDown() override {
+    if (!HasFailure()) std::system(("rm -rf " + base_).c_str());
+  }
   void WriteConfig(double deadline_s) {
     std::ofstream(config_) << "env: {name: reacher}\n"
                            << "dds: {domain_id: " << domain_

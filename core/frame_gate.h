@@ -38,12 +38,6 @@
 
 namespace clrvis {
 
-// A slot of a round dealt to an actor under an identity (SampleWork's).
-struct DealtWork {
-  uint32_t slot = 0;
-  std::string actor_id, identity;
-};
-
 template <typename Frame>
 class FrameGate {
  public:
@@ -52,11 +46,11 @@ class FrameGate {
   // A request of round `round` whose work deals (or gives a copy of) each slot to its actor
   // under its identity: the frames held that are now to be taken, in key order (actor,
   // identity, state); those of an actor's slot dealt under another identity are refused.
-  std::vector<Frame> Deal(uint32_t round, const std::vector<DealtWork>& work) {
+  std::vector<Frame> Deal(uint32_t round, const std::vector<SampleWork>& work) {
     if (round < floor_) return {};  // a request of a round already forgotten
     if (round >= 1 && round - 1 > floor_) Forget(round - 1);
     Deals& dealt = deals_[round];
-    for (const DealtWork& w : work) dealt[{w.slot, w.actor_id}].insert(w.identity);
+    for (const SampleWork& w : work) dealt[{w.slot, w.actor_id}].insert(w.identity);
     std::vector<Frame> released;
     for (auto it = held_.begin(); it != held_.end();) {
       const auto& [actor_id, identity, state_id] = it->first;

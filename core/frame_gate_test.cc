@@ -7,7 +7,7 @@
 namespace clrvis {
 namespace {
 
-using Work = std::vector<DealtWork>;
+using Work = std::vector<SampleWork>;
 
 TEST(FrameGateTest, WithoutSecurityEveryFramePasses) {
   FrameGate<int> gate;

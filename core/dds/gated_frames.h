@@ -28,7 +28,7 @@ inline Status AddGatedFrames(TakeLoop* loop, Reader<msg::LabelFrame>* frames,
   return loop->Add<msg::SampleRequest>(
       requests, [gate, on_frame, on_request](const msg::SampleRequest& r) {
         if (on_request) on_request(r);
-        std::vector<DealtWork> work;
+        std::vector<SampleWork> work;
         for (const msg::SampleWork& w : r.work()) {
           work.push_back({w.slot(), w.actor_id(), w.identity()});
         }

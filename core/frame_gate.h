@@ -42,6 +42,9 @@ template <typename Frame>
 class FrameGate {
  public:
   static constexpr size_t kMaxHeld = 4096;  // per identity
+  // a deal's actor id and identity are from outside: longer ones are not kept (as the
+  // learner's roster and a chunk's check, core/rollout_chunk.cc)
+  static constexpr size_t kMaxName = 128;
 
   // A request of round `round` whose work deals (or gives a copy of) each slot to its actor
   // under its identity: the frames held that are now to be taken, in key order (actor,
@@ -50,7 +53,10 @@ class FrameGate {
     if (round < floor_) return {};  // a request of a round already forgotten
     if (round >= 1 && round - 1 > floor_) Forget(round - 1);
     Deals& dealt = deals_[round];
-    for (const SampleWork& w : work) dealt[{w.slot, w.actor_id}].insert(w.identity);
+    for (const SampleWork& w : work) {
+      if (w.actor_id.size() > kMaxName || w.identity.size() > kMaxName) continue;
+      dealt[{w.slot, w.actor_id}].insert(w.identity);
+    }
     std::vector<Frame> released;
     for (auto it = held_.begin(); it != held_.end();) {
       const auto& [actor_id, identity, state_id] = it->first;

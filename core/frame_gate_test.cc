@@ -27,6 +27,11 @@ TEST(FrameGateTest, AFrameIsTakenOnlyUnderTheIdentityTheLearnerDealtItsSlotUnder
   EXPECT_EQ(gate.refused(), 2u);
   EXPECT_EQ(gate.impersonations(), 2u);
   EXPECT_EQ(gate.held(), 0u);
+  // a deal naming an identity longer than any of ours is not kept: its frames stay held
+  const std::string long_name(FrameGate<int>::kMaxName + 1, 'x');
+  EXPECT_TRUE(gate.Deal(0, Work{{1, "actor-1", long_name}}).empty());
+  EXPECT_EQ(gate.Offer(StateId(0, 1, 0), "actor-1", long_name, 7), std::nullopt);
+  EXPECT_EQ(gate.held(), 1u);
 }
 
 TEST(FrameGateTest, AFrameBeforeTheRequestDealingItsSlotIsHeldUntilIt) {

@@ -1,6 +1,7 @@
 #include "actors/actor_node.h"
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 
 #include "core/dds/node_status_msg.h"
@@ -114,7 +115,7 @@ void ActorNode::SayWhyWaiting(const SampleRequest& request, int matched) {
 }
 
 StatusOr<bool> ActorNode::Work() {
-  if (!policy_ || options_.never_deliver) return false;
+  if (!policy_ || options_.fault == ActorNodeOptions::Fault::kNeverDeliver) return false;
   if (worker_->has_work() && chunks_->Matched() > 0) {  // a learner to send to
     CLRVIS_ASSIGN_OR_RETURN(int steps,
                             worker_->Step(policy_.get(), kStepSlice, [this](const RolloutChunk& c) {
@@ -136,8 +137,17 @@ StatusOr<bool> ActorNode::Work() {
     return false;
   }
   waiting_since_.reset();
-  return sampler_->SampleEpisode(
-      policy_.get(), [this](const LabelFrame& f) { return frames_->Write(ToMessage(f)); });
+  CLRVIS_ASSIGN_OR_RETURN(bool sampled,
+                          sampler_->SampleEpisode(policy_.get(), [this](const LabelFrame& f) {
+                            return frames_->Write(ToMessage(f));
+                          }));
+  if (sampled && options_.fault == ActorNodeOptions::Fault::kDieMidSample) {
+    std::fprintf(stderr, "%s: fault die-mid-sample: killing itself after %llu frames\n",
+                 options_.rollout.actor_id.c_str(),
+                 static_cast<unsigned long long>(sampler_->frames()));
+    std::raise(SIGKILL);
+  }
+  return sampled;
 }
 
 NodeReport ActorNode::Report() const {
@@ -146,7 +156,7 @@ NodeReport ActorNode::Report() const {
   r.node_id = options_.rollout.actor_id;
   r.round = sampler_->last_round() < 0 ? 0 : static_cast<uint32_t>(sampler_->last_round());
   r.health = Health::kOk;
-  if (options_.never_deliver) {
+  if (options_.fault == ActorNodeOptions::Fault::kNeverDeliver) {
     r.detail = "fault never-deliver: takes its slots, sends nothing of them";
   }
   if (suspect_) {

@@ -17,9 +17,12 @@
 //   progress deadline: learner/work_ledger.h), and counts the statuses that did (`suspected`).
 // - Meets the learner, embedder and labeler within dds.discovery_deadline_s, or Run() returns
 //   the discovery stall (core/dds/peer_watch.h) for its runner to make it again.
-// - The fault `never_deliver` (tests only: `clrvis actor --fault never-deliver` under
-//   CLRVIS_TEST_FAULTS=1; no config can ask for it) takes its slots and sends nothing of them,
-//   its status still coming every second: a live actor that is stuck.
+// - Faults, for tests only (`clrvis actor --fault NAME` under CLRVIS_TEST_FAULTS=1; no config
+//   can ask for one): never-deliver takes its slots and sends nothing of them, its status still
+//   coming every second (a live actor that is stuck); die-mid-sample kills its own process
+//   (SIGKILL) once it has written its first sampling episode's frames, so it is lost holding
+//   sample slots whose states it sent a part of at most (a crash mid-round, at a point a test
+//   can count on).
 #pragma once
 
 #include <atomic>
@@ -45,7 +48,8 @@ struct ActorNodeOptions {
   int envs = 1;                  // slots it steps at once (told to the learner)
   RenderConfig render;
   dds::ParticipantOptions dds;
-  bool never_deliver = false;  // a fault for tests (see above)
+  enum class Fault { kNone, kNeverDeliver, kDieMidSample };
+  Fault fault = Fault::kNone;  // for tests (see above)
 };
 
 struct ActorCounters {

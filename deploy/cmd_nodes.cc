@@ -38,7 +38,7 @@ struct NodeArgs {
   bool resume = false;
   // actor
   std::string actor_id = "actor-0";
-  std::string fault;  // tests only: "never-deliver" (under CLRVIS_TEST_FAULTS=1)
+  std::string fault;  // tests only: "never-deliver", "die-mid-sample" (CLRVIS_TEST_FAULTS=1)
 };
 
 // A fault switch is for tests: it is refused unless the environment says a test set it (no run
@@ -46,8 +46,9 @@ struct NodeArgs {
 constexpr char kTestFaultsVariable[] = "CLRVIS_TEST_FAULTS";
 Status CheckFault(const std::string& fault) {
   if (fault.empty()) return Status::Ok();
-  if (fault != "never-deliver") {
-    return InvalidArgument("--fault '" + fault + "': the one fault is never-deliver");
+  if (fault != "never-deliver" && fault != "die-mid-sample") {
+    return InvalidArgument("--fault '" + fault +
+                           "': the faults are never-deliver and die-mid-sample");
   }
   const char* allowed = std::getenv(kTestFaultsVariable);
   if (allowed == nullptr || std::string(allowed) != "1") {
@@ -170,10 +171,16 @@ int RunActor(const NodeArgs& args) {
         o.dds = dds::ParticipantOptionsFor(config.dds, config.security, args.dds, args.actor_id,
                                            "actor");
         o.dds.discovery_restarts = restarts;
-        o.never_deliver = args.fault == "never-deliver";
-        if (o.never_deliver) {
+        using Fault = ActorNodeOptions::Fault;
+        o.fault = args.fault == "never-deliver"    ? Fault::kNeverDeliver
+                  : args.fault == "die-mid-sample" ? Fault::kDieMidSample
+                                                   : Fault::kNone;
+        if (o.fault == Fault::kNeverDeliver) {
           std::cerr << args.actor_id << ": fault never-deliver: takes its slots and sends "
                     << "nothing of them (a test's)" << std::endl;
+        } else if (o.fault == Fault::kDieMidSample) {
+          std::cerr << args.actor_id << ": fault die-mid-sample: kills itself after its first "
+                    << "sampling episode (a test's)" << std::endl;
         }
         return ActorNode::Create(o);
       },
@@ -279,7 +286,8 @@ void AddNodeCommands(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--fault", actor->fault,
                   "tests only (with CLRVIS_TEST_FAULTS=1): never-deliver takes its slots and "
-                  "sends nothing of them while its status still comes");
+                  "sends nothing of them while its status still comes; die-mid-sample kills "
+                  "itself after its first sampling episode");
   cmd->callback([actor] {
     TakeRunFromEnvironment(&actor->dds);
     ExitCode() = RunActor(*actor);

@@ -166,23 +166,21 @@ TEST_F(RepeatTest, ALearnerKilledTwiceAndResumedChangesNoByte) {
 }
 
 // One of the run's two actors is a process the run did not start (on "another host"); it dies
-// while sampling round 0 and nobody starts it again: its sample slots are given to the other
-// actor, which does the rest of the run alone, and not a byte differs from the run whose two
-// actors lived.
+// while sampling round 0 (the test fault die-mid-sample: SIGKILL by its own hand once its first
+// sampling episode's frames are written; a kill from outside on seeing the request came, on a
+// loaded machine, after the actor had sent all its states) and nobody starts it again: its
+// sample slots are given to the other actor, which does the rest of the run alone, and not a
+// byte differs from the run whose two actors lived.
 TEST_F(RepeatTest, AnActorLostMidRoundHasItsWorkTakenWithoutAByteChanged) {
   RunToEnd("a");
-  auto requests = RequestsOfB();
   ChildProcess run = Start("b", "--actors 1 --insecure");  // an actor from "another host"
-  auto remote =
-      Clrvis("actor --config " + config_ + " --id remote-1 --run-id " + testing::RunIdOf(Dir("b")),
-             "remote", "b");
-  // round 0's request, the moment it gives the remote actor its slots (the learner waited for
-  // the run's two actors)
-  ASSERT_TRUE(WaitForRequest(requests.get(), [](const msg::SampleRequest& r) {
-    return r.round() == 0 && std::any_of(r.work().begin(), r.work().end(),
-                                         [](const auto& w) { return w.actor_id() == "remote-1"; });
-  })) << ReadFile(Log("b"));
-  remote.Signal(SIGKILL);  // before or while sampling: its slots hold 150 of the round's 300
+  setenv("CLRVIS_TEST_FAULTS", "1", 1);                    // for the remote actor alone
+  auto remote = Clrvis("actor --config " + config_ + " --id remote-1 --fault die-mid-sample " +
+                           "--run-id " + testing::RunIdOf(Dir("b")),
+                       "remote", "b");
+  unsetenv("CLRVIS_TEST_FAULTS");
+  // its slots hold 150 of round 0's 300 states (the learner waited for the run's two actors)
+  EXPECT_EQ(remote.Wait(300s), std::optional<int>(128 + SIGKILL)) << ReadFile(Log("remote"));
   ASSERT_EQ(run.Wait(300s), std::optional<int>(0)) << ReadFile(Log("b"));
   const NodeReport learner = Status("b", "learner");
   EXPECT_EQ(CounterOf(learner, "lost_actors"), 1) << ReadFile(Dir("b") + "/logs/learner.log");

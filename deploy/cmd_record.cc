@@ -50,8 +50,15 @@ int Record(const RecordArgs& args) {
               o.participant.domain_id, o.participant.partition.c_str(), args.out.c_str());
   std::fflush(stdout);
   if (Status s = (*recorder)->Run(&stop_recording); !s.ok()) return Fail("record", s);
-  std::printf("record: %llu messages written to %s\n",
+  std::printf("record: %llu messages written to %s",
               static_cast<unsigned long long>((*recorder)->messages()), args.out.c_str());
+  if (const int restarts = (*recorder)->discovery_restarts(); restarts > 0) {
+    std::printf(
+        " (%d new participant(s) after a stalled discovery; %llu samples received twice, "
+        "recorded once)",
+        restarts, static_cast<unsigned long long>((*recorder)->repeated()));
+  }
+  std::printf("\n");
   return 0;
 }
 

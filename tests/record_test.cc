@@ -1,8 +1,9 @@
 // `clrvis record` as a real process over real DDS: what this test publishes on the run's
 // partition ends up in the capture, one channel per topic with the IDL as its omgidl schema,
 // each payload exactly the CDR that was sent (it decodes back to the sample); npm's
-// @mcap/core reads the capture alike; and a recorder killed with SIGKILL leaves a file that
-// is read up to its last complete chunk.
+// @mcap/core reads the capture alike; a recorder killed with SIGKILL leaves a file that is read
+// up to its last complete chunk; and a recorder that does not meet a run's roles in time makes
+// a new participant and records no sample twice.
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -145,6 +146,66 @@ TEST_F(RecordTest, ReplayPublishesTheCaptureAsRecorded) {
   ASSERT_TRUE(maps->TakeWithin(20s, &m).ok());
   EXPECT_EQ(m, testing::SampleStateMap(4));
   EXPECT_EQ(replay->Wait(60s), std::optional<int>(0));
+}
+
+// A recorder that discovered one of a run's nodes (a learner, of whose topics it publishes only
+// PolicyWeights) but met none of the other node roles whose topics it records (not up here, as
+// if their handshakes never finished) makes a
+// new participant past dds.discovery_deadline_s (2 s here) and says so; the learner's
+// transient-local policy, handed to both participants, is in the capture once, and the one sent
+// after it as well.
+TEST(RecorderDiscoveryTest, ARunsRoleNotMetGivesANewParticipantAndNoSampleTwice) {
+  const int domain = testing::UniqueDomainId() + 27;
+  const std::string partition = testing::UniquePartition();
+  const std::string base = ::testing::TempDir() + "/record_discovery_" + std::to_string(getpid());
+  std::system(("rm -rf " + base + " && mkdir -p " + base).c_str());
+  std::ofstream(base + "/config.yaml") << "dds: {discovery_deadline_s: 2}\n";
+  dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.partition = partition;
+  o.role = "learner";
+  auto learner = std::move(dds::Participant::Create(o)).value();
+  auto policies = std::move(dds::Writer<msg::PolicyWeights>::Create(learner.get())).value();
+  ASSERT_TRUE(policies->Write(testing::SamplePolicyWeights(1, 1000)).ok());
+  auto recorder = testing::StartClrvis("record --out " + base + "/c.mcap --config " + base +
+                                           "/config.yaml --domain " + std::to_string(domain) +
+                                           " --partition " + partition,
+                                       base + "/record.log");
+  ASSERT_TRUE(recorder.has_value());
+  ASSERT_TRUE(testing::WaitForLog(base + "/record.log", "a new participant (1)"))
+      << testing::ReadFile(base + "/record.log");
+  EXPECT_NE(testing::ReadFile(base + "/record.log")
+                .find("(learner: 1 participant(s) discovered, unmatched on "
+                      "clrvis/RewardModelWeights, clrvis/SampleRequest, clrvis/NodeStatus; "
+                      "embedder: 0 participant(s) discovered"),
+            std::string::npos)
+      << testing::ReadFile(base + "/record.log");
+  ASSERT_TRUE(policies->WaitForReaders(2, 30s).ok());  // the new participant's reader too
+  ASSERT_TRUE(policies->Write(testing::SamplePolicyWeights(2, 1000)).ok());
+  ASSERT_TRUE(policies->WaitForAcknowledgments(20s).ok());
+  recorder->Signal(SIGINT);
+  ASSERT_EQ(recorder->Wait(20s), std::optional<int>(0)) << testing::ReadFile(base + "/record.log");
+  auto r = mcap::McapReader::Open(base + "/c.mcap");
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  std::vector<uint64_t> versions;
+  msg::PolicyWeightsPubSubType type;
+  ASSERT_TRUE((*r)->ReadMessages([&](const mcap::Message& m) {
+                    if ((*r)->channels().at(m.channel_id).topic != "clrvis/PolicyWeights") {
+                      return true;
+                    }
+                    eprosima::fastrtps::rtps::SerializedPayload_t payload(
+                        static_cast<uint32_t>(m.data.size()));
+                    std::memcpy(payload.data, m.data.data(), m.data.size());
+                    payload.length = static_cast<uint32_t>(m.data.size());
+                    msg::PolicyWeights w;
+                    EXPECT_TRUE(type.deserialize(&payload, &w));
+                    versions.push_back(w.version());
+                    return true;
+                  })
+                  .ok());
+  EXPECT_EQ(versions, (std::vector<uint64_t>{1, 2}));
+  EXPECT_NE(testing::ReadFile(base + "/record.log").find("recorded once"), std::string::npos)
+      << testing::ReadFile(base + "/record.log");
 }
 
 }  // namespace

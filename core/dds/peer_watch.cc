@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <thread>
 
 #include "core/dds/participant.h"
@@ -115,6 +116,68 @@ std::vector<std::string> RolesMetOnEveryTopic(
     if (all) met.push_back(peer);
   }
   return met;
+}
+
+std::vector<std::string> NodePublishersOf(const std::vector<std::string>& topics) {
+  std::vector<std::string> roles;
+  for (const RoleTopics& r : Roles()) {
+    if (!IsNodeRole(r.role)) continue;
+    bool publishes = false;
+    for (const std::string& t : topics) publishes |= MayPublish(r.role, t);
+    if (publishes) roles.push_back(r.role);
+  }
+  return roles;
+}
+
+std::vector<std::string> PublishersMetOnTopics(
+    const std::vector<std::string>& topics,
+    const std::function<std::vector<std::string>(const std::string& topic)>& matched_on,
+    const std::vector<std::string>& anywhere) {
+  const auto has = [](const std::vector<std::string>& roles, const std::string& r) {
+    return std::find(roles.begin(), roles.end(), r) != roles.end();
+  };
+  std::vector<std::string> met;
+  if (has(anywhere, "replayer")) met.push_back("replayer");
+  std::map<std::string, std::vector<std::string>> on;  // each topic looked at once
+  for (const std::string& role : NodePublishersOf(topics)) {
+    bool all = true;
+    for (const std::string& topic : topics) {
+      if (!MayPublish(role, topic)) continue;
+      if (on.count(topic) == 0) on[topic] = matched_on(topic);
+      all = all && has(on[topic], role);
+    }
+    if (all) met.push_back(role);
+  }
+  return met;
+}
+
+std::unique_ptr<PeerWatch> WatchPublishersOf(Participant* participant,
+                                             const std::vector<std::string>& topics,
+                                             double deadline_s, const Clock* clock) {
+  return std::make_unique<PeerWatch>(
+      NodePublishersOf(topics), deadline_s, clock,
+      [participant, topics] {
+        return PublishersMetOnTopics(
+            topics, [participant](const std::string& t) { return participant->MatchedRolesOn(t); },
+            participant->MatchedRoles());
+      },
+      participant->options().discovery_restarts,
+      [participant](const std::string& role) {
+        // no node watches a recorder: none of them gives up first
+        return PeerWatch::Seen{static_cast<int>(participant->DiscoveredOfRole(role).size()), false};
+      },
+      [participant, topics](const std::string& role) {
+        std::string unmatched;
+        for (const std::string& topic : topics) {
+          if (!MayPublish(role, topic)) continue;
+          const std::vector<std::string> on = participant->MatchedRolesOn(topic);
+          if (std::find(on.begin(), on.end(), role) == on.end()) {
+            unmatched += (unmatched.empty() ? "" : ", ") + topic;
+          }
+        }
+        return std::to_string(participant->DiscoveredOfRole(role).size()) +
+               " participant(s) discovered, unmatched on " + unmatched;
+      });
 }
 
 std::unique_ptr<PeerWatch> WatchPeersOf(Participant* participant, const std::string& role,

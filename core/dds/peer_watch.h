@@ -93,11 +93,26 @@ std::vector<std::string> RolesMetOnEveryTopic(
     const std::function<std::vector<std::string>(const std::string& topic)>& matched_on,
     const std::vector<std::string>& anywhere);
 
+// What a recorder of `topics` (core/dds/recorder.h) has to meet: the node roles that may publish
+// one of them, in the table's order; and of those, the ones matched (`matched_on`) on every one
+// of `topics` they may publish ("replayer" first if one is matched on any: it speaks for all).
+std::vector<std::string> NodePublishersOf(const std::vector<std::string>& topics);
+std::vector<std::string> PublishersMetOnTopics(
+    const std::vector<std::string>& topics,
+    const std::function<std::vector<std::string>(const std::string& topic)>& matched_on,
+    const std::vector<std::string>& anywhere);
+
 class Participant;
 // The watch of a node of `role` over `participant`: PeersOf(role), its matched roles, the
 // restarts its options say, and `deadline_s` (0: it never stalls).
 std::unique_ptr<PeerWatch> WatchPeersOf(Participant* participant, const std::string& role,
                                         double deadline_s, const Clock* clock);
+
+// The watch of a recorder of `topics` over `participant`: NodePublishersOf(topics), met by
+// PublishersMetOnTopics, the restarts its options say, and `deadline_s` (0: it never stalls).
+std::unique_ptr<PeerWatch> WatchPublishersOf(Participant* participant,
+                                             const std::vector<std::string>& topics,
+                                             double deadline_s, const Clock* clock);
 
 // What a node's status says of the watch: the counter discovery_restarts; past 10 s with a role
 // not met, DEGRADED, its detail saying which it waits for (a node never reports ok while it

@@ -194,5 +194,25 @@ TEST(PeerWatchTest, ARoleIsMetOnlyOnEveryTopicItSharesWithTheNode) {
       (Roles{"replayer"}));
 }
 
+// A recorder meets the node roles that publish a topic it records, each on every such topic.
+TEST(PeerWatchTest, ARecorderMeetsThePublishersOfItsTopicsOnEachOfThem) {
+  const std::string weights = TopicTraits<msg::PolicyWeights>::kName;
+  const std::string frames = TopicTraits<msg::LabelFrame>::kName;
+  const std::string chunks = TopicTraits<msg::RolloutChunk>::kName;
+  const std::string status = TopicTraits<msg::NodeStatus>::kName;
+  EXPECT_EQ(NodePublishersOf({weights}), Roles{"learner"});
+  EXPECT_EQ(NodePublishersOf({frames, weights}), (Roles{"learner", "actor"}));
+  EXPECT_EQ(NodePublishersOf({status}), (Roles{"learner", "embedder", "labeler", "actor"}));
+  EXPECT_TRUE(NodePublishersOf({}).empty());
+  std::map<std::string, Roles> on = {{weights, {"learner"}}, {frames, {"actor"}}, {chunks, {}}};
+  const auto matched_on = [&on](const std::string& t) { return on[t]; };
+  EXPECT_EQ(PublishersMetOnTopics({weights, frames}, matched_on, {}), (Roles{"learner", "actor"}));
+  // the actors' frames matched, their chunks not: the actors are not met
+  EXPECT_EQ(PublishersMetOnTopics({weights, frames, chunks}, matched_on, {}), Roles{"learner"});
+  EXPECT_EQ(
+      PublishersMetOnTopics({chunks}, [](const std::string&) { return Roles{}; }, {"replayer"}),
+      (Roles{"replayer"}));
+}
+
 }  // namespace
 }  // namespace clrvis::dds

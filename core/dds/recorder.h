@@ -6,6 +6,13 @@
 // outright leaves a file readable up to then; a stop drains what the readers already hold
 // (acknowledged to their writers) into the capture before closing it. Runs on the thread that
 // calls Run().
+//
+// Discovery that recovers: once it has discovered a participant of one of a run's nodes, it has
+// to meet, within dds.discovery_deadline_s (core/dds/peer_watch.h), every node role that
+// publishes a topic it records, on each such topic; past it, it makes a new participant (a DDS
+// Security handshake that never finished stays unfinished in Fast DDS 2.9, and a capture would
+// silently miss that role's samples), reads the old one on until the new one met them all, and
+// records each writer's sample once (by its sequence number) though both received it.
 #pragma once
 
 #include <atomic>
@@ -35,13 +42,17 @@ class Recorder {
   // Until *stop turns true or the duration has passed; then drains and closes the capture.
   Status Run(const std::atomic<bool>* stop);
   size_t channels() const;
-  uint64_t messages() const { return messages_; }
+  uint64_t messages() const;
+  // new participants made after a stalled discovery, and samples received again by one of them
+  // (recorded once)
+  int discovery_restarts() const;
+  uint64_t repeated() const;
 
  private:
   struct Impl;
+  struct Session;
   explicit Recorder(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
-  uint64_t messages_ = 0;
 };
 
 }  // namespace clrvis::dds

@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 project(clrvis VERSION 0.1.0 LANGUAGES C CXX)
 
 # CLRVis over DDS: reward learning from rankings of clusters of states on a t-SNE map, as a
-# distributed actor/learner system over Fast DDS. See README.md and shared/DESIGN.md.
+# distributed actor/learner system over Fast DDS. See README.md and docs/design.md.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -37,7 +37,7 @@ struct DdsConfig {
   int domain_id = 0;         // 0..232 (RTPS port mapping limit)
   std::string profile_file;  // empty: $CLRVIS_DDS_PROFILE, else the built-in profile
   std::string profile = "clrvis_participant";
-  // actors across hosts (README, "Actors across hosts"): unicast peers ("a.b.c.d[:port]") or a
+  // actors across hosts (docs/running.md, "Actors across hosts"): unicast peers ("a.b.c.d[:port]") or a
   // discovery server ("a.b.c.d:port"); empty: multicast discovery only
   std::vector<std::string> peers;
   std::string discovery_server;

@@ -61,7 +61,10 @@ install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/clrvis/configs
 install(FILES profiles/clrvis.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/clrvis/profiles)
 install(FILES plot_experiment.gp plot_break_even.gp plot_run.gp plot_oracle.gp
         DESTINATION ${CMAKE_INSTALL_DATADIR}/clrvis/plots)
-install(FILES ${CLRVIS_SOURCE_ROOT}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${CLRVIS_SOURCE_ROOT}/README.md ${CLRVIS_SOURCE_ROOT}/CHANGELOG.md
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY ${CLRVIS_SOURCE_ROOT}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs
+        FILES_MATCHING PATTERN "*.md")
 
 clrvis_test(run_config_test SOURCES run_config_test.cc DEPS clrvis_deploy)
 clrvis_test(keystore_test SOURCES keystore_test.cc DEPS clrvis_keystore clrvis_deploy)

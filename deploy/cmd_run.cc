@@ -286,7 +286,7 @@ int CheckRepeat(const RunArgs& args) {
   if (build.Flavour() != record->build.Flavour()) {
     std::printf(
         "check-repeat: this build is another flavour (%s): its bytes can differ for "
-        "that reason alone (README, Repeatability)\n",
+        "that reason alone (docs/repeatability.md)\n",
         build.Flavour().c_str());
   } else if (build.binary != record->build.binary) {
     std::printf(

@@ -65,7 +65,7 @@ struct IdentityOptions {
 StatusOr<std::string> AddIdentity(const IdentityOptions& options);
 
 // NAME's certificate in the identity CA's CRL (DIR's copy replaced atomically: copy it to
-// every host, as the README says), its folder moved to DIR/revoked/NAME.SERIAL. A participant
+// every host, as docs/running.md says), its folder moved to DIR/revoked/NAME.SERIAL. A participant
 // refuses a revoked certificate at its next handshake (Fast DDS's `identity_crl`), its own too.
 Status RevokeIdentity(const IdentityOptions& options);
 

@@ -102,6 +102,11 @@ add_dependencies(install_test clrvis)
 add_test(NAME out_of_tree_build_test
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_build.sh ${CLRVIS_SOURCE_ROOT})
 set_tests_properties(out_of_tree_build_test PROPERTIES LABELS "slow" TIMEOUT 1800)
+# every relative link of README.md, CHANGELOG.md, docs/, results/ and bench/ resolves inside
+# the repository
+add_test(NAME doc_links_test COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/doc_links.sh
+  ${CLRVIS_SOURCE_ROOT})
+set_tests_properties(doc_links_test PROPERTIES LABELS "unit")
 # `clrvis status` on a live run: every node with its host, health and counters
 clrvis_test(status_test SOURCES status_test.cc DEPS clrvis_test_support
   nlohmann_json::nlohmann_json LABELS integration system)

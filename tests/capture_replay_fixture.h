@@ -231,7 +231,7 @@ class CaptureReplayTest : public ::testing::Test {
   if (!recording_build_)                                                           \
   GTEST_SKIP() << "the captures were recorded by a build of another flavour (\""   \
                << recorded_flavour_ << "\"; this one: \"" << ThisBuild().Flavour() \
-               << "\"): their bytes are that build's (README, Repeatability); "    \
+               << "\"): their bytes are that build's (docs/repeatability.md); "    \
                   "tests/data/make_captures.sh records them with this one"
 
 }  // namespace clrvis

@@ -48,7 +48,8 @@ TEST_F(InstallTest, TheInstalledAndPackagedBinaryNeedsNoSourceTree) {
   for (const char* f :
        {"bin/clrvis", "share/clrvis/configs/reacher.yaml", "share/clrvis/configs/swimmer.yaml",
         "share/clrvis/configs/half_cheetah.yaml", "share/clrvis/profiles/clrvis.xml",
-        "share/clrvis/plots/plot_experiment.gp", "share/doc/clrvis/README.md"}) {
+        "share/clrvis/plots/plot_experiment.gp", "share/doc/clrvis/README.md",
+        "share/doc/clrvis/docs/design.md"}) {
     EXPECT_GT(Size(stage + "/" + f), 0) << f;
   }
 

@@ -139,7 +139,7 @@ TEST_F(NetnsTest, RemoteActorsJoinThroughADiscoveryServer) {
 }
 
 TEST_F(NetnsTest, RemoteActorsJoinASecureRunThroughUnicastPeers) {
-  // as the README says: the actors' host has an identity of its own (actor-host2) with per-run
+  // as docs/running.md says: the actors' host has an identity of its own (actor-host2) with per-run
   // grants only, the run permissions for its partition only (--permissions-ca), and the
   // actors' host those of `security grant` for that partition
   const std::string clrvis = testing::BuiltProgram("deploy/clrvis");

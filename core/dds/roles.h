@@ -1,5 +1,5 @@
 // The roles of a run's participants and the topics each may publish and subscribe: who may
-// say what (shared/DESIGN.md, "Repeatability and trust"). DDS Security's permissions grant each
+// say what (docs/design.md, "Topics and QoS"). DDS Security's permissions grant each
 // role exactly these topics (deploy/security_documents.h); the same table says which role's
 // writer a control sample must come from.
 #pragma once

@@ -1,5 +1,5 @@
 // The project's topics: for each message type, its topic name, its generated PubSubType and
-// the QoS it travels with (shared/DESIGN.md, "Topics and QoS"). This header is the one place
+// the QoS it travels with (docs/design.md, "Topics and QoS"). This header is the one place
 // that says how each topic behaves; writers and readers take their QoS from here.
 #pragma once
 

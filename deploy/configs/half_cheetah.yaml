@@ -22,7 +22,7 @@ ppo:
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
-  normalize_obs: true       # not in SB3's defaults; CleanRL's wrappers (see README)
+  normalize_obs: true       # not in SB3's defaults; CleanRL's wrappers (see docs/algorithms.md)
   normalize_reward: true
   hidden: [64, 64]
   activation: tanh
@@ -44,7 +44,7 @@ actors:
 # with 6, equally spaced targets put a single cluster in the top quarter of the states, so the
 # reward model learns nothing about precision near the goal: results/README.md) and is charged
 # what the human-time model gives a 12-ranking on this env's maps (results/human_time/half_cheetah/:
-# 252.1 ± 2.0 s over rounds 0, 3 and 7; `deploy/human_time.sh`, README "The human-time model").
+# 252.1 ± 2.0 s over rounds 0, 3 and 7; `deploy/human_time.sh`, docs/algorithms.md, "The human-time model").
 # At equal human time DRLHP gets floor(252.1 / 3) = 84 comparisons a round.
 labeler:
   simulated_human:

@@ -15,8 +15,7 @@ StatusOr<EpisodeStrip> RenderEpisodeStrip(Env* env, Renderer* renderer, Snapshot
   }
   const PolicySnapshot& snapshot = policy->snapshot();
   if (snapshot.obs_dim != env->obs_dim() || snapshot.act_dim != env->act_dim()) {
-    return InvalidArgument("the policy is for " + snapshot.env + ", not " +
-                           env->spec().name);
+    return InvalidArgument("the policy is for " + snapshot.env + ", not " + env->spec().name);
   }
   constexpr int kGap = 4;
   CLRVIS_RETURN_IF_ERROR(env->Reset(seed));
@@ -41,8 +40,7 @@ StatusOr<EpisodeStrip> RenderEpisodeStrip(Env* env, Renderer* renderer, Snapshot
       const int x0 = next * (frame.width + kGap);
       for (int y = 0; y < frame.height; ++y) {
         std::copy_n(frame.rgb.begin() + static_cast<size_t>(y) * frame.width * 3, frame.width * 3,
-                    out.strip.rgb.begin() +
-                        (static_cast<size_t>(y) * out.strip.width + x0) * 3);
+                    out.strip.rgb.begin() + (static_cast<size_t>(y) * out.strip.width + x0) * 3);
       }
       ++next;
     }

@@ -21,8 +21,7 @@ PolicySnapshot ReacherPolicy(float weight) {
 
 TEST(EpisodeStripTest, AnEpisodeOfThePolicyInFramesSideBySide) {
   auto env = std::move(Env::Create("reacher", "")).value();
-  auto renderer =
-      std::move(Renderer::Create(env->model(), 64, 48, env->spec().camera)).value();
+  auto renderer = std::move(Renderer::Create(env->model(), 64, 48, env->spec().camera)).value();
   SnapshotPolicy policy(ReacherPolicy(0.1f));
   auto strip = RenderEpisodeStrip(env.get(), renderer.get(), &policy, 5, 7);
   ASSERT_TRUE(strip.ok()) << strip.status().message();

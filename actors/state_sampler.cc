@@ -65,10 +65,10 @@ StatusOr<bool> StateSampler::SampleEpisode(SnapshotPolicy* policy, const FrameSi
   const int length = env.spec().episode_length;
   CLRVIS_RETURN_IF_ERROR(env.Reset(rng()));
   // the switch step T, and the steps whose states are picked (after-step states 1..length)
-  const int switch_at =
-      request.random_policy ? 0
-      : request.mixed_policy ? std::uniform_int_distribution<int>(0, length - 1)(rng)
-                             : length;
+  const int switch_at = request.random_policy ? 0
+                        : request.mixed_policy
+                            ? std::uniform_int_distribution<int>(0, length - 1)(rng)
+                            : length;
   const int per_episode = std::min({static_cast<int>(request.states_per_episode), length,
                                     static_cast<int>(job.share - job.sampled)});
   std::vector<int> picked(length);

@@ -50,8 +50,8 @@ StatusOr<BinaryReader> BinaryReader::FromFile(const std::string& path) {
   if (!PathExists(path)) return NotFound("cannot open '" + path + "'");
   CLRVIS_ASSIGN_OR_RETURN(const std::string text, ReadFileUpTo(path, kMaxFileBytes));
   const size_t n = text.size();
-  if (n < kSealBytes || text.compare(n - sizeof(kSealTag), sizeof(kSealTag), kSealTag,
-                                     sizeof(kSealTag)) != 0) {
+  if (n < kSealBytes ||
+      text.compare(n - sizeof(kSealTag), sizeof(kSealTag), kSealTag, sizeof(kSealTag)) != 0) {
     return DataLoss("'" + path + "' does not end in its checksum: it is damaged, cut short, " +
                     "or was written by a clrvis older than its checksums");
   }

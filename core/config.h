@@ -37,8 +37,8 @@ struct DdsConfig {
   int domain_id = 0;         // 0..232 (RTPS port mapping limit)
   std::string profile_file;  // empty: $CLRVIS_DDS_PROFILE, else the built-in profile
   std::string profile = "clrvis_participant";
-  // actors across hosts (docs/running.md, "Actors across hosts"): unicast peers ("a.b.c.d[:port]") or a
-  // discovery server ("a.b.c.d:port"); empty: multicast discovery only
+  // actors across hosts (docs/running.md, "Actors across hosts"): unicast peers ("a.b.c.d[:port]")
+  // or a discovery server ("a.b.c.d:port"); empty: multicast discovery only
   std::vector<std::string> peers;
   std::string discovery_server;
   // a node that has not met every role it works with (an endpoint matched with one of each;

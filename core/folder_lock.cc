@@ -34,8 +34,8 @@ StatusOr<std::unique_ptr<FolderLock>> FolderLock::Acquire(const std::string& dir
   const std::time_t now = std::time(nullptr);
   char since[32] = {};
   std::strftime(since, sizeof(since), "%Y-%m-%d %H:%M:%S", std::localtime(&now));
-  const std::string who = "pid " + std::to_string(::getpid()) + " on " + host + " since " +
-                          since + "\n";
+  const std::string who =
+      "pid " + std::to_string(::getpid()) + " on " + host + " since " + since + "\n";
   if (::ftruncate(fd, 0) != 0) {
     return IoError("cannot write '" + path + "': " + std::strerror(errno));
   }

@@ -30,7 +30,8 @@ std::string KindOf(const std::string& base) {
   }
   if (rest.size() != 16) return "";
   for (char c : rest) {
-    if (!std::isdigit(static_cast<unsigned char>(c)) && !std::islower(static_cast<unsigned char>(c))) {
+    if (!std::isdigit(static_cast<unsigned char>(c)) &&
+        !std::islower(static_cast<unsigned char>(c))) {
       return "";
     }
   }

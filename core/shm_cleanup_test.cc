@@ -17,11 +17,11 @@ class ShmCleanupTest : public ::testing::Test {
  protected:
   void SetUp() override { ASSERT_EQ(mkdir(dir_.c_str(), 0755), 0); }
   void TearDown() override {
-    for (const char* f : {"fastrtps_00000000000000aa", "fastrtps_00000000000000aa_el",
-                          "fastrtps_00000000000000bb", "fastrtps_00000000000000bb_el",
-                          "fastrtps_00000000000000cc", "fastrtps_00000000000000cc_el",
-                          "fastrtps_port7411", "fastrtps_port7411_el",
-                          "sem.fastrtps_port7411_mutex", "unrelated_el"}) {
+    for (const char* f :
+         {"fastrtps_00000000000000aa", "fastrtps_00000000000000aa_el", "fastrtps_00000000000000bb",
+          "fastrtps_00000000000000bb_el", "fastrtps_00000000000000cc",
+          "fastrtps_00000000000000cc_el", "fastrtps_port7411", "fastrtps_port7411_el",
+          "sem.fastrtps_port7411_mutex", "unrelated_el"}) {
       unlink((dir_ + "/" + f).c_str());
     }
     rmdir(dir_.c_str());
@@ -54,10 +54,10 @@ TEST_F(ShmCleanupTest, RemovesWhatNoProcessHolds) {
 
   ShmCleanup c = CleanStaleShm(5.0, dir_);
   std::sort(c.removed.begin(), c.removed.end());
-  EXPECT_EQ(c.removed, (std::vector<std::string>{
-                           "fastrtps_00000000000000aa", "fastrtps_00000000000000aa_el",
-                           "fastrtps_port7411", "fastrtps_port7411_el",
-                           "sem.fastrtps_port7411_mutex"}));
+  EXPECT_EQ(c.removed,
+            (std::vector<std::string>{"fastrtps_00000000000000aa", "fastrtps_00000000000000aa_el",
+                                      "fastrtps_port7411", "fastrtps_port7411_el",
+                                      "sem.fastrtps_port7411_mutex"}));
   EXPECT_EQ(c.in_use, 2);
   EXPECT_TRUE(Has("fastrtps_00000000000000bb") && Has("fastrtps_00000000000000bb_el"));
   EXPECT_TRUE(Has("fastrtps_00000000000000cc") && Has("unrelated_el"));

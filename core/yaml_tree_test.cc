@@ -45,8 +45,7 @@ TEST(YamlTreeTest, AnchorsAliasesAndSecondDocumentsAreRefused) {
             "c.yaml:1: an anchor ('&name'): anchors and aliases are not supported here");
   // an alias needs its anchor first; one without is yaml-cpp's syntax error
   EXPECT_THROW(Check("a: 1\nb: *x\n"), YAML::ParserException);
-  EXPECT_EQ(Check("a: 1\n---\nb: 2\n"),
-            "c.yaml:2: more than one YAML document (a config is one)");
+  EXPECT_EQ(Check("a: 1\n---\nb: 2\n"), "c.yaml:2: more than one YAML document (a config is one)");
   // a lone comma makes yaml-cpp report documents for ever, consuming nothing: the check ends
   EXPECT_EQ(Check(","), "c.yaml:1: more than one YAML document (a config is one)");
   EXPECT_THROW(Check("a: 1\n,\n"), YAML::ParserException);
@@ -62,7 +61,8 @@ TEST(YamlTreeTest, AnAliasBombIsRefusedAtItsFirstAnchor) {
     for (int k = 0; k < 10; ++k) text += (k ? ", " : "") + prev;
     text += "]\n";
   }
-  EXPECT_EQ(Check(text), "c.yaml:1: an anchor ('&name'): anchors and aliases are not supported here");
+  EXPECT_EQ(Check(text),
+            "c.yaml:1: an anchor ('&name'): anchors and aliases are not supported here");
 }
 
 // LoadYamlFile: every malformed file is an error naming the file and line, never an exception

@@ -66,8 +66,7 @@ BoundedSeconds CrossingSeconds(const std::vector<int>& per_round, const std::vec
 
 BreakEven AnalyseBreakEven(const std::vector<Row>& rows,
                            const std::map<int, double>& modelled_seconds,
-                           double seconds_per_comparison, int resamples = 2000,
-                           uint64_t seed = 0);
+                           double seconds_per_comparison, int resamples = 2000, uint64_t seed = 0);
 
 // The seconds per ranking by M for `env` from `clrvis human-time`'s table.csv (mean_s).
 StatusOr<std::map<int, double>> ReadRankingSeconds(const std::string& table,

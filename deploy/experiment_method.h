@@ -58,8 +58,8 @@ struct ExperimentMethod {
            std::tie(o.kind, o.drlhp_total, o.drlhp_per_round, o.ranked_clusters);
   }
   bool operator==(const ExperimentMethod& o) const {
-    return kind == o.kind && drlhp_total == o.drlhp_total &&
-           drlhp_per_round == o.drlhp_per_round && ranked_clusters == o.ranked_clusters;
+    return kind == o.kind && drlhp_total == o.drlhp_total && drlhp_per_round == o.drlhp_per_round &&
+           ranked_clusters == o.ranked_clusters;
   }
 };
 

@@ -43,7 +43,7 @@ struct ExperimentPlanOptions {
   // break-even: the seconds an M-ranking is charged, by M (from `clrvis human-time`'s
   // table); an M not in it is charged the config's seconds_per_ranking
   std::map<int, double> ranking_seconds;
-  bool oracle = true;                                       // the oracle PPO jobs
+  bool oracle = true;  // the oracle PPO jobs
   // how DRLHP's reward model is trained: "paper" (its Table 1: 200 initial epochs over its
   // comparisons, 2 a round, batch 50, lr 3e-4; the initial model on states of a random policy,
   // as the appendix says) or "clrvis" (the config's reward_model and round-0 states, CLRVis's

@@ -149,10 +149,10 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
     r << line;
   }
   using Kind = ExperimentMethod::Kind;
-  auto best_of = [&summary](Kind kind, ExperimentMethod* best_method) {
+  auto best_of = [&summary](Kind wanted, ExperimentMethod* best_method) {
     double best = -INFINITY;
     for (const auto& [method, points] : summary) {
-      if (method.kind != kind) continue;
+      if (method.kind != wanted) continue;
       for (const auto& [round, p] : points) {
         if (round == kBeforeFeedback) continue;
         if (p.mean > best) {

@@ -10,7 +10,8 @@
 //                    or on a log axis from the first feedback point)
 //   methods.txt      the feedback methods in the figures' order
 // A job's rows come from its run's metrics.csv and the first row of its curve.csv
-// (learner/run_logs.h) or, for the oracle, its curve.csv; a malformed row is reported and the job's rows are left out.
+// (learner/run_logs.h) or, for the oracle, its curve.csv; a malformed row is reported and the job's
+// rows are left out.
 #pragma once
 
 #include <map>

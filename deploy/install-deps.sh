@@ -20,6 +20,8 @@ packages=(
   libzstd-dev liblz4-dev
   # tests and benchmarks; clang + compiler-rt build the MCAP reader's libFuzzer target
   libgtest-dev libgmock-dev libbenchmark-dev clang-14 libclang-rt-14-dev
+  # the sources' format, checked by the suite (tests/format_check.sh)
+  clang-format
   # reference tools used by tests, benchmarks and figures (plots)
   python3-numpy python3-sklearn gnuplot-nox  # (sklearn: bench/tsne_vs_sklearn.py, ward_vs_sklearn.py)
   # the labeling page: Node.js builds it (esbuild), Chromium runs its browser test

@@ -20,6 +20,19 @@
 namespace clrvis::cli {
 namespace {
 
+// the options of a keystore at `dir` (its CA folder the default), and of its identity `name`
+KeystoreOptions KeystoreAt(const std::string& dir) {
+  KeystoreOptions o;
+  o.dir = dir;
+  return o;
+}
+IdentityOptions IdentityNamed(const std::string& dir, const std::string& name) {
+  IdentityOptions o;
+  o.dir = dir;
+  o.name = name;
+  return o;
+}
+
 std::string Text(const std::string& path) { return ReadFileUpTo(path, 1 << 20).value(); }
 
 class KeystoreTest : public ::testing::Test {
@@ -43,7 +56,7 @@ class KeystoreTest : public ::testing::Test {
 };
 
 TEST_F(KeystoreTest, EveryNodeRoleHasAnIdentityOfOneCaAndPermissionsOfTheOther) {
-  auto subject = InitKeystore({dir_});
+  auto subject = InitKeystore(KeystoreAt(dir_));
   ASSERT_TRUE(subject.ok()) << subject.status().ToString();
   EXPECT_NE(subject->find("CN=CLRVis identity CA"), std::string::npos) << *subject;
   const dds::KeystoreFiles top = Top();
@@ -121,7 +134,7 @@ TEST_F(KeystoreTest, EveryNodeRoleHasAnIdentityOfOneCaAndPermissionsOfTheOther) 
 }
 
 TEST_F(KeystoreTest, ADocumentSignedByANodesOwnKeyDoesNotVerify) {
-  ASSERT_TRUE(InitKeystore({dir_}).ok());
+  ASSERT_TRUE(InitKeystore(KeystoreAt(dir_)).ok());
   // CVE-2023-24010's class: the actor signs itself permissions with its own key; its
   // certificate chains to the identity CA, never to the permissions CA it is checked against
   const dds::KeystoreFiles actor = dds::KeystoreFilesOf(dir_, "actor");
@@ -133,15 +146,15 @@ TEST_F(KeystoreTest, ADocumentSignedByANodesOwnKeyDoesNotVerify) {
 }
 
 TEST_F(KeystoreTest, NothingIsOverwrittenAndAnotherKeystoreHasOtherCas) {
-  ASSERT_TRUE(InitKeystore({dir_}).ok());
+  ASSERT_TRUE(InitKeystore(KeystoreAt(dir_)).ok());
   const std::string ca = Text(Top().identity_ca);
-  const Status again = InitKeystore({dir_}).status();
+  const Status again = InitKeystore(KeystoreAt(dir_)).status();
   EXPECT_EQ(again.code(), StatusCode::kAlreadyExists) << again.ToString();
   EXPECT_EQ(Text(Top().identity_ca), ca);
   // the CA folder inside the keystore is refused
   EXPECT_EQ(InitKeystore({root_ + "/inside", root_ + "/inside/ca"}).status().code(),
             StatusCode::kInvalidArgument);
-  ASSERT_TRUE(InitKeystore({root_ + "/other"}).ok());
+  ASSERT_TRUE(InitKeystore(KeystoreAt(root_ + "/other")).ok());
   const dds::KeystoreFiles other = dds::KeystoreFilesOf(root_ + "/other", "");
   EXPECT_FALSE(
       dds::VerifyIssuedBy(Text(dir_ + "/identities/actor/cert.pem"), Text(other.identity_ca)).ok());
@@ -154,7 +167,7 @@ TEST_F(KeystoreTest, NothingIsOverwrittenAndAnotherKeystoreHasOtherCas) {
 }
 
 TEST_F(KeystoreTest, AnIdentityIsAddedRevokedAndRenewed) {
-  ASSERT_TRUE(InitKeystore({dir_}).ok());
+  ASSERT_TRUE(InitKeystore(KeystoreAt(dir_)).ok());
   auto subject = AddIdentity({dir_, "", "actor-host3", "actor", 30});
   ASSERT_TRUE(subject.ok()) << subject.status().ToString();
   EXPECT_EQ(subject->rfind("CN=actor-host3,OU=actor,", 0), 0u) << *subject;
@@ -174,7 +187,7 @@ TEST_F(KeystoreTest, AnIdentityIsAddedRevokedAndRenewed) {
   EXPECT_EQ(dds::RoleOfIdentity(dir_, "recorder").value(), "recorder");
 
   // revoked: in the CRL, no longer valid against it, gone from identities/
-  ASSERT_TRUE(RevokeIdentity({dir_, "", "actor-host3"}).ok());
+  ASSERT_TRUE(RevokeIdentity(IdentityNamed(dir_, "actor-host3")).ok());
   const std::string serial = pki::FactsOf(cert).value().serial_hex;
   const std::vector<std::string> revoked = pki::RevokedSerials(Text(Top().crl)).value();
   ASSERT_EQ(revoked.size(), 1u);
@@ -184,7 +197,7 @@ TEST_F(KeystoreTest, AnIdentityIsAddedRevokedAndRenewed) {
   EXPECT_FALSE(PathExists(host3.identity_dir));
   EXPECT_TRUE(PathExists(dir_ + "/revoked/actor-host3." + serial + "/cert.pem"));
   EXPECT_EQ(dds::CheckKeystore(dir_, "actor-host3").code(), StatusCode::kNotFound);
-  EXPECT_EQ(RevokeIdentity({dir_, "", "actor-host3"}).code(), StatusCode::kNotFound);
+  EXPECT_EQ(RevokeIdentity(IdentityNamed(dir_, "actor-host3")).code(), StatusCode::kNotFound);
 
   // renewed: a new key and certificate of the same role, the old one revoked
   const dds::KeystoreFiles learner = dds::KeystoreFilesOf(dir_, "learner");
@@ -202,7 +215,7 @@ TEST_F(KeystoreTest, AnIdentityIsAddedRevokedAndRenewed) {
 }
 
 TEST_F(KeystoreTest, TheRosterNamesEveryValidIdentityByItsGuidPrefix) {
-  ASSERT_TRUE(InitKeystore({dir_}).ok());
+  ASSERT_TRUE(InitKeystore(KeystoreAt(dir_)).ok());
   ASSERT_TRUE(AddIdentity({dir_, "", "actor-host3", "actor"}).ok());
   dds::IdentityRoster roster(dir_);
   EXPECT_EQ(roster.size(), DefaultIdentities().size() + 1);
@@ -221,14 +234,14 @@ TEST_F(KeystoreTest, TheRosterNamesEveryValidIdentityByItsGuidPrefix) {
   std::copy(start4.begin(), start4.end(), prefix.begin());
   EXPECT_TRUE(roster.Find(prefix, &who));
   EXPECT_EQ(who.name, "actor-host4");
-  ASSERT_TRUE(RevokeIdentity({dir_, "", "actor-host3"}).ok());
+  ASSERT_TRUE(RevokeIdentity(IdentityNamed(dir_, "actor-host3")).ok());
   dds::IdentityRoster after(dir_);
   std::copy(start.begin(), start.end(), prefix.begin());
   EXPECT_FALSE(after.Find(prefix, &who));
 }
 
 TEST_F(KeystoreTest, AnExportHoldsEveryCertificateTheNamedKeysAndNeverACaKey) {
-  ASSERT_TRUE(InitKeystore({dir_}).ok());
+  ASSERT_TRUE(InitKeystore(KeystoreAt(dir_)).ok());
   ASSERT_TRUE(AddIdentity({dir_, "", "actor-host3", "actor"}).ok());
   const std::string out = root_ + "/for-host3";
   ASSERT_TRUE(ExportKeystore(dir_, {"actor-host3"}, out).ok());
@@ -251,7 +264,7 @@ TEST_F(KeystoreTest, AnExportHoldsEveryCertificateTheNamedKeysAndNeverACaKey) {
 }
 
 TEST_F(KeystoreTest, AParticipantRefusesAnIncompleteOrOpenKeystoreOrOneWithAKey) {
-  ASSERT_TRUE(InitKeystore({dir_}).ok());
+  ASSERT_TRUE(InitKeystore(KeystoreAt(dir_)).ok());
   Status s = dds::CheckKeystore(dir_, "No Such");
   EXPECT_NE(s.message().find("not an identity's name"), std::string::npos) << s.ToString();
   s = dds::CheckKeystore(root_ + "/missing", "actor");

@@ -9,12 +9,10 @@ namespace clrvis {
 namespace {
 
 TEST(EmbedderCheckpointTest, AMapWithAndWithoutPositionsComesBack) {
-  const std::string path =
-      ::testing::TempDir() + "/embedder_" + std::to_string(getpid()) + ".ckpt";
+  const std::string path = ::testing::TempDir() + "/embedder_" + std::to_string(getpid()) + ".ckpt";
   MapConfig config;
   MapBuilder builder(16, config, 7);
-  for (const std::vector<float>& xy :
-       {std::vector<float>{0.5f, -1, 2, 3}, std::vector<float>{}}) {
+  for (const std::vector<float>& xy : {std::vector<float>{0.5f, -1, 2, 3}, std::vector<float>{}}) {
     PublishedMap map;
     map.round = 3;
     map.reward_model_version = 4;

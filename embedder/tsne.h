@@ -41,7 +41,7 @@ struct TsneConfig {
   // maps of this many points or more sum the repulsion on a grid (tsne_grid.h), O(N) instead
   // of O(N^2); smaller ones exactly. Above the map's size = always exact.
   int grid_min_points = 5000;
-  uint64_t seed = 0;                                 // random initialisation when pca_init is false
+  uint64_t seed = 0;  // random initialisation when pca_init is false
   Status Validate(const std::string& where, int num_points) const;
 };
 void ReadFields(YamlFields* fields, TsneConfig* out);

@@ -1,5 +1,6 @@
 // t-SNE's repulsion for large maps in O(N): the sums of TsneRepulsion (tsne_kernel.h),
-//   sum_q[i] = sum_{j != i} q_ij,   f[i] = sum_j q_ij^2 (y_i - y_j),   q_ij = 1 / (1 + |y_i - y_j|^2),
+//   sum_q[i] = sum_{j != i} q_ij,   f[i] = sum_j q_ij^2 (y_i - y_j),   q_ij = 1 / (1 + |y_i -
+//   y_j|^2),
 // split as particle-mesh methods split gravity (Hockney & Eastwood's P3M):
 //   far field: smooth kernels G1(s) ~ q and G2(s) ~ q^2 (s = |d|^2) equal to q and q^2 beyond a
 //     cut-off radius rc and, inside it, their Taylor polynomials in s at rc^2 (so G2 = -dG1/ds

@@ -19,8 +19,8 @@ struct Sums {
 
 // `clusters` 2-D Gaussian clusters of std `radius`, centres uniform in a square of side
 // `span`; the first `outliers` points thrown `far` out
-void Map(int n, int clusters, double span, double radius, int outliers, double far,
-         uint64_t seed, std::vector<float>* x, std::vector<float>* y) {
+void Map(int n, int clusters, double span, double radius, int outliers, double far, uint64_t seed,
+         std::vector<float>* x, std::vector<float>* y) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> uniform(-span / 2, span / 2);
   std::normal_distribution<double> normal(0.0, radius);
@@ -58,8 +58,8 @@ Errors Compare(const std::vector<float>& x, const std::vector<float>& y) {
   for (int i = 0; i < n; ++i) {
     z += exact.sum_q[i];
     z_grid += grid.sum_q[i];
-    e.sum_q = std::max(e.sum_q, std::abs(static_cast<double>(grid.sum_q[i]) - exact.sum_q[i]) /
-                                    exact.sum_q[i]);
+    e.sum_q = std::max(
+        e.sum_q, std::abs(static_cast<double>(grid.sum_q[i]) - exact.sum_q[i]) / exact.sum_q[i]);
     force += std::hypot(exact.fx[i], exact.fy[i]);
     force_error += std::hypot(grid.fx[i] - exact.fx[i], grid.fy[i] - exact.fy[i]);
   }

@@ -177,9 +177,9 @@ namespace {
 // four points i of one cell against the same slots [begin, end) of other cells: the slots'
 // coordinates loaded once for all four, their updates summed over the four before the store
 inline void NearPairsOfFour(const float* xi, const float* yi, int begin, int end,
-                            const float* __restrict x, const float* __restrict y, float sc,
-                            float u, float* __restrict sum_q, float* __restrict fx,
-                            float* __restrict fy, float* acc) {
+                            const float* __restrict x, const float* __restrict y, float sc, float u,
+                            float* __restrict sum_q, float* __restrict fx, float* __restrict fy,
+                            float* acc) {
   const float u2 = u * u, u3 = u2 * u, u4 = u3 * u;
   const float x0 = xi[0], x1 = xi[1], x2 = xi[2], x3 = xi[3];
   const float y0 = yi[0], y1 = yi[1], y2 = yi[2], y3 = yi[3];
@@ -191,23 +191,23 @@ inline void NearPairsOfFour(const float* xi, const float* yi, int begin, int end
   for (int j = begin; j < padded_end; ++j) {
     const float xj = x[j], yj = y[j];
     float cq = 0.f, cx = 0.f, cy = 0.f;
-#define CLRVIS_NEAR_PAIR(XI, YI, Q, A, B)                          \
-  {                                                                \
-    const float dx = XI - xj, dy = YI - yj;                        \
-    const float s = dx * dx + dy * dy;                             \
-    const float q = 1.f / (1.f + s);                               \
-    const float t = s - sc;                                        \
-    const float g1 = u + t * (-u2 + t * (u3 - u4 * t));            \
-    const float g2 = u2 + t * (-2.f * u3 + 3.f * u4 * t);          \
-    const bool inside = s < sc && j < end;                         \
-    const float c1 = inside ? q - g1 : 0.f;                        \
-    const float c2 = inside ? q * q - g2 : 0.f;                    \
-    Q += c1;                                                       \
-    A += c2 * dx;                                                  \
-    B += c2 * dy;                                                  \
-    cq += c1;                                                      \
-    cx += c2 * dx;                                                 \
-    cy += c2 * dy;                                                 \
+#define CLRVIS_NEAR_PAIR(XI, YI, Q, A, B)                 \
+  {                                                       \
+    const float dx = XI - xj, dy = YI - yj;               \
+    const float s = dx * dx + dy * dy;                    \
+    const float q = 1.f / (1.f + s);                      \
+    const float t = s - sc;                               \
+    const float g1 = u + t * (-u2 + t * (u3 - u4 * t));   \
+    const float g2 = u2 + t * (-2.f * u3 + 3.f * u4 * t); \
+    const bool inside = s < sc && j < end;                \
+    const float c1 = inside ? q - g1 : 0.f;               \
+    const float c2 = inside ? q * q - g2 : 0.f;           \
+    Q += c1;                                              \
+    A += c2 * dx;                                         \
+    B += c2 * dy;                                         \
+    cq += c1;                                             \
+    cx += c2 * dx;                                        \
+    cy += c2 * dy;                                        \
   }
     CLRVIS_NEAR_PAIR(x0, y0, q0, a0, b0)
     CLRVIS_NEAR_PAIR(x1, y1, q1, a1, b1)
@@ -245,8 +245,7 @@ void TsneNearField(int cells, const int* __restrict cell_start, const int* __res
       float acc[12] = {0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f};
       NearPairsOfFour(x + i, y + i, last, r[0], x, y, sc, u, sum_q, fx, fy, acc);
       for (int row = 1; row <= TsneNearFieldReach; ++row) {
-        NearPairsOfFour(x + i, y + i, r[2 * row - 1], r[2 * row], x, y, sc, u, sum_q, fx, fy,
-                        acc);
+        NearPairsOfFour(x + i, y + i, r[2 * row - 1], r[2 * row], x, y, sc, u, sum_q, fx, fy, acc);
       }
       for (int k = 0; k < 4; ++k) {
         sum_q[i + k] += acc[k];

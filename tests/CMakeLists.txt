@@ -107,6 +107,10 @@ set_tests_properties(out_of_tree_build_test PROPERTIES LABELS "slow" TIMEOUT 180
 add_test(NAME doc_links_test COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/doc_links.sh
   ${CLRVIS_SOURCE_ROOT})
 set_tests_properties(doc_links_test PROPERTIES LABELS "unit")
+# every C++ source as clang-format (.clang-format) writes it
+add_test(NAME format_test COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh
+  ${CLRVIS_SOURCE_ROOT})
+set_tests_properties(format_test PROPERTIES LABELS "unit")
 # `clrvis status` on a live run: every node with its host, health and counters
 clrvis_test(status_test SOURCES status_test.cc DEPS clrvis_test_support
   nlohmann_json::nlohmann_json LABELS integration system)

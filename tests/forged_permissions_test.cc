@@ -61,8 +61,8 @@ std::string AttackersKeystore(const std::string& keys, const std::string& name,
   const dds::KeystoreFiles by = dds::KeystoreFilesOf(dir, signer);
   const cli::pki::KeyAndCertificate key{testing::ReadFile(by.key), testing::ReadFile(by.cert)};
   const std::string subject = cli::pki::FactsOf(testing::ReadFile(actor.cert)).value().subject;
-  const dds::RoleTopics everything{"actor", dds::FindRole("replayer")->publish,
-                                   dds::FindRole("recorder")->subscribe, {}};
+  const dds::RoleTopics everything{
+      "actor", dds::FindRole("replayer")->publish, dds::FindRole("recorder")->subscribe, {}};
   const std::string permissions =
       cli::PermissionsXml(everything, subject, "2020-01-01T00:00:00", "2099-01-01T00:00:00", {"*"});
   std::ofstream(actor.permissions) << cli::pki::SignDocument(permissions, key).value();

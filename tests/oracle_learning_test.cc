@@ -1,8 +1,8 @@
 // PPO on the oracle reward clearly solves each task, with the shipped configs, against a
 // uniform random policy measured in the same test. Thresholds are what a visibly solved task
-// scores (see docs/algorithms.md, "Oracle baseline"): Reacher holds the fingertip on the target after the
-// approach (random ~ -10); Swimmer curls into a horseshoe with both rotors near their limits
-// (max ~3046, random ~ 0 +- 500); HalfCheetah stands on its head within 0.3 rad of 1.25 on
+// scores (see docs/algorithms.md, "Oracle baseline"): Reacher holds the fingertip on the target
+// after the approach (random ~ -10); Swimmer curls into a horseshoe with both rotors near their
+// limits (max ~3046, random ~ 0 +- 500); HalfCheetah stands on its head within 0.3 rad of 1.25 on
 // average (random ~ -1250).
 #include <gtest/gtest.h>
 

@@ -47,7 +47,8 @@ StatusOr<T> DecodeCaptured(const std::string& bytes) {
     ok = false;
   }
   if (!ok) {
-    return InvalidArgument(std::string(TopicTraits<T>::kName) + ": a captured message that does "
+    return InvalidArgument(std::string(TopicTraits<T>::kName) +
+                           ": a captured message that does "
                            "not decode");
   }
   return sample;

@@ -15,11 +15,25 @@ set(fuzz_flags -std=c++17 -O1 -g -fno-omit-frame-pointer -fno-sanitize-recover=u
     -I${CLRVIS_SOURCE_ROOT} -I${fuzz_idl_dir} -isystem /usr/include/eigen3
     -isystem /usr/include/opencv4)
 
-# clrvis_fuzz_object(SOURCE OUT): SOURCE compiled for fuzzing (coverage and sanitizers), once
-# however many fuzzers use it, as its own build step (so they build in parallel)
-function(clrvis_fuzz_object source out)
+# clrvis_fuzz_object(FUZZER SOURCE OUT): SOURCE compiled for fuzzing (coverage and sanitizers)
+# as its own build step (so they build in parallel). With Ninja once however many fuzzers use
+# it; with another generator (Unix Makefiles) once per fuzzer, as a rule's output listed in two
+# targets that build in parallel would be made by both at once.
+if(CMAKE_GENERATOR MATCHES "Ninja")
+  set(fuzz_shared_objects TRUE)
+else()
+  set(fuzz_shared_objects FALSE)
+endif()
+function(clrvis_fuzz_object fuzzer source out)
   string(MAKE_C_IDENTIFIER ${source} id)
-  set(obj ${CMAKE_CURRENT_BINARY_DIR}/obj/${id}.o)
+  if(fuzz_shared_objects)
+    set(dir ${CMAKE_CURRENT_BINARY_DIR}/obj)
+  else()
+    set(dir ${CMAKE_CURRENT_BINARY_DIR}/obj/${fuzzer})
+    set(id ${fuzzer}_${id})
+  endif()
+  file(MAKE_DIRECTORY ${dir})  # Ninja makes an output's folder; Make does not
+  set(obj ${dir}/${id}.o)
   get_property(done GLOBAL PROPERTY clrvis_fuzz_${id})
   if(NOT done)
     add_custom_command(OUTPUT ${obj}
@@ -40,7 +54,7 @@ function(clrvis_fuzzer name)
   cmake_parse_arguments(F "" "" "SOURCES;LIBS;AFTER" ${ARGN})
   set(objects)
   foreach(source ${CLRVIS_SOURCE_ROOT}/tests/fuzz/${name}.cc ${F_SOURCES} ${fuzz_common})
-    clrvis_fuzz_object(${source} obj)
+    clrvis_fuzz_object(${name} ${source} obj)
     list(APPEND objects ${obj})
   endforeach()
   set(out ${CMAKE_CURRENT_BINARY_DIR}/${name})

@@ -23,7 +23,7 @@ target_link_libraries(ward_bench PRIVATE clrvis_labeler clrvis_embedder)
 
 add_executable(dds_bench dds_bench.cc)
 target_compile_options(dds_bench PRIVATE ${CLRVIS_WARNINGS})
-target_link_libraries(dds_bench PRIVATE clrvis_dds clrvis_keystore)
+target_link_libraries(dds_bench PRIVATE clrvis_dds clrvis_security)
 
 add_executable(mcap_bench mcap_bench.cc)
 target_compile_options(mcap_bench PRIVATE ${CLRVIS_WARNINGS})

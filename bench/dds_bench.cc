@@ -25,7 +25,7 @@
 
 #include "core/child_process.h"
 #include "core/dds/endpoint.h"
-#include "deploy/keystore.h"
+#include "deploy/security/keystore.h"
 
 namespace clrvis {
 namespace {
@@ -312,7 +312,7 @@ int main(int argc, char** argv) {
   const int domain = 100 + static_cast<int>(getpid() % 100);
   const std::string keys = "/tmp/dds_bench_keys_" + std::to_string(getpid());
   if (security) {
-    if (Status s = cli::InitKeystore({keys}).status(); !s.ok()) {
+    if (Status s = cli::InitKeystore(cli::KeystoreAt(keys)).status(); !s.ok()) {
       std::fprintf(stderr, "dds_bench: %s\n", s.ToString().c_str());
       return 1;
     }

@@ -34,7 +34,7 @@
 #include "core/nn/reward_net.h"
 #include "core/task_spec.h"
 #include "core/thread_pool.h"
-#include "deploy/run_config.h"
+#include "deploy/run/run_config.h"
 #include "embedder/map_builder.h"
 #include "embedder/map_quality.h"
 #include "labeler/ranking_agreement.h"

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "actors/env.h"
-#include "deploy/run_config.h"
+#include "deploy/run/run_config.h"
 #include "learner/ppo_trainer.h"
 
 namespace clrvis {

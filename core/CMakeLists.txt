@@ -117,3 +117,12 @@ clrvis_library(clrvis_capture
     dds/replayer.cc
     dds/captured_rounds.cc
   DEPS clrvis_dds clrvis_mcap)
+
+# the run's web pages' HTTP server (the labeling page, the dashboard): who may use it (token,
+# cookie, Host, CSRF header, security headers) and the slow-client deadlines (cpp-httplib)
+clrvis_library(clrvis_http_guard SOURCES http/page_guard.cc DEPS clrvis_core)
+clrvis_test(page_guard_test SOURCES http/page_guard_test.cc DEPS clrvis_http_guard)
+clrvis_library(clrvis_http
+  SOURCES http/deadline_http.cc http/guarded_server.cc
+  DEPS clrvis_core clrvis_http_guard PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+clrvis_test(guarded_server_test SOURCES http/guarded_server_test.cc DEPS clrvis_http)

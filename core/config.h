@@ -1,6 +1,6 @@
 // Typed configuration of the components every node shares (environment, rendering, DDS),
 // read from YAML (rl-baselines3-zoo style: one file per environment under deploy/configs/,
-// one mapping per component; the whole file is deploy/run_config.h).
+// one mapping per component; the whole file is deploy/run/run_config.h).
 //
 // Each struct holds the documented default of every field (the paper's values where it gives
 // them) and a Validate() that says what is wrong, naming the file and the dotted field.

@@ -22,6 +22,22 @@ Status MakeDirectories(const std::string& path) {
   return Status::Ok();
 }
 
+Status MakePrivateFolder(const std::string& path) {
+  if (::mkdir(path.c_str(), 0700) != 0 && errno != EEXIST) {
+    return IoError("cannot create folder '" + path + "': " + std::strerror(errno));
+  }
+  return Status::Ok();
+}
+
+Status MakeNewPrivateFolder(const std::string& path) {
+  if (::mkdir(path.c_str(), 0700) != 0) {
+    return errno == EEXIST
+               ? AlreadyExists("'" + path + "' exists (it is never overwritten)")
+               : IoError("cannot create folder '" + path + "': " + std::strerror(errno));
+  }
+  return Status::Ok();
+}
+
 Status WriteAll(int fd, const void* data, size_t n, const std::string& path) {
   const char* bytes = static_cast<const char*>(data);
   size_t done = 0;

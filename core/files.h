@@ -13,6 +13,11 @@ namespace clrvis {
 // mkdir -p: creates `path` and its missing parents (mode 0755).
 Status MakeDirectories(const std::string& path);
 
+// mkdir of one folder readable by its owner alone (0700): MakePrivateFolder if it is not there
+// yet; MakeNewPrivateFolder refuses one that is (kAlreadyExists: it is never overwritten).
+Status MakePrivateFolder(const std::string& path);
+Status MakeNewPrivateFolder(const std::string& path);
+
 // Writes all n bytes to fd (retrying short writes and EINTR); the error names `path`.
 Status WriteAll(int fd, const void* data, size_t n, const std::string& path);
 

@@ -18,7 +18,7 @@
 # MODE=break-even sweeps CLRVis over M (RANKED, default "4,6,8,12,16"; each charged its
 # modelled seconds from results/human_time/ENV/table.csv, deploy/human_time.sh) and DRLHP over
 # comparisons per round (BUDGETS, default "10,30,100,300"), and finds the seconds per ranking
-# below which CLRVis beats DRLHP at equal human time (deploy/break_even.h), into
+# below which CLRVis beats DRLHP at equal human time (deploy/experiment/break_even.h), into
 # results/ENV-break-even/ (SEEDS defaults to 3 there):
 #   MODE=break-even ENVS="reacher half_cheetah" deploy/reproduce.sh
 # (two runs at a time use the 2-core VM better than one: results/README.md, "Time")

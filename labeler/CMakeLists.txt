@@ -30,15 +30,11 @@ add_custom_command(
   COMMENT "building the labeling page (esbuild)")
 add_test(NAME labeler_web_model_test COMMAND ${NODE_EXECUTABLE} --test ${web_dir}/test/clusters.test.mjs)
 
-# who may use the labeling page: token, cookie, Host, CSRF header, security headers
-clrvis_library(clrvis_labeler_guard SOURCES page_guard.cc DEPS clrvis_core)
-clrvis_test(page_guard_test SOURCES page_guard_test.cc DEPS clrvis_labeler_guard)
-# the human labeler's HTTP server (cpp-httplib, nlohmann-json) with the page
+# the human labeler's HTTP server (core/http's guarded server) with the page
 clrvis_library(clrvis_labeler_web
-  SOURCES deadline_http.cc guarded_server.cc human_server.cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
-  DEPS clrvis_core clrvis_labeler_guard PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+  SOURCES human_server.cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
+  DEPS clrvis_core clrvis_http PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 clrvis_test(human_server_test SOURCES human_server_test.cc DEPS clrvis_labeler_web)
-clrvis_test(guarded_server_test SOURCES guarded_server_test.cc DEPS clrvis_labeler_web)
 
 # `clrvis calibrate`: seconds per ranking from the human labeler's logs
 clrvis_library(clrvis_labeler_calibration

@@ -1,6 +1,6 @@
 // HumanLabelServer: the HTTP side of the human labeler. Serves the round's map (state ids and
 // 2-D points; never the oracle reward) and each state's rendered image, and takes the ranking
-// a person submits. Who may use it is GuardedHttpServer's (labeler/guarded_server.h: 127.0.0.1
+// a person submits. Who may use it is GuardedHttpServer's (core/http/guarded_server.h: 127.0.0.1
 // by default, the run's token once in the URL and then as a cookie, this server's own Host,
 // security headers on every answer, the port not shared), and POSTs must carry the page's
 // header (PageGuard). Request bodies are limited in size; every field of a submitted ranking is
@@ -26,9 +26,9 @@
 #include <vector>
 
 #include "core/feedback.h"
+#include "core/http/guarded_server.h"
 #include "core/ranking_log.h"
 #include "core/status.h"
-#include "labeler/guarded_server.h"
 
 namespace clrvis {
 

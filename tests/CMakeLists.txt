@@ -20,11 +20,11 @@ add_dependencies(dds_shm_test dds_peer)
 
 # DDS Security between participants of one process: keystores, authentication, permissions
 clrvis_test(secure_dds_test SOURCES secure_dds_test.cc
-  DEPS clrvis_dds clrvis_keystore clrvis_test_support LABELS integration)
+  DEPS clrvis_dds clrvis_security clrvis_test_support LABELS integration)
 clrvis_test(forged_permissions_test SOURCES forged_permissions_test.cc
-  DEPS clrvis_dds clrvis_keystore clrvis_test_support LABELS integration)
+  DEPS clrvis_dds clrvis_security clrvis_test_support LABELS integration)
 clrvis_test(frame_deal_test SOURCES frame_deal_test.cc
-  DEPS clrvis_dds clrvis_keystore clrvis_test_support LABELS integration)
+  DEPS clrvis_dds clrvis_security clrvis_test_support LABELS integration)
 
 clrvis_test(oracle_learning_test SOURCES oracle_learning_test.cc
   DEPS clrvis_deploy clrvis_learner clrvis_actors LABELS slow)

@@ -15,7 +15,7 @@
 //                         a killed actor is not started again (its slots go to the other)
 //   handshake             nothing but the simultaneous start (bench/chaos_bench tries it 20x)
 //   never_deliver         the actor on host a takes its slots and sends nothing of them
-// For each: the run finishes, and what it computed (deploy/run_compare.h: curves, metrics,
+// For each: the run finishes, and what it computed (deploy/run/run_compare.h: curves, metrics,
 // dataset, checkpoints, maps) is the same bytes as the undisturbed run's (the config on one
 // host, cached for the binary). The test prints one "chaos:" line with the fault, the seconds
 // it took and the undisturbed run's, which bench/chaos_bench collects; no time is asserted.
@@ -31,7 +31,7 @@
 #include <random>
 #include <thread>
 
-#include "deploy/run_compare.h"
+#include "deploy/run/run_compare.h"
 #include "tests/support/netns.h"
 #include "tests/support/processes.h"
 #include "tests/support/reference_run.h"

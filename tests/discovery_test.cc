@@ -3,7 +3,7 @@
 // participant after dds.discovery_deadline_s and a back-off, saying how often in its status
 // (discovery_restarts) — an actor for as long as it runs (on another host nobody else would
 // start it again), the embedder three participants in all, then exit 75 for the supervisor to
-// start it again (deploy/supervisor.h). Neither waits for ever while saying it is fine: past
+// start it again (deploy/run/supervisor.h). Neither waits for ever while saying it is fine: past
 // 10 s without its peers a node is DEGRADED, naming them.
 #include <gtest/gtest.h>
 #include <signal.h>

@@ -11,8 +11,8 @@
 
 #include "core/dds/roles.h"
 #include "core/dds/security.h"
-#include "deploy/pki.h"
-#include "deploy/security_documents.h"
+#include "deploy/security/pki.h"
+#include "deploy/security/security_documents.h"
 #include "tests/secure_dds_fixture.h"
 #include "tests/support/samples.h"
 

@@ -18,7 +18,7 @@
 #include <sstream>
 #include <thread>
 
-#include "deploy/run_compare.h"
+#include "deploy/run/run_compare.h"
 #include "tests/support/processes.h"
 #include "tests/support/status_watch.h"
 

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "actors/env.h"
-#include "deploy/run_config.h"
+#include "deploy/run/run_config.h"
 #include "learner/ppo_trainer.h"
 
 namespace clrvis {

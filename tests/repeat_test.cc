@@ -1,6 +1,6 @@
 // Repeatable runs, as a user makes them: `clrvis run` of one short Reacher config (two CLRVis
 // rounds, two actors of two envs: four rollout and sample slots) computes the same bytes
-// (deploy/run_compare.h: curve.csv, metrics.csv, comparisons.log, learner.ckpt, embedder.ckpt,
+// (deploy/run/run_compare.h: curve.csv, metrics.csv, comparisons.log, learner.ckpt, embedder.ckpt,
 // maps/) every time: run again by `clrvis run --check-repeat`; with an actor killed by SIGKILL
 // mid-rollout and restarted; with the learner killed by SIGKILL (in training, then in a
 // feedback round) and the run resumed each time; and with an actor the run did not start (on
@@ -16,8 +16,8 @@
 #include <functional>
 #include <thread>
 
-#include "deploy/run_compare.h"
-#include "deploy/run_record.h"
+#include "deploy/run/run_compare.h"
+#include "deploy/run/run_record.h"
 #include "tests/support/processes.h"
 #include "tests/support/status_watch.h"
 

@@ -10,7 +10,7 @@
 
 #include <fstream>
 
-#include "deploy/run_compare.h"
+#include "deploy/run/run_compare.h"
 #include "tests/support/hostile.h"
 #include "tests/support/processes.h"
 #include "tests/support/status_watch.h"

@@ -5,7 +5,7 @@
 //   peers_N    by unicast peers, with DDS Security (the cross-host default), or
 //   server_N   through a Fast DDS discovery server on the run's host (`--serve-discovery`;
 //              without security: Debian's fast-discovery-server has none).
-// A spread run computes the one-host run's bytes (deploy/run_compare.h: curves, metrics,
+// A spread run computes the one-host run's bytes (deploy/run/run_compare.h: curves, metrics,
 // dataset, checkpoints, maps). Each test prints one "scale:" line — placement, actors, the
 // seconds the learner took to meet all its actors (its `actors_met_ms`: discovery and
 // handshakes), the rollouts' env steps per second (the median PPO update's steps over its
@@ -19,7 +19,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "deploy/run_compare.h"
+#include "deploy/run/run_compare.h"
 #include "tests/support/netns.h"
 #include "tests/support/processes.h"
 #include "tests/support/reference_run.h"

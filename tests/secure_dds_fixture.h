@@ -14,7 +14,7 @@
 
 #include "core/dds/endpoint.h"
 #include "core/files.h"
-#include "deploy/keystore.h"
+#include "deploy/security/keystore.h"
 #include "tests/support/processes.h"
 
 namespace clrvis {

@@ -151,7 +151,7 @@ TEST_F(SecureDdsTest, ARevokedIdentityIsRefusedAtItsNextJoin) {
   ASSERT_TRUE(cli::AddIdentity({Keys(), "", "actor-lost", "actor"}).ok());
   const std::string lost_host = root_ + "/lost-host";
   ASSERT_TRUE(cli::ExportKeystore(Keys(), {"actor-lost"}, lost_host).ok());
-  ASSERT_TRUE(cli::RevokeIdentity({Keys(), "", "actor-lost"}).ok());
+  ASSERT_TRUE(cli::RevokeIdentity(cli::IdentityIn(Keys(), "actor-lost")).ok());
   // with the keystore's new CRL its own participant is refused outright
   ASSERT_TRUE(cli::ExportKeystore(Keys(), {"actor"}, root_ + "/after").ok());
   std::system(

@@ -20,7 +20,7 @@
 
 #include "core/dds/roles.h"
 #include "core/mcap/mcap.h"
-#include "deploy/run_compare.h"
+#include "deploy/run/run_compare.h"
 #include "tests/support/hostile.h"
 #include "tests/support/processes.h"
 #include "tests/support/status_watch.h"

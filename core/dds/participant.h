@@ -68,8 +68,8 @@ struct ParticipantOptions {
   std::string keystore;
   std::string identity;
   // A signed permissions document to use instead of the identity's standing one (its
-  // permissions.p7s): one run's, for its partition only (deploy/keystore.h GrantPartition).
-  // Empty: the standing one.
+  // permissions.p7s): one run's, for its partition only (deploy/security/keystore.h
+  // GrantPartition). Empty: the standing one.
   std::string permissions;
   // Without a keystore: the run's id (core/dds/run_identity.h, 14 hex digits). The
   // participant's GUID prefix then says its run and role (`identity`), and its readers take

@@ -4,7 +4,7 @@
 // only once the two participants' handshake is done, and each pair on its own after it) within
 // a deadline of its participant's creation. Past the deadline with a role never met, Check()
 // says the discovery stalled (kUnavailable, naming the roles): the node's runner makes the node
-// again with a new participant, whose handshakes start anew (deploy/cmd_nodes.cc). Fast DDS
+// again with a new participant, whose handshakes start anew (deploy/cli/cmd_nodes.cc). Fast DDS
 // 2.9 retries no handshake, so a handshake that stalled stays stalled without this. Once every
 // role was met the watch never fires again: a peer that dies later is the supervisor's and the
 // learner's to handle. A replayer meets every role (it speaks for those it recorded).

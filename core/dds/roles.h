@@ -1,7 +1,7 @@
 // The roles of a run's participants and the topics each may publish and subscribe: who may
 // say what (docs/design.md, "Topics and QoS"). DDS Security's permissions grant each
-// role exactly these topics (deploy/security_documents.h); the same table says which role's
-// writer a control sample must come from.
+// role exactly these topics (deploy/security/security_documents.h); the same table says which
+// role's writer a control sample must come from.
 #pragma once
 
 #include <string>
@@ -50,7 +50,7 @@ std::vector<std::string> SharedTopics(const std::string& role, const std::string
 
 // Capture partitions: those whose name starts with kCapturePartitionPrefix ("capture-ours").
 // Under DDS Security a replayer may publish only in them (its permissions say so,
-// deploy/security_documents.h) and a run's partition is never one, so no replayed capture
+// deploy/security/security_documents.h) and a run's partition is never one, so no replayed capture
 // reaches a live run's readers.
 inline constexpr char kCapturePartitionPrefix[] = "capture-";
 bool IsCapturePartition(const std::string& partition);
@@ -63,7 +63,7 @@ bool IsCapturePartition(const std::string& partition);
 // partition "", so a name is needed.)
 inline constexpr char kNoRunPartition[] = "clrvis-granted-per-run";
 
-// The partitions `role`'s standing permissions grant (deploy/security_documents.h): a
+// The partitions `role`'s standing permissions grant (deploy/security/security_documents.h): a
 // replayer's, the capture partitions ("capture-*"); any other role's, every partition ("*": a
 // run's is random, and `clrvis run --permissions-ca` narrows it to one run's), or, with
 // `per_run_only`, kNoRunPartition alone.

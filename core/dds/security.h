@@ -1,6 +1,6 @@
 // DDS Security for a run's participants (Fast DDS's builtin plugins: PKI-DH authentication,
 // Access-Permissions access control, AES-GCM-GMAC cryptography), from a runtime keystore made
-// by `clrvis security init DIR` (deploy/keystore.h):
+// by `clrvis security init DIR` (deploy/security/keystore.h):
 //
 //   DIR/identity_ca.cert.pem             the identity CA: it issues the nodes' certificates
 //   DIR/permissions_ca.cert.pem          the permissions CA: it signs the governance and every

@@ -1,4 +1,4 @@
-// The run's dashboard: asks the launcher's GET /api/state (deploy/dashboard_data.h) every two
+// The run's dashboard: asks the launcher's GET /api/state (deploy/dashboard/dashboard_data.h) every two
 // seconds and redraws, without reloading: the oracle return against env steps (the learner's
 // PPO updates, and an oracle PPO run's when the run was given one) and against human seconds
 // (per feedback round, with the oracle run's final return as a line), the reward model's

@@ -1,0 +1,17 @@
+# `clrvis experiment`: its methods, plan, job scheduler and progress, results, report,
+# statistics and the break-even sweep
+clrvis_library(clrvis_experiment
+  SOURCES
+    experiment_method.cc
+    experiment_plan.cc
+    job_scheduler.cc
+    job_progress.cc
+    experiment_results.cc
+    experiment_report.cc
+    experiment_stats.cc
+    break_even.cc
+  DEPS clrvis_run)
+clrvis_test(experiment_report_test SOURCES experiment_report_test.cc experiment_stats_test.cc
+  break_even_test.cc DEPS clrvis_experiment)
+clrvis_test(experiment_plan_test SOURCES experiment_plan_test.cc job_scheduler_test.cc
+  job_progress_test.cc experiment_results_test.cc DEPS clrvis_experiment)

@@ -1,0 +1,156 @@
+#include "deploy/experiment/experiment_plan.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+
+#include "core/files.h"
+#include "core/yaml_fields.h"
+
+namespace clrvis::cli {
+namespace {
+
+using Kind = ExperimentMethod::Kind;
+
+// The job's run config: the experiment's with its seed and labeler set for the method.
+YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base,
+                     const JobSpec& job) {
+  // the text LoadRunConfig checked (CheckYamlTree) and read into `base`
+  YAML::Node root = YAML::LoadFile(options.config);
+  root["env"]["seed"] = base.env.seed + static_cast<uint64_t>(job.seed);
+  if (job.method.kind == Kind::kClrvis) {
+    root["labeler"]["kind"] = "simulated";
+    if (const int m = job.method.ranked_clusters; m > 0) {
+      root["labeler"]["simulated_human"]["ranked_clusters"] = m;
+      const auto seconds = options.ranking_seconds.find(m);
+      if (seconds != options.ranking_seconds.end()) {
+        root["labeler"]["simulated_human"]["seconds_per_ranking"] = seconds->second;
+      }
+    }
+    if (job.rounds != base.learner.rounds) root["learner"]["rounds"] = job.rounds;
+    return root;
+  }
+  root["labeler"]["kind"] = "drlhp";
+  YAML::Node drlhp = root["labeler"]["drlhp"];
+  if (job.method.drlhp_per_round > 0) {  // B comparisons a round: B * 3 s of CLRVis's time
+    drlhp["mode"] = "equal_time";
+    drlhp["clrvis_seconds_per_round"] =
+        job.method.drlhp_per_round * base.labeler.drlhp.seconds_per_comparison;
+  } else if (options.mode == ExperimentMode::kShort) {
+    drlhp["mode"] = "equal_time";
+    drlhp["clrvis_seconds_per_round"] = base.labeler.simulated_human.seconds_per_ranking;
+  } else {
+    drlhp["mode"] = "schedule";
+    drlhp["schedule"]["total"] = job.method.drlhp_total;
+    drlhp["schedule"]["rounds"] = base.learner.rounds - 1;
+    drlhp["schedule"]["steps_per_round"] = base.learner.feedback_interval;
+  }
+  if (options.drlhp_training == "paper") {  // the paper's Table 1 and appendix "DRLHP"
+    YAML::Node model = root["reward_model"];
+    model["schedule"] = "epochs";
+    model["initial_epochs"] = 200;
+    model["epochs_per_round"] = 2;
+    model["batch_size"] = 50;
+    model["learning_rate"] = 3e-4;
+    root["learner"]["first_round_states"] = "random";
+  }
+  return root;
+}
+
+}  // namespace
+
+const char* ExperimentModeName(ExperimentMode mode) {
+  switch (mode) {
+    case ExperimentMode::kShort:
+      return "short";
+    case ExperimentMode::kLong:
+      return "long";
+    case ExperimentMode::kBreakEven:
+      return "break-even";
+  }
+  return "?";
+}
+
+bool JobSpec::finished() const { return PathExists(dir + "/DONE"); }
+
+std::vector<JobSpec> PlanJobs(const ExperimentPlanOptions& options, const RunConfig& base) {
+  std::vector<ExperimentMethod> methods;
+  if (options.mode == ExperimentMode::kBreakEven) {
+    for (int m : options.ranked_clusters) methods.push_back(ExperimentMethod::Clrvis(m));
+    for (int b : options.drlhp_per_round) methods.push_back(ExperimentMethod::DrlhpPerRound(b));
+  } else {
+    methods.push_back(ExperimentMethod::Clrvis());
+    if (options.mode == ExperimentMode::kShort) {
+      methods.push_back(ExperimentMethod::Drlhp());
+    } else {
+      for (int64_t total : options.drlhp_totals) {
+        methods.push_back(ExperimentMethod::Drlhp(total));
+      }
+    }
+    if (options.oracle) methods.push_back(ExperimentMethod::Oracle());
+  }
+  std::vector<JobSpec> jobs;
+  for (int seed = 0; seed < options.seeds; ++seed) {
+    for (const ExperimentMethod& m : methods) {
+      JobSpec j;
+      j.method = m;
+      j.seed = seed;
+      j.rounds = m.kind == Kind::kClrvis && options.clrvis_rounds > 0 ? options.clrvis_rounds
+                                                                      : base.learner.rounds;
+      j.name = m.Name() + "-s" + std::to_string(seed);
+      j.dir = options.out + "/jobs/" + j.name;
+      jobs.push_back(j);
+    }
+  }
+  return jobs;
+}
+
+Status WriteJobConfig(const ExperimentPlanOptions& options, const RunConfig& base,
+                      const JobSpec& job) {
+  const YAML::Node root = JobConfig(options, base, job);
+  CLRVIS_RETURN_IF_ERROR(MakeDirectories(job.dir));
+  const std::string path = job.dir + "/config.yaml";
+  std::ofstream out(path);
+  out << "# written by clrvis experiment from " << options.config << " for " << job.name << "\n"
+      << YAML::Dump(root) << "\n";
+  if (!out) return IoError("cannot write '" + path + "'");
+  out.close();
+  return LoadRunConfig(path).status();  // and it must load as a run config
+}
+
+Status CheckFinishedJob(const ExperimentPlanOptions& options, const RunConfig& base,
+                        const JobSpec& job) {
+  if (!job.method.takes_feedback()) return Status::Ok();  // runs the experiment's config
+  const std::string path = job.dir + "/config.yaml";
+  CLRVIS_ASSIGN_OR_RETURN(const YAML::Node ran, LoadYamlFile(path));
+  if (YAML::Dump(ran) == YAML::Dump(JobConfig(options, base, job))) return Status::Ok();
+  return FailedPrecondition("the finished job " + job.name + " ran another config (" + path +
+                            ") than this invocation asks for (a changed " + options.config +
+                            " or option): give a new --out, or delete " + job.dir +
+                            " to run it again");
+}
+
+JobCommand CommandOf(const ExperimentPlanOptions& options, const RunConfig& base,
+                     const JobSpec& job, const std::string& clrvis) {
+  const std::string run = job.run_dir();
+  if (!job.method.takes_feedback()) {  // an oracle job goes on from its last checkpoint
+    JobCommand c{{clrvis, "oracle", "--env", base.env.name, "--config", options.config, "--steps",
+                  std::to_string(base.learner.total_steps()), "--seed",
+                  std::to_string(base.env.seed + static_cast<uint64_t>(job.seed)), "--out", run,
+                  "--frames", "0", "--save-every", std::to_string(kOracleSaveEvery)},
+                 true};
+    if (PathExists(run + "/checkpoint.ckpt")) {
+      c.argv.insert(c.argv.end(), {"--resume", run + "/checkpoint.ckpt"});
+      c.fresh = false;
+    }
+    return c;
+  }
+  if (PathExists(run + "/learner.ckpt")) {
+    return {{clrvis, "run", "--resume", run, "--status-every", "30", "--no-dashboard"}, false};
+  }
+  return {{clrvis, "run", job.dir + "/config.yaml", "--out", run, "--status-every", "30",
+           "--no-dashboard"},
+          true};
+}
+
+}  // namespace clrvis::cli

@@ -1,0 +1,87 @@
+// The plan of `clrvis experiment`: which jobs it runs and what each runs. For each seed
+// s = 0..seeds-1 (added to env.seed):
+//   clrvis-sS   a full CLRVis run (`clrvis run`, the simulated human), for clrvis_rounds rounds
+//               if given (the paper's long-term figure runs CLRVis longer than DRLHP);
+//   drlhp-sS    the same run with the DRLHP labeler (oracle comparisons, 3 s each) at CLRVis's
+//               seconds per round (short mode), or drlhp-N-sS, one per total N of comparisons
+//               over the run on DRLHP's schedule (long mode); its reward model trained as
+//               drlhp_training says (the paper's DRLHP table by default);
+//   oracle-sS   PPO on the oracle reward for the config's env steps (`clrvis oracle`).
+// The break-even mode sweeps both methods' feedback instead (deploy/experiment/break_even.h):
+//   clrvis-mM-sS  CLRVis with the simulated human ranking M clusters a map, charged the
+//                 modelled seconds of an M-ranking when given (results/human_time/);
+//   drlhp-rB-sS   DRLHP with B comparisons every round (equal_time at B * 3 s a round);
+// and no oracle jobs.
+// Each job has its folder OUT/jobs/NAME/ with its config.yaml (the experiment's config with
+// the job's seed and labeler), job.log, run/ and, once it finished, DONE. A finished job is
+// reused only if its config is the one this plan would write.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+#include "deploy/experiment/experiment_method.h"
+#include "deploy/run/run_config.h"
+
+namespace clrvis::cli {
+
+enum class ExperimentMode { kShort, kLong, kBreakEven };
+const char* ExperimentModeName(ExperimentMode mode);  // "short", "long", "break-even"
+
+struct ExperimentPlanOptions {
+  std::string config;  // the run config every job starts from
+  std::string out;     // the experiment's folder
+  ExperimentMode mode = ExperimentMode::kShort;
+  int seeds = 5;
+  std::vector<int64_t> drlhp_totals = {1000, 3000, 10000};  // long mode
+  int clrvis_rounds = 0;                                    // 0: the config's learner.rounds
+  std::vector<int> ranked_clusters = {4, 6, 8, 12, 16};     // break-even: CLRVis's M
+  std::vector<int> drlhp_per_round = {10, 30, 100};         // break-even: DRLHP's budgets
+  // break-even: the seconds an M-ranking is charged, by M (from `clrvis human-time`'s
+  // table); an M not in it is charged the config's seconds_per_ranking
+  std::map<int, double> ranking_seconds;
+  bool oracle = true;  // the oracle PPO jobs
+  // how DRLHP's reward model is trained: "paper" (its Table 1: 200 initial epochs over its
+  // comparisons, 2 a round, batch 50, lr 3e-4; the initial model on states of a random policy,
+  // as the appendix says) or "clrvis" (the config's reward_model and round-0 states, CLRVis's
+  // Table 2 settings: the comparison before issue 18)
+  std::string drlhp_training = "paper";
+};
+
+struct JobSpec {
+  std::string name;  // "clrvis-s0", "drlhp-3000-s2", "oracle-s1"
+  ExperimentMethod method;
+  int seed = 0;    // added to env.seed
+  int rounds = 0;  // of its run (the oracle's: the config's, for its steps)
+  std::string dir;
+  std::string run_dir() const { return dir + "/run"; }
+  bool finished() const;  // DONE exists
+};
+
+// The jobs, seed by seed, in method order.
+std::vector<JobSpec> PlanJobs(const ExperimentPlanOptions& options, const RunConfig& base);
+
+// Writes the job's config.yaml (it must load as a run config). Not for oracle jobs, which run
+// the experiment's config itself.
+Status WriteJobConfig(const ExperimentPlanOptions& options, const RunConfig& base,
+                      const JobSpec& job);
+// OK when the finished job's config.yaml is the one WriteJobConfig would write now; else an
+// error that names the job and what to do.
+Status CheckFinishedJob(const ExperimentPlanOptions& options, const RunConfig& base,
+                        const JobSpec& job);
+
+// The command that runs (or, from its checkpoint, resumes) the job, and whether its run folder
+// must be emptied first (a job that never checkpointed starts over). An oracle job checkpoints
+// every kOracleSaveEvery updates.
+constexpr int kOracleSaveEvery = 100;
+struct JobCommand {
+  std::vector<std::string> argv;
+  bool fresh = true;
+};
+JobCommand CommandOf(const ExperimentPlanOptions& options, const RunConfig& base,
+                     const JobSpec& job, const std::string& clrvis);
+
+}  // namespace clrvis::cli

@@ -1,0 +1,69 @@
+// What `clrvis experiment` reads off its runs: the tidy rows (one per job and round), their
+// means over seeds, and the Markdown report with the human seconds each method needs to reach
+// DRLHP's best mean return (and, when CLRVis never gets there, CLRVis's best) and the speed-up.
+#pragma once
+
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "deploy/experiment/experiment_method.h"
+
+namespace clrvis::cli {
+
+// The round of a feedback method's row at x = 0: the return of its initial policy, before any
+// feedback changed it (the first rollout's episodes; the same for every method of a seed)
+constexpr int kBeforeFeedback = -1;
+
+struct Row {
+  ExperimentMethod method;
+  int seed = 0, round = 0;  // round kBeforeFeedback: the initial policy
+  double human_seconds = 0, env_steps = 0, oracle_return = NAN;
+  // the reward model's agreement with the oracle on the round's states before it is refitted
+  // (learner metrics.csv; NaN for the oracle, round 0 and runs without the columns)
+  double heldout_agreement = NAN, heldout_agreement_top = NAN;
+};
+
+struct Point {
+  double human_seconds = 0, env_steps = 0, mean = 0, se = 0;
+  int n = 0;
+};
+
+// in the methods' order: clrvis, drlhp, drlhp-1000 before drlhp-3000, oracle
+template <typename T>
+using ByMethod = std::map<ExperimentMethod, T>;
+
+// method -> round -> the mean over the seeds that have it
+using Summary = ByMethod<std::map<int, Point>>;
+
+Summary Summarise(const std::vector<Row>& rows);
+
+// When a method's mean return first reaches a target: the human seconds (NaN: never), and
+// whether that is its first round, when all that is known is that it took at most that long.
+struct Reach {
+  double seconds = NAN;
+  bool first_round = false;
+};
+// per method but the oracle
+ByMethod<Reach> ReachSeconds(const Summary& summary, double target);
+
+// The CLRVis maps' neighbour reward gap at a round (embedder/map_quality.h), over the seeds
+// whose map of that round was read; first_seed: the seed the t-SNE progression shows
+struct MapGapPoint {
+  double ratio = 0, neighbours = 0;  // means over the seeds
+  double first_seed_ratio = NAN;
+  int seeds = 0;
+};
+
+struct ReportInfo {
+  std::string env, mode;  // mode: short or long
+  int seeds = 0, jobs = 0;
+  double job_s = 0, wall_s = 0;  // what the jobs took in all, and this invocation's wall time
+  std::map<int, MapGapPoint> map_gaps;  // by round; empty: no table
+};
+
+// The Markdown report: final returns, the speed-up tables and the reward model's agreement.
+std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const Summary& summary);
+
+}  // namespace clrvis::cli

@@ -1,0 +1,172 @@
+// The numbers `clrvis experiment` reads off its runs: means and standard errors over seeds, when
+// each method first reaches a return, and the report's speed-up lines in the short-term case
+// (CLRVis reaches DRLHP's best) and the long-term one (it does not: CLRVis's best is used).
+#include "deploy/experiment/experiment_report.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace clrvis::cli {
+namespace {
+
+ExperimentMethod M(const std::string& name) { return *ExperimentMethod::Parse(name); }
+
+Row R(const std::string& method, int seed, int round, double human, double ret) {
+  Row r;
+  r.method = M(method);
+  r.seed = seed;
+  r.round = round;
+  r.human_seconds = human;
+  r.env_steps = 1000.0 * (round + 1);
+  r.oracle_return = ret;
+  return r;
+}
+
+TEST(ExperimentReportTest, SummarisesOverSeedsWithTheStandardError) {
+  const Summary s = Summarise({R("clrvis", 0, 0, 75, -4), R("clrvis", 1, 0, 75, -2),
+                               R("clrvis", 0, 1, 150, -1), R("drlhp", 0, 0, 75, -5)});
+  const Point& p = s.at(M("clrvis")).at(0);
+  EXPECT_EQ(p.n, 2);
+  EXPECT_DOUBLE_EQ(p.mean, -3);
+  EXPECT_DOUBLE_EQ(p.human_seconds, 75);
+  EXPECT_DOUBLE_EQ(p.se, 1);  // s.d. sqrt(2) over sqrt(2)
+  EXPECT_EQ(s.at(M("clrvis")).at(1).n, 1);
+  EXPECT_DOUBLE_EQ(s.at(M("clrvis")).at(1).se, 0);
+}
+
+TEST(ExperimentReportTest, MethodsAreInTheOrderOfTheirNumbers) {
+  const Summary s = Summarise({R("oracle", 0, 0, 0, -1), R("drlhp-10000", 0, 0, 7500, -2),
+                               R("drlhp-3000", 0, 0, 2250, -2), R("clrvis", 0, 0, 75, -3),
+                               R("drlhp-1000", 0, 0, 750, -4), R("drlhp", 0, 0, 75, -4)});
+  std::vector<std::string> order;
+  for (const auto& [method, points] : s) order.push_back(method.Name());
+  EXPECT_EQ(order, (std::vector<std::string>{"clrvis", "drlhp", "drlhp-1000", "drlhp-3000",
+                                             "drlhp-10000", "oracle"}));
+  const std::string report =
+      Report({"reacher", "long", 1, 1, 1, 1, {}},
+             {R("drlhp-10000", 0, 0, 7500, -2), R("drlhp-3000", 0, 0, 2250, -2)}, s);
+  EXPECT_LT(report.find("| drlhp-3000 |"), report.find("| drlhp-10000 |")) << report;
+}
+
+TEST(ExperimentReportTest, ReachIsTheFirstRoundAtOrAboveTheTarget) {
+  const Summary s =
+      Summarise({R("clrvis", 0, 0, 75, -4), R("clrvis", 0, 1, 150, -2), R("clrvis", 0, 2, 225, -1),
+                 R("drlhp", 0, 0, 75, -3), R("oracle", 0, 1, 0, 0)});
+  const auto t = ReachSeconds(s, -2);
+  EXPECT_DOUBLE_EQ(t.at(M("clrvis")).seconds, 150);
+  EXPECT_FALSE(t.at(M("clrvis")).first_round);
+  EXPECT_TRUE(std::isnan(t.at(M("drlhp")).seconds));
+  EXPECT_EQ(t.count(M("oracle")), 0u);  // not a feedback method
+  // reached at the first round: all that is known is "at most that long"
+  EXPECT_TRUE(ReachSeconds(s, -5).at(M("clrvis")).first_round);
+  // the x = 0 point (the initial policy) is never a reach, nor a round of the report
+  std::vector<Row> rows = {R("clrvis", 0, kBeforeFeedback, 0, -1), R("clrvis", 0, 0, 75, -4),
+                           R("clrvis", 0, 1, 150, -2), R("drlhp", 0, kBeforeFeedback, 0, -1),
+                           R("drlhp", 0, 0, 75, -3)};
+  const Summary with_start = Summarise(rows);
+  EXPECT_DOUBLE_EQ(ReachSeconds(with_start, -2).at(M("clrvis")).seconds, 150);
+  EXPECT_TRUE(std::isnan(ReachSeconds(with_start, -1.5).at(M("clrvis")).seconds));
+  ReportInfo info;
+  info.env = "reacher";
+  info.mode = "long";
+  EXPECT_NE(Report(info, rows, with_start).find("| clrvis | 2 | 150 |"), std::string::npos)
+      << Report(info, rows, with_start);
+}
+
+TEST(ExperimentReportTest, ShortTermSpeedUpAtDrlhpsBest) {
+  // DRLHP's best (-2) is reached by DRLHP at 300 s and by CLRVis at 150 s: 2x
+  const std::vector<Row> rows = {R("clrvis", 0, 0, 75, -4),  R("clrvis", 0, 1, 150, -2),
+                                 R("clrvis", 0, 2, 225, -1), R("clrvis", 0, 3, 300, -1),
+                                 R("drlhp", 0, 0, 75, -5),   R("drlhp", 0, 1, 150, -4),
+                                 R("drlhp", 0, 2, 225, -3),  R("drlhp", 0, 3, 300, -2)};
+  const std::string report = Report({"reacher", "short", 1, 2, 10, 10, {}}, rows, Summarise(rows));
+  EXPECT_NE(report.find("DRLHP's best mean return (drlhp): -2."), std::string::npos) << report;
+  EXPECT_NE(report.find("| clrvis | 150 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("| drlhp | 300 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("Speed-up in human time (drlhp / clrvis): 2.00x"), std::string::npos)
+      << report;
+  EXPECT_EQ(report.find("CLRVis's best mean return"), std::string::npos) << report;
+}
+
+TEST(ExperimentReportTest, LongTermSpeedUpAtClrvissBestWhenItNeverReachesDrlhps) {
+  // CLRVis stops at -1.5 after 225 s; drlhp-3000 gets to -1 after 9000 s but passes -1.5 at
+  // 4500 s, drlhp-1000 at 3000 s: the speed-up at CLRVis's best is 3000 / 225
+  const std::vector<Row> rows = {
+      R("clrvis", 0, 0, 75, -4),          R("clrvis", 0, 1, 150, -2),
+      R("clrvis", 0, 2, 225, -1.5),       R("drlhp-1000", 0, 0, 750, -5),
+      R("drlhp-1000", 0, 1, 3000, -1.4),  R("drlhp-3000", 0, 0, 2250, -3),
+      R("drlhp-3000", 0, 1, 4500, -1.45), R("drlhp-3000", 0, 2, 9000, -1)};
+  const std::string report = Report({"reacher", "long", 1, 2, 10, 10, {}}, rows, Summarise(rows));
+  EXPECT_NE(report.find("(long-term, 1 seeds)"), std::string::npos) << report;
+  EXPECT_NE(report.find("DRLHP's best mean return (drlhp-3000): -1."), std::string::npos) << report;
+  EXPECT_NE(report.find("| clrvis | never |"), std::string::npos) << report;
+  EXPECT_NE(report.find("CLRVis's best mean return: -1.5."), std::string::npos) << report;
+  EXPECT_NE(report.find("Speed-up in human time (drlhp-1000 / clrvis): 13.33x"), std::string::npos)
+      << report;
+}
+
+TEST(ExperimentReportTest, AFirstRoundReachMakesTheSpeedUpABound) {
+  // DRLHP's first point (2250 s) is already above CLRVis's best: it needed at most 2250 s
+  const std::vector<Row> rows = {R("clrvis", 0, 0, 75, -4), R("clrvis", 0, 1, 150, -2),
+                                 R("drlhp-3000", 0, 0, 2250, -1.8),
+                                 R("drlhp-3000", 0, 1, 4500, -1)};
+  const std::string report = Report({"reacher", "long", 1, 2, 10, 10, {}}, rows, Summarise(rows));
+  EXPECT_NE(report.find("| drlhp-3000 | <= 2250 (its first round) |"), std::string::npos) << report;
+  EXPECT_NE(report.find("Speed-up in human time (drlhp-3000 / clrvis): <= 15.00x"),
+            std::string::npos)
+      << report;
+}
+
+TEST(ExperimentReportTest, AgreementIsAveragedOverTheRoundsThatHaveIt) {
+  std::vector<Row> rows = {R("clrvis", 0, 0, 75, -4), R("clrvis", 0, 1, 150, -2),
+                           R("clrvis", 0, 2, 225, -1)};
+  rows[1].heldout_agreement = 0.8;
+  rows[1].heldout_agreement_top = 0.4;
+  rows[2].heldout_agreement = 0.9;
+  rows[2].heldout_agreement_top = 0.6;  // round 0 has none (NaN): left out
+  const std::string report = Report({"reacher", "short", 1, 1, 1, 1, {}}, rows, Summarise(rows));
+  EXPECT_NE(report.find("| clrvis | 0.850 | 0.500 |"), std::string::npos) << report;
+}
+
+// The short-term report's statistics: final returns per method, the bootstrap interval of the
+// mean difference over the rounds every seed of both has, Welch's test, and the H1 verdict
+TEST(ExperimentReportTest, TheShortTermReportTestsH1) {
+  auto rows_with = [](double clrvis_ahead) {
+    std::vector<Row> rows;
+    for (int seed = 0; seed < 4; ++seed) {
+      const double noise = 0.1 * ((seed * 7) % 5 - 2);
+      for (int round = 0; round < 3; ++round) {
+        rows.push_back(
+            R("clrvis", seed, round, 75.0 * (round + 1), -3 + round + clrvis_ahead + noise));
+        rows.push_back(R("drlhp", seed, round, 75.0 * (round + 1), -3 + round - noise));
+      }
+    }
+    rows.push_back(R("clrvis", 0, 3, 300, 5));  // a round only one seed has: off the grid
+    return rows;
+  };
+  ReportInfo info;
+  info.env = "reacher";
+  info.mode = "short";
+  std::vector<Row> rows = rows_with(1.0);
+  const std::string ahead = Report(info, rows, Summarise(rows));
+  EXPECT_NE(ahead.find("## Statistics: CLRVis against DRLHP at equal human time"),
+            std::string::npos);
+  EXPECT_NE(ahead.find("Final return (round 2)"), std::string::npos) << ahead;
+  EXPECT_NE(ahead.find("Mean over the 3 rounds"), std::string::npos) << ahead;
+  EXPECT_NE(ahead.find("Welch's one-sided t-test"), std::string::npos);
+  EXPECT_NE(ahead.find("**H1 (CLRVis recovers better rewards than DRLHP with the same labeling "
+                       "time) holds at 95%**"),
+            std::string::npos)
+      << ahead;
+  rows = rows_with(0.0);
+  const std::string level = Report(info, rows, Summarise(rows));
+  EXPECT_NE(level.find("does not hold at 95%"), std::string::npos) << level;
+  info.mode = "long";  // human times differ between the methods: no equal-time grid
+  EXPECT_EQ(Report(info, rows, Summarise(rows)).find("## Statistics"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace clrvis::cli

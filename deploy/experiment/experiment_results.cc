@@ -1,0 +1,187 @@
+#include "deploy/experiment/experiment_results.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "deploy/run/csv_table.h"
+#include "embedder/map_quality.h"
+
+namespace clrvis::cli {
+namespace {
+
+using Table = CsvTable;
+int Column(const std::vector<std::string>& header, const std::string& name) {
+  return CsvColumn(header, name);
+}
+
+// The oracle's rows: one per update of its curve.csv, thinned to at most 200 points.
+std::vector<Row> OracleRows(const JobSpec& job, const Table& rows) {
+  std::vector<Row> out;
+  if (rows.size() < 2) return out;
+  const int steps = Column(rows[0], "env_steps"), ret = Column(rows[0], "oracle_return");
+  const size_t every = std::max<size_t>(1, (rows.size() - 1) / 200);
+  for (size_t k = 1; k < rows.size(); ++k) {
+    if (k % every != 0 && k + 1 != rows.size()) continue;
+    Row r;
+    r.method = job.method;
+    r.seed = job.seed;
+    r.round = static_cast<int>(k);
+    r.env_steps = std::stod(rows[k].at(steps));
+    r.oracle_return = std::stod(rows[k].at(ret));
+    out.push_back(r);
+  }
+  return out;
+}
+
+// A feedback method's rows: one per round of its metrics.csv.
+std::vector<Row> RunRows(const JobSpec& job, const Table& rows) {
+  std::vector<Row> out;
+  if (rows.size() < 2) return out;
+  const std::vector<std::string>& h = rows[0];
+  const int round = Column(h, "round"), human = Column(h, "human_seconds"),
+            steps = Column(h, "env_steps"), ret = Column(h, "oracle_return");
+  const int agree = Column(h, "heldout_agreement"), agree_top = Column(h, "heldout_agreement_top");
+  auto optional = [](const std::vector<std::string>& row, int column) {
+    return column >= 0 && column < static_cast<int>(row.size()) ? std::stod(row[column]) : NAN;
+  };
+  for (size_t k = 1; k < rows.size(); ++k) {
+    Row r;
+    r.method = job.method;
+    r.seed = job.seed;
+    r.round = std::stoi(rows[k].at(round));
+    r.human_seconds = std::stod(rows[k].at(human));
+    r.env_steps = std::stod(rows[k].at(steps));
+    r.oracle_return = std::stod(rows[k].at(ret));
+    r.heldout_agreement = optional(rows[k], agree);
+    r.heldout_agreement_top = optional(rows[k], agree_top);
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Row> ReadJobRows(const JobSpec& job) {
+  try {
+    if (!job.method.takes_feedback()) return OracleRows(job, ReadCsv(job.run_dir() + "/curve.csv"));
+    std::vector<Row> rows = RunRows(job, ReadCsv(job.run_dir() + "/metrics.csv"));
+    const Table curve = ReadCsv(job.run_dir() + "/curve.csv");
+    if (!rows.empty() && curve.size() >= 2) {  // x = 0: the first rollout's return
+      Row initial;
+      initial.method = job.method;
+      initial.seed = job.seed;
+      initial.round = kBeforeFeedback;
+      initial.oracle_return = std::stod(curve[1].at(Column(curve[0], "oracle_return")));
+      rows.insert(rows.begin(), initial);
+    }
+    return rows;
+  } catch (const std::exception& e) {  // a field that is not a number, or a missing column
+    std::fprintf(stderr, "experiment: %s: a malformed CSV row (%s); its rows are left out\n",
+                 job.name.c_str(), e.what());
+    return {};
+  }
+}
+
+std::map<int, MapGapPoint> ReadMapGaps(const std::vector<JobSpec>& jobs, const std::string& first) {
+  std::map<int, MapGapPoint> gaps;
+  for (const JobSpec& job : jobs) {
+    if (job.method.kind != ExperimentMethod::Kind::kClrvis) continue;
+    for (int round = 0; round < job.rounds; ++round) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "/maps/round_%03d.csv", round);
+      const std::string path = job.run_dir() + name;
+      const Table map = ReadCsv(path);
+      if (map.size() < 2) continue;  // no such map
+      try {
+        const int x = Column(map[0], "x"), y = Column(map[0], "y");
+        const int reward = Column(map[0], "oracle_reward");
+        if (x < 0 || y < 0 || reward < 0) throw std::invalid_argument("missing columns");
+        Eigen::MatrixXd xy(static_cast<Eigen::Index>(map.size() - 1), 2);
+        std::vector<double> r(map.size() - 1);
+        for (size_t k = 1; k < map.size(); ++k) {
+          xy(static_cast<Eigen::Index>(k - 1), 0) = std::stod(map[k].at(x));
+          xy(static_cast<Eigen::Index>(k - 1), 1) = std::stod(map[k].at(y));
+          r[k - 1] = std::stod(map[k].at(reward));
+        }
+        const MapRewardGap gap = NeighbourRewardGap(xy, r);
+        if (std::isnan(gap.ratio)) continue;
+        MapGapPoint& p = gaps[round];
+        p.ratio = (p.ratio * p.seeds + gap.ratio) / (p.seeds + 1);
+        p.neighbours = (p.neighbours * p.seeds + gap.neighbours) / (p.seeds + 1);
+        ++p.seeds;
+        if (job.name == first) p.first_seed_ratio = gap.ratio;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "experiment: %s: a malformed map (%s); left out\n", path.c_str(),
+                     e.what());
+      }
+    }
+  }
+  return gaps;
+}
+
+size_t CsvRows(const std::string& path) {
+  const size_t lines = ReadCsv(path).size();
+  return lines > 0 ? lines - 1 : 0;
+}
+
+Status WriteResults(const std::string& dir, const std::string& env, const std::vector<Row>& rows) {
+  std::ofstream csv(dir + "/results.csv");
+  csv << "method,env,seed,round,human_seconds,env_steps,oracle_return,heldout_agreement,"
+         "heldout_agreement_top\n";
+  char line[256];
+  for (const Row& r : rows) {
+    std::snprintf(line, sizeof(line), "%s,%s,%d,%d,%.3f,%.0f,%.6g,%.4f,%.4f\n",
+                  r.method.Name().c_str(), env.c_str(), r.seed, r.round, r.human_seconds,
+                  r.env_steps, r.oracle_return, r.heldout_agreement, r.heldout_agreement_top);
+    csv << line;
+  }
+  if (!csv) return IoError("cannot write '" + dir + "/results.csv'");
+  return Status::Ok();
+}
+
+Status WriteSummary(const std::string& dir, const Summary& summary) {
+  std::ofstream csv(dir + "/summary.csv");
+  csv << "method,round,human_seconds,env_steps,oracle_return_mean,oracle_return_se,seeds\n";
+  char line[256];
+  for (const auto& [method, points] : summary) {
+    for (const auto& [round, p] : points) {
+      std::snprintf(line, sizeof(line), "%s,%d,%.3f,%.0f,%.6g,%.6g,%d\n", method.Name().c_str(),
+                    round, p.human_seconds, p.env_steps, p.mean, p.se, p.n);
+      csv << line;
+    }
+  }
+  if (!csv) return IoError("cannot write '" + dir + "/summary.csv'");
+  return Status::Ok();
+}
+
+Status WriteFigureInputs(const std::string& dir, const Summary& summary, bool from_zero) {
+  // the oracle's final mean return across the human-seconds axis, from x = 0 (or, for a log
+  // axis, the first feedback point) to the last
+  double x0 = INFINITY, x1 = 0, y = NAN;
+  std::string methods;
+  for (const auto& [method, points] : summary) {
+    if (!method.takes_feedback()) {
+      if (!points.empty()) y = points.rbegin()->second.mean;
+      continue;
+    }
+    methods += (methods.empty() ? "" : " ") + method.Name();
+    for (const auto& [round, p] : points) {
+      if (round == kBeforeFeedback) continue;  // x = 0
+      x0 = std::min(x0, p.human_seconds);
+      x1 = std::max(x1, p.human_seconds);
+    }
+  }
+  if (!std::isfinite(x0) || from_zero) x0 = 0;
+  std::ofstream line(dir + "/oracle_line.csv");
+  line << x0 << "," << y << "\n" << x1 << "," << y << "\n";
+  std::ofstream names(dir + "/methods.txt");
+  names << methods << "\n";
+  if (!line || !names) return IoError("cannot write the figures' inputs in '" + dir + "'");
+  return Status::Ok();
+}
+
+}  // namespace clrvis::cli

@@ -1,0 +1,41 @@
+// What `clrvis experiment` collects from its finished jobs and writes for the figures and the
+// report:
+//   results.csv      tidy: method, env, seed, round, human_seconds, env_steps, oracle_return,
+//                    heldout_agreement, heldout_agreement_top (one row per job and round, and
+//                    for a feedback method one at x = 0, round -1: 0 s, 0 steps, the return of
+//                    its first rollout, the initial policy's; the oracle's per update, thinned
+//                    to at most 200)
+//   summary.csv      mean and standard error over seeds, per method and round
+//   oracle_line.csv  the oracle's final mean return across the human-seconds axis (from x = 0,
+//                    or on a log axis from the first feedback point)
+//   methods.txt      the feedback methods in the figures' order
+// A job's rows come from its run's metrics.csv and the first row of its curve.csv
+// (learner/run_logs.h) or, for the oracle, its curve.csv; a malformed row is reported and the job's
+// rows are left out.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+#include "deploy/experiment/experiment_plan.h"
+#include "deploy/experiment/experiment_report.h"
+
+namespace clrvis::cli {
+
+std::vector<Row> ReadJobRows(const JobSpec& job);
+
+// The neighbour reward gap of every map (RUN/maps/round_NNN.csv) of the CLRVis jobs among
+// `jobs`, by round; `first` names the job whose ratios are first_seed_ratio. A malformed map is
+// reported and left out.
+std::map<int, MapGapPoint> ReadMapGaps(const std::vector<JobSpec>& jobs, const std::string& first);
+
+// The number of rows of a CSV file without its header (rounds a job has done so far).
+size_t CsvRows(const std::string& path);
+
+Status WriteResults(const std::string& dir, const std::string& env, const std::vector<Row>& rows);
+Status WriteSummary(const std::string& dir, const Summary& summary);
+Status WriteFigureInputs(const std::string& dir, const Summary& summary, bool from_zero);
+
+}  // namespace clrvis::cli

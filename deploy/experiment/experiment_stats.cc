@@ -1,0 +1,136 @@
+#include "deploy/experiment/experiment_stats.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace clrvis::cli {
+
+Describe DescribeSample(const std::vector<double>& x) {
+  Describe d;
+  d.n = static_cast<int>(x.size());
+  if (d.n == 0) return d;
+  for (double v : x) d.mean += v / d.n;
+  double ss = 0;
+  for (double v : x) ss += (v - d.mean) * (v - d.mean);
+  d.se = d.n > 1 ? std::sqrt(ss / (d.n - 1) / d.n) : 0;
+  std::vector<double> sorted = x;
+  std::sort(sorted.begin(), sorted.end());
+  d.median = d.n % 2 ? sorted[d.n / 2] : 0.5 * (sorted[d.n / 2 - 1] + sorted[d.n / 2]);
+  return d;
+}
+
+namespace {
+
+// The continued fraction of the incomplete beta function (modified Lentz), for x < (a + 1) /
+// (a + b + 2) where it converges fast.
+double BetaContinuedFraction(double a, double b, double x) {
+  constexpr double kTiny = 1e-300, kEps = 1e-15;
+  double c = 1, d = 1 - (a + b) * x / (a + 1);
+  if (std::abs(d) < kTiny) d = kTiny;
+  d = 1 / d;
+  double f = d;
+  for (int m = 1; m <= 1000; ++m) {
+    // the even step, then the odd one
+    const double even = m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m));
+    d = 1 + even * d;
+    c = 1 + even / c;
+    if (std::abs(d) < kTiny) d = kTiny;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1 / d;
+    f *= d * c;
+    const double odd = -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1));
+    d = 1 + odd * d;
+    c = 1 + odd / c;
+    if (std::abs(d) < kTiny) d = kTiny;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1 / d;
+    const double step = d * c;
+    f *= step;
+    if (std::abs(step - 1) < kEps) break;
+  }
+  return f;
+}
+
+// I_x(a, b), the regularised incomplete beta function
+double RegularisedBeta(double x, double a, double b) {
+  if (x <= 0) return 0;
+  if (x >= 1) return 1;
+  const double log_front =
+      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
+  if (x < (a + 1) / (a + b + 2)) return std::exp(log_front) * BetaContinuedFraction(a, b, x) / a;
+  return 1 - std::exp(log_front) * BetaContinuedFraction(b, a, 1 - x) / b;
+}
+
+}  // namespace
+
+double StudentTCdf(double t, double df) {
+  if (std::isnan(t) || !(df > 0)) return std::numeric_limits<double>::quiet_NaN();
+  if (std::isinf(t)) return t > 0 ? 1.0 : 0.0;
+  // P(|T| > |t|) = I_{df / (df + t^2)}(df / 2, 1 / 2)
+  const double tail = 0.5 * RegularisedBeta(df / (df + t * t), df / 2, 0.5);
+  return t > 0 ? 1 - tail : tail;
+}
+
+Welch WelchTest(const std::vector<double>& a, const std::vector<double>& b) {
+  Welch w;
+  const Describe da = DescribeSample(a), db = DescribeSample(b);
+  if (da.n < 2 || db.n < 2) return w;
+  const double va = da.se * da.se, vb = db.se * db.se;  // variance of each mean
+  if (!(va + vb > 0)) return w;
+  w.t = (da.mean - db.mean) / std::sqrt(va + vb);
+  w.df = (va + vb) * (va + vb) / (va * va / (da.n - 1) + vb * vb / (db.n - 1));
+  w.p_greater = 1 - StudentTCdf(w.t, w.df);
+  w.valid = true;
+  return w;
+}
+
+BootstrapInterval BootstrapMeanDifference(const std::vector<std::vector<double>>& a,
+                                          const std::vector<std::vector<double>>& b, int resamples,
+                                          double alpha, uint64_t seed) {
+  BootstrapInterval out;
+  if (a.size() < 2 || b.size() < 2 || a[0].empty() || resamples < 1) return out;
+  const size_t points = a[0].size();
+  for (const auto* side : {&a, &b}) {
+    for (const std::vector<double>& run : *side) {
+      if (run.size() != points) return out;
+    }
+  }
+  // the statistic of a choice of seeds (indices into a and b)
+  auto statistic = [&](const std::vector<size_t>& ia, const std::vector<size_t>& ib) {
+    double total = 0;
+    for (size_t p = 0; p < points; ++p) {
+      double ma = 0, mb = 0;
+      for (size_t i : ia) ma += a[i][p] / ia.size();
+      for (size_t i : ib) mb += b[i][p] / ib.size();
+      total += (ma - mb) / points;
+    }
+    return total;
+  };
+  std::vector<size_t> ia(a.size()), ib(b.size());
+  for (size_t i = 0; i < ia.size(); ++i) ia[i] = i;
+  for (size_t i = 0; i < ib.size(); ++i) ib[i] = i;
+  out.estimate = statistic(ia, ib);
+  std::mt19937_64 rng(seed);
+  std::vector<double> draws(static_cast<size_t>(resamples));
+  for (double& draw : draws) {
+    for (size_t& i : ia) i = static_cast<size_t>(rng() % a.size());
+    for (size_t& i : ib) i = static_cast<size_t>(rng() % b.size());
+    draw = statistic(ia, ib);
+  }
+  std::sort(draws.begin(), draws.end());
+  auto quantile = [&](double q) {  // linear interpolation between order statistics
+    const double at = q * (draws.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(at));
+    const size_t hi = std::min(lo + 1, draws.size() - 1);
+    return draws[lo] + (at - lo) * (draws[hi] - draws[lo]);
+  };
+  out.low = quantile(alpha / 2);
+  out.high = quantile(1 - alpha / 2);
+  out.resamples = resamples;
+  out.valid = true;
+  return out;
+}
+
+}  // namespace clrvis::cli

@@ -1,0 +1,86 @@
+#include "deploy/experiment/experiment_stats.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace clrvis::cli {
+namespace {
+
+// reference values: scipy 1.10 (Debian 12), stats.t.cdf and stats.ttest_ind(equal_var=False,
+// alternative='greater')
+TEST(ExperimentStatsTest, StudentTMatchesScipy) {
+  const struct {
+    double t, df, cdf;
+  } cases[] = {{2.0, 5, 0.9490302605850709},
+               {-1.3, 2.5, 0.15024339463535397},
+               {0.5, 30, 0.6896384975574363},
+               {10, 1, 0.9682744825694464},
+               {0.0, 7, 0.5},
+               {-4.2, 12.3, 0.0005843633914385468},
+               {1e-3, 200, 0.5003984438494307}};
+  for (const auto& c : cases) {
+    EXPECT_NEAR(StudentTCdf(c.t, c.df), c.cdf, 1e-12 + 1e-10 * c.cdf) << c.t << " " << c.df;
+  }
+  EXPECT_TRUE(std::isnan(StudentTCdf(1.0, 0.0)));
+  EXPECT_EQ(StudentTCdf(INFINITY, 3), 1.0);
+}
+
+TEST(ExperimentStatsTest, WelchMatchesScipyAndRefusesDegenerateSamples) {
+  const std::vector<double> a = {-1.2, -0.8, -1.5, -0.9, -1.1, -1.0};
+  const std::vector<double> b = {-1.9, -1.4, -2.5, -1.2, -2.0};
+  const Welch w = WelchTest(a, b);
+  ASSERT_TRUE(w.valid);
+  EXPECT_NEAR(w.t, 2.8489944007838943, 1e-12);
+  EXPECT_NEAR(w.df, 5.535259883775503, 1e-10);
+  EXPECT_NEAR(w.p_greater, 0.015982058624463905, 1e-10);
+  // the other way round: the complement
+  EXPECT_NEAR(WelchTest(b, a).p_greater, 1 - 0.015982058624463905, 1e-10);
+  EXPECT_FALSE(WelchTest({1.0}, b).valid);
+  EXPECT_FALSE(WelchTest({1.0, 1.0}, {2.0, 2.0}).valid);  // no variance at all
+  const Describe d = DescribeSample(a);
+  EXPECT_EQ(d.n, 6);
+  EXPECT_NEAR(d.mean, -1.0833333333333333, 1e-12);
+  EXPECT_NEAR(d.median, -1.05, 1e-12);
+}
+
+// Runs of two methods over 4 grid points: a is ahead by 0.5 everywhere plus seed noise. The
+// interval holds the true difference, excludes 0, narrows with more seeds, and repeats.
+TEST(ExperimentStatsTest, TheBootstrapIntervalCoversTheDifferenceAndRepeats) {
+  auto runs = [](int seeds, double offset, uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, 0.3);
+    std::vector<std::vector<double>> out(seeds, std::vector<double>(4));
+    for (auto& run : out) {
+      for (int p = 0; p < 4; ++p) run[p] = -2.0 + 0.3 * p + offset + noise(rng);
+    }
+    return out;
+  };
+  const auto a = runs(10, 0.5, 1), b = runs(10, 0.0, 2);
+  const BootstrapInterval i = BootstrapMeanDifference(a, b);
+  ASSERT_TRUE(i.valid);
+  EXPECT_EQ(i.resamples, 10000);
+  EXPECT_LT(i.low, i.estimate);
+  EXPECT_GT(i.high, i.estimate);
+  EXPECT_GT(i.low, 0.0);
+  EXPECT_LT(i.low, 0.5);
+  EXPECT_GT(i.high, 0.5);
+  const BootstrapInterval again = BootstrapMeanDifference(a, b);
+  EXPECT_EQ(again.low, i.low);
+  EXPECT_EQ(again.high, i.high);
+  const BootstrapInterval wide = BootstrapMeanDifference(runs(3, 0.5, 1), runs(3, 0.0, 2));
+  EXPECT_GT(wide.high - wide.low, i.high - i.low);
+  // no difference: the interval straddles 0
+  const BootstrapInterval none = BootstrapMeanDifference(runs(10, 0.0, 3), runs(10, 0.0, 4));
+  EXPECT_LT(none.low, 0.0);
+  EXPECT_GT(none.high, 0.0);
+  // ragged or too few runs
+  auto ragged = a;
+  ragged[3].pop_back();
+  EXPECT_FALSE(BootstrapMeanDifference(ragged, b).valid);
+  EXPECT_FALSE(BootstrapMeanDifference({a[0]}, b).valid);
+}
+
+}  // namespace
+}  // namespace clrvis::cli

@@ -112,9 +112,9 @@ add_test(NAME format_test COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh
   ${CLRVIS_SOURCE_ROOT})
 set_tests_properties(format_test PROPERTIES LABELS "unit")
 # `clrvis status` on a live run: every node with its host, health and counters
-clrvis_test(status_test SOURCES status_test.cc DEPS clrvis_test_support
+clrvis_test(status_command_test SOURCES status_command_test.cc DEPS clrvis_test_support
   nlohmann_json::nlohmann_json LABELS integration system)
-add_dependencies(status_test clrvis)
+add_dependencies(status_command_test clrvis)
 # whole runs with DDS Security: strangers and another CA's nodes cannot touch them; recorded
 # and replayed with the keystore
 clrvis_test(secure_run_test SOURCES secure_run_test.cc DEPS clrvis_test_support clrvis_deploy

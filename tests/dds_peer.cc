@@ -58,48 +58,42 @@ Status AddRelay(Participant* from, Participant* to, dds::TakeLoop* loop, Relay<T
   });
 }
 
+// of a reliable topic: every echoed sample acknowledged (best-effort status has none)
+template <typename T>
+void WaitForAcknowledgments(Relay<T>* relay) {
+  if (dds::TopicTraits<T>::kKind == dds::TopicKind::kStatus) return;
+  Status s = relay->writer->WaitForAcknowledgments(std::chrono::seconds(10));
+  if (!s.ok()) std::cerr << "dds_peer: " << s.ToString() << "\n";
+}
+
 int Echo(int from_domain, int to_domain) {
   auto from = MakeParticipant(from_domain, "dds_peer-from");
   auto to = MakeParticipant(to_domain, "dds_peer-to");
   dds::TakeLoop loop;
   std::set<std::string> seen;
-  Relay<msg::PolicyWeights> r1;
-  Relay<msg::RewardModelWeights> r2;
-  Relay<msg::RolloutChunk> r3;
-  Relay<msg::SampleRequest> r4;
-  Relay<msg::LabelFrame> r5;
-  Relay<msg::StateMap> r6;
-  Relay<msg::ClusterRanking> r7;
-  Relay<msg::Comparisons> r8;
-  Relay<msg::NodeStatus> r9;
-  for (Status s : {AddRelay(from.get(), to.get(), &loop, &r1, &seen),
-                   AddRelay(from.get(), to.get(), &loop, &r2, &seen),
-                   AddRelay(from.get(), to.get(), &loop, &r3, &seen),
-                   AddRelay(from.get(), to.get(), &loop, &r4, &seen),
-                   AddRelay(from.get(), to.get(), &loop, &r5, &seen),
-                   AddRelay(from.get(), to.get(), &loop, &r6, &seen),
-                   AddRelay(from.get(), to.get(), &loop, &r7, &seen),
-                   AddRelay(from.get(), to.get(), &loop, &r8, &seen),
-                   AddRelay(from.get(), to.get(), &loop, &r9, &seen)}) {
-    if (!s.ok()) {
-      std::cerr << "dds_peer: " << s.ToString() << "\n";
-      return 1;
-    }
+  dds::PerMessageType<Relay> relays;  // one of every message type
+  Status added;
+  std::apply(
+      [&](auto&... relay) {
+        ((added = added.ok() ? AddRelay(from.get(), to.get(), &loop, &relay, &seen) : added), ...);
+      },
+      relays);
+  if (!added.ok()) {
+    std::cerr << "dds_peer: " << added.ToString() << "\n";
+    return 1;
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   Status run = loop.Run(std::chrono::milliseconds(20), [&] {
-    if (seen.size() == 9 || std::chrono::steady_clock::now() > deadline) loop.Stop();
+    if (seen.size() == dds::kMessageTypes || std::chrono::steady_clock::now() > deadline) {
+      loop.Stop();
+    }
   });
-  if (!run.ok() || seen.size() != 9) {
-    std::cerr << "dds_peer: relayed " << seen.size() << " of 9 types\n";
+  if (!run.ok() || seen.size() != dds::kMessageTypes) {
+    std::cerr << "dds_peer: relayed " << seen.size() << " of " << dds::kMessageTypes << " types\n";
     return 1;
   }
   // reliable topics: let every echoed sample be acknowledged before tearing down
-  for (Status s : {r1.writer->WaitForAcknowledgments(std::chrono::seconds(10)),
-                   r5.writer->WaitForAcknowledgments(std::chrono::seconds(10)),
-                   r7.writer->WaitForAcknowledgments(std::chrono::seconds(10))}) {
-    if (!s.ok()) std::cerr << "dds_peer: " << s.ToString() << "\n";
-  }
+  std::apply([](auto&... relay) { (WaitForAcknowledgments(&relay), ...); }, relays);
   // the best-effort NodeStatus may be needed again if the test missed it: linger briefly
   loop.Stop();
   return 0;

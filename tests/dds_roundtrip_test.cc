@@ -36,20 +36,47 @@ struct Pair {
   T sent;
 };
 
+// what each type sends (a 4 MiB policy: fragmented)
+msg::PolicyWeights SampleOf(dds::MessageTag<msg::PolicyWeights>) {
+  return testing::SamplePolicyWeights(7, 1 << 20);
+}
+msg::RewardModelWeights SampleOf(dds::MessageTag<msg::RewardModelWeights>) {
+  return testing::SampleRewardModelWeights(3);
+}
+msg::RolloutChunk SampleOf(dds::MessageTag<msg::RolloutChunk>) {
+  return testing::SampleRolloutChunk(11);
+}
+msg::SampleRequest SampleOf(dds::MessageTag<msg::SampleRequest>) {
+  return testing::SampleSampleRequest(2);
+}
+msg::LabelFrame SampleOf(dds::MessageTag<msg::LabelFrame>) {
+  return testing::SampleLabelFrame(123456789);
+}
+msg::StateMap SampleOf(dds::MessageTag<msg::StateMap>) { return testing::SampleStateMap(2); }
+msg::ClusterRanking SampleOf(dds::MessageTag<msg::ClusterRanking>) {
+  return testing::SampleClusterRanking(2);
+}
+msg::Comparisons SampleOf(dds::MessageTag<msg::Comparisons>) {
+  return testing::SampleComparisons(2);
+}
+msg::NodeStatus SampleOf(dds::MessageTag<msg::NodeStatus>) { return testing::SampleNodeStatus(2); }
+
 template <typename T>
-void Open(dds::Participant* out, dds::Participant* back, Pair<T>* pair, T sample) {
+void Open(dds::Participant* out, dds::Participant* back, Pair<T>* pair) {
+  const T sample = SampleOf(dds::MessageTag<T>{});
   auto reader = dds::Reader<T>::Create(back);
   ASSERT_TRUE(reader.ok()) << reader.status().ToString();
   pair->reader = std::move(reader).value();
   auto writer = dds::Writer<T>::Create(out);
   ASSERT_TRUE(writer.ok()) << writer.status().ToString();
   pair->writer = std::move(writer).value();
-  pair->sent = std::move(sample);
+  pair->sent = sample;
 }
 
 template <typename T>
-void SendAndExpectEcho(Pair<T>* pair, bool best_effort = false) {
+void SendAndExpectEcho(Pair<T>* pair) {
   SCOPED_TRACE(dds::TopicTraits<T>::kName);
+  const bool best_effort = dds::TopicTraits<T>::kKind == dds::TopicKind::kStatus;
   ASSERT_TRUE(pair->writer->WaitForReaders(1, 20s).ok());
   T got;
   Status received = DeadlineExceeded("not yet");
@@ -70,39 +97,14 @@ TEST(DdsRoundTripTest, EveryTypeCrossesTwoProcessesAndBack) {
   ASSERT_NE(out, nullptr);
   ASSERT_NE(back, nullptr);
 
-  Pair<msg::PolicyWeights> p1;
-  Pair<msg::RewardModelWeights> p2;
-  Pair<msg::RolloutChunk> p3;
-  Pair<msg::SampleRequest> p4;
-  Pair<msg::LabelFrame> p5;
-  Pair<msg::StateMap> p6;
-  Pair<msg::ClusterRanking> p7;
-  Pair<msg::Comparisons> p8;
-  Pair<msg::NodeStatus> p9;
-  Open(out.get(), back.get(), &p1, testing::SamplePolicyWeights(7, 1 << 20));  // 4 MiB
-  Open(out.get(), back.get(), &p2, testing::SampleRewardModelWeights(3));
-  Open(out.get(), back.get(), &p3, testing::SampleRolloutChunk(11));
-  Open(out.get(), back.get(), &p4, testing::SampleSampleRequest(2));
-  Open(out.get(), back.get(), &p5, testing::SampleLabelFrame(123456789));
-  Open(out.get(), back.get(), &p6, testing::SampleStateMap(2));
-  Open(out.get(), back.get(), &p7, testing::SampleClusterRanking(2));
-  Open(out.get(), back.get(), &p8, testing::SampleComparisons(2));
-  Open(out.get(), back.get(), &p9, testing::SampleNodeStatus(2));
-
+  dds::PerMessageType<Pair> pairs;  // one of every message type
+  std::apply([&](auto&... pair) { (Open(out.get(), back.get(), &pair), ...); }, pairs);
   auto peer =
       StartProcess({testing::BuiltProgram("tests/dds_peer"), "echo", std::to_string(out_domain),
                     std::to_string(back_domain), testing::UniquePartition()});
   ASSERT_TRUE(peer.has_value());
 
-  SendAndExpectEcho(&p1);
-  SendAndExpectEcho(&p2);
-  SendAndExpectEcho(&p3);
-  SendAndExpectEcho(&p4);
-  SendAndExpectEcho(&p5);
-  SendAndExpectEcho(&p6);
-  SendAndExpectEcho(&p7);
-  SendAndExpectEcho(&p8);
-  SendAndExpectEcho(&p9, /*best_effort=*/true);
+  std::apply([](auto&... pair) { (SendAndExpectEcho(&pair), ...); }, pairs);
   EXPECT_EQ(peer->Wait(30s), std::optional<int>(0));
 }
 

@@ -30,10 +30,11 @@ CaptureTopic Info() {
 }  // namespace
 
 const std::vector<CaptureTopic>& CaptureTopics() {
-  static const std::vector<CaptureTopic> topics = {
-      Info<msg::PolicyWeights>(),  Info<msg::RewardModelWeights>(), Info<msg::RolloutChunk>(),
-      Info<msg::SampleRequest>(),  Info<msg::LabelFrame>(),         Info<msg::StateMap>(),
-      Info<msg::ClusterRanking>(), Info<msg::Comparisons>(),        Info<msg::NodeStatus>()};
+  static const std::vector<CaptureTopic> topics = [] {
+    std::vector<CaptureTopic> all;
+    ForEachMessageType([&all](auto tag) { all.push_back(Info<typename decltype(tag)::type>()); });
+    return all;
+  }();
   return topics;
 }
 

@@ -14,9 +14,10 @@ std::string Name() {
 }
 
 std::vector<std::string> AllTopics() {
-  return {Name<msg::PolicyWeights>(),  Name<msg::RewardModelWeights>(), Name<msg::RolloutChunk>(),
-          Name<msg::SampleRequest>(),  Name<msg::LabelFrame>(),         Name<msg::StateMap>(),
-          Name<msg::ClusterRanking>(), Name<msg::Comparisons>(),        Name<msg::NodeStatus>()};
+  std::vector<std::string> topics;
+  ForEachMessageType(
+      [&topics](auto tag) { topics.push_back(Name<typename decltype(tag)::type>()); });
+  return topics;
 }
 
 std::vector<RoleTopics> MakeRoles() {

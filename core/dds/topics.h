@@ -5,6 +5,8 @@
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <tuple>
+#include <utility>
 
 #include "idl/clrvis.h"
 #include "idl/clrvisPubSubTypes.h"
@@ -41,6 +43,38 @@ CLRVIS_TOPIC(Comparisons, "clrvis/Comparisons", kEvents);
 CLRVIS_TOPIC(NodeStatus, "clrvis/NodeStatus", kStatus);
 
 #undef CLRVIS_TOPIC
+
+// The one list of the project's message types, in the topics' order (the roles table's, the
+// captures' channels'): what goes over every topic iterates over it, so a new type is added
+// here and nowhere else by hand.
+template <typename... T>
+struct MessageList {};
+using MessageTypes = MessageList<msg::PolicyWeights, msg::RewardModelWeights, msg::RolloutChunk,
+                                 msg::SampleRequest, msg::LabelFrame, msg::StateMap,
+                                 msg::ClusterRanking, msg::Comparisons, msg::NodeStatus>;
+template <typename T>
+struct MessageTag {
+  using type = T;
+};
+// f(MessageTag<T>{}) for every message type T, in the list's order
+template <typename F, typename... T>
+void ForEachOf(MessageList<T...>, F&& f) {
+  (f(MessageTag<T>{}), ...);
+}
+template <typename F>
+void ForEachMessageType(F&& f) {
+  ForEachOf(MessageTypes{}, std::forward<F>(f));
+}
+// std::tuple<H<T>...> over every message type T: one H (a writer, a reader, a relay) of each
+template <template <typename> class H, typename List>
+struct PerTypeOf;
+template <template <typename> class H, typename... T>
+struct PerTypeOf<H, MessageList<T...>> {
+  using type = std::tuple<H<T>...>;
+};
+template <template <typename> class H>
+using PerMessageType = typename PerTypeOf<H, MessageTypes>::type;
+inline constexpr size_t kMessageTypes = std::tuple_size_v<PerMessageType<MessageTag>>;
 
 // Writer / reader QoS of a topic kind. Large samples (weights, frames, chunks) are published
 // asynchronously so Fast DDS may fragment them.

@@ -17,11 +17,12 @@ clrvis_library(clrvis_actors
     rollout_worker.cc
     state_sampler.cc
     episode_strip.cc
+    actor_loop.cc
     ${builtin_models}
   DEPS clrvis_core clrvis_nn clrvis_image mujoco::mujoco PkgConfig::OSMESA)
 
 clrvis_test(actors_test SOURCES env_test.cc renderer_test.cc rollout_worker_test.cc
-  state_sampler_test.cc episode_strip_test.cc DEPS clrvis_actors)
+  state_sampler_test.cc episode_strip_test.cc actor_loop_test.cc DEPS clrvis_actors)
 
 # the actor node: policy weights and sample requests in, rollout chunks and label frames out
 clrvis_library(clrvis_actor_node

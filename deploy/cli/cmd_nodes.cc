@@ -171,7 +171,7 @@ int RunActor(const NodeArgs& args) {
         o.dds = dds::ParticipantOptionsFor(config.dds, config.security, args.dds, args.actor_id,
                                            "actor");
         o.dds.discovery_restarts = restarts;
-        using Fault = ActorNodeOptions::Fault;
+        using Fault = ActorLoopOptions::Fault;
         o.fault = args.fault == "never-deliver"    ? Fault::kNeverDeliver
                   : args.fault == "die-mid-sample" ? Fault::kDieMidSample
                                                    : Fault::kNone;

@@ -79,6 +79,7 @@ clrvis_library(clrvis_dds
     dds/participant.cc
     dds/discovery_qos.cc
     dds/roles.cc
+    dds/map_msg.cc
     dds/security.cc
     dds/identity_roster.cc
     dds/run_identity.cc

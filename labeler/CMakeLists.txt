@@ -49,7 +49,13 @@ clrvis_library(clrvis_labeler_human_time
 clrvis_test(human_time_test SOURCES human_time_test.cc DEPS clrvis_labeler_human_time)
 add_test(NAME labeler_lasso_plan_test COMMAND ${NODE_EXECUTABLE} --test ${web_dir}/test/lasso_plan.test.mjs)
 
-# the node: DDS adapters around the labelers
+# the labeler's logic: frames and maps in, feedback out, on an injected clock (no DDS)
+clrvis_library(clrvis_labeler_loop
+  SOURCES labeler_loop.cc
+  DEPS clrvis_labeler clrvis_labeler_web)
+clrvis_test(labeler_loop_test SOURCES labeler_loop_test.cc DEPS clrvis_labeler_loop)
+
+# the node: the loop wired to DDS and the page
 clrvis_library(clrvis_labeler_node
   SOURCES labeler_node.cc
-  DEPS clrvis_labeler clrvis_labeler_web clrvis_dds)
+  DEPS clrvis_labeler_loop clrvis_labeler_web clrvis_dds)

@@ -1,0 +1,207 @@
+#include "labeler/labeler_loop.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "core/random.h"
+#include "core/task_spec.h"
+#include "labeler/drlhp.h"
+#include "labeler/simulated_human.h"
+
+namespace clrvis {
+
+StatusOr<std::unique_ptr<LabelerLoop>> LabelerLoop::Create(const LabelerLoopOptions& o,
+                                                           const Clock* clock) {
+  CLRVIS_RETURN_IF_ERROR(o.config.Validate("labeler options"));
+  std::unique_ptr<LabelerLoop> loop(new LabelerLoop(o, clock));
+  if (!o.env.empty()) {
+    CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* task, FindTask(o.env));
+    loop->obs_dim_ = static_cast<size_t>(task->obs_dim);
+  }
+  if (o.config.kind == LabelerKind::kDrlhp && o.config.drlhp.mode == DrlhpMode::kSchedule) {
+    CLRVIS_ASSIGN_OR_RETURN(loop->schedule_, DrlhpSchedule(o.config.drlhp.schedule));
+  }
+  return loop;
+}
+
+void LabelerLoop::OnFrame(const LabelFrame& frame) {
+  bool finite = std::isfinite(frame.oracle_reward);
+  for (float x : frame.state) finite = finite && std::isfinite(x);
+  if (!finite || frame.state.empty() || (obs_dim_ != 0 && frame.state.size() != obs_dim_)) {
+    ++malformed_frames_;  // never applied
+    return;
+  }
+  Known k{frame.round, frame.oracle_reward, {}, {}};
+  if (person()) {
+    k.png = frame.image_png;
+    k.state = frame.state;
+  }
+  known_[frame.state_id] = std::move(k);
+}
+
+void LabelerLoop::OnMap(const StateMap& map) {
+  if (static_cast<int64_t>(map.round) <= last_round_) return;  // old or repeated
+  // a DRLHP labeler compares states and needs no positions: the embedder sends it none
+  const bool states_only = map.xy.empty() && options_.config.kind == LabelerKind::kDrlhp;
+  if (map.state_ids.empty() || !(map.has_positions() || states_only)) {
+    ++malformed_maps_;
+    return;
+  }
+  pending_ = map;
+  pending_since_s_ = clock_->Seconds();
+}
+
+size_t LabelerLoop::KnownOf(const StateMap& map) const {
+  size_t known = 0;
+  for (uint64_t id : map.state_ids) known += known_.count(id);
+  return known;
+}
+
+Status LabelerLoop::Tick(LabelerOutputs* outputs) {
+  if (!failure_.ok()) return failure_;
+  if (!pending_) return Status::Ok();
+  const size_t known = KnownOf(*pending_);
+  const size_t states = pending_->state_ids.size();
+  const bool all = known == states;
+  const bool waited = clock_->Seconds() - pending_since_s_ >= options_.config.frame_timeout_s;
+  if (!all && !waited) return Status::Ok();
+  degraded_.clear();
+  if (!all) {
+    degraded_ = "round " + std::to_string(pending_->round) + " was labelled without " +
+                std::to_string(states - known) + " of its " + std::to_string(states) +
+                " frames (they never came)";
+    std::printf(
+        "labeler: round %u: frames of %zu of %zu mapped states never came; labelling "
+        "the rest\n",
+        pending_->round, states - known, states);
+  }
+  const StateMap map = std::move(*pending_);
+  pending_.reset();
+  last_round_ = map.round;
+  if (Status s = person() ? Show(map, outputs) : Answer(map, outputs); !s.ok()) {
+    // the learner waits for this round's feedback, so going on would stall the run: the node
+    // stops with the reason instead (`clrvis run` then stops the run and names this log)
+    failure_ = Status(s.code(),
+                      "round " + std::to_string(map.round) + " cannot be labelled: " + s.message());
+    return failure_;
+  }
+  // forget the rewards of rounds before this one
+  for (auto it = known_.begin(); it != known_.end();) {
+    it = it->second.round < map.round ? known_.erase(it) : std::next(it);
+  }
+  return Status::Ok();
+}
+
+Status LabelerLoop::Answer(const StateMap& map, LabelerOutputs* outputs) {
+  const LabelerConfig& c = options_.config;
+  std::vector<MapPoint> points;
+  const bool placed = !map.xy.empty();
+  for (size_t i = 0; i < map.state_ids.size(); ++i) {
+    auto it = known_.find(map.state_ids[i]);
+    if (it == known_.end()) continue;
+    points.push_back({map.state_ids[i], placed ? map.xy[2 * i] : 0.f,
+                      placed ? map.xy[2 * i + 1] : 0.f, it->second.oracle});
+  }
+  if (c.kind == LabelerKind::kSimulated) {
+    CLRVIS_ASSIGN_OR_RETURN(
+        ClusterRanking ranking,
+        SimulatedHumanRanking(points, c.simulated_human, map.round, options_.labeler_id));
+    CLRVIS_RETURN_IF_ERROR(outputs->SendRanking(ranking));
+    std::printf("labeler: round %u ranked %zu clusters (%lld implied comparisons), %.0f s\n",
+                map.round, ranking.clusters.size(),
+                static_cast<long long>(ranking.NumImpliedComparisons()), ranking.human_seconds);
+    last_ranking_ = std::move(ranking);
+  } else {
+    int64_t count = 0;
+    if (c.drlhp.mode == DrlhpMode::kEqualTime) {
+      count =
+          EqualTimeComparisons(c.drlhp.clrvis_seconds_per_round, c.drlhp.seconds_per_comparison);
+    } else {
+      // by the map's round, not by how many maps this process answered: a labeler restarted
+      // with a resumed run starts at a later round
+      const size_t round = map.round;
+      count = round < schedule_.size() ? schedule_[round] : 0;
+    }
+    if (count < 1) {  // the learner would wait for them (configs with such rounds are refused)
+      return FailedPrecondition("the DRLHP schedule gives round " + std::to_string(map.round) +
+                                " no comparisons");
+    }
+    std::vector<LabeledState> states;
+    for (const MapPoint& p : points) states.push_back({p.state_id, p.oracle_reward});
+    // the round's own stream: a restarted labeler draws the pairs one that never stopped would
+    std::mt19937_64 rng(SeedOf(options_.seed, "drlhp", {map.round}));
+    CLRVIS_ASSIGN_OR_RETURN(ComparisonSet set, DrlhpLabel(states, count, c.drlhp.teacher,
+                                                          c.drlhp.seconds_per_comparison, map.round,
+                                                          options_.labeler_id, &rng));
+    CLRVIS_RETURN_IF_ERROR(outputs->SendComparisons(set));
+    std::printf("labeler: round %u: %zu DRLHP comparisons, %.0f s\n", map.round, set.pairs.size(),
+                set.human_seconds);
+    last_comparisons_ = std::move(set);
+  }
+  std::fflush(stdout);
+  ++answered_;
+  return Status::Ok();
+}
+
+Status LabelerLoop::Show(const StateMap& map, LabelerOutputs* outputs) {
+  std::vector<HumanMapState> states;
+  for (size_t i = 0; i < map.state_ids.size(); ++i) {
+    auto it = known_.find(map.state_ids[i]);
+    if (it == known_.end()) continue;
+    states.push_back({std::to_string(map.state_ids[i]), map.xy[2 * i], map.xy[2 * i + 1],
+                      it->second.png, it->second.state});
+  }
+  CLRVIS_RETURN_IF_ERROR(outputs->ShowToPerson(map.round, std::move(states)));
+  shown_round_ = map.round;
+  shown_since_s_ = clock_->Seconds();
+  shown_at_ = std::time(nullptr);
+  ++answered_;
+  return Status::Ok();
+}
+
+NodeReport LabelerLoop::Report(const PersonProgress* person) const {
+  NodeReport r;
+  r.role = "labeler";
+  r.node_id = options_.labeler_id;
+  r.round = last_round_ < 0 ? 0 : static_cast<uint32_t>(last_round_);
+  r.health = Health::kOk;
+  uint64_t waiting_for_person_s = 0;
+  if (pending_) {
+    const size_t states = pending_->state_ids.size();
+    r.detail = "round " + std::to_string(pending_->round) + "'s map: waiting for " +
+               std::to_string(states - KnownOf(*pending_)) + " of its " + std::to_string(states) +
+               " frames";
+    if (clock_->Seconds() - pending_since_s_ > 5) r.health = Health::kDegraded;
+  } else if (person != nullptr && shown_round_ >= 0 && person->ranked_round < shown_round_) {
+    char when[32];
+    std::strftime(when, sizeof(when), "%H:%M:%S", std::localtime(&shown_at_));
+    waiting_for_person_s = static_cast<uint64_t>(std::max(0.0, clock_->Seconds() - shown_since_s_));
+    r.detail = "round " + std::to_string(shown_round_) +
+               " is on the page: waiting for a person since " + when;
+  } else {
+    r.detail = last_round_ < 0
+                   ? "waiting for the first map"
+                   : "round " + std::to_string(last_round_) + " answered; waiting for the next map";
+  }
+  if (!degraded_.empty()) {
+    r.health = Health::kDegraded;
+    r.detail = degraded_ + "; " + r.detail;
+  }
+  if (!failure_.ok()) {
+    r.health = Health::kDegraded;
+    r.detail = failure_.message();
+  }
+  r.Add("maps_answered", static_cast<uint64_t>(answered_));
+  r.Add("malformed_maps", malformed_maps_);
+  r.Add("malformed_frames", malformed_frames_);
+  r.Add("known_frames", known_.size());
+  if (person != nullptr) {
+    r.Add("rankings_logged", person->rankings_logged);
+    r.Add("waiting_for_person_s", waiting_for_person_s);
+  }
+  return r;
+}
+
+}  // namespace clrvis

@@ -1,0 +1,212 @@
+// LabelerLoop without DDS or HTTP, on a manual clock: a map answered once its frames are in, a
+// repeated or older one dropped, a malformed map or frame counted and never applied; a map
+// missing frames waits labeler.frame_timeout_s, then is answered with the rest and the report
+// says so; DRLHP's comparisons (no positions needed); a round its schedule gives none is the
+// loop's failure; a person's map shown and the wait for them reported.
+#include "labeler/labeler_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace clrvis {
+namespace {
+
+struct Sent : LabelerOutputs {
+  Status SendRanking(const ClusterRanking& r) override {
+    rankings.push_back(r);
+    return Status::Ok();
+  }
+  Status SendComparisons(const ComparisonSet& s) override {
+    comparisons.push_back(s);
+    return Status::Ok();
+  }
+  Status ShowToPerson(uint32_t round, std::vector<HumanMapState> states) override {
+    shown.emplace_back(round, states.size());
+    return Status::Ok();
+  }
+  std::vector<ClusterRanking> rankings;
+  std::vector<ComparisonSet> comparisons;
+  std::vector<std::pair<uint32_t, size_t>> shown;
+};
+
+LabelFrame Frame(uint32_t round, uint64_t id) {
+  LabelFrame f;
+  f.round = round;
+  f.state_id = id;
+  f.state.assign(11, 0.01f * static_cast<float>(id));  // Reacher's observation size
+  // by the state's group on the map (Map: k % 8), a little apart within it
+  f.oracle_reward = -0.1 * static_cast<double>(id % 8) - 0.0001 * static_cast<double>(id % 100);
+  return f;
+}
+
+// `n` states of round `round` on a map: ids round*1000 + k, in 8 groups (k % 8) apart along x
+StateMap Map(uint32_t round, int n, bool positions = true) {
+  StateMap m;
+  m.round = round;
+  for (int k = 0; k < n; ++k) {
+    const uint64_t id = round * 1000u + static_cast<uint64_t>(k);
+    m.state_ids.push_back(id);
+    if (positions) {
+      m.xy.push_back(static_cast<float>(k % 8) * 10.f + 0.001f * static_cast<float>(k));
+      m.xy.push_back(0.1f * static_cast<float>((k / 8) % 5));
+    }
+  }
+  return m;
+}
+
+class LabelerLoopTest : public ::testing::Test {
+ protected:
+  std::unique_ptr<LabelerLoop> Make(LabelerKind kind) {
+    LabelerLoopOptions o;
+    o.config.kind = kind;
+    o.config.frame_timeout_s = 30;
+    o.config.simulated_human.num_clusters = 8;  // the maps' 8 groups
+    o.config.simulated_human.ranked_clusters = 4;
+    o.env = "reacher";
+    return std::move(LabelerLoop::Create(o, &clock_)).value();
+  }
+  void FramesOf(LabelerLoop* loop, const StateMap& map, size_t skip_last = 0) {
+    for (size_t k = 0; k + skip_last < map.state_ids.size(); ++k) {
+      loop->OnFrame(Frame(map.round, map.state_ids[k]));
+    }
+  }
+
+  ManualClock clock_;
+  Sent sent_;
+};
+
+TEST_F(LabelerLoopTest, AnswersAMapOnceItsFramesAreInAndEachRoundOnce) {
+  auto loop = Make(LabelerKind::kSimulated);
+  const StateMap map = Map(0, 200);
+  loop->OnMap(map);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  EXPECT_TRUE(sent_.rankings.empty());  // no frames yet
+  EXPECT_NE(loop->Report().detail.find("round 0's map: waiting for 200 of its 200 frames"),
+            std::string::npos)
+      << loop->Report().detail;
+  FramesOf(loop.get(), map);
+  const Status answered = loop->Tick(&sent_);
+  ASSERT_TRUE(answered.ok()) << answered.ToString();
+  ASSERT_EQ(sent_.rankings.size(), 1u);
+  EXPECT_EQ(sent_.rankings[0].round, 0u);
+  EXPECT_GT(sent_.rankings[0].human_seconds, 0);
+  ASSERT_TRUE(loop->last_ranking().has_value());
+  loop->OnMap(map);  // repeated
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  EXPECT_EQ(sent_.rankings.size(), 1u);
+  EXPECT_EQ(loop->answered(), 1);
+  const NodeReport r = loop->Report();
+  EXPECT_EQ(r.health, Health::kOk);
+  EXPECT_EQ(r.detail, "round 0 answered; waiting for the next map");
+}
+
+TEST_F(LabelerLoopTest, MalformedMapsAndFramesAreCountedAndNeverApplied) {
+  auto loop = Make(LabelerKind::kSimulated);
+  StateMap no_states;
+  loop->OnMap(no_states);
+  StateMap short_xy = Map(0, 10);
+  short_xy.xy.pop_back();
+  loop->OnMap(short_xy);
+  loop->OnMap(Map(0, 10, /*positions=*/false));  // positions are needed but for DRLHP
+  LabelFrame wrong_size = Frame(0, 1);
+  wrong_size.state.resize(5);
+  LabelFrame nan = Frame(0, 2);
+  nan.oracle_reward = std::nan("");
+  loop->OnFrame(wrong_size);
+  loop->OnFrame(nan);
+  const NodeReport r = loop->Report();
+  EXPECT_EQ(*r.Counter("malformed_maps"), 3u);
+  EXPECT_EQ(*r.Counter("malformed_frames"), 2u);
+  EXPECT_EQ(*r.Counter("known_frames"), 0u);
+  EXPECT_EQ(r.detail, "waiting for the first map");
+}
+
+TEST_F(LabelerLoopTest, AMapMissingFramesWaitsItsTimeoutThenGoesOnAndSaysSo) {
+  auto loop = Make(LabelerKind::kSimulated);
+  const StateMap map = Map(0, 200);
+  FramesOf(loop.get(), map, /*skip_last=*/20);
+  loop->OnMap(map);
+  clock_.Advance(6);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  EXPECT_TRUE(sent_.rankings.empty());
+  EXPECT_EQ(loop->Report().health, Health::kDegraded);  // waiting over 5 s
+  clock_.Advance(25);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  ASSERT_EQ(sent_.rankings.size(), 1u);
+  NodeReport r = loop->Report();
+  EXPECT_EQ(r.health, Health::kDegraded);
+  EXPECT_NE(r.detail.find("round 0 was labelled without 20 of its 200 frames"), std::string::npos)
+      << r.detail;
+  // a whole round clears it; the rewards of rounds before it are forgotten
+  const StateMap next = Map(1, 200);
+  FramesOf(loop.get(), next);
+  loop->OnMap(next);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  r = loop->Report();
+  EXPECT_EQ(r.health, Health::kOk);
+  EXPECT_EQ(*r.Counter("known_frames"), 200u);
+}
+
+TEST_F(LabelerLoopTest, DrlhpComparesTheMapsStatesWithoutPositions) {
+  auto loop = Make(LabelerKind::kDrlhp);
+  const StateMap map = Map(0, 100, /*positions=*/false);
+  FramesOf(loop.get(), map);
+  loop->OnMap(map);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  ASSERT_EQ(sent_.comparisons.size(), 1u);
+  // the equal-time budget: 45 s a round at 3 s a comparison
+  EXPECT_EQ(sent_.comparisons[0].pairs.size(), 15u);
+  EXPECT_TRUE(sent_.rankings.empty());
+}
+
+TEST_F(LabelerLoopTest, ARoundThatCannotBeLabelledIsTheLoopsFailure) {
+  // DRLHP on its schedule (8 rounds after the initial one): a map of round 20 gets no
+  // comparisons, and the learner would wait for them
+  LabelerLoopOptions o;
+  o.config.kind = LabelerKind::kDrlhp;
+  o.config.drlhp.mode = DrlhpMode::kSchedule;
+  o.env = "reacher";
+  auto loop = std::move(LabelerLoop::Create(o, &clock_)).value();
+  const StateMap map = Map(20, 50, /*positions=*/false);
+  FramesOf(loop.get(), map);
+  loop->OnMap(map);
+  const Status s = loop->Tick(&sent_);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("round 20 cannot be labelled: the DRLHP schedule gives round 20 no "
+                             "comparisons"),
+            std::string::npos)
+      << s.message();
+  EXPECT_TRUE(sent_.comparisons.empty());
+  EXPECT_EQ(loop->Report().health, Health::kDegraded);
+  EXPECT_FALSE(loop->Tick(&sent_).ok());  // and stays so
+  // a failure from outside (a person's ranking not logged) is reported alike
+  auto other = Make(LabelerKind::kSimulated);
+  other->Fail(IoError("disk full"));
+  EXPECT_FALSE(other->Tick(&sent_).ok());
+  EXPECT_EQ(other->Report().detail, "disk full");
+}
+
+TEST_F(LabelerLoopTest, APersonsMapIsShownAndTheWaitForThemReported) {
+  auto loop = Make(LabelerKind::kHuman);
+  const StateMap map = Map(0, 50);
+  FramesOf(loop.get(), map);
+  loop->OnMap(map);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  ASSERT_EQ(sent_.shown.size(), 1u);
+  EXPECT_EQ(sent_.shown[0], (std::pair<uint32_t, size_t>{0, 50}));
+  clock_.Advance(42);
+  PersonProgress person;
+  NodeReport r = loop->Report(&person);
+  EXPECT_NE(r.detail.find("round 0 is on the page: waiting for a person since"), std::string::npos)
+      << r.detail;
+  EXPECT_EQ(*r.Counter("waiting_for_person_s"), 42u);
+  person.ranked_round = 0;
+  person.rankings_logged = 1;
+  r = loop->Report(&person);
+  EXPECT_EQ(r.detail, "round 0 answered; waiting for the next map");
+  EXPECT_EQ(*r.Counter("rankings_logged"), 1u);
+}
+
+}  // namespace
+}  // namespace clrvis

@@ -12,7 +12,7 @@ constexpr uint64_t kFormat = 1;
 }  // namespace
 
 Status SaveEmbedderCheckpoint(const std::string& path, const MapBuilder& builder,
-                              const PublishedMap& map) {
+                              const StateMap& map) {
   BinaryWriter w;
   w.U64(kMagic);
   w.U64(kFormat);
@@ -25,14 +25,14 @@ Status SaveEmbedderCheckpoint(const std::string& path, const MapBuilder& builder
   return w.CommitTo(path);
 }
 
-StatusOr<std::optional<PublishedMap>> LoadEmbedderCheckpoint(const std::string& path,
-                                                             MapBuilder* builder) {
-  if (!PathExists(path)) return std::optional<PublishedMap>();
+StatusOr<std::optional<StateMap>> LoadEmbedderCheckpoint(const std::string& path,
+                                                         MapBuilder* builder) {
+  if (!PathExists(path)) return std::optional<StateMap>();
   CLRVIS_ASSIGN_OR_RETURN(BinaryReader r, BinaryReader::FromFile(path));
   if (r.U64() != kMagic || r.U64() != kFormat) {
     return InvalidArgument("'" + path + "' is not an embedder checkpoint of this version");
   }
-  PublishedMap map;
+  StateMap map;
   map.round = static_cast<uint32_t>(r.U64());
   map.reward_model_version = r.U64();
   const uint64_t n = r.U64();
@@ -49,7 +49,7 @@ StatusOr<std::optional<PublishedMap>> LoadEmbedderCheckpoint(const std::string& 
     return Status(s.code(), "'" + path + "': " + s.message());
   }
   if (!r.at_end()) return InvalidArgument("'" + path + "' has trailing bytes");
-  return std::optional<PublishedMap>(std::move(map));
+  return std::optional<StateMap>(std::move(map));
 }
 
 }  // namespace clrvis

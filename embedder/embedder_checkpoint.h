@@ -11,23 +11,17 @@
 #include <string>
 #include <vector>
 
+#include "core/state_map.h"
 #include "core/status.h"
 #include "embedder/map_builder.h"
 
 namespace clrvis {
 
-struct PublishedMap {
-  uint32_t round = 0;
-  uint64_t reward_model_version = 0;
-  std::vector<uint64_t> state_ids;
-  std::vector<float> xy;  // x, y per state; empty for states without positions (DRLHP)
-};
-
 Status SaveEmbedderCheckpoint(const std::string& path, const MapBuilder& builder,
-                              const PublishedMap& map);
+                              const StateMap& map);
 // The last map, with the builder restored; nothing (and the builder untouched) if there is no
 // file at `path`. After an error the builder may be half restored: do not build with it.
-StatusOr<std::optional<PublishedMap>> LoadEmbedderCheckpoint(const std::string& path,
-                                                             MapBuilder* builder);
+StatusOr<std::optional<StateMap>> LoadEmbedderCheckpoint(const std::string& path,
+                                                         MapBuilder* builder);
 
 }  // namespace clrvis

@@ -13,7 +13,7 @@ TEST(EmbedderCheckpointTest, AMapWithAndWithoutPositionsComesBack) {
   MapConfig config;
   MapBuilder builder(16, config, 7);
   for (const std::vector<float>& xy : {std::vector<float>{0.5f, -1, 2, 3}, std::vector<float>{}}) {
-    PublishedMap map;
+    StateMap map;
     map.round = 3;
     map.reward_model_version = 4;
     map.state_ids = {11, 12};
@@ -28,7 +28,7 @@ TEST(EmbedderCheckpointTest, AMapWithAndWithoutPositionsComesBack) {
     EXPECT_EQ((*back)->xy, xy);
   }
   // coordinates of the wrong count are still refused
-  PublishedMap bad;
+  StateMap bad;
   bad.state_ids = {1, 2};
   bad.xy = {1, 2, 3};
   ASSERT_TRUE(SaveEmbedderCheckpoint(path, builder, bad).ok());

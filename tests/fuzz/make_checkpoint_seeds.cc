@@ -71,7 +71,7 @@ bool EmbedderSeeds(const std::string& dir, const std::string& work) {
   fuzz::FreshFolder(work);
   const std::string path = work + "/embedder.ckpt";
   MapBuilder builder(fuzz::kImageSize, fuzz::EmbedderMapConfig(), 7);
-  PublishedMap map;
+  StateMap map;
   map.state_ids = {1, 2};
   map.xy = {0.5f, -1.f, 2.f, 3.f};
   if (!SaveEmbedderCheckpoint(path, builder, map).ok()) return false;

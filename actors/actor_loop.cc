@@ -64,25 +64,26 @@ void ActorLoop::OnLearnerStatus(const NodeReport& learner) {
   if (suspect_) ++suspected_;
 }
 
-void ActorLoop::SayWhyWaiting(const SampleRequest& request, const ActorReach& reach, int matched) {
+void ActorLoop::SayWhyWaiting(const SampleRequest& request, const FrameReach& reach, int matched,
+                              const ActorOutputs& outputs) {
   const double now = clock_->Seconds();
   if (!waiting_since_s_) waiting_since_s_ = now;
   if (now - *waiting_since_s_ < 10 || (last_said_s_ && now - *last_said_s_ < 10)) return;
   last_said_s_ = now;
+  const std::string roles = outputs.FrameReaderRoles();
   std::fprintf(stderr,
                "%s: round %u's states wait for policy %llu (have %llu) and readers of %u of the "
                "run's frame-reading roles (%d matched; readers: %s; %d matched in all)\n",
                options_.rollout.actor_id.c_str(), request.round,
                static_cast<unsigned long long>(request.policy_version),
                static_cast<unsigned long long>(version_), request.frame_readers, matched,
-               reach.frame_reader_roles.empty() ? "none" : reach.frame_reader_roles.c_str(),
-               reach.frame_readers);
+               roles.empty() ? "none" : roles.c_str(), reach.frame_readers);
 }
 
-StatusOr<bool> ActorLoop::Work(const ActorReach& reach, ActorOutputs* outputs) {
+StatusOr<bool> ActorLoop::Work(ActorOutputs* outputs) {
   using Fault = ActorLoopOptions::Fault;
   if (!policy_ || options_.fault == Fault::kNeverDeliver) return false;
-  if (worker_->has_work() && reach.learner) {
+  if (worker_->has_work() && outputs->LearnerReads()) {
     CLRVIS_ASSIGN_OR_RETURN(
         int steps, worker_->Step(policy_.get(), kStepSlice, [outputs](const RolloutChunk& c) {
           return outputs->SendChunk(c);
@@ -91,12 +92,13 @@ StatusOr<bool> ActorLoop::Work(const ActorReach& reach, ActorOutputs* outputs) {
   }
   const SampleRequest* request = sampler_->current();
   if (request == nullptr) return false;
+  const FrameReach reach = outputs->Frames();
   // frame_readers beyond the run's roles asks for a recorder of the run as well
   // (tests/data/make_captures.sh, bench/record_rounds.sh: a capture that misses no frame)
   int matched = reach.frame_roles;
   if (static_cast<int>(request->frame_readers) > reach.run_frame_roles) matched += reach.recorder;
   if (version_ < request->policy_version || matched < static_cast<int>(request->frame_readers)) {
-    SayWhyWaiting(*request, reach, matched);
+    SayWhyWaiting(*request, reach, matched, *outputs);
     return false;
   }
   waiting_since_s_.reset();

@@ -10,7 +10,7 @@
 // - The learner's status (OnLearnerStatus): STOPPING ends the actor's run (learner_finished);
 //   one that names this actor suspect (it held work past its progress deadline:
 //   learner/work_ledger.h) makes it say DEGRADED, counted (`suspected`).
-// - Work(reach, outputs): one slice of work — some rollout steps, their chunks to the outputs,
+// - Work(outputs): one slice of work — some rollout steps, their chunks to the outputs,
 //   once a learner is there to send to; else one sampling episode, once the actor has the
 //   request's policy version and the request's frame readers are matched (frames are volatile:
 //   a reader that is not matched yet would miss them). While a request's states wait, every
@@ -51,24 +51,27 @@ struct ActorCounters {
   uint64_t stale_weights = 0, malformed_weights = 0, ignored_requests = 0;
 };
 
-// Who the actor's writers reach, as its DDS endpoints say.
-struct ActorReach {
-  bool learner = false;  // a reader of its chunks
+// Which of the run's frame-reading roles the actor's frames reach, as its DDS endpoints say.
+struct FrameReach {
   // the run's frame-reading roles (learner, embedder, labeler: core/dds/roles.h), and how many
   // of them have a reader of its frames matched; a request asking for more frame readers than
   // the run's roles asks for a recorder of the run as well (its `recorder` 0 or 1)
   int run_frame_roles = 3;
   int frame_roles = 0;
   int recorder = 0;
-  std::string frame_reader_roles;  // for the waiting message: "learner, embedder"
-  int frame_readers = 0;           // matched readers in all
+  int frame_readers = 0;  // matched readers in all
 };
 
+// Where the actor's work goes, and whom it reaches: asked only when the loop needs to know (a
+// rollout slice asks for the learner alone; the roles' names only for the waiting message).
 class ActorOutputs {
  public:
   virtual ~ActorOutputs() = default;
   virtual Status SendChunk(const RolloutChunk& chunk) = 0;
   virtual Status SendFrame(const LabelFrame& frame) = 0;
+  virtual bool LearnerReads() const = 0;  // a reader of its chunks
+  virtual FrameReach Frames() const = 0;
+  virtual std::string FrameReaderRoles() const = 0;  // "learner, embedder"
 };
 
 class ActorLoop {
@@ -80,7 +83,7 @@ class ActorLoop {
   void OnRequest(const SampleRequest& request);
   void OnLearnerStatus(const NodeReport& learner);
   // One slice of work; false if there was none.
-  StatusOr<bool> Work(const ActorReach& reach, ActorOutputs* outputs);
+  StatusOr<bool> Work(ActorOutputs* outputs);
 
   // role, id, round, health (DEGRADED while suspect), detail and the counters: suspected, envs,
   // steps, chunks, frames, stale_weights, malformed_weights, ignored_requests, policy_version,
@@ -93,7 +96,8 @@ class ActorLoop {
  private:
   ActorLoop(const ActorLoopOptions& options, const Clock* clock)
       : options_(options), clock_(clock) {}
-  void SayWhyWaiting(const SampleRequest& request, const ActorReach& reach, int matched);
+  void SayWhyWaiting(const SampleRequest& request, const FrameReach& reach, int matched,
+                     const ActorOutputs& outputs);
 
   ActorLoopOptions options_;
   const Clock* clock_;

@@ -9,18 +9,13 @@
 
 #include <vector>
 
+#include "actors/small_policy_test_util.h"
+
 namespace clrvis {
 namespace {
 
 PolicySnapshot SmallPolicy(const std::string& env = "reacher") {
-  PolicySnapshot s;
-  s.env = env;
-  s.obs_dim = 11;
-  s.act_dim = 2;
-  s.hidden = {8};
-  s.normalize_obs = false;
-  s.params.assign(static_cast<size_t>(s.ActorSpec().NumParams() + 2), 0.1f);
-  return s;
+  return SmallReacherPolicy(0, env);
 }
 
 // frame_readers 3 (the run's roles), policy 4, 20 states of 2 slots, both actor-0's
@@ -38,6 +33,7 @@ SampleRequest Request(uint32_t frame_readers = 3) {
   return r;
 }
 
+// what the loop sent, and whom its writers reach (everyone, unless a test says otherwise)
 struct Sent : ActorOutputs {
   Status SendChunk(const RolloutChunk& c) override {
     chunks.push_back(c);
@@ -47,19 +43,14 @@ struct Sent : ActorOutputs {
     frames.push_back(f);
     return Status::Ok();
   }
+  bool LearnerReads() const override { return learner; }
+  FrameReach Frames() const override { return reach; }
+  std::string FrameReaderRoles() const override { return "learner, embedder, labeler, recorder"; }
   std::vector<RolloutChunk> chunks;
   std::vector<LabelFrame> frames;
+  bool learner = true;
+  FrameReach reach{3, 3, 1, 4};
 };
-
-ActorReach Everyone() {
-  ActorReach r;
-  r.learner = true;
-  r.frame_roles = 3;
-  r.recorder = 1;
-  r.frame_reader_roles = "learner, embedder, labeler, recorder";
-  r.frame_readers = 4;
-  return r;
-}
 
 class ActorLoopTest : public ::testing::Test {
  protected:
@@ -70,9 +61,9 @@ class ActorLoopTest : public ::testing::Test {
     return std::move(ActorLoop::Create(o, &clock_)).value();
   }
   // Work until there is none; how many slices worked
-  int WorkAll(ActorLoop* loop, const ActorReach& reach) {
+  int WorkAll(ActorLoop* loop) {
     int slices = 0;
-    while (*loop->Work(reach, &sent_)) ++slices;
+    while (*loop->Work(&sent_)) ++slices;
     return slices;
   }
 
@@ -97,11 +88,11 @@ TEST_F(ActorLoopTest, RefusesOlderAndMalformedWeights) {
 
 TEST_F(ActorLoopTest, StepsItsSlotsOnceALearnerReadsItsChunks) {
   loop_->OnWeights(4, SmallPolicy(), {9, {{0, "actor-0", 100, FreshSlot(0)}}});
-  ActorReach nobody = Everyone();
-  nobody.learner = false;
-  EXPECT_FALSE(*loop_->Work(nobody, &sent_));
+  sent_.learner = false;
+  EXPECT_FALSE(*loop_->Work(&sent_));
   EXPECT_TRUE(sent_.chunks.empty());
-  EXPECT_GT(WorkAll(loop_.get(), Everyone()), 0);
+  sent_.learner = true;
+  EXPECT_GT(WorkAll(loop_.get()), 0);
   ASSERT_FALSE(sent_.chunks.empty());
   EXPECT_EQ(sent_.chunks.front().policy_version, 4u);
   EXPECT_EQ(*loop_->Report().Counter("steps"), 100u);
@@ -110,21 +101,21 @@ TEST_F(ActorLoopTest, StepsItsSlotsOnceALearnerReadsItsChunks) {
 TEST_F(ActorLoopTest, SamplesWithTheRequestsPolicyOnceItsFrameReadersAreThere) {
   loop_->OnRequest(Request());
   loop_->OnWeights(3, SmallPolicy(), {});
-  EXPECT_FALSE(*loop_->Work(Everyone(), &sent_));  // policy 3, the request's is 4
+  EXPECT_FALSE(*loop_->Work(&sent_));  // policy 3, the request's is 4
   loop_->OnWeights(4, SmallPolicy(), {});
-  ActorReach two = Everyone();
-  two.frame_roles = 2;
-  EXPECT_FALSE(*loop_->Work(two, &sent_));  // a role would miss the frames
+  sent_.reach.frame_roles = 2;
+  EXPECT_FALSE(*loop_->Work(&sent_));  // a role would miss the frames
   ::testing::internal::CaptureStderr();
   clock_.Advance(11);
-  EXPECT_FALSE(*loop_->Work(two, &sent_));
+  EXPECT_FALSE(*loop_->Work(&sent_));
   const std::string said = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(said.find("round 0's states wait for policy 4 (have 4) and readers of 3 of the run's "
                       "frame-reading roles (2 matched"),
             std::string::npos)
       << said;
   EXPECT_TRUE(sent_.frames.empty());
-  WorkAll(loop_.get(), Everyone());
+  sent_.reach.frame_roles = 3;
+  WorkAll(loop_.get());
   EXPECT_EQ(sent_.frames.size(), 20u);
   EXPECT_EQ(*loop_->Report().Counter("frames"), 20u);
   for (const LabelFrame& f : sent_.frames) EXPECT_EQ(f.actor_id, "actor-0");
@@ -133,10 +124,10 @@ TEST_F(ActorLoopTest, SamplesWithTheRequestsPolicyOnceItsFrameReadersAreThere) {
 TEST_F(ActorLoopTest, ARequestForMoreFrameReadersThanTheRunsRolesWaitsForARecorder) {
   loop_->OnWeights(4, SmallPolicy(), {});
   loop_->OnRequest(Request(4));
-  ActorReach no_recorder = Everyone();
-  no_recorder.recorder = 0;
-  EXPECT_FALSE(*loop_->Work(no_recorder, &sent_));
-  EXPECT_TRUE(*loop_->Work(Everyone(), &sent_));
+  sent_.reach.recorder = 0;
+  EXPECT_FALSE(*loop_->Work(&sent_));
+  sent_.reach.recorder = 1;
+  EXPECT_TRUE(*loop_->Work(&sent_));
   EXPECT_FALSE(sent_.frames.empty());
 }
 
@@ -164,7 +155,7 @@ TEST_F(ActorLoopTest, TheFaultNeverDeliverTakesItsSlotsAndSendsNothing) {
   auto stuck = Make(ActorLoopOptions::Fault::kNeverDeliver);
   stuck->OnWeights(4, SmallPolicy(), {9, {{0, "actor-0", 100, FreshSlot(0)}}});
   stuck->OnRequest(Request());
-  EXPECT_EQ(WorkAll(stuck.get(), Everyone()), 0);
+  EXPECT_EQ(WorkAll(stuck.get()), 0);
   EXPECT_TRUE(sent_.chunks.empty());
   EXPECT_TRUE(sent_.frames.empty());
   EXPECT_NE(stuck->Report().detail.find("never-deliver"), std::string::npos);

@@ -44,20 +44,23 @@ StatusOr<std::unique_ptr<ActorNode>> ActorNode::Create(const ActorNodeOptions& o
 Status ActorNode::SendChunk(const RolloutChunk& chunk) { return chunks_->Write(ToMessage(chunk)); }
 Status ActorNode::SendFrame(const LabelFrame& frame) { return frames_->Write(ToMessage(frame)); }
 
-ActorReach ActorNode::Reach() const {
+FrameReach ActorNode::Frames() const {
   static const std::vector<std::string> kReaders =
       dds::NodeReadersOf(dds::TopicTraits<msg::LabelFrame>::kName);
-  ActorReach r;
-  r.learner = chunks_->Matched() > 0;
+  FrameReach r;
   r.run_frame_roles = static_cast<int>(kReaders.size());
   r.frame_roles = frames_->RolesMatched(kReaders);
   r.recorder = frames_->RolesMatched({"recorder"});
-  for (const std::string& role : frames_->ReaderRoles()) {
-    r.frame_reader_roles +=
-        (r.frame_reader_roles.empty() ? "" : ", ") + (role.empty() ? "?" : role);
-  }
   r.frame_readers = frames_->Matched();
   return r;
+}
+
+std::string ActorNode::FrameReaderRoles() const {
+  std::string roles;
+  for (const std::string& role : frames_->ReaderRoles()) {
+    roles += (roles.empty() ? "" : ", ") + (role.empty() ? "?" : role);
+  }
+  return roles;
 }
 
 NodeReport ActorNode::Report() const {
@@ -78,7 +81,7 @@ Status ActorNode::Run(const std::atomic<bool>* stop_flag) {
     if (std::chrono::steady_clock::now() - last_status_ >= std::chrono::seconds(1)) {
       PublishStatus();
     }
-    CLRVIS_ASSIGN_OR_RETURN(bool worked, loop_->Work(Reach(), this));
+    CLRVIS_ASSIGN_OR_RETURN(bool worked, loop_->Work(this));
     if (worked) {
       take_.Poll();
     } else {

@@ -6,7 +6,8 @@
 //   its writers, its report as NodeStatus about once a second (role "actor", with the
 //   participant's foreign samples and the peer watch's discovery restarts; the learner counts
 //   live actors by it).
-// - Tells the loop who its writers reach: a learner for its chunks, and which of the run's
+// - Tells the loop, when it asks, who its writers reach: a learner for its chunks, and which of the
+// run's
 //   frame-reading roles (core/dds/roles.h NodeReadersOf) for its frames — roles, not a count a
 //   recorder could fill.
 // - Stops by itself (Run() returns, learner_finished() true) when the learner says the run is
@@ -48,7 +49,9 @@ class ActorNode : private ActorOutputs {
   ActorNode() = default;
   Status SendChunk(const RolloutChunk& chunk) override;
   Status SendFrame(const LabelFrame& frame) override;
-  ActorReach Reach() const;
+  bool LearnerReads() const override { return chunks_->Matched() > 0; }
+  FrameReach Frames() const override;
+  std::string FrameReaderRoles() const override;
   void PublishStatus();
 
   SteadyClock clock_;

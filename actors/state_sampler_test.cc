@@ -7,22 +7,13 @@
 
 #include <set>
 
+#include "actors/small_policy_test_util.h"
 #include "core/image.h"
 
 namespace clrvis {
 namespace {
 
-PolicySnapshot SmallPolicy() {
-  PolicySnapshot s;
-  s.version = 4;
-  s.env = "reacher";
-  s.obs_dim = 11;
-  s.act_dim = 2;
-  s.hidden = {8};
-  s.normalize_obs = false;
-  s.params.assign(static_cast<size_t>(s.ActorSpec().NumParams() + 2), 0.1f);
-  return s;
-}
+PolicySnapshot SmallPolicy() { return SmallReacherPolicy(4); }
 
 std::unique_ptr<StateSampler> Sampler(const std::string& id) {
   return std::move(StateSampler::Create("reacher", "", RenderConfig{}, id)).value();

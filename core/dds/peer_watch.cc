@@ -97,58 +97,83 @@ std::string PeerWatch::Waiting() const {
          Joined(missing_) + " to match";
 }
 
-std::vector<std::string> RolesMetOnEveryTopic(
-    const std::string& role,
-    const std::function<std::vector<std::string>(const std::string& topic)>& matched_on,
-    const std::vector<std::string>& anywhere) {
-  const auto has = [](const std::vector<std::string>& roles, const std::string& r) {
-    return std::find(roles.begin(), roles.end(), r) != roles.end();
-  };
+namespace {
+
+using MatchedOn = std::function<std::vector<std::string>(const std::string& topic)>;
+using TopicsOf = std::function<std::vector<std::string>(const std::string& role)>;
+
+bool Has(const std::vector<std::string>& roles, const std::string& r) {
+  return std::find(roles.begin(), roles.end(), r) != roles.end();
+}
+
+// Of `roles`, those matched on every one of their topics (`topics_of`), "replayer" first if one
+// is matched on any (`anywhere`): a replayer meets every role.
+std::vector<std::string> MetOnTheirTopics(const std::vector<std::string>& roles,
+                                          const TopicsOf& topics_of, const MatchedOn& matched_on,
+                                          const std::vector<std::string>& anywhere) {
   std::vector<std::string> met;
-  if (has(anywhere, "replayer")) met.push_back("replayer");
+  if (Has(anywhere, "replayer")) met.push_back("replayer");
   std::map<std::string, std::vector<std::string>> on;  // each topic looked at once
-  for (const std::string& peer : PeersOf(role)) {
+  for (const std::string& role : roles) {
     bool all = true;
-    for (const std::string& topic : SharedTopics(role, peer)) {
+    for (const std::string& topic : topics_of(role)) {
       if (on.count(topic) == 0) on[topic] = matched_on(topic);
-      all = all && has(on[topic], peer);
+      all = all && Has(on[topic], role);
     }
-    if (all) met.push_back(peer);
+    if (all) met.push_back(role);
   }
   return met;
+}
+
+// What a stall's message says of `role`: its participants discovered (with DDS Security:
+// authenticated; none points at the participants' handshake) and its `topics` that matched
+// none of its endpoints (some point at endpoint discovery)
+std::string DescribeUnmatched(const Participant& participant, const std::string& role,
+                              const std::vector<std::string>& topics) {
+  std::string unmatched;
+  for (const std::string& topic : topics) {
+    if (!Has(participant.MatchedRolesOn(topic), role)) {
+      unmatched += (unmatched.empty() ? "" : ", ") + topic;
+    }
+  }
+  return std::to_string(participant.DiscoveredOfRole(role).size()) +
+         " participant(s) discovered, unmatched on " + unmatched;
+}
+
+// the topics of `topics` that `role` may publish
+std::vector<std::string> PublishedBy(const std::string& role,
+                                     const std::vector<std::string>& topics) {
+  std::vector<std::string> out;
+  for (const std::string& t : topics) {
+    if (MayPublish(role, t)) out.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> RolesMetOnEveryTopic(const std::string& role, const MatchedOn& matched_on,
+                                              const std::vector<std::string>& anywhere) {
+  return MetOnTheirTopics(
+      PeersOf(role), [&role](const std::string& peer) { return SharedTopics(role, peer); },
+      matched_on, anywhere);
 }
 
 std::vector<std::string> NodePublishersOf(const std::vector<std::string>& topics) {
   std::vector<std::string> roles;
   for (const RoleTopics& r : Roles()) {
-    if (!IsNodeRole(r.role)) continue;
-    bool publishes = false;
-    for (const std::string& t : topics) publishes |= MayPublish(r.role, t);
-    if (publishes) roles.push_back(r.role);
+    if (IsNodeRole(r.role) && !PublishedBy(r.role, topics).empty()) roles.push_back(r.role);
   }
   return roles;
 }
 
-std::vector<std::string> PublishersMetOnTopics(
-    const std::vector<std::string>& topics,
-    const std::function<std::vector<std::string>(const std::string& topic)>& matched_on,
-    const std::vector<std::string>& anywhere) {
-  const auto has = [](const std::vector<std::string>& roles, const std::string& r) {
-    return std::find(roles.begin(), roles.end(), r) != roles.end();
-  };
-  std::vector<std::string> met;
-  if (has(anywhere, "replayer")) met.push_back("replayer");
-  std::map<std::string, std::vector<std::string>> on;  // each topic looked at once
-  for (const std::string& role : NodePublishersOf(topics)) {
-    bool all = true;
-    for (const std::string& topic : topics) {
-      if (!MayPublish(role, topic)) continue;
-      if (on.count(topic) == 0) on[topic] = matched_on(topic);
-      all = all && has(on[topic], role);
-    }
-    if (all) met.push_back(role);
-  }
-  return met;
+std::vector<std::string> PublishersMetOnTopics(const std::vector<std::string>& topics,
+                                               const MatchedOn& matched_on,
+                                               const std::vector<std::string>& anywhere) {
+  return MetOnTheirTopics(
+      NodePublishersOf(topics),
+      [&topics](const std::string& role) { return PublishedBy(role, topics); }, matched_on,
+      anywhere);
 }
 
 std::unique_ptr<PeerWatch> WatchPublishersOf(Participant* participant,
@@ -167,16 +192,7 @@ std::unique_ptr<PeerWatch> WatchPublishersOf(Participant* participant,
         return PeerWatch::Seen{static_cast<int>(participant->DiscoveredOfRole(role).size()), false};
       },
       [participant, topics](const std::string& role) {
-        std::string unmatched;
-        for (const std::string& topic : topics) {
-          if (!MayPublish(role, topic)) continue;
-          const std::vector<std::string> on = participant->MatchedRolesOn(topic);
-          if (std::find(on.begin(), on.end(), role) == on.end()) {
-            unmatched += (unmatched.empty() ? "" : ", ") + topic;
-          }
-        }
-        return std::to_string(participant->DiscoveredOfRole(role).size()) +
-               " participant(s) discovered, unmatched on " + unmatched;
+        return DescribeUnmatched(*participant, role, PublishedBy(role, topics));
       });
 }
 
@@ -204,17 +220,7 @@ std::unique_ptr<PeerWatch> WatchPeersOf(Participant* participant, const std::str
         return seen;
       },
       [participant, role](const std::string& peer) {
-        // a participant discovered (with DDS Security: authenticated) but a topic unmatched
-        // points at endpoint discovery; none discovered at the participants' handshake
-        std::string unmatched;
-        for (const std::string& topic : SharedTopics(role, peer)) {
-          const std::vector<std::string> on = participant->MatchedRolesOn(topic);
-          if (std::find(on.begin(), on.end(), peer) == on.end()) {
-            unmatched += (unmatched.empty() ? "" : ", ") + topic;
-          }
-        }
-        return std::to_string(participant->DiscoveredOfRole(peer).size()) +
-               " participant(s) discovered, unmatched on " + unmatched;
+        return DescribeUnmatched(*participant, peer, SharedTopics(role, peer));
       });
 }
 

@@ -58,7 +58,8 @@ struct Recorder::Impl {
   SteadyClock clock;
   std::unique_ptr<mcap::McapWriter> writer;
   std::vector<Channel> channels;
-  std::vector<std::string> topics;  // the channels' topic names
+  std::vector<std::string> topics;      // the channels' topic names
+  std::vector<std::string> publishers;  // the run's node roles that publish one of them
   std::unique_ptr<Session> session;
   // the session a stall replaced, read on until the new one meets every role it has to: samples
   // sent while the new one's endpoints match are not lost
@@ -102,7 +103,7 @@ struct Recorder::Impl {
     }
     if (s.watch == nullptr) {
       bool run_seen = false;
-      for (const std::string& role : NodePublishersOf(topics)) {
+      for (const std::string& role : publishers) {
         run_seen |= !s.participant->DiscoveredOfRole(role).empty();
       }
       if (!run_seen) return Status::Ok();
@@ -197,6 +198,7 @@ StatusOr<std::unique_ptr<Recorder>> Recorder::Open(const RecorderOptions& option
     impl->channels.push_back(c);
     impl->topics.push_back(t.topic);
   }
+  impl->publishers = NodePublishersOf(impl->topics);
   CLRVIS_ASSIGN_OR_RETURN(impl->session, impl->NewSession());
   return std::unique_ptr<Recorder>(new Recorder(std::move(impl)));
 }

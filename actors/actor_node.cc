@@ -1,7 +1,7 @@
 #include "actors/actor_node.h"
 
 #include "core/dds/node_status_msg.h"
-#include "core/dds/roles.h"
+#include "core/dds/role_endpoints.h"
 #include "core/dds/rollout_msg.h"
 #include "core/dds/sampling_msg.h"
 #include "core/dds/weights_msg.h"
@@ -15,13 +15,15 @@ StatusOr<std::unique_ptr<ActorNode>> ActorNode::Create(const ActorNodeOptions& o
   CLRVIS_ASSIGN_OR_RETURN(node->loop_, ActorLoop::Create(o, &node->clock_));
   CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
   auto* p = node->participant_.get();
-  node->peers_ = dds::WatchPeersOf(p, "actor", o.dds.discovery_deadline_s, &node->clock_);
-  CLRVIS_ASSIGN_OR_RETURN(node->weights_, dds::Reader<msg::PolicyWeights>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->requests_, dds::Reader<msg::SampleRequest>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->chunks_, dds::Writer<msg::RolloutChunk>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->frames_, dds::Writer<msg::LabelFrame>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->status_, dds::Writer<msg::NodeStatus>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->statuses_, dds::Reader<msg::NodeStatus>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(auto endpoints, dds::RoleEndpoints::Of(p, "actor"));
+  node->peers_ = dds::WatchPeersOf(p, endpoints.role(), o.dds.discovery_deadline_s, &node->clock_);
+  CLRVIS_ASSIGN_OR_RETURN(node->weights_, endpoints.MakeReader<msg::PolicyWeights>());
+  CLRVIS_ASSIGN_OR_RETURN(node->requests_, endpoints.MakeReader<msg::SampleRequest>());
+  CLRVIS_ASSIGN_OR_RETURN(node->chunks_, endpoints.MakeWriter<msg::RolloutChunk>());
+  CLRVIS_ASSIGN_OR_RETURN(node->frames_, endpoints.MakeWriter<msg::LabelFrame>());
+  CLRVIS_ASSIGN_OR_RETURN(node->status_, endpoints.MakeWriter<msg::NodeStatus>());
+  CLRVIS_ASSIGN_OR_RETURN(node->statuses_, endpoints.MakeReader<msg::NodeStatus>());
+  CLRVIS_RETURN_IF_ERROR(endpoints.AllMade());
   ActorLoop* loop = node->loop_.get();
   dds::TakeLoop* take = &node->take_;
   CLRVIS_RETURN_IF_ERROR(node->take_.Add<msg::PolicyWeights>(

@@ -91,6 +91,7 @@ clrvis_library(clrvis_dds
     dds/sampling_msg.cc
     dds/node_status_msg.cc
     dds/status_beacon.cc
+    dds/role_endpoints.cc
     dds/peer_watch.cc
   DEPS clrvis_core clrvis_nn clrvis_idl fastrtps fastcdr OpenSSL::Crypto)
 

@@ -1,7 +1,7 @@
 #include "embedder/embedder_node.h"
 
 #include "core/dds/map_msg.h"
-#include "core/dds/roles.h"
+#include "core/dds/role_endpoints.h"
 #include "core/dds/sampling_msg.h"
 #include "core/dds/weights_msg.h"
 
@@ -12,11 +12,14 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
   CLRVIS_ASSIGN_OR_RETURN(node->loop_, EmbedderLoop::Create(o, &node->clock_));
   CLRVIS_ASSIGN_OR_RETURN(node->participant_, dds::Participant::Create(o.dds));
   auto* p = node->participant_.get();
-  node->peers_ = dds::WatchPeersOf(p, "embedder", o.dds.discovery_deadline_s, &node->clock_);
-  CLRVIS_ASSIGN_OR_RETURN(node->requests_, dds::Reader<msg::SampleRequest>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->frames_, dds::Reader<msg::LabelFrame>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->reward_weights_, dds::Reader<msg::RewardModelWeights>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(node->maps_, dds::Writer<msg::StateMap>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(auto endpoints, dds::RoleEndpoints::Of(p, "embedder"));
+  node->peers_ = dds::WatchPeersOf(p, endpoints.role(), o.dds.discovery_deadline_s, &node->clock_);
+  CLRVIS_ASSIGN_OR_RETURN(node->requests_, endpoints.MakeReader<msg::SampleRequest>());
+  CLRVIS_ASSIGN_OR_RETURN(node->frames_, endpoints.MakeReader<msg::LabelFrame>());
+  CLRVIS_ASSIGN_OR_RETURN(node->reward_weights_, endpoints.MakeReader<msg::RewardModelWeights>());
+  CLRVIS_ASSIGN_OR_RETURN(node->maps_, endpoints.MakeWriter<msg::StateMap>());
+  CLRVIS_ASSIGN_OR_RETURN(auto status, endpoints.MakeWriter<msg::NodeStatus>());
+  CLRVIS_RETURN_IF_ERROR(endpoints.AllMade());
   EmbedderNode* self = node.get();
   EmbedderLoop* loop = node->loop_.get();
   CLRVIS_RETURN_IF_ERROR(dds::AddGatedFrames(
@@ -27,9 +30,8 @@ StatusOr<std::unique_ptr<EmbedderNode>> EmbedderNode::Create(const EmbedderNodeO
       node->reward_weights_.get(), [loop](const msg::RewardModelWeights& w) {
         loop->OnRewardModel(w.version(), FromMessage(w));
       }));
-  CLRVIS_ASSIGN_OR_RETURN(
-      node->beacon_, dds::StatusBeacon::Start(p, node->Report(),
-                                              [loop](NodeReport* r) { loop->AddLiveProgress(r); }));
+  node->beacon_ = dds::StatusBeacon::Start(std::move(status), node->Report(),
+                                           [loop](NodeReport* r) { loop->AddLiveProgress(r); });
   return node;
 }
 

@@ -5,7 +5,7 @@
 
 #include "core/dds/feedback_msg.h"
 #include "core/dds/map_msg.h"
-#include "core/dds/roles.h"
+#include "core/dds/role_endpoints.h"
 #include "core/dds/sampling_msg.h"
 
 namespace clrvis {
@@ -61,20 +61,24 @@ Status LabelerNode::Connect(int restarts) {
   // a person's page keeps its participant: an HTTP thread publishes the person's rankings
   const bool may_reconnect =
       options_.config.kind != LabelerKind::kHuman && restarts + 1 < kParticipants;
-  peers_ = dds::WatchPeersOf(p, "labeler", may_reconnect ? po.discovery_deadline_s : 0, &clock_);
-  CLRVIS_ASSIGN_OR_RETURN(frames_, dds::Reader<msg::LabelFrame>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(maps_, dds::Reader<msg::StateMap>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(rankings_, dds::Writer<msg::ClusterRanking>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(comparisons_, dds::Writer<msg::Comparisons>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(auto endpoints, dds::RoleEndpoints::Of(p, "labeler"));
+  peers_ =
+      dds::WatchPeersOf(p, endpoints.role(), may_reconnect ? po.discovery_deadline_s : 0, &clock_);
+  CLRVIS_ASSIGN_OR_RETURN(frames_, endpoints.MakeReader<msg::LabelFrame>());
+  CLRVIS_ASSIGN_OR_RETURN(maps_, endpoints.MakeReader<msg::StateMap>());
+  CLRVIS_ASSIGN_OR_RETURN(rankings_, endpoints.MakeWriter<msg::ClusterRanking>());
+  CLRVIS_ASSIGN_OR_RETURN(comparisons_, endpoints.MakeWriter<msg::Comparisons>());
+  CLRVIS_ASSIGN_OR_RETURN(requests_, endpoints.MakeReader<msg::SampleRequest>());
+  CLRVIS_ASSIGN_OR_RETURN(auto status, endpoints.MakeWriter<msg::NodeStatus>());
+  CLRVIS_RETURN_IF_ERROR(endpoints.AllMade());
   take_ = std::make_unique<dds::TakeLoop>();
-  CLRVIS_ASSIGN_OR_RETURN(requests_, dds::Reader<msg::SampleRequest>::Create(p));
   LabelerLoop* loop = loop_.get();
   CLRVIS_RETURN_IF_ERROR(
       dds::AddGatedFrames(take_.get(), frames_.get(), requests_.get(), &gate_,
                           [loop](const msg::LabelFrame& f) { loop->OnFrame(FromMessage(f)); }));
   CLRVIS_RETURN_IF_ERROR(take_->Add<msg::StateMap>(
       maps_.get(), [loop](const msg::StateMap& m) { loop->OnMap(FromMessage(m)); }));
-  CLRVIS_ASSIGN_OR_RETURN(beacon_, dds::StatusBeacon::Start(p, Report()));
+  beacon_ = dds::StatusBeacon::Start(std::move(status), Report());
   // the last answer again: the old participant's history went with it
   if (loop_->last_ranking()) {
     CLRVIS_RETURN_IF_ERROR(rankings_->Write(ToMessage(*loop_->last_ranking())));

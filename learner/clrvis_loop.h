@@ -61,7 +61,9 @@
 #include "learner/feedback_round.h"
 #include "learner/learner_checkpoint.h"
 #include "learner/learner_config.h"
+#include "learner/learner_counters.h"
 #include "learner/learner_session.h"
+#include "learner/loop_outputs.h"
 #include "learner/ppo_learner.h"
 #include "learner/reward_learning.h"
 #include "learner/reward_model.h"
@@ -96,34 +98,6 @@ inline PpoLearnerOptions PpoOptionsOf(const LoopOptions& o) {
   po.slots = o.actors * o.envs;
   return po;
 }
-
-// What the loop tells the rest of the run. The node sends it over DDS; tests record it.
-class LoopOutputs {
- public:
-  virtual ~LoopOutputs() = default;
-  virtual Status PublishPolicy(const PolicySnapshot& policy, const RolloutOrder& rollout) = 0;
-  virtual Status PublishRewardModel(const RewardNetWeights& weights) = 0;
-  virtual Status RequestStates(const SampleRequest& request) = 0;
-};
-
-struct LearnerCounters {
-  uint64_t chunks = 0, stale_chunks = 0, malformed_chunks = 0;
-  uint64_t frames = 0, stale_frames = 0, malformed_frames = 0;
-  // chunks and frames of a slot never given to the actor that says it made them
-  uint64_t undealt_work = 0;
-  // statuses, chunks and frames of an actor id sent under another certificate than the one
-  // that announced it (core/actor_identities.h)
-  uint64_t impersonations = 0;
-  uint64_t stale_feedback = 0, malformed_feedback = 0;
-  uint64_t republished = 0;      // rollouts dealt again after a stall
-  uint64_t sample_requests = 0;  // in this session, re-asks included
-  uint64_t asked_actors = 0;     // the actors the round's last request asked
-  uint64_t lost_actors = 0;      // asked actors that went quiet before sending their share
-  uint64_t overdue_actors = 0;   // live holders of slots that sat on them past their deadline
-  uint64_t reasked_states = 0;   // the states they owed, asked of the others
-  uint64_t reasked_rounds = 0;   // rounds asked again whole: their feedback was late
-  uint64_t reward_fits = 0;      // in this session
-};
 
 class ClrvisLoop {
  public:

@@ -8,7 +8,8 @@
 #include "core/files.h"
 #include "core/random.h"
 #include "core/ranking_log.h"
-#include "learner/clrvis_loop.h"
+#include "learner/learner_counters.h"
+#include "learner/loop_outputs.h"
 #include "learner/work_deal.h"
 
 namespace clrvis {

@@ -4,7 +4,7 @@
 
 #include "core/dds/feedback_msg.h"
 #include "core/dds/node_status_msg.h"
-#include "core/dds/roles.h"
+#include "core/dds/role_endpoints.h"
 #include "core/dds/rollout_msg.h"
 #include "core/dds/sampling_msg.h"
 #include "core/dds/weights_msg.h"
@@ -48,17 +48,19 @@ Status LearnerNode::Connect(int restarts) {
   po.discovery_restarts = restarts;
   CLRVIS_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(po));
   auto* p = participant_.get();
-  peers_ = dds::WatchPeersOf(p, "learner",
+  CLRVIS_ASSIGN_OR_RETURN(auto endpoints, dds::RoleEndpoints::Of(p, "learner"));
+  peers_ = dds::WatchPeersOf(p, endpoints.role(),
                              restarts + 1 < kParticipants ? po.discovery_deadline_s : 0, &clock_);
-  CLRVIS_ASSIGN_OR_RETURN(weights_, dds::Writer<msg::PolicyWeights>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(reward_weights_, dds::Writer<msg::RewardModelWeights>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(requests_, dds::Writer<msg::SampleRequest>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(status_, dds::Writer<msg::NodeStatus>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(chunks_, dds::Reader<msg::RolloutChunk>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(frames_, dds::Reader<msg::LabelFrame>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(rankings_, dds::Reader<msg::ClusterRanking>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(comparisons_, dds::Reader<msg::Comparisons>::Create(p));
-  CLRVIS_ASSIGN_OR_RETURN(statuses_, dds::Reader<msg::NodeStatus>::Create(p));
+  CLRVIS_ASSIGN_OR_RETURN(weights_, endpoints.MakeWriter<msg::PolicyWeights>());
+  CLRVIS_ASSIGN_OR_RETURN(reward_weights_, endpoints.MakeWriter<msg::RewardModelWeights>());
+  CLRVIS_ASSIGN_OR_RETURN(requests_, endpoints.MakeWriter<msg::SampleRequest>());
+  CLRVIS_ASSIGN_OR_RETURN(status_, endpoints.MakeWriter<msg::NodeStatus>());
+  CLRVIS_ASSIGN_OR_RETURN(chunks_, endpoints.MakeReader<msg::RolloutChunk>());
+  CLRVIS_ASSIGN_OR_RETURN(frames_, endpoints.MakeReader<msg::LabelFrame>());
+  CLRVIS_ASSIGN_OR_RETURN(rankings_, endpoints.MakeReader<msg::ClusterRanking>());
+  CLRVIS_ASSIGN_OR_RETURN(comparisons_, endpoints.MakeReader<msg::Comparisons>());
+  CLRVIS_ASSIGN_OR_RETURN(statuses_, endpoints.MakeReader<msg::NodeStatus>());
+  CLRVIS_RETURN_IF_ERROR(endpoints.AllMade());
   auto take = std::make_unique<dds::TakeLoop>();
   ClrvisLoop* loop = loop_.get();
   // an actor's work and status with the certificate it came under (core/actor_identities.h)

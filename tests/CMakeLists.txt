@@ -14,6 +14,9 @@ target_link_libraries(dds_peer PRIVATE clrvis_dds)
 clrvis_test(dds_roundtrip_test SOURCES dds_roundtrip_test.cc
   DEPS clrvis_dds clrvis_test_support LABELS integration)
 add_dependencies(dds_roundtrip_test dds_peer)
+# a node's endpoints as the roles table gives its role (one participant, no peer)
+clrvis_test(role_endpoints_test SOURCES role_endpoints_test.cc
+  DEPS clrvis_dds clrvis_test_support LABELS integration)
 clrvis_test(dds_shm_test SOURCES dds_shm_test.cc
   DEPS clrvis_dds clrvis_test_support LABELS integration SERIAL)
 add_dependencies(dds_shm_test dds_peer)

@@ -4,10 +4,9 @@
 
 namespace clrvis::dds {
 
-StatusOr<std::unique_ptr<StatusBeacon>> StatusBeacon::Start(Participant* participant,
-                                                            NodeReport first, Live live,
-                                                            std::chrono::milliseconds period) {
-  CLRVIS_ASSIGN_OR_RETURN(auto writer, Writer<msg::NodeStatus>::Create(participant));
+std::unique_ptr<StatusBeacon> StatusBeacon::Start(std::unique_ptr<Writer<msg::NodeStatus>> writer,
+                                                  NodeReport first, Live live,
+                                                  std::chrono::milliseconds period) {
   return std::unique_ptr<StatusBeacon>(
       new StatusBeacon(std::move(writer), std::move(first), std::move(live), period));
 }

@@ -21,8 +21,9 @@ namespace clrvis::dds {
 class StatusBeacon {
  public:
   using Live = std::function<void(NodeReport*)>;
-  static StatusOr<std::unique_ptr<StatusBeacon>> Start(
-      Participant* participant, NodeReport first, Live live = {},
+  // publishes with `writer` (the node's, core/dds/role_endpoints.h)
+  static std::unique_ptr<StatusBeacon> Start(
+      std::unique_ptr<Writer<msg::NodeStatus>> writer, NodeReport first, Live live = {},
       std::chrono::milliseconds period = std::chrono::milliseconds(1000));
   ~StatusBeacon();  // stops the thread (after publishing nothing more)
   StatusBeacon(const StatusBeacon&) = delete;

@@ -19,8 +19,8 @@
 #include <map>
 #include <thread>
 
-#include "core/dds/endpoint.h"
 #include "core/dds/node_status_msg.h"
+#include "core/dds/role_endpoints.h"
 #include "core/files.h"
 #include "core/node_report.h"
 #include "deploy/cli/cli.h"
@@ -145,8 +145,11 @@ int Launch(const RunArgs& args) {
   }
   auto participant = dds::Participant::Create(launcher);
   if (!participant.ok()) return Fail("run", participant.status());
-  auto statuses = dds::Reader<msg::NodeStatus>::Create(participant->get());
+  auto endpoints = dds::RoleEndpoints::Of(participant->get(), "launcher");
+  if (!endpoints.ok()) return Fail("run", endpoints.status());
+  auto statuses = endpoints->MakeReader<msg::NodeStatus>();
   if (!statuses.ok()) return Fail("run", statuses.status());
+  if (Status s = endpoints->AllMade(); !s.ok()) return Fail("run", s);
 
   // how `clrvis status RUN` and the dashboard reach this session's nodes
   if (Status s = WriteSession(run->dir, run->dds); !s.ok()) return Fail("run", s);

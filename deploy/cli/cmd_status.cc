@@ -14,8 +14,8 @@
 #include <map>
 #include <thread>
 
-#include "core/dds/endpoint.h"
 #include "core/dds/node_status_msg.h"
+#include "core/dds/role_endpoints.h"
 #include "core/files.h"
 #include "deploy/cli/cli.h"
 #include "deploy/run/node_table.h"
@@ -79,7 +79,9 @@ int ShowStatus(const StatusArgs& args) {
     reader.reset();  // before its participant
     participant.reset();
     CLRVIS_ASSIGN_OR_RETURN(participant, dds::Participant::Create(options));
-    CLRVIS_ASSIGN_OR_RETURN(reader, dds::Reader<msg::NodeStatus>::Create(participant.get()));
+    CLRVIS_ASSIGN_OR_RETURN(auto endpoints, dds::RoleEndpoints::Of(participant.get(), "launcher"));
+    CLRVIS_ASSIGN_OR_RETURN(reader, endpoints.MakeReader<msg::NodeStatus>());
+    CLRVIS_RETURN_IF_ERROR(endpoints.AllMade());
     return Status::Ok();
   };
   if (Status s = connect(); !s.ok()) return Fail("status", s, 2);

@@ -20,6 +20,11 @@ namespace clrvis {
 // counter "suspect:ACTOR_ID" (seconds since); the actor reads its own and says it is degraded.
 inline constexpr char kSuspectCounterPrefix[] = "suspect:";
 
+// The human labeler's NodeStatus says its labeling page's port and the round the page shows;
+// the launcher shows the page's address, with its token, from them (deploy/run/page_announcer.h).
+inline constexpr char kPagePortCounter[] = "page_port";
+inline constexpr char kPageRoundCounter[] = "page_round";
+
 enum class Health { kStarting, kOk, kDegraded, kStopping };
 const char* HealthName(Health health);  // "starting", "ok", "degraded", "stopping"
 

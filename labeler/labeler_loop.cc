@@ -200,6 +200,8 @@ NodeReport LabelerLoop::Report(const PersonProgress* person) const {
   if (person != nullptr) {
     r.Add("rankings_logged", person->rankings_logged);
     r.Add("waiting_for_person_s", waiting_for_person_s);
+    r.Add(kPagePortCounter, static_cast<uint64_t>(person->page_port));
+    if (shown_round_ >= 0) r.Add(kPageRoundCounter, static_cast<uint64_t>(shown_round_));
   }
   return r;
 }

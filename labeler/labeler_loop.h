@@ -59,6 +59,7 @@ class LabelerOutputs {
 struct PersonProgress {
   int64_t ranked_round = -1;
   uint64_t rankings_logged = 0;
+  int page_port = 0;  // the labeling page's (the launcher shows its address from the report)
 };
 
 class LabelerLoop {

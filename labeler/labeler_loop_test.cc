@@ -197,7 +197,11 @@ TEST_F(LabelerLoopTest, APersonsMapIsShownAndTheWaitForThemReported) {
   EXPECT_EQ(sent_.shown[0], (std::pair<uint32_t, size_t>{0, 50}));
   clock_.Advance(42);
   PersonProgress person;
+  person.page_port = 8123;
   NodeReport r = loop->Report(&person);
+  // the launcher says the page's address from these (deploy/run/page_announcer.h)
+  EXPECT_EQ(r.Counter(kPagePortCounter), 8123u);
+  EXPECT_EQ(r.Counter(kPageRoundCounter), 0u);
   EXPECT_NE(r.detail.find("round 0 is on the page: waiting for a person since"), std::string::npos)
       << r.detail;
   EXPECT_EQ(*r.Counter("waiting_for_person_s"), 42u);

@@ -139,7 +139,8 @@ Status LabelerNode::PublishHumanRanking(const ClusterRanking& r, const StateObse
 }
 
 NodeReport LabelerNode::Report() const {
-  const PersonProgress person{ranked_round_.load(), rankings_logged_.load()};
+  const PersonProgress person{ranked_round_.load(), rankings_logged_.load(),
+                              server_ ? server_->port() : 0};
   NodeReport r = loop_->Report(server_ ? &person : nullptr);
   dds::AddPeerWaiting(*peers_, &r);
   r.Add("impersonations", gate_.impersonations());

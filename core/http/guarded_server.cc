@@ -204,13 +204,9 @@ void GuardedHttpServer::CountForbidden() {
   ++counters_.forbidden;
 }
 
-std::string GuardedHttpServer::Url() const { return Address() + "?token=" + options_.token; }
+std::string GuardedHttpServer::Url() const { return PageUrl(options_.host, port_, options_.token); }
 
-std::string GuardedHttpServer::Address() const {
-  const bool v6 = options_.host.find(':') != std::string::npos;
-  return "http://" + (v6 ? "[" + options_.host + "]" : options_.host) + ":" +
-         std::to_string(port_) + "/";
-}
+std::string GuardedHttpServer::Address() const { return PageAddress(options_.host, port_); }
 
 httplib::Server& GuardedHttpServer::http() { return *server_; }
 

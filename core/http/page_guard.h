@@ -56,6 +56,13 @@ class PageGuard {
   std::vector<std::string> hosts_;  // lower case, without ports
 };
 
+// "http://HOST:PORT/" ([HOST] for an IPv6 address): a page's address without its token
+std::string PageAddress(const std::string& host, int port);
+// ... and with it, for the person's terminal only
+inline std::string PageUrl(const std::string& host, int port, const std::string& token) {
+  return PageAddress(host, port) + "?token=" + token;
+}
+
 // Whether `host` (an address to bind to) is a loopback one: nothing off the machine reaches it.
 bool IsLoopbackHost(const std::string& host);
 

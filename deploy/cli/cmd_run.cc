@@ -15,7 +15,6 @@
 
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <thread>
 
@@ -25,6 +24,7 @@
 #include "core/node_report.h"
 #include "deploy/cli/cli.h"
 #include "deploy/dashboard/dashboard_server.h"
+#include "deploy/run/page_announcer.h"
 #include "deploy/run/run_compare.h"
 #include "deploy/run/run_record.h"
 #include "deploy/run/run_session.h"
@@ -79,30 +79,78 @@ class Progress {
   double last_steps_ = 0, last_elapsed_ = 0;
 };
 
-// Echoes the labeling page's address from the human labeler's log as it appears there, with
-// the page's token (which only this terminal shows): the person at it needs them.
-class PageAddress {
- public:
-  PageAddress(std::string log, std::string token)
-      : log_(std::move(log)), token_(std::move(token)) {}
-  void Poll() {
-    std::ifstream in(log_);
-    in.seekg(static_cast<std::streamoff>(offset_));
-    std::string line;
-    while (std::getline(in, line)) {
-      if (in.eof()) break;  // a line still being written: read it whole next time
-      offset_ += line.size() + 1;
-      if (line.find("http://") != std::string::npos) {
-        std::printf("run: %s?token=%s\n", line.c_str(), token_.c_str());
-        std::fflush(stdout);
-      }
+// The launcher's own view of the run: the nodes' statuses. Over UDP alone with the built-in
+// profile: the launcher removes a killed node's shared-memory files (CleanDeadNodesShm), which
+// must never race its own participant's use of them.
+struct LauncherView {
+  std::unique_ptr<dds::Participant> participant;
+  std::unique_ptr<dds::Reader<msg::NodeStatus>> statuses;  // goes first
+
+  ~LauncherView() { Close(); }
+  void Close() {
+    statuses.reset();
+    participant.reset();
+  }
+};
+
+StatusOr<std::unique_ptr<LauncherView>> OpenLauncherView(const RunFolder& run) {
+  dds::ParticipantOptions o =
+      dds::ParticipantOptionsFor(run.config.dds, run.config.security, run.dds, "launcher");
+  o.permissions = PermissionsOf(run, "launcher");
+  if (o.profile_file.empty() && dds::DefaultProfileFile().empty() &&
+      o.profile_name == "clrvis_participant") {
+    o.profile_name = "clrvis_udp_only";
+  }
+  auto view = std::make_unique<LauncherView>();
+  CLRVIS_ASSIGN_OR_RETURN(view->participant, dds::Participant::Create(o));
+  CLRVIS_ASSIGN_OR_RETURN(auto endpoints,
+                          dds::RoleEndpoints::Of(view->participant.get(), "launcher"));
+  CLRVIS_ASSIGN_OR_RETURN(view->statuses, endpoints.MakeReader<msg::NodeStatus>());
+  CLRVIS_RETURN_IF_ERROR(endpoints.AllMade());
+  return view;
+}
+
+// The run's dashboard (none with --no-dashboard), before any node starts: a port in use stops
+// nothing.
+StatusOr<std::unique_ptr<DashboardServer>> StartDashboard(const RunArgs& args,
+                                                          const RunFolder& run) {
+  if (!args.dashboard) return std::unique_ptr<DashboardServer>();
+  DashboardSources sources{run.dir, run.config.env.name, LabelerKindName(run.config.labeler.kind),
+                           run.config.learner.rounds,
+                           args.oracle_baseline.empty() ? "" : Absolute(args.oracle_baseline)};
+  return DashboardServer::Start(args.dashboard_options, sources);
+}
+
+// What the terminal is told once the nodes are started: where the run is and how other hosts
+// join it; the dashboard's address with its token (it goes nowhere else).
+void SayStarted(const RunFolder& run, const DashboardServer* dashboard) {
+  std::string security;
+  if (!run.dds.keystore.empty()) {
+    security = ", DDS Security: keystore " + run.dds.keystore +
+               (run.permissions_dir.empty() ? "" : ", permissions for this partition only");
+  }
+  std::printf(
+      "run: %s %s: learner, embedder, %s labeler, %d actor(s) on DDS domain %d, "
+      "partition %s%s%s\nrun: folder %s (logs in logs/; its nodes: clrvis status %s)\n",
+      run.resumed ? "resuming" : "started", run.config.env.name.c_str(),
+      LabelerKindName(run.config.labeler.kind), run.actors, run.dds.domain_id,
+      run.dds.partition.c_str(), run.dds.loopback_only ? " (this host only: UDP on 127.0.0.1)" : "",
+      security.c_str(), run.dir.c_str(), run.dir.c_str());
+  if (!run.dds.loopback_only) {
+    std::printf("run: nodes on other hosts join with --domain %d --partition %s%s%s\n",
+                run.dds.domain_id, run.dds.partition.c_str(),
+                run.dds.keystore.empty() ? " --run-id " : " --keystore (an export of) ",
+                run.dds.keystore.empty() ? run.dds.run_id.c_str() : run.dds.keystore.c_str());
+    if (!run.permissions_dir.empty()) {
+      std::printf(
+          "run: ... and --permissions FILE of `clrvis security grant KEYSTORE NAME "
+          "--partition %s`\n",
+          run.dds.partition.c_str());
     }
   }
-
- private:
-  std::string log_, token_;
-  size_t offset_ = 0;
-};
+  if (dashboard != nullptr) std::printf("run: dashboard %s\n", dashboard->Url().c_str());
+  std::fflush(stdout);
+}
 
 // The launcher's own report: how the run ended and the nodes' restarts.
 void WriteLauncherReport(const RunFolder& run, const std::vector<NodeSpec>& nodes,
@@ -116,6 +164,16 @@ void WriteLauncherReport(const RunFolder& run, const std::vector<NodeSpec>& node
   if (Status s = WriteReport(r, run.dir + "/logs/launcher.status.json"); !s.ok()) {
     std::fprintf(stderr, "run: %s\n", s.ToString().c_str());
   }
+}
+
+// How a failed run ended: the node that stopped, how, and why if its last status said.
+std::string EndedBy(const Supervisor::Outcome& outcome,
+                    const std::map<std::string, NodeReport>& last) {
+  const auto said = last.find(outcome.node);
+  const std::string why = said != last.end() && said->second.health == Health::kDegraded
+                              ? ": " + said->second.detail
+                              : "";
+  return "the " + outcome.node + " stopped (" + DescribeExit(outcome.exit_status) + ")" + why;
 }
 
 int Launch(const RunArgs& args) {
@@ -132,74 +190,22 @@ int Launch(const RunArgs& args) {
         "its results may differ from an uninterrupted run's (noted in repeat.json)\n",
         run->other_build->binary.c_str(), run->other_build->commit.c_str());
   }
-
-  // the launcher's own view: the learner's status. Over UDP alone with the built-in profile:
-  // the launcher removes a killed node's shared-memory files (CleanStaleShm), which must never
-  // race its own participant's use of them
-  dds::ParticipantOptions launcher =
-      dds::ParticipantOptionsFor(run->config.dds, run->config.security, run->dds, "launcher");
-  launcher.permissions = PermissionsOf(*run, "launcher");
-  if (launcher.profile_file.empty() && dds::DefaultProfileFile().empty() &&
-      launcher.profile_name == "clrvis_participant") {
-    launcher.profile_name = "clrvis_udp_only";
-  }
-  auto participant = dds::Participant::Create(launcher);
-  if (!participant.ok()) return Fail("run", participant.status());
-  auto endpoints = dds::RoleEndpoints::Of(participant->get(), "launcher");
-  if (!endpoints.ok()) return Fail("run", endpoints.status());
-  auto statuses = endpoints->MakeReader<msg::NodeStatus>();
-  if (!statuses.ok()) return Fail("run", statuses.status());
-  if (Status s = endpoints->AllMade(); !s.ok()) return Fail("run", s);
-
+  auto view = OpenLauncherView(*run);
+  if (!view.ok()) return Fail("run", view.status());
   // how `clrvis status RUN` and the dashboard reach this session's nodes
   if (Status s = WriteSession(run->dir, run->dds); !s.ok()) return Fail("run", s);
-  std::unique_ptr<DashboardServer> dashboard;
-  if (args.dashboard) {  // before any node starts: a port in use stops nothing
-    DashboardSources sources{run->dir, run->config.env.name,
-                             LabelerKindName(run->config.labeler.kind), run->config.learner.rounds,
-                             args.oracle_baseline.empty() ? "" : Absolute(args.oracle_baseline)};
-    auto started = DashboardServer::Start(args.dashboard_options, sources);
-    if (!started.ok()) return Fail("run", started.status(), 2);
-    dashboard = std::move(*started);
-  }
+  auto dashboard = StartDashboard(args, *run);
+  if (!dashboard.ok()) return Fail("run", dashboard.status(), 2);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   CleanDeadNodesShm();  // what a killed run (this one, before --resume, or another) left
   Supervisor supervisor(*run, *nodes);
   if (Status s = supervisor.Start(); !s.ok()) return Fail("run", s);
-  const std::string& dir = run->dir;
-  std::string security;
-  if (!run->dds.keystore.empty()) {
-    security = ", DDS Security: keystore " + run->dds.keystore +
-               (run->permissions_dir.empty() ? "" : ", permissions for this partition only");
-  }
-  std::printf(
-      "run: %s %s: learner, embedder, %s labeler, %d actor(s) on DDS domain %d, "
-      "partition %s%s%s\nrun: folder %s (logs in logs/; its nodes: clrvis status %s)\n",
-      run->resumed ? "resuming" : "started", run->config.env.name.c_str(),
-      LabelerKindName(run->config.labeler.kind), run->actors, run->dds.domain_id,
-      run->dds.partition.c_str(),
-      run->dds.loopback_only ? " (this host only: UDP on 127.0.0.1)" : "", security.c_str(),
-      dir.c_str(), dir.c_str());
-  if (!run->dds.loopback_only) {
-    std::printf("run: nodes on other hosts join with --domain %d --partition %s%s%s\n",
-                run->dds.domain_id, run->dds.partition.c_str(),
-                run->dds.keystore.empty() ? " --run-id " : " --keystore (an export of) ",
-                run->dds.keystore.empty() ? run->dds.run_id.c_str() : run->dds.keystore.c_str());
-    if (!run->permissions_dir.empty()) {
-      std::printf(
-          "run: ... and --permissions FILE of `clrvis security grant KEYSTORE NAME "
-          "--partition %s`\n",
-          run->dds.partition.c_str());
-    }
-  }
-  // the token only on this terminal (the dashboard's address goes nowhere else)
-  if (dashboard) std::printf("run: dashboard %s\n", dashboard->Url().c_str());
-  std::fflush(stdout);
+  SayStarted(*run, dashboard->get());
 
+  const std::string& dir = run->dir;
   Progress progress;
-  PageAddress page(dir + "/logs/labeler.log", run->page_token);
-  const bool human = run->config.labeler.kind == LabelerKind::kHuman;
+  PageAnnouncer page(run->config.labeler.human.host, run->page_token);
   const auto start = Clock::now();
   auto last_print = start;
   Supervisor::Outcome outcome;
@@ -207,12 +213,16 @@ int Launch(const RunArgs& args) {
   const auto take_statuses = [&] {
     msg::NodeStatus s;
     eprosima::fastdds::dds::SampleInfo info;
-    while ((*statuses)->TakeNext(&s, &info)) {
+    while ((*view)->statuses->TakeNext(&s, &info)) {
       NodeReport r = FromMessage(s);
       progress.Update(r);
-      if (dashboard) {
-        const auto writer = (*participant)->WriterOf(info);
-        dashboard->Heard(writer.key, writer.host, r, writer.identity);
+      if (const auto said = page.Heard(r)) {
+        std::printf("run: %s\n", said->c_str());
+        std::fflush(stdout);
+      }
+      if (*dashboard) {
+        const auto writer = (*view)->participant->WriterOf(info);
+        (*dashboard)->Heard(writer.key, writer.host, r, writer.identity);
       }
       last[r.node_id] = std::move(r);
     }
@@ -221,14 +231,12 @@ int Launch(const RunArgs& args) {
   // participant of this process may still use a file the clean-up removes), the dashboard
   // before the participant whose statuses it shows, every step in reverse order of creation
   const auto tear_down = [&] {
-    dashboard.reset();
-    statuses->reset();
-    participant->reset();
+    dashboard->reset();
+    (*view)->Close();
     CleanDeadNodesShm();
   };
   while (!outcome.over) {
     take_statuses();
-    if (human) page.Poll();
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     if (std::chrono::duration<double>(Clock::now() - last_print).count() >= args.status_every_s) {
       progress.Print(elapsed);
@@ -250,12 +258,7 @@ int Launch(const RunArgs& args) {
   take_statuses();  // a node that stopped on an error said why (its log may be on a full disk)
   tear_down();
   if (outcome.failed) {
-    const auto said = last.find(outcome.node);
-    const std::string why = said != last.end() && said->second.health == Health::kDegraded
-                                ? ": " + said->second.detail
-                                : "";
-    const std::string ended =
-        "the " + outcome.node + " stopped (" + DescribeExit(outcome.exit_status) + ")" + why;
+    const std::string ended = EndedBy(outcome, last);
     std::fprintf(stderr, "run: %s; see %s/logs/%s.log. Continue with: clrvis run --resume %s\n",
                  ended.c_str(), dir.c_str(), outcome.node.c_str(), dir.c_str());
     WriteLauncherReport(*run, *nodes, supervisor, ended, true);

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Installs every Debian package the project needs to build, test and run, and the labeling
-# page's npm packages (labeler/web, exactly as package-lock.json pins them). Idempotent: a
-# second run installs nothing and exits quickly. Nothing is fetched from outside the Debian
-# and npm registries.
+# Installs every Debian package the project needs to build, test and run, and the web pages'
+# npm packages (labeler/web, deploy/dashboard/page; exactly as their package-lock.json pin
+# them). Idempotent: a second run installs nothing and exits quickly. Nothing is fetched from
+# outside the Debian and npm registries.
 set -euo pipefail
 
 packages=(
@@ -62,10 +62,10 @@ if ! command -v npm > /dev/null; then
   apt_install npm
 fi
 
-# npm packages (the labeling page; the MCAP cross-check of the tests), each reinstalled only
-# when its package-lock.json changed
+# npm packages (the labeling page, the dashboard's, the MCAP cross-check of the tests), each
+# reinstalled only when its package-lock.json changed
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-for dir in labeler/web tests/mcap_js; do
+for dir in labeler/web deploy/dashboard/page tests/mcap_js; do
   stamp="$root/$dir/node_modules/.clrvis-package-lock.sha256"
   want=$(sha256sum "$root/$dir/package-lock.json" | cut -d' ' -f1)
   if [[ -f "$stamp" && "$(cat "$stamp")" == "$want" ]]; then

@@ -27,6 +27,7 @@ add_custom_command(
   COMMAND ${NODE_EXECUTABLE} ${web_dir}/build.mjs --out-dir ${CMAKE_CURRENT_BINARY_DIR}/web
           --cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
   DEPENDS ${web_sources} ${web_dir}/build.mjs ${web_dir}/package-lock.json
+          ${CLRVIS_SOURCE_ROOT}/core/http/embed_assets.mjs
   COMMENT "building the labeling page (esbuild)")
 add_test(NAME labeler_web_model_test COMMAND ${NODE_EXECUTABLE} --test ${web_dir}/test/clusters.test.mjs)
 

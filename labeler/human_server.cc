@@ -188,15 +188,7 @@ void HumanLabelServer::Routes() {
                             .dump(),
                         "application/json");
       });
-  // the page itself carries no data: it is served without the token, its API calls carry the
-  // cookie
-  server.Get(R"(/|/index\.html|/app\.js|/app\.css)", [](const httplib::Request& req,
-                                                        httplib::Response& res) {
-    const WebAsset* asset = FindWebAsset(req.path);
-    if (asset == nullptr) return Reply(res, 404, "no such page");
-    res.set_header("Cache-Control", "no-cache");
-    res.set_content(reinterpret_cast<const char*>(asset->data), asset->size, asset->content_type);
-  });
+  http_->ServePage(FindLabelingPageAsset);
 }
 
 }  // namespace clrvis

@@ -73,7 +73,7 @@ clrvis_test(labeler_page_test SOURCES labeler_page_test.cc
 target_compile_definitions(labeler_page_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")
 add_dependencies(labeler_page_test clrvis)
 
-# the run's dashboard in Debian's Chromium, on a live run (labeler/web/test/dashboard_driver.mjs)
+# the run's dashboard in Debian's Chromium, on a live run (deploy/dashboard/page/test/dashboard_driver.mjs)
 clrvis_test(dashboard_page_test SOURCES dashboard_page_test.cc
   DEPS clrvis_core clrvis_test_support PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
   LABELS integration browser system)

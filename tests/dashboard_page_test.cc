@@ -1,8 +1,8 @@
 // The run's dashboard in a real browser, on a live run: an oracle PPO run first (the
 // baseline), then `clrvis run --oracle-baseline` on a short Reacher config; while the run runs,
-// labeler/web/test/dashboard_driver.mjs opens the link the launcher printed in Debian's Chromium
-// and reads back what the page shows once it has a feedback round and a map, after updating
-// by itself. What it shows must be the run's real numbers: the env steps of the rounds it
+// deploy/dashboard/page/test/dashboard_driver.mjs opens the link the launcher printed in Debian's
+// Chromium and reads back what the page shows once it has a feedback round and a map, after
+// updating by itself. What it shows must be the run's real numbers: the env steps of the rounds it
 // drew are rows of the run's metrics.csv, the map is the run's latest map file with every state
 // drawn and coloured by the learned reward, the oracle baseline's final return is the mean of
 // its last 10 updates, and every node (learner, embedder, labeler, actor) is listed with its
@@ -113,8 +113,9 @@ TEST(DashboardPageTest, ShowsTheLiveRunsRealNumbers) {
 
   const std::string result_file = base + "/result.json";
   auto driver = testing::StartProcess(
-      {CLRVIS_NODE, std::string(CLRVIS_SOURCE_DIR) + "/labeler/web/test/dashboard_driver.mjs",
-       "--url", url, "--screenshot", artifacts + "/dashboard.png", "--out", result_file});
+      {CLRVIS_NODE,
+       std::string(CLRVIS_SOURCE_DIR) + "/deploy/dashboard/page/test/dashboard_driver.mjs", "--url",
+       url, "--screenshot", artifacts + "/dashboard.png", "--out", result_file});
   ASSERT_TRUE(driver.has_value());
   EXPECT_EQ(driver->Wait(300s), std::optional<int>(0)) << ReadFile(result_file) << "\n"
                                                        << ReadFile(launcher_log);
@@ -164,8 +165,8 @@ TEST(DashboardPageTest, ShowsTheLiveRunsRealNumbers) {
 }
 
 // The labeling page of a human-labelled run and its dashboard, both on 127.0.0.1, in two tabs of
-// one browser (labeler/web/test/two_pages_driver.mjs): each one's API answers 200 after the
-// other was opened, either way round (each server's cookie has a name of its own; with one
+// one browser (deploy/dashboard/page/test/two_pages_driver.mjs): each one's API answers 200 after
+// the other was opened, either way round (each server's cookie has a name of its own; with one
 // name, the second page's cookie replaced the first's and the labeling page answered 403).
 std::string Link(const std::string& log_file, const std::regex& pattern) {
   std::smatch m;
@@ -198,7 +199,8 @@ TEST(DashboardPageTest, ThePageAndTheDashboardWorkSideBySideInOneBrowser) {
 
   const std::string result_file = base + "/two_pages.json";
   auto driver = testing::StartProcess(
-      {CLRVIS_NODE, std::string(CLRVIS_SOURCE_DIR) + "/labeler/web/test/two_pages_driver.mjs",
+      {CLRVIS_NODE,
+       std::string(CLRVIS_SOURCE_DIR) + "/deploy/dashboard/page/test/two_pages_driver.mjs",
        "--page", page, "--dashboard", dashboard, "--out", result_file});
   ASSERT_TRUE(driver.has_value());
   EXPECT_EQ(driver->Wait(300s), std::optional<int>(0)) << ReadFile(result_file) << "\n"

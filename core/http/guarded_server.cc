@@ -76,6 +76,16 @@ void GuardedHttpServer::Reply(httplib::Response& res, int status, const std::str
   res.set_content(nlohmann::json{{"error", reason}}.dump(), "application/json");
 }
 
+void GuardedHttpServer::ServePage(const WebAsset* (*find)(const std::string& path)) {
+  server_->Get(R"(/|/index\.html|/app\.js|/app\.css)", [find](const httplib::Request& req,
+                                                              httplib::Response& res) {
+    const WebAsset* asset = find(req.path);
+    if (asset == nullptr) return Reply(res, 404, "no such page");
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(reinterpret_cast<const char*>(asset->data), asset->size, asset->content_type);
+  });
+}
+
 GuardedHttpServer::GuardedHttpServer(const GuardedServerOptions& options)
     : options_(options),
       server_(std::make_unique<DeadlineHttpServer>(std::max(1, options.request_deadline_s))) {}

@@ -25,6 +25,7 @@
 #include <thread>
 
 #include "core/http/page_guard.h"
+#include "core/http/web_asset.h"
 #include "core/status.h"
 
 namespace httplib {
@@ -67,6 +68,10 @@ class GuardedHttpServer {
   void CountForbidden();
   // A JSON {"error": reason} answer.
   static void Reply(httplib::Response& res, int status, const std::string& reason);
+  // Routes GET of the page's own files (/, /index.html, /app.js, /app.css) to `find` (a table
+  // of core/http/web_asset.h). The page carries no data: served without the token; its API
+  // calls carry the cookie.
+  void ServePage(const WebAsset* (*find)(const std::string& path));
 
   int port() const { return port_; }
   // the name of the cookie that authorises a browser here (PageGuard::CookieNameOf)

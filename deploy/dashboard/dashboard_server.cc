@@ -2,7 +2,7 @@
 
 #include <httplib.h>
 
-#include "labeler/web_assets.h"
+#include "deploy/dashboard/dashboard_assets.h"
 
 namespace clrvis::cli {
 
@@ -49,15 +49,7 @@ void DashboardServer::Routes() {
     ++served_;
     res.set_content(DashboardJson(sources_, nodes_, NodeTable::Clock::now()), "application/json");
   });
-  // the page itself carries no data: served without the token; its API calls carry the cookie
-  server.Get(R"(/|/index\.html|/app\.js|/app\.css)", [](const httplib::Request& req,
-                                                        httplib::Response& res) {
-    const std::string path = req.path == "/" ? "/index.html" : req.path;
-    const WebAsset* asset = FindWebAsset("/dashboard" + path);
-    if (asset == nullptr) return GuardedHttpServer::Reply(res, 404, "no such page");
-    res.set_header("Cache-Control", "no-cache");
-    res.set_content(reinterpret_cast<const char*>(asset->data), asset->size, asset->content_type);
-  });
+  http_->ServePage(FindDashboardAsset);
   const auto refuse = [](const httplib::Request&, httplib::Response& res) {
     GuardedHttpServer::Reply(res, 405, "the dashboard only answers GET");
   };

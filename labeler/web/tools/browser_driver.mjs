@@ -1,6 +1,7 @@
 // What the drivers of the pages in Debian's Chromium share (tools/human_time_driver.mjs,
-// test/page_driver.mjs, test/dashboard_driver.mjs, test/two_pages_driver.mjs): their command
-// line, each required option checked, and the browser launched headless.
+// test/page_driver.mjs; the dashboard's deploy/dashboard/page/test/dashboard_driver.mjs and
+// two_pages_driver.mjs): their command line, each required option checked, and the browser
+// launched headless.
 import { parseArgs } from 'node:util';
 
 import { chromium } from 'playwright-core';

@@ -10,7 +10,7 @@
 // Any failed expectation exits 1 with the reason.
 import { writeFileSync } from 'node:fs';
 
-import { driverArgs, launchChromium } from '../tools/browser_driver.mjs';
+import { driverArgs, launchChromium } from '../../../../labeler/web/tools/browser_driver.mjs';
 
 const args = driverArgs(
   'dashboard_driver',

@@ -10,7 +10,7 @@
 // dashboard's). Exits 1 unless all four are 200.
 import { writeFileSync } from 'node:fs';
 
-import { driverArgs, launchChromium } from '../tools/browser_driver.mjs';
+import { driverArgs, launchChromium } from '../../../../labeler/web/tools/browser_driver.mjs';
 
 const args = driverArgs(
   'two_pages_driver',

@@ -1,7 +1,8 @@
 // ActorLoop without DDS, on a manual clock: weights refused when older or malformed (counted);
 // its rollout slots stepped only once a learner reads its chunks; a request's states sampled
 // only with the request's policy and its frame readers (a recorder too when it asks for more),
-// saying why after 10 s of waiting; the learner's word (suspect, stopping); the fault
+// saying why after 10 s of waiting, its own slots only with their ids, once, and a lost actor's
+// slot handed on after its own; the learner's word (suspect, stopping); the fault
 // never-deliver sends nothing.
 #include "actors/actor_loop.h"
 
@@ -159,6 +160,54 @@ TEST_F(ActorLoopTest, TheFaultNeverDeliverTakesItsSlotsAndSendsNothing) {
   EXPECT_TRUE(sent_.chunks.empty());
   EXPECT_TRUE(sent_.frames.empty());
   EXPECT_NE(stuck->Report().detail.find("never-deliver"), std::string::npos);
+}
+
+// Only its own sample slots, with the ids of their places in the round; the same request again,
+// or an older one of the round, is ignored.
+TEST_F(ActorLoopTest, SamplesItsOwnSlotsWithTheirIdsOnce) {
+  loop_->OnWeights(4, SmallPolicy(), {});
+  SampleRequest r = Request();
+  r.round = 2;
+  r.states_wanted = 25;
+  r.work = {{0, "actor-9"}, {1, "actor-0"}};  // slot 1's 12 of the 25
+  loop_->OnRequest(r);
+  WorkAll(loop_.get());
+  std::vector<uint64_t> ids, want;
+  for (const LabelFrame& f : sent_.frames) {
+    EXPECT_EQ(f.round, 2u);
+    EXPECT_EQ(f.actor_id, "actor-0");
+    EXPECT_EQ(f.state.size(), 11u);
+    ids.push_back(f.state_id);
+  }
+  for (uint32_t k = 0; k < 12; ++k) want.push_back(StateId(2, 1, k));
+  EXPECT_EQ(ids, want);
+  loop_->OnRequest(r);  // again
+  EXPECT_EQ(WorkAll(loop_.get()), 0);
+  EXPECT_EQ(sent_.frames.size(), 12u);
+}
+
+// The learner lost an actor mid-round and hands its sample slot to this one with another
+// request of the round: this actor samples it after its own, with the slot's ids; the round's
+// older request, arriving late, changes nothing.
+TEST_F(ActorLoopTest, TakesALostActorsSlotAfterItsOwn) {
+  loop_->OnWeights(4, SmallPolicy(), {});
+  SampleRequest first = Request();
+  first.round = 2;
+  first.work = {{0, "actor-0"}, {1, "actor-9"}};
+  SampleRequest handed = first;
+  handed.request = first.request + 1;
+  handed.work = {{1, "actor-0"}};
+  loop_->OnRequest(first);
+  loop_->OnRequest(handed);
+  WorkAll(loop_.get());
+  std::vector<uint64_t> ids, want;
+  for (const LabelFrame& f : sent_.frames) ids.push_back(f.state_id);
+  for (uint32_t k = 0; k < 10; ++k) want.push_back(StateId(2, 0, k));
+  for (uint32_t k = 0; k < 10; ++k) want.push_back(StateId(2, 1, k));
+  EXPECT_EQ(ids, want);  // its own slot's, then the one handed on
+  loop_->OnRequest(first);
+  EXPECT_EQ(WorkAll(loop_.get()), 0);
+  EXPECT_EQ(sent_.frames.size(), 20u);
 }
 
 }  // namespace

@@ -16,6 +16,11 @@ struct StateMap {
   std::vector<float> xy;  // x0 y0 x1 y1 ...: 2 per state, or none
 
   bool has_positions() const { return xy.size() == 2 * state_ids.size(); }
+  // the same map, float for float
+  bool operator==(const StateMap& o) const {
+    return round == o.round && reward_model_version == o.reward_model_version &&
+           state_ids == o.state_ids && xy == o.xy;
+  }
 };
 
 }  // namespace clrvis

@@ -4,12 +4,14 @@
 // repeated request of that round; a round that times out is built with what came and counted
 // unrepeatable; a round waits for the reward model its request names, DEGRADED after 10 s;
 // reward models that are not newer or do not fit are dropped; a map that cannot be made durable
-// is the loop's failure.
+// is the loop's failure; a loop made again on its checkpoint goes on as one that never stopped.
 #include "embedder/embedder_loop.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "core/image.h"
 
@@ -159,6 +161,71 @@ TEST_F(EmbedderLoopTest, AMapThatCannotBeMadeDurableIsTheLoopsFailure) {
   EXPECT_EQ(r.health, Health::kDegraded);
   EXPECT_EQ(r.detail.rfind("stopping: round 0's map: ", 0), 0u) << r.detail;
   EXPECT_FALSE(loop->Tick(&sent_).ok());
+}
+
+// A loop made again on its checkpoint (a restarted embedder) goes on as one that never stopped:
+// the round it had mapped, asked again, is the same map at once, its frames stale now; the next
+// round's map is the uninterrupted loop's, float for float (with positions: the encoder and
+// t-SNE, tiny).
+TEST_F(EmbedderLoopTest, ALoopMadeAgainOnItsCheckpointGoesOnAsOneThatNeverStopped) {
+  EmbedderLoopOptions o;
+  o.env = "reacher";
+  o.config.min_frames = 10;
+  o.config.threads = 1;
+  o.config.map.encoder.steps = 2;
+  o.config.map.encoder.channels = {4, 4, 8};
+  o.config.map.encoder.embedding_dim = 8;
+  o.config.map.encoder.batch_size = 10;
+  o.config.map.tsne.perplexity = 5;
+  o.config.map.tsne.iterations = 100;
+  o.config.map.tsne.exaggeration_iterations = 50;
+  o.config.map.pca_dim = 8;
+  auto varied = [](uint64_t id) {  // a frame of its own for each state
+    Image image;
+    image.width = image.height = 100;
+    image.rgb.resize(100 * 100 * 3);
+    for (size_t i = 0; i < image.rgb.size(); ++i) {
+      image.rgb[i] = static_cast<uint8_t>((i * 7 + id * 131) % 251);
+    }
+    return *EncodePng(image);
+  };
+  auto round = [&](EmbedderLoop* loop, Sent* sent, uint32_t r) -> StateMap {
+    loop->OnRequest(Request(r, 20), sent);
+    for (uint32_t slot : {0u, 1u}) {
+      for (uint32_t j = 0; j < 10; ++j) {
+        LabelFrame f;
+        f.round = r;
+        f.state_id = StateId(r, slot, j);
+        f.state.assign(11, 0.01f * static_cast<float>(j + 10 * slot));
+        f.image_png = varied(f.state_id);
+        loop->OnFrame(f);
+      }
+    }
+    EXPECT_TRUE(loop->Tick(sent).ok());
+    EXPECT_FALSE(sent->maps.empty()) << "round " << r;
+    return sent->maps.empty() ? StateMap{} : sent->maps.back();
+  };
+  Sent straight_out;
+  auto straight = std::move(EmbedderLoop::Create(o, &clock_)).value();
+  const StateMap first = round(straight.get(), &straight_out, 1);
+  const StateMap second = round(straight.get(), &straight_out, 2);
+  ASSERT_EQ(first.xy.size(), 40u);
+
+  o.checkpoint = ::testing::TempDir() + "/embedder_loop_" + std::to_string(getpid()) + ".ckpt";
+  std::remove(o.checkpoint.c_str());
+  {
+    Sent out;
+    auto stopped = std::move(EmbedderLoop::Create(o, &clock_)).value();
+    EXPECT_EQ(round(stopped.get(), &out, 1), first);
+  }
+  Sent out;
+  auto again = std::move(EmbedderLoop::Create(o, &clock_)).value();
+  EXPECT_FALSE(again->fresh());
+  again->OnRequest(Request(1, 20), &out);  // round 1 asked again: the same map, at once
+  ASSERT_EQ(out.maps.size(), 1u);
+  EXPECT_EQ(out.maps[0], first);
+  EXPECT_EQ(round(again.get(), &out, 2), second);
+  std::remove(o.checkpoint.c_str());
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 // LabelerLoop without DDS or HTTP, on a manual clock: a map answered once its frames are in, a
 // repeated or older one dropped, a malformed map or frame counted and never applied; a map
 // missing frames waits labeler.frame_timeout_s, then is answered with the rest and the report
-// says so; DRLHP's comparisons (no positions needed); a round its schedule gives none is the
-// loop's failure; a person's map shown and the wait for them reported.
+// says so; DRLHP's comparisons (no positions needed, labels from the oracle), as many as the
+// map's round is given on its schedule; a round its schedule gives none is the loop's failure;
+// a person's map shown and the wait for them reported.
 #include "labeler/labeler_loop.h"
 
 #include <gtest/gtest.h>
@@ -156,8 +157,34 @@ TEST_F(LabelerLoopTest, DrlhpComparesTheMapsStatesWithoutPositions) {
   ASSERT_TRUE(loop->Tick(&sent_).ok());
   ASSERT_EQ(sent_.comparisons.size(), 1u);
   // the equal-time budget: 45 s a round at 3 s a comparison
-  EXPECT_EQ(sent_.comparisons[0].pairs.size(), 15u);
+  const ComparisonSet& set = sent_.comparisons[0];
+  ASSERT_TRUE(set.Validate().ok()) << set.Validate().ToString();
+  EXPECT_EQ(set.pairs.size(), 15u);
+  EXPECT_DOUBLE_EQ(set.human_seconds, 45.0);
+  for (const auto& p : set.pairs) {  // each label from the oracle rewards of its two frames
+    const double diff = Frame(0, p.first).oracle_reward - Frame(0, p.second).oracle_reward;
+    EXPECT_EQ(p.preference, diff > 0 ? 1.f : 0.f);
+  }
   EXPECT_TRUE(sent_.rankings.empty());
+}
+
+// On DRLHP's schedule the count is the map's round's: a labeler that first sees round 3 (started
+// again for a resumed run) gives round 3's share, not the initial reward model's.
+TEST_F(LabelerLoopTest, DrlhpScheduleCountsFollowTheMapsRound) {
+  LabelerLoopOptions o;
+  o.config.kind = LabelerKind::kDrlhp;
+  o.config.drlhp.mode = DrlhpMode::kSchedule;
+  o.config.drlhp.schedule.total = 100;
+  o.config.drlhp.schedule.rounds = 7;
+  o.env = "reacher";
+  auto loop = std::move(LabelerLoop::Create(o, &clock_)).value();
+  const StateMap map = Map(3, 100, /*positions=*/false);
+  FramesOf(loop.get(), map);
+  loop->OnMap(map);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  ASSERT_EQ(sent_.comparisons.size(), 1u);
+  EXPECT_EQ(sent_.comparisons[0].round, 3u);
+  EXPECT_EQ(sent_.comparisons[0].pairs.size(), 11u);  // 25, 14, 13, 11, 10, 10, 9, 8 by round
 }
 
 TEST_F(LabelerLoopTest, ARoundThatCannotBeLabelledIsTheLoopsFailure) {

@@ -1,8 +1,9 @@
-// The actor node as a real process over real DDS, driven by this test as its learner: it steps
-// exactly the rollout slots its weights give it, from the states they give, as chunks of one
-// slot's consecutive steps; it refuses older and malformed weights (and counts them in its
-// NodeStatus); on a SampleRequest it renders and publishes the states of the sample slots the
-// request gives it, with the ids of their places in the round.
+// The actor node as a real process over real DDS, driven by this test as its learner (what it
+// decides is actors/actor_loop.h's, unit-tested there on a manual clock): it steps exactly the
+// rollout slots its weights give it, from the states they give, as chunks of one slot's
+// consecutive steps; it refuses older and malformed weights (and counts them in its
+// NodeStatus); its frames wait for the run's frame-reading roles, matched over DDS, and not for
+// a recorder.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -166,37 +167,6 @@ msg::SampleRequest Request(uint64_t number, uint32_t wanted, std::vector<SampleW
   return ToMessage(r);
 }
 
-TEST_F(ActorNodeTest, SamplesItsSampleSlotsWithTheirIds) {
-  ASSERT_TRUE(frames_->WaitForWriters(1, 30s).ok());
-  SendWeights(1);
-  // slot 1 is this actor's: 12 of the 25
-  const msg::SampleRequest r = Request(1, 25, {{0, "actor-9"}, {1, "actor-0"}});
-  ASSERT_TRUE(requests_->Write(r).ok());
-  const EnvSpec* spec = *FindEnvSpec("reacher");
-  std::set<uint64_t> ids;
-  for (int k = 0; k < 12; ++k) {
-    msg::LabelFrame f;
-    ASSERT_TRUE(frames_->TakeWithin(20s, &f).ok()) << k;
-    EXPECT_EQ(f.round(), 2u);
-    EXPECT_EQ(f.actor_id(), "actor-0");
-    ids.insert(f.state_id());
-    ASSERT_EQ(f.state().size(), 11u);
-    const std::vector<double> state(f.state().begin(), f.state().end());
-    EXPECT_NEAR(f.oracle_reward(), spec->oracle_reward(state.data()), 1e-4);
-    auto image = DecodePng(f.image_png());
-    ASSERT_TRUE(image.ok());
-    EXPECT_EQ(image->width, 64);
-    EXPECT_EQ(f.width(), 64);
-  }
-  std::set<uint64_t> want;
-  for (uint32_t k = 0; k < 12; ++k) want.insert(StateId(2, 1, k));
-  EXPECT_EQ(ids, want);
-  msg::LabelFrame extra;
-  EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());  // its slot, no more
-  ASSERT_TRUE(requests_->Write(r).ok());               // the same request again: ignored
-  EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());
-}
-
 // Frames go out once readers of the request's frame_readers roles of the run are matched: a
 // recorder reading frames is none of them (its frames would be the ones the labeler missed),
 // nor is a second reader of a role already there (roles are counted, not endpoints).
@@ -221,36 +191,23 @@ TEST_F(ActorNodeTest, FramesWaitForTheRunsReadersNotForARecorder) {
   EXPECT_FALSE(frames_->TakeWithin(3s, &f).ok()) << "frames before the labeler was there";
   auto labeler = named("labeler");
   auto labelled = std::move(dds::Reader<msg::LabelFrame>::Create(labeler.get())).value();
+  const EnvSpec* spec = *FindEnvSpec("reacher");
   for (int k = 0; k < 12; ++k) {
     ASSERT_TRUE(labelled->TakeWithin(20s, &f).ok()) << k;
+    // a state of its slot, rendered, with the oracle reward of that state
+    EXPECT_EQ(f.round(), 2u);
+    EXPECT_EQ(f.actor_id(), "actor-0");
+    EXPECT_EQ(f.state_id(), StateId(2, 1, static_cast<uint32_t>(k)));
+    ASSERT_EQ(f.state().size(), 11u);
+    const std::vector<double> state(f.state().begin(), f.state().end());
+    EXPECT_NEAR(f.oracle_reward(), spec->oracle_reward(state.data()), 1e-4);
+    auto image = DecodePng(f.image_png());
+    ASSERT_TRUE(image.ok());
+    EXPECT_EQ(image->width, 64);
+    EXPECT_EQ(f.width(), 64);
     ASSERT_TRUE(frames_->TakeWithin(20s, &f).ok()) << k;
     ASSERT_TRUE(recorded->TakeWithin(20s, &f).ok()) << k;
   }
-}
-
-// The learner lost an actor mid-round and gives its sample slot to this one with another
-// request of the round: this actor samples it after its own, with the slot's ids.
-TEST_F(ActorNodeTest, TakesALostActorsSlotAfterItsOwn) {
-  ASSERT_TRUE(frames_->WaitForWriters(1, 30s).ok());
-  SendWeights(1);
-  const msg::SampleRequest r = Request(1, 20, {{0, "actor-0"}, {1, "actor-9"}});
-  ASSERT_TRUE(requests_->Write(r).ok());
-  ASSERT_TRUE(requests_->Write(Request(2, 20, {{1, "actor-0"}})).ok());
-  std::vector<uint64_t> ids;
-  for (int k = 0; k < 20; ++k) {
-    msg::LabelFrame f;
-    ASSERT_TRUE(frames_->TakeWithin(20s, &f).ok()) << k;
-    EXPECT_EQ(f.round(), 2u);
-    ids.push_back(f.state_id());
-  }
-  std::vector<uint64_t> want;
-  for (uint32_t k = 0; k < 10; ++k) want.push_back(StateId(2, 0, k));
-  for (uint32_t k = 0; k < 10; ++k) want.push_back(StateId(2, 1, k));
-  EXPECT_EQ(ids, want);  // its own slot's, then the one handed on
-  msg::LabelFrame extra;
-  EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());
-  ASSERT_TRUE(requests_->Write(r).ok());  // an older request of the round: ignored
-  EXPECT_FALSE(frames_->TakeWithin(1s, &extra).ok());
 }
 
 }  // namespace

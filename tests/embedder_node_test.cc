@@ -1,9 +1,9 @@
-// The embedder node as a real process over real DDS: a complete round gives a StateMap of
-// exactly the round's valid frames (stale, malformed and foreign ones dropped); a round that
-// stays short is built after its timeout from what arrived; a round's map waits for the reward
-// model its request names; an embedder restarted on its checkpoint publishes the last map
-// again and builds the next as one that never stopped; SIGINT stops it cleanly; a map it
-// cannot write or checkpoint stops it with the reason (exit 1), never a map that stalls.
+// The embedder node as a real process over real DDS (what it decides is embedder/embedder_loop.h's,
+// unit-tested there on a manual clock): a complete round gives a StateMap of exactly the round's
+// valid frames (stale, malformed and foreign ones dropped); a round that stays short is built
+// after its timeout from what arrived; a round's map waits for the reward model its request
+// names; SIGINT stops it cleanly; a map it cannot write or checkpoint stops the process with
+// the reason (exit 1), never a map that stalls.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -126,15 +126,6 @@ class EmbedderNodeTest : public ::testing::Test {
     EXPECT_TRUE(requests_->WaitForReaders(1, 30s).ok());
     return std::move(*node);
   }
-  // one round: its request, its `wanted` frames, its map
-  msg::StateMap Round(uint32_t round, uint32_t wanted) {
-    Request(round, wanted);
-    WaitForRound(round, wanted);
-    for (uint32_t j = 0; j < wanted; ++j) EXPECT_TRUE(frames_->Write(Frame(round, j)).ok());
-    msg::StateMap map;
-    EXPECT_TRUE(maps_->TakeWithin(60s, &map).ok()) << "round " << round;
-    return map;
-  }
 
   int domain_ = 0;
   std::string config_;
@@ -209,57 +200,6 @@ TEST_F(EmbedderNodeTest, PublishesTheMapOfEachRound) {
   EXPECT_EQ(map.round(), 3u);
   EXPECT_EQ(map.reward_model_version(), 6u);
 
-  node.Signal(SIGINT);
-  EXPECT_EQ(node.Wait(20s), std::optional<int>(0));
-}
-
-// An embedder that maps rounds 1 and 2, and one stopped after round 1 and started again on its
-// checkpoint (as a resumed run's): asked for round 1 again the second publishes the same map
-// without building it, and its map of round 2 is the first one's, float for float.
-// For a DRLHP labeler (it compares single states) the round's "map" is its states alone, in
-// state-id order whatever order they came in: no encoder is trained and no t-SNE computed.
-TEST_F(EmbedderNodeTest, ForADrlhpLabelerARoundIsItsStatesWithoutPositions) {
-  std::ofstream(config_, std::ios::app)
-      << "labeler: {kind: drlhp, drlhp: {mode: equal_time, clrvis_seconds_per_round: 45}}\n";
-  ChildProcess node = Start();
-  Request(0, 50);
-  WaitForRound(0, 50);
-  for (uint32_t j = 50; j-- > 0;) ASSERT_TRUE(frames_->Write(Frame(0, j)).ok());
-  msg::StateMap map;
-  ASSERT_TRUE(maps_->TakeWithin(60s, &map).ok());
-  EXPECT_EQ(map.round(), 0u);
-  ASSERT_EQ(map.state_ids().size(), 50u);
-  for (uint32_t j = 0; j < 50; ++j) EXPECT_EQ(map.state_ids()[j], StateId(0, 0, j));
-  EXPECT_TRUE(map.xy().empty());
-  node.Signal(SIGINT);
-  EXPECT_EQ(node.Wait(30s), std::optional<int>(0));
-}
-
-TEST_F(EmbedderNodeTest, ARestartedEmbedderGoesOnFromItsCheckpoint) {
-  std::vector<msg::StateMap> straight;
-  {
-    ChildProcess node = Start();
-    straight.push_back(Round(1, 45));
-    straight.push_back(Round(2, 45));
-    node.Signal(SIGINT);
-    EXPECT_EQ(node.Wait(20s), std::optional<int>(0));
-  }
-  const std::string checkpoint =
-      ::testing::TempDir() + "/embedder_" + std::to_string(getpid()) + ".ckpt";
-  std::remove(checkpoint.c_str());
-  {
-    ChildProcess node = Start({"--checkpoint", checkpoint});
-    EXPECT_EQ(Round(1, 45), straight[0]);
-    node.Signal(SIGINT);
-    EXPECT_EQ(node.Wait(20s), std::optional<int>(0));
-  }
-  ChildProcess node = Start({"--checkpoint", checkpoint});
-  Request(1, 45);  // round 1 asked again: the same map, at once
-  msg::StateMap again;
-  ASSERT_TRUE(maps_->TakeWithin(20s, &again).ok());
-  EXPECT_EQ(again, straight[0]);
-  for (uint32_t j = 0; j < 45; ++j) ASSERT_TRUE(frames_->Write(Frame(1, j)).ok());  // stale now
-  EXPECT_EQ(Round(2, 45), straight[1]);
   node.Signal(SIGINT);
   EXPECT_EQ(node.Wait(20s), std::optional<int>(0));
 }

@@ -1,6 +1,8 @@
-// The labeler node as a real process over real DDS, in both simulated kinds: on a round's
-// StateMap it answers once with the simulated human's ClusterRanking (clusters ordered by the
-// oracle reward of their states) or with DRLHP's Comparisons (3 s each, labels from the oracle).
+// The labeler node as a real process over real DDS (what it decides is labeler/labeler_loop.h's,
+// unit-tested there on a manual clock, DRLHP's comparisons among it): on a round's StateMap it
+// answers once with the simulated human's ClusterRanking (clusters ordered by the oracle reward
+// of their states); a map it cannot rank stops the process (exit 1); a person's ranking POSTed
+// to its page arrives over DDS.
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <signal.h>
@@ -139,43 +141,6 @@ TEST_F(LabelerNodeTest, AMapThatCannotBeRankedStopsTheLabelerWithAnError) {
   EXPECT_EQ(node_->Wait(60s), std::optional<int>(1));
   msg::ClusterRanking m;
   EXPECT_FALSE(rankings_->TakeWithin(100ms, &m).ok());  // nothing half-made was published
-}
-
-// DRLHP compares single states: the round's states without positions are all it is given.
-TEST_F(LabelerNodeTest, DrlhpComparesSingleStatesAtEqualHumanTime) {
-  Start(
-      "  kind: drlhp\n"
-      "  drlhp: {mode: equal_time, clrvis_seconds_per_round: 45}\n");
-  Round round = MakeRound(1);
-  round.map.xy({});  // the embedder sends a DRLHP labeler the round's states alone
-  Publish(round);
-  msg::Comparisons m;
-  ASSERT_TRUE(comparisons_->TakeWithin(30s, &m).ok());
-  const auto set = FromMessage(m);
-  ASSERT_TRUE(set.Validate().ok()) << set.Validate().ToString();
-  EXPECT_EQ(set.pairs.size(), 15u);  // 45 s / 3 s
-  EXPECT_DOUBLE_EQ(set.human_seconds, 45.0);
-  for (const auto& p : set.pairs) {
-    const double diff = round.reward.at(p.first) - round.reward.at(p.second);
-    EXPECT_EQ(p.preference, diff > 0 ? 1.f : 0.f);
-  }
-  Stop();
-}
-
-// On DRLHP's schedule the count is the map's round's: a labeler that first sees round 3 (started
-// again for a resumed run) gives round 3's share, not the initial reward model's.
-TEST_F(LabelerNodeTest, DrlhpScheduleCountsFollowTheMapsRound) {
-  Start(
-      "  kind: drlhp\n"
-      "  drlhp: {mode: schedule, schedule: {total: 100, rounds: 7, steps_per_round: 250000}}\n");
-  Publish(MakeRound(3));
-  msg::Comparisons m;
-  ASSERT_TRUE(comparisons_->TakeWithin(30s, &m).ok());
-  const auto set = FromMessage(m);
-  ASSERT_TRUE(set.Validate().ok()) << set.Validate().ToString();
-  EXPECT_EQ(set.round, 3u);
-  EXPECT_EQ(set.pairs.size(), 11u);  // 25, 14, 13, 11, 10, 10, 9, 8 by round
-  Stop();
 }
 
 // The human kind: the map goes to the web page's API, a ranking POSTed there is fsync'd to the

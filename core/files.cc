@@ -1,6 +1,7 @@
 #include "core/files.h"
 
 #include <fcntl.h>
+#include <ftw.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -136,6 +137,17 @@ StatusOr<std::string> ReadFileUpTo(const std::string& path, size_t max_bytes) {
 bool PathExists(const std::string& path) {
   struct stat st;
   return ::stat(path.c_str(), &st) == 0;
+}
+
+Status RemoveTree(const std::string& path) {
+  if (!PathExists(path)) return Status::Ok();
+  const auto remove = [](const char* p, const struct stat*, int, struct FTW*) {
+    return ::remove(p) == 0 ? 0 : errno;
+  };
+  if (const int e = ::nftw(path.c_str(), remove, 16, FTW_DEPTH | FTW_PHYS); e != 0) {
+    return IoError("cannot remove '" + path + "': " + std::strerror(e > 0 ? e : errno));
+  }
+  return Status::Ok();
 }
 
 std::string Absolute(const std::string& path) {

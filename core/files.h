@@ -50,4 +50,8 @@ std::string ParentFolder(const std::string& path);
 // Whether something exists at `path`.
 bool PathExists(const std::string& path);
 
+// Removes `path` and, if it is a folder, everything in it (symbolic links are removed, never
+// followed); a path that does not exist is no error.
+Status RemoveTree(const std::string& path);
+
 }  // namespace clrvis

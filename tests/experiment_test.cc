@@ -27,21 +27,7 @@ off_t Size(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 ? st.st_size : -1;
 }
 
-// A fresh folder `name` under the test's temporary directory with a tiny Reacher config of
-// `rounds` rounds of 5120 steps and 300 states in it (NAME/reacher.yaml); returns the folder.
-std::string TinyExperiment(const std::string& name, int rounds) {
-  const std::string base = ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid());
-  std::system(("rm -rf " + base + " && mkdir -p " + base).c_str());
-  std::ofstream(base + "/reacher.yaml")
-      << testing::ShippedConfigSections("reacher", {"env", "ppo"})
-      << "learner: {feedback_interval: 5120, rounds: " << rounds << ", states_per_round: 300}\n"
-      << "actors: {count: 1}\n"
-      << "reward_model: {initial_steps: 200, steps_per_round: 100}\n"
-      << "embedder: {min_frames: 100, encoder: {steps: 10}}\n"
-      << "labeler: {kind: simulated}\n"
-      << "dds: {domain_id: " << testing::UniqueDomainId() << "}\n";
-  return base;
-}
+using testing::TinyExperiment;
 
 TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
   const std::string base = TinyExperiment("experiment", /*rounds=*/3);

@@ -1,27 +1,32 @@
 // `clrvis experiment CONFIG [--seeds N] [--jobs J] [--out DIR] [--mode short|long] [...]`: the
 // paper's comparison on one environment: the jobs of deploy/experiment/experiment_plan.h (CLRVis,
-// DRLHP and the oracle's PPO per seed), run J at a time by deploy/experiment/job_scheduler.h,
-// resumable (the same command after an interruption goes on; a finished job whose config differs
-// from what the command now asks for is refused), then the results
-// (deploy/experiment/experiment_results.h), the report (deploy/experiment/experiment_report.h) and
-// the figures (deploy/plot_experiment.gp).
-#include <cmath>
+// DRLHP and the oracle's PPO per seed), run J at a time on this machine by
+// deploy/experiment/job_scheduler.h, resumable (the same command after an interruption goes on; a
+// finished job whose config differs from what the command now asks for is refused), then the
+// outputs (deploy/cli/experiment_outputs.h: results, report, figures).
+//
+// On a cluster (docs/experiment.md): `--plan FILE` only plans: the folder records the plan
+// (deploy/experiment/plan_record.h) and FILE gets one shell line per job, `clrvis experiment
+// --from OUT --plan-id ID --job NAME`, which GNU parallel or a Slurm job array runs on any host
+// that shares the folder (deploy/experiment/job_runner.h); `--from OUT --collect` then writes the
+// outputs a one-machine invocation would, byte for byte. This machine's scheduler runs the same
+// lines.
 #include <csignal>
 #include <cstdio>
 #include <fstream>
-#include <map>
 #include <set>
 
 #include "core/child_process.h"
 #include "core/files.h"
 #include "deploy/cli/cli.h"
+#include "deploy/cli/experiment_outputs.h"
 #include "deploy/experiment/break_even.h"
 #include "deploy/experiment/experiment_plan.h"
-#include "deploy/experiment/experiment_report.h"
-#include "deploy/experiment/experiment_results.h"
+#include "deploy/experiment/job_folder.h"
+#include "deploy/experiment/job_runner.h"
 #include "deploy/experiment/job_scheduler.h"
+#include "deploy/experiment/plan_record.h"
 #include "deploy/run/run_config.h"
-#include "deploy/shipped_files.h"
 
 namespace clrvis::cli {
 namespace {
@@ -36,104 +41,206 @@ struct ExperimentArgs {
   bool no_oracle = false, no_figures = false;
   std::string human_time;  // break-even: `clrvis human-time`'s table.csv
   double status_every_s = 10;
+  std::string plan_file;  // --plan: write the plan's lines here, run nothing
+  std::string from;       // --from OUT: the experiment planned in OUT
+  std::string job;        // --job NAME (with --from): run that job here
+  std::string plan_id;    // --plan-id (with --job): the plan the line belongs to
+  bool collect = false;   // --collect: the outputs from the finished jobs, run nothing
 };
 
-// The shipped gnuplot script `name` (compiled in: deploy/shipped_files.h) written into `dir`,
-// beside the figures it draws (so they can be drawn again by hand); "" if it cannot be written.
-std::string FigureScript(const std::string& dir, const std::string& name) {
-  const std::string path = dir + "/" + name;
-  if (Status s = ReplaceFile(path, ShippedFile(name)); !s.ok()) {
-    std::fprintf(stderr, "experiment: %s\n", s.ToString().c_str());
-    return "";
+// An experiment: what it runs and the record of its plan.
+struct Experiment {
+  ExperimentPlanOptions plan;
+  std::string mode;
+  RunConfig base;
+  std::vector<JobSpec> jobs;
+  PlanRecord record;
+};
+
+StatusOr<Experiment> FromCommandLine(const ExperimentArgs& args) {
+  Experiment e;
+  e.plan = args.plan;
+  e.mode = args.mode;
+  e.plan.mode = args.mode == "long"         ? ExperimentMode::kLong
+                : args.mode == "break-even" ? ExperimentMode::kBreakEven
+                                            : ExperimentMode::kShort;
+  e.plan.oracle = !args.no_oracle;
+  CLRVIS_ASSIGN_OR_RETURN(e.base, LoadRunConfig(e.plan.config));
+  if (e.plan.mode == ExperimentMode::kBreakEven && !args.human_time.empty()) {
+    CLRVIS_ASSIGN_OR_RETURN(e.plan.ranking_seconds,
+                            ReadRankingSeconds(args.human_time, e.base.env.name));
   }
-  return path;
+  if (e.plan.out.empty()) e.plan.out = "runs/experiment-" + e.base.env.name + "-" + args.mode;
+  CLRVIS_ASSIGN_OR_RETURN(const std::string text, ReadFileUpTo(e.plan.config, 16 << 20));
+  e.jobs = PlanJobs(e.plan, e.base);
+  e.record = MakePlanRecord(e.plan, text, e.base, e.jobs, SelfExecutable());
+  return e;
 }
 
-// The figures: return against human seconds and against env steps, and the t-SNE progression
-// of the first CLRVis seed (its first, middle and last round's map).
-void DrawFigures(const ExperimentPlanOptions& plan, const std::string& env,
-                 const JobSpec& first_clrvis, const std::map<int, MapGapPoint>& gaps) {
-  std::ifstream methods_file(plan.out + "/methods.txt");
-  std::string methods;
-  std::getline(methods_file, methods);
-  std::string maps, map_rounds, map_gaps;
-  for (int round : std::set<int>{0, first_clrvis.rounds / 2, first_clrvis.rounds - 1}) {
-    char name[32];
-    std::snprintf(name, sizeof(name), "/maps/round_%03d.csv", round);
-    const std::string map = first_clrvis.run_dir() + name;
-    if (!PathExists(map)) continue;
-    maps += (maps.empty() ? "" : " ") + map;
-    map_rounds += (map_rounds.empty() ? "" : " ") + std::to_string(round);
-    char gap[32];
-    const auto it = gaps.find(round);
-    std::snprintf(gap, sizeof(gap), "%.2f",
-                  it == gaps.end() ? std::nan("") : it->second.first_seed_ratio);
-    map_gaps += (map_gaps.empty() ? "" : " ") + std::string(gap);
+// The experiment planned in `out` (its plan.json), its jobs run from OUT/config.yaml.
+StatusOr<Experiment> FromFolder(const std::string& out) {
+  Experiment e;
+  CLRVIS_ASSIGN_OR_RETURN(e.record, ReadPlanRecord(out));
+  e.plan = e.record.options;
+  e.plan.out = out;
+  e.plan.config = out + "/config.yaml";
+  e.mode = ExperimentModeName(e.plan.mode);
+  CLRVIS_ASSIGN_OR_RETURN(e.base, LoadRunConfig(e.plan.config));
+  e.jobs = PlanJobs(e.plan, e.base);
+  if (e.jobs.size() != e.record.jobs.size()) {
+    return DataLoss(out + "/plan.json lists " + std::to_string(e.record.jobs.size()) +
+                    " jobs; its options give " + std::to_string(e.jobs.size()));
   }
-  const std::string script = FigureScript(plan.out, "plot_experiment.gp");
-  if (script.empty()) return;
-  const std::string cmd = "gnuplot -e \"dir='" + plan.out + "'; env='" + env + "'; mode='" +
-                          ExperimentModeName(plan.mode) + "'; methods='" + methods + "'; maps='" +
-                          maps + "'; maprounds='" + map_rounds + "'; mapgaps='" + map_gaps +
-                          "'\" '" + script + "'";
-  if (std::system(cmd.c_str()) != 0) {
-    std::fprintf(stderr, "experiment: the figures failed (%s)\n", cmd.c_str());
-  }
+  return e;
 }
 
-// The break-even figure (deploy/plot_break_even.gp) from break_even.csv and drlhp_budgets.csv.
-void DrawBreakEven(const std::string& dir, const std::string& env) {
-  const std::string script = FigureScript(dir, "plot_break_even.gp");
-  if (script.empty()) return;
-  const std::string cmd = "gnuplot -e \"dir='" + dir + "'; env='" + env + "'\" '" + script + "'";
-  if (std::system(cmd.c_str()) != 0) {
-    std::fprintf(stderr, "experiment: the break-even figure failed (%s)\n", cmd.c_str());
+// Every finished job is one this plan and its build made, and whole; an error names the first
+// that is not, and what to do.
+Status CheckFinishedJobs(const Experiment& e) {
+  for (const JobSpec& j : e.jobs) {
+    CLRVIS_ASSIGN_OR_RETURN(const std::optional<JobDone> done, ReadDone(j));
+    if (!done) continue;
+    CLRVIS_RETURN_IF_ERROR(CheckFinishedJob(e.plan, e.base, j));
+    if (!done->build.SameResultsAs(e.record.build)) {
+      return FailedPrecondition("the finished job " + j.name + " was run by another build (" +
+                                done->build.Describe() + " on " + done->host +
+                                ") than the plan's (" + e.record.build.Describe() + "): delete " +
+                                j.dir + " to run it again, or give a new --out");
+    }
+    CLRVIS_RETURN_IF_ERROR(CheckJobComplete(j));
   }
+  return Status::Ok();
 }
 
-int RunExperiment(ExperimentArgs args) {
-  ExperimentPlanOptions& plan = args.plan;
-  plan.mode = args.mode == "long"         ? ExperimentMode::kLong
-              : args.mode == "break-even" ? ExperimentMode::kBreakEven
-                                          : ExperimentMode::kShort;
-  plan.oracle = !args.no_oracle;
-  auto base = LoadRunConfig(plan.config);
-  if (!base.ok()) return Fail("experiment", base.status(), 2);
-  const std::string env = base->env.name;
-  if (plan.mode == ExperimentMode::kBreakEven && !args.human_time.empty()) {
-    auto seconds = ReadRankingSeconds(args.human_time, env);
-    if (!seconds.ok()) return Fail("experiment", seconds.status(), 2);
-    plan.ranking_seconds = *seconds;
-  }
-  if (plan.out.empty()) plan.out = "runs/experiment-" + env + "-" + args.mode;
-  if (Status s = MakeDirectories(plan.out + "/jobs"); !s.ok()) return Fail("experiment", s, 2);
-
-  // the jobs: finished ones are reused only if they ran what is asked now
-  const std::vector<JobSpec> jobs = PlanJobs(plan, *base);
-  size_t already = 0;
-  for (const JobSpec& j : jobs) {
-    if (j.finished()) {
-      ++already;
-      if (Status s = CheckFinishedJob(plan, *base, j); !s.ok()) return Fail("experiment", s, 2);
-    } else if (j.method.takes_feedback()) {
-      if (Status s = WriteJobConfig(plan, *base, j); !s.ok()) return Fail("experiment", s, 2);
+// The folder ready for the jobs: their configs and the plan's record.
+Status Prepare(const Experiment& e) {
+  CLRVIS_RETURN_IF_ERROR(CheckFinishedJobs(e));
+  CLRVIS_RETURN_IF_ERROR(MakeDirectories(e.plan.out + "/jobs"));
+  for (const JobSpec& j : e.jobs) {
+    if (!j.finished() && j.method.takes_feedback()) {
+      CLRVIS_RETURN_IF_ERROR(WriteJobConfig(e.plan, e.base, j));
     }
   }
+  return WritePlanRecord(e.plan.out, e.record);
+}
+
+int Outputs(const Experiment& e, bool figures) {
+  const Status s =
+      WriteExperimentOutputs({e.plan, e.mode, e.record.digest, e.base, e.jobs, figures});
+  if (!s.ok()) return Fail("experiment", s);
+  std::vector<std::string> unfinished;
+  for (const JobSpec& j : e.jobs) {
+    if (!j.finished()) unfinished.push_back(j.name);
+  }
+  std::printf("experiment: %s/results.csv, summary.csv, report.md%s from %zu of %zu jobs\n",
+              e.plan.out.c_str(),
+              figures ? ", return_vs_human_seconds.png, return_vs_env_steps.png" : "",
+              e.jobs.size() - unfinished.size(), e.jobs.size());
+  if (unfinished.empty()) return 0;
+  std::string names;
+  for (const std::string& n : unfinished) names += " " + n;
+  std::printf("experiment: not finished:%s (run them, then collect again)\n", names.c_str());
+  return 1;
+}
+
+// --plan FILE
+int WritePlan(const ExperimentArgs& args) {
+  auto e = FromCommandLine(args);
+  if (!e.ok()) return Fail("experiment", e.status(), 2);
+  if (Status s = Prepare(*e); !s.ok()) return Fail("experiment", s, 2);
+  std::string lines;
+  for (const std::string& line : PlanLines(e->plan.out, e->record)) lines += line + "\n";
+  if (Status s = ReplaceFile(args.plan_file, lines); !s.ok()) return Fail("experiment", s, 2);
+  std::printf(
+      "experiment: %zu jobs of plan %s in %s (one command a line, for GNU parallel or a Slurm "
+      "array: deploy/cluster/); then: clrvis experiment --from %s --collect\n",
+      e->jobs.size(), e->record.digest.substr(0, 12).c_str(), args.plan_file.c_str(),
+      e->plan.out.c_str());
+  return 0;
+}
+
+// --from OUT --job NAME
+int RunPlannedJob(const ExperimentArgs& args) {
+  auto e = FromFolder(args.from);
+  if (!e.ok()) return Fail("experiment", e.status(), 2);
+  if (!args.plan_id.empty() && args.plan_id != e->record.digest) {
+    return Fail("experiment",
+                FailedPrecondition(args.from + " holds plan " + e->record.digest.substr(0, 12) +
+                                   ", not this line's " + args.plan_id.substr(0, 12) +
+                                   ": it was planned again since; use the new plan's lines"),
+                2);
+  }
+  const JobSpec* job = nullptr;
+  std::string names;
+  for (const JobSpec& j : e->jobs) {
+    if (j.name == args.job) job = &j;
+    names += " " + j.name;
+  }
+  if (job == nullptr) {
+    return Fail("experiment",
+                NotFound("no job '" + args.job + "' in the plan of " + args.from + ":" + names), 2);
+  }
+  std::signal(SIGINT, OnExperimentSignal);
+  std::signal(SIGTERM, OnExperimentSignal);
+  bool ran = false;
+  auto done = RunJob(e->record, e->base, *job, {SelfExecutable(), &experiment_interrupted}, &ran);
+  if (!done.ok()) {
+    if (done.status().code() == StatusCode::kCancelled) {
+      std::printf("experiment: %s\n", done.status().message().c_str());
+      return 130;
+    }
+    return Fail("experiment", done.status(),
+                done.status().code() == StatusCode::kFailedPrecondition ? 2 : 1);
+  }
+  std::printf("experiment: %s %s in %.0f s on %s\n", job->name.c_str(),
+              ran ? "done" : "was done already", done->seconds, done->host.c_str());
+  return 0;
+}
+
+// --collect
+int Collect(const ExperimentArgs& args) {
+  StatusOr<Experiment> e = args.from.empty() ? FromCommandLine(args) : FromFolder(args.from);
+  if (!e.ok()) return Fail("experiment", e.status(), 2);
+  if (args.from.empty()) {  // the command line's plan must be the folder's
+    auto recorded = ReadPlanRecord(e->plan.out);
+    if (!recorded.ok()) return Fail("experiment", recorded.status(), 2);
+    if (recorded->digest != e->record.digest) {
+      return Fail("experiment",
+                  FailedPrecondition(e->plan.out +
+                                     " was planned with another config or options "
+                                     "(its plan.json) than this command's: collect it with "
+                                     "--from " +
+                                     e->plan.out),
+                  2);
+    }
+    e->record = *recorded;
+  }
+  if (Status s = CheckFinishedJobs(*e); !s.ok()) return Fail("experiment", s, 2);
+  return Outputs(*e, !args.no_figures);
+}
+
+// the jobs on this machine, J at a time, each a line of the plan
+int RunHere(const ExperimentArgs& args) {
+  auto e = FromCommandLine(args);
+  if (!e.ok()) return Fail("experiment", e.status(), 2);
+  if (Status s = Prepare(*e); !s.ok()) return Fail("experiment", s, 2);
+  size_t already = 0;
+  for (const JobSpec& j : e->jobs) already += j.finished();
   const std::string kind = args.mode == "break-even" ? "break-even sweep" : args.mode + "-term";
   std::printf("experiment: %s, %s, %d seed(s): %zu jobs (%zu done before), %d at a time -> %s\n",
-              env.c_str(), kind.c_str(), plan.seeds, jobs.size(), already, args.jobs,
-              plan.out.c_str());
+              e->base.env.name.c_str(), kind.c_str(), e->plan.seeds, e->jobs.size(), already,
+              args.jobs, e->plan.out.c_str());
   std::fflush(stdout);
-
-  const std::string self = SelfExecutable();
+  const std::string self = SelfExecutable(), out = Absolute(e->plan.out);
+  const std::string digest = e->record.digest;
+  const int64_t per_round = e->base.learner.feedback_interval;
   JobScheduler scheduler(
-      jobs, args.jobs,
+      e->jobs, args.jobs,
       [&](const JobSpec& job) -> StatusOr<std::vector<std::string>> {
-        const JobCommand command = CommandOf(plan, *base, job, self);
-        if (command.fresh) std::system(("rm -rf '" + job.run_dir() + "'").c_str());
-        return command.argv;
+        return std::vector<std::string>{self,        "experiment", "--from", out,
+                                        "--plan-id", digest,       "--job",  job.name};
       },
-      [&](const JobSpec& job) { return ReadJobProgress(job, base->learner.feedback_interval); });
+      [per_round](const JobSpec& job) { return ReadJobProgress(job, per_round); });
   std::signal(SIGINT, OnExperimentSignal);
   std::signal(SIGTERM, OnExperimentSignal);
   const auto start = std::chrono::steady_clock::now();
@@ -143,63 +250,22 @@ int RunExperiment(ExperimentArgs args) {
     return 130;
   }
   if (!ran.ok()) return Fail("experiment", ran);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("experiment: the jobs took %.0f s here (%.0f s of job time in all: jobs.csv)\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+              scheduler.JobSeconds());
+  const int outputs = Outputs(*e, !args.no_figures);
+  if (scheduler.count(JobScheduler::State::kFailed) > 0) {
+    std::printf("experiment: some jobs failed: run again to retry them\n");
+    return 1;
+  }
+  return outputs;
+}
 
-  // the tidy results, the summary, the report and the figures
-  std::vector<Row> rows;
-  for (size_t j = 0; j < jobs.size(); ++j) {
-    if (scheduler.state(j) != JobScheduler::State::kDone) continue;
-    const std::vector<Row> r = ReadJobRows(jobs[j]);
-    rows.insert(rows.end(), r.begin(), r.end());
-  }
-  const Summary summary = Summarise(rows);
-  for (const Status& s : {WriteResults(plan.out, env, rows), WriteSummary(plan.out, summary),
-                          WriteFigureInputs(plan.out, summary,
-                                            /*from_zero=*/plan.mode != ExperimentMode::kLong)}) {
-    if (!s.ok()) return Fail("experiment", s);
-  }
-  ReportInfo info{env, args.mode, plan.seeds, args.jobs, scheduler.JobSeconds(), wall, {}};
-  // the CLRVis job of the t-SNE progression and the end behaviour: seed 0's, at the config's M
-  // in a break-even sweep
-  const JobSpec* first_clrvis = &jobs.front();
-  for (const JobSpec& j : jobs) {
-    if (j.seed == 0 && j.method.kind == ExperimentMethod::Kind::kClrvis &&
-        j.method.ranked_clusters == base->labeler.simulated_human.ranked_clusters) {
-      first_clrvis = &j;
-    }
-  }
-  info.map_gaps = ReadMapGaps(jobs, first_clrvis->name);
-  std::string report = Report(info, rows, summary);
-  if (plan.mode == ExperimentMode::kBreakEven) {
-    const double per_comparison = base->labeler.drlhp.seconds_per_comparison;
-    const BreakEven analysis = AnalyseBreakEven(rows, plan.ranking_seconds, per_comparison);
-    if (Status s = WriteBreakEven(plan.out, analysis); !s.ok()) return Fail("experiment", s);
-    report += "\n" + BreakEvenSection(analysis, per_comparison);
-  }
-  std::ofstream(plan.out + "/report.md") << report;
-  if (!args.no_figures) {
-    DrawFigures(plan, env, *first_clrvis, info.map_gaps);
-    if (plan.mode == ExperimentMode::kBreakEven) DrawBreakEven(plan.out, env);
-    // what the first CLRVis seed's agent does at the end (the paper's end-behaviour figure)
-    double oracle_return = 0;
-    if (const Status s = WriteEndBehaviour(first_clrvis->run_dir(), plan.out + "/end_behaviour.png",
-                                           8, &oracle_return);
-        !s.ok()) {
-      std::fprintf(stderr, "experiment: no end_behaviour.png (%s)\n", s.ToString().c_str());
-    } else {
-      std::printf(
-          "experiment: end_behaviour.png: an episode of %s's final policy, oracle return "
-          "%.3f\n",
-          first_clrvis->name.c_str(), oracle_return);
-    }
-  }
-  const int failed = scheduler.count(JobScheduler::State::kFailed);
-  std::printf(
-      "experiment: %s/results.csv, summary.csv, report.md, return_vs_human_seconds.png, "
-      "return_vs_env_steps.png (%.0f s)%s\n",
-      plan.out.c_str(), wall, failed ? "; some jobs failed: run again to retry them" : "");
-  return failed ? 1 : 0;
+int RunExperiment(const ExperimentArgs& args) {
+  if (!args.job.empty()) return RunPlannedJob(args);
+  if (args.collect) return Collect(args);
+  if (!args.plan_file.empty()) return WritePlan(args);
+  return RunHere(args);
 }
 
 }  // namespace
@@ -208,9 +274,9 @@ void AddExperimentCommand(CLI::App* app) {
   auto args = std::make_shared<ExperimentArgs>();
   auto* cmd = app->add_subcommand(
       "experiment", "CLRVis against DRLHP (and oracle PPO) over seeds, with figures and report");
-  cmd->add_option("config", args->plan.config, "run config (deploy/configs/ENV.yaml)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  auto* config = cmd->add_option("config", args->plan.config,
+                                 "run config (deploy/configs/ENV.yaml); not with --from")
+                     ->check(CLI::ExistingFile);
   cmd->add_option("--seeds", args->plan.seeds, "seeds (added to env.seed)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
@@ -257,7 +323,41 @@ void AddExperimentCommand(CLI::App* app) {
   cmd->add_flag("--no-figures", args->no_figures, "write the CSVs and report only");
   cmd->add_option("--status-every", args->status_every_s, "seconds between progress lines")
       ->capture_default_str();
-  cmd->callback([args] { ExitCode() = RunExperiment(*args); });
+  auto* plan = cmd->add_option("--plan", args->plan_file,
+                               "plan only: write the experiment's jobs to FILE, one shell command "
+                               "a line (`clrvis experiment --from OUT --plan-id ID --job NAME`), "
+                               "for GNU parallel or a Slurm job array (deploy/cluster/); the "
+                               "folder records the plan");
+  auto* from = cmd->add_option("--from", args->from,
+                               "the experiment planned in this folder (its plan.json), instead "
+                               "of CONFIG and the options: with --job or --collect");
+  auto* job = cmd->add_option("--job", args->job,
+                              "run this one job of --from's plan here, to its end (from its "
+                              "checkpoint if it has one; refused while another runner has it)");
+  cmd->add_option("--plan-id", args->plan_id,
+                  "with --job: the plan the line belongs to; refused if the folder was planned "
+                  "again since")
+      ->needs(job);
+  auto* collect = cmd->add_flag(
+      "--collect", args->collect,
+      "run nothing: results, report and figures from the jobs that have finished (wherever "
+      "they ran), as a one-machine invocation writes them; with --from, or CONFIG, the options "
+      "and --out of the plan");
+  job->needs(from)->excludes(plan)->excludes(collect);
+  plan->excludes(collect)->excludes(from);
+  from->excludes(config);
+  cmd->callback([args] {
+    if (args->plan.config.empty() && args->from.empty()) {
+      ExitCode() =
+          Fail("experiment", InvalidArgument("give a run config, or --from a planned folder"), 2);
+      return;
+    }
+    if (!args->from.empty() && args->job.empty() && !args->collect) {
+      ExitCode() = Fail("experiment", InvalidArgument("--from needs --job NAME or --collect"), 2);
+      return;
+    }
+    ExitCode() = RunExperiment(*args);
+  });
 }
 
 }  // namespace clrvis::cli

@@ -110,11 +110,10 @@ Status WriteJobConfig(const ExperimentPlanOptions& options, const RunConfig& bas
   const YAML::Node root = JobConfig(options, base, job);
   CLRVIS_RETURN_IF_ERROR(MakeDirectories(job.dir));
   const std::string path = job.dir + "/config.yaml";
-  std::ofstream out(path);
-  out << "# written by clrvis experiment from " << options.config << " for " << job.name << "\n"
-      << YAML::Dump(root) << "\n";
-  if (!out) return IoError("cannot write '" + path + "'");
-  out.close();
+  // atomically: a runner of the job on another host may be reading it
+  CLRVIS_RETURN_IF_ERROR(ReplaceFile(path, "# written by clrvis experiment from " + options.config +
+                                               " for " + job.name + "\n" + YAML::Dump(root) +
+                                               "\n"));
   return LoadRunConfig(path).status();  // and it must load as a run config
 }
 

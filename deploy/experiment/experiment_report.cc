@@ -130,9 +130,8 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
   const std::string kind = info.mode == "break-even" ? "break-even sweep" : info.mode + "-term";
   r << "# CLRVis against DRLHP on " << info.env << " (" << kind << ", " << info.seeds
     << " seeds)\n\n"
-    << "Made by `clrvis experiment` (--jobs " << info.jobs << "): its jobs ran for "
-    << std::lround(info.job_s) << " s in all (this invocation: " << std::lround(info.wall_s)
-    << " s of wall time). "
+    << "Made by `clrvis experiment` from plan `" << info.plan_digest.substr(0, 12)
+    << "` (where and how long each job ran: jobs.csv). "
     << "Mean oracle episode return over seeds (± standard error) after each round.\n\n"
     << "| method | rounds | human seconds | env steps | final oracle return |\n"
     << "|---|---|---|---|---|\n";

@@ -58,8 +58,8 @@ struct MapGapPoint {
 
 struct ReportInfo {
   std::string env, mode;  // mode: short or long
-  int seeds = 0, jobs = 0;
-  double job_s = 0, wall_s = 0;  // what the jobs took in all, and this invocation's wall time
+  int seeds = 0;
+  std::string plan_digest;              // the experiment's plan (deploy/experiment/plan_record.h)
   std::map<int, MapGapPoint> map_gaps;  // by round; empty: no table
 };
 

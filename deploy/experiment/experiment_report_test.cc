@@ -46,7 +46,7 @@ TEST(ExperimentReportTest, MethodsAreInTheOrderOfTheirNumbers) {
   EXPECT_EQ(order, (std::vector<std::string>{"clrvis", "drlhp", "drlhp-1000", "drlhp-3000",
                                              "drlhp-10000", "oracle"}));
   const std::string report =
-      Report({"reacher", "long", 1, 1, 1, 1, {}},
+      Report({"reacher", "long", 1, "", {}},
              {R("drlhp-10000", 0, 0, 7500, -2), R("drlhp-3000", 0, 0, 2250, -2)}, s);
   EXPECT_LT(report.find("| drlhp-3000 |"), report.find("| drlhp-10000 |")) << report;
 }
@@ -82,7 +82,7 @@ TEST(ExperimentReportTest, ShortTermSpeedUpAtDrlhpsBest) {
                                  R("clrvis", 0, 2, 225, -1), R("clrvis", 0, 3, 300, -1),
                                  R("drlhp", 0, 0, 75, -5),   R("drlhp", 0, 1, 150, -4),
                                  R("drlhp", 0, 2, 225, -3),  R("drlhp", 0, 3, 300, -2)};
-  const std::string report = Report({"reacher", "short", 1, 2, 10, 10, {}}, rows, Summarise(rows));
+  const std::string report = Report({"reacher", "short", 1, "", {}}, rows, Summarise(rows));
   EXPECT_NE(report.find("DRLHP's best mean return (drlhp): -2."), std::string::npos) << report;
   EXPECT_NE(report.find("| clrvis | 150 |"), std::string::npos) << report;
   EXPECT_NE(report.find("| drlhp | 300 |"), std::string::npos) << report;
@@ -99,7 +99,7 @@ TEST(ExperimentReportTest, LongTermSpeedUpAtClrvissBestWhenItNeverReachesDrlhps)
       R("clrvis", 0, 2, 225, -1.5),       R("drlhp-1000", 0, 0, 750, -5),
       R("drlhp-1000", 0, 1, 3000, -1.4),  R("drlhp-3000", 0, 0, 2250, -3),
       R("drlhp-3000", 0, 1, 4500, -1.45), R("drlhp-3000", 0, 2, 9000, -1)};
-  const std::string report = Report({"reacher", "long", 1, 2, 10, 10, {}}, rows, Summarise(rows));
+  const std::string report = Report({"reacher", "long", 1, "", {}}, rows, Summarise(rows));
   EXPECT_NE(report.find("(long-term, 1 seeds)"), std::string::npos) << report;
   EXPECT_NE(report.find("DRLHP's best mean return (drlhp-3000): -1."), std::string::npos) << report;
   EXPECT_NE(report.find("| clrvis | never |"), std::string::npos) << report;
@@ -113,7 +113,7 @@ TEST(ExperimentReportTest, AFirstRoundReachMakesTheSpeedUpABound) {
   const std::vector<Row> rows = {R("clrvis", 0, 0, 75, -4), R("clrvis", 0, 1, 150, -2),
                                  R("drlhp-3000", 0, 0, 2250, -1.8),
                                  R("drlhp-3000", 0, 1, 4500, -1)};
-  const std::string report = Report({"reacher", "long", 1, 2, 10, 10, {}}, rows, Summarise(rows));
+  const std::string report = Report({"reacher", "long", 1, "", {}}, rows, Summarise(rows));
   EXPECT_NE(report.find("| drlhp-3000 | <= 2250 (its first round) |"), std::string::npos) << report;
   EXPECT_NE(report.find("Speed-up in human time (drlhp-3000 / clrvis): <= 15.00x"),
             std::string::npos)
@@ -127,7 +127,7 @@ TEST(ExperimentReportTest, AgreementIsAveragedOverTheRoundsThatHaveIt) {
   rows[1].heldout_agreement_top = 0.4;
   rows[2].heldout_agreement = 0.9;
   rows[2].heldout_agreement_top = 0.6;  // round 0 has none (NaN): left out
-  const std::string report = Report({"reacher", "short", 1, 1, 1, 1, {}}, rows, Summarise(rows));
+  const std::string report = Report({"reacher", "short", 1, "", {}}, rows, Summarise(rows));
   EXPECT_NE(report.find("| clrvis | 0.850 | 0.500 |"), std::string::npos) << report;
 }
 

@@ -9,6 +9,8 @@
 #include <thread>
 
 #include "core/files.h"
+#include "deploy/experiment/job_folder.h"
+#include "deploy/experiment/job_runner.h"
 
 namespace clrvis::cli {
 
@@ -25,8 +27,10 @@ JobScheduler::JobScheduler(std::vector<JobSpec> jobs, int parallel, Launch launc
   for (size_t j = 0; j < specs_.size(); ++j) {
     if (!specs_[j].finished()) continue;
     state_[j] = State::kDone;
-    std::ifstream done(specs_[j].dir + "/DONE");
-    if (double s = 0; done >> s && s > 0) durations_[specs_[j].method].push_back(s);
+    const auto done = ReadDone(specs_[j]);
+    if (done.ok() && *done && (*done)->seconds > 0) {
+      durations_[specs_[j].method].push_back((*done)->seconds);
+    }
   }
 }
 
@@ -39,9 +43,8 @@ int JobScheduler::count(State state) const {
 double JobScheduler::JobSeconds() const {
   double total = 0;
   for (const JobSpec& j : specs_) {
-    std::ifstream done(j.dir + "/DONE");
-    double s = 0;
-    if (done >> s) total += s;
+    const auto done = ReadDone(j);
+    if (done.ok() && *done) total += (*done)->seconds;
   }
   return total;
 }
@@ -49,13 +52,21 @@ double JobScheduler::JobSeconds() const {
 void JobScheduler::Reap() {
   for (size_t j = 0; j < specs_.size(); ++j) {
     if (state_[j] != State::kRunning) continue;
-    const std::optional<int> status = process_[j].Poll();
+    std::optional<int> status = process_[j].Poll();
     if (!status) continue;
     --running_;
     const double seconds = std::chrono::duration<double>(Clock::now() - started_[j]).count();
+    // a job's runner (deploy/experiment/job_runner.h) marks it done; another command that
+    // exits 0 is marked done here
+    if (*status == 0 && !specs_[j].finished()) {
+      const Status marked = MarkDone(specs_[j], {seconds, ThisHost(), JobBuild::Of(ThisBuild())});
+      if (!marked.ok()) {
+        std::fprintf(stderr, "experiment: %s\n", marked.ToString().c_str());
+        *status = 1;
+      }
+    }
     if (*status == 0) {
       state_[j] = State::kDone;
-      std::ofstream(specs_[j].dir + "/DONE") << seconds << "\n";
       durations_[specs_[j].method].push_back(seconds);
       std::printf("experiment: %s done in %.0f s\n", specs_[j].name.c_str(), seconds);
     } else {

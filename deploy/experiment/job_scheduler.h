@@ -1,7 +1,8 @@
 // JobScheduler: runs an experiment's jobs (deploy/experiment/experiment_plan.h) `parallel` at a
 // time, each its own process tree (ChildProcess) with its output in JOB/job.log, and keeps their
-// state: a job whose JOB/DONE exists is done and never run again; one that exits 0 is done and
-// gets DONE (its seconds); one that fails stays failed (the next invocation retries it). An
+// state: a job whose JOB/DONE exists is done and never run again; one that exits 0 is done (its
+// runner wrote DONE, deploy/experiment/job_folder.h, or else the scheduler does); one that fails
+// stays failed (the next invocation retries it). An
 // interruption (the flag) stops the running jobs with SIGINT, so each keeps its checkpoint.
 // Prints a progress line (jobs done, pending, running with their rounds and env steps, ETA as
 // deploy/experiment/job_progress.h estimates it) every status_every_s. Not thread-safe.

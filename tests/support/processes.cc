@@ -1,6 +1,7 @@
 #include "tests/support/processes.h"
 
 #include <dirent.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -98,6 +99,17 @@ std::string ShortRunConfig(const ShortRun& run) {
       << "labeler: " << run.labeler << "\n"
       << "dds: {domain_id: " << run.domain << "}\n";
   return out.str();
+}
+
+std::string TinyExperiment(const std::string& name, int rounds) {
+  const std::string base = ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid());
+  std::system(("rm -rf " + base + " && mkdir -p " + base).c_str());
+  ShortRun run;
+  run.rounds = rounds;
+  run.interval = 5120;
+  run.domain = UniqueDomainId();
+  std::ofstream(base + "/reacher.yaml") << ShortRunConfig(run);
+  return base;
 }
 
 std::vector<pid_t> FindProcesses(const std::vector<std::string>& words) {

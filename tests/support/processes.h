@@ -67,4 +67,9 @@ struct ShortRun {
 // embedder, labeler and dds sections.
 std::string ShortRunConfig(const ShortRun& run);
 
+// A tiny experiment for the tests of `clrvis experiment`: a fresh folder NAME_PID under the
+// test's temporary directory holding reacher.yaml, the ShortRunConfig of `rounds` rounds of
+// 5120 env steps (a CLRVis or DRLHP job of it is a real run of about half a minute); the folder.
+std::string TinyExperiment(const std::string& name, int rounds);
+
 }  // namespace clrvis::testing

@@ -33,6 +33,10 @@ packages=(
   iptables
   # the Debian package (cpack -G DEB finds its Depends with dpkg-shlibdeps)
   dpkg-dev
+  # an experiment's plan run the cluster's ways (tests/cluster_experiment_test.cc): GNU parallel,
+  # and a one-node Slurm the test starts (its daemons and client; auth/none between them, so no
+  # munge)
+  parallel slurmctld slurmd slurm-client
 )
 
 missing=()

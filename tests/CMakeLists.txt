@@ -185,3 +185,8 @@ add_subdirectory(fuzz)
 clrvis_test(experiment_test SOURCES experiment_test.cc DEPS clrvis_test_support
   LABELS integration system SERIAL)
 add_dependencies(experiment_test clrvis)
+# an experiment's plan run by GNU parallel and by a one-node Slurm (its daemons started by the
+# test), collected to the one-machine bytes
+clrvis_test(cluster_experiment_test SOURCES cluster_experiment_test.cc
+  DEPS clrvis_core clrvis_test_support LABELS integration system slow cluster SERIAL)
+add_dependencies(cluster_experiment_test clrvis)

@@ -160,18 +160,25 @@ TEST_F(ClusterExperimentTest, APlanRunByGnuParallelCollectsToTheOneMachineBytes)
 }
 
 // A one-node Slurm on this machine: slurmctld and slurmd in the foreground, no authentication
-// between them (auth/none: both are this test's, on 127.0.0.1), no cgroups.
+// between them (auth/none: both are this test's, on 127.0.0.1), no cgroups. Its state and spool
+// are in a short folder of /tmp: slurmstepd makes Unix sockets in the spool, whose paths may
+// not exceed 108 bytes (a longer one fails each launch with EAGAIN).
 class OneNodeSlurm {
  public:
-  explicit OneNodeSlurm(const std::string& dir) : dir_(dir) {}
+  explicit OneNodeSlurm(const std::string& dir) : dir_(dir) {
+    char spool[] = "/tmp/clrvis-slurm-XXXXXX";
+    if (::mkdtemp(spool) != nullptr) spool_ = spool;
+  }
   ~OneNodeSlurm() {
     if (slurmd_.running()) slurmd_.Signal(SIGTERM), slurmd_.Wait(20s);
     if (slurmctld_.running()) slurmctld_.Signal(SIGTERM), slurmctld_.Wait(20s);
+    if (!spool_.empty()) std::system(("rm -rf '" + spool_ + "'").c_str());
   }
   std::string conf() const { return dir_ + "/slurm.conf"; }
   // written, started, and its node idle; false (with why in the logs) otherwise
   bool Start() {
-    std::system(("mkdir -p " + dir_ + "/state " + dir_ + "/spool").c_str());
+    if (spool_.empty()) return false;
+    std::system(("mkdir -p " + dir_ + " " + spool_ + "/state " + spool_ + "/spool").c_str());
     char host[256] = {};
     ::gethostname(host, sizeof(host) - 1);
     std::string node(host);
@@ -182,8 +189,8 @@ class OneNodeSlurm {
                           << "SlurmctldPort=" << port << "\nSlurmdPort=" << port + 1 << "\n"
                           << "AuthType=auth/none\nCredType=cred/none\n"
                           << "SlurmUser=root\nSlurmdUser=root\n"
-                          << "StateSaveLocation=" << dir_ << "/state\n"
-                          << "SlurmdSpoolDir=" << dir_ << "/spool\n"
+                          << "StateSaveLocation=" << spool_ << "/state\n"
+                          << "SlurmdSpoolDir=" << spool_ << "/spool\n"
                           << "SlurmctldPidFile=" << dir_ << "/slurmctld.pid\n"
                           << "SlurmdPidFile=" << dir_ << "/slurmd.pid\n"
                           << "ProctrackType=proctrack/linuxproc\nTaskPlugin=task/none\n"
@@ -218,7 +225,7 @@ class OneNodeSlurm {
   }
 
  private:
-  std::string dir_;
+  std::string dir_, spool_;
   ChildProcess slurmctld_, slurmd_;
 };
 
@@ -230,12 +237,13 @@ TEST_F(ClusterExperimentTest, APlanRunAsASlurmJobArrayCollectsToTheOneMachineByt
   const std::vector<std::string> lines = Plan(out);
   ASSERT_EQ(lines.size(), 2u);
   const std::string script = std::string(CLRVIS_SOURCE_DIR) + "/deploy/cluster/experiment.sbatch";
-  ASSERT_EQ(Shell("sbatch --wait --array=0-1%2 --output='" + base_ + "/task-%a.out' '" + script +
-                      "' '" + out + ".plan'",
-                  base_ + "/sbatch.log", 900s, {"SLURM_CONF=" + slurm.conf()}),
+  // a task whose launch fails fails at once (--no-requeue: not held for ever)
+  ASSERT_EQ(Shell("sbatch --wait --no-requeue --array=0-1%2 --output='" + base_ +
+                      "/task-%a.out' '" + script + "' '" + out + ".plan'",
+                  base_ + "/sbatch.log", 600s, {"SLURM_CONF=" + slurm.conf()}),
             0)
       << ReadFile(base_ + "/sbatch.log") << ReadFile(base_ + "/task-0.out")
-      << ReadFile(base_ + "/task-1.out");
+      << ReadFile(base_ + "/task-1.out") << ReadFile(base_ + "/slurm/slurmd.log");
   EXPECT_NE(ReadFile(base_ + "/task-1.out").find("drlhp-s0 done in "), std::string::npos)
       << ReadFile(base_ + "/task-1.out");
   ASSERT_EQ(Clrvis("experiment --from " + out + " --collect", base_ + "/collect.log"), 0)

@@ -54,6 +54,10 @@ class SecureRunTest : public ::testing::Test {
     run.domain = domain_;
     std::ofstream(base_ + "/config.yaml")
         << testing::ShortRunConfig(run) << "security: {keystore: keys}\n";
+    // a run long enough for a recorder to recover a handshake that stalled (below)
+    run.interval *= 4;
+    std::ofstream(base_ + "/long.yaml")
+        << testing::ShortRunConfig(run) << "security: {keystore: keys}\n";
   }
   void TearDown() override {
     if (!HasFailure()) std::system(("rm -rf " + base_).c_str());
@@ -71,8 +75,9 @@ class SecureRunTest : public ::testing::Test {
     EXPECT_TRUE(p.has_value());
     return std::move(*p);
   }
-  ChildProcess StartRun(const std::string& name, const std::string& extra = "") {
-    return Clrvis("run " + base_ + "/config.yaml --out " + Dir(name) + " --partition " +
+  ChildProcess StartRun(const std::string& name, const std::string& extra = "",
+                        const std::string& config = "config.yaml") {
+    return Clrvis("run " + base_ + "/" + config + " --out " + Dir(name) + " --partition " +
                       Partition(name) + " --status-every 2" + extra,
                   name);
   }
@@ -195,14 +200,19 @@ std::map<std::string, int> MessagesPerTopic(const std::string& capture) {
 TEST_F(SecureRunTest, ASecureRunIsRecordedWithTheKeystoreAndReplayedToItsReadersOnly) {
   const std::string joined =
       " --loopback-only --domain " + std::to_string(domain_) + " --partition " + Partition("c");
-  ChildProcess recorder =
-      Clrvis("record --out " + base_ + "/c.mcap --keystore " + base_ + "/keys" + joined, "record");
+  // The recorder's handshake with a node may stall on a loaded machine (seen: none with the
+  // learner in a 7 s run); its discovery recovers (core/dds/recorder.h) after
+  // dds.discovery_deadline_s, here 4 s, well inside the run's half minute or more.
+  std::ofstream(base_ + "/recorder.yaml") << "dds: {discovery_deadline_s: 4}\n";
+  ChildProcess recorder = Clrvis("record --out " + base_ + "/c.mcap --keystore " + base_ +
+                                     "/keys --config " + base_ + "/recorder.yaml" + joined,
+                                 "record");
   ChildProcess eavesdropper =
       Clrvis("record --out " + base_ + "/eavesdropped.mcap" + joined, "eavesdrop");
   // both readers exist before the run's first sample (each says so once it made them)
   ASSERT_TRUE(testing::WaitForLog(Log("record"), "record: ")) << ReadFile(Log("record"));
   ASSERT_TRUE(testing::WaitForLog(Log("eavesdrop"), "record: ")) << ReadFile(Log("eavesdrop"));
-  ChildProcess run = StartRun("c");
+  ChildProcess run = StartRun("c", "", "long.yaml");
   ASSERT_EQ(run.Wait(300s), std::optional<int>(0)) << ReadFile(Log("c"));
   recorder.Signal(SIGINT);
   eavesdropper.Signal(SIGINT);

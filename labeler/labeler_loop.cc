@@ -105,9 +105,9 @@ Status LabelerLoop::Answer(const StateMap& map, LabelerOutputs* outputs) {
                       placed ? map.xy[2 * i + 1] : 0.f, it->second.oracle});
   }
   if (c.kind == LabelerKind::kSimulated) {
-    CLRVIS_ASSIGN_OR_RETURN(
-        ClusterRanking ranking,
-        SimulatedHumanRanking(points, c.simulated_human, map.round, options_.labeler_id));
+    CLRVIS_ASSIGN_OR_RETURN(ClusterRanking ranking,
+                            SimulatedHumanRanking(points, c.simulated_human, map.round,
+                                                  options_.labeler_id, options_.seed));
     CLRVIS_RETURN_IF_ERROR(outputs->SendRanking(ranking));
     std::printf("labeler: round %u ranked %zu clusters (%lld implied comparisons), %.0f s\n",
                 map.round, ranking.clusters.size(),

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/random.h"
 #include "core/yaml_fields.h"
 #include "labeler/ward.h"
 
@@ -22,7 +23,18 @@ Status SimulatedHumanConfig::Validate(const std::string& file) const {
   if (!(seconds_per_ranking >= 0)) {
     return FieldError(file, "simulated_human.seconds_per_ranking", "seconds >= 0");
   }
+  if (!(noise.mix >= 0 && noise.mix <= 0.5)) {
+    return FieldError(file, "simulated_human.noise.mix", "a share from 0 to 0.5");
+  }
+  if (!(noise.swap >= 0 && noise.swap <= 1)) {
+    return FieldError(file, "simulated_human.noise.swap", "a probability from 0 to 1");
+  }
   return Status::Ok();
+}
+
+void ReadFields(YamlFields* f, LabelerNoise* out) {
+  f->Read("mix", &out->mix);
+  f->Read("swap", &out->swap);
 }
 
 void ReadFields(YamlFields* f, SimulatedHumanConfig* out) {
@@ -31,6 +43,7 @@ void ReadFields(YamlFields* f, SimulatedHumanConfig* out) {
   f->Read("min_cluster_size", &out->min_cluster_size);
   f->Read("max_variance_ratio", &out->max_variance_ratio);
   f->Read("seconds_per_ranking", &out->seconds_per_ranking);
+  ReadSection(f, "noise", &out->noise);
 }
 
 StatusOr<std::vector<ClusterSummary>> ClusterMap(const std::vector<MapPoint>& points,
@@ -122,13 +135,54 @@ StatusOr<ClusterRanking> PickAndRank(const std::vector<MapPoint>& points,
   return ranking;
 }
 
+void AddNoise(const LabelerNoise& noise, uint64_t seed, ClusterRanking* ranking) {
+  if (noise.none()) return;
+  StreamRng rng(SeedOf(seed, "labeler-noise", {ranking->round}));
+  const auto uniform = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  std::vector<std::vector<uint64_t>>& c = ranking->clusters;
+  // states in the wrong cluster: each neighbouring pair exchanges the share `mix` of the smaller
+  // one's states, each cluster's drawn at random from its own (a shuffle of it: the first go to
+  // the neighbour below, the next to the one above)
+  if (noise.mix > 0) {
+    const std::vector<std::vector<uint64_t>> was = c;
+    std::vector<size_t> k(c.size(), 0);  // exchanged between i and i + 1
+    for (size_t i = 0; i + 1 < c.size(); ++i) {
+      k[i] = static_cast<size_t>(noise.mix *
+                                 static_cast<double>(std::min(was[i].size(), was[i + 1].size())));
+    }
+    for (std::vector<uint64_t>& cluster : c) cluster.clear();
+    for (size_t i = 0; i < was.size(); ++i) {
+      std::vector<uint64_t> own = was[i];
+      for (size_t n = own.size(); n > 1; --n) std::swap(own[n - 1], own[rng() % n]);
+      size_t at = 0;
+      const auto give = [&](size_t to, size_t count) {
+        c[to].insert(c[to].end(), own.begin() + static_cast<std::ptrdiff_t>(at),
+                     own.begin() + static_cast<std::ptrdiff_t>(at + count));
+        at += count;
+      };
+      if (i > 0) give(i - 1, k[i - 1]);
+      if (i + 1 < was.size()) give(i + 1, k[i]);
+      give(i, own.size() - at);
+    }
+    for (std::vector<uint64_t>& cluster : c) std::sort(cluster.begin(), cluster.end());
+  }
+  // a wrong order: each neighbouring pair swapped with probability `swap`, from the lowest
+  for (size_t i = 0; i + 1 < c.size(); ++i) {
+    if (uniform() < noise.swap) std::swap(c[i], c[i + 1]);
+  }
+}
+
 StatusOr<ClusterRanking> SimulatedHumanRanking(const std::vector<MapPoint>& points,
                                                const SimulatedHumanConfig& config, uint32_t round,
-                                               const std::string& labeler_id) {
+                                               const std::string& labeler_id, uint64_t seed) {
   CLRVIS_RETURN_IF_ERROR(config.Validate("simulated human config"));
   CLRVIS_ASSIGN_OR_RETURN(std::vector<ClusterSummary> clusters,
                           ClusterMap(points, config.num_clusters));
-  return PickAndRank(points, clusters, config, round, labeler_id);
+  CLRVIS_ASSIGN_OR_RETURN(ClusterRanking ranking,
+                          PickAndRank(points, clusters, config, round, labeler_id));
+  AddNoise(config.noise, seed, &ranking);
+  CLRVIS_RETURN_IF_ERROR(ranking.Validate());
+  return ranking;
 }
 
 }  // namespace clrvis

@@ -7,7 +7,10 @@
 //   4. the picked clusters ranked by mean oracle reward (lowest first), charged
 //      `seconds_per_ranking` of human time.
 // The simulated human is noisy as the paper intends: a cluster's states do not all share its
-// mean, so some implied comparisons are wrong. Pure function of its inputs.
+// mean, so some implied comparisons are wrong. It can be made to err as a person might
+// (`noise`, none by default): some states of each ranked cluster exchanged with its
+// neighbour's in the order, then neighbouring clusters of the order swapped, drawn from the
+// stream of the run's seed and the round (core/random.h). Pure function of its inputs.
 #pragma once
 
 #include <Eigen/Dense>
@@ -21,6 +24,16 @@ namespace clrvis {
 
 class YamlFields;
 
+// A person's errors: `mix`, the share of the smaller of two neighbouring ranked clusters' states
+// that they exchange (states put in the wrong cluster: 0 to 0.5); `swap`, the probability that
+// two neighbouring clusters of the order are swapped (a wrong order: 0 to 1), each neighbouring
+// pair in turn from the lowest.
+struct LabelerNoise {
+  double mix = 0;
+  double swap = 0;
+  bool none() const { return mix == 0 && swap == 0; }
+};
+
 struct SimulatedHumanConfig {
   int num_clusters = 30;          // Ward cut; paper silent (scikit-learn's n_clusters)
   int ranked_clusters = 6;        // M; paper silent
@@ -30,6 +43,7 @@ struct SimulatedHumanConfig {
   // sessions but does not print the numbers; until `clrvis calibrate` replaces them with
   // measured ones, this is our estimate of hovering ~20 points and lassoing M clusters.
   double seconds_per_ranking = 45;
+  LabelerNoise noise;  // none: the paper's simulated human
   Status Validate(const std::string& file) const;
 };
 void ReadFields(YamlFields* fields, SimulatedHumanConfig* out);
@@ -55,9 +69,12 @@ StatusOr<ClusterRanking> PickAndRank(const std::vector<MapPoint>& points,
                                      const SimulatedHumanConfig& config, uint32_t round,
                                      const std::string& labeler_id);
 
-// All four steps.
+// The ranking with the config's noise, drawn from the stream of `seed` and the ranking's round.
+void AddNoise(const LabelerNoise& noise, uint64_t seed, ClusterRanking* ranking);
+
+// All four steps, and the noise (with `seed`: the run's).
 StatusOr<ClusterRanking> SimulatedHumanRanking(const std::vector<MapPoint>& points,
                                                const SimulatedHumanConfig& config, uint32_t round,
-                                               const std::string& labeler_id);
+                                               const std::string& labeler_id, uint64_t seed = 0);
 
 }  // namespace clrvis

@@ -131,6 +131,60 @@ TEST(SimulatedHumanTest, FullPipelineOnTheMap) {
   }
 }
 
+// A noisy simulated human (issue 38): `mix` exchanges that share of the smaller of two
+// neighbouring clusters between them, `swap` swaps neighbours of the order; the same seed and
+// round err the same, another seed otherwise; no noise is the paper's ranking.
+TEST(SimulatedHumanTest, ANoisyHumanErrsAsItsNoiseSaysFromItsOwnStream) {
+  std::vector<ClusterSummary> clusters;
+  const auto points = HandMadeMap(&clusters);
+  SimulatedHumanConfig config;
+  config.ranked_clusters = 6;
+  const ClusterRanking clean = PickAndRank(points, clusters, config, 4, "sim").value();
+  auto group_of = [](uint64_t id) { return static_cast<int>((id - 100) / 20); };
+
+  ClusterRanking mixed = clean;
+  AddNoise({/*mix=*/0.25, /*swap=*/0}, 7, &mixed);
+  ASSERT_TRUE(mixed.Validate().ok()) << mixed.Validate().ToString();
+  for (int k = 0; k < 6; ++k) {
+    ASSERT_EQ(mixed.clusters[k].size(), 20u);
+    std::map<int, int> from;  // group -> states of it in ranked cluster k
+    for (uint64_t id : mixed.clusters[k]) ++from[group_of(id)];
+    // 5 states (a quarter of 20) with each neighbour, the rest its own
+    const int neighbours = (k > 0) + (k < 5);
+    EXPECT_EQ(from[k], 20 - 5 * neighbours) << k;
+    if (k > 0) EXPECT_EQ(from[k - 1], 5) << k;
+    if (k < 5) EXPECT_EQ(from[k + 1], 5) << k;
+  }
+  ClusterRanking again = clean;
+  AddNoise({0.25, 0}, 7, &again);
+  EXPECT_EQ(again.clusters, mixed.clusters);  // the same stream
+  ClusterRanking other = clean;
+  AddNoise({0.25, 0}, 8, &other);
+  EXPECT_NE(other.clusters, mixed.clusters);
+
+  ClusterRanking swapped = clean;
+  AddNoise({0, /*swap=*/1}, 7, &swapped);  // every pair in turn: the lowest bubbles to the top
+  std::vector<int> order;
+  for (const auto& c : swapped.clusters) order.push_back(group_of(c[0]));
+  EXPECT_EQ(order, (std::vector<int>{1, 2, 3, 4, 5, 0}));
+  int swaps = 0;  // at p = 0.3, about 30% of the 5 pairs over many rounds
+  for (uint32_t round = 0; round < 400; ++round) {
+    ClusterRanking r = clean;
+    r.round = round;
+    AddNoise({0, 0.3}, 7, &r);
+    for (int k = 0; k < 6; ++k) swaps += group_of(r.clusters[k][0]) != k;
+  }
+  EXPECT_GT(swaps, 400 * 5 * 0.3);  // each swap moves two clusters
+  ClusterRanking none = clean;
+  AddNoise({}, 7, &none);
+  EXPECT_EQ(none.clusters, clean.clusters);
+
+  config.noise.mix = 0.6;
+  EXPECT_EQ(config.Validate("c.yaml").code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(config.Validate("c.yaml").message().find("simulated_human.noise.mix"),
+            std::string::npos);
+}
+
 TEST(SimulatedHumanTest, TooFewUsableClustersIsAnError) {
   std::vector<MapPoint> points;
   for (int i = 0; i < 30; ++i) points.push_back({static_cast<uint64_t>(i), i * 0.01, 0, 1.0});

@@ -41,6 +41,23 @@ TEST(ConfigTest, ReadsFieldsAndKeepsDefaultsForAbsentOnes) {
   EXPECT_EQ(config->render.width, 100);
 }
 
+// the simulated human's noise (none by default), and a share out of range named with its file
+TEST(ConfigTest, ReadsTheSimulatedHumansNoise) {
+  EXPECT_TRUE(RunConfig().labeler.simulated_human.noise.none());
+  auto config = LoadRunConfig(
+      WriteFile("noise.yaml", "labeler:\n  simulated_human:\n    noise: {mix: 0.1, swap: 0.2}\n"));
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  EXPECT_DOUBLE_EQ(config->labeler.simulated_human.noise.mix, 0.1);
+  EXPECT_DOUBLE_EQ(config->labeler.simulated_human.noise.swap, 0.2);
+  const std::string path =
+      WriteFile("noise_bad.yaml", "labeler:\n  simulated_human:\n    noise: {swap: 1.5}\n");
+  auto bad = LoadRunConfig(path);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("simulated_human.noise.swap"), std::string::npos)
+      << bad.status().ToString();
+  EXPECT_NE(bad.status().message().find(path), std::string::npos) << bad.status().ToString();
+}
+
 // a misspelt key must not silently fall back to the default
 TEST(ConfigTest, UnknownFieldNamesFileLineAndField) {
   const std::string path = WriteFile("typo.yaml", "env:\n  name: reacher\n  sed: 3\n");

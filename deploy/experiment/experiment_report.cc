@@ -95,7 +95,22 @@ std::string EqualTimeStatistics(const std::vector<Row>& rows) {
     r << line;
   }
   const BootstrapInterval diff = BootstrapMeanDifference(runs[0], runs[1]);
-  const Welch welch = WelchTest(finals[0], finals[1]);
+  const TTest welch = WelchTest(finals[0], finals[1]);
+  // paired by seed: the seeds both methods ran
+  std::vector<std::vector<double>> paired_runs[2];
+  std::vector<double> paired_finals[2];
+  for (const auto& [seed, rounds] : by_seed[0]) {
+    if (by_seed[1].count(seed) == 0) continue;
+    for (int m = 0; m < 2; ++m) {
+      std::vector<double> run;
+      for (int round : grid) run.push_back(by_seed[m].at(seed).at(round));
+      paired_finals[m].push_back(run.back());
+      paired_runs[m].push_back(std::move(run));
+    }
+  }
+  const BootstrapInterval paired_diff =
+      PairedBootstrapMeanDifference(paired_runs[0], paired_runs[1]);
+  const TTest paired = PairedTTest(paired_finals[0], paired_finals[1]);
   if (diff.valid) {
     std::snprintf(line, sizeof(line),
                   "\nMean over the %zu rounds of the equal-human-time grid of (CLRVis - DRLHP) "
@@ -111,11 +126,26 @@ std::string EqualTimeStatistics(const std::vector<Row>& rows) {
                   welch.t, welch.df, welch.p_greater);
     r << line;
   }
+  if (paired_diff.valid && paired.valid) {
+    std::snprintf(line, sizeof(line),
+                  "Paired by seed (a seed's two runs share their env seed and initial policy; "
+                  "%zu seeds): the same mean difference %.3f, 95%% bootstrap interval [%.3f, "
+                  "%.3f] (%d resamples of the seeds, each with both its runs); the paired "
+                  "one-sided t-test of the final returns: t = %.3f, df = %.0f, p = %.4f.\n",
+                  paired_finals[0].size(), paired_diff.estimate, paired_diff.low, paired_diff.high,
+                  paired_diff.resamples, paired.t, paired.df, paired.p_greater);
+    r << line;
+  }
   if (diff.valid && welch.valid) {
     const bool holds = diff.low > 0 && welch.p_greater < 0.05;
     r << "\n**H1 (CLRVis recovers better rewards than DRLHP with the same labeling time) "
       << (holds ? "holds" : "does not hold")
-      << " at 95%** (it holds when the interval lies above 0 and p < 0.05).\n";
+      << " at 95%** (it holds when the interval lies above 0 and p < 0.05).";
+    if (paired_diff.valid && paired.valid) {
+      const bool paired_holds = paired_diff.low > 0 && paired.p_greater < 0.05;
+      r << " Paired by seed it " << (paired_holds ? "holds" : "does not hold") << ".";
+    }
+    r << "\n";
   } else {
     r << "\nToo few seeds for the interval and the test (2 a method at least).\n";
   }

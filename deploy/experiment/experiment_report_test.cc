@@ -157,6 +157,13 @@ TEST(ExperimentReportTest, TheShortTermReportTestsH1) {
   EXPECT_NE(ahead.find("Final return (round 2)"), std::string::npos) << ahead;
   EXPECT_NE(ahead.find("Mean over the 3 rounds"), std::string::npos) << ahead;
   EXPECT_NE(ahead.find("Welch's one-sided t-test"), std::string::npos);
+  // beside them, the same paired by seed (the seeds both methods ran)
+  EXPECT_NE(ahead.find("Paired by seed (a seed's two runs share their env seed and initial "
+                       "policy; "),
+            std::string::npos)
+      << ahead;
+  EXPECT_NE(ahead.find("the paired one-sided t-test of the final returns: t = "), std::string::npos)
+      << ahead;
   EXPECT_NE(ahead.find("**H1 (CLRVis recovers better rewards than DRLHP with the same labeling "
                        "time) holds at 95%**"),
             std::string::npos)

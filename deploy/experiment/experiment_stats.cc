@@ -73,8 +73,8 @@ double StudentTCdf(double t, double df) {
   return t > 0 ? 1 - tail : tail;
 }
 
-Welch WelchTest(const std::vector<double>& a, const std::vector<double>& b) {
-  Welch w;
+TTest WelchTest(const std::vector<double>& a, const std::vector<double>& b) {
+  TTest w;
   const Describe da = DescribeSample(a), db = DescribeSample(b);
   if (da.n < 2 || db.n < 2) return w;
   const double va = da.se * da.se, vb = db.se * db.se;  // variance of each mean
@@ -86,11 +86,28 @@ Welch WelchTest(const std::vector<double>& a, const std::vector<double>& b) {
   return w;
 }
 
-BootstrapInterval BootstrapMeanDifference(const std::vector<std::vector<double>>& a,
-                                          const std::vector<std::vector<double>>& b, int resamples,
-                                          double alpha, uint64_t seed) {
+TTest PairedTTest(const std::vector<double>& a, const std::vector<double>& b) {
+  TTest w;
+  if (a.size() != b.size() || a.size() < 2) return w;
+  std::vector<double> d(a.size());
+  for (size_t i = 0; i < a.size(); ++i) d[i] = a[i] - b[i];
+  const Describe dd = DescribeSample(d);
+  if (!(dd.se > 0)) return w;
+  w.t = dd.mean / dd.se;
+  w.df = dd.n - 1;
+  w.p_greater = 1 - StudentTCdf(w.t, w.df);
+  w.valid = true;
+  return w;
+}
+
+namespace {
+
+BootstrapInterval Bootstrap(const std::vector<std::vector<double>>& a,
+                            const std::vector<std::vector<double>>& b, bool paired, int resamples,
+                            double alpha, uint64_t seed) {
   BootstrapInterval out;
   if (a.size() < 2 || b.size() < 2 || a[0].empty() || resamples < 1) return out;
+  if (paired && a.size() != b.size()) return out;
   const size_t points = a[0].size();
   for (const auto* side : {&a, &b}) {
     for (const std::vector<double>& run : *side) {
@@ -116,7 +133,11 @@ BootstrapInterval BootstrapMeanDifference(const std::vector<std::vector<double>>
   std::vector<double> draws(static_cast<size_t>(resamples));
   for (double& draw : draws) {
     for (size_t& i : ia) i = static_cast<size_t>(rng() % a.size());
-    for (size_t& i : ib) i = static_cast<size_t>(rng() % b.size());
+    if (paired) {
+      ib = ia;  // each seed drawn with both its runs
+    } else {
+      for (size_t& i : ib) i = static_cast<size_t>(rng() % b.size());
+    }
     draw = statistic(ia, ib);
   }
   std::sort(draws.begin(), draws.end());
@@ -131,6 +152,20 @@ BootstrapInterval BootstrapMeanDifference(const std::vector<std::vector<double>>
   out.resamples = resamples;
   out.valid = true;
   return out;
+}
+
+}  // namespace
+
+BootstrapInterval BootstrapMeanDifference(const std::vector<std::vector<double>>& a,
+                                          const std::vector<std::vector<double>>& b, int resamples,
+                                          double alpha, uint64_t seed) {
+  return Bootstrap(a, b, /*paired=*/false, resamples, alpha, seed);
+}
+
+BootstrapInterval PairedBootstrapMeanDifference(const std::vector<std::vector<double>>& a,
+                                                const std::vector<std::vector<double>>& b,
+                                                int resamples, double alpha, uint64_t seed) {
+  return Bootstrap(a, b, /*paired=*/true, resamples, alpha, seed);
 }
 
 }  // namespace clrvis::cli

@@ -6,8 +6,11 @@
 //     (continued fraction, modified Lentz);
 //   - a percentile bootstrap interval of the difference of mean returns, averaged over the
 //     points of an equal-human-time grid: the seeds of each method resampled with replacement,
-//     independently (the two methods' runs are independent samples), from a fixed seed so the
-//     report is the same bits every time.
+//     independently (the two methods' runs as independent samples), from a fixed seed so the
+//     report is the same bits every time;
+//   - the same two paired by seed (a seed's methods share their env seed and initial policy):
+//     the one-sided t-test of the per-seed differences, and the bootstrap resampling seeds, each
+//     with both its methods' runs.
 // Pure functions; no DDS, no files.
 #pragma once
 
@@ -25,12 +28,15 @@ Describe DescribeSample(const std::vector<double>& x);
 // P(T <= t) for Student's t with `df` > 0 degrees of freedom.
 double StudentTCdf(double t, double df);
 
-struct Welch {
+struct TTest {
   double t = 0, df = 0;
   double p_greater = 1;  // one-sided: H0 mean(a) <= mean(b) against mean(a) > mean(b)
   bool valid = false;    // false with fewer than 2 values on a side or no variance at all
 };
-Welch WelchTest(const std::vector<double>& a, const std::vector<double>& b);
+TTest WelchTest(const std::vector<double>& a, const std::vector<double>& b);
+// a[i] and b[i] of the same seed: the test of the mean of a[i] - b[i] (df = n - 1); invalid
+// unless both have the same n >= 2 and the differences vary
+TTest PairedTTest(const std::vector<double>& a, const std::vector<double>& b);
 
 // a[seed][point], b[seed][point]: each method's return per seed at the same grid points (every
 // seed has every point). The statistic: mean over points of (mean over a's seeds - mean over
@@ -44,5 +50,11 @@ BootstrapInterval BootstrapMeanDifference(const std::vector<std::vector<double>>
                                           const std::vector<std::vector<double>>& b,
                                           int resamples = 10000, double alpha = 0.05,
                                           uint64_t seed = 1);
+// ... with a[i] and b[i] of the same seed, resampled together (invalid unless a and b have as
+// many seeds)
+BootstrapInterval PairedBootstrapMeanDifference(const std::vector<std::vector<double>>& a,
+                                                const std::vector<std::vector<double>>& b,
+                                                int resamples = 10000, double alpha = 0.05,
+                                                uint64_t seed = 1);
 
 }  // namespace clrvis::cli

@@ -30,7 +30,7 @@ TEST(ExperimentStatsTest, StudentTMatchesScipy) {
 TEST(ExperimentStatsTest, WelchMatchesScipyAndRefusesDegenerateSamples) {
   const std::vector<double> a = {-1.2, -0.8, -1.5, -0.9, -1.1, -1.0};
   const std::vector<double> b = {-1.9, -1.4, -2.5, -1.2, -2.0};
-  const Welch w = WelchTest(a, b);
+  const TTest w = WelchTest(a, b);
   ASSERT_TRUE(w.valid);
   EXPECT_NEAR(w.t, 2.8489944007838943, 1e-12);
   EXPECT_NEAR(w.df, 5.535259883775503, 1e-10);
@@ -43,6 +43,42 @@ TEST(ExperimentStatsTest, WelchMatchesScipyAndRefusesDegenerateSamples) {
   EXPECT_EQ(d.n, 6);
   EXPECT_NEAR(d.mean, -1.0833333333333333, 1e-12);
   EXPECT_NEAR(d.median, -1.05, 1e-12);
+}
+
+// The paired test of per-seed differences against scipy.stats.ttest_rel(a, b,
+// alternative='greater'); pairs of unequal counts, or differences that never vary, refused.
+TEST(ExperimentStatsTest, ThePairedTestMatchesScipy) {
+  const std::vector<double> a = {1.2, 2.3, 3.1, 4.8, 5.0};
+  const std::vector<double> b = {0.9, 2.0, 2.2, 4.1, 4.9};
+  const TTest t = PairedTTest(a, b);
+  ASSERT_TRUE(t.valid);
+  EXPECT_NEAR(t.t, 3.1299035602229477, 1e-12);
+  EXPECT_EQ(t.df, 4);
+  EXPECT_NEAR(t.p_greater, 0.017594264779503103, 1e-10);
+  EXPECT_FALSE(PairedTTest(a, {1.0, 2.0}).valid);
+  EXPECT_FALSE(PairedTTest({1.0, 2.0}, {0.0, 1.0}).valid);  // the same difference each time
+}
+
+// Seeds that move both methods alike (a shared seed effect): resampled in pairs the interval is
+// far narrower than resampled apart, and still holds the true difference.
+TEST(ExperimentStatsTest, APairedBootstrapSeesThroughASharedSeedEffect) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> seed_effect(0.0, 1.0), noise(0.0, 0.05);
+  std::vector<std::vector<double>> a, b;
+  for (int s = 0; s < 10; ++s) {
+    const double shared = seed_effect(rng);
+    a.push_back({shared + 0.3 + noise(rng), shared + 0.3 + noise(rng)});
+    b.push_back({shared + noise(rng), shared + noise(rng)});
+  }
+  const BootstrapInterval apart = BootstrapMeanDifference(a, b);
+  const BootstrapInterval paired = PairedBootstrapMeanDifference(a, b);
+  ASSERT_TRUE(apart.valid && paired.valid);
+  EXPECT_DOUBLE_EQ(paired.estimate, apart.estimate);
+  EXPECT_LT(paired.high - paired.low, 0.2 * (apart.high - apart.low));
+  EXPECT_LT(paired.low, 0.3);
+  EXPECT_GT(paired.high, 0.3);
+  EXPECT_GT(paired.low, 0.0);
+  EXPECT_FALSE(PairedBootstrapMeanDifference(a, {b[0], b[1]}).valid);  // not as many seeds
 }
 
 // Runs of two methods over 4 grid points: a is ahead by 0.5 everywhere plus seed noise. The

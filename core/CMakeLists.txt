@@ -26,6 +26,7 @@ clrvis_library(clrvis_core
     crc32.cc
     files.cc
     folder_lock.cc
+    host_name.cc
     shm_cleanup.cc
     build_info.cc
     thread_pool.cc

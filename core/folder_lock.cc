@@ -9,6 +9,7 @@
 #include <ctime>
 
 #include "core/files.h"
+#include "core/host_name.h"
 
 namespace clrvis {
 
@@ -29,13 +30,11 @@ StatusOr<std::unique_ptr<FolderLock>> FolderLock::Acquire(const std::string& dir
     return FailedPrecondition("'" + dir + "' is in use by " + who +
                               " (one process at a time in a run folder)");
   }
-  char host[256] = {};
-  ::gethostname(host, sizeof(host) - 1);
   const std::time_t now = std::time(nullptr);
   char since[32] = {};
   std::strftime(since, sizeof(since), "%Y-%m-%d %H:%M:%S", std::localtime(&now));
   const std::string who =
-      "pid " + std::to_string(::getpid()) + " on " + host + " since " + since + "\n";
+      "pid " + std::to_string(::getpid()) + " on " + HostName() + " since " + since + "\n";
   if (::ftruncate(fd, 0) != 0) {
     return IoError("cannot write '" + path + "': " + std::strerror(errno));
   }

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "core/folder_lock.h"
+#include "core/host_name.h"
 #include "tests/support/processes.h"
 
 namespace clrvis {
@@ -179,10 +180,8 @@ class OneNodeSlurm {
   bool Start() {
     if (spool_.empty()) return false;
     std::system(("mkdir -p " + dir_ + " " + spool_ + "/state " + spool_ + "/spool").c_str());
-    char host[256] = {};
-    ::gethostname(host, sizeof(host) - 1);
-    std::string node(host);
-    node = node.substr(0, node.find('.'));
+    const std::string host = HostName();
+    const std::string node = host.substr(0, host.find('.'));  // slurmd's short name
     const int port = 17000 + static_cast<int>(getpid() % 2000) * 2;
     std::ofstream(conf()) << "ClusterName=clrvistest\n"
                           << "SlurmctldHost=" << node << "(127.0.0.1)\n"

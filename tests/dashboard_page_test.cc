@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "core/files.h"
+#include "core/host_name.h"
 #include "tests/support/processes.h"
 
 namespace clrvis {
@@ -156,9 +157,8 @@ TEST(DashboardPageTest, ShowsTheLiveRunsRealNumbers) {
   for (const char* role : {"learner", "embedder", "labeler", "actor"}) {
     EXPECT_TRUE(roles.count(role)) << role << " " << shown["roles"];
   }
-  char host[256] = {};
-  gethostname(host, sizeof(host) - 1);
-  EXPECT_NE(std::find(shown["hosts"].begin(), shown["hosts"].end(), host), shown["hosts"].end())
+  EXPECT_NE(std::find(shown["hosts"].begin(), shown["hosts"].end(), HostName()),
+            shown["hosts"].end())
       << shown["hosts"];
   EXPECT_NE(shown["run_text"].get<std::string>().find("reacher"), std::string::npos);
   std::system(("rm -rf " + base).c_str());

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "core/host_name.h"
 #include "tests/support/processes.h"
 
 namespace clrvis {
@@ -43,8 +44,7 @@ TEST(StatusTest, ShowsEveryNodeOfALiveRun) {
   const std::string run_dir = base + "/run";
   ChildProcess run = testing::StartRun(base + "/run.yaml --out " + run_dir, base + "/launcher.log");
 
-  char host[256] = {};
-  gethostname(host, sizeof(host) - 1);
+  const std::string host = HostName();
   std::map<std::string, nlohmann::json> seen;  // the first status of each role with a host
   std::map<std::string, nlohmann::json> everywhere;
   const auto deadline = std::chrono::steady_clock::now() + 300s;

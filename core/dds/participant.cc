@@ -24,6 +24,7 @@
 #include "core/dds/roles.h"
 #include "core/dds/security.h"
 #include "core/files.h"
+#include "core/host_name.h"
 
 namespace clrvis::dds {
 
@@ -184,9 +185,7 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   }
   qos.name(resolved.name);
   // the host it runs on, announced with it (for `clrvis status`)
-  char host[256] = {};
-  if (gethostname(host, sizeof(host) - 1) != 0) std::snprintf(host, sizeof(host), "unknown");
-  qos.properties().properties().emplace_back(kHostProperty, host, /*propagate=*/true);
+  qos.properties().properties().emplace_back(kHostProperty, HostName(), /*propagate=*/true);
   if (resolved.identity.empty()) resolved.identity = resolved.role;
   if (!resolved.keystore.empty()) {
     CLRVIS_RETURN_IF_ERROR(CheckKeystore(resolved.keystore, resolved.identity));

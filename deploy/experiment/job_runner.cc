@@ -8,14 +8,9 @@
 
 #include "core/child_process.h"
 #include "core/files.h"
+#include "core/host_name.h"
 
 namespace clrvis::cli {
-
-std::string ThisHost() {
-  char host[256] = {};
-  if (::gethostname(host, sizeof(host) - 1) != 0) return "unknown";
-  return host;
-}
 
 StatusOr<JobDone> RunJob(const PlanRecord& plan, const RunConfig& base, const JobSpec& job,
                          const JobRunOptions& options, bool* ran) {
@@ -55,7 +50,7 @@ StatusOr<JobDone> RunJob(const PlanRecord& plan, const RunConfig& base, const Jo
   }
   JobDone d;
   d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  d.host = ThisHost();
+  d.host = HostName();
   d.build = here;
   CLRVIS_RETURN_IF_ERROR(MarkDone(job, d));
   *ran = true;

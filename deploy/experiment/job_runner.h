@@ -25,7 +25,4 @@ struct JobRunOptions {
 StatusOr<JobDone> RunJob(const PlanRecord& plan, const RunConfig& base, const JobSpec& job,
                          const JobRunOptions& options, bool* ran);
 
-// This machine's name, as a DONE records it.
-std::string ThisHost();
-
 }  // namespace clrvis::cli

@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "core/files.h"
+#include "core/host_name.h"
 #include "deploy/experiment/job_folder.h"
-#include "deploy/experiment/job_runner.h"
 
 namespace clrvis::cli {
 
@@ -59,7 +59,7 @@ void JobScheduler::Reap() {
     // a job's runner (deploy/experiment/job_runner.h) marks it done; another command that
     // exits 0 is marked done here
     if (*status == 0 && !specs_[j].finished()) {
-      const Status marked = MarkDone(specs_[j], {seconds, ThisHost(), JobBuild::Of(ThisBuild())});
+      const Status marked = MarkDone(specs_[j], {seconds, HostName(), JobBuild::Of(ThisBuild())});
       if (!marked.ok()) {
         std::fprintf(stderr, "experiment: %s\n", marked.ToString().c_str());
         *status = 1;

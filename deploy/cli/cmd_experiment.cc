@@ -51,7 +51,6 @@ struct ExperimentArgs {
 // An experiment: what it runs and the record of its plan.
 struct Experiment {
   ExperimentPlanOptions plan;
-  std::string mode;
   RunConfig base;
   std::vector<JobSpec> jobs;
   PlanRecord record;
@@ -60,10 +59,7 @@ struct Experiment {
 StatusOr<Experiment> FromCommandLine(const ExperimentArgs& args) {
   Experiment e;
   e.plan = args.plan;
-  e.mode = args.mode;
-  e.plan.mode = args.mode == "long"         ? ExperimentMode::kLong
-                : args.mode == "break-even" ? ExperimentMode::kBreakEven
-                                            : ExperimentMode::kShort;
+  e.plan.mode = ExperimentModeOf(args.mode).value_or(ExperimentMode::kShort);  // CLI11 checks it
   e.plan.oracle = !args.no_oracle;
   CLRVIS_ASSIGN_OR_RETURN(e.base, LoadRunConfig(e.plan.config));
   if (e.plan.mode == ExperimentMode::kBreakEven && !args.human_time.empty()) {
@@ -84,7 +80,6 @@ StatusOr<Experiment> FromFolder(const std::string& out) {
   e.plan = e.record.options;
   e.plan.out = out;
   e.plan.config = out + "/config.yaml";
-  e.mode = ExperimentModeName(e.plan.mode);
   CLRVIS_ASSIGN_OR_RETURN(e.base, LoadRunConfig(e.plan.config));
   e.jobs = PlanJobs(e.plan, e.base);
   if (e.jobs.size() != e.record.jobs.size()) {
@@ -125,8 +120,7 @@ Status Prepare(const Experiment& e) {
 }
 
 int Outputs(const Experiment& e, bool figures) {
-  const Status s =
-      WriteExperimentOutputs({e.plan, e.mode, e.record.digest, e.base, e.jobs, figures});
+  const Status s = WriteExperimentOutputs({e.plan, e.record.digest, e.base, e.jobs, figures});
   if (!s.ok()) return Fail("experiment", s);
   std::vector<std::string> unfinished;
   for (const JobSpec& j : e.jobs) {

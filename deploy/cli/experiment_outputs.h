@@ -13,7 +13,6 @@ namespace clrvis::cli {
 
 struct ExperimentOutputs {
   ExperimentPlanOptions plan;
-  std::string mode;  // short, long, break-even
   std::string plan_digest;
   RunConfig base;
   std::vector<JobSpec> jobs;  // the finished ones are read

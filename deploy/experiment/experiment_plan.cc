@@ -71,6 +71,14 @@ const char* ExperimentModeName(ExperimentMode mode) {
   return "?";
 }
 
+std::optional<ExperimentMode> ExperimentModeOf(const std::string& name) {
+  for (ExperimentMode m :
+       {ExperimentMode::kShort, ExperimentMode::kLong, ExperimentMode::kBreakEven}) {
+    if (name == ExperimentModeName(m)) return m;
+  }
+  return std::nullopt;
+}
+
 bool JobSpec::finished() const { return PathExists(dir + "/DONE"); }
 
 std::vector<JobSpec> PlanJobs(const ExperimentPlanOptions& options, const RunConfig& base) {

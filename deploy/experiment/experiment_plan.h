@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,8 @@ namespace clrvis::cli {
 
 enum class ExperimentMode { kShort, kLong, kBreakEven };
 const char* ExperimentModeName(ExperimentMode mode);  // "short", "long", "break-even"
+// The mode of that name, or nullopt.
+std::optional<ExperimentMode> ExperimentModeOf(const std::string& name);
 
 struct ExperimentPlanOptions {
   std::string config;  // the run config every job starts from

@@ -119,13 +119,9 @@ StatusOr<PlanRecord> ReadPlanRecord(const std::string& out) {
   }
   const json& o = j["options"];
   try {
-    const std::string mode = o.at("mode").get<std::string>();
-    r.options.mode = mode == "long"         ? ExperimentMode::kLong
-                     : mode == "break-even" ? ExperimentMode::kBreakEven
-                                            : ExperimentMode::kShort;
-    if (mode != ExperimentModeName(r.options.mode)) {
-      return Malformed(path, "options.mode", "short, long or break-even");
-    }
+    const std::optional<ExperimentMode> mode = ExperimentModeOf(o.at("mode").get<std::string>());
+    if (!mode) return Malformed(path, "options.mode", "short, long or break-even");
+    r.options.mode = *mode;
     r.options.seeds = o.at("seeds").get<int>();
     r.options.drlhp_totals = o.at("drlhp_totals").get<std::vector<int64_t>>();
     r.options.clrvis_rounds = o.at("clrvis_rounds").get<int>();

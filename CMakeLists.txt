@@ -59,6 +59,28 @@ if(CLRVIS_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
+# clrvis_web_page(DIR CC WHAT): the web page of the npm project DIR (its node_modules installed
+# by deploy/install-deps.sh) bundled by DIR/build.mjs with esbuild into the build tree and
+# compiled into the binary as the source CC (core/http/embed_assets.mjs); WHAT names it in
+# messages.
+find_program(NODE_EXECUTABLE node)
+function(clrvis_web_page dir cc what)
+  file(RELATIVE_PATH relative ${CLRVIS_SOURCE_ROOT} ${dir})
+  if(NOT NODE_EXECUTABLE OR NOT EXISTS ${dir}/node_modules/esbuild/package.json)
+    message(FATAL_ERROR "${what} needs Node.js and ${relative}/node_modules: "
+                        "run deploy/install-deps.sh (it runs `npm ci` in ${relative})")
+  endif()
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${dir}/src/*)
+  get_filename_component(name ${cc} NAME_WE)
+  add_custom_command(
+    OUTPUT ${cc}
+    COMMAND ${NODE_EXECUTABLE} ${dir}/build.mjs --out-dir ${CMAKE_CURRENT_BINARY_DIR}/${name}
+            --cc ${cc}
+    DEPENDS ${sources} ${dir}/build.mjs ${dir}/package-lock.json
+            ${CLRVIS_SOURCE_ROOT}/core/http/embed_assets.mjs
+    COMMENT "building ${what} (esbuild)")
+endfunction()
+
 # clrvis_library(NAME SOURCES... DEPS ...): one library per folder, warnings on.
 function(clrvis_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})

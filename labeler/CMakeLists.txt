@@ -15,20 +15,8 @@ clrvis_test(labeler_test SOURCES drlhp_test.cc ward_test.cc ranking_agreement_te
 
 # the labeling page (labeler/web: npm packages installed by deploy/install-deps.sh), bundled
 # with esbuild and compiled into the binary as web_assets.cc
-find_program(NODE_EXECUTABLE node)
 set(web_dir ${CMAKE_CURRENT_SOURCE_DIR}/web)
-if(NOT NODE_EXECUTABLE OR NOT EXISTS ${web_dir}/node_modules/esbuild/package.json)
-  message(FATAL_ERROR "the labeling page needs Node.js and labeler/web/node_modules: "
-                      "run deploy/install-deps.sh (it runs `npm ci` in labeler/web)")
-endif()
-file(GLOB_RECURSE web_sources CONFIGURE_DEPENDS ${web_dir}/src/*)
-add_custom_command(
-  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
-  COMMAND ${NODE_EXECUTABLE} ${web_dir}/build.mjs --out-dir ${CMAKE_CURRENT_BINARY_DIR}/web
-          --cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
-  DEPENDS ${web_sources} ${web_dir}/build.mjs ${web_dir}/package-lock.json
-          ${CLRVIS_SOURCE_ROOT}/core/http/embed_assets.mjs
-  COMMENT "building the labeling page (esbuild)")
+clrvis_web_page(${web_dir} ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc "the labeling page")
 add_test(NAME labeler_web_model_test COMMAND ${NODE_EXECUTABLE} --test ${web_dir}/test/clusters.test.mjs)
 
 # the human labeler's HTTP server (core/http's guarded server) with the page

@@ -5,35 +5,22 @@
 //
 //   node build.mjs --out-dir DIR --cc FILE.cc
 import { build } from 'esbuild';
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { parseArgs } from 'node:util';
 
-import { bundleOptions, writeAssetsCc } from '../../core/http/embed_assets.mjs';
+import { bundleOptions, pageBuildArgs, pageFiles, writeAssetsCc } from '../../core/http/embed_assets.mjs';
 
 const here = dirname(fileURLToPath(import.meta.url));
-const { values } = parseArgs({
-  options: { 'out-dir': { type: 'string' }, cc: { type: 'string' } },
-});
-if (!values['out-dir'] || !values.cc) {
-  console.error('usage: node build.mjs --out-dir DIR --cc FILE.cc');
-  process.exit(2);
-}
-const out = values['out-dir'];
-mkdirSync(out, { recursive: true });
+const { out, cc } = pageBuildArgs();
 
 await build(bundleOptions(join(here, 'src/main.js'), join(out, 'app.js')));
 writeFileSync(join(out, 'app.css'), readFileSync(join(here, 'src/style.css')));
 writeFileSync(join(out, 'index.html'), readFileSync(join(here, 'src/index.html')));
 writeAssetsCc({
-  cc: values.cc,
+  cc,
   header: 'labeler/web_assets.h',
   fn: 'FindLabelingPageAsset',
   generatedBy: 'labeler/web/build.mjs from labeler/web/src',
-  files: [
-    ['/index.html', join(out, 'index.html'), 'text/html; charset=utf-8'],
-    ['/app.js', join(out, 'app.js'), 'text/javascript; charset=utf-8'],
-    ['/app.css', join(out, 'app.css'), 'text/css; charset=utf-8'],
-  ],
+  files: pageFiles(out),
 });

@@ -171,11 +171,7 @@ Status EmbedderLoop::BuildAndSend(EmbedderOutputs* outputs) {
   // the figures' copy, then the checkpoint, then the map: a map that went out is in the
   // checkpoint
   CLRVIS_RETURN_IF_ERROR(WriteMapCsv(frames, out, learned));
-  if (!options_.checkpoint.empty()) {
-    CLRVIS_RETURN_IF_ERROR(SaveEmbedderCheckpoint(options_.checkpoint, *builder_, out));
-  }
-  last_map_ = out;
-  CLRVIS_RETURN_IF_ERROR(Send(out, outputs));
+  CLRVIS_RETURN_IF_ERROR(CheckpointAndSend(out, outputs));
   const RoundCounters& c = collector_->counters();
   std::printf(
       "embedder: round %u map of %zu states published (train %.2f s, embed %.2f s, "
@@ -194,17 +190,21 @@ Status EmbedderLoop::SendStates(uint32_t round, const std::vector<RoundFrame>& f
   StateMap out;
   out.round = round;
   for (const RoundFrame& f : frames) out.state_ids.push_back(f.state_id);
-  if (!options_.checkpoint.empty()) {
-    CLRVIS_RETURN_IF_ERROR(SaveEmbedderCheckpoint(options_.checkpoint, *builder_, out));
-  }
-  last_map_ = out;
-  CLRVIS_RETURN_IF_ERROR(Send(out, outputs));
+  CLRVIS_RETURN_IF_ERROR(CheckpointAndSend(out, outputs));
   std::printf(
       "embedder: round %u: its %zu states published (no positions: the labeler needs "
       "none)\n",
       round, frames.size());
   std::fflush(stdout);
   return Status::Ok();
+}
+
+Status EmbedderLoop::CheckpointAndSend(const StateMap& map, EmbedderOutputs* outputs) {
+  if (!options_.checkpoint.empty()) {
+    CLRVIS_RETURN_IF_ERROR(SaveEmbedderCheckpoint(options_.checkpoint, *builder_, map));
+  }
+  last_map_ = map;
+  return Send(map, outputs);
 }
 
 Status EmbedderLoop::Send(const StateMap& map, EmbedderOutputs* outputs) {

@@ -89,6 +89,8 @@ class EmbedderLoop {
   Status BuildAndSend(EmbedderOutputs* outputs);
   Status SendStates(uint32_t round, const std::vector<RoundFrame>& frames,
                     EmbedderOutputs* outputs);
+  // the map made durable (the checkpoint: a map that went out is in it), kept, then sent
+  Status CheckpointAndSend(const StateMap& map, EmbedderOutputs* outputs);
   Status Send(const StateMap& map, EmbedderOutputs* outputs);
   Status WriteMapCsv(const std::vector<RoundFrame>& frames, const StateMap& map,
                      const nn::VecX<float>& learned) const;

@@ -1,6 +1,6 @@
 # Figures of a `clrvis experiment` (it runs this): mean oracle episode return over seeds with a
-# standard-error band, against human seconds (the paper's axis; the oracle PPO line dashed) and
-# against environment steps.
+# standard-error band and each seed's run as a thin line (seeds.csv), against human seconds (the
+# paper's axis; the oracle PPO line dashed) and against environment steps.
 # gnuplot -e "dir='runs/experiment-reacher-short'; env='reacher'; methods='clrvis drlhp'" \
 #   deploy/plot_experiment.gp  ->  dir/return_vs_human_seconds.png, dir/return_vs_env_steps.png
 # mode='long' (the long-term figure, DRLHP with up to 50x CLRVis's human time) puts human
@@ -13,9 +13,10 @@ set key bottom right
 set grid
 is(m) = strcol(1) eq m
 file = dir."/summary.csv"
+seeds = dir."/seeds.csv"  # its header a comment; a blank line after each run
 
 set output dir."/return_vs_human_seconds.png"
-set title env.": oracle return after each round of feedback (mean ± s.e. over seeds)"
+set title env.": oracle return after each round of feedback (mean ± s.e. over seeds; thin: each seed)"
 set xlabel "human seconds"
 set ylabel "oracle episode return"
 logx = exists("mode") && mode eq "long"
@@ -23,20 +24,26 @@ if (logx) { set logscale x; set xlabel "human seconds (log scale)" }
 # the x = 0 point (before any feedback) has no place on a log axis: the curves and their bands
 # start at the first feedback there
 hx(x) = logx && x <= 0 ? NaN : x
-plot for [k = 1:words(methods)] file every ::1 \
+# the oracle PPO line where the experiment ran the oracle (oracle='0': it did not)
+oracle_line = exists("oracle") && oracle eq "0" ? "" : \
+  ", dir.'/oracle_line.csv' using 1:2 with lines dt 2 lw 2 lc rgb '#333333' title 'PPO on the oracle reward (final)'"
+plot for [k = 1:words(methods)] seeds using (hx($4)):(is(word(methods, k)) ? $6 : NaN) \
+       with lines lw 0.6 lc k dt 1 notitle, \
+     for [k = 1:words(methods)] file every ::1 \
        using (hx($3)):(is(word(methods, k)) ? $5 - $6 : NaN):(is(word(methods, k)) ? $5 + $6 : NaN) \
        with filledcurves fs transparent solid 0.2 noborder lc k notitle, \
      for [k = 1:words(methods)] file every ::1 using (hx($3)):(is(word(methods, k)) ? $5 : NaN) \
-       with linespoints pt 7 lw 2 lc k title word(methods, k), \
-     dir."/oracle_line.csv" using 1:2 with lines dt 2 lw 2 lc rgb "#333333" title "PPO on the oracle reward (final)"
+       with linespoints pt 7 lw 2 lc k title word(methods, k) @oracle_line
 
 set output dir."/return_vs_env_steps.png"
-set title env.": oracle return against environment steps (mean ± s.e. over seeds)"
+set title env.": oracle return against environment steps (mean ± s.e. over seeds; thin: each seed)"
 set xlabel "environment steps"
 unset logscale x
 set format x "%.1s%c"
 all = methods." oracle"
-plot for [k = 1:words(all)] file every ::1 \
+plot for [k = 1:words(all)] seeds using 5:(is(word(all, k)) ? $6 : NaN) \
+       with lines lw 0.6 lc k notitle, \
+     for [k = 1:words(all)] file every ::1 \
        using 4:(is(word(all, k)) ? $5 - $6 : NaN):(is(word(all, k)) ? $5 + $6 : NaN) \
        with filledcurves fs transparent solid 0.2 noborder lc k notitle, \
      for [k = 1:words(all)] file every ::1 using 4:(is(word(all, k)) ? $5 : NaN) \

@@ -21,6 +21,11 @@
 # below which CLRVis beats DRLHP at equal human time (deploy/experiment/break_even.h), into
 # results/ENV-break-even/ (SEEDS defaults to 3 there):
 #   MODE=break-even ENVS="reacher half_cheetah" deploy/reproduce.sh
+# MODE=ablation runs CLRVis without the mixed policy, without the reward embedding and without
+# the contrastive one, beside CLRVis and DRLHP (reused from runs/experiment-ENV-short/), into
+# results/ENV-ablation/; MODE=noise CLRVis with a simulated human who errs at NOISE (percent,
+# default "0,10,20,30"; NOISE_KIND swap, mix or both), beside DRLHP, into results/ENV-noise/:
+#   MODE=ablation ENVS="reacher half_cheetah" deploy/reproduce.sh
 # (two runs at a time use the 2-core VM better than one: results/README.md, "Time")
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -41,7 +46,11 @@ case $mode in
   break-even) seeds=${SEEDS:-3}
         extra=(--ranked-clusters "${RANKED:-4,6,8,12,16}" --drlhp-per-round "${BUDGETS:-10,30,100,300}")
         suffix=-break-even name=$suffix ;;
-  *) echo "reproduce.sh: MODE must be short, long or break-even, not '$mode'" >&2; exit 2 ;;
+  ablation) extra=() suffix=-ablation name=$suffix ;;
+  noise) extra=(--noise-levels "${NOISE:-0,10,20,30}" --noise-kind "${NOISE_KIND:-both}")
+        suffix=-noise name=$suffix ;;
+  *) echo "reproduce.sh: MODE must be short, long, break-even, ablation or noise, not '$mode'" >&2
+     exit 2 ;;
 esac
 reuse() {  # FROM OUT NAME...: FROM's finished jobs NAME-sK (NAME a glob) with K < $seeds
   local from=$1 to=$2 job base
@@ -66,6 +75,8 @@ for env in ${ENVS:-reacher swimmer half_cheetah}; do
     reuse runs/experiment-$env-long "$out" "drlhp-*" oracle
   elif [[ $mode == long ]]; then
     reuse runs/experiment-$env-short "$out" clrvis oracle
+  elif [[ $mode == ablation || $mode == noise ]]; then
+    reuse runs/experiment-$env-short "$out" clrvis drlhp
   fi
   modelled=()
   if [[ $mode == break-even && -f results/human_time/$env/table.csv ]]; then

@@ -24,7 +24,7 @@ set_source_files_properties(tsne_kernel.cc PROPERTIES
   COMPILE_OPTIONS "-O3;-ffast-math;-mrecip;-fopenmp-simd")
 
 clrvis_test(embedder_test SOURCES embedder_checkpoint_test.cc tsne_test.cc tsne_grid_test.cc map_quality_test.cc pca_test.cc conv_test.cc round_collector_test.cc
-  embedder_loop_test.cc DEPS clrvis_embedder clrvis_nn)
+  embedder_loop_test.cc map_builder_test.cc DEPS clrvis_embedder clrvis_nn)
 
 # the node: LabelFrame, SampleRequest and RewardModelWeights in, StateMap out
 clrvis_library(clrvis_embedder_node

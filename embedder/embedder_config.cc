@@ -26,6 +26,18 @@ void ReadFields(YamlFields* f, EmbedderConfig* out) {
   ReadSection(f, "tsne", &out->map.tsne);
   f->Read("pca_dim", &out->map.pca_dim);
   f->Read("fresh_encoder", &out->map.fresh_encoder);
+  // both (the paper), contrastive (the image encoder alone) or reward (the reward model's
+  // embedding alone): the ablations of the joint embedding
+  enum class Blocks { kBoth, kContrastive, kReward };
+  Blocks blocks = !out->map.use_reward        ? Blocks::kContrastive
+                  : !out->map.use_contrastive ? Blocks::kReward
+                                              : Blocks::kBoth;
+  f->Read("blocks", &blocks,
+          {{"both", Blocks::kBoth},
+           {"contrastive", Blocks::kContrastive},
+           {"reward", Blocks::kReward}});
+  out->map.use_contrastive = blocks != Blocks::kReward;
+  out->map.use_reward = blocks != Blocks::kContrastive;
   f->Read("round_timeout_s", &out->round_timeout_s);
   f->Read("min_frames", &out->min_frames);
   f->Read("threads", &out->threads);

@@ -63,8 +63,10 @@ StatusOr<MapResult> MapBuilder::Build(uint32_t round, const std::vector<Image>& 
     return InvalidArgument("reward embedding has " + std::to_string(reward_embedding->cols()) +
                            " columns for " + std::to_string(n) + " frames");
   }
-  const bool contrastive = config_.use_contrastive;
   const bool reward = config_.use_reward && reward_embedding != nullptr;
+  // the reward block alone has nothing to map before the first reward model: that round's map
+  // is the contrastive encoder's, the only embedding there is
+  const bool contrastive = config_.use_contrastive || (config_.use_reward && !reward);
   if (!contrastive && !reward) return InvalidArgument("the map needs at least one embedding block");
   // says how far it is, and idle again however it returns
   auto phase = [this](int p) {

@@ -28,9 +28,11 @@ class ThreadPool;
 struct MapConfig {
   EncoderConfig encoder;
   TsneConfig tsne;
-  int pca_dim = 50;             // paper
-  bool fresh_encoder = false;   // true: a new encoder every round instead of fine-tuning
-  bool use_contrastive = true;  // switches for ablations (bench/embedder_bench)
+  int pca_dim = 50;            // paper
+  bool fresh_encoder = false;  // true: a new encoder every round instead of fine-tuning
+  // the blocks of the joint embedding, for ablations (embedder.blocks, bench/embedder_bench);
+  // the reward block alone maps its first round, which has no reward model yet, by the encoder
+  bool use_contrastive = true;
   bool use_reward = true;
 };
 

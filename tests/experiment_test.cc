@@ -229,5 +229,60 @@ TEST(ExperimentTest, TheBreakEvenSweepFindsWhenARankingCostsTooMuch) {
   EXPECT_GT(Size(out + "/return_vs_human_seconds.png"), 1000);
 }
 
+// The ablations run for real: each variant's runs end, and what it takes out shows in its maps:
+// round 0 (no reward model yet) is mapped alike by full CLRVis and both one-block variants, the
+// next round's maps differ from full CLRVis's, and without the mixed policy even round 0's
+// states differ.
+TEST(ExperimentTest, TheAblationsRunAndTakeOutWhatTheySay) {
+  const std::string base = TinyExperiment("experiment_ablation", /*rounds=*/2);
+  const std::string out = base + "/out";
+  auto p = testing::StartClrvis("experiment " + base +
+                                    "/reacher.yaml --mode ablation --seeds 1 --jobs 2 "
+                                    "--no-figures --out " +
+                                    out,
+                                out + ".log");
+  ASSERT_TRUE(p.has_value());
+  ASSERT_EQ(p->Wait(900s), std::optional<int>(0)) << ReadFile(out + ".log");
+  auto map = [&](const std::string& job, int round) {
+    return ReadFile(out + "/jobs/" + job + "-s0/run/maps/round_00" + std::to_string(round) +
+                    ".csv");
+  };
+  ASSERT_FALSE(map("clrvis", 1).empty()) << ReadFile(out + ".log");
+  EXPECT_EQ(map("clrvis-reward", 0), map("clrvis", 0));
+  EXPECT_EQ(map("clrvis-contrastive", 0), map("clrvis", 0));
+  EXPECT_NE(map("clrvis-reward", 1), map("clrvis", 1));
+  EXPECT_NE(map("clrvis-contrastive", 1), map("clrvis", 1));
+  EXPECT_NE(map("clrvis-nomix", 0), map("clrvis", 0));
+  const std::string report = ReadFile(out + "/report.md");
+  for (const char* row : {"| clrvis | clrvis-nomix | 1 |", "| clrvis | clrvis-contrastive | 1 |",
+                          "| clrvis | clrvis-reward | 1 |"}) {
+    EXPECT_NE(report.find(row), std::string::npos) << row << "\n" << report;
+  }
+}
+
+// The noise sweep: a noisy human's runs end and rank otherwise than the noise-free one.
+TEST(ExperimentTest, TheNoiseSweepRunsAHumanWhoErrs) {
+  const std::string base = TinyExperiment("experiment_noise", /*rounds=*/2);
+  const std::string out = base + "/out";
+  auto p = testing::StartClrvis("experiment " + base +
+                                    "/reacher.yaml --mode noise --noise-levels 0,30 --seeds 1 "
+                                    "--jobs 2 --no-figures --out " +
+                                    out,
+                                out + ".log");
+  ASSERT_TRUE(p.has_value());
+  ASSERT_EQ(p->Wait(900s), std::optional<int>(0)) << ReadFile(out + ".log");
+  const std::string noisy = ReadFile(out + "/jobs/clrvis-n30-s0/config.yaml");
+  EXPECT_NE(noisy.find("swap: 0.3"), std::string::npos) << noisy;
+  EXPECT_NE(noisy.find("mix: 0.3"), std::string::npos) << noisy;
+  // the same first map, another ranking of it
+  auto file = [&](const std::string& job, const std::string& name) {
+    return ReadFile(out + "/jobs/" + job + "-s0/run/" + name);
+  };
+  EXPECT_EQ(file("clrvis-n30", "maps/round_000.csv"), file("clrvis", "maps/round_000.csv"));
+  const std::string report = ReadFile(out + "/report.md");
+  EXPECT_NE(report.find("| clrvis-n30 | drlhp | 1 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("| clrvis | drlhp | 1 |"), std::string::npos) << report;
+}
+
 }  // namespace
 }  // namespace clrvis

@@ -1,4 +1,4 @@
-// `clrvis experiment CONFIG [--seeds N] [--jobs J] [--out DIR] [--mode short|long] [...]`: the
+// `clrvis experiment CONFIG [--seeds N] [--jobs J] [--out DIR] [--mode MODE] [...]`: the
 // paper's comparison on one environment: the jobs of deploy/experiment/experiment_plan.h (CLRVis,
 // DRLHP and the oracle's PPO per seed), run J at a time on this machine by
 // deploy/experiment/job_scheduler.h, resumable (the same command after an interruption goes on; a
@@ -220,10 +220,9 @@ int RunHere(const ExperimentArgs& args) {
   if (Status s = Prepare(*e); !s.ok()) return Fail("experiment", s, 2);
   size_t already = 0;
   for (const JobSpec& j : e->jobs) already += j.finished();
-  const std::string kind = args.mode == "break-even" ? "break-even sweep" : args.mode + "-term";
   std::printf("experiment: %s, %s, %d seed(s): %zu jobs (%zu done before), %d at a time -> %s\n",
-              e->base.env.name.c_str(), kind.c_str(), e->plan.seeds, e->jobs.size(), already,
-              args.jobs, e->plan.out.c_str());
+              e->base.env.name.c_str(), ExperimentModeTitle(e->plan.mode), e->plan.seeds,
+              e->jobs.size(), already, args.jobs, e->plan.out.c_str());
   std::fflush(stdout);
   const std::string self = SelfExecutable(), out = Absolute(e->plan.out);
   const std::string digest = e->record.digest;
@@ -283,8 +282,11 @@ void AddExperimentCommand(CLI::App* app) {
          "short: DRLHP gets CLRVis's human seconds per round; long: DRLHP sweeps "
          "--drlhp-totals comparisons over the run; break-even: CLRVis at each "
          "--ranked-clusters M and DRLHP at each --drlhp-per-round budget, and the "
-         "seconds a ranking may cost for CLRVis to stay ahead (deploy/experiment/break_even.h)")
-      ->check(CLI::IsMember({"short", "long", "break-even"}))
+         "seconds a ranking may cost for CLRVis to stay ahead (deploy/experiment/break_even.h); "
+         "ablation: CLRVis without the mixed policy, without the reward embedding and without "
+         "the contrastive one, beside CLRVis and DRLHP; noise: CLRVis with a simulated human "
+         "who errs at each of --noise-levels, beside DRLHP")
+      ->check(CLI::IsMember({"short", "long", "break-even", "ablation", "noise"}))
       ->capture_default_str();
   cmd->add_option("--ranked-clusters", args->plan.ranked_clusters,
                   "break-even: the values of M of the CLRVis jobs")
@@ -295,6 +297,16 @@ void AddExperimentCommand(CLI::App* app) {
                   "break-even: comparisons per round of the DRLHP jobs")
       ->delimiter(',')
       ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--noise-levels", args->plan.noise_percent,
+                  "noise: the simulated human's error rates in percent (0: noise-free)")
+      ->delimiter(',')
+      ->check(CLI::Range(0, 50))
+      ->capture_default_str();
+  cmd->add_option("--noise-kind", args->plan.noise_kind,
+                  "noise: swap (neighbouring ranked clusters swapped with that probability), mix "
+                  "(that share of each ranked cluster's states from its neighbour) or both")
+      ->check(CLI::IsMember({"swap", "mix", "both"}))
       ->capture_default_str();
   cmd->add_option("--human-time", args->human_time,
                   "break-even: `clrvis human-time`'s table.csv: each M's modelled seconds "

@@ -51,10 +51,11 @@ void DrawFigures(const ExperimentPlanOptions& plan, const std::string& env,
   }
   const std::string script = FigureScript(plan.out, "plot_experiment.gp");
   if (script.empty()) return;
+  const bool oracle = RunsOracle(plan);
   const std::string cmd = "gnuplot -e \"dir='" + plan.out + "'; env='" + env + "'; mode='" +
-                          ExperimentModeName(plan.mode) + "'; methods='" + methods + "'; maps='" +
-                          maps + "'; maprounds='" + map_rounds + "'; mapgaps='" + map_gaps +
-                          "'\" '" + script + "'";
+                          ExperimentModeName(plan.mode) + "'; oracle='" + (oracle ? "1" : "0") +
+                          "'; methods='" + methods + "'; maps='" + maps + "'; maprounds='" +
+                          map_rounds + "'; mapgaps='" + map_gaps + "'\" '" + script + "'";
   if (std::system(cmd.c_str()) != 0) {
     std::fprintf(stderr, "experiment: the figures failed (%s)\n", cmd.c_str());
   }
@@ -97,12 +98,12 @@ Status WriteExperimentOutputs(const ExperimentOutputs& e) {
   }
   const Summary summary = Summarise(rows);
   for (const Status& s : {WriteResults(plan.out, env, rows), WriteSummary(plan.out, summary),
-                          WriteFigureInputs(plan.out, summary,
+                          WriteFigureInputs(plan.out, rows, summary,
                                             /*from_zero=*/plan.mode != ExperimentMode::kLong),
                           WriteJobTimes(plan.out, e.jobs)}) {
     CLRVIS_RETURN_IF_ERROR(s);
   }
-  ReportInfo info{env, ExperimentModeName(plan.mode), plan.seeds, e.plan_digest, {}};
+  ReportInfo info{env, plan.mode, plan.seeds, e.plan_digest, {}};
   // the CLRVis job of the t-SNE progression and the end behaviour: seed 0's, at the config's M
   // in a break-even sweep
   const JobSpec* first_clrvis = &e.jobs.front();

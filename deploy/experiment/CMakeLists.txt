@@ -3,12 +3,14 @@
 clrvis_library(clrvis_experiment
   SOURCES
     experiment_method.cc
+    experiment_mode.cc
     experiment_plan.cc
     job_scheduler.cc
     job_progress.cc
     experiment_results.cc
     experiment_report.cc
     experiment_stats.cc
+    method_comparison.cc
     break_even.cc
     job_folder.cc
     plan_record.cc

@@ -2,8 +2,10 @@
 // DRLHP with the oracle's comparisons (in the short-term figure at CLRVis's human seconds per
 // round; in the long-term one with a total of comparisons over the run on DRLHP's schedule),
 // (or, for the break-even sweep, at a given number of comparisons per round), CLRVis at a
-// given M, or PPO on the oracle reward. Methods order as the figures and tables list them: clrvis,
-// drlhp, drlhp-N by N, oracle. Plain value.
+// given M, CLRVis with one of the paper's design choices taken out (the ablations), CLRVis with
+// a simulated human who errs (the noise sweep), or PPO on the oracle reward. Methods order as the
+// figures and tables list them: clrvis (and its variants), drlhp, drlhp-N by N, oracle. Plain
+// value.
 #pragma once
 
 #include <cstdint>
@@ -23,10 +25,31 @@ struct ExperimentMethod {
   int drlhp_per_round = 0;
   // CLRVis only: the simulated human's M, clusters ranked per map (0: the config's)
   int ranked_clusters = 0;
+  // CLRVis only: the ablations of the paper's design choices (docs/experiment.md)
+  enum class Ablation : uint8_t {
+    kNone,
+    kNoMixedPolicy,    // the map's states from the current policy alone (learner.mixed_policy)
+    kContrastiveOnly,  // the map from the image encoder alone (embedder.blocks: contrastive)
+    kRewardOnly,       // ... from the reward model's embedding alone (embedder.blocks: reward)
+  };
+  Ablation ablation = Ablation::kNone;
+  // CLRVis only: the simulated human's error rate in percent (labeler.simulated_human.noise:
+  // the experiment's --noise-kind says which noise); 0: noise-free
+  int noise_percent = 0;
 
   static ExperimentMethod Clrvis(int ranked_clusters = 0) {
     ExperimentMethod m;
     m.ranked_clusters = ranked_clusters;
+    return m;
+  }
+  static ExperimentMethod ClrvisWithout(Ablation ablation) {
+    ExperimentMethod m;
+    m.ablation = ablation;
+    return m;
+  }
+  static ExperimentMethod NoisyClrvis(int noise_percent) {
+    ExperimentMethod m;
+    m.noise_percent = noise_percent;
     return m;
   }
   static ExperimentMethod Drlhp(int64_t total = 0) {
@@ -47,20 +70,19 @@ struct ExperimentMethod {
     return m;
   }
 
-  // "clrvis", "clrvis-mM", "drlhp", "drlhp-N", "drlhp-rB", "oracle": in job names, CSVs and
-  // the report
+  // "clrvis", "clrvis-mM", "clrvis-nomix", "clrvis-contrastive", "clrvis-reward", "clrvis-nP"
+  // (P percent noise), "drlhp", "drlhp-N", "drlhp-rB", "oracle": in job names, CSVs and the
+  // report
   std::string Name() const;
   static StatusOr<ExperimentMethod> Parse(const std::string& name);
 
   bool takes_feedback() const { return kind != Kind::kOracle; }
   bool operator<(const ExperimentMethod& o) const {
-    return std::tie(kind, drlhp_total, drlhp_per_round, ranked_clusters) <
-           std::tie(o.kind, o.drlhp_total, o.drlhp_per_round, o.ranked_clusters);
+    return std::tie(kind, drlhp_total, drlhp_per_round, ranked_clusters, ablation, noise_percent) <
+           std::tie(o.kind, o.drlhp_total, o.drlhp_per_round, o.ranked_clusters, o.ablation,
+                    o.noise_percent);
   }
-  bool operator==(const ExperimentMethod& o) const {
-    return kind == o.kind && drlhp_total == o.drlhp_total && drlhp_per_round == o.drlhp_per_round &&
-           ranked_clusters == o.ranked_clusters;
-  }
+  bool operator==(const ExperimentMethod& o) const { return !(*this < o) && !(o < *this); }
 };
 
 }  // namespace clrvis::cli

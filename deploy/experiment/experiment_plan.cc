@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
 #include <fstream>
 
 #include "core/files.h"
@@ -27,6 +28,27 @@ YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base
         root["labeler"]["simulated_human"]["seconds_per_ranking"] = seconds->second;
       }
     }
+    using Ablation = ExperimentMethod::Ablation;
+    switch (job.method.ablation) {
+      case Ablation::kNone:
+        break;
+      case Ablation::kNoMixedPolicy:
+        root["learner"]["mixed_policy"] = false;
+        break;
+      case Ablation::kContrastiveOnly:
+        root["embedder"]["blocks"] = "contrastive";
+        break;
+      case Ablation::kRewardOnly:
+        root["embedder"]["blocks"] = "reward";
+        break;
+    }
+    if (const int p = job.method.noise_percent; p > 0) {
+      YAML::Node noise = root["labeler"]["simulated_human"]["noise"];
+      char rate[16];  // as a person writes it (yaml-cpp writes 0.3 as 0.29999999999999999)
+      std::snprintf(rate, sizeof(rate), "%g", p / 100.0);
+      if (options.noise_kind != "mix") noise["swap"] = rate;
+      if (options.noise_kind != "swap") noise["mix"] = rate;
+    }
     if (job.rounds != base.learner.rounds) root["learner"]["rounds"] = job.rounds;
     return root;
   }
@@ -36,7 +58,7 @@ YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base
     drlhp["mode"] = "equal_time";
     drlhp["clrvis_seconds_per_round"] =
         job.method.drlhp_per_round * base.labeler.drlhp.seconds_per_comparison;
-  } else if (options.mode == ExperimentMode::kShort) {
+  } else if (options.mode != ExperimentMode::kLong) {  // at CLRVis's seconds a round
     drlhp["mode"] = "equal_time";
     drlhp["clrvis_seconds_per_round"] = base.labeler.simulated_human.seconds_per_ranking;
   } else {
@@ -59,33 +81,29 @@ YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base
 
 }  // namespace
 
-const char* ExperimentModeName(ExperimentMode mode) {
-  switch (mode) {
-    case ExperimentMode::kShort:
-      return "short";
-    case ExperimentMode::kLong:
-      return "long";
-    case ExperimentMode::kBreakEven:
-      return "break-even";
-  }
-  return "?";
-}
-
-std::optional<ExperimentMode> ExperimentModeOf(const std::string& name) {
-  for (ExperimentMode m :
-       {ExperimentMode::kShort, ExperimentMode::kLong, ExperimentMode::kBreakEven}) {
-    if (name == ExperimentModeName(m)) return m;
-  }
-  return std::nullopt;
-}
-
 bool JobSpec::finished() const { return PathExists(dir + "/DONE"); }
+
+bool RunsOracle(const ExperimentPlanOptions& options) {
+  return options.oracle &&
+         (options.mode == ExperimentMode::kShort || options.mode == ExperimentMode::kLong);
+}
 
 std::vector<JobSpec> PlanJobs(const ExperimentPlanOptions& options, const RunConfig& base) {
   std::vector<ExperimentMethod> methods;
+  using Ablation = ExperimentMethod::Ablation;
   if (options.mode == ExperimentMode::kBreakEven) {
     for (int m : options.ranked_clusters) methods.push_back(ExperimentMethod::Clrvis(m));
     for (int b : options.drlhp_per_round) methods.push_back(ExperimentMethod::DrlhpPerRound(b));
+  } else if (options.mode == ExperimentMode::kAblation) {
+    methods.push_back(ExperimentMethod::Clrvis());
+    for (Ablation a :
+         {Ablation::kNoMixedPolicy, Ablation::kContrastiveOnly, Ablation::kRewardOnly}) {
+      methods.push_back(ExperimentMethod::ClrvisWithout(a));
+    }
+    methods.push_back(ExperimentMethod::Drlhp());
+  } else if (options.mode == ExperimentMode::kNoise) {
+    for (int p : options.noise_percent) methods.push_back(ExperimentMethod::NoisyClrvis(p));
+    methods.push_back(ExperimentMethod::Drlhp());
   } else {
     methods.push_back(ExperimentMethod::Clrvis());
     if (options.mode == ExperimentMode::kShort) {
@@ -95,7 +113,7 @@ std::vector<JobSpec> PlanJobs(const ExperimentPlanOptions& options, const RunCon
         methods.push_back(ExperimentMethod::Drlhp(total));
       }
     }
-    if (options.oracle) methods.push_back(ExperimentMethod::Oracle());
+    if (RunsOracle(options)) methods.push_back(ExperimentMethod::Oracle());
   }
   std::vector<JobSpec> jobs;
   for (int seed = 0; seed < options.seeds; ++seed) {

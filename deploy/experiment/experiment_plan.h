@@ -11,7 +11,14 @@
 //   clrvis-mM-sS  CLRVis with the simulated human ranking M clusters a map, charged the
 //                 modelled seconds of an M-ranking when given (results/human_time/);
 //   drlhp-rB-sS   DRLHP with B comparisons every round (equal_time at B * 3 s a round);
-// and no oracle jobs.
+// and no oracle jobs. The ablation mode runs, beside clrvis-sS and drlhp-sS of the short mode,
+// CLRVis with one of the paper's design choices taken out (same rounds, so the same human time):
+//   clrvis-nomix-sS        the map's states from the current policy alone (no mixed policy);
+//   clrvis-contrastive-sS  the map from the image encoder alone (no reward embedding);
+//   clrvis-reward-sS       the map from the reward model's embedding alone;
+// the noise mode CLRVis with a simulated human who errs at each of --noise-levels P percent:
+//   clrvis-nP-sS           labeler.simulated_human.noise swap and/or mix (--noise-kind) P / 100;
+// neither runs the oracle.
 // Each job has its folder OUT/jobs/NAME/ with its config.yaml (the experiment's config with
 // the job's seed and labeler), job.log, run/ and, once it finished, DONE. A finished job is
 // reused only if its config is the one this plan would write.
@@ -25,14 +32,10 @@
 
 #include "core/status.h"
 #include "deploy/experiment/experiment_method.h"
+#include "deploy/experiment/experiment_mode.h"
 #include "deploy/run/run_config.h"
 
 namespace clrvis::cli {
-
-enum class ExperimentMode { kShort, kLong, kBreakEven };
-const char* ExperimentModeName(ExperimentMode mode);  // "short", "long", "break-even"
-// The mode of that name, or nullopt.
-std::optional<ExperimentMode> ExperimentModeOf(const std::string& name);
 
 struct ExperimentPlanOptions {
   std::string config;  // the run config every job starts from
@@ -46,7 +49,12 @@ struct ExperimentPlanOptions {
   // break-even: the seconds an M-ranking is charged, by M (from `clrvis human-time`'s
   // table); an M not in it is charged the config's seconds_per_ranking
   std::map<int, double> ranking_seconds;
-  bool oracle = true;  // the oracle PPO jobs
+  // noise: the simulated human's error rates in percent (0: the short mode's clrvis), and
+  // which noise they set: "swap" (neighbouring ranked clusters swapped with that probability),
+  // "mix" (that share of each ranked cluster's states from its neighbour) or "both"
+  std::vector<int> noise_percent = {0, 10, 20, 30};
+  std::string noise_kind = "both";
+  bool oracle = true;  // the oracle PPO jobs (short and long modes)
   // how DRLHP's reward model is trained: "paper" (its Table 1: 200 initial epochs over its
   // comparisons, 2 a round, batch 50, lr 3e-4; the initial model on states of a random policy,
   // as the appendix says) or "clrvis" (the config's reward_model and round-0 states, CLRVis's
@@ -63,6 +71,9 @@ struct JobSpec {
   std::string run_dir() const { return dir + "/run"; }
   bool finished() const;  // DONE exists
 };
+
+// Whether the plan has oracle PPO jobs (short and long mode, unless --no-oracle).
+bool RunsOracle(const ExperimentPlanOptions& options);
 
 // The jobs, seed by seed, in method order.
 std::vector<JobSpec> PlanJobs(const ExperimentPlanOptions& options, const RunConfig& base);

@@ -94,6 +94,67 @@ TEST_F(ExperimentPlanTest, TheBreakEvenSweepRunsEachMAndEachBudget) {
   EXPECT_FALSE(ExperimentMethod::Parse("clrvis-m0").ok());
 }
 
+TEST_F(ExperimentPlanTest, TheAblationsTakeOutOneDesignChoiceEachAtCLRVisTime) {
+  options_.mode = ExperimentMode::kAblation;
+  const std::vector<JobSpec> jobs = PlanJobs(options_, base_);
+  std::vector<std::string> names;
+  for (const JobSpec& j : jobs) {
+    if (j.seed == 0) names.push_back(j.name);
+    ASSERT_TRUE(WriteJobConfig(options_, base_, j).ok()) << j.name;
+  }
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"clrvis-s0", "clrvis-nomix-s0", "clrvis-contrastive-s0",
+                                      "clrvis-reward-s0", "drlhp-s0"}));  // no oracle
+  ASSERT_EQ(jobs.size(), 5u * options_.seeds);
+  const RunConfig full = *LoadRunConfig(jobs[0].dir + "/config.yaml");
+  const RunConfig nomix = *LoadRunConfig(jobs[1].dir + "/config.yaml");
+  const RunConfig contrastive = *LoadRunConfig(jobs[2].dir + "/config.yaml");
+  const RunConfig reward = *LoadRunConfig(jobs[3].dir + "/config.yaml");
+  EXPECT_TRUE(full.learner.mixed_policy);
+  EXPECT_TRUE(full.embedder.map.use_contrastive && full.embedder.map.use_reward);
+  EXPECT_FALSE(nomix.learner.mixed_policy);
+  EXPECT_TRUE(nomix.embedder.map.use_contrastive && nomix.embedder.map.use_reward);
+  EXPECT_TRUE(contrastive.embedder.map.use_contrastive);
+  EXPECT_FALSE(contrastive.embedder.map.use_reward);
+  EXPECT_FALSE(reward.embedder.map.use_contrastive);
+  EXPECT_TRUE(reward.embedder.map.use_reward);
+  for (const RunConfig* c : {&nomix, &contrastive, &reward}) {  // the same human time
+    EXPECT_EQ(c->learner.rounds, full.learner.rounds);
+    EXPECT_EQ(c->labeler.simulated_human.seconds_per_ranking,
+              full.labeler.simulated_human.seconds_per_ranking);
+  }
+  // the drlhp job is the short mode's: the same config, so a finished one is reused
+  ExperimentPlanOptions short_term = options_;
+  short_term.mode = ExperimentMode::kShort;
+  EXPECT_TRUE(CheckFinishedJob(short_term, base_, jobs[4]).ok());
+  EXPECT_TRUE(CheckFinishedJob(short_term, base_, jobs[0]).ok());
+}
+
+TEST_F(ExperimentPlanTest, TheNoiseSweepSetsTheSimulatedHumansNoiseOfItsKind) {
+  options_.mode = ExperimentMode::kNoise;
+  options_.seeds = 1;
+  options_.noise_percent = {0, 10, 30};
+  std::vector<JobSpec> jobs = PlanJobs(options_, base_);
+  ASSERT_EQ(jobs.size(), 4u);
+  EXPECT_EQ(jobs[0].name, "clrvis-s0");  // noise-free: the short mode's job
+  EXPECT_EQ(jobs[1].name, "clrvis-n10-s0");
+  EXPECT_EQ(jobs[2].name, "clrvis-n30-s0");
+  EXPECT_EQ(jobs[3].name, "drlhp-s0");
+  for (const JobSpec& j : jobs) ASSERT_TRUE(WriteJobConfig(options_, base_, j).ok()) << j.name;
+  const RunConfig clean = *LoadRunConfig(jobs[0].dir + "/config.yaml");
+  EXPECT_EQ(clean.labeler.simulated_human.noise.swap, 0);
+  EXPECT_EQ(clean.labeler.simulated_human.noise.mix, 0);
+  const RunConfig n30 = *LoadRunConfig(jobs[2].dir + "/config.yaml");
+  EXPECT_DOUBLE_EQ(n30.labeler.simulated_human.noise.swap, 0.3);
+  EXPECT_DOUBLE_EQ(n30.labeler.simulated_human.noise.mix, 0.3);
+  options_.noise_kind = "swap";
+  jobs = PlanJobs(options_, base_);
+  ASSERT_TRUE(WriteJobConfig(options_, base_, jobs[1]).ok());
+  const RunConfig swap = *LoadRunConfig(jobs[1].dir + "/config.yaml");
+  EXPECT_DOUBLE_EQ(swap.labeler.simulated_human.noise.swap, 0.1);
+  EXPECT_EQ(swap.labeler.simulated_human.noise.mix, 0);
+}
+
 TEST_F(ExperimentPlanTest, EachJobsConfigHasItsSeedAndLabeler) {
   options_.seeds = 2;
   const std::vector<JobSpec> jobs = PlanJobs(options_, base_);
@@ -177,15 +238,23 @@ TEST_F(ExperimentPlanTest, TheCommandRunsOrResumesTheJob) {
 }
 
 TEST(ExperimentMethodTest, NamesParseBackAndOrderAsTheFigures) {
-  for (const char* name : {"clrvis", "drlhp", "drlhp-1000", "oracle"}) {
+  for (const char* name :
+       {"clrvis", "clrvis-m8", "clrvis-nomix", "clrvis-contrastive", "clrvis-reward", "clrvis-n20",
+        "drlhp", "drlhp-1000", "drlhp-r30", "oracle"}) {
     auto m = ExperimentMethod::Parse(name);
     ASSERT_TRUE(m.ok()) << name;
     EXPECT_EQ(m->Name(), name);
   }
-  for (const char* bad : {"drlhp-", "drlhp-x", "drlhp-0", "ppo", "drlhp-99999999999999"}) {
+  for (const char* bad : {"drlhp-", "drlhp-x", "drlhp-0", "ppo", "drlhp-99999999999999", "clrvis-n",
+                          "clrvis-n0", "clrvis-n100", "clrvis-nomixed"}) {
     EXPECT_FALSE(ExperimentMethod::Parse(bad).ok()) << bad;
   }
   EXPECT_LT(ExperimentMethod::Clrvis(), ExperimentMethod::Drlhp());
+  EXPECT_LT(ExperimentMethod::Clrvis(), ExperimentMethod::NoisyClrvis(10));
+  EXPECT_LT(ExperimentMethod::NoisyClrvis(10), ExperimentMethod::NoisyClrvis(20));
+  EXPECT_EQ(ExperimentMethod::NoisyClrvis(0), ExperimentMethod::Clrvis());
+  EXPECT_LT(ExperimentMethod::ClrvisWithout(ExperimentMethod::Ablation::kRewardOnly),
+            ExperimentMethod::Drlhp());
   EXPECT_LT(ExperimentMethod::Drlhp(), ExperimentMethod::Drlhp(1000));
   EXPECT_LT(ExperimentMethod::Drlhp(3000), ExperimentMethod::Drlhp(10000));
   EXPECT_LT(ExperimentMethod::Drlhp(10000), ExperimentMethod::Oracle());

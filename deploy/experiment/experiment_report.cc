@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "deploy/experiment/experiment_stats.h"
+#include "deploy/experiment/method_comparison.h"
 
 namespace clrvis::cli {
 
@@ -53,97 +54,61 @@ namespace {
 
 // CLRVis against DRLHP in the short-term (equal-human-time) figure: per seed, the return at
 // each round both methods reached in every seed (round k of both is the same human seconds)
+// "CLRVis against DRLHP at equal human time": the two methods' final returns and every
+// statistic of the comparison, and H1
 std::string EqualTimeStatistics(const std::vector<Row>& rows) {
-  const ExperimentMethod clrvis = ExperimentMethod::Clrvis(), drlhp = ExperimentMethod::Drlhp();
-  std::map<int, std::map<int, double>> by_seed[2];  // method -> seed -> round -> return
-  for (const Row& row : rows) {
-    if (std::isnan(row.oracle_return)) continue;
-    if (row.method == clrvis) by_seed[0][row.seed][row.round] = row.oracle_return;
-    if (row.method == drlhp) by_seed[1][row.seed][row.round] = row.oracle_return;
-  }
-  if (by_seed[0].empty() || by_seed[1].empty()) return "";
-  // the rounds every seed of both has
-  std::vector<int> grid;
-  for (const auto& [round, value] : by_seed[0].begin()->second) {
-    if (round == kBeforeFeedback) continue;  // shared by both: no difference to test
-    bool everywhere = true;
-    for (const auto& method : by_seed) {
-      for (const auto& [seed, rounds] : method) everywhere = everywhere && rounds.count(round);
-    }
-    if (everywhere) grid.push_back(round);
-  }
-  if (grid.empty()) return "";
-  std::vector<std::vector<double>> runs[2];
-  std::vector<double> finals[2];
-  for (int m = 0; m < 2; ++m) {
-    for (const auto& [seed, rounds] : by_seed[m]) {
-      std::vector<double> run;
-      for (int round : grid) run.push_back(rounds.at(round));
-      finals[m].push_back(run.back());
-      runs[m].push_back(std::move(run));
-    }
-  }
+  const MethodComparison c =
+      CompareAtEqualTime(rows, ExperimentMethod::Clrvis(), ExperimentMethod::Drlhp());
+  if (!c.comparable()) return "";
   std::ostringstream r;
   char line[512];
   r << "\n## Statistics: CLRVis against DRLHP at equal human time\n\n"
-    << "Final return (round " << grid.back() << ") over seeds.\n\n"
+    << "Final return (round " << c.grid.back() << ") over seeds.\n\n"
     << "| method | seeds | mean ± s.e. | median |\n|---|---|---|---|\n";
   for (int m = 0; m < 2; ++m) {
-    const Describe d = DescribeSample(finals[m]);
+    const Describe d = DescribeSample(c.finals[m]);
     std::snprintf(line, sizeof(line), "| %s | %d | %.3f ± %.3f | %.3f |\n",
-                  (m == 0 ? clrvis : drlhp).Name().c_str(), d.n, d.mean, d.se, d.median);
+                  (m == 0 ? c.a : c.b).Name().c_str(), d.n, d.mean, d.se, d.median);
     r << line;
   }
-  const BootstrapInterval diff = BootstrapMeanDifference(runs[0], runs[1]);
-  const TTest welch = WelchTest(finals[0], finals[1]);
-  // paired by seed: the seeds both methods ran
-  std::vector<std::vector<double>> paired_runs[2];
-  std::vector<double> paired_finals[2];
-  for (const auto& [seed, rounds] : by_seed[0]) {
-    if (by_seed[1].count(seed) == 0) continue;
-    for (int m = 0; m < 2; ++m) {
-      std::vector<double> run;
-      for (int round : grid) run.push_back(by_seed[m].at(seed).at(round));
-      paired_finals[m].push_back(run.back());
-      paired_runs[m].push_back(std::move(run));
-    }
-  }
-  const BootstrapInterval paired_diff =
-      PairedBootstrapMeanDifference(paired_runs[0], paired_runs[1]);
-  const TTest paired = PairedTTest(paired_finals[0], paired_finals[1]);
-  if (diff.valid) {
+  if (c.diff.valid) {
     std::snprintf(line, sizeof(line),
                   "\nMean over the %zu rounds of the equal-human-time grid of (CLRVis - DRLHP) "
                   "mean return: %.3f, 95%% bootstrap interval [%.3f, %.3f] (%d resamples of "
                   "each method's seeds).\n",
-                  grid.size(), diff.estimate, diff.low, diff.high, diff.resamples);
+                  c.grid.size(), c.diff.estimate, c.diff.low, c.diff.high, c.diff.resamples);
     r << line;
   }
-  if (welch.valid) {
+  if (c.welch.valid) {
     std::snprintf(line, sizeof(line),
                   "Welch's one-sided t-test of the final returns (CLRVis > DRLHP): t = %.3f, "
                   "df = %.1f, p = %.4f.\n",
-                  welch.t, welch.df, welch.p_greater);
+                  c.welch.t, c.welch.df, c.welch.p_greater);
     r << line;
   }
-  if (paired_diff.valid && paired.valid) {
+  if (c.paired_diff.valid && c.paired.valid) {
     std::snprintf(line, sizeof(line),
                   "Paired by seed (a seed's two runs share their env seed and initial policy; "
                   "%zu seeds): the same mean difference %.3f, 95%% bootstrap interval [%.3f, "
                   "%.3f] (%d resamples of the seeds, each with both its runs); the paired "
                   "one-sided t-test of the final returns: t = %.3f, df = %.0f, p = %.4f.\n",
-                  paired_finals[0].size(), paired_diff.estimate, paired_diff.low, paired_diff.high,
-                  paired_diff.resamples, paired.t, paired.df, paired.p_greater);
+                  c.paired_seeds, c.paired_diff.estimate, c.paired_diff.low, c.paired_diff.high,
+                  c.paired_diff.resamples, c.paired.t, c.paired.df, c.paired.p_greater);
     r << line;
   }
-  if (diff.valid && welch.valid) {
-    const bool holds = diff.low > 0 && welch.p_greater < 0.05;
+  if (c.effect.valid) {
+    std::snprintf(line, sizeof(line),
+                  "Effect size of the final returns: Cohen's d = %.2f, 95%% bootstrap interval "
+                  "[%.2f, %.2f] (0.2 small, 0.5 medium, 0.8 large).\n",
+                  c.effect.estimate, c.effect.low, c.effect.high);
+    r << line;
+  }
+  if (c.diff.valid && c.welch.valid) {
     r << "\n**H1 (CLRVis recovers better rewards than DRLHP with the same labeling time) "
-      << (holds ? "holds" : "does not hold")
+      << (c.holds() ? "holds" : "does not hold")
       << " at 95%** (it holds when the interval lies above 0 and p < 0.05).";
-    if (paired_diff.valid && paired.valid) {
-      const bool paired_holds = paired_diff.low > 0 && paired.p_greater < 0.05;
-      r << " Paired by seed it " << (paired_holds ? "holds" : "does not hold") << ".";
+    if (c.paired_diff.valid && c.paired.valid) {
+      r << " Paired by seed it " << (c.paired_holds() ? "holds" : "does not hold") << ".";
     }
     r << "\n";
   } else {
@@ -152,14 +117,80 @@ std::string EqualTimeStatistics(const std::vector<Row>& rows) {
   return r.str();
 }
 
+// One table row per comparison: the final returns of each side, the paired mean difference over
+// the grid with its interval, the paired test, Cohen's d with its interval, and the verdict
+std::string ComparisonTable(const std::vector<MethodComparison>& comparisons,
+                            const std::string& verdict) {
+  std::ostringstream r;
+  char line[640];
+  r << "| a | b | seeds | a final | b final | a - b (paired mean over the grid) [95%] | paired p "
+       "(a > b) | Cohen's d [95%] | "
+    << verdict << " |\n|---|---|---|---|---|---|---|---|---|\n";
+  auto interval = [](const BootstrapInterval& i, const char* format) {
+    if (!i.valid) return std::string("-");
+    char text[160];
+    const std::string f = std::string(format) + " [" + format + ", " + format + "]";
+    std::snprintf(text, sizeof(text), f.c_str(), i.estimate, i.low, i.high);
+    return std::string(text);
+  };
+  for (const MethodComparison& c : comparisons) {
+    if (!c.comparable()) continue;
+    const Describe fa = DescribeSample(c.finals[0]), fb = DescribeSample(c.finals[1]);
+    char p[32] = "-";
+    if (c.paired.valid) std::snprintf(p, sizeof(p), "%.4f", c.paired.p_greater);
+    std::snprintf(
+        line, sizeof(line), "| %s | %s | %zu | %.3f ± %.3f | %.3f ± %.3f | %s | %s | %s | %s |\n",
+        c.a.Name().c_str(), c.b.Name().c_str(), c.paired_seeds, fa.mean, fa.se, fb.mean, fb.se,
+        interval(c.paired_diff, "%.3f").c_str(), p, interval(c.effect, "%.2f").c_str(),
+        !c.paired_diff.valid ? "-"
+        : c.paired_holds()   ? "yes"
+                             : "no");
+    r << line;
+  }
+  return r.str();
+}
+
+// The ablations: full CLRVis against each of its variants without a design choice
+std::string AblationSection(const std::vector<Row>& rows, const Summary& summary) {
+  std::vector<MethodComparison> comparisons;
+  for (const auto& [method, points] : summary) {
+    if (method.kind == ExperimentMethod::Kind::kClrvis &&
+        method.ablation != ExperimentMethod::Ablation::kNone) {
+      comparisons.push_back(CompareAtEqualTime(rows, ExperimentMethod::Clrvis(), method));
+    }
+  }
+  if (comparisons.empty()) return "";
+  return "\n## The paper's design choices: CLRVis against each ablation at equal human time\n\n"
+         "clrvis-nomix: the map's states from the current policy alone; clrvis-contrastive: the "
+         "map from the image encoder alone; clrvis-reward: from the reward model's embedding "
+         "alone (docs/experiment.md). The same rounds, so the same human seconds. A choice "
+         "helps when full CLRVis is better paired by seed (interval above 0, p < 0.05).\n\n" +
+         ComparisonTable(comparisons, "the choice helps");
+}
+
+// The noise sweep: each noise level's CLRVis against DRLHP (H1 as the labeler errs)
+std::string NoiseSection(const std::vector<Row>& rows, const Summary& summary) {
+  std::vector<MethodComparison> comparisons;
+  for (const auto& [method, points] : summary) {
+    if (method.kind == ExperimentMethod::Kind::kClrvis &&
+        method.ablation == ExperimentMethod::Ablation::kNone && method.ranked_clusters == 0) {
+      comparisons.push_back(CompareAtEqualTime(rows, method, ExperimentMethod::Drlhp()));
+    }
+  }
+  if (comparisons.empty()) return "";
+  return "\n## H1 as the simulated human errs: each noise level against DRLHP at equal human "
+         "time\n\nclrvis-nP: the simulated human's noise at P percent (the experiment's "
+         "--noise-kind; docs/experiment.md); DRLHP's teacher stays noise-free.\n\n" +
+         ComparisonTable(comparisons, "H1 holds (paired)");
+}
+
 }  // namespace
 
 std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const Summary& summary) {
   std::ostringstream r;
   char line[512];
-  const std::string kind = info.mode == "break-even" ? "break-even sweep" : info.mode + "-term";
-  r << "# CLRVis against DRLHP on " << info.env << " (" << kind << ", " << info.seeds
-    << " seeds)\n\n"
+  r << "# CLRVis against DRLHP on " << info.env << " (" << ExperimentModeTitle(info.mode) << ", "
+    << info.seeds << " seeds)\n\n"
     << "Made by `clrvis experiment` from plan `" << info.plan_digest.substr(0, 12)
     << "` (where and how long each job ran: jobs.csv). "
     << "Mean oracle episode return over seeds (± standard error) after each round.\n\n"
@@ -248,7 +279,11 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
       reach_table("CLRVis's best mean return", own);
     }
   }
-  if (info.mode == "short") r << EqualTimeStatistics(rows);
+  if (info.mode == ExperimentMode::kShort || info.mode == ExperimentMode::kAblation) {
+    r << EqualTimeStatistics(rows);
+  }
+  if (info.mode == ExperimentMode::kAblation) r << AblationSection(rows, summary);
+  if (info.mode == ExperimentMode::kNoise) r << NoiseSection(rows, summary);
   if (!info.map_gaps.empty()) {
     r << "\nThe maps CLRVis's labeler saw: the neighbour reward gap (the mean |oracle reward "
          "difference| between a state and its 10 nearest states on the map) over the same "

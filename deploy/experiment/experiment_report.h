@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "deploy/experiment/experiment_method.h"
+#include "deploy/experiment/experiment_mode.h"
 
 namespace clrvis::cli {
 
@@ -57,7 +58,8 @@ struct MapGapPoint {
 };
 
 struct ReportInfo {
-  std::string env, mode;  // mode: short or long
+  std::string env;
+  ExperimentMode mode = ExperimentMode::kShort;
   int seeds = 0;
   std::string plan_digest;              // the experiment's plan (deploy/experiment/plan_record.h)
   std::map<int, MapGapPoint> map_gaps;  // by round; empty: no table

@@ -46,7 +46,7 @@ TEST(ExperimentReportTest, MethodsAreInTheOrderOfTheirNumbers) {
   EXPECT_EQ(order, (std::vector<std::string>{"clrvis", "drlhp", "drlhp-1000", "drlhp-3000",
                                              "drlhp-10000", "oracle"}));
   const std::string report =
-      Report({"reacher", "long", 1, "", {}},
+      Report({"reacher", ExperimentMode::kLong, 1, "", {}},
              {R("drlhp-10000", 0, 0, 7500, -2), R("drlhp-3000", 0, 0, 2250, -2)}, s);
   EXPECT_LT(report.find("| drlhp-3000 |"), report.find("| drlhp-10000 |")) << report;
 }
@@ -71,7 +71,7 @@ TEST(ExperimentReportTest, ReachIsTheFirstRoundAtOrAboveTheTarget) {
   EXPECT_TRUE(std::isnan(ReachSeconds(with_start, -1.5).at(M("clrvis")).seconds));
   ReportInfo info;
   info.env = "reacher";
-  info.mode = "long";
+  info.mode = ExperimentMode::kLong;
   EXPECT_NE(Report(info, rows, with_start).find("| clrvis | 2 | 150 |"), std::string::npos)
       << Report(info, rows, with_start);
 }
@@ -82,7 +82,8 @@ TEST(ExperimentReportTest, ShortTermSpeedUpAtDrlhpsBest) {
                                  R("clrvis", 0, 2, 225, -1), R("clrvis", 0, 3, 300, -1),
                                  R("drlhp", 0, 0, 75, -5),   R("drlhp", 0, 1, 150, -4),
                                  R("drlhp", 0, 2, 225, -3),  R("drlhp", 0, 3, 300, -2)};
-  const std::string report = Report({"reacher", "short", 1, "", {}}, rows, Summarise(rows));
+  const std::string report =
+      Report({"reacher", ExperimentMode::kShort, 1, "", {}}, rows, Summarise(rows));
   EXPECT_NE(report.find("DRLHP's best mean return (drlhp): -2."), std::string::npos) << report;
   EXPECT_NE(report.find("| clrvis | 150 |"), std::string::npos) << report;
   EXPECT_NE(report.find("| drlhp | 300 |"), std::string::npos) << report;
@@ -99,7 +100,8 @@ TEST(ExperimentReportTest, LongTermSpeedUpAtClrvissBestWhenItNeverReachesDrlhps)
       R("clrvis", 0, 2, 225, -1.5),       R("drlhp-1000", 0, 0, 750, -5),
       R("drlhp-1000", 0, 1, 3000, -1.4),  R("drlhp-3000", 0, 0, 2250, -3),
       R("drlhp-3000", 0, 1, 4500, -1.45), R("drlhp-3000", 0, 2, 9000, -1)};
-  const std::string report = Report({"reacher", "long", 1, "", {}}, rows, Summarise(rows));
+  const std::string report =
+      Report({"reacher", ExperimentMode::kLong, 1, "", {}}, rows, Summarise(rows));
   EXPECT_NE(report.find("(long-term, 1 seeds)"), std::string::npos) << report;
   EXPECT_NE(report.find("DRLHP's best mean return (drlhp-3000): -1."), std::string::npos) << report;
   EXPECT_NE(report.find("| clrvis | never |"), std::string::npos) << report;
@@ -113,7 +115,8 @@ TEST(ExperimentReportTest, AFirstRoundReachMakesTheSpeedUpABound) {
   const std::vector<Row> rows = {R("clrvis", 0, 0, 75, -4), R("clrvis", 0, 1, 150, -2),
                                  R("drlhp-3000", 0, 0, 2250, -1.8),
                                  R("drlhp-3000", 0, 1, 4500, -1)};
-  const std::string report = Report({"reacher", "long", 1, "", {}}, rows, Summarise(rows));
+  const std::string report =
+      Report({"reacher", ExperimentMode::kLong, 1, "", {}}, rows, Summarise(rows));
   EXPECT_NE(report.find("| drlhp-3000 | <= 2250 (its first round) |"), std::string::npos) << report;
   EXPECT_NE(report.find("Speed-up in human time (drlhp-3000 / clrvis): <= 15.00x"),
             std::string::npos)
@@ -127,7 +130,8 @@ TEST(ExperimentReportTest, AgreementIsAveragedOverTheRoundsThatHaveIt) {
   rows[1].heldout_agreement_top = 0.4;
   rows[2].heldout_agreement = 0.9;
   rows[2].heldout_agreement_top = 0.6;  // round 0 has none (NaN): left out
-  const std::string report = Report({"reacher", "short", 1, "", {}}, rows, Summarise(rows));
+  const std::string report =
+      Report({"reacher", ExperimentMode::kShort, 1, "", {}}, rows, Summarise(rows));
   EXPECT_NE(report.find("| clrvis | 0.850 | 0.500 |"), std::string::npos) << report;
 }
 
@@ -149,7 +153,7 @@ TEST(ExperimentReportTest, TheShortTermReportTestsH1) {
   };
   ReportInfo info;
   info.env = "reacher";
-  info.mode = "short";
+  info.mode = ExperimentMode::kShort;
   std::vector<Row> rows = rows_with(1.0);
   const std::string ahead = Report(info, rows, Summarise(rows));
   EXPECT_NE(ahead.find("## Statistics: CLRVis against DRLHP at equal human time"),
@@ -171,8 +175,69 @@ TEST(ExperimentReportTest, TheShortTermReportTestsH1) {
   rows = rows_with(0.0);
   const std::string level = Report(info, rows, Summarise(rows));
   EXPECT_NE(level.find("does not hold at 95%"), std::string::npos) << level;
-  info.mode = "long";  // human times differ between the methods: no equal-time grid
+  info.mode = ExperimentMode::kLong;  // human times differ between the methods: no equal-time grid
   EXPECT_EQ(Report(info, rows, Summarise(rows)).find("## Statistics"), std::string::npos);
+}
+
+// rows of `methods` over 4 seeds and 3 rounds of equal human time, each `ahead` by its offset
+std::vector<Row> EqualTimeRows(const std::vector<std::pair<std::string, double>>& methods) {
+  std::vector<Row> rows;
+  for (int seed = 0; seed < 4; ++seed) {
+    const double noise = 0.1 * ((seed * 7) % 5 - 2);
+    for (int round = 0; round < 3; ++round) {
+      for (const auto& [method, ahead] : methods) {
+        rows.push_back(R(method, seed, round, 75.0 * (round + 1),
+                         -3 + round + ahead + noise * (ahead > 0 ? 1 : -1)));
+      }
+    }
+  }
+  return rows;
+}
+
+TEST(ExperimentReportTest, TheAblationReportSaysWhichDesignChoiceHelps) {
+  const std::vector<Row> rows = EqualTimeRows(
+      {{"clrvis", 1.0}, {"clrvis-nomix", -0.5}, {"clrvis-reward", 1.0}, {"drlhp", 0.0}});
+  ReportInfo info;
+  info.env = "reacher";
+  info.mode = ExperimentMode::kAblation;
+  const std::string report = Report(info, rows, Summarise(rows));
+  EXPECT_NE(report.find("# CLRVis against DRLHP on reacher (ablations, "), std::string::npos);
+  EXPECT_NE(report.find("## Statistics: CLRVis against DRLHP at equal human time"),
+            std::string::npos);  // H1 as in the short-term report
+  const size_t table = report.find("## The paper's design choices");
+  ASSERT_NE(table, std::string::npos) << report;
+  const std::string rest = report.substr(table);
+  const size_t nomix = rest.find("| clrvis | clrvis-nomix | 4 |");
+  const size_t reward = rest.find("| clrvis | clrvis-reward | 4 |");
+  ASSERT_NE(nomix, std::string::npos) << rest;
+  ASSERT_NE(reward, std::string::npos) << rest;
+  // the mixed policy helps (1.5 ahead, paired); the contrastive block does not (the same returns)
+  const std::string nomix_line = rest.substr(nomix, rest.find('\n', nomix) - nomix);
+  EXPECT_EQ(nomix_line.substr(nomix_line.size() - 6), " yes |") << nomix_line;
+  const std::string reward_line = rest.substr(reward, rest.find('\n', reward) - reward);
+  EXPECT_NE(reward_line.find("0.000 [0.000, 0.000]"), std::string::npos) << reward_line;
+  EXPECT_EQ(reward_line.substr(reward_line.size() - 5), " no |") << reward_line;
+  EXPECT_EQ(report.find("| clrvis | clrvis-contrastive |"), std::string::npos);  // not run
+}
+
+TEST(ExperimentReportTest, TheNoiseReportGivesH1PerNoiseLevel) {
+  const std::vector<Row> rows =
+      EqualTimeRows({{"clrvis", 1.0}, {"clrvis-n10", 0.6}, {"clrvis-n30", -0.2}, {"drlhp", 0.0}});
+  ReportInfo info;
+  info.env = "half_cheetah";
+  info.mode = ExperimentMode::kNoise;
+  const std::string report = Report(info, rows, Summarise(rows));
+  const size_t table = report.find("## H1 as the simulated human errs");
+  ASSERT_NE(table, std::string::npos) << report;
+  const std::string rest = report.substr(table);
+  for (const auto& [name, verdict] : std::vector<std::pair<std::string, std::string>>{
+           {"clrvis", "yes"}, {"clrvis-n10", "yes"}, {"clrvis-n30", "no"}}) {
+    const size_t at = rest.find("| " + name + " | drlhp | 4 |");
+    ASSERT_NE(at, std::string::npos) << name << "\n" << rest;
+    const std::string line = rest.substr(at, rest.find('\n', at) - at);
+    EXPECT_EQ(line.substr(line.size() - verdict.size() - 3), " " + verdict + " |") << line;
+  }
+  EXPECT_EQ(report.find("## Statistics: CLRVis against DRLHP"), std::string::npos);
 }
 
 }  // namespace

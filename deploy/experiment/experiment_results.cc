@@ -4,9 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
+#include "core/files.h"
 #include "deploy/run/csv_table.h"
 #include "embedder/map_quality.h"
 
@@ -129,36 +132,35 @@ size_t CsvRows(const std::string& path) {
 }
 
 Status WriteResults(const std::string& dir, const std::string& env, const std::vector<Row>& rows) {
-  std::ofstream csv(dir + "/results.csv");
-  csv << "method,env,seed,round,human_seconds,env_steps,oracle_return,heldout_agreement,"
-         "heldout_agreement_top\n";
+  std::string csv =
+      "method,env,seed,round,human_seconds,env_steps,oracle_return,heldout_agreement,"
+      "heldout_agreement_top\n";
   char line[256];
   for (const Row& r : rows) {
     std::snprintf(line, sizeof(line), "%s,%s,%d,%d,%.3f,%.0f,%.6g,%.4f,%.4f\n",
                   r.method.Name().c_str(), env.c_str(), r.seed, r.round, r.human_seconds,
                   r.env_steps, r.oracle_return, r.heldout_agreement, r.heldout_agreement_top);
-    csv << line;
+    csv += line;
   }
-  if (!csv) return IoError("cannot write '" + dir + "/results.csv'");
-  return Status::Ok();
+  return ReplaceFile(dir + "/results.csv", csv);
 }
 
 Status WriteSummary(const std::string& dir, const Summary& summary) {
-  std::ofstream csv(dir + "/summary.csv");
-  csv << "method,round,human_seconds,env_steps,oracle_return_mean,oracle_return_se,seeds\n";
+  std::string csv =
+      "method,round,human_seconds,env_steps,oracle_return_mean,oracle_return_se,seeds\n";
   char line[256];
   for (const auto& [method, points] : summary) {
     for (const auto& [round, p] : points) {
       std::snprintf(line, sizeof(line), "%s,%d,%.3f,%.0f,%.6g,%.6g,%d\n", method.Name().c_str(),
                     round, p.human_seconds, p.env_steps, p.mean, p.se, p.n);
-      csv << line;
+      csv += line;
     }
   }
-  if (!csv) return IoError("cannot write '" + dir + "/summary.csv'");
-  return Status::Ok();
+  return ReplaceFile(dir + "/summary.csv", csv);
 }
 
-Status WriteFigureInputs(const std::string& dir, const Summary& summary, bool from_zero) {
+Status WriteFigureInputs(const std::string& dir, const std::vector<Row>& rows,
+                         const Summary& summary, bool from_zero) {
   // the oracle's final mean return across the human-seconds axis, from x = 0 (or, for a log
   // axis, the first feedback point) to the last
   double x0 = INFINITY, x1 = 0, y = NAN;
@@ -176,11 +178,28 @@ Status WriteFigureInputs(const std::string& dir, const Summary& summary, bool fr
     }
   }
   if (!std::isfinite(x0) || from_zero) x0 = 0;
-  std::ofstream line(dir + "/oracle_line.csv");
+  std::ostringstream line;
   line << x0 << "," << y << "\n" << x1 << "," << y << "\n";
-  std::ofstream names(dir + "/methods.txt");
-  names << methods << "\n";
-  if (!line || !names) return IoError("cannot write the figures' inputs in '" + dir + "'");
+  // every seed's curve, for the figures' thin lines (the header a gnuplot comment): a blank line
+  // ends a run (gnuplot draws each block as its own line), runs in the methods' order, then by
+  // seed, rounds in order
+  std::map<std::pair<ExperimentMethod, int>, std::map<int, const Row*>> runs;
+  for (const Row& r : rows) runs[{r.method, r.seed}][r.round] = &r;
+  std::string seeds = "# method,seed,round,human_seconds,env_steps,oracle_return\n";
+  char text[256];
+  for (const auto& [run, points] : runs) {
+    for (const auto& [round, r] : points) {
+      std::snprintf(text, sizeof(text), "%s,%d,%d,%.3f,%.0f,%.6g\n", r->method.Name().c_str(),
+                    r->seed, round, r->human_seconds, r->env_steps, r->oracle_return);
+      seeds += text;
+    }
+    seeds += "\n";
+  }
+  for (const Status& s : {ReplaceFile(dir + "/oracle_line.csv", line.str()),
+                          ReplaceFile(dir + "/methods.txt", methods + "\n"),
+                          ReplaceFile(dir + "/seeds.csv", seeds)}) {
+    CLRVIS_RETURN_IF_ERROR(s);
+  }
   return Status::Ok();
 }
 

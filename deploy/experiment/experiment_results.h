@@ -9,6 +9,7 @@
 //   oracle_line.csv  the oracle's final mean return across the human-seconds axis (from x = 0,
 //                    or on a log axis from the first feedback point)
 //   methods.txt      the feedback methods in the figures' order
+//   seeds.csv        every run's curve, for the figures' thin per-seed lines
 // A job's rows come from its run's metrics.csv and the first row of its curve.csv
 // (learner/run_logs.h) or, for the oracle, its curve.csv; a malformed row is reported and the job's
 // rows are left out.
@@ -36,6 +37,9 @@ size_t CsvRows(const std::string& path);
 
 Status WriteResults(const std::string& dir, const std::string& env, const std::vector<Row>& rows);
 Status WriteSummary(const std::string& dir, const Summary& summary);
-Status WriteFigureInputs(const std::string& dir, const Summary& summary, bool from_zero);
+// oracle_line.csv, methods.txt and seeds.csv (every run's curve: method, seed, round,
+// human_seconds, env_steps, oracle_return; a blank line after each run, for gnuplot)
+Status WriteFigureInputs(const std::string& dir, const std::vector<Row>& rows,
+                         const Summary& summary, bool from_zero);
 
 }  // namespace clrvis::cli

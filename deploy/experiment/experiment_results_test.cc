@@ -130,7 +130,7 @@ TEST_F(ExperimentResultsTest, TheFilesItWrites) {
   ASSERT_TRUE(WriteResults(dir_, "reacher", rows).ok());
   const Summary summary = Summarise(rows);
   ASSERT_TRUE(WriteSummary(dir_, summary).ok());
-  ASSERT_TRUE(WriteFigureInputs(dir_, summary, /*from_zero=*/false).ok());
+  ASSERT_TRUE(WriteFigureInputs(dir_, rows, summary, /*from_zero=*/false).ok());
   const std::string results = Read(dir_ + "/results.csv");
   EXPECT_EQ(results.rfind("method,env,seed,round,human_seconds,", 0), 0u) << results;
   EXPECT_NE(results.find("drlhp-3000,reacher,1,0,750.000,1000,-3,"), std::string::npos) << results;
@@ -138,8 +138,13 @@ TEST_F(ExperimentResultsTest, TheFilesItWrites) {
   EXPECT_NE(s.find("drlhp-3000,0,750.000,1000,-2.5,0.5,2\n"), std::string::npos) << s;
   EXPECT_EQ(Read(dir_ + "/methods.txt"), "drlhp-3000\n");
   EXPECT_EQ(Read(dir_ + "/oracle_line.csv"), "750,-1\n750,-1\n");
-  ASSERT_TRUE(WriteFigureInputs(dir_, summary, /*from_zero=*/true).ok());
+  ASSERT_TRUE(WriteFigureInputs(dir_, rows, summary, /*from_zero=*/true).ok());
   EXPECT_EQ(Read(dir_ + "/oracle_line.csv"), "0,-1\n750,-1\n");  // the short-term figure
+  // every run's curve, a blank line after each: the figures' thin lines
+  const std::string seeds = Read(dir_ + "/seeds.csv");
+  EXPECT_EQ(seeds.rfind("# method,seed,round,human_seconds,env_steps,oracle_return\n", 0), 0u);
+  EXPECT_NE(seeds.find("drlhp-3000,1,0,750.000,1000,-3\n\n"), std::string::npos) << seeds;
+  EXPECT_NE(seeds.find("oracle,"), std::string::npos) << seeds;
 }
 
 }  // namespace

@@ -102,19 +102,55 @@ TTest PairedTTest(const std::vector<double>& a, const std::vector<double>& b) {
 
 namespace {
 
-BootstrapInterval Bootstrap(const std::vector<std::vector<double>>& a,
-                            const std::vector<std::vector<double>>& b, bool paired, int resamples,
-                            double alpha, uint64_t seed) {
+// The percentile bootstrap of statistic(ia, ib), ia and ib indices into the na seeds of a and
+// the nb of b (paired: the same seeds on both sides). Its draws: per resample, na indices of a,
+// then (unpaired) nb of b, from one stream.
+template <typename Statistic>
+BootstrapInterval Bootstrap(size_t na, size_t nb, bool paired, const Statistic& statistic,
+                            int resamples, double alpha, uint64_t seed) {
   BootstrapInterval out;
-  if (a.size() < 2 || b.size() < 2 || a[0].empty() || resamples < 1) return out;
-  if (paired && a.size() != b.size()) return out;
+  if (na < 2 || nb < 2 || resamples < 1 || (paired && na != nb)) return out;
+  std::vector<size_t> ia(na), ib(nb);
+  for (size_t i = 0; i < na; ++i) ia[i] = i;
+  for (size_t i = 0; i < nb; ++i) ib[i] = i;
+  out.estimate = statistic(ia, ib);
+  std::mt19937_64 rng(seed);
+  std::vector<double> draws(static_cast<size_t>(resamples));
+  for (double& draw : draws) {
+    for (size_t& i : ia) i = static_cast<size_t>(rng() % na);
+    if (paired) {
+      ib = ia;  // each seed drawn with both its runs
+    } else {
+      for (size_t& i : ib) i = static_cast<size_t>(rng() % nb);
+    }
+    draw = statistic(ia, ib);
+  }
+  std::sort(draws.begin(), draws.end());
+  auto quantile = [&](double q) {  // linear interpolation between order statistics
+    const double at = q * (draws.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(at));
+    const size_t hi = std::min(lo + 1, draws.size() - 1);
+    if (draws[lo] == draws[hi]) return draws[lo];  // also an infinite one
+    return draws[lo] + (at - lo) * (draws[hi] - draws[lo]);
+  };
+  out.low = quantile(alpha / 2);
+  out.high = quantile(1 - alpha / 2);
+  out.resamples = resamples;
+  out.valid = true;
+  return out;
+}
+
+BootstrapInterval MeanDifference(const std::vector<std::vector<double>>& a,
+                                 const std::vector<std::vector<double>>& b, bool paired,
+                                 int resamples, double alpha, uint64_t seed) {
+  if (a.empty() || b.empty() || a[0].empty()) return {};
   const size_t points = a[0].size();
   for (const auto* side : {&a, &b}) {
     for (const std::vector<double>& run : *side) {
-      if (run.size() != points) return out;
+      if (run.size() != points) return {};
     }
   }
-  // the statistic of a choice of seeds (indices into a and b)
+  // the mean over points of the difference of the chosen seeds' means
   auto statistic = [&](const std::vector<size_t>& ia, const std::vector<size_t>& ib) {
     double total = 0;
     for (size_t p = 0; p < points; ++p) {
@@ -125,33 +161,7 @@ BootstrapInterval Bootstrap(const std::vector<std::vector<double>>& a,
     }
     return total;
   };
-  std::vector<size_t> ia(a.size()), ib(b.size());
-  for (size_t i = 0; i < ia.size(); ++i) ia[i] = i;
-  for (size_t i = 0; i < ib.size(); ++i) ib[i] = i;
-  out.estimate = statistic(ia, ib);
-  std::mt19937_64 rng(seed);
-  std::vector<double> draws(static_cast<size_t>(resamples));
-  for (double& draw : draws) {
-    for (size_t& i : ia) i = static_cast<size_t>(rng() % a.size());
-    if (paired) {
-      ib = ia;  // each seed drawn with both its runs
-    } else {
-      for (size_t& i : ib) i = static_cast<size_t>(rng() % b.size());
-    }
-    draw = statistic(ia, ib);
-  }
-  std::sort(draws.begin(), draws.end());
-  auto quantile = [&](double q) {  // linear interpolation between order statistics
-    const double at = q * (draws.size() - 1);
-    const size_t lo = static_cast<size_t>(std::floor(at));
-    const size_t hi = std::min(lo + 1, draws.size() - 1);
-    return draws[lo] + (at - lo) * (draws[hi] - draws[lo]);
-  };
-  out.low = quantile(alpha / 2);
-  out.high = quantile(1 - alpha / 2);
-  out.resamples = resamples;
-  out.valid = true;
-  return out;
+  return Bootstrap(a.size(), b.size(), paired, statistic, resamples, alpha, seed);
 }
 
 }  // namespace
@@ -159,13 +169,30 @@ BootstrapInterval Bootstrap(const std::vector<std::vector<double>>& a,
 BootstrapInterval BootstrapMeanDifference(const std::vector<std::vector<double>>& a,
                                           const std::vector<std::vector<double>>& b, int resamples,
                                           double alpha, uint64_t seed) {
-  return Bootstrap(a, b, /*paired=*/false, resamples, alpha, seed);
+  return MeanDifference(a, b, /*paired=*/false, resamples, alpha, seed);
 }
 
 BootstrapInterval PairedBootstrapMeanDifference(const std::vector<std::vector<double>>& a,
                                                 const std::vector<std::vector<double>>& b,
                                                 int resamples, double alpha, uint64_t seed) {
-  return Bootstrap(a, b, /*paired=*/true, resamples, alpha, seed);
+  return MeanDifference(a, b, /*paired=*/true, resamples, alpha, seed);
+}
+
+BootstrapInterval CohensD(const std::vector<double>& a, const std::vector<double>& b, int resamples,
+                          double alpha, uint64_t seed) {
+  auto statistic = [&](const std::vector<size_t>& ia, const std::vector<size_t>& ib) {
+    double ma = 0, mb = 0;
+    for (size_t i : ia) ma += a[i] / ia.size();
+    for (size_t i : ib) mb += b[i] / ib.size();
+    double ss = 0;
+    for (size_t i : ia) ss += (a[i] - ma) * (a[i] - ma);
+    for (size_t i : ib) ss += (b[i] - mb) * (b[i] - mb);
+    const double sd = std::sqrt(ss / static_cast<double>(ia.size() + ib.size() - 2));
+    if (sd > 0) return (ma - mb) / sd;
+    const double diff = ma - mb;  // no spread at all: as far apart as can be, or the same
+    return diff > 0 ? INFINITY : diff < 0 ? -INFINITY : 0.0;
+  };
+  return Bootstrap(a.size(), b.size(), /*paired=*/false, statistic, resamples, alpha, seed);
 }
 
 }  // namespace clrvis::cli

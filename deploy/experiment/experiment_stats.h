@@ -11,6 +11,8 @@
 //   - the same two paired by seed (a seed's methods share their env seed and initial policy):
 //     the one-sided t-test of the per-seed differences, and the bootstrap resampling seeds, each
 //     with both its methods' runs.
+//   - an effect size: Cohen's d of the final returns (the difference of means over the pooled
+//     standard deviation), with its percentile bootstrap interval (each method's seeds resampled).
 // Pure functions; no DDS, no files.
 #pragma once
 
@@ -56,5 +58,11 @@ BootstrapInterval PairedBootstrapMeanDifference(const std::vector<std::vector<do
                                                 const std::vector<std::vector<double>>& b,
                                                 int resamples = 10000, double alpha = 0.05,
                                                 uint64_t seed = 1);
+
+// Cohen's d of a against b, (mean a - mean b) / pooled s.d., and its bootstrap interval (each
+// side's values resampled; a resample without spread is +-inf, or 0 with no difference);
+// invalid with fewer than 2 values on a side
+BootstrapInterval CohensD(const std::vector<double>& a, const std::vector<double>& b,
+                          int resamples = 10000, double alpha = 0.05, uint64_t seed = 1);
 
 }  // namespace clrvis::cli

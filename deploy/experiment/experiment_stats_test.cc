@@ -47,6 +47,26 @@ TEST(ExperimentStatsTest, WelchMatchesScipyAndRefusesDegenerateSamples) {
 
 // The paired test of per-seed differences against scipy.stats.ttest_rel(a, b,
 // alternative='greater'); pairs of unequal counts, or differences that never vary, refused.
+// reference: numpy, (mean a - mean b) / sqrt(((na - 1) var_a + (nb - 1) var_b) / (na + nb - 2))
+TEST(ExperimentStatsTest, CohensDIsTheDifferenceOverThePooledSpreadWithItsInterval) {
+  const std::vector<double> a = {-1.2, -0.8, -1.5, -0.9, -1.1, -1.0};
+  const std::vector<double> b = {-1.9, -1.4, -2.5, -1.2, -2.0};
+  const BootstrapInterval d = CohensD(a, b);
+  ASSERT_TRUE(d.valid);
+  EXPECT_NEAR(d.estimate, 1.837987301463492, 1e-12);
+  EXPECT_LT(d.low, d.estimate);
+  EXPECT_GT(d.high, d.estimate);
+  EXPECT_GT(d.low, 0);  // clearly apart
+  EXPECT_NEAR(CohensD(b, a).estimate, -d.estimate, 1e-12);
+  const BootstrapInterval again = CohensD(a, b);  // from its fixed seed: the same bits
+  EXPECT_EQ(again.low, d.low);
+  EXPECT_EQ(again.high, d.high);
+  EXPECT_FALSE(CohensD({1.0}, b).valid);
+  // no spread at all: as far apart as can be
+  EXPECT_EQ(CohensD({2.0, 2.0}, {1.0, 1.0}).estimate, INFINITY);
+  EXPECT_EQ(CohensD({1.0, 1.0}, {1.0, 1.0}).estimate, 0);
+}
+
 TEST(ExperimentStatsTest, ThePairedTestMatchesScipy) {
   const std::vector<double> a = {1.2, 2.3, 3.1, 4.8, 5.0};
   const std::vector<double> b = {0.9, 2.0, 2.2, 4.1, 4.9};

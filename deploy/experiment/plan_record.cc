@@ -15,11 +15,17 @@ using nlohmann::json;
 json OptionsJson(const ExperimentPlanOptions& o) {
   json seconds = json::object();
   for (const auto& [m, s] : o.ranking_seconds) seconds[std::to_string(m)] = s;
-  return {{"mode", ExperimentModeName(o.mode)},   {"seeds", o.seeds},
-          {"drlhp_totals", o.drlhp_totals},       {"clrvis_rounds", o.clrvis_rounds},
-          {"ranked_clusters", o.ranked_clusters}, {"drlhp_per_round", o.drlhp_per_round},
-          {"ranking_seconds", seconds},           {"oracle", o.oracle},
-          {"drlhp_training", o.drlhp_training}};
+  return {{"mode", ExperimentModeName(o.mode)},
+          {"seeds", o.seeds},
+          {"drlhp_totals", o.drlhp_totals},
+          {"clrvis_rounds", o.clrvis_rounds},
+          {"ranked_clusters", o.ranked_clusters},
+          {"drlhp_per_round", o.drlhp_per_round},
+          {"ranking_seconds", seconds},
+          {"oracle", o.oracle},
+          {"drlhp_training", o.drlhp_training},
+          {"noise_percent", o.noise_percent},
+          {"noise_kind", o.noise_kind}};
 }
 
 std::string Sha256Hex(const std::string& text) {
@@ -120,7 +126,7 @@ StatusOr<PlanRecord> ReadPlanRecord(const std::string& out) {
   const json& o = j["options"];
   try {
     const std::optional<ExperimentMode> mode = ExperimentModeOf(o.at("mode").get<std::string>());
-    if (!mode) return Malformed(path, "options.mode", "short, long or break-even");
+    if (!mode) return Malformed(path, "options.mode", "short, long, break-even, ablation or noise");
     r.options.mode = *mode;
     r.options.seeds = o.at("seeds").get<int>();
     r.options.drlhp_totals = o.at("drlhp_totals").get<std::vector<int64_t>>();
@@ -132,6 +138,8 @@ StatusOr<PlanRecord> ReadPlanRecord(const std::string& out) {
     }
     r.options.oracle = o.at("oracle").get<bool>();
     r.options.drlhp_training = o.at("drlhp_training").get<std::string>();
+    r.options.noise_percent = o.at("noise_percent").get<std::vector<int>>();
+    r.options.noise_kind = o.at("noise_kind").get<std::string>();
     for (const json& job : j.at("jobs")) {
       r.jobs.push_back({job.at("name").get<std::string>(), job.at("method").get<std::string>(),
                         job.at("seed").get<int>(), job.at("rounds").get<int>(),

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <tuple>
 
 namespace clrvis {
 namespace {
@@ -109,6 +110,22 @@ TEST(ConfigTest, ChoicesAreReadByNameAndOthersListTheNames) {
             std::string::npos)
       << s.ToString();
   EXPECT_FALSE(LoadRunConfig(WriteFile("listchoice.yaml", "labeler:\n  kind: [a]\n")).ok());
+}
+
+TEST(ConfigTest, TheMapsBlocksAreReadByName) {
+  for (const auto& [name, contrastive, reward] : std::vector<std::tuple<std::string, bool, bool>>{
+           {"both", true, true}, {"contrastive", true, false}, {"reward", false, true}}) {
+    auto config =
+        LoadRunConfig(WriteFile("blocks_" + name + ".yaml", "embedder: {blocks: " + name + "}\n"));
+    ASSERT_TRUE(config.ok()) << config.status().ToString();
+    EXPECT_EQ(config->embedder.map.use_contrastive, contrastive) << name;
+    EXPECT_EQ(config->embedder.map.use_reward, reward) << name;
+  }
+  EXPECT_TRUE(RunConfig().embedder.map.use_contrastive && RunConfig().embedder.map.use_reward);
+  const Status s =
+      LoadRunConfig(WriteFile("blocks_bad.yaml", "embedder: {blocks: none}\n")).status();
+  EXPECT_NE(s.message().find("expected one of both, contrastive, reward"), std::string::npos)
+      << s.ToString();
 }
 
 // a field an older config may still use says what it is called now

@@ -1,0 +1,41 @@
+// MethodComparison: two methods of an experiment at equal human time, seed by seed: their runs'
+// returns on the rounds every seed of both has (feedback methods charged the same seconds a
+// round reach the same human time at the same round), their final returns, and the statistics
+// of experiment_stats.h on them: the mean difference over the grid with its bootstrap interval,
+// unpaired and paired by seed, Welch's and the paired one-sided t-test of the final returns,
+// and Cohen's d of the final returns with its interval. The report's equal-time sections, the
+// ablation and the noise tables are made of these. Plain values.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "deploy/experiment/experiment_method.h"
+#include "deploy/experiment/experiment_report.h"
+#include "deploy/experiment/experiment_stats.h"
+
+namespace clrvis::cli {
+
+struct MethodComparison {
+  ExperimentMethod a, b;
+  std::vector<int> grid;          // rounds, the initial policy's left out (shared by both)
+  std::vector<double> finals[2];  // a's and b's final returns (grid.back()), by seed
+  size_t paired_seeds = 0;        // seeds both ran
+  BootstrapInterval diff, paired_diff, effect;  // effect: Cohen's d of the finals
+  TTest welch, paired;
+
+  bool comparable() const { return !grid.empty(); }
+  // "a is better than b" at 95%: the unpaired interval above 0 and Welch's p < 0.05 (the
+  // report's H1), and the same paired by seed
+  bool holds() const { return diff.valid && welch.valid && diff.low > 0 && welch.p_greater < 0.05; }
+  bool paired_holds() const {
+    return paired_diff.valid && paired.valid && paired_diff.low > 0 && paired.p_greater < 0.05;
+  }
+};
+
+// a against b from the experiment's rows; not comparable() when one has no rows or they share
+// no round
+MethodComparison CompareAtEqualTime(const std::vector<Row>& rows, const ExperimentMethod& a,
+                                    const ExperimentMethod& b);
+
+}  // namespace clrvis::cli

@@ -25,7 +25,7 @@ target_link_libraries(clrvis_deploy INTERFACE clrvis_run clrvis_experiment clrvi
 add_executable(clrvis cli/clrvis_main.cc cli/cmd_env.cc cli/cmd_oracle.cc cli/cmd_tsne.cc
   cli/cmd_nodes.cc cli/cmd_calibrate.cc cli/cmd_run.cc cli/cmd_experiment.cc
   cli/experiment_outputs.cc cli/cmd_capture.cc cli/cmd_record.cc cli/cmd_replay.cc cli/cmd_behaviour.cc cli/cmd_human_time.cc
-  cli/cmd_security.cc cli/cmd_status.cc cli/cli_options.cc)
+  cli/cmd_security.cc cli/cmd_status.cc cli/cmd_tables.cc cli/cli_options.cc)
 target_compile_options(clrvis PRIVATE ${CLRVIS_WARNINGS})
 # `clrvis human-time` runs the scripted person of labeler/web/tools with Node.js
 target_compile_definitions(clrvis PRIVATE CLRVIS_SOURCE_DIR="${CLRVIS_SOURCE_ROOT}"

@@ -26,6 +26,9 @@
 # results/ENV-ablation/; MODE=noise CLRVis with a simulated human who errs at NOISE (percent,
 # default "0,10,20,30"; NOISE_KIND swap, mix or both), beside DRLHP, into results/ENV-noise/:
 #   MODE=ablation ENVS="reacher half_cheetah" deploy/reproduce.sh
+# After each environment, seed 0 is run again into runs/rerun-ENV-MODE/ and its rows must be
+# the experiment's byte for byte (RERUN_CHECK=0 skips it); at the end results/README.md's tables
+# are made again from the CSVs (`clrvis tables --readme results/README.md`).
 # (two runs at a time use the 2-core VM better than one: results/README.md, "Time")
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -62,6 +65,7 @@ reuse() {  # FROM OUT NAME...: FROM's finished jobs NAME-sK (NAME a glob) with K
       base=$(basename "$job")
       if [[ -f $job/DONE && ! -e $to/jobs/$base && ${base##*-s} -lt $seeds ]]; then
         cp -al "$job" "$to/jobs/"
+        rm -f "$to/jobs/$base/.lock"  # its own lock, not a hard link to the other folder's
       fi
     done
   done
@@ -93,4 +97,23 @@ for env in ${ENVS:-reacher swimmer half_cheetah}; do
     if [[ -f "$out/$file" ]]; then cp "$out/$file" "$dest/"; fi
   done
   echo "reproduce.sh: $env ($mode) done in $(($(date +%s) - start)) s -> $dest/"
+  # the rerun check: seed 0 run again by this build into a fresh folder gives its rows byte for
+  # byte (RERUN_CHECK=0 skips it)
+  if [[ ${RERUN_CHECK:-1} == 1 ]]; then
+    rerun=runs/rerun-$env$name
+    rm -rf "$rerun"
+    build/release/deploy/clrvis experiment "deploy/configs/$env.yaml" --mode "$mode" \
+      "${extra[@]}" "${modelled[@]}" --seeds 1 --jobs "$jobs" --out "$rerun" --no-figures \
+      --status-every 60
+    if ! cmp -s <(awk -F, 'NR == 1 || $3 == 0' "$out/results.csv") "$rerun/results.csv"; then
+      echo "reproduce.sh: $env ($mode): seed 0 run again gives other rows than $out/results.csv" \
+        "(diff $out/results.csv $rerun/results.csv)" >&2
+      exit 1
+    fi
+    echo "reproduce.sh: $env ($mode): seed 0 run again gives its rows byte for byte"
+  fi
 done
+# results/README.md's tables from the folders its marker names (docs/experiment.md)
+if ! build/release/deploy/clrvis tables --readme results/README.md; then
+  echo "reproduce.sh: results/README.md's tables not written (a folder it names is missing?)" >&2
+fi

@@ -110,6 +110,10 @@ set_tests_properties(out_of_tree_build_test PROPERTIES LABELS "slow" TIMEOUT 180
 add_test(NAME doc_links_test COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/doc_links.sh
   ${CLRVIS_SOURCE_ROOT})
 set_tests_properties(doc_links_test PROPERTIES LABELS "unit")
+# results/README.md's generated tables are what the committed results' CSVs make
+add_test(NAME results_tables_test
+  COMMAND $<TARGET_FILE:clrvis> tables --readme ${CLRVIS_SOURCE_ROOT}/results/README.md --check)
+set_tests_properties(results_tables_test PROPERTIES LABELS "unit")
 # every C++ source as clang-format (.clang-format) writes it
 add_test(NAME format_test COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh
   ${CLRVIS_SOURCE_ROOT})

@@ -39,6 +39,7 @@ void AddBehaviourCommand(CLI::App* app);
 void AddHumanTimeCommand(CLI::App* app);
 void AddSecurityCommand(CLI::App* app);
 void AddStatusCommand(CLI::App* app);
+void AddTablesCommand(CLI::App* app);
 
 // The end-behaviour figure of a finished (or checkpointed) run: one mean-action episode of the
 // policy in RUN/learner.ckpt (reset with env.seed + seed) as a strip of `frames` frames of

@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
   clrvis::cli::AddHumanTimeCommand(&app);
   clrvis::cli::AddSecurityCommand(&app);
   clrvis::cli::AddStatusCommand(&app);
+  clrvis::cli::AddTablesCommand(&app);
   if (UnknownCommand(&app, argc, argv)) return 2;
   try {
     app.parse(argc, argv);

@@ -120,7 +120,8 @@ Status Prepare(const Experiment& e) {
 }
 
 int Outputs(const Experiment& e, bool figures) {
-  const Status s = WriteExperimentOutputs({e.plan, e.record.digest, e.base, e.jobs, figures});
+  const Status s =
+      WriteExperimentOutputs({e.plan, e.record.digest, e.record.build, e.base, e.jobs, figures});
   if (!s.ok()) return Fail("experiment", s);
   std::vector<std::string> unfinished;
   for (const JobSpec& j : e.jobs) {

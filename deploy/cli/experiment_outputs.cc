@@ -103,7 +103,7 @@ Status WriteExperimentOutputs(const ExperimentOutputs& e) {
                           WriteJobTimes(plan.out, e.jobs)}) {
     CLRVIS_RETURN_IF_ERROR(s);
   }
-  ReportInfo info{env, plan.mode, plan.seeds, e.plan_digest, {}};
+  ReportInfo info{env, plan.mode, plan.seeds, e.plan_digest, e.build.ResultsName(), {}};
   // the CLRVis job of the t-SNE progression and the end behaviour: seed 0's, at the config's M
   // in a break-even sweep
   const JobSpec* first_clrvis = &e.jobs.front();

@@ -8,12 +8,14 @@
 #include <vector>
 
 #include "deploy/experiment/experiment_plan.h"
+#include "deploy/experiment/job_folder.h"
 
 namespace clrvis::cli {
 
 struct ExperimentOutputs {
   ExperimentPlanOptions plan;
   std::string plan_digest;
+  JobBuild build;  // the plan's, which every finished job's DONE matches
   RunConfig base;
   std::vector<JobSpec> jobs;  // the finished ones are read
   bool figures = true;

@@ -50,10 +50,52 @@ ByMethod<Reach> ReachSeconds(const Summary& summary, double target) {
   return t;
 }
 
+double BestMean(const Summary& summary, ExperimentMethod::Kind kind, ExperimentMethod* which) {
+  double best = -INFINITY;
+  for (const auto& [method, points] : summary) {
+    if (method.kind != kind) continue;
+    for (const auto& [round, p] : points) {
+      if (round == kBeforeFeedback) continue;
+      if (p.mean > best) {
+        best = p.mean;
+        *which = method;
+      }
+    }
+  }
+  return best;
+}
+
+SpeedUp SpeedUpAt(const Summary& summary, double target) {
+  using Kind = ExperimentMethod::Kind;
+  SpeedUp s;
+  s.target = target;
+  s.reach = ReachSeconds(summary, target);
+  bool have_drlhp = false;
+  for (const auto& [method, reach] : s.reach) {
+    if (method.kind == Kind::kDrlhp && !std::isnan(reach.seconds) &&
+        (!have_drlhp || reach.seconds < s.reach.at(s.drlhp).seconds)) {
+      s.drlhp = method;
+      have_drlhp = true;
+    }
+  }
+  const ExperimentMethod clrvis = ExperimentMethod::Clrvis();
+  if (s.reach.count(clrvis)) s.clrvis = s.reach.at(clrvis);
+  if (have_drlhp) s.other = s.reach.at(s.drlhp);
+  if (std::isnan(s.clrvis.seconds) || std::isnan(s.other.seconds) || !(s.clrvis.seconds > 0)) {
+    return s;
+  }
+  // a first-round reach is an upper bound on the seconds needed
+  s.bound = s.clrvis.first_round && s.other.first_round ? "~"
+            : s.clrvis.first_round                      ? ">= "
+            : s.other.first_round                       ? "<= "
+                                                        : "";
+  s.ratio = s.other.seconds / s.clrvis.seconds;
+  s.valid = true;
+  return s;
+}
+
 namespace {
 
-// CLRVis against DRLHP in the short-term (equal-human-time) figure: per seed, the return at
-// each round both methods reached in every seed (round k of both is the same human seconds)
 // "CLRVis against DRLHP at equal human time": the two methods' final returns and every
 // statistic of the comparison, and H1
 std::string EqualTimeStatistics(const std::vector<Row>& rows) {
@@ -117,48 +159,9 @@ std::string EqualTimeStatistics(const std::vector<Row>& rows) {
   return r.str();
 }
 
-// One table row per comparison: the final returns of each side, the paired mean difference over
-// the grid with its interval, the paired test, Cohen's d with its interval, and the verdict
-std::string ComparisonTable(const std::vector<MethodComparison>& comparisons,
-                            const std::string& verdict) {
-  std::ostringstream r;
-  char line[640];
-  r << "| a | b | seeds | a final | b final | a - b (paired mean over the grid) [95%] | paired p "
-       "(a > b) | Cohen's d [95%] | "
-    << verdict << " |\n|---|---|---|---|---|---|---|---|---|\n";
-  auto interval = [](const BootstrapInterval& i, const char* format) {
-    if (!i.valid) return std::string("-");
-    char text[160];
-    const std::string f = std::string(format) + " [" + format + ", " + format + "]";
-    std::snprintf(text, sizeof(text), f.c_str(), i.estimate, i.low, i.high);
-    return std::string(text);
-  };
-  for (const MethodComparison& c : comparisons) {
-    if (!c.comparable()) continue;
-    const Describe fa = DescribeSample(c.finals[0]), fb = DescribeSample(c.finals[1]);
-    char p[32] = "-";
-    if (c.paired.valid) std::snprintf(p, sizeof(p), "%.4f", c.paired.p_greater);
-    std::snprintf(
-        line, sizeof(line), "| %s | %s | %zu | %.3f ± %.3f | %.3f ± %.3f | %s | %s | %s | %s |\n",
-        c.a.Name().c_str(), c.b.Name().c_str(), c.paired_seeds, fa.mean, fa.se, fb.mean, fb.se,
-        interval(c.paired_diff, "%.3f").c_str(), p, interval(c.effect, "%.2f").c_str(),
-        !c.paired_diff.valid ? "-"
-        : c.paired_holds()   ? "yes"
-                             : "no");
-    r << line;
-  }
-  return r.str();
-}
-
 // The ablations: full CLRVis against each of its variants without a design choice
 std::string AblationSection(const std::vector<Row>& rows, const Summary& summary) {
-  std::vector<MethodComparison> comparisons;
-  for (const auto& [method, points] : summary) {
-    if (method.kind == ExperimentMethod::Kind::kClrvis &&
-        method.ablation != ExperimentMethod::Ablation::kNone) {
-      comparisons.push_back(CompareAtEqualTime(rows, ExperimentMethod::Clrvis(), method));
-    }
-  }
+  const std::vector<MethodComparison> comparisons = AblationComparisons(rows, summary);
   if (comparisons.empty()) return "";
   return "\n## The paper's design choices: CLRVis against each ablation at equal human time\n\n"
          "clrvis-nomix: the map's states from the current policy alone; clrvis-contrastive: the "
@@ -170,13 +173,7 @@ std::string AblationSection(const std::vector<Row>& rows, const Summary& summary
 
 // The noise sweep: each noise level's CLRVis against DRLHP (H1 as the labeler errs)
 std::string NoiseSection(const std::vector<Row>& rows, const Summary& summary) {
-  std::vector<MethodComparison> comparisons;
-  for (const auto& [method, points] : summary) {
-    if (method.kind == ExperimentMethod::Kind::kClrvis &&
-        method.ablation == ExperimentMethod::Ablation::kNone && method.ranked_clusters == 0) {
-      comparisons.push_back(CompareAtEqualTime(rows, method, ExperimentMethod::Drlhp()));
-    }
-  }
+  const std::vector<MethodComparison> comparisons = NoiseComparisons(rows, summary);
   if (comparisons.empty()) return "";
   return "\n## H1 as the simulated human errs: each noise level against DRLHP at equal human "
          "time\n\nclrvis-nP: the simulated human's noise at P percent (the experiment's "
@@ -191,8 +188,9 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
   char line[512];
   r << "# CLRVis against DRLHP on " << info.env << " (" << ExperimentModeTitle(info.mode) << ", "
     << info.seeds << " seeds)\n\n"
-    << "Made by `clrvis experiment` from plan `" << info.plan_digest.substr(0, 12)
-    << "` (where and how long each job ran: jobs.csv). "
+    << "Made by `clrvis experiment` from plan `" << info.plan_digest.substr(0, 12) << "`"
+    << (info.build.empty() ? "" : " with " + info.build)
+    << " (where and how long each job ran: jobs.csv). "
     << "Mean oracle episode return over seeds (± standard error) after each round.\n\n"
     << "| method | rounds | human seconds | env steps | final oracle return |\n"
     << "|---|---|---|---|---|\n";
@@ -208,73 +206,42 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
                   last.se, last.n);
     r << line;
   }
-  using Kind = ExperimentMethod::Kind;
-  auto best_of = [&summary](Kind wanted, ExperimentMethod* best_method) {
-    double best = -INFINITY;
-    for (const auto& [method, points] : summary) {
-      if (method.kind != wanted) continue;
-      for (const auto& [round, p] : points) {
-        if (round == kBeforeFeedback) continue;
-        if (p.mean > best) {
-          best = p.mean;
-          *best_method = method;
-        }
-      }
-    }
-    return best;
-  };
   // a table of when each method reaches `target`, and the speed-up of CLRVis over the DRLHP
   // variant that gets there first
   auto reach_table = [&](const std::string& title, double target) {
-    const ByMethod<Reach> t = ReachSeconds(summary, target);
-    bool have_slow = false;
-    ExperimentMethod slow = ExperimentMethod::Drlhp();
-    for (const auto& [method, reach] : t) {
-      if (method.kind == Kind::kDrlhp && !std::isnan(reach.seconds) &&
-          (!have_slow || reach.seconds < t.at(slow).seconds)) {
-        slow = method;
-        have_slow = true;
-      }
-    }
+    const SpeedUp s = SpeedUpAt(summary, target);
     std::snprintf(line, sizeof(line),
                   "\n%s: %.4g.\n\n| method | human seconds to reach it |\n|---|---|\n",
                   title.c_str(), target);
     r << line;
-    for (const auto& [method, reach] : t) {
-      std::string s = "never";
+    for (const auto& [method, reach] : s.reach) {
+      std::string text = "never";
       if (!std::isnan(reach.seconds)) {
-        s = std::to_string(std::lround(reach.seconds));
-        if (reach.first_round) s = "<= " + s + " (its first round)";
+        text = std::to_string(std::lround(reach.seconds));
+        if (reach.first_round) text = "<= " + text + " (its first round)";
       }
-      std::snprintf(line, sizeof(line), "| %s | %s |\n", method.Name().c_str(), s.c_str());
+      std::snprintf(line, sizeof(line), "| %s | %s |\n", method.Name().c_str(), text.c_str());
       r << line;
     }
-    const ExperimentMethod clrvis = ExperimentMethod::Clrvis();
-    const Reach fast = t.count(clrvis) ? t.at(clrvis) : Reach{};
-    const Reach other = have_slow ? t.at(slow) : Reach{};
-    if (!std::isnan(fast.seconds) && !std::isnan(other.seconds) && fast.seconds > 0) {
-      // a first-round reach is an upper bound on the seconds needed
-      const char* bound = fast.first_round && other.first_round ? "~"
-                          : fast.first_round                    ? ">= "
-                          : other.first_round                   ? "<= "
-                                                                : "";
+    if (s.valid) {
       std::snprintf(line, sizeof(line),
                     "\nSpeed-up in human time (%s / clrvis): %s%.2fx (the paper: 2.5x on Reacher, "
                     "7x on HalfCheetah, long-term).\n",
-                    slow.Name().c_str(), bound, other.seconds / fast.seconds);
+                    s.drlhp.Name().c_str(), s.bound.c_str(), s.ratio);
       r << line;
     }
-    return fast.seconds;
+    return s.clrvis.seconds;
   };
   // DRLHP's best mean return over its rounds (every DRLHP variant), and when each method first
   // reaches it; if CLRVis never does (in the long-term figure its run is far shorter in human
   // time than DRLHP's), also when each reaches CLRVis's best: the speed-up at that return
+  using Kind = ExperimentMethod::Kind;
   ExperimentMethod drlhp_best, clrvis_best;
-  const double best = best_of(Kind::kDrlhp, &drlhp_best);
+  const double best = BestMean(summary, Kind::kDrlhp, &drlhp_best);
   if (std::isfinite(best)) {
     const double clrvis_reach =
         reach_table("DRLHP's best mean return (" + drlhp_best.Name() + ")", best);
-    const double own = best_of(Kind::kClrvis, &clrvis_best);
+    const double own = BestMean(summary, Kind::kClrvis, &clrvis_best);
     if (std::isnan(clrvis_reach) && std::isfinite(own)) {
       reach_table("CLRVis's best mean return", own);
     }

@@ -49,6 +49,23 @@ struct Reach {
 // per method but the oracle
 ByMethod<Reach> ReachSeconds(const Summary& summary, double target);
 
+// The best mean return of any method of `kind` at any round after the first feedback (-inf:
+// none) and, in *which, the method that has it.
+double BestMean(const Summary& summary, ExperimentMethod::Kind kind, ExperimentMethod* which);
+
+// The speed-up in human time at a target return: the seconds CLRVis first reaches it against
+// those of the DRLHP variant that reaches it first.
+struct SpeedUp {
+  double target = NAN;
+  ByMethod<Reach> reach;   // every feedback method's
+  ExperimentMethod drlhp;  // the DRLHP variant that reaches it first
+  Reach clrvis, other;     // CLRVis's reach, that DRLHP variant's
+  bool valid = false;      // both reach it
+  std::string bound;       // "~" (both at their first round), ">= ", "<= " or ""
+  double ratio = NAN;      // other / clrvis seconds
+};
+SpeedUp SpeedUpAt(const Summary& summary, double target);
+
 // The CLRVis maps' neighbour reward gap at a round (embedder/map_quality.h), over the seeds
 // whose map of that round was read; first_seed: the seed the t-SNE progression shows
 struct MapGapPoint {
@@ -61,7 +78,8 @@ struct ReportInfo {
   std::string env;
   ExperimentMode mode = ExperimentMode::kShort;
   int seeds = 0;
-  std::string plan_digest;              // the experiment's plan (deploy/experiment/plan_record.h)
+  std::string plan_digest;  // the experiment's plan (deploy/experiment/plan_record.h)
+  std::string build;        // the build that made every job's results (JobBuild::ResultsName)
   std::map<int, MapGapPoint> map_gaps;  // by round; empty: no table
 };
 

@@ -17,6 +17,11 @@ bool JobBuild::SameResultsAs(const JobBuild& other) const {
 
 std::string JobBuild::Describe() const { return "commit " + commit + " (binary " + binary + ")"; }
 
+std::string JobBuild::ResultsName() const {
+  const bool dirty = commit.find("-dirty") != std::string::npos;
+  return "commit " + commit + ", " + flavour + (dirty ? ", binary " + binary : "");
+}
+
 StatusOr<std::optional<JobDone>> ReadDone(const JobSpec& job) {
   const std::string path = job.dir + "/DONE";
   if (!PathExists(path)) return std::optional<JobDone>();

@@ -28,6 +28,8 @@ struct JobBuild {
   static JobBuild Of(const BuildInfo& build);
   bool SameResultsAs(const JobBuild& other) const;
   std::string Describe() const;  // "commit C (binary B)"
+  // what decides the results: "commit C, F" (F the flavour), and "binary B" for a -dirty commit
+  std::string ResultsName() const;
 };
 
 struct JobDone {

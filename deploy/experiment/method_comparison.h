@@ -38,4 +38,20 @@ struct MethodComparison {
 MethodComparison CompareAtEqualTime(const std::vector<Row>& rows, const ExperimentMethod& a,
                                     const ExperimentMethod& b);
 
+// Full CLRVis against each ablation the summary has, in the methods' order.
+std::vector<MethodComparison> AblationComparisons(const std::vector<Row>& rows,
+                                                  const Summary& summary);
+// Each noise level's CLRVis (the noise-free one too) against DRLHP, if the summary has a noisy
+// one.
+std::vector<MethodComparison> NoiseComparisons(const std::vector<Row>& rows,
+                                               const Summary& summary);
+
+// A Markdown table, a row per comparable comparison: a and b, seeds, the final returns, the
+// paired mean difference over the grid with its interval, the paired p, Cohen's d with its
+// interval and `verdict`: whether a is better paired by seed. With `labels` (one per
+// comparison), a first column `label_heading` holds them.
+std::string ComparisonTable(const std::vector<MethodComparison>& comparisons,
+                            const std::string& verdict, const std::string& label_heading = "",
+                            const std::vector<std::string>& labels = {});
+
 }  // namespace clrvis::cli

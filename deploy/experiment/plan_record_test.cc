@@ -117,6 +117,9 @@ TEST_F(PlanRecordTest, ADoneSaysItsBuildAndAnotherBuildsResultsAreToldApart) {
   const JobBuild dirty{"abc123-dirty", "gcc -O3 avx2", "crc1"};
   EXPECT_TRUE(dirty.SameResultsAs(dirty));
   EXPECT_FALSE(dirty.SameResultsAs({"abc123-dirty", "gcc -O3 avx2", "crc2"}));
+  // the report names what decides the results: the binary only for a dirty commit
+  EXPECT_EQ(here.ResultsName(), "commit abc123, gcc -O3 avx2");
+  EXPECT_EQ(dirty.ResultsName(), "commit abc123-dirty, gcc -O3 avx2, binary crc1");
 }
 
 TEST_F(PlanRecordTest, AFinishedJobWithoutItsResultsIsNotComplete) {

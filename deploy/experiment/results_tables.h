@@ -1,0 +1,46 @@
+// The tables of results/README.md, made from the experiments' CSVs (`clrvis tables`), so no
+// number in a sentence can drift from its data. From each experiment folder's results.csv (and
+// break_even.csv where there is one):
+//   - H1: CLRVis against DRLHP at equal human time (the folders that ran both: short-term,
+//     ablation, noise), with the paired interval and test, Welch's test and Cohen's d;
+//   - the speed-up in human time to DRLHP's best mean return (to CLRVis's best where CLRVis
+//     never reaches DRLHP's), every folder with a DRLHP variant;
+//   - the ablations and the noise sweep (method_comparison.h);
+//   - the break-even seconds of a ranking per M;
+//   - every method's final return.
+// The README holds them between two markers; the first names the folders, relative to the
+// README:
+//   <!-- clrvis tables: reacher half_cheetah reacher-long -->
+//   ... (generated)
+//   <!-- /clrvis tables -->
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+#include "deploy/experiment/experiment_report.h"
+
+namespace clrvis::cli {
+
+struct ExperimentData {
+  std::string name;  // the folder's name ("reacher-long")
+  std::string env;
+  std::vector<Row> rows;
+  std::vector<std::vector<std::string>> break_even;  // break_even.csv, header first; or empty
+};
+
+// The folder's results.csv (every row checked: the header, a known method, numbers where
+// numbers belong, one env) and break_even.csv if it has one. The error names file, line and
+// field.
+StatusOr<ExperimentData> ReadExperimentData(const std::string& dir);
+
+// The Markdown tables of these experiments.
+std::string ResultsTables(const std::vector<ExperimentData>& experiments);
+
+// The folders the README's first marker names; the README with the text between its markers
+// replaced by `tables`. An error when the markers are missing, repeated or out of order.
+StatusOr<std::vector<std::string>> TablesFolders(const std::string& readme);
+StatusOr<std::string> ReplaceTablesBlock(const std::string& readme, const std::string& tables);
+
+}  // namespace clrvis::cli

@@ -1,0 +1,112 @@
+// The README's tables from the experiments' CSVs: results.csv read back strictly, the tables of
+// what the folders hold, and the README's block between its markers replaced, nothing else.
+#include "deploy/experiment/results_tables.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "deploy/experiment/experiment_results.h"
+
+namespace clrvis::cli {
+namespace {
+
+class ResultsTablesTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = ::testing::TempDir() + "/tables_" + std::to_string(getpid()) + "/reacher";
+    std::system(("rm -rf " + dir_ + " && mkdir -p " + dir_).c_str());
+  }
+  void TearDown() override {
+    if (!HasFailure()) std::system(("rm -rf " + dir_).c_str());
+  }
+  // 4 seeds of clrvis (ahead by 1), drlhp and the oracle over 3 rounds
+  std::vector<Row> Rows() const {
+    std::vector<Row> rows;
+    for (int seed = 0; seed < 4; ++seed) {
+      const double noise = 0.1 * ((seed * 7) % 5 - 2);
+      for (int round = kBeforeFeedback; round < 3; ++round) {
+        for (const auto& [method, ahead] : {std::pair{ExperimentMethod::Clrvis(), 1.0},
+                                            {ExperimentMethod::Drlhp(), 0.0},
+                                            {ExperimentMethod::Oracle(), 2.0}}) {
+          Row r;
+          r.method = method;
+          r.seed = seed;
+          r.round = round;
+          r.human_seconds = round < 0 ? 0 : 75.0 * (round + 1);
+          r.env_steps = 1000.0 * (round + 1);
+          r.oracle_return = round < 0 ? -4 : -3 + round + ahead + noise * (ahead > 0 ? 1 : -1);
+          rows.push_back(r);
+        }
+      }
+    }
+    return rows;
+  }
+  std::string dir_;
+};
+
+TEST_F(ResultsTablesTest, TheTablesOfAnExperimentFolder) {
+  const std::vector<Row> rows = Rows();
+  ASSERT_TRUE(WriteResults(dir_, "reacher", rows).ok());
+  auto data = ReadExperimentData(dir_);
+  ASSERT_TRUE(data.ok()) << data.status().ToString();
+  EXPECT_EQ(data->name, "reacher");
+  EXPECT_EQ(data->env, "reacher");
+  ASSERT_EQ(data->rows.size(), rows.size());
+  const std::string tables = ResultsTables({*data});
+  EXPECT_NE(tables.find("### H1: CLRVis against DRLHP at equal human time"), std::string::npos);
+  EXPECT_NE(tables.find("| reacher | 4 | "), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| holds / holds |"), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| reacher | DRLHP's best (drlhp) |"), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| reacher | oracle | 4 | - | - | 3000 |"), std::string::npos) << tables;
+  EXPECT_EQ(tables.find("### The break-even"), std::string::npos);  // none here
+  EXPECT_EQ(ResultsTables({*data}), tables);                        // the same bytes each time
+}
+
+TEST_F(ResultsTablesTest, AMalformedResultsFileIsRefusedByLineAndField) {
+  const struct {
+    std::string row, expected;
+  } cases[] = {
+      {"ppo,reacher,0,0,1,1,1,nan,nan", ":2: field 'method'"},
+      {"clrvis,reacher,x,0,1,1,1,nan,nan", ":2: field 'seed'"},
+      {"clrvis,reacher,0,0,1,1,1,nan", ":2: expected 9 fields"},
+      {"clrvis,reacher,0.5,0,1,1,1,nan,nan", ":2: fields 'seed', 'round'"},
+      {"clrvis,reacher,0,0,inf,1,1,nan,nan", ":2: field 'human_seconds'"},
+  };
+  const std::string header =
+      "method,env,seed,round,human_seconds,env_steps,oracle_return,heldout_agreement,"
+      "heldout_agreement_top\n";
+  for (const auto& c : cases) {
+    std::ofstream(dir_ + "/results.csv") << header << c.row << "\n";
+    const Status s = ReadExperimentData(dir_).status();
+    EXPECT_NE(s.message().find(dir_ + "/results.csv" + c.expected), std::string::npos)
+        << c.row << ": " << s.ToString();
+  }
+  std::ofstream(dir_ + "/results.csv") << "a,b\n";
+  EXPECT_NE(ReadExperimentData(dir_).status().message().find(":1: expected the header"),
+            std::string::npos);
+  EXPECT_FALSE(ReadExperimentData(dir_ + "/none").ok());
+}
+
+TEST(ResultsTablesBlockTest, OnlyTheBlockBetweenTheMarkersIsReplaced) {
+  const std::string readme =
+      "# Results\n\nprose\n\n<!-- clrvis tables: reacher half_cheetah-long -->\nold\n"
+      "<!-- /clrvis tables -->\n\nmore prose\n";
+  auto folders = TablesFolders(readme);
+  ASSERT_TRUE(folders.ok()) << folders.status().ToString();
+  EXPECT_EQ(*folders, (std::vector<std::string>{"reacher", "half_cheetah-long"}));
+  auto updated = ReplaceTablesBlock(readme, "| new |\n");
+  ASSERT_TRUE(updated.ok());
+  EXPECT_EQ(*updated,
+            "# Results\n\nprose\n\n<!-- clrvis tables: reacher half_cheetah-long -->\n\n| new |\n"
+            "\n<!-- /clrvis tables -->\n\nmore prose\n");
+  EXPECT_EQ(*ReplaceTablesBlock(*updated, "| new |\n"), *updated);  // idempotent
+  EXPECT_FALSE(TablesFolders("no markers").ok());
+  EXPECT_FALSE(ReplaceTablesBlock("<!-- /clrvis tables --> <!-- clrvis tables: a -->", "").ok());
+  EXPECT_FALSE(TablesFolders("<!-- clrvis tables: ../etc -->\n<!-- /clrvis tables -->").ok());
+  EXPECT_FALSE(TablesFolders("<!-- clrvis tables: -->\n<!-- /clrvis tables -->").ok());
+}
+
+}  // namespace
+}  // namespace clrvis::cli

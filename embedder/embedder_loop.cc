@@ -189,6 +189,9 @@ Status EmbedderLoop::SendStates(uint32_t round, const std::vector<RoundFrame>& f
                                 EmbedderOutputs* outputs) {
   StateMap out;
   out.round = round;
+  // the reward model the round's request names: a DRLHP labeler that selects its queries by the
+  // ensemble's disagreement asks with that one
+  out.reward_model_version = wanted_reward_version_;
   for (const RoundFrame& f : frames) out.state_ids.push_back(f.state_id);
   CLRVIS_RETURN_IF_ERROR(CheckpointAndSend(out, outputs));
   std::printf(

@@ -41,7 +41,7 @@ add_test(NAME labeler_lasso_plan_test COMMAND ${NODE_EXECUTABLE} --test ${web_di
 # the labeler's logic: frames and maps in, feedback out, on an injected clock (no DDS)
 clrvis_library(clrvis_labeler_loop
   SOURCES labeler_loop.cc
-  DEPS clrvis_labeler clrvis_labeler_web)
+  DEPS clrvis_labeler clrvis_labeler_web clrvis_nn)
 clrvis_test(labeler_loop_test SOURCES labeler_loop_test.cc DEPS clrvis_labeler_loop)
 
 # the node: the loop wired to DDS and the page

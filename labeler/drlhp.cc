@@ -17,36 +17,113 @@ Status TeacherConfig::Validate(const std::string& file) const {
   return Status::Ok();
 }
 
+namespace {
+
+// the teacher's preference of a over b, whose oracle rewards differ by `diff`
+float Preference(const TeacherConfig& teacher, double diff, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  float preference;
+  if (std::abs(diff) <= teacher.equal_threshold && teacher.equal_threshold > 0) {
+    preference = 0.5f;
+  } else if (teacher.beta > 0) {
+    preference = u(*rng) < 1.0 / (1.0 + std::exp(-diff / teacher.beta)) ? 1.f : 0.f;
+  } else {
+    preference = diff > 0 ? 1.f : (diff < 0 ? 0.f : 0.5f);
+  }
+  if (teacher.mistake_probability > 0 && preference != 0.5f &&
+      u(*rng) < teacher.mistake_probability) {
+    preference = 1.f - preference;
+  }
+  return preference;
+}
+
+// a uniform pair of distinct states
+std::pair<size_t, size_t> DrawPair(size_t states, std::mt19937_64* rng) {
+  std::uniform_int_distribution<size_t> pick(0, states - 1);
+  const size_t a = pick(*rng);
+  size_t b = pick(*rng);
+  while (b == a) b = pick(*rng);
+  return {a, b};
+}
+
+Status CheckAsk(const std::vector<LabeledState>& states, int64_t count,
+                const TeacherConfig& teacher) {
+  CLRVIS_RETURN_IF_ERROR(teacher.Validate("teacher"));
+  if (states.size() < 2) return InvalidArgument("DRLHP needs at least two states to compare");
+  if (count < 1) return InvalidArgument("DRLHP asked for " + std::to_string(count) + " pairs");
+  return Status::Ok();
+}
+
+}  // namespace
+
 StatusOr<ComparisonSet> DrlhpLabel(const std::vector<LabeledState>& states, int64_t count,
                                    const TeacherConfig& teacher, double seconds_each,
                                    uint32_t round, const std::string& labeler_id,
                                    std::mt19937_64* rng) {
-  CLRVIS_RETURN_IF_ERROR(teacher.Validate("teacher"));
-  if (states.size() < 2) return InvalidArgument("DRLHP needs at least two states to compare");
-  if (count < 1) return InvalidArgument("DRLHP asked for " + std::to_string(count) + " pairs");
+  CLRVIS_RETURN_IF_ERROR(CheckAsk(states, count, teacher));
   ComparisonSet set;
   set.round = round;
   set.labeler_id = labeler_id;
   set.pairs.reserve(static_cast<size_t>(count));
-  std::uniform_int_distribution<size_t> pick(0, states.size() - 1);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int64_t k = 0; k < count; ++k) {
-    const size_t a = pick(*rng);
-    size_t b = pick(*rng);
-    while (b == a) b = pick(*rng);
-    const double diff = states[a].oracle_reward - states[b].oracle_reward;
-    float preference;
-    if (std::abs(diff) <= teacher.equal_threshold && teacher.equal_threshold > 0) {
-      preference = 0.5f;
-    } else if (teacher.beta > 0) {
-      preference = u(*rng) < 1.0 / (1.0 + std::exp(-diff / teacher.beta)) ? 1.f : 0.f;
-    } else {
-      preference = diff > 0 ? 1.f : (diff < 0 ? 0.f : 0.5f);
+    const auto [a, b] = DrawPair(states.size(), rng);
+    const float preference =
+        Preference(teacher, states[a].oracle_reward - states[b].oracle_reward, rng);
+    set.pairs.push_back({states[a].id, states[b].id, preference});
+  }
+  set.human_seconds = seconds_each * static_cast<double>(count);
+  return set;
+}
+
+StatusOr<ComparisonSet> DrlhpLabelByDisagreement(const std::vector<LabeledState>& states,
+                                                 const std::vector<std::vector<float>>& predicted,
+                                                 int64_t count, int candidates,
+                                                 const TeacherConfig& teacher, double seconds_each,
+                                                 uint32_t round, const std::string& labeler_id,
+                                                 std::mt19937_64* rng) {
+  CLRVIS_RETURN_IF_ERROR(CheckAsk(states, count, teacher));
+  if (predicted.size() < 2) {
+    return InvalidArgument("query selection by disagreement needs an ensemble of 2 or more, not " +
+                           std::to_string(predicted.size()));
+  }
+  for (const std::vector<float>& member : predicted) {
+    if (member.size() != states.size()) {
+      return InvalidArgument("a member predicted " + std::to_string(member.size()) +
+                             " rewards for " + std::to_string(states.size()) + " states");
     }
-    if (teacher.mistake_probability > 0 && preference != 0.5f &&
-        u(*rng) < teacher.mistake_probability) {
-      preference = 1.f - preference;
+  }
+  if (candidates < 1 || candidates > kMaxCandidatesPerQuery) {
+    return InvalidArgument("candidates per query must be 1.." +
+                           std::to_string(kMaxCandidatesPerQuery));
+  }
+  const size_t drawn = static_cast<size_t>(count) * static_cast<size_t>(candidates);
+  std::vector<std::pair<size_t, size_t>> pairs(drawn);
+  std::vector<double> variance(drawn);
+  const double members = static_cast<double>(predicted.size());
+  for (size_t q = 0; q < drawn; ++q) {
+    pairs[q] = DrawPair(states.size(), rng);
+    double sum = 0, squares = 0;
+    for (const std::vector<float>& r : predicted) {
+      const double p = 1.0 / (1.0 + std::exp(-(static_cast<double>(r[pairs[q].first]) -
+                                               static_cast<double>(r[pairs[q].second]))));
+      sum += p;
+      squares += p * p;
     }
+    const double mean = sum / members;
+    variance[q] = std::max(0.0, squares / members - mean * mean);
+  }
+  // the most disputed first; a tie keeps the order drawn
+  std::vector<size_t> order(drawn);
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&variance](size_t x, size_t y) { return variance[x] > variance[y]; });
+  ComparisonSet set;
+  set.round = round;
+  set.labeler_id = labeler_id;
+  for (int64_t k = 0; k < count; ++k) {
+    const auto [a, b] = pairs[order[static_cast<size_t>(k)]];
+    const float preference =
+        Preference(teacher, states[a].oracle_reward - states[b].oracle_reward, rng);
     set.pairs.push_back({states[a].id, states[b].id, preference});
   }
   set.human_seconds = seconds_each * static_cast<double>(count);

@@ -41,6 +41,19 @@ StatusOr<ComparisonSet> DrlhpLabel(const std::vector<LabeledState>& states, int6
                                    uint32_t round, const std::string& labeler_id,
                                    std::mt19937_64* rng);
 
+// DRLHP's queries selected by the disagreement of an ensemble of reward models (Christiano et
+// al. 2017): candidates x count pairs of distinct states drawn uniformly, each scored by the
+// variance over the members k of the preference they predict, sigmoid(r_k(a) - r_k(b)); the
+// count most disputed (a tie: the one drawn first) are labelled by the teacher, in that order.
+// predicted[k][i] is member k's reward of states[i]; at least 2 members.
+constexpr int kMaxCandidatesPerQuery = 1000;
+StatusOr<ComparisonSet> DrlhpLabelByDisagreement(const std::vector<LabeledState>& states,
+                                                 const std::vector<std::vector<float>>& predicted,
+                                                 int64_t count, int candidates,
+                                                 const TeacherConfig& teacher, double seconds_each,
+                                                 uint32_t round, const std::string& labeler_id,
+                                                 std::mt19937_64* rng);
+
 // The label schedule. Round 0 (states from the initial, random policy) gets
 // round(initial_fraction * total); the rest is split over rounds k = 1..K in proportion to
 // DRLHP's hyperbolic rate

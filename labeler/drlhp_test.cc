@@ -27,6 +27,42 @@ TEST(DrlhpTest, NoiseFreeLabelsFollowTheOracle) {
   }
 }
 
+// By disagreement: the members agree on the states 0..29 and dispute 30..49, so every pair asked
+// has a state of the disputed ones; labels still from the oracle, and the same draws repeat
+TEST(DrlhpTest, DisagreementAsksTheMostDisputedPairs) {
+  const std::vector<LabeledState> states = States(50);
+  std::vector<std::vector<float>> predicted(3, std::vector<float>(50));
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < 50; ++i) {
+      predicted[k][i] = i < 30 ? 0.1f * i : (k == 1 ? 5.f : -5.f) * static_cast<float>(i - 29);
+    }
+  }
+  std::mt19937_64 rng(4);
+  auto set = DrlhpLabelByDisagreement(states, predicted, 20, 10, {}, 3.0, 1, "drlhp-0", &rng);
+  ASSERT_TRUE(set.ok()) << set.status().ToString();
+  ASSERT_EQ(set->pairs.size(), 20u);
+  EXPECT_DOUBLE_EQ(set->human_seconds, 60.0);
+  for (const auto& p : set->pairs) {
+    EXPECT_TRUE(p.first >= 130 || p.second >= 130) << p.first << " " << p.second;
+    EXPECT_EQ(p.preference, p.first > p.second ? 1.f : 0.f);
+  }
+  std::mt19937_64 again(4);
+  auto repeat = DrlhpLabelByDisagreement(states, predicted, 20, 10, {}, 3.0, 1, "drlhp-0", &again);
+  ASSERT_TRUE(repeat.ok());
+  for (size_t k = 0; k < 20; ++k) EXPECT_EQ(repeat->pairs[k].first, set->pairs[k].first);
+  // uniform draws ask mostly about the undisputed 30 of 50
+  std::mt19937_64 uniform_rng(4);
+  auto uniform = DrlhpLabel(states, 200, {}, 3.0, 1, "drlhp-0", &uniform_rng);
+  int undisputed = 0;
+  for (const auto& p : uniform->pairs) undisputed += p.first < 130 && p.second < 130;
+  EXPECT_GT(undisputed, 40);
+  // one member, or rewards of the wrong count, or no candidates: refused
+  EXPECT_FALSE(DrlhpLabelByDisagreement(states, {predicted[0]}, 5, 10, {}, 3, 1, "d", &rng).ok());
+  EXPECT_FALSE(
+      DrlhpLabelByDisagreement(states, {predicted[0], {1.f}}, 5, 10, {}, 3, 1, "d", &rng).ok());
+  EXPECT_FALSE(DrlhpLabelByDisagreement(states, predicted, 5, 0, {}, 3, 1, "d", &rng).ok());
+}
+
 TEST(DrlhpTest, NoisyTeacherOptions) {
   std::mt19937_64 rng(2);
   TeacherConfig mistakes;

@@ -37,6 +37,10 @@ Status DrlhpLabelerConfig::Validate(const std::string& file) const {
       }
     }
   }
+  if (candidates < 1 || candidates > kMaxCandidatesPerQuery) {
+    return FieldError(file, "labeler.drlhp.candidates",
+                      "pairs drawn per query, 1.." + std::to_string(kMaxCandidatesPerQuery));
+  }
   return teacher.Validate(file);
 }
 
@@ -86,6 +90,9 @@ void ReadFields(YamlFields* f, DrlhpLabelerConfig* out) {
   f->Read("clrvis_seconds_per_round", &out->clrvis_seconds_per_round);
   ReadSection(f, "schedule", &out->schedule);
   ReadSection(f, "teacher", &out->teacher);
+  f->Read("query_selection", &out->query_selection,
+          {{"uniform", QuerySelection::kUniform}, {"disagreement", QuerySelection::kDisagreement}});
+  f->Read("candidates", &out->candidates);
 }
 
 void ReadFields(YamlFields* f, LabelerConfig* out) {

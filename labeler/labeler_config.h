@@ -11,6 +11,9 @@ namespace clrvis {
 
 // How DRLHP's comparisons are spread over the rounds.
 enum class DrlhpMode { kEqualTime, kSchedule };
+// how DRLHP picks the pairs it asks about: uniformly among the round's states (the paper's
+// baseline), or by the disagreement of the learner's reward ensemble (Christiano et al. 2017)
+enum class QuerySelection { kUniform, kDisagreement };
 // Who labels: the paper's simulated CLRVis human, the DRLHP oracle baseline, or a real person.
 enum class LabelerKind { kSimulated, kDrlhp, kHuman };
 const char* LabelerKindName(LabelerKind kind);  // "simulated", "drlhp", "human"
@@ -24,6 +27,10 @@ struct DrlhpLabelerConfig {
   double clrvis_seconds_per_round = 45.0;  // = simulated_human.seconds_per_ranking
   DrlhpScheduleConfig schedule;
   TeacherConfig teacher;
+  // "disagreement": from `candidates` x the round's count of uniformly drawn pairs, the most
+  // disputed by the reward model's members (labeler/drlhp.h; needs reward_model.ensemble >= 2)
+  QuerySelection query_selection = QuerySelection::kUniform;
+  int candidates = 10;
   Status Validate(const std::string& file) const;
 };
 void ReadFields(YamlFields* fields, DrlhpLabelerConfig* out);

@@ -34,10 +34,8 @@ void LabelerLoop::OnFrame(const LabelFrame& frame) {
     return;
   }
   Known k{frame.round, frame.oracle_reward, {}, {}};
-  if (person()) {
-    k.png = frame.image_png;
-    k.state = frame.state;
-  }
+  if (person()) k.png = frame.image_png;
+  if (person() || by_disagreement()) k.state = frame.state;
   known_[frame.state_id] = std::move(k);
 }
 
@@ -53,6 +51,20 @@ void LabelerLoop::OnMap(const StateMap& map) {
   pending_since_s_ = clock_->Seconds();
 }
 
+void LabelerLoop::OnRewardModel(const StatusOr<RewardNetWeights>& weights) {
+  if (!weights.ok() || (obs_dim_ != 0 && weights->spec.input != static_cast<int>(obs_dim_))) {
+    ++dropped_reward_models_;  // never applied
+    return;
+  }
+  if (reward_model_ && weights->version <= reward_model_->version) return;  // old or repeated
+  reward_model_ = *weights;
+}
+
+bool LabelerLoop::WaitsForRewardModel(const StateMap& map) const {
+  return by_disagreement() && map.reward_model_version > 0 &&
+         (!reward_model_ || reward_model_->version != map.reward_model_version);
+}
+
 size_t LabelerLoop::KnownOf(const StateMap& map) const {
   size_t known = 0;
   for (uint64_t id : map.state_ids) known += known_.count(id);
@@ -66,6 +78,17 @@ Status LabelerLoop::Tick(LabelerOutputs* outputs) {
   const size_t states = pending_->state_ids.size();
   const bool all = known == states;
   const bool waited = clock_->Seconds() - pending_since_s_ >= options_.config.frame_timeout_s;
+  if (WaitsForRewardModel(*pending_)) {
+    // the learner publishes the model before it asks for the round: it is on its way
+    if (!waited) return Status::Ok();
+    failure_ = FailedPrecondition(
+        "round " + std::to_string(pending_->round) + "'s map names reward model v" +
+        std::to_string(pending_->reward_model_version) + ", which did not come within " +
+        "labeler.frame_timeout_s (" +
+        (reward_model_ ? "the last was v" + std::to_string(reward_model_->version) : "none came") +
+        "): its queries cannot be chosen");
+    return failure_;
+  }
   if (!all && !waited) return Status::Ok();
   degraded_.clear();
   if (!all) {
@@ -132,17 +155,56 @@ Status LabelerLoop::Answer(const StateMap& map, LabelerOutputs* outputs) {
     for (const MapPoint& p : points) states.push_back({p.state_id, p.oracle_reward});
     // the round's own stream: a restarted labeler draws the pairs one that never stopped would
     std::mt19937_64 rng(SeedOf(options_.seed, "drlhp", {map.round}));
-    CLRVIS_ASSIGN_OR_RETURN(ComparisonSet set, DrlhpLabel(states, count, c.drlhp.teacher,
-                                                          c.drlhp.seconds_per_comparison, map.round,
-                                                          options_.labeler_id, &rng));
+    ComparisonSet set;
+    if (by_disagreement() && map.reward_model_version > 0) {  // before the first model: uniform
+      CLRVIS_ASSIGN_OR_RETURN(const std::vector<std::vector<float>> predicted,
+                              MembersRewards(states));
+      CLRVIS_ASSIGN_OR_RETURN(
+          set, DrlhpLabelByDisagreement(states, predicted, count, c.drlhp.candidates,
+                                        c.drlhp.teacher, c.drlhp.seconds_per_comparison, map.round,
+                                        options_.labeler_id, &rng));
+    } else {
+      CLRVIS_ASSIGN_OR_RETURN(
+          set, DrlhpLabel(states, count, c.drlhp.teacher, c.drlhp.seconds_per_comparison, map.round,
+                          options_.labeler_id, &rng));
+    }
     CLRVIS_RETURN_IF_ERROR(outputs->SendComparisons(set));
-    std::printf("labeler: round %u: %zu DRLHP comparisons, %.0f s\n", map.round, set.pairs.size(),
+    const bool disputed = by_disagreement() && map.reward_model_version > 0;
+    std::printf("labeler: round %u: %zu DRLHP comparisons%s, %.0f s\n", map.round, set.pairs.size(),
+                disputed ? (" (the most disputed of " + std::to_string(count * c.drlhp.candidates) +
+                            " by " + std::to_string(reward_model_->members()) + " reward models)")
+                               .c_str()
+                         : "",
                 set.human_seconds);
     last_comparisons_ = std::move(set);
   }
   std::fflush(stdout);
   ++answered_;
   return Status::Ok();
+}
+
+StatusOr<std::vector<std::vector<float>>> LabelerLoop::MembersRewards(
+    const std::vector<LabeledState>& states) const {
+  const RewardNetWeights& w = *reward_model_;  // the map's version (WaitsForRewardModel)
+  const int d = w.spec.input;
+  nn::MatX<float> batch(d, static_cast<Eigen::Index>(states.size()));
+  for (size_t i = 0; i < states.size(); ++i) {
+    const std::vector<float>& state = known_.at(states[i].id).state;
+    if (state.size() != static_cast<size_t>(d)) {
+      return InvalidArgument("state " + std::to_string(states[i].id) + " has " +
+                             std::to_string(state.size()) + " values for a reward model of " +
+                             std::to_string(d) + " inputs");
+    }
+    for (int j = 0; j < d; ++j) batch(j, static_cast<Eigen::Index>(i)) = state[j];
+  }
+  std::vector<std::vector<float>> predicted;
+  for (int k = 0; k < w.members(); ++k) {
+    CLRVIS_ASSIGN_OR_RETURN(std::unique_ptr<RewardNet> net, RewardNet::FromWeights(w.Member(k)));
+    nn::VecX<float> r;
+    net->Predict(batch, &r);
+    predicted.emplace_back(r.data(), r.data() + r.size());
+  }
+  return predicted;
 }
 
 Status LabelerLoop::Show(const StateMap& map, LabelerOutputs* outputs) {
@@ -168,7 +230,11 @@ NodeReport LabelerLoop::Report(const PersonProgress* person) const {
   r.round = last_round_ < 0 ? 0 : static_cast<uint32_t>(last_round_);
   r.health = Health::kOk;
   uint64_t waiting_for_person_s = 0;
-  if (pending_) {
+  if (pending_ && WaitsForRewardModel(*pending_)) {
+    r.detail = "round " + std::to_string(pending_->round) + "'s map: waiting for reward model v" +
+               std::to_string(pending_->reward_model_version) + " to choose its queries";
+    if (clock_->Seconds() - pending_since_s_ > 5) r.health = Health::kDegraded;
+  } else if (pending_) {
     const size_t states = pending_->state_ids.size();
     r.detail = "round " + std::to_string(pending_->round) + "'s map: waiting for " +
                std::to_string(states - KnownOf(*pending_)) + " of its " + std::to_string(states) +
@@ -197,6 +263,7 @@ NodeReport LabelerLoop::Report(const PersonProgress* person) const {
   r.Add("malformed_maps", malformed_maps_);
   r.Add("malformed_frames", malformed_frames_);
   r.Add("known_frames", known_.size());
+  if (by_disagreement()) r.Add("dropped_reward_models", dropped_reward_models_);
   if (person != nullptr) {
     r.Add("rankings_logged", person->rankings_logged);
     r.Add("waiting_for_person_s", waiting_for_person_s);

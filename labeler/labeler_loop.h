@@ -12,9 +12,14 @@
 //   to labeler.frame_timeout_s, then is answered with the states it knows, and the report says
 //   so (DEGRADED until a whole round). The answer: the simulated CLRVis human's ClusterRanking,
 //   DRLHP's Comparisons (as many as the equal-time budget or the schedule gives the map's round,
-//   pairs drawn from the round's own random stream), or for a person the map shown on the page.
-//   A round that cannot be answered is the loop's failure: the learner waits for it, so the
-//   node stops with the reason.
+//   pairs drawn from the round's own random stream, uniformly or, with query_selection:
+//   disagreement, the most disputed by the reward model's members: labeler/drlhp.h), or for a
+//   person the map shown on the page. A round that cannot be answered is the loop's failure: the
+//   learner waits for it, so the node stops with the reason.
+// - Reward models (OnRewardModel): selection by disagreement answers a map only with the reward
+//   model it names (the learner publishes it before it asks for the round); one that has not
+//   come within labeler.frame_timeout_s is the loop's failure (a restarted labeler gets it again:
+//   the topic is transient-local). Round 0's map names none: its pairs are drawn uniformly.
 // - Report: what it does (waiting for the first map, for a map's frames, for a person since
 //   when), DEGRADED while a map waits over 5 s for its frames, after a round labelled without
 //   some of them, and on a failure.
@@ -30,10 +35,12 @@
 
 #include "core/clock.h"
 #include "core/feedback.h"
+#include "core/nn/reward_net.h"
 #include "core/node_report.h"
 #include "core/sampling.h"
 #include "core/state_map.h"
 #include "core/status.h"
+#include "labeler/drlhp.h"
 #include "labeler/human_server.h"
 #include "labeler/labeler_config.h"
 
@@ -69,6 +76,10 @@ class LabelerLoop {
 
   void OnFrame(const LabelFrame& frame);
   void OnMap(const StateMap& map);
+  // The learner's reward model (every member's weights): a DRLHP labeler that selects its
+  // queries by disagreement keeps the newest; one of the wrong input size or that did not
+  // parse is counted (dropped_reward_models) and never applied.
+  void OnRewardModel(const StatusOr<RewardNetWeights>& weights);
   // Answers the pending map once it may; an error is the loop's failure (failure()).
   Status Tick(LabelerOutputs* outputs);
   // A failure from outside (a person's ranking that could not be logged): reported, and the
@@ -88,6 +99,15 @@ class LabelerLoop {
   LabelerLoop(const LabelerLoopOptions& options, const Clock* clock)
       : options_(options), clock_(clock) {}
   bool person() const { return options_.config.kind == LabelerKind::kHuman; }
+  bool by_disagreement() const {
+    return options_.config.kind == LabelerKind::kDrlhp &&
+           options_.config.drlhp.query_selection == QuerySelection::kDisagreement;
+  }
+  // the map names a reward model this labeler needs and does not have yet
+  bool WaitsForRewardModel(const StateMap& map) const;
+  // each member's reward of each of `states` (known frames), by the reward model of the map
+  StatusOr<std::vector<std::vector<float>>> MembersRewards(
+      const std::vector<LabeledState>& states) const;
   Status Answer(const StateMap& map, LabelerOutputs* outputs);
   Status Show(const StateMap& map, LabelerOutputs* outputs);
   size_t KnownOf(const StateMap& map) const;
@@ -100,8 +120,11 @@ class LabelerLoop {
     uint32_t round;
     double oracle;             // for the simulated labelers only
     std::vector<uint8_t> png;  // for the human kind only
-    std::vector<float> state;  // for the human kind only (logged with a ranking)
+    std::vector<float> state;  // for the human kind (logged with a ranking) and DRLHP's
+                               // selection by disagreement (the members' rewards of it)
   };
+  std::optional<RewardNetWeights> reward_model_;  // the newest (selection by disagreement)
+  uint64_t dropped_reward_models_ = 0;
   std::map<uint64_t, Known> known_;  // state id -> what the round's frame said
   std::optional<StateMap> pending_;
   double pending_since_s_ = 0;

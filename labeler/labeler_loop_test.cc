@@ -168,6 +168,71 @@ TEST_F(LabelerLoopTest, DrlhpComparesTheMapsStatesWithoutPositions) {
   EXPECT_TRUE(sent_.rankings.empty());
 }
 
+// By disagreement: round 0 (no reward model yet) draws uniformly; a later map waits for the
+// reward model it names, answers with it (every pair has a state the members dispute), and one
+// that never comes is the loop's failure after labeler.frame_timeout_s.
+TEST_F(LabelerLoopTest, DrlhpByDisagreementWaitsForTheMapsRewardModel) {
+  LabelerLoopOptions o;
+  o.config.kind = LabelerKind::kDrlhp;
+  o.config.frame_timeout_s = 30;
+  o.config.drlhp.query_selection = QuerySelection::kDisagreement;
+  o.env = "reacher";
+  auto loop = std::move(LabelerLoop::Create(o, &clock_)).value();
+  StateMap first = Map(0, 100, /*positions=*/false);
+  FramesOf(loop.get(), first);
+  loop->OnMap(first);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  ASSERT_EQ(sent_.comparisons.size(), 1u);  // round 0: no model, uniform
+  // a linear reward model of Reacher's 11 inputs, its members disagreeing on the sign of the
+  // states' common value above 0.5 (ids k >= 50 of round 1: Frame's state is 0.01 * id)
+  RewardNetWeights w;
+  w.version = 2;
+  w.spec = {11, {}, 1, nn::Activation::kRelu};
+  w.input_mean.assign(11, 0.0);
+  w.input_std.assign(11, 1.0);
+  w.params.assign(12, 0.f);
+  w.params[0] = 1.f;
+  w.member_params = w.params;
+  w.member_params[0] = -1.f;
+  StateMap second = Map(1, 100, /*positions=*/false);
+  second.reward_model_version = 2;
+  FramesOf(loop.get(), second);
+  loop->OnMap(second);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  EXPECT_EQ(sent_.comparisons.size(), 1u);  // waits for v2
+  EXPECT_NE(loop->Report().detail.find("waiting for reward model v2"), std::string::npos)
+      << loop->Report().detail;
+  RewardNetWeights old = w;
+  old.version = 1;
+  loop->OnRewardModel(old);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  EXPECT_EQ(sent_.comparisons.size(), 1u);  // another version: still waiting
+  RewardNetWeights wrong = w;
+  wrong.version = 3;
+  wrong.spec.input = 4;
+  loop->OnRewardModel(wrong);  // not Reacher's size: dropped
+  loop->OnRewardModel(w);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  ASSERT_EQ(sent_.comparisons.size(), 2u);
+  // the members' rewards differ by 2 * 0.01 * id: the most disputed pairs have far-apart
+  // preferences, i.e. a large id on one side
+  for (const auto& p : sent_.comparisons[1].pairs) {
+    EXPECT_GT(std::max(p.first % 1000, p.second % 1000), 20u) << p.first << " " << p.second;
+  }
+  EXPECT_EQ(loop->Report().Counter("dropped_reward_models"), std::optional<uint64_t>(1));
+  // round 2 names v4, which never comes
+  StateMap third = Map(2, 100, /*positions=*/false);
+  third.reward_model_version = 4;
+  FramesOf(loop.get(), third);
+  loop->OnMap(third);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  clock_.Advance(31);
+  const Status failed = loop->Tick(&sent_);
+  EXPECT_FALSE(failed.ok());
+  EXPECT_NE(failed.message().find("reward model v4, which did not come"), std::string::npos)
+      << failed.ToString();
+}
+
 // On DRLHP's schedule the count is the map's round's: a labeler that first sees round 3 (started
 // again for a resumed run) gives round 3's share, not the initial reward model's.
 TEST_F(LabelerLoopTest, DrlhpScheduleCountsFollowTheMapsRound) {

@@ -7,6 +7,7 @@
 #include "core/dds/map_msg.h"
 #include "core/dds/role_endpoints.h"
 #include "core/dds/sampling_msg.h"
+#include "core/dds/weights_msg.h"
 
 namespace clrvis {
 namespace {
@@ -49,6 +50,7 @@ Status LabelerNode::Connect(int restarts) {
   take_.reset();  // the readers' conditions go before the readers
   comparisons_.reset();
   rankings_.reset();
+  reward_weights_.reset();
   maps_.reset();
   frames_.reset();
   requests_.reset();
@@ -66,6 +68,7 @@ Status LabelerNode::Connect(int restarts) {
       dds::WatchPeersOf(p, endpoints.role(), may_reconnect ? po.discovery_deadline_s : 0, &clock_);
   CLRVIS_ASSIGN_OR_RETURN(frames_, endpoints.MakeReader<msg::LabelFrame>());
   CLRVIS_ASSIGN_OR_RETURN(maps_, endpoints.MakeReader<msg::StateMap>());
+  CLRVIS_ASSIGN_OR_RETURN(reward_weights_, endpoints.MakeReader<msg::RewardModelWeights>());
   CLRVIS_ASSIGN_OR_RETURN(rankings_, endpoints.MakeWriter<msg::ClusterRanking>());
   CLRVIS_ASSIGN_OR_RETURN(comparisons_, endpoints.MakeWriter<msg::Comparisons>());
   CLRVIS_ASSIGN_OR_RETURN(requests_, endpoints.MakeReader<msg::SampleRequest>());
@@ -78,6 +81,9 @@ Status LabelerNode::Connect(int restarts) {
                           [loop](const msg::LabelFrame& f) { loop->OnFrame(FromMessage(f)); }));
   CLRVIS_RETURN_IF_ERROR(take_->Add<msg::StateMap>(
       maps_.get(), [loop](const msg::StateMap& m) { loop->OnMap(FromMessage(m)); }));
+  CLRVIS_RETURN_IF_ERROR(take_->Add<msg::RewardModelWeights>(
+      reward_weights_.get(),
+      [loop](const msg::RewardModelWeights& w) { loop->OnRewardModel(FromMessage(w)); }));
   beacon_ = dds::StatusBeacon::Start(std::move(status), Report());
   // the last answer again: the old participant's history went with it
   if (loop_->last_ranking()) {

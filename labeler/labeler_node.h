@@ -71,6 +71,7 @@ class LabelerNode : private LabelerOutputs {
   std::unique_ptr<dds::Reader<msg::SampleRequest>> requests_;  // the deals (core/frame_gate.h)
   FrameGate<msg::LabelFrame> gate_;                            // kept across participants
   std::unique_ptr<dds::Reader<msg::StateMap>> maps_;
+  std::unique_ptr<dds::Reader<msg::RewardModelWeights>> reward_weights_;
   std::unique_ptr<dds::Writer<msg::ClusterRanking>> rankings_;
   std::unique_ptr<dds::Writer<msg::Comparisons>> comparisons_;
   std::unique_ptr<dds::TakeLoop> take_;

@@ -13,6 +13,7 @@ clrvis_library(clrvis_learner
     comparison_dataset.cc
     pair_sampler.cc
     reward_learning.cc
+    reward_ensemble.cc
     learner_config.cc
     run_logs.cc
     actor_roster.cc
@@ -35,7 +36,7 @@ clrvis_test(learner_test SOURCES ppo_test.cc run_logs_test.cc actor_roster_test.
   clrvis_loop_human_log_test.cc
   clrvis_loop_repeat_test.cc checkpoint_policy_test.cc
   DEPS clrvis_learner)
-clrvis_test(reward_test SOURCES reward_model_test.cc comparison_dataset_test.cc
+clrvis_test(reward_test SOURCES reward_model_test.cc comparison_dataset_test.cc reward_ensemble_test.cc
   DEPS clrvis_learner)
 
 # the learner node: the loop over DDS

@@ -11,13 +11,12 @@ namespace clrvis {
 StatusOr<PolicySnapshot> LoadCheckpointPolicy(const LoopOptions& o, const std::string& checkpoint) {
   CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* task, FindTask(o.env));
   CLRVIS_ASSIGN_OR_RETURN(std::unique_ptr<PpoLearner> ppo, PpoLearner::Create(PpoOptionsOf(o)));
-  RewardModel model(task->obs_dim, o.reward_model, 0);
   CLRVIS_ASSIGN_OR_RETURN(std::unique_ptr<ComparisonDataset> dataset,
                           ComparisonDataset::Open("", task->obs_dim));  // memory only
-  RewardFitter fitter(&model, dataset.get(), o.reward_model.batch_size, 0);
+  RewardEnsemble reward(task->obs_dim, o.reward_model, dataset.get(), 0);
   LoopPosition position;
   CLRVIS_RETURN_IF_ERROR(
-      LoadLearnerCheckpoint(checkpoint, o.learner.rounds, {ppo.get(), &model, &fitter, &position}));
+      LoadLearnerCheckpoint(checkpoint, o.learner.rounds, {ppo.get(), &reward, &position}));
   return ppo->Policy(ppo->update());
 }
 

@@ -32,10 +32,7 @@ StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, c
   CLRVIS_ASSIGN_OR_RETURN(const TaskSpec* task, FindTask(o.env));
   std::unique_ptr<ClrvisLoop> loop(new ClrvisLoop(o, clock, outputs));
   CLRVIS_ASSIGN_OR_RETURN(loop->ppo_, PpoLearner::Create(PpoOptionsOf(o)));
-  loop->reward_model_ =
-      std::make_unique<RewardModel>(task->obs_dim, o.reward_model, o.seed ^ 0x7265776172640000ull);
   loop->pool_ = std::make_unique<ThreadPool>(o.learner.threads);
-  loop->reward_model_->set_pool(loop->pool_.get());
   const std::string dir = o.run_dir + "/";
   CLRVIS_ASSIGN_OR_RETURN(loop->dataset_,
                           ComparisonDataset::Open(dir + "comparisons.log", task->obs_dim));
@@ -43,9 +40,9 @@ StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, c
   if (!o.resume && (has_checkpoint || loop->dataset_->num_states() > 0)) {
     return AlreadyExists("'" + o.run_dir + "' already holds a run: resume it or use a new one");
   }
-  loop->fitter_ = std::make_unique<RewardFitter>(loop->reward_model_.get(), loop->dataset_.get(),
-                                                 o.reward_model.batch_size, o.seed ^ 0xf17ull);
-  loop->reward_source_ = std::make_unique<RewardModelSource>(loop->reward_model_.get());
+  loop->reward_ = std::make_unique<RewardEnsemble>(task->obs_dim, o.reward_model,
+                                                   loop->dataset_.get(), o.seed, loop->pool_.get());
+  loop->reward_source_ = std::make_unique<RewardEnsembleSource>(loop->reward_.get());
   CLRVIS_ASSIGN_OR_RETURN(loop->session_, BeginLearnerSession(dir + "learner.session"));
   FeedbackRoundOptions fo;
   fo.config = o.learner;
@@ -59,9 +56,8 @@ StatusOr<std::unique_ptr<ClrvisLoop>> ClrvisLoop::Create(const LoopOptions& o, c
                                                     &loop->identities_, outputs, &loop->counters_);
   LoopPosition& p = loop->position_;
   if (o.resume && has_checkpoint) {
-    CLRVIS_RETURN_IF_ERROR(LoadLearnerCheckpoint(
-        dir + "learner.ckpt", o.learner.rounds,
-        {loop->ppo_.get(), loop->reward_model_.get(), loop->fitter_.get(), &p}));
+    CLRVIS_RETURN_IF_ERROR(LoadLearnerCheckpoint(dir + "learner.ckpt", o.learner.rounds,
+                                                 {loop->ppo_.get(), loop->reward_.get(), &p}));
     loop->resumed_round_ = p.round;
     std::printf("learner: resumed %s at round %d (%s), %lld env steps, %.1f human seconds\n",
                 o.run_dir.c_str(), p.round, LoopPhaseName(p.phase),
@@ -89,7 +85,7 @@ double ClrvisLoop::MeanRecentReturn() const {
 Status ClrvisLoop::Start() {
   if (position_.reward_version > 0) {  // resumed: the embedder needs the reward model it had
     CLRVIS_RETURN_IF_ERROR(outputs_->PublishRewardModel(
-        reward_model_->Weights(position_.reward_version, static_cast<uint32_t>(round()))));
+        reward_->Weights(position_.reward_version, static_cast<uint32_t>(round()))));
   }
   if (position_.phase == LoopPhase::kTraining) CLRVIS_RETURN_IF_ERROR(PublishWeights(true));
   return Status::Ok();
@@ -98,7 +94,7 @@ Status ClrvisLoop::Start() {
 Status ClrvisLoop::Republish() {
   if (position_.reward_version > 0) {
     CLRVIS_RETURN_IF_ERROR(outputs_->PublishRewardModel(
-        reward_model_->Weights(position_.reward_version, static_cast<uint32_t>(round()))));
+        reward_->Weights(position_.reward_version, static_cast<uint32_t>(round()))));
   }
   switch (position_.phase) {
     case LoopPhase::kTraining:
@@ -239,17 +235,12 @@ Status ClrvisLoop::FitAndPublish() {
   const double start = Now();
   // before the fit: the last round's model on states it has not seen (after the first round)
   position_.heldout_agreement =
-      fitter_->fitted_once() ? feedback_->Agreement(reward_model_.get()) : RewardAgreement{};
-  const RewardModelConfig& c = options_.reward_model;
-  const bool first = !fitter_->fitted_once();
-  CLRVIS_ASSIGN_OR_RETURN(FitStats fit,
-                          c.by_epochs()
-                              ? fitter_->FitEpochs(first ? c.initial_epochs : c.epochs_per_round)
-                              : fitter_->Fit(first ? c.initial_steps : c.steps_per_round));
+      reward_->fitted_once() ? feedback_->Agreement(reward_.get()) : RewardAgreement{};
+  CLRVIS_ASSIGN_OR_RETURN(FitStats fit, reward_->Fit());
   CLRVIS_RETURN_IF_ERROR(outputs_->PublishRewardModel(
-      reward_model_->Weights(++position_.reward_version, static_cast<uint32_t>(round()))));
+      reward_->Weights(++position_.reward_version, static_cast<uint32_t>(round()))));
   ++counters_.reward_fits;
-  position_.fit_agreement = feedback_->Agreement(reward_model_.get());
+  position_.fit_agreement = feedback_->Agreement(reward_.get());
   std::printf(
       "learner: round %d: reward model fitted (%d steps, loss %.4f -> %.4f, %.3g implied "
       "comparisons, %.1f s); orders %.3f of the round's state pairs as the oracle does "
@@ -336,8 +327,8 @@ Status ClrvisLoop::Checkpoint() {
   LoopPosition at = position_;
   at.curve_rows = static_cast<uint64_t>(curve_->rows());
   at.metrics_rows = static_cast<uint64_t>(metrics_->rows());
-  CLRVIS_RETURN_IF_ERROR(SaveLearnerCheckpoint(
-      options_.run_dir + "/learner.ckpt", {ppo_.get(), reward_model_.get(), fitter_.get(), &at}));
+  CLRVIS_RETURN_IF_ERROR(
+      SaveLearnerCheckpoint(options_.run_dir + "/learner.ckpt", {ppo_.get(), reward_.get(), &at}));
   return RecordLearnerWall(options_.run_dir + "/learner.session", session_, WallSeconds());
 }
 

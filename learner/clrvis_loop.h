@@ -65,6 +65,7 @@
 #include "learner/learner_session.h"
 #include "learner/loop_outputs.h"
 #include "learner/ppo_learner.h"
+#include "learner/reward_ensemble.h"
 #include "learner/reward_learning.h"
 #include "learner/reward_model.h"
 #include "learner/run_logs.h"
@@ -142,7 +143,8 @@ class ClrvisLoop {
   // What NodeStatus says of the learner: round, phase, health (stopping when done), counters.
   NodeReport Report() const;
   const PpoLearner& ppo() const { return *ppo_; }
-  const RewardModel& reward_model() const { return *reward_model_; }
+  const RewardModel& reward_model() const { return reward_->member(0); }
+  const RewardEnsemble& reward_ensemble() const { return *reward_; }
   const ComparisonDataset& dataset() const { return *dataset_; }
 
  private:
@@ -173,10 +175,9 @@ class ClrvisLoop {
   LoopOutputs* outputs_;
   std::unique_ptr<PpoLearner> ppo_;
   std::unique_ptr<ThreadPool> pool_;  // the reward fit's; asleep during PPO
-  std::unique_ptr<RewardModel> reward_model_;
   std::unique_ptr<ComparisonDataset> dataset_;
-  std::unique_ptr<RewardFitter> fitter_;
-  std::unique_ptr<RewardModelSource> reward_source_;
+  std::unique_ptr<RewardEnsemble> reward_;
+  std::unique_ptr<RewardEnsembleSource> reward_source_;
   std::unique_ptr<CurveLog> curve_;
   std::unique_ptr<MetricsLog> metrics_;
 

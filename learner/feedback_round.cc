@@ -263,7 +263,7 @@ std::string FeedbackRound::Waiting(double now_s) const {
   return out;
 }
 
-RewardAgreement FeedbackRound::Agreement(RewardModel* model) const {
+RewardAgreement FeedbackRound::Agreement(RewardEnsemble* reward) const {
   const auto& frames = states_.frames();
   const int obs_dim = dataset_->obs_dim();
   nn::MatX<float> batch(obs_dim, static_cast<Eigen::Index>(frames.size()));
@@ -274,7 +274,7 @@ RewardAgreement FeedbackRound::Agreement(RewardModel* model) const {
     oracle.push_back(frame.oracle_reward);
   }
   nn::VecX<float> r;
-  model->Predict(batch, &r);
+  reward->Predict(batch, &r);
   std::vector<double> predicted(oracle.size());
   for (size_t k = 0; k < predicted.size(); ++k) predicted[k] = r(static_cast<Eigen::Index>(k));
   return MeasureAgreement(predicted, oracle);

@@ -28,8 +28,8 @@
 #include "learner/actor_roster.h"
 #include "learner/comparison_dataset.h"
 #include "learner/learner_config.h"
+#include "learner/reward_ensemble.h"
 #include "learner/reward_learning.h"
-#include "learner/reward_model.h"
 #include "learner/round_states.h"
 #include "learner/work_ledger.h"
 
@@ -99,8 +99,8 @@ class FeedbackRound {
   // never silent): "round 3: 1200 of 2000 states in, asked 12 s ago", "round 3: its 2000
   // states are in; waiting 40 s for its feedback"; "" before the round asked.
   std::string Waiting(double now_s) const;
-  // How well `model` orders the round's states as their oracle rewards do (for metrics.csv).
-  RewardAgreement Agreement(RewardModel* model) const;
+  // How well `reward` orders the round's states as their oracle rewards do (for metrics.csv).
+  RewardAgreement Agreement(RewardEnsemble* reward) const;
 
  private:
   // who samples each of `slots` (learner/work_deal.h)

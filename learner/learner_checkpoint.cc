@@ -6,7 +6,7 @@ namespace clrvis {
 namespace {
 
 constexpr uint64_t kMagic = 0x5450434b4e524c43ull;  // "CLRNKCPT"
-constexpr uint64_t kFormat = 2;                     // 2: no clock, no policy version
+constexpr uint64_t kFormat = 3;  // 2: no clock, no policy version; 3: the reward's members
 
 }  // namespace
 
@@ -28,8 +28,7 @@ Status SaveLearnerCheckpoint(const std::string& path, const LearnerState& state)
   w.U64(kMagic);
   w.U64(kFormat);
   state.ppo->SaveTo(&w);
-  state.reward_model->SaveTo(&w);
-  state.fitter->SaveTo(&w);
+  state.reward->SaveTo(&w);
   w.U64(static_cast<uint64_t>(p.phase));
   w.I64(p.round);
   w.I64(p.steps_in_phase);
@@ -50,8 +49,7 @@ Status LoadLearnerCheckpoint(const std::string& path, int rounds, const LearnerS
     return InvalidArgument("'" + path + "' is not a learner checkpoint of this version");
   }
   CLRVIS_RETURN_IF_ERROR(state.ppo->LoadFrom(&r, path));
-  CLRVIS_RETURN_IF_ERROR(state.reward_model->LoadFrom(&r));
-  CLRVIS_RETURN_IF_ERROR(state.fitter->LoadFrom(&r));
+  CLRVIS_RETURN_IF_ERROR(state.reward->LoadFrom(&r));
   LoopPosition p;
   const uint64_t phase = r.U64();
   const int64_t round = r.I64();

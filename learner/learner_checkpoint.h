@@ -1,9 +1,9 @@
 // The learner's checkpoint (RUN/learner.ckpt): everything a resumed learner needs to go on as
-// if it had never stopped: PPO (weights, Adam, normalisers, RNG), the reward model (weights,
-// Adam, input statistics), the reward fitter (whether it has fitted, its minibatch stream) and
-// the loop's position (LoopPosition). Written atomically (a crash leaves the last one whole);
-// the comparison dataset is its own durable log beside it. A file that is not a checkpoint of
-// this format, or of another run's shape, is refused with the reason.
+// if it had never stopped: PPO (weights, Adam, normalisers, RNG), the reward model (each
+// member's weights, Adam and input statistics, and its fitter: whether it has fitted, its
+// minibatch stream) and the loop's position (LoopPosition). Written atomically (a crash leaves the
+// last one whole); the comparison dataset is its own durable log beside it. A file that is not a
+// checkpoint of this format, or of another run's shape, is refused with the reason.
 //
 // It holds what the run computed and nothing of how its sessions went (no clock, no count of
 // publications): a run resumed from it ends with the same checkpoint, byte for byte, as one
@@ -16,6 +16,7 @@
 
 #include "core/status.h"
 #include "learner/ppo_learner.h"
+#include "learner/reward_ensemble.h"
 #include "learner/reward_learning.h"
 #include "learner/reward_model.h"
 
@@ -40,8 +41,7 @@ struct LoopPosition {
 // SaveTo / LoadFrom.
 struct LearnerState {
   PpoLearner* ppo;
-  RewardModel* reward_model;
-  RewardFitter* fitter;
+  RewardEnsemble* reward;
   LoopPosition* position;
 };
 

@@ -1,6 +1,6 @@
-// The learner's checkpoint: what is saved comes back (PPO, the reward model, the fitter, the
-// loop's position), and a file that is not a checkpoint, is cut short, or is at a round the
-// run does not have is refused with the file's name.
+// The learner's checkpoint: what is saved comes back (PPO, the reward model's members and fitters,
+// the loop's position), and a file that is not a checkpoint, is cut short, or is at a round the run
+// does not have is refused with the file's name.
 #include "learner/learner_checkpoint.h"
 
 #include <gtest/gtest.h>
@@ -23,19 +23,19 @@ class LearnerCheckpointTest : public ::testing::Test {
     po.ppo.hidden = {8};
     po.total_steps = 640;
     ppo_ = std::move(PpoLearner::Create(po)).value();
-    RewardModelConfig rc;
-    rc.hidden = {8};
-    model_ = std::make_unique<RewardModel>(11, rc, 1);
+    rc_.hidden = {8};
+    rc_.batch_size = 16;
     dataset_ = std::move(ComparisonDataset::Open("", 11)).value();
-    fitter_ = std::make_unique<RewardFitter>(model_.get(), dataset_.get(), 16, 2);
+    reward_ = std::make_unique<RewardEnsemble>(11, rc_, dataset_.get(), 1);
   }
-  LearnerState State(LoopPosition* p) { return {ppo_.get(), model_.get(), fitter_.get(), p}; }
+  LearnerState State(LoopPosition* p) { return {ppo_.get(), reward_.get(), p}; }
+  RewardModel* model() { return &reward_->member(0); }
 
   std::string path_;
+  RewardModelConfig rc_;
   std::unique_ptr<PpoLearner> ppo_;
-  std::unique_ptr<RewardModel> model_;
   std::unique_ptr<ComparisonDataset> dataset_;
-  std::unique_ptr<RewardFitter> fitter_;
+  std::unique_ptr<RewardEnsemble> reward_;
 };
 
 TEST_F(LearnerCheckpointTest, WhatIsSavedComesBack) {
@@ -49,9 +49,9 @@ TEST_F(LearnerCheckpointTest, WhatIsSavedComesBack) {
   p.heldout_agreement = {0.625, NAN};
   p.curve_rows = 9;
   p.metrics_rows = 2;
-  model_->params()(0) = 0.5f;
+  model()->params()(0) = 0.5f;
   ASSERT_TRUE(SaveLearnerCheckpoint(path_, State(&p)).ok());
-  model_->params()(0) = -1.f;
+  model()->params()(0) = -1.f;
   LoopPosition back;
   ASSERT_TRUE(LoadLearnerCheckpoint(path_, 4, State(&back)).ok());
   EXPECT_EQ(back.phase, LoopPhase::kTraining);
@@ -65,7 +65,26 @@ TEST_F(LearnerCheckpointTest, WhatIsSavedComesBack) {
   EXPECT_TRUE(std::isnan(back.heldout_agreement.top_quarter));
   EXPECT_EQ(back.curve_rows, 9u);
   EXPECT_EQ(back.metrics_rows, 2u);
-  EXPECT_EQ(model_->params()(0), 0.5f);
+  EXPECT_EQ(model()->params()(0), 0.5f);
+}
+
+// every member of an ensemble comes back, and a checkpoint of another size is refused
+TEST_F(LearnerCheckpointTest, EveryMemberOfAnEnsembleComesBack) {
+  rc_.ensemble = 3;
+  reward_ = std::make_unique<RewardEnsemble>(11, rc_, dataset_.get(), 1);
+  for (int k = 0; k < 3; ++k) reward_->member(k).params()(1) = 0.25f * (k + 1);
+  LoopPosition p;
+  ASSERT_TRUE(SaveLearnerCheckpoint(path_, State(&p)).ok());
+  for (int k = 0; k < 3; ++k) reward_->member(k).params()(1) = 0;
+  LoopPosition back;
+  ASSERT_TRUE(LoadLearnerCheckpoint(path_, 4, State(&back)).ok());
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(reward_->member(k).params()(1), 0.25f * (k + 1));
+  rc_.ensemble = 2;
+  reward_ = std::make_unique<RewardEnsemble>(11, rc_, dataset_.get(), 1);
+  const Status other = LoadLearnerCheckpoint(path_, 4, State(&back));
+  EXPECT_NE(other.message().find("3 members, the config's reward_model.ensemble 2"),
+            std::string::npos)
+      << other.ToString();
 }
 
 TEST_F(LearnerCheckpointTest, BadFilesAreRefused) {

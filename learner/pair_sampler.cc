@@ -2,31 +2,54 @@
 
 #include <algorithm>
 
+#include "core/random.h"
+
 namespace clrvis {
 
 void PairSampler::Refresh() {
   entries_.clear();
-  cumulative_.clear();
-  double total = 0;
+  std::vector<double> weights;
   const auto& rankings = dataset_->rankings();
   for (size_t r = 0; r < rankings.size(); ++r) {
     const auto& clusters = rankings[r].clusters;
     for (size_t hi = 1; hi < clusters.size(); ++hi) {
       for (size_t lo = 0; lo < hi; ++lo) {
-        total += static_cast<double>(clusters[hi].size()) * clusters[lo].size();
+        weights.push_back(static_cast<double>(clusters[hi].size()) * clusters[lo].size());
         entries_.push_back({0, r, hi, lo});
-        cumulative_.push_back(total);
       }
     }
   }
   const auto& sets = dataset_->comparison_sets();
   for (size_t s = 0; s < sets.size(); ++s) {
     for (size_t p = 0; p < sets[s].pairs.size(); ++p) {
-      total += 1.0;
+      weights.push_back(1.0);
       entries_.push_back({1, s, p, 0});
-      cumulative_.push_back(total);
     }
   }
+  std::vector<double> counts(weights.size(), 1.0);
+  if (bootstrap_seed_ != 0) {
+    bool any = false;
+    for (size_t e = 0; e < entries_.size(); ++e) {
+      const Entry& entry = entries_[e];
+      std::mt19937_64 rng(SeedOf(bootstrap_seed_, "bootstrap",
+                                 {static_cast<uint64_t>(entry.kind), entry.a, entry.b, entry.c}));
+      counts[e] = std::poisson_distribution<int>(1.0)(rng);
+      any = any || counts[e] > 0;
+    }
+    if (!any) counts.assign(weights.size(), 1.0);
+  }
+  cumulative_.clear();
+  double total = 0;
+  for (size_t e = 0; e < weights.size(); ++e) {
+    total += weights[e] * counts[e];
+    cumulative_.push_back(total);
+  }
+}
+
+std::vector<double> PairSampler::EntryWeights() const {
+  std::vector<double> w(cumulative_.size());
+  for (size_t e = 0; e < w.size(); ++e) w[e] = cumulative_[e] - (e > 0 ? cumulative_[e - 1] : 0);
+  return w;
 }
 
 Status PairSampler::Sample(int size, std::mt19937_64* rng, PairBatch* batch) const {

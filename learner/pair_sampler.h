@@ -7,6 +7,12 @@
 // uniform state of each cluster. This is the expectation of training on the whole implied
 // comparison set, which is what the paper's conversion specifies. Refresh() after the dataset
 // grows. Not thread-safe.
+//
+// Bootstrap (an ensemble member's view, Christiano et al. 2017): with a bootstrap seed, each
+// entry's weight is multiplied by its own Poisson(1) count, drawn from the seed and the entry's
+// place in the dataset (SeedOf(seed, "bootstrap", {kind, a, b, c})), so an entry keeps its count
+// as the dataset grows: the online bootstrap of the comparisons. Should every count be 0 (a
+// dataset of a few entries), the weights are the plain ones.
 #pragma once
 
 #include <random>
@@ -19,11 +25,17 @@ namespace clrvis {
 
 class PairSampler {
  public:
-  explicit PairSampler(const ComparisonDataset* dataset) : dataset_(dataset) { Refresh(); }
+  // bootstrap_seed 0: no bootstrap
+  explicit PairSampler(const ComparisonDataset* dataset, uint64_t bootstrap_seed = 0)
+      : dataset_(dataset), bootstrap_seed_(bootstrap_seed) {
+    Refresh();
+  }
 
   void Refresh();
   // Total number of comparisons the dataset implies.
   double total_weight() const { return cumulative_.empty() ? 0.0 : cumulative_.back(); }
+  // Each entry's weight (rankings' cluster pairs, then explicit pairs, in the dataset's order).
+  std::vector<double> EntryWeights() const;
 
   // Fills `batch` with `size` comparisons (raw states and preferences). Fails on an empty set.
   Status Sample(int size, std::mt19937_64* rng, PairBatch* batch) const;
@@ -34,6 +46,7 @@ class PairSampler {
     size_t a, b, c;  // ranking, higher cluster, lower cluster | set, pair, unused
   };
   const ComparisonDataset* dataset_;
+  uint64_t bootstrap_seed_;
   std::vector<Entry> entries_;
   std::vector<double> cumulative_;
 };

@@ -7,8 +7,12 @@
 namespace clrvis {
 
 RewardFitter::RewardFitter(RewardModel* model, const ComparisonDataset* dataset, int batch_size,
-                           uint64_t seed)
-    : model_(model), dataset_(dataset), sampler_(dataset), batch_size_(batch_size), rng_(seed) {}
+                           uint64_t seed, uint64_t bootstrap_seed)
+    : model_(model),
+      dataset_(dataset),
+      sampler_(dataset, bootstrap_seed),
+      batch_size_(batch_size),
+      rng_(seed) {}
 
 StatusOr<FitStats> RewardFitter::FitEpochs(int epochs) {
   sampler_.Refresh();

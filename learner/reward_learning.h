@@ -24,7 +24,9 @@ struct FitStats {
 
 class RewardFitter {
  public:
-  RewardFitter(RewardModel* model, const ComparisonDataset* dataset, int batch_size, uint64_t seed);
+  // bootstrap_seed: the sampler's (pair_sampler.h; 0: none)
+  RewardFitter(RewardModel* model, const ComparisonDataset* dataset, int batch_size, uint64_t seed,
+               uint64_t bootstrap_seed = 0);
 
   // Trains `steps` minibatches on everything in the dataset now. On the first call the input
   // standardisation is fixed from the dataset's states.

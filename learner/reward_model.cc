@@ -33,6 +33,10 @@ Status RewardModelConfig::Validate(const std::string& file) const {
   if (epochs_per_round < 0 || epochs_per_round > 100000) {
     return FieldError(file, "reward_model.epochs_per_round", "an epoch count in 0..100000");
   }
+  if (ensemble < 1 || ensemble > RewardNetWeights::kMaxMembers) {
+    return FieldError(file, "reward_model.ensemble",
+                      "a member count in 1.." + std::to_string(RewardNetWeights::kMaxMembers));
+  }
   return Status::Ok();
 }
 
@@ -47,6 +51,7 @@ void ReadFields(YamlFields* f, RewardModelConfig* out) {
   f->Read("initial_epochs", &out->initial_epochs);
   f->Read("epochs_per_round", &out->epochs_per_round);
   f->Read("random_response", &out->random_response);
+  f->Read("ensemble", &out->ensemble);
 }
 
 namespace {

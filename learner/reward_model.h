@@ -46,6 +46,10 @@ struct RewardModelConfig {
   // paper's plain Bradley-Terry model, which drives the many easy cluster pairs to a step
   // function (see results/README.md).
   double random_response = 0;
+  // members of the reward model (learner/reward_ensemble.h): 1, the paper's single model; more,
+  // each fitted on its own bootstrap of the comparisons, for DRLHP's query selection by their
+  // disagreement (labeler.drlhp.query_selection: disagreement, Christiano et al. use 3)
+  int ensemble = 1;
   Status Validate(const std::string& file) const;
 };
 void ReadFields(YamlFields* fields, RewardModelConfig* out);

@@ -260,6 +260,31 @@ TEST(ExperimentTest, TheAblationsRunAndTakeOutWhatTheySay) {
   }
 }
 
+// DRLHP at its strongest, for real: its learner fits an ensemble of 3 and its labeler asks the
+// pairs they dispute most, from round 1 on (round 0 has no reward model yet).
+TEST(ExperimentTest, DrlhpAsksWhatItsEnsembleDisputes) {
+  const std::string base = TinyExperiment("experiment_disagreement", /*rounds=*/2);
+  const std::string out = base + "/out";
+  auto p = testing::StartClrvis("experiment " + base +
+                                    "/reacher.yaml --seeds 1 --no-oracle --no-figures "
+                                    "--drlhp-selection disagreement --drlhp-epochs-per-round 5 "
+                                    "--jobs 2 --out " +
+                                    out,
+                                out + ".log");
+  ASSERT_TRUE(p.has_value());
+  ASSERT_EQ(p->Wait(900s), std::optional<int>(0)) << ReadFile(out + ".log");
+  const std::string labeler = ReadFile(out + "/jobs/drlhp-s0/run/logs/labeler.log");
+  EXPECT_EQ(labeler.find("round 0: 15 DRLHP comparisons (the most disputed"), std::string::npos)
+      << labeler;
+  EXPECT_NE(labeler.find("round 1: 15 DRLHP comparisons (the most disputed of 150 by 3 reward "
+                         "models)"),
+            std::string::npos)
+      << labeler;
+  const std::string config = ReadFile(out + "/jobs/drlhp-s0/config.yaml");
+  EXPECT_NE(config.find("ensemble: 3"), std::string::npos) << config;
+  EXPECT_NE(config.find("epochs_per_round: 5"), std::string::npos) << config;
+}
+
 // The noise sweep: a noisy human's runs end and rank otherwise than the noise-free one.
 TEST(ExperimentTest, TheNoiseSweepRunsAHumanWhoErrs) {
   const std::string base = TinyExperiment("experiment_noise", /*rounds=*/2);

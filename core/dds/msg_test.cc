@@ -77,6 +77,17 @@ TEST(MsgTest, RewardModelWeightsRoundTrip) {
   msg::RewardModelWeights bad = m;
   bad.input_mean().pop_back();
   EXPECT_FALSE(FromMessage(bad).ok());
+  // an ensemble's other members travel after the first; a torn member or too many are refused
+  w.member_params.assign(2 * w.params.size(), 0.25f);
+  auto members = FromMessage(ToMessage(w));
+  ASSERT_TRUE(members.ok()) << members.status().ToString();
+  EXPECT_EQ(members->members(), 3);
+  EXPECT_EQ(members->member_params, w.member_params);
+  msg::RewardModelWeights torn = ToMessage(w);
+  torn.member_params().pop_back();
+  EXPECT_FALSE(FromMessage(torn).ok());
+  w.member_params.assign(RewardNetWeights::kMaxMembers * w.params.size(), 0.25f);
+  EXPECT_FALSE(FromMessage(ToMessage(w)).ok());
 }
 
 TEST(MsgTest, RolloutChunkRoundTrip) {

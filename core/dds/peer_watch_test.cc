@@ -161,7 +161,8 @@ TEST(PeerWatchTest, ARoleIsMetOnlyOnEveryTopicItSharesWithTheNode) {
   const std::string map = TopicTraits<msg::StateMap>::kName;
   const std::string requests = TopicTraits<msg::SampleRequest>::kName;
   const std::string status = TopicTraits<msg::NodeStatus>::kName;
-  EXPECT_EQ(SharedTopics("labeler", "learner"), (Roles{requests, ranking, comparisons}));
+  const std::string reward = TopicTraits<msg::RewardModelWeights>::kName;
+  EXPECT_EQ(SharedTopics("labeler", "learner"), (Roles{reward, requests, ranking, comparisons}));
   EXPECT_EQ(SharedTopics("labeler", "embedder"), (Roles{map}));
   // the labeler's frame gate takes the learner's word for an actor's certificate
   // (core/frame_gate.h), not the actors' statuses; the learner's roster works from them
@@ -173,11 +174,9 @@ TEST(PeerWatchTest, ARoleIsMetOnlyOnEveryTopicItSharesWithTheNode) {
   EXPECT_EQ(SharedTopics("actor", "learner"), SharedTopics("learner", "actor"));
   EXPECT_TRUE(SharedTopics("labeler", "launcher").empty());  // NodeStatus alone
   // the labeler's topics: its ranking writer matched the learner, its comparisons writer not
-  std::map<std::string, Roles> on = {{requests, {"learner"}},
-                                     {ranking, {"learner", "recorder"}},
-                                     {map, {"embedder"}},
-                                     {frames, {"actor"}},
-                                     {status, {"actor", "launcher"}}};
+  std::map<std::string, Roles> on = {
+      {requests, {"learner"}}, {reward, {"learner"}}, {ranking, {"learner", "recorder"}},
+      {map, {"embedder"}},     {frames, {"actor"}},   {status, {"actor", "launcher"}}};
   const auto matched_on = [&on](const std::string& t) { return on[t]; };
   EXPECT_EQ(RolesMetOnEveryTopic("labeler", matched_on, {"learner", "embedder", "actor"}),
             (Roles{"embedder", "actor"}));

@@ -35,7 +35,7 @@ std::vector<RoleTopics> MakeRoles() {
        {}},
       {"labeler",
        {Name<ClusterRanking>(), Name<Comparisons>(), status},
-       {Name<SampleRequest>(), Name<LabelFrame>(), Name<StateMap>()},
+       {Name<SampleRequest>(), Name<LabelFrame>(), Name<StateMap>(), Name<RewardModelWeights>()},
        {}},
       {"actor",
        {Name<RolloutChunk>(), Name<LabelFrame>(), status},

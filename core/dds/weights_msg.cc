@@ -75,6 +75,7 @@ msg::RewardModelWeights ToMessage(const RewardNetWeights& w) {
   m.input_mean(w.input_mean);
   m.input_std(w.input_std);
   m.params(w.params);
+  m.member_params(w.member_params);
   return m;
 }
 
@@ -89,6 +90,7 @@ StatusOr<RewardNetWeights> FromMessage(const msg::RewardModelWeights& m) {
   w.input_mean = m.input_mean();
   w.input_std = m.input_std();
   w.params = m.params();
+  w.member_params = m.member_params();
   CLRVIS_RETURN_IF_ERROR(w.Validate());
   return w;
 }

@@ -22,8 +22,16 @@ Status RewardNetWeights::Validate() const {
       input_std.size() != static_cast<size_t>(spec.input)) {
     return InvalidArgument(what + " has vectors of the wrong size");
   }
-  for (float p : params) {
-    if (!std::isfinite(p)) return InvalidArgument(what + " has non-finite weights");
+  if (member_params.size() % params.size() != 0 ||
+      member_params.size() / params.size() > static_cast<size_t>(kMaxMembers - 1)) {
+    return InvalidArgument(what + " has members' weights of the wrong size (at most " +
+                           std::to_string(kMaxMembers) + " members of " +
+                           std::to_string(params.size()) + " weights)");
+  }
+  for (const std::vector<float>* weights : {&params, &member_params}) {
+    for (float p : *weights) {
+      if (!std::isfinite(p)) return InvalidArgument(what + " has non-finite weights");
+    }
   }
   for (size_t i = 0; i < input_std.size(); ++i) {
     if (!(input_std[i] > 0) || !std::isfinite(input_std[i]) || !std::isfinite(input_mean[i])) {
@@ -31,6 +39,16 @@ Status RewardNetWeights::Validate() const {
     }
   }
   return Status::Ok();
+}
+
+RewardNetWeights RewardNetWeights::Member(int k) const {
+  RewardNetWeights w = *this;
+  w.member_params.clear();
+  if (k > 0) {
+    const auto begin = member_params.begin() + static_cast<std::ptrdiff_t>((k - 1) * params.size());
+    w.params.assign(begin, begin + static_cast<std::ptrdiff_t>(params.size()));
+  }
+  return w;
 }
 
 RewardNet::RewardNet(nn::MlpSpec spec)

@@ -21,10 +21,20 @@ struct RewardNetWeights {
   nn::MlpSpec spec;                           // input obs_dim, output 1
   std::vector<double> input_mean, input_std;  // the net sees (state - mean) / std
   std::vector<float> params;
+  // an ensemble's other members (learner/reward_ensemble.h), params.size() floats each, one
+  // after the other; empty for a single model. They share the shape and input statistics.
+  std::vector<float> member_params;
+  static constexpr int kMaxMembers = 16;
 
   // A plausible shape (at most 16 hidden layers of 1..4096, one output), vectors of the sizes
-  // it needs, finite weights and statistics, std > 0. Says what is wrong.
+  // it needs (at most kMaxMembers members), finite weights and statistics, std > 0. Says what
+  // is wrong.
   Status Validate() const;
+  int members() const {
+    return params.empty() ? 1 : 1 + static_cast<int>(member_params.size() / params.size());
+  }
+  // Member k's weights alone (k = 0: params), without the other members.
+  RewardNetWeights Member(int k) const;
 };
 
 class RewardNet {

@@ -61,6 +61,11 @@ StatusOr<Experiment> FromCommandLine(const ExperimentArgs& args) {
   e.plan = args.plan;
   e.plan.mode = ExperimentModeOf(args.mode).value_or(ExperimentMode::kShort);  // CLI11 checks it
   e.plan.oracle = !args.no_oracle;
+  if (e.plan.drlhp_epochs_per_round > 0 && e.plan.drlhp_training != "paper") {
+    return InvalidArgument(
+        "--drlhp-epochs-per-round sets the paper's DRLHP training (--drlhp-training paper); "
+        "with --drlhp-training clrvis the config's reward_model says how long a fit is");
+  }
   CLRVIS_ASSIGN_OR_RETURN(e.base, LoadRunConfig(e.plan.config));
   if (e.plan.mode == ExperimentMode::kBreakEven && !args.human_time.empty()) {
     CLRVIS_ASSIGN_OR_RETURN(e.plan.ranking_seconds,
@@ -322,6 +327,16 @@ void AddExperimentCommand(CLI::App* app) {
                   "reward_model and states, as CLRVis")
       ->check(CLI::IsMember({"paper", "clrvis"}))
       ->capture_default_str();
+  cmd->add_option("--drlhp-selection", args->plan.drlhp_selection,
+                  "DRLHP's queries: uniform pairs (the paper's baseline) or disagreement (the "
+                  "most disputed of 10x as many pairs by an ensemble of 3 reward models, each on "
+                  "a bootstrap of the comparisons, as Christiano et al.)")
+      ->check(CLI::IsMember({"uniform", "disagreement"}))
+      ->capture_default_str();
+  cmd->add_option("--drlhp-epochs-per-round", args->plan.drlhp_epochs_per_round,
+                  "DRLHP's fit budget: epochs over its comparisons after each later round "
+                  "(default: the paper's 2; with --drlhp-training paper)")
+      ->check(CLI::Range(1, 10000));
   cmd->add_option("--clrvis-rounds", args->plan.clrvis_rounds,
                   "rounds of the CLRVis runs (default: the config's learner.rounds); the paper's "
                   "long-term figure runs CLRVis longer than DRLHP")

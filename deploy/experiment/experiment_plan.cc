@@ -71,10 +71,15 @@ YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base
     YAML::Node model = root["reward_model"];
     model["schedule"] = "epochs";
     model["initial_epochs"] = 200;
-    model["epochs_per_round"] = 2;
+    model["epochs_per_round"] =
+        options.drlhp_epochs_per_round > 0 ? options.drlhp_epochs_per_round : 2;
     model["batch_size"] = 50;
     model["learning_rate"] = 3e-4;
     root["learner"]["first_round_states"] = "random";
+  }
+  if (options.drlhp_selection == "disagreement") {
+    drlhp["query_selection"] = "disagreement";
+    root["reward_model"]["ensemble"] = kDrlhpEnsemble;
   }
   return root;
 }

@@ -60,7 +60,15 @@ struct ExperimentPlanOptions {
   // as the appendix says) or "clrvis" (the config's reward_model and round-0 states, CLRVis's
   // Table 2 settings: the comparison before issue 18)
   std::string drlhp_training = "paper";
+  // DRLHP at its strongest (docs/experiment.md): "uniform" pairs (the paper's baseline) or
+  // "disagreement" (Christiano et al.: the most disputed of 10x as many pairs by an ensemble
+  // of kDrlhpEnsemble reward models, each on a bootstrap of the comparisons); and the epochs of
+  // each later fit (0: the training's, the paper's 2)
+  std::string drlhp_selection = "uniform";
+  int drlhp_epochs_per_round = 0;
 };
+
+constexpr int kDrlhpEnsemble = 3;  // Christiano et al. (2017)
 
 struct JobSpec {
   std::string name;  // "clrvis-s0", "drlhp-3000-s2", "oracle-s1"

@@ -155,6 +155,30 @@ TEST_F(ExperimentPlanTest, TheNoiseSweepSetsTheSimulatedHumansNoiseOfItsKind) {
   EXPECT_EQ(swap.labeler.simulated_human.noise.mix, 0);
 }
 
+// DRLHP at its strongest: queries by an ensemble's disagreement, a larger fit budget
+TEST_F(ExperimentPlanTest, DrlhpsQuerySelectionAndFitBudgetGoIntoItsJobs) {
+  options_.seeds = 1;
+  options_.drlhp_selection = "disagreement";
+  options_.drlhp_epochs_per_round = 20;
+  const std::vector<JobSpec> jobs = PlanJobs(options_, base_);
+  for (const JobSpec& j : jobs) {
+    if (!j.method.takes_feedback()) continue;
+    ASSERT_TRUE(WriteJobConfig(options_, base_, j).ok()) << j.name;
+  }
+  const RunConfig drlhp = *LoadRunConfig(jobs[1].dir + "/config.yaml");
+  EXPECT_EQ(drlhp.labeler.drlhp.query_selection, QuerySelection::kDisagreement);
+  EXPECT_EQ(drlhp.reward_model.ensemble, kDrlhpEnsemble);
+  EXPECT_EQ(drlhp.reward_model.epochs_per_round, 20);
+  const RunConfig clrvis = *LoadRunConfig(jobs[0].dir + "/config.yaml");  // CLRVis as it was
+  EXPECT_EQ(clrvis.reward_model.ensemble, 1);
+  EXPECT_EQ(clrvis.labeler.drlhp.query_selection, QuerySelection::kUniform);
+  ExperimentPlanOptions paper = options_;
+  paper.drlhp_selection = "uniform";
+  paper.drlhp_epochs_per_round = 0;
+  EXPECT_TRUE(CheckFinishedJob(paper, base_, jobs[0]).ok());   // CLRVis's job is reused
+  EXPECT_FALSE(CheckFinishedJob(paper, base_, jobs[1]).ok());  // DRLHP's is another
+}
+
 TEST_F(ExperimentPlanTest, EachJobsConfigHasItsSeedAndLabeler) {
   options_.seeds = 2;
   const std::vector<JobSpec> jobs = PlanJobs(options_, base_);

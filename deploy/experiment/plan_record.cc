@@ -25,7 +25,9 @@ json OptionsJson(const ExperimentPlanOptions& o) {
           {"oracle", o.oracle},
           {"drlhp_training", o.drlhp_training},
           {"noise_percent", o.noise_percent},
-          {"noise_kind", o.noise_kind}};
+          {"noise_kind", o.noise_kind},
+          {"drlhp_selection", o.drlhp_selection},
+          {"drlhp_epochs_per_round", o.drlhp_epochs_per_round}};
 }
 
 std::string Sha256Hex(const std::string& text) {
@@ -140,6 +142,8 @@ StatusOr<PlanRecord> ReadPlanRecord(const std::string& out) {
     r.options.drlhp_training = o.at("drlhp_training").get<std::string>();
     r.options.noise_percent = o.at("noise_percent").get<std::vector<int>>();
     r.options.noise_kind = o.at("noise_kind").get<std::string>();
+    r.options.drlhp_selection = o.at("drlhp_selection").get<std::string>();
+    r.options.drlhp_epochs_per_round = o.at("drlhp_epochs_per_round").get<int>();
     for (const json& job : j.at("jobs")) {
       r.jobs.push_back({job.at("name").get<std::string>(), job.at("method").get<std::string>(),
                         job.at("seed").get<int>(), job.at("rounds").get<int>(),

@@ -25,6 +25,13 @@ Status RunConfig::Validate() const {
                       "at least learner.rounds - 1 = " + std::to_string(learner.rounds - 1) +
                           ", got " + std::to_string(schedule.rounds));
   }
+  if (labeler.kind == LabelerKind::kDrlhp &&
+      labeler.drlhp.query_selection == QuerySelection::kDisagreement && reward_model.ensemble < 2) {
+    // the members' disagreement picks the queries: one model has none
+    return FieldError(file, "reward_model.ensemble",
+                      "2 or more members for labeler.drlhp.query_selection: disagreement, got " +
+                          std::to_string(reward_model.ensemble));
+  }
   return Status::Ok();
 }
 

@@ -128,6 +128,23 @@ TEST(ConfigTest, TheMapsBlocksAreReadByName) {
       << s.ToString();
 }
 
+TEST(ConfigTest, DrlhpByDisagreementNeedsAnEnsemble) {
+  const std::string drlhp =
+      "labeler: {kind: drlhp, drlhp: {query_selection: disagreement, candidates: 20}}\n";
+  const Status single = LoadRunConfig(WriteFile("one.yaml", drlhp)).status();
+  EXPECT_NE(single.message().find("field 'reward_model.ensemble'"), std::string::npos)
+      << single.ToString();
+  auto config = LoadRunConfig(WriteFile("three.yaml", drlhp + "reward_model: {ensemble: 3}\n"));
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  EXPECT_EQ(config->labeler.drlhp.query_selection, QuerySelection::kDisagreement);
+  EXPECT_EQ(config->labeler.drlhp.candidates, 20);
+  EXPECT_EQ(config->reward_model.ensemble, 3);
+  EXPECT_EQ(RunConfig().labeler.drlhp.query_selection, QuerySelection::kUniform);  // the paper's
+  EXPECT_EQ(RunConfig().reward_model.ensemble, 1);
+  EXPECT_FALSE(LoadRunConfig(WriteFile("many.yaml", "reward_model: {ensemble: 17}\n")).ok());
+  EXPECT_FALSE(LoadRunConfig(WriteFile("none.yaml", "labeler: {drlhp: {candidates: 0}}\n")).ok());
+}
+
 // a field an older config may still use says what it is called now
 TEST(ConfigTest, ARenamedFieldSaysItsNewName) {
   const Status s =

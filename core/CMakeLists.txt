@@ -21,6 +21,9 @@ clrvis_library(clrvis_core
     rollout_chunk.cc
     node_report.cc
     ranking_log.cc
+    durable_lines.cc
+    state_observations.cc
+    comparison_log.cc
     child_process.cc
     crash_report.cc
     crc32.cc
@@ -96,7 +99,7 @@ clrvis_library(clrvis_dds
     dds/peer_watch.cc
   DEPS clrvis_core clrvis_nn clrvis_idl fastrtps fastcdr OpenSSL::Crypto)
 
-clrvis_test(core_test SOURCES status_test.cc yaml_tree_test.cc shm_cleanup_test.cc ranking_log_test.cc node_report_test.cc
+clrvis_test(core_test SOURCES status_test.cc yaml_tree_test.cc shm_cleanup_test.cc ranking_log_test.cc comparison_log_test.cc node_report_test.cc
   rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc crash_report_test.cc
   actor_identities_test.cc frame_gate_test.cc DEPS clrvis_core)
 clrvis_test(nn_test SOURCES nn/nn_test.cc nn/reward_net_test.cc DEPS clrvis_nn)

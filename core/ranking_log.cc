@@ -1,17 +1,7 @@
 #include "core/ranking_log.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
-
-#include "core/files.h"
 
 namespace clrvis {
 namespace {
@@ -19,30 +9,7 @@ namespace {
 // "states": [[id, [x, ...]], ...]: one finite observation of one size for every clustered
 // state, and no other
 Status ParseStates(const nlohmann::json& j, const std::string& where, LoggedRanking* r) {
-  const std::string expected = where + ": states must be [[state id, [numbers]], ...]";
-  if (!j.is_array()) return InvalidArgument(expected);
-  size_t dim = 0;
-  for (const nlohmann::json& entry : j) {
-    if (!entry.is_array() || entry.size() != 2 || !entry[0].is_number_unsigned() ||
-        !entry[1].is_array() || entry[1].empty()) {
-      return InvalidArgument(expected);
-    }
-    std::vector<float> state;
-    for (const nlohmann::json& x : entry[1]) {
-      if (!x.is_number() || !std::isfinite(x.get<double>()) ||
-          std::abs(x.get<double>()) > std::numeric_limits<float>::max()) {
-        return InvalidArgument(where + ": a state holds a value that is not a finite number");
-      }
-      state.push_back(static_cast<float>(x.get<double>()));
-    }
-    if (dim != 0 && state.size() != dim) {
-      return InvalidArgument(where + ": the states are not all of one size");
-    }
-    dim = state.size();
-    if (!r->states.emplace(entry[0].get<uint64_t>(), std::move(state)).second) {
-      return InvalidArgument(where + ": state " + entry[0].dump() + " is given twice");
-    }
-  }
+  CLRVIS_ASSIGN_OR_RETURN(r->states, ParseObservations(j, where));
   size_t clustered = 0;
   for (const auto& cluster : r->clusters) {
     for (uint64_t id : cluster) {
@@ -101,24 +68,12 @@ StatusOr<LoggedRanking> ParseRecord(const std::string& line, const std::string& 
 }  // namespace
 
 StatusOr<std::vector<LoggedRanking>> ReadRankingLog(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return NotFound("cannot read the ranking log '" + path + "'");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  CLRVIS_ASSIGN_OR_RETURN(const auto lines, ReadLogLines(path, "the ranking log"));
   std::vector<LoggedRanking> out;
-  size_t begin = 0;
-  int line_number = 0;
-  while (begin < text.size()) {
-    const size_t end = text.find('\n', begin);
-    if (end == std::string::npos) break;  // torn tail: the ranking was never acknowledged
-    const std::string line = text.substr(begin, end - begin);
-    begin = end + 1;
-    ++line_number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+  for (const auto& [number, line] : lines) {
     CLRVIS_ASSIGN_OR_RETURN(LoggedRanking r,
-                            ParseRecord(line, path + ":" + std::to_string(line_number)));
-    r.line = line_number;
+                            ParseRecord(line, path + ":" + std::to_string(number)));
+    r.line = number;
     out.push_back(std::move(r));
   }
   return out;
@@ -143,44 +98,27 @@ StatusOr<std::vector<HumanRanking>> LoggedRankingsOf(const std::string& path, ui
 
 StatusOr<std::unique_ptr<RankingLogWriter>> RankingLogWriter::Open(const std::string& path,
                                                                    const std::string& env) {
-  const bool existed = PathExists(path);
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0) return IoError("cannot open '" + path + "': " + std::strerror(errno));
-  std::unique_ptr<RankingLogWriter> writer(new RankingLogWriter(path, env, fd));
-  if (!existed) CLRVIS_RETURN_IF_ERROR(SyncParentDirectory(path));
-  return writer;
+  CLRVIS_ASSIGN_OR_RETURN(std::unique_ptr<DurableLines> lines,
+                          DurableLines::Open(path, "the ranking log"));
+  return std::unique_ptr<RankingLogWriter>(new RankingLogWriter(std::move(lines), env));
 }
 
-RankingLogWriter::~RankingLogWriter() { ::close(fd_); }
-
 Status RankingLogWriter::Append(const ClusterRanking& r, const StateObservations& states) {
-  // floats go out as doubles: JSON's shortest text of a double reads back to the same float
-  nlohmann::json ranked = nlohmann::json::array();
-  for (const auto& cluster : r.clusters) {
-    for (uint64_t id : cluster) {
-      const auto it = states.find(id);
-      if (it == states.end() || it->second.empty()) {
-        return InvalidArgument("round " + std::to_string(r.round) + ": ranked state " +
-                               std::to_string(id) + " has no observation to log");
-      }
-      ranked.push_back(nlohmann::json::array({id, it->second}));
-    }
+  std::vector<uint64_t> ranked;
+  for (const auto& cluster : r.clusters)
+    ranked.insert(ranked.end(), cluster.begin(), cluster.end());
+  auto observed = ObservationsJson(ranked, states);
+  if (!observed.ok()) {
+    return InvalidArgument("round " + std::to_string(r.round) + ": ranked " +
+                           observed.status().message());
   }
-  const std::string line =
-      nlohmann::json{{"round", r.round},           {"env", env_},
-                     {"labeler_id", r.labeler_id}, {"human_seconds", r.human_seconds},
-                     {"clusters", r.clusters},     {"states", std::move(ranked)}}
-          .dump() +
-      "\n";
-  std::lock_guard<std::mutex> lock(mutex_);
-  // after a failed write the log may end in a part of a line: nothing more goes after it
-  if (!failed_.ok()) return failed_;
-  Status written = WriteAll(fd_, line.data(), line.size(), path_);
-  if (written.ok() && ::fdatasync(fd_) != 0) {
-    written = IoError("cannot sync '" + path_ + "': " + std::strerror(errno));
-  }
-  if (!written.ok()) failed_ = written.WithContext("the ranking log can no longer be written");
-  return written.ok() ? written : failed_;
+  return lines_->Append(nlohmann::json{{"round", r.round},
+                                       {"env", env_},
+                                       {"labeler_id", r.labeler_id},
+                                       {"human_seconds", r.human_seconds},
+                                       {"clusters", r.clusters},
+                                       {"states", std::move(*observed)}}
+                            .dump());
 }
 
 }  // namespace clrvis

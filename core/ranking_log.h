@@ -5,9 +5,9 @@
 // "states" holds the observation of every ranked state as the person saw it, so a record is
 // self-contained: a ranking the learner never acknowledged (killed between the page's submit
 // and its fit) is restored on resume with exactly the states it ranks, whatever the actors
-// sample again. Written by the labeler (RankingLogWriter), read by the learner on resume and by
-// `clrvis calibrate` (the seconds real people took). Lines of older logs say "iteration" for
-// "round" and may have no states; both are read.
+// sample again (core/state_observations.h). Written by the labeler (RankingLogWriter), read by the
+// learner on resume and by `clrvis calibrate` (the seconds real people took). Lines of older logs
+// say "iteration" for "round" and may have no states; both are read.
 //
 // Reading: an unterminated last line (a crash while it was written: never acknowledged) is
 // left out; blank lines are skipped; any other line that is not such a record is an error
@@ -22,13 +22,12 @@
 #include <string>
 #include <vector>
 
+#include "core/durable_lines.h"
 #include "core/feedback.h"
+#include "core/state_observations.h"
 #include "core/status.h"
 
 namespace clrvis {
-
-// state id -> its observation (obs_dim floats)
-using StateObservations = std::map<uint64_t, std::vector<float>>;
 
 struct LoggedRanking {
   std::optional<uint32_t> round;  // absent in hand-written logs (calibration only)
@@ -57,24 +56,19 @@ class RankingLogWriter {
   // Opens (creates) the log for appending; `env` goes into every record.
   static StatusOr<std::unique_ptr<RankingLogWriter>> Open(const std::string& path,
                                                           const std::string& env);
-  ~RankingLogWriter();
-  RankingLogWriter(const RankingLogWriter&) = delete;
-  RankingLogWriter& operator=(const RankingLogWriter&) = delete;
 
   // Appends the ranking with the observations of the states it ranks (`states` must hold every
   // one: InvalidArgument, nothing written) and returns once it is on disk (fdatasync). A write
   // or sync error means it is not, and every later Append fails with it (the log may end in a
   // part of a line).
   Status Append(const ClusterRanking& ranking, const StateObservations& states);
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return lines_->path(); }
 
  private:
-  RankingLogWriter(std::string path, std::string env, int fd)
-      : path_(std::move(path)), env_(std::move(env)), fd_(fd) {}
-  std::string path_, env_;
-  int fd_;
-  std::mutex mutex_;
-  Status failed_;  // the first failed write, under mutex_
+  RankingLogWriter(std::unique_ptr<DurableLines> lines, std::string env)
+      : lines_(std::move(lines)), env_(std::move(env)) {}
+  std::unique_ptr<DurableLines> lines_;  // core/durable_lines.h
+  std::string env_;
 };
 
 }  // namespace clrvis

@@ -21,9 +21,10 @@ add_test(NAME labeler_web_model_test COMMAND ${NODE_EXECUTABLE} --test ${web_dir
 
 # the human labeler's HTTP server (core/http's guarded server) with the page
 clrvis_library(clrvis_labeler_web
-  SOURCES human_server.cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
+  SOURCES human_server.cc compare_server.cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
   DEPS clrvis_core clrvis_http PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
-clrvis_test(human_server_test SOURCES human_server_test.cc DEPS clrvis_labeler_web)
+clrvis_test(human_server_test SOURCES human_server_test.cc compare_server_test.cc
+  DEPS clrvis_labeler_web)
 
 # `clrvis calibrate`: seconds per ranking from the human labeler's logs
 clrvis_library(clrvis_labeler_calibration

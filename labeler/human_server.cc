@@ -131,6 +131,10 @@ void HumanLabelServer::Routes() {
     return http_->Authorised(req, res,
                              "open the page with the link the labeler printed (its token)");
   };
+  server.Get("/api/task", [authorised](const httplib::Request& req, httplib::Response& res) {
+    if (!authorised(req, res)) return;
+    res.set_content(R"({"task":"rank"})", "application/json");
+  });
   server.Get("/api/map", [this, authorised](const httplib::Request& req, httplib::Response& res) {
     if (!authorised(req, res)) return;
     std::lock_guard<std::mutex> lock(mutex_);

@@ -73,6 +73,12 @@ clrvis_test(labeler_page_test SOURCES labeler_page_test.cc
 target_compile_definitions(labeler_page_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")
 add_dependencies(labeler_page_test clrvis)
 
+# the comparison page (DRLHP with a person) in Debian's Chromium against its real server
+# (labeler/web/test/compare_driver.mjs)
+clrvis_test(compare_page_test SOURCES compare_page_test.cc
+  DEPS clrvis_actors clrvis_labeler_web clrvis_test_support LABELS integration browser)
+target_compile_definitions(compare_page_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")
+
 # the run's dashboard in Debian's Chromium, on a live run (deploy/dashboard/page/test/dashboard_driver.mjs)
 clrvis_test(dashboard_page_test SOURCES dashboard_page_test.cc
   DEPS clrvis_core clrvis_test_support PkgConfig::HTTPLIB nlohmann_json::nlohmann_json

@@ -88,7 +88,8 @@ list(FILTER dds_fuzz_learner EXCLUDE REGEX "_test\\.cc$|learner_node\\.cc$")
 file(GLOB dds_fuzz_nn ${CLRVIS_SOURCE_ROOT}/core/nn/*.cc)
 list(FILTER dds_fuzz_nn EXCLUDE REGEX "_test\\.cc$")
 set(dds_fuzz_core status task_spec yaml_tree yaml_fields config binary_io feedback rollout_chunk
-    node_report ranking_log crc32 build_info thread_pool actor_identities)
+    node_report ranking_log durable_lines state_observations crc32 build_info thread_pool
+    actor_identities)
 list(TRANSFORM dds_fuzz_core PREPEND ${CLRVIS_SOURCE_ROOT}/core/)
 list(TRANSFORM dds_fuzz_core APPEND .cc)
 list(REMOVE_ITEM dds_fuzz_core ${fuzz_common})

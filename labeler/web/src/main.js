@@ -1,4 +1,6 @@
-// The labeling page: shows the round's t-SNE map (regl-scatterplot), the hovered state's image,
+// The labeling page: asks the labeler what to show (GET /api/task): a map to rank or, for DRLHP
+// with a person, pairs to compare (compare.js). To rank, it shows the round's t-SNE map
+// (regl-scatterplot), the hovered state's image,
 // the person's clusters (ClusterBoard) and their order, and submits the ranking with the time
 // it took, measured from the map's first display. It only knows the labeler's API
 // (labeler/human_server.h): GET /api/map, GET /api/image/ID, POST /api/ranking, authorised by
@@ -7,6 +9,7 @@
 import createScatterplot from 'regl-scatterplot';
 
 import { ClusterBoard, PALETTE, UNASSIGNED } from './clusters.js';
+import { compare, startComparing } from './compare.js';
 
 const $ = (id) => document.getElementById(id);
 const THUMBNAILS = 5;
@@ -362,4 +365,20 @@ function wire() {
   waitForMap();
 }
 
-wire();
+// the task the labeler serves: a map to rank (the labeling page's own) or pairs to compare
+async function start() {
+  let task = 'rank';
+  try {
+    const res = await fetch('/api/task', { cache: 'no-store' });
+    if (res.ok) task = (await res.json()).task ?? 'rank';
+  } catch (e) {
+    setMessage(`Could not reach the labeler (${e.message})`, true);
+  }
+  if (task === 'compare') {
+    window.clrvis = { compare };  // for the browser test: read-only use
+    return startComparing();
+  }
+  wire();
+}
+
+start();

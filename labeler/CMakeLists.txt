@@ -41,9 +41,10 @@ add_test(NAME labeler_lasso_plan_test COMMAND ${NODE_EXECUTABLE} --test ${web_di
 
 # the labeler's logic: frames and maps in, feedback out, on an injected clock (no DDS)
 clrvis_library(clrvis_labeler_loop
-  SOURCES labeler_loop.cc
+  SOURCES labeler_loop.cc person_comparisons.cc
   DEPS clrvis_labeler clrvis_labeler_web clrvis_nn)
-clrvis_test(labeler_loop_test SOURCES labeler_loop_test.cc DEPS clrvis_labeler_loop)
+clrvis_test(labeler_loop_test SOURCES labeler_loop_test.cc person_comparisons_test.cc
+  DEPS clrvis_labeler_loop)
 
 # the node: the loop wired to DDS and the page
 clrvis_library(clrvis_labeler_node

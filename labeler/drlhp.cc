@@ -75,23 +75,30 @@ StatusOr<ComparisonSet> DrlhpLabel(const std::vector<LabeledState>& states, int6
   return set;
 }
 
-StatusOr<ComparisonSet> DrlhpLabelByDisagreement(const std::vector<LabeledState>& states,
-                                                 const std::vector<std::vector<float>>& predicted,
-                                                 int64_t count, int candidates,
-                                                 const TeacherConfig& teacher, double seconds_each,
-                                                 uint32_t round, const std::string& labeler_id,
-                                                 std::mt19937_64* rng) {
-  CLRVIS_RETURN_IF_ERROR(CheckAsk(states, count, teacher));
+std::vector<std::pair<size_t, size_t>> UniformPairs(size_t states, int64_t count,
+                                                    std::mt19937_64* rng) {
+  std::vector<std::pair<size_t, size_t>> pairs;
+  if (states < 2) return pairs;
+  for (int64_t k = 0; k < count; ++k) pairs.push_back(DrawPair(states, rng));
+  return pairs;
+}
+
+StatusOr<std::vector<std::pair<size_t, size_t>>> DisputedPairs(
+    const std::vector<std::vector<float>>& predicted, int64_t count, int candidates,
+    std::mt19937_64* rng) {
   if (predicted.size() < 2) {
     return InvalidArgument("query selection by disagreement needs an ensemble of 2 or more, not " +
                            std::to_string(predicted.size()));
   }
+  const size_t states = predicted[0].size();
   for (const std::vector<float>& member : predicted) {
-    if (member.size() != states.size()) {
-      return InvalidArgument("a member predicted " + std::to_string(member.size()) +
-                             " rewards for " + std::to_string(states.size()) + " states");
+    if (member.size() != states) {
+      return InvalidArgument("the members predicted " + std::to_string(member.size()) + " and " +
+                             std::to_string(states) + " rewards");
     }
   }
+  if (states < 2) return InvalidArgument("DRLHP needs at least two states to compare");
+  if (count < 1) return InvalidArgument("DRLHP asked for " + std::to_string(count) + " pairs");
   if (candidates < 1 || candidates > kMaxCandidatesPerQuery) {
     return InvalidArgument("candidates per query must be 1.." +
                            std::to_string(kMaxCandidatesPerQuery));
@@ -101,7 +108,7 @@ StatusOr<ComparisonSet> DrlhpLabelByDisagreement(const std::vector<LabeledState>
   std::vector<double> variance(drawn);
   const double members = static_cast<double>(predicted.size());
   for (size_t q = 0; q < drawn; ++q) {
-    pairs[q] = DrawPair(states.size(), rng);
+    pairs[q] = DrawPair(states, rng);
     double sum = 0, squares = 0;
     for (const std::vector<float>& r : predicted) {
       const double p = 1.0 / (1.0 + std::exp(-(static_cast<double>(r[pairs[q].first]) -
@@ -117,11 +124,27 @@ StatusOr<ComparisonSet> DrlhpLabelByDisagreement(const std::vector<LabeledState>
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(),
                    [&variance](size_t x, size_t y) { return variance[x] > variance[y]; });
+  std::vector<std::pair<size_t, size_t>> disputed;
+  for (int64_t k = 0; k < count; ++k) disputed.push_back(pairs[order[static_cast<size_t>(k)]]);
+  return disputed;
+}
+
+StatusOr<ComparisonSet> DrlhpLabelByDisagreement(const std::vector<LabeledState>& states,
+                                                 const std::vector<std::vector<float>>& predicted,
+                                                 int64_t count, int candidates,
+                                                 const TeacherConfig& teacher, double seconds_each,
+                                                 uint32_t round, const std::string& labeler_id,
+                                                 std::mt19937_64* rng) {
+  CLRVIS_RETURN_IF_ERROR(CheckAsk(states, count, teacher));
+  if (!predicted.empty() && predicted[0].size() != states.size()) {
+    return InvalidArgument("a member predicted " + std::to_string(predicted[0].size()) +
+                           " rewards for " + std::to_string(states.size()) + " states");
+  }
+  CLRVIS_ASSIGN_OR_RETURN(const auto pairs, DisputedPairs(predicted, count, candidates, rng));
   ComparisonSet set;
   set.round = round;
   set.labeler_id = labeler_id;
-  for (int64_t k = 0; k < count; ++k) {
-    const auto [a, b] = pairs[order[static_cast<size_t>(k)]];
+  for (const auto& [a, b] : pairs) {
     const float preference =
         Preference(teacher, states[a].oracle_reward - states[b].oracle_reward, rng);
     set.pairs.push_back({states[a].id, states[b].id, preference});

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/feedback.h"
@@ -47,6 +48,14 @@ StatusOr<ComparisonSet> DrlhpLabel(const std::vector<LabeledState>& states, int6
 // count most disputed (a tie: the one drawn first) are labelled by the teacher, in that order.
 // predicted[k][i] is member k's reward of states[i]; at least 2 members.
 constexpr int kMaxCandidatesPerQuery = 1000;
+// The pairs alone (indices into the states), for a person to compare: `count` uniform pairs of
+// distinct states, as DrlhpLabel draws them; and the `count` most disputed of candidates x
+// count, as DrlhpLabelByDisagreement picks them (predicted[k][i]: member k's reward of state i).
+std::vector<std::pair<size_t, size_t>> UniformPairs(size_t states, int64_t count,
+                                                    std::mt19937_64* rng);
+StatusOr<std::vector<std::pair<size_t, size_t>>> DisputedPairs(
+    const std::vector<std::vector<float>>& predicted, int64_t count, int candidates,
+    std::mt19937_64* rng);
 StatusOr<ComparisonSet> DrlhpLabelByDisagreement(const std::vector<LabeledState>& states,
                                                  const std::vector<std::vector<float>>& predicted,
                                                  int64_t count, int candidates,

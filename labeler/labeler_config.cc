@@ -47,7 +47,6 @@ Status DrlhpLabelerConfig::Validate(const std::string& file) const {
 Status HumanLabelerConfig::Validate(const std::string& file) const {
   if (port < 0 || port > 65535) return FieldError(file, "labeler.human.port", "0..65535");
   if (host.empty()) return FieldError(file, "labeler.human.host", "an address to bind");
-  if (log_file.empty()) return FieldError(file, "labeler.human.log_file", "a file name");
   if (!token.empty() && token.size() < 32) {
     return FieldError(file, "labeler.human.token",
                       "at least 32 characters (or none: a random one each session)");
@@ -56,6 +55,7 @@ Status HumanLabelerConfig::Validate(const std::string& file) const {
 }
 
 void ReadFields(YamlFields* f, HumanLabelerConfig* out) {
+  f->Read("task", &out->task, {{"rank", HumanTask::kRank}, {"compare", HumanTask::kCompare}});
   f->Read("host", &out->host);
   f->Read("allow_remote", &out->allow_remote);
   f->Read("port", &out->port);

@@ -35,15 +35,25 @@ struct DrlhpLabelerConfig {
 };
 void ReadFields(YamlFields* fields, DrlhpLabelerConfig* out);
 
-// A real person through the web page (labeler/human_server.h).
+// A real person through the web page: ranking clusters of the map (labeler/human_server.h), or,
+// for DRLHP with a person, comparing pairs of states (labeler/compare_server.h: the pairs as
+// labeler.drlhp picks them, its count and query selection)
+enum class HumanTask { kRank, kCompare };
 struct HumanLabelerConfig {
+  HumanTask task = HumanTask::kRank;
   std::string host = "127.0.0.1";  // loopback only unless set otherwise (and allow_remote)
   bool allow_remote = false;       // a host other machines can reach: plaintext HTTP, on purpose
   int port = 8765;                 // 0: any free port
   // empty: a new one per session (256 random bits), shown on the terminal only; a set one has
   // at least 32 characters and is never copied into the run folder
   std::string token;
-  std::string log_file = "human_rankings.jsonl";  // every accepted ranking, fsync'd first
+  // every accepted ranking (or answer), fsync'd first; empty: human_rankings.jsonl, or
+  // human_comparisons.jsonl for the compare task
+  std::string log_file;
+  std::string LogFile() const {
+    if (!log_file.empty()) return log_file;
+    return task == HumanTask::kCompare ? "human_comparisons.jsonl" : "human_rankings.jsonl";
+  }
   Status Validate(const std::string& file) const;
 };
 void ReadFields(YamlFields* fields, HumanLabelerConfig* out);
@@ -55,6 +65,11 @@ struct LabelerConfig {
   HumanLabelerConfig human;
   double frame_timeout_s = 30.0;  // wait this long for the frames a map names, then go on
   Status Validate(const std::string& file) const;
+  // DRLHP's pairs: its own labeler's, or a person comparing them
+  bool compares() const {
+    return kind == LabelerKind::kDrlhp ||
+           (kind == LabelerKind::kHuman && human.task == HumanTask::kCompare);
+  }
 };
 void ReadFields(YamlFields* fields, LabelerConfig* out);
 

@@ -42,7 +42,7 @@ void LabelerLoop::OnFrame(const LabelFrame& frame) {
 void LabelerLoop::OnMap(const StateMap& map) {
   if (static_cast<int64_t>(map.round) <= last_round_) return;  // old or repeated
   // a DRLHP labeler compares states and needs no positions: the embedder sends it none
-  const bool states_only = map.xy.empty() && options_.config.kind == LabelerKind::kDrlhp;
+  const bool states_only = map.xy.empty() && options_.config.compares();
   if (map.state_ids.empty() || !(map.has_positions() || states_only)) {
     ++malformed_maps_;
     return;
@@ -137,20 +137,7 @@ Status LabelerLoop::Answer(const StateMap& map, LabelerOutputs* outputs) {
                 static_cast<long long>(ranking.NumImpliedComparisons()), ranking.human_seconds);
     last_ranking_ = std::move(ranking);
   } else {
-    int64_t count = 0;
-    if (c.drlhp.mode == DrlhpMode::kEqualTime) {
-      count =
-          EqualTimeComparisons(c.drlhp.clrvis_seconds_per_round, c.drlhp.seconds_per_comparison);
-    } else {
-      // by the map's round, not by how many maps this process answered: a labeler restarted
-      // with a resumed run starts at a later round
-      const size_t round = map.round;
-      count = round < schedule_.size() ? schedule_[round] : 0;
-    }
-    if (count < 1) {  // the learner would wait for them (configs with such rounds are refused)
-      return FailedPrecondition("the DRLHP schedule gives round " + std::to_string(map.round) +
-                                " no comparisons");
-    }
+    CLRVIS_ASSIGN_OR_RETURN(const int64_t count, PairsAsked(map.round));
     std::vector<LabeledState> states;
     for (const MapPoint& p : points) states.push_back({p.state_id, p.oracle_reward});
     // the round's own stream: a restarted labeler draws the pairs one that never stopped would
@@ -207,7 +194,60 @@ StatusOr<std::vector<std::vector<float>>> LabelerLoop::MembersRewards(
   return predicted;
 }
 
+StatusOr<int64_t> LabelerLoop::PairsAsked(uint32_t round) const {
+  const DrlhpLabelerConfig& d = options_.config.drlhp;
+  int64_t count = 0;
+  if (d.mode == DrlhpMode::kEqualTime) {
+    count = EqualTimeComparisons(d.clrvis_seconds_per_round, d.seconds_per_comparison);
+  } else {
+    // by the map's round, not by how many maps this process answered: a labeler restarted
+    // with a resumed run starts at a later round
+    count = round < schedule_.size() ? schedule_[round] : 0;
+  }
+  if (count < 1) {  // the learner would wait for them (configs with such rounds are refused)
+    return FailedPrecondition("the DRLHP schedule gives round " + std::to_string(round) +
+                              " no comparisons");
+  }
+  return count;
+}
+
+Status LabelerLoop::ShowPairs(const StateMap& map, LabelerOutputs* outputs) {
+  const DrlhpLabelerConfig& d = options_.config.drlhp;
+  CLRVIS_ASSIGN_OR_RETURN(const int64_t count, PairsAsked(map.round));
+  std::vector<LabeledState> states;
+  for (uint64_t id : map.state_ids) {
+    if (known_.count(id)) states.push_back({id, 0.0});  // a person never sees a reward
+  }
+  if (states.size() < 2) return InvalidArgument("a person needs at least two states to compare");
+  // the pairs DRLHP's own labeler would ask, from the round's own stream
+  std::mt19937_64 rng(SeedOf(options_.seed, "drlhp", {map.round}));
+  std::vector<std::pair<size_t, size_t>> pairs;
+  if (by_disagreement() && map.reward_model_version > 0) {
+    CLRVIS_ASSIGN_OR_RETURN(const std::vector<std::vector<float>> predicted,
+                            MembersRewards(states));
+    CLRVIS_ASSIGN_OR_RETURN(pairs, DisputedPairs(predicted, count, d.candidates, &rng));
+  } else {
+    pairs = UniformPairs(states.size(), count, &rng);
+  }
+  std::vector<std::pair<uint64_t, uint64_t>> ids;
+  std::unordered_map<uint64_t, ComparedState> shown;
+  for (const auto& [a, b] : pairs) {
+    ids.emplace_back(states[a].id, states[b].id);
+    for (uint64_t id : {states[a].id, states[b].id}) {
+      const Known& k = known_.at(id);
+      shown[id] = {k.png, k.state};
+    }
+  }
+  CLRVIS_RETURN_IF_ERROR(outputs->ShowPairsToPerson(map.round, std::move(ids), std::move(shown)));
+  shown_round_ = map.round;
+  shown_since_s_ = clock_->Seconds();
+  shown_at_ = std::time(nullptr);
+  ++answered_;
+  return Status::Ok();
+}
+
 Status LabelerLoop::Show(const StateMap& map, LabelerOutputs* outputs) {
+  if (options_.config.compares()) return ShowPairs(map, outputs);
   std::vector<HumanMapState> states;
   for (size_t i = 0; i < map.state_ids.size(); ++i) {
     auto it = known_.find(map.state_ids[i]);

@@ -14,8 +14,9 @@
 //   DRLHP's Comparisons (as many as the equal-time budget or the schedule gives the map's round,
 //   pairs drawn from the round's own random stream, uniformly or, with query_selection:
 //   disagreement, the most disputed by the reward model's members: labeler/drlhp.h), or for a
-//   person the map shown on the page. A round that cannot be answered is the loop's failure: the
-//   learner waits for it, so the node stops with the reason.
+//   person the map shown on the page (with labeler.human.task: compare, the pairs DRLHP's own
+//   labeler would ask, to compare on the page). A round that cannot be answered is the loop's
+//   failure: the learner waits for it, so the node stops with the reason.
 // - Reward models (OnRewardModel): selection by disagreement answers a map only with the reward
 //   model it names (the learner publishes it before it asks for the round); one that has not
 //   come within labeler.frame_timeout_s is the loop's failure (a restarted labeler gets it again:
@@ -40,6 +41,7 @@
 #include "core/sampling.h"
 #include "core/state_map.h"
 #include "core/status.h"
+#include "labeler/compare_server.h"
 #include "labeler/drlhp.h"
 #include "labeler/human_server.h"
 #include "labeler/labeler_config.h"
@@ -60,6 +62,10 @@ class LabelerOutputs {
   virtual Status SendComparisons(const ComparisonSet& set) = 0;
   // the human kind: the round's map on the page
   virtual Status ShowToPerson(uint32_t round, std::vector<HumanMapState> states) = 0;
+  // the human kind comparing (labeler.human.task: compare): the round's pairs on the page, the
+  // states they name with their frames and observations
+  virtual Status ShowPairsToPerson(uint32_t round, std::vector<std::pair<uint64_t, uint64_t>> pairs,
+                                   std::unordered_map<uint64_t, ComparedState> states) = 0;
 };
 
 // What the node knows of a person's rankings (set on the page's HTTP threads).
@@ -100,9 +106,13 @@ class LabelerLoop {
       : options_(options), clock_(clock) {}
   bool person() const { return options_.config.kind == LabelerKind::kHuman; }
   bool by_disagreement() const {
-    return options_.config.kind == LabelerKind::kDrlhp &&
+    return options_.config.compares() &&
            options_.config.drlhp.query_selection == QuerySelection::kDisagreement;
   }
+  // the comparisons DRLHP asks in `round` (its equal-time budget or its schedule's)
+  StatusOr<int64_t> PairsAsked(uint32_t round) const;
+  // a person comparing: the round's pairs on the page
+  Status ShowPairs(const StateMap& map, LabelerOutputs* outputs);
   // the map names a reward model this labeler needs and does not have yet
   bool WaitsForRewardModel(const StateMap& map) const;
   // each member's reward of each of `states` (known frames), by the reward model of the map

@@ -26,9 +26,18 @@ struct Sent : LabelerOutputs {
     shown.emplace_back(round, states.size());
     return Status::Ok();
   }
+  Status ShowPairsToPerson(uint32_t round, std::vector<std::pair<uint64_t, uint64_t>> pairs,
+                           std::unordered_map<uint64_t, ComparedState> states) override {
+    shown.emplace_back(round, states.size());
+    shown_pairs = std::move(pairs);
+    shown_states = std::move(states);
+    return Status::Ok();
+  }
   std::vector<ClusterRanking> rankings;
   std::vector<ComparisonSet> comparisons;
   std::vector<std::pair<uint32_t, size_t>> shown;
+  std::vector<std::pair<uint64_t, uint64_t>> shown_pairs;
+  std::unordered_map<uint64_t, ComparedState> shown_states;
 };
 
 LabelFrame Frame(uint32_t round, uint64_t id) {
@@ -75,6 +84,7 @@ class LabelerLoopTest : public ::testing::Test {
 
   ManualClock clock_;
   Sent sent_;
+  PersonProgress progress_;
 };
 
 TEST_F(LabelerLoopTest, AnswersAMapOnceItsFramesAreInAndEachRoundOnce) {
@@ -231,6 +241,42 @@ TEST_F(LabelerLoopTest, DrlhpByDisagreementWaitsForTheMapsRewardModel) {
   EXPECT_FALSE(failed.ok());
   EXPECT_NE(failed.message().find("reward model v4, which did not come"), std::string::npos)
       << failed.ToString();
+}
+
+// A person comparing is shown the pairs DRLHP's own labeler asks of the same map, with the
+// frames and observations of the states they name (and no reward)
+TEST_F(LabelerLoopTest, APersonComparesThePairsDrlhpWouldAsk) {
+  auto drlhp = Make(LabelerKind::kDrlhp);
+  LabelerLoopOptions o;
+  o.config.kind = LabelerKind::kHuman;
+  o.config.human.task = HumanTask::kCompare;
+  o.config.frame_timeout_s = 30;
+  o.env = "reacher";
+  auto person = std::move(LabelerLoop::Create(o, &clock_)).value();
+  const StateMap map = Map(0, 100, /*positions=*/false);
+  for (LabelerLoop* loop : {drlhp.get(), person.get()}) {
+    for (uint64_t id : map.state_ids) {
+      LabelFrame f = Frame(0, id);
+      f.image_png = {0x89, 'P', 'N', 'G', static_cast<uint8_t>(id)};
+      loop->OnFrame(f);
+    }
+    loop->OnMap(map);  // no positions: fine for both
+    ASSERT_TRUE(loop->Tick(&sent_).ok());
+  }
+  ASSERT_EQ(sent_.comparisons.size(), 1u);   // DRLHP's own, labelled from the oracle
+  ASSERT_EQ(sent_.shown_pairs.size(), 15u);  // the person's: the same equal-time budget
+  for (size_t k = 0; k < 15; ++k) {
+    EXPECT_EQ(sent_.shown_pairs[k].first, sent_.comparisons[0].pairs[k].first) << k;
+    EXPECT_EQ(sent_.shown_pairs[k].second, sent_.comparisons[0].pairs[k].second) << k;
+    for (uint64_t id : {sent_.shown_pairs[k].first, sent_.shown_pairs[k].second}) {
+      ASSERT_EQ(sent_.shown_states.count(id), 1u);
+      EXPECT_EQ(sent_.shown_states.at(id).png.back(), static_cast<uint8_t>(id));
+      EXPECT_EQ(sent_.shown_states.at(id).state, Frame(0, id).state);
+    }
+  }
+  EXPECT_NE(person->Report(&progress_).detail.find("on the page: waiting for a person"),
+            std::string::npos)
+      << person->Report(&progress_).detail;
 }
 
 // On DRLHP's schedule the count is the map's round's: a labeler that first sees round 3 (started

@@ -19,6 +19,7 @@ constexpr int kParticipants = 4;
 
 LabelerNode::~LabelerNode() {
   server_.reset();  // stops the HTTP threads before anything they use goes
+  compare_server_.reset();
   beacon_.reset();
 }
 
@@ -26,9 +27,23 @@ StatusOr<std::unique_ptr<LabelerNode>> LabelerNode::Create(const LabelerNodeOpti
   std::unique_ptr<LabelerNode> node(new LabelerNode(o));
   CLRVIS_ASSIGN_OR_RETURN(node->loop_, LabelerLoop::Create(o, &node->clock_));
   CLRVIS_RETURN_IF_ERROR(node->Connect(o.dds.discovery_restarts));
-  if (o.config.kind == LabelerKind::kHuman) {
+  if (o.config.kind == LabelerKind::kHuman && o.config.human.task == HumanTask::kCompare) {
     const HumanLabelerConfig& h = o.config.human;
-    CLRVIS_ASSIGN_OR_RETURN(node->ranking_log_, RankingLogWriter::Open(h.log_file, o.env));
+    CLRVIS_ASSIGN_OR_RETURN(node->person_comparisons_,
+                            PersonComparisons::Open(h.LogFile(), o.env, o.labeler_id));
+    CompareServerOptions server;
+    server.host = h.host;
+    server.port = h.port;
+    server.token = o.token.empty() ? h.token : o.token;
+    server.allow_remote = h.allow_remote;
+    LabelerNode* self = node.get();
+    CLRVIS_ASSIGN_OR_RETURN(node->compare_server_,
+                            HumanCompareServer::Start(server, [self](const PairAnswer& a) {
+                              return self->TakeHumanAnswer(a);
+                            }));
+  } else if (o.config.kind == LabelerKind::kHuman) {
+    const HumanLabelerConfig& h = o.config.human;
+    CLRVIS_ASSIGN_OR_RETURN(node->ranking_log_, RankingLogWriter::Open(h.LogFile(), o.env));
     HumanServerOptions server;
     server.host = h.host;
     server.port = h.port;
@@ -126,6 +141,42 @@ Status LabelerNode::ShowToPerson(uint32_t round, std::vector<HumanMapState> stat
   return Status::Ok();
 }
 
+Status LabelerNode::ShowPairsToPerson(uint32_t round,
+                                      std::vector<std::pair<uint64_t, uint64_t>> pairs,
+                                      std::unordered_map<uint64_t, ComparedState> states) {
+  CLRVIS_ASSIGN_OR_RETURN(PersonComparisons::Shown shown, person_comparisons_->Show(round, pairs));
+  const size_t count = pairs.size();
+  compare_server_->SetPairs(round, std::move(pairs), std::move(states), shown.answered);
+  if (shown.complete) return PublishPersonsComparisons(*shown.complete);  // answered before
+  std::printf("labeler: round %u: %zu pairs are on the page (%zu answered before): %s\n", round,
+              count, shown.answered.size(), compare_server_->Address().c_str());
+  std::fflush(stdout);
+  return Status::Ok();
+}
+
+// Called on an HTTP thread, one answer at a time: first to disk, then (the round's last) to DDS.
+Status LabelerNode::TakeHumanAnswer(const PairAnswer& answer) {
+  auto taken = person_comparisons_->Take(answer);
+  if (!taken.ok()) {
+    std::lock_guard<std::mutex> lock(log_failure_mutex_);
+    log_failure_ = Status(taken.status().code(), "round " + std::to_string(answer.round) +
+                                                     ": a person's answer could not be logged: " +
+                                                     taken.status().message());
+    return taken.status();
+  }
+  if (!taken->has_value()) return Status::Ok();
+  return PublishPersonsComparisons(**taken);
+}
+
+Status LabelerNode::PublishPersonsComparisons(const ComparisonSet& set) {
+  ranked_round_ = std::max<int64_t>(ranked_round_.load(), set.round);
+  CLRVIS_RETURN_IF_ERROR(comparisons_->Write(ToMessage(set)));
+  std::printf("labeler: round %u compared by a person: %zu comparisons, %.1f s\n", set.round,
+              set.pairs.size(), set.human_seconds);
+  std::fflush(stdout);
+  return Status::Ok();
+}
+
 // Called on an HTTP thread, one ranking at a time: first to disk, then to DDS.
 Status LabelerNode::PublishHumanRanking(const ClusterRanking& r, const StateObservations& states) {
   if (Status logged = ranking_log_->Append(r, states); !logged.ok()) {
@@ -145,9 +196,11 @@ Status LabelerNode::PublishHumanRanking(const ClusterRanking& r, const StateObse
 }
 
 NodeReport LabelerNode::Report() const {
-  const PersonProgress person{ranked_round_.load(), rankings_logged_.load(),
-                              server_ ? server_->port() : 0};
-  NodeReport r = loop_->Report(server_ ? &person : nullptr);
+  const PersonProgress person{
+      ranked_round_.load(),
+      person_comparisons_ ? person_comparisons_->answers_logged() : rankings_logged_.load(),
+      page_port()};
+  NodeReport r = loop_->Report(page_port() > 0 ? &person : nullptr);
   dds::AddPeerWaiting(*peers_, &r);
   r.Add("impersonations", gate_.impersonations());
   r.Add("foreign_frames", gate_.foreign());

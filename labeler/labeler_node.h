@@ -8,7 +8,10 @@
 // - A person's ranking (submitted on an HTTP thread) is appended with the observations of the
 //   states it ranks to labeler.human.log_file (core/ranking_log.h: on disk before the person is
 //   told it was received, so a ranking a person gave is never lost, even if the learner never
-//   got it), then published. One that cannot be logged stops the node with the reason.
+//   got it), then published. One that cannot be logged stops the node with the reason. A person
+//   comparing (labeler.human.task: compare) answers the round's pairs on the comparison page;
+//   each answer is logged first (labeler/person_comparisons.h) and the round's comparisons are
+//   published once its last pair is answered.
 // - Its NodeStatus (core/dds/status_beacon.h) is the loop's report with the gate's and the
 //   participant's counters and the peer watch's wait.
 // - Discovery that recovers (core/dds/peer_watch.h): a role not met within
@@ -31,6 +34,7 @@
 #include "core/ranking_log.h"
 #include "labeler/human_server.h"
 #include "labeler/labeler_loop.h"
+#include "labeler/person_comparisons.h"
 
 namespace clrvis {
 
@@ -47,7 +51,9 @@ class LabelerNode : private LabelerOutputs {
   int answered() const { return loop_->answered(); }
   NodeReport Report() const;
   // the web page's address with its token (human kind), empty otherwise: for a terminal only
-  std::string url() const { return server_ ? server_->Url() : std::string(); }
+  std::string url() const {
+    return server_ ? server_->Url() : compare_server_ ? compare_server_->Url() : std::string();
+  }
 
  private:
   explicit LabelerNode(const LabelerNodeOptions& options) : options_(options) {}
@@ -58,7 +64,16 @@ class LabelerNode : private LabelerOutputs {
   Status SendRanking(const ClusterRanking& ranking) override;
   Status SendComparisons(const ComparisonSet& set) override;
   Status ShowToPerson(uint32_t round, std::vector<HumanMapState> states) override;
+  Status ShowPairsToPerson(uint32_t round, std::vector<std::pair<uint64_t, uint64_t>> pairs,
+                           std::unordered_map<uint64_t, ComparedState> states) override;
   Status PublishHumanRanking(const ClusterRanking& ranking, const StateObservations& states);
+  // a person's answer on the comparison page (an HTTP thread): logged, and the round's
+  // comparisons published once its last pair is answered
+  Status TakeHumanAnswer(const PairAnswer& answer);
+  Status PublishPersonsComparisons(const ComparisonSet& set);
+  int page_port() const {
+    return server_ ? server_->port() : compare_server_ ? compare_server_->port() : 0;
+  }
 
   LabelerNodeOptions options_;
   SteadyClock clock_;
@@ -82,10 +97,12 @@ class LabelerNode : private LabelerOutputs {
   // the last round a person ranked, and the rankings logged (set on an HTTP thread)
   std::atomic<int64_t> ranked_round_{-1};
   std::atomic<uint64_t> rankings_logged_{0};
-  std::unique_ptr<RankingLogWriter> ranking_log_;  // the human kind only
+  std::unique_ptr<RankingLogWriter> ranking_log_;          // the human kind, ranking
+  std::unique_ptr<PersonComparisons> person_comparisons_;  // the human kind, comparing
   std::unique_ptr<dds::StatusBeacon> beacon_;
   // last: destroyed first, so no HTTP thread can reach the log or the writers after them
   std::unique_ptr<HumanLabelServer> server_;
+  std::unique_ptr<HumanCompareServer> compare_server_;
 };
 
 }  // namespace clrvis

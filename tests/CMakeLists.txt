@@ -76,8 +76,9 @@ add_dependencies(labeler_page_test clrvis)
 # the comparison page (DRLHP with a person) in Debian's Chromium against its real server
 # (labeler/web/test/compare_driver.mjs)
 clrvis_test(compare_page_test SOURCES compare_page_test.cc
-  DEPS clrvis_actors clrvis_labeler_web clrvis_test_support LABELS integration browser)
+  DEPS clrvis_dds clrvis_actors clrvis_labeler_web clrvis_test_support LABELS integration browser)
 target_compile_definitions(compare_page_test PRIVATE CLRVIS_NODE="${NODE_EXECUTABLE}")
+add_dependencies(compare_page_test clrvis)
 
 # the run's dashboard in Debian's Chromium, on a live run (deploy/dashboard/page/test/dashboard_driver.mjs)
 clrvis_test(dashboard_page_test SOURCES dashboard_page_test.cc

@@ -4,10 +4,13 @@
 // first answered is refused. Every answer reaches the sink once, in order, is logged durably
 // with both states' observations, and the round's comparisons are made of the log (skip left
 // out; every answer's seconds counted). The screenshot is kept in the build tree
-// (tests/artifacts/compare_page.png).
+// (tests/artifacts/compare_page.png). And the same through the labeler node over DDS: a DRLHP
+// round's map of states, the person's answers, the round's Comparisons out.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -15,6 +18,8 @@
 #include "actors/env.h"
 #include "actors/renderer.h"
 #include "core/comparison_log.h"
+#include "core/dds/endpoint.h"
+#include "core/dds/feedback_msg.h"
 #include "core/files.h"
 #include "core/image.h"
 #include "labeler/compare_server.h"
@@ -122,6 +127,81 @@ TEST(ComparePageTest, APersonComparesPairsInARealBrowser) {
   EXPECT_EQ(set.pairs[3].first, pairs[4].first);
   EXPECT_NEAR(set.human_seconds, seconds, 1e-9);
   EXPECT_TRUE(set.Validate().ok()) << set.Validate().ToString();
+}
+
+// DRLHP with a person through the labeler node: a round's frames and its map of states alone
+// over DDS to `clrvis labeler` (labeler.kind: human, task: compare); the person answers the 5
+// pairs of its equal-time budget on the page; the round's Comparisons arrive over DDS, made of
+// the answers, which were logged first.
+TEST(ComparePageTest, APersonComparesForADrlhpRunThroughTheLabelerNode) {
+  ASSERT_EQ(access("/usr/bin/chromium", X_OK), 0) << "Debian's chromium is needed";
+  const std::string tag = std::to_string(getpid());
+  const std::string config = ::testing::TempDir() + "/compare_node_" + tag + ".yaml";
+  const std::string log = ::testing::TempDir() + "/compare_node_" + tag + ".jsonl";
+  const std::string result_file = ::testing::TempDir() + "/compare_node_result_" + tag + ".json";
+  unlink(log.c_str());
+  const int port = 20000 + static_cast<int>((getpid() + 4271) % 20000);
+  const std::string token = "t0ken-of-the-compare-node-test-0123456789";
+  std::ofstream(config) << "env: {name: reacher}\nlabeler:\n  kind: human\n  human: {task: "
+                           "compare, port: "
+                        << port << ", token: " << token << ", log_file: " << log
+                        << "}\n  drlhp: {clrvis_seconds_per_round: 15}\n";
+  const int domain = testing::UniqueDomainId() + 15;
+  dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.partition = testing::UniquePartition();
+  auto participant = std::move(dds::Participant::Create(o)).value();
+  auto frames = std::move(dds::Writer<msg::LabelFrame>::Create(participant.get())).value();
+  auto maps = std::move(dds::Writer<msg::StateMap>::Create(participant.get())).value();
+  auto comparisons = std::move(dds::Reader<msg::Comparisons>::Create(participant.get())).value();
+  auto node = testing::StartProcess({testing::BuiltProgram("deploy/clrvis"), "labeler", "--config",
+                                     config, "--domain", std::to_string(domain), "--partition",
+                                     testing::UniquePartition()});
+  ASSERT_TRUE(node.has_value());
+  ASSERT_TRUE(frames->WaitForReaders(1, 30s).ok());
+  ASSERT_TRUE(maps->WaitForReaders(1, 30s).ok());
+  msg::StateMap map;
+  map.round(kRound);
+  std::vector<uint64_t> ids;
+  for (const auto& [id, state] : States()) {
+    msg::LabelFrame f;
+    f.round(kRound);
+    f.state_id(id);
+    f.state(state.state);
+    f.oracle_reward(0.f);
+    f.image_png(state.png);
+    ASSERT_TRUE(frames->Write(f).ok());
+    ids.push_back(id);
+  }
+  std::sort(ids.begin(), ids.end());
+  map.state_ids(ids);  // no positions: DRLHP's pairs need none
+  ASSERT_TRUE(frames->WaitForAcknowledgments(10s).ok());
+  ASSERT_TRUE(maps->Write(map).ok());
+  auto driver = testing::StartProcess(
+      {CLRVIS_NODE, std::string(CLRVIS_SOURCE_DIR) + "/labeler/web/test/compare_driver.mjs",
+       "--url", "http://127.0.0.1:" + std::to_string(port) + "/?token=" + token, "--choices",
+       "left,right,equal,left,right", "--screenshot",
+       ::testing::TempDir() + "/compare_node_" + tag + ".png", "--out", result_file});
+  ASSERT_TRUE(driver.has_value());
+  ASSERT_EQ(driver->Wait(120s), std::optional<int>(0)) << "the compare driver failed (its stderr)";
+  msg::Comparisons m;
+  ASSERT_TRUE(comparisons->TakeWithin(10s, &m).ok());
+  const ComparisonSet set = FromMessage(m);
+  ASSERT_TRUE(set.Validate().ok()) << set.Validate().ToString();
+  EXPECT_EQ(set.round, kRound);
+  ASSERT_EQ(set.pairs.size(), 5u);
+  const std::vector<float> preference = {1.f, 0.f, 0.5f, 1.f, 0.f};
+  const nlohmann::json result = nlohmann::json::parse(std::ifstream(result_file));
+  for (size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(set.pairs[k].preference, preference[k]) << k;
+    EXPECT_EQ(std::to_string(set.pairs[k].first), result["answers"][k]["first"]) << k;
+  }
+  EXPECT_GT(set.human_seconds, 0);
+  const auto logged = LoggedAnswersOf(log, kRound);
+  ASSERT_TRUE(logged.ok()) << logged.status().ToString();
+  EXPECT_EQ(logged->size(), 5u);  // every answer logged before the set went out
+  node->Signal(SIGINT);
+  EXPECT_EQ(node->Wait(20s), std::optional<int>(0));
 }
 
 }  // namespace

@@ -119,7 +119,7 @@ int RunEmbedder(const NodeArgs& args) {
         o.seed = config.env.seed + args.seed;
         o.map_dir = args.map_dir;
         o.checkpoint = args.checkpoint;
-        o.positions = config.labeler.kind != LabelerKind::kDrlhp;  // DRLHP needs the states only
+        o.positions = !config.labeler.compares();  // DRLHP's pairs need the states only
         o.dds = dds::ParticipantOptionsFor(config.dds, config.security, args.dds, "embedder");
         o.dds.discovery_restarts = restarts;
         return EmbedderNode::Create(o);

@@ -25,8 +25,8 @@ Status RunConfig::Validate() const {
                       "at least learner.rounds - 1 = " + std::to_string(learner.rounds - 1) +
                           ", got " + std::to_string(schedule.rounds));
   }
-  if (labeler.kind == LabelerKind::kDrlhp &&
-      labeler.drlhp.query_selection == QuerySelection::kDisagreement && reward_model.ensemble < 2) {
+  if (labeler.compares() && labeler.drlhp.query_selection == QuerySelection::kDisagreement &&
+      reward_model.ensemble < 2) {
     // the members' disagreement picks the queries: one model has none
     return FieldError(file, "reward_model.ensemble",
                       "2 or more members for labeler.drlhp.query_selection: disagreement, got " +

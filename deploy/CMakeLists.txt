@@ -24,7 +24,7 @@ target_link_libraries(clrvis_deploy INTERFACE clrvis_run clrvis_experiment clrvi
 # the binary: cli/ holds its main and one file per command (wiring only)
 add_executable(clrvis cli/clrvis_main.cc cli/cmd_env.cc cli/cmd_oracle.cc cli/cmd_tsne.cc
   cli/cmd_nodes.cc cli/cmd_calibrate.cc cli/cmd_run.cc cli/cmd_experiment.cc
-  cli/experiment_outputs.cc cli/cmd_capture.cc cli/cmd_record.cc cli/cmd_replay.cc cli/cmd_behaviour.cc cli/cmd_human_time.cc
+  cli/experiment_outputs.cc cli/cmd_capture.cc cli/cmd_record.cc cli/cmd_replay.cc cli/cmd_behaviour.cc cli/cmd_human_time.cc cli/human_time_rounds.cc cli/human_time_compare.cc
   cli/cmd_security.cc cli/cmd_status.cc cli/cmd_tables.cc cli/cli_options.cc)
 target_compile_options(clrvis PRIVATE ${CLRVIS_WARNINGS})
 # `clrvis human-time` runs the scripted person of labeler/web/tools with Node.js

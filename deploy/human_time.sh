@@ -3,8 +3,10 @@
 # deploy/configs/ENV.yaml (seed SEED) recorded by `clrvis record` (its LabelFrames and
 # StateMaps), then `clrvis human-time` has a scripted person in the labeling page (Chromium)
 # give the simulated human's ranking of ROUNDS of its maps for each M of MS, and converts the
-# operations to seconds. Writes results/human_time/ENV/{rankings,table}.csv and
-# results/human_time/table.csv (every env).
+# operations to seconds; then has a scripted person answer PAIRS (20) of DRLHP's pairs of each
+# of those rounds on the comparison page (`clrvis human-time --compare`). Writes
+# results/human_time/ENV/{rankings,table}.csv, results/human_time/ENV/compare/, and
+# results/human_time/table.csv and compare_table.csv (every env).
 #   ENVS="reacher swimmer half_cheetah" MS=4,6,8,12,16 ROUNDS=0,3,7 SEED=0 deploy/human_time.sh
 # A finished env's capture in runs/human-time-ENV/ is reused.
 set -euo pipefail
@@ -42,9 +44,16 @@ for env in ${ENVS:-reacher swimmer half_cheetah}; do
   "$clrvis" human-time "$work/frames.mcap" --config "$work/config.yaml" --ranked-clusters "$ms" \
     --rounds "$rounds" --out "results/human_time/$env"
   echo "human_time.sh: $env ranked in $(($(date +%s) - start)) s"
+  # DRLHP's comparisons by the same model: PAIRS pairs of each of ROUNDS on the comparison page
+  "$clrvis" human-time "$work/frames.mcap" --config "$work/config.yaml" --compare \
+    --pairs "${PAIRS:-20}" --rounds "$rounds" --out "results/human_time/$env/compare"
 done
 {
   echo "env,ranked_clusters,rankings,mean_s,sd_s,median_s,min_s,max_s"
   for t in results/human_time/*/table.csv; do tail -n +2 "$t"; done
 } > results/human_time/table.csv
-echo "human_time.sh: results/human_time/table.csv"
+{
+  echo "env,rounds,pairs_per_round,mean_s,sd_s,min_s,max_s"
+  for t in results/human_time/*/compare/compare_table.csv; do tail -n +2 "$t"; done
+} > results/human_time/compare_table.csv
+echo "human_time.sh: results/human_time/table.csv, results/human_time/compare_table.csv"

@@ -26,6 +26,10 @@
 # results/ENV-ablation/; MODE=noise CLRVis with a simulated human who errs at NOISE (percent,
 # default "0,10,20,30"; NOISE_KIND swap, mix or both), beside DRLHP, into results/ENV-noise/:
 #   MODE=ablation ENVS="reacher half_cheetah" deploy/reproduce.sh
+# COMPARISON_SECONDS=S charges (and budgets) a DRLHP comparison S seconds instead of the
+# paper's 3 (`--comparison-seconds`; the human-time model's is results/human_time/
+# compare_table.csv): both methods by one time model, into results/ENV-MODE-modelled/:
+#   COMPARISON_SECONDS=5.35 ENVS="reacher half_cheetah" deploy/reproduce.sh
 # After each environment, seed 0 is run again into runs/rerun-ENV-MODE/ and its rows must be
 # the experiment's byte for byte (RERUN_CHECK=0 skips it); at the end results/README.md's tables
 # are made again from the CSVs (`clrvis tables --readme results/README.md`).
@@ -70,6 +74,10 @@ reuse() {  # FROM OUT NAME...: FROM's finished jobs NAME-sK (NAME a glob) with K
     done
   done
 }
+if [[ -n ${COMPARISON_SECONDS:-} ]]; then
+  extra+=(--comparison-seconds "$COMPARISON_SECONDS")
+  suffix=$suffix-modelled name=$name-modelled
+fi
 for env in ${ENVS:-reacher swimmer half_cheetah}; do
   out=runs/experiment-$env$name
   start=$(date +%s)
@@ -81,6 +89,8 @@ for env in ${ENVS:-reacher swimmer half_cheetah}; do
     reuse runs/experiment-$env-short "$out" clrvis oracle
   elif [[ $mode == ablation || $mode == noise ]]; then
     reuse runs/experiment-$env-short "$out" clrvis drlhp
+  elif [[ -n ${COMPARISON_SECONDS:-} ]]; then  # short: CLRVis and the oracle are the same
+    reuse runs/experiment-$env-short "$out" clrvis oracle
   fi
   modelled=()
   if [[ $mode == break-even && -f results/human_time/$env/table.csv ]]; then

@@ -57,7 +57,9 @@ StatusOr<std::vector<PageOperation>> OperationsFromJson(const std::string& json,
     };
     PageOperation p;
     const std::string op = o["op"];
-    if (op == "hover" || op == "click") {
+    if (op == "look") {
+      p.kind = PageOperation::Kind::kLook;
+    } else if (op == "hover" || op == "click") {
       p.kind = op == "hover" ? PageOperation::Kind::kHover : PageOperation::Kind::kClick;
       CLRVIS_RETURN_IF_ERROR(number("distance", kMaxPixels, &p.distance_px));
     } else if (op == "stroke") {
@@ -114,6 +116,9 @@ HumanTime ModelHumanTime(const std::vector<PageOperation>& operations, int ranke
         t.buttons += 2 * k.button;
         t.steering += k.steering_a + k.steering_b * o.steering_id;
         break;
+      case PageOperation::Kind::kLook:  // M (the comparison page's; a map shows no frame)
+        t.mental += k.mental;
+        break;
       case PageOperation::Kind::kType:  // H M K*n H
         t.keys += o.keys;
         t.homing += 2 * k.home;
@@ -123,6 +128,29 @@ HumanTime ModelHumanTime(const std::vector<PageOperation>& operations, int ranke
     }
   }
   t.mental += ranked_clusters * k.mental;  // ordering
+  return t;
+}
+
+StatusOr<ComparisonTime> ModelComparisonTime(const std::vector<PageOperation>& operations,
+                                             const KlmConstants& k) {
+  ComparisonTime t;
+  for (const PageOperation& o : operations) {
+    t.pointer_px += o.distance_px;
+    switch (o.kind) {
+      case PageOperation::Kind::kLook:  // M
+        ++t.looks;
+        t.mental += k.mental;
+        break;
+      case PageOperation::Kind::kClick:  // M P B B
+        ++t.clicks;
+        t.mental += k.mental;
+        t.pointing += k.point;
+        t.buttons += 2 * k.button;
+        break;
+      default:
+        return InvalidArgument("a comparison is looks and clicks, not a hover, stroke or typing");
+    }
+  }
   return t;
 }
 

@@ -14,6 +14,10 @@
 //                                        press, steer along the loop, release)
 //   type the order            H M K*n H (n keys with Enter; hand back to the mouse)
 //   order the clusters        M per ranked cluster (place each by its thumbnails)
+// A DRLHP comparison on the comparison page (labeler/compare_server.h), both frames on display:
+//   look at a frame           M         (judge the image; no pointing: it is shown, not hovered)
+//   answer                    M P B B   (decide and click the answer: a click, as above)
+// so a comparison is 3 M + P + 2 B = 5.35 s with CMN's operator times (ModelComparisonTime).
 // It is a model, not a measurement: `clrvis calibrate` replaces it with real people's times.
 #pragma once
 
@@ -40,7 +44,7 @@ struct KlmConstants {
 
 // One operation the scripted person performed in the page.
 struct PageOperation {
-  enum class Kind { kHover, kClick, kStroke, kType };
+  enum class Kind { kHover, kClick, kStroke, kType, kLook };
   Kind kind = Kind::kHover;
   double distance_px = 0;  // pointer travel to it (reported; P is a constant in KLM)
   double length_px = 0;    // a stroke's path length
@@ -63,5 +67,16 @@ struct HumanTime {
 };
 HumanTime ModelHumanTime(const std::vector<PageOperation>& operations, int ranked_clusters,
                          const KlmConstants& constants);
+
+// The seconds of a person's comparisons on the comparison page: looks and clicks only.
+struct ComparisonTime {
+  int looks = 0, clicks = 0;
+  double pointer_px = 0;
+  double mental = 0, pointing = 0, buttons = 0;
+  double Total() const { return mental + pointing + buttons; }
+};
+// An operation that is not a look or a click is an error (not a comparison page's).
+StatusOr<ComparisonTime> ModelComparisonTime(const std::vector<PageOperation>& operations,
+                                             const KlmConstants& constants);
 
 }  // namespace clrvis

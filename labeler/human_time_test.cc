@@ -106,6 +106,24 @@ std::vector<MapPoint> Blobs() {
   return points;
 }
 
+// A comparison: a look at each frame (M) and the answer's click (M P B B)
+TEST(HumanTimeModelTest, AComparisonIsTwoLooksAndAClick) {
+  auto ops = OperationsFromJson(
+      R"({"operations":[{"op":"look"},{"op":"look"},{"op":"click","distance":120}]})", "r.json");
+  ASSERT_TRUE(ops.ok()) << ops.status().ToString();
+  const KlmConstants k;
+  auto t = ModelComparisonTime(*ops, k);
+  ASSERT_TRUE(t.ok());
+  EXPECT_EQ(t->looks, 2);
+  EXPECT_EQ(t->clicks, 1);
+  EXPECT_DOUBLE_EQ(t->pointer_px, 120);
+  EXPECT_DOUBLE_EQ(t->Total(), 3 * k.mental + k.point + 2 * k.button);
+  EXPECT_NEAR(t->Total(), 5.35, 1e-12);
+  // a ranking's operations are not a comparison's
+  auto hover = OperationsFromJson(R"({"operations":[{"op":"hover","distance":1}]})", "r.json");
+  EXPECT_FALSE(ModelComparisonTime(*hover, k).ok());
+}
+
 TEST(HumanTimePlanTest, TheSimulatedHumansRankingWithSurveyAndInspectHovers) {
   const std::vector<MapPoint> points = Blobs();
   SimulatedHumanConfig config;

@@ -97,5 +97,33 @@ TEST(HumanTimePageTest, AScriptedPersonGivesTheSimulatedHumansRankingInTheRealPa
   EXPECT_FALSE(PathExists(bad_out));
 }
 
+// --compare: the scripted person answers DRLHP's pairs of both rounds on the comparison page as
+// the noise-free teacher would (the server checks each answer against the plan); a comparison
+// is two looks and a click: 3 M + P + 2 B = 5.35 s with CMN's operator times
+TEST(HumanTimePageTest, AScriptedPersonAnswersDrlhpsPairsOnTheComparisonPage) {
+  ASSERT_EQ(access("/usr/bin/chromium", X_OK), 0) << "Debian's chromium is needed";
+  const std::string out = ::testing::TempDir() + "/compare_time_" + std::to_string(getpid());
+  const std::string log = out + ".log";
+  auto run = testing::StartClrvis("human-time " + kCaptures + "round.mcap --config " + kCaptures +
+                                      "reacher.yaml --compare --pairs 6 --out " + out,
+                                  log);
+  ASSERT_TRUE(run.has_value());
+  ASSERT_EQ(run->Wait(300s), std::optional<int>(0)) << testing::ReadFile(log);
+  const auto rows = ReadCsv(out + "/comparisons.csv");
+  ASSERT_EQ(rows.size(), 2u) << testing::ReadFile(out + "/comparisons.csv");
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.at("pairs"), "6");
+    EXPECT_EQ(r.at("off_plan"), "0") << "the page's answers are not the teacher's";
+    EXPECT_EQ(r.at("looks"), "12");
+    EXPECT_EQ(r.at("clicks"), "6");
+    EXPECT_GT(std::stod(r.at("pointer_px")), 0);
+    EXPECT_NEAR(std::stod(r.at("seconds_per_comparison")), 5.35, 1e-9);
+  }
+  const auto table = ReadCsv(out + "/compare_table.csv");
+  ASSERT_EQ(table.size(), 1u);
+  EXPECT_EQ(table[0].at("rounds"), "2");
+  EXPECT_NEAR(std::stod(table[0].at("mean_s")), 5.35, 1e-9);
+}
+
 }  // namespace
 }  // namespace clrvis

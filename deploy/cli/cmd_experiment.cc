@@ -337,6 +337,11 @@ void AddExperimentCommand(CLI::App* app) {
                   "DRLHP's fit budget: epochs over its comparisons after each later round "
                   "(default: the paper's 2; with --drlhp-training paper)")
       ->check(CLI::Range(1, 10000));
+  cmd->add_option("--comparison-seconds", args->plan.comparison_seconds,
+                  "the seconds a DRLHP comparison is charged and budgeted (default: the config's "
+                  "labeler.drlhp.seconds_per_comparison, the paper's 3 s); the human-time "
+                  "model's, `clrvis human-time --compare`, charges both methods by one model")
+      ->check(CLI::Range(0.1, 3600.0));
   cmd->add_option("--clrvis-rounds", args->plan.clrvis_rounds,
                   "rounds of the CLRVis runs (default: the config's learner.rounds); the paper's "
                   "long-term figure runs CLRVis longer than DRLHP")

@@ -6,7 +6,8 @@
 // give the simulated human's ranking of it in Chromium (labeler/human_time_plan.h), checks
 // that the ranking the server received is the planned one, and converts the operations the
 // person performed to seconds (labeler/human_time_model.h). Writes DIR/rankings.csv (one row
-// per ranking, by operator) and DIR/table.csv (per M: mean, s.d., median, min, max).
+// per ranking, by operator) and DIR/table.csv (per M: mean, s.d., median, min, max). With
+// --compare, DRLHP's comparisons on the comparison page instead (deploy/cli/human_time_compare.cc).
 #include <unistd.h>
 
 #include <algorithm>
@@ -24,6 +25,7 @@
 #include "core/dds/captured_rounds.h"
 #include "core/files.h"
 #include "deploy/cli/cli.h"
+#include "deploy/cli/human_time_rounds.h"
 #include "deploy/experiment/experiment_stats.h"
 #include "deploy/run/run_config.h"
 #include "labeler/human_server.h"
@@ -34,62 +36,6 @@ namespace clrvis::cli {
 namespace {
 
 using namespace std::chrono_literals;
-
-struct HumanTimeArgs {
-  std::vector<std::string> captures;
-  std::string config, out;
-  std::vector<int> ranked_clusters;  // empty: the config's
-  int inspect = 2;
-  std::vector<int> rounds;  // empty: every round
-  KlmConstants klm;
-  std::string node = CLRVIS_NODE;
-  std::string driver = std::string(CLRVIS_SOURCE_DIR) + "/labeler/web/tools/human_time_driver.mjs";
-  std::string chromium = "/usr/bin/chromium";
-  bool keep = false;
-};
-
-struct CapturedRound {
-  uint32_t round = 0;
-  std::vector<MapPoint> points;
-  std::vector<HumanMapState> states;
-};
-
-// The rounds of a capture whose map's every state has its frame, in round order.
-StatusOr<std::vector<CapturedRound>> ReadRounds(const std::string& path) {
-  CLRVIS_ASSIGN_OR_RETURN(const dds::CapturedRun run, dds::ReadCapturedRun(path));
-  std::vector<CapturedRound> rounds;
-  for (const auto& [round, captured] : run.rounds) {
-    if (!captured.map) continue;
-    const msg::StateMap& map = *captured.map;
-    if (map.xy().size() != 2 * map.state_ids().size()) {
-      return InvalidArgument(path + ": a StateMap of round " + std::to_string(round) +
-                             " whose xy is not two numbers per state");
-    }
-    CapturedRound r;
-    r.round = round;
-    const auto& have = captured.frames;
-    for (size_t i = 0; i < map.state_ids().size(); ++i) {
-      auto f = have.find(map.state_ids()[i]);
-      if (f == have.end()) break;
-      MapPoint p;
-      p.state_id = map.state_ids()[i];
-      p.x = map.xy()[2 * i];
-      p.y = map.xy()[2 * i + 1];
-      p.oracle_reward = f->second.oracle_reward();
-      r.points.push_back(p);
-      r.states.push_back({std::to_string(p.state_id), map.xy()[2 * i], map.xy()[2 * i + 1],
-                          f->second.image_png(), f->second.state()});
-    }
-    if (r.points.size() != map.state_ids().size()) {
-      std::fprintf(stderr, "human-time: %s: round %u's map names states without frames: skipped\n",
-                   path.c_str(), round);
-      continue;
-    }
-    rounds.push_back(std::move(r));
-  }
-  if (rounds.empty()) return InvalidArgument(path + ": no round with its map and frames");
-  return rounds;
-}
 
 // Receives the ranking the page submits.
 class RankingBox {
@@ -144,6 +90,7 @@ int RunHumanTime(const HumanTimeArgs& args) {
     captures.push_back(std::move(*rounds));
   }
   if (Status s = MakeDirectories(args.out); !s.ok()) return Fail("human-time", s);
+  if (args.compare) return RunComparisonTime(args, captures);
 
   RankingBox box;
   HumanServerOptions server_options;
@@ -295,6 +242,12 @@ void AddHumanTimeCommand(CLI::App* app) {
   cmd->add_option("--node", args->node, "Node.js")->capture_default_str();
   cmd->add_option("--driver", args->driver, "the scripted person")->capture_default_str();
   cmd->add_option("--chromium", args->chromium, "the browser")->capture_default_str();
+  cmd->add_flag("--compare", args->compare,
+                "DRLHP's comparisons instead: a scripted person answers each round's pairs on the "
+                "comparison page (comparisons.csv, compare_table.csv)");
+  cmd->add_option("--pairs", args->pairs, "with --compare: pairs answered per round")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   cmd->add_flag("--keep", args->keep,
                 "keep each ranking's plan, the driver's operations and a screenshot in --out");
   cmd->callback([args] { ExitCode() = RunHumanTime(*args); });

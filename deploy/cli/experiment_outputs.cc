@@ -116,7 +116,7 @@ Status WriteExperimentOutputs(const ExperimentOutputs& e) {
   info.map_gaps = ReadMapGaps(e.jobs, first_clrvis->name);
   std::string report = Report(info, rows, summary);
   if (plan.mode == ExperimentMode::kBreakEven) {
-    const double per_comparison = e.base.labeler.drlhp.seconds_per_comparison;
+    const double per_comparison = SecondsPerComparison(plan, e.base);
     const BreakEven analysis = AnalyseBreakEven(rows, plan.ranking_seconds, per_comparison);
     CLRVIS_RETURN_IF_ERROR(WriteBreakEven(plan.out, analysis));
     report += "\n" + BreakEvenSection(analysis, per_comparison);

@@ -54,10 +54,11 @@ YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base
   }
   root["labeler"]["kind"] = "drlhp";
   YAML::Node drlhp = root["labeler"]["drlhp"];
+  const double each = SecondsPerComparison(options, base);
+  if (options.comparison_seconds > 0) drlhp["seconds_per_comparison"] = each;
   if (job.method.drlhp_per_round > 0) {  // B comparisons a round: B * 3 s of CLRVis's time
     drlhp["mode"] = "equal_time";
-    drlhp["clrvis_seconds_per_round"] =
-        job.method.drlhp_per_round * base.labeler.drlhp.seconds_per_comparison;
+    drlhp["clrvis_seconds_per_round"] = job.method.drlhp_per_round * each;
   } else if (options.mode != ExperimentMode::kLong) {  // at CLRVis's seconds a round
     drlhp["mode"] = "equal_time";
     drlhp["clrvis_seconds_per_round"] = base.labeler.simulated_human.seconds_per_ranking;
@@ -87,6 +88,11 @@ YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base
 }  // namespace
 
 bool JobSpec::finished() const { return PathExists(dir + "/DONE"); }
+
+double SecondsPerComparison(const ExperimentPlanOptions& options, const RunConfig& base) {
+  return options.comparison_seconds > 0 ? options.comparison_seconds
+                                        : base.labeler.drlhp.seconds_per_comparison;
+}
 
 bool RunsOracle(const ExperimentPlanOptions& options) {
   return options.oracle &&

@@ -66,6 +66,10 @@ struct ExperimentPlanOptions {
   // each later fit (0: the training's, the paper's 2)
   std::string drlhp_selection = "uniform";
   int drlhp_epochs_per_round = 0;
+  // the seconds a DRLHP comparison is charged (and budgeted at equal time): 0, the config's
+  // labeler.drlhp.seconds_per_comparison (the paper's 3 s); or the human-time model's
+  // (`clrvis human-time --compare`), to charge both methods by one model
+  double comparison_seconds = 0;
 };
 
 constexpr int kDrlhpEnsemble = 3;  // Christiano et al. (2017)
@@ -79,6 +83,9 @@ struct JobSpec {
   std::string run_dir() const { return dir + "/run"; }
   bool finished() const;  // DONE exists
 };
+
+// The seconds a DRLHP comparison of the plan is charged: --comparison-seconds or the config's.
+double SecondsPerComparison(const ExperimentPlanOptions& options, const RunConfig& base);
 
 // Whether the plan has oracle PPO jobs (short and long mode, unless --no-oracle).
 bool RunsOracle(const ExperimentPlanOptions& options);

@@ -179,6 +179,22 @@ TEST_F(ExperimentPlanTest, DrlhpsQuerySelectionAndFitBudgetGoIntoItsJobs) {
   EXPECT_FALSE(CheckFinishedJob(paper, base_, jobs[1]).ok());  // DRLHP's is another
 }
 
+// DRLHP charged the human-time model's seconds a comparison: its budget at equal time follows
+TEST_F(ExperimentPlanTest, AModelledComparisonSecondsChargesAndBudgetsDrlhp) {
+  options_.seeds = 1;
+  options_.comparison_seconds = 5.35;
+  const std::vector<JobSpec> jobs = PlanJobs(options_, base_);
+  ASSERT_TRUE(WriteJobConfig(options_, base_, jobs[1]).ok());
+  const RunConfig drlhp = *LoadRunConfig(jobs[1].dir + "/config.yaml");
+  EXPECT_DOUBLE_EQ(drlhp.labeler.drlhp.seconds_per_comparison, 5.35);
+  EXPECT_EQ(EqualTimeComparisons(drlhp.labeler.drlhp.clrvis_seconds_per_round,
+                                 drlhp.labeler.drlhp.seconds_per_comparison),
+            11);  // 60 s a round: 11 comparisons, not the 20 of 3 s each
+  EXPECT_DOUBLE_EQ(SecondsPerComparison(options_, base_), 5.35);
+  options_.comparison_seconds = 0;
+  EXPECT_DOUBLE_EQ(SecondsPerComparison(options_, base_), 3.0);  // the config's, the paper's
+}
+
 TEST_F(ExperimentPlanTest, EachJobsConfigHasItsSeedAndLabeler) {
   options_.seeds = 2;
   const std::vector<JobSpec> jobs = PlanJobs(options_, base_);

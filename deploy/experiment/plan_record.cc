@@ -27,7 +27,8 @@ json OptionsJson(const ExperimentPlanOptions& o) {
           {"noise_percent", o.noise_percent},
           {"noise_kind", o.noise_kind},
           {"drlhp_selection", o.drlhp_selection},
-          {"drlhp_epochs_per_round", o.drlhp_epochs_per_round}};
+          {"drlhp_epochs_per_round", o.drlhp_epochs_per_round},
+          {"comparison_seconds", o.comparison_seconds}};
 }
 
 std::string Sha256Hex(const std::string& text) {
@@ -144,6 +145,7 @@ StatusOr<PlanRecord> ReadPlanRecord(const std::string& out) {
     r.options.noise_kind = o.at("noise_kind").get<std::string>();
     r.options.drlhp_selection = o.at("drlhp_selection").get<std::string>();
     r.options.drlhp_epochs_per_round = o.at("drlhp_epochs_per_round").get<int>();
+    r.options.comparison_seconds = o.at("comparison_seconds").get<double>();
     for (const json& job : j.at("jobs")) {
       r.jobs.push_back({job.at("name").get<std::string>(), job.at("method").get<std::string>(),
                         job.at("seed").get<int>(), job.at("rounds").get<int>(),

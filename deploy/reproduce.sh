@@ -74,6 +74,13 @@ reuse() {  # FROM OUT NAME...: FROM's finished jobs NAME-sK (NAME a glob) with K
     done
   done
 }
+# FIRST_SEED=F runs seeds F.. instead of 0.. (held-out seeds to choose a setting on, e.g. M by
+# MODE=break-even FIRST_SEED=100 SEEDS=3), into results/ENV-MODE-heldout/
+first=${FIRST_SEED:-0}
+if [[ $first != 0 ]]; then
+  extra+=(--first-seed "$first")
+  suffix=$suffix-heldout name=$name-heldout
+fi
 if [[ -n ${COMPARISON_SECONDS:-} ]]; then
   extra+=(--comparison-seconds "$COMPARISON_SECONDS")
   suffix=$suffix-modelled name=$name-modelled
@@ -88,8 +95,9 @@ for env in ${ENVS:-reacher swimmer half_cheetah}; do
   elif [[ $mode == long ]]; then
     reuse runs/experiment-$env-short "$out" clrvis oracle
   elif [[ $mode == ablation || $mode == noise ]]; then
-    reuse runs/experiment-$env-short "$out" clrvis drlhp
-  elif [[ -n ${COMPARISON_SECONDS:-} ]]; then  # short: CLRVis and the oracle are the same
+    reuse "runs/experiment-$env-short${COMPARISON_SECONDS:+-modelled}" "$out" clrvis drlhp
+  elif [[ -n ${COMPARISON_SECONDS:-} && $first == 0 ]]; then  # short: CLRVis and the oracle
+    # are the same as short mode's
     reuse runs/experiment-$env-short "$out" clrvis oracle
   fi
   modelled=()
@@ -107,20 +115,21 @@ for env in ${ENVS:-reacher swimmer half_cheetah}; do
     if [[ -f "$out/$file" ]]; then cp "$out/$file" "$dest/"; fi
   done
   echo "reproduce.sh: $env ($mode) done in $(($(date +%s) - start)) s -> $dest/"
-  # the rerun check: seed 0 run again by this build into a fresh folder gives its rows byte for
-  # byte (RERUN_CHECK=0 skips it)
+  # the rerun check: the first seed run again by this build into a fresh folder gives its rows
+  # byte for byte (RERUN_CHECK=0 skips it)
   if [[ ${RERUN_CHECK:-1} == 1 ]]; then
     rerun=runs/rerun-$env$name
     rm -rf "$rerun"
     build/release/deploy/clrvis experiment "deploy/configs/$env.yaml" --mode "$mode" \
       "${extra[@]}" "${modelled[@]}" --seeds 1 --jobs "$jobs" --out "$rerun" --no-figures \
       --status-every 60
-    if ! cmp -s <(awk -F, 'NR == 1 || $3 == 0' "$out/results.csv") "$rerun/results.csv"; then
-      echo "reproduce.sh: $env ($mode): seed 0 run again gives other rows than $out/results.csv" \
-        "(diff $out/results.csv $rerun/results.csv)" >&2
+    if ! cmp -s <(awk -F, -v s="$first" 'NR == 1 || $3 == s' "$out/results.csv") \
+        "$rerun/results.csv"; then
+      echo "reproduce.sh: $env ($mode): seed $first run again gives other rows than" \
+        "$out/results.csv (diff $out/results.csv $rerun/results.csv)" >&2
       exit 1
     fi
-    echo "reproduce.sh: $env ($mode): seed 0 run again gives its rows byte for byte"
+    echo "reproduce.sh: $env ($mode): seed $first run again gives its rows byte for byte"
   fi
 done
 # results/README.md's tables from the folders its marker names (docs/experiment.md)

@@ -279,6 +279,11 @@ void AddExperimentCommand(CLI::App* app) {
   cmd->add_option("--seeds", args->plan.seeds, "seeds (added to env.seed)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  cmd->add_option("--first-seed", args->plan.first_seed,
+                  "the first seed: seeds F .. F + N - 1 (held-out seeds, e.g. 100, for choosing "
+                  "a setting on seeds that are not reported)")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
   cmd->add_option("--jobs", args->jobs, "runs at a time")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();

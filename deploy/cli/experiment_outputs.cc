@@ -104,11 +104,12 @@ Status WriteExperimentOutputs(const ExperimentOutputs& e) {
     CLRVIS_RETURN_IF_ERROR(s);
   }
   ReportInfo info{env, plan.mode, plan.seeds, e.plan_digest, e.build.ResultsName(), {}};
-  // the CLRVis job of the t-SNE progression and the end behaviour: seed 0's, at the config's M
+  // the CLRVis job of the t-SNE progression and the end behaviour: the first seed's, at the
+  // config's M
   // in a break-even sweep
   const JobSpec* first_clrvis = &e.jobs.front();
   for (const JobSpec& j : e.jobs) {
-    if (j.seed == 0 && j.method.kind == ExperimentMethod::Kind::kClrvis &&
+    if (j.seed == plan.first_seed && j.method.kind == ExperimentMethod::Kind::kClrvis &&
         j.method.ranked_clusters == e.base.labeler.simulated_human.ranked_clusters) {
       first_clrvis = &j;
     }

@@ -127,7 +127,7 @@ std::vector<JobSpec> PlanJobs(const ExperimentPlanOptions& options, const RunCon
     if (RunsOracle(options)) methods.push_back(ExperimentMethod::Oracle());
   }
   std::vector<JobSpec> jobs;
-  for (int seed = 0; seed < options.seeds; ++seed) {
+  for (int seed = options.first_seed; seed < options.first_seed + options.seeds; ++seed) {
     for (const ExperimentMethod& m : methods) {
       JobSpec j;
       j.method = m;

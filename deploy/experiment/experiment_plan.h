@@ -42,6 +42,7 @@ struct ExperimentPlanOptions {
   std::string out;     // the experiment's folder
   ExperimentMode mode = ExperimentMode::kShort;
   int seeds = 5;
+  int first_seed = 0;  // the seeds are first_seed .. first_seed + seeds - 1 (held-out ones: 100..)
   std::vector<int64_t> drlhp_totals = {1000, 3000, 10000};  // long mode
   int clrvis_rounds = 0;                                    // 0: the config's learner.rounds
   std::vector<int> ranked_clusters = {4, 6, 8, 12, 16};     // break-even: CLRVis's M

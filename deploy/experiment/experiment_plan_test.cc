@@ -57,6 +57,21 @@ TEST_F(ExperimentPlanTest, JobsPerSeedInMethodOrder) {
   EXPECT_EQ(jobs[2].name, "drlhp-1000-s0");
 }
 
+// Held-out seeds: the jobs of seeds 100.. with their env seeds
+TEST_F(ExperimentPlanTest, HeldOutSeedsStartAtTheFirstSeed) {
+  options_.mode = ExperimentMode::kBreakEven;
+  options_.seeds = 2;
+  options_.first_seed = 100;
+  options_.ranked_clusters = {8};
+  options_.drlhp_per_round = {10};
+  const std::vector<JobSpec> jobs = PlanJobs(options_, base_);
+  ASSERT_EQ(jobs.size(), 4u);
+  EXPECT_EQ(jobs[0].name, "clrvis-m8-s100");
+  EXPECT_EQ(jobs[3].name, "drlhp-r10-s101");
+  ASSERT_TRUE(WriteJobConfig(options_, base_, jobs[3]).ok());
+  EXPECT_EQ(LoadRunConfig(jobs[3].dir + "/config.yaml")->env.seed, 10u + 101u);
+}
+
 TEST_F(ExperimentPlanTest, TheBreakEvenSweepRunsEachMAndEachBudget) {
   options_.mode = ExperimentMode::kBreakEven;
   options_.seeds = 2;

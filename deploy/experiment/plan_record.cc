@@ -28,7 +28,8 @@ json OptionsJson(const ExperimentPlanOptions& o) {
           {"noise_kind", o.noise_kind},
           {"drlhp_selection", o.drlhp_selection},
           {"drlhp_epochs_per_round", o.drlhp_epochs_per_round},
-          {"comparison_seconds", o.comparison_seconds}};
+          {"comparison_seconds", o.comparison_seconds},
+          {"first_seed", o.first_seed}};
 }
 
 std::string Sha256Hex(const std::string& text) {
@@ -146,6 +147,7 @@ StatusOr<PlanRecord> ReadPlanRecord(const std::string& out) {
     r.options.drlhp_selection = o.at("drlhp_selection").get<std::string>();
     r.options.drlhp_epochs_per_round = o.at("drlhp_epochs_per_round").get<int>();
     r.options.comparison_seconds = o.at("comparison_seconds").get<double>();
+    r.options.first_seed = o.at("first_seed").get<int>();
     for (const json& job : j.at("jobs")) {
       r.jobs.push_back({job.at("name").get<std::string>(), job.at("method").get<std::string>(),
                         job.at("seed").get<int>(), job.at("rounds").get<int>(),
@@ -156,6 +158,9 @@ StatusOr<PlanRecord> ReadPlanRecord(const std::string& out) {
   }
   if (r.options.seeds < 1 || r.options.seeds > 100) {
     return Malformed(path, "options.seeds", "1 to 100");
+  }
+  if (r.options.first_seed < 0 || r.options.first_seed > 1000000) {
+    return Malformed(path, "options.first_seed", "0 to 1000000");
   }
   if (PlanDigest(r.options, r.config_text) != r.digest) {
     return Malformed(path, "digest", "the digest of its config and options (the file was edited)");

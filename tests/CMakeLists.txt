@@ -121,6 +121,10 @@ set_tests_properties(doc_links_test PROPERTIES LABELS "unit")
 add_test(NAME results_tables_test
   COMMAND $<TARGET_FILE:clrvis> tables --readme ${CLRVIS_SOURCE_ROOT}/results/README.md --check)
 set_tests_properties(results_tables_test PROPERTIES LABELS "unit")
+add_test(NAME drlhp_study_tables_test
+  COMMAND $<TARGET_FILE:clrvis> tables --readme ${CLRVIS_SOURCE_ROOT}/results/drlhp-study/README.md
+  --check)
+set_tests_properties(drlhp_study_tables_test PROPERTIES LABELS "unit")
 # every C++ source as clang-format (.clang-format) writes it
 add_test(NAME format_test COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh
   ${CLRVIS_SOURCE_ROOT})

@@ -86,70 +86,67 @@ StatusOr<std::vector<PageOperation>> OperationsFromJson(const std::string& json,
   return out;
 }
 
+namespace {
+
+// What one operation adds to `t`: its operators' seconds and its counts.
+void Charge(const PageOperation& o, const KlmConstants& k, HumanTime* t) {
+  t->pointer_px += o.distance_px;
+  switch (o.kind) {
+    case PageOperation::Kind::kHover:  // P M
+      ++t->hovers;
+      t->pointing += k.point;
+      t->mental += k.mental;
+      break;
+    case PageOperation::Kind::kClick:  // M P B B
+      ++t->clicks;
+      t->mental += k.mental;
+      t->pointing += k.point;
+      t->buttons += 2 * k.button;
+      break;
+    case PageOperation::Kind::kStroke:  // M P K B S B
+      ++t->strokes;
+      t->remove_strokes += o.remove ? 1 : 0;
+      t->stroke_px += o.length_px;
+      t->steering_id += o.steering_id;
+      t->mental += k.mental;
+      t->pointing += k.point;
+      t->keystrokes += k.keystroke;
+      ++t->keys;
+      t->buttons += 2 * k.button;
+      t->steering += k.steering_a + k.steering_b * o.steering_id;
+      break;
+    case PageOperation::Kind::kLook:  // M (the comparison page's; a map shows no frame)
+      ++t->looks;
+      t->mental += k.mental;
+      break;
+    case PageOperation::Kind::kType:  // H M K*n H
+      t->keys += o.keys;
+      t->homing += 2 * k.home;
+      t->mental += k.mental;
+      t->keystrokes += o.keys * k.keystroke;
+      break;
+  }
+}
+
+}  // namespace
+
 HumanTime ModelHumanTime(const std::vector<PageOperation>& operations, int ranked_clusters,
                          const KlmConstants& k) {
   HumanTime t;
   t.mental = k.mental;  // the map first seen
-  for (const PageOperation& o : operations) {
-    t.pointer_px += o.distance_px;
-    switch (o.kind) {
-      case PageOperation::Kind::kHover:  // P M
-        ++t.hovers;
-        t.pointing += k.point;
-        t.mental += k.mental;
-        break;
-      case PageOperation::Kind::kClick:  // M P B B
-        ++t.clicks;
-        t.mental += k.mental;
-        t.pointing += k.point;
-        t.buttons += 2 * k.button;
-        break;
-      case PageOperation::Kind::kStroke:  // M P K B S B
-        ++t.strokes;
-        t.remove_strokes += o.remove ? 1 : 0;
-        t.stroke_px += o.length_px;
-        t.steering_id += o.steering_id;
-        t.mental += k.mental;
-        t.pointing += k.point;
-        t.keystrokes += k.keystroke;
-        ++t.keys;
-        t.buttons += 2 * k.button;
-        t.steering += k.steering_a + k.steering_b * o.steering_id;
-        break;
-      case PageOperation::Kind::kLook:  // M (the comparison page's; a map shows no frame)
-        t.mental += k.mental;
-        break;
-      case PageOperation::Kind::kType:  // H M K*n H
-        t.keys += o.keys;
-        t.homing += 2 * k.home;
-        t.mental += k.mental;
-        t.keystrokes += o.keys * k.keystroke;
-        break;
-    }
-  }
+  for (const PageOperation& o : operations) Charge(o, k, &t);
   t.mental += ranked_clusters * k.mental;  // ordering
   return t;
 }
 
-StatusOr<ComparisonTime> ModelComparisonTime(const std::vector<PageOperation>& operations,
-                                             const KlmConstants& k) {
-  ComparisonTime t;
+StatusOr<HumanTime> ModelComparisonTime(const std::vector<PageOperation>& operations,
+                                        const KlmConstants& k) {
+  HumanTime t;
   for (const PageOperation& o : operations) {
-    t.pointer_px += o.distance_px;
-    switch (o.kind) {
-      case PageOperation::Kind::kLook:  // M
-        ++t.looks;
-        t.mental += k.mental;
-        break;
-      case PageOperation::Kind::kClick:  // M P B B
-        ++t.clicks;
-        t.mental += k.mental;
-        t.pointing += k.point;
-        t.buttons += 2 * k.button;
-        break;
-      default:
-        return InvalidArgument("a comparison is looks and clicks, not a hover, stroke or typing");
+    if (o.kind != PageOperation::Kind::kLook && o.kind != PageOperation::Kind::kClick) {
+      return InvalidArgument("a comparison is looks and clicks, not a hover, stroke or typing");
     }
+    Charge(o, k, &t);
   }
   return t;
 }

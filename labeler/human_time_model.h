@@ -60,7 +60,7 @@ StatusOr<std::vector<PageOperation>> OperationsFromJson(const std::string& json,
 
 // The seconds of one ranking, by operator, with the operation counts.
 struct HumanTime {
-  int hovers = 0, clicks = 0, strokes = 0, remove_strokes = 0, keys = 0;
+  int hovers = 0, clicks = 0, strokes = 0, remove_strokes = 0, keys = 0, looks = 0;
   double stroke_px = 0, steering_id = 0, pointer_px = 0;
   double mental = 0, pointing = 0, buttons = 0, keystrokes = 0, homing = 0, steering = 0;
   double Total() const { return mental + pointing + buttons + keystrokes + homing + steering; }
@@ -68,15 +68,10 @@ struct HumanTime {
 HumanTime ModelHumanTime(const std::vector<PageOperation>& operations, int ranked_clusters,
                          const KlmConstants& constants);
 
-// The seconds of a person's comparisons on the comparison page: looks and clicks only.
-struct ComparisonTime {
-  int looks = 0, clicks = 0;
-  double pointer_px = 0;
-  double mental = 0, pointing = 0, buttons = 0;
-  double Total() const { return mental + pointing + buttons; }
-};
-// An operation that is not a look or a click is an error (not a comparison page's).
-StatusOr<ComparisonTime> ModelComparisonTime(const std::vector<PageOperation>& operations,
-                                             const KlmConstants& constants);
+// The seconds of a person's comparisons on the comparison page: looks and clicks only (the
+// rest of HumanTime stays 0; no map first seen, no ordering). Any other operation is an error
+// (not a comparison page's).
+StatusOr<HumanTime> ModelComparisonTime(const std::vector<PageOperation>& operations,
+                                        const KlmConstants& constants);
 
 }  // namespace clrvis

@@ -11,18 +11,6 @@ StatusOr<std::unique_ptr<PersonComparisons>> PersonComparisons::Open(
   return std::unique_ptr<PersonComparisons>(new PersonComparisons(std::move(log), labeler_id));
 }
 
-StatusOr<ComparisonSet> PersonComparisons::RoundSet() const {
-  CLRVIS_ASSIGN_OR_RETURN(const std::vector<PairAnswer> answers,
-                          LoggedAnswersOf(log_->path(), round_));
-  // one answer a pair: the first the log holds (a pair is never taken twice)
-  std::vector<PairAnswer> first;
-  std::set<int> seen;
-  for (const PairAnswer& a : answers) {
-    if (seen.insert(a.index).second) first.push_back(a);
-  }
-  return ComparisonsOf(round_, labeler_id_, first);
-}
-
 StatusOr<PersonComparisons::Shown> PersonComparisons::Show(
     uint32_t round, const std::vector<std::pair<uint64_t, uint64_t>>& pairs) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -31,6 +19,7 @@ StatusOr<PersonComparisons::Shown> PersonComparisons::Show(
     CLRVIS_ASSIGN_OR_RETURN(before, LoggedAnswersOf(log_->path(), round));
   }
   Shown shown;
+  answers_.clear();
   for (const PairAnswer& a : before) {
     if (a.index < 0 || static_cast<size_t>(a.index) >= pairs.size() ||
         pairs[static_cast<size_t>(a.index)] != std::make_pair(a.first, a.second)) {
@@ -39,16 +28,15 @@ StatusOr<PersonComparisons::Shown> PersonComparisons::Show(
                                 std::to_string(a.index) +
                                 " is not of the pair shown now (another run's log?)");
     }
-    shown.answered.insert(a.index);
+    // one answer a pair: the first the log holds (the page never takes a pair twice)
+    if (shown.answered.insert(a.index).second) answers_.push_back(a);
   }
   round_ = round;
   showing_ = true;
   pairs_ = pairs;
-  answered_ = shown.answered;
-  if (answered_.size() == pairs_.size()) {
-    CLRVIS_ASSIGN_OR_RETURN(ComparisonSet set, RoundSet());
+  if (shown.answered.size() == pairs_.size()) {
     completed_ = round;
-    shown.complete = std::move(set);
+    shown.complete = ComparisonsOf(round_, labeler_id_, answers_);
   }
   return shown;
 }
@@ -61,16 +49,17 @@ StatusOr<std::optional<ComparisonSet>> PersonComparisons::Take(const PairAnswer&
     return FailedPrecondition("an answer to pair " + std::to_string(answer.index) + " of round " +
                               std::to_string(answer.round) + ", which is not on the page");
   }
-  if (answered_.count(answer.index)) {
-    return FailedPrecondition("pair " + std::to_string(answer.index) + " is already answered");
+  for (const PairAnswer& a : answers_) {
+    if (a.index == answer.index) {
+      return FailedPrecondition("pair " + std::to_string(answer.index) + " is already answered");
+    }
   }
   CLRVIS_RETURN_IF_ERROR(log_->Append(labeler_id_, answer));  // durable before anything else
   ++logged_;
-  answered_.insert(answer.index);
-  if (answered_.size() < pairs_.size()) return std::optional<ComparisonSet>();
-  CLRVIS_ASSIGN_OR_RETURN(ComparisonSet set, RoundSet());
+  answers_.push_back(answer);
+  if (answers_.size() < pairs_.size()) return std::optional<ComparisonSet>();
   completed_ = round_;
-  return std::optional<ComparisonSet>(std::move(set));
+  return std::optional<ComparisonSet>(ComparisonsOf(round_, labeler_id_, answers_));
 }
 
 uint64_t PersonComparisons::answers_logged() const {

@@ -1,8 +1,9 @@
 // PersonComparisons: a person's DRLHP comparisons, round by round, as the labeler node keeps
 // them (labeler.kind: human, labeler.human.task: compare). Each answer the comparison page takes
 // (labeler/compare_server.h) is appended to the comparison log, durably, before anything else
-// (core/comparison_log.h); once every pair of the round is answered, the round's ComparisonSet
-// is made of the log's answers and handed back to be published. A round shown again (a
+// (core/comparison_log.h) and kept; once every pair of the round is answered, the round's
+// ComparisonSet is made of its answers (those of the log and those taken since) and handed back
+// to be published, without reading the log again on the page's thread. A round shown again (a
 // restarted labeler) starts from the log: the pairs answered before stay answered, and a round
 // already answered in full is complete at once. The log's answers must be for the pairs shown
 // (the pairs come from the round's own stream, so they are); other ones are an error. Thread-safe:
@@ -42,15 +43,13 @@ class PersonComparisons {
  private:
   PersonComparisons(std::unique_ptr<ComparisonLogWriter> log, std::string labeler_id)
       : log_(std::move(log)), labeler_id_(std::move(labeler_id)) {}
-  StatusOr<ComparisonSet> RoundSet() const;  // from the log, under mutex_
-
   std::unique_ptr<ComparisonLogWriter> log_;
   std::string labeler_id_;
   mutable std::mutex mutex_;
   uint32_t round_ = 0;
   bool showing_ = false;
   std::vector<std::pair<uint64_t, uint64_t>> pairs_;
-  std::set<int> answered_;
+  std::vector<PairAnswer> answers_;  // the round's, as logged (from the log, then taken)
   uint64_t logged_ = 0;
   int64_t completed_ = -1;
 };

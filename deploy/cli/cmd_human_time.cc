@@ -37,29 +37,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// Receives the ranking the page submits.
-class RankingBox {
- public:
-  Status Put(const ClusterRanking& r) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    ranking_ = r;
-    cv_.notify_all();
-    return Status::Ok();
-  }
-  std::optional<ClusterRanking> Take(std::chrono::seconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait_for(lock, timeout, [&] { return ranking_.has_value(); });
-    auto out = std::move(ranking_);
-    ranking_.reset();
-    return out;
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::optional<ClusterRanking> ranking_;
-};
-
 // States of the plan not in the submitted cluster at the same rank, and the reverse.
 size_t OffPlan(const RankingPlan& plan, const ClusterRanking& got) {
   size_t off = 0;
@@ -92,7 +69,7 @@ int RunHumanTime(const HumanTimeArgs& args) {
   if (Status s = MakeDirectories(args.out); !s.ok()) return Fail("human-time", s);
   if (args.compare) return RunComparisonTime(args, captures);
 
-  RankingBox box;
+  PageBox<ClusterRanking> box;
   HumanServerOptions server_options;
   server_options.labeler_id = "human-time";
   auto server = HumanLabelServer::Start(
@@ -145,8 +122,11 @@ int RunHumanTime(const HumanTimeArgs& args) {
                        std::to_string(round.round) + " M " + std::to_string(m) + " (" +
                        (exit ? DescribeExit(*exit) : "timed out") + "): see " + child.log_file));
         }
-        std::optional<ClusterRanking> got = box.Take(10s);
-        if (!got) return Fail("human-time", Internal("the page said submitted; no ranking came"));
+        std::vector<ClusterRanking> taken = box.TakeAtLeast(1, 10s);
+        if (taken.empty()) {
+          return Fail("human-time", Internal("the page said submitted; no ranking came"));
+        }
+        const std::optional<ClusterRanking> got = taken.back();
         auto text = ReadFileUpTo(tag + ".result.json", 64 << 20);
         if (!text.ok()) return Fail("human-time", text.status());
         auto operations = OperationsFromJson(*text, tag + ".result.json");

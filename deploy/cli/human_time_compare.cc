@@ -33,27 +33,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// The answers the page hands over, until `count` came.
-class AnswerBox {
- public:
-  Status Put(const PairAnswer& a) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    answers_.push_back(a);
-    cv_.notify_all();
-    return Status::Ok();
-  }
-  std::vector<PairAnswer> TakeAll(size_t count, std::chrono::seconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait_for(lock, timeout, [&] { return answers_.size() >= count; });
-    return std::exchange(answers_, {});
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::vector<PairAnswer> answers_;
-};
-
 const char* TeachersChoice(double first, double second) {
   return first > second ? "left" : first < second ? "right" : "equal";
 }
@@ -64,7 +43,7 @@ int RunComparisonTime(const HumanTimeArgs& args,
                       const std::vector<std::vector<CapturedRound>>& captures) {
   auto config = LoadRunConfig(args.config);
   if (!config.ok()) return Fail("human-time", config.status(), 2);
-  AnswerBox box;
+  PageBox<PairAnswer> box;
   auto server = HumanCompareServer::Start({}, [&box](const PairAnswer& a) { return box.Put(a); });
   if (!server.ok()) return Fail("human-time", server.status());
   std::ostringstream rows;
@@ -125,7 +104,7 @@ int RunComparisonTime(const HumanTimeArgs& args,
                      " round " + std::to_string(round.round) + " (" +
                      (exit ? DescribeExit(*exit) : "timed out") + "): see " + child.log_file));
       }
-      const std::vector<PairAnswer> got = box.TakeAll(pairs.size(), 10s);
+      const std::vector<PairAnswer> got = box.TakeAtLeast(pairs.size(), 10s);
       size_t off_plan = pairs.size() > got.size() ? pairs.size() - got.size() : 0;
       for (const PairAnswer& a : got) {
         const size_t k = static_cast<size_t>(a.index);

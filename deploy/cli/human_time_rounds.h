@@ -2,7 +2,11 @@
 // rounds of the captures it is given, each round's map with its states' frames.
 #pragma once
 
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/status.h"
@@ -35,6 +39,29 @@ struct CapturedRound {
   uint32_t round = 0;
   std::vector<MapPoint> points;
   std::vector<HumanMapState> states;
+};
+
+// What the page's server hands over on its HTTP threads (a ranking, a comparison's answer), for
+// the command's thread to take once `count` came or `timeout` passed, whichever first.
+template <typename T>
+class PageBox {
+ public:
+  Status Put(const T& item) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    items_.push_back(item);
+    cv_.notify_all();
+    return Status::Ok();
+  }
+  std::vector<T> TakeAtLeast(size_t count, std::chrono::seconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait_for(lock, timeout, [&] { return items_.size() >= count; });
+    return std::exchange(items_, {});
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<T> items_;
 };
 
 // The rounds of a capture whose map's every state has its frame, in round order.

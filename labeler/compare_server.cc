@@ -142,13 +142,7 @@ void HumanCompareServer::Routes() {
   server.Post("/api/comparison", [this, authorised](const httplib::Request& req,
                                                     httplib::Response& res) {
     if (!authorised(req, res)) return;
-    if (!PageGuard::FromThePage(req.get_header_value(PageGuard::kPageHeader))) {
-      http_->CountForbidden();
-      return GuardedHttpServer::Reply(res, 403,
-                                      std::string("an answer comes from the page (") +
-                                          PageGuard::kPageHeader + ": " +
-                                          PageGuard::kPageHeaderValue + ")");
-    }
+    if (!http_->FromThePage(req, res, "an answer")) return;
     // one answer at a time, checked again under the lock it is applied under
     std::lock_guard<std::mutex> sink_lock(sink_mutex_);
     PairAnswer answer;

@@ -157,12 +157,7 @@ void HumanLabelServer::Routes() {
   server.Post(
       "/api/ranking", [this, authorised](const httplib::Request& req, httplib::Response& res) {
         if (!authorised(req, res)) return;
-        if (!PageGuard::FromThePage(req.get_header_value(PageGuard::kPageHeader))) {
-          http_->CountForbidden();
-          return Reply(res, 403,
-                       std::string("a ranking comes from the page (") + PageGuard::kPageHeader +
-                           ": " + PageGuard::kPageHeaderValue + ")");
-        }
+        if (!http_->FromThePage(req, res, "a ranking")) return;
         ClusterRanking ranking;
         const auto [status, reason] = Parse(req.body, &ranking);
         if (status != 0) {

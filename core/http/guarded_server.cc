@@ -214,6 +214,16 @@ void GuardedHttpServer::CountForbidden() {
   ++counters_.forbidden;
 }
 
+bool GuardedHttpServer::FromThePage(const httplib::Request& req, httplib::Response& res,
+                                    const std::string& what) {
+  if (PageGuard::FromThePage(req.get_header_value(PageGuard::kPageHeader))) return true;
+  CountForbidden();
+  Reply(res, 403,
+        what + " comes from the page (" + PageGuard::kPageHeader + ": " +
+            PageGuard::kPageHeaderValue + ")");
+  return false;
+}
+
 std::string GuardedHttpServer::Url() const { return PageUrl(options_.host, port_, options_.token); }
 
 std::string GuardedHttpServer::Address() const { return PageAddress(options_.host, port_); }

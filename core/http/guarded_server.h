@@ -66,6 +66,10 @@ class GuardedHttpServer {
   // with how to get in and counts it.
   bool Authorised(const httplib::Request& req, httplib::Response& res, const char* how);
   void CountForbidden();
+  // Whether a POST carries the page's own header (PageGuard: a page of another site cannot send
+  // it, so no CSRF); if not, it is counted forbidden and answered 403 "`what` comes from the
+  // page (X-Requested-With: clrvis)".
+  bool FromThePage(const httplib::Request& req, httplib::Response& res, const std::string& what);
   // A JSON {"error": reason} answer.
   static void Reply(httplib::Response& res, int status, const std::string& reason);
   // Routes GET of the page's own files (/, /index.html, /app.js, /app.css) to `find` (a table

@@ -8,7 +8,6 @@
 #include <httplib.h>
 
 #include <nlohmann/json.hpp>
-#include <thread>
 
 namespace clrvis {
 namespace {
@@ -75,8 +74,7 @@ TEST_F(CompareServerTest, ServesThePairsAndFramesOnlyWithTheToken) {
 }
 
 TEST_F(CompareServerTest, BadAnswersAreRefusedAndChangeNothing) {
-  ASSERT_EQ(page_->Get("/api/pairs")->status, 200);  // the clock starts
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(page_->Get("/api/pairs")->status, 200);  // the clock starts (5 s of slack)
   std::string reason;
   EXPECT_EQ(Post("not json", &reason), 400);
   EXPECT_EQ(Post(R"({"round":4,"index":0})", &reason), 400);
@@ -103,7 +101,6 @@ TEST_F(CompareServerTest, BadAnswersAreRefusedAndChangeNothing) {
 
 TEST_F(CompareServerTest, AnAnswerIsTakenOnceWithBothStatesObservations) {
   ASSERT_EQ(page_->Get("/api/pairs")->status, 200);
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_EQ(Post(Answer(1, "equal", 0.02)), 200);
   ASSERT_EQ(answers_.size(), 1u);
   const PairAnswer& a = answers_[0];

@@ -178,9 +178,12 @@ Status ClrvisLoop::PublishWeights(bool with_rollout) {
     // what is missing of the rollout, slot by slot, dealt by learner/work_deal.h: a fresh
     // rollout to the actors in id order; after a stall a slot stays with a holder that keeps
     // up and goes from any other to another actor
+    // new parameters: the holders of the last rollout hold nothing of this one, even when
+    // there is no one to deal it to (its slots, dealt to no one, stall once an actor is live;
+    // kept, they named a finished holder that a restart with its id made live again)
+    if (fresh) rollout_ledger_.Clear();
     const std::vector<std::string> actors = roster_.Dealable(Now());
     if (actors.empty()) return Status::Ok();  // no actor yet: dealt once one is live
-    if (fresh) rollout_ledger_.Clear();
     const std::vector<PpoLearner::Missing> missing = ppo_->MissingSteps();
     std::vector<uint32_t> slots;
     for (const PpoLearner::Missing& m : missing) slots.push_back(m.slot);

@@ -166,6 +166,8 @@ class ClrvisLoop {
   // whether the rollout must be dealt again: a slot nobody holds while an actor is live, or
   // whose holder is not live or sat on it past its deadline (held suspect from now)
   bool RolloutStalled();
+  // what the rollout waits for, slot by slot (its holder, how long it has been idle)
+  std::string RolloutWaiting() const;
   Status Train();
   Status EndRound();
   Status Checkpoint();

@@ -1,8 +1,9 @@
 // The CLRVis loop under faults, driven by plain inputs and a manual clock, without DDS: a lost
 // actor's sample slots handed on, a stalled rollout asked again from where its slots got, a
 // round whose feedback is late or whose frame reader made a new participant asked again whole,
-// what it publishes again for a participant of its own made anew, and a status that always says
-// what the loop waits for. (That the results stay the same bytes: clrvis_loop_repeat_test.cc.)
+// what it publishes again for a participant of its own made anew, a rollout due while no actor
+// was live dealt to the next one heard, and a status that always says what the loop waits for.
+// (That the results stay the same bytes: clrvis_loop_repeat_test.cc.)
 #include "learner/clrvis_loop_test_fixture.h"
 
 namespace clrvis {
@@ -227,6 +228,33 @@ TEST_F(ClrvisLoopRecoveryTest, AStalledRolloutIsAskedAgainFromWhereItsSlotGot) {
   EXPECT_EQ(loop->counters().stale_chunks, 0u);
   Tick(loop.get());
   EXPECT_EQ(loop->ppo().update(), 1);
+}
+
+// An update finished while no actor was live (the last ones went quiet with their chunks in
+// flight): the next rollout is dealt to the first actor heard again — here actor-0 itself,
+// restarted —, not left with the holders of the one before (their slots all done, so nothing
+// was ever overdue: a run once waited for ever on it).
+TEST_F(ClrvisLoopRecoveryTest, ARolloutDueWhileNoActorIsLiveGoesToTheNextOneHeard) {
+  auto loop = Make();
+  GiveFeedback(loop.get());
+  const size_t published = out_.policies.size();
+  clock_.Advance(options_.learner.actor_timeout_s + 0.5);  // actor-0 is not live any more
+  SendRollout(loop.get());                                 // its chunks were on their way
+  Tick(loop.get());
+  EXPECT_EQ(loop->ppo().update(), 1);
+  EXPECT_EQ(out_.policies.size(), published);  // no one to deal the next rollout to
+  EXPECT_NE(loop->Report().detail.find("slot 0 not dealt"), std::string::npos)
+      << loop->Report().detail;
+  clock_.Advance(1.0);
+  Hear(loop.get(), {"actor-0"});
+  Tick(loop.get());
+  ASSERT_EQ(out_.policies.size(), published + 1);
+  const RecordingOutputs::Policy& next = out_.policies.back();
+  ASSERT_FALSE(next.order.work.empty());
+  for (const SlotWork& w : next.order.work) EXPECT_EQ(w.actor_id, "actor-0");
+  SendRollout(loop.get());
+  Tick(loop.get());
+  EXPECT_EQ(loop->ppo().update(), 2);
 }
 
 }  // namespace

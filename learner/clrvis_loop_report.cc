@@ -15,6 +15,25 @@ constexpr size_t kNamedSuspects = 16;
 
 }  // namespace
 
+std::string ClrvisLoop::RolloutWaiting() const {
+  // "update 43: 512 steps to come (slot 0 of actor-0, idle 3 s of its 10 s; slot 1 not dealt)"
+  std::string slots;
+  for (const PpoLearner::Missing& m : ppo_->MissingSteps()) {
+    const std::string& holder = rollout_ledger_.HolderOf(m.slot);
+    char one[160];
+    if (holder.empty()) {
+      std::snprintf(one, sizeof(one), "slot %u not dealt", m.slot);
+    } else {
+      std::snprintf(one, sizeof(one), "slot %u of %s%s, idle %.0f s of its %.0f s", m.slot,
+                    holder.c_str(), roster_.IsLive(holder, Now()) ? "" : " (not live)",
+                    rollout_ledger_.IdleOf(holder, Now()), rollout_ledger_.DeadlineOf(holder));
+    }
+    slots += (slots.empty() ? "" : "; ") + std::string(one);
+  }
+  return "update " + std::to_string(ppo_->update() + 1) + ": " + std::to_string(ppo_->needed()) +
+         " steps to come (" + slots + ")";
+}
+
 NodeReport ClrvisLoop::Report() const {
   const size_t live = roster_.Live(Now()).size();
   char detail[256];
@@ -37,6 +56,8 @@ NodeReport ClrvisLoop::Report() const {
     }
     r.detail = waiting + "; " + r.detail;
   }
+  if (position_.phase == LoopPhase::kTraining && !ppo_->ready())
+    r.detail = RolloutWaiting() + "; " + r.detail;
   const std::map<std::string, double>& suspects = roster_.suspects();
   if (!done() && !suspects.empty()) {
     // an actor that sits on its work: the run goes on without it, slower

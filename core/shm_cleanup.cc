@@ -49,13 +49,15 @@ bool Unheld(const std::string& path) {
 
 }  // namespace
 
-ShmCleanup CleanStaleShm(double min_age_s, const std::string& dir) {
+ShmCleanup CleanStaleShm(double min_age_s, const std::string& dir, ShmZombies which) {
   ShmCleanup out;
   std::vector<std::string> locks;
   if (DIR* d = ::opendir(dir.c_str())) {
     while (const dirent* e = ::readdir(d)) {
       const std::string name = e->d_name;
-      if (EndsWith(name, "_el") && !KindOf(name.substr(0, name.size() - 3)).empty()) {
+      const std::string kind =
+          EndsWith(name, "_el") ? KindOf(name.substr(0, name.size() - 3)) : std::string();
+      if (kind == "segment" || (kind == "port" && which == ShmZombies::kSegmentsAndPorts)) {
         locks.push_back(name);
       }
     }

@@ -17,8 +17,14 @@ struct ShmCleanup {
   int in_use = 0;                    // segments and ports some process holds
 };
 
-// Removes the zombie segments and ports in `dir` (default /dev/shm). Never fails: a file it
+// Which zombie files to remove: segments alone while the peers that sent to a dead participant
+// live (they keep its ports open, and a port file left tells a new participant not to take its
+// id: core/dds/rtps_ports.h), or ports too.
+enum class ShmZombies { kSegments, kSegmentsAndPorts };
+
+// Removes the zombie segments (and ports) in `dir` (default /dev/shm). Never fails: a file it
 // cannot remove is left (and not listed).
-ShmCleanup CleanStaleShm(double min_age_s = 5.0, const std::string& dir = "/dev/shm");
+ShmCleanup CleanStaleShm(double min_age_s = 5.0, const std::string& dir = "/dev/shm",
+                         ShmZombies which = ShmZombies::kSegmentsAndPorts);
 
 }  // namespace clrvis

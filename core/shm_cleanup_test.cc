@@ -67,5 +67,23 @@ TEST_F(ShmCleanupTest, RemovesWhatNoProcessHolds) {
   EXPECT_FALSE(Has("fastrtps_00000000000000bb"));
 }
 
+// while a run lives, a dead participant's port files stay (its peers still send to them) and
+// its segments go; the ports go with the next full clean-up
+TEST_F(ShmCleanupTest, SegmentsAloneLeavesADeadParticipantsPorts) {
+  for (const char* f :
+       {"fastrtps_00000000000000aa", "fastrtps_00000000000000aa_el", "fastrtps_port7411",
+        "fastrtps_port7411_el", "sem.fastrtps_port7411_mutex"}) {
+    Make(f, 60);
+  }
+  ShmCleanup c = CleanStaleShm(5.0, dir_, ShmZombies::kSegments);
+  std::sort(c.removed.begin(), c.removed.end());
+  EXPECT_EQ(c.removed, (std::vector<std::string>{"fastrtps_00000000000000aa",
+                                                 "fastrtps_00000000000000aa_el"}));
+  EXPECT_TRUE(Has("fastrtps_port7411") && Has("fastrtps_port7411_el") &&
+              Has("sem.fastrtps_port7411_mutex"));
+  EXPECT_EQ(CleanStaleShm(5.0, dir_).removed.size(), 3u);
+  EXPECT_FALSE(Has("fastrtps_port7411"));
+}
+
 }  // namespace
 }  // namespace clrvis

@@ -8,20 +8,13 @@
 #include <string>
 
 #include "core/config.h"
+#include "core/dds/rtps_ports.h"
 
 namespace clrvis::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
 namespace {
-
-// RTPS well-known ports (PB 7400, DG 250, PG 2, d0 0, d1 10)
-int DiscoveryMulticastPort(int domain) { return 7400 + 250 * domain; }
-// participant ids whose ports fit in a domain's block of 250 (the last: 7400 + 250 d + 249)
-constexpr int kParticipantsPerDomain = 120;
-int DiscoveryUnicastPort(int domain, int participant) {
-  return 7400 + 250 * domain + 10 + 2 * participant;
-}
 
 eprosima::fastrtps::rtps::Locator_t UdpLocator(const std::string& address, int port) {
   eprosima::fastrtps::rtps::Locator_t locator;
@@ -52,7 +45,7 @@ Status ApplyLoopbackOnly(const ParticipantOptions& o, fdds::DomainParticipantQos
   auto& builtin = qos->wire_protocol().builtin;
   for (int participant = 0; participant < kParticipantsPerDomain; ++participant) {
     builtin.initialPeersList.push_back(
-        UdpLocator("127.0.0.1", DiscoveryUnicastPort(o.domain_id, participant)));
+        UdpLocator("127.0.0.1", MetatrafficUnicastPort(o.domain_id, participant)));
   }
   return Status::Ok();
 }
@@ -73,7 +66,7 @@ Status ApplyDiscovery(const ParticipantOptions& o, fdds::DomainParticipantQos* q
       }
       for (int participant = 0; participant < 16; ++participant) {
         builtin.initialPeersList.push_back(
-            UdpLocator(address, DiscoveryUnicastPort(o.domain_id, participant)));
+            UdpLocator(address, MetatrafficUnicastPort(o.domain_id, participant)));
       }
     }
   }

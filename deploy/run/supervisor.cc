@@ -63,7 +63,9 @@ Supervisor::Outcome Supervisor::Poll() {
         if (Clock::now() - n.started < std::chrono::seconds(2)) {
           std::this_thread::sleep_for(std::chrono::seconds(1));  // no restart storm
         }
-        CleanDeadNodesShm();  // what it held in /dev/shm, before its replacement adds more
+        // the segments it held in /dev/shm, before its replacement adds more; its port files
+        // stay while the run lives (the others still send to those ports: rtps_ports.h)
+        CleanDeadNodesShm(ShmZombies::kSegments);
         if (Status s = StartNode(&n); !s.ok()) {
           std::fprintf(stderr, "run: %s cannot be started again: %s\n", n.spec.name.c_str(),
                        s.ToString().c_str());
@@ -99,9 +101,9 @@ void Supervisor::StopNodes() {
   }
 }
 
-void CleanDeadNodesShm() {
+void CleanDeadNodesShm(ShmZombies which) {
   // at least 2 s old: a participant starting elsewhere has locked its files by then
-  const ShmCleanup c = CleanStaleShm(2.0);
+  const ShmCleanup c = CleanStaleShm(2.0, "/dev/shm", which);
   if (c.removed.empty()) return;
   std::printf(
       "run: removed %zu shared-memory file(s) that dead DDS participants left in "

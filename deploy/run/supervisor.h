@@ -11,8 +11,10 @@
 //                               the labeler makes its new participants itself and waits on)
 //   any other node              the run failed
 // Stop() sends every node SIGINT and kills one that has not stopped within 20 s. A dead node's
-// shared-memory files (Fast DDS's, in /dev/shm) are removed before it is started again and
-// when the run stops (CleanDeadNodesShm). Not thread-safe.
+// shared-memory segments (Fast DDS's, in /dev/shm) are removed before it is started again, its
+// port files when the run stops (CleanDeadNodesShm): the living nodes keep sending to the dead
+// one's ports, and a port file left keeps its replacement off its participant id
+// (core/dds/rtps_ports.h). Not thread-safe.
 #pragma once
 
 #include <chrono>
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "core/child_process.h"
+#include "core/shm_cleanup.h"
 #include "deploy/run/run_folder.h"
 
 namespace clrvis::cli {
@@ -32,8 +35,9 @@ enum class ExitAction { kRunFinished, kRunFailed, kNothing, kRestart };
 ExitAction OnNodeExit(NodeRole role, int status);
 
 // Removes the shared-memory files no living DDS participant holds (core/shm_cleanup.h): a
-// killed node's, this run's or an earlier one's; says how many it removed.
-void CleanDeadNodesShm();
+// killed node's, this run's or an earlier one's (only their segments, with kSegments); says how
+// many it removed.
+void CleanDeadNodesShm(ShmZombies which = ShmZombies::kSegmentsAndPorts);
 
 class Supervisor {
  public:

@@ -1,13 +1,13 @@
 // The whole system as a user runs it: `clrvis run` starts the learner, embedder, labeler and
 // actors as separate processes over real Fast DDS, on a short Reacher config. Tests: a run
-// finishes with its folder written; an actor killed with SIGKILL mid-run is restarted and the
-// run goes on; a learner killed with SIGKILL stops the run, and `clrvis run --resume`
-// continues it with every acknowledged ranking; a stranger's malformed and stale samples are
-// counted and dropped; Ctrl-C stops every node and leaves neither
-// processes nor shared-memory files behind, and so does a SIGKILL of each node kind (that the
-// runs' bytes are the same through all of this is tests/repeat_test.cc's). The tests follow the run
-// by the nodes' NodeStatus and check what they did by the status files they leave
-// (RUN/logs/NODE.status.json) and the run's CSVs, never by their logs' wording.
+// finishes with its folder written; the run's one actor killed with SIGKILL mid-run is
+// restarted and the run goes on through it; a learner killed with SIGKILL stops the run, and
+// `clrvis run --resume` continues it with every acknowledged ranking; a stranger's malformed and
+// stale samples are counted and dropped; Ctrl-C stops every node and leaves neither processes nor
+// shared-memory files behind, and so does a SIGKILL of each node kind (that the runs' bytes are the
+// same through all of this is tests/repeat_test.cc's). The tests follow the run by the nodes'
+// NodeStatus and check what they did by the status files they leave (RUN/logs/NODE.status.json) and
+// the run's CSVs, never by their logs' wording.
 #include <dirent.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -160,18 +160,18 @@ TEST_F(SystemTest, ARunFinishesAndWritesItsFolder) {
 }
 
 TEST_F(SystemTest, AKilledActorIsRestartedAndTheRunGoesOn) {
-  // two more rounds after the kill: time for the restarted actor to start and be discovered
-  // even on a loaded machine (with one it sometimes came back after the last update)
-  WriteConfig(/*rounds=*/3, /*interval=*/51200, /*actors=*/2);
+  // the run's one actor, killed in round 1: the run can go on only through the restarted one,
+  // however long its restart takes (with a second actor left running, on a loaded machine that
+  // one once finished the run alone before actor-0 was back; with it frozen, a participant on
+  // the host that never reads its shared memory kept the new one's discovery from finishing)
+  WriteConfig(/*rounds=*/3, /*interval=*/51200, /*actors=*/1);
   auto run = Launch(config_ + " --out " + run_dir_);
   ASSERT_TRUE(WaitForLearner("reward_fits", 1, 120s)) << launcher_log();
-  std::this_thread::sleep_for(500ms);  // mid-rollout
   const auto actor = FindProcesses({run_dir_, "--id actor-0"});
   ASSERT_EQ(actor.size(), 1u);
-  kill(actor[0], SIGKILL);
+  ASSERT_EQ(kill(actor[0], SIGKILL), 0);
   ASSERT_EQ(run.Wait(240s), std::optional<int>(0)) << launcher_log();
   EXPECT_EQ(CounterOf(Status("launcher"), "restarts.actor-0"), 1) << launcher_log();
-  EXPECT_EQ(CounterOf(Status("launcher"), "restarts.actor-1"), 0);
   // the restarted actor (whose status file this is) took the newest weights and contributed
   EXPECT_GT(CounterOf(Status("actor-0"), "steps"), 0) << ReadFile(run_dir_ + "/logs/actor-0.log");
   EXPECT_GT(CounterOf(Status("actor-0"), "policy_version"), 1);
@@ -315,8 +315,9 @@ TEST_F(SystemTest, CtrlCStopsEveryNodeAndLeavesNothingBehind) {
 }
 
 // SERIAL: it reads /dev/shm. A node killed with SIGKILL leaves the segment and ports its
-// participant owned; the launcher removes them before it starts the node again (an actor) or
-// when the run stops (any other node), and nothing any node of the run held is left at the end.
+// participant owned; the launcher removes its segments before it starts the node again (an
+// actor: the replacement takes none of its ports) and everything when the run stops, and
+// nothing any node of the run held is left at the end.
 class SystemKillTest : public SystemTest, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(SystemKillTest, AKilledNodeLeavesNoSharedMemoryBehind) {
@@ -343,8 +344,15 @@ TEST_P(SystemKillTest, AKilledNodeLeavesNoSharedMemoryBehind) {
     }
     ASSERT_EQ(again.size(), 1u) << launcher_log();
     ASSERT_NE(again[0], pids[0]);
+    // its replacement took another participant id: none of its ports is one the dead one had
+    const std::set<std::string> replacement = ShmLocksOf(again[0]);
     for (const std::string& f : owned) {
       const std::string base = f.substr(0, f.size() - 3);
+      if (base.rfind("fastrtps_port", 0) == 0) {
+        // kept while the run lives (the others still send to it: core/dds/rtps_ports.h)
+        EXPECT_EQ(replacement.count(f), 0u) << f << " was taken again";
+        continue;
+      }
       EXPECT_NE(access(("/dev/shm/" + f).c_str(), F_OK), 0) << f << " is still there";
       EXPECT_NE(access(("/dev/shm/" + base).c_str(), F_OK), 0) << base << " is still there";
     }

@@ -162,8 +162,8 @@ TEST_F(SystemTest, ARunFinishesAndWritesItsFolder) {
 TEST_F(SystemTest, AKilledActorIsRestartedAndTheRunGoesOn) {
   // the run's one actor, killed in round 1: the run can go on only through the restarted one,
   // however long its restart takes (with a second actor left running, on a loaded machine that
-  // one once finished the run alone before actor-0 was back; with it frozen, a participant on
-  // the host that never reads its shared memory kept the new one's discovery from finishing)
+  // one once finished the run alone before actor-0 was back — while the restarted actor never
+  // got the policy: core/dds/rtps_ports.h)
   WriteConfig(/*rounds=*/3, /*interval=*/51200, /*actors=*/1);
   auto run = Launch(config_ + " --out " + run_dir_);
   ASSERT_TRUE(WaitForLearner("reward_fits", 1, 120s)) << launcher_log();

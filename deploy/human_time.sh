@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The human-time model's table (labeler/human_time_model.h): for each env, one CLRVis run of
-# deploy/configs/ENV.yaml (seed SEED) recorded by `clrvis record` (its LabelFrames and
-# StateMaps), then `clrvis human-time` has a scripted person in the labeling page (Chromium)
+# deploy/configs/ENV.yaml (seed SEED) recorded by bench/record_rounds.sh (its LabelFrames and
+# StateMaps among its rounds' topics, by the run's own recorder), then `clrvis human-time` has a scripted person in the labeling page (Chromium)
 # give the simulated human's ranking of ROUNDS of its maps for each M of MS, and converts the
 # operations to seconds; then has a scripted person answer PAIRS (20) of DRLHP's pairs of each
 # of those rounds on the comparison page (`clrvis human-time --compare`). Writes
@@ -17,27 +17,17 @@ clrvis=build/release/deploy/clrvis
 ms=${MS:-4,6,8,12,16}
 rounds=${ROUNDS:-0,3,7}
 seed=${SEED:-0}
-domain=${CLRVIS_HUMAN_TIME_DOMAIN:-172}
 for env in ${ENVS:-reacher swimmer half_cheetah}; do
   work=runs/human-time-$env
   mkdir -p "$work"
   if [[ ! -f $work/DONE ]]; then
     rm -rf "$work/run" "$work/frames.mcap"
-    # the recorder is a fourth reader of the frames, so the actors wait for it to match
     sed -e '/^learner:/a\  frame_readers: 4' -e "s/^  seed: .*/  seed: $seed/" \
       "deploy/configs/$env.yaml" > "$work/config.yaml"
-    partition=human-time-$$
-    "$clrvis" record --out "$work/frames.mcap" --domain "$domain" --partition "$partition" \
-      --topics clrvis/LabelFrame,clrvis/StateMap > "$work/record.log" 2>&1 &
-    recorder=$!
-    trap 'kill $recorder 2>/dev/null || true' EXIT
-    sleep 2
-    "$clrvis" run "$work/config.yaml" --out "$work/run" --domain "$domain" \
-      --partition "$partition" --status-every 30
-    sleep 1
-    kill -INT $recorder
-    wait $recorder
-    trap - EXIT
+    # the run's rounds recorded by the run's own recorder (`clrvis record --run-id`), which
+    # the actors wait for among the frames' readers, so it misses no frame
+    CLRVIS="$clrvis" bash bench/record_rounds.sh "$env" "$seed" "$work/frames.mcap" \
+      > "$work/record.log" 2>&1 || { tail -20 "$work/record.log" >&2; exit 1; }
     touch "$work/DONE"
   fi
   start=$(date +%s)

@@ -67,6 +67,8 @@ int RunHumanTime(const HumanTimeArgs& args) {
     captures.push_back(std::move(*rounds));
   }
   if (Status s = MakeDirectories(args.out); !s.ok()) return Fail("human-time", s);
+  // the page drivers' output of this command alone (each driver appends to it)
+  std::remove((args.out + "/driver.log").c_str());
   if (args.compare) return RunComparisonTime(args, captures);
 
   PageBox<ClusterRanking> box;

@@ -47,9 +47,9 @@ embedder:
 # with 6, equally spaced targets put a single cluster in the top quarter of the states, so the
 # reward model learns nothing about precision near the goal: results/README.md) and is charged
 # what the human-time model gives a 12-ranking on this env's maps (results/human_time/reacher/:
-# 244.2 ± 1.8 s over rounds 0, 3 and 7; `deploy/human_time.sh`, docs/algorithms.md, "The human-time model").
-# At equal human time DRLHP gets floor(244.2 / 3) = 81 comparisons a round.
+# 243.8 ± 2.0 s over rounds 0, 3 and 7; `deploy/human_time.sh`, docs/algorithms.md, "The human-time model").
+# At equal human time DRLHP gets floor(243.8 / 3) = 81 comparisons a round.
 labeler:
   simulated_human:
     ranked_clusters: 12
-    seconds_per_ranking: 244.2
+    seconds_per_ranking: 243.8

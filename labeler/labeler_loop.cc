@@ -90,6 +90,19 @@ Status LabelerLoop::Tick(LabelerOutputs* outputs) {
     return failure_;
   }
   if (!all && !waited) return Status::Ok();
+  if (known < 2 && !person()) {
+    // nothing to cluster or compare: the labeler missed the round's frames (they are volatile;
+    // its discovery of the actors had not finished). Not answered here: the learner asks the
+    // round again whole once its feedback is late (learner.feedback_deadline_s), and that map
+    // is taken (this one is not remembered as answered). A person's page stops the run instead.
+    degraded_ = "round " + std::to_string(pending_->round) + "'s map came with " +
+                std::to_string(known) + " of its " + std::to_string(states) +
+                " frames: not labelled; waiting for the round to be asked again";
+    std::printf("labeler: %s\n", degraded_.c_str());
+    std::fflush(stdout);
+    pending_.reset();
+    return Status::Ok();
+  }
   degraded_.clear();
   if (!all) {
     degraded_ = "round " + std::to_string(pending_->round) + " was labelled without " +

@@ -10,13 +10,14 @@
 //   or positions that do not match them (none is fine for DRLHP), is counted (malformed_maps).
 // - Tick: a map whose frames are all in is answered; one still missing some waits for them up
 //   to labeler.frame_timeout_s, then is answered with the states it knows, and the report says
-//   so (DEGRADED until a whole round). The answer: the simulated CLRVis human's ClusterRanking,
-//   DRLHP's Comparisons (as many as the equal-time budget or the schedule gives the map's round,
-//   pairs drawn from the round's own random stream, uniformly or, with query_selection:
-//   disagreement, the most disputed by the reward model's members: labeler/drlhp.h), or for a
-//   person the map shown on the page (with labeler.human.task: compare, the pairs DRLHP's own
-//   labeler would ask, to compare on the page). A round that cannot be answered is the loop's
-//   failure: the learner waits for it, so the node stops with the reason.
+//   so (DEGRADED until a whole round); a simulated labeler that knows fewer than 2 of them
+//   answers nothing and waits for the round to be asked again (DEGRADED, saying so). The answer:
+//   the simulated CLRVis human's ClusterRanking, DRLHP's Comparisons (as many as the equal-time
+//   budget or the schedule gives the map's round, pairs drawn from the round's own random stream,
+//   uniformly or, with query_selection: disagreement, the most disputed by the reward model's
+//   members: labeler/drlhp.h), or for a person the map shown on the page (with labeler.human.task:
+//   compare, the pairs DRLHP's own labeler would ask, to compare on the page). A round that cannot
+//   be answered is the loop's failure: the learner waits for it, so the node stops with the reason.
 // - Reward models (OnRewardModel): selection by disagreement answers a map only with the reward
 //   model it names (the learner publishes it before it asks for the round); one that has not
 //   come within labeler.frame_timeout_s is the loop's failure (a restarted labeler gets it again:

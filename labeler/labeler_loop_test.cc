@@ -159,6 +159,28 @@ TEST_F(LabelerLoopTest, AMapMissingFramesWaitsItsTimeoutThenGoesOnAndSaysSo) {
   EXPECT_EQ(*r.Counter("known_frames"), 200u);
 }
 
+// A map none of whose frames came (the labeler's discovery of the actors had not finished):
+// nothing is answered, the node does not stop, and the round's map asked again is answered.
+TEST_F(LabelerLoopTest, AMapWithoutItsFramesWaitsForTheRoundToBeAskedAgain) {
+  auto loop = Make(LabelerKind::kSimulated);
+  const StateMap map = Map(0, 200);
+  loop->OnMap(map);
+  clock_.Advance(31);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  EXPECT_TRUE(sent_.rankings.empty());
+  EXPECT_TRUE(loop->failure().ok());
+  NodeReport r = loop->Report();
+  EXPECT_EQ(r.health, Health::kDegraded);
+  EXPECT_NE(r.detail.find("round 0's map came with 0 of its 200 frames: not labelled"),
+            std::string::npos)
+      << r.detail;
+  FramesOf(loop.get(), map);  // asked again: its frames come this time
+  loop->OnMap(map);
+  ASSERT_TRUE(loop->Tick(&sent_).ok());
+  EXPECT_EQ(sent_.rankings.size(), 1u);
+  EXPECT_EQ(loop->Report().health, Health::kOk);
+}
+
 TEST_F(LabelerLoopTest, DrlhpComparesTheMapsStatesWithoutPositions) {
   auto loop = Make(LabelerKind::kDrlhp);
   const StateMap map = Map(0, 100, /*positions=*/false);

@@ -8,11 +8,14 @@
 // dead only if it was killed while waiting for a message, not while handling one), so what they
 // send the new node goes into a ring nobody reads: a restarted actor then never got the policy
 // (its discovery finished, its weights never came). A new participant of a profile with shared
-// memory therefore takes the lowest id none of whose unicast ports has a listener's lock file
-// (/dev/shm/fastrtps_port<N>_el) — a living participant's or one a dead participant left (the
-// launcher keeps a dead node's port files while its run lives: deploy/run/supervisor.h). A port
-// file without a lock file was made by a sender; a new listener opens it as it is (Fast DDS
-// makes anew only a port whose lock file is there and unheld), so its id may be taken.
+// memory, where a dead participant's ports are left, takes the lowest id none of whose unicast
+// ports has a listener's lock file (/dev/shm/fastrtps_port<N>_el), living or dead (the launcher
+// keeps a dead node's port files while its run lives: deploy/run/supervisor.h). A port file
+// without a lock file was made by a sender; a new listener opens it as it is (Fast DDS makes anew
+// only a port whose lock file is there and unheld). With no dead participant's ports in the
+// domain Fast DDS chooses, as it always did: nodes starting at the same moment (a run, a resume)
+// would otherwise all pick the same lowest id, and those that lose the race to lock its ports
+// announce ports another participant holds.
 #pragma once
 
 #include <string>
@@ -30,8 +33,9 @@ inline int UserUnicastPort(int domain, int participant) {
   return 7400 + 250 * domain + 11 + 2 * participant;
 }
 
-// The lowest participant id of `domain`, from `from` on, neither of whose unicast ports has a
-// lock file in `shm_dir`; -1 if every id below kParticipantsPerDomain has one.
+// If a dead participant's port lock file of `domain` is in `shm_dir`: the lowest participant id,
+// from `from` on, neither of whose unicast ports has a lock file (-1 if every id below
+// kParticipantsPerDomain has one). Otherwise -1: Fast DDS chooses.
 int UnusedParticipantId(int domain, int from = 0, const std::string& shm_dir = "/dev/shm");
 
 }  // namespace clrvis::dds

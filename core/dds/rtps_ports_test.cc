@@ -1,6 +1,8 @@
 #include "core/dds/rtps_ports.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -19,29 +21,35 @@ TEST(RtpsPortsTest, AreTheSpecificationsWellKnownPorts) {
   EXPECT_EQ(UserUnicastPort(0, kParticipantsPerDomain - 1), 7400 + 11 + 2 * 119);
 }
 
-// An id one of whose unicast ports has a listener's lock file — a living participant's or one a
-// dead one left — is not taken; the lowest other one is. A port file a sender made (no lock
-// file) does not keep its id.
-TEST(RtpsPortsTest, AnIdWithAPortFileLeftIsNotTaken) {
+// With a dead participant's ports in the domain, an id one of whose unicast ports has a
+// listener's lock file — a living participant's or a dead one's — is not taken; the lowest
+// other one is. Without one Fast DDS chooses (-1), whatever else is there.
+TEST(RtpsPortsTest, AnIdWithAPortLockFileIsNotTakenWhileADeadOnesAreThere) {
   const std::string dir = ::testing::TempDir() + "/rtps_ports_" + std::to_string(getpid());
   ASSERT_EQ(mkdir(dir.c_str(), 0755), 0);
-  const auto make = [&](int port) {
-    std::ofstream(dir + "/fastrtps_port" + std::to_string(port)) << "x";
-    std::ofstream(dir + "/fastrtps_port" + std::to_string(port) + "_el") << "";
+  const auto file = [&](int port, const char* tail) {
+    return dir + "/fastrtps_port" + std::to_string(port) + tail;
   };
-  EXPECT_EQ(UnusedParticipantId(3, 0, dir), 0);
-  std::ofstream(dir + "/fastrtps_port" + std::to_string(UserUnicastPort(3, 0))) << "x";
-  EXPECT_EQ(UnusedParticipantId(3, 0, dir), 0);  // a sender's: nobody listened there yet
-  make(MetatrafficUnicastPort(3, 0));            // a living participant 0
-  make(UserUnicastPort(3, 0));
-  make(UserUnicastPort(3, 1));         // the user port a killed participant 1 left
-  make(MetatrafficUnicastPort(4, 2));  // another domain's
+  const auto make = [&](int port) {  // a port and its lock file, which nobody holds: dead
+    std::ofstream(file(port, "")) << "x";
+    std::ofstream(file(port, "_el")) << "";
+  };
+  EXPECT_EQ(UnusedParticipantId(3, 0, dir), -1);
+  std::ofstream(file(UserUnicastPort(3, 0), "")) << "x";  // a sender's: nobody listened there
+  make(MetatrafficUnicastPort(3, 0));                     // a living participant 0
+  const int held = open(file(MetatrafficUnicastPort(3, 0), "_el").c_str(), O_RDONLY);
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(flock(held, LOCK_EX | LOCK_NB), 0);
+  EXPECT_EQ(UnusedParticipantId(3, 0, dir), -1);  // nothing dead: Fast DDS chooses
+  make(UserUnicastPort(3, 1));                    // the user port a killed participant 1 left
+  make(MetatrafficUnicastPort(4, 2));             // another domain's
   EXPECT_EQ(UnusedParticipantId(3, 0, dir), 2);
   EXPECT_EQ(UnusedParticipantId(3, 5, dir), 5);
   EXPECT_EQ(UnusedParticipantId(4, 0, dir), 0);
   EXPECT_EQ(UnusedParticipantId(4, 2, dir), 3);
   for (int k = 0; k < kParticipantsPerDomain; ++k) make(MetatrafficUnicastPort(5, k));
-  EXPECT_EQ(UnusedParticipantId(5, 0, dir), -1);  // Fast DDS chooses then
+  EXPECT_EQ(UnusedParticipantId(5, 0, dir), -1);  // no id left: Fast DDS chooses then
+  close(held);
   std::system(("rm -rf " + dir).c_str());
 }
 

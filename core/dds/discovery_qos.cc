@@ -2,8 +2,10 @@
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -83,6 +85,17 @@ Status ApplyDiscovery(const ParticipantOptions& o, fdds::DomainParticipantQos* q
     builtin.discovery_config.m_DiscoveryServers.push_back(server);
   }
   return Status::Ok();
+}
+
+bool ChooseParticipantId(int domain, fdds::DomainParticipantQos* qos) {
+  const auto& transports = qos->transport().user_transports;
+  const bool shared_memory = std::any_of(transports.begin(), transports.end(), [](const auto& t) {
+    return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) !=
+           nullptr;
+  });
+  if (!shared_memory || qos->wire_protocol().participant_id >= 0) return false;
+  qos->wire_protocol().participant_id = UnusedParticipantId(domain);
+  return qos->wire_protocol().participant_id >= 0;
 }
 
 }  // namespace clrvis::dds

@@ -22,4 +22,9 @@ Status ApplyDiscovery(const ParticipantOptions& o,
 Status ApplyLoopbackOnly(const ParticipantOptions& o,
                          eprosima::fastdds::dds::DomainParticipantQos* qos);
 
+// A participant of a profile with shared memory whose id Fast DDS would choose: the id
+// UnusedParticipantId gives, if any (core/dds/rtps_ports.h: a restarted node must not take a dead
+// one's ports). Whether it set one.
+bool ChooseParticipantId(int domain, eprosima::fastdds::dds::DomainParticipantQos* qos);
+
 }  // namespace clrvis::dds

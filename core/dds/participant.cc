@@ -1,7 +1,6 @@
 #include "core/dds/participant.h"
 
 #include <fastdds/rtps/common/InstanceHandle.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,7 +22,6 @@
 #include "core/dds/builtin_profile.h"
 #include "core/dds/discovery_qos.h"
 #include "core/dds/roles.h"
-#include "core/dds/rtps_ports.h"
 #include "core/dds/security.h"
 #include "core/files.h"
 #include "core/host_name.h"
@@ -260,20 +258,11 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   }
   self->discovery_ = std::make_unique<Discovery>();
   // the listener is told of participants found and lost (no status of the mask is wanted)
-  // a participant id no dead participant's shared-memory ports are left of (core/dds/rtps_ports.h);
-  // if Fast DDS refuses it (another participant of this process has it), its own choice
-  const bool shared_memory = std::any_of(
-      qos.transport().user_transports.begin(), qos.transport().user_transports.end(),
-      [](const auto& t) {
-        return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(
-                   t) != nullptr;
-      });
-  if (shared_memory && qos.wire_protocol().participant_id < 0) {
-    qos.wire_protocol().participant_id = UnusedParticipantId(resolved.domain_id);
-  }
+  // if Fast DDS refuses the id chosen (another participant of this process has it), its own
+  const bool chosen = ChooseParticipantId(resolved.domain_id, &qos);
   self->participant_ = factory->create_participant(resolved.domain_id, qos, self->discovery_.get(),
                                                    fdds::StatusMask::none());
-  if (self->participant_ == nullptr && qos.wire_protocol().participant_id >= 0 && shared_memory) {
+  if (self->participant_ == nullptr && chosen) {
     qos.wire_protocol().participant_id = -1;
     self->participant_ = factory->create_participant(
         resolved.domain_id, qos, self->discovery_.get(), fdds::StatusMask::none());

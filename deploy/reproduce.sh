@@ -30,6 +30,9 @@
 # paper's 3 (`--comparison-seconds`; the human-time model's is results/human_time/
 # compare_table.csv): both methods by one time model, into results/ENV-MODE-modelled/:
 #   COMPARISON_SECONDS=5.35 ENVS="reacher half_cheetah" deploy/reproduce.sh
+# DRLHP is run at its strongest everywhere (results/drlhp-study/): queries by ensemble
+# disagreement and 10 epochs a round after each later round; DRLHP_SELECTION=uniform
+# DRLHP_EPOCHS=2 give the paper's baseline instead.
 # After each environment, seed 0 is run again into runs/rerun-ENV-MODE/ and its rows must be
 # the experiment's byte for byte (RERUN_CHECK=0 skips it); at the end results/README.md's tables
 # are made again from the CSVs (`clrvis tables --readme results/README.md`).
@@ -76,6 +79,8 @@ reuse() {  # FROM OUT NAME...: FROM's finished jobs NAME-sK (NAME a glob) with K
 }
 # FIRST_SEED=F runs seeds F.. instead of 0.. (held-out seeds to choose a setting on, e.g. M by
 # MODE=break-even FIRST_SEED=100 SEEDS=3), into results/ENV-MODE-heldout/
+extra+=(--drlhp-selection "${DRLHP_SELECTION:-disagreement}"
+        --drlhp-epochs-per-round "${DRLHP_EPOCHS:-10}")
 first=${FIRST_SEED:-0}
 if [[ $first != 0 ]]; then
   extra+=(--first-seed "$first")

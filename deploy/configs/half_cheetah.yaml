@@ -40,13 +40,15 @@ actors:
 # steps after round 0 lost return (median -98.8 against -57.9) and 50 every round too (median
 # -144 against -50 on 5 seeds), though both maps were within the noise on recorded rounds
 
-# the simulated human ranks 12 of the map's 30 Ward clusters (the paper does not say how many;
-# with 6, equally spaced targets put a single cluster in the top quarter of the states, so the
-# reward model learns nothing about precision near the goal: results/README.md) and is charged
-# what the human-time model gives a 12-ranking on this env's maps (results/human_time/half_cheetah/:
-# 252.1 ± 2.0 s over rounds 0, 3 and 7; `deploy/human_time.sh`, docs/algorithms.md, "The human-time model").
-# At equal human time DRLHP gets floor(252.1 / 3) = 84 comparisons a round.
+# the simulated human ranks 6 of the map's 30 Ward clusters (the paper does not say how many):
+# M chosen on held-out seeds 100-102 by the rule docs/experiment.md fixed before the sweep ran
+# (results/reacher-break-even-heldout/, results/half_cheetah-break-even-heldout/: M = 6 was
+# ahead of DRLHP at its modelled cost in 85% and 100% of the bootstrap resamples, the most of
+# M = 4, 6, 8, 12, 16). It is charged what the human-time model gives a 6-ranking on this env's
+# maps (results/human_time/half_cheetah/: 165.6 ± 1.7 s over rounds 0, 3 and 7; `deploy/human_time.sh`,
+# docs/algorithms.md, "The human-time model").
+# At equal human time DRLHP gets floor(165.6 / 3) = 55 comparisons a round.
 labeler:
   simulated_human:
-    ranked_clusters: 12
-    seconds_per_ranking: 252.1
+    ranked_clusters: 6
+    seconds_per_ranking: 165.6

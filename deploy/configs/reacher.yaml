@@ -43,13 +43,15 @@ actors:
 # against 105 s). Not so on HalfCheetah, whose config keeps 100 steps every round.
 embedder:
   encoder: {later_steps: 25}
-# the simulated human ranks 12 of the map's 30 Ward clusters (the paper does not say how many;
-# with 6, equally spaced targets put a single cluster in the top quarter of the states, so the
-# reward model learns nothing about precision near the goal: results/README.md) and is charged
-# what the human-time model gives a 12-ranking on this env's maps (results/human_time/reacher/:
-# 243.8 ± 2.0 s over rounds 0, 3 and 7; `deploy/human_time.sh`, docs/algorithms.md, "The human-time model").
-# At equal human time DRLHP gets floor(243.8 / 3) = 81 comparisons a round.
+# the simulated human ranks 6 of the map's 30 Ward clusters (the paper does not say how many):
+# M chosen on held-out seeds 100-102 by the rule docs/experiment.md fixed before the sweep ran
+# (results/reacher-break-even-heldout/, results/half_cheetah-break-even-heldout/: M = 6 was
+# ahead of DRLHP at its modelled cost in 85% and 100% of the bootstrap resamples, the most of
+# M = 4, 6, 8, 12, 16). It is charged what the human-time model gives a 6-ranking on this env's
+# maps (results/human_time/reacher/: 161.5 ± 1.3 s over rounds 0, 3 and 7; `deploy/human_time.sh`,
+# docs/algorithms.md, "The human-time model").
+# At equal human time DRLHP gets floor(161.5 / 3) = 53 comparisons a round.
 labeler:
   simulated_human:
-    ranked_clusters: 12
-    seconds_per_ranking: 243.8
+    ranked_clusters: 6
+    seconds_per_ranking: 161.5

@@ -35,13 +35,15 @@ learner:
 actors:
   count: 2
   envs: 1
-# the simulated human ranks 12 of the map's 30 Ward clusters (the paper does not say how many;
-# with 6, equally spaced targets put a single cluster in the top quarter of the states, so the
-# reward model learns nothing about precision near the goal: results/README.md) and is charged
-# what the human-time model gives a 12-ranking on this env's maps (results/human_time/swimmer/:
-# 248.8 ± 0.5 s over rounds 0, 3 and 7; `deploy/human_time.sh`, docs/algorithms.md, "The human-time model").
-# At equal human time DRLHP gets floor(248.8 / 3) = 82 comparisons a round.
+# the simulated human ranks 6 of the map's 30 Ward clusters (the paper does not say how many):
+# M chosen on held-out seeds 100-102 by the rule docs/experiment.md fixed before the sweep ran
+# (results/reacher-break-even-heldout/, results/half_cheetah-break-even-heldout/: M = 6 was
+# ahead of DRLHP at its modelled cost in 85% and 100% of the bootstrap resamples, the most of
+# M = 4, 6, 8, 12, 16). It is charged what the human-time model gives a 6-ranking on this env's
+# maps (results/human_time/swimmer/: 164.7 ± 0.2 s over rounds 0, 3 and 7; `deploy/human_time.sh`,
+# docs/algorithms.md, "The human-time model").
+# At equal human time DRLHP gets floor(164.7 / 3) = 54 comparisons a round.
 labeler:
   simulated_human:
-    ranked_clusters: 12
-    seconds_per_ranking: 248.8
+    ranked_clusters: 6
+    seconds_per_ranking: 164.7

@@ -116,7 +116,7 @@ for env in ${ENVS:-reacher swimmer half_cheetah}; do
   cp "$out"/{results.csv,summary.csv,report.md,return_vs_human_seconds.png,return_vs_env_steps.png} \
     "$dest/"
   for file in tsne_progression.png end_behaviour.png break_even.png break_even.csv \
-    drlhp_budgets.csv; do
+    drlhp_budgets.csv jobs.csv; do  # jobs.csv: where and how long each job ran (report.md)
     if [[ -f "$out/$file" ]]; then cp "$out/$file" "$dest/"; fi
   done
   echo "reproduce.sh: $env ($mode) done in $(($(date +%s) - start)) s -> $dest/"

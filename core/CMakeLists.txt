@@ -81,6 +81,8 @@ clrvis_library(clrvis_dds
   SOURCES
     ${builtin_profile}
     dds/participant.cc
+    dds/participant_options.cc
+    dds/peer_directory.cc
     dds/discovery_qos.cc
     dds/rtps_ports.cc
     dds/roles.cc
@@ -104,8 +106,9 @@ clrvis_test(core_test SOURCES status_test.cc yaml_tree_test.cc shm_cleanup_test.
   rollout_chunk_test.cc child_process_test.cc thread_pool_test.cc crash_report_test.cc
   actor_identities_test.cc frame_gate_test.cc DEPS clrvis_core)
 clrvis_test(nn_test SOURCES nn/nn_test.cc nn/reward_net_test.cc DEPS clrvis_nn)
-# every conversion to and from a wire type round-trips (no participant needed)
+# the wire types, run ids, peer watch, RTPS ports and participant options (no participant needed)
 clrvis_test(dds_msg_test SOURCES dds/msg_test.cc dds/run_identity_test.cc dds/peer_watch_test.cc dds/rtps_ports_test.cc
+  dds/participant_options_test.cc
   DEPS clrvis_dds)
 
 # MCAP files (topic captures), zstd- or lz4-compressed chunks (Debian libzstd-dev, liblz4-dev)

@@ -8,7 +8,6 @@
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -21,6 +20,7 @@
 #include "core/config.h"
 #include "core/dds/builtin_profile.h"
 #include "core/dds/discovery_qos.h"
+#include "core/dds/peer_directory.h"
 #include "core/dds/roles.h"
 #include "core/dds/security.h"
 #include "core/files.h"
@@ -30,103 +30,11 @@ namespace clrvis::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
-ParticipantOptions ParticipantOptionsFor(const DdsConfig& config, const SecurityConfig& security,
-                                         const DdsOverrides& overrides, const std::string& name,
-                                         const std::string& role) {
-  ParticipantOptions o;
-  o.profile_file = config.profile_file;
-  o.profile_name = config.profile;
-  o.domain_id = overrides.domain_id >= 0 ? overrides.domain_id : config.domain_id;
-  o.partition = overrides.partition;
-  o.name = name;
-  o.peers = overrides.peers.empty() ? config.peers : overrides.peers;
-  o.discovery_server =
-      overrides.discovery_server.empty() ? config.discovery_server : overrides.discovery_server;
-  o.loopback_only = overrides.loopback_only;
-  o.keystore = overrides.keystore.empty() ? security.keystore : overrides.keystore;
-  o.role = role.empty() ? name : role;
-  o.identity = overrides.identity.empty() ? o.role : overrides.identity;
-  o.permissions = overrides.permissions;
-  o.run_id = overrides.run_id;
-  o.discovery_deadline_s = config.discovery_deadline_s;
-  return o;
-}
-
 GuidPrefix PrefixOfGuid(const eprosima::fastrtps::rtps::GUID_t& guid) {
   GuidPrefix prefix;
   std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), prefix.begin());
   return prefix;
 }
-
-Status AcrossHostsWithoutSecurity() {
-  return FailedPrecondition(
-      "a run across hosts (peers, a discovery server, or actors started elsewhere) uses DDS "
-      "Security: give it a keystore (security.keystore in the config, or --keystore DIR; made by "
-      "`clrvis security init DIR`), or say --insecure to let anyone on the network join it");
-}
-
-Status CheckSecureAcrossHosts(const ParticipantOptions& o, bool insecure) {
-  const bool across_hosts = !o.peers.empty() || !o.discovery_server.empty();
-  if (!across_hosts || !o.keystore.empty() || insecure) return Status::Ok();
-  return AcrossHostsWithoutSecurity();
-}
-
-std::string DefaultProfileFile() {
-  if (const char* env = std::getenv("CLRVIS_DDS_PROFILE"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  return "";
-}
-
-class Participant::Discovery : public fdds::DomainParticipantListener {
- public:
-  void on_participant_discovery(
-      fdds::DomainParticipant*,
-      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
-    using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-    const GuidPrefix prefix = PrefixOfGuid(info.info.m_guid);
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (info.status == Info::DISCOVERED_PARTICIPANT ||
-        info.status == Info::CHANGED_QOS_PARTICIPANT) {
-      names_[prefix] = info.info.m_participantName.to_string();
-      for (const auto& property : info.info.m_properties) {
-        if (property.first() == kHostProperty) hosts_[prefix] = property.second();
-        if (property.first() == kRoleProperty) roles_[prefix] = property.second();
-      }
-    } else {
-      names_.erase(prefix);
-      hosts_.erase(prefix);
-      roles_.erase(prefix);
-    }
-  }
-  std::string HostOf(const GuidPrefix& prefix) const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = hosts_.find(prefix);
-    return it == hosts_.end() ? std::string() : it->second;
-  }
-  std::string NameOf(const GuidPrefix& prefix) const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = names_.find(prefix);
-    return it == names_.end() ? std::string() : it->second;
-  }
-  std::string RoleOf(const GuidPrefix& prefix) const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = roles_.find(prefix);
-    return it == roles_.end() ? std::string() : it->second;
-  }
-  std::vector<GuidPrefix> Known() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<GuidPrefix> known;
-    for (const auto& [prefix, name] : names_) known.push_back(prefix);
-    return known;
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::map<GuidPrefix, std::string> names_;
-  std::map<GuidPrefix, std::string> hosts_;
-  std::map<GuidPrefix, std::string> roles_;
-};
 
 Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {}
 
@@ -256,7 +164,7 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   if (!resolved.keystore.empty()) {
     self->roster_ = std::make_unique<IdentityRoster>(resolved.keystore);
   }
-  self->discovery_ = std::make_unique<Discovery>();
+  self->discovery_ = std::make_unique<PeerDirectory>();
   // the listener is told of participants found and lost (no status of the mask is wanted)
   // if Fast DDS refuses the id chosen (another participant of this process has it), its own
   const bool chosen = ChooseParticipantId(resolved.domain_id, &qos);

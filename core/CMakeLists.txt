@@ -42,7 +42,10 @@ execute_process(COMMAND git -C ${CLRVIS_SOURCE_ROOT} rev-parse --short=12 HEAD
 if(git_failed)
   set(CLRVIS_COMMIT "unknown")
 else()
-  execute_process(COMMAND git -C ${CLRVIS_SOURCE_ROOT} diff --quiet HEAD
+  # a tracked file changed since the commit makes the build "-dirty", except under results/:
+  # deploy/reproduce.sh writes its figures there, and the next reproduce.sh must still be the
+  # build its unfinished experiments were planned with (they refuse another commit id)
+  execute_process(COMMAND git -C ${CLRVIS_SOURCE_ROOT} diff --quiet HEAD -- . ":(exclude)results"
                   RESULT_VARIABLE git_dirty ERROR_QUIET)
   if(git_dirty)
     string(APPEND CLRVIS_COMMIT "-dirty")

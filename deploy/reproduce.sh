@@ -19,7 +19,8 @@
 # modelled seconds from results/human_time/ENV/table.csv, deploy/human_time.sh) and DRLHP over
 # comparisons per round (BUDGETS, default "10,30,100,300"), and finds the seconds per ranking
 # below which CLRVis beats DRLHP at equal human time (deploy/experiment/break_even.h), into
-# results/ENV-break-even/ (SEEDS defaults to 3 there):
+# results/ENV-break-even/ (SEEDS defaults to 3 there; its CLRVis at the config's own M is the
+# short-term CLRVis, so finished runs/experiment-ENV-short/clrvis-sK are reused as clrvis-mM-sK):
 #   MODE=break-even ENVS="reacher half_cheetah" deploy/reproduce.sh
 # MODE=ablation runs CLRVis without the mixed policy, without the reward embedding and without
 # the contrastive one, beside CLRVis and DRLHP (reused from runs/experiment-ENV-short/), into
@@ -62,20 +63,29 @@ case $mode in
   *) echo "reproduce.sh: MODE must be short, long, break-even, ablation or noise, not '$mode'" >&2
      exit 2 ;;
 esac
+link_job() {  # JOB DEST: the finished job JOB (seed below $seeds) as DEST, unless DEST exists
+  if [[ -f $1/DONE && ! -e $2 && ${1##*-s} -lt $seeds ]]; then
+    mkdir -p "$(dirname "$2")"
+    cp -al "$1" "$2"
+    rm -f "$2/.lock"  # its own lock, not a hard link to the other folder's
+  fi
+}
 reuse() {  # FROM OUT NAME...: FROM's finished jobs NAME-sK (NAME a glob) with K < $seeds
-  local from=$1 to=$2 job base
+  local from=$1 to=$2 job
   shift 2
-  [[ -d $from/jobs ]] || return 0
-  mkdir -p "$to/jobs"
   for name in "$@"; do
     for job in "$from/jobs/"$name-s*; do
-      base=$(basename "$job")
-      if [[ -f $job/DONE && ! -e $to/jobs/$base && ${base##*-s} -lt $seeds ]]; then
-        cp -al "$job" "$to/jobs/"
-        rm -f "$to/jobs/$base/.lock"  # its own lock, not a hard link to the other folder's
-      fi
+      [[ -d $job ]] && link_job "$job" "$to/jobs/$(basename "$job")"
     done
   done
+  return 0
+}
+reuse_as() {  # FROM OUT NAME AS: FROM's finished jobs NAME-sK (K < $seeds) as AS-sK
+  local job
+  for job in "$1/jobs/$3"-s*; do
+    [[ -d $job ]] && link_job "$job" "$2/jobs/$4-s${job##*-s}"
+  done
+  return 0
 }
 # FIRST_SEED=F runs seeds F.. instead of 0.. (held-out seeds to choose a setting on, e.g. M by
 # MODE=break-even FIRST_SEED=100 SEEDS=3), into results/ENV-MODE-heldout/
@@ -104,6 +114,12 @@ for env in ${ENVS:-reacher swimmer half_cheetah}; do
   elif [[ -n ${COMPARISON_SECONDS:-} && $first == 0 ]]; then  # short: CLRVis and the oracle
     # are the same as short mode's
     reuse runs/experiment-$env-short "$out" clrvis oracle
+  elif [[ $mode == break-even && $first == 0 ]]; then  # the sweep's CLRVis of the config's M
+    # is the short-term CLRVis (the same config text: `clrvis experiment` checks it)
+    m=$(awk '$1 == "ranked_clusters:" {print $2; exit}' "deploy/configs/$env.yaml")
+    if [[ -n $m && ,${RANKED:-4,6,8,12,16}, == *,$m,* ]]; then
+      reuse_as runs/experiment-$env-short "$out" clrvis "clrvis-m$m"
+    fi
   fi
   modelled=()
   if [[ $mode == break-even && -f results/human_time/$env/table.csv ]]; then

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include "core/files.h"
@@ -12,6 +13,18 @@ namespace clrvis::cli {
 namespace {
 
 using Kind = ExperimentMethod::Kind;
+
+// A number as a person writes it: the shortest decimal that reads back as `x` (yaml-cpp
+// writes 165.6 as 165.59999999999999, so a job's config would not be the text of another
+// mode's job with the same settings, and could not be reused as it)
+std::string AsWritten(double x) {
+  char text[32];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof(text), "%.*g", digits, x);
+    if (std::strtod(text, nullptr) == x) break;
+  }
+  return text;
+}
 
 // The job's run config: the experiment's with its seed and labeler set for the method.
 YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base,
@@ -25,7 +38,7 @@ YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base
       root["labeler"]["simulated_human"]["ranked_clusters"] = m;
       const auto seconds = options.ranking_seconds.find(m);
       if (seconds != options.ranking_seconds.end()) {
-        root["labeler"]["simulated_human"]["seconds_per_ranking"] = seconds->second;
+        root["labeler"]["simulated_human"]["seconds_per_ranking"] = AsWritten(seconds->second);
       }
     }
     using Ablation = ExperimentMethod::Ablation;
@@ -44,8 +57,7 @@ YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base
     }
     if (const int p = job.method.noise_percent; p > 0) {
       YAML::Node noise = root["labeler"]["simulated_human"]["noise"];
-      char rate[16];  // as a person writes it (yaml-cpp writes 0.3 as 0.29999999999999999)
-      std::snprintf(rate, sizeof(rate), "%g", p / 100.0);
+      const std::string rate = AsWritten(p / 100.0);
       if (options.noise_kind != "mix") noise["swap"] = rate;
       if (options.noise_kind != "swap") noise["mix"] = rate;
     }
@@ -55,13 +67,13 @@ YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base
   root["labeler"]["kind"] = "drlhp";
   YAML::Node drlhp = root["labeler"]["drlhp"];
   const double each = SecondsPerComparison(options, base);
-  if (options.comparison_seconds > 0) drlhp["seconds_per_comparison"] = each;
+  if (options.comparison_seconds > 0) drlhp["seconds_per_comparison"] = AsWritten(each);
   if (job.method.drlhp_per_round > 0) {  // B comparisons a round: B * 3 s of CLRVis's time
     drlhp["mode"] = "equal_time";
-    drlhp["clrvis_seconds_per_round"] = job.method.drlhp_per_round * each;
+    drlhp["clrvis_seconds_per_round"] = AsWritten(job.method.drlhp_per_round * each);
   } else if (options.mode != ExperimentMode::kLong) {  // at CLRVis's seconds a round
     drlhp["mode"] = "equal_time";
-    drlhp["clrvis_seconds_per_round"] = base.labeler.simulated_human.seconds_per_ranking;
+    drlhp["clrvis_seconds_per_round"] = AsWritten(base.labeler.simulated_human.seconds_per_ranking);
   } else {
     drlhp["mode"] = "schedule";
     drlhp["schedule"]["total"] = job.method.drlhp_total;
@@ -75,7 +87,7 @@ YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base
     model["epochs_per_round"] =
         options.drlhp_epochs_per_round > 0 ? options.drlhp_epochs_per_round : 2;
     model["batch_size"] = 50;
-    model["learning_rate"] = 3e-4;
+    model["learning_rate"] = AsWritten(3e-4);
     root["learner"]["first_round_states"] = "random";
   }
   if (options.drlhp_selection == "disagreement") {

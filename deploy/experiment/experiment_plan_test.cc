@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iterator>
 
 #include "deploy/experiment/experiment_method.h"
 
@@ -261,6 +262,50 @@ TEST_F(ExperimentPlanTest, AFinishedJobIsReusedOnlyWithItsConfig) {
   const Status s = CheckFinishedJob(options_, base_, longer);
   EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
   EXPECT_NE(s.message().find("clrvis-s0"), std::string::npos) << s.ToString();
+}
+
+// The break-even sweep's job of the config's own M is the short-term CLRVis job: the same
+// config text (numbers as written, not as yaml-cpp writes a double), so deploy/reproduce.sh
+// links the finished one in instead of running it again
+TEST_F(ExperimentPlanTest, TheSweepsJobOfTheConfigsMIsTheShortTermJob) {
+  std::ofstream(options_.config) << "env: {name: reacher, seed: 10}\n"
+                                    "labeler: {simulated_human: {ranked_clusters: 6, "
+                                    "seconds_per_ranking: 165.6}}\n";
+  base_ = *LoadRunConfig(options_.config);
+  options_.seeds = 1;
+  const JobSpec short_term = PlanJobs(options_, base_)[0];
+  ASSERT_EQ(short_term.name, "clrvis-s0");
+  ASSERT_TRUE(WriteJobConfig(options_, base_, short_term).ok());
+
+  ExperimentPlanOptions sweep = options_;
+  sweep.out = options_.out + "/sweep";
+  sweep.mode = ExperimentMode::kBreakEven;
+  sweep.ranked_clusters = {4, 6};
+  sweep.drlhp_per_round = {30};
+  sweep.ranking_seconds = {{4, 134.6}, {6, 165.6}};
+  const std::vector<JobSpec> jobs = PlanJobs(sweep, base_);
+  ASSERT_EQ(jobs[1].name, "clrvis-m6-s0");
+  ASSERT_TRUE(WriteJobConfig(sweep, base_, jobs[1]).ok());
+  std::ifstream written(jobs[1].dir + "/config.yaml");
+  const std::string text((std::istreambuf_iterator<char>(written)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("seconds_per_ranking: 165.6}"), std::string::npos) << text;
+  // the short-term job's folder as the sweep's (what reproduce.sh's hard link makes)
+  std::system(
+      ("rm -rf " + jobs[1].dir + " && cp -r " + short_term.dir + " " + jobs[1].dir).c_str());
+  std::ofstream(jobs[1].dir + "/DONE") << "12\n";
+  EXPECT_TRUE(CheckFinishedJob(sweep, base_, jobs[1]).ok());
+  std::system(
+      ("rm -rf " + jobs[0].dir + " && cp -r " + short_term.dir + " " + jobs[0].dir).c_str());
+  EXPECT_FALSE(CheckFinishedJob(sweep, base_, jobs[0]).ok()) << "M = 4 is another config";
+  // a DRLHP job's numbers as written too: 30 comparisons of 5.35 s, its learning rate
+  sweep.comparison_seconds = 5.35;
+  ASSERT_TRUE(WriteJobConfig(sweep, base_, jobs[2]).ok());
+  std::ifstream budget(jobs[2].dir + "/config.yaml");
+  const std::string budget_text((std::istreambuf_iterator<char>(budget)),
+                                std::istreambuf_iterator<char>());
+  EXPECT_NE(budget_text.find("clrvis_seconds_per_round: 160.5}"), std::string::npos) << budget_text;
+  EXPECT_NE(budget_text.find("learning_rate: 0.0003\n"), std::string::npos) << budget_text;
 }
 
 TEST_F(ExperimentPlanTest, TheCommandRunsOrResumesTheJob) {

@@ -41,6 +41,10 @@ StatusOr<PairAnswer> ParseAnswer(const std::string& line, const std::string& whe
     return InvalidArgument(where + ": seconds must be a number > 0");
   }
   a.seconds = seconds->get<double>();
+  if (const auto env = j.find("env"); env != j.end()) {
+    if (!env->is_string()) return InvalidArgument(where + ": env must be a string");
+    a.env = env->get<std::string>();
+  }
   const auto states = j.find("states");
   if (states == j.end()) return InvalidArgument(where + ": states are missing");
   CLRVIS_ASSIGN_OR_RETURN(a.states, ParseObservations(*states, where));

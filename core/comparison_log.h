@@ -37,6 +37,8 @@ struct PairAnswer {
   double seconds = 0;        // > 0
   StateObservations states;  // of first and second
   int line = 0;              // 1-based, in its file (when read)
+  std::string env;           // the log's environment, "" if absent (when read; Append writes
+                             // its writer's)
 };
 
 // Every record of the log, in file order; a missing file is NotFound.

@@ -42,6 +42,7 @@ TEST(ComparisonLogTest, AnswersComeBackAndMakeTheRoundsComparisons) {
   ASSERT_EQ(answers->size(), 3u);
   EXPECT_EQ((*answers)[0].choice, PairChoice::kRight);
   EXPECT_EQ((*answers)[0].line, 2);
+  EXPECT_EQ((*answers)[0].env, "reacher");  // the writer's
   EXPECT_EQ((*answers)[2].states.at(14), (std::vector<float>{0.2f, 1e-7f}));
   const ComparisonSet set = ComparisonsOf(2, "human-0", *answers);
   ASSERT_EQ(set.pairs.size(), 2u);  // the skip left out
@@ -71,6 +72,9 @@ TEST(ComparisonLogTest, ABadLineIsNamedByFileAndLine) {
       {R"({"round":1,"index":0,"first":3,"second":4,"choice":"left","seconds":1,)"
        R"("states":[[3,[1]]]})",
        "states must hold the pair's two states"},
+      {R"({"round":1,"env":7,"index":0,"first":3,"second":4,"choice":"left","seconds":1,)"
+       R"("states":[[3,[1]],[4,[2]]]})",
+       "env must be a string"},
   };
   for (const auto& c : cases) {
     std::ofstream(path) << good << "\n" << c.line << "\n";

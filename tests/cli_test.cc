@@ -197,6 +197,42 @@ TEST_F(CliTest, CalibratePrintsTheAverageSecondsPerEnvironment) {
                                        "\n";
   EXPECT_EQ(Clrvis("calibrate " + log, out_, err_), 2);
   EXPECT_NE(ReadFile(err_).find(".jsonl:3"), std::string::npos) << ReadFile(err_);
+  EXPECT_EQ(Clrvis("calibrate", out_, err_), 2) << "no logs at all";
+  EXPECT_NE(ReadFile(err_).find("--comparisons"), std::string::npos) << ReadFile(err_);
+}
+
+// A person's comparisons (the comparison page's log) calibrate DRLHP's seconds a comparison,
+// beside the rankings' seconds when both are given.
+TEST_F(CliTest, CalibrateChargesAComparisonWhatAPersonSpentOnIt) {
+  const std::string rankings = dir_ + "_rankings.jsonl";
+  std::ofstream(rankings) << R"({"round":0,"env":"reacher","human_seconds":160})"
+                             "\n";
+  const std::string comparisons = dir_ + "_comparisons.jsonl";
+  std::ofstream(comparisons)
+      << R"({"round":1,"env":"reacher","labeler_id":"human-0","index":0,"first":1,"second":2,)"
+         R"("choice":"left","seconds":5,"states":[[1,[0.5]],[2,[0.25]]]})"
+         "\n"
+      << R"({"round":1,"env":"reacher","labeler_id":"human-0","index":1,"first":3,"second":4,)"
+         R"("choice":"skip","seconds":2,"states":[[3,[0.5]],[4,[0.25]]]})"
+         "\n"
+      << R"({"round":1,"env":"reacher","labeler_id":"human-0","index":2,"first":5,"second":6,)"
+         R"("choice":"equal","seconds":4,"states":[[5,[0.5]],[6,[0.25]]]})"
+         "\n";
+  ASSERT_EQ(Clrvis("calibrate " + rankings + " --comparisons " + comparisons, out_, err_), 0)
+      << ReadFile(err_);
+  const std::string out = ReadFile(out_);
+  EXPECT_NE(out.find("reacher: labeler: {simulated_human: {seconds_per_ranking: 160.0}, drlhp: "
+                     "{clrvis_seconds_per_round: 160.0, seconds_per_comparison: 5.50}}"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("--comparison-seconds 5.50"), std::string::npos) << out;
+  ASSERT_EQ(Clrvis("calibrate --comparisons " + comparisons, out_, err_), 0) << ReadFile(err_);
+  EXPECT_NE(ReadFile(out_).find("reacher: labeler: {drlhp: {seconds_per_comparison: 5.50}}"),
+            std::string::npos)
+      << ReadFile(out_);
+  // a ranking log given as comparisons is refused, naming its line
+  EXPECT_EQ(Clrvis("calibrate --comparisons " + rankings, out_, err_), 2);
+  EXPECT_NE(ReadFile(err_).find("_rankings.jsonl:1"), std::string::npos) << ReadFile(err_);
 }
 
 TEST_F(CliTest, CaptureInfoDescribesACaptureAndSaysWhenItWasCutShort) {

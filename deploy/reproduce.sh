@@ -71,10 +71,10 @@ link_job() {  # JOB DEST: the finished job JOB (seed below $seeds) as DEST, unle
   fi
 }
 reuse() {  # FROM OUT NAME...: FROM's finished jobs NAME-sK (NAME a glob) with K < $seeds
-  local from=$1 to=$2 job
+  local from=$1 to=$2 job pattern
   shift 2
-  for name in "$@"; do
-    for job in "$from/jobs/"$name-s*; do
+  for pattern in "$@"; do
+    for job in "$from/jobs/"$pattern-s*; do
       [[ -d $job ]] && link_job "$job" "$to/jobs/$(basename "$job")"
     done
   done

@@ -63,30 +63,8 @@ case $mode in
   *) echo "reproduce.sh: MODE must be short, long, break-even, ablation or noise, not '$mode'" >&2
      exit 2 ;;
 esac
-link_job() {  # JOB DEST: the finished job JOB (seed below $seeds) as DEST, unless DEST exists
-  if [[ -f $1/DONE && ! -e $2 && ${1##*-s} -lt $seeds ]]; then
-    mkdir -p "$(dirname "$2")"
-    cp -al "$1" "$2"
-    rm -f "$2/.lock"  # its own lock, not a hard link to the other folder's
-  fi
-}
-reuse() {  # FROM OUT NAME...: FROM's finished jobs NAME-sK (NAME a glob) with K < $seeds
-  local from=$1 to=$2 job pattern
-  shift 2
-  for pattern in "$@"; do
-    for job in "$from/jobs/"$pattern-s*; do
-      [[ -d $job ]] && link_job "$job" "$to/jobs/$(basename "$job")"
-    done
-  done
-  return 0
-}
-reuse_as() {  # FROM OUT NAME AS: FROM's finished jobs NAME-sK (K < $seeds) as AS-sK
-  local job
-  for job in "$1/jobs/$3"-s*; do
-    [[ -d $job ]] && link_job "$job" "$2/jobs/$4-s${job##*-s}"
-  done
-  return 0
-}
+# finished jobs of another mode's experiment linked in, not run again (deploy/reuse_jobs.sh)
+source "$here/deploy/reuse_jobs.sh"
 # FIRST_SEED=F runs seeds F.. instead of 0.. (held-out seeds to choose a setting on, e.g. M by
 # MODE=break-even FIRST_SEED=100 SEEDS=3), into results/ENV-MODE-heldout/
 extra+=(--drlhp-selection "${DRLHP_SELECTION:-disagreement}"
@@ -106,19 +84,19 @@ for env in ${ENVS:-reacher swimmer half_cheetah}; do
   # finished jobs another mode ran with the same config are reused (hard links), not run again;
   # `clrvis experiment` refuses one whose config is not what this invocation asks for
   if [[ $suffix == -long-clrvis* ]]; then
-    reuse runs/experiment-$env-long "$out" "drlhp-*" oracle
+    reuse "$seeds" runs/experiment-$env-long "$out" "drlhp-*" oracle
   elif [[ $mode == long ]]; then
-    reuse runs/experiment-$env-short "$out" clrvis oracle
+    reuse "$seeds" runs/experiment-$env-short "$out" clrvis oracle
   elif [[ $mode == ablation || $mode == noise ]]; then
-    reuse "runs/experiment-$env-short${COMPARISON_SECONDS:+-modelled}" "$out" clrvis drlhp
+    reuse "$seeds" "runs/experiment-$env-short${COMPARISON_SECONDS:+-modelled}" "$out" clrvis drlhp
   elif [[ -n ${COMPARISON_SECONDS:-} && $first == 0 ]]; then  # short: CLRVis and the oracle
     # are the same as short mode's
-    reuse runs/experiment-$env-short "$out" clrvis oracle
+    reuse "$seeds" runs/experiment-$env-short "$out" clrvis oracle
   elif [[ $mode == break-even && $first == 0 ]]; then  # the sweep's CLRVis of the config's M
     # is the short-term CLRVis (the same config text: `clrvis experiment` checks it)
     m=$(awk '$1 == "ranked_clusters:" {print $2; exit}' "deploy/configs/$env.yaml")
     if [[ -n $m && ,${RANKED:-4,6,8,12,16}, == *,$m,* ]]; then
-      reuse_as runs/experiment-$env-short "$out" clrvis "clrvis-m$m"
+      reuse_as "$seeds" runs/experiment-$env-short "$out" clrvis "clrvis-m$m"
     fi
   fi
   modelled=()

@@ -117,6 +117,10 @@ set_tests_properties(out_of_tree_build_test PROPERTIES LABELS "slow" TIMEOUT 180
 add_test(NAME doc_links_test COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/doc_links.sh
   ${CLRVIS_SOURCE_ROOT})
 set_tests_properties(doc_links_test PROPERTIES LABELS "unit")
+# deploy/reproduce.sh's reuse of another mode's finished jobs (deploy/reuse_jobs.sh)
+add_test(NAME reuse_jobs_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reuse_jobs_test.sh
+  ${CLRVIS_SOURCE_ROOT})
+set_tests_properties(reuse_jobs_test PROPERTIES LABELS "unit")
 # results/README.md's generated tables are what the committed results' CSVs make
 add_test(NAME results_tables_test
   COMMAND $<TARGET_FILE:clrvis> tables --readme ${CLRVIS_SOURCE_ROOT}/results/README.md --check)

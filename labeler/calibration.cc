@@ -26,38 +26,44 @@ void Summarise(LabelingTimes* t) {
   t->per_usable = usable > 0 ? sum / usable : 0.0;
 }
 
-}  // namespace
-
-StatusOr<std::map<std::string, LabelingTimes>> CalibrateFromLogs(
-    const std::vector<std::string>& files, const CalibrationOptions& options) {
+// Each file's records (read by `read`) from its skip_first-th on, added per environment by
+// `add`, then summarised; `none`: the error when no record is left.
+template <typename Record, typename Add>
+StatusOr<std::map<std::string, LabelingTimes>> Calibrate(
+    const std::vector<std::string>& files, const CalibrationOptions& options,
+    StatusOr<std::vector<Record>> (*read)(const std::string&), Add add, const char* none) {
   if (options.skip_first < 0) return InvalidArgument("skip_first must be >= 0");
   std::map<std::string, LabelingTimes> out;
   for (const std::string& file : files) {
-    CLRVIS_ASSIGN_OR_RETURN(std::vector<LoggedRanking> records, ReadRankingLog(file));
+    CLRVIS_ASSIGN_OR_RETURN(const std::vector<Record> records, read(file));
     for (size_t k = static_cast<size_t>(options.skip_first); k < records.size(); ++k) {
-      out[records[k].env].seconds.push_back(records[k].human_seconds);
+      add(records[k], &out[records[k].env]);
     }
   }
-  if (out.empty()) return InvalidArgument("the logs hold no rankings to calibrate from");
+  if (out.empty()) return InvalidArgument(none);
   for (auto& [env, times] : out) Summarise(&times);
   return out;
 }
 
+}  // namespace
+
+StatusOr<std::map<std::string, LabelingTimes>> CalibrateFromLogs(
+    const std::vector<std::string>& files, const CalibrationOptions& options) {
+  return Calibrate<LoggedRanking>(
+      files, options, &ReadRankingLog,
+      [](const LoggedRanking& r, LabelingTimes* t) { t->seconds.push_back(r.human_seconds); },
+      "the logs hold no rankings to calibrate from");
+}
+
 StatusOr<std::map<std::string, LabelingTimes>> CalibrateFromComparisonLogs(
     const std::vector<std::string>& files, const CalibrationOptions& options) {
-  if (options.skip_first < 0) return InvalidArgument("skip_first must be >= 0");
-  std::map<std::string, LabelingTimes> out;
-  for (const std::string& file : files) {
-    CLRVIS_ASSIGN_OR_RETURN(std::vector<PairAnswer> answers, ReadComparisonLog(file));
-    for (size_t k = static_cast<size_t>(options.skip_first); k < answers.size(); ++k) {
-      LabelingTimes& t = out[answers[k].env];
-      t.seconds.push_back(answers[k].seconds);
-      if (answers[k].choice == PairChoice::kSkip) ++t.skipped;
-    }
-  }
-  if (out.empty()) return InvalidArgument("the comparison logs hold no answers to calibrate from");
-  for (auto& [env, times] : out) Summarise(&times);
-  return out;
+  return Calibrate<PairAnswer>(
+      files, options, &ReadComparisonLog,
+      [](const PairAnswer& a, LabelingTimes* t) {
+        t->seconds.push_back(a.seconds);
+        if (a.choice == PairChoice::kSkip) ++t->skipped;
+      },
+      "the comparison logs hold no answers to calibrate from");
 }
 
 }  // namespace clrvis

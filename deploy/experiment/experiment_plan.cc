@@ -26,6 +26,36 @@ std::string AsWritten(double x) {
   return text;
 }
 
+// Two configs that read as the same values: the same tree, each scalar the same text or the
+// same number (a build before AsWritten wrote 0.0003 as 0.00029999999999999997).
+bool SameValues(const YAML::Node& a, const YAML::Node& b) {
+  if (a.Type() != b.Type()) return false;
+  if (a.IsScalar()) {
+    const std::string& x = a.Scalar();
+    const std::string& y = b.Scalar();
+    if (x == y) return true;
+    char *x_end = nullptr, *y_end = nullptr;
+    const double dx = std::strtod(x.c_str(), &x_end), dy = std::strtod(y.c_str(), &y_end);
+    return !x.empty() && !y.empty() && *x_end == '\0' && *y_end == '\0' && dx == dy;
+  }
+  if (a.IsSequence()) {
+    if (a.size() != b.size()) return false;
+    for (size_t k = 0; k < a.size(); ++k) {
+      if (!SameValues(a[k], b[k])) return false;
+    }
+    return true;
+  }
+  if (a.IsMap()) {
+    if (a.size() != b.size()) return false;
+    for (const auto& entry : a) {
+      const YAML::Node other = b[entry.first.Scalar()];
+      if (!other.IsDefined() || !SameValues(entry.second, other)) return false;
+    }
+    return true;
+  }
+  return true;  // both null
+}
+
 // The job's run config: the experiment's with its seed and labeler set for the method.
 YAML::Node JobConfig(const ExperimentPlanOptions& options, const RunConfig& base,
                      const JobSpec& job) {
@@ -171,7 +201,7 @@ Status CheckFinishedJob(const ExperimentPlanOptions& options, const RunConfig& b
   if (!job.method.takes_feedback()) return Status::Ok();  // runs the experiment's config
   const std::string path = job.dir + "/config.yaml";
   CLRVIS_ASSIGN_OR_RETURN(const YAML::Node ran, LoadYamlFile(path));
-  if (YAML::Dump(ran) == YAML::Dump(JobConfig(options, base, job))) return Status::Ok();
+  if (SameValues(ran, JobConfig(options, base, job))) return Status::Ok();
   return FailedPrecondition("the finished job " + job.name + " ran another config (" + path +
                             ") than this invocation asks for (a changed " + options.config +
                             " or option): give a new --out, or delete " + job.dir +

@@ -98,8 +98,9 @@ std::vector<JobSpec> PlanJobs(const ExperimentPlanOptions& options, const RunCon
 // the experiment's config itself.
 Status WriteJobConfig(const ExperimentPlanOptions& options, const RunConfig& base,
                       const JobSpec& job);
-// OK when the finished job's config.yaml is the one WriteJobConfig would write now; else an
-// error that names the job and what to do.
+// OK when the finished job's config.yaml reads as the one WriteJobConfig would write now (the
+// same keys, each value the same text or the same number); else an error that names the job
+// and what to do.
 Status CheckFinishedJob(const ExperimentPlanOptions& options, const RunConfig& base,
                         const JobSpec& job);
 

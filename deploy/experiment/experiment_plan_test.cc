@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <fstream>
@@ -262,6 +263,28 @@ TEST_F(ExperimentPlanTest, AFinishedJobIsReusedOnlyWithItsConfig) {
   const Status s = CheckFinishedJob(options_, base_, longer);
   EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
   EXPECT_NE(s.message().find("clrvis-s0"), std::string::npos) << s.ToString();
+}
+
+// A job finished by a build that wrote numbers long-hand (0.00029999999999999997 for 0.0003)
+// ran the same values: it is collected and resumed; another number is another config
+TEST_F(ExperimentPlanTest, AFinishedJobsNumbersAreComparedAsNumbers) {
+  const JobSpec job = PlanJobs(options_, base_)[0];
+  ASSERT_TRUE(WriteJobConfig(options_, base_, job).ok());
+  std::ofstream(job.dir + "/DONE") << "12\n";
+  YAML::Node ran = YAML::LoadFile(job.dir + "/config.yaml");
+  ASSERT_EQ(ran["labeler"]["simulated_human"]["seconds_per_ranking"].as<std::string>(), "60");
+  auto rewrite = [&](const std::string& seconds) {
+    ran["labeler"]["simulated_human"]["seconds_per_ranking"] = seconds;
+    std::ofstream(job.dir + "/config.yaml") << YAML::Dump(ran) << "\n";
+    return CheckFinishedJob(options_, base_, job).code();
+  };
+  EXPECT_EQ(rewrite("60.000000000000000"), StatusCode::kOk);
+  EXPECT_EQ(rewrite("6e1"), StatusCode::kOk);
+  EXPECT_EQ(rewrite("60.000001"), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(rewrite("60x"), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(rewrite(""), StatusCode::kFailedPrecondition);
+  ran["env"]["extra"] = 1;  // a key the command's config does not have
+  EXPECT_EQ(rewrite("60"), StatusCode::kFailedPrecondition);
 }
 
 // The break-even sweep's job of the config's own M is the short-term CLRVis job: the same

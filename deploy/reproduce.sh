@@ -109,8 +109,9 @@ for env in ${ENVS:-reacher swimmer half_cheetah}; do
   mkdir -p "$dest"
   cp "$out"/{results.csv,summary.csv,report.md,return_vs_human_seconds.png,return_vs_env_steps.png} \
     "$dest/"
+  # jobs.csv: where and how long each job ran (report.md); maps.csv: the maps seed by seed
   for file in tsne_progression.png end_behaviour.png break_even.png break_even.csv \
-    drlhp_budgets.csv jobs.csv; do  # jobs.csv: where and how long each job ran (report.md)
+    drlhp_budgets.csv jobs.csv maps.csv; do
     if [[ -f "$out/$file" ]]; then cp "$out/$file" "$dest/"; fi
   done
   echo "reproduce.sh: $env ($mode) done in $(($(date +%s) - start)) s -> $dest/"
@@ -126,6 +127,12 @@ for env in ${ENVS:-reacher swimmer half_cheetah}; do
         "$rerun/results.csv"; then
       echo "reproduce.sh: $env ($mode): seed $first run again gives other rows than" \
         "$out/results.csv (diff $out/results.csv $rerun/results.csv)" >&2
+      exit 1
+    fi
+    if [[ -f $out/maps.csv ]] && ! cmp -s <(awk -F, -v s="$first" 'NR == 1 || $3 == s' \
+        "$out/maps.csv") "$rerun/maps.csv"; then
+      echo "reproduce.sh: $env ($mode): seed $first run again gives other maps than" \
+        "$out/maps.csv (diff $out/maps.csv $rerun/maps.csv)" >&2
       exit 1
     fi
     echo "reproduce.sh: $env ($mode): seed $first run again gives its rows byte for byte"

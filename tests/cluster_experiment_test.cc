@@ -1,8 +1,8 @@
 // An experiment's jobs run the ways a cluster runs them (docs/experiment.md): planned with
 // `clrvis experiment --plan`, its lines run by GNU parallel two at a time, or by a one-node Slurm
 // (slurmctld and slurmd on this machine, a slurm.conf written here) as a job array, then
-// `--collect`ed: results.csv, summary.csv, report.md and the figures are the bytes of the same
-// experiment run on one machine. What must be refused is, and changes nothing: a line of
+// `--collect`ed: results.csv, summary.csv, maps.csv, report.md and the figures are the bytes of the
+// same experiment run on one machine. What must be refused is, and changes nothing: a line of
 // another plan, a second runner of a job, a collect with other options, a job folder of another
 // build, a finished job with its results missing.
 #include <gtest/gtest.h>
@@ -26,6 +26,7 @@ using testing::ReadFile;
 const char* kSameBytes[] = {"results.csv",
                             "summary.csv",
                             "report.md",
+                            "maps.csv",
                             "oracle_line.csv",
                             "methods.txt",
                             "return_vs_human_seconds.png",

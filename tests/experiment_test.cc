@@ -130,6 +130,16 @@ TEST(ExperimentTest, RunsResumesAndWritesTheFigures) {
     ASSERT_NE(at, std::string::npos) << round << report;
     EXPECT_NE(report.substr(at, 60).find(" | 2 | "), std::string::npos) << report.substr(at, 60);
   }
+  // ... and seed by seed in maps.csv: a row per CLRVis seed and round, none for DRLHP's
+  const std::string maps = ReadFile(out + "/maps.csv");
+  EXPECT_EQ(
+      maps.rfind("method,env,seed,round,states,mean_oracle_reward,neighbour_gap,gap_ratio\n", 0),
+      0u)
+      << maps;
+  for (const char* row : {"\nclrvis,reacher,0,0,", "\nclrvis,reacher,1,2,"}) {
+    EXPECT_NE(maps.find(row), std::string::npos) << row << maps;
+  }
+  EXPECT_EQ(maps.find("\ndrlhp"), std::string::npos) << maps;
   for (const char* png : {"return_vs_human_seconds.png", "return_vs_env_steps.png",
                           "tsne_progression.png", "end_behaviour.png"}) {
     EXPECT_GT(Size(out + "/" + png), 10000) << png;

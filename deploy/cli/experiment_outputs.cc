@@ -9,6 +9,7 @@
 #include "core/files.h"
 #include "deploy/cli/cli.h"
 #include "deploy/experiment/break_even.h"
+#include "deploy/experiment/experiment_maps.h"
 #include "deploy/experiment/experiment_report.h"
 #include "deploy/experiment/experiment_results.h"
 #include "deploy/experiment/job_folder.h"
@@ -97,24 +98,31 @@ Status WriteExperimentOutputs(const ExperimentOutputs& e) {
     rows.insert(rows.end(), r.begin(), r.end());
   }
   const Summary summary = Summarise(rows);
+  const std::vector<MapRow> maps = ReadMapRows(e.jobs);
   for (const Status& s : {WriteResults(plan.out, env, rows), WriteSummary(plan.out, summary),
+                          WriteMaps(plan.out, env, maps),
                           WriteFigureInputs(plan.out, rows, summary,
                                             /*from_zero=*/plan.mode != ExperimentMode::kLong),
                           WriteJobTimes(plan.out, e.jobs)}) {
     CLRVIS_RETURN_IF_ERROR(s);
   }
-  ReportInfo info{env, plan.mode, plan.seeds, e.plan_digest, e.build.ResultsName(), {}};
-  // the CLRVis job of the t-SNE progression and the end behaviour: the first seed's, at the
-  // config's M
-  // in a break-even sweep
+  ReportInfo info{env, plan.mode, plan.seeds, e.plan_digest, e.build.ResultsName(), "", {}};
+  // the CLRVis job of the t-SNE progression, the report's map table and the end behaviour: the
+  // first seed's full CLRVis (no ablation, no noise) at the config's M (a break-even sweep
+  // names its M)
   const JobSpec* first_clrvis = &e.jobs.front();
+  const int config_m = e.base.labeler.simulated_human.ranked_clusters;
   for (const JobSpec& j : e.jobs) {
-    if (j.seed == plan.first_seed && j.method.kind == ExperimentMethod::Kind::kClrvis &&
-        j.method.ranked_clusters == e.base.labeler.simulated_human.ranked_clusters) {
+    const ExperimentMethod& m = j.method;
+    if (j.seed == plan.first_seed && m.kind == ExperimentMethod::Kind::kClrvis &&
+        m.ablation == ExperimentMethod::Ablation::kNone && m.noise_percent == 0 &&
+        (m.ranked_clusters == 0 || m.ranked_clusters == config_m)) {
       first_clrvis = &j;
+      break;
     }
   }
-  info.map_gaps = ReadMapGaps(e.jobs, first_clrvis->name);
+  info.map_method = first_clrvis->method.Name();
+  info.map_gaps = MapGapsOf(maps, first_clrvis->method, first_clrvis->seed);
   std::string report = Report(info, rows, summary);
   if (plan.mode == ExperimentMode::kBreakEven) {
     const double per_comparison = SecondsPerComparison(plan, e.base);

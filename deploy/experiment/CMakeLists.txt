@@ -8,6 +8,7 @@ clrvis_library(clrvis_experiment
     job_scheduler.cc
     job_progress.cc
     experiment_results.cc
+    experiment_maps.cc
     experiment_report.cc
     experiment_stats.cc
     method_comparison.cc
@@ -20,4 +21,5 @@ clrvis_library(clrvis_experiment
 clrvis_test(experiment_report_test SOURCES experiment_report_test.cc experiment_stats_test.cc
   break_even_test.cc results_tables_test.cc DEPS clrvis_experiment)
 clrvis_test(experiment_plan_test SOURCES experiment_plan_test.cc job_scheduler_test.cc
-  job_progress_test.cc experiment_results_test.cc plan_record_test.cc DEPS clrvis_experiment)
+  job_progress_test.cc experiment_results_test.cc experiment_maps_test.cc
+  plan_record_test.cc DEPS clrvis_experiment)

@@ -252,8 +252,10 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
   if (info.mode == ExperimentMode::kAblation) r << AblationSection(rows, summary);
   if (info.mode == ExperimentMode::kNoise) r << NoiseSection(rows, summary);
   if (!info.map_gaps.empty()) {
-    r << "\nThe maps CLRVis's labeler saw: the neighbour reward gap (the mean |oracle reward "
-         "difference| between a state and its 10 nearest states on the map) over the same "
+    r << "\nThe maps CLRVis's labeler saw (" << info.map_method
+      << "'s; maps.csv has every CLRVis method's, seed by seed): the neighbour reward gap (the "
+         "mean |oracle reward difference| between a state and its 10 nearest states on the map) "
+         "over the same "
          "mean for all pairs of the round's states; 0: neighbours share their reward, about 1: "
          "no better than a random layout (embedder/map_quality.h). The t-SNE progression "
          "figure shows the first seed's.\n\n"

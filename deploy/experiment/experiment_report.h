@@ -80,7 +80,8 @@ struct ReportInfo {
   int seeds = 0;
   std::string plan_digest;  // the experiment's plan (deploy/experiment/plan_record.h)
   std::string build;        // the build that made every job's results (JobBuild::ResultsName)
-  std::map<int, MapGapPoint> map_gaps;  // by round; empty: no table
+  std::string map_method;   // the CLRVis method of the map table ("clrvis")
+  std::map<int, MapGapPoint> map_gaps;  // its maps by round; empty: no table
 };
 
 // The Markdown report: final returns, the speed-up tables and the reward model's agreement.

@@ -46,7 +46,7 @@ TEST(ExperimentReportTest, MethodsAreInTheOrderOfTheirNumbers) {
   EXPECT_EQ(order, (std::vector<std::string>{"clrvis", "drlhp", "drlhp-1000", "drlhp-3000",
                                              "drlhp-10000", "oracle"}));
   const std::string report =
-      Report({"reacher", ExperimentMode::kLong, 1, "", "", {}},
+      Report({"reacher", ExperimentMode::kLong, 1, "", "", "", {}},
              {R("drlhp-10000", 0, 0, 7500, -2), R("drlhp-3000", 0, 0, 2250, -2)}, s);
   EXPECT_LT(report.find("| drlhp-3000 |"), report.find("| drlhp-10000 |")) << report;
 }
@@ -83,7 +83,7 @@ TEST(ExperimentReportTest, ShortTermSpeedUpAtDrlhpsBest) {
                                  R("drlhp", 0, 0, 75, -5),   R("drlhp", 0, 1, 150, -4),
                                  R("drlhp", 0, 2, 225, -3),  R("drlhp", 0, 3, 300, -2)};
   const std::string report =
-      Report({"reacher", ExperimentMode::kShort, 1, "", "", {}}, rows, Summarise(rows));
+      Report({"reacher", ExperimentMode::kShort, 1, "", "", "", {}}, rows, Summarise(rows));
   EXPECT_NE(report.find("DRLHP's best mean return (drlhp): -2."), std::string::npos) << report;
   EXPECT_NE(report.find("| clrvis | 150 |"), std::string::npos) << report;
   EXPECT_NE(report.find("| drlhp | 300 |"), std::string::npos) << report;
@@ -101,7 +101,7 @@ TEST(ExperimentReportTest, LongTermSpeedUpAtClrvissBestWhenItNeverReachesDrlhps)
       R("drlhp-1000", 0, 1, 3000, -1.4),  R("drlhp-3000", 0, 0, 2250, -3),
       R("drlhp-3000", 0, 1, 4500, -1.45), R("drlhp-3000", 0, 2, 9000, -1)};
   const std::string report =
-      Report({"reacher", ExperimentMode::kLong, 1, "", "", {}}, rows, Summarise(rows));
+      Report({"reacher", ExperimentMode::kLong, 1, "", "", "", {}}, rows, Summarise(rows));
   EXPECT_NE(report.find("(long-term, 1 seeds)"), std::string::npos) << report;
   EXPECT_NE(report.find("DRLHP's best mean return (drlhp-3000): -1."), std::string::npos) << report;
   EXPECT_NE(report.find("| clrvis | never |"), std::string::npos) << report;
@@ -116,7 +116,7 @@ TEST(ExperimentReportTest, AFirstRoundReachMakesTheSpeedUpABound) {
                                  R("drlhp-3000", 0, 0, 2250, -1.8),
                                  R("drlhp-3000", 0, 1, 4500, -1)};
   const std::string report =
-      Report({"reacher", ExperimentMode::kLong, 1, "", "", {}}, rows, Summarise(rows));
+      Report({"reacher", ExperimentMode::kLong, 1, "", "", "", {}}, rows, Summarise(rows));
   EXPECT_NE(report.find("| drlhp-3000 | <= 2250 (its first round) |"), std::string::npos) << report;
   EXPECT_NE(report.find("Speed-up in human time (drlhp-3000 / clrvis): <= 15.00x"),
             std::string::npos)
@@ -131,7 +131,7 @@ TEST(ExperimentReportTest, AgreementIsAveragedOverTheRoundsThatHaveIt) {
   rows[2].heldout_agreement = 0.9;
   rows[2].heldout_agreement_top = 0.6;  // round 0 has none (NaN): left out
   const std::string report =
-      Report({"reacher", ExperimentMode::kShort, 1, "", "", {}}, rows, Summarise(rows));
+      Report({"reacher", ExperimentMode::kShort, 1, "", "", "", {}}, rows, Summarise(rows));
   EXPECT_NE(report.find("| clrvis | 0.850 | 0.500 |"), std::string::npos) << report;
 }
 

@@ -11,7 +11,6 @@
 
 #include "core/files.h"
 #include "deploy/run/csv_table.h"
-#include "embedder/map_quality.h"
 
 namespace clrvis::cli {
 namespace {
@@ -87,43 +86,6 @@ std::vector<Row> ReadJobRows(const JobSpec& job) {
                  job.name.c_str(), e.what());
     return {};
   }
-}
-
-std::map<int, MapGapPoint> ReadMapGaps(const std::vector<JobSpec>& jobs, const std::string& first) {
-  std::map<int, MapGapPoint> gaps;
-  for (const JobSpec& job : jobs) {
-    if (job.method.kind != ExperimentMethod::Kind::kClrvis) continue;
-    for (int round = 0; round < job.rounds; ++round) {
-      char name[32];
-      std::snprintf(name, sizeof(name), "/maps/round_%03d.csv", round);
-      const std::string path = job.run_dir() + name;
-      const Table map = ReadCsv(path);
-      if (map.size() < 2) continue;  // no such map
-      try {
-        const int x = Column(map[0], "x"), y = Column(map[0], "y");
-        const int reward = Column(map[0], "oracle_reward");
-        if (x < 0 || y < 0 || reward < 0) throw std::invalid_argument("missing columns");
-        Eigen::MatrixXd xy(static_cast<Eigen::Index>(map.size() - 1), 2);
-        std::vector<double> r(map.size() - 1);
-        for (size_t k = 1; k < map.size(); ++k) {
-          xy(static_cast<Eigen::Index>(k - 1), 0) = std::stod(map[k].at(x));
-          xy(static_cast<Eigen::Index>(k - 1), 1) = std::stod(map[k].at(y));
-          r[k - 1] = std::stod(map[k].at(reward));
-        }
-        const MapRewardGap gap = NeighbourRewardGap(xy, r);
-        if (std::isnan(gap.ratio)) continue;
-        MapGapPoint& p = gaps[round];
-        p.ratio = (p.ratio * p.seeds + gap.ratio) / (p.seeds + 1);
-        p.neighbours = (p.neighbours * p.seeds + gap.neighbours) / (p.seeds + 1);
-        ++p.seeds;
-        if (job.name == first) p.first_seed_ratio = gap.ratio;
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "experiment: %s: a malformed map (%s); left out\n", path.c_str(),
-                     e.what());
-      }
-    }
-  }
-  return gaps;
 }
 
 size_t CsvRows(const std::string& path) {

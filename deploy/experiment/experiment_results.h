@@ -10,6 +10,7 @@
 //                    or on a log axis from the first feedback point)
 //   methods.txt      the feedback methods in the figures' order
 //   seeds.csv        every run's curve, for the figures' thin per-seed lines
+//   (and maps.csv: deploy/experiment/experiment_maps.h)
 // A job's rows come from its run's metrics.csv and the first row of its curve.csv
 // (learner/run_logs.h) or, for the oracle, its curve.csv; a malformed row is reported and the job's
 // rows are left out.
@@ -26,11 +27,6 @@
 namespace clrvis::cli {
 
 std::vector<Row> ReadJobRows(const JobSpec& job);
-
-// The neighbour reward gap of every map (RUN/maps/round_NNN.csv) of the CLRVis jobs among
-// `jobs`, by round; `first` names the job whose ratios are first_seed_ratio. A malformed map is
-// reported and left out.
-std::map<int, MapGapPoint> ReadMapGaps(const std::vector<JobSpec>& jobs, const std::string& first);
 
 // The number of rows of a CSV file without its header (rounds a job has done so far).
 size_t CsvRows(const std::string& path);

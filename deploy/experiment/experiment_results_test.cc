@@ -86,32 +86,6 @@ TEST_F(ExperimentResultsTest, RowsFromRunsAndTheOracle) {
   EXPECT_TRUE(ReadJobRows(Job("none", ExperimentMethod::Drlhp(), 0)).empty());
 }
 
-TEST_F(ExperimentResultsTest, MapGapsOfTheClrvisMapsByRound) {
-  JobSpec a = Job("clrvis-s0", ExperimentMethod::Clrvis(), 0);
-  JobSpec b = Job("clrvis-s1", ExperimentMethod::Clrvis(), 1);
-  a.rounds = b.rounds = 2;
-  std::system(("mkdir -p " + a.run_dir() + "/maps " + b.run_dir() + "/maps").c_str());
-  // 60 states on a line: by reward (a's round 0), and alternating low and high (b's round 0)
-  auto write = [](const std::string& path, bool ordered) {
-    std::ofstream map(path);
-    map << "state_id,x,y,oracle_reward\n";
-    for (int i = 0; i < 60; ++i) {
-      const double reward = ordered ? i : (i % 2 ? 30 + i / 2 : i / 2);
-      map << i << "," << i << ",0," << reward << "\n";
-    }
-  };
-  write(a.run_dir() + "/maps/round_000.csv", true);
-  write(b.run_dir() + "/maps/round_000.csv", false);
-  std::ofstream(a.run_dir() + "/maps/round_001.csv") << "state_id,x,y,oracle_reward\n1,2,x,4\n";
-  const JobSpec drlhp = Job("drlhp-s0", ExperimentMethod::Drlhp(), 0);
-  const auto gaps = ReadMapGaps({a, drlhp, b}, "clrvis-s0");
-  ASSERT_EQ(gaps.size(), 1u);  // round 1's only map is malformed
-  const MapGapPoint& g = gaps.at(0);
-  EXPECT_EQ(g.seeds, 2);
-  EXPECT_LT(g.first_seed_ratio, 0.25);
-  EXPECT_GT(g.ratio, g.first_seed_ratio);
-}
-
 TEST_F(ExperimentResultsTest, TheFilesItWrites) {
   std::vector<Row> rows;
   for (int seed = 0; seed < 2; ++seed) {

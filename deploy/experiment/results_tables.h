@@ -7,6 +7,11 @@
 //     never reaches DRLHP's), every folder with a DRLHP variant;
 //   - the ablations and the noise sweep (method_comparison.h);
 //   - the break-even seconds of a ranking per M;
+//   - from maps.csv where there is one (experiment_maps.h): the t-SNE progression (a folder
+//     whose one CLRVis method is full CLRVis: its maps' states' mean oracle reward and gap
+//     ratio at rounds 0, 4, 8 and the last, each seed's change from its round 0 paired) and
+//     the maps of CLRVis's variants (each ablation or noise level against full CLRVis at its
+//     last round, paired);
 //   - every method's final return.
 // The README holds them between two markers; the first names the folders, relative to the
 // README:
@@ -19,6 +24,7 @@
 #include <vector>
 
 #include "core/status.h"
+#include "deploy/experiment/experiment_maps.h"
 #include "deploy/experiment/experiment_report.h"
 
 namespace clrvis::cli {
@@ -28,11 +34,12 @@ struct ExperimentData {
   std::string env;
   std::vector<Row> rows;
   std::vector<std::vector<std::string>> break_even;  // break_even.csv, header first; or empty
+  std::vector<MapRow> maps;                          // maps.csv; or empty
 };
 
 // The folder's results.csv (every row checked: the header, a known method, numbers where
-// numbers belong, one env) and break_even.csv if it has one. The error names file, line and
-// field.
+// numbers belong, one env), break_even.csv and maps.csv (checked too, and of the same env) if
+// it has them. The error names file, line and field.
 StatusOr<ExperimentData> ReadExperimentData(const std::string& dir);
 
 // The Markdown tables of these experiments.

@@ -64,6 +64,72 @@ TEST_F(ResultsTablesTest, TheTablesOfAnExperimentFolder) {
   EXPECT_EQ(ResultsTables({*data}), tables);                        // the same bytes each time
 }
 
+TEST_F(ResultsTablesTest, TheTsneProgressionFromMapsCsv) {
+  ASSERT_TRUE(WriteResults(dir_, "reacher", Rows()).ok());
+  EXPECT_EQ(ResultsTables({*ReadExperimentData(dir_)}).find("t-SNE progression"),
+            std::string::npos);  // no maps.csv: no table
+  // 4 seeds of 10 rounds: the states' reward rises by 0.1 a round and the gap ratio falls by
+  // 0.01 a round, each seed a little off
+  std::vector<MapRow> maps;
+  auto add = [&maps](const ExperimentMethod& method) {
+    for (int seed = 0; seed < 4; ++seed) {
+      for (int round = 0; round < 10; ++round) {
+        MapRow m;
+        m.method = method;
+        m.seed = seed;
+        m.round = round;
+        m.states = 2000;
+        m.mean_oracle_reward = -1 + 0.1 * round + 0.01 * seed * (round % 3);
+        m.neighbour_gap = 0.01;
+        m.gap_ratio = method.ablation == ExperimentMethod::Ablation::kNone
+                          ? 0.2 - 0.01 * round + 0.001 * seed * (round % 2)
+                          : 0.777;
+        maps.push_back(m);
+      }
+    }
+  };
+  add(ExperimentMethod::Clrvis());
+  ASSERT_TRUE(WriteMaps(dir_, "reacher", maps).ok());
+  auto data = ReadExperimentData(dir_);
+  ASSERT_TRUE(data.ok()) << data.status().ToString();
+  ASSERT_EQ(data->maps.size(), maps.size());
+  std::string tables = ResultsTables({*data});
+  EXPECT_NE(tables.find("### The t-SNE progression"), std::string::npos) << tables;
+  EXPECT_EQ(tables.find("### The maps of CLRVis's variants"), std::string::npos) << tables;
+  // rounds 0, 4, 8 and the last (9); round 0 has no change
+  EXPECT_NE(tables.find("| reacher | 0 | 4 | -1.000 ± 0.000 | - | - | 0.200 ± 0.000 | - | - |"),
+            std::string::npos)
+      << tables;
+  for (const char* round : {"| reacher | 4 | 4 |", "| reacher | 8 | 4 |", "| reacher | 9 | 4 |"}) {
+    EXPECT_NE(tables.find(round), std::string::npos) << round << "\n" << tables;
+  }
+  EXPECT_EQ(tables.find("| reacher | 5 | 4 |"), std::string::npos);
+  const size_t eight = tables.find("| reacher | 8 | 4 | -0.170 ± ");
+  EXPECT_NE(eight, std::string::npos) << tables;
+  // the change from round 0 at round 8: +0.83 in reward, -0.08 in gap ratio
+  const std::string row = tables.substr(eight, tables.find('\n', eight) - eight);
+  EXPECT_NE(row.find("| 0.830 ["), std::string::npos) << row;
+  EXPECT_NE(row.find("| -0.080 ["), std::string::npos) << row;
+
+  // with an ablation's maps beside full CLRVis's (an ablation folder): no progression (the
+  // short-term folder has it) but each variant against full CLRVis at its last round
+  add(ExperimentMethod::ClrvisWithout(ExperimentMethod::Ablation::kRewardOnly));
+  ASSERT_TRUE(WriteMaps(dir_, "reacher", maps).ok());
+  tables = ResultsTables({*ReadExperimentData(dir_)});
+  EXPECT_EQ(tables.find("### The t-SNE progression"), std::string::npos) << tables;
+  const size_t variant = tables.find("| reacher | clrvis-reward | 9 | 4 | ");
+  ASSERT_NE(variant, std::string::npos) << tables;
+  const std::string line = tables.substr(variant, tables.find('\n', variant) - variant);
+  EXPECT_NE(line.find("| 0.000 [0.000, 0.000] | 0.777 ± 0.000 | 0.66"), std::string::npos) << line;
+
+  // maps.csv of another env than results.csv's is refused
+  std::ofstream(dir_ + "/maps.csv")
+      << "method,env,seed,round,states,mean_oracle_reward,neighbour_gap,gap_ratio\n"
+         "clrvis,swimmer,0,0,60,1,2,0.5\n";
+  EXPECT_NE(ReadExperimentData(dir_).status().message().find("maps.csv:2: field 'env'"),
+            std::string::npos);
+}
+
 TEST_F(ResultsTablesTest, AMalformedResultsFileIsRefusedByLineAndField) {
   const struct {
     std::string row, expected;

@@ -282,6 +282,66 @@ std::string VariantMapsTable(const std::vector<ExperimentData>& experiments) {
              : "";
 }
 
+// The machine time of each folder's jobs (jobs.csv: reused jobs count with the seconds they
+// took where they ran).
+std::string TimeTable(const std::vector<ExperimentData>& experiments) {
+  using Kind = ExperimentMethod::Kind;
+  std::ostringstream r;
+  r << "| experiment | jobs | hosts | job seconds in all | a CLRVis job, median s | a DRLHP job, "
+       "median s | an oracle job, median s |\n|---|---|---|---|---|---|---|\n";
+  bool any = false;
+  for (const ExperimentData& e : experiments) {
+    if (e.job_times.empty()) continue;
+    any = true;
+    std::map<Kind, std::vector<double>> by_kind;
+    std::set<std::string> hosts;
+    double all = 0;
+    for (const ExperimentData::JobTime& j : e.job_times) {
+      by_kind[j.method.kind].push_back(j.seconds);
+      hosts.insert(j.host);
+      all += j.seconds;
+    }
+    auto median = [&by_kind](Kind kind) {
+      const auto it = by_kind.find(kind);
+      return it == by_kind.end() ? std::string("-")
+                                 : Format("%.0f", DescribeSample(it->second).median);
+    };
+    r << "| " << e.name << " | " << e.job_times.size() << " | " << hosts.size() << " | "
+      << Format("%.0f", all) << " | " << median(Kind::kClrvis) << " | " << median(Kind::kDrlhp)
+      << " | " << median(Kind::kOracle) << " |\n";
+  }
+  return any ? "\n### Machine time (jobs.csv)\n\n" + r.str() : "";
+}
+
+// jobs.csv of `dir`, if it has one, every row checked
+Status ReadJobTimes(const std::string& dir, std::vector<ExperimentData::JobTime>* out) {
+  const std::string path = dir + "/jobs.csv";
+  if (!PathExists(path)) return Status::Ok();
+  const CsvTable table = ReadCsv(path);
+  const std::string header = "job,method,seed,host,seconds";
+  std::string got;
+  if (!table.empty()) {
+    for (const std::string& f : table[0]) got += (got.empty() ? "" : ",") + f;
+  }
+  if (got != header) return InvalidArgument(path + ":1: expected the header " + header);
+  for (size_t k = 1; k < table.size(); ++k) {
+    const std::vector<std::string>& f = table[k];
+    const std::string where = path + ":" + std::to_string(k + 1) + ": ";
+    if (f.size() != 5) return InvalidArgument(where + "expected 5 fields");
+    auto method = ExperimentMethod::Parse(f[1]);
+    if (!method.ok()) {
+      return InvalidArgument(where + "field 'method': " + method.status().message());
+    }
+    double seconds = 0;
+    if (!ParseNumber(f[4], &seconds) || !std::isfinite(seconds) || seconds < 0) {
+      return InvalidArgument(where + "field 'seconds': expected a number >= 0, got '" + f[4] + "'");
+    }
+    if (f[3].empty()) return InvalidArgument(where + "field 'host': empty");
+    out->push_back({*method, f[3], seconds});
+  }
+  return Status::Ok();
+}
+
 std::string FinalReturnsTable(const std::vector<ExperimentData>& experiments) {
   std::ostringstream r;
   r << "\n### Every method's final return\n\n"
@@ -359,13 +419,15 @@ StatusOr<ExperimentData> ReadExperimentData(const std::string& dir) {
   }
   if (PathExists(dir + "/break_even.csv")) e.break_even = ReadCsv(dir + "/break_even.csv");
   CLRVIS_ASSIGN_OR_RETURN(e.maps, ReadMapsCsv(dir, e.env));
+  CLRVIS_RETURN_IF_ERROR(ReadJobTimes(dir, &e.job_times));
   return e;
 }
 
 std::string ResultsTables(const std::vector<ExperimentData>& experiments) {
   std::string folders;
   for (const ExperimentData& e : experiments) folders += (folders.empty() ? "" : ", ") + e.name;
-  return "Made by `clrvis tables` from the results.csv (and break_even.csv, maps.csv) of " +
+  return "Made by `clrvis tables` from the results.csv (and break_even.csv, maps.csv, jobs.csv) "
+         "of " +
          folders +
          "; do not edit by hand. Intervals: 95% percentile bootstrap over seeds (paired: each "
          "seed with both its runs); p: one-sided (a > b).\n\n" +
@@ -376,7 +438,7 @@ std::string ResultsTables(const std::vector<ExperimentData>& experiments) {
          LabelledComparisons(experiments, "H1 as the simulated human errs", "H1 holds (paired)",
                              NoiseComparisons) +
          BreakEvenTable(experiments) + ProgressionTable(experiments) +
-         VariantMapsTable(experiments) + FinalReturnsTable(experiments);
+         VariantMapsTable(experiments) + TimeTable(experiments) + FinalReturnsTable(experiments);
 }
 
 namespace {

@@ -12,6 +12,8 @@
 //     ratio at rounds 0, 4, 8 and the last, each seed's change from its round 0 paired) and
 //     the maps of CLRVis's variants (each ablation or noise level against full CLRVis at its
 //     last round, paired);
+//   - the machine time, from jobs.csv where there is one: the jobs, their seconds in all and
+//     the median of each kind (CLRVis, DRLHP, oracle);
 //   - every method's final return.
 // The README holds them between two markers; the first names the folders, relative to the
 // README:
@@ -35,11 +37,17 @@ struct ExperimentData {
   std::vector<Row> rows;
   std::vector<std::vector<std::string>> break_even;  // break_even.csv, header first; or empty
   std::vector<MapRow> maps;                          // maps.csv; or empty
+  struct JobTime {
+    ExperimentMethod method;
+    std::string host;
+    double seconds = 0;
+  };
+  std::vector<JobTime> job_times;  // jobs.csv; or empty
 };
 
 // The folder's results.csv (every row checked: the header, a known method, numbers where
-// numbers belong, one env), break_even.csv and maps.csv (checked too, and of the same env) if
-// it has them. The error names file, line and field.
+// numbers belong, one env), break_even.csv, maps.csv (checked too, and of the same env) and
+// jobs.csv (checked) if it has them. The error names file, line and field.
 StatusOr<ExperimentData> ReadExperimentData(const std::string& dir);
 
 // The Markdown tables of these experiments.

@@ -130,6 +130,38 @@ TEST_F(ResultsTablesTest, TheTsneProgressionFromMapsCsv) {
             std::string::npos);
 }
 
+TEST_F(ResultsTablesTest, TheMachineTimeFromJobsCsv) {
+  ASSERT_TRUE(WriteResults(dir_, "reacher", Rows()).ok());
+  EXPECT_EQ(ResultsTables({*ReadExperimentData(dir_)}).find("### Machine time"),
+            std::string::npos);  // no jobs.csv: no table
+  std::ofstream(dir_ + "/jobs.csv") << "job,method,seed,host,seconds\n"
+                                       "clrvis-s0,clrvis,0,vm,150\nclrvis-s1,clrvis,1,vm,170\n"
+                                       "clrvis-s2,clrvis,2,other,160\n"
+                                       "drlhp-1000-s0,drlhp-1000,0,vm,90\n"
+                                       "drlhp-3000-s0,drlhp-3000,0,vm,110\n";
+  auto data = ReadExperimentData(dir_);
+  ASSERT_TRUE(data.ok()) << data.status().ToString();
+  const std::string tables = ResultsTables({*data});
+  EXPECT_NE(tables.find("| reacher | 5 | 2 | 680 | 160 | 100 | - |"), std::string::npos) << tables;
+
+  const struct {
+    std::string rows, expected;
+  } cases[] = {
+      {"job,method\n", ":1: expected the header"},
+      {"job,method,seed,host,seconds\nclrvis-s0,ppo,0,vm,1\n", ":2: field 'method'"},
+      {"job,method,seed,host,seconds\nclrvis-s0,clrvis,0,vm,-1\n", ":2: field 'seconds'"},
+      {"job,method,seed,host,seconds\nclrvis-s0,clrvis,0,vm,nan\n", ":2: field 'seconds'"},
+      {"job,method,seed,host,seconds\nclrvis-s0,clrvis,0,,1\n", ":2: field 'host'"},
+      {"job,method,seed,host,seconds\nclrvis-s0,clrvis,0,vm\n", ":2: expected 5 fields"},
+  };
+  for (const auto& c : cases) {
+    std::ofstream(dir_ + "/jobs.csv") << c.rows;
+    const Status s = ReadExperimentData(dir_).status();
+    EXPECT_NE(s.message().find(dir_ + "/jobs.csv" + c.expected), std::string::npos)
+        << c.rows << ": " << s.ToString();
+  }
+}
+
 TEST_F(ResultsTablesTest, AMalformedResultsFileIsRefusedByLineAndField) {
   const struct {
     std::string row, expected;

@@ -12,6 +12,7 @@ clrvis_library(clrvis_experiment
     experiment_report.cc
     experiment_stats.cc
     method_comparison.cc
+    speed_up_interval.cc
     results_tables.cc
     break_even.cc
     job_folder.cc
@@ -19,6 +20,7 @@ clrvis_library(clrvis_experiment
     job_runner.cc
   DEPS clrvis_run OpenSSL::Crypto)
 clrvis_test(experiment_report_test SOURCES experiment_report_test.cc experiment_stats_test.cc
+  speed_up_interval_test.cc
   break_even_test.cc results_tables_test.cc DEPS clrvis_experiment)
 clrvis_test(experiment_plan_test SOURCES experiment_plan_test.cc job_scheduler_test.cc
   job_progress_test.cc experiment_results_test.cc experiment_maps_test.cc

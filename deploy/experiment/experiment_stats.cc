@@ -166,6 +166,17 @@ BootstrapInterval MeanDifference(const std::vector<std::vector<double>>& a,
 
 }  // namespace
 
+BootstrapInterval BootstrapOverSeeds(
+    size_t n, const std::function<double(const std::vector<size_t>&)>& statistic, int resamples,
+    double alpha, uint64_t seed) {
+  return Bootstrap(
+      n, n, /*paired=*/true,
+      [&statistic](const std::vector<size_t>& ia, const std::vector<size_t>&) {
+        return statistic(ia);
+      },
+      resamples, alpha, seed);
+}
+
 BootstrapInterval BootstrapMeanDifference(const std::vector<std::vector<double>>& a,
                                           const std::vector<std::vector<double>>& b, int resamples,
                                           double alpha, uint64_t seed) {

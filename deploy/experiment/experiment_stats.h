@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace clrvis::cli {
@@ -58,6 +59,13 @@ BootstrapInterval PairedBootstrapMeanDifference(const std::vector<std::vector<do
                                                 const std::vector<std::vector<double>>& b,
                                                 int resamples = 10000, double alpha = 0.05,
                                                 uint64_t seed = 1);
+
+// Any statistic of n seeds (statistic(indices): the seeds drawn, with repeats) and its
+// percentile interval over `resamples` draws of n seeds with replacement; invalid for n < 2.
+// A statistic must not be NaN.
+BootstrapInterval BootstrapOverSeeds(
+    size_t n, const std::function<double(const std::vector<size_t>&)>& statistic,
+    int resamples = 10000, double alpha = 0.05, uint64_t seed = 1);
 
 // Cohen's d of a against b, (mean a - mean b) / pooled s.d., and its bootstrap interval (each
 // side's values resampled; a resample without spread is +-inf, or 0 with no difference);

@@ -11,6 +11,7 @@
 #include "core/files.h"
 #include "deploy/experiment/experiment_stats.h"
 #include "deploy/experiment/method_comparison.h"
+#include "deploy/experiment/speed_up_interval.h"
 #include "deploy/run/csv_table.h"
 
 namespace clrvis::cli {
@@ -72,7 +73,8 @@ std::string SpeedUpTable(const std::vector<ExperimentData>& experiments) {
   using Kind = ExperimentMethod::Kind;
   std::ostringstream r;
   r << "| experiment | target | return | first DRLHP there | its seconds | clrvis seconds | "
-       "speed-up |\n|---|---|---|---|---|---|---|\n";
+       "speed-up | over seeds [95%] | resamples CLRVis reaches it in |\n"
+       "|---|---|---|---|---|---|---|---|---|\n";
   bool any = false;
   auto seconds = [](const Reach& reach) {
     if (std::isnan(reach.seconds)) return std::string("never");
@@ -85,17 +87,24 @@ std::string SpeedUpTable(const std::vector<ExperimentData>& experiments) {
     // the speed-up is CLRVis's at the config's M (a break-even sweep has none)
     if (!std::isfinite(best) || summary.count(ExperimentMethod::Clrvis()) == 0) continue;
     any = true;
-    auto row = [&](const std::string& target, double value) {
+    auto row = [&](const std::string& target, double value, const std::string& interval) {
       const SpeedUp s = SpeedUpAt(summary, value);
       r << "| " << e.name << " | " << target << " | " << Format("%.4g", value) << " | "
         << (std::isnan(s.other.seconds) ? "-" : s.drlhp.Name()) << " | " << seconds(s.other)
         << " | " << seconds(s.clrvis) << " | "
-        << (s.valid ? s.bound + Format("%.2f", s.ratio) + "x" : "-") << " |\n";
+        << (s.valid ? s.bound + Format("%.2f", s.ratio) + "x" : "-") << " | " << interval << " |\n";
       return s;
     };
-    const SpeedUp s = row("DRLHP's best (" + best_drlhp.Name() + ")", best);
+    // DRLHP's best re-estimated on every resample of the seeds (speed_up_interval.h)
+    const SpeedUpInterval over_seeds = BootstrapSpeedUp(e.rows);
+    const std::string interval = over_seeds.ratio.valid
+                                     ? "[" + Format("%.2f", over_seeds.ratio.low) + "x, " +
+                                           Format("%.2f", over_seeds.ratio.high) + "x] | " +
+                                           Format("%.0f", 100 * over_seeds.share_reached) + "%"
+                                     : "- | -";
+    const SpeedUp s = row("DRLHP's best (" + best_drlhp.Name() + ")", best, interval);
     if (std::isnan(s.clrvis.seconds)) {
-      row("CLRVis's best", BestMean(summary, Kind::kClrvis, &best_clrvis));
+      row("CLRVis's best", BestMean(summary, Kind::kClrvis, &best_clrvis), "- | -");
     }
   }
   return any ? "\n### Human seconds to a return, and the speed-up (DRLHP's seconds / "

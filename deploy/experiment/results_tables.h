@@ -4,7 +4,8 @@
 //   - H1: CLRVis against DRLHP at equal human time (the folders that ran both: short-term,
 //     ablation, noise), with the paired interval and test, Welch's test and Cohen's d;
 //   - the speed-up in human time to DRLHP's best mean return (to CLRVis's best where CLRVis
-//     never reaches DRLHP's), every folder with a DRLHP variant;
+//     never reaches DRLHP's), every folder with a DRLHP variant, with its interval over seeds
+//     (speed_up_interval.h);
 //   - the ablations and the noise sweep (method_comparison.h);
 //   - the break-even seconds of a ranking per M;
 //   - from maps.csv where there is one (experiment_maps.h): the t-SNE progression (a folder

@@ -59,6 +59,8 @@ TEST_F(ResultsTablesTest, TheTablesOfAnExperimentFolder) {
   EXPECT_NE(tables.find("| reacher | 4 | "), std::string::npos) << tables;
   EXPECT_NE(tables.find("| holds / holds |"), std::string::npos) << tables;
   EXPECT_NE(tables.find("| reacher | DRLHP's best (drlhp) |"), std::string::npos) << tables;
+  // CLRVis ahead on every seed: there on every resample of them
+  EXPECT_NE(tables.find("x] | 100% |"), std::string::npos) << tables;
   EXPECT_NE(tables.find("| reacher | oracle | 4 | - | - | 3000 |"), std::string::npos) << tables;
   EXPECT_EQ(tables.find("### The break-even"), std::string::npos);  // none here
   EXPECT_EQ(ResultsTables({*data}), tables);                        // the same bytes each time

@@ -42,13 +42,6 @@ bool ReadMap(const CsvTable& map, MapRow* row, std::string* why) {
   }
 }
 
-bool ParseNumber(const std::string& text, double* out) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  *out = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size();
-}
-
 }  // namespace
 
 std::vector<MapRow> ReadMapRows(const std::vector<JobSpec>& jobs) {
@@ -95,12 +88,7 @@ StatusOr<std::vector<MapRow>> ReadMapsCsv(const std::string& dir, std::string en
   std::vector<MapRow> rows;
   if (!PathExists(path)) return rows;
   const CsvTable table = ReadCsv(path);
-  if (table.empty()) return InvalidArgument(path + ": empty");
-  std::string header;
-  for (const std::string& f : table[0]) header += (header.empty() ? "" : ",") + f;
-  if (header != kMapsHeader) {
-    return InvalidArgument(path + ":1: expected the header " + std::string(kMapsHeader));
-  }
+  CLRVIS_RETURN_IF_ERROR(CheckCsvHeader(table, path, kMapsHeader));
   for (size_t k = 1; k < table.size(); ++k) {
     const std::vector<std::string>& f = table[k];
     const std::string where = path + ":" + std::to_string(k + 1) + ": ";
@@ -118,7 +106,7 @@ StatusOr<std::vector<MapRow>> ReadMapsCsv(const std::string& dir, std::string en
     const char* names[] = {"seed",          "round",    "states", "mean_oracle_reward",
                            "neighbour_gap", "gap_ratio"};
     for (int i = 0; i < 6; ++i) {
-      if (!ParseNumber(f[static_cast<size_t>(i) + 2], &v[i]) || !std::isfinite(v[i])) {
+      if (!ParseCsvNumber(f[static_cast<size_t>(i) + 2], &v[i]) || !std::isfinite(v[i])) {
         return InvalidArgument(where + "field '" + names[i] + "': expected a number, got '" +
                                f[static_cast<size_t>(i) + 2] + "'");
       }

@@ -23,13 +23,6 @@ constexpr const char* kResultsHeader =
 constexpr const char* kBegin = "<!-- clrvis tables:";
 constexpr const char* kEnd = "<!-- /clrvis tables -->";
 
-bool ParseNumber(const std::string& text, double* out) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  *out = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size();
-}
-
 std::string Format(const char* format, double value) {
   char text[64];
   std::snprintf(text, sizeof(text), format, value);
@@ -327,12 +320,7 @@ Status ReadJobTimes(const std::string& dir, std::vector<ExperimentData::JobTime>
   const std::string path = dir + "/jobs.csv";
   if (!PathExists(path)) return Status::Ok();
   const CsvTable table = ReadCsv(path);
-  const std::string header = "job,method,seed,host,seconds";
-  std::string got;
-  if (!table.empty()) {
-    for (const std::string& f : table[0]) got += (got.empty() ? "" : ",") + f;
-  }
-  if (got != header) return InvalidArgument(path + ":1: expected the header " + header);
+  CLRVIS_RETURN_IF_ERROR(CheckCsvHeader(table, path, "job,method,seed,host,seconds"));
   for (size_t k = 1; k < table.size(); ++k) {
     const std::vector<std::string>& f = table[k];
     const std::string where = path + ":" + std::to_string(k + 1) + ": ";
@@ -342,7 +330,7 @@ Status ReadJobTimes(const std::string& dir, std::vector<ExperimentData::JobTime>
       return InvalidArgument(where + "field 'method': " + method.status().message());
     }
     double seconds = 0;
-    if (!ParseNumber(f[4], &seconds) || !std::isfinite(seconds) || seconds < 0) {
+    if (!ParseCsvNumber(f[4], &seconds) || !std::isfinite(seconds) || seconds < 0) {
       return InvalidArgument(where + "field 'seconds': expected a number >= 0, got '" + f[4] + "'");
     }
     if (f[3].empty()) return InvalidArgument(where + "field 'host': empty");
@@ -378,12 +366,7 @@ StatusOr<ExperimentData> ReadExperimentData(const std::string& dir) {
   const std::string path = dir + "/results.csv";
   if (!PathExists(path)) return NotFound(path + ": no such file (an experiment's results)");
   const CsvTable table = ReadCsv(path);
-  if (table.empty()) return InvalidArgument(path + ": empty");
-  std::string header;
-  for (const std::string& f : table[0]) header += (header.empty() ? "" : ",") + f;
-  if (header != kResultsHeader) {
-    return InvalidArgument(path + ":1: expected the header " + std::string(kResultsHeader));
-  }
+  CLRVIS_RETURN_IF_ERROR(CheckCsvHeader(table, path, kResultsHeader));
   ExperimentData e;
   const size_t slash = dir.find_last_not_of('/');
   const std::string trimmed = dir.substr(0, slash + 1);
@@ -406,7 +389,8 @@ StatusOr<ExperimentData> ReadExperimentData(const std::string& dir) {
                            "heldout_agreement",
                            "heldout_agreement_top"};
     for (int i = 0; i < 7; ++i) {
-      if (!ParseNumber(f[static_cast<size_t>(i) + 2], &v[i]) || (i < 4 && !std::isfinite(v[i]))) {
+      if (!ParseCsvNumber(f[static_cast<size_t>(i) + 2], &v[i]) ||
+          (i < 4 && !std::isfinite(v[i]))) {
         return InvalidArgument(where + "field '" + names[i] + "': expected a number, got '" +
                                f[static_cast<size_t>(i) + 2] + "'");
       }

@@ -1,6 +1,7 @@
 #include "deploy/run/csv_table.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -21,6 +22,22 @@ CsvTable ReadCsv(const std::string& path) {
 int CsvColumn(const std::vector<std::string>& header, const std::string& name) {
   const auto it = std::find(header.begin(), header.end(), name);
   return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+}
+
+Status CheckCsvHeader(const CsvTable& table, const std::string& path, const std::string& header) {
+  std::string got;
+  if (!table.empty()) {
+    for (const std::string& f : table[0]) got += (got.empty() ? "" : ",") + f;
+  }
+  if (got == header) return Status::Ok();
+  return InvalidArgument(path + ":1: expected the header " + header);
+}
+
+bool ParseCsvNumber(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  *out = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size();
 }
 
 }  // namespace clrvis::cli

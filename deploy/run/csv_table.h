@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/status.h"
+
 namespace clrvis::cli {
 
 using CsvTable = std::vector<std::vector<std::string>>;
@@ -14,5 +16,11 @@ using CsvTable = std::vector<std::vector<std::string>>;
 CsvTable ReadCsv(const std::string& path);
 // The index of the column `name` in `header`, or -1.
 int CsvColumn(const std::vector<std::string>& header, const std::string& name);
+
+// For files read back strictly (`clrvis tables`): OK when the table's first row is `header`
+// (comma-joined), else "PATH:1: expected the header HEADER"; and whether the whole of `text` is
+// a number (strtod's: "nan" and "inf" are, "" and "1x" are not).
+Status CheckCsvHeader(const CsvTable& table, const std::string& path, const std::string& header);
+bool ParseCsvNumber(const std::string& text, double* out);
 
 }  // namespace clrvis::cli

@@ -284,6 +284,56 @@ std::string VariantMapsTable(const std::vector<ExperimentData>& experiments) {
              : "";
 }
 
+// Whether full CLRVis has stopped improving: each seed's return at its last round against the
+// round a quarter of its rounds before, paired.
+std::string PlateauTable(const std::vector<ExperimentData>& experiments) {
+  std::ostringstream r;
+  r << "| experiment | rounds | seeds | return at round A | at the last round B | B - A, paired "
+       "[95%] | p (rises) | |\n|---|---|---|---|---|---|---|---|\n";
+  bool any = false;
+  std::vector<std::map<int, std::map<int, double>>> shown;  // a folder's runs linked in another
+  for (const ExperimentData& e : experiments) {
+    std::map<int, std::map<int, double>> by_seed;  // seed -> round -> return
+    int last = -1;
+    for (const Row& row : e.rows) {
+      if (!(row.method == ExperimentMethod::Clrvis()) || row.round < 0) continue;
+      by_seed[row.seed][row.round] = row.oracle_return;
+      last = std::max(last, row.round);
+    }
+    if (last < 3 || std::find(shown.begin(), shown.end(), by_seed) != shown.end()) continue;
+    shown.push_back(by_seed);
+    const int from = last - std::max(1, (last + 1) / 4);
+    PairedValues v;
+    for (const auto& [seed, rounds] : by_seed) {
+      const auto a = rounds.find(from), b = rounds.find(last);
+      if (a == rounds.end() || b == rounds.end()) continue;
+      v.at.push_back(b->second);
+      v.from.push_back(a->second);
+    }
+    if (v.at.size() < 2) continue;
+    any = true;
+    std::vector<std::vector<double>> at, before;
+    for (size_t k = 0; k < v.at.size(); ++k) {
+      at.push_back({v.at[k]});
+      before.push_back({v.from[k]});
+    }
+    const BootstrapInterval change = PairedBootstrapMeanDifference(at, before);
+    const char* verdict = !change.valid     ? "-"
+                          : change.low > 0  ? "still rising"
+                          : change.high < 0 ? "falling"
+                                            : "no significant change";
+    r << "| " << e.name << " | " << last + 1 << " | " << v.at.size() << " | A = " << from << ": "
+      << MeanSeCell(v.from, "%.3f") << " | B = " << last << ": " << PairedCells(v, "%.3f", +1)
+      << " | " << verdict << " |\n";
+  }
+  return any ? "\n### Has CLRVis stopped improving?\n\n"
+               "Full CLRVis's return at its last round against a quarter of its rounds before, "
+               "seed by seed (a folder whose CLRVis runs are an earlier folder's, linked in, is "
+               "not repeated).\n\n" +
+                   r.str()
+             : "";
+}
+
 // The machine time of each folder's jobs (jobs.csv: reused jobs count with the seconds they
 // took where they ran).
 std::string TimeTable(const std::vector<ExperimentData>& experiments) {
@@ -431,7 +481,8 @@ std::string ResultsTables(const std::vector<ExperimentData>& experiments) {
          LabelledComparisons(experiments, "H1 as the simulated human errs", "H1 holds (paired)",
                              NoiseComparisons) +
          BreakEvenTable(experiments) + ProgressionTable(experiments) +
-         VariantMapsTable(experiments) + TimeTable(experiments) + FinalReturnsTable(experiments);
+         VariantMapsTable(experiments) + PlateauTable(experiments) + TimeTable(experiments) +
+         FinalReturnsTable(experiments);
 }
 
 namespace {

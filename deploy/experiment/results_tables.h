@@ -13,6 +13,8 @@
 //     ratio at rounds 0, 4, 8 and the last, each seed's change from its round 0 paired) and
 //     the maps of CLRVis's variants (each ablation or noise level against full CLRVis at its
 //     last round, paired);
+//   - whether full CLRVis has stopped improving (each seed's last round against the round a
+//     quarter of its rounds before, paired);
 //   - the machine time, from jobs.csv where there is one: the jobs, their seconds in all and
 //     the median of each kind (CLRVis, DRLHP, oracle);
 //   - every method's final return.

@@ -164,6 +164,40 @@ TEST_F(ResultsTablesTest, TheMachineTimeFromJobsCsv) {
   }
 }
 
+TEST(ResultsPlateauTest, WhetherClrvisStillRisesAtItsLastRounds) {
+  // CLRVis over 8 rounds on 4 seeds: rising one a round (each seed a little off), or flat
+  auto experiment = [](const std::string& name, double slope) {
+    ExperimentData e;
+    e.name = name;
+    e.env = "reacher";
+    for (int seed = 0; seed < 4; ++seed) {
+      for (int round = kBeforeFeedback; round < 8; ++round) {
+        Row r;
+        r.method = ExperimentMethod::Clrvis();
+        r.seed = seed;
+        r.round = round;
+        r.human_seconds = 100.0 * (round + 1);
+        r.oracle_return = slope * round + 0.1 * ((seed * round) % 3);
+        e.rows.push_back(r);
+      }
+    }
+    return e;
+  };
+  ExperimentData rising = experiment("rising", 1), flat = experiment("flat", 0);
+  ExperimentData linked = rising;  // another folder with the same CLRVis runs
+  linked.name = "linked";
+  const std::string tables = ResultsTables({rising, flat, linked});
+  EXPECT_NE(tables.find("### Has CLRVis stopped improving?"), std::string::npos) << tables;
+  // rounds 5 and 7 (a quarter of 8 rounds before the last)
+  const size_t at = tables.find("| rising | 8 | 4 | A = 5: ");
+  ASSERT_NE(at, std::string::npos) << tables;
+  const std::string row = tables.substr(at, tables.find('\n', at) - at);
+  EXPECT_NE(row.find("B = 7: "), std::string::npos) << row;
+  EXPECT_NE(row.find("| still rising |"), std::string::npos) << row;
+  EXPECT_NE(tables.find("| flat | 8 | 4 |"), std::string::npos) << tables;
+  EXPECT_EQ(tables.find("| linked | 8 |"), std::string::npos) << tables;  // not repeated
+}
+
 TEST_F(ResultsTablesTest, AMalformedResultsFileIsRefusedByLineAndField) {
   const struct {
     std::string row, expected;

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "core/files.h"
 #include "deploy/experiment/experiment_stats.h"
@@ -41,16 +42,42 @@ std::string MeanSe(const std::vector<double>& x) {
   return Format("%.3f", d.mean) + " ± " + Format("%.3f", d.se);
 }
 
+// The runs of `e`'s methods that `of` selects, as (method, seed, round, return): two folders
+// with the same runs (one's linked into the other, as reproduce.sh reuses finished jobs) give
+// the same rows, which a table shows once.
+using Runs = std::vector<std::tuple<std::string, int, int, double>>;
+template <typename Selected>
+Runs RunsOf(const ExperimentData& e, Selected of) {
+  Runs runs;
+  for (const Row& r : e.rows) {
+    if (of(r.method)) runs.emplace_back(r.method.Name(), r.seed, r.round, r.oracle_return);
+  }
+  std::sort(runs.begin(), runs.end());
+  return runs;
+}
+
+// true the first time `runs` is seen
+bool FirstTime(std::vector<Runs>* seen, Runs runs) {
+  if (std::find(seen->begin(), seen->end(), runs) != seen->end()) return false;
+  seen->push_back(std::move(runs));
+  return true;
+}
+
+bool ClrvisOrDrlhp(const ExperimentMethod& m) {
+  return m == ExperimentMethod::Clrvis() || m.kind == ExperimentMethod::Kind::kDrlhp;
+}
+
 std::string H1Table(const std::vector<ExperimentData>& experiments) {
   std::ostringstream r;
   r << "| experiment | seeds | clrvis final | drlhp final | clrvis - drlhp over the grid, paired "
        "[95%] | paired p | Welch p | Cohen's d [95%] | H1 at 95% (unpaired / paired) |\n"
        "|---|---|---|---|---|---|---|---|---|\n";
   bool any = false;
+  std::vector<Runs> seen;
   for (const ExperimentData& e : experiments) {
     const MethodComparison c =
         CompareAtEqualTime(e.rows, ExperimentMethod::Clrvis(), ExperimentMethod::Drlhp());
-    if (!c.comparable()) continue;
+    if (!c.comparable() || !FirstTime(&seen, RunsOf(e, ClrvisOrDrlhp))) continue;
     any = true;
     r << "| " << e.name << " | " << c.paired_seeds << " | " << MeanSe(c.finals[0]) << " | "
       << MeanSe(c.finals[1]) << " | " << Interval(c.paired_diff, "%.3f") << " | "
@@ -73,12 +100,16 @@ std::string SpeedUpTable(const std::vector<ExperimentData>& experiments) {
     if (std::isnan(reach.seconds)) return std::string("never");
     return (reach.first_round ? "<= " : "") + std::to_string(std::lround(reach.seconds));
   };
+  std::vector<Runs> seen;
   for (const ExperimentData& e : experiments) {
     const Summary summary = Summarise(e.rows);
     ExperimentMethod best_drlhp, best_clrvis;
     const double best = BestMean(summary, Kind::kDrlhp, &best_drlhp);
     // the speed-up is CLRVis's at the config's M (a break-even sweep has none)
-    if (!std::isfinite(best) || summary.count(ExperimentMethod::Clrvis()) == 0) continue;
+    if (!std::isfinite(best) || summary.count(ExperimentMethod::Clrvis()) == 0 ||
+        !FirstTime(&seen, RunsOf(e, ClrvisOrDrlhp))) {
+      continue;
+    }
     any = true;
     auto row = [&](const std::string& target, double value, const std::string& interval) {
       const SpeedUp s = SpeedUpAt(summary, value);
@@ -291,7 +322,7 @@ std::string PlateauTable(const std::vector<ExperimentData>& experiments) {
   r << "| experiment | rounds | seeds | return at round A | at the last round B | B - A, paired "
        "[95%] | p (rises) | |\n|---|---|---|---|---|---|---|---|\n";
   bool any = false;
-  std::vector<std::map<int, std::map<int, double>>> shown;  // a folder's runs linked in another
+  std::vector<Runs> seen;
   for (const ExperimentData& e : experiments) {
     std::map<int, std::map<int, double>> by_seed;  // seed -> round -> return
     int last = -1;
@@ -300,8 +331,8 @@ std::string PlateauTable(const std::vector<ExperimentData>& experiments) {
       by_seed[row.seed][row.round] = row.oracle_return;
       last = std::max(last, row.round);
     }
-    if (last < 3 || std::find(shown.begin(), shown.end(), by_seed) != shown.end()) continue;
-    shown.push_back(by_seed);
+    auto clrvis = [](const ExperimentMethod& m) { return m == ExperimentMethod::Clrvis(); };
+    if (last < 3 || !FirstTime(&seen, RunsOf(e, clrvis))) continue;
     const int from = last - std::max(1, (last + 1) / 4);
     PairedValues v;
     for (const auto& [seed, rounds] : by_seed) {
@@ -328,8 +359,7 @@ std::string PlateauTable(const std::vector<ExperimentData>& experiments) {
   }
   return any ? "\n### Has CLRVis stopped improving?\n\n"
                "Full CLRVis's return at its last round against a quarter of its rounds before, "
-               "seed by seed (a folder whose CLRVis runs are an earlier folder's, linked in, is "
-               "not repeated).\n\n" +
+               "seed by seed.\n\n" +
                    r.str()
              : "";
 }
@@ -472,7 +502,8 @@ std::string ResultsTables(const std::vector<ExperimentData>& experiments) {
   return "Made by `clrvis tables` from the results.csv (and break_even.csv, maps.csv, jobs.csv) "
          "of " +
          folders +
-         "; do not edit by hand. Intervals: 95% percentile bootstrap over seeds (paired: each "
+         "; do not edit by hand. A folder whose runs are an earlier folder's (linked in) is not "
+         "repeated in a table. Intervals: 95% percentile bootstrap over seeds (paired: each "
          "seed with both its runs); p: one-sided (a > b).\n\n" +
          H1Table(experiments) + SpeedUpTable(experiments) +
          LabelledComparisons(experiments,

@@ -64,6 +64,13 @@ TEST_F(ResultsTablesTest, TheTablesOfAnExperimentFolder) {
   EXPECT_NE(tables.find("| reacher | oracle | 4 | - | - | 3000 |"), std::string::npos) << tables;
   EXPECT_EQ(tables.find("### The break-even"), std::string::npos);  // none here
   EXPECT_EQ(ResultsTables({*data}), tables);                        // the same bytes each time
+  // a folder with the same runs (linked in) is not repeated in H1 or the speed-ups
+  ExperimentData linked = *data;
+  linked.name = "linked";
+  const std::string both = ResultsTables({*data, linked});
+  EXPECT_EQ(both.find("| linked | 4 | "), std::string::npos) << both;
+  EXPECT_EQ(both.find("| linked | DRLHP's best"), std::string::npos) << both;
+  EXPECT_NE(both.find("| linked | oracle |"), std::string::npos) << both;  // final returns: all
 }
 
 TEST_F(ResultsTablesTest, TheTsneProgressionFromMapsCsv) {

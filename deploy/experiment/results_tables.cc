@@ -315,6 +315,43 @@ std::string VariantMapsTable(const std::vector<ExperimentData>& experiments) {
              : "";
 }
 
+// The folders with variants of CLRVis (ablations, noise): every feedback method's mean return
+// at each round, the columns by full CLRVis's human seconds (the variants spend the same).
+std::string RoundMeansTable(const std::vector<ExperimentData>& experiments) {
+  std::ostringstream r;
+  bool any = false;
+  for (const ExperimentData& e : experiments) {
+    const Summary summary = Summarise(e.rows);
+    int variants = 0;
+    for (const auto& [method, points] : summary) {
+      variants += method.kind == ExperimentMethod::Kind::kClrvis && method.ranked_clusters == 0 &&
+                  !(method == ExperimentMethod::Clrvis());
+    }
+    const auto full = summary.find(ExperimentMethod::Clrvis());
+    if (variants == 0 || full == summary.end() || full->second.empty()) continue;
+    any = true;
+    r << "\n| " << e.name << ", mean over seeds, by human seconds |";
+    for (const auto& [round, p] : full->second) r << " " << std::lround(p.human_seconds) << " |";
+    r << "\n|---|";
+    for (size_t k = 0; k < full->second.size(); ++k) r << "---|";
+    r << "\n";
+    for (const auto& [method, points] : summary) {
+      if (!method.takes_feedback()) continue;
+      r << "| " << method.Name() << " |";
+      for (const auto& [round, p] : full->second) {
+        const auto at = points.find(round);
+        r << " " << (at == points.end() ? "-" : Format("%.4g", at->second.mean)) << " |";
+      }
+      r << "\n";
+    }
+  }
+  return any ? "\n### Every variant's mean return, round by round\n\nThe columns are full "
+               "CLRVis's human seconds at each round (the variants spend the same; DRLHP's "
+               "round spends up to one comparison's seconds less).\n" +
+                   r.str()
+             : "";
+}
+
 // Whether full CLRVis has stopped improving: each seed's return at its last round against the
 // round a quarter of its rounds before, paired.
 std::string PlateauTable(const std::vector<ExperimentData>& experiments) {
@@ -512,8 +549,8 @@ std::string ResultsTables(const std::vector<ExperimentData>& experiments) {
          LabelledComparisons(experiments, "H1 as the simulated human errs", "H1 holds (paired)",
                              NoiseComparisons) +
          BreakEvenTable(experiments) + ProgressionTable(experiments) +
-         VariantMapsTable(experiments) + PlateauTable(experiments) + TimeTable(experiments) +
-         FinalReturnsTable(experiments);
+         VariantMapsTable(experiments) + RoundMeansTable(experiments) + PlateauTable(experiments) +
+         TimeTable(experiments) + FinalReturnsTable(experiments);
 }
 
 namespace {

@@ -13,6 +13,7 @@
 //     ratio at rounds 0, 4, 8 and the last, each seed's change from its round 0 paired) and
 //     the maps of CLRVis's variants (each ablation or noise level against full CLRVis at its
 //     last round, paired);
+//   - every variant's mean return round by round (folders with ablations or noise levels);
 //   - whether full CLRVis has stopped improving (each seed's last round against the round a
 //     quarter of its rounds before, paired);
 //   - the machine time, from jobs.csv where there is one: the jobs, their seconds in all and

@@ -205,6 +205,40 @@ TEST(ResultsPlateauTest, WhetherClrvisStillRisesAtItsLastRounds) {
   EXPECT_EQ(tables.find("| linked | 8 |"), std::string::npos) << tables;  // not repeated
 }
 
+TEST(ResultsRoundMeansTest, EveryVariantRoundByRound) {
+  ExperimentData e;
+  e.name = "reacher-noise";
+  e.env = "reacher";
+  for (const ExperimentMethod& m :
+       {ExperimentMethod::Clrvis(), ExperimentMethod::NoisyClrvis(20), ExperimentMethod::Drlhp()}) {
+    for (int seed = 0; seed < 2; ++seed) {
+      for (int round = kBeforeFeedback; round < 2; ++round) {
+        Row r;
+        r.method = m;
+        r.seed = seed;
+        r.round = round;
+        r.human_seconds = round < 0 ? 0 : 161.5 * (round + 1);
+        r.oracle_return = round + seed - (m.noise_percent > 0 ? 1 : 0);
+        e.rows.push_back(r);
+      }
+    }
+  }
+  const std::string tables = ResultsTables({e});
+  EXPECT_NE(tables.find("| reacher-noise, mean over seeds, by human seconds | 0 | 162 | 323 |"),
+            std::string::npos)
+      << tables;
+  EXPECT_NE(tables.find("| clrvis | -0.5 | 0.5 | 1.5 |"), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| clrvis-n20 | -1.5 | -0.5 | 0.5 |"), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| drlhp | -0.5 | 0.5 | 1.5 |"), std::string::npos) << tables;
+  // a folder without variants has no such table
+  std::vector<Row> plain;
+  for (const Row& r : e.rows) {
+    if (r.method.noise_percent == 0) plain.push_back(r);
+  }
+  e.rows = plain;
+  EXPECT_EQ(ResultsTables({e}).find("round by round"), std::string::npos);
+}
+
 TEST_F(ResultsTablesTest, AMalformedResultsFileIsRefusedByLineAndField) {
   const struct {
     std::string row, expected;

@@ -315,22 +315,40 @@ std::string VariantMapsTable(const std::vector<ExperimentData>& experiments) {
              : "";
 }
 
-// The folders with variants of CLRVis (ablations, noise): every feedback method's mean return
-// at each round, the columns by full CLRVis's human seconds (the variants spend the same).
+// "mean ± s.e." of a round's point, the s.e. to two significant digits (whole above 100)
+std::string PointCell(const Point& p) {
+  return Format("%.4g", p.mean) + " ± " +
+         (p.se >= 100 ? Format("%.0f", p.se) : Format("%.2g", p.se));
+}
+
+// The equal-time folders (every feedback method's round within 5% of full CLRVis's human
+// seconds: short-term, one time model, ablations, noise): every feedback method's mean return at
+// each round, the columns by full CLRVis's human seconds. A folder whose runs are an earlier
+// folder's is not repeated; long-term and break-even folders, whose methods spend other
+// seconds a round, have their figures.
 std::string RoundMeansTable(const std::vector<ExperimentData>& experiments) {
   std::ostringstream r;
   bool any = false;
+  std::vector<Runs> seen;
   for (const ExperimentData& e : experiments) {
     const Summary summary = Summarise(e.rows);
-    int variants = 0;
-    for (const auto& [method, points] : summary) {
-      variants += method.kind == ExperimentMethod::Kind::kClrvis && method.ranked_clusters == 0 &&
-                  !(method == ExperimentMethod::Clrvis());
-    }
     const auto full = summary.find(ExperimentMethod::Clrvis());
-    if (variants == 0 || full == summary.end() || full->second.empty()) continue;
+    if (full == summary.end() || full->second.size() < 2) continue;
+    bool equal_time = true, others = false;
+    for (const auto& [method, points] : summary) {
+      if (!method.takes_feedback() || method == ExperimentMethod::Clrvis()) continue;
+      others = true;
+      for (const auto& [round, p] : points) {
+        const auto at = full->second.find(round);
+        equal_time =
+            equal_time && at != full->second.end() &&
+            std::abs(p.human_seconds - at->second.human_seconds) <= 0.05 * at->second.human_seconds;
+      }
+    }
+    auto feedback = [](const ExperimentMethod& m) { return m.takes_feedback(); };
+    if (!others || !equal_time || !FirstTime(&seen, RunsOf(e, feedback))) continue;
     any = true;
-    r << "\n| " << e.name << ", mean over seeds, by human seconds |";
+    r << "\n| " << e.name << ", by human seconds |";
     for (const auto& [round, p] : full->second) r << " " << std::lround(p.human_seconds) << " |";
     r << "\n|---|";
     for (size_t k = 0; k < full->second.size(); ++k) r << "---|";
@@ -340,14 +358,14 @@ std::string RoundMeansTable(const std::vector<ExperimentData>& experiments) {
       r << "| " << method.Name() << " |";
       for (const auto& [round, p] : full->second) {
         const auto at = points.find(round);
-        r << " " << (at == points.end() ? "-" : Format("%.4g", at->second.mean)) << " |";
+        r << " " << (at == points.end() ? "-" : PointCell(at->second)) << " |";
       }
       r << "\n";
     }
   }
-  return any ? "\n### Every variant's mean return, round by round\n\nThe columns are full "
-               "CLRVis's human seconds at each round (the variants spend the same; DRLHP's "
-               "round spends up to one comparison's seconds less).\n" +
+  return any ? "\n### Every method's mean return, round by round\n\nMean ± s.e. over seeds. The "
+               "columns are full CLRVis's human seconds at each round (its variants spend the "
+               "same; DRLHP's round spends up to one comparison's seconds less).\n" +
                    r.str()
              : "";
 }

@@ -224,18 +224,24 @@ TEST(ResultsRoundMeansTest, EveryVariantRoundByRound) {
     }
   }
   const std::string tables = ResultsTables({e});
-  EXPECT_NE(tables.find("| reacher-noise, mean over seeds, by human seconds | 0 | 162 | 323 |"),
-            std::string::npos)
+  EXPECT_NE(tables.find("| reacher-noise, by human seconds | 0 | 162 | 323 |"), std::string::npos)
       << tables;
-  EXPECT_NE(tables.find("| clrvis | -0.5 | 0.5 | 1.5 |"), std::string::npos) << tables;
-  EXPECT_NE(tables.find("| clrvis-n20 | -1.5 | -0.5 | 0.5 |"), std::string::npos) << tables;
-  EXPECT_NE(tables.find("| drlhp | -0.5 | 0.5 | 1.5 |"), std::string::npos) << tables;
-  // a folder without variants has no such table
-  std::vector<Row> plain;
-  for (const Row& r : e.rows) {
-    if (r.method.noise_percent == 0) plain.push_back(r);
+  EXPECT_NE(tables.find("| clrvis | -0.5 ± 0.5 | 0.5 ± 0.5 | 1.5 ± 0.5 |"), std::string::npos)
+      << tables;
+  EXPECT_NE(tables.find("| clrvis-n20 | -1.5 ± 0.5 | -0.5 ± 0.5 | 0.5 ± 0.5 |"), std::string::npos)
+      << tables;
+  EXPECT_NE(tables.find("| drlhp | -0.5 ± 0.5 | 0.5 ± 0.5 | 1.5 ± 0.5 |"), std::string::npos)
+      << tables;
+  // CLRVis alone, or methods at other seconds a round (long-term), have no such table
+  std::vector<Row> alone, longer;
+  for (Row r : e.rows) {
+    if (r.method == ExperimentMethod::Clrvis()) alone.push_back(r);
+    if (r.method == ExperimentMethod::Drlhp()) r.human_seconds *= 2;
+    longer.push_back(r);
   }
-  e.rows = plain;
+  e.rows = alone;
+  EXPECT_EQ(ResultsTables({e}).find("round by round"), std::string::npos);
+  e.rows = longer;
   EXPECT_EQ(ResultsTables({e}).find("round by round"), std::string::npos);
 }
 

@@ -9,12 +9,13 @@
 # results/ENV-long/ (SEEDS defaults to 5 there: seeds 0-4 of the short-term runs are reused):
 #   MODE=long ENVS="reacher half_cheetah" deploy/reproduce.sh
 # CLRVIS_ROUNDS=R runs CLRVis for R rounds there instead of the config's 8, as the paper's
-# long-term figure does (CLRVis to 1330 s on Reacher, 1800 s on HalfCheetah: 18 and 24 rounds
-# at the 75 s a ranking was charged before the human-time model; at its ~250 s the config's 8
-# rounds already pass both), into results/ENV-long-clrvisR/; the DRLHP and oracle runs are the same as without
-# it, so finished ones in runs/experiment-ENV-long/ are reused (hard links), not run again, as
-# MODE=long reuses the CLRVis and oracle runs of runs/experiment-ENV-short/:
-#   MODE=long CLRVIS_ROUNDS=18 ENVS=reacher deploy/reproduce.sh
+# long-term figure does (CLRVis to 1330 s on Reacher, 1800 s on HalfCheetah; at the configs'
+# 161.5-165.6 s a ranking, M = 6, the 8 rounds reach 1292-1325 s and 16 rounds pass both), into
+# results/ENV-long-clrvisR/; the DRLHP and oracle runs are the same as without it, so finished
+# ones in runs/experiment-ENV-long/ are reused (hard links), not run again, as MODE=long reuses
+# the CLRVis and oracle runs of runs/experiment-ENV-short/:
+#   MODE=long SEEDS=10 DRLHP_TOTALS="1000 3000 5000 10000" CLRVIS_ROUNDS=16 ENVS=reacher \
+#     deploy/reproduce.sh
 # MODE=break-even sweeps CLRVis over M (RANKED, default "4,6,8,12,16"; each charged its
 # modelled seconds from results/human_time/ENV/table.csv, deploy/human_time.sh) and DRLHP over
 # comparisons per round (BUDGETS, default "10,30,100,300"), and finds the seconds per ranking

@@ -14,6 +14,8 @@ clrvis_library(clrvis_experiment
     method_comparison.cc
     speed_up_interval.cc
     results_tables.cc
+    table_cells.cc
+    map_tables.cc
     break_even.cc
     job_folder.cc
     plan_record.cc

@@ -11,8 +11,10 @@
 
 #include "core/files.h"
 #include "deploy/experiment/experiment_stats.h"
+#include "deploy/experiment/map_tables.h"
 #include "deploy/experiment/method_comparison.h"
 #include "deploy/experiment/speed_up_interval.h"
+#include "deploy/experiment/table_cells.h"
 #include "deploy/run/csv_table.h"
 
 namespace clrvis::cli {
@@ -23,45 +25,6 @@ constexpr const char* kResultsHeader =
     "heldout_agreement_top";
 constexpr const char* kBegin = "<!-- clrvis tables:";
 constexpr const char* kEnd = "<!-- /clrvis tables -->";
-
-std::string Format(const char* format, double value) {
-  char text[64];
-  std::snprintf(text, sizeof(text), format, value);
-  return text;
-}
-
-// "v [lo, hi]" of an interval, "-" without one
-std::string Interval(const BootstrapInterval& i, const char* format) {
-  if (!i.valid) return "-";
-  return Format(format, i.estimate) + " [" + Format(format, i.low) + ", " + Format(format, i.high) +
-         "]";
-}
-
-std::string MeanSe(const std::vector<double>& x) {
-  const Describe d = DescribeSample(x);
-  return Format("%.3f", d.mean) + " ± " + Format("%.3f", d.se);
-}
-
-// The runs of `e`'s methods that `of` selects, as (method, seed, round, return): two folders
-// with the same runs (one's linked into the other, as reproduce.sh reuses finished jobs) give
-// the same rows, which a table shows once.
-using Runs = std::vector<std::tuple<std::string, int, int, double>>;
-template <typename Selected>
-Runs RunsOf(const ExperimentData& e, Selected of) {
-  Runs runs;
-  for (const Row& r : e.rows) {
-    if (of(r.method)) runs.emplace_back(r.method.Name(), r.seed, r.round, r.oracle_return);
-  }
-  std::sort(runs.begin(), runs.end());
-  return runs;
-}
-
-// true the first time `runs` is seen
-bool FirstTime(std::vector<Runs>* seen, Runs runs) {
-  if (std::find(seen->begin(), seen->end(), runs) != seen->end()) return false;
-  seen->push_back(std::move(runs));
-  return true;
-}
 
 bool ClrvisOrDrlhp(const ExperimentMethod& m) {
   return m == ExperimentMethod::Clrvis() || m.kind == ExperimentMethod::Kind::kDrlhp;
@@ -79,9 +42,9 @@ std::string H1Table(const std::vector<ExperimentData>& experiments) {
         CompareAtEqualTime(e.rows, ExperimentMethod::Clrvis(), ExperimentMethod::Drlhp());
     if (!c.comparable() || !FirstTime(&seen, RunsOf(e, ClrvisOrDrlhp))) continue;
     any = true;
-    r << "| " << e.name << " | " << c.paired_seeds << " | " << MeanSe(c.finals[0]) << " | "
-      << MeanSe(c.finals[1]) << " | " << Interval(c.paired_diff, "%.3f") << " | "
-      << (c.paired.valid ? Format("%.4f", c.paired.p_greater) : "-") << " | "
+    r << "| " << e.name << " | " << c.paired_seeds << " | " << MeanSeCell(c.finals[0], "%.3f")
+      << " | " << MeanSeCell(c.finals[1], "%.3f") << " | " << Interval(c.paired_diff, "%.3f")
+      << " | " << (c.paired.valid ? Format("%.4f", c.paired.p_greater) : "-") << " | "
       << (c.welch.valid ? Format("%.4f", c.welch.p_greater) : "-") << " | "
       << Interval(c.effect, "%.2f") << " | " << (c.holds() ? "holds" : "does not hold") << " / "
       << (c.paired_holds() ? "holds" : "does not hold") << " |\n";
@@ -187,140 +150,6 @@ std::string BreakEvenTable(const std::vector<ExperimentData>& experiments) {
   return any ? "\n### The break-even human time of a ranking\n\n" + r.str() : "";
 }
 
-// Values of the same seeds, paired: `at` (a round, or a variant) against `from` (round 0, or
-// full CLRVis).
-struct PairedValues {
-  std::vector<double> at, from;  // by seed
-};
-
-std::string MeanSeCell(const std::vector<double>& x, const char* format) {
-  const Describe d = DescribeSample(x);
-  return Format(format, d.mean) + " ± " + Format(format, d.se);
-}
-
-// "mean ± s.e. | at - from, paired [95%]" and, with a direction, " | the one-sided paired p"
-// that `at` is above `from` (rises) or below it (falls)
-std::string PairedCells(const PairedValues& c, const char* format, int direction) {
-  std::vector<std::vector<double>> at, from;  // by seed, one point each
-  for (size_t k = 0; k < c.at.size(); ++k) {
-    at.push_back({c.at[k]});
-    from.push_back({c.from[k]});
-  }
-  std::string cells =
-      MeanSeCell(c.at, format) + " | " + Interval(PairedBootstrapMeanDifference(at, from), format);
-  if (direction == 0) return cells;
-  const TTest test = direction > 0 ? PairedTTest(c.at, c.from) : PairedTTest(c.from, c.at);
-  return cells + " | " + (test.valid ? Format("%.4f", test.p_greater) : "-");
-}
-
-// method -> seed -> round -> map
-using MapsBySeed = std::map<ExperimentMethod, std::map<int, std::map<int, const MapRow*>>>;
-
-MapsBySeed IndexMaps(const std::vector<MapRow>& rows) {
-  MapsBySeed maps;
-  for (const MapRow& m : rows) maps[m.method][m.seed][m.round] = &m;
-  return maps;
-}
-
-int LastRound(const std::map<int, std::map<int, const MapRow*>>& seeds) {
-  int last = -1;
-  for (const auto& [seed, rounds] : seeds) last = std::max(last, rounds.rbegin()->first);
-  return last;
-}
-
-// The seeds that have both a's round `a_round` and b's round `b_round`: their reward and gap.
-void Pair(const std::map<int, std::map<int, const MapRow*>>& a, int a_round,
-          const std::map<int, std::map<int, const MapRow*>>& b, int b_round, PairedValues* reward,
-          PairedValues* gap) {
-  for (const auto& [seed, rounds] : a) {
-    const auto at = rounds.find(a_round);
-    const auto other = b.find(seed);
-    if (at == rounds.end() || other == b.end()) continue;
-    const auto from = other->second.find(b_round);
-    if (from == other->second.end()) continue;
-    reward->at.push_back(at->second->mean_oracle_reward);
-    reward->from.push_back(from->second->mean_oracle_reward);
-    gap->at.push_back(at->second->gap_ratio);
-    gap->from.push_back(from->second->gap_ratio);
-  }
-}
-
-constexpr const char* kMapsExplained =
-    "The states of each round's map (maps.csv): their mean oracle reward per state, and the gap "
-    "ratio (the mean |oracle reward difference| between a state and its 10 nearest on the map "
-    "over the mean over all pairs; 0: neighbours share their reward, about 1: no better than a "
-    "random layout).";
-
-// The folders whose only CLRVis method is full CLRVis (short-term, long-term): its maps at
-// rounds 0, 4, 8 and the last, each seed's change from its round 0.
-std::string ProgressionTable(const std::vector<ExperimentData>& experiments) {
-  std::ostringstream r;
-  r << "| experiment | round | seeds | states' mean oracle reward | its change from round 0, "
-       "paired [95%] | p (rises) | gap ratio | its change from round 0, paired [95%] | p "
-       "(falls) |\n|---|---|---|---|---|---|---|---|---|\n";
-  bool any = false;
-  for (const ExperimentData& e : experiments) {
-    const MapsBySeed maps = IndexMaps(e.maps);
-    if (maps.size() != 1 || !(maps.begin()->first == ExperimentMethod::Clrvis())) continue;
-    const auto& clrvis = maps.begin()->second;
-    const int last = LastRound(clrvis);
-    if (last < 1) continue;
-    for (int round : std::set<int>{0, 4, 8, last}) {
-      if (round > last) continue;
-      PairedValues reward, gap;
-      Pair(clrvis, round, clrvis, 0, &reward, &gap);
-      if (reward.at.size() < 2) continue;
-      any = true;
-      r << "| " << e.name << " | " << round << " | " << reward.at.size() << " | ";
-      if (round == 0) {
-        r << MeanSeCell(reward.at, "%.3f") << " | - | - | " << MeanSeCell(gap.at, "%.3f")
-          << " | - | - |\n";
-      } else {
-        r << PairedCells(reward, "%.3f", +1) << " | " << PairedCells(gap, "%.3f", -1) << " |\n";
-      }
-    }
-  }
-  return any ? "\n### The t-SNE progression: the maps CLRVis's labeler saw\n\n" +
-                   std::string(kMapsExplained) + " Full CLRVis, seeds with both rounds.\n\n" +
-                   r.str()
-             : "";
-}
-
-// The folders with full CLRVis and variants of it (ablations, noise): each one's maps at full
-// CLRVis's last round, against full CLRVis's, seed by seed.
-std::string VariantMapsTable(const std::vector<ExperimentData>& experiments) {
-  std::ostringstream r;
-  r << "| experiment | method | round | seeds | states' mean oracle reward | - full CLRVis's, "
-       "paired [95%] | gap ratio | - full CLRVis's, paired [95%] |\n"
-       "|---|---|---|---|---|---|---|---|\n";
-  bool any = false;
-  for (const ExperimentData& e : experiments) {
-    const MapsBySeed maps = IndexMaps(e.maps);
-    const auto full = maps.find(ExperimentMethod::Clrvis());
-    if (maps.size() < 2 || full == maps.end()) continue;
-    const int last = LastRound(full->second);
-    for (const auto& [method, seeds] : maps) {
-      if (method == ExperimentMethod::Clrvis()) continue;
-      PairedValues reward, gap;
-      Pair(seeds, last, full->second, last, &reward, &gap);
-      if (reward.at.size() < 2) continue;
-      any = true;
-      r << "| " << e.name << " | " << method.Name() << " | " << last << " | " << reward.at.size()
-        << " | " << PairedCells(reward, "%.3f", 0) << " | " << PairedCells(gap, "%.3f", 0)
-        << " |\n";
-    }
-  }
-  return any ? "\n### The maps of CLRVis's variants\n\n" + std::string(kMapsExplained) +
-                   " Each variant at full CLRVis's last round, seeds with both.\n\n" + r.str()
-             : "";
-}
-
-// "mean ± s.e." of a round's point, the s.e. to two significant digits (whole above 100)
-std::string PointCell(const Point& p) {
-  return Format("%.4g", p.mean) + " ± " +
-         (p.se >= 100 ? Format("%.0f", p.se) : Format("%.2g", p.se));
-}
-
 // The equal-time folders (every feedback method's round within 5% of full CLRVis's human
 // seconds: short-term, one time model, ablations, noise): every feedback method's mean return at
 // each round, the columns by full CLRVis's human seconds. A folder whose runs are an earlier
@@ -398,19 +227,14 @@ std::string PlateauTable(const std::vector<ExperimentData>& experiments) {
     }
     if (v.at.size() < 2) continue;
     any = true;
-    std::vector<std::vector<double>> at, before;
-    for (size_t k = 0; k < v.at.size(); ++k) {
-      at.push_back({v.at[k]});
-      before.push_back({v.from[k]});
-    }
-    const BootstrapInterval change = PairedBootstrapMeanDifference(at, before);
+    const BootstrapInterval change = PairedChange(v);
     const char* verdict = !change.valid     ? "-"
                           : change.low > 0  ? "still rising"
                           : change.high < 0 ? "falling"
                                             : "no significant change";
     r << "| " << e.name << " | " << last + 1 << " | " << v.at.size() << " | A = " << from << ": "
-      << MeanSeCell(v.from, "%.3f") << " | B = " << last << ": " << PairedCells(v, "%.3f", +1)
-      << " | " << verdict << " |\n";
+      << MeanSeCell(v.from, "%.3f") << " | B = " << last << ": "
+      << PairedCells(v, change, "%.3f", +1) << " | " << verdict << " |\n";
   }
   return any ? "\n### Has CLRVis stopped improving?\n\n"
                "Full CLRVis's return at its last round against a quarter of its rounds before, "

@@ -2,11 +2,13 @@
 // (deploy/experiment/results_tables.h) as Markdown on stdout; with --readme, written into FILE
 // between its markers (the folders those name, beside FILE, unless DIRs are given), or with
 // --check only compared: exit 1, naming the first line that differs, when FILE is not what its
-// data make.
+// data make. Either way exit 1, naming each, when FILE's prose quotes a "mean ± s.e." or an
+// interval that no generated table holds (deploy/experiment/quoted_numbers.h).
 #include <cstdio>
 
 #include "core/files.h"
 #include "deploy/cli/cli.h"
+#include "deploy/experiment/quoted_numbers.h"
 #include "deploy/experiment/results_tables.h"
 
 namespace clrvis::cli {
@@ -64,8 +66,28 @@ int Tables(const TablesArgs& args) {
   if (!updated.ok()) {
     return Fail("tables", InvalidArgument(args.readme + ": " + updated.status().message()), 2);
   }
+  // the prose's quotes, of the tables as the data make them
+  auto unquoted = UnquotedNumbers(*updated);
+  if (!unquoted.ok()) {
+    return Fail("tables", InvalidArgument(args.readme + ": " + unquoted.status().message()), 2);
+  }
+  auto quotes_ok = [&] {
+    for (const UnquotedNumber& u : *unquoted) {
+      std::fprintf(stderr, "tables: %s:%zu: '%s' is in no generated table\n", args.readme.c_str(),
+                   u.line, u.text.c_str());
+    }
+    if (!unquoted->empty()) {
+      std::fprintf(stderr,
+                   "tables: %s: %zu number(s) of the prose quote no table (correct them, or mark "
+                   "where they come from: <!-- clrvis unchecked: FROM --> ... <!-- /clrvis "
+                   "unchecked -->)\n",
+                   args.readme.c_str(), unquoted->size());
+    }
+    return unquoted->empty();
+  };
   if (args.check) {
     if (*updated == text) {
+      if (!quotes_ok()) return 1;
       std::printf("tables: %s matches its %zu experiments' data\n", args.readme.c_str(),
                   experiments.size());
       return 0;
@@ -78,7 +100,7 @@ int Tables(const TablesArgs& args) {
   }
   if (Status s = ReplaceFile(args.readme, *updated); !s.ok()) return Fail("tables", s, 2);
   std::printf("tables: %s written from %zu experiments\n", args.readme.c_str(), experiments.size());
-  return 0;
+  return quotes_ok() ? 0 : 1;
 }
 
 }  // namespace

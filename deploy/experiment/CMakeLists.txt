@@ -15,6 +15,8 @@ clrvis_library(clrvis_experiment
     speed_up_interval.cc
     results_tables.cc
     table_cells.cc
+    break_even_tables.cc
+    quoted_numbers.cc
     map_tables.cc
     break_even.cc
     job_folder.cc
@@ -23,7 +25,8 @@ clrvis_library(clrvis_experiment
   DEPS clrvis_run OpenSSL::Crypto)
 clrvis_test(experiment_report_test SOURCES experiment_report_test.cc experiment_stats_test.cc
   speed_up_interval_test.cc
-  break_even_test.cc results_tables_test.cc DEPS clrvis_experiment)
+  break_even_test.cc break_even_tables_test.cc results_tables_test.cc quoted_numbers_test.cc
+  DEPS clrvis_experiment)
 clrvis_test(experiment_plan_test SOURCES experiment_plan_test.cc job_scheduler_test.cc
   job_progress_test.cc experiment_results_test.cc experiment_maps_test.cc
   plan_record_test.cc DEPS clrvis_experiment)

@@ -220,9 +220,7 @@ StatusOr<std::map<int, double>> ReadRankingSeconds(const std::string& table,
 
 Status WriteBreakEven(const std::string& dir, const BreakEven& b) {
   std::ostringstream m;
-  m << "ranked_clusters,seeds,clrvis_final_mean,clrvis_final_se,modelled_seconds,"
-       "break_even_seconds,break_even_bound,low_seconds,low_bound,high_seconds,high_bound,"
-       "p_modelled_below,p_modelled_above\n";
+  m << kBreakEvenCsvHeader << "\n";
   auto bound = [](const BoundedSeconds& s) {
     return s.kind == BoundedSeconds::Kind::kValue   ? ""
            : s.kind == BoundedSeconds::Kind::kBelow ? "at_most"

@@ -73,6 +73,11 @@ BreakEven AnalyseBreakEven(const std::vector<Row>& rows,
 StatusOr<std::map<int, double>> ReadRankingSeconds(const std::string& table,
                                                    const std::string& env);
 
+// break_even.csv's header: a row per M
+constexpr const char* kBreakEvenCsvHeader =
+    "ranked_clusters,seeds,clrvis_final_mean,clrvis_final_se,modelled_seconds,"
+    "break_even_seconds,break_even_bound,low_seconds,low_bound,high_seconds,high_bound,"
+    "p_modelled_below,p_modelled_above";
 // break_even.csv (per M) and drlhp_budgets.csv (per budget) in `dir`.
 Status WriteBreakEven(const std::string& dir, const BreakEven& b);
 // The report's section, in markdown.

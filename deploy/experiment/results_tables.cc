@@ -10,6 +10,8 @@
 #include <tuple>
 
 #include "core/files.h"
+#include "deploy/experiment/break_even.h"
+#include "deploy/experiment/break_even_tables.h"
 #include "deploy/experiment/experiment_stats.h"
 #include "deploy/experiment/map_tables.h"
 #include "deploy/experiment/method_comparison.h"
@@ -115,39 +117,6 @@ std::string LabelledComparisons(const std::vector<ExperimentData>& experiments,
   }
   if (all.empty()) return "";
   return "\n### " + title + "\n\n" + ComparisonTable(all, verdict, "experiment", labels);
-}
-
-std::string BreakEvenTable(const std::vector<ExperimentData>& experiments) {
-  std::ostringstream r;
-  r << "| experiment | M | seeds | clrvis final | modelled seconds of a ranking | break-even "
-       "seconds [95%] | P(modelled < break-even) |\n|---|---|---|---|---|---|---|\n";
-  bool any = false;
-  for (const ExperimentData& e : experiments) {
-    if (e.break_even.size() < 2) continue;
-    const auto& header = e.break_even[0];
-    auto at = [&header](const std::vector<std::string>& row, const char* name) {
-      const int c = CsvColumn(header, name);
-      return c >= 0 && static_cast<size_t>(c) < row.size() ? row[static_cast<size_t>(c)]
-                                                           : std::string("?");
-    };
-    auto bounded = [&](const std::vector<std::string>& row, const char* value, const char* bound) {
-      const std::string b = at(row, bound);
-      return (b == "at_most" ? "<= " : b == "above" ? "> " : "") + at(row, value);
-    };
-    for (size_t k = 1; k < e.break_even.size(); ++k) {
-      const auto& row = e.break_even[k];
-      if (row.empty()) continue;
-      any = true;
-      r << "| " << e.name << " | " << at(row, "ranked_clusters") << " | " << at(row, "seeds")
-        << " | " << at(row, "clrvis_final_mean") << " ± " << at(row, "clrvis_final_se") << " | "
-        << at(row, "modelled_seconds") << " | "
-        << bounded(row, "break_even_seconds", "break_even_bound") << " ["
-        << bounded(row, "low_seconds", "low_bound") << ", "
-        << bounded(row, "high_seconds", "high_bound") << "] | " << at(row, "p_modelled_below")
-        << " |\n";
-    }
-  }
-  return any ? "\n### The break-even human time of a ranking\n\n" + r.str() : "";
 }
 
 // The equal-time folders (every feedback method's round within 5% of full CLRVis's human
@@ -298,6 +267,37 @@ Status ReadJobTimes(const std::string& dir, std::vector<ExperimentData::JobTime>
   return Status::Ok();
 }
 
+// break_even.csv of `dir`, if it has one, every row checked: the header, 13 fields, a whole M,
+// numbers where numbers belong, the bounds' words, P in [0, 1]
+Status ReadBreakEven(const std::string& dir, std::vector<std::vector<std::string>>* out) {
+  const std::string path = dir + "/break_even.csv";
+  if (!PathExists(path)) return Status::Ok();
+  CsvTable table = ReadCsv(path);
+  CLRVIS_RETURN_IF_ERROR(CheckCsvHeader(table, path, kBreakEvenCsvHeader));
+  const std::vector<std::string>& header = table[0];
+  for (size_t k = 1; k < table.size(); ++k) {
+    const std::vector<std::string>& f = table[k];
+    const std::string where = path + ":" + std::to_string(k + 1) + ": ";
+    if (f.empty()) continue;
+    if (f.size() != header.size()) {
+      return InvalidArgument(where + "expected " + std::to_string(header.size()) + " fields");
+    }
+    for (size_t c = 0; c < f.size(); ++c) {
+      const std::string& name = header[c];
+      double v = 0;
+      const bool bound = name.size() > 6 && name.compare(name.size() - 6, 6, "_bound") == 0;
+      if (bound ? !(f[c].empty() || f[c] == "at_most" || f[c] == "above")
+                : !ParseCsvNumber(f[c], &v) || !std::isfinite(v) ||
+                      (c < 2 && (v != std::floor(v) || v < 1 || v > 1e6)) ||
+                      (name.compare(0, 2, "p_") == 0 && (v < 0 || v > 1))) {
+        return InvalidArgument(where + "field '" + name + "': unexpected '" + f[c] + "'");
+      }
+    }
+  }
+  *out = std::move(table);
+  return Status::Ok();
+}
+
 std::string FinalReturnsTable(const std::vector<ExperimentData>& experiments) {
   std::ostringstream r;
   r << "\n### Every method's final return\n\n"
@@ -369,7 +369,7 @@ StatusOr<ExperimentData> ReadExperimentData(const std::string& dir) {
     row.heldout_agreement_top = v[6];
     e.rows.push_back(row);
   }
-  if (PathExists(dir + "/break_even.csv")) e.break_even = ReadCsv(dir + "/break_even.csv");
+  CLRVIS_RETURN_IF_ERROR(ReadBreakEven(dir, &e.break_even));
   CLRVIS_ASSIGN_OR_RETURN(e.maps, ReadMapsCsv(dir, e.env));
   CLRVIS_RETURN_IF_ERROR(ReadJobTimes(dir, &e.job_times));
   return e;
@@ -390,9 +390,10 @@ std::string ResultsTables(const std::vector<ExperimentData>& experiments) {
                              "the choice helps", AblationComparisons) +
          LabelledComparisons(experiments, "H1 as the simulated human errs", "H1 holds (paired)",
                              NoiseComparisons) +
-         BreakEvenTable(experiments) + ProgressionTable(experiments) +
-         VariantMapsTable(experiments) + RoundMeansTable(experiments) + PlateauTable(experiments) +
-         TimeTable(experiments) + FinalReturnsTable(experiments);
+         BreakEvenTable(experiments) + DrlhpBudgetsTable(experiments) + MRuleTable(experiments) +
+         ProgressionTable(experiments) + VariantMapsTable(experiments) +
+         RoundMeansTable(experiments) + PlateauTable(experiments) + TimeTable(experiments) +
+         FinalReturnsTable(experiments);
 }
 
 namespace {
@@ -439,6 +440,12 @@ StatusOr<std::string> ReplaceTablesBlock(const std::string& readme, const std::s
   size_t begin = 0, begin_end = 0, end = 0;
   CLRVIS_RETURN_IF_ERROR(FindBlock(readme, &begin, &begin_end, &end));
   return readme.substr(0, begin_end) + "\n\n" + tables + "\n" + readme.substr(end);
+}
+
+StatusOr<std::pair<size_t, size_t>> TablesBlockSpan(const std::string& readme) {
+  size_t begin = 0, begin_end = 0, end = 0;
+  CLRVIS_RETURN_IF_ERROR(FindBlock(readme, &begin, &begin_end, &end));
+  return std::make_pair(begin_end, end);
 }
 
 }  // namespace clrvis::cli

@@ -7,7 +7,8 @@
 //     never reaches DRLHP's), every folder with a DRLHP variant, with its interval over seeds
 //     (speed_up_interval.h);
 //   - the ablations and the noise sweep (method_comparison.h);
-//   - the break-even seconds of a ranking per M;
+//   - the break-even sweeps (break_even_tables.h): the break-even seconds of a ranking per M,
+//     DRLHP's final return at each budget, and the M the rule of docs/experiment.md chooses;
 //   - from maps.csv where there is one (experiment_maps.h): the t-SNE progression (a folder
 //     whose one CLRVis method is full CLRVis: its maps' states' mean oracle reward and gap
 //     ratio at rounds 0, 4, 8 and the last, each seed's change from its round 0 paired) and
@@ -27,6 +28,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/status.h"
@@ -61,5 +63,7 @@ std::string ResultsTables(const std::vector<ExperimentData>& experiments);
 // replaced by `tables`. An error when the markers are missing, repeated or out of order.
 StatusOr<std::vector<std::string>> TablesFolders(const std::string& readme);
 StatusOr<std::string> ReplaceTablesBlock(const std::string& readme, const std::string& tables);
+// where the generated text lies: [first, second), between the markers
+StatusOr<std::pair<size_t, size_t>> TablesBlockSpan(const std::string& readme);
 
 }  // namespace clrvis::cli

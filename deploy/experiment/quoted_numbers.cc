@@ -1,0 +1,145 @@
+#include "deploy/experiment/quoted_numbers.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <regex>
+#include <utility>
+
+#include "deploy/experiment/results_tables.h"
+
+namespace clrvis::cli {
+namespace {
+
+constexpr const char* kUncheckedBegin = "<!-- clrvis unchecked:";
+constexpr const char* kUncheckedEnd = "<!-- /clrvis unchecked -->";
+
+// a number as written: its bound ("", "<= ", "> "), its value and its decimals
+struct Written {
+  std::string bound;
+  double value = 0;
+  int decimals = 0;
+};
+
+// "mean ± s.e." (2 numbers) or "value [low, high]" (3)
+struct Quote {
+  size_t at = 0;
+  std::string text;
+  std::vector<Written> numbers;
+};
+
+Written Parse(const std::string& bound, const std::string& number) {
+  Written w;
+  w.bound = bound;
+  w.value = std::strtod(number.c_str(), nullptr);
+  const size_t dot = number.find('.');
+  w.decimals = dot == std::string::npos ? 0 : static_cast<int>(number.size() - dot - 1);
+  return w;
+}
+
+// every quote of both forms in text[from, to)
+std::vector<Quote> QuotesIn(const std::string& text, size_t from, size_t to) {
+  static const std::string n = "(-?[0-9]+(?:\\.[0-9]+)?)x?";
+  static const std::string b = "(<= |> )?";
+  static const std::regex interval(b + n + " \\[" + b + n + ", " + b + n + "\\]");
+  static const std::regex pm(n + " ± " + n);
+  std::vector<Quote> quotes;
+  const auto begin = text.begin() + static_cast<std::ptrdiff_t>(from);
+  const auto end = text.begin() + static_cast<std::ptrdiff_t>(to);
+  for (std::sregex_iterator m(begin, end, interval), none; m != none; ++m) {
+    Quote q{from + static_cast<size_t>(m->position()), m->str(), {}};
+    for (int k = 0; k < 3; ++k) q.numbers.push_back(Parse((*m)[1 + 2 * k], (*m)[2 + 2 * k]));
+    quotes.push_back(std::move(q));
+  }
+  for (std::sregex_iterator m(begin, end, pm), none; m != none; ++m) {
+    Quote q{from + static_cast<size_t>(m->position()), m->str(), {}};
+    for (int k = 0; k < 2; ++k) q.numbers.push_back(Parse("", (*m)[1 + k]));
+    quotes.push_back(std::move(q));
+  }
+  return quotes;
+}
+
+// the prose's number is the table's, rounded as the prose writes it
+bool Rounds(const Written& prose, const Written& table) {
+  return prose.bound == table.bound &&
+         std::abs(prose.value - table.value) <= 0.5 * std::pow(10.0, -prose.decimals) + 1e-9;
+}
+
+bool Quotes(const Quote& prose, const Quote& table) {
+  if (prose.numbers.size() != table.numbers.size()) return false;
+  for (size_t k = 0; k < prose.numbers.size(); ++k) {
+    if (!Rounds(prose.numbers[k], table.numbers[k])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+StatusOr<std::vector<UnquotedNumber>> UnquotedNumbers(const std::string& readme) {
+  CLRVIS_ASSIGN_OR_RETURN(const auto block, TablesBlockSpan(readme));
+  const std::vector<Quote> tables = QuotesIn(readme, block.first, block.second);
+  // the prose: outside the block and the unchecked regions
+  std::vector<std::pair<size_t, size_t>> prose;
+  size_t from = 0;
+  auto line_of = [&readme](size_t at) {
+    return "line " +
+           std::to_string(1 + std::count(readme.begin(),
+                                         readme.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  };
+  for (size_t at = readme.find(kUncheckedBegin); at != std::string::npos;
+       at = readme.find(kUncheckedBegin, at + 1)) {
+    const size_t reason_end = readme.find("-->", at);
+    const size_t end = readme.find(kUncheckedEnd, at);
+    const size_t next = readme.find(kUncheckedBegin, at + 1);
+    if (reason_end == std::string::npos || end == std::string::npos ||
+        (next != std::string::npos && next < end)) {
+      return InvalidArgument(line_of(at) + ": an unchecked region without its '" +
+                             std::string(kUncheckedEnd) + "' (or one inside another)");
+    }
+    const std::string reason = readme.substr(at + std::string(kUncheckedBegin).size(),
+                                             reason_end - at - std::string(kUncheckedBegin).size());
+    if (reason.find_first_not_of(" \n") == std::string::npos) {
+      return InvalidArgument(line_of(at) +
+                             ": an unchecked region must say where its numbers "
+                             "come from");
+    }
+    if (at < block.second && end > block.first) {
+      return InvalidArgument(line_of(at) + ": an unchecked region across the generated tables");
+    }
+    if (at < from) return InvalidArgument(line_of(at) + ": unchecked regions out of order");
+    prose.emplace_back(from, at);
+    from = end + std::string(kUncheckedEnd).size();
+  }
+  if (readme.find(kUncheckedEnd, from) != std::string::npos) {
+    return InvalidArgument(line_of(readme.find(kUncheckedEnd, from)) + ": a '" +
+                           std::string(kUncheckedEnd) + "' without its beginning");
+  }
+  prose.emplace_back(from, readme.size());
+  std::vector<Quote> written;
+  for (const auto& [a, b] : prose) {
+    // the generated block is not prose
+    if (a < block.first && b > block.second) {
+      for (auto& q : QuotesIn(readme, a, block.first)) written.push_back(std::move(q));
+      for (auto& q : QuotesIn(readme, block.second, b)) written.push_back(std::move(q));
+    } else {
+      for (auto& q : QuotesIn(readme, a, b)) written.push_back(std::move(q));
+    }
+  }
+  std::sort(written.begin(), written.end(),
+            [](const Quote& x, const Quote& y) { return x.at < y.at; });
+  std::vector<UnquotedNumber> unquoted;
+  for (const Quote& q : written) {
+    bool found = false;
+    for (const Quote& t : tables) found = found || Quotes(q, t);
+    if (!found) {
+      unquoted.push_back(
+          {static_cast<size_t>(1 + std::count(readme.begin(),
+                                              readme.begin() + static_cast<std::ptrdiff_t>(q.at),
+                                              '\n')),
+           q.text});
+    }
+  }
+  return unquoted;
+}
+
+}  // namespace clrvis::cli

@@ -52,12 +52,19 @@ int Tables(const TablesArgs& args) {
   }
   if (dirs.empty()) return Fail("tables", InvalidArgument("no experiment folder given"), 2);
   std::vector<ExperimentData> experiments;
+  std::vector<HumanTimeData> human_time;
   for (const std::string& dir : dirs) {
+    if (IsHumanTimeFolder(dir)) {
+      auto data = ReadHumanTimeData(dir);
+      if (!data.ok()) return Fail("tables", data.status(), 2);
+      human_time.push_back(std::move(*data));
+      continue;
+    }
     auto data = ReadExperimentData(dir);
     if (!data.ok()) return Fail("tables", data.status(), 2);
     experiments.push_back(std::move(*data));
   }
-  const std::string tables = ResultsTables(experiments);
+  const std::string tables = ResultsTables(experiments, human_time);
   if (args.readme.empty()) {
     std::fputs(tables.c_str(), stdout);
     return 0;

@@ -375,16 +375,18 @@ StatusOr<ExperimentData> ReadExperimentData(const std::string& dir) {
   return e;
 }
 
-std::string ResultsTables(const std::vector<ExperimentData>& experiments) {
-  std::string folders;
+std::string ResultsTables(const std::vector<ExperimentData>& experiments,
+                          const std::vector<HumanTimeData>& human_time) {
+  std::string folders, costs;
+  for (const HumanTimeData& h : human_time) costs += (costs.empty() ? "" : ", ") + h.name;
   for (const ExperimentData& e : experiments) folders += (folders.empty() ? "" : ", ") + e.name;
-  return "Made by `clrvis tables` from the results.csv (and break_even.csv, maps.csv, jobs.csv) "
-         "of " +
-         folders +
+  return "Made by `clrvis tables` from " +
+         (costs.empty() ? "" : "the table.csv and compare_table.csv of " + costs + " and ") +
+         "the results.csv (and break_even.csv, maps.csv, jobs.csv) of " + folders +
          "; do not edit by hand. A folder whose runs are an earlier folder's (linked in) is not "
          "repeated in a table. Intervals: 95% percentile bootstrap over seeds (paired: each "
          "seed with both its runs); p: one-sided (a > b).\n\n" +
-         H1Table(experiments) + SpeedUpTable(experiments) +
+         HumanTimeTable(human_time) + H1Table(experiments) + SpeedUpTable(experiments) +
          LabelledComparisons(experiments,
                              "The paper's design choices: CLRVis against each ablation",
                              "the choice helps", AblationComparisons) +

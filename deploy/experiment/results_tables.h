@@ -1,5 +1,6 @@
 // The tables of results/README.md, made from the experiments' CSVs (`clrvis tables`), so no
-// number in a sentence can drift from its data. From each experiment folder's results.csv (and
+// number in a sentence can drift from its data. The human-time model's seconds of a ranking and
+// of a comparison (human_time_tables.h), then from each experiment folder's results.csv (and
 // break_even.csv where there is one):
 //   - H1: CLRVis against DRLHP at equal human time (the folders that ran both: short-term,
 //     ablation, noise), with the paired interval and test, Welch's test and Cohen's d;
@@ -34,6 +35,7 @@
 #include "core/status.h"
 #include "deploy/experiment/experiment_maps.h"
 #include "deploy/experiment/experiment_report.h"
+#include "deploy/experiment/human_time_tables.h"
 
 namespace clrvis::cli {
 
@@ -56,8 +58,9 @@ struct ExperimentData {
 // jobs.csv (checked) if it has them. The error names file, line and field.
 StatusOr<ExperimentData> ReadExperimentData(const std::string& dir);
 
-// The Markdown tables of these experiments.
-std::string ResultsTables(const std::vector<ExperimentData>& experiments);
+// The Markdown tables of these experiments (and, first, of the human-time model's folders).
+std::string ResultsTables(const std::vector<ExperimentData>& experiments,
+                          const std::vector<HumanTimeData>& human_time = {});
 
 // The folders the README's first marker names; the README with the text between its markers
 // replaced by `tables`. An error when the markers are missing, repeated or out of order.

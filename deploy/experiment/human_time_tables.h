@@ -1,0 +1,32 @@
+// The human-time model's table of results/README.md, from a `clrvis human-time` folder
+// (deploy/human_time.sh: results/human_time/): the seconds a ranking of M clusters costs on each
+// env (its table.csv: mean and s.d. over the rankings) and a comparison on DRLHP's page (its
+// compare_table.csv, if it has one). Plain values; the files read back strictly.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+
+namespace clrvis::cli {
+
+struct HumanTimeData {
+  std::string name;  // the folder's name ("human_time")
+  struct Seconds {
+    double mean = 0, sd = 0;
+    int n = 0;  // rankings (or comparison rounds) measured
+  };
+  std::map<std::string, std::map<int, Seconds>> ranking;  // env -> M -> seconds a ranking
+  std::map<std::string, Seconds> comparison;              // env -> seconds a comparison
+};
+
+// true when `dir` is a human-time folder (a table.csv, no results.csv)
+bool IsHumanTimeFolder(const std::string& dir);
+// its table.csv and compare_table.csv, every row checked; the error names file, line and field
+StatusOr<HumanTimeData> ReadHumanTimeData(const std::string& dir);
+// "" without any folder
+std::string HumanTimeTable(const std::vector<HumanTimeData>& folders);
+
+}  // namespace clrvis::cli

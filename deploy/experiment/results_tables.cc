@@ -13,6 +13,7 @@
 #include "deploy/experiment/break_even.h"
 #include "deploy/experiment/break_even_tables.h"
 #include "deploy/experiment/experiment_stats.h"
+#include "deploy/experiment/long_term_tables.h"
 #include "deploy/experiment/map_tables.h"
 #include "deploy/experiment/method_comparison.h"
 #include "deploy/experiment/speed_up_interval.h"
@@ -387,6 +388,7 @@ std::string ResultsTables(const std::vector<ExperimentData>& experiments,
          "repeated in a table. Intervals: 95% percentile bootstrap over seeds (paired: each "
          "seed with both its runs); p: one-sided (a > b).\n\n" +
          HumanTimeTable(human_time) + H1Table(experiments) + SpeedUpTable(experiments) +
+         H2Table(experiments) +
          LabelledComparisons(experiments,
                              "The paper's design choices: CLRVis against each ablation",
                              "the choice helps", AblationComparisons) +

@@ -100,6 +100,50 @@ TTest PairedTTest(const std::vector<double>& a, const std::vector<double>& b) {
   return w;
 }
 
+SignedRankTest WilcoxonSignedRank(const std::vector<double>& a, const std::vector<double>& b) {
+  SignedRankTest w;
+  if (a.size() != b.size()) return w;
+  std::vector<double> d;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i] != b[i]) d.push_back(a[i] - b[i]);
+  }
+  // exact up to 200 differences (the distribution over n(n + 1) doubled rank sums)
+  if (d.empty() || d.size() > 200) return w;
+  std::sort(d.begin(), d.end(), [](double x, double y) { return std::abs(x) < std::abs(y); });
+  const size_t n = d.size();
+  // doubled ranks, integers: a tie group at ranks i..j gets i + j each
+  std::vector<int> rank2(n);
+  for (size_t i = 0; i < n;) {
+    size_t j = i;
+    while (j + 1 < n && std::abs(d[j + 1]) == std::abs(d[i])) ++j;
+    for (size_t k = i; k <= j; ++k) rank2[k] = static_cast<int>(i + 1 + j + 1);
+    i = j + 1;
+  }
+  int observed = 0, total = 0;
+  for (size_t k = 0; k < n; ++k) {
+    total += rank2[k];
+    if (d[k] > 0) observed += rank2[k], ++w.ahead;
+  }
+  // P(sum = s) over the 2^n sign assignments, one rank at a time
+  std::vector<double> p(static_cast<size_t>(total) + 1, 0.0);
+  p[0] = 1;
+  int reach = 0;
+  for (size_t k = 0; k < n; ++k) {
+    reach += rank2[k];
+    for (int s2 = reach; s2 >= 0; --s2) {
+      const double with = s2 >= rank2[k] ? p[static_cast<size_t>(s2 - rank2[k])] : 0.0;
+      p[static_cast<size_t>(s2)] = 0.5 * (p[static_cast<size_t>(s2)] + with);
+    }
+  }
+  w.n = static_cast<int>(n);
+  w.w_plus = observed / 2.0;
+  w.p_greater = 0;
+  for (int s2 = observed; s2 <= total; ++s2) w.p_greater += p[static_cast<size_t>(s2)];
+  w.p_greater = std::min(1.0, w.p_greater);
+  w.valid = true;
+  return w;
+}
+
 namespace {
 
 // The percentile bootstrap of statistic(ia, ib), ia and ib indices into the na seeds of a and

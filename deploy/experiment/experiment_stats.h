@@ -13,6 +13,8 @@
 //     with both its methods' runs.
 //   - an effect size: Cohen's d of the final returns (the difference of means over the pooled
 //     standard deviation), with its percentile bootstrap interval (each method's seeds resampled).
+//   - a test a single seed cannot dominate: Wilcoxon's signed-rank test of the per-seed
+//     differences, one-sided, its p exact (every assignment of signs to the ranks counted).
 // Pure functions; no DDS, no files.
 #pragma once
 
@@ -40,6 +42,19 @@ TTest WelchTest(const std::vector<double>& a, const std::vector<double>& b);
 // a[i] and b[i] of the same seed: the test of the mean of a[i] - b[i] (df = n - 1); invalid
 // unless both have the same n >= 2 and the differences vary
 TTest PairedTTest(const std::vector<double>& a, const std::vector<double>& b);
+
+// Wilcoxon's signed-rank test of a[i] - b[i] (the same seed's): the differences' absolute values
+// ranked (ties: their average rank; zeros left out), W+ the sum of the positive ones' ranks, and
+// P(W+ >= observed) when each sign is + or - with probability 1/2, exact. Invalid unless both
+// have the same n and at least one difference is not 0.
+struct SignedRankTest {
+  int n = 0;          // the differences not 0
+  int ahead = 0;      // of those, the positive ones
+  double w_plus = 0;  // the sum of their ranks
+  double p_greater = 1;
+  bool valid = false;
+};
+SignedRankTest WilcoxonSignedRank(const std::vector<double>& a, const std::vector<double>& b);
 
 // a[seed][point], b[seed][point]: each method's return per seed at the same grid points (every
 // seed has every point). The statistic: mean over points of (mean over a's seeds - mean over

@@ -79,6 +79,39 @@ TEST(ExperimentStatsTest, ThePairedTestMatchesScipy) {
   EXPECT_FALSE(PairedTTest({1.0, 2.0}, {0.0, 1.0}).valid);  // the same difference each time
 }
 
+// The exact signed-rank p, counted by hand: the sign assignments whose W+ is at least the one seen.
+TEST(ExperimentStatsTest, TheSignedRankTestCountsEverySignAssignment) {
+  // ahead on all 10 seeds: only the assignment seen is as extreme, 1 / 2^10
+  std::vector<double> zero(10, 0.0), up;
+  for (int k = 1; k <= 10; ++k) up.push_back(0.1 * k);
+  SignedRankTest w = WilcoxonSignedRank(up, zero);
+  ASSERT_TRUE(w.valid);
+  EXPECT_EQ(w.n, 10);
+  EXPECT_EQ(w.ahead, 10);
+  EXPECT_EQ(w.w_plus, 55);
+  EXPECT_DOUBLE_EQ(w.p_greater, 1.0 / 1024);
+  // differences 1, -2, 3, 4, 5: W+ = 13; W- <= 2 for {}, {1}, {2}: 3 / 32
+  w = WilcoxonSignedRank({1, -2, 3, 4, 5}, {0, 0, 0, 0, 0});
+  EXPECT_EQ(w.w_plus, 13);
+  EXPECT_DOUBLE_EQ(w.p_greater, 3.0 / 32);
+  // ties share their average rank (1, 1, -1 at rank 2 each, 2 at 4), a zero left out: W+ = 8;
+  // as large when at most one of the three ties is negative: 4 / 16
+  w = WilcoxonSignedRank({1, 1, -1, 2, 7}, {0, 0, 0, 0, 7});
+  EXPECT_EQ(w.n, 4);
+  EXPECT_EQ(w.w_plus, 8);
+  EXPECT_DOUBLE_EQ(w.p_greater, 4.0 / 16);
+  // one seed far behind cannot outweigh nine ahead, as it does the mean: the t-test sees no
+  // advantage, the ranks see it (negatives of total rank <= 10: 1 + 9 + 36 + 1 of 1024)
+  std::vector<double> a(9, 1.0), b(10, 0.0);
+  a.push_back(-1000);
+  EXPECT_GT(PairedTTest(a, b).p_greater, 0.5);
+  w = WilcoxonSignedRank(a, b);
+  EXPECT_EQ(w.ahead, 9);
+  EXPECT_DOUBLE_EQ(w.p_greater, 47.0 / 1024);
+  EXPECT_FALSE(WilcoxonSignedRank({1.0, 2.0}, {1.0, 2.0}).valid);  // no difference at all
+  EXPECT_FALSE(WilcoxonSignedRank({1.0}, {1.0, 2.0}).valid);
+}
+
 // Seeds that move both methods alike (a shared seed effect): resampled in pairs the interval is
 // far narrower than resampled apart, and still holds the true difference.
 TEST(ExperimentStatsTest, APairedBootstrapSeesThroughASharedSeedEffect) {

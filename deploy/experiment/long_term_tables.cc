@@ -55,7 +55,9 @@ std::string H2Table(const std::vector<ExperimentData>& experiments) {
       r << "| " << e.name << " | " << method.Name() << " | " << v.at.size() << " | "
         << std::lround(DescribeSample(seconds).mean) << " | " << MeanSeCell(v.from, "%.3f") << " ("
         << std::lround(DescribeSample(clrvis_seconds).mean) << " s) | "
-        << PairedCells(v, change, "%.3f", +1) << " | " << verdict << " |\n";
+        << PairedCells(v, change, "%.3f", +1) << " | "
+        << SignedRankCells(WilcoxonSignedRank(v.at, v.from), v.at.size()) << " | " << verdict
+        << " |\n";
     }
   }
   return any ? "\n### H2: DRLHP given more human time against CLRVis (long-term)\n\nEach method's "
@@ -63,8 +65,9 @@ std::string H2Table(const std::vector<ExperimentData>& experiments) {
                "interval clear of 0 and the paired one-sided test too. H2 holds where DRLHP is not "
                "worse.\n\n"
                "| experiment | drlhp | seeds | its human seconds | clrvis final (its seconds) "
-               "| drlhp final | drlhp - clrvis, paired [95%] | p (drlhp above) | at 95% |\n"
-               "|---|---|---|---|---|---|---|---|---|\n" +
+               "| drlhp final | drlhp - clrvis, paired [95%] | p (drlhp above) | seeds DRLHP "
+               "ends ahead | signed-rank p | at 95% |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|\n" +
                    r.str()
              : "";
 }

@@ -57,6 +57,7 @@ MethodComparison CompareAtEqualTime(const std::vector<Row>& rows, const Experime
   c.paired_seeds = paired_finals[0].size();
   c.paired_diff = PairedBootstrapMeanDifference(paired_runs[0], paired_runs[1]);
   c.paired = PairedTTest(paired_finals[0], paired_finals[1]);
+  c.signed_rank = WilcoxonSignedRank(paired_finals[0], paired_finals[1]);
   return c;
 }
 

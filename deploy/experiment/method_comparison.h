@@ -3,7 +3,8 @@
 // round reach the same human time at the same round), their final returns, and the statistics
 // of experiment_stats.h on them: the mean difference over the grid with its bootstrap interval,
 // unpaired and paired by seed, Welch's and the paired one-sided t-test of the final returns,
-// and Cohen's d of the final returns with its interval. The report's equal-time sections, the
+// Cohen's d of the final returns with its interval, and Wilcoxon's signed-rank test of the
+// final returns paired by seed (no one seed can carry it). The report's equal-time sections, the
 // ablation and the noise tables are made of these. Plain values.
 #pragma once
 
@@ -23,6 +24,7 @@ struct MethodComparison {
   size_t paired_seeds = 0;        // seeds both ran
   BootstrapInterval diff, paired_diff, effect;  // effect: Cohen's d of the finals
   TTest welch, paired;
+  SignedRankTest signed_rank;  // of the final returns, paired by seed
 
   bool comparable() const { return !grid.empty(); }
   // "a is better than b" at 95%: the unpaired interval above 0 and Welch's p < 0.05 (the

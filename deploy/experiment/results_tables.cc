@@ -36,8 +36,9 @@ bool ClrvisOrDrlhp(const ExperimentMethod& m) {
 std::string H1Table(const std::vector<ExperimentData>& experiments) {
   std::ostringstream r;
   r << "| experiment | seeds | clrvis final | drlhp final | clrvis - drlhp over the grid, paired "
-       "[95%] | paired p | Welch p | Cohen's d [95%] | H1 at 95% (unpaired / paired) |\n"
-       "|---|---|---|---|---|---|---|---|---|\n";
+       "[95%] | paired p | Welch p | Cohen's d [95%] | seeds CLRVis ends ahead | signed-rank p | "
+       "H1 at 95% (unpaired / paired) |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|\n";
   bool any = false;
   std::vector<Runs> seen;
   for (const ExperimentData& e : experiments) {
@@ -49,7 +50,8 @@ std::string H1Table(const std::vector<ExperimentData>& experiments) {
       << " | " << MeanSeCell(c.finals[1], "%.3f") << " | " << Interval(c.paired_diff, "%.3f")
       << " | " << (c.paired.valid ? Format("%.4f", c.paired.p_greater) : "-") << " | "
       << (c.welch.valid ? Format("%.4f", c.welch.p_greater) : "-") << " | "
-      << Interval(c.effect, "%.2f") << " | " << (c.holds() ? "holds" : "does not hold") << " / "
+      << Interval(c.effect, "%.2f") << " | " << SignedRankCells(c.signed_rank, c.paired_seeds)
+      << " | " << (c.holds() ? "holds" : "does not hold") << " / "
       << (c.paired_holds() ? "holds" : "does not hold") << " |\n";
   }
   return any ? "### H1: CLRVis against DRLHP at equal human time\n\n" + r.str() : "";

@@ -58,6 +58,8 @@ TEST_F(ResultsTablesTest, TheTablesOfAnExperimentFolder) {
   EXPECT_NE(tables.find("### H1: CLRVis against DRLHP at equal human time"), std::string::npos);
   EXPECT_NE(tables.find("| reacher | 4 | "), std::string::npos) << tables;
   EXPECT_NE(tables.find("| holds / holds |"), std::string::npos) << tables;
+  // ahead on each of the 4 seeds: the signed-rank p is the one assignment in 2^4
+  EXPECT_NE(tables.find("| 4 of 4 | 0.0625 | holds / holds |"), std::string::npos) << tables;
   EXPECT_NE(tables.find("| reacher | DRLHP's best (drlhp) |"), std::string::npos) << tables;
   // CLRVis ahead on every seed: there on every resample of them
   EXPECT_NE(tables.find("x] | 100% |"), std::string::npos) << tables;

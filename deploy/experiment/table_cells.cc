@@ -30,6 +30,12 @@ std::string PointCell(const Point& p) {
          (p.se >= 100 ? Format("%.0f", p.se) : Format("%.2g", p.se));
 }
 
+std::string SignedRankCells(const SignedRankTest& w, size_t seeds) {
+  if (!w.valid) return "- | -";
+  return std::to_string(w.ahead) + " of " + std::to_string(seeds) + " | " +
+         Format("%.4f", w.p_greater);
+}
+
 BootstrapInterval PairedChange(const PairedValues& c) {
   std::vector<std::vector<double>> at, from;  // by seed, one point each
   for (size_t k = 0; k < c.at.size(); ++k) {

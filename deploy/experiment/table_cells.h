@@ -21,6 +21,10 @@ std::string MeanSeCell(const std::vector<double>& x, const char* format);
 // "mean ± s.e." of a round's point, the s.e. to two significant digits (whole above 100)
 std::string PointCell(const Point& p);
 
+// "A of N | p": the seeds (of N paired) whose a ends above b, and the signed-rank test's
+// one-sided p; "- | -" without a test
+std::string SignedRankCells(const SignedRankTest& w, size_t seeds);
+
 // Values of the same seeds, paired: `at` (a round, or a variant) against `from` (round 0, or
 // full CLRVis).
 struct PairedValues {

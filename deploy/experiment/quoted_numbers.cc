@@ -43,6 +43,8 @@ std::vector<Quote> QuotesIn(const std::string& text, size_t from, size_t to) {
   static const std::string b = "(<= |> )?";
   static const std::regex interval(b + n + " \\[" + b + n + ", " + b + n + "\\]");
   static const std::regex pm(n + " ± " + n);
+  // "p = 0.35", not inside a word ("step = 1")
+  static const std::regex p_value("(?:^|[^A-Za-z0-9_])(p = ([01](?:\\.[0-9]+)?))");
   std::vector<Quote> quotes;
   const auto begin = text.begin() + static_cast<std::ptrdiff_t>(from);
   const auto end = text.begin() + static_cast<std::ptrdiff_t>(to);
@@ -56,7 +58,59 @@ std::vector<Quote> QuotesIn(const std::string& text, size_t from, size_t to) {
     for (int k = 0; k < 2; ++k) q.numbers.push_back(Parse("", (*m)[1 + k]));
     quotes.push_back(std::move(q));
   }
+  for (std::sregex_iterator m(begin, end, p_value), none; m != none; ++m) {
+    Quote q{from + static_cast<size_t>(m->position(1)), m->str(1), {Parse("", (*m)[2])}};
+    quotes.push_back(std::move(q));
+  }
   return quotes;
+}
+
+std::vector<std::string> Cells(const std::string& row) {
+  std::vector<std::string> cells;
+  std::string cell;
+  for (size_t k = 1; k < row.size(); ++k) {
+    if (row[k] != '|') {
+      cell += row[k];
+      continue;
+    }
+    const size_t a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
+    cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+    cell.clear();
+  }
+  return cells;
+}
+
+// the p values of the tables in text[from, to): the cells of every column whose heading has the
+// word "p" ("paired p", "p (rises)", "signed-rank p"), as one-number quotes
+std::vector<Quote> PValuesIn(const std::string& text, size_t from, size_t to) {
+  static const std::regex p_word("(^|[ (])p($|[ )])");
+  std::vector<Quote> values;
+  std::vector<bool> p_column;
+  std::string previous;
+  for (size_t at = from; at < to;) {
+    const size_t eol = std::min(to, text.find('\n', at));
+    const std::string line = text.substr(at, eol - at);
+    if (line.rfind("|---", 0) == 0) {
+      p_column.clear();
+      for (const std::string& heading : Cells(previous)) {
+        p_column.push_back(std::regex_search(heading, p_word));
+      }
+    } else if (line.rfind("|", 0) == 0 && !p_column.empty()) {
+      const std::vector<std::string> cells = Cells(line);
+      for (size_t c = 0; c < cells.size() && c < p_column.size(); ++c) {
+        char* end = nullptr;
+        std::strtod(cells[c].c_str(), &end);
+        if (p_column[c] && !cells[c].empty() && *end == '\0') {
+          values.push_back({at, cells[c], {Parse("", cells[c])}});
+        }
+      }
+    } else {
+      p_column.clear();
+    }
+    previous = line;
+    at = eol + 1;
+  }
+  return values;
 }
 
 // the prose's number is the table's, rounded as the prose writes it
@@ -77,7 +131,8 @@ bool Quotes(const Quote& prose, const Quote& table) {
 
 StatusOr<std::vector<UnquotedNumber>> UnquotedNumbers(const std::string& readme) {
   CLRVIS_ASSIGN_OR_RETURN(const auto block, TablesBlockSpan(readme));
-  const std::vector<Quote> tables = QuotesIn(readme, block.first, block.second);
+  std::vector<Quote> tables = QuotesIn(readme, block.first, block.second);
+  for (Quote& p : PValuesIn(readme, block.first, block.second)) tables.push_back(std::move(p));
   // the prose: outside the block and the unchecked regions
   std::vector<std::pair<size_t, size_t>> prose;
   size_t from = 0;

@@ -1,8 +1,9 @@
 // The numbers a README's prose quotes from its generated tables (results_tables.h): every
-// "mean ± s.e." and every "value [low, high]" written outside the block between the tables'
-// markers must be one of the block's, at the prose's rounding (-0.37 [-0.63, -0.11] quotes
-// -0.367 [-0.634, -0.107]; a bound, "<= 30" or "> 900", only the same bound), so no sentence
-// can drift from its data. A region whose numbers come from elsewhere says so and where from:
+// "mean ± s.e.", every "value [low, high]" and every "p = 0.35" written outside the block
+// between the tables' markers must be one of the block's (a p: a cell of a column whose heading
+// has the word p), at the prose's rounding (-0.37 [-0.63, -0.11] quotes -0.367 [-0.634,
+// -0.107]; a bound, "<= 30" or "> 900", only the same bound), so no sentence can drift from its
+// data. A region whose numbers come from elsewhere says so and where from:
 //   <!-- clrvis unchecked: from results/human_time/ENV/table.csv -->
 //   ...
 //   <!-- /clrvis unchecked -->
@@ -18,10 +19,10 @@ namespace clrvis::cli {
 
 struct UnquotedNumber {
   size_t line = 0;   // 1-based, in the README
-  std::string text;  // as the prose writes it: "-88 ± 21", "0.24 [-0.70, 1.36]"
+  std::string text;  // as the prose writes it: "-88 ± 21", "0.24 [-0.70, 1.36]", "p = 0.35"
 };
 
-// The prose's numbers of those two forms that are in no generated table, in the README's order;
+// The prose's numbers of those forms that are in no generated table, in the README's order;
 // an error when the tables' markers or an unchecked region's are missing, unclosed or nested, or
 // an unchecked region gives no reason.
 StatusOr<std::vector<UnquotedNumber>> UnquotedNumbers(const std::string& readme);

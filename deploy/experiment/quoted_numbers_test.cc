@@ -12,6 +12,8 @@ const std::string kBlock =
     "| a - b [95%] | final | s* |\n"
     "| -0.367 [-0.634, -0.107] | -426.289 ± 188.766 | > 900.0 [88.4, > 900.0] |\n"
     "| 1.31x [0.00x, 7.88x] | -3.111 ± 0.610 | 267.7 [222.0, 582.1] |\n"
+    "\n| experiment | paired p | p (rises) | P(modelled < break-even) |\n|---|---|---|---|\n"
+    "| reacher | 0.3534 | 0.0082 | 0.854 |\n"
     "<!-- /clrvis tables -->\n";
 
 std::vector<std::string> Unquoted(const std::string& prose_before, const std::string& after = "") {
@@ -31,7 +33,12 @@ TEST(QuotedNumbersTest, TheProseQuotesTheTablesAtItsOwnRounding) {
   // a digit off, a number the tables do not hold, a bound dropped: each named with its line
   EXPECT_EQ(
       Unquoted("# R\n\n-0.38 [-0.63, -0.11] and -426 ± 190\n", "then 900 [88, 900].\n"),
-      (std::vector<std::string>{"3: -0.38 [-0.63, -0.11]", "3: -426 ± 190", "10: 900 [88, 900]"}));
+      (std::vector<std::string>{"3: -0.38 [-0.63, -0.11]", "3: -426 ± 190", "14: 900 [88, 900]"}));
+  // a p: a cell of a column headed by the word p, at the prose's rounding
+  EXPECT_TRUE(Unquoted("paired p = 0.35, rising (p = 0.008).\n").empty());
+  EXPECT_EQ(Unquoted("p = 0.36; P = 0.854 is no p; p = 0.854 is\n"),
+            (std::vector<std::string>{"1: p = 0.36", "1: p = 0.854"}));
+  EXPECT_TRUE(Unquoted("a step = 0.3 is not a p\n").empty());
   // only the forms quoted: a lone number or a range in words is not a quote
   EXPECT_TRUE(Unquoted("M = 6, 53-55 a round, [0, 1] and 7 of 10 seeds.\n").empty());
 }

@@ -304,19 +304,34 @@ Status ReadBreakEven(const std::string& dir, std::vector<std::vector<std::string
 std::string FinalReturnsTable(const std::vector<ExperimentData>& experiments) {
   std::ostringstream r;
   r << "\n### Every method's final return\n\n"
+       "Mean ± s.e. and median over seeds, and each seed's return at its last round, seed by "
+       "seed in the order of their numbers.\n\n"
        "| experiment | method | seeds | rounds | human seconds | env steps | final oracle return "
-       "(mean ± s.e.) |\n|---|---|---|---|---|---|---|\n";
+       "(mean ± s.e.) | median | by seed |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const ExperimentData& e : experiments) {
+    // method -> seed -> (its last round, the return there)
+    std::map<ExperimentMethod, std::map<int, std::pair<int, double>>> by_seed;
+    for (const Row& row : e.rows) {
+      auto [at, fresh] = by_seed[row.method].try_emplace(row.seed, row.round, row.oracle_return);
+      if (!fresh && row.round > at->second.first) at->second = {row.round, row.oracle_return};
+    }
     for (const auto& [method, points] : Summarise(e.rows)) {
       if (points.empty()) continue;
       const Point& last = points.rbegin()->second;
       const bool oracle = !method.takes_feedback();
       const size_t rounds = points.size() - points.count(kBeforeFeedback);
+      std::vector<double> finals;
+      std::string seeds;
+      for (const auto& [seed, l] : by_seed[method]) {
+        finals.push_back(l.second);
+        seeds += (seeds.empty() ? "" : ", ") + Format("%.4g", l.second);
+      }
       r << "| " << e.name << " | " << method.Name() << " | " << last.n << " | "
         << (oracle ? "-" : std::to_string(rounds)) << " | "
         << (oracle ? "-" : std::to_string(std::lround(last.human_seconds))) << " | "
         << Format("%.0f", last.env_steps) << " | " << Format("%.3f", last.mean) << " ± "
-        << Format("%.3f", last.se) << " |\n";
+        << Format("%.3f", last.se) << " | " << Format("%.4g", DescribeSample(finals).median)
+        << " | " << seeds << " |\n";
     }
   }
   return r.str();

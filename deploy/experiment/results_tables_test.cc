@@ -64,6 +64,9 @@ TEST_F(ResultsTablesTest, TheTablesOfAnExperimentFolder) {
   // CLRVis ahead on every seed: there on every resample of them
   EXPECT_NE(tables.find("x] | 100% |"), std::string::npos) << tables;
   EXPECT_NE(tables.find("| reacher | oracle | 4 | - | - | 3000 |"), std::string::npos) << tables;
+  // its median and each seed's final return, in the seeds' order
+  EXPECT_NE(tables.find("| 0.975 ± 0.085 | 0.95 | 0.8, 1, 1.2, 0.9 |"), std::string::npos)
+      << tables;
   EXPECT_EQ(tables.find("### The break-even"), std::string::npos);  // none here
   EXPECT_EQ(ResultsTables({*data}), tables);                        // the same bytes each time
   // a folder with the same runs (linked in) is not repeated in H1 or the speed-ups

@@ -13,6 +13,7 @@ clrvis_library(clrvis_experiment
     experiment_stats.cc
     method_comparison.cc
     speed_up_interval.cc
+    experiment_data.cc
     results_tables.cc
     table_cells.cc
     break_even_tables.cc
@@ -28,7 +29,7 @@ clrvis_library(clrvis_experiment
 clrvis_test(experiment_report_test SOURCES experiment_report_test.cc experiment_stats_test.cc
   speed_up_interval_test.cc
   break_even_test.cc break_even_tables_test.cc results_tables_test.cc quoted_numbers_test.cc
-  human_time_tables_test.cc long_term_tables_test.cc
+  human_time_tables_test.cc long_term_tables_test.cc experiment_data_test.cc
   DEPS clrvis_experiment)
 clrvis_test(experiment_plan_test SOURCES experiment_plan_test.cc job_scheduler_test.cc
   job_progress_test.cc experiment_results_test.cc experiment_maps_test.cc

@@ -1,15 +1,10 @@
-// The break-even sweeps' tables: break_even.csv read back strictly, DRLHP's final return at each
-// budget, and the choice of M by the rule of docs/experiment.md over the folders of the same
-// seeds.
+// The break-even sweeps' tables: DRLHP's final return at each budget, and the choice of M by
+// the rule of docs/experiment.md over the folders of the same seeds.
 #include "deploy/experiment/break_even_tables.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
-
-#include <fstream>
 
 #include "deploy/experiment/break_even.h"
-#include "deploy/experiment/experiment_results.h"
 
 namespace clrvis::cli {
 namespace {
@@ -89,37 +84,6 @@ TEST(BreakEvenTablesTest, DrlhpsFinalReturnAtEachBudget) {
       << t;
   const std::string none = DrlhpBudgetsTable({});
   EXPECT_EQ(none, "");
-}
-
-TEST(BreakEvenTablesTest, AMalformedBreakEvenFileIsRefusedByLineAndField) {
-  const std::string dir = ::testing::TempDir() + "/break_even_tables_" + std::to_string(getpid());
-  std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
-  ASSERT_TRUE(WriteResults(dir, "reacher", Sweep("x", {0}, {}).rows).ok());
-  const std::string good = "4,3,-2.0,0.1,150.0,200.0,,100.0,at_most,900.0,above,0.500,0.500";
-  const struct {
-    std::string row, expected;
-  } cases[] = {
-      {good, ""},
-      {"4,3,-2.0,0.1,150.0,200.0,,100.0,at_most,900.0,above,0.500", ":2: expected 13 fields"},
-      {"4.5,3,-2.0,0.1,150.0,200.0,,100.0,at_most,900.0,above,0.5,0.5", "'ranked_clusters'"},
-      {"4,3,x,0.1,150.0,200.0,,100.0,at_most,900.0,above,0.5,0.5", "'clrvis_final_mean'"},
-      {"4,3,-2.0,0.1,150.0,200.0,below,100.0,,900.0,,0.5,0.5", "'break_even_bound'"},
-      {"4,3,-2.0,0.1,150.0,200.0,,100.0,,900.0,,1.5,0.5", "'p_modelled_below'"},
-  };
-  for (const auto& c : cases) {
-    std::ofstream(dir + "/break_even.csv") << kBreakEvenCsvHeader << "\n" << c.row << "\n";
-    const Status s = ReadExperimentData(dir).status();
-    if (c.expected.empty()) {
-      EXPECT_TRUE(s.ok()) << s.ToString();
-    } else {
-      EXPECT_NE(s.message().find(dir + "/break_even.csv"), std::string::npos) << s.ToString();
-      EXPECT_NE(s.message().find(c.expected), std::string::npos) << c.row << ": " << s.ToString();
-    }
-  }
-  std::ofstream(dir + "/break_even.csv") << "ranked_clusters,seeds\n4,3\n";
-  EXPECT_NE(ReadExperimentData(dir).status().message().find(":1: expected the header"),
-            std::string::npos);
-  std::system(("rm -rf " + dir).c_str());
 }
 
 }  // namespace

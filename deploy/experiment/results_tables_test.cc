@@ -1,5 +1,5 @@
-// The README's tables from the experiments' CSVs: results.csv read back strictly, the tables of
-// what the folders hold, and the README's block between its markers replaced, nothing else.
+// The README's tables from the experiments' CSVs: the tables of what the folders hold, and the
+// README's block between its markers replaced, nothing else.
 #include "deploy/experiment/results_tables.h"
 
 #include <gtest/gtest.h>
@@ -248,31 +248,6 @@ TEST(ResultsRoundMeansTest, EveryVariantRoundByRound) {
   EXPECT_EQ(ResultsTables({e}).find("round by round"), std::string::npos);
   e.rows = longer;
   EXPECT_EQ(ResultsTables({e}).find("round by round"), std::string::npos);
-}
-
-TEST_F(ResultsTablesTest, AMalformedResultsFileIsRefusedByLineAndField) {
-  const struct {
-    std::string row, expected;
-  } cases[] = {
-      {"ppo,reacher,0,0,1,1,1,nan,nan", ":2: field 'method'"},
-      {"clrvis,reacher,x,0,1,1,1,nan,nan", ":2: field 'seed'"},
-      {"clrvis,reacher,0,0,1,1,1,nan", ":2: expected 9 fields"},
-      {"clrvis,reacher,0.5,0,1,1,1,nan,nan", ":2: fields 'seed', 'round'"},
-      {"clrvis,reacher,0,0,inf,1,1,nan,nan", ":2: field 'human_seconds'"},
-  };
-  const std::string header =
-      "method,env,seed,round,human_seconds,env_steps,oracle_return,heldout_agreement,"
-      "heldout_agreement_top\n";
-  for (const auto& c : cases) {
-    std::ofstream(dir_ + "/results.csv") << header << c.row << "\n";
-    const Status s = ReadExperimentData(dir_).status();
-    EXPECT_NE(s.message().find(dir_ + "/results.csv" + c.expected), std::string::npos)
-        << c.row << ": " << s.ToString();
-  }
-  std::ofstream(dir_ + "/results.csv") << "a,b\n";
-  EXPECT_NE(ReadExperimentData(dir_).status().message().find(":1: expected the header"),
-            std::string::npos);
-  EXPECT_FALSE(ReadExperimentData(dir_ + "/none").ok());
 }
 
 TEST(ResultsTablesBlockTest, OnlyTheBlockBetweenTheMarkersIsReplaced) {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "deploy/experiment/results_tables.h"
+#include "deploy/experiment/experiment_data.h"
 
 namespace clrvis::cli {
 

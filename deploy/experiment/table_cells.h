@@ -8,9 +8,9 @@
 #include <tuple>
 #include <vector>
 
+#include "deploy/experiment/experiment_data.h"
 #include "deploy/experiment/experiment_report.h"
 #include "deploy/experiment/experiment_stats.h"
-#include "deploy/experiment/results_tables.h"
 
 namespace clrvis::cli {
 

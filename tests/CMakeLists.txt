@@ -121,9 +121,11 @@ set_tests_properties(doc_links_test PROPERTIES LABELS "unit")
 add_test(NAME reuse_jobs_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reuse_jobs_test.sh
   ${CLRVIS_SOURCE_ROOT})
 set_tests_properties(reuse_jobs_test PROPERTIES LABELS "unit")
-# results/README.md's generated tables are what the committed results' CSVs make
+# results/README.md's generated tables are what the committed results' CSVs make, and its prose
+# and README.md's quote them as they are
 add_test(NAME results_tables_test
-  COMMAND $<TARGET_FILE:clrvis> tables --readme ${CLRVIS_SOURCE_ROOT}/results/README.md --check)
+  COMMAND $<TARGET_FILE:clrvis> tables --readme ${CLRVIS_SOURCE_ROOT}/results/README.md --check
+  --quotes-in ${CLRVIS_SOURCE_ROOT}/README.md)
 set_tests_properties(results_tables_test PROPERTIES LABELS "unit")
 add_test(NAME drlhp_study_tables_test
   COMMAND $<TARGET_FILE:clrvis> tables --readme ${CLRVIS_SOURCE_ROOT}/results/drlhp-study/README.md

@@ -1,9 +1,11 @@
-// `clrvis tables [DIR...] [--readme FILE [--check]]`: the tables of the experiments' results
-// (deploy/experiment/results_tables.h) as Markdown on stdout; with --readme, written into FILE
-// between its markers (the folders those name, beside FILE, unless DIRs are given), or with
+// `clrvis tables [DIR...] [--readme FILE [--check] [--quotes-in TEXT...]]`: the tables of the
+// experiments' results (deploy/experiment/results_tables.h) as Markdown on stdout; with --readme,
+// written into FILE between its markers (the folders those name, beside FILE, unless DIRs are
+// given), or with
 // --check only compared: exit 1, naming the first line that differs, when FILE is not what its
 // data make. Either way exit 1, naming each, when FILE's prose quotes a "mean ± s.e.", an
-// interval or a "p = X" that no generated table holds (deploy/experiment/quoted_numbers.h).
+// interval or a "p = X" that no generated table holds (or a --quotes-in TEXT does)
+// (deploy/experiment/quoted_numbers.h).
 #include <cstdio>
 
 #include "core/files.h"
@@ -17,6 +19,7 @@ namespace {
 struct TablesArgs {
   std::vector<std::string> dirs;
   std::string readme;
+  std::vector<std::string> quotes_in;  // texts whose quotes the README's tables must hold
   bool check = false;
 };
 
@@ -33,8 +36,8 @@ size_t FirstDifferentLine(const std::string& a, const std::string& b) {
 }
 
 int Tables(const TablesArgs& args) {
-  if (args.check && args.readme.empty()) {
-    return Fail("tables", InvalidArgument("--check compares a --readme FILE"), 2);
+  if ((args.check || !args.quotes_in.empty()) && args.readme.empty()) {
+    return Fail("tables", InvalidArgument("--check and --quotes-in need a --readme FILE"), 2);
   }
   std::string text;
   std::vector<std::string> dirs = args.dirs;
@@ -73,24 +76,38 @@ int Tables(const TablesArgs& args) {
   if (!updated.ok()) {
     return Fail("tables", InvalidArgument(args.readme + ": " + updated.status().message()), 2);
   }
-  // the prose's quotes, of the tables as the data make them
-  auto unquoted = UnquotedNumbers(*updated);
-  if (!unquoted.ok()) {
-    return Fail("tables", InvalidArgument(args.readme + ": " + unquoted.status().message()), 2);
+  // the prose's quotes (the README's and those of --quotes-in), of the tables as the data make
+  // them
+  std::vector<std::pair<std::string, std::vector<UnquotedNumber>>> unquoted;
+  auto found = UnquotedNumbers(*updated);
+  if (!found.ok()) {
+    return Fail("tables", InvalidArgument(args.readme + ": " + found.status().message()), 2);
+  }
+  unquoted.emplace_back(args.readme, std::move(*found));
+  for (const std::string& file : args.quotes_in) {
+    auto other = ReadFileUpTo(file, 16 << 20);
+    if (!other.ok()) return Fail("tables", other.status(), 2);
+    auto in = UnquotedNumbersAgainst(*other, *updated);
+    if (!in.ok()) return Fail("tables", InvalidArgument(file + ": " + in.status().message()), 2);
+    unquoted.emplace_back(file, std::move(*in));
   }
   auto quotes_ok = [&] {
-    for (const UnquotedNumber& u : *unquoted) {
-      std::fprintf(stderr, "tables: %s:%zu: '%s' is in no generated table\n", args.readme.c_str(),
-                   u.line, u.text.c_str());
+    bool ok = true;
+    for (const auto& [file, numbers] : unquoted) {
+      for (const UnquotedNumber& u : numbers) {
+        std::fprintf(stderr, "tables: %s:%zu: '%s' is in no generated table of %s\n", file.c_str(),
+                     u.line, u.text.c_str(), args.readme.c_str());
+      }
+      if (!numbers.empty()) {
+        std::fprintf(stderr,
+                     "tables: %s: %zu number(s) of the prose quote no table (correct them, or "
+                     "mark where they come from: <!-- clrvis unchecked: FROM --> ... <!-- "
+                     "/clrvis unchecked -->)\n",
+                     file.c_str(), numbers.size());
+      }
+      ok = ok && numbers.empty();
     }
-    if (!unquoted->empty()) {
-      std::fprintf(stderr,
-                   "tables: %s: %zu number(s) of the prose quote no table (correct them, or mark "
-                   "where they come from: <!-- clrvis unchecked: FROM --> ... <!-- /clrvis "
-                   "unchecked -->)\n",
-                   args.readme.c_str(), unquoted->size());
-    }
-    return unquoted->empty();
+    return ok;
   };
   if (args.check) {
     if (*updated == text) {
@@ -123,6 +140,10 @@ void AddTablesCommand(CLI::App* app) {
   cmd->add_option("--readme", args->readme,
                   "write the tables into FILE between '<!-- clrvis tables: FOLDER... -->' and "
                   "'<!-- /clrvis tables -->' (the folders it names, beside FILE)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--quotes-in", args->quotes_in,
+                  "with --readme: also hold these texts' quotes (mean ± s.e., intervals, p = X) "
+                  "to the README's tables")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--check", args->check,
                 "with --readme: write nothing; exit 1 if FILE's tables are not its data's");

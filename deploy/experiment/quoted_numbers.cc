@@ -127,12 +127,18 @@ bool Quotes(const Quote& prose, const Quote& table) {
   return true;
 }
 
-}  // namespace
+// the quotes of the tables in text[span)
+std::vector<Quote> TablesIn(const std::string& text, std::pair<size_t, size_t> span) {
+  std::vector<Quote> tables = QuotesIn(text, span.first, span.second);
+  for (Quote& p : PValuesIn(text, span.first, span.second)) tables.push_back(std::move(p));
+  return tables;
+}
 
-StatusOr<std::vector<UnquotedNumber>> UnquotedNumbers(const std::string& readme) {
-  CLRVIS_ASSIGN_OR_RETURN(const auto block, TablesBlockSpan(readme));
-  std::vector<Quote> tables = QuotesIn(readme, block.first, block.second);
-  for (Quote& p : PValuesIn(readme, block.first, block.second)) tables.push_back(std::move(p));
+// the quotes of `readme`'s prose (outside `block`, which may be {npos, npos}, and outside the
+// unchecked regions) that none of `tables` rounds to
+StatusOr<std::vector<UnquotedNumber>> Unquoted(const std::string& readme,
+                                               std::pair<size_t, size_t> block,
+                                               const std::vector<Quote>& tables) {
   // the prose: outside the block and the unchecked regions
   std::vector<std::pair<size_t, size_t>> prose;
   size_t from = 0;
@@ -195,6 +201,22 @@ StatusOr<std::vector<UnquotedNumber>> UnquotedNumbers(const std::string& readme)
     }
   }
   return unquoted;
+}
+
+}  // namespace
+
+StatusOr<std::vector<UnquotedNumber>> UnquotedNumbers(const std::string& readme) {
+  CLRVIS_ASSIGN_OR_RETURN(const auto block, TablesBlockSpan(readme));
+  return Unquoted(readme, block, TablesIn(readme, block));
+}
+
+StatusOr<std::vector<UnquotedNumber>> UnquotedNumbersAgainst(const std::string& text,
+                                                             const std::string& readme) {
+  CLRVIS_ASSIGN_OR_RETURN(const auto block, TablesBlockSpan(readme));
+  if (TablesBlockSpan(text).ok()) {
+    return InvalidArgument("it has generated tables of its own: check it with --readme");
+  }
+  return Unquoted(text, {std::string::npos, std::string::npos}, TablesIn(readme, block));
 }
 
 }  // namespace clrvis::cli

@@ -26,5 +26,9 @@ struct UnquotedNumber {
 // an error when the tables' markers or an unchecked region's are missing, unclosed or nested, or
 // an unchecked region gives no reason.
 StatusOr<std::vector<UnquotedNumber>> UnquotedNumbers(const std::string& readme);
+// The same for a text without tables of its own (the repository's README.md), every line of it
+// prose but its unchecked regions, against the tables of `readme`.
+StatusOr<std::vector<UnquotedNumber>> UnquotedNumbersAgainst(const std::string& text,
+                                                             const std::string& readme);
 
 }  // namespace clrvis::cli

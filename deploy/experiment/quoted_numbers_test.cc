@@ -43,6 +43,21 @@ TEST(QuotedNumbersTest, TheProseQuotesTheTablesAtItsOwnRounding) {
   EXPECT_TRUE(Unquoted("M = 6, 53-55 a round, [0, 1] and 7 of 10 seeds.\n").empty());
 }
 
+TEST(QuotedNumbersTest, AnotherTextQuotesTheReadmesTables) {
+  const std::string readme = "# R\n\n" + kBlock;
+  auto u = UnquotedNumbersAgainst(
+      "# Front\n\njoined -0.37 [-0.63, -0.11]; p = 0.35.\n"
+      "but -426 ± 190\n",
+      readme);
+  ASSERT_TRUE(u.ok()) << u.status().ToString();
+  ASSERT_EQ(u->size(), 1u);
+  EXPECT_EQ((*u)[0].line, 4u);
+  EXPECT_EQ((*u)[0].text, "-426 ± 190");
+  EXPECT_FALSE(UnquotedNumbersAgainst("text", "no tables").ok());
+  EXPECT_NE(UnquotedNumbersAgainst(readme, readme).status().message().find("of its own"),
+            std::string::npos);
+}
+
 TEST(QuotedNumbersTest, AnUncheckedRegionSaysWhereItsNumbersComeFrom) {
   const std::string region =
       "<!-- clrvis unchecked: git show 93a14a7^:results/reacher/summary.csv -->\n"

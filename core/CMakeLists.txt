@@ -35,22 +35,16 @@ clrvis_library(clrvis_core
     thread_pool.cc
     actor_identities.cc
   DEPS yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
-# what a run's bytes depend on (core/build_info.h): the commit and flags of this configuration
-execute_process(COMMAND git -C ${CLRVIS_SOURCE_ROOT} rev-parse --short=12 HEAD
-                OUTPUT_VARIABLE CLRVIS_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                RESULT_VARIABLE git_failed ERROR_QUIET)
-if(git_failed)
-  set(CLRVIS_COMMIT "unknown")
-else()
-  # a tracked file changed since the commit makes the build "-dirty", except under results/:
-  # deploy/reproduce.sh writes its figures there, and the next reproduce.sh must still be the
-  # build its unfinished experiments were planned with (they refuse another commit id)
-  execute_process(COMMAND git -C ${CLRVIS_SOURCE_ROOT} diff --quiet HEAD -- . ":(exclude)results"
-                  RESULT_VARIABLE git_dirty ERROR_QUIET)
-  if(git_dirty)
-    string(APPEND CLRVIS_COMMIT "-dirty")
-  endif()
-endif()
+# what a run's bytes depend on (core/build_info.h): the commit, at every build
+# (core/build_commit.cmake), and the flags of this configuration
+set(clrvis_commit_header ${CMAKE_CURRENT_BINARY_DIR}/generated/build_commit.h)
+add_custom_target(clrvis_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${CLRVIS_SOURCE_ROOT} -DOUT=${clrvis_commit_header}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build_commit.cmake
+  BYPRODUCTS ${clrvis_commit_header}
+  VERBATIM)
+add_dependencies(clrvis_core clrvis_build_commit)
+target_include_directories(clrvis_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
 set(CLRVIS_FLAGS "${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}}")
 if(CLRVIS_NATIVE)
@@ -61,7 +55,7 @@ if(CLRVIS_SANITIZE)
 endif()
 string(REGEX REPLACE "  +" " " CLRVIS_FLAGS "${CLRVIS_FLAGS}")
 set_source_files_properties(build_info.cc PROPERTIES COMPILE_DEFINITIONS
-  "CLRVIS_BUILD_COMMIT=\"${CLRVIS_COMMIT}\";CLRVIS_BUILD_FLAGS=\"${CLRVIS_FLAGS}\";CLRVIS_VERSION=\"${PROJECT_VERSION}\"")
+  "CLRVIS_BUILD_FLAGS=\"${CLRVIS_FLAGS}\";CLRVIS_VERSION=\"${PROJECT_VERSION}\"")
 
 clrvis_library(clrvis_nn
   SOURCES

@@ -6,6 +6,11 @@
 
 #include "core/crc32.h"
 
+// CLRVIS_BUILD_COMMIT, written at every build (core/build_commit.cmake); the fuzzers compile this
+// file without it (tests/fuzz/CMakeLists.txt)
+#if __has_include("build_commit.h")
+#include "build_commit.h"
+#endif
 #ifndef CLRVIS_BUILD_COMMIT
 #define CLRVIS_BUILD_COMMIT "unknown"
 #endif

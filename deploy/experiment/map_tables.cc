@@ -50,6 +50,16 @@ constexpr const char* kMapsExplained =
 
 }  // namespace
 
+MapProgress ProgressAt(const ExperimentData& e, int round) {
+  MapProgress p;
+  const MapsBySeed maps = IndexMaps(e.maps);
+  if (maps.size() != 1 || !(maps.begin()->first == ExperimentMethod::Clrvis())) return p;
+  const auto& clrvis = maps.begin()->second;
+  p.last = LastRound(clrvis);
+  Pair(clrvis, round, clrvis, 0, &p.reward, &p.gap);
+  return p;
+}
+
 // The folders whose only CLRVis method is full CLRVis (short-term, long-term): its maps at
 // rounds 0, 4, 8 and the last, each seed's change from its round 0.
 std::string ProgressionTable(const std::vector<ExperimentData>& experiments) {
@@ -59,15 +69,12 @@ std::string ProgressionTable(const std::vector<ExperimentData>& experiments) {
        "(falls) |\n|---|---|---|---|---|---|---|---|---|\n";
   bool any = false;
   for (const ExperimentData& e : experiments) {
-    const MapsBySeed maps = IndexMaps(e.maps);
-    if (maps.size() != 1 || !(maps.begin()->first == ExperimentMethod::Clrvis())) continue;
-    const auto& clrvis = maps.begin()->second;
-    const int last = LastRound(clrvis);
+    const int last = ProgressAt(e, 0).last;
     if (last < 1) continue;
     for (int round : std::set<int>{0, 4, 8, last}) {
       if (round > last) continue;
-      PairedValues reward, gap;
-      Pair(clrvis, round, clrvis, 0, &reward, &gap);
+      const MapProgress p = ProgressAt(e, round);
+      const PairedValues &reward = p.reward, &gap = p.gap;
       if (reward.at.size() < 2) continue;
       any = true;
       r << "| " << e.name << " | " << round << " | " << reward.at.size() << " | ";

@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "deploy/experiment/break_even_tables.h"
+#include "deploy/experiment/claims_table.h"
 #include "deploy/experiment/experiment_stats.h"
 #include "deploy/experiment/long_term_tables.h"
 #include "deploy/experiment/map_tables.h"
@@ -289,8 +290,8 @@ std::string ResultsTables(const std::vector<ExperimentData>& experiments,
          "; do not edit by hand. A folder whose runs are an earlier folder's (linked in) is not "
          "repeated in a table. Intervals: 95% percentile bootstrap over seeds (paired: each "
          "seed with both its runs); p: one-sided (a > b).\n\n" +
-         HumanTimeTable(human_time) + H1Table(experiments) + SpeedUpTable(experiments) +
-         H2Table(experiments) +
+         ClaimsTable(experiments) + HumanTimeTable(human_time) + H1Table(experiments) +
+         SpeedUpTable(experiments) + H2Table(experiments) +
          LabelledComparisons(experiments,
                              "The paper's design choices: CLRVis against each ablation",
                              "the choice helps", AblationComparisons) +

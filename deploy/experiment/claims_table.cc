@@ -32,7 +32,8 @@ const PaperClaims* PaperFor(const std::string& env) {
   return nullptr;
 }
 
-std::string H1Row(const ExperimentData& e, const PaperClaims& paper) {
+// `how`: how the folder charges human time ("" for the configs' 3 s a comparison)
+std::string H1Row(const ExperimentData& e, const PaperClaims& paper, const std::string& how) {
   const MethodComparison c =
       CompareAtEqualTime(e.rows, ExperimentMethod::Clrvis(), ExperimentMethod::Drlhp());
   if (!c.comparable()) return "";
@@ -43,11 +44,12 @@ std::string H1Row(const ExperimentData& e, const PaperClaims& paper) {
   const char* verdict = paper.h1_better ? (better ? "reproduced" : "not reproduced")
                                         : (!better && !worse ? "reproduced" : "not reproduced");
   std::ostringstream r;
-  r << "| H1 on " << e.env << ": CLRVis recovers better rewards than DRLHP in the same human "
-    << "time | " << (paper.h1_better ? "CLRVis better" : "even") << " | " << e.name << ": " << here
-    << "; CLRVis - DRLHP over the grid " << Interval(c.paired_diff, "%.3f") << ", paired p "
-    << (c.paired.valid ? Format("%.4f", c.paired.p_greater) : "-") << ", CLRVis ends ahead on "
-    << c.signed_rank.ahead << " of " << c.paired_seeds << " seeds | " << verdict << " |\n";
+  r << "| H1 on " << e.env << how << ": CLRVis recovers better rewards than DRLHP in the same "
+    << "human time | " << (paper.h1_better ? "CLRVis better" : "even") << " | " << e.name << ": "
+    << here << "; CLRVis - DRLHP over the grid " << Interval(c.paired_diff, "%.3f") << ", paired p "
+    << (c.paired.valid ? Format("%.4f", c.paired.p_greater) : "-")
+    << " (the finals), CLRVis ends ahead on " << c.signed_rank.ahead << " of " << c.paired_seeds
+    << " seeds | " << verdict << " |\n";
   return r.str();
 }
 
@@ -109,8 +111,11 @@ std::string ClaimsTable(const std::vector<ExperimentData>& experiments) {
   for (const ExperimentData& e : experiments) {
     const PaperClaims* paper = PaperFor(e.env);
     if (paper == nullptr) continue;
+    if (e.name == e.env + "-modelled") {  // the same, a comparison charged by the model too
+      h1 += H1Row(e, *paper, ", both methods charged by the human-time model");
+    }
     if (e.name == e.env) {  // the short-term comparison
-      h1 += H1Row(e, *paper);
+      h1 += H1Row(e, *paper, "");
       tsne += ProgressionRow(e);
     }
     const std::vector<H2Comparison> h2s = H2Comparisons(e);

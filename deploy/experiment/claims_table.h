@@ -1,7 +1,8 @@
 // The paper's claims, each measured on the folders that test it and given a verdict by a fixed
 // rule, so results/README.md's summary is generated as its tables are:
-//   - H1 per env (a folder named after its env, the short-term comparison): CLRVis better than
-//     DRLHP at equal human time. The paper: better on Reacher and HalfCheetah, even on Swimmer.
+//   - H1 per env (a folder named after its env, the short-term comparison, and ENV-modelled,
+//     the same with a comparison charged by the human-time model): CLRVis better than DRLHP at
+//     equal human time. The paper: better on Reacher and HalfCheetah, even on Swimmer.
 //     Reproduced where the paper's answer holds at 95% (better: the paired interval over the
 //     grid above 0 and the paired test of the finals below 0.05; even: neither ahead so);
 //   - H2 per long-term folder (DRLHP budgets over the run): DRLHP given more human time ends

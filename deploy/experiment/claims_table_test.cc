@@ -63,6 +63,14 @@ TEST(ClaimsTableTest, EachClaimByItsRule) {
   EXPECT_NE(t.find("half_cheetah: the states' mean oracle reward 0.199"), std::string::npos) << t;
   EXPECT_NE(t.find("| partly |"), std::string::npos) << t;
   EXPECT_EQ(t.find("H2"), std::string::npos) << t;  // no long-term folder
+  // the same comparison with both methods charged by the human-time model: a row of its own
+  ExperimentData modelled = ShortTerm("reacher", 1.0, 0.05, 0.01);
+  modelled.name = "reacher-modelled";
+  const std::string both = ClaimsTable({modelled});
+  EXPECT_NE(both.find("| H1 on reacher, both methods charged by the human-time model: "),
+            std::string::npos)
+      << both;
+  EXPECT_NE(both.find("| reacher-modelled: CLRVis better at 95%;"), std::string::npos) << both;
   // an env the paper did not run, or a folder that is not the short-term one: no claim
   ExperimentData other = ShortTerm("ant", 1.0, 0.05, 0.01);
   EXPECT_EQ(ClaimsTable({other}), "");

@@ -21,11 +21,13 @@ struct Written {
   int decimals = 0;
 };
 
-// "mean ± s.e." (2 numbers) or "value [low, high]" (3)
+// "mean ± s.e." (2 numbers), "value [low, high]" (3), "p = X" (1), or "CLRVis ends ahead on N
+// of M" (2, kind "ahead:CLRVis")
 struct Quote {
   size_t at = 0;
   std::string text;
   std::vector<Written> numbers;
+  std::string kind;  // "" for the forms of numbers alone
 };
 
 Written Parse(const std::string& bound, const std::string& number) {
@@ -45,21 +47,30 @@ std::vector<Quote> QuotesIn(const std::string& text, size_t from, size_t to) {
   static const std::regex pm(n + " ± " + n);
   // "p = 0.35", not inside a word ("step = 1")
   static const std::regex p_value("(?:^|[^A-Za-z0-9_])(p = ([01](?:\\.[0-9]+)?))");
+  // "CLRVis ends ahead on 8 of 10": a count of seeds
+  static const std::regex ahead("(CLRVis|DRLHP) ends ahead on ([0-9]+) of ([0-9]+)");
   std::vector<Quote> quotes;
   const auto begin = text.begin() + static_cast<std::ptrdiff_t>(from);
   const auto end = text.begin() + static_cast<std::ptrdiff_t>(to);
   for (std::sregex_iterator m(begin, end, interval), none; m != none; ++m) {
-    Quote q{from + static_cast<size_t>(m->position()), m->str(), {}};
+    Quote q{from + static_cast<size_t>(m->position()), m->str(), {}, ""};
     for (int k = 0; k < 3; ++k) q.numbers.push_back(Parse((*m)[1 + 2 * k], (*m)[2 + 2 * k]));
     quotes.push_back(std::move(q));
   }
   for (std::sregex_iterator m(begin, end, pm), none; m != none; ++m) {
-    Quote q{from + static_cast<size_t>(m->position()), m->str(), {}};
+    Quote q{from + static_cast<size_t>(m->position()), m->str(), {}, ""};
     for (int k = 0; k < 2; ++k) q.numbers.push_back(Parse("", (*m)[1 + k]));
     quotes.push_back(std::move(q));
   }
   for (std::sregex_iterator m(begin, end, p_value), none; m != none; ++m) {
-    Quote q{from + static_cast<size_t>(m->position(1)), m->str(1), {Parse("", (*m)[2])}};
+    Quote q{from + static_cast<size_t>(m->position(1)), m->str(1), {Parse("", (*m)[2])}, ""};
+    quotes.push_back(std::move(q));
+  }
+  for (std::sregex_iterator m(begin, end, ahead), none; m != none; ++m) {
+    Quote q{from + static_cast<size_t>(m->position()),
+            m->str(),
+            {Parse("", (*m)[2]), Parse("", (*m)[3])},
+            "ahead:" + (*m)[1].str()};
     quotes.push_back(std::move(q));
   }
   return quotes;
@@ -80,32 +91,41 @@ std::vector<std::string> Cells(const std::string& row) {
   return cells;
 }
 
-// the p values of the tables in text[from, to): the cells of every column whose heading has the
-// word "p" ("paired p", "p (rises)", "signed-rank p"), as one-number quotes
-std::vector<Quote> PValuesIn(const std::string& text, size_t from, size_t to) {
+// the cells of the tables in text[from, to) that prose quotes: of every column whose heading
+// has the word "p" ("paired p", "p (rises)", "signed-rank p"), the p values; of every column
+// headed "seeds CLRVis ends ahead" (or DRLHP), the counts "N of M"
+std::vector<Quote> CellsIn(const std::string& text, size_t from, size_t to) {
   static const std::regex p_word("(^|[ (])p($|[ )])");
+  static const std::regex ahead_heading("(CLRVis|DRLHP) ends ahead");
+  static const std::regex count("([0-9]+) of ([0-9]+)");
   std::vector<Quote> values;
-  std::vector<bool> p_column;
+  std::vector<std::string> column;  // "p", "ahead:WHO" or ""
   std::string previous;
   for (size_t at = from; at < to;) {
     const size_t eol = std::min(to, text.find('\n', at));
     const std::string line = text.substr(at, eol - at);
     if (line.rfind("|---", 0) == 0) {
-      p_column.clear();
+      column.clear();
       for (const std::string& heading : Cells(previous)) {
-        p_column.push_back(std::regex_search(heading, p_word));
+        std::smatch who;
+        column.push_back(std::regex_search(heading, p_word)               ? "p"
+                         : std::regex_search(heading, who, ahead_heading) ? "ahead:" + who[1].str()
+                                                                          : "");
       }
-    } else if (line.rfind("|", 0) == 0 && !p_column.empty()) {
+    } else if (line.rfind("|", 0) == 0 && !column.empty()) {
       const std::vector<std::string> cells = Cells(line);
-      for (size_t c = 0; c < cells.size() && c < p_column.size(); ++c) {
+      for (size_t c = 0; c < cells.size() && c < column.size(); ++c) {
         char* end = nullptr;
         std::strtod(cells[c].c_str(), &end);
-        if (p_column[c] && !cells[c].empty() && *end == '\0') {
-          values.push_back({at, cells[c], {Parse("", cells[c])}});
+        std::smatch n;
+        if (column[c] == "p" && !cells[c].empty() && *end == '\0') {
+          values.push_back({at, cells[c], {Parse("", cells[c])}, ""});
+        } else if (column[c].rfind("ahead:", 0) == 0 && std::regex_match(cells[c], n, count)) {
+          values.push_back({at, cells[c], {Parse("", n[1]), Parse("", n[2])}, column[c]});
         }
       }
     } else {
-      p_column.clear();
+      column.clear();
     }
     previous = line;
     at = eol + 1;
@@ -120,6 +140,14 @@ bool Rounds(const Written& prose, const Written& table) {
 }
 
 bool Quotes(const Quote& prose, const Quote& table) {
+  if (prose.kind.empty() != table.kind.empty()) return false;
+  if (!prose.kind.empty()) {
+    // a count of seeds ahead: the same method's, or the other's out of the same seeds (the
+    // finals of two methods are never equal to the last digit)
+    const double n = prose.numbers[0].value, of = prose.numbers[1].value;
+    const double tn = table.numbers[0].value, t_of = table.numbers[1].value;
+    return of == t_of && (prose.kind == table.kind ? n == tn : n == t_of - tn);
+  }
   if (prose.numbers.size() != table.numbers.size()) return false;
   for (size_t k = 0; k < prose.numbers.size(); ++k) {
     if (!Rounds(prose.numbers[k], table.numbers[k])) return false;
@@ -130,7 +158,7 @@ bool Quotes(const Quote& prose, const Quote& table) {
 // the quotes of the tables in text[span)
 std::vector<Quote> TablesIn(const std::string& text, std::pair<size_t, size_t> span) {
   std::vector<Quote> tables = QuotesIn(text, span.first, span.second);
-  for (Quote& p : PValuesIn(text, span.first, span.second)) tables.push_back(std::move(p));
+  for (Quote& p : CellsIn(text, span.first, span.second)) tables.push_back(std::move(p));
   return tables;
 }
 

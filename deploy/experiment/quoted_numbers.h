@@ -1,9 +1,11 @@
 // The numbers a README's prose quotes from its generated tables (results_tables.h): every
-// "mean ± s.e.", every "value [low, high]" and every "p = 0.35" written outside the block
-// between the tables' markers must be one of the block's (a p: a cell of a column whose heading
-// has the word p), at the prose's rounding (-0.37 [-0.63, -0.11] quotes -0.367 [-0.634,
-// -0.107]; a bound, "<= 30" or "> 900", only the same bound), so no sentence can drift from its
-// data. A region whose numbers come from elsewhere says so and where from:
+// "mean ± s.e.", every "value [low, high]", every "p = 0.35" and every "CLRVis ends ahead on 8
+// of 10" written outside the block between the tables' markers must be one of the block's (a p:
+// a cell of a column whose heading has the word p; a count: of a "seeds CLRVis (or DRLHP) ends
+// ahead" column, the other method's count taken from the same seeds), at the prose's rounding
+// (-0.37 [-0.63, -0.11] quotes -0.367 [-0.634, -0.107]; a bound, "<= 30" or "> 900", only the same
+// bound), so no sentence can drift from its data. A region whose numbers come from elsewhere says
+// so and where from:
 //   <!-- clrvis unchecked: from results/human_time/ENV/table.csv -->
 //   ...
 //   <!-- /clrvis unchecked -->

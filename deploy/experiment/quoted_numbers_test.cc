@@ -12,8 +12,9 @@ const std::string kBlock =
     "| a - b [95%] | final | s* |\n"
     "| -0.367 [-0.634, -0.107] | -426.289 ± 188.766 | > 900.0 [88.4, > 900.0] |\n"
     "| 1.31x [0.00x, 7.88x] | -3.111 ± 0.610 | 267.7 [222.0, 582.1] |\n"
-    "\n| experiment | paired p | p (rises) | P(modelled < break-even) |\n|---|---|---|---|\n"
-    "| reacher | 0.3534 | 0.0082 | 0.854 |\n"
+    "\n| experiment | paired p | p (rises) | P(modelled < break-even) | seeds CLRVis ends ahead |\n"
+    "|---|---|---|---|---|\n"
+    "| reacher | 0.3534 | 0.0082 | 0.854 | 4 of 10 |\n"
     "<!-- /clrvis tables -->\n";
 
 std::vector<std::string> Unquoted(const std::string& prose_before, const std::string& after = "") {
@@ -39,6 +40,12 @@ TEST(QuotedNumbersTest, TheProseQuotesTheTablesAtItsOwnRounding) {
   EXPECT_EQ(Unquoted("p = 0.36; P = 0.854 is no p; p = 0.854 is\n"),
             (std::vector<std::string>{"1: p = 0.36", "1: p = 0.854"}));
   EXPECT_TRUE(Unquoted("a step = 0.3 is not a p\n").empty());
+  // a count of seeds ahead: the method's own, or the other's out of the same seeds
+  EXPECT_TRUE(
+      Unquoted("CLRVis ends ahead on 4 of 10 seeds, so DRLHP ends ahead on 6 of 10.\n").empty());
+  EXPECT_EQ(Unquoted("CLRVis ends ahead on 6 of 10; DRLHP ends ahead on 4 of 9\n"),
+            (std::vector<std::string>{"1: CLRVis ends ahead on 6 of 10",
+                                      "1: DRLHP ends ahead on 4 of 9"}));
   // only the forms quoted: a lone number or a range in words is not a quote
   EXPECT_TRUE(Unquoted("M = 6, 53-55 a round, [0, 1] and 7 of 10 seeds.\n").empty());
 }

@@ -17,8 +17,8 @@ constexpr const char* kResultsHeader =
 Status ReadJobTimes(const std::string& dir, std::vector<ExperimentData::JobTime>* out) {
   const std::string path = dir + "/jobs.csv";
   if (!PathExists(path)) return Status::Ok();
-  const CsvTable table = ReadCsv(path);
-  CLRVIS_RETURN_IF_ERROR(CheckCsvHeader(table, path, "job,method,seed,host,seconds"));
+  CLRVIS_ASSIGN_OR_RETURN(const CsvTable table,
+                          ReadCsvWithHeader(path, "job,method,seed,host,seconds"));
   for (size_t k = 1; k < table.size(); ++k) {
     const std::vector<std::string>& f = table[k];
     const std::string where = path + ":" + std::to_string(k + 1) + ": ";
@@ -42,8 +42,7 @@ Status ReadJobTimes(const std::string& dir, std::vector<ExperimentData::JobTime>
 Status ReadBreakEven(const std::string& dir, std::vector<std::vector<std::string>>* out) {
   const std::string path = dir + "/break_even.csv";
   if (!PathExists(path)) return Status::Ok();
-  CsvTable table = ReadCsv(path);
-  CLRVIS_RETURN_IF_ERROR(CheckCsvHeader(table, path, kBreakEvenCsvHeader));
+  CLRVIS_ASSIGN_OR_RETURN(CsvTable table, ReadCsvWithHeader(path, kBreakEvenCsvHeader));
   const std::vector<std::string>& header = table[0];
   for (size_t k = 1; k < table.size(); ++k) {
     const std::vector<std::string>& f = table[k];
@@ -73,8 +72,7 @@ Status ReadBreakEven(const std::string& dir, std::vector<std::vector<std::string
 StatusOr<ExperimentData> ReadExperimentData(const std::string& dir) {
   const std::string path = dir + "/results.csv";
   if (!PathExists(path)) return NotFound(path + ": no such file (an experiment's results)");
-  const CsvTable table = ReadCsv(path);
-  CLRVIS_RETURN_IF_ERROR(CheckCsvHeader(table, path, kResultsHeader));
+  CLRVIS_ASSIGN_OR_RETURN(const CsvTable table, ReadCsvWithHeader(path, kResultsHeader));
   ExperimentData e;
   const size_t slash = dir.find_last_not_of('/');
   const std::string trimmed = dir.substr(0, slash + 1);

@@ -87,8 +87,7 @@ StatusOr<std::vector<MapRow>> ReadMapsCsv(const std::string& dir, std::string en
   const std::string path = dir + "/maps.csv";
   std::vector<MapRow> rows;
   if (!PathExists(path)) return rows;
-  const CsvTable table = ReadCsv(path);
-  CLRVIS_RETURN_IF_ERROR(CheckCsvHeader(table, path, kMapsHeader));
+  CLRVIS_ASSIGN_OR_RETURN(const CsvTable table, ReadCsvWithHeader(path, kMapsHeader));
   for (size_t k = 1; k < table.size(); ++k) {
     const std::vector<std::string>& f = table[k];
     const std::string where = path + ":" + std::to_string(k + 1) + ": ";

@@ -19,8 +19,7 @@ constexpr const char* kComparisonHeader = "env,rounds,pairs_per_round,mean_s,sd_
 // or rounds), the count (column 2 for rankings, 1 for comparisons), mean and s.d. (columns 3,
 // 4), every field of a number a finite number >= 0
 Status ReadSeconds(const std::string& path, const char* header, bool by_m, HumanTimeData* out) {
-  const CsvTable table = ReadCsv(path);
-  CLRVIS_RETURN_IF_ERROR(CheckCsvHeader(table, path, header));
+  CLRVIS_ASSIGN_OR_RETURN(const CsvTable table, ReadCsvWithHeader(path, header));
   const size_t fields = table[0].size();
   for (size_t k = 1; k < table.size(); ++k) {
     const std::vector<std::string>& f = table[k];

@@ -15,6 +15,6 @@ clrvis_library(clrvis_run
     page_announcer.cc
   DEPS clrvis_core clrvis_dds clrvis_learner clrvis_embedder clrvis_labeler clrvis_security
        clrvis_shipped clrvis_http_guard nlohmann_json::nlohmann_json)
-clrvis_test(run_config_test SOURCES run_config_test.cc DEPS clrvis_run)
+clrvis_test(run_config_test SOURCES run_config_test.cc csv_table_test.cc DEPS clrvis_run)
 clrvis_test(launch_test SOURCES run_folder_test.cc supervisor_test.cc run_compare_test.cc
   node_table_test.cc page_announcer_test.cc DEPS clrvis_run)

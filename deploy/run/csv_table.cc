@@ -5,11 +5,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/files.h"
+
 namespace clrvis::cli {
 
-CsvTable ReadCsv(const std::string& path) {
+namespace {
+
+CsvTable SplitCsv(std::istream& in) {
   CsvTable rows;
-  std::ifstream in(path);
   for (std::string line; std::getline(in, line);) {
     std::vector<std::string> row;
     std::stringstream s(line);
@@ -17,6 +20,22 @@ CsvTable ReadCsv(const std::string& path) {
     rows.push_back(row);
   }
   return rows;
+}
+
+}  // namespace
+
+CsvTable ReadCsv(const std::string& path) {
+  std::ifstream in(path);
+  return SplitCsv(in);
+}
+
+StatusOr<CsvTable> ReadCsvWithHeader(const std::string& path, const std::string& header,
+                                     size_t max_bytes) {
+  CLRVIS_ASSIGN_OR_RETURN(const std::string text, ReadFileUpTo(path, max_bytes));
+  std::istringstream in(text);
+  CsvTable table = SplitCsv(in);
+  CLRVIS_RETURN_IF_ERROR(CheckCsvHeader(table, path, header));
+  return table;
 }
 
 int CsvColumn(const std::vector<std::string>& header, const std::string& name) {

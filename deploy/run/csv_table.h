@@ -3,6 +3,7 @@
 // quoting (the run's files have none).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -22,5 +23,9 @@ int CsvColumn(const std::vector<std::string>& header, const std::string& name);
 // a number (strtod's: "nan" and "inf" are, "" and "1x" are not).
 Status CheckCsvHeader(const CsvTable& table, const std::string& path, const std::string& header);
 bool ParseCsvNumber(const std::string& text, double* out);
+// The table of `path`, split as ReadCsv does, read back strictly: at most `max_bytes` of it (an
+// error names a larger file, or one that cannot be read) and its first row `header`.
+StatusOr<CsvTable> ReadCsvWithHeader(const std::string& path, const std::string& header,
+                                     size_t max_bytes = size_t{64} << 20);
 
 }  // namespace clrvis::cli

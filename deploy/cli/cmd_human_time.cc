@@ -27,6 +27,7 @@
 #include "deploy/cli/cli.h"
 #include "deploy/cli/human_time_rounds.h"
 #include "deploy/experiment/experiment_stats.h"
+#include "deploy/experiment/human_time_tables.h"
 #include "deploy/run/run_config.h"
 #include "labeler/human_server.h"
 #include "labeler/human_time_model.h"
@@ -167,7 +168,7 @@ int RunHumanTime(const HumanTimeArgs& args) {
     return Fail("human-time", s);
   }
   std::ostringstream table;
-  table << "env,ranked_clusters,rankings,mean_s,sd_s,median_s,min_s,max_s\n";
+  table << kRankingTableHeader << "\n";
   std::printf("\n%-14s %3s %4s %8s %7s %8s %7s %7s\n", "env", "M", "n", "mean_s", "sd_s",
               "median_s", "min_s", "max_s");
   for (const auto& [m, v] : seconds_by_m) {

@@ -74,7 +74,7 @@ void DrawBreakEven(const std::string& dir, const std::string& env) {
 
 // jobs.csv: each finished job's seconds and the host that ran it
 Status WriteJobTimes(const std::string& out, const std::vector<JobSpec>& jobs) {
-  std::string csv = "job,method,seed,host,seconds\n";
+  std::string csv = std::string(kJobsCsvHeader) + "\n";
   for (const JobSpec& j : jobs) {
     CLRVIS_ASSIGN_OR_RETURN(const std::optional<JobDone> done, ReadDone(j));
     if (!done) continue;

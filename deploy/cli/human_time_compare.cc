@@ -24,6 +24,7 @@
 #include "deploy/cli/cli.h"
 #include "deploy/cli/human_time_rounds.h"
 #include "deploy/experiment/experiment_stats.h"
+#include "deploy/experiment/human_time_tables.h"
 #include "deploy/run/run_config.h"
 #include "labeler/compare_server.h"
 #include "labeler/drlhp.h"
@@ -143,11 +144,9 @@ int RunComparisonTime(const HumanTimeArgs& args,
   const Describe d = DescribeSample(per_comparison);
   const auto [lo, hi] = std::minmax_element(per_comparison.begin(), per_comparison.end());
   char table[512];
-  std::snprintf(
-      table, sizeof(table),
-      "env,rounds,pairs_per_round,mean_s,sd_s,min_s,max_s\n%s,%d,%d,%.3f,%.3f,%.3f,%.3f\n",
-      config->env.name.c_str(), d.n, args.pairs, d.mean, d.se * std::sqrt(static_cast<double>(d.n)),
-      *lo, *hi);
+  std::snprintf(table, sizeof(table), "%s\n%s,%d,%d,%.3f,%.3f,%.3f,%.3f\n", kComparisonTableHeader,
+                config->env.name.c_str(), d.n, args.pairs, d.mean,
+                d.se * std::sqrt(static_cast<double>(d.n)), *lo, *hi);
   if (Status s = ReplaceFile(args.out + "/compare_table.csv", table); !s.ok()) {
     return Fail("human-time", s);
   }

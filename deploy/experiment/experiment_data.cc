@@ -5,20 +5,17 @@
 
 #include "core/files.h"
 #include "deploy/experiment/break_even.h"
+#include "deploy/experiment/experiment_results.h"
 #include "deploy/run/csv_table.h"
 
 namespace clrvis::cli {
 namespace {
 
-constexpr const char* kResultsHeader =
-    "method,env,seed,round,human_seconds,env_steps,oracle_return,heldout_agreement,"
-    "heldout_agreement_top";
 // jobs.csv of `dir`, if it has one, every row checked
 Status ReadJobTimes(const std::string& dir, std::vector<ExperimentData::JobTime>* out) {
   const std::string path = dir + "/jobs.csv";
   if (!PathExists(path)) return Status::Ok();
-  CLRVIS_ASSIGN_OR_RETURN(const CsvTable table,
-                          ReadCsvWithHeader(path, "job,method,seed,host,seconds"));
+  CLRVIS_ASSIGN_OR_RETURN(const CsvTable table, ReadCsvWithHeader(path, kJobsCsvHeader));
   for (size_t k = 1; k < table.size(); ++k) {
     const std::vector<std::string>& f = table[k];
     const std::string where = path + ":" + std::to_string(k + 1) + ": ";
@@ -72,7 +69,7 @@ Status ReadBreakEven(const std::string& dir, std::vector<std::vector<std::string
 StatusOr<ExperimentData> ReadExperimentData(const std::string& dir) {
   const std::string path = dir + "/results.csv";
   if (!PathExists(path)) return NotFound(path + ": no such file (an experiment's results)");
-  CLRVIS_ASSIGN_OR_RETURN(const CsvTable table, ReadCsvWithHeader(path, kResultsHeader));
+  CLRVIS_ASSIGN_OR_RETURN(const CsvTable table, ReadCsvWithHeader(path, kResultsCsvHeader));
   ExperimentData e;
   const size_t slash = dir.find_last_not_of('/');
   const std::string trimmed = dir.substr(0, slash + 1);

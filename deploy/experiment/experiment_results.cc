@@ -94,9 +94,7 @@ size_t CsvRows(const std::string& path) {
 }
 
 Status WriteResults(const std::string& dir, const std::string& env, const std::vector<Row>& rows) {
-  std::string csv =
-      "method,env,seed,round,human_seconds,env_steps,oracle_return,heldout_agreement,"
-      "heldout_agreement_top\n";
+  std::string csv = std::string(kResultsCsvHeader) + "\n";
   char line[256];
   for (const Row& r : rows) {
     std::snprintf(line, sizeof(line), "%s,%s,%d,%d,%.3f,%.0f,%.6g,%.4f,%.4f\n",

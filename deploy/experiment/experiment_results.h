@@ -31,6 +31,14 @@ std::vector<Row> ReadJobRows(const JobSpec& job);
 // The number of rows of a CSV file without its header (rounds a job has done so far).
 size_t CsvRows(const std::string& path);
 
+// The headers of results.csv and of jobs.csv (each finished job's seconds and host:
+// deploy/cli/experiment_outputs.h), as written and as `clrvis tables` reads them back
+// (experiment_data.h).
+constexpr const char* kResultsCsvHeader =
+    "method,env,seed,round,human_seconds,env_steps,oracle_return,heldout_agreement,"
+    "heldout_agreement_top";
+constexpr const char* kJobsCsvHeader = "job,method,seed,host,seconds";
+
 Status WriteResults(const std::string& dir, const std::string& env, const std::vector<Row>& rows);
 Status WriteSummary(const std::string& dir, const Summary& summary);
 // oracle_line.csv, methods.txt and seeds.csv (every run's curve: method, seed, round,

@@ -11,10 +11,6 @@
 namespace clrvis::cli {
 namespace {
 
-constexpr const char* kRankingHeader =
-    "env,ranked_clusters,rankings,mean_s,sd_s,median_s,min_s,max_s";
-constexpr const char* kComparisonHeader = "env,rounds,pairs_per_round,mean_s,sd_s,min_s,max_s";
-
 // the rows of `path` (checked against `header`): env, a whole number in [1, 1e6] (column 1; M
 // or rounds), the count (column 2 for rankings, 1 for comparisons), mean and s.d. (columns 3,
 // 4), every field of a number a finite number >= 0
@@ -65,9 +61,10 @@ StatusOr<HumanTimeData> ReadHumanTimeData(const std::string& dir) {
   if (!PathExists(dir + "/table.csv")) {
     return NotFound(dir + "/table.csv: no such file (a human-time folder's rankings)");
   }
-  CLRVIS_RETURN_IF_ERROR(ReadSeconds(dir + "/table.csv", kRankingHeader, true, &h));
+  CLRVIS_RETURN_IF_ERROR(ReadSeconds(dir + "/table.csv", kRankingTableHeader, true, &h));
   if (PathExists(dir + "/compare_table.csv")) {
-    CLRVIS_RETURN_IF_ERROR(ReadSeconds(dir + "/compare_table.csv", kComparisonHeader, false, &h));
+    CLRVIS_RETURN_IF_ERROR(
+        ReadSeconds(dir + "/compare_table.csv", kComparisonTableHeader, false, &h));
   }
   return h;
 }

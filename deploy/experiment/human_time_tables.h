@@ -12,6 +12,12 @@
 
 namespace clrvis::cli {
 
+// The headers of `clrvis human-time`'s table.csv (a row per env and M) and compare_table.csv (a
+// row per env), as written (deploy/cli/cmd_human_time.cc, human_time_compare.cc) and read back.
+constexpr const char* kRankingTableHeader =
+    "env,ranked_clusters,rankings,mean_s,sd_s,median_s,min_s,max_s";
+constexpr const char* kComparisonTableHeader = "env,rounds,pairs_per_round,mean_s,sd_s,min_s,max_s";
+
 struct HumanTimeData {
   std::string name;  // the folder's name ("human_time")
   struct Seconds {

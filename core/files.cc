@@ -156,6 +156,11 @@ std::string Absolute(const std::string& path) {
   return std::string(::getcwd(cwd, sizeof(cwd)) ? cwd : ".") + "/" + path;
 }
 
+std::string LastPathPart(const std::string& path) {
+  const std::string trimmed = path.substr(0, path.find_last_not_of('/') + 1);
+  return trimmed.substr(trimmed.find_last_of('/') + 1);
+}
+
 std::string ParentFolder(const std::string& path) {
   const size_t slash = path.find_last_of('/');
   if (slash == std::string::npos) return ".";

@@ -46,6 +46,8 @@ std::string Absolute(const std::string& path);
 
 // The folder part of `path` ("a/b" of "a/b/c", "." of "c").
 std::string ParentFolder(const std::string& path);
+// Its last part, trailing slashes ignored ("c" of "a/b/c" and of "a/b/c/").
+std::string LastPathPart(const std::string& path);
 
 // Whether something exists at `path`.
 bool PathExists(const std::string& path);

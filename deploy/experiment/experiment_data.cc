@@ -71,9 +71,7 @@ StatusOr<ExperimentData> ReadExperimentData(const std::string& dir) {
   if (!PathExists(path)) return NotFound(path + ": no such file (an experiment's results)");
   CLRVIS_ASSIGN_OR_RETURN(const CsvTable table, ReadCsvWithHeader(path, kResultsCsvHeader));
   ExperimentData e;
-  const size_t slash = dir.find_last_not_of('/');
-  const std::string trimmed = dir.substr(0, slash + 1);
-  e.name = trimmed.substr(trimmed.find_last_of('/') + 1);
+  e.name = LastPathPart(dir);
   for (size_t k = 1; k < table.size(); ++k) {
     const std::vector<std::string>& f = table[k];
     const std::string where = path + ":" + std::to_string(k + 1) + ": ";

@@ -55,9 +55,7 @@ bool IsHumanTimeFolder(const std::string& dir) {
 
 StatusOr<HumanTimeData> ReadHumanTimeData(const std::string& dir) {
   HumanTimeData h;
-  const size_t slash = dir.find_last_not_of('/');
-  const std::string trimmed = dir.substr(0, slash + 1);
-  h.name = trimmed.substr(trimmed.find_last_of('/') + 1);
+  h.name = LastPathPart(dir);
   if (!PathExists(dir + "/table.csv")) {
     return NotFound(dir + "/table.csv: no such file (a human-time folder's rankings)");
   }

@@ -40,6 +40,7 @@ TEST_F(HumanTimeTablesTest, SecondsARankingByMAndAComparison) {
   auto h = ReadHumanTimeData(dir_);
   ASSERT_TRUE(h.ok()) << h.status().ToString();
   EXPECT_EQ(h->name, "human_time");
+  EXPECT_EQ(ReadHumanTimeData(dir_ + "/")->name, "human_time");  // a folder named with its slash
   EXPECT_EQ(h->ranking.at("reacher").at(12).mean, 243.8);
   EXPECT_EQ(h->ranking.at("reacher").at(12).n, 3);
   const std::string t = HumanTimeTable({*h});

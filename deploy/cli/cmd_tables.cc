@@ -1,11 +1,9 @@
 // `clrvis tables [DIR...] [--readme FILE [--check] [--quotes-in TEXT...]]`: the tables of the
 // experiments' results (deploy/experiment/results_tables.h) as Markdown on stdout; with --readme,
 // written into FILE between its markers (the folders those name, beside FILE, unless DIRs are
-// given), or with
-// --check only compared: exit 1, naming the first line that differs, when FILE is not what its
-// data make. Either way exit 1, naming each, when FILE's prose quotes a "mean ± s.e.", an
-// interval or a "p = X" that no generated table holds (or a --quotes-in TEXT does)
-// (deploy/experiment/quoted_numbers.h).
+// given), or with --check only compared: exit 1, naming the first line that differs, when FILE
+// is not what its data make. Either way exit 1, naming each, when FILE's prose (or a --quotes-in
+// TEXT) quotes a number no generated table holds (deploy/experiment/quoted_numbers.h).
 #include <cstdio>
 
 #include "core/files.h"

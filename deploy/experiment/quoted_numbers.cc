@@ -162,6 +162,12 @@ std::vector<Quote> TablesIn(const std::string& text, std::pair<size_t, size_t> s
   return tables;
 }
 
+// the 1-based line of text[at]
+size_t LineOf(const std::string& text, size_t at) {
+  return 1 + static_cast<size_t>(
+                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+}
+
 // the quotes of `readme`'s prose (outside `block`, which may be {npos, npos}, and outside the
 // unchecked regions) that none of `tables` rounds to
 StatusOr<std::vector<UnquotedNumber>> Unquoted(const std::string& readme,
@@ -170,62 +176,50 @@ StatusOr<std::vector<UnquotedNumber>> Unquoted(const std::string& readme,
   // the prose: outside the block and the unchecked regions
   std::vector<std::pair<size_t, size_t>> prose;
   size_t from = 0;
-  auto line_of = [&readme](size_t at) {
-    return "line " +
-           std::to_string(1 + std::count(readme.begin(),
-                                         readme.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  auto error = [&readme](size_t at, const std::string& what) {
+    return InvalidArgument("line " + std::to_string(LineOf(readme, at)) + ": " + what);
   };
   for (size_t at = readme.find(kUncheckedBegin); at != std::string::npos;
-       at = readme.find(kUncheckedBegin, at + 1)) {
+       at = readme.find(kUncheckedBegin, from)) {
     const size_t reason_end = readme.find("-->", at);
     const size_t end = readme.find(kUncheckedEnd, at);
     const size_t next = readme.find(kUncheckedBegin, at + 1);
     if (reason_end == std::string::npos || end == std::string::npos ||
         (next != std::string::npos && next < end)) {
-      return InvalidArgument(line_of(at) + ": an unchecked region without its '" +
-                             std::string(kUncheckedEnd) + "' (or one inside another)");
+      return error(at, "an unchecked region without its '" + std::string(kUncheckedEnd) +
+                           "' (or one inside another)");
     }
-    const std::string reason = readme.substr(at + std::string(kUncheckedBegin).size(),
-                                             reason_end - at - std::string(kUncheckedBegin).size());
-    if (reason.find_first_not_of(" \n") == std::string::npos) {
-      return InvalidArgument(line_of(at) +
-                             ": an unchecked region must say where its numbers "
-                             "come from");
+    const size_t reason_at = at + std::string(kUncheckedBegin).size();
+    if (readme.substr(reason_at, reason_end - reason_at).find_first_not_of(" \n") ==
+        std::string::npos) {
+      return error(at, "an unchecked region must say where its numbers come from");
     }
     if (at < block.second && end > block.first) {
-      return InvalidArgument(line_of(at) + ": an unchecked region across the generated tables");
+      return error(at, "an unchecked region across the generated tables");
     }
-    if (at < from) return InvalidArgument(line_of(at) + ": unchecked regions out of order");
     prose.emplace_back(from, at);
     from = end + std::string(kUncheckedEnd).size();
   }
-  if (readme.find(kUncheckedEnd, from) != std::string::npos) {
-    return InvalidArgument(line_of(readme.find(kUncheckedEnd, from)) + ": a '" +
-                           std::string(kUncheckedEnd) + "' without its beginning");
+  if (const size_t end = readme.find(kUncheckedEnd, from); end != std::string::npos) {
+    return error(end, "a '" + std::string(kUncheckedEnd) + "' without its beginning");
   }
   prose.emplace_back(from, readme.size());
   std::vector<Quote> written;
   for (const auto& [a, b] : prose) {
-    // the generated block is not prose
-    if (a < block.first && b > block.second) {
-      for (auto& q : QuotesIn(readme, a, block.first)) written.push_back(std::move(q));
+    // the generated block is not prose (no unchecked region crosses it: one holds it whole)
+    const bool holds_block = a < block.first && b > block.second;
+    for (auto& q : QuotesIn(readme, a, holds_block ? block.first : b))
+      written.push_back(std::move(q));
+    if (holds_block) {
       for (auto& q : QuotesIn(readme, block.second, b)) written.push_back(std::move(q));
-    } else {
-      for (auto& q : QuotesIn(readme, a, b)) written.push_back(std::move(q));
     }
   }
   std::sort(written.begin(), written.end(),
             [](const Quote& x, const Quote& y) { return x.at < y.at; });
   std::vector<UnquotedNumber> unquoted;
   for (const Quote& q : written) {
-    bool found = false;
-    for (const Quote& t : tables) found = found || Quotes(q, t);
-    if (!found) {
-      unquoted.push_back(
-          {static_cast<size_t>(1 + std::count(readme.begin(),
-                                              readme.begin() + static_cast<std::ptrdiff_t>(q.at),
-                                              '\n')),
-           q.text});
+    if (std::none_of(tables.begin(), tables.end(), [&q](const Quote& t) { return Quotes(q, t); })) {
+      unquoted.push_back({LineOf(readme, q.at), q.text});
     }
   }
   return unquoted;

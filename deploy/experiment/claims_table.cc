@@ -37,9 +37,7 @@ std::string H1Row(const ExperimentData& e, const PaperClaims& paper, const std::
   const MethodComparison c =
       CompareAtEqualTime(e.rows, ExperimentMethod::Clrvis(), ExperimentMethod::Drlhp());
   if (!c.comparable()) return "";
-  const MethodComparison reverse =
-      CompareAtEqualTime(e.rows, ExperimentMethod::Drlhp(), ExperimentMethod::Clrvis());
-  const bool better = c.paired_holds(), worse = reverse.paired_holds();
+  const bool better = c.paired_holds(), worse = c.paired_reversed();
   const char* here = better ? "CLRVis better at 95%" : worse ? "DRLHP better at 95%" : "even";
   const char* verdict = paper.h1_better ? (better ? "reproduced" : "not reproduced")
                                         : (!better && !worse ? "reproduced" : "not reproduced");

@@ -71,6 +71,10 @@ TEST(ClaimsTableTest, EachClaimByItsRule) {
             std::string::npos)
       << both;
   EXPECT_NE(both.find("| reacher-modelled: CLRVis better at 95%;"), std::string::npos) << both;
+  // DRLHP ahead on every seed: the other way round at 95%
+  const std::string behind = ClaimsTable({ShortTerm("reacher", -1.0, 0.05, 0.01)});
+  EXPECT_NE(behind.find("| reacher: DRLHP better at 95%;"), std::string::npos) << behind;
+  EXPECT_NE(behind.find("ahead on 0 of 4 seeds | not reproduced |"), std::string::npos) << behind;
   // an env the paper did not run, or a folder that is not the short-term one: no claim
   ExperimentData other = ShortTerm("ant", 1.0, 0.05, 0.01);
   EXPECT_EQ(ClaimsTable({other}), "");

@@ -33,6 +33,10 @@ struct MethodComparison {
   bool paired_holds() const {
     return paired_diff.valid && paired.valid && paired_diff.low > 0 && paired.p_greater < 0.05;
   }
+  // the other way round: b better than a at 95%, paired
+  bool paired_reversed() const {
+    return paired_diff.valid && paired.valid && paired_diff.high < 0 && paired.p_greater > 0.95;
+  }
 };
 
 // a against b from the experiment's rows; not comparable() when one has no rows or they share

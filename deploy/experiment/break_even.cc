@@ -17,16 +17,8 @@ using Kind = ExperimentMethod::Kind;
 
 // Each seed's return after its last round, in seed order.
 std::vector<double> Finals(const std::vector<Row>& rows, const ExperimentMethod& method) {
-  std::map<int, std::pair<int, double>> last;  // seed -> (round, return)
-  for (const Row& r : rows) {
-    if (!(r.method == method) || r.round == kBeforeFeedback || !std::isfinite(r.oracle_return)) {
-      continue;
-    }
-    auto it = last.find(r.seed);
-    if (it == last.end() || r.round > it->second.first) last[r.seed] = {r.round, r.oracle_return};
-  }
   std::vector<double> out;
-  for (const auto& [seed, v] : last) out.push_back(v.second);
+  for (const auto& [seed, last] : LastRounds(rows, method)) out.push_back(last.oracle_return);
   return out;
 }
 

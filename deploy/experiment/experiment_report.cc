@@ -11,6 +11,18 @@
 namespace clrvis::cli {
 
 // per method, per round: means over the seeds that have it
+std::map<int, Row> LastRounds(const std::vector<Row>& rows, const ExperimentMethod& method) {
+  std::map<int, Row> last;
+  for (const Row& r : rows) {
+    if (!(r.method == method) || r.round == kBeforeFeedback || !std::isfinite(r.oracle_return)) {
+      continue;
+    }
+    const auto [it, fresh] = last.try_emplace(r.seed, r);
+    if (!fresh && r.round > it->second.round) it->second = r;
+  }
+  return last;
+}
+
 Summary Summarise(const std::vector<Row>& rows) {
   ByMethod<std::map<int, std::vector<const Row*>>> by;
   for (const Row& r : rows) by[r.method][r.round].push_back(&r);

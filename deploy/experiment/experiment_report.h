@@ -40,6 +40,10 @@ using Summary = ByMethod<std::map<int, Point>>;
 
 Summary Summarise(const std::vector<Row>& rows);
 
+// seed -> the row of `method`'s last round (the initial policy's and rows without a finite
+// return left out): each seed's final return
+std::map<int, Row> LastRounds(const std::vector<Row>& rows, const ExperimentMethod& method);
+
 // When a method's mean return first reaches a target: the human seconds (NaN: never), and
 // whether that is its first round, when all that is known is that it took at most that long.
 struct Reach {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace clrvis::cli {
@@ -14,32 +15,24 @@ bool LongTerm(const ExperimentMethod& m) {
 }  // namespace
 
 std::vector<H2Comparison> H2Comparisons(const ExperimentData& e) {
-  // method -> seed -> (last round, its return, its human seconds)
-  struct Last {
-    int round = -2;
-    double value = 0, seconds = 0;
-  };
-  std::map<ExperimentMethod, std::map<int, Last>> last;
-  for (const Row& row : e.rows) {
-    if (!LongTerm(row.method)) continue;
-    Last& l = last[row.method][row.seed];
-    if (row.round > l.round) l = {row.round, row.oracle_return, row.human_seconds};
-  }
   std::vector<H2Comparison> out;
-  const auto clrvis = last.find(ExperimentMethod::Clrvis());
-  if (clrvis == last.end()) return out;
-  for (const auto& [method, by_seed] : last) {
-    if (method.drlhp_total == 0) continue;
+  const std::map<int, Row> clrvis = LastRounds(e.rows, ExperimentMethod::Clrvis());
+  if (clrvis.empty()) return out;
+  std::set<ExperimentMethod> budgets;  // in the methods' order: by budget
+  for (const Row& row : e.rows) {
+    if (row.method.drlhp_total > 0) budgets.insert(row.method);
+  }
+  for (const ExperimentMethod& method : budgets) {
     H2Comparison c;
     c.drlhp = method;
     std::vector<double> seconds, clrvis_seconds;
-    for (const auto& [seed, l] : by_seed) {
-      const auto other = clrvis->second.find(seed);
-      if (other == clrvis->second.end()) continue;
-      c.finals.at.push_back(l.value);
-      c.finals.from.push_back(other->second.value);
-      seconds.push_back(l.seconds);
-      clrvis_seconds.push_back(other->second.seconds);
+    for (const auto& [seed, last] : LastRounds(e.rows, method)) {
+      const auto other = clrvis.find(seed);
+      if (other == clrvis.end()) continue;
+      c.finals.at.push_back(last.oracle_return);
+      c.finals.from.push_back(other->second.oracle_return);
+      seconds.push_back(last.human_seconds);
+      clrvis_seconds.push_back(other->second.human_seconds);
     }
     if (c.finals.at.size() < 2) continue;
     c.drlhp_seconds = DescribeSample(seconds).mean;

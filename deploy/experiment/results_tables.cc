@@ -249,12 +249,6 @@ std::string FinalReturnsTable(const std::vector<ExperimentData>& experiments) {
        "| experiment | method | seeds | rounds | human seconds | env steps | final oracle return "
        "(mean ± s.e.) | median | by seed |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const ExperimentData& e : experiments) {
-    // method -> seed -> (its last round, the return there)
-    std::map<ExperimentMethod, std::map<int, std::pair<int, double>>> by_seed;
-    for (const Row& row : e.rows) {
-      auto [at, fresh] = by_seed[row.method].try_emplace(row.seed, row.round, row.oracle_return);
-      if (!fresh && row.round > at->second.first) at->second = {row.round, row.oracle_return};
-    }
     for (const auto& [method, points] : Summarise(e.rows)) {
       if (points.empty()) continue;
       const Point& last = points.rbegin()->second;
@@ -262,9 +256,9 @@ std::string FinalReturnsTable(const std::vector<ExperimentData>& experiments) {
       const size_t rounds = points.size() - points.count(kBeforeFeedback);
       std::vector<double> finals;
       std::string seeds;
-      for (const auto& [seed, l] : by_seed[method]) {
-        finals.push_back(l.second);
-        seeds += (seeds.empty() ? "" : ", ") + Format("%.4g", l.second);
+      for (const auto& [seed, last_row] : LastRounds(e.rows, method)) {
+        finals.push_back(last_row.oracle_return);
+        seeds += (seeds.empty() ? "" : ", ") + Format("%.4g", last_row.oracle_return);
       }
       r << "| " << e.name << " | " << method.Name() << " | " << last.n << " | "
         << (oracle ? "-" : std::to_string(rounds)) << " | "

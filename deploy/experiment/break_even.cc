@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <random>
 #include <sstream>
 
 #include "core/files.h"
 #include "deploy/experiment/experiment_stats.h"
+#include "deploy/experiment/human_time_tables.h"
 
 namespace clrvis::cli {
 namespace {
@@ -175,38 +175,17 @@ BreakEven AnalyseBreakEven(const std::vector<Row>& rows,
 
 StatusOr<std::map<int, double>> ReadRankingSeconds(const std::string& table,
                                                    const std::string& env) {
-  CLRVIS_ASSIGN_OR_RETURN(const std::string text, ReadFileUpTo(table, 1 << 20));
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("env,ranked_clusters,rankings,mean_s", 0) != 0) {
-    return InvalidArgument(table +
-                           ": line 1: expected the header of `clrvis human-time`'s "
-                           "table.csv (env,ranked_clusters,rankings,mean_s,...)");
-  }
+  CLRVIS_ASSIGN_OR_RETURN(const auto by_env, ReadRankingTable(table));
+  const auto rows = by_env.find(env);
+  if (rows == by_env.end()) return InvalidArgument(table + ": no row for env '" + env + "'");
   std::map<int, double> out;
-  for (int n = 2; std::getline(in, line); ++n) {
-    std::vector<std::string> cells;
-    std::stringstream s(line);
-    for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
-    char* end = nullptr;
-    if (cells.size() < 4) {
-      return InvalidArgument(table + ": line " + std::to_string(n) + ": expected 4 or more fields");
+  for (const auto& [m, seconds] : rows->second) {
+    if (m > 1000 || !(seconds.mean > 0)) {
+      return InvalidArgument(table + ": " + env + " at M = " + std::to_string(m) +
+                             ": expected M in [1, 1000] and a positive mean_s");
     }
-    if (cells[0] != env) continue;
-    const long m = std::strtol(cells[1].c_str(), &end, 10);
-    if (*end != '\0' || m < 1 || m > 1000) {
-      return InvalidArgument(table + ": line " + std::to_string(n) +
-                             ": ranked_clusters must be a whole number in [1, 1000]");
-    }
-    const double seconds = std::strtod(cells[3].c_str(), &end);
-    if (*end != '\0' || !std::isfinite(seconds) || seconds <= 0) {
-      return InvalidArgument(table + ": line " + std::to_string(n) +
-                             ": mean_s must be a positive number");
-    }
-    out[static_cast<int>(m)] = seconds;
+    out[m] = seconds.mean;
   }
-  if (out.empty()) return InvalidArgument(table + ": no row for env '" + env + "'");
   return out;
 }
 

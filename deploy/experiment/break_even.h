@@ -69,7 +69,8 @@ BreakEven AnalyseBreakEven(const std::vector<Row>& rows,
                            const std::map<int, double>& modelled_seconds,
                            double seconds_per_comparison, int resamples = 2000, uint64_t seed = 0);
 
-// The seconds per ranking by M for `env` from `clrvis human-time`'s table.csv (mean_s).
+// The seconds per ranking by M for `env` from `clrvis human-time`'s table.csv (mean_s), read
+// strictly (ReadRankingTable); every M in [1, 1000], every mean positive.
 StatusOr<std::map<int, double>> ReadRankingSeconds(const std::string& table,
                                                    const std::string& env);
 

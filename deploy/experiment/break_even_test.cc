@@ -129,12 +129,20 @@ TEST(BreakEvenTest, TheHumanTimeTableIsReadByEnv) {
   EXPECT_EQ(seconds->size(), 2u);
   EXPECT_DOUBLE_EQ(seconds->at(4), 120.5);
   EXPECT_FALSE(ReadRankingSeconds(path, "hopper").ok());
-  std::ofstream(path) << "env,ranked_clusters,rankings,mean_s\nreacher,four,3,1\n";
+  const std::string header = "env,ranked_clusters,rankings,mean_s,sd_s,median_s,min_s,max_s\n";
+  std::ofstream(path) << header << "reacher,four,3,1,1,1,1,1\n";
   auto bad = ReadRankingSeconds(path, "reacher");
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.status().message().find("line 2: ranked_clusters"), std::string::npos);
-  std::ofstream(path) << "state_id,x\n";
-  EXPECT_NE(ReadRankingSeconds(path, "reacher").status().message().find("line 1"),
+  EXPECT_NE(bad.status().message().find(":2: field 'ranked_clusters'"), std::string::npos)
+      << bad.status().ToString();
+  std::ofstream(path) << header << "reacher,4,3,0,0,0,0,0\n";
+  EXPECT_NE(ReadRankingSeconds(path, "reacher").status().message().find("positive mean_s"),
+            std::string::npos);
+  std::ofstream(path) << header << "reacher,4,3,1,1,1,1,1\nreacher,4,3,2,1,1,1,1\n";
+  EXPECT_NE(ReadRankingSeconds(path, "reacher").status().message().find("a second row"),
+            std::string::npos);
+  std::ofstream(path) << "env,ranked_clusters,rankings,mean_s\nreacher,4,3,1\n";
+  EXPECT_NE(ReadRankingSeconds(path, "reacher").status().message().find(":1: expected the header"),
             std::string::npos);
 }
 

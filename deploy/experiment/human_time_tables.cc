@@ -67,6 +67,13 @@ StatusOr<HumanTimeData> ReadHumanTimeData(const std::string& dir) {
   return h;
 }
 
+StatusOr<std::map<std::string, std::map<int, HumanTimeData::Seconds>>> ReadRankingTable(
+    const std::string& path) {
+  HumanTimeData h;
+  CLRVIS_RETURN_IF_ERROR(ReadSeconds(path, kRankingTableHeader, true, &h));
+  return h.ranking;
+}
+
 std::string HumanTimeTable(const std::vector<HumanTimeData>& folders) {
   std::ostringstream r;
   for (const HumanTimeData& h : folders) {

@@ -32,6 +32,9 @@ struct HumanTimeData {
 bool IsHumanTimeFolder(const std::string& dir);
 // its table.csv and compare_table.csv, every row checked; the error names file, line and field
 StatusOr<HumanTimeData> ReadHumanTimeData(const std::string& dir);
+// a table.csv alone (env -> M -> seconds a ranking), read as ReadHumanTimeData reads it
+StatusOr<std::map<std::string, std::map<int, HumanTimeData::Seconds>>> ReadRankingTable(
+    const std::string& path);
 // "" without any folder
 std::string HumanTimeTable(const std::vector<HumanTimeData>& folders);
 

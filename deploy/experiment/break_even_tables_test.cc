@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "deploy/experiment/break_even.h"
+#include "deploy/experiment/rows_for_tests.h"
 
 namespace clrvis::cli {
 namespace {
@@ -21,13 +22,9 @@ ExperimentData Sweep(const std::string& name, std::vector<int> seeds,
       for (const ExperimentMethod& m :
            {ExperimentMethod::Clrvis(4), ExperimentMethod::Clrvis(6), ExperimentMethod::Clrvis(8),
             ExperimentMethod::DrlhpPerRound(10), ExperimentMethod::DrlhpPerRound(100)}) {
-        Row r;
-        r.method = m;
-        r.seed = seed;
-        r.round = round;
-        r.human_seconds = (round + 1) * (m.drlhp_per_round > 0 ? 3.0 * m.drlhp_per_round : 150.0);
-        r.oracle_return = -m.drlhp_per_round / 10.0 - m.ranked_clusters - seed - round;
-        e.rows.push_back(r);
+        e.rows.push_back(ReturnRow(
+            m, seed, round, (round + 1) * (m.drlhp_per_round > 0 ? 3.0 * m.drlhp_per_round : 150.0),
+            -m.drlhp_per_round / 10.0 - m.ranked_clusters - seed - round));
       }
     }
   }

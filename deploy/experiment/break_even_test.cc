@@ -10,6 +10,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "deploy/experiment/rows_for_tests.h"
+
 namespace clrvis::cli {
 namespace {
 
@@ -37,13 +39,8 @@ std::vector<Row> Rows(double spread) {
   std::vector<Row> rows;
   auto add = [&rows](ExperimentMethod m, int seed, double final_return) {
     for (int round = -1; round < 3; ++round) {
-      Row r;
-      r.method = m;
-      r.seed = seed;
-      r.round = round;
       // the last round's return is the final one; earlier rounds are lower
-      r.oracle_return = round == 2 ? final_return : final_return - 1;
-      rows.push_back(r);
+      rows.push_back(ReturnRow(m, seed, round, 0, round == 2 ? final_return : final_return - 1));
     }
   };
   for (int seed = 0; seed < 5; ++seed) {

@@ -5,6 +5,8 @@
 
 #include <tuple>
 
+#include "deploy/experiment/rows_for_tests.h"
+
 namespace clrvis::cli {
 namespace {
 
@@ -20,13 +22,8 @@ ExperimentData ShortTerm(const std::string& env, double ahead, double rise, doub
     for (int round = kBeforeFeedback; round < 3; ++round) {
       for (const auto& [method, lead, spread] : {std::tuple{ExperimentMethod::Clrvis(), ahead, 1.0},
                                                  {ExperimentMethod::Drlhp(), 0.0, 0.5}}) {
-        Row r;
-        r.method = method;
-        r.seed = seed;
-        r.round = round;
-        r.human_seconds = round < 0 ? 0 : 75.0 * (round + 1);
-        r.oracle_return = round < 0 ? -4 : -3 + round + lead + spread * noise;
-        e.rows.push_back(r);
+        e.rows.push_back(ReturnRow(method, seed, round, round < 0 ? 0 : 75.0 * (round + 1),
+                                   round < 0 ? -4 : -3 + round + lead + spread * noise));
       }
     }
     for (int round = 0; round < 6; ++round) {
@@ -93,13 +90,7 @@ ExperimentData LongTerm(double drlhp_lead) {
   for (int seed = 0; seed < 4; ++seed) {
     const double noise = 0.1 * ((seed * 7) % 5 - 2);
     auto add = [&](const ExperimentMethod& m, int round, double seconds, double value) {
-      Row r;
-      r.method = m;
-      r.seed = seed;
-      r.round = round;
-      r.human_seconds = seconds;
-      r.oracle_return = value;
-      e.rows.push_back(r);
+      e.rows.push_back(ReturnRow(m, seed, round, seconds, value));
     };
     for (int round = kBeforeFeedback; round < 3; ++round) {
       add(ExperimentMethod::Clrvis(), round, round < 0 ? 0 : 100.0 * (round + 1),

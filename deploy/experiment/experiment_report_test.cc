@@ -9,19 +9,16 @@
 #include <string>
 #include <vector>
 
+#include "deploy/experiment/rows_for_tests.h"
+
 namespace clrvis::cli {
 namespace {
 
 ExperimentMethod M(const std::string& name) { return *ExperimentMethod::Parse(name); }
 
 Row R(const std::string& method, int seed, int round, double human, double ret) {
-  Row r;
-  r.method = M(method);
-  r.seed = seed;
-  r.round = round;
-  r.human_seconds = human;
+  Row r = ReturnRow(M(method), seed, round, human, ret);
   r.env_steps = 1000.0 * (round + 1);
-  r.oracle_return = ret;
   return r;
 }
 

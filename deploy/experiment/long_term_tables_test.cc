@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "deploy/experiment/rows_for_tests.h"
+
 namespace clrvis::cli {
 namespace {
 
@@ -15,13 +17,7 @@ ExperimentData LongTerm() {
   for (int seed = 0; seed < 4; ++seed) {
     const double noise = 0.1 * ((seed * 7) % 5 - 2);
     auto add = [&](const ExperimentMethod& m, int round, double seconds, double value) {
-      Row r;
-      r.method = m;
-      r.seed = seed;
-      r.round = round;
-      r.human_seconds = seconds;
-      r.oracle_return = value;
-      e.rows.push_back(r);
+      e.rows.push_back(ReturnRow(m, seed, round, seconds, value));
     };
     for (int round = kBeforeFeedback; round < 3; ++round) {
       add(ExperimentMethod::Clrvis(), round, 100.0 * (round + 1), -3 + round + noise);

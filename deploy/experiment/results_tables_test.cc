@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "deploy/experiment/experiment_results.h"
+#include "deploy/experiment/rows_for_tests.h"
 
 namespace clrvis::cli {
 namespace {
@@ -30,13 +31,9 @@ class ResultsTablesTest : public ::testing::Test {
         for (const auto& [method, ahead] : {std::pair{ExperimentMethod::Clrvis(), 1.0},
                                             {ExperimentMethod::Drlhp(), 0.0},
                                             {ExperimentMethod::Oracle(), 2.0}}) {
-          Row r;
-          r.method = method;
-          r.seed = seed;
-          r.round = round;
-          r.human_seconds = round < 0 ? 0 : 75.0 * (round + 1);
+          Row r = ReturnRow(method, seed, round, round < 0 ? 0 : 75.0 * (round + 1),
+                            round < 0 ? -4 : -3 + round + ahead + noise * (ahead > 0 ? 1 : -1));
           r.env_steps = 1000.0 * (round + 1);
-          r.oracle_return = round < 0 ? -4 : -3 + round + ahead + noise * (ahead > 0 ? 1 : -1);
           rows.push_back(r);
         }
       }
@@ -184,13 +181,8 @@ TEST(ResultsPlateauTest, WhetherClrvisStillRisesAtItsLastRounds) {
     e.env = "reacher";
     for (int seed = 0; seed < 4; ++seed) {
       for (int round = kBeforeFeedback; round < 8; ++round) {
-        Row r;
-        r.method = ExperimentMethod::Clrvis();
-        r.seed = seed;
-        r.round = round;
-        r.human_seconds = 100.0 * (round + 1);
-        r.oracle_return = slope * round + 0.1 * ((seed * round) % 3);
-        e.rows.push_back(r);
+        e.rows.push_back(ReturnRow(ExperimentMethod::Clrvis(), seed, round, 100.0 * (round + 1),
+                                   slope * round + 0.1 * ((seed * round) % 3)));
       }
     }
     return e;
@@ -218,13 +210,8 @@ TEST(ResultsRoundMeansTest, EveryVariantRoundByRound) {
        {ExperimentMethod::Clrvis(), ExperimentMethod::NoisyClrvis(20), ExperimentMethod::Drlhp()}) {
     for (int seed = 0; seed < 2; ++seed) {
       for (int round = kBeforeFeedback; round < 2; ++round) {
-        Row r;
-        r.method = m;
-        r.seed = seed;
-        r.round = round;
-        r.human_seconds = round < 0 ? 0 : 161.5 * (round + 1);
-        r.oracle_return = round + seed - (m.noise_percent > 0 ? 1 : 0);
-        e.rows.push_back(r);
+        e.rows.push_back(ReturnRow(m, seed, round, round < 0 ? 0 : 161.5 * (round + 1),
+                                   round + seed - (m.noise_percent > 0 ? 1 : 0)));
       }
     }
   }

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "deploy/experiment/rows_for_tests.h"
+
 namespace clrvis::cli {
 namespace {
 
@@ -15,21 +17,12 @@ std::vector<Row> Rows(int seeds, C clrvis, D drlhp) {
   for (int seed = 0; seed < seeds; ++seed) {
     for (int round = 0; round < 4; ++round) {
       for (const ExperimentMethod& m : {ExperimentMethod::Clrvis(), ExperimentMethod::Drlhp()}) {
-        Row r;
-        r.method = m;
-        r.seed = seed;
-        r.round = round;
-        r.human_seconds = 100.0 * (round + 1);
-        r.oracle_return =
-            m == ExperimentMethod::Clrvis() ? clrvis(seed, round) : drlhp(seed, round);
-        rows.push_back(r);
+        rows.push_back(
+            ReturnRow(m, seed, round, 100.0 * (round + 1),
+                      m == ExperimentMethod::Clrvis() ? clrvis(seed, round) : drlhp(seed, round)));
       }
     }
-    Row oracle;  // not part of a speed-up
-    oracle.method = ExperimentMethod::Oracle();
-    oracle.seed = seed;
-    oracle.oracle_return = 100;
-    rows.push_back(oracle);
+    rows.push_back(ReturnRow(ExperimentMethod::Oracle(), seed, 0, 0, 100));  // not in a speed-up
   }
   return rows;
 }

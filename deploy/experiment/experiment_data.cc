@@ -114,6 +114,10 @@ StatusOr<ExperimentData> ReadExperimentData(const std::string& dir) {
   CLRVIS_RETURN_IF_ERROR(ReadBreakEven(dir, &e.break_even));
   CLRVIS_ASSIGN_OR_RETURN(e.maps, ReadMapsCsv(dir, e.env));
   CLRVIS_RETURN_IF_ERROR(ReadJobTimes(dir, &e.job_times));
+  if (PathExists(dir + "/report.md")) {
+    CLRVIS_ASSIGN_OR_RETURN(const std::string report, ReadFileUpTo(dir + "/report.md", 1 << 20));
+    e.made_by = ParseReportProvenance(report);
+  }
   return e;
 }
 

@@ -24,11 +24,13 @@ struct ExperimentData {
     double seconds = 0;
   };
   std::vector<JobTime> job_times;  // jobs.csv; or empty
+  ReportProvenance made_by;        // what its report.md says made it; empty without one
 };
 
 // The folder's results.csv (every row checked: the header, a known method, numbers where
 // numbers belong, one env), break_even.csv, maps.csv (checked too, and of the same env) and
-// jobs.csv (checked) if it has them. The error names file, line and field.
+// jobs.csv (checked) if it has them, and what made it from its report.md (at most 1 MiB read).
+// The error names file, line and field.
 StatusOr<ExperimentData> ReadExperimentData(const std::string& dir);
 
 }  // namespace clrvis::cli

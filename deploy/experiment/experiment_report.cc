@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 #include <utility>
 
@@ -195,14 +196,20 @@ std::string NoiseSection(const std::vector<Row>& rows, const Summary& summary) {
 
 }  // namespace
 
+namespace {
+// Report's first paragraph, which ParseReportProvenance reads back
+constexpr const char* kMadeByPlan = "Made by `clrvis experiment` from plan `";
+constexpr const char* kMadeWith = " with ";
+constexpr const char* kMadeByEnd = " (where and how long each job ran: jobs.csv). ";
+}  // namespace
+
 std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const Summary& summary) {
   std::ostringstream r;
   char line[512];
   r << "# CLRVis against DRLHP on " << info.env << " (" << ExperimentModeTitle(info.mode) << ", "
     << info.seeds << " seeds)\n\n"
-    << "Made by `clrvis experiment` from plan `" << info.plan_digest.substr(0, 12) << "`"
-    << (info.build.empty() ? "" : " with " + info.build)
-    << " (where and how long each job ran: jobs.csv). "
+    << kMadeByPlan << info.plan_digest.substr(0, 12) << "`"
+    << (info.build.empty() ? "" : kMadeWith + info.build) << kMadeByEnd
     << "Mean oracle episode return over seeds (± standard error) after each round.\n\n"
     << "| method | rounds | human seconds | env steps | final oracle return |\n"
     << "|---|---|---|---|---|\n";
@@ -305,6 +312,22 @@ std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const S
     }
   }
   return r.str();
+}
+
+ReportProvenance ParseReportProvenance(const std::string& report) {
+  ReportProvenance p;
+  const size_t at = report.find(kMadeByPlan);
+  if (at == std::string::npos) return p;
+  const size_t plan = at + std::strlen(kMadeByPlan);
+  const size_t tick = report.find('`', plan);
+  const size_t end = report.find(kMadeByEnd, plan);
+  const size_t line = report.find('\n', plan);
+  if (tick == std::string::npos || end == std::string::npos || end > line || tick > end) return p;
+  const std::string with = report.substr(tick + 1, end - tick - 1);
+  if (!with.empty() && with.rfind(kMadeWith, 0) != 0) return p;
+  p.plan = report.substr(plan, tick - plan);
+  if (!with.empty()) p.build = with.substr(std::strlen(kMadeWith));
+  return p;
 }
 
 }  // namespace clrvis::cli

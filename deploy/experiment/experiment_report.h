@@ -91,4 +91,12 @@ struct ReportInfo {
 // The Markdown report: final returns, the speed-up tables and the reward model's agreement.
 std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const Summary& summary);
 
+// What made a report, read back from its first paragraph as Report writes it: the plan's digest
+// (its first 12 hex digits) and ReportInfo::build; both empty for a report that names neither
+// (one written before they were, or not by Report)
+struct ReportProvenance {
+  std::string plan, build;
+};
+ReportProvenance ParseReportProvenance(const std::string& report);
+
 }  // namespace clrvis::cli

@@ -222,6 +222,33 @@ TEST(ExperimentReportTest, TheAblationReportSaysWhichDesignChoiceHelps) {
   EXPECT_EQ(report.find("| clrvis | clrvis-contrastive |"), std::string::npos);  // not run
 }
 
+TEST(ExperimentReportTest, WhatMadeAReportIsReadBackFromIt) {
+  const std::vector<Row> rows = EqualTimeRows({{"clrvis", 1.0}, {"drlhp", 0.0}});
+  ReportInfo info;
+  info.env = "reacher";
+  info.plan_digest = "0123456789abcdef";
+  info.build = "commit 39ec3ae-dirty, gcc 12.2.0; Release, binary 4e8b4708";
+  ReportProvenance p = ParseReportProvenance(Report(info, rows, Summarise(rows)));
+  EXPECT_EQ(p.plan, "0123456789ab");
+  EXPECT_EQ(p.build, info.build);
+  info.build.clear();  // a report of no known build: its plan only
+  p = ParseReportProvenance(Report(info, rows, Summarise(rows)));
+  EXPECT_EQ(p.plan, "0123456789ab");
+  EXPECT_EQ(p.build, "");
+  // an older report's first paragraph, a cut-off one, one not by Report: nothing named
+  for (const std::string text :
+       {"Made by `clrvis experiment` (--jobs 2): its jobs ran for 6998 s in all.",
+        "Made by `clrvis experiment` from plan `0123456789ab` with commit 39ec3ae",
+        "Made by `clrvis experiment` from plan `0123456789ab` with commit 39ec3ae\n (where and "
+        "how long each job ran: jobs.csv). ",
+        "Made by `clrvis experiment` from plan `0123456789ab` by hand (where and how long each "
+        "job ran: jobs.csv). ",
+        ""}) {
+    p = ParseReportProvenance(text);
+    EXPECT_EQ(p.plan + p.build, "") << text;
+  }
+}
+
 TEST(ExperimentReportTest, TheNoiseReportGivesH1PerNoiseLevel) {
   const std::vector<Row> rows =
       EqualTimeRows({{"clrvis", 1.0}, {"clrvis-n10", 0.6}, {"clrvis-n30", -0.2}, {"drlhp", 0.0}});

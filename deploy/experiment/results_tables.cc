@@ -241,6 +241,39 @@ std::string TimeTable(const std::vector<ExperimentData>& experiments) {
   return any ? "\n### Machine time (jobs.csv)\n\n" + r.str() : "";
 }
 
+// The builds that made the folders, by their report.md: each build with the folders it made,
+// in the folders' order; the folders that name none (and the human-time folders, whose files
+// name no build) last.
+std::string BuildsTable(const std::vector<ExperimentData>& experiments,
+                        const std::vector<HumanTimeData>& human_time) {
+  std::vector<std::pair<std::string, std::string>>
+      builds;  // build -> its folders, first seen first
+  std::string unnamed;
+  for (const ExperimentData& e : experiments) {
+    if (e.made_by.build.empty()) {
+      unnamed += (unnamed.empty() ? "" : ", ") + e.name;
+      continue;
+    }
+    auto it = std::find_if(builds.begin(), builds.end(),
+                           [&e](const auto& b) { return b.first == e.made_by.build; });
+    if (it == builds.end()) it = builds.insert(builds.end(), {e.made_by.build, ""});
+    it->second += (it->second.empty() ? "" : ", ") + e.name;
+  }
+  for (const HumanTimeData& h : human_time) unnamed += (unnamed.empty() ? "" : ", ") + h.name;
+  if (builds.empty() && unnamed.empty()) return "";
+  std::ostringstream r;
+  r << "### The builds that made these folders\n\n"
+       "By each folder's report.md: the build that made every one of its jobs' results (commit "
+       "and flavour: compiler, flags, instruction sets; deploy/experiment/job_folder.h). "
+    << builds.size() << (builds.size() == 1 ? " build" : " builds") << " named"
+    << (unnamed.empty() ? "" : "; some folders name none") << ".\n\n"
+    << "| build | folders |\n|---|---|\n";
+  for (const auto& [build, folders] : builds) r << "| " << build << " | " << folders << " |\n";
+  if (!unnamed.empty()) r << "| (none named) | " << unnamed << " |\n";
+  r << "\n";
+  return r.str();
+}
+
 std::string FinalReturnsTable(const std::vector<ExperimentData>& experiments) {
   std::ostringstream r;
   r << "\n### Every method's final return\n\n"
@@ -280,12 +313,14 @@ std::string ResultsTables(const std::vector<ExperimentData>& experiments,
   for (const ExperimentData& e : experiments) folders += (folders.empty() ? "" : ", ") + e.name;
   return "Made by `clrvis tables` from " +
          (costs.empty() ? "" : "the table.csv and compare_table.csv of " + costs + " and ") +
-         "the results.csv (and break_even.csv, maps.csv, jobs.csv) of " + folders +
+         "the results.csv (and break_even.csv, maps.csv, jobs.csv, and report.md's build) of " +
+         folders +
          "; do not edit by hand. A folder whose runs are an earlier folder's (linked in) is not "
          "repeated in a table. Intervals: 95% percentile bootstrap over seeds (paired: each "
          "seed with both its runs); p: one-sided (a > b).\n\n" +
-         ClaimsTable(experiments) + HumanTimeTable(human_time) + H1Table(experiments) +
-         SpeedUpTable(experiments) + H2Table(experiments) +
+         ClaimsTable(experiments) + BuildsTable(experiments, human_time) +
+         HumanTimeTable(human_time) + H1Table(experiments) + SpeedUpTable(experiments) +
+         H2Table(experiments) +
          LabelledComparisons(experiments,
                              "The paper's design choices: CLRVis against each ablation",
                              "the choice helps", AblationComparisons) +

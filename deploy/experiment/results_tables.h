@@ -1,8 +1,9 @@
 // The tables of results/README.md, made from the experiments' CSVs (`clrvis tables`), so no
 // number in a sentence can drift from its data. The paper's claims, each with its verdict by a
-// fixed rule (claims_table.h), the human-time model's seconds of a ranking and of a comparison
-// (human_time_tables.h), then from each experiment folder's results.csv (and break_even.csv
-// where there is one):
+// fixed rule (claims_table.h), the builds that made the folders (each folder's report.md: the
+// commit and flavour of its jobs, ParseReportProvenance), the human-time model's seconds of a
+// ranking and of a comparison (human_time_tables.h), then from each experiment folder's
+// results.csv (and break_even.csv where there is one):
 //   - H1: CLRVis against DRLHP at equal human time (the folders that ran both: short-term,
 //     ablation, noise), with the paired interval and test, Welch's test and Cohen's d;
 //   - the speed-up in human time to DRLHP's best mean return (to CLRVis's best where CLRVis

@@ -173,6 +173,36 @@ TEST_F(ResultsTablesTest, TheMachineTimeFromJobsCsv) {
   }
 }
 
+TEST_F(ResultsTablesTest, EachBuildWithTheFoldersItMade) {
+  const std::vector<Row> rows = Rows();
+  ASSERT_TRUE(WriteResults(dir_, "reacher", rows).ok());
+  std::ofstream(dir_ + "/report.md")
+      << "# CLRVis against DRLHP on reacher\n\nMade by `clrvis experiment` from plan "
+         "`0123456789ab` with commit bc883bdc46a9, gcc 12.2.0; Release (where and how long each "
+         "job ran: jobs.csv). Mean oracle episode return.\n";
+  auto read = ReadExperimentData(dir_);
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  EXPECT_EQ(read->made_by.plan, "0123456789ab");
+  EXPECT_EQ(read->made_by.build, "commit bc883bdc46a9, gcc 12.2.0; Release");
+  std::vector<ExperimentData> folders(4, *read);
+  folders[1].name = "half_cheetah";
+  folders[2].name = "reacher-heldout";
+  folders[2].made_by.build = "commit 9341a67eb737, gcc 12.2.0; Release";
+  folders[3].name = "reacher-old";
+  folders[3].made_by = {};
+  HumanTimeData human_time;
+  human_time.name = "human_time";
+  const std::string tables = ResultsTables(folders, {human_time});
+  EXPECT_NE(
+      tables.find("2 builds named; some folders name none.\n\n| build | folders |\n|---|---|\n"
+                  "| commit bc883bdc46a9, gcc 12.2.0; Release | reacher, half_cheetah |\n"
+                  "| commit 9341a67eb737, gcc 12.2.0; Release | reacher-heldout |\n"
+                  "| (none named) | reacher-old, human_time |\n"),
+      std::string::npos)
+      << tables;
+  EXPECT_NE(ResultsTables({*read}).find("1 build named.\n"), std::string::npos);
+}
+
 TEST(ResultsPlateauTest, WhetherClrvisStillRisesAtItsLastRounds) {
   // CLRVis over 8 rounds on 4 seeds: rising one a round (each seed a little off), or flat
   auto experiment = [](const std::string& name, double slope) {

@@ -6,7 +6,8 @@
 # operations to seconds; then has a scripted person answer PAIRS (20) of DRLHP's pairs of each
 # of those rounds on the comparison page (`clrvis human-time --compare`). Writes
 # results/human_time/ENV/{rankings,table}.csv, results/human_time/ENV/compare/, and
-# results/human_time/table.csv and compare_table.csv (every env).
+# results/human_time/table.csv and compare_table.csv (every env), and build.txt (the build that
+# made them, when every table is one build's).
 #   ENVS="reacher swimmer half_cheetah" MS=4,6,8,12,16 ROUNDS=0,3,7 SEED=0 deploy/human_time.sh
 # A finished env's capture in runs/human-time-ENV/ is reused.
 set -euo pipefail
@@ -46,4 +47,17 @@ done
   echo "env,rounds,pairs_per_round,mean_s,sd_s,min_s,max_s"
   for t in results/human_time/*/compare/compare_table.csv; do tail -n +2 "$t"; done
 } > results/human_time/compare_table.csv
+# the build that made the merged tables (each table's build.txt, by `clrvis human-time`): named
+# only when it is one build; a table of another build or of none leaves the folder unnamed
+rm -f results/human_time/build.txt
+builds=$(for t in results/human_time/*/table.csv results/human_time/*/compare/compare_table.csv; do
+  b=$(dirname "$t")/build.txt
+  if [[ -f $b ]]; then cat "$b"; else echo "(none: $b)"; fi
+done | sort -u)
+if [[ $(wc -l <<< "$builds") == 1 && $builds != "(none"* ]]; then
+  echo "$builds" > results/human_time/build.txt
+else
+  echo "human_time.sh: warning: the tables are not one build's, so results/human_time/ names none:" >&2
+  echo "$builds" >&2
+fi
 echo "human_time.sh: results/human_time/table.csv, results/human_time/compare_table.csv"

@@ -84,6 +84,8 @@ TEST(HumanTimePageTest, AScriptedPersonGivesTheSimulatedHumansRankingInTheRealPa
   EXPECT_EQ(table[0].at("ranked_clusters"), "3");
   EXPECT_EQ(table[0].at("rankings"), "1");
   EXPECT_NEAR(std::stod(table[0].at("mean_s")), t.Total(), 0.05);
+  // the build that made it, for results/README.md's table of builds
+  EXPECT_EQ(testing::ReadFile(out + "/build.txt").rfind("commit ", 0), 0u);
 
   // a capture that is not one: exit 2, named, nothing written
   const std::string bad = out + "/not_a_capture.mcap";
@@ -123,6 +125,7 @@ TEST(HumanTimePageTest, AScriptedPersonAnswersDrlhpsPairsOnTheComparisonPage) {
   ASSERT_EQ(table.size(), 1u);
   EXPECT_EQ(table[0].at("rounds"), "2");
   EXPECT_NEAR(std::stod(table[0].at("mean_s")), 5.35, 1e-9);
+  EXPECT_EQ(testing::ReadFile(out + "/build.txt").rfind("commit ", 0), 0u);
 }
 
 }  // namespace

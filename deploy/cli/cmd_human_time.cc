@@ -185,6 +185,7 @@ int RunHumanTime(const HumanTimeArgs& args) {
   if (Status s = ReplaceFile(args.out + "/table.csv", table.str()); !s.ok()) {
     return Fail("human-time", s);
   }
+  if (Status s = WriteHumanTimeBuild(args.out); !s.ok()) return Fail("human-time", s);
   std::printf("human-time: %u rankings -> %s/rankings.csv, %s/table.csv\n", served,
               args.out.c_str(), args.out.c_str());
   return 0;

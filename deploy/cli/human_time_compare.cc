@@ -150,6 +150,7 @@ int RunComparisonTime(const HumanTimeArgs& args,
   if (Status s = ReplaceFile(args.out + "/compare_table.csv", table); !s.ok()) {
     return Fail("human-time", s);
   }
+  if (Status s = WriteHumanTimeBuild(args.out); !s.ok()) return Fail("human-time", s);
   std::printf(
       "human-time: a comparison takes %.2f s (%d rounds) -> %s/comparisons.csv, "
       "%s/compare_table.csv\n",

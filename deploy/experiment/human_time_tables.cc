@@ -4,7 +4,9 @@
 #include <set>
 #include <sstream>
 
+#include "core/build_info.h"
 #include "core/files.h"
+#include "deploy/experiment/job_folder.h"
 #include "deploy/experiment/table_cells.h"
 #include "deploy/run/csv_table.h"
 
@@ -49,6 +51,11 @@ Status ReadSeconds(const std::string& path, const char* header, bool by_m, Human
 
 }  // namespace
 
+Status WriteHumanTimeBuild(const std::string& dir) {
+  return ReplaceFile(dir + "/" + kHumanTimeBuildFile,
+                     JobBuild::Of(ThisBuild()).ResultsName() + "\n");
+}
+
 bool IsHumanTimeFolder(const std::string& dir) {
   return PathExists(dir + "/table.csv") && !PathExists(dir + "/results.csv");
 }
@@ -63,6 +70,15 @@ StatusOr<HumanTimeData> ReadHumanTimeData(const std::string& dir) {
   if (PathExists(dir + "/compare_table.csv")) {
     CLRVIS_RETURN_IF_ERROR(
         ReadSeconds(dir + "/compare_table.csv", kComparisonTableHeader, false, &h));
+  }
+  const std::string build = dir + "/" + kHumanTimeBuildFile;
+  if (PathExists(build)) {
+    CLRVIS_ASSIGN_OR_RETURN(std::string text, ReadFileUpTo(build, 4096));
+    if (!text.empty() && text.back() == '\n') text.pop_back();
+    if (text.empty() || text.size() > 1000 || text.find_first_of("\n|") != std::string::npos) {
+      return InvalidArgument(build + ": expected one line naming a build (commit and flavour)");
+    }
+    h.build = text;
   }
   return h;
 }

@@ -18,8 +18,16 @@ constexpr const char* kRankingTableHeader =
     "env,ranked_clusters,rankings,mean_s,sd_s,median_s,min_s,max_s";
 constexpr const char* kComparisonTableHeader = "env,rounds,pairs_per_round,mean_s,sd_s,min_s,max_s";
 
+// The file of a human-time folder naming the build that made it (JobBuild::ResultsName: commit
+// and flavour), one line; `clrvis human-time` writes it, deploy/human_time.sh copies it up
+constexpr const char* kHumanTimeBuildFile = "build.txt";
+
+// writes DIR/build.txt for this build
+Status WriteHumanTimeBuild(const std::string& dir);
+
 struct HumanTimeData {
-  std::string name;  // the folder's name ("human_time")
+  std::string name;   // the folder's name ("human_time")
+  std::string build;  // its build.txt, or "" without one
   struct Seconds {
     double mean = 0, sd = 0;
     int n = 0;  // rankings (or comparison rounds) measured
@@ -30,7 +38,8 @@ struct HumanTimeData {
 
 // true when `dir` is a human-time folder (a table.csv, no results.csv)
 bool IsHumanTimeFolder(const std::string& dir);
-// its table.csv and compare_table.csv, every row checked; the error names file, line and field
+// its table.csv and compare_table.csv, every row checked, and build.txt if it has one (one line
+// of at most 1000 characters, no '|'); the error names file, line and field
 StatusOr<HumanTimeData> ReadHumanTimeData(const std::string& dir);
 // a table.csv alone (env -> M -> seconds a ranking), read as ReadHumanTimeData reads it
 StatusOr<std::map<std::string, std::map<int, HumanTimeData::Seconds>>> ReadRankingTable(

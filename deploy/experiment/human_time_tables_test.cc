@@ -7,6 +7,8 @@
 
 #include <fstream>
 
+#include "core/build_info.h"
+#include "deploy/experiment/job_folder.h"
 #include "deploy/experiment/results_tables.h"
 
 namespace clrvis::cli {
@@ -50,11 +52,28 @@ TEST_F(HumanTimeTablesTest, SecondsARankingByMAndAComparison) {
   EXPECT_NE(t.find("| swimmer | 164.7 ± 0.2 | - | - |"), std::string::npos) << t;
   // first in the README's tables, its folder named
   const std::string all = ResultsTables({}, {*h});
-  EXPECT_EQ(all.find("Made by `clrvis tables` from the table.csv and compare_table.csv of "
-                     "human_time and "),
+  EXPECT_EQ(all.find("Made by `clrvis tables` from the table.csv, compare_table.csv and "
+                     "build.txt of human_time and "),
             0u)
       << all;
+  EXPECT_NE(all.find("| (none named) | human_time |"), std::string::npos) << all;
   EXPECT_EQ(HumanTimeTable({}), "");
+}
+
+TEST_F(HumanTimeTablesTest, TheBuildThatMadeTheFolderIsReadFromBuildTxt) {
+  Write("table.csv", std::string(kTable) + "reacher,6,3,161.5,1.3,160.8,160.7,163.0\n");
+  EXPECT_EQ(ReadHumanTimeData(dir_)->build, "");  // none written
+  ASSERT_TRUE(WriteHumanTimeBuild(dir_).ok());
+  auto h = ReadHumanTimeData(dir_);
+  ASSERT_TRUE(h.ok()) << h.status().ToString();
+  EXPECT_EQ(h->build, JobBuild::Of(ThisBuild()).ResultsName());  // this build, one line
+  EXPECT_NE(ResultsTables({}, {*h}).find("| " + h->build + " | human_time |"), std::string::npos);
+  for (const std::string bad : {"", "\n", "commit a\ncommit b\n", "commit a | b\n"}) {
+    Write(kHumanTimeBuildFile, bad);
+    EXPECT_NE(ReadHumanTimeData(dir_).status().message().find("build.txt: expected one line"),
+              std::string::npos)
+        << bad;
+  }
 }
 
 TEST_F(HumanTimeTablesTest, AMalformedTableIsRefusedByLineAndField) {

@@ -241,30 +241,32 @@ std::string TimeTable(const std::vector<ExperimentData>& experiments) {
   return any ? "\n### Machine time (jobs.csv)\n\n" + r.str() : "";
 }
 
-// The builds that made the folders, by their report.md: each build with the folders it made,
-// in the folders' order; the folders that name none (and the human-time folders, whose files
-// name no build) last.
+// The builds that made the folders, by their report.md (a human-time folder's build.txt): each
+// build with the folders it made, in the folders' order; the folders that name none last.
 std::string BuildsTable(const std::vector<ExperimentData>& experiments,
                         const std::vector<HumanTimeData>& human_time) {
+  std::vector<std::pair<std::string, std::string>> named;  // folder, its build ("": none)
+  for (const ExperimentData& e : experiments) named.emplace_back(e.name, e.made_by.build);
+  for (const HumanTimeData& h : human_time) named.emplace_back(h.name, h.build);
+  if (named.empty()) return "";
   std::vector<std::pair<std::string, std::string>>
       builds;  // build -> its folders, first seen first
   std::string unnamed;
-  for (const ExperimentData& e : experiments) {
-    if (e.made_by.build.empty()) {
-      unnamed += (unnamed.empty() ? "" : ", ") + e.name;
+  for (const auto& [folder, build] : named) {
+    if (build.empty()) {
+      unnamed += (unnamed.empty() ? "" : ", ") + folder;
       continue;
     }
     auto it = std::find_if(builds.begin(), builds.end(),
-                           [&e](const auto& b) { return b.first == e.made_by.build; });
-    if (it == builds.end()) it = builds.insert(builds.end(), {e.made_by.build, ""});
-    it->second += (it->second.empty() ? "" : ", ") + e.name;
+                           [&build = build](const auto& b) { return b.first == build; });
+    if (it == builds.end()) it = builds.insert(builds.end(), {build, ""});
+    it->second += (it->second.empty() ? "" : ", ") + folder;
   }
-  for (const HumanTimeData& h : human_time) unnamed += (unnamed.empty() ? "" : ", ") + h.name;
-  if (builds.empty() && unnamed.empty()) return "";
   std::ostringstream r;
   r << "### The builds that made these folders\n\n"
-       "By each folder's report.md: the build that made every one of its jobs' results (commit "
-       "and flavour: compiler, flags, instruction sets; deploy/experiment/job_folder.h). "
+       "By each experiment folder's report.md (a human-time folder's build.txt): the build that "
+       "made every one of its results (commit and flavour: compiler, flags, instruction sets; "
+       "deploy/experiment/job_folder.h). "
     << builds.size() << (builds.size() == 1 ? " build" : " builds") << " named"
     << (unnamed.empty() ? "" : "; some folders name none") << ".\n\n"
     << "| build | folders |\n|---|---|\n";
@@ -312,7 +314,8 @@ std::string ResultsTables(const std::vector<ExperimentData>& experiments,
   for (const HumanTimeData& h : human_time) costs += (costs.empty() ? "" : ", ") + h.name;
   for (const ExperimentData& e : experiments) folders += (folders.empty() ? "" : ", ") + e.name;
   return "Made by `clrvis tables` from " +
-         (costs.empty() ? "" : "the table.csv and compare_table.csv of " + costs + " and ") +
+         (costs.empty() ? ""
+                        : "the table.csv, compare_table.csv and build.txt of " + costs + " and ") +
          "the results.csv (and break_even.csv, maps.csv, jobs.csv, and report.md's build) of " +
          folders +
          "; do not edit by hand. A folder whose runs are an earlier folder's (linked in) is not "

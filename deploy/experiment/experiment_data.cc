@@ -117,6 +117,9 @@ StatusOr<ExperimentData> ReadExperimentData(const std::string& dir) {
   if (PathExists(dir + "/report.md")) {
     CLRVIS_ASSIGN_OR_RETURN(const std::string report, ReadFileUpTo(dir + "/report.md", 1 << 20));
     e.made_by = ParseReportProvenance(report);
+    if (e.made_by.build.find('|') != std::string::npos) {
+      return InvalidArgument(dir + "/report.md: the build it names holds a '|'");
+    }
   }
   return e;
 }

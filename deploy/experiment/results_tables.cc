@@ -249,8 +249,8 @@ std::string BuildsTable(const std::vector<ExperimentData>& experiments,
   for (const ExperimentData& e : experiments) named.emplace_back(e.name, e.made_by.build);
   for (const HumanTimeData& h : human_time) named.emplace_back(h.name, h.build);
   if (named.empty()) return "";
-  std::vector<std::pair<std::string, std::string>>
-      builds;  // build -> its folders, first seen first
+  // build -> its folders, the build first seen first
+  std::vector<std::pair<std::string, std::string>> builds;
   std::string unnamed;
   for (const auto& [folder, build] : named) {
     if (build.empty()) {

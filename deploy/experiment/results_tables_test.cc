@@ -201,6 +201,11 @@ TEST_F(ResultsTablesTest, EachBuildWithTheFoldersItMade) {
       std::string::npos)
       << tables;
   EXPECT_NE(ResultsTables({*read}).find("1 build named.\n"), std::string::npos);
+  std::ofstream(dir_ + "/report.md") << "Made by `clrvis experiment` from plan `0123456789ab` "
+                                        "with commit a | b (where and how long each job ran: "
+                                        "jobs.csv). ";
+  EXPECT_NE(ReadExperimentData(dir_).status().message().find("report.md: the build it names"),
+            std::string::npos);  // it would break the table
 }
 
 TEST(ResultsPlateauTest, WhetherClrvisStillRisesAtItsLastRounds) {

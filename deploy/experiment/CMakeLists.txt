@@ -20,6 +20,7 @@ clrvis_library(clrvis_experiment
     quoted_numbers.cc
     human_time_tables.cc
     long_term_tables.cc
+    agreement_tables.cc
     claims_table.cc
     map_tables.cc
     break_even.cc
@@ -31,7 +32,7 @@ clrvis_test(experiment_report_test SOURCES experiment_report_test.cc experiment_
   speed_up_interval_test.cc
   break_even_test.cc break_even_tables_test.cc results_tables_test.cc quoted_numbers_test.cc
   human_time_tables_test.cc long_term_tables_test.cc experiment_data_test.cc
-  claims_table_test.cc
+  claims_table_test.cc agreement_tables_test.cc
   DEPS clrvis_experiment)
 clrvis_test(experiment_plan_test SOURCES experiment_plan_test.cc job_scheduler_test.cc
   job_progress_test.cc experiment_results_test.cc experiment_maps_test.cc

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "deploy/experiment/agreement_tables.h"
 #include "deploy/experiment/break_even_tables.h"
 #include "deploy/experiment/claims_table.h"
 #include "deploy/experiment/experiment_stats.h"
@@ -323,7 +324,7 @@ std::string ResultsTables(const std::vector<ExperimentData>& experiments,
          "seed with both its runs); p: one-sided (a > b).\n\n" +
          ClaimsTable(experiments) + BuildsTable(experiments, human_time) +
          HumanTimeTable(human_time) + H1Table(experiments) + SpeedUpTable(experiments) +
-         H2Table(experiments) +
+         H2Table(experiments) + AgreementTable(experiments) +
          LabelledComparisons(experiments,
                              "The paper's design choices: CLRVis against each ablation",
                              "the choice helps", AblationComparisons) +

@@ -11,6 +11,8 @@
 //     (speed_up_interval.h);
 //   - H2 from the long-term folders: each DRLHP budget's final return against CLRVis's, paired
 //     (long_term_tables.h);
+//   - the reward models' agreement with the oracle, all pairs and the top quarter, full CLRVis
+//     and each DRLHP (agreement_tables.h);
 //   - the ablations and the noise sweep (method_comparison.h);
 //   - the break-even sweeps (break_even_tables.h): the break-even seconds of a ranking per M,
 //     DRLHP's final return at each budget, and the M the rule of docs/experiment.md chooses;

@@ -11,7 +11,6 @@
 
 namespace clrvis::cli {
 
-// per method, per round: means over the seeds that have it
 std::map<int, Row> LastRounds(const std::vector<Row>& rows, const ExperimentMethod& method) {
   std::map<int, Row> last;
   for (const Row& r : rows) {
@@ -24,6 +23,7 @@ std::map<int, Row> LastRounds(const std::vector<Row>& rows, const ExperimentMeth
   return last;
 }
 
+// per method, per round: means over the seeds that have it
 Summary Summarise(const std::vector<Row>& rows) {
   ByMethod<std::map<int, std::vector<const Row*>>> by;
   for (const Row& r : rows) by[r.method][r.round].push_back(&r);
@@ -194,13 +194,11 @@ std::string NoiseSection(const std::vector<Row>& rows, const Summary& summary) {
          ComparisonTable(comparisons, "H1 holds (paired)");
 }
 
-}  // namespace
-
-namespace {
 // Report's first paragraph, which ParseReportProvenance reads back
 constexpr const char* kMadeByPlan = "Made by `clrvis experiment` from plan `";
 constexpr const char* kMadeWith = " with ";
 constexpr const char* kMadeByEnd = " (where and how long each job ran: jobs.csv). ";
+
 }  // namespace
 
 std::string Report(const ReportInfo& info, const std::vector<Row>& rows, const Summary& summary) {

@@ -6,6 +6,7 @@
 #include "core/files.h"
 #include "deploy/experiment/break_even.h"
 #include "deploy/experiment/experiment_results.h"
+#include "deploy/experiment/job_folder.h"
 #include "deploy/run/csv_table.h"
 
 namespace clrvis::cli {
@@ -117,8 +118,8 @@ StatusOr<ExperimentData> ReadExperimentData(const std::string& dir) {
   if (PathExists(dir + "/report.md")) {
     CLRVIS_ASSIGN_OR_RETURN(const std::string report, ReadFileUpTo(dir + "/report.md", 1 << 20));
     e.made_by = ParseReportProvenance(report);
-    if (e.made_by.build.find('|') != std::string::npos) {
-      return InvalidArgument(dir + "/report.md: the build it names holds a '|'");
+    if (!e.made_by.build.empty() && !IsBuildName(e.made_by.build)) {
+      return InvalidArgument(dir + "/report.md: the build it names holds a '|' or is too long");
     }
   }
   return e;

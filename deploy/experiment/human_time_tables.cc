@@ -75,7 +75,7 @@ StatusOr<HumanTimeData> ReadHumanTimeData(const std::string& dir) {
   if (PathExists(build)) {
     CLRVIS_ASSIGN_OR_RETURN(std::string text, ReadFileUpTo(build, 4096));
     if (!text.empty() && text.back() == '\n') text.pop_back();
-    if (text.empty() || text.size() > 1000 || text.find_first_of("\n|") != std::string::npos) {
+    if (!IsBuildName(text)) {
       return InvalidArgument(build + ": expected one line naming a build (commit and flavour)");
     }
     h.build = text;

@@ -38,8 +38,8 @@ struct HumanTimeData {
 
 // true when `dir` is a human-time folder (a table.csv, no results.csv)
 bool IsHumanTimeFolder(const std::string& dir);
-// its table.csv and compare_table.csv, every row checked, and build.txt if it has one (one line
-// of at most 1000 characters, no '|'); the error names file, line and field
+// its table.csv and compare_table.csv, every row checked, and build.txt if it has one (a build's
+// name, IsBuildName); the error names file, line and field
 StatusOr<HumanTimeData> ReadHumanTimeData(const std::string& dir);
 // a table.csv alone (env -> M -> seconds a ranking), read as ReadHumanTimeData reads it
 StatusOr<std::map<std::string, std::map<int, HumanTimeData::Seconds>>> ReadRankingTable(

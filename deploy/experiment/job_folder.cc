@@ -22,6 +22,10 @@ std::string JobBuild::ResultsName() const {
   return "commit " + commit + ", " + flavour + (dirty ? ", binary " + binary : "");
 }
 
+bool IsBuildName(const std::string& name) {
+  return !name.empty() && name.size() <= 1000 && name.find_first_of("\n|") == std::string::npos;
+}
+
 StatusOr<std::optional<JobDone>> ReadDone(const JobSpec& job) {
   const std::string path = job.dir + "/DONE";
   if (!PathExists(path)) return std::optional<JobDone>();

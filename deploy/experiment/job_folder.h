@@ -32,6 +32,10 @@ struct JobBuild {
   std::string ResultsName() const;
 };
 
+// Whether `name` can stand for a build where one is read back (a report.md's, a human-time
+// folder's build.txt) and shown in a table's cell: one line of 1 to 1000 characters, no '|'.
+bool IsBuildName(const std::string& name);
+
 struct JobDone {
   double seconds = 0;
   std::string host;
